@@ -1,10 +1,14 @@
 //! The RotorAuxBearing interface: the one variable table from which the FMI get/set dispatch,
 //! modelDescription.xml, the GUID, the documentation page and the name tests are derived
-//! (INTERFACE.md is the contract these names fulfil).
+//! (docs/interface.md lists it; its names are the contract of INTERFACE in docs/model.md).
 //!
-//! This file is also compiled into build.rs (`#[path = "src/interface.rs"]`), so it may use
-//! only `model_description` items.
+//! Each row is `variable => accessor`: the accessor ([`crate::adapter::binding::Binding`]) is
+//! where the adapter reads and writes the variable, so a new variable is this one edit. The
+//! library expands [`variables!`](crate) with the accessors; build.rs compiles this same file
+//! (`#[path = "src/interface.rs"]`) and expands the rows without them, so apart from the
+//! accessors it may use only `model_description` items.
 
+use model_description::builders::*;
 use model_description::*;
 
 /// Value references, one named constant per variable. One numbering space for all base types:
@@ -235,181 +239,13 @@ pub mod defaults {
     pub const SOLVER_MAX_STEP: f64 = 1.0e-3;
 }
 
-const fn base(
-    name: &'static str,
-    value_reference: u32,
-    base_type: BaseType,
-    causality: Causality,
-    variability: Variability,
-    initial: Initial,
-    description: &'static str,
-) -> Variable {
-    Variable::new(
-        name,
-        value_reference,
-        base_type,
-        causality,
-        variability,
-        initial,
-        description,
-    )
-}
-
-/// A continuous Real input.
-const fn real_input(
-    name: &'static str,
-    value_reference: u32,
-    unit: &'static str,
-    start: f64,
-    description: &'static str,
-) -> Variable {
-    let mut v = base(
-        name,
-        value_reference,
-        BaseType::Real,
-        Causality::Input,
-        Variability::Continuous,
-        Initial::Unset,
-        description,
-    );
-    v.start = Some(start);
-    v.unit = Some(unit);
-    v
-}
-
-/// A Real parameter (`initial` exact by default) with an optional lower bound.
-const fn real_parameter(
-    name: &'static str,
-    value_reference: u32,
-    variability: Variability,
-    unit: &'static str,
-    start: f64,
-    min: Option<f64>,
-    description: &'static str,
-) -> Variable {
-    let mut v = base(
-        name,
-        value_reference,
-        BaseType::Real,
-        Causality::Parameter,
-        variability,
-        Initial::Unset,
-        description,
-    );
-    v.start = Some(start);
-    v.unit = Some(unit);
-    v.min = min;
-    v
-}
-
-const fn enum_parameter(
-    name: &'static str,
-    value_reference: u32,
-    enumeration: usize,
-    start: i32,
-    description: &'static str,
-) -> Variable {
-    let mut v = base(
-        name,
-        value_reference,
-        BaseType::Enumeration(enumeration),
-        Causality::Parameter,
-        Variability::Fixed,
-        Initial::Unset,
-        description,
-    );
-    v.start = Some(start as f64);
-    v
-}
-
-/// A continuous state: an output with `initial="exact"`, start 0, settable before
-/// initialization; depends on no input.
-const fn state(
-    name: &'static str,
-    value_reference: u32,
-    unit: &'static str,
-    nominal: f64,
-    description: &'static str,
-) -> Variable {
-    let mut v = base(
-        name,
-        value_reference,
-        BaseType::Real,
-        Causality::Output,
-        Variability::Continuous,
-        Initial::Exact,
-        description,
-    );
-    v.start = Some(0.0);
-    v.unit = Some(unit);
-    v.nominal = Some(nominal);
-    v.dependencies = Dependencies::Only(&[]);
-    v
-}
-
-/// A calculated output (no start) of the given type, with its direct input dependencies.
-const fn output(
-    name: &'static str,
-    value_reference: u32,
-    base_type: BaseType,
-    unit: Option<&'static str>,
-    dependencies: &'static [u32],
-    description: &'static str,
-) -> Variable {
-    let variability = match base_type {
-        BaseType::Real => Variability::Continuous,
-        _ => Variability::Discrete,
-    };
-    let mut v = base(
-        name,
-        value_reference,
-        base_type,
-        Causality::Output,
-        variability,
-        Initial::Calculated,
-        description,
-    );
-    v.unit = unit;
-    v.dependencies = Dependencies::Only(dependencies);
-    v
-}
-
-/// The time derivative of a continuous state (Model Exchange's `der(...)` variables; readable
-/// in Co-Simulation too): a calculated local.
-const fn derivative(
-    name: &'static str,
-    value_reference: u32,
-    unit: &'static str,
-    description: &'static str,
-) -> Variable {
-    let mut v = base(
-        name,
-        value_reference,
-        BaseType::Real,
-        Causality::Local,
-        Variability::Continuous,
-        Initial::Calculated,
-        description,
-    );
-    v.unit = Some(unit);
-    v
-}
-
-const fn with_min(v: Variable, min: f64) -> Variable {
-    v.with_min(min)
-}
-
-const fn with_bounds(v: Variable, min: f64, max: f64) -> Variable {
-    v.with_bounds(min, max)
-}
-
 use BaseType::{Boolean, Integer, Real};
 use Variability::{Fixed, Tunable};
 
 /// Inputs on which the slip direction, and so the friction force, depends.
 const OMEGA: &[u32] = &[vr::DRIVE_OMEGA];
 
-pub const VARIABLES: &[Variable] = &[
+variables! {
     // ---- inputs
     real_input(
         "amb.Fx",
@@ -417,34 +253,22 @@ pub const VARIABLES: &[Variable] = &[
         "N",
         0.0,
         "External AMB force on the rotor, x (a controller's command); added to the internal spring-damper force",
-    ),
+    ) => Binding::Input(|u| &mut u.amb_force[0]),
     real_input(
         "amb.Fy",
         vr::AMB_FY,
         "N",
         0.0,
         "External AMB force on the rotor, y (a controller's command); added to the internal spring-damper force",
-    ),
-    {
-        let mut v = base(
-            "amb.active",
-            vr::AMB_ACTIVE,
-            Boolean,
-            Causality::Input,
-            Variability::Discrete,
-            Initial::Unset,
-            "Internal AMB spring-damper on (false = AMB failure: only amb.Fx, amb.Fy act)",
-        );
-        v.start = Some(1.0);
-        v
-    },
+    ) => Binding::Input(|u| &mut u.amb_force[1]),
+    boolean_input("amb.active", vr::AMB_ACTIVE, true, "Internal AMB spring-damper on (false = AMB failure: only amb.Fx, amb.Fy act)") => Binding::Switch(|u| &mut u.amb_active),
     real_input(
         "drive.Omega",
         vr::DRIVE_OMEGA,
         "rad/s",
         defaults::DRIVE_OMEGA,
         "Drive (spin) speed Omega; its phase rotor.theta is integrated and dOmega/dt enters the unbalance force",
-    ),
+    ) => Binding::Input(|u| &mut u.drive_speed),
     // ---- parameters
     real_parameter(
         "rotor.m",
@@ -454,7 +278,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::ROTOR_M,
         Some(0.0),
         "Rotor mass m (must be > 0)",
-    ),
+    ) => Binding::Parameter(|p| &mut p.mass),
     real_parameter(
         "rotor.e",
         vr::ROTOR_E,
@@ -463,7 +287,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::ROTOR_E,
         Some(0.0),
         "Unbalance eccentricity e",
-    ),
+    ) => Binding::Parameter(|p| &mut p.eccentricity),
     real_parameter(
         "rotor.R",
         vr::ROTOR_R,
@@ -472,7 +296,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::ROTOR_R,
         Some(0.0),
         "Rotor radius R at the contact (slip velocity v_t + R Omega)",
-    ),
+    ) => Binding::Parameter(|p| &mut p.contact_radius),
     real_parameter(
         "amb.k",
         vr::AMB_K,
@@ -481,7 +305,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::AMB_K,
         Some(0.0),
         "AMB stiffness k1 (tunable: may be changed between communication steps)",
-    ),
+    ) => Binding::Parameter(|p| &mut p.amb_stiffness),
     real_parameter(
         "amb.d",
         vr::AMB_D,
@@ -490,7 +314,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::AMB_D,
         Some(0.0),
         "AMB damping d1 (tunable: may be changed between communication steps)",
-    ),
+    ) => Binding::Parameter(|p| &mut p.amb_damping),
     real_parameter(
         "clearance",
         vr::CLEARANCE,
@@ -499,7 +323,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::CLEARANCE,
         Some(0.0),
         "Radial clearance c between rotor and auxiliary bearing (must be > 0)",
-    ),
+    ) => Binding::Parameter(|p| &mut p.clearance),
     real_parameter(
         "gravity",
         vr::GRAVITY,
@@ -508,7 +332,7 @@ pub const VARIABLES: &[Variable] = &[
         0.0,
         None,
         "Gravitational acceleration g in -y (0: off, as in the paper; tunable: may be changed between communication steps)",
-    ),
+    ) => Binding::Parameter(|p| &mut p.gravity),
     real_parameter(
         "bearing.xs",
         vr::BEARING_XS,
@@ -517,7 +341,7 @@ pub const VARIABLES: &[Variable] = &[
         0.0,
         None,
         "Misalignment of the auxiliary-bearing centre, x",
-    ),
+    ) => Binding::Parameter(|p| &mut p.misalignment[0]),
     real_parameter(
         "bearing.ys",
         vr::BEARING_YS,
@@ -526,14 +350,14 @@ pub const VARIABLES: &[Variable] = &[
         0.0,
         None,
         "Misalignment of the auxiliary-bearing centre, y",
-    ),
+    ) => Binding::Parameter(|p| &mut p.misalignment[1]),
     enum_parameter(
         "bearing.mount",
         vr::BEARING_MOUNT,
         BEARING_MOUNT_TYPE,
         bearing_mount::FIXED,
         "Auxiliary-bearing mount: fixed = 1 (rigid), compliant = 2 (mass on a spring-damper)",
-    ),
+    ) => Binding::Choice(binding::MOUNT),
     real_parameter(
         "bearing.m",
         vr::BEARING_M,
@@ -542,7 +366,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::BEARING_M,
         Some(0.0),
         "Auxiliary-bearing mass mb (compliant mount; must be > 0)",
-    ),
+    ) => Binding::Parameter(|p| &mut p.bearing_mass),
     real_parameter(
         "bearing.k",
         vr::BEARING_K,
@@ -551,7 +375,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::BEARING_K,
         Some(0.0),
         "Mount stiffness k2 (compliant mount)",
-    ),
+    ) => Binding::Parameter(|p| &mut p.mount_stiffness),
     real_parameter(
         "bearing.d",
         vr::BEARING_D,
@@ -560,14 +384,14 @@ pub const VARIABLES: &[Variable] = &[
         defaults::BEARING_D,
         Some(0.0),
         "Mount damping d2 (compliant mount)",
-    ),
+    ) => Binding::Parameter(|p| &mut p.mount_damping),
     enum_parameter(
         "contact.law",
         vr::CONTACT_LAW,
         CONTACT_LAW_TYPE,
         contact_law::HERTZ,
         "Normal-force law: linear = 1 (N = kc delta), hertz = 2 (Hertz with Hunt-Crossley damping)",
-    ),
+    ) => Binding::Choice(binding::CONTACT_LAW),
     real_parameter(
         "contact.kc",
         vr::CONTACT_KC,
@@ -576,7 +400,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::CONTACT_KC,
         Some(0.0),
         "Contact stiffness kc of the linear law",
-    ),
+    ) => Binding::Parameter(|p| &mut p.linear_stiffness),
     real_parameter(
         "contact.kH",
         vr::CONTACT_KH,
@@ -585,7 +409,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::CONTACT_KH,
         Some(0.0),
         "Hertz contact stiffness kH (N = kH delta^1.5 (1 + 1.5 alpha delta'))",
-    ),
+    ) => Binding::Parameter(|p| &mut p.hertz_stiffness),
     real_parameter(
         "contact.alpha",
         vr::CONTACT_ALPHA,
@@ -594,7 +418,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::CONTACT_ALPHA,
         Some(0.0),
         "Hunt-Crossley damping coefficient alpha of the Hertz law",
-    ),
+    ) => Binding::Parameter(|p| &mut p.hunt_crossley_alpha),
     real_parameter(
         "contact.mu",
         vr::CONTACT_MU,
@@ -603,7 +427,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::CONTACT_MU,
         Some(0.0),
         "Coulomb friction coefficient mu (tunable: may be changed between communication steps)",
-    ),
+    ) => Binding::Parameter(|p| &mut p.friction_coefficient),
     real_parameter(
         "rotor.Ip",
         vr::ROTOR_IP,
@@ -612,7 +436,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::ROTOR_IP,
         Some(0.0),
         "Polar moment of inertia of the rotor (Table 1 of the paper); unused: the model is planar and neglects the gyroscopic effect, as the paper does",
-    ),
+    ) => Binding::Parameter(|p| &mut p.polar_inertia),
     real_parameter(
         "rotor.It",
         vr::ROTOR_IT,
@@ -621,7 +445,7 @@ pub const VARIABLES: &[Variable] = &[
         defaults::ROTOR_IT,
         Some(0.0),
         "Transverse moment of inertia of the rotor (Table 1 of the paper); unused by the planar model",
-    ),
+    ) => Binding::Parameter(|p| &mut p.transverse_inertia),
     real_parameter(
         "contact.vSlip",
         vr::CONTACT_V_SLIP,
@@ -630,9 +454,8 @@ pub const VARIABLES: &[Variable] = &[
         defaults::CONTACT_V_SLIP,
         Some(0.0),
         "Slip speed below which the Coulomb friction force ramps linearly to zero (regularisation of sgn(v_s), must be > 0)",
-    ),
-    with_bounds(
-        real_parameter(
+    ) => Binding::Parameter(|p| &mut p.slip_regularisation),
+    real_parameter(
             "solver.rtol",
             vr::SOLVER_RTOL,
             Fixed,
@@ -640,12 +463,8 @@ pub const VARIABLES: &[Variable] = &[
             defaults::SOLVER_RTOL,
             None,
             "Relative tolerance of the integrator (must be > 0); the tolerance of fmi2SetupExperiment replaces it when defined",
-        ),
-        0.0,
-        1.0,
-    ),
-    with_min(
-        real_parameter(
+        ).with_bounds(0.0, 1.0) => Binding::Setting(|s| &mut s.rtol),
+    real_parameter(
             "solver.maxStep",
             vr::SOLVER_MAX_STEP,
             Fixed,
@@ -653,49 +472,47 @@ pub const VARIABLES: &[Variable] = &[
             defaults::SOLVER_MAX_STEP,
             None,
             "Largest internal integrator step (must be > 0)",
-        ),
-        0.0,
-    ),
+        ).with_min(0.0) => Binding::Setting(|s| &mut s.max_step),
     // ---- states (settable before initialization)
-    state("rotor.x", vr::ROTOR_X, "m", 1e-4, "Rotor centre position x (absolute frame)"),
-    state("rotor.y", vr::ROTOR_Y, "m", 1e-4, "Rotor centre position y (absolute frame)"),
-    state("rotor.vx", vr::ROTOR_VX, "m/s", 0.1, "Rotor centre velocity x"),
-    state("rotor.vy", vr::ROTOR_VY, "m/s", 0.1, "Rotor centre velocity y"),
+    state("rotor.x", vr::ROTOR_X, "m", 1e-4, "Rotor centre position x (absolute frame)") => Binding::State(state::X),
+    state("rotor.y", vr::ROTOR_Y, "m", 1e-4, "Rotor centre position y (absolute frame)") => Binding::State(state::Y),
+    state("rotor.vx", vr::ROTOR_VX, "m/s", 0.1, "Rotor centre velocity x") => Binding::State(state::VX),
+    state("rotor.vy", vr::ROTOR_VY, "m/s", 0.1, "Rotor centre velocity y") => Binding::State(state::VY),
     state(
         "rotor.theta",
         vr::ROTOR_THETA,
         "rad",
         1.0,
         "Unbalance phase angle theta, dtheta/dt = drive.Omega",
-    ),
+    ) => Binding::State(state::THETA),
     state(
         "bearing.x",
         vr::BEARING_X,
         "m",
         1e-5,
         "Auxiliary-bearing centre displacement x (compliant mount; 0 for a fixed mount)",
-    ),
+    ) => Binding::State(state::XB),
     state(
         "bearing.y",
         vr::BEARING_Y,
         "m",
         1e-5,
         "Auxiliary-bearing centre displacement y (compliant mount; 0 for a fixed mount)",
-    ),
+    ) => Binding::State(state::YB),
     state(
         "bearing.vx",
         vr::BEARING_VX,
         "m/s",
         0.01,
         "Auxiliary-bearing centre velocity x (compliant mount; 0 for a fixed mount)",
-    ),
+    ) => Binding::State(state::VXB),
     state(
         "bearing.vy",
         vr::BEARING_VY,
         "m/s",
         0.01,
         "Auxiliary-bearing centre velocity y (compliant mount; 0 for a fixed mount)",
-    ),
+    ) => Binding::State(state::VYB),
     // ---- outputs
     output(
         "contact.active",
@@ -704,51 +521,39 @@ pub const VARIABLES: &[Variable] = &[
         None,
         &[],
         "Rotor touches the bearing: penetration > 0 (even while a Hunt-Crossley N is clamped to 0)",
-    ),
-    with_min(
-        output(
+    ) => Binding::Flag(|o| o.contact_active),
+    output(
             "contact.count",
             vr::CONTACT_COUNT,
             Integer,
             None,
             &[],
             "Number of contact onsets so far (a contact present at the start is not an onset)",
-        ),
-        0.0,
-    ),
-    with_min(
-        output(
+        ).with_min(0.0) => Binding::Count(|o| o.contact_count),
+    output(
             "contact.penetration",
             vr::CONTACT_PENETRATION,
             Real,
             Some("m"),
             &[],
             "Penetration delta = r - c, 0 when apart",
-        ),
-        0.0,
-    ),
-    with_min(
-        output(
+        ).with_min(0.0) => Binding::Output(|o| o.penetration),
+    output(
             "contact.N",
             vr::CONTACT_N,
             Real,
             Some("N"),
             &[],
             "Normal contact force magnitude N (never adhesive)",
-        ),
-        0.0,
-    ),
-    with_min(
-        output(
+        ).with_min(0.0) => Binding::Output(|o| o.normal_force),
+    output(
             "contact.friction",
             vr::CONTACT_FRICTION,
             Real,
             Some("N"),
             OMEGA,
             "Friction force magnitude (mu N, regularised near zero slip v_t + R Omega)",
-        ),
-        0.0,
-    ),
+        ).with_min(0.0) => Binding::Output(|o| o.friction_force),
     output(
         "contact.Fx",
         vr::CONTACT_FX,
@@ -756,7 +561,7 @@ pub const VARIABLES: &[Variable] = &[
         Some("N"),
         OMEGA,
         "Contact force on the rotor, x (normal plus friction)",
-    ),
+    ) => Binding::Output(|o| o.contact_force[0]),
     output(
         "contact.Fy",
         vr::CONTACT_FY,
@@ -764,18 +569,15 @@ pub const VARIABLES: &[Variable] = &[
         Some("N"),
         OMEGA,
         "Contact force on the rotor, y (normal plus friction)",
-    ),
-    with_min(
-        output(
+    ) => Binding::Output(|o| o.contact_force[1]),
+    output(
             "contact.Nmax",
             vr::CONTACT_NMAX,
             Real,
             Some("N"),
             &[],
             "Largest normal force N so far (over accepted integrator steps and events)",
-        ),
-        0.0,
-    ),
+        ).with_min(0.0) => Binding::Output(|o| o.peak_normal_force),
     output(
         "amb.forceX",
         vr::AMB_FORCE_X,
@@ -783,7 +585,7 @@ pub const VARIABLES: &[Variable] = &[
         Some("N"),
         &[vr::AMB_FX, vr::AMB_ACTIVE],
         "Total AMB force on the rotor, x: internal spring-damper (if amb.active) plus amb.Fx",
-    ),
+    ) => Binding::Output(|o| o.amb_force[0]),
     output(
         "amb.forceY",
         vr::AMB_FORCE_Y,
@@ -791,7 +593,7 @@ pub const VARIABLES: &[Variable] = &[
         Some("N"),
         &[vr::AMB_FY, vr::AMB_ACTIVE],
         "Total AMB force on the rotor, y: internal spring-damper (if amb.active) plus amb.Fy",
-    ),
+    ) => Binding::Output(|o| o.amb_force[1]),
     output(
         "whirl.speed",
         vr::WHIRL_SPEED,
@@ -799,7 +601,7 @@ pub const VARIABLES: &[Variable] = &[
         Some("rad/s"),
         &[],
         "Whirl speed psi' = (p x v_rel) / r^2 of the rotor centre about the bearing centre",
-    ),
+    ) => Binding::Output(|o| o.whirl_speed),
     output(
         "whirl.ratio",
         vr::WHIRL_RATIO,
@@ -807,7 +609,7 @@ pub const VARIABLES: &[Variable] = &[
         Some("1"),
         OMEGA,
         "Whirl ratio psi'/Omega (0 when Omega = 0); negative is backward whirl",
-    ),
+    ) => Binding::Output(|o| o.whirl_ratio),
     output(
         "whirl.backward",
         vr::WHIRL_BACKWARD,
@@ -815,29 +617,23 @@ pub const VARIABLES: &[Variable] = &[
         None,
         OMEGA,
         "In contact and whirling backward (whirl.ratio < 0)",
-    ),
-    with_min(
-        output(
+    ) => Binding::Flag(|o| o.backward_whirl),
+    output(
             "energy.friction",
             vr::ENERGY_FRICTION,
             Real,
             Some("J"),
             &[],
             "Energy dissipated by friction so far (a continuous state in Model Exchange)",
-        ),
-        0.0,
-    ),
-    with_min(
-        output(
+        ).with_min(0.0) => Binding::Output(|o| o.friction_energy),
+    output(
             "energy.contactDamping",
             vr::ENERGY_CONTACT_DAMPING,
             Real,
             Some("J"),
             &[],
             "Energy dissipated by contact (Hunt-Crossley) damping so far (a continuous state in Model Exchange)",
-        ),
-        0.0,
-    ),
+        ).with_min(0.0) => Binding::Output(|o| o.contact_damping_energy),
     output(
         "nd.X",
         vr::ND_X,
@@ -845,7 +641,7 @@ pub const VARIABLES: &[Variable] = &[
         Some("1"),
         &[],
         "Nondimensional rotor position X = x / c",
-    ),
+    ) => Binding::Output(|o| o.nd_x),
     output(
         "nd.Y",
         vr::ND_Y,
@@ -853,18 +649,15 @@ pub const VARIABLES: &[Variable] = &[
         Some("1"),
         &[],
         "Nondimensional rotor position Y = y / c",
-    ),
-    with_min(
-        output(
+    ) => Binding::Output(|o| o.nd_y),
+    output(
             "nd.N",
             vr::ND_N,
             Real,
             Some("1"),
             &[],
             "Nondimensional normal force N / (k1 c)",
-        ),
-        0.0,
-    ),
+        ).with_min(0.0) => Binding::Output(|o| o.nd_normal_force),
     output(
         "nd.tau",
         vr::ND_TAU,
@@ -872,7 +665,7 @@ pub const VARIABLES: &[Variable] = &[
         Some("1"),
         &[],
         "Nondimensional time tau = omega_n t, omega_n = sqrt(k1 / m)",
-    ),
+    ) => Binding::Output(|o| o.nd_time),
     output(
         "nd.eta",
         vr::ND_ETA,
@@ -880,65 +673,65 @@ pub const VARIABLES: &[Variable] = &[
         Some("1"),
         OMEGA,
         "Nondimensional drive speed eta = Omega / omega_n",
-    ),
+    ) => Binding::Output(|o| o.nd_eta),
     // ---- state derivatives (the right-hand side at the current point, in the current mode)
-    derivative("der(rotor.x)", vr::DER_ROTOR_X, "m/s", "Time derivative of rotor.x"),
-    derivative("der(rotor.y)", vr::DER_ROTOR_Y, "m/s", "Time derivative of rotor.y"),
+    derivative("der(rotor.x)", vr::DER_ROTOR_X, "m/s", "Time derivative of rotor.x") => Binding::Derivative(state::X),
+    derivative("der(rotor.y)", vr::DER_ROTOR_Y, "m/s", "Time derivative of rotor.y") => Binding::Derivative(state::Y),
     derivative(
         "der(rotor.vx)",
         vr::DER_ROTOR_VX,
         "m/s2",
         "Time derivative of rotor.vx (rotor acceleration x)",
-    ),
+    ) => Binding::Derivative(state::VX),
     derivative(
         "der(rotor.vy)",
         vr::DER_ROTOR_VY,
         "m/s2",
         "Time derivative of rotor.vy (rotor acceleration y)",
-    ),
+    ) => Binding::Derivative(state::VY),
     derivative(
         "der(rotor.theta)",
         vr::DER_ROTOR_THETA,
         "rad/s",
         "Time derivative of rotor.theta (= drive.Omega)",
-    ),
+    ) => Binding::Derivative(state::THETA),
     derivative(
         "der(bearing.x)",
         vr::DER_BEARING_X,
         "m/s",
         "Time derivative of bearing.x (0 for a fixed mount)",
-    ),
+    ) => Binding::Derivative(state::XB),
     derivative(
         "der(bearing.y)",
         vr::DER_BEARING_Y,
         "m/s",
         "Time derivative of bearing.y (0 for a fixed mount)",
-    ),
+    ) => Binding::Derivative(state::YB),
     derivative(
         "der(bearing.vx)",
         vr::DER_BEARING_VX,
         "m/s2",
         "Time derivative of bearing.vx (0 for a fixed mount)",
-    ),
+    ) => Binding::Derivative(state::VXB),
     derivative(
         "der(bearing.vy)",
         vr::DER_BEARING_VY,
         "m/s2",
         "Time derivative of bearing.vy (0 for a fixed mount)",
-    ),
+    ) => Binding::Derivative(state::VYB),
     derivative(
         "der(energy.friction)",
         vr::DER_ENERGY_FRICTION,
         "W",
         "Time derivative of energy.friction (friction heat rate)",
-    ),
+    ) => Binding::Derivative(binding::ME_FRICTION_ENERGY),
     derivative(
         "der(energy.contactDamping)",
         vr::DER_ENERGY_CONTACT_DAMPING,
         "W",
         "Time derivative of energy.contactDamping (contact damping power)",
-    ),
-];
+    ) => Binding::Derivative(binding::ME_CONTACT_DAMPING_ENERGY),
+}
 
 /// The continuous states of Model Exchange, in the order of the state vector of
 /// fmi2GetContinuousStates: the nine mechanical states (the bearing's four stay 0 with

@@ -1,15 +1,26 @@
 //! RotorAuxBearing: an AMB-supported rigid rotor that touches down in its auxiliary
-//! (touchdown) bearing, after Xie, Nordmann and Aeschlimann, packaged as an FMI 2.0 FMU.
+//! (touchdown) bearing, after Xie, Nordmann and Aeschlimann (docs/model.md).
 //!
-//! Layers, each knowing less than the one above:
-//! - [`model`]: the physics (parameters, contact laws, right-hand side, gap functions);
-//! - [`solver`]: an adaptive Dormand–Prince 5(4) integrator with dense output and event location;
+//! Layers, each knowing less than the one above (docs/architecture.md):
+//! - [`adapter`]: the FMU's model behind the FMI glue (crate `fmi2`): maps the variable table
+//!   onto the physics and the simulation; the shared library that exports it is the thin
+//!   crate `fmus/rotor_aux_bearing`;
+//! - [`interface`]: the FMU's variable table, the single source of truth for its interface;
 //! - [`simulation`]: the physics driven by the solver;
-//! - [`fmi2`]: the FMI 2.0 C ABI, generic over a model;
-//! - [`interface`]: the FMU's variable table, the single source of truth for its interface.
+//! - [`solver`]: an adaptive Dormand–Prince 5(4) integrator with dense output and event location;
+//! - [`model`]: the physics (parameters, contact laws, right-hand side, gap functions).
 
-pub mod fmi2;
-pub mod fmu;
+/// Expands the variable table of [`interface`] with the accessors of its rows (build.rs
+/// expands the same rows without them).
+macro_rules! variables {
+    ($($rows:tt)*) => {
+        use crate::adapter::binding::{self, Binding};
+        use crate::model::system::state;
+        model_description::variable_table!(accessors: Binding; $($rows)*);
+    };
+}
+
+pub mod adapter;
 pub mod interface;
 pub mod model;
 pub mod simulation;

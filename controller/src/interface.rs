@@ -1,9 +1,11 @@
 //! The AmbController interface: the one variable table from which the get/set dispatch,
 //! modelDescription.xml, the GUID and the documentation page are derived.
 //!
-//! This file is also compiled into build.rs (`#[path = "src/interface.rs"]`), so it may use
-//! only `model_description` items.
+//! Each row is `variable => accessor` ([`crate::Access`]): a new variable is this one edit.
+//! build.rs compiles this same file (`#[path = "src/interface.rs"]`) and expands the rows
+//! without their accessors, so apart from them it may use only `model_description` items.
 
+use model_description::builders::*;
 use model_description::*;
 
 /// Value references: inputs 1.., outputs 10.., parameters 100.., drive-speed profile 120...
@@ -75,106 +77,10 @@ pub const REAL_TYPES: &[RealType] = &[
     si_units::DAMPING_CONSTANT,
 ];
 
-const fn variable(
-    name: &'static str,
-    value_reference: u32,
-    base_type: BaseType,
-    causality: Causality,
-    variability: Variability,
-    description: &'static str,
-) -> Variable {
-    Variable::new(
-        name,
-        value_reference,
-        base_type,
-        causality,
-        variability,
-        Initial::Unset,
-        description,
-    )
-}
-
-const fn input(name: &'static str, value_reference: u32, description: &'static str) -> Variable {
-    let mut v = variable(
-        name,
-        value_reference,
-        BaseType::Real,
-        Causality::Input,
-        Variability::Continuous,
-        description,
-    );
-    v.start = Some(0.0);
-    v.unit = Some("m");
-    v.nominal = Some(3e-4);
-    v
-}
-
-const fn output(
-    name: &'static str,
-    value_reference: u32,
-    base_type: BaseType,
-    unit: Option<&'static str>,
-    dependencies: &'static [u32],
-    description: &'static str,
-) -> Variable {
-    let variability = match base_type {
-        BaseType::Real => Variability::Continuous,
-        _ => Variability::Discrete,
-    };
-    let mut v = variable(
-        name,
-        value_reference,
-        base_type,
-        Causality::Output,
-        variability,
-        description,
-    );
-    v.initial = Initial::Calculated;
-    v.unit = unit;
-    v.dependencies = Dependencies::Only(dependencies);
-    v
-}
-
-/// A tunable Real parameter with an optional lower bound.
-const fn parameter(
-    name: &'static str,
-    value_reference: u32,
-    unit: &'static str,
-    start: f64,
-    min: Option<f64>,
-    description: &'static str,
-) -> Variable {
-    let mut v = variable(
-        name,
-        value_reference,
-        BaseType::Real,
-        Causality::Parameter,
-        Variability::Tunable,
-        description,
-    );
-    v.start = Some(start);
-    v.unit = Some(unit);
-    v.min = min;
-    v
-}
-
-const fn fixed(mut v: Variable) -> Variable {
-    v.variability = Variability::Fixed;
-    v
-}
-
-pub const VARIABLES: &[Variable] = &[
+variables! {
     // ---- inputs
-    input(
-        "sensor.x",
-        vr::SENSOR_X,
-        "Measured rotor position x (connect to the rotor's rotor.x)",
-    ),
-    input(
-        "sensor.y",
-        vr::SENSOR_Y,
-        "Measured rotor position y (connect to the rotor's rotor.y)",
-    ),
+    real_input("sensor.x", vr::SENSOR_X, "m", 0.0, "Measured rotor position x (connect to the rotor's rotor.x)").with_nominal(3e-4) => Access::Measured(0),
+    real_input("sensor.y", vr::SENSOR_Y, "m", 0.0, "Measured rotor position y (connect to the rotor's rotor.y)").with_nominal(3e-4) => Access::Measured(1),
     // ---- outputs
     output(
         "amb.Fx",
@@ -183,7 +89,7 @@ pub const VARIABLES: &[Variable] = &[
         Some("N"),
         &[vr::SENSOR_X],
         "Commanded AMB force in x on the rotor: sat(kp e + ki int(e) + kd de/dt filtered), e = x0 - sensor.x; 0 from tFail on",
-    ),
+    ) => Access::Output(|c| c.command(0).force),
     output(
         "amb.Fy",
         vr::AMB_FY,
@@ -191,7 +97,7 @@ pub const VARIABLES: &[Variable] = &[
         Some("N"),
         &[vr::SENSOR_Y],
         "Commanded AMB force in y on the rotor: sat(kp e + ki int(e) + kd de/dt filtered), e = y0 - sensor.y; 0 from tFail on",
-    ),
+    ) => Access::Output(|c| c.command(1).force),
     output(
         "drive.Omega",
         vr::DRIVE_OMEGA,
@@ -199,7 +105,7 @@ pub const VARIABLES: &[Variable] = &[
         Some("rad/s"),
         &[],
         "Drive speed command: Omega.start until ramp.tStart, linear ramp to Omega.end at ramp.tEnd, then constant (connect to the rotor's drive.Omega)",
-    ),
+    ) => Access::Output(|c| c.ramp.at(c.time)),
     output(
         "controller.powered",
         vr::POWERED,
@@ -207,7 +113,7 @@ pub const VARIABLES: &[Variable] = &[
         None,
         &[],
         "true before tFail; false from tFail on (power loss: zero force)",
-    ),
+    ) => Access::Flag(|c| c.powered()),
     output(
         "controller.saturated",
         vr::SATURATED,
@@ -215,105 +121,105 @@ pub const VARIABLES: &[Variable] = &[
         None,
         &[vr::SENSOR_X, vr::SENSOR_Y],
         "A force command is clipped to +-Fmax (its integrator is then held when the error drives it further into saturation)",
-    ),
+    ) => Access::Flag(|c| c.command(0).saturated || c.command(1).saturated),
     // ---- parameters
-    parameter(
+    real_parameter(
         "kp",
-        vr::KP,
+        vr::KP, Variability::Tunable,
         "N/m",
         defaults::KP,
         Some(0.0),
         "Proportional gain (equivalent bearing stiffness) of both axes",
-    ),
-    parameter(
+    ) => Access::Parameter(|c| &mut c.gains.kp),
+    real_parameter(
         "kd",
-        vr::KD,
+        vr::KD, Variability::Tunable,
         "N.s/m",
         defaults::KD,
         Some(0.0),
         "Derivative gain (equivalent bearing damping) of both axes",
-    ),
-    parameter(
+    ) => Access::Parameter(|c| &mut c.gains.kd),
+    real_parameter(
         "ki",
-        vr::KI,
+        vr::KI, Variability::Tunable,
         "N/(m.s)",
         defaults::KI,
         Some(0.0),
         "Integral gain of both axes",
-    ),
-    fixed(parameter(
+    ) => Access::Parameter(|c| &mut c.gains.ki),
+    real_parameter(
         "Tf",
-        vr::TF,
+        vr::TF, Variability::Fixed,
         "s",
         defaults::TF,
         Some(0.0),
         "Time constant of the first-order filter of the derivative term, kd s / (Tf s + 1); > 0",
-    )),
-    parameter(
+    ) => Access::Parameter(|c| &mut c.gains.filter_time),
+    real_parameter(
         "x0",
-        vr::X0,
+        vr::X0, Variability::Tunable,
         "m",
         0.0,
         None,
         "Position set point x",
-    ),
-    parameter(
+    ) => Access::Parameter(|c| &mut c.set_point[0]),
+    real_parameter(
         "y0",
-        vr::Y0,
+        vr::Y0, Variability::Tunable,
         "m",
         0.0,
         None,
         "Position set point y",
-    ),
-    parameter(
+    ) => Access::Parameter(|c| &mut c.set_point[1]),
+    real_parameter(
         "Fmax",
-        vr::FMAX,
+        vr::FMAX, Variability::Tunable,
         "N",
         defaults::FMAX,
         Some(0.0),
         "Force saturation: each axis' command is clipped to [-Fmax, Fmax]",
-    ),
-    parameter(
+    ) => Access::Parameter(|c| &mut c.gains.force_limit),
+    real_parameter(
         "tFail",
-        vr::T_FAIL,
+        vr::T_FAIL, Variability::Tunable,
         "s",
         defaults::T_FAIL,
         None,
         "Failure time: from the first communication point t >= tFail on, both force commands are 0 (power loss)",
-    ),
-    parameter(
+    ) => Access::Parameter(|c| &mut c.fail_time),
+    real_parameter(
         "Omega.start",
-        vr::OMEGA_START,
+        vr::OMEGA_START, Variability::Tunable,
         "rad/s",
         defaults::OMEGA_START,
         None,
         "Drive speed command before ramp.tStart",
-    ),
-    parameter(
+    ) => Access::Parameter(|c| &mut c.ramp.omega_start),
+    real_parameter(
         "Omega.end",
-        vr::OMEGA_END,
+        vr::OMEGA_END, Variability::Tunable,
         "rad/s",
         defaults::OMEGA_END,
         None,
         "Drive speed command from ramp.tEnd on",
-    ),
-    parameter(
+    ) => Access::Parameter(|c| &mut c.ramp.omega_end),
+    real_parameter(
         "ramp.tStart",
-        vr::RAMP_T_START,
+        vr::RAMP_T_START, Variability::Tunable,
         "s",
         defaults::RAMP_T_START,
         None,
         "Start of the drive speed ramp",
-    ),
-    parameter(
+    ) => Access::Parameter(|c| &mut c.ramp.t_start),
+    real_parameter(
         "ramp.tEnd",
-        vr::RAMP_T_END,
+        vr::RAMP_T_END, Variability::Tunable,
         "s",
         defaults::RAMP_T_END,
         None,
         "End of the drive speed ramp (>= ramp.tStart)",
-    ),
-];
+    ) => Access::Parameter(|c| &mut c.ramp.t_end),
+}
 
 /// Everything of the description besides the tables.
 pub const fn model_info() -> ModelInfo {

@@ -1,7 +1,8 @@
 //! AmbController through the `CoSimModel` trait the glue drives (the glue itself is tested in
-//! rotor_aux_bearing; the packaged FMU through fmpy in tests/python/test_closed_loop.py).
+//! crates/fmi2; the packaged FMU through fmpy in tests/python/test_closed_loop.py).
 
 use super::*;
+use interface::vr;
 use model_description::{BaseType, Causality};
 
 fn no_log(_: LogCategory, _: &str) {}

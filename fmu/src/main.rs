@@ -1,7 +1,7 @@
 //! `package-fmu`: builds an FMU of the project (RotorAuxBearing.fmu, AmbController.fmu) from
 //! its release shared library.
 //!
-//! Usage: package-fmu --lib target/release/librotor_aux_bearing.so --out out/RotorAuxBearing.fmu
+//! Usage: package-fmu --lib target/release/librotor_aux_bearing_fmu.so --out out/RotorAuxBearing.fmu
 //!                    [--plot-csv default-run.csv] [--model RotorAuxBearing|AmbController]
 
 mod archive;
@@ -12,7 +12,7 @@ mod product;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: package-fmu --lib <librotor_aux_bearing.so> --out <RotorAuxBearing.fmu> [--plot-csv <default-run.csv>] [--model RotorAuxBearing|AmbController]\n       (--model defaults to RotorAuxBearing)";
+const USAGE: &str = "usage: package-fmu --lib <librotor_aux_bearing_fmu.so> --out <RotorAuxBearing.fmu> [--plot-csv <default-run.csv>] [--model RotorAuxBearing|AmbController]\n       (--model defaults to RotorAuxBearing)";
 
 struct Args {
     lib: PathBuf,
@@ -65,11 +65,10 @@ fn run() -> Result<(), String> {
     let library = std::fs::read(&args.lib)
         .map_err(|e| format!("cannot read the shared library {}: {e}", args.lib.display()))?;
     // fmi2Instantiate compares against the GUID compiled into the library: a library without
-    // it is another FMU's (e.g. a workspace build of amb_controller without its exports).
+    // it is another FMU's (--lib and --model do not match).
     if !contains(&library, product.guid.as_bytes()) {
         return Err(format!(
-            "{} does not contain the GUID {} of {}: it is not that FMU's library (built with \
-             the wrong crate or features?)",
+            "{} does not contain the GUID {} of {}: it is not that FMU's library",
             args.lib.display(),
             product.guid,
             product.model_identifier()

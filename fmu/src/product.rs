@@ -1,8 +1,8 @@
 //! The FMUs this packager builds: everything it needs of each, from the FMU's own crate
 //! (variable table, generated modelDescription.xml, GUID) plus its documentation texts.
 
+use fmi2::{CoSimModel, StepResult};
 use model_description::{BaseType, Enumeration, ModelInfo, Variable};
-use rotor_aux_bearing::fmi2::{CoSimModel, StepResult};
 
 use crate::plot::Series;
 
@@ -45,7 +45,7 @@ pub const ROTOR_AUX_BEARING: Product = Product {
                       bearing centre.",
     license_txt: ROTOR_LICENSE_TXT,
     plot_outputs: &["rotor.x", "rotor.y", "contact.N", "whirl.ratio"],
-    default_run: default_run::<rotor_aux_bearing::fmu::RotorFmu>,
+    default_run: default_run::<rotor_aux_bearing::adapter::RotorFmu>,
 };
 
 pub const AMB_CONTROLLER: Product = Product {
@@ -132,7 +132,7 @@ fn default_run<M: CoSimModel>(info: &ModelInfo, outputs: &[&str]) -> Result<Seri
             .map(|n| (n.to_string(), Vec::new()))
             .collect(),
     };
-    let mut silent = |_: rotor_aux_bearing::fmi2::LogCategory, _: &str| {};
+    let mut silent = |_: fmi2::LogCategory, _: &str| {};
     for k in 0..=steps {
         let t = exp.start_time + k as f64 * exp.step_size;
         if k % 10 == 0 {

@@ -92,13 +92,17 @@ pub struct Unit {
     pub base: Option<[i32; 8]>,
 }
 
+pub mod build_script;
+pub mod builders;
 mod check;
 mod guid;
+mod table;
 mod time;
 mod xml;
 
 pub use check::check_table;
 pub use guid::interface_guid;
+pub use table::RowIndex;
 pub use time::{format_utc, generation_date_and_time};
 pub use xml::model_description_xml;
 
@@ -371,6 +375,11 @@ impl Variable {
     pub const fn with_bounds(mut self, min: f64, max: f64) -> Self {
         self.min = Some(min);
         self.max = Some(max);
+        self
+    }
+
+    pub const fn with_nominal(mut self, nominal: f64) -> Self {
+        self.nominal = Some(nominal);
         self
     }
 

@@ -5,7 +5,7 @@
 use std::any::Any;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use crate::fmi2::sys::{
+use crate::sys::{
     fmi2CallbackFunctions, fmi2Component, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error,
     fmi2Status_fmi2Fatal, fmi2Status_fmi2OK,
 };
@@ -13,8 +13,8 @@ use model_description::{BaseType, Causality, Initial, Variability, Variable};
 
 use super::fmu_state::{Registry, Snapshot};
 use super::logging::Logger;
-use super::model::{CoSimModel, LogCategory, StepResult};
-use super::state::{describe_mask, FnSpec, Interface, State};
+use super::state_machine::{describe_mask, FnSpec, Interface, State};
+use super::traits::{CoSimModel, LogCategory, StepResult};
 
 /// Marks a live instance, so that a pointer that is not one of ours (or was freed and
 /// overwritten) is refused instead of used.
@@ -314,9 +314,14 @@ impl<M: CoSimModel> Instance<M> {
     ///
     /// # Safety
     /// `c` must be NULL or a pointer returned by [`Self::into_component`] and not yet freed.
-    pub(crate) unsafe fn from_component<'a>(c: fmi2Component) -> Option<&'a mut Self> {
+    pub unsafe fn from_component<'a>(c: fmi2Component) -> Option<&'a mut Self> {
         let instance = unsafe { (c as *mut Self).as_mut()? };
         (instance.magic == MAGIC).then_some(instance)
+    }
+
+    /// The model inside (for a model's own tests, which look behind the C functions).
+    pub fn model(&self) -> &M {
+        &self.model
     }
 
     pub(crate) fn into_component(self: Box<Self>) -> fmi2Component {

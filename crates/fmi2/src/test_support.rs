@@ -3,16 +3,16 @@
 
 use std::ffi::c_void;
 
-use crate::fmi2::sys::*;
+use crate::sys::*;
 
 /// A logger without the variadic tail. The glue never passes variadic arguments (its messages
 /// carry no format directives), and on the x86-64 and AArch64 calling conventions a
 /// non-variadic callee reads the fixed arguments where a variadic caller puts them.
-pub(crate) type PlainLogger =
+pub type PlainLogger =
     extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String);
 
 /// Callbacks with `logger` and `environment` as the componentEnvironment; no memory functions.
-pub(crate) fn callbacks<E>(logger: PlainLogger, environment: &E) -> fmi2CallbackFunctions {
+pub fn callbacks<E>(logger: PlainLogger, environment: &E) -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {
         // SAFETY: see `PlainLogger`.
         logger: Some(unsafe {

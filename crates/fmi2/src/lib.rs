@@ -3,10 +3,10 @@
 //!
 //! A model implements [`CoSimModel`] (plain Rust, no `unsafe`, no FMI types), and
 //! [`ModelExchange`] too if it offers Model Exchange; one crate exports it with
-//! [`export_fmi2!`](crate::export_fmi2) (`export_fmi2!(M)` for Co-Simulation only,
+//! [`export_fmi2!`] (`export_fmi2!(M)` for Co-Simulation only,
 //! `export_fmi2!(M, model_exchange)` for both interface types in one library). Layout:
-//! - [`model`]: the trait, [`StepResult`], [`LogCategory`];
-//! - [`state`]: the state machine as a table of allowed-state masks per function;
+//! - [`traits`]: the model traits, [`StepResult`], [`LogCategory`];
+//! - [`state_machine`]: the state machine as a table of allowed-state masks per function;
 //! - `instance`: one instance (callbacks, state, model, clock) and the setting rules;
 //! - `logging`: category filtering and the call to the importer's logger;
 //! - [`ffi`]: the generic implementation of every FMI function, called by the macro.
@@ -16,12 +16,11 @@ pub mod ffi;
 mod fmu_state;
 mod instance;
 mod logging;
-pub mod model;
 pub mod serial;
-pub mod state;
+pub mod state_machine;
+pub mod traits;
 
-#[cfg(test)]
-pub(crate) mod test_support;
+pub mod test_support;
 #[cfg(test)]
 mod tests;
 
@@ -39,7 +38,7 @@ pub mod sys {
 }
 
 pub use instance::Instance;
-pub use model::{
+pub use state_machine::Interface;
+pub use traits::{
     CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult, LOG_ALL,
 };
-pub use state::Interface;

@@ -13,12 +13,12 @@
 
 use std::ffi::{c_char, CString};
 
-use crate::fmi2::sys::{
+use crate::sys::{
     fmi2CallbackFunctions, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error,
     fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
 };
 
-use super::model::{LogCategory, LOG_ALL};
+use super::traits::{LogCategory, LOG_ALL};
 
 /// Every category enabled (what `logAll` means).
 const ALL_BITS: u32 = (1 << LogCategory::ALL.len()) - 1;

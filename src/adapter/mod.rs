@@ -1,17 +1,21 @@
-//! The RotorAuxBearing FMU: maps the variable table of [`crate::interface`] onto the physics
-//! and the simulation. The FMI glue in [`crate::fmi2`] drives it.
+//! The RotorAuxBearing FMU's model behind the FMI glue (crate `fmi2`): maps the variable
+//! table of [`crate::interface`] onto the physics and the simulation, through the
+//! [`binding::Binding`] each row carries. The thin crate `fmus/rotor_aux_bearing` exports it
+//! as the shared library.
 
+pub mod binding;
 mod snapshot;
 
-use crate::fmi2::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
-use crate::interface::{self, bearing_mount, contact_law, vr};
+use crate::interface::{self, vr};
 use crate::model::contact::hunt_crossley_factor;
 use crate::model::system::{event, quadrature, state, Quadratures};
 use crate::model::{
-    ContactEventKind, ContactLaw, Inputs, Mount, Outputs, Parameters, Ramp, RotorSystem, State,
+    ContactEventKind, ContactLaw, Inputs, Outputs, Parameters, Ramp, RotorSystem, State,
 };
 use crate::simulation::Simulation;
 use crate::solver::{HybridSystem, SolverSettings};
+use binding::{Binding, ME_CONTACT_DAMPING_ENERGY, ME_FRICTION_ENERGY, ME_STATES};
+use fmi2::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
 use model_description::Variable;
 
 /// One FMU instance's model: parameters, inputs and initial state as set by the importer, and
@@ -47,9 +51,6 @@ pub(crate) struct Exchange {
     /// quadratures in Co-Simulation.
     pub(crate) energies: [f64; 2],
 }
-
-/// Number of continuous states in Model Exchange: the nine mechanical states and two energies.
-const ME_STATES: usize = state::COUNT + 2;
 
 fn settings_default() -> SolverSettings {
     SolverSettings {
@@ -98,12 +99,10 @@ impl RotorFmu {
 
     /// The input ramp of a Real input's value reference.
     fn input_ramp(&mut self, vr: u32) -> Option<&mut Ramp> {
-        Some(match vr {
-            vr::AMB_FX => &mut self.inputs.amb_force[0],
-            vr::AMB_FY => &mut self.inputs.amb_force[1],
-            vr::DRIVE_OMEGA => &mut self.inputs.drive_speed,
-            _ => return None,
-        })
+        match binding::of(vr)? {
+            Binding::Input(ramp) => Some(ramp(&mut self.inputs)),
+            _ => None,
+        }
     }
 
     /// The system, time, state and quadratures at the current point.
@@ -127,6 +126,17 @@ impl RotorFmu {
         }
     }
 
+    /// The right-hand side at the current point as the Model Exchange derivative vector (the
+    /// states' derivatives, then the two energies' rates).
+    fn derivatives(&self) -> [f64; ME_STATES] {
+        let (dydt, dqdt) = self.rhs();
+        let mut dx = [0.0; ME_STATES];
+        dx[..state::COUNT].copy_from_slice(&dydt);
+        dx[ME_FRICTION_ENERGY] = dqdt[quadrature::FRICTION_HEAT];
+        dx[ME_CONTACT_DAMPING_ENERGY] = dqdt[quadrature::CONTACT_DAMPING];
+        dx
+    }
+
     /// The right-hand side at the current point: state and quadrature derivatives.
     fn rhs(&self) -> (State, Quadratures) {
         let mut dydt = [0.0; state::COUNT];
@@ -146,18 +156,16 @@ impl RotorFmu {
             .iter()
             .filter(|v| matches!(v.causality, Output | Local))
             .filter(|v| v.base_type == model_description::BaseType::Real);
-        let (dydt, dqdt) = if with_derivatives {
-            self.rhs()
+        let dx = if with_derivatives {
+            self.derivatives()
         } else {
-            Default::default()
+            [0.0; ME_STATES]
         };
         let mut values = computed.filter_map(|v| {
-            let value = if !DERIVATIVES.contains(&v.value_reference) {
-                self.get_real(v.value_reference)
-            } else if !with_derivatives {
-                return None;
-            } else {
-                derivative_value(v.value_reference, &dydt, &dqdt)
+            let value = match binding::of(v.value_reference) {
+                Some(Binding::Derivative(_)) if !with_derivatives => return None,
+                Some(Binding::Derivative(i)) => dx[i],
+                _ => self.get_real(v.value_reference),
             };
             Some((v.name, value))
         });
@@ -169,34 +177,34 @@ impl RotorFmu {
     /// Set a Real (a state before initialization, an input or a parameter) without the
     /// overflow check of `set_real`.
     fn apply_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
-        if let Some(i) = Self::state_index(vr) {
-            self.initial_state[i] = value;
-            self.refresh_outputs();
-            return Ok(());
-        }
-        match vr {
-            vr::AMB_FX => self.inputs.amb_force[0] = Ramp::constant(value),
-            vr::AMB_FY => self.inputs.amb_force[1] = Ramp::constant(value),
-            vr::DRIVE_OMEGA => self.inputs.drive_speed = Ramp::constant(value),
-            _ => {
+        match binding::of(vr) {
+            Some(Binding::State(i)) => {
+                self.initial_state[i] = value;
+                self.refresh_outputs();
+                return Ok(());
+            }
+            Some(Binding::Input(ramp)) => *ramp(&mut self.inputs) = Ramp::constant(value),
+            Some(Binding::Setting(setting)) => *setting(&mut self.settings) = value,
+            Some(Binding::Parameter(parameter)) => {
                 let before = self.params;
-                let slot = parameter_slot(&mut self.params, &mut self.settings, vr)
-                    .ok_or_else(|| format!("value reference {vr} is not settable"))?;
-                *slot = value;
+                *parameter(&mut self.params) = value;
                 if let Err(e) = self.apply_tunable() {
                     self.params = before;
                     return Err(e);
                 }
             }
+            _ => return Err(format!("value reference {vr} is not a settable Real")),
         }
         self.apply_inputs();
         Ok(())
     }
 
+    /// The state-vector index of a state's value reference.
     fn state_index(vr: u32) -> Option<usize> {
-        (vr::ROTOR_X..=vr::BEARING_VY)
-            .contains(&vr)
-            .then(|| (vr - vr::ROTOR_X) as usize)
+        match binding::of(vr)? {
+            Binding::State(i) => Some(i),
+            _ => None,
+        }
     }
 
     /// A tunable parameter changed after initialization: hand it to the simulation.
@@ -248,84 +256,6 @@ impl RotorFmu {
     }
 }
 
-/// The value references of the `der(...)` variables.
-const DERIVATIVES: std::ops::RangeInclusive<u32> = vr::DER_ROTOR_X..=vr::DER_ENERGY_CONTACT_DAMPING;
-
-/// The `der(...)` variable `vr` from the right-hand side.
-fn derivative_value(vr: u32, dydt: &State, dqdt: &Quadratures) -> f64 {
-    match vr {
-        vr::DER_ENERGY_FRICTION => dqdt[quadrature::FRICTION_HEAT],
-        vr::DER_ENERGY_CONTACT_DAMPING => dqdt[quadrature::CONTACT_DAMPING],
-        _ => dydt[(vr - vr::DER_ROTOR_X) as usize],
-    }
-}
-
-/// The storage of a Real parameter (physics or solver setting) by value reference.
-fn parameter_slot<'a>(
-    p: &'a mut Parameters,
-    settings: &'a mut SolverSettings,
-    vr: u32,
-) -> Option<&'a mut f64> {
-    Some(match vr {
-        vr::ROTOR_M => &mut p.mass,
-        vr::ROTOR_E => &mut p.eccentricity,
-        vr::ROTOR_R => &mut p.contact_radius,
-        vr::AMB_K => &mut p.amb_stiffness,
-        vr::AMB_D => &mut p.amb_damping,
-        vr::CLEARANCE => &mut p.clearance,
-        vr::GRAVITY => &mut p.gravity,
-        vr::BEARING_XS => &mut p.misalignment[0],
-        vr::BEARING_YS => &mut p.misalignment[1],
-        vr::BEARING_M => &mut p.bearing_mass,
-        vr::BEARING_K => &mut p.mount_stiffness,
-        vr::BEARING_D => &mut p.mount_damping,
-        vr::CONTACT_KC => &mut p.linear_stiffness,
-        vr::CONTACT_KH => &mut p.hertz_stiffness,
-        vr::CONTACT_ALPHA => &mut p.hunt_crossley_alpha,
-        vr::CONTACT_MU => &mut p.friction_coefficient,
-        vr::CONTACT_V_SLIP => &mut p.slip_regularisation,
-        vr::ROTOR_IP => &mut p.polar_inertia,
-        vr::ROTOR_IT => &mut p.transverse_inertia,
-        vr::SOLVER_RTOL => &mut settings.rtol,
-        vr::SOLVER_MAX_STEP => &mut settings.max_step,
-        _ => return None,
-    })
-}
-
-/// The FMU's integer code of an enumeration value.
-fn enum_code<T: PartialEq>(options: &[(i32, T, &str)], wanted: &T) -> i32 {
-    options
-        .iter()
-        .find(|(_, t, _)| t == wanted)
-        .map_or(0, |(v, _, _)| *v)
-}
-
-fn enum_value<T>(name: &str, value: i32, options: &[(i32, T, &str)]) -> Result<T, String>
-where
-    T: Copy,
-{
-    options
-        .iter()
-        .find(|(v, _, _)| *v == value)
-        .map(|(_, t, _)| *t)
-        .ok_or_else(|| {
-            let list: Vec<String> = options
-                .iter()
-                .map(|(v, _, n)| format!("{v} ({n})"))
-                .collect();
-            format!("{name} = {value} is not one of {}", list.join(", "))
-        })
-}
-
-const CONTACT_LAWS: [(i32, ContactLaw, &str); 2] = [
-    (contact_law::LINEAR, ContactLaw::PiecewiseLinear, "linear"),
-    (contact_law::HERTZ, ContactLaw::Hertz, "hertz"),
-];
-const MOUNTS: [(i32, Mount, &str); 2] = [
-    (bearing_mount::FIXED, Mount::Fixed, "fixed"),
-    (bearing_mount::COMPLIANT, Mount::Compliant, "compliant"),
-];
-
 impl CoSimModel for RotorFmu {
     const MODEL_IDENTIFIER: &'static str = "RotorAuxBearing";
     const GUID: &'static str = crate::GUID;
@@ -356,57 +286,29 @@ impl CoSimModel for RotorFmu {
     }
 
     fn get_real(&self, vr: u32) -> f64 {
-        let o = &self.outputs;
-        if let Some(i) = Self::state_index(vr) {
-            return self.state()[i];
-        }
-        if DERIVATIVES.contains(&vr) {
-            let (dydt, dqdt) = self.rhs();
-            return derivative_value(vr, &dydt, &dqdt);
-        }
-        let now = self.time();
-        match vr {
-            vr::AMB_FX => self.inputs.amb_force[0].at(now),
-            vr::AMB_FY => self.inputs.amb_force[1].at(now),
-            vr::DRIVE_OMEGA => self.inputs.drive_speed.at(now),
-            vr::CONTACT_PENETRATION => o.penetration,
-            vr::CONTACT_N => o.normal_force,
-            vr::CONTACT_FRICTION => o.friction_force,
-            vr::CONTACT_FX => o.contact_force[0],
-            vr::CONTACT_FY => o.contact_force[1],
-            vr::CONTACT_NMAX => o.peak_normal_force,
-            vr::AMB_FORCE_X => o.amb_force[0],
-            vr::AMB_FORCE_Y => o.amb_force[1],
-            vr::WHIRL_SPEED => o.whirl_speed,
-            vr::WHIRL_RATIO => o.whirl_ratio,
-            vr::ENERGY_FRICTION => o.friction_energy,
-            vr::ENERGY_CONTACT_DAMPING => o.contact_damping_energy,
-            vr::ND_X => o.nd_x,
-            vr::ND_Y => o.nd_y,
-            vr::ND_N => o.nd_normal_force,
-            vr::ND_TAU => o.nd_time,
-            vr::ND_ETA => o.nd_eta,
-            _ => {
-                let (mut params, mut settings) = (self.params, self.settings);
-                parameter_slot(&mut params, &mut settings, vr).map_or(f64::NAN, |v| *v)
-            }
+        match binding::of(vr) {
+            Some(Binding::State(i)) => self.state()[i],
+            Some(Binding::Derivative(i)) => self.derivatives()[i],
+            Some(Binding::Input(ramp)) => ramp(&mut { self.inputs }).at(self.time()),
+            Some(Binding::Parameter(parameter)) => *parameter(&mut { self.params }),
+            Some(Binding::Setting(setting)) => *setting(&mut { self.settings }),
+            Some(Binding::Output(output)) => output(&self.outputs),
+            _ => f64::NAN,
         }
     }
 
     fn get_integer(&self, vr: u32) -> i32 {
-        match vr {
-            vr::CONTACT_COUNT => self.outputs.contact_count.min(i32::MAX as u64) as i32,
-            vr::CONTACT_LAW => enum_code(&CONTACT_LAWS, &self.params.contact_law),
-            vr::BEARING_MOUNT => enum_code(&MOUNTS, &self.params.mount),
+        match binding::of(vr) {
+            Some(Binding::Count(count)) => count(&self.outputs).min(i32::MAX as u64) as i32,
+            Some(Binding::Choice(choice)) => (choice.get)(&self.params),
             _ => 0,
         }
     }
 
     fn get_boolean(&self, vr: u32) -> bool {
-        match vr {
-            vr::AMB_ACTIVE => self.inputs.amb_active,
-            vr::CONTACT_ACTIVE => self.outputs.contact_active,
-            vr::WHIRL_BACKWARD => self.outputs.backward_whirl,
+        match binding::of(vr) {
+            Some(Binding::Switch(switch)) => *switch(&mut { self.inputs }),
+            Some(Binding::Flag(flag)) => flag(&self.outputs),
             _ => false,
         }
     }
@@ -430,21 +332,18 @@ impl CoSimModel for RotorFmu {
     }
 
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
-        match vr {
-            vr::CONTACT_LAW => {
-                self.params.contact_law = enum_value("contact.law", value, &CONTACT_LAWS)?
-            }
-            vr::BEARING_MOUNT => self.params.mount = enum_value("bearing.mount", value, &MOUNTS)?,
-            _ => return Err(format!("value reference {vr} is not settable")),
+        match binding::of(vr) {
+            Some(Binding::Choice(choice)) => (choice.set)(&mut self.params, value)?,
+            _ => return Err(format!("value reference {vr} is not a settable Integer")),
         }
         self.refresh_outputs();
         Ok(())
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
-        match vr {
-            vr::AMB_ACTIVE => self.inputs.amb_active = value,
-            _ => return Err(format!("value reference {vr} is not settable")),
+        match binding::of(vr) {
+            Some(Binding::Switch(switch)) => *switch(&mut self.inputs) = value,
+            _ => return Err(format!("value reference {vr} is not a settable Boolean")),
         }
         self.apply_inputs();
         Ok(())
@@ -676,10 +575,7 @@ impl ModelExchange for RotorFmu {
     }
 
     fn get_derivatives(&self, dx: &mut [f64]) {
-        let (dydt, dqdt) = self.rhs();
-        dx[..state::COUNT].copy_from_slice(&dydt);
-        dx[state::COUNT] = dqdt[quadrature::FRICTION_HEAT];
-        dx[state::COUNT + 1] = dqdt[quadrature::CONTACT_DAMPING];
+        dx.copy_from_slice(&self.derivatives());
     }
 
     fn get_event_indicators(&self, z: &mut [f64]) {
@@ -743,9 +639,6 @@ impl ModelExchange for RotorFmu {
         StepEvent::default()
     }
 }
-
-#[cfg(feature = "fmu-exports")]
-crate::export_fmi2!(RotorFmu, model_exchange);
 
 #[cfg(test)]
 mod state_tests;

@@ -6,7 +6,6 @@
 //! Bump [`STATE_VERSION`] whenever this layout changes.
 
 use super::RotorFmu;
-use crate::fmi2::serial::{Reader, Writer};
 use crate::model::system::{state, ContactMode, EVENT_LOG_LEN};
 use crate::model::{
     ContactEvent, ContactEventKind, ContactLaw, Inputs, Mount, Outputs, Parameters, Ramp,
@@ -15,6 +14,7 @@ use crate::model::{
 use crate::simulation::{RotorIntegrator, Simulation};
 use crate::solver::Lookahead;
 use crate::solver::{SolverSettings, SolverStats};
+use fmi2::serial::{Reader, Writer};
 
 /// Version of the layout below (`CoSimModel::STATE_VERSION`).
 pub(super) const STATE_VERSION: u32 = 3;

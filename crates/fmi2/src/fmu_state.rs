@@ -7,12 +7,12 @@
 //! is refused without being dereferenced, and `fmi2FreeInstance` frees the ones the importer
 //! forgot. A magic tag in the snapshot guards against a stale address being reused.
 
-use crate::fmi2::sys::{fmi2FMUstate, fmi2Status, fmi2Status_fmi2Pending};
+use crate::sys::{fmi2FMUstate, fmi2Status, fmi2Status_fmi2Pending};
 
 use super::instance::{Clock, Experiment, Instance};
-use super::model::CoSimModel;
 use super::serial::{self, Reader, Writer};
-use super::state::{self, State};
+use super::state_machine::{self, State};
+use super::traits::CoSimModel;
 
 const SNAPSHOT_MAGIC: u64 = 0x5275_7374_5374_6174;
 
@@ -62,7 +62,7 @@ impl<M: CoSimModel> Snapshot<M> {
         let state = u16::try_from(bit)
             .ok()
             .and_then(State::from_bit)
-            .filter(|s| state::GET_FMU_STATE.allows(*s))
+            .filter(|s| state_machine::GET_FMU_STATE.allows(*s))
             .ok_or_else(|| {
                 format!("instance state {bit:#x} is not a state an FMU state can be taken in")
             })?;

@@ -18,13 +18,13 @@ use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
-use crate::fmi2::sys::*;
+use crate::sys::*;
 
 use super::fmu_state::Snapshot;
 use super::instance::{run, Failure, Instance, Outcome, ValueType};
 use super::logging::log_raw;
-use super::model::{CoSimModel, LogCategory, ModelExchange};
-use super::state::{self, FnSpec, Interface, State};
+use super::state_machine::{self, FnSpec, Interface, State};
+use super::traits::{CoSimModel, LogCategory, ModelExchange};
 
 const OK: Outcome = Ok(fmi2Status_fmi2OK);
 
@@ -268,7 +268,7 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
     categories: *const fmi2String,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::SET_DEBUG_LOGGING, |inst| {
+        run::<M>(c, &state_machine::SET_DEBUG_LOGGING, |inst| {
             let pointers = input(categories, n_categories, "categories", "nCategories")?;
             let mut names = Vec::with_capacity(pointers.len());
             for (i, &p) in pointers.iter().enumerate() {
@@ -296,7 +296,7 @@ pub unsafe fn setup_experiment<M: CoSimModel>(
     stop_time: fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::SETUP_EXPERIMENT, |inst| {
+        run::<M>(c, &state_machine::SETUP_EXPERIMENT, |inst| {
             let tolerance = (tolerance_defined != 0).then_some(tolerance);
             if let Some(tol) = tolerance {
                 if !(tol.is_finite() && tol > 0.0) {
@@ -330,7 +330,7 @@ pub unsafe fn setup_experiment<M: CoSimModel>(
 
 pub unsafe fn enter_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::ENTER_INITIALIZATION_MODE, |inst| {
+        run::<M>(c, &state_machine::ENTER_INITIALIZATION_MODE, |inst| {
             inst.state = State::InitializationMode;
             OK
         })
@@ -340,7 +340,7 @@ pub unsafe fn enter_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2
 /// `fmi2ExitInitializationMode` of a Co-Simulation-only FMU: to StepComplete.
 pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::EXIT_INITIALIZATION_MODE, |inst| {
+        run::<M>(c, &state_machine::EXIT_INITIALIZATION_MODE, |inst| {
             if inst.interface != Interface::CoSimulation {
                 return Err(Failure::error(
                     "a Model Exchange instance of an FMU exported without Model Exchange",
@@ -357,7 +357,7 @@ pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2S
 /// goes to StepComplete, a Model Exchange instance to EventMode (FMI 2.0.4 section 3.2.3).
 pub unsafe fn exit_initialization_mode_me<M: ModelExchange>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::EXIT_INITIALIZATION_MODE, |inst| {
+        run::<M>(c, &state_machine::EXIT_INITIALIZATION_MODE, |inst| {
             inst.model.exit_initialization().map_err(Failure::error)?;
             inst.state = match inst.interface {
                 Interface::CoSimulation => State::StepComplete,
@@ -374,7 +374,7 @@ pub unsafe fn exit_initialization_mode_me<M: ModelExchange>(c: fmi2Component) ->
 
 pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::TERMINATE, |inst| {
+        run::<M>(c, &state_machine::TERMINATE, |inst| {
             inst.state = State::Terminated;
             OK
         })
@@ -383,7 +383,7 @@ pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
 
 pub unsafe fn reset<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::RESET, |inst| {
+        run::<M>(c, &state_machine::RESET, |inst| {
             inst.reset();
             OK
         })
@@ -444,7 +444,7 @@ pub unsafe fn get_real<M: CoSimModel>(
     unsafe {
         get::<M, _>(
             c,
-            &state::GET_REAL,
+            &state_machine::GET_REAL,
             ValueType::Real,
             vr,
             nvr,
@@ -463,7 +463,7 @@ pub unsafe fn get_integer<M: CoSimModel>(
     unsafe {
         get::<M, _>(
             c,
-            &state::GET_INTEGER,
+            &state_machine::GET_INTEGER,
             ValueType::Integer,
             vr,
             nvr,
@@ -482,7 +482,7 @@ pub unsafe fn get_boolean<M: CoSimModel>(
     unsafe {
         get::<M, _>(
             c,
-            &state::GET_BOOLEAN,
+            &state_machine::GET_BOOLEAN,
             ValueType::Boolean,
             vr,
             nvr,
@@ -502,7 +502,7 @@ pub unsafe fn get_string<M: CoSimModel>(
     unsafe {
         get::<M, _>(
             c,
-            &state::GET_STRING,
+            &state_machine::GET_STRING,
             ValueType::String,
             vr,
             nvr,
@@ -521,7 +521,7 @@ pub unsafe fn set_real<M: CoSimModel>(
     unsafe {
         set::<M, _>(
             c,
-            &state::SET_REAL,
+            &state_machine::SET_REAL,
             ValueType::Real,
             vr,
             nvr,
@@ -547,7 +547,7 @@ pub unsafe fn set_integer<M: CoSimModel>(
     unsafe {
         set::<M, _>(
             c,
-            &state::SET_INTEGER,
+            &state_machine::SET_INTEGER,
             ValueType::Integer,
             vr,
             nvr,
@@ -567,7 +567,7 @@ pub unsafe fn set_boolean<M: CoSimModel>(
     unsafe {
         set::<M, _>(
             c,
-            &state::SET_BOOLEAN,
+            &state_machine::SET_BOOLEAN,
             ValueType::Boolean,
             vr,
             nvr,
@@ -588,7 +588,7 @@ pub unsafe fn set_string<M: CoSimModel>(
     unsafe {
         set::<M, _>(
             c,
-            &state::SET_STRING,
+            &state_machine::SET_STRING,
             ValueType::String,
             vr,
             nvr,
@@ -608,7 +608,7 @@ pub unsafe fn get_fmu_state<M: CoSimModel>(
     fmu_state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_FMU_STATE, |inst| {
+        run::<M>(c, &state_machine::GET_FMU_STATE, |inst| {
             let slot = out_value(fmu_state, "FMUstate")?;
             let snapshot = Snapshot::of(inst);
             inst.fmu_states
@@ -625,7 +625,7 @@ pub unsafe fn set_fmu_state<M: CoSimModel>(
     fmu_state: fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::SET_FMU_STATE, |inst| {
+        run::<M>(c, &state_machine::SET_FMU_STATE, |inst| {
             let snapshot = inst
                 .fmu_states
                 .get::<M>(fmu_state)
@@ -650,7 +650,7 @@ pub unsafe fn free_fmu_state<M: CoSimModel>(
     fmu_state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::FREE_FMU_STATE, |inst| {
+        run::<M>(c, &state_machine::FREE_FMU_STATE, |inst| {
             let slot = out_value(fmu_state, "FMUstate")?;
             if slot.is_null() {
                 return OK;
@@ -670,7 +670,7 @@ pub unsafe fn serialized_fmu_state_size<M: CoSimModel>(
     size: *mut usize,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::SERIALIZED_FMU_STATE_SIZE, |inst| {
+        run::<M>(c, &state_machine::SERIALIZED_FMU_STATE_SIZE, |inst| {
             let size = out_value(size, "size")?;
             let snapshot = inst
                 .fmu_states
@@ -691,7 +691,7 @@ pub unsafe fn serialize_fmu_state<M: CoSimModel>(
     size: usize,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::SERIALIZE_FMU_STATE, |inst| {
+        run::<M>(c, &state_machine::SERIALIZE_FMU_STATE, |inst| {
             output(serialized_state, size, "serializedState", "size")?;
             let snapshot = inst
                 .fmu_states
@@ -723,7 +723,7 @@ pub unsafe fn deserialize_fmu_state<M: CoSimModel>(
     fmu_state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::DESERIALIZE_FMU_STATE, |inst| {
+        run::<M>(c, &state_machine::DESERIALIZE_FMU_STATE, |inst| {
             let bytes = input(serialized_state, size, "serializedState", "size")?;
             let slot = out_value(fmu_state, "FMUstate")?;
             // fmi2Byte is a C char: reinterpret as bytes.
@@ -751,7 +751,7 @@ pub unsafe fn get_directional_derivative<M: CoSimModel>(
     _dv_unknown: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_DIRECTIONAL_DERIVATIVE, |_| {
+        run::<M>(c, &state_machine::GET_DIRECTIONAL_DERIVATIVE, |_| {
             not_supported("providesDirectionalDerivative=\"false\"")
         })
     }
@@ -765,7 +765,7 @@ pub unsafe fn set_real_input_derivatives<M: CoSimModel>(
     value: *const fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::SET_REAL_INPUT_DERIVATIVES, |inst| {
+        run::<M>(c, &state_machine::SET_REAL_INPUT_DERIVATIVES, |inst| {
             let vrs = input(vr, nvr, "vr", "nvr")?;
             let orders = input(order, nvr, "order", "nvr")?;
             let values = input(value, nvr, "value", "nvr")?;
@@ -782,7 +782,7 @@ pub unsafe fn get_real_output_derivatives<M: CoSimModel>(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_REAL_OUTPUT_DERIVATIVES, |inst| {
+        run::<M>(c, &state_machine::GET_REAL_OUTPUT_DERIVATIVES, |inst| {
             let vrs = input(vr, nvr, "vr", "nvr")?;
             let orders = input(order, nvr, "order", "nvr")?;
             let values = output(value, nvr, "value", "nvr")?;
@@ -800,7 +800,7 @@ pub unsafe fn do_step<M: CoSimModel>(
     _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::DO_STEP, |inst| {
+        run::<M>(c, &state_machine::DO_STEP, |inst| {
             inst.do_step(current_communication_point, communication_step_size)
         })
     }
@@ -808,7 +808,7 @@ pub unsafe fn do_step<M: CoSimModel>(
 
 /// Never legal: this FMU never runs a step asynchronously, so no step is ever in progress.
 pub unsafe fn cancel_step<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
-    unsafe { run::<M>(c, &state::CANCEL_STEP, |_| OK) }
+    unsafe { run::<M>(c, &state_machine::CANCEL_STEP, |_| OK) }
 }
 
 fn status_kind_name(kind: fmi2StatusKind) -> Result<&'static str, Failure> {
@@ -848,7 +848,7 @@ pub unsafe fn get_status<M: CoSimModel>(
     value: *mut fmi2Status,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_STATUS, |inst| {
+        run::<M>(c, &state_machine::GET_STATUS, |inst| {
             let value = out_value(value, "value")?;
             match s {
                 fmi2StatusKind_fmi2DoStepStatus => *value = inst.clock.last_step_status,
@@ -865,7 +865,7 @@ pub unsafe fn get_real_status<M: CoSimModel>(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_REAL_STATUS, |inst| {
+        run::<M>(c, &state_machine::GET_REAL_STATUS, |inst| {
             let value = out_value(value, "value")?;
             match s {
                 fmi2StatusKind_fmi2LastSuccessfulTime => *value = inst.clock.last_successful_time,
@@ -883,7 +883,7 @@ pub unsafe fn get_integer_status<M: CoSimModel>(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_INTEGER_STATUS, |_| {
+        run::<M>(c, &state_machine::GET_INTEGER_STATUS, |_| {
             out_value(value, "value")?;
             unavailable(s, getter_for(s))
         })
@@ -896,7 +896,7 @@ pub unsafe fn get_boolean_status<M: CoSimModel>(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_BOOLEAN_STATUS, |inst| {
+        run::<M>(c, &state_machine::GET_BOOLEAN_STATUS, |inst| {
             let value = out_value(value, "value")?;
             match s {
                 fmi2StatusKind_fmi2Terminated => *value = fmi2Boolean::from(inst.clock.terminated),
@@ -913,7 +913,7 @@ pub unsafe fn get_string_status<M: CoSimModel>(
     value: *mut fmi2String,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_STRING_STATUS, |_| {
+        run::<M>(c, &state_machine::GET_STRING_STATUS, |_| {
             let value = out_value(value, "value")?;
             match s {
                 fmi2StatusKind_fmi2PendingStatus => {
@@ -963,7 +963,7 @@ fn check_finite(values: &[f64], what: &str) -> Outcome {
 
 pub unsafe fn set_time<M: ModelExchange>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::SET_TIME, |inst| {
+        run::<M>(c, &state_machine::SET_TIME, |inst| {
             if !time.is_finite() {
                 return Err(Failure::error(format!("time = {time:?}: must be finite")));
             }
@@ -980,7 +980,7 @@ pub unsafe fn set_continuous_states<M: ModelExchange>(
     nx: usize,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::SET_CONTINUOUS_STATES, |inst| {
+        run::<M>(c, &state_machine::SET_CONTINUOUS_STATES, |inst| {
             check_state_count::<M>(nx)?;
             let x = input(x, nx, "x", "nx")?;
             if let Some(i) = x.iter().position(|v| !v.is_finite()) {
@@ -1001,7 +1001,7 @@ pub unsafe fn get_continuous_states<M: ModelExchange>(
     nx: usize,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_CONTINUOUS_STATES, |inst| {
+        run::<M>(c, &state_machine::GET_CONTINUOUS_STATES, |inst| {
             check_state_count::<M>(nx)?;
             let x = output(x, nx, "x", "nx")?;
             inst.model.get_continuous_states(x);
@@ -1016,12 +1016,16 @@ pub unsafe fn get_nominals_of_continuous_states<M: ModelExchange>(
     nx: usize,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_NOMINALS_OF_CONTINUOUS_STATES, |inst| {
-            check_state_count::<M>(nx)?;
-            let nominals = output(x_nominal, nx, "x_nominal", "nx")?;
-            inst.model.get_nominals_of_continuous_states(nominals);
-            check_finite(nominals, "x_nominal")
-        })
+        run::<M>(
+            c,
+            &state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES,
+            |inst| {
+                check_state_count::<M>(nx)?;
+                let nominals = output(x_nominal, nx, "x_nominal", "nx")?;
+                inst.model.get_nominals_of_continuous_states(nominals);
+                check_finite(nominals, "x_nominal")
+            },
+        )
     }
 }
 
@@ -1031,7 +1035,7 @@ pub unsafe fn get_derivatives<M: ModelExchange>(
     nx: usize,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_DERIVATIVES, |inst| {
+        run::<M>(c, &state_machine::GET_DERIVATIVES, |inst| {
             check_state_count::<M>(nx)?;
             let dx = output(derivatives, nx, "derivatives", "nx")?;
             inst.model.get_derivatives(dx);
@@ -1046,7 +1050,7 @@ pub unsafe fn get_event_indicators<M: ModelExchange>(
     ni: usize,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::GET_EVENT_INDICATORS, |inst| {
+        run::<M>(c, &state_machine::GET_EVENT_INDICATORS, |inst| {
             check_length(ni, "ni", M::NUMBER_OF_EVENT_INDICATORS, "event indicators")?;
             let z = output(event_indicators, ni, "eventIndicators", "ni")?;
             inst.model.get_event_indicators(z);
@@ -1057,7 +1061,7 @@ pub unsafe fn get_event_indicators<M: ModelExchange>(
 
 pub unsafe fn enter_event_mode<M: ModelExchange>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::ENTER_EVENT_MODE, |inst| {
+        run::<M>(c, &state_machine::ENTER_EVENT_MODE, |inst| {
             inst.model.enter_event_mode();
             inst.state = State::EventMode;
             OK
@@ -1070,7 +1074,7 @@ pub unsafe fn new_discrete_states<M: ModelExchange>(
     event_info: *mut fmi2EventInfo,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::NEW_DISCRETE_STATES, |inst| {
+        run::<M>(c, &state_machine::NEW_DISCRETE_STATES, |inst| {
             let out = out_value(event_info, "fmi2eventInfo")?;
             let Instance { model, logger, .. } = inst;
             let mut log = |category: LogCategory, message: &str| {
@@ -1097,7 +1101,7 @@ pub unsafe fn new_discrete_states<M: ModelExchange>(
 
 pub unsafe fn enter_continuous_time_mode<M: ModelExchange>(c: fmi2Component) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::ENTER_CONTINUOUS_TIME_MODE, |inst| {
+        run::<M>(c, &state_machine::ENTER_CONTINUOUS_TIME_MODE, |inst| {
             inst.model.enter_continuous_time_mode();
             inst.state = State::ContinuousTimeMode;
             OK
@@ -1112,7 +1116,7 @@ pub unsafe fn completed_integrator_step<M: ModelExchange>(
     terminate_simulation: *mut fmi2Boolean,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state::COMPLETED_INTEGRATOR_STEP, |inst| {
+        run::<M>(c, &state_machine::COMPLETED_INTEGRATOR_STEP, |inst| {
             let enter = out_value(enter_event_mode, "enterEventMode")?;
             let terminate = out_value(terminate_simulation, "terminateSimulation")?;
             let Instance { model, logger, .. } = inst;

@@ -1,19 +1,19 @@
 //! The RotorAuxBearing FMU's state and input interpolation, driven through the generic glue
-//! functions (`crate::fmi2::ffi::*::<RotorFmu>`) the way an importer calls the C symbols.
+//! functions (`fmi2::ffi::*::<RotorFmu>`) the way an importer calls the C symbols.
 
 use std::ffi::{c_char, CStr, CString};
 use std::ptr;
 use std::sync::Mutex;
 
 use super::RotorFmu;
-use crate::fmi2::ffi;
-use crate::fmi2::serial;
-use crate::fmi2::sys::*;
-use crate::fmi2::CoSimModel;
 use crate::interface::{self, vr};
 use crate::model::{Inputs, Parameters, Ramp};
 use crate::simulation::Simulation;
 use crate::solver::SolverSettings;
+use fmi2::ffi;
+use fmi2::serial;
+use fmi2::sys::*;
+use fmi2::CoSimModel;
 use model_description::BaseType;
 
 type M = RotorFmu;
@@ -49,7 +49,7 @@ impl Fmu {
     /// An instance; `setup` makes it start at 0 without a stop time and initializes it.
     fn new(initialize: bool) -> Fmu {
         let log = Box::<Log>::default();
-        let functions = crate::fmi2::test_support::callbacks(logger, &*log);
+        let functions = fmi2::test_support::callbacks(logger, &*log);
         let name = CString::new("rotor").unwrap();
         let guid = CString::new(crate::GUID).unwrap();
         let c = unsafe {

@@ -1,5 +1,5 @@
 //! Model Exchange of the RotorAuxBearing FMU, driven through the generic glue functions
-//! (`crate::fmi2::ffi::*::<RotorFmu>`) by a small importer: fixed-step classical RK4 with the
+//! (`fmi2::ffi::*::<RotorFmu>`) by a small importer: fixed-step classical RK4 with the
 //! sign changes of the event indicators located by bisection, Event Mode and the event
 //! iteration at each, fmi2CompletedIntegratorStep after each step. The trajectory and the
 //! contact events must agree with the Co-Simulation integrator's: this proves the ME
@@ -10,11 +10,11 @@ use std::ptr;
 use std::sync::Mutex;
 
 use super::RotorFmu;
-use crate::fmi2::sys::*;
-use crate::fmi2::{ffi, Instance};
 use crate::interface::{bearing_mount, vr};
 use crate::model::system::state;
 use crate::model::ContactEventKind;
+use fmi2::sys::*;
+use fmi2::{ffi, Instance};
 
 type M = RotorFmu;
 const OK: fmi2Status = fmi2Status_fmi2OK;
@@ -54,7 +54,7 @@ struct Fmu {
 impl Fmu {
     fn new(fmu_type: fmi2Type) -> Fmu {
         let log = Box::<Log>::default();
-        let functions = crate::fmi2::test_support::callbacks(logger, &*log);
+        let functions = fmi2::test_support::callbacks(logger, &*log);
         let name = CString::new("rotor").unwrap();
         let guid = CString::new(crate::GUID).unwrap();
         let c = unsafe {
@@ -238,7 +238,7 @@ fn co_simulation(x0: f64, t_end: f64, mount: i32) -> (Fmu, Vec<f64>) {
 
 fn onsets(fmu: &Fmu) -> Vec<f64> {
     let instance = unsafe { Instance::<M>::from_component(fmu.c) }.unwrap();
-    let system = instance.model.simulation.as_ref().unwrap().system();
+    let system = instance.model().simulation.as_ref().unwrap().system();
     assert!(system.event_total <= crate::model::system::EVENT_LOG_LEN as u64);
     system
         .events_since(0)
@@ -278,7 +278,7 @@ fn rk4_reproduces_co_simulation(mount: i32) {
     // every located root was one event of the model (onset, loss or Hunt-Crossley switch)
     let instance = unsafe { Instance::<M>::from_component(me.c) }.unwrap();
     let total = instance
-        .model
+        .model()
         .simulation
         .as_ref()
         .unwrap()

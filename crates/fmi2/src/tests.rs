@@ -5,14 +5,14 @@ use std::ffi::{c_char, CStr, CString};
 use std::ptr;
 use std::sync::Mutex;
 
-use crate::fmi2::sys::*;
+use crate::sys::*;
 use model_description::{BaseType, Causality, Dependencies, Initial, Variability, Variable};
 
 use super::ffi;
 use super::instance::Instance;
-use super::model::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
 use super::serial::{Reader, Writer};
-use super::state::{self, Interface, State};
+use super::state_machine::{self, Interface, State};
+use super::traits::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
 
 // ----- the toy model -----------------------------------------------------------------------
 
@@ -878,7 +878,7 @@ fn types_platform_and_version() {
 
 #[test]
 fn every_function_outside_its_states_is_an_illegal_call_sequence() {
-    for &spec in state::ALL_SPECS {
+    for &spec in state_machine::ALL_SPECS {
         for &state in &REACHABLE {
             let fmu = Fmu::in_state(state);
             let status = invoke(fmu.c, spec.name);
@@ -900,29 +900,29 @@ fn every_function_outside_its_states_is_an_illegal_call_sequence() {
 #[test]
 fn the_state_table_follows_the_standard_for_co_simulation() {
     use State::*;
-    let legal = |spec: &state::FnSpec| -> Vec<State> {
+    let legal = |spec: &state_machine::FnSpec| -> Vec<State> {
         REACHABLE
             .iter()
             .copied()
             .filter(|s| spec.allows(*s))
             .collect()
     };
-    assert_eq!(legal(&state::DO_STEP), [StepComplete]);
-    assert_eq!(legal(&state::CANCEL_STEP), []);
-    assert_eq!(legal(&state::SETUP_EXPERIMENT), [Instantiated]);
+    assert_eq!(legal(&state_machine::DO_STEP), [StepComplete]);
+    assert_eq!(legal(&state_machine::CANCEL_STEP), []);
+    assert_eq!(legal(&state_machine::SETUP_EXPERIMENT), [Instantiated]);
     assert_eq!(
-        legal(&state::EXIT_INITIALIZATION_MODE),
+        legal(&state_machine::EXIT_INITIALIZATION_MODE),
         [InitializationMode]
     );
-    assert_eq!(legal(&state::TERMINATE), [StepComplete, StepFailed]);
-    assert_eq!(legal(&state::FREE_INSTANCE), REACHABLE);
-    assert_eq!(legal(&state::RESET), &REACHABLE[..6]);
+    assert_eq!(legal(&state_machine::TERMINATE), [StepComplete, StepFailed]);
+    assert_eq!(legal(&state_machine::FREE_INSTANCE), REACHABLE);
+    assert_eq!(legal(&state_machine::RESET), &REACHABLE[..6]);
     assert_eq!(
-        legal(&state::SET_REAL),
+        legal(&state_machine::SET_REAL),
         [Instantiated, InitializationMode, StepComplete]
     );
     assert_eq!(
-        legal(&state::GET_REAL),
+        legal(&state_machine::GET_REAL),
         [
             InitializationMode,
             StepComplete,
@@ -1143,7 +1143,7 @@ fn setup_experiment_checks_its_arguments() {
 #[test]
 fn null_pointers_are_errors_naming_the_argument() {
     // NULL component: nothing to log to, just fmi2Error (and FreeInstance does nothing).
-    for &spec in state::ALL_SPECS {
+    for &spec in state_machine::ALL_SPECS {
         if spec.name != "fmi2FreeInstance" {
             assert_eq!(invoke(ptr::null_mut(), spec.name), ERROR, "{}", spec.name);
         }
@@ -2151,9 +2151,8 @@ fn the_exported_functions_run_a_simulation() {
     assert_eq!(records.iter().filter(|r| r.status == ERROR).count(), 2);
 }
 
-/// The `#[no_mangle]` form, compiled only where the library itself exports no FMU
-/// (`cargo test --no-default-features`): two definitions of `fmi2DoStep` would not link.
-#[cfg(not(feature = "fmu-exports"))]
+/// The `#[no_mangle]` form: the glue exports no FMU of its own, so its test binary can hold
+/// one with the C names.
 mod exported_with_c_names {
     crate::export_fmi2_cosimulation!(super::Oscillator);
 
@@ -2321,7 +2320,7 @@ const ME_REACHABLE: [State; 6] = [
 #[test]
 fn the_state_table_follows_the_standard_for_model_exchange() {
     use State::*;
-    let legal = |spec: &state::FnSpec| -> Vec<State> {
+    let legal = |spec: &state_machine::FnSpec| -> Vec<State> {
         ME_REACHABLE
             .iter()
             .copied()
@@ -2329,27 +2328,36 @@ fn the_state_table_follows_the_standard_for_model_exchange() {
             .collect()
     };
     assert_eq!(
-        legal(&state::EXIT_INITIALIZATION_MODE),
+        legal(&state_machine::EXIT_INITIALIZATION_MODE),
         [InitializationMode]
     );
-    assert_eq!(legal(&state::SET_TIME), [EventMode, ContinuousTimeMode]);
-    assert_eq!(legal(&state::SET_CONTINUOUS_STATES), [ContinuousTimeMode]);
     assert_eq!(
-        legal(&state::ENTER_EVENT_MODE),
+        legal(&state_machine::SET_TIME),
         [EventMode, ContinuousTimeMode]
     );
-    assert_eq!(legal(&state::NEW_DISCRETE_STATES), [EventMode]);
-    assert_eq!(legal(&state::ENTER_CONTINUOUS_TIME_MODE), [EventMode]);
     assert_eq!(
-        legal(&state::COMPLETED_INTEGRATOR_STEP),
+        legal(&state_machine::SET_CONTINUOUS_STATES),
         [ContinuousTimeMode]
     );
     assert_eq!(
-        legal(&state::GET_DERIVATIVES),
+        legal(&state_machine::ENTER_EVENT_MODE),
+        [EventMode, ContinuousTimeMode]
+    );
+    assert_eq!(legal(&state_machine::NEW_DISCRETE_STATES), [EventMode]);
+    assert_eq!(
+        legal(&state_machine::ENTER_CONTINUOUS_TIME_MODE),
+        [EventMode]
+    );
+    assert_eq!(
+        legal(&state_machine::COMPLETED_INTEGRATOR_STEP),
+        [ContinuousTimeMode]
+    );
+    assert_eq!(
+        legal(&state_machine::GET_DERIVATIVES),
         [EventMode, ContinuousTimeMode, Terminated, Error]
     );
     assert_eq!(
-        legal(&state::GET_EVENT_INDICATORS),
+        legal(&state_machine::GET_EVENT_INDICATORS),
         [
             InitializationMode,
             EventMode,
@@ -2359,7 +2367,7 @@ fn the_state_table_follows_the_standard_for_model_exchange() {
         ]
     );
     assert_eq!(
-        legal(&state::GET_NOMINALS_OF_CONTINUOUS_STATES),
+        legal(&state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES),
         [
             Instantiated,
             EventMode,
@@ -2368,12 +2376,15 @@ fn the_state_table_follows_the_standard_for_model_exchange() {
             Error
         ]
     );
-    assert_eq!(legal(&state::TERMINATE), [EventMode, ContinuousTimeMode]);
+    assert_eq!(
+        legal(&state_machine::TERMINATE),
+        [EventMode, ContinuousTimeMode]
+    );
 }
 
 #[test]
 fn every_function_outside_its_states_or_interface_is_an_illegal_call_sequence_in_me() {
-    for &spec in state::ALL_SPECS {
+    for &spec in state_machine::ALL_SPECS {
         for &state in &ME_REACHABLE {
             let fmu = Fmu::in_me_state(state);
             let status = invoke(fmu.c, spec.name);
@@ -2397,7 +2408,7 @@ fn every_function_outside_its_states_or_interface_is_an_illegal_call_sequence_in
 #[test]
 fn a_co_simulation_instance_refuses_the_model_exchange_functions() {
     for &state in &[State::Terminated, State::Error] {
-        for &spec in state::ALL_SPECS {
+        for &spec in state_machine::ALL_SPECS {
             if spec.only != Some(Interface::ModelExchange) || !spec.allows(state) {
                 continue;
             }

@@ -1,4 +1,4 @@
-//! Calling the real `librotor_aux_bearing.so` the way an importer does: `dlopen`, every
+//! Calling the real `librotor_aux_bearing_fmu.so` the way an importer does: `dlopen`, every
 //! `fmi2*` symbol by its C name, a recording logger, and a thin wrapper around one instance.
 //!
 //! Shared by `tests/fmi2_abi.rs` and `benches/dostep.rs` (which includes this file by path).
@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use std::ptr;
 use std::sync::{Mutex, OnceLock};
 
+pub use fmi2::sys::*;
 use libloading::Library;
-pub use rotor_aux_bearing::fmi2::sys::*;
 
 pub const OK: fmi2Status = fmi2Status_fmi2OK;
 pub const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
@@ -18,7 +18,7 @@ pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
 pub const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
 
 /// File name of the cdylib on this platform.
-pub const LIBRARY_FILE: &str = "librotor_aux_bearing.so";
+pub const LIBRARY_FILE: &str = "librotor_aux_bearing_fmu.so";
 
 macro_rules! api {
     ($($field:ident: $ty:ident = $name:literal;)*) => {
@@ -106,10 +106,10 @@ api! {
 }
 
 /// Where cargo put the cdylib of the profile this executable was built with:
-/// `target/<profile>/deps/<exe>` → `target/<profile>/deps/librotor_aux_bearing.so`, which
+/// `target/<profile>/deps/<exe>` → `target/<profile>/deps/librotor_aux_bearing_fmu.so`, which
 /// `cargo test`/`cargo bench` rebuild together with this executable (the copy in
 /// `target/<profile>/` is only refreshed by `cargo build` and may be stale), else
-/// `target/<profile>/librotor_aux_bearing.so`. `ROTOR_AUX_BEARING_SO` overrides both.
+/// `target/<profile>/librotor_aux_bearing_fmu.so`. `ROTOR_AUX_BEARING_SO` overrides both.
 pub fn library_path() -> Result<PathBuf, String> {
     if let Some(path) = std::env::var_os("ROTOR_AUX_BEARING_SO") {
         return Ok(PathBuf::from(path));

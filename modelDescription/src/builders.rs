@@ -1,0 +1,165 @@
+//! The row builders both FMUs' variable tables are written with: one `const fn` per kind of
+//! variable, so that a table row reads as what the variable is (an input, a parameter, a
+//! state, an output, a state derivative). The rules they encode are FMI 2.0's table of legal
+//! causality, variability and initial combinations (docs/fmi-conformance.md).
+
+use crate::{BaseType, Causality, Dependencies, Initial, Variability, Variable};
+
+/// A continuous Real input with its start value and unit (no `initial`: inputs have none).
+pub const fn real_input(
+    name: &'static str,
+    value_reference: u32,
+    unit: &'static str,
+    start: f64,
+    description: &'static str,
+) -> Variable {
+    Variable::new(
+        name,
+        value_reference,
+        BaseType::Real,
+        Causality::Input,
+        Variability::Continuous,
+        Initial::Unset,
+        description,
+    )
+    .with_start(start)
+    .with_unit(unit)
+}
+
+/// A discrete Boolean input (a switch) with its start value.
+pub const fn boolean_input(
+    name: &'static str,
+    value_reference: u32,
+    start: bool,
+    description: &'static str,
+) -> Variable {
+    Variable::new(
+        name,
+        value_reference,
+        BaseType::Boolean,
+        Causality::Input,
+        Variability::Discrete,
+        Initial::Unset,
+        description,
+    )
+    .with_start(if start { 1.0 } else { 0.0 })
+}
+
+/// A Real parameter (`fixed` or `tunable`; no `initial` attribute, which means exact) with an
+/// optional lower bound.
+pub const fn real_parameter(
+    name: &'static str,
+    value_reference: u32,
+    variability: Variability,
+    unit: &'static str,
+    start: f64,
+    min: Option<f64>,
+    description: &'static str,
+) -> Variable {
+    let mut v = Variable::new(
+        name,
+        value_reference,
+        BaseType::Real,
+        Causality::Parameter,
+        variability,
+        Initial::Unset,
+        description,
+    )
+    .with_start(start)
+    .with_unit(unit);
+    v.min = min;
+    v
+}
+
+/// A fixed enumeration parameter; `enumeration` indexes the FMU's enumeration table.
+pub const fn enum_parameter(
+    name: &'static str,
+    value_reference: u32,
+    enumeration: usize,
+    start: i32,
+    description: &'static str,
+) -> Variable {
+    Variable::new(
+        name,
+        value_reference,
+        BaseType::Enumeration(enumeration),
+        Causality::Parameter,
+        Variability::Fixed,
+        Initial::Unset,
+        description,
+    )
+    .with_start(start as f64)
+}
+
+/// A continuous state: an output with `initial="exact"` and start 0 (so settable before
+/// initialization), a nominal magnitude, and no direct dependency on any input.
+pub const fn state(
+    name: &'static str,
+    value_reference: u32,
+    unit: &'static str,
+    nominal: f64,
+    description: &'static str,
+) -> Variable {
+    let mut v = Variable::new(
+        name,
+        value_reference,
+        BaseType::Real,
+        Causality::Output,
+        Variability::Continuous,
+        Initial::Exact,
+        description,
+    )
+    .with_start(0.0)
+    .with_unit(unit)
+    .with_nominal(nominal);
+    v.dependencies = Dependencies::Only(&[]);
+    v
+}
+
+/// A calculated output (no start) with the inputs it depends on directly: continuous when
+/// Real, discrete otherwise.
+pub const fn output(
+    name: &'static str,
+    value_reference: u32,
+    base_type: BaseType,
+    unit: Option<&'static str>,
+    dependencies: &'static [u32],
+    description: &'static str,
+) -> Variable {
+    let variability = match base_type {
+        BaseType::Real => Variability::Continuous,
+        _ => Variability::Discrete,
+    };
+    let mut v = Variable::new(
+        name,
+        value_reference,
+        base_type,
+        Causality::Output,
+        variability,
+        Initial::Calculated,
+        description,
+    );
+    v.unit = unit;
+    v.dependencies = Dependencies::Only(dependencies);
+    v
+}
+
+/// The time derivative of a continuous state (Model Exchange's `der(...)` variables): a
+/// calculated local.
+pub const fn derivative(
+    name: &'static str,
+    value_reference: u32,
+    unit: &'static str,
+    description: &'static str,
+) -> Variable {
+    Variable::new(
+        name,
+        value_reference,
+        BaseType::Real,
+        Causality::Local,
+        Variability::Continuous,
+        Initial::Calculated,
+        description,
+    )
+    .with_unit(unit)
+}

@@ -1,0 +1,109 @@
+//! How each row of the variable table ([`crate::interface`]) reaches the model: the
+//! [`Binding`] that the row carries after its `=>`. [`RotorFmu`](super::RotorFmu)'s getters
+//! and setters look the binding up by value reference and do what its kind says; no other
+//! code knows which field a value reference means.
+
+use crate::interface::{self, bearing_mount, contact_law};
+use crate::model::system::state;
+use crate::model::{ContactLaw, Inputs, Mount, Outputs, Parameters, Ramp};
+use crate::solver::SolverSettings;
+use model_description::RowIndex;
+
+/// Where a variable lives, by kind. The function pointers name one field each: a new
+/// variable of an existing kind needs no code besides its row.
+#[derive(Clone, Copy)]
+pub enum Binding {
+    /// A continuous Real input, held as a ramp (value and slope, for input derivatives).
+    Input(fn(&mut Inputs) -> &mut Ramp),
+    /// A Boolean input.
+    Switch(fn(&mut Inputs) -> &mut bool),
+    /// A Real parameter of the physics.
+    Parameter(fn(&mut Parameters) -> &mut f64),
+    /// A Real setting of the integrator.
+    Setting(fn(&mut SolverSettings) -> &mut f64),
+    /// An enumeration parameter.
+    Choice(Choice),
+    /// A continuous state: its index in the state vector ([`state`]).
+    State(usize),
+    /// A Real output.
+    Output(fn(&Outputs) -> f64),
+    /// A Boolean output.
+    Flag(fn(&Outputs) -> bool),
+    /// An Integer output (a counter).
+    Count(fn(&Outputs) -> u64),
+    /// A `der(...)` variable: its index in the Model Exchange state vector (the states of
+    /// [`state`], then [`ME_FRICTION_ENERGY`] and [`ME_CONTACT_DAMPING_ENERGY`]).
+    Derivative(usize),
+}
+
+/// An enumeration parameter: its integer code and how a code is set (refused, naming the
+/// variable and the allowed codes, when it is not one of them).
+#[derive(Clone, Copy)]
+pub struct Choice {
+    pub get: fn(&Parameters) -> i32,
+    pub set: fn(&mut Parameters, i32) -> Result<(), String>,
+}
+
+/// Index of `energy.friction` in the Model Exchange state vector.
+pub const ME_FRICTION_ENERGY: usize = state::COUNT;
+/// Index of `energy.contactDamping` in the Model Exchange state vector.
+pub const ME_CONTACT_DAMPING_ENERGY: usize = state::COUNT + 1;
+/// Length of the Model Exchange state vector: the nine mechanical states and two energies.
+pub const ME_STATES: usize = state::COUNT + 2;
+
+const CONTACT_LAWS: [(i32, ContactLaw, &str); 2] = [
+    (contact_law::LINEAR, ContactLaw::PiecewiseLinear, "linear"),
+    (contact_law::HERTZ, ContactLaw::Hertz, "hertz"),
+];
+const MOUNTS: [(i32, Mount, &str); 2] = [
+    (bearing_mount::FIXED, Mount::Fixed, "fixed"),
+    (bearing_mount::COMPLIANT, Mount::Compliant, "compliant"),
+];
+
+/// `contact.law`.
+pub const CONTACT_LAW: Choice = Choice {
+    get: |p| enum_code(&CONTACT_LAWS, &p.contact_law),
+    set: |p, code| {
+        p.contact_law = enum_value("contact.law", code, &CONTACT_LAWS)?;
+        Ok(())
+    },
+};
+
+/// `bearing.mount`.
+pub const MOUNT: Choice = Choice {
+    get: |p| enum_code(&MOUNTS, &p.mount),
+    set: |p, code| {
+        p.mount = enum_value("bearing.mount", code, &MOUNTS)?;
+        Ok(())
+    },
+};
+
+/// The FMU's integer code of an enumeration value.
+fn enum_code<T: PartialEq>(options: &[(i32, T, &str)], wanted: &T) -> i32 {
+    options
+        .iter()
+        .find(|(_, t, _)| t == wanted)
+        .map_or(0, |(v, _, _)| *v)
+}
+
+fn enum_value<T: Copy>(name: &str, value: i32, options: &[(i32, T, &str)]) -> Result<T, String> {
+    options
+        .iter()
+        .find(|(v, _, _)| *v == value)
+        .map(|(_, t, _)| *t)
+        .ok_or_else(|| {
+            let list: Vec<String> = options
+                .iter()
+                .map(|(v, _, n)| format!("{v} ({n})"))
+                .collect();
+            format!("{name} = {value} is not one of {}", list.join(", "))
+        })
+}
+
+/// Value reference → row, checked at compile time (unique, below 512).
+const INDEX: RowIndex<512> = RowIndex::new(interface::VARIABLES);
+
+/// The binding of value reference `vr` (the glue only passes value references of the table).
+pub fn of(vr: u32) -> Option<Binding> {
+    INDEX.row(vr).map(|row| interface::ACCESSORS[row])
+}
