@@ -73,6 +73,46 @@ pub fn constant_speed(
     Ok(out)
 }
 
+/// A time history at a glance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Summary {
+    /// τ of the first and the last sample.
+    pub first_tau: f64,
+    pub last_tau: f64,
+    /// Contact onsets from the first sample to the last.
+    pub onsets: u64,
+    /// Percentage of the samples in contact.
+    pub contact_percent: f64,
+    /// Largest N̄ and largest radius (units of c) of the samples.
+    pub peak_normal_force: f64,
+    pub peak_radius: f64,
+    /// Mean whirl ratio of the samples in contact; None when none is.
+    pub contact_whirl_mean: Option<f64>,
+}
+
+/// The summary of `rows`, sampled from `sim` (whose current point stands in for the last
+/// sample of an empty history).
+pub fn summary(rows: &[Sample], sim: &Simulation) -> Summary {
+    let last = rows.last().copied().unwrap_or(sample_now(sim));
+    let first_count = rows.first().map_or(0, |s| s.contact_count);
+    let in_contact = rows.iter().filter(|s| s.in_contact).count();
+    let contact_whirl: Vec<f64> = rows
+        .iter()
+        .filter(|s| s.in_contact)
+        .map(|s| s.whirl_ratio)
+        .collect();
+    Summary {
+        first_tau: rows.first().map_or(0.0, |s| s.tau),
+        last_tau: last.tau,
+        onsets: last.contact_count - first_count,
+        contact_percent: 100.0 * in_contact as f64 / rows.len().max(1) as f64,
+        peak_normal_force: rows.iter().map(|s| s.normal_force).fold(0.0, f64::max),
+        peak_radius: rows.iter().map(|s| s.radius).fold(0.0, f64::max),
+        contact_whirl_mean: (!contact_whirl.is_empty())
+            .then(|| contact_whirl.iter().sum::<f64>() / contact_whirl.len() as f64),
+    }
+}
+
 /// A drive-speed profile Ω(t) from the profile's start (t = 0 of the profile).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum DriveProfile {

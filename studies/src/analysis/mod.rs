@@ -4,6 +4,7 @@
 //! `rotor-studies` command-line program.
 
 pub mod classify;
+pub mod figures;
 pub mod history;
 pub mod plot;
 pub mod section;

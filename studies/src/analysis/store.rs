@@ -1,9 +1,11 @@
-//! CSV files of a sweep that survive interruption: every finished point is appended (its
-//! section samples first, then its summary row, each file flushed), so a restarted sweep
-//! reads the summary file, skips the finished points and continues the continuation chains
-//! from the end states stored there.
+//! The studies' CSV files. Those of one run (a time history, a section, the revolutions of a
+//! run-up) are written at once. Those of a sweep survive interruption: every finished point
+//! is appended (its section samples first, then its summary row, each file flushed), so a
+//! restarted sweep reads the summary file, skips the finished points and continues the
+//! continuation chains from the end states stored there.
 
 use std::collections::{HashMap, HashSet};
+use std::fmt;
 use std::fs::{File, OpenOptions};
 use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -11,6 +13,9 @@ use std::path::{Path, PathBuf};
 use rotor_aux_bearing::model::system::state;
 
 use super::classify::Motion;
+use super::history::{Revolution, Sample};
+use super::section::{Section, SectionPoint};
+use super::setup::Case;
 use super::sweep::{Branch, Direction, Finished, PointResult, Protocol};
 
 pub const SUMMARY_HEADER: &str = "protocol,direction,index,value,eta,motion,period,best_return,\
@@ -56,6 +61,111 @@ pub struct SweepFiles {
 
 fn io(path: &Path, e: std::io::Error) -> String {
     format!("{}: {e}", path.display())
+}
+
+fn create(path: &Path) -> Result<BufWriter<File>, String> {
+    File::create(path)
+        .map(BufWriter::new)
+        .map_err(|e| io(path, e))
+}
+
+/// The columns of a section point in every section file, after the leading ones:
+/// `tau,X,Y,dX_dtau,dY_dtau,whirl_ratio,contact`.
+struct SectionFields<'a>(&'a SectionPoint);
+
+impl fmt::Display for SectionFields<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let s = self.0;
+        write!(
+            f,
+            "{},{},{},{},{},{},{}",
+            s.tau,
+            s.x,
+            s.y,
+            s.vx,
+            s.vy,
+            s.whirl_ratio,
+            u8::from(s.in_contact)
+        )
+    }
+}
+
+/// Write a time history: one row per sample, nondimensional and (`x_m`, `y_m`, `N`) in SI
+/// units; with `legs`, a first column naming each sample's leg ("up" or "down").
+pub fn write_history(
+    path: &Path,
+    rows: &[Sample],
+    case: &Case,
+    legs: Option<&[&str]>,
+) -> Result<(), String> {
+    let p = &case.params;
+    let mut w = create(path)?;
+    let e = |e| io(path, e);
+    writeln!(
+        w,
+        "{}t,tau,eta,X,Y,dX_dtau,dY_dtau,radius,N_bar,whirl_ratio,contact,contact_count,x_m,y_m,N",
+        if legs.is_some() { "leg," } else { "" }
+    )
+    .map_err(e)?;
+    for (k, s) in rows.iter().enumerate() {
+        if let Some(l) = legs {
+            write!(w, "{},", l[k]).map_err(e)?;
+        }
+        writeln!(
+            w,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            s.t,
+            s.tau,
+            s.eta,
+            s.x,
+            s.y,
+            s.vx,
+            s.vy,
+            s.radius,
+            s.normal_force,
+            s.whirl_ratio,
+            u8::from(s.in_contact),
+            s.contact_count,
+            s.x * p.clearance,
+            s.y * p.clearance,
+            s.normal_force * p.amb_stiffness * p.clearance
+        )
+        .map_err(e)?;
+    }
+    w.flush().map_err(e)
+}
+
+/// Write the points of one run's section, numbered from 0.
+pub fn write_section(path: &Path, section: &Section) -> Result<(), String> {
+    let mut w = create(path)?;
+    let e = |e| io(path, e);
+    writeln!(w, "k,tau,X,Y,dX_dtau,dY_dtau,whirl_ratio,contact").map_err(e)?;
+    for (k, s) in section.points.iter().enumerate() {
+        writeln!(w, "{k},{}", SectionFields(s)).map_err(e)?;
+    }
+    w.flush().map_err(e)
+}
+
+/// Write the revolutions of a run-up or run-down, each with its leg (`legs`, one per
+/// revolution).
+pub fn write_revolutions(path: &Path, revs: &[Revolution], legs: &[&str]) -> Result<(), String> {
+    let mut w = create(path)?;
+    let e = |e| io(path, e);
+    writeln!(w, "leg,t,eta,max_radius,max_N_bar,contact,whirl_ratio").map_err(e)?;
+    for (r, l) in revs.iter().zip(legs) {
+        writeln!(
+            w,
+            "{l},{},{},{},{},{},{}",
+            r.t,
+            r.eta,
+            r.max_radius,
+            r.max_normal_force,
+            u8::from(r.contact),
+            r.whirl_ratio
+        )
+        .map_err(e)?;
+    }
+    w.flush().map_err(e)
 }
 
 /// Read the summary rows of a sweep file whose first line is `# <config>`; Err if the file
@@ -221,17 +331,11 @@ impl SweepFiles {
         for (k, s) in r.section.points.iter().enumerate() {
             writeln!(
                 self.section,
-                "{p},{d},{},{},{},{k},{},{},{},{},{},{},{}",
+                "{p},{d},{},{},{},{k},{}",
                 r.index,
                 r.value,
                 r.eta,
-                s.tau,
-                s.x,
-                s.y,
-                s.vx,
-                s.vy,
-                s.whirl_ratio,
-                u8::from(s.in_contact)
+                SectionFields(s)
             )
             .map_err(|e| io(&self.section_path, e))?;
         }

@@ -1,0 +1,59 @@
+//! The subcommands, one module each: each takes its parsed arguments, runs its study from
+//! the library ([`rotor_studies::analysis`]) and hands the results to the library's CSV and
+//! SVG writers and to [`crate::output`].
+
+mod bifurcation;
+mod poincare;
+mod run;
+mod simulate;
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use rotor_aux_bearing::simulation::Simulation;
+use rotor_studies::analysis::classify::ClassifySettings;
+use rotor_studies::analysis::setup::Case;
+
+use crate::model_args::describe;
+use crate::output;
+use crate::{ClassifyArgs, OutputArgs};
+
+pub use bifurcation::bifurcation;
+pub use poincare::poincare;
+pub use run::run;
+pub use simulate::simulate;
+
+type Result<T> = std::result::Result<T, String>;
+
+fn classify_settings(a: &ClassifyArgs) -> ClassifySettings {
+    ClassifySettings {
+        period_tolerance: a.period_tol,
+        max_period: a.max_period,
+        lyapunov: !a.no_lyapunov,
+        lyapunov_threshold: a.lyapunov_threshold,
+        separation: a.separation,
+    }
+}
+
+fn print_case(case: &Case) {
+    let p = &case.params;
+    println!(
+        "model: η = {:.4} (Ω = {:.2} rad/s), ω_n = {:.3} rad/s, ζ = {:.6}, e/c = {:.5}",
+        case.eta(),
+        case.inputs.drive_speed.value,
+        p.natural_frequency(),
+        p.damping_ratio(),
+        p.eccentricity / p.clearance
+    );
+    println!("       {}", describe(case));
+}
+
+/// How a single run starts: the output prefix (`out/studies/<name>` by default) with its
+/// folder made, the case printed, the clock started and the simulation started.
+fn begin(case: &Case, out: &OutputArgs, name: &str) -> Result<(PathBuf, Instant, Simulation)> {
+    let prefix = output::prefix(out, name)?;
+    print_case(case);
+    let started = Instant::now();
+    let sim = case.start().map_err(|e| e.to_string())?;
+    Ok((prefix, started, sim))
+}
