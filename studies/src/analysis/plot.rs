@@ -81,6 +81,10 @@ impl Panel {
         self.y_range = Some((lo, hi));
         self
     }
+    /// The range of one coordinate (`pick`: x or y of a point) over every series.
+    fn data_range(&self, pick: fn(&(f64, f64)) -> f64) -> (f64, f64) {
+        range_of(self.series.iter().flat_map(|s| s.points.iter().map(pick)))
+    }
     /// A circle of `radius` about the origin (the clearance circle of an orbit).
     pub fn with_circle(self, radius: f64, color: RGBColor) -> Self {
         let pts = (0..=360)
@@ -135,22 +139,8 @@ pub fn write_svg(
     let rows = panels.len().div_ceil(cols.max(1));
     let areas = root.split_evenly((rows, cols.max(1)));
     for (panel, area) in panels.iter().zip(areas.iter()) {
-        let (x0, x1) = panel.x_range.unwrap_or_else(|| {
-            range_of(
-                panel
-                    .series
-                    .iter()
-                    .flat_map(|s| s.points.iter().map(|p| p.0)),
-            )
-        });
-        let (y0, y1) = panel.y_range.unwrap_or_else(|| {
-            range_of(
-                panel
-                    .series
-                    .iter()
-                    .flat_map(|s| s.points.iter().map(|p| p.1)),
-            )
-        });
+        let (x0, x1) = panel.x_range.unwrap_or_else(|| panel.data_range(|p| p.0));
+        let (y0, y1) = panel.y_range.unwrap_or_else(|| panel.data_range(|p| p.1));
         let mut chart = ChartBuilder::on(area)
             .caption(&panel.title, ("sans-serif", 15))
             .margin(8)
