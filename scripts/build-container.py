@@ -1,95 +1,9 @@
 #!/usr/bin/env python3
-"""Builds out/RotorWithController.fmu: an FMU container (fmucontainer of fmu-manipulation-toolbox)
-of out/RotorAuxBearing.fmu and out/AmbController.fmu wired as in scripts/closed_loop.py (LINKS),
-with the rotor's start values of the closed loop (amb.active = false, gravity, resting position)
-and the recorded rotor outputs exposed under their own names.
+"""Builds out/closed-loop/RotorWithController.fmu, the FMU container of the closed loop.
 
-Usage: scripts/build-container.py [--step 5e-5] [--sequential] [--out out/RotorWithController.fmu]
-       [--set AmbController.kd=1500 ...]
+Entry point of rotor_tools.closed_loop.container (same as `python -m rotor_tools.closed_loop.container`); --help shows the usage."""
 
-The container is a fixed-step master: by default it steps both FMUs in parallel from the
-outputs of the previous communication point (Jacobi); --sequential steps them one after the
-other in the order [AmbController, RotorAuxBearing] (Gauss-Seidel)."""
-
-from __future__ import annotations
-
-import argparse
-import json
-import shutil
-import subprocess
-import sys
-from pathlib import Path
-
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import closed_loop as cl  # noqa: E402
-
-
-def description(step: float, sequential: bool, starts: dict) -> dict:
-    rotor, ctrl = "RotorAuxBearing.fmu", "AmbController.fmu"
-    files = {"RotorAuxBearing": rotor, "AmbController": ctrl}
-    rotor_values = cl.rotor_start_values(cl.model_defaults(cl.ROTOR_FMU))
-    start = [[rotor, name, value] for name, value in rotor_values.items()]
-    for (fmu, name), value in starts.items():
-        start.append([files[fmu], name, value])
-    return {
-        "name": "RotorWithController.fmu",
-        "step_size": step,
-        "sequential": sequential,
-        "mt": False,
-        "auto_link": False,
-        "auto_input": False,
-        "auto_output": False,
-        "auto_parameter": False,
-        "fmu": [ctrl, rotor],  # the sequential order: controller first
-        "link": [[files[a], pa, files[b], pb] for a, pa, b, pb in cl.LINKS],
-        "output": [[rotor, name, name] for name in cl.RECORDED],
-        "start": start,
-    }
-
-
-def build(step=5e-5, sequential=False, out: Path = cl.CONTAINER_FMU, starts=None) -> Path:
-    out = Path(out).resolve()
-    for fmu in (cl.ROTOR_FMU, cl.CONTROLLER_FMU):
-        if not fmu.is_file():
-            raise SystemExit(f"{fmu} is missing: run scripts/build-fmu.sh and scripts/build-controller-fmu.sh")
-    work = out.parent / (out.stem + ".build")
-    if work.exists():
-        shutil.rmtree(work)
-    work.mkdir(parents=True)
-    for fmu in (cl.ROTOR_FMU, cl.CONTROLLER_FMU):
-        shutil.copy(fmu, work / fmu.name)
-    spec = description(step, sequential, starts or {})
-    spec["name"] = out.name
-    (work / "container.json").write_text(json.dumps(spec, indent=2))
-    fmucontainer = Path(sys.executable).with_name("fmucontainer")
-    command = [str(fmucontainer), "-container", "container.json", "-fmu-directory", str(work)]
-    result = subprocess.run(command, cwd=work, capture_output=True, text=True)
-    if result.returncode != 0 or not (work / out.name).is_file():
-        raise SystemExit(
-            f"fmucontainer failed ({result.returncode}):\n{result.stdout}\n{result.stderr}"
-        )
-    shutil.move(str(work / out.name), out)
-    shutil.rmtree(work)
-    return out
-
-
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--step", type=float, default=5e-5, help="container step size (s)")
-    ap.add_argument("--sequential", action="store_true", help="Gauss-Seidel instead of Jacobi")
-    ap.add_argument("--out", type=Path, default=cl.CONTAINER_FMU)
-    ap.add_argument("--set", action="append", default=[], metavar="FMU.NAME=VALUE",
-                    help="extra start value, e.g. AmbController.kd=1500")
-    args = ap.parse_args()
-    starts = {}
-    for item in args.set:
-        key, value = item.split("=", 1)
-        fmu, name = key.split(".", 1)
-        starts[(fmu, name)] = float(value)
-    out = build(args.step, args.sequential, args.out, starts)
-    print(f"[build-container] wrote {out} (step {args.step} s, "
-          f"{'sequential' if args.sequential else 'parallel'} scheduling)")
-
+from rotor_tools.closed_loop.container import main
 
 if __name__ == "__main__":
     main()

@@ -1,90 +1,9 @@
 #!/usr/bin/env python3
-"""Runs the FMU's DefaultExperiment through fmpy and writes
-out/default-run.csv (time, rotor.x, rotor.y, contact.N, whirl.ratio, contact.count, nd.X, nd.Y)
-and out/default-run.png (orbit in the clearance circle, contact force, whirl ratio).
+"""The FMU's default experiment through fmpy: out/default-run.csv and out/default-run.png.
 
-Usage: scripts/demo.py [FMU]   (default out/RotorAuxBearing.fmu; run by scripts/demo.sh)"""
+Entry point of rotor_tools.demo (same as `python -m rotor_tools.demo`); --help shows the usage."""
 
-import sys
-from pathlib import Path
-
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from fmpy import read_model_description, simulate_fmu  # noqa: E402
-
-ROOT = Path(__file__).resolve().parents[1]
-COLUMNS = ["rotor.x", "rotor.y", "contact.N", "whirl.ratio", "contact.count", "nd.X", "nd.Y"]
-
-
-def main(argv):
-    fmu = Path(argv[1]) if len(argv) > 1 else ROOT / "out" / "RotorAuxBearing.fmu"
-    out = ROOT / "out"
-    out.mkdir(exist_ok=True)
-    md = read_model_description(str(fmu))
-    exp = md.defaultExperiment
-    start, stop = float(exp.startTime), float(exp.stopTime)
-    step, tol = float(exp.stepSize), float(exp.tolerance)
-    starts = {v.name: v.start for v in md.modelVariables}
-    clearance = float(starts["clearance"])
-    omega = float(starts["drive.Omega"])
-
-    res = simulate_fmu(str(fmu), start_time=start, stop_time=stop, output_interval=step,
-                       relative_tolerance=tol, output=COLUMNS + ["contact.Nmax"])
-
-    csv = out / "default-run.csv"
-    data = np.column_stack([res["time"]] + [res[c].astype(float) for c in COLUMNS])
-    fmt = ["%.9g"] * data.shape[1]
-    fmt[COLUMNS.index("contact.count") + 1] = "%d"
-    np.savetxt(csv, data, delimiter=",", header=",".join(["time"] + COLUMNS), comments="",
-               fmt=fmt)
-
-    t = res["time"]
-    fig, (ax_orbit, ax_force, ax_whirl) = plt.subplots(
-        1, 3, figsize=(15, 4.6), gridspec_kw={"width_ratios": [1, 1.4, 1.4]})
-    phi = np.linspace(0, 2 * np.pi, 361)
-    ax_orbit.plot(np.cos(phi), np.sin(phi), "k--", lw=1, label="clearance circle")
-    ax_orbit.plot(res["nd.X"], res["nd.Y"], lw=0.6, color="tab:blue", label="rotor centre")
-    ax_orbit.plot(res["nd.X"][0], res["nd.Y"][0], "o", color="tab:green", ms=4, label="start")
-    ax_orbit.set_aspect("equal")
-    ax_orbit.set_xlim(-1.2, 1.2)
-    ax_orbit.set_ylim(-1.55, 1.2)
-    ax_orbit.set_xlabel("x / c  [-]")
-    ax_orbit.set_ylabel("y / c  [-]")
-    ax_orbit.set_title("Orbit")
-    ax_orbit.legend(loc="lower center", fontsize=7, ncol=3, handlelength=1.2, columnspacing=0.8)
-
-    ax_force.plot(t * 1e3, res["contact.N"], lw=0.7, color="tab:red")
-    ax_force.set_xlabel("time  [ms]")
-    ax_force.set_ylabel("normal contact force N  [N]")
-    ax_force.set_title("Contact force")
-    ax_force.grid(alpha=0.3)
-
-    ax_whirl.plot(t * 1e3, res["whirl.ratio"], lw=0.7, color="tab:purple")
-    ax_whirl.axhline(1.0, color="k", lw=0.8, ls=":", label="forward synchronous")
-    ax_whirl.set_xlabel("time  [ms]")
-    ax_whirl.set_ylabel("whirl ratio ψ'/Ω  [-]")
-    ax_whirl.set_title("Whirl ratio (< 0: backward)")
-    ax_whirl.legend(loc="lower right", fontsize=7)
-    ax_whirl.grid(alpha=0.3)
-
-    fig.suptitle(f"RotorAuxBearing default experiment: Ω = {omega:g} rad/s, "
-                 f"c = {clearance * 1e3:g} mm, {start:g}–{stop:g} s", fontsize=11)
-    fig.tight_layout()
-    png = out / "default-run.png"
-    fig.savefig(png, dpi=110)
-    plt.close(fig)
-
-    contacts = int(res["contact.count"][-1])
-    peak = float(res["contact.Nmax"][-1])  # over all integrator steps, not only the samples
-    print(f"[demo] wrote {csv}")
-    print(f"[demo] wrote {png}")
-    print(f"[demo] default experiment {start:g}-{stop:g} s: {contacts} contact onsets, "
-          f"peak normal force {peak:.1f} N, "
-          f"final whirl ratio {float(res['whirl.ratio'][-1]):.4f}")
-
+from rotor_tools.demo import main
 
 if __name__ == "__main__":
-    main(sys.argv)
+    main()

@@ -1,8 +1,10 @@
 # Shared setup for scripts/demo.sh and scripts/test.sh. Source it; it is idempotent:
 # - installs the Debian packages the build and the tests need, only when missing
 #   (one `apt-get update` first, run as root);
-# - creates .venv and installs requirements-test.txt into it, again only when that file changed.
-# After sourcing: ROOT is the repository root, PY the venv's python.
+# - creates .venv and installs requirements-test.txt and the rotor_tools package (python/, editable)
+#   into it, again only when requirements-test.txt or python/pyproject.toml changed.
+# After sourcing: ROOT is the repository root, PY the venv's python; Python's bytecode caches go
+# to out/pycache (PYTHONPYCACHEPREFIX), not next to the sources.
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
@@ -41,12 +43,15 @@ if [ ! -x "$PY" ]; then
     python3 -m venv "$VENV"
 fi
 STAMP="$VENV/.requirements-test.sha256"
-want="$(sha256sum requirements-test.txt | cut -d' ' -f1)"
+want="$(cat requirements-test.txt python/pyproject.toml | sha256sum | cut -d' ' -f1)"
 if [ "$(cat "$STAMP" 2>/dev/null || true)" != "$want" ]; then
-    setup_log "installing requirements-test.txt into $VENV"
+    setup_log "installing requirements-test.txt and python/ (rotor_tools, editable) into $VENV"
     "$PY" -m pip install --quiet --disable-pip-version-check -r requirements-test.txt
+    mkdir -p out/python-build  # setuptools' egg-info (python/pyproject.toml: egg_base)
+    "$PY" -m pip install --quiet --disable-pip-version-check -e python/
     echo "$want" >"$STAMP"
 else
     setup_log "Python packages up to date in $VENV"
 fi
 export PATH="$VENV/bin:$PATH"
+export PYTHONPYCACHEPREFIX="$ROOT/out/pycache"

@@ -1,14 +1,19 @@
 """Shared fixtures: the packaged FMU built by scripts/build-fmu.sh, extracted once per session.
 
-ROTOR_AUX_BEARING_FMU=/path/to/other.fmu runs the suite on another archive."""
+ROTOR_AUX_BEARING_FMU=/path/to/other.fmu runs the suite on another archive. The helpers are
+the rotor_tools package (python/, installed into .venv by scripts/setup.sh)."""
 
 import os
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-FMU = Path(os.environ.get("ROTOR_AUX_BEARING_FMU", ROOT / "out" / "RotorAuxBearing.fmu"))
+# Before any FMU is instantiated: the one process-wide logger behind fmpy's printf proxy.
+import rotor_tools.fmpy_log  # noqa: F401
+from rotor_tools.paths import ROTOR_FMU
+
+FMU = Path(os.environ.get("ROTOR_AUX_BEARING_FMU", ROTOR_FMU))
+
 
 @pytest.fixture(scope="session")
 def fmu_path() -> Path:

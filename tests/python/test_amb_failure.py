@@ -7,7 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from fmuhelp import KC, KH, M, input_table, simulate
+from rotor_tools.fmi import input_table
+from rotor_tools.fmpy_log import simulate
+from rotor_tools.nominal import KC, KH, M
 
 G = 9.81
 T_FAIL = 0.05

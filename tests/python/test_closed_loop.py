@@ -11,10 +11,8 @@ from xml.etree import ElementTree as ET
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "scripts"))
-sys.path.insert(0, str(ROOT / "ssp"))
-import closed_loop as cl  # noqa: E402
+from rotor_tools import closed_loop as cl
+from rotor_tools.closed_loop import container, ssp
 
 H = 5e-5  # the system's default communication step
 C = 3e-4  # clearance (rotor default)
@@ -84,8 +82,8 @@ def test_python_loop_and_container_agree(tmp_path):
     positions one step older; the difference is first order in h (0.54 c, 0.26 c, 0.13 c at
     h = 1e-4, 5e-5, 2.5e-5 over the lift-off, docs/communication-step.md), so at h = 5e-5 it
     stays below 0.3 c, and both centre: at 0.15 s they differ by < 0.01 c."""
-    container = _load_build_container().build(step=H, out=tmp_path / "RotorWithController.fmu")
-    rc = cl.run_container(H, 0.15, container_fmu=container)
+    built = container.build(step=H, out=tmp_path / "RotorWithController.fmu")
+    rc = cl.run_container(H, 0.15, container_fmu=built)
     rj = cl.run_python_loop(H, 0.15, scheme="jacobi")
     rg = cl.run_python_loop(H, 0.15, scheme="gauss-seidel")
     assert len(rc) == len(rj) == len(rg) == 3001
@@ -97,15 +95,6 @@ def test_python_loop_and_container_agree(tmp_path):
     assert dr[-1] < 0.01
 
 
-def _load_build_container():
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("build_container", ROOT / "scripts" / "build-container.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def _ssd(archive: Path) -> ET.Element:
     with zipfile.ZipFile(archive) as z:
         assert "SystemStructure.ssd" in z.namelist()
@@ -114,14 +103,15 @@ def _ssd(archive: Path) -> ET.Element:
 
 def test_ssp_is_well_formed_and_its_connections_name_existing_variables(tmp_path):
     from fmpy import read_model_description
-    import build_ssp
 
-    archive = build_ssp.build(tmp_path / "RotorWithController.ssp", write_copy=False)
+    archive = ssp.build(tmp_path / "RotorWithController.ssp")
     root, names = _ssd(archive)
-    ns = {"ssd": build_ssp.SSD, "ssc": build_ssp.SSC, "ssv": build_ssp.SSV}
-    assert root.tag == f"{{{build_ssp.SSD}}}SystemStructureDescription" and root.get("version") == "1.0"
-    # The committed copy is what the generator writes.
-    assert (ROOT / "ssp" / "SystemStructure.ssd").read_text() == build_ssp.ssd_xml()
+    ns = {"ssd": ssp.SSD, "ssc": ssp.SSC, "ssv": ssp.SSV}
+    assert root.tag == f"{{{ssp.SSD}}}SystemStructureDescription" and root.get("version") == "1.0"
+    # The readable copy next to the archive is the SSD inside it, which is what the generator writes.
+    with zipfile.ZipFile(archive) as z:
+        inside = z.read("SystemStructure.ssd").decode()
+    assert (tmp_path / "SystemStructure.ssd").read_text() == inside == ssp.ssd_xml()
 
     components = {}
     for comp in root.findall("ssd:System/ssd:Elements/ssd:Component", ns):

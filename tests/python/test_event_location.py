@@ -6,7 +6,9 @@ a run with many impacts that settles into rub."""
 import numpy as np
 import pytest
 
-from fmuhelp import C, LogCapture, Slave, simulate
+from rotor_tools.fmpy_log import LogCapture, simulate
+from rotor_tools.nominal import C
+from rotor_tools.slave import Slave
 
 STOP = 0.05
 RTOL = 1e-10

@@ -7,7 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from fmuhelp import C, E, K1, M, OMEGA_N, ZETA, input_table, simulate
+from rotor_tools.fmi import input_table
+from rotor_tools.fmpy_log import simulate
+from rotor_tools.nominal import C, E, K1, M, OMEGA_N, ZETA
 
 
 def _sim(fmu_dir, md, **kwargs):

@@ -7,7 +7,9 @@ import threading
 
 import numpy as np
 
-from fmuhelp import C, Slave, real_outputs
+from rotor_tools.fmi import real_outputs
+from rotor_tools.nominal import C
+from rotor_tools.slave import Slave
 
 H = 2e-4
 N_STEPS = 150  # 0.03 s: several impacts from x0 = 0.9 c

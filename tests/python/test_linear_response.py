@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from fmuhelp import C, D1, E, K1, M, OMEGA_N, ZETA, simulate_fmu
+from rotor_tools.fmpy_log import simulate_fmu
+from rotor_tools.nominal import C, D1, E, K1, M, OMEGA_N, ZETA
 
 RTOL = 1e-10  # solver tolerance, passed as fmi2SetupExperiment's tolerance
 

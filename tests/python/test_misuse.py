@@ -10,7 +10,7 @@ from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2Error, fmi2Real, fmi2True, fmi2ValueReference
 
-from fmuhelp import Slave
+from rotor_tools.slave import Slave
 
 
 def _initialized(slave):

@@ -12,7 +12,8 @@ error, ~1000 rtol after a dozen impacts. Bounds: about 5-10 times the measured v
 import numpy as np
 import pytest
 
-from fmuhelp import C, OMEGA_N, LogCapture, simulate
+from rotor_tools.fmpy_log import LogCapture, simulate
+from rotor_tools.nominal import C, OMEGA_N
 
 STOP = 0.05
 START = {"rotor.x": 0.9 * C}

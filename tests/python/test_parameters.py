@@ -4,7 +4,7 @@ initial "exact" by default, may be set in Instantiated and in Initialization Mod
 import pytest
 from fmpy import simulate_fmu
 
-from fmuhelp import Slave
+from rotor_tools.slave import Slave
 
 
 @pytest.mark.parametrize("name, value", [

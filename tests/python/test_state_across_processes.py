@@ -9,9 +9,10 @@ continuing in this process: the state is a value, not pointers into one process'
 import json
 import subprocess
 import sys
-from pathlib import Path
 
-from fmuhelp import C, Slave, real_outputs
+from rotor_tools.fmi import real_outputs
+from rotor_tools.nominal import C
+from rotor_tools.slave import Slave
 
 H = 1e-4
 BEFORE, AFTER = 150, 100  # steps before the snapshot (contacts happen by then) and after
@@ -19,7 +20,8 @@ BEFORE, AFTER = 150, 100  # steps before the snapshot (contacts happen by then) 
 CHILD = r"""
 import json, sys
 from fmpy import read_model_description
-from fmuhelp import Slave, real_outputs
+from rotor_tools.fmi import real_outputs
+from rotor_tools.slave import Slave
 
 fmu_dir, state_file, t0, steps, h = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4]), float(sys.argv[5])
 md = read_model_description(fmu_dir, validate=False)
@@ -60,11 +62,11 @@ def test_a_serialized_state_continues_bit_for_bit_in_another_process(fmu_dir, mo
 
     state_file = tmp_path / "state.bin"
     state_file.write_bytes(blob)
-    here = Path(__file__).resolve().parent
+    # The child finds rotor_tools where this process does: installed into the venv.
     result = subprocess.run(
         [sys.executable, "-c", CHILD, str(fmu_dir), str(state_file), repr(t0), str(AFTER), repr(H)],
-        cwd=here, capture_output=True, text=True, timeout=120,
-        env={"PYTHONPATH": str(here), "PATH": "/usr/bin:/bin"})
+        cwd=tmp_path, capture_output=True, text=True, timeout=120,
+        env={"PATH": "/usr/bin:/bin"})
     assert result.returncode == 0, result.stderr
     got = json.loads(result.stdout.strip().splitlines()[-1])
     assert len(got) == AFTER

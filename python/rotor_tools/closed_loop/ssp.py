@@ -1,33 +1,33 @@
-#!/usr/bin/env python3
-"""Builds ssp/RotorWithController.ssp: SystemStructure.ssd (SSP 1.0) describing the closed loop of
-scripts/closed_loop.py, plus resources/RotorAuxBearing.fmu and resources/AmbController.fmu.
+"""Builds out/ssp/RotorWithController.ssp: SystemStructure.ssd (SSP 1.0) describing the closed
+loop, plus resources/RotorAuxBearing.fmu and resources/AmbController.fmu.
 
 The SSD is generated, not hand-written: components and connectors from the two FMUs'
-modelDescription.xml, connections from closed_loop.LINKS, the rotor's parameter bindings from
-closed_loop.rotor_start_values (amb.active = false, gravity, resting position). A copy of the SSD
-is written next to this script (ssp/SystemStructure.ssd) for reading and review.
+modelDescription.xml, connections from system.LINKS, the rotor's parameter bindings from
+system.rotor_start_values (amb.active = false, gravity, resting position). A copy of the SSD
+is written next to the archive (out/ssp/SystemStructure.ssd) for reading and review.
 
-Usage: ssp/build_ssp.py [--out ssp/RotorWithController.ssp]"""
+Usage: python -m rotor_tools.closed_loop.ssp [--out out/ssp/RotorWithController.ssp]
+       (also scripts/build_ssp.py)"""
 
 from __future__ import annotations
 
 import argparse
-import sys
 import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
-HERE = Path(__file__).resolve().parent
-sys.path.insert(0, str(HERE.parent / "scripts"))
-import closed_loop as cl  # noqa: E402
+from ..fmi import model_defaults
+from ..paths import CONTROLLER_FMU, ROTOR_FMU, SSP, require
+from .system import LINKS, RECORDED, rotor_start_values
 
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
 NAMESPACES = {"ssd": SSD, "ssc": SSC, "ssv": SSV}
 # Component names in the SSD (the connections name them) and their FMUs.
-COMPONENTS = {"RotorAuxBearing": cl.ROTOR_FMU, "AmbController": cl.CONTROLLER_FMU}
+COMPONENTS = {"RotorAuxBearing": ROTOR_FMU, "AmbController": CONTROLLER_FMU}
 SYSTEM = "RotorWithController"
+SSD_NAME = "SystemStructure.ssd"
 
 
 def q(ns: str, tag: str) -> str:
@@ -35,11 +35,12 @@ def q(ns: str, tag: str) -> str:
 
 
 def connectors_used() -> dict[str, set[str]]:
+    """Per component, the variables the SSD declares as connectors (linked or recorded)."""
     used: dict[str, set[str]] = {name: set() for name in COMPONENTS}
-    for a, pa, b, pb in cl.LINKS:
+    for a, pa, b, pb in LINKS:
         used[a].add(pa)
         used[b].add(pb)
-    used["RotorAuxBearing"].update(cl.RECORDED)
+    used["RotorAuxBearing"].update(RECORDED)
     return used
 
 
@@ -51,20 +52,36 @@ def _type_element(parent, variable):
     ET.SubElement(parent, q("ssc", kind), attrs)
 
 
+def _parameter_bindings(component, by_name, values):
+    bindings = ET.SubElement(component, q("ssd", "ParameterBindings"))
+    binding = ET.SubElement(bindings, q("ssd", "ParameterBinding"))
+    parameter_values = ET.SubElement(binding, q("ssd", "ParameterValues"))
+    pset = ET.SubElement(parameter_values, q("ssv", "ParameterSet"),
+                         {"version": "1.0", "name": "closedLoop"})
+    params = ET.SubElement(pset, q("ssv", "Parameters"))
+    for pname, value in values.items():
+        p = ET.SubElement(params, q("ssv", "Parameter"), {"name": pname})
+        if by_name[pname].type == "Boolean":
+            ET.SubElement(p, q("ssv", "Boolean"), {"value": "true" if value else "false"})
+        else:
+            ET.SubElement(p, q("ssv", "Real"), {"value": repr(float(value))})
+
+
 def ssd_xml() -> str:
+    """The SystemStructure.ssd text, from the FMUs in out/."""
     from fmpy import read_model_description
 
     for ns, uri in NAMESPACES.items():
         ET.register_namespace(ns, uri)
-    root = ET.Element(q("ssd", "SystemStructureDescription"), {"version": "1.0", "name": SYSTEM,
-                                                                "generationTool": "ssp/build_ssp.py"})
+    root = ET.Element(q("ssd", "SystemStructureDescription"), {
+        "version": "1.0", "name": SYSTEM, "generationTool": "rotor_tools.closed_loop.ssp"})
     system = ET.SubElement(root, q("ssd", "System"), {
         "name": SYSTEM,
         "description": "RotorAuxBearing levitated by AmbController (internal AMB off, gravity on): "
                        "lift-off, centring, speed ramp, power loss at tFail, touchdown"})
     elements = ET.SubElement(system, q("ssd", "Elements"))
     used = connectors_used()
-    rotor_values = cl.rotor_start_values(cl.model_defaults(cl.ROTOR_FMU))
+    rotor_values = rotor_start_values(model_defaults(ROTOR_FMU))
     for name, fmu in COMPONENTS.items():
         md = read_model_description(str(fmu), validate=False)
         by_name = {v.name: v for v in md.modelVariables}
@@ -78,20 +95,9 @@ def ssd_xml() -> str:
                                       {"name": v.name, "kind": v.causality})
             _type_element(connector, v)
         if name == "RotorAuxBearing":
-            bindings = ET.SubElement(component, q("ssd", "ParameterBindings"))
-            binding = ET.SubElement(bindings, q("ssd", "ParameterBinding"))
-            values = ET.SubElement(binding, q("ssd", "ParameterValues"))
-            pset = ET.SubElement(values, q("ssv", "ParameterSet"),
-                                 {"version": "1.0", "name": "closedLoop"})
-            params = ET.SubElement(pset, q("ssv", "Parameters"))
-            for pname, value in rotor_values.items():
-                p = ET.SubElement(params, q("ssv", "Parameter"), {"name": pname})
-                if by_name[pname].type == "Boolean":
-                    ET.SubElement(p, q("ssv", "Boolean"), {"value": "true" if value else "false"})
-                else:
-                    ET.SubElement(p, q("ssv", "Real"), {"value": repr(float(value))})
+            _parameter_bindings(component, by_name, rotor_values)
     connections = ET.SubElement(system, q("ssd", "Connections"))
-    for a, pa, b, pb in cl.LINKS:
+    for a, pa, b, pb in LINKS:
         ET.SubElement(connections, q("ssd", "Connection"), {
             "startElement": a, "startConnector": pa, "endElement": b, "endConnector": pb})
     ET.SubElement(root, q("ssd", "DefaultExperiment"), {"startTime": "0.0", "stopTime": "0.8"})
@@ -99,28 +105,28 @@ def ssd_xml() -> str:
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
-def build(out: Path = cl.SSP, write_copy: bool = True) -> Path:
-    for fmu in COMPONENTS.values():
-        if not fmu.is_file():
-            raise SystemExit(f"{fmu} is missing: run scripts/build-fmu.sh and scripts/build-controller-fmu.sh")
+def build(out: Path = SSP, write_copy: bool = True) -> Path:
+    """Writes the archive out (and, with write_copy, the SSD next to it) and returns out."""
+    require(*COMPONENTS.values())
     xml = ssd_xml()
-    if write_copy:
-        (HERE / "SystemStructure.ssd").write_text(xml)
+    out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
+    if write_copy:
+        (out.parent / SSD_NAME).write_text(xml)
     with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
-        z.writestr("SystemStructure.ssd", xml)
+        z.writestr(SSD_NAME, xml)
         for fmu in COMPONENTS.values():
             z.write(fmu, f"resources/{fmu.name}")
     return out
 
 
-def main():
+def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", type=Path, default=cl.SSP)
-    args = ap.parse_args()
+    ap.add_argument("--out", type=Path, default=SSP)
+    args = ap.parse_args(argv)
     out = build(args.out)
-    print(f"[build-ssp] wrote {out} (SystemStructure.ssd, resources/{cl.ROTOR_FMU.name}, "
-          f"resources/{cl.CONTROLLER_FMU.name}) and {HERE / 'SystemStructure.ssd'}")
+    print(f"[build-ssp] wrote {out} ({SSD_NAME}, resources/{ROTOR_FMU.name}, "
+          f"resources/{CONTROLLER_FMU.name}) and {out.parent / SSD_NAME}")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,28 @@
+"""The closed loop RotorAuxBearing + AmbController (docs/closed-loop.md): the system, a Python
+controller-in-the-loop master, the FMU-container variant and the figures both are judged by.
+
+The system:
+    RotorAuxBearing  amb.active = false, gravity = 9.81, rotor.y(0) = -(c + static penetration)
+    rotor.x -> AmbController.sensor.x      AmbController.amb.Fx -> rotor amb.Fx
+    rotor.y -> AmbController.sensor.y      AmbController.amb.Fy -> rotor amb.Fy
+                                           AmbController.drive.Omega -> rotor drive.Omega
+
+Modules: system (links, recorded outputs, start values), controller (the law in Python),
+master (the Python loop and the container run), metrics (the figures of a run); the command
+lines: run (Python loop, plot), container (fmucontainer), ssp (SSP archive), study
+(communication step). This package re-exports the first four, e.g.
+`from rotor_tools import closed_loop as cl; cl.run_python_loop(5e-5, 0.1)`.
+"""
+
+from ..fmi import model_defaults
+from ..paths import CONTAINER_FMU, CONTROLLER_FMU, ROTOR_FMU, SSP
+from .controller import PidAxis, PythonController
+from .master import max_difference, run_container, run_python_loop
+from .metrics import Figures, figures
+from .system import GRAVITY, LINKS, RECORDED, resting_position, rotor_start_values
+
+__all__ = [
+    "CONTAINER_FMU", "CONTROLLER_FMU", "ROTOR_FMU", "SSP", "GRAVITY", "LINKS", "RECORDED",
+    "Figures", "PidAxis", "PythonController", "figures", "max_difference", "model_defaults",
+    "resting_position", "rotor_start_values", "run_container", "run_python_loop",
+]

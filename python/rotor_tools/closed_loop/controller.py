@@ -1,0 +1,81 @@
+"""AmbController's law in Python, the same arithmetic as controller/src/pid.rs: two PID axes
+with saturation and anti-windup, the power loss at tFail and the drive-speed ramp."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+
+@dataclass
+class PidAxis:
+    """One axis of AmbController's law."""
+
+    kp: float
+    kd: float
+    ki: float
+    tf: float
+    fmax: float
+    integral: float = 0.0
+    filter: float = 0.0
+
+    def unsaturated(self, e: float) -> float:
+        return self.kp * e + self.ki * self.integral + self.kd * (e - self.filter) / self.tf
+
+    def command(self, e: float) -> float:
+        return min(max(self.unsaturated(e), -self.fmax), self.fmax)
+
+    def advance(self, e: float, h: float) -> None:
+        u = self.unsaturated(e)
+        if not (abs(u) > self.fmax and e * u > 0.0):
+            self.integral += e * h
+        self.filter = e + (self.filter - e) * math.exp(-h / self.tf)
+
+
+@dataclass
+class PythonController:
+    """AmbController in Python: two PidAxis, the power loss and the drive-speed ramp."""
+
+    p: dict[str, float]
+    axes: list[PidAxis] = field(default_factory=list)
+    primed: bool = False
+    time: float = 0.0
+
+    def __post_init__(self):
+        p = self.p
+        self.axes = [PidAxis(p["kp"], p["kd"], p["ki"], p["Tf"], p["Fmax"]) for _ in range(2)]
+        self.set_point = (p["x0"], p["y0"])
+
+    def powered(self) -> bool:
+        t_fail = self.p["tFail"]
+        return self.time < t_fail - 1e-9 * max(abs(t_fail), 1.0)
+
+    def forces(self, measured) -> tuple[float, float]:
+        if not self.powered():
+            return 0.0, 0.0
+        out = []
+        for axis, sp, m in zip(self.axes, self.set_point, measured):
+            e = sp - m
+            if not self.primed:
+                axis.filter = e
+            out.append(axis.command(e))
+        return out[0], out[1]
+
+    def advance(self, measured, h: float) -> None:
+        if self.powered():
+            for axis, sp, m in zip(self.axes, self.set_point, measured):
+                e = sp - m
+                if not self.primed:
+                    axis.filter = e
+                axis.advance(e, h)
+            self.primed = True
+        self.time += h
+
+    def omega(self, t: float) -> float:
+        p = self.p
+        if t >= p["ramp.tEnd"]:
+            return p["Omega.end"]
+        if t <= p["ramp.tStart"]:
+            return p["Omega.start"]
+        s = (t - p["ramp.tStart"]) / (p["ramp.tEnd"] - p["ramp.tStart"])
+        return p["Omega.start"] + s * (p["Omega.end"] - p["Omega.start"])
