@@ -14,8 +14,8 @@ step "cargo test --workspace --release"
 cargo test --workspace --release
 step "scripts/build-fmu.sh"
 ./scripts/build-fmu.sh
-step "scripts/build-container.py, ssp/build_ssp.py (closed loop)"
+step "scripts/build-container.py, scripts/build_ssp.py (closed loop: out/closed-loop/, out/ssp/)"
 "$PY" scripts/build-container.py
-"$PY" ssp/build_ssp.py
+"$PY" scripts/build_ssp.py
 step "pytest tests/python"
 "$PY" -m pytest tests/python -q

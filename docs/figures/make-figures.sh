@@ -1,38 +1,63 @@
 #!/usr/bin/env bash
-# Re-make every picture of docs/figures.md (about 30 s on 2 cores). Run from the repository root.
+# Re-make every picture of docs/figures.md (about 30 s on 2 cores).
+# Usage: docs/figures/make-figures.sh [--publish]
+#   Writes the pictures and their CSV files into out/figures/ (nothing into the sources).
+#   --publish then copies the pictures (SVG, and the PNG of fig3-misaligned-linear) into
+#   docs/figures/, the committed copies docs/figures.md shows.
 set -euo pipefail
+publish=false
+case "${1:-}" in
+  --publish) publish=true ;;
+  "") ;;
+  *) echo "usage: $0 [--publish]" >&2; exit 2 ;;
+esac
+cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 cargo build --release -p rotor_studies
 rs=target/release/rotor-studies
-d=docs/figures
+d=out/figures
+mkdir -p "$d"
+pictures=()                                    # the pictures this run made, for --publish
+# fig NAME SUBCOMMAND ARGS...: one rotor-studies run, written to $d/NAME.{svg,csv}
+fig() { local name=$1; shift; "$rs" "$@" --out "$d/$name"; pictures+=("$name.svg"); }
 mis=(--bearing-xs 0.8c)                       # bearing misaligned by 0.8 c in x
 lin=(--contact-law linear --kc 1e8)            # piecewise-linear contact, kc = 1e8 N/m
 window=(--transient 500 --duration 0.1167)     # after 500 periods, 100 units of τ
 
 # Fig. 3: bifurcation diagrams, paper's grid, both protocols
-$rs bifurcation "${mis[@]}" "${lin[@]}" --fresh --out $d/fig3-misaligned-linear
+fig fig3-misaligned-linear bifurcation "${mis[@]}" "${lin[@]}" --fresh
 # (this SVG is ~750 kB: the committed picture is its PNG, made with librsvg2-bin)
 if command -v rsvg-convert >/dev/null; then
-  rsvg-convert $d/fig3-misaligned-linear.svg -o $d/fig3-misaligned-linear.png && rm $d/fig3-misaligned-linear.svg
+  rsvg-convert "$d/fig3-misaligned-linear.svg" -o "$d/fig3-misaligned-linear.png"
+  rm "$d/fig3-misaligned-linear.svg"
+  pictures[-1]=fig3-misaligned-linear.png
+else
+  echo "[make-figures] rsvg-convert missing (librsvg2-bin): fig3-misaligned-linear stays an SVG" >&2
 fi
-$rs bifurcation "${mis[@]}" --fresh --out $d/fig3-misaligned-hertz
-$rs bifurcation --clearance 1.5e-4 --fresh --out $d/fig3-c015-hertz
-$rs bifurcation --fresh --out $d/fig3-default-hertz
+fig fig3-misaligned-hertz bifurcation "${mis[@]}" --fresh
+fig fig3-c015-hertz bifurcation --clearance 1.5e-4 --fresh
+fig fig3-default-hertz bifurcation --fresh
 
 # Figs. 4-7: sections, orbits, time histories at η = 0.55 and 1.28 (linear and Hertz)
 for eta in 0.55 1.28; do
-  $rs poincare "${mis[@]}" "${lin[@]}" --eta $eta --sampled 1000 --out $d/fig-lin-$eta-section
-  $rs simulate "${mis[@]}" "${lin[@]}" --eta $eta "${window[@]}" --out $d/fig-lin-$eta-orbit
-  $rs poincare "${mis[@]}" --eta $eta --sampled 1000 --out $d/fig-hertz-$eta-section
-  $rs simulate "${mis[@]}" --eta $eta "${window[@]}" --out $d/fig-hertz-$eta-orbit
+  fig fig-lin-$eta-section poincare "${mis[@]}" "${lin[@]}" --eta $eta --sampled 1000
+  fig fig-lin-$eta-orbit simulate "${mis[@]}" "${lin[@]}" --eta $eta "${window[@]}"
+  fig fig-hertz-$eta-section poincare "${mis[@]}" --eta $eta --sampled 1000
+  fig fig-hertz-$eta-orbit simulate "${mis[@]}" --eta $eta "${window[@]}"
 done
 # Fig. 8 bottom / Fig. 5 variant: the bearing offset beyond the clearance (rotor pressed on the race)
-$rs simulate --bearing-xs 1.05c --eta 0.55 "${window[@]}" --out $d/fig8-hertz-0.55-preloaded
+fig fig8-hertz-0.55-preloaded simulate --bearing-xs 1.05c --eta 0.55 "${window[@]}"
 
 # Backward dry whip (MODEL.md row 10): no unbalance, μ = 0.1, kc = 1e8, started on it
-$rs simulate --rotor-e 0 --mu 0.1 --contact-law linear --kc 1e8 --drive-Omega 857 \
+fig whip simulate --rotor-e 0 --mu 0.1 --contact-law linear --kc 1e8 --drive-Omega 857 \
   --rotor-x 1.0102899c --rotor-vy=-1.2008653cwn --rtol 1e-10 --duration 0.3 --per-period 32 \
-  --dimensional --out $d/whip
+  --dimensional
 
 # Run-up and run-down through resonance (default parameters)
-$rs run-up --from-eta 0.8 --to-eta 1.5 --duration 2 --return --out $d/run-up
-$rs run-down --profile exponential --from-eta 1.5 --to-eta 0.8 --time-constant 1 --out $d/run-down-exp
+fig run-up run-up --from-eta 0.8 --to-eta 1.5 --duration 2 --return
+fig run-down-exp run-down --profile exponential --from-eta 1.5 --to-eta 0.8 --time-constant 1
+
+echo "[make-figures] ${#pictures[@]} pictures in $d"
+if $publish; then
+  for p in "${pictures[@]}"; do cp "$d/$p" docs/figures/; done
+  echo "[make-figures] published them into docs/figures/"
+fi
