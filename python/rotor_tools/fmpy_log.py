@@ -16,7 +16,7 @@ from fmpy import calloc, free
 from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYPE,
                        fmi2CallbackFunctions, fmi2CallbackLoggerTYPE)
 from fmpy.logging import addLoggerProxy
-from fmpy.simulation import simulate_fmu
+from fmpy.simulation import simulate_fmu  # also re-exported: imported from here, the dispatcher is in place
 
 EVENT_RE = re.compile(r"contact (onset|loss) at t = ([0-9.eE+-]+) s")
 
