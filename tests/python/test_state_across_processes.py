@@ -62,9 +62,10 @@ def test_a_serialized_state_continues_bit_for_bit_in_another_process(fmu_dir, mo
 
     state_file = tmp_path / "state.bin"
     state_file.write_bytes(blob)
-    # The child finds rotor_tools where this process does: installed into the venv.
+    # The child finds rotor_tools where this process does, installed into the venv; -B: it
+    # writes no bytecode next to the package (its environment has no PYTHONPYCACHEPREFIX).
     result = subprocess.run(
-        [sys.executable, "-c", CHILD, str(fmu_dir), str(state_file), repr(t0), str(AFTER), repr(H)],
+        [sys.executable, "-B", "-c", CHILD, str(fmu_dir), str(state_file), repr(t0), str(AFTER), repr(H)],
         cwd=tmp_path, capture_output=True, text=True, timeout=120,
         env={"PATH": "/usr/bin:/bin"})
     assert result.returncode == 0, result.stderr
