@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # memcheck of the real cdylib driven through its C ABI: the `memcheck_workload` test of
-# tests/fmi2_stress.rs (instantiate, step through contacts, get/serialize/deserialize/set/free
+# fmus/rotor_aux_bearing/tests/fmi2_stress.rs (instantiate, step through contacts, get/serialize/deserialize/set/free
 # FMU states, states left for fmi2FreeInstance, refused bytes, a forced Discard, reset, free in
 # every state) for MEMCHECK_INSTANCES instances (default 24), plus the NULL-pointer and
 # odd-name tests. Exits non-zero on any leak (definite, indirect, possible) or invalid access;
@@ -13,7 +13,7 @@ command -v valgrind >/dev/null || { echo "valgrind is not installed" >&2; exit 2
 # release build untouched.
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-target}/valgrind"
 export CARGO_PROFILE_RELEASE_DEBUG=line-tables-only
-exe=$(cargo test --release --test fmi2_stress --no-run --message-format=json 2>/dev/null \
+exe=$(cargo test --release -p rotor_aux_bearing_fmu --test fmi2_stress --no-run --message-format=json 2>/dev/null \
   | sed -n 's/.*"executable":"\([^"]*fmi2_stress[^"]*\)".*/\1/p' | tail -1)
 [ -x "$exe" ] || { echo "could not build the fmi2_stress test binary" >&2; exit 2; }
 start=$(date +%s)

@@ -1,6 +1,6 @@
 //! The RotorAuxBearing interface: the one variable table from which the FMI get/set dispatch,
 //! modelDescription.xml, the GUID, the documentation page and the name tests are derived
-//! (docs/interface.md lists it; its names are the contract of INTERFACE in docs/model.md).
+//! (docs/interface.md is its rendering).
 //!
 //! Each row is `variable => accessor`: the accessor ([`crate::adapter::binding::Binding`]) is
 //! where the adapter reads and writes the variable, so a new variable is this one edit. The
@@ -216,7 +216,7 @@ pub const REAL_TYPES: &[RealType] = &[
     },
 ];
 
-/// Defaults of the table (MODEL.md section 3) that other code may want by name.
+/// Defaults of the table (docs/model.md section 3) that other code may want by name.
 pub mod defaults {
     pub const DRIVE_OMEGA: f64 = 857.0;
     pub const ROTOR_M: f64 = 3.36;
@@ -855,7 +855,7 @@ mod tests {
 
     #[test]
     fn interface_md_names_units_and_starts() {
-        // (name, unit, start) from INTERFACE.md; None = no start (calculated output)
+        // (name, unit, start) from docs/interface.md; None = no start (calculated output)
         let expected: &[(&str, Option<&str>, Option<f64>)] = &[
             ("amb.Fx", Some("N"), Some(0.0)),
             ("amb.Fy", Some("N"), Some(0.0)),

@@ -152,7 +152,7 @@ impl Simulation {
     }
 
     /// E(t) - E(0) minus the works and dissipations so far: zero up to the solver's error
-    /// (MODEL.md row 7), as long as `amb.active` did not switch.
+    /// (docs/model.md row 7), as long as `amb.active` did not switch.
     pub fn energy_balance_residual(&self, initial_energy: f64) -> f64 {
         use quadrature::*;
         let q = self.quadratures();

@@ -1,4 +1,4 @@
-//! The checks of MODEL.md section 7 (rows 1–12 and 14), each at its stated tolerance.
+//! The checks of docs/model.md section 7 (rows 1–12 and 14), each at its stated tolerance.
 //! Row 13 (communication-step independence) is tested through the FMU.
 
 mod common;
@@ -17,7 +17,7 @@ fn row_01_free_decay() {
         ..Parameters::default()
     };
     let (wn, zeta) = (p.natural_frequency(), p.damping_ratio());
-    // MODEL.md prints these to 6 significant digits: compare to half a unit in the last place.
+    // docs/model.md prints these to 6 significant digits: compare to half a unit in the last place.
     assert_abs(wn, 856.870, 5e-4, "ω_n from k1, m");
     assert_abs(zeta, 0.0173666, 5e-8, "ζ from d1, k1, m");
     let x0 = 0.5 * p.clearance;
@@ -49,7 +49,7 @@ fn row_01_free_decay() {
 
 /// Row 2: linear unbalance response after 200 periods: X/c = (e/c)η²/√((1-η²)² + (2ζη)²)
 /// = 0.042197 (η 0.55), 0.249194 (η 1.28); phase lag atan2(2ζη, 1-η²) = 1.569°, 176.016°;
-/// the simulation against the formulas to 1e-5 relative, the formulas against MODEL.md's
+/// the simulation against the formulas to 1e-5 relative, the formulas against docs/model.md's
 /// printed values to their printed precision.
 #[test]
 fn row_02_linear_unbalance_response() {
@@ -58,7 +58,7 @@ fn row_02_linear_unbalance_response() {
         let zeta = p.damping_ratio();
         let formula = (p.eccentricity / p.clearance) * eta * eta
             / ((1.0 - eta * eta).powi(2) + (2.0 * zeta * eta).powi(2)).sqrt();
-        assert_abs(formula, amplitude, 5e-7, "formula against MODEL.md");
+        assert_abs(formula, amplitude, 5e-7, "formula against docs/model.md");
         let omega = p.drive_speed_for(eta);
         let mut sim = simulation(
             p,
@@ -79,7 +79,7 @@ fn row_02_linear_unbalance_response() {
             lag_formula,
             lag_deg,
             5e-4,
-            "phase-lag formula against MODEL.md",
+            "phase-lag formula against docs/model.md",
         );
         assert_rel(lag, lag_formula, 1e-5, &format!("phase lag at η = {eta}"));
     }
@@ -186,7 +186,7 @@ fn row_04_undamped_hertz_impact() {
     let peak = impact_peak(&sim0, onset, loss);
     assert_rel(peak, 49.798e-6, 1e-4, "δmax");
     assert_rel(p.hertz_stiffness * peak.powf(1.5), 843.40, 1e-4, "Fmax");
-    // contact.Nmax is sampled at accepted steps and events (INTERFACE.md), so it may fall
+    // contact.Nmax is sampled at accepted steps and events (docs/interface.md), so it may fall
     // short of the true peak by the sampling error, never exceed it.
     let sampled = sim.outputs().peak_normal_force;
     let true_peak = p.hertz_stiffness * peak.powf(1.5);

@@ -1,4 +1,4 @@
-//! Checks that MODEL.md section 7 does not list: the compliant mount, misalignment and a
+//! Checks that docs/model.md section 7 does not list: the compliant mount, misalignment and a
 //! grazing contact that starts and ends inside one integrator step.
 
 mod common;

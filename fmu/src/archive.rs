@@ -94,7 +94,7 @@ pub fn fmu_entries(
     ]
 }
 
-/// An archive entry name as FMI.md requires: relative, forward slashes, no part starting
+/// An archive entry name as docs/fmi-conformance.md requires: relative, forward slashes, no part starting
 /// with '.', no empty parts.
 pub fn is_valid_entry_name(name: &str) -> bool {
     !name.is_empty()

@@ -13,7 +13,7 @@ fn escape(text: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn number(x: Option<f64>) -> String {
+pub(crate) fn number(x: Option<f64>) -> String {
     x.map_or(String::new(), |x| {
         if x != 0.0 && !(1e-3..1e5).contains(&x.abs()) {
             format!("{x:e}")
@@ -23,7 +23,7 @@ fn number(x: Option<f64>) -> String {
     })
 }
 
-fn type_name(v: &Variable, enumerations: &[Enumeration]) -> String {
+pub(crate) fn type_name(v: &Variable, enumerations: &[Enumeration]) -> String {
     match v.base_type {
         BaseType::Real => "Real".to_string(),
         BaseType::Integer => "Integer".to_string(),
@@ -40,7 +40,7 @@ fn type_name(v: &Variable, enumerations: &[Enumeration]) -> String {
     }
 }
 
-fn start_text(v: &Variable, enumerations: &[Enumeration]) -> String {
+pub(crate) fn start_text(v: &Variable, enumerations: &[Enumeration]) -> String {
     match (v.base_type, v.start) {
         (BaseType::Boolean, Some(s)) => (if s != 0.0 { "true" } else { "false" }).to_string(),
         (BaseType::Enumeration(i), Some(s)) => enumerations[i]

@@ -6,6 +6,8 @@
 
 mod archive;
 mod documentation;
+#[cfg(test)]
+mod interface_doc;
 mod plot;
 mod product;
 

@@ -161,7 +161,7 @@ mod tests {
 
     /// The documentation plot of RotorAuxBearing is the real default run: the rotor runs into
     /// the race (η ≈ 1, linear amplitude 2.8 c) and settles into forward synchronous full
-    /// annular rub (MODEL.md row 9: whirl ratio 1), so the last samples show N > 0 and ψ'/Ω ≈ 1.
+    /// annular rub (docs/model.md row 9: whirl ratio 1), so the last samples show N > 0 and ψ'/Ω ≈ 1.
     #[test]
     fn the_rotor_default_run_ends_in_forward_rub() {
         let p = &ROTOR_AUX_BEARING;

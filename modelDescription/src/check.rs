@@ -1,4 +1,4 @@
-//! Semantic checks of a variable table against the rules of FMI 2.0 (and FMI.md).
+//! Semantic checks of a variable table against the rules of FMI 2.0 (and docs/fmi-conformance.md).
 
 use std::collections::{HashMap, HashSet};
 

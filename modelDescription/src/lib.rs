@@ -192,7 +192,7 @@ pub struct ModelInfo {
     pub real_types: &'static [RealType],
 }
 
-/// The log categories every FMU of this project declares (FMI.md, "Logging").
+/// The log categories every FMU of this project declares (docs/fmi-conformance.md, "Logging").
 pub const STANDARD_LOG_CATEGORIES: &[LogCategory] = &[
     LogCategory {
         name: "logEvents",

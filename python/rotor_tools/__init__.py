@@ -2,7 +2,7 @@
 
 Modules:
     paths        the repository root, the built FMUs and the out/ tree of generated files
-    nominal      the MODEL.md default parameters the checks compare against
+    nominal      the docs/model.md default parameters the checks compare against
     fmi          typed get/set by variable type, model start values, CSV and input tables
     fmpy_log     one process-wide FMI logger behind fmpy's printf proxy, and simulate()
     slave        Slave: a hand-driven fmpy FMU2Slave with name-based access

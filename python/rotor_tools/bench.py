@@ -2,7 +2,7 @@
 
 The scenario of benches/dostep.rs: default parameters, drive.Omega = 857 rad/s, rotor
 released at rotor.x = 0.9 c, 0.2 s simulated with communication steps of 1e-4 s and 1e-5 s.
-Per step: fmi2DoStep, then the 20 outputs of INTERFACE.md (getReal of the Real outputs,
+Per step: fmi2DoStep, then the 20 outputs of docs/interface.md (getReal of the Real outputs,
 getInteger of contact.count, getBoolean of the two Booleans), as an fmpy master would.
 Prints the median over the runs of the time per step in microseconds, with and without
 reading the outputs, and, with --native, the ratio to the native figure of
@@ -53,7 +53,7 @@ class Model:
         self.booleans = [v.valueReference for v in booleans]
         n = len(self.reals) + len(self.integers) + len(self.booleans)
         if n != 20:
-            sys.exit(f"expected the 20 outputs of INTERFACE.md, found {n}")
+            sys.exit(f"expected the 20 outputs of docs/interface.md, found {n}")
         self.slave = FMU2Slave(
             guid=self.md.guid,
             unzipDirectory=self.unzipdir,

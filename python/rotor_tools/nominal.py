@@ -1,4 +1,4 @@
-"""The MODEL.md section 3 defaults of RotorAuxBearing, the numbers the checks compare against
+"""The docs/model.md section 3 defaults of RotorAuxBearing, the numbers the checks compare against
 (the FMU's parameter names in brackets)."""
 
 import math

@@ -21,7 +21,7 @@ def _repository_root() -> Path:
 ROOT = _repository_root()
 OUT = ROOT / "out"
 
-# Built by scripts/build-fmu.sh (and scripts/build-controller-fmu.sh).
+# Built by scripts/build-fmu.sh.
 ROTOR_FMU = OUT / "RotorAuxBearing.fmu"
 CONTROLLER_FMU = OUT / "AmbController.fmu"
 

@@ -706,6 +706,90 @@ mod tests {
         }
     }
 
+    /// Each row's accessor is of the kind its causality and base type call for (a row cannot
+    /// lack one: `variables!` does not compile a row without `=> accessor`).
+    #[test]
+    fn every_row_has_an_accessor_of_its_kind() {
+        use model_description::Initial;
+        use BaseType::{Boolean, Enumeration, Integer, Real};
+        use Causality::{Input, Local, Output, Parameter};
+        assert_eq!(interface::ACCESSORS.len(), interface::VARIABLES.len());
+        for (v, binding) in interface::VARIABLES.iter().zip(interface::ACCESSORS) {
+            let fits = match binding {
+                Binding::Input(_) => (v.causality, v.base_type) == (Input, Real),
+                Binding::Switch(_) => (v.causality, v.base_type) == (Input, Boolean),
+                Binding::Parameter(_) | Binding::Setting(_) => {
+                    (v.causality, v.base_type) == (Parameter, Real)
+                }
+                Binding::Choice(_) => {
+                    v.causality == Parameter && matches!(v.base_type, Enumeration(_))
+                }
+                Binding::State(_) => {
+                    (v.causality, v.base_type, v.initial) == (Output, Real, Initial::Exact)
+                }
+                Binding::Output(_) => {
+                    (v.causality, v.base_type, v.initial) == (Output, Real, Initial::Calculated)
+                }
+                Binding::Flag(_) => (v.causality, v.base_type) == (Output, Boolean),
+                Binding::Count(_) => (v.causality, v.base_type) == (Output, Integer),
+                Binding::Derivative(_) => (v.causality, v.base_type) == (Local, Real),
+            };
+            assert!(fits, "{}: its accessor is of the wrong kind", v.name);
+        }
+    }
+
+    /// No two rows share storage: every settable Real set to a value of its own reads back
+    /// that value; the states and `der(...)` variables cover their vectors once each, and
+    /// each `der(x)` is bound to the index of `x` (ModelStructure's pairing).
+    #[test]
+    fn no_two_rows_share_a_field() {
+        let mut fmu = RotorFmu::new();
+        let settable: Vec<(u32, f64)> = interface::VARIABLES
+            .iter()
+            .zip(interface::ACCESSORS)
+            .enumerate()
+            .filter(|(_, (_, b))| {
+                matches!(
+                    b,
+                    Binding::Input(_)
+                        | Binding::Parameter(_)
+                        | Binding::Setting(_)
+                        | Binding::State(_)
+                )
+            })
+            .map(|(i, (v, _))| (v.value_reference, 1000.0 + i as f64))
+            .collect();
+        for &(vr, value) in &settable {
+            fmu.set_real(vr, value).unwrap();
+        }
+        for &(vr, value) in &settable {
+            assert_eq!(fmu.get_real(vr), value, "value reference {vr}");
+        }
+        let indices = |wanted: fn(&Binding) -> Option<usize>| {
+            let mut found: Vec<usize> = interface::ACCESSORS.iter().filter_map(wanted).collect();
+            found.sort_unstable();
+            found
+        };
+        let states = indices(|b| match b {
+            Binding::State(i) => Some(*i),
+            _ => None,
+        });
+        assert_eq!(states, (0..state::COUNT).collect::<Vec<_>>());
+        let derivatives = indices(|b| match b {
+            Binding::Derivative(i) => Some(*i),
+            _ => None,
+        });
+        assert_eq!(derivatives, (0..ME_STATES).collect::<Vec<_>>());
+        for pair in interface::CONTINUOUS_STATES.iter().take(state::COUNT) {
+            let (Some(Binding::State(x)), Some(Binding::Derivative(dx))) =
+                (binding::of(pair.state), binding::of(pair.derivative))
+            else {
+                panic!("state {} or its derivative is not bound as one", pair.state);
+            };
+            assert_eq!(x, dx, "value reference {}", pair.state);
+        }
+    }
+
     #[test]
     fn impossible_parameters_are_refused_at_initialization_by_name() {
         let mut fmu = RotorFmu::new();

@@ -1,4 +1,4 @@
-//! Contact between rotor and auxiliary-bearing race (MODEL.md section 2).
+//! Contact between rotor and auxiliary-bearing race (docs/model.md section 2).
 
 use nalgebra::Vector2;
 
@@ -153,7 +153,7 @@ mod tests {
 
     #[test]
     fn friction_opposes_slip_model_md_row_11() {
-        // MODEL.md §7 row 11: at p = (c + δ, 0), v = 0, Ω > 0 the friction force is (0, -μN), exactly.
+        // docs/model.md §7 row 11: at p = (c + δ, 0), v = 0, Ω > 0 the friction force is (0, -μN), exactly.
         let params = Parameters::default();
         let delta = 1e-5;
         let kin = Kinematics::new(

@@ -1,4 +1,4 @@
-//! Physics of the rotor–auxiliary-bearing system (MODEL.md sections 1–5): parameters,
+//! Physics of the rotor–auxiliary-bearing system (docs/model.md sections 1–5): parameters,
 //! contact laws, the right-hand side, the gap functions and the outputs. No solver, no FMI.
 
 pub mod contact;

@@ -1,10 +1,10 @@
-//! The quantities users read besides the states (MODEL.md section 5, INTERFACE.md outputs).
+//! The quantities users read besides the states (docs/model.md section 5, docs/interface.md outputs).
 
 use nalgebra::Vector2;
 
 use super::system::{quadrature, state, Quadratures, RotorSystem, State};
 
-/// Every output of INTERFACE.md at one instant (SI units; `nd_*` nondimensional).
+/// Every output of docs/interface.md at one instant (SI units; `nd_*` nondimensional).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
     /// δ > 0 (the contact mode), even while a Hunt–Crossley N is clamped to 0.

@@ -1,4 +1,4 @@
-//! Model parameters (MODEL.md section 3) with their defaults and validation.
+//! Model parameters (docs/model.md section 3) with their defaults and validation.
 
 /// Normal contact law between rotor and auxiliary-bearing race.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -184,7 +184,7 @@ mod tests {
 
     #[test]
     fn derived_quantities_match_model_md_section_3() {
-        // MODEL.md §3: ω_n = 856.870 rad/s, ζ = 0.0173666 (printed to 6 significant digits).
+        // docs/model.md §3: ω_n = 856.870 rad/s, ζ = 0.0173666 (printed to 6 significant digits).
         let p = Parameters::default();
         assert!((p.natural_frequency() - 856.870).abs() < 5e-4);
         assert!((p.damping_ratio() - 0.0173666).abs() < 5e-8);

@@ -1,5 +1,5 @@
 //! The rotor–auxiliary-bearing system as a hybrid ODE: state layout, inputs, right-hand side
-//! (MODEL.md section 2), gap functions and the contact mode.
+//! (docs/model.md section 2), gap functions and the contact mode.
 
 use nalgebra::Vector2;
 
@@ -81,7 +81,7 @@ impl Ramp {
     }
 }
 
-/// The inputs of INTERFACE.md.
+/// The inputs of docs/interface.md.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs {
     /// `amb.Fx`, `amb.Fy`: external force on the rotor (N).

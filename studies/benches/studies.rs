@@ -1,6 +1,6 @@
 //! Benchmark of the studies (issue 5): the paper's full bifurcation grid, η = 0.55 … 1.5 in
 //! steps of 0.0073 (131 points), 500 transient and 100 sampled forcing periods per point,
-//! default parameters (Hertz contact, MODEL.md §3), from rest; both protocols together (every
+//! default parameters (Hertz contact, docs/model.md §3), from rest; both protocols together (every
 //! point from the same state, and continuation up and down: 393 points), on every core.
 //!
 //! Also printed, to show where the time goes: each protocol alone, the cost of one point

@@ -1,7 +1,7 @@
 //! The classification of `analysis` on constructed cases whose answer is known.
 //!
 //! Cases with a misaligned bearing (bearing.xs = 0.8 c, linear contact kc = 1e8 N/m, otherwise
-//! MODEL.md §3 defaults, from rest at the centre, 500 transient periods) were found by
+//! docs/model.md §3 defaults, from rest at the centre, 500 transient periods) were found by
 //! sweeping η with `rotor-studies bifurcation` (docs/figures.md, Fig. 3b): period-3 at
 //! η = 0.825, period-2 at η = 1.15 and chaos at η = 1.30, the same under both protocols.
 
@@ -36,7 +36,7 @@ fn run(case: &Case, sampled: usize) -> (Section, rotor_studies::analysis::Classi
     (section, c)
 }
 
-/// MODEL.md row 2/14: at η = 0.55 the linear unbalance response (radius 0.042197 c) never
+/// docs/model.md row 2/14: at η = 0.55 the linear unbalance response (radius 0.042197 c) never
 /// touches: no-contact period-1, whose section is one point.
 #[test]
 fn linear_response_is_no_contact_period_1() {

@@ -39,7 +39,7 @@ fn spec(branches: Vec<(Protocol, Direction)>, from: f64, to: f64, step: f64) -> 
     }
 }
 
-/// MODEL.md §6: for the default parameters the contact-free branch ends near η ≈ 0.958. The
+/// docs/model.md §6: for the default parameters the contact-free branch ends near η ≈ 0.958. The
 /// sweep (paper's protocol, from rest) must switch from no-contact period-1 to contact
 /// within one step of the formula's value.
 #[test]

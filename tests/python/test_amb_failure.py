@@ -13,7 +13,7 @@ from rotor_tools.nominal import KC, KH, M
 
 G = 9.81
 T_FAIL = 0.05
-MB, K2 = 0.069, 1.0e7  # bearing.m, bearing.k defaults (MODEL.md section 3)
+MB, K2 = 0.069, 1.0e7  # bearing.m, bearing.k defaults (docs/model.md section 3)
 
 
 def _drop(fmu_dir, md, stop, omega, start_values, extra_inputs=None, h=1e-4):

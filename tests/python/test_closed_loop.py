@@ -22,7 +22,7 @@ C = 3e-4  # clearance (rotor default)
 def fmus():
     for fmu in (cl.ROTOR_FMU, cl.CONTROLLER_FMU):
         if not fmu.is_file():
-            pytest.fail(f"{fmu} is missing: run scripts/build-fmu.sh and scripts/build-controller-fmu.sh")
+            pytest.fail(f"{fmu} is missing: run scripts/build-fmu.sh")
 
 
 def test_controller_archive_and_checks():

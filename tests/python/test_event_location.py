@@ -1,4 +1,4 @@
-"""MODEL.md section 7 row 13: contact onsets and losses are located inside fmi2DoStep, so their
+"""docs/model.md section 7 row 13: contact onsets and losses are located inside fmi2DoStep, so their
 times do not depend on the communication step (1e-9 s), and neither does the state at the end
 (to the solver tolerance). Default parameters, drive.Omega = 857 rad/s, start x = 0.9 c:
 a run with many impacts that settles into rub."""
@@ -14,7 +14,7 @@ STOP = 0.05
 RTOL = 1e-10
 START = {"rotor.x": 0.9 * C}
 STATES = ["rotor.x", "rotor.y", "rotor.vx", "rotor.vy", "rotor.theta"]
-EVENT_TOL = 1e-9   # s, MODEL.md row 13
+EVENT_TOL = 1e-9   # s, docs/model.md row 13
 # Two integrations that share no step differ by their global errors, which grow across the
 # ~24 impacts: measured 1.3e-8 (1e-2 s) and 2.1e-8 (variable) at rtol 1e-10, 2e-6 / 7e-6 at
 # 1e-8 and 2.7e-10 at 1e-12, i.e. ~200 rtol. Bound: 1000 rtol.

@@ -1,6 +1,6 @@
 """Inputs through fmpy's `input` table (structured array with 'time' and input names). fmpy
 interpolates a Real input linearly between table points and sets it at each communication
-point; the FMU holds it over the step (INTERFACE.md, inputs)."""
+point; the FMU holds it over the step (docs/interface.md, inputs)."""
 
 import math
 
@@ -21,7 +21,7 @@ def _sim(fmu_dir, md, **kwargs):
     "Omega=0",  # nominal e but no spin: F_u = 0, the same linear system
 ])
 def test_constant_amb_force_shifts_static_position(fmu_dir, model_description, no_unbalance):
-    """F_amb = -k1 x + Fx_in (MODEL.md section 2): a constant Fx_in = k1·5e-5 N moves the rest
+    """F_amb = -k1 x + Fx_in (docs/model.md section 2): a constant Fx_in = k1·5e-5 N moves the rest
     position to x = 5e-5 m. From rest the transient decays as e^{-ζω_n t}: after 1.2 s it is
     5e-5·e^{-17.9} ≈ 1e-12 m. Tolerance 1e-9 m; y stays 0; the AMB output force is ~0 at rest."""
     shift = 5e-5
@@ -43,7 +43,7 @@ def test_run_up_through_the_critical_speed(fmu_dir, model_description):
     that nothing touches. The radius peaks just above the critical speed (a sweep delays the
     peak and lowers it below the steady resonance e/(2ζ) = 0.84 mm; measured η = 1.036,
     0.71 mm), and ends at the linear supercritical amplitude e η²/√((1-η²)²+(2ζη)²) at η = 1.5
-    (MODEL.md row 2's formula; measured within 1.1 %: the sweep and the Ω' e^{iθ} term perturb
+    (docs/model.md row 2's formula; measured within 1.1 %: the sweep and the Ω' e^{iθ} term perturb
     it; bound 2 %). Communication step 1e-4 s, so the held input is a fine staircase."""
     stop, h = 2.0, 1e-4
     table = input_table([(0.0, 0.5 * OMEGA_N), (stop, 1.5 * OMEGA_N)], ["drive.Omega"])
@@ -63,7 +63,7 @@ def test_run_up_through_the_critical_speed(fmu_dir, model_description):
 
 
 def test_phase_integrates_the_held_drive_speed(fmu_dir, model_description):
-    """θ' = Ω with Ω held over each step (MODEL.md row 12 at the interface): θ(t_n) =
+    """θ' = Ω with Ω held over each step (docs/model.md row 12 at the interface): θ(t_n) =
     Σ_{k<n} Ω(t_k) h for a linear ramp 857 -> 1285 rad/s over 0.1 s sampled by fmpy at each
     communication point. Tolerance 1e-9 relative (the solver integrates θ' = const exactly)."""
     stop, h = 0.1, 1e-4

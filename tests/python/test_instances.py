@@ -1,4 +1,4 @@
-"""FMI.md, instantiation: many instances in one process, on different threads, with no global
+"""docs/fmi-conformance.md, instantiation: many instances in one process, on different threads, with no global
 mutable state. Two FMU2Slave instances of the same extracted archive must give bit-identical
 outputs to one instance alone, stepped alternately or on two Python threads (fmpy's ctypes
 calls release the GIL, so the threads really run the FMU concurrently)."""

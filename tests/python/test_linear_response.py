@@ -1,4 +1,4 @@
-"""MODEL.md section 7 rows 1 and 2 through fmpy.simulate_fmu on the packaged archive, contact-free:
+"""docs/model.md section 7 rows 1 and 2 through fmpy.simulate_fmu on the packaged archive, contact-free:
 the AMB-supported rotor is then a linear isotropic oscillator m z'' + d1 z' + k1 z = F_u."""
 
 import math
@@ -13,7 +13,7 @@ RTOL = 1e-10  # solver tolerance, passed as fmi2SetupExperiment's tolerance
 
 
 def test_derived_constants_match_model_md():
-    """MODEL.md section 3 'Derived': the closed forms below use these numbers."""
+    """docs/model.md section 3 'Derived': the closed forms below use these numbers."""
     assert OMEGA_N == pytest.approx(856.870, abs=5e-4)
     assert ZETA == pytest.approx(0.0173666, abs=5e-8)
     log_decrement = 2 * math.pi * ZETA / math.sqrt(1 - ZETA**2)
@@ -27,7 +27,7 @@ def test_derived_constants_match_model_md():
 def test_free_decay_matches_closed_form(fmu_dir, model_description, no_unbalance):
     """Row 1: free decay, no contact (no unbalance force, x0 = c/2, v0 = 0):
     x(t) = x0 e^{-ζω_n t} (cos ω_d t + ζ/√(1-ζ²) sin ω_d t), ω_d = ω_n √(1-ζ²); y ≡ 0.
-    Tolerance 1e-6 · x0 at every output point (MODEL.md row 1: 1e-6 rel)."""
+    Tolerance 1e-6 · x0 at every output point (docs/model.md row 1: 1e-6 rel)."""
     x0 = 0.5 * C
     res = simulate_fmu(str(fmu_dir), model_description=model_description, validate=False,
                        start_time=0.0, stop_time=0.1, output_interval=2e-5,

@@ -1,4 +1,4 @@
-"""A smoke test of misuse through fmpy's ctypes functions (FMI.md, state machine and logging):
+"""A smoke test of misuse through fmpy's ctypes functions (docs/fmi-conformance.md, state machine and logging):
 each call returns fmi2Error and logs exactly one message that names the function. The
 exhaustive C-ABI misuse suite is in Rust. Plus fmpy.simulate_fmu(validate=True) on the
 DefaultExperiment."""

@@ -1,5 +1,5 @@
 """The packaged archive out/RotorAuxBearing.fmu: its modelDescription.xml against the names of
-INTERFACE.md, the archive layout of FMI.md, and the checks of fmpy and fmutool."""
+docs/interface.md, the archive layout of docs/fmi-conformance.md, and the checks of fmpy and fmutool."""
 
 import shutil
 import subprocess
@@ -13,7 +13,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
-# INTERFACE.md: name -> (type, unit, start); start None = calculated output (no start).
+# docs/interface.md: name -> (type, unit, start); start None = calculated output (no start).
 INPUTS = {
     "amb.Fx": ("Real", "N", 0.0),
     "amb.Fy": ("Real", "N", 0.0),

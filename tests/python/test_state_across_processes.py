@@ -1,4 +1,4 @@
-"""A serialized FMU state restores in another process (FMI 2.0 canSerializeFMUstate; FMI.md
+"""A serialized FMU state restores in another process (FMI 2.0 canSerializeFMUstate; docs/fmi-conformance.md
 "a serialized state restores in another process and another instance of the same FMU").
 
 The state is taken mid-run, after contacts, with the integrator ahead of the communication

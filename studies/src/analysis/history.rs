@@ -8,7 +8,7 @@ use rotor_aux_bearing::model::Ramp;
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::SolverError;
 
-/// One sample, nondimensional where marked (MODEL.md §4).
+/// One sample, nondimensional where marked (docs/model.md §4).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
     /// t (s) and τ = ω_n t.

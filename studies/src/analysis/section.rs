@@ -8,7 +8,7 @@ use rotor_aux_bearing::solver::SolverError;
 
 use super::setup::next_section_time;
 
-/// One section point, nondimensional (MODEL.md §4): X = x/c, X' = dX/dτ = vx/(c ω_n).
+/// One section point, nondimensional (docs/model.md §4): X = x/c, X' = dX/dτ = vx/(c ω_n).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SectionPoint {
     /// τ = ω_n t.

@@ -91,7 +91,7 @@ impl Case {
 
 /// A real parameter that studies can set or sweep.
 pub struct ParameterEntry {
-    /// FMU variable name (INTERFACE.md).
+    /// FMU variable name (docs/interface.md).
     pub name: &'static str,
     pub unit: &'static str,
     pub set: fn(&mut Parameters, f64),
@@ -109,7 +109,7 @@ macro_rules! entry {
     };
 }
 
-/// Every real parameter of INTERFACE.md (the enums `contact.law` and `bearing.mount` are not
+/// Every real parameter of docs/interface.md (the enums `contact.law` and `bearing.mount` are not
 /// sweepable).
 pub const PARAMETERS: [ParameterEntry; 17] = [
     entry!("rotor.m", "kg", mass),
@@ -139,7 +139,7 @@ fn names() -> String {
         .join(", ")
 }
 
-/// The contact law by its INTERFACE.md enumeration name.
+/// The contact law by its docs/interface.md enumeration name.
 pub fn contact_law_named(name: &str) -> Result<ContactLaw, String> {
     match name {
         "hertz" | "2" => Ok(ContactLaw::Hertz),
@@ -148,7 +148,7 @@ pub fn contact_law_named(name: &str) -> Result<ContactLaw, String> {
     }
 }
 
-/// The mount by its INTERFACE.md enumeration name.
+/// The mount by its docs/interface.md enumeration name.
 pub fn mount_named(name: &str) -> Result<Mount, String> {
     match name {
         "fixed" | "1" => Ok(Mount::Fixed),

@@ -21,9 +21,9 @@ use model_args::{DriveArgs, ModelArgs};
 histories, Poincaré sections, bifurcation diagrams, run-ups and run-downs (CSV + SVG).",
     long_about = "Studies of an AMB-supported rotor touching down in its auxiliary bearing \
 (Xie, Nordmann, Aeschlimann), on the RotorAuxBearing physics core.\n\n\
-Every subcommand reads the same model set-up: built-in defaults (MODEL.md §3), then an \
+Every subcommand reads the same model set-up: built-in defaults (docs/model.md §3), then an \
 optional TOML --scenario file, then the flags (named like the FMU variables). Nondimensional \
-quantities (MODEL.md §4): τ = ω_n t, X = x/c, Y = y/c, X' = dX/dτ, N̄ = N/(k1 c), \
+quantities (docs/model.md §4): τ = ω_n t, X = x/c, Y = y/c, X' = dX/dτ, N̄ = N/(k1 c), \
 η = Ω/ω_n. The Poincaré section samples the state once per forcing period at θ ≡ 0 (mod 2π). \
 Each command prints what it did and the files it wrote."
 )]

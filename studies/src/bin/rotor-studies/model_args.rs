@@ -1,6 +1,6 @@
 //! The model set-up shared by every subcommand: parameters, inputs, solver settings and the
 //! initial state, from built-in defaults, then a TOML scenario file, then command-line flags
-//! (each later source overrides the earlier). Names follow the FMU variables (INTERFACE.md).
+//! (each later source overrides the earlier). Names follow the FMU variables (docs/interface.md).
 
 use std::path::PathBuf;
 
@@ -53,7 +53,7 @@ impl Quantity {
 
 /// Model parameters, inputs, initial state and solver settings.
 #[derive(Args, Clone, Debug, Default)]
-#[command(next_help_heading = "Model (FMU parameter names; default: MODEL.md §3)")]
+#[command(next_help_heading = "Model (FMU parameter names; default: docs/model.md §3)")]
 pub struct ModelArgs {
     /// TOML scenario file with any of the settings below under their FMU names, e.g.
     /// `clearance = 1.5e-4`, `contact.law = "linear"`, `drive.eta = 1.28`,

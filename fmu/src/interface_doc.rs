@@ -1,0 +1,120 @@
+//! docs/interface.md: the interface of both FMUs, rendered from their variable tables (the
+//! same tables as modelDescription.xml). The test below fails when the committed file and the
+//! tables disagree; `UPDATE_DOCS=1 cargo test -p fmu_packager interface_doc` rewrites it.
+
+use std::fmt::Write;
+
+use model_description::{Causality, Variable};
+
+use crate::documentation::{number, start_text, type_name};
+use crate::product::{Product, ALL};
+
+/// The whole of docs/interface.md.
+pub fn interface_markdown() -> String {
+    let mut md = String::from(
+        "# The interface\n\n\
+         <!-- Generated from src/interface.rs and controller/src/interface.rs by \
+         fmu/src/interface_doc.rs; do not edit by hand: \
+         `UPDATE_DOCS=1 cargo test -p fmu_packager interface_doc` rewrites it. -->\n\n\
+         The variables of the project's two FMUs, exactly as their modelDescription.xml \
+         declares them. Names are structured (`component.quantity`), units are SI, and each \
+         table has one value-reference space for all base types. The rotor's model and its \
+         parameters' sources are in docs/model.md; how each variable is bound to the model \
+         (one table row and its accessor) is in docs/architecture.md.\n",
+    );
+    for product in ALL {
+        product_section(&mut md, product);
+    }
+    md
+}
+
+fn product_section(md: &mut String, product: &Product) {
+    let info = &product.info;
+    let _ = write!(
+        md,
+        "\n## {}\n\n{}.\n\nGUID `{}`; default experiment {} s to {} s, step {} s, tolerance {}.\n",
+        info.model_identifier,
+        info.description,
+        product.guid,
+        number(Some(info.default_experiment.start_time)),
+        number(Some(info.default_experiment.stop_time)),
+        number(Some(info.default_experiment.step_size)),
+        number(Some(info.default_experiment.tolerance)),
+    );
+    let sections = [
+        ("Inputs", Causality::Input),
+        ("Parameters", Causality::Parameter),
+        ("Calculated parameters", Causality::CalculatedParameter),
+        ("Outputs", Causality::Output),
+        ("Local variables", Causality::Local),
+    ];
+    for (title, causality) in sections {
+        let rows: Vec<&Variable> = product
+            .variables
+            .iter()
+            .filter(|v| v.causality == causality)
+            .collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let _ = write!(
+            md,
+            "\n### {title}\n\n| name | vr | type | variability | initial | unit | start | min | max | description |\n|---|---|---|---|---|---|---|---|---|---|\n"
+        );
+        for v in rows {
+            let _ = writeln!(
+                md,
+                "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                v.name,
+                v.value_reference,
+                type_name(v, product.enumerations),
+                v.variability.as_str(),
+                v.effective_initial().and_then(|i| i.as_str()).unwrap_or(""),
+                v.unit.unwrap_or(""),
+                start_text(v, product.enumerations),
+                number(v.min),
+                number(v.max),
+                v.description.replace('|', "\\|"),
+            );
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// docs/interface.md is the rendering of the tables (the issue's "generated from the
+    /// table, or checked against it by a test": both).
+    #[test]
+    fn docs_interface_md_is_rendered_from_the_tables() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/interface.md");
+        let expected = interface_markdown();
+        if std::env::var_os("UPDATE_DOCS").is_some() {
+            std::fs::write(&path, &expected).unwrap();
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == expected,
+            "{} is not the rendering of the variable tables: run \
+             `UPDATE_DOCS=1 cargo test -p fmu_packager interface_doc`",
+            path.display()
+        );
+    }
+
+    #[test]
+    fn every_variable_of_both_fmus_has_a_row() {
+        let md = interface_markdown();
+        for product in ALL {
+            for v in product.variables {
+                let row = format!("| `{}` | {} |", v.name, v.value_reference);
+                assert!(
+                    md.contains(&row),
+                    "{}: no row for {}",
+                    product.model_identifier(),
+                    v.name
+                );
+            }
+        }
+    }
+}
