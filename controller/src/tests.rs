@@ -39,6 +39,38 @@ fn every_parameter_round_trips() {
     }
 }
 
+/// Each row's accessor fits its row (a row cannot lack one: `variables!` does not compile a
+/// row without `=> accessor`), and no two rows share a field: every settable Real set to a
+/// value of its own reads back that value.
+#[test]
+fn every_row_has_an_accessor_of_its_kind_and_its_own_field() {
+    assert_eq!(interface::ACCESSORS.len(), interface::VARIABLES.len());
+    for (v, access) in interface::VARIABLES.iter().zip(interface::ACCESSORS) {
+        let fits = match access {
+            Access::Measured(_) => (v.causality, v.base_type) == (Causality::Input, BaseType::Real),
+            Access::Parameter(_) => {
+                (v.causality, v.base_type) == (Causality::Parameter, BaseType::Real)
+            }
+            Access::Output(_) => (v.causality, v.base_type) == (Causality::Output, BaseType::Real),
+            Access::Flag(_) => (v.causality, v.base_type) == (Causality::Output, BaseType::Boolean),
+        };
+        assert!(fits, "{}: its accessor is of the wrong kind", v.name);
+    }
+    let mut c = AmbController::new();
+    let settable: Vec<(u32, f64)> = interface::VARIABLES
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| matches!(v.causality, Causality::Parameter | Causality::Input))
+        .map(|(i, v)| (v.value_reference, 1000.0 + i as f64))
+        .collect();
+    for &(vr, value) in &settable {
+        c.set_real(vr, value).unwrap();
+    }
+    for &(vr, value) in &settable {
+        assert_eq!(c.get_real(vr), value, "value reference {vr}");
+    }
+}
+
 /// A point mass m x'' = F − m g under the default gains, stepped like a co-simulation master
 /// (measure, command, hold the force over h; the mass integrated exactly for the held force):
 /// from rest on the bearing at y = −c it centres to 1e-3 c within 0.3 s, and the integral

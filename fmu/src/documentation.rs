@@ -54,6 +54,27 @@ pub(crate) fn start_text(v: &Variable, enumerations: &[Enumeration]) -> String {
     }
 }
 
+/// The variables grouped as the documents list them: (heading, rows), empty groups left out.
+pub(crate) fn sections(variables: &[Variable]) -> Vec<(&'static str, Vec<&Variable>)> {
+    [
+        ("Inputs", Causality::Input),
+        ("Parameters", Causality::Parameter),
+        ("Calculated parameters", Causality::CalculatedParameter),
+        ("Outputs", Causality::Output),
+        ("Local variables", Causality::Local),
+    ]
+    .into_iter()
+    .map(|(title, causality)| {
+        let rows: Vec<&Variable> = variables
+            .iter()
+            .filter(|v| v.causality == causality)
+            .collect();
+        (title, rows)
+    })
+    .filter(|(_, rows)| !rows.is_empty())
+    .collect()
+}
+
 /// The equations section of RotorAuxBearing's page.
 pub const ROTOR_EQUATIONS: &str = r#"
 <h2>Equations</h2>
@@ -148,22 +169,7 @@ pub fn index_html(product: &Product, plot: Option<&str>) -> String {
     }
 
     h.push_str("<h2>Variables</h2>\n");
-    let sections = [
-        ("Inputs", Causality::Input),
-        ("Parameters", Causality::Parameter),
-        ("Calculated parameters", Causality::CalculatedParameter),
-        ("Outputs", Causality::Output),
-        ("Local variables", Causality::Local),
-    ];
-    for (title, causality) in sections {
-        let rows: Vec<&Variable> = product
-            .variables
-            .iter()
-            .filter(|v| v.causality == causality)
-            .collect();
-        if rows.is_empty() {
-            continue;
-        }
+    for (title, rows) in sections(product.variables) {
         let _ = writeln!(h, "<h3>{title}</h3>");
         h.push_str(
             "<table>\n<tr><th>name</th><th>value ref.</th><th>type</th><th>causality</th>\

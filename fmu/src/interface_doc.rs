@@ -4,9 +4,7 @@
 
 use std::fmt::Write;
 
-use model_description::{Causality, Variable};
-
-use crate::documentation::{number, start_text, type_name};
+use crate::documentation::{number, sections, start_text, type_name};
 use crate::product::{Product, ALL};
 
 /// The whole of docs/interface.md.
@@ -41,22 +39,7 @@ fn product_section(md: &mut String, product: &Product) {
         number(Some(info.default_experiment.step_size)),
         number(Some(info.default_experiment.tolerance)),
     );
-    let sections = [
-        ("Inputs", Causality::Input),
-        ("Parameters", Causality::Parameter),
-        ("Calculated parameters", Causality::CalculatedParameter),
-        ("Outputs", Causality::Output),
-        ("Local variables", Causality::Local),
-    ];
-    for (title, causality) in sections {
-        let rows: Vec<&Variable> = product
-            .variables
-            .iter()
-            .filter(|v| v.causality == causality)
-            .collect();
-        if rows.is_empty() {
-            continue;
-        }
+    for (title, rows) in sections(product.variables) {
         let _ = write!(
             md,
             "\n### {title}\n\n| name | vr | type | variability | initial | unit | start | min | max | description |\n|---|---|---|---|---|---|---|---|---|---|\n"
