@@ -10,11 +10,19 @@
 //! [`Integrator`] holds the whole integrator state as a plain `Copy` value (so an FMU state
 //! snapshot is a copy) and allocates nothing per step.
 
-mod dopri5;
-mod events;
+//!
+//! The work is split in layers: `integrator` holds the state and settings, `dopri5` takes one
+//! step (Dormand–Prince 5(4) with PI step-size control), `driver` runs the steps to a requested
+//! time and owns the output policy, events and limits, `events` locates events on a step's
+//! continuous extension.
 
-pub(crate) use dopri5::Lookahead;
-pub use dopri5::{Integrator, SolverSettings, SolverStats};
+mod dopri5;
+mod driver;
+mod events;
+mod integrator;
+
+pub(crate) use driver::Lookahead;
+pub use integrator::{Integrator, SolverSettings, SolverStats};
 
 /// A system of ODEs with discrete modes switched at the zeros of event functions.
 pub trait HybridSystem<const N: usize, const Q: usize, const M: usize> {

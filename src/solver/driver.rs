@@ -1,0 +1,275 @@
+//! The output/event driver above the step: [`Integrator::advance_to`].
+//!
+//! It owns the output policy. With `interpolate_outputs` a step runs past the requested time
+//! and the state there is interpolated on the step's continuous extension (kept as a
+//! [`Lookahead`] for further requests inside the step); otherwise steps are shortened to land
+//! on it. An event found in a step is handled at once, or, where it lies beyond the requested
+//! time, deferred to the next call that passes it, so that the output grid changes nothing.
+//! Changes from outside ([`Integrator::invalidate`]) restart at the requested time. The
+//! driver also counts chattering events (Zeno limit) and the steps of one call (step budget).
+
+use super::dopri5::Step;
+use super::events;
+use super::{AdvanceReport, HybridSystem, Integrator, SolverError};
+
+/// The output point of a step that went past the requested end time, and that step's
+/// interpolant for further requests inside it. Where the step ended at an event that lies
+/// beyond the requested time, the integration point is that event and its handling waits
+/// for the next call that passes it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Lookahead<const N: usize, const Q: usize> {
+    pub(crate) pending_event: Option<usize>,
+    pub(crate) t0: f64,
+    pub(crate) h: f64,
+    pub(crate) c: [[f64; N]; 5],
+    pub(crate) cq: [[f64; Q]; 5],
+    pub(crate) t: f64,
+    pub(crate) y: [f64; N],
+    pub(crate) q: [f64; Q],
+}
+
+impl<const N: usize, const Q: usize> Lookahead<N, Q> {
+    /// The interpolant of `step` from `(y0, q0)`, answering `t`.
+    fn new(
+        step: &Step<N, Q>,
+        y0: &[f64; N],
+        q0: &[f64; Q],
+        pending: Option<usize>,
+        t: f64,
+    ) -> Self {
+        Lookahead {
+            pending_event: pending,
+            t0: step.t0,
+            h: step.h,
+            c: events::coefficients(step.h, y0, &step.y1, &step.k),
+            cq: events::coefficients(step.h, q0, &step.q1, &step.kq),
+            t,
+            y: *y0,
+            q: *q0,
+        }
+        .at(t)
+    }
+
+    fn at(mut self, t: f64) -> Self {
+        let theta = (t - self.t0) / self.h;
+        self.t = t;
+        self.y = events::interpolate(&self.c, theta);
+        self.q = events::interpolate(&self.cq, theta);
+        self
+    }
+}
+
+/// The requested end time and whether steps may run past it (outputs interpolated) or must
+/// land on it: what the step needs to know of the output policy to size its trials.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Target {
+    pub t_end: f64,
+    pub step_past: bool,
+}
+
+/// The size of one trial step.
+pub(super) struct TrialSize {
+    pub h: f64,
+    /// The step reaches `t_end` (so it is not too small, however short).
+    pub reaches_end: bool,
+    /// The step was shortened to end exactly at `t_end`.
+    pub lands_on_end: bool,
+}
+
+impl Target {
+    /// The trial step from `t` where the controller wants `h_wanted`.
+    pub fn trial_size(self, t: f64, h_wanted: f64) -> TrialSize {
+        let remaining = self.t_end - t;
+        // Avoid leaving a sliver of a step before t_end.
+        let reaches_end = h_wanted >= remaining * (1.0 - 1e-12);
+        let (h, lands_on_end) = if self.step_past {
+            (
+                if reaches_end {
+                    h_wanted.max(remaining)
+                } else {
+                    h_wanted
+                },
+                false,
+            )
+        } else if reaches_end {
+            (remaining, true)
+        } else if h_wanted > 0.5 * remaining {
+            (0.5 * remaining, false)
+        } else {
+            (h_wanted, false)
+        };
+        TrialSize {
+            h,
+            reaches_end,
+            lands_on_end,
+        }
+    }
+}
+
+/// The steps (accepted and rejected) one call may still take.
+pub(super) struct Budget {
+    used: u64,
+    max: u64,
+}
+
+impl Budget {
+    /// Count one trial step at `t`.
+    pub fn spend(&mut self, t: f64) -> Result<(), SolverError> {
+        self.used += 1;
+        if self.used > self.max {
+            return Err(SolverError::TooManySteps { t, steps: self.max });
+        }
+        Ok(())
+    }
+}
+
+impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
+    /// Integrate to exactly `t_end`, stopping at every event on the way, switching the mode
+    /// there and restarting. On error the integrator stays at the last accepted point, which
+    /// [`Integrator::t`] reports, and can be continued or reset.
+    pub fn advance_to<S: HybridSystem<N, Q, M>>(
+        &mut self,
+        sys: &mut S,
+        t_end: f64,
+    ) -> Result<AdvanceReport, SolverError> {
+        let now = self.t();
+        if !(t_end.is_finite() && t_end >= now) {
+            return Err(SolverError::InvalidEndTime { t: now, t_end });
+        }
+        let mut report = AdvanceReport::default();
+        if let Some(lookahead) = self.lookahead.take() {
+            if t_end <= self.t {
+                // Still inside the step already taken.
+                let l = lookahead.at(t_end);
+                sys.observe(l.t, &l.y);
+                self.lookahead = Some(l);
+                return Ok(report);
+            }
+            if let Some(index) = lookahead.pending_event {
+                self.handle_event(sys, index, &mut report)?;
+            }
+        }
+        let target = Target {
+            t_end,
+            step_past: self.settings.interpolate_outputs,
+        };
+        let mut budget = Budget {
+            used: 0,
+            max: self.settings.max_steps,
+        };
+        while self.t < t_end {
+            let step = self.step(sys, target, &mut budget)?;
+            if self.follow(sys, &step, t_end, &mut report)? {
+                break;
+            }
+        }
+        // Leave the derivative fresh so that a snapshot restores without re-evaluation.
+        if !self.derivative_valid {
+            self.refresh_current_point(sys)?;
+        }
+        Ok(report)
+    }
+
+    /// Move the integration point along an accepted step: to its end, or to the first event
+    /// in it. The event is handled at once unless it lies beyond `t_end` with outputs
+    /// interpolated; then it waits, the call is done, and `true` is returned.
+    fn follow<S: HybridSystem<N, Q, M>>(
+        &mut self,
+        sys: &mut S,
+        step: &Step<N, Q>,
+        t_end: f64,
+        report: &mut AdvanceReport,
+    ) -> Result<bool, SolverError> {
+        let dydt1 = step.k[6];
+        let mut s1 = [0.0; M];
+        let mut dsdt1 = [0.0; M];
+        sys.event_functions(step.t1, &step.y1, &dydt1, &mut s1, &mut dsdt1);
+        let y0 = self.y;
+        let found = events::locate(
+            sys,
+            || step.dense(&y0),
+            (&self.s, &self.dsdt),
+            (&s1, &dsdt1),
+            self.settings.event_time_tolerance,
+        );
+
+        let Some((event, dense)) = found else {
+            if !step.y1.iter().all(|v| v.is_finite()) {
+                return Err(SolverError::NonFinite { t: step.t1 });
+            }
+            let lookahead =
+                (step.t1 > t_end).then(|| Lookahead::new(step, &self.y, &self.q, None, t_end));
+            self.t = step.t1;
+            self.y = step.y1;
+            self.q = step.q1;
+            self.dydt = dydt1;
+            self.dqdt = step.kq[6];
+            self.s = s1;
+            self.dsdt = dsdt1;
+            match &lookahead {
+                Some(l) => sys.observe(l.t, &l.y),
+                None => sys.observe(self.t, &self.y),
+            }
+            self.lookahead = lookahead;
+            return Ok(false);
+        };
+
+        let theta = event.theta;
+        let t_event = if theta >= 1.0 {
+            step.t1
+        } else {
+            step.t0 + theta * step.h
+        };
+        // An event beyond the requested time: stop the integration at it, answer the
+        // requested time from the step's interpolant, and handle the event when a later call
+        // passes it (so the output grid changes nothing).
+        let deferred = (self.settings.interpolate_outputs && t_event > t_end)
+            .then(|| Lookahead::new(step, &self.y, &self.q, Some(event.index), t_end));
+        self.y = dense.state(theta);
+        self.q = events::dense_quadratures(step.t0, step.h, &self.q, &step.q1, &step.kq, theta);
+        self.t = t_event;
+        match deferred {
+            Some(l) => {
+                self.derivative_valid = false;
+                sys.observe(l.t, &l.y);
+                self.lookahead = Some(l);
+                Ok(true)
+            }
+            None => {
+                self.handle_event(sys, event.index, report)?;
+                Ok(false)
+            }
+        }
+    }
+
+    /// Switch the mode for event `index` at the integration point.
+    fn handle_event<S: HybridSystem<N, Q, M>>(
+        &mut self,
+        sys: &mut S,
+        index: usize,
+        report: &mut AdvanceReport,
+    ) -> Result<(), SolverError> {
+        self.derivative_valid = false;
+        sys.observe(self.t, &self.y);
+        sys.handle_event(self.t, &self.y, index);
+        report.events += 1;
+        self.stats.events += 1;
+        self.count_chattering()
+    }
+
+    fn count_chattering(&mut self) -> Result<(), SolverError> {
+        if self.t - self.last_event_time < self.settings.zeno_interval {
+            self.chattering_pairs += 1;
+            if self.chattering_pairs >= self.settings.zeno_limit {
+                return Err(SolverError::Zeno {
+                    t: self.t,
+                    events: self.chattering_pairs + 1,
+                });
+            }
+        } else {
+            self.chattering_pairs = 0;
+        }
+        self.last_event_time = self.t;
+        Ok(())
+    }
+}
