@@ -1,6 +1,6 @@
 //! Dormand–Prince 5(4) with Hairer's step-size control (PI, as in DOPRI5): the step.
 //!
-//! [`Integrator::step`] has the shape of Hairer's DOPCOR: one loop of trial stages, error
+//! `Integrator::step` has the shape of Hairer's DOPCOR: one loop of trial stages, error
 //! estimate, new step size, then accept (return the step, whose 4th-order continuous extension
 //! is built on demand) or reject (retry smaller). Where the step ends relative to the requested
 //! time, and what happens at its end (outputs, events), is the driver's business (`driver`).

@@ -8,6 +8,8 @@
 //! Changes from outside ([`Integrator::invalidate`]) restart at the requested time. The
 //! driver also counts chattering events (Zeno limit) and the steps of one call (step budget).
 
+use std::ops::ControlFlow;
+
 use super::dopri5::Step;
 use super::events;
 use super::{AdvanceReport, HybridSystem, Integrator, SolverError};
@@ -82,26 +84,35 @@ impl Target {
         let remaining = self.t_end - t;
         // Avoid leaving a sliver of a step before t_end.
         let reaches_end = h_wanted >= remaining * (1.0 - 1e-12);
-        let (h, lands_on_end) = if self.step_past {
-            (
-                if reaches_end {
-                    h_wanted.max(remaining)
-                } else {
-                    h_wanted
-                },
-                false,
-            )
+        if self.step_past {
+            let h = if reaches_end {
+                h_wanted.max(remaining)
+            } else {
+                h_wanted
+            };
+            TrialSize {
+                h,
+                reaches_end,
+                lands_on_end: false,
+            }
         } else if reaches_end {
-            (remaining, true)
-        } else if h_wanted > 0.5 * remaining {
-            (0.5 * remaining, false)
+            TrialSize {
+                h: remaining,
+                reaches_end,
+                lands_on_end: true,
+            }
         } else {
-            (h_wanted, false)
-        };
-        TrialSize {
-            h,
-            reaches_end,
-            lands_on_end,
+            // Two halves rather than a long step and a sliver.
+            let h = if h_wanted > 0.5 * remaining {
+                0.5 * remaining
+            } else {
+                h_wanted
+            };
+            TrialSize {
+                h,
+                reaches_end,
+                lands_on_end: false,
+            }
         }
     }
 }
@@ -159,7 +170,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
         };
         while self.t < t_end {
             let step = self.step(sys, target, &mut budget)?;
-            if self.follow(sys, &step, t_end, &mut report)? {
+            if self.follow(sys, &step, t_end, &mut report)?.is_break() {
                 break;
             }
         }
@@ -172,14 +183,14 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
 
     /// Move the integration point along an accepted step: to its end, or to the first event
     /// in it. The event is handled at once unless it lies beyond `t_end` with outputs
-    /// interpolated; then it waits, the call is done, and `true` is returned.
+    /// interpolated; then it waits and the call is done (`Break`).
     fn follow<S: HybridSystem<N, Q, M>>(
         &mut self,
         sys: &mut S,
         step: &Step<N, Q>,
         t_end: f64,
         report: &mut AdvanceReport,
-    ) -> Result<bool, SolverError> {
+    ) -> Result<ControlFlow<()>, SolverError> {
         let dydt1 = step.k[6];
         let mut s1 = [0.0; M];
         let mut dsdt1 = [0.0; M];
@@ -211,7 +222,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
                 None => sys.observe(self.t, &self.y),
             }
             self.lookahead = lookahead;
-            return Ok(false);
+            return Ok(ControlFlow::Continue(()));
         };
 
         let theta = event.theta;
@@ -233,11 +244,11 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
                 self.derivative_valid = false;
                 sys.observe(l.t, &l.y);
                 self.lookahead = Some(l);
-                Ok(true)
+                Ok(ControlFlow::Break(()))
             }
             None => {
                 self.handle_event(sys, event.index, report)?;
-                Ok(false)
+                Ok(ControlFlow::Continue(()))
             }
         }
     }
