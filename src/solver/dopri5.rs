@@ -66,6 +66,18 @@ pub(super) struct Step<const N: usize, const Q: usize> {
 }
 
 impl<const N: usize, const Q: usize> Step<N, Q> {
+    pub fn new() -> Self {
+        Step {
+            t0: 0.0,
+            h: 0.0,
+            t1: 0.0,
+            y1: [0.0; N],
+            q1: [0.0; Q],
+            k: [[0.0; N]; 7],
+            kq: [[0.0; Q]; 7],
+        }
+    }
+
     /// The state's continuous extension over the step, from its start `y0`.
     pub fn dense(&self, y0: &[f64; N]) -> Dense<N> {
         Dense::new(self.t0, self.h, y0, &self.y1, &self.k)
@@ -75,14 +87,17 @@ impl<const N: usize, const Q: usize> Step<N, Q> {
 impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
     /// Take one step from the integration point towards `target`, in the order of Hairer's
     /// DOPCOR: stages, error estimate, new step size (PI control), then accept or reject and
-    /// retry. Every trial counts against `budget`. Only the step size control and the work
-    /// counters change: the caller moves the integration point along the returned step.
+    /// retry. Every trial counts against `budget`. The accepted step is left in `step`; only
+    /// the step size control and the work counters change: the caller moves the integration
+    /// point along the step.
+    #[inline(always)]
     pub(super) fn step<S: HybridSystem<N, Q, M>>(
         &mut self,
         sys: &S,
         target: Target,
         budget: &mut Budget,
-    ) -> Result<Step<N, Q>, SolverError> {
+        step: &mut Step<N, Q>,
+    ) -> Result<(), SolverError> {
         if !self.derivative_valid {
             self.refresh_current_point(sys)?;
         }
@@ -104,8 +119,8 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
             }
             budget.spend(self.t)?;
 
-            let mut step = self.stages(sys, h, n);
-            let err = self.error_norm(&step, n);
+            self.stages(sys, h, n, step);
+            let err = self.error_norm(step, n);
             // A NaN error rejects too (and shrinks the step into the valid region).
             let accepted = err <= 1.0;
             let h_new = self.new_step_size(h, err, accepted, last_rejected);
@@ -119,7 +134,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
                 } else {
                     self.h_next = h_new;
                 }
-                return Ok(step);
+                return Ok(());
             }
             self.stats.rejected_steps += 1;
             self.h_next = h_new;
@@ -133,13 +148,24 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
         }
     }
 
-    /// The trial stages of a step of size `h` and its 5th-order end point.
-    /// States past `n` do not evolve in this system: they keep their values.
-    fn stages<S: HybridSystem<N, Q, M>>(&mut self, sys: &S, h: f64, n: usize) -> Step<N, Q> {
+    /// Fill `step` with the trial stages of a step of size `h` and its 5th-order end point
+    /// (in place: a step is a kilobyte). States past `n` do not evolve in this system: they
+    /// keep their values.
+    fn stages<S: HybridSystem<N, Q, M>>(
+        &mut self,
+        sys: &S,
+        h: f64,
+        n: usize,
+        step: &mut Step<N, Q>,
+    ) {
         let t = self.t;
         let y = self.y;
-        let mut k = [[0.0; N]; 7];
-        let mut kq = [[0.0; Q]; 7];
+        step.t0 = t;
+        step.h = h;
+        step.t1 = t + h;
+        let Step { y1, q1, k, kq, .. } = step;
+        *k = [[0.0; N]; 7];
+        *kq = [[0.0; Q]; 7];
         k[0] = self.dydt;
         kq[0] = self.dqdt;
         let mut ys = y;
@@ -147,22 +173,22 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
         for i in 0..n {
             ys[i] = y[i] + h * A21 * k[0][i];
         }
-        let (k1, kq1) = split(&mut k, &mut kq, 1);
+        let (k1, kq1) = split(k, kq, 1);
         self.eval(sys, t + C2 * h, &ys, k1, kq1);
         for i in 0..n {
             ys[i] = y[i] + h * (A31 * k[0][i] + A32 * k[1][i]);
         }
-        let (k2, kq2) = split(&mut k, &mut kq, 2);
+        let (k2, kq2) = split(k, kq, 2);
         self.eval(sys, t + C3 * h, &ys, k2, kq2);
         for i in 0..n {
             ys[i] = y[i] + h * (A41 * k[0][i] + A42 * k[1][i] + A43 * k[2][i]);
         }
-        let (k3, kq3) = split(&mut k, &mut kq, 3);
+        let (k3, kq3) = split(k, kq, 3);
         self.eval(sys, t + C4 * h, &ys, k3, kq3);
         for i in 0..n {
             ys[i] = y[i] + h * (A51 * k[0][i] + A52 * k[1][i] + A53 * k[2][i] + A54 * k[3][i]);
         }
-        let (k4, kq4) = split(&mut k, &mut kq, 4);
+        let (k4, kq4) = split(k, kq, 4);
         self.eval(sys, t + C5 * h, &ys, k4, kq4);
         for i in 0..n {
             ys[i] = y[i]
@@ -172,9 +198,9 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
                     + A64 * k[3][i]
                     + A65 * k[4][i]);
         }
-        let (k5, kq5) = split(&mut k, &mut kq, 5);
+        let (k5, kq5) = split(k, kq, 5);
         self.eval(sys, t + h, &ys, k5, kq5);
-        let mut y1 = y;
+        *y1 = y;
         for i in 0..n {
             y1[i] = y[i]
                 + h * (A71 * k[0][i]
@@ -183,10 +209,9 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
                     + A75 * k[4][i]
                     + A76 * k[5][i]);
         }
-        let (k6, kq6) = split(&mut k, &mut kq, 6);
-        self.eval(sys, t + h, &y1, k6, kq6);
+        let (k6, kq6) = split(k, kq, 6);
+        self.eval(sys, t + h, y1, k6, kq6);
         // The quadratures do not feed back: their end point needs only the stages.
-        let mut q1 = [0.0; Q];
         for j in 0..Q {
             q1[j] = self.q[j]
                 + h * (A71 * kq[0][j]
@@ -194,15 +219,6 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
                     + A74 * kq[3][j]
                     + A75 * kq[4][j]
                     + A76 * kq[5][j]);
-        }
-        Step {
-            t0: t,
-            h,
-            t1: t + h,
-            y1,
-            q1,
-            k,
-            kq,
         }
     }
 

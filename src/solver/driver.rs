@@ -39,7 +39,7 @@ impl<const N: usize, const Q: usize> Lookahead<N, Q> {
         pending: Option<usize>,
         t: f64,
     ) -> Self {
-        Lookahead {
+        let mut l = Lookahead {
             pending_event: pending,
             t0: step.t0,
             h: step.h,
@@ -48,16 +48,17 @@ impl<const N: usize, const Q: usize> Lookahead<N, Q> {
             t,
             y: *y0,
             q: *q0,
-        }
-        .at(t)
+        };
+        l.answer(t);
+        l
     }
 
-    fn at(mut self, t: f64) -> Self {
+    /// Interpolate the output point at `t`.
+    fn answer(&mut self, t: f64) {
         let theta = (t - self.t0) / self.h;
         self.t = t;
         self.y = events::interpolate(&self.c, theta);
         self.q = events::interpolate(&self.cq, theta);
-        self
     }
 }
 
@@ -148,17 +149,17 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
             return Err(SolverError::InvalidEndTime { t: now, t_end });
         }
         let mut report = AdvanceReport::default();
-        if let Some(lookahead) = self.lookahead.take() {
+        if let Some(l) = &mut self.lookahead {
             if t_end <= self.t {
                 // Still inside the step already taken.
-                let l = lookahead.at(t_end);
+                l.answer(t_end);
                 sys.observe(l.t, &l.y);
-                self.lookahead = Some(l);
                 return Ok(report);
             }
-            if let Some(index) = lookahead.pending_event {
-                self.handle_event(sys, index, &mut report)?;
-            }
+        }
+        // Past the step already taken: its deferred event (if any) comes first.
+        if let Some(index) = self.lookahead.take().and_then(|l| l.pending_event) {
+            self.handle_event(sys, index, &mut report)?;
         }
         let target = Target {
             t_end,
@@ -168,8 +169,9 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
             used: 0,
             max: self.settings.max_steps,
         };
+        let mut step = Step::new();
         while self.t < t_end {
-            let step = self.step(sys, target, &mut budget)?;
+            self.step(sys, target, &mut budget, &mut step)?;
             if self.follow(sys, &step, t_end, &mut report)?.is_break() {
                 break;
             }
