@@ -90,7 +90,6 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
     /// retry. Every trial counts against `budget`. The accepted step is left in `step`; only
     /// the step size control and the work counters change: the caller moves the integration
     /// point along the step.
-    #[inline(always)]
     pub(super) fn step<S: HybridSystem<N, Q, M>>(
         &mut self,
         sys: &S,
