@@ -223,202 +223,137 @@ fn with_output_interpolation_the_output_grid_does_not_change_the_integration() {
     assert_eq!(a.quadratures(), b.quadratures());
 }
 
-// ---- Throwaway bit-identity check for the refactoring (to be removed). ----
+/// The rotor model, recording every event it handles.
+struct Recorded {
+    rotor: crate::model::RotorSystem,
+    events: Vec<(f64, crate::model::State, usize)>,
+}
 
-mod bitcheck {
-    use crate::model::system::{event, quadrature, state, State};
-    use crate::model::{ContactLaw, Inputs, Mount, Parameters, Ramp, RotorSystem};
-    use crate::simulation::{RotorIntegrator, Simulation};
-    use crate::solver::{HybridSystem, SolverSettings};
-    use std::cell::Cell;
+type Rotor = crate::simulation::RotorIntegrator;
+const RN: usize = crate::model::system::state::COUNT;
+const RQ: usize = crate::model::system::quadrature::COUNT;
+const RM: usize = crate::model::system::event::COUNT;
 
-    const N: usize = state::COUNT;
-    const Q: usize = quadrature::COUNT;
-    const M: usize = event::COUNT;
-
-    fn mix(h: &Cell<u64>, x: u64) {
-        let mut v = h.get();
-        for b in x.to_le_bytes() {
-            v ^= b as u64;
-            v = v.wrapping_mul(0x100_0000_01b3);
-        }
-        h.set(v);
+impl HybridSystem<RN, RQ, RM> for Recorded {
+    fn derivatives(&self, t: f64, y: &[f64; RN], dydt: &mut [f64; RN], dqdt: &mut [f64; RQ]) {
+        self.rotor.derivatives(t, y, dydt, dqdt);
     }
-    fn mixf(h: &Cell<u64>, xs: &[f64]) {
-        for x in xs {
-            mix(h, x.to_bits());
+    fn event_functions(
+        &self,
+        t: f64,
+        y: &[f64; RN],
+        dydt: &[f64; RN],
+        s: &mut [f64; RM],
+        dsdt: &mut [f64; RM],
+    ) {
+        self.rotor.event_functions(t, y, dydt, s, dsdt);
+    }
+    fn handle_event(&mut self, t: f64, y: &[f64; RN], index: usize) {
+        self.events.push((t, *y, index));
+        self.rotor.handle_event(t, y, index);
+    }
+    fn evolving_states(&self) -> usize {
+        self.rotor.evolving_states()
+    }
+    fn observe(&mut self, t: f64, y: &[f64; RN]) {
+        self.rotor.observe(t, y);
+    }
+}
+
+/// The rotor from x = 0.9 c at rest, integrated over `periods` forcing periods; the `k`-th
+/// output comes `step(k)` periods after the one before.
+fn rotor_run(
+    params: crate::model::Parameters,
+    eta: f64,
+    periods: f64,
+    step: impl Fn(u32) -> f64,
+) -> (Recorded, Rotor) {
+    use crate::model::system::state;
+    use crate::model::{Inputs, Ramp};
+    let mut y0 = [0.0; RN];
+    y0[state::X] = 0.9 * params.clearance;
+    let inputs = Inputs {
+        drive_speed: Ramp::constant(params.drive_speed_for(eta)),
+        ..Inputs::default()
+    };
+    let settings = SolverSettings::default();
+    let sim = crate::simulation::Simulation::new(params, inputs, settings, 0.0, y0).unwrap();
+    let (mut sys, mut integ) = (
+        Recorded {
+            rotor: sim.system,
+            events: Vec::new(),
+        },
+        sim.integrator,
+    );
+    let period = 2.0 * std::f64::consts::PI / params.drive_speed_for(eta);
+    let t_final = periods * period;
+    let mut t = 0.0;
+    for k in 1.. {
+        t = (t + step(k) * period).min(t_final);
+        integ.advance_to(&mut sys, t).unwrap();
+        assert_eq!(integ.t(), t);
+        if t == t_final {
+            break;
         }
     }
+    (sys, integ)
+}
 
-    /// The rotor with every right-hand side, observation and event hashed.
-    struct Hashed {
-        inner: RotorSystem,
-        h: Cell<u64>,
-    }
-
-    impl HybridSystem<N, Q, M> for Hashed {
-        fn derivatives(&self, t: f64, y: &[f64; N], dydt: &mut [f64; N], dqdt: &mut [f64; Q]) {
-            mixf(&self.h, &[t]);
-            mixf(&self.h, y);
-            self.inner.derivatives(t, y, dydt, dqdt);
-        }
-        fn event_functions(
-            &self,
-            t: f64,
-            y: &[f64; N],
-            dydt: &[f64; N],
-            s: &mut [f64; M],
-            dsdt: &mut [f64; M],
-        ) {
-            self.inner.event_functions(t, y, dydt, s, dsdt);
-        }
-        fn handle_event(&mut self, t: f64, y: &[f64; N], index: usize) {
-            mix(&self.h, 0xE7E7 + index as u64);
-            mixf(&self.h, &[t]);
-            mixf(&self.h, y);
-            self.inner.handle_event(t, y, index);
-        }
-        fn evolving_states(&self) -> usize {
-            self.inner.evolving_states()
-        }
-        fn observe(&mut self, t: f64, y: &[f64; N]) {
-            mix(&self.h, 0x0B5);
-            mixf(&self.h, &[t]);
-            mixf(&self.h, y);
-            self.inner.observe(t, y);
-        }
-    }
-
-    fn outer(h: &Cell<u64>, integ: &RotorIntegrator, sys: &Hashed) {
-        mixf(h, &[integ.t(), integ.proposed_step()]);
-        mixf(h, integ.state());
-        mixf(h, integ.quadratures());
-        let s = integ.stats();
-        for v in [
-            s.rhs_evaluations,
-            s.accepted_steps,
-            s.rejected_steps,
-            s.events,
-            sys.inner.contact_count,
-            sys.inner.event_total,
+#[test]
+fn the_rotor_trajectory_does_not_depend_on_the_output_grid() {
+    // Hertz contact with a few impacts, the stiff linear law with many (events beyond an
+    // output time are deferred to the next call), and a compliant mount: one call to the end,
+    // outputs every T/64 and irregular outputs find the same events in the same states, take
+    // the same steps and end in the same state, bit for bit.
+    use crate::model::{ContactLaw, Mount, Parameters};
+    let cases = [
+        (Parameters::default(), 1.0),
+        (
+            Parameters {
+                contact_law: ContactLaw::PiecewiseLinear,
+                linear_stiffness: 1e8,
+                ..Parameters::default()
+            },
+            1.28,
+        ),
+        (
+            Parameters {
+                mount: Mount::Compliant,
+                ..Parameters::default()
+            },
+            1.28,
+        ),
+    ];
+    let periods = 40.0;
+    let regular = |_| 1.0 / 64.0;
+    let irregular = |k: u32| (0.05 + ((k * 7919) % 23) as f64 / 7.0) / 64.0;
+    for (params, eta) in cases {
+        let case = format!("{:?}, {:?} mount", params.contact_law, params.mount);
+        let (one_sys, one) = rotor_run(params, eta, periods, |_| periods);
+        assert!(!one_sys.events.is_empty(), "{case}: no contact");
+        for (grid, (sys, integ)) in [
+            ("T/64", rotor_run(params, eta, periods, regular)),
+            ("irregular", rotor_run(params, eta, periods, irregular)),
         ] {
-            mix(h, v);
+            let first_difference = one_sys
+                .events
+                .iter()
+                .zip(&sys.events)
+                .position(|(a, b)| a != b);
+            assert_eq!(
+                first_difference, None,
+                "{case}, {grid} outputs: event index"
+            );
+            assert_eq!(
+                one_sys.events.len(),
+                sys.events.len(),
+                "{case}, {grid}: events"
+            );
+            let (a, b) = (one.stats(), integ.stats());
+            assert_eq!(a.accepted_steps, b.accepted_steps, "{case}, {grid}");
+            assert_eq!(a.rejected_steps, b.rejected_steps, "{case}, {grid}");
+            assert_eq!(one.state(), integ.state(), "{case}, {grid}");
+            assert_eq!(one.quadratures(), integ.quadratures(), "{case}, {grid}");
         }
-        mixf(h, &[sys.inner.peak_normal_force, sys.inner.contact_peak]);
-    }
-
-    /// Run a case; `grid(k)` is the k-th output time; `change(k)` may alter the inputs
-    /// before output k; every 997th call runs with a budget of 40 steps (error path).
-    fn run(
-        params: Parameters,
-        eta: f64,
-        interpolate: bool,
-        irregular: bool,
-        inputs_change: bool,
-        periods: usize,
-    ) -> u64 {
-        let mut y0: State = [0.0; N];
-        y0[state::X] = 0.9 * params.clearance;
-        let inputs = Inputs {
-            drive_speed: Ramp::constant(params.drive_speed_for(eta)),
-            ..Inputs::default()
-        };
-        let settings = SolverSettings {
-            rtol: 1e-8,
-            interpolate_outputs: interpolate,
-            ..SolverSettings::default()
-        };
-        let sim = Simulation::new(params, inputs, settings, 0.0, y0).unwrap();
-        let mut sys = Hashed {
-            inner: sim.system,
-            h: Cell::new(0xcbf2_9ce4_8422_2325),
-        };
-        let mut integ = sim.integrator;
-        let outer_h = Cell::new(0xcbf2_9ce4_8422_2325);
-        let period = 2.0 * std::f64::consts::PI / params.drive_speed_for(eta);
-        let dt = period / 64.0;
-        let t_final = periods as f64 * period;
-        let mut t = 0.0;
-        let mut k: u64 = 0;
-        while t < t_final {
-            k += 1;
-            t = if irregular {
-                (t + dt * (0.05 + ((k * 7919) % 23) as f64 / 7.0)).min(t_final)
-            } else {
-                (k as f64 * dt).min(t_final).max(integ.t())
-            };
-            if inputs_change && k % 101 == 0 {
-                let mut i = sys.inner.inputs;
-                i.amb_force[0] = Ramp {
-                    value: 50.0 * ((k / 101) % 5) as f64,
-                    slope: 1e3,
-                    t_ref: t,
-                };
-                i.amb_active = (k / 101) % 7 != 3;
-                sys.inner.inputs = i;
-                integ.invalidate();
-            }
-            if k % 997 == 0 {
-                let old = integ.settings.max_steps;
-                integ.settings.max_steps = 40;
-                let r = integ.advance_to(&mut sys, t + 5.0 * period);
-                mix(&outer_h, format!("{r:?}").len() as u64);
-                mixf(&outer_h, &[integ.t()]);
-                if let Err(e) = r {
-                    mix(&outer_h, 0xBAD);
-                    mix(
-                        &outer_h,
-                        matches!(e, crate::solver::SolverError::TooManySteps { .. }) as u64,
-                    );
-                }
-                integ.settings.max_steps = old;
-                t = integ.t().max(t);
-                continue;
-            }
-            let r = integ.advance_to(&mut sys, t).unwrap();
-            mix(&outer_h, r.events as u64);
-            outer(&outer_h, &integ, &sys);
-        }
-        mix(&outer_h, sys.h.get());
-        println!(
-            "{:?} {:?} eta {eta} interp {interpolate} irregular {irregular} inputs {inputs_change}: outer {:016x} inner {:016x} stats {:?}",
-            params.contact_law,
-            params.mount,
-            outer_h.get(),
-            sys.h.get(),
-            integ.stats()
-        );
-        outer_h.get()
-    }
-
-    #[test]
-    #[ignore]
-    fn print_bit_hashes() {
-        let linear = Parameters {
-            contact_law: ContactLaw::PiecewiseLinear,
-            linear_stiffness: 1e8,
-            ..Parameters::default()
-        };
-        let compliant = Parameters {
-            mount: Mount::Compliant,
-            ..Parameters::default()
-        };
-        let hertz = Parameters::default();
-        let mut all = 0u64;
-        for (p, eta, interp, irr, inp) in [
-            (hertz, 1.0, true, false, false),
-            (hertz, 1.28, true, false, false),
-            (linear, 1.28, true, false, false),
-            (hertz, 1.28, true, true, true),
-            (linear, 1.28, true, true, true),
-            (compliant, 1.28, true, false, false),
-            (compliant, 1.0, true, true, true),
-            (hertz, 1.28, false, true, true),
-            (linear, 1.28, false, false, false),
-            (compliant, 1.28, false, true, false),
-        ] {
-            all = all.rotate_left(7) ^ run(p, eta, interp, irr, inp, 200);
-        }
-        println!("ALL {all:016x}");
     }
 }
