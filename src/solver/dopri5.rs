@@ -51,8 +51,9 @@ const BETA: f64 = 0.04;
 const MAX_SHRINK: f64 = 0.2;
 const MAX_GROWTH: f64 = 10.0;
 
-/// An accepted step from the integration point `(t0, y0, q0)` (still the integrator's own:
-/// an event may cut the step short) to `t1`, with all stages for its continuous extension.
+/// A trial step and, once accepted, the step from the integration point `(t0, y0, q0)` (still
+/// the integrator's own: an event may cut the step short) to `t1`, with all stages for its
+/// continuous extension.
 pub(super) struct Step<const N: usize, const Q: usize> {
     pub t0: f64,
     pub h: f64,
@@ -66,6 +67,7 @@ pub(super) struct Step<const N: usize, const Q: usize> {
 }
 
 impl<const N: usize, const Q: usize> Step<N, Q> {
+    /// Room for the steps of one call (zeros).
     pub fn new() -> Self {
         Step {
             t0: 0.0,

@@ -223,88 +223,45 @@ fn with_output_interpolation_the_output_grid_does_not_change_the_integration() {
     assert_eq!(a.quadratures(), b.quadratures());
 }
 
-/// The rotor model, recording every event it handles.
-struct Recorded {
-    rotor: crate::model::RotorSystem,
-    events: Vec<(f64, crate::model::State, usize)>,
-}
-
-type Rotor = crate::simulation::RotorIntegrator;
-const RN: usize = crate::model::system::state::COUNT;
-const RQ: usize = crate::model::system::quadrature::COUNT;
-const RM: usize = crate::model::system::event::COUNT;
-
-impl HybridSystem<RN, RQ, RM> for Recorded {
-    fn derivatives(&self, t: f64, y: &[f64; RN], dydt: &mut [f64; RN], dqdt: &mut [f64; RQ]) {
-        self.rotor.derivatives(t, y, dydt, dqdt);
-    }
-    fn event_functions(
-        &self,
-        t: f64,
-        y: &[f64; RN],
-        dydt: &[f64; RN],
-        s: &mut [f64; RM],
-        dsdt: &mut [f64; RM],
-    ) {
-        self.rotor.event_functions(t, y, dydt, s, dsdt);
-    }
-    fn handle_event(&mut self, t: f64, y: &[f64; RN], index: usize) {
-        self.events.push((t, *y, index));
-        self.rotor.handle_event(t, y, index);
-    }
-    fn evolving_states(&self) -> usize {
-        self.rotor.evolving_states()
-    }
-    fn observe(&mut self, t: f64, y: &[f64; RN]) {
-        self.rotor.observe(t, y);
-    }
-}
-
 /// The rotor from x = 0.9 c at rest, integrated over `periods` forcing periods; the `k`-th
-/// output comes `step(k)` periods after the one before.
+/// output comes `step(k)` periods after the one before. Also returns how many calls ended
+/// before an event they had found (deferred to the next call).
 fn rotor_run(
     params: crate::model::Parameters,
     eta: f64,
     periods: f64,
     step: impl Fn(u32) -> f64,
-) -> (Recorded, Rotor) {
+) -> (crate::simulation::Simulation, u32) {
     use crate::model::system::state;
     use crate::model::{Inputs, Ramp};
-    let mut y0 = [0.0; RN];
+    let mut y0 = [0.0; state::COUNT];
     y0[state::X] = 0.9 * params.clearance;
     let inputs = Inputs {
         drive_speed: Ramp::constant(params.drive_speed_for(eta)),
         ..Inputs::default()
     };
     let settings = SolverSettings::default();
-    let sim = crate::simulation::Simulation::new(params, inputs, settings, 0.0, y0).unwrap();
-    let (mut sys, mut integ) = (
-        Recorded {
-            rotor: sim.system,
-            events: Vec::new(),
-        },
-        sim.integrator,
-    );
+    let mut sim = crate::simulation::Simulation::new(params, inputs, settings, 0.0, y0).unwrap();
     let period = 2.0 * std::f64::consts::PI / params.drive_speed_for(eta);
     let t_final = periods * period;
-    let mut t = 0.0;
-    for k in 1.. {
+    let (mut t, mut k, mut deferred) = (0.0, 0, 0);
+    while t < t_final {
+        k += 1;
         t = (t + step(k) * period).min(t_final);
-        integ.advance_to(&mut sys, t).unwrap();
-        assert_eq!(integ.t(), t);
-        if t == t_final {
-            break;
-        }
+        sim.advance_to(t).unwrap();
+        assert_eq!(sim.time(), t);
+        let lookahead = sim.integrator.lookahead;
+        deferred += lookahead.is_some_and(|l| l.pending_event.is_some()) as u32;
     }
-    (sys, integ)
+    (sim, deferred)
 }
 
 #[test]
 fn the_rotor_trajectory_does_not_depend_on_the_output_grid() {
     // Hertz contact with a few impacts, the stiff linear law with many (events beyond an
     // output time are deferred to the next call), and a compliant mount: one call to the end,
-    // outputs every T/64 and irregular outputs find the same events in the same states, take
-    // the same steps and end in the same state, bit for bit.
+    // outputs every T/64 and irregular outputs take the same steps, find the same events and
+    // end in the same state, bit for bit.
     use crate::model::{ContactLaw, Mount, Parameters};
     let cases = [
         (Parameters::default(), 1.0),
@@ -327,33 +284,29 @@ fn the_rotor_trajectory_does_not_depend_on_the_output_grid() {
     let periods = 40.0;
     let regular = |_| 1.0 / 64.0;
     let irregular = |k: u32| (0.05 + ((k * 7919) % 23) as f64 / 7.0) / 64.0;
+    // Event times and rates (the logged peak forces are sampled at the outputs too).
+    let events = |sim: &crate::simulation::Simulation| {
+        let log = &sim.system().event_log;
+        log.map(|e| (e.kind, e.time, e.penetration_rate))
+    };
+    let mut deferred_total = 0;
     for (params, eta) in cases {
         let case = format!("{:?}, {:?} mount", params.contact_law, params.mount);
-        let (one_sys, one) = rotor_run(params, eta, periods, |_| periods);
-        assert!(!one_sys.events.is_empty(), "{case}: no contact");
-        for (grid, (sys, integ)) in [
+        let (one, _) = rotor_run(params, eta, periods, |_| periods);
+        assert!(one.system().event_total > 0, "{case}: no contact");
+        for (grid, (sim, deferred)) in [
             ("T/64", rotor_run(params, eta, periods, regular)),
             ("irregular", rotor_run(params, eta, periods, irregular)),
         ] {
-            let first_difference = one_sys
-                .events
-                .iter()
-                .zip(&sys.events)
-                .position(|(a, b)| a != b);
-            assert_eq!(
-                first_difference, None,
-                "{case}, {grid} outputs: event index"
-            );
-            assert_eq!(
-                one_sys.events.len(),
-                sys.events.len(),
-                "{case}, {grid}: events"
-            );
-            let (a, b) = (one.stats(), integ.stats());
+            deferred_total += deferred;
+            let (a, b) = (one.stats(), sim.stats());
             assert_eq!(a.accepted_steps, b.accepted_steps, "{case}, {grid}");
             assert_eq!(a.rejected_steps, b.rejected_steps, "{case}, {grid}");
-            assert_eq!(one.state(), integ.state(), "{case}, {grid}");
-            assert_eq!(one.quadratures(), integ.quadratures(), "{case}, {grid}");
+            assert_eq!(a.events, b.events, "{case}, {grid}");
+            assert_eq!(events(&one), events(&sim), "{case}, {grid}");
+            assert_eq!(one.state(), sim.state(), "{case}, {grid}");
+            assert_eq!(one.quadratures(), sim.quadratures(), "{case}, {grid}");
         }
     }
+    assert!(deferred_total > 0, "no event lay beyond an output time");
 }
