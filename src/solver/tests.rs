@@ -222,3 +222,91 @@ fn with_output_interpolation_the_output_grid_does_not_change_the_integration() {
     assert_eq!(a.state(), b.state());
     assert_eq!(a.quadratures(), b.quadratures());
 }
+
+/// The rotor from x = 0.9 c at rest, integrated over `periods` forcing periods; the `k`-th
+/// output comes `step(k)` periods after the one before. Also returns how many calls ended
+/// before an event they had found (deferred to the next call).
+fn rotor_run(
+    params: crate::model::Parameters,
+    eta: f64,
+    periods: f64,
+    step: impl Fn(u32) -> f64,
+) -> (crate::simulation::Simulation, u32) {
+    use crate::model::system::state;
+    use crate::model::{Inputs, Ramp};
+    let mut y0 = [0.0; state::COUNT];
+    y0[state::X] = 0.9 * params.clearance;
+    let inputs = Inputs {
+        drive_speed: Ramp::constant(params.drive_speed_for(eta)),
+        ..Inputs::default()
+    };
+    let settings = SolverSettings::default();
+    let mut sim = crate::simulation::Simulation::new(params, inputs, settings, 0.0, y0).unwrap();
+    let period = 2.0 * std::f64::consts::PI / params.drive_speed_for(eta);
+    let t_final = periods * period;
+    let (mut t, mut k, mut deferred) = (0.0, 0, 0);
+    while t < t_final {
+        k += 1;
+        t = (t + step(k) * period).min(t_final);
+        sim.advance_to(t).unwrap();
+        assert_eq!(sim.time(), t);
+        let lookahead = sim.integrator.lookahead;
+        deferred += lookahead.is_some_and(|l| l.pending_event.is_some()) as u32;
+    }
+    (sim, deferred)
+}
+
+#[test]
+fn the_rotor_trajectory_does_not_depend_on_the_output_grid() {
+    // Hertz contact with a few impacts, the stiff linear law with many (events beyond an
+    // output time are deferred to the next call), and a compliant mount: one call to the end,
+    // outputs every T/64 and irregular outputs take the same steps, find the same events and
+    // end in the same state, bit for bit.
+    use crate::model::{ContactLaw, Mount, Parameters};
+    let cases = [
+        (Parameters::default(), 1.0),
+        (
+            Parameters {
+                contact_law: ContactLaw::PiecewiseLinear,
+                linear_stiffness: 1e8,
+                ..Parameters::default()
+            },
+            1.28,
+        ),
+        (
+            Parameters {
+                mount: Mount::Compliant,
+                ..Parameters::default()
+            },
+            1.28,
+        ),
+    ];
+    let periods = 40.0;
+    let regular = |_| 1.0 / 64.0;
+    let irregular = |k: u32| (0.05 + ((k * 7919) % 23) as f64 / 7.0) / 64.0;
+    // Event times and rates (the logged peak forces are sampled at the outputs too).
+    let events = |sim: &crate::simulation::Simulation| {
+        let log = &sim.system().event_log;
+        log.map(|e| (e.kind, e.time, e.penetration_rate))
+    };
+    let mut deferred_total = 0;
+    for (params, eta) in cases {
+        let case = format!("{:?}, {:?} mount", params.contact_law, params.mount);
+        let (one, _) = rotor_run(params, eta, periods, |_| periods);
+        assert!(one.system().event_total > 0, "{case}: no contact");
+        for (grid, (sim, deferred)) in [
+            ("T/64", rotor_run(params, eta, periods, regular)),
+            ("irregular", rotor_run(params, eta, periods, irregular)),
+        ] {
+            deferred_total += deferred;
+            let (a, b) = (one.stats(), sim.stats());
+            assert_eq!(a.accepted_steps, b.accepted_steps, "{case}, {grid}");
+            assert_eq!(a.rejected_steps, b.rejected_steps, "{case}, {grid}");
+            assert_eq!(a.events, b.events, "{case}, {grid}");
+            assert_eq!(events(&one), events(&sim), "{case}, {grid}");
+            assert_eq!(one.state(), sim.state(), "{case}, {grid}");
+            assert_eq!(one.quadratures(), sim.quadratures(), "{case}, {grid}");
+        }
+    }
+    assert!(deferred_total > 0, "no event lay beyond an output time");
+}
