@@ -47,7 +47,7 @@ done
 # Fig. 8 bottom / Fig. 5 variant: the bearing offset beyond the clearance (rotor pressed on the race)
 fig fig8-hertz-0.55-preloaded simulate --bearing-xs 1.05c --eta 0.55 "${window[@]}"
 
-# Backward dry whip (MODEL.md row 10): no unbalance, μ = 0.1, kc = 1e8, started on it
+# Backward dry whip (docs/model.md row 10): no unbalance, μ = 0.1, kc = 1e8, started on it
 fig whip simulate --rotor-e 0 --mu 0.1 --contact-law linear --kc 1e8 --drive-Omega 857 \
   --rotor-x 1.0102899c --rotor-vy=-1.2008653cwn --rtol 1e-10 --duration 0.3 --per-period 32 \
   --dimensional
