@@ -1,5 +1,8 @@
-//! The FMI 2.0 functions, generic over the model: `export_fmi2_cosimulation!` makes each
-//! `fmi2Xxx` C symbol call the function of the same name here (`fmi2DoStep` → [`do_step`]).
+//! The FMI 2.0 functions, generic over the model: `export_fmi2!` makes each `fmi2Xxx` C
+//! symbol call the function of the same name here (`fmi2DoStep` → [`do_step`]). The argument
+//! list of each function is written here only: the macro names the function and takes the C
+//! parameter types from the header's `fmi2XxxTYPE`, so a signature here that differs from the
+//! header's does not compile.
 //!
 //! All `unsafe` of the glue is here and in `instance::run`: raw pointers become checked
 //! slices and strings (a NULL pointer with a non-zero length is an `fmi2Error` naming the

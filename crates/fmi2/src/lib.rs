@@ -37,6 +37,8 @@ pub mod sys {
     include!(concat!(env!("OUT_DIR"), "/fmi2_bindings.rs"));
 }
 
+#[doc(hidden)]
+pub use export::CSignature;
 pub use instance::Instance;
 pub use state_machine::Interface;
 pub use traits::{
