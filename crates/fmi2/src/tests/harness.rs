@@ -1,0 +1,414 @@
+//! The in-process harness: a recording logger, and `Fmu`, one instance driven through
+//! `ffi`'s functions with the C types and raw pointers an importer uses.
+
+use super::*;
+
+// ----- a recording logger ------------------------------------------------------------------
+
+#[derive(Clone, Debug)]
+pub(super) struct Record {
+    pub(super) instance: String,
+    pub(super) status: fmi2Status,
+    pub(super) category: String,
+    /// The message as printf would print it.
+    pub(super) message: String,
+}
+
+#[derive(Default)]
+pub(super) struct Recorder {
+    pub(super) records: Mutex<Vec<Record>>,
+    /// Formats with a conversion specification other than `%%` (unsafe for printf).
+    pub(super) unsafe_formats: Mutex<Vec<String>>,
+}
+
+/// Prints `format` as printf would with no arguments; `None` if it has a conversion.
+pub(super) fn printf_without_arguments(format: &str) -> Option<String> {
+    let mut out = String::new();
+    let mut chars = format.chars();
+    while let Some(ch) = chars.next() {
+        if ch == '%' && chars.next() != Some('%') {
+            return None;
+        }
+        out.push(ch);
+    }
+    Some(out)
+}
+
+/// The test logger. Rust cannot define a C-variadic function; the glue never passes variadic
+/// arguments, and on the x86-64 System V and AArch64 ABIs a call through a variadic pointer
+/// without variadic arguments reaches a non-variadic callee with the same fixed arguments.
+pub(super) extern "C" fn record(
+    env: fmi2ComponentEnvironment,
+    instance_name: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    message: fmi2String,
+) {
+    let recorder = unsafe { &*(env as *const Recorder) };
+    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+    let format = text(message);
+    let message = printf_without_arguments(&format).unwrap_or_else(|| {
+        recorder.unsafe_formats.lock().unwrap().push(format.clone());
+        format.clone()
+    });
+    recorder.records.lock().unwrap().push(Record {
+        instance: text(instance_name),
+        status,
+        category: text(category),
+        message,
+    });
+}
+
+pub(super) fn callbacks(recorder: &Recorder) -> fmi2CallbackFunctions {
+    crate::test_support::callbacks(record, recorder)
+}
+
+// ----- a test harness that calls the glue like an importer ---------------------------------
+
+pub(super) const OK: fmi2Status = fmi2Status_fmi2OK;
+pub(super) const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
+pub(super) const ERROR: fmi2Status = fmi2Status_fmi2Error;
+pub(super) const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
+
+pub(super) type M = Oscillator;
+
+pub(super) struct Fmu {
+    pub(super) c: fmi2Component,
+    pub(super) recorder: Box<Recorder>,
+    pub(super) interface: Interface,
+}
+
+impl Fmu {
+    pub(super) fn new(name: &str, logging_on: bool) -> Fmu {
+        Fmu::new_as(name, logging_on, Interface::CoSimulation)
+    }
+
+    /// An instance of the given interface type, through `instantiate_me` (the
+    /// `export_fmi2!(M, model_exchange)` form) for Model Exchange.
+    pub(super) fn new_as(name: &str, logging_on: bool, interface: Interface) -> Fmu {
+        let recorder = Box::<Recorder>::default();
+        let name = CString::new(name).unwrap();
+        let guid = CString::new(GUID).unwrap();
+        let functions = callbacks(&recorder);
+        let c = unsafe {
+            match interface {
+                Interface::CoSimulation => ffi::instantiate::<M>(
+                    name.as_ptr(),
+                    fmi2Type_fmi2CoSimulation,
+                    guid.as_ptr(),
+                    ptr::null(),
+                    &functions,
+                    0,
+                    logging_on as fmi2Boolean,
+                ),
+                Interface::ModelExchange => ffi::instantiate_me::<M>(
+                    name.as_ptr(),
+                    fmi2Type_fmi2ModelExchange,
+                    guid.as_ptr(),
+                    ptr::null(),
+                    &functions,
+                    0,
+                    logging_on as fmi2Boolean,
+                ),
+            }
+        };
+        assert!(!c.is_null());
+        Fmu {
+            c,
+            recorder,
+            interface,
+        }
+    }
+
+    pub(super) fn state(&self) -> State {
+        unsafe { Instance::<M>::from_component(self.c) }
+            .unwrap()
+            .state
+    }
+
+    pub(super) fn take(&self) -> Vec<Record> {
+        std::mem::take(&mut *self.recorder.records.lock().unwrap())
+    }
+
+    /// Asserts the status and that exactly one message came with it, of the matching status
+    /// and category, containing every needle.
+    pub(super) fn expect_one(&self, got: fmi2Status, expected: fmi2Status, needles: &[&str]) {
+        let records = self.take();
+        assert_eq!(got, expected, "status; messages: {records:#?}");
+        assert_eq!(records.len(), 1, "exactly one message: {records:#?}");
+        let record = &records[0];
+        assert_eq!(record.status, expected, "{record:?}");
+        let category = match expected {
+            DISCARD => "logStatusDiscard",
+            ERROR => "logStatusError",
+            FATAL => "logStatusFatal",
+            _ => unreachable!(),
+        };
+        assert_eq!(record.category, category, "{record:?}");
+        for needle in needles {
+            assert!(
+                record.message.contains(needle),
+                "{needle:?} not in {:?}",
+                record.message
+            );
+        }
+        assert!(self.recorder.unsafe_formats.lock().unwrap().is_empty());
+    }
+
+    pub(super) fn expect_error(&self, got: fmi2Status, needles: &[&str]) {
+        self.expect_one(got, ERROR, needles);
+    }
+
+    pub(super) fn expect_ok(&self, got: fmi2Status) {
+        let records = self.take();
+        assert_eq!(got, OK, "messages: {records:#?}");
+        assert!(records.iter().all(|r| r.status == OK), "{records:#?}");
+    }
+
+    pub(super) fn setup(
+        &self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> fmi2Status {
+        unsafe {
+            ffi::setup_experiment::<M>(
+                self.c,
+                tolerance.is_some() as fmi2Boolean,
+                tolerance.unwrap_or(0.0),
+                start,
+                stop.is_some() as fmi2Boolean,
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+    pub(super) fn enter(&self) -> fmi2Status {
+        unsafe { ffi::enter_initialization_mode::<M>(self.c) }
+    }
+    pub(super) fn exit(&self) -> fmi2Status {
+        match self.interface {
+            Interface::CoSimulation => unsafe { ffi::exit_initialization_mode::<M>(self.c) },
+            Interface::ModelExchange => unsafe { ffi::exit_initialization_mode_me::<M>(self.c) },
+        }
+    }
+    pub(super) fn init(&self) {
+        self.expect_ok(self.enter());
+        self.expect_ok(self.exit());
+    }
+    pub(super) fn step(&self, t: f64, h: f64) -> fmi2Status {
+        unsafe { ffi::do_step::<M>(self.c, t, h, 1) }
+    }
+    pub(super) fn terminate(&self) -> fmi2Status {
+        unsafe { ffi::terminate::<M>(self.c) }
+    }
+    pub(super) fn reset(&self) -> fmi2Status {
+        unsafe { ffi::reset::<M>(self.c) }
+    }
+    pub(super) fn set_reals(&self, vrs: &[u32], values: &[f64]) -> fmi2Status {
+        assert_eq!(vrs.len(), values.len());
+        unsafe { ffi::set_real::<M>(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+    pub(super) fn set_real(&self, vr: u32, value: f64) -> fmi2Status {
+        self.set_reals(&[vr], &[value])
+    }
+    pub(super) fn set_integer(&self, vr: u32, value: i32) -> fmi2Status {
+        unsafe { ffi::set_integer::<M>(self.c, &vr, 1, &value) }
+    }
+    pub(super) fn set_boolean(&self, vr: u32, value: bool) -> fmi2Status {
+        let value = value as fmi2Boolean;
+        unsafe { ffi::set_boolean::<M>(self.c, &vr, 1, &value) }
+    }
+    pub(super) fn get_real(&self, vr: u32) -> (fmi2Status, f64) {
+        let mut value = f64::NAN;
+        let status = unsafe { ffi::get_real::<M>(self.c, &vr, 1, &mut value) };
+        (status, value)
+    }
+    pub(super) fn real(&self, vr: u32) -> f64 {
+        let (status, value) = self.get_real(vr);
+        self.expect_ok(status);
+        value
+    }
+    pub(super) fn integer(&self, vr: u32) -> i32 {
+        let mut value = -1;
+        self.expect_ok(unsafe { ffi::get_integer::<M>(self.c, &vr, 1, &mut value) });
+        value
+    }
+    pub(super) fn boolean(&self, vr: u32) -> bool {
+        let mut value = -1;
+        self.expect_ok(unsafe { ffi::get_boolean::<M>(self.c, &vr, 1, &mut value) });
+        value != 0
+    }
+    pub(super) fn set_debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
+        let owned: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(*c).unwrap())
+            .collect();
+        let pointers: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
+        unsafe {
+            ffi::set_debug_logging::<M>(
+                self.c,
+                on as fmi2Boolean,
+                pointers.len(),
+                pointers.as_ptr(),
+            )
+        }
+    }
+    pub(super) fn last_successful_time(&self) -> (fmi2Status, f64) {
+        let mut t = f64::NAN;
+        let status = unsafe {
+            ffi::get_real_status::<M>(self.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t)
+        };
+        (status, t)
+    }
+    pub(super) fn terminated(&self) -> (fmi2Status, bool) {
+        let mut value = -1;
+        let status = unsafe {
+            ffi::get_boolean_status::<M>(self.c, fmi2StatusKind_fmi2Terminated, &mut value)
+        };
+        (status, value != 0)
+    }
+
+    /// A fresh instance driven into `state` with an empty log.
+    pub(super) fn in_state(state: State) -> Fmu {
+        let fmu = Fmu::new("toy", true);
+        match state {
+            State::Instantiated => {}
+            State::InitializationMode => fmu.expect_ok(fmu.enter()),
+            State::StepComplete => fmu.init(),
+            State::StepFailed | State::Fatal => {
+                let mode = if state == State::Fatal { 4 } else { 1 };
+                fmu.expect_ok(fmu.set_integer(FAILURE_MODE, mode));
+                fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.05));
+                fmu.init();
+                let status = fmu.step(0.0, 0.1);
+                assert_eq!(status, if mode == 4 { FATAL } else { DISCARD });
+            }
+            State::Terminated => {
+                fmu.init();
+                fmu.expect_ok(fmu.terminate());
+            }
+            State::Error => {
+                let (status, _) = fmu.get_real(99);
+                assert_eq!(status, ERROR);
+            }
+            other => panic!("{other} is not reachable in Co-Simulation"),
+        }
+        fmu.take();
+        assert_eq!(fmu.state(), state);
+        fmu
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        unsafe { ffi::free_instance::<M>(self.c) };
+    }
+}
+
+pub(super) const REACHABLE: [State; 7] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepFailed,
+    State::Terminated,
+    State::Error,
+    State::Fatal,
+];
+
+/// Calls the function named `name` with valid arguments (every pointer valid, `nvr = 1` with
+/// the input `force`/`steps`/`damping.on`, a String vr that does not exist).
+pub(super) fn invoke(c: fmi2Component, name: &str) -> fmi2Status {
+    let vr: u32 = 0;
+    let mut real = 0.0;
+    let mut integer = 0;
+    let mut boolean = 0;
+    let mut string: fmi2String = ptr::null();
+    let mut status = OK;
+    let mut fmu_state: fmi2FMUstate = ptr::null_mut();
+    let mut size = 0usize;
+    let mut bytes = [0 as fmi2Byte; 8];
+    let order: fmi2Integer = 1;
+    let mut x = [0.5, 0.0];
+    let mut event_info = fmi2EventInfo {
+        newDiscreteStatesNeeded: 0,
+        terminateSimulation: 0,
+        nominalsOfContinuousStatesChanged: 0,
+        valuesOfContinuousStatesChanged: 0,
+        nextEventTimeDefined: 0,
+        nextEventTime: 0.0,
+    };
+    unsafe {
+        match name {
+            "fmi2SetDebugLogging" => ffi::set_debug_logging::<M>(c, 1, 0, ptr::null()),
+            "fmi2FreeInstance" => OK, // tested separately: it must not be called twice
+            "fmi2SetupExperiment" => ffi::setup_experiment::<M>(c, 0, 0.0, 0.0, 0, 0.0),
+            "fmi2EnterInitializationMode" => ffi::enter_initialization_mode::<M>(c),
+            "fmi2ExitInitializationMode" => ffi::exit_initialization_mode::<M>(c),
+            "fmi2Terminate" => ffi::terminate::<M>(c),
+            "fmi2Reset" => ffi::reset::<M>(c),
+            "fmi2GetReal" => ffi::get_real::<M>(c, &vr, 1, &mut real),
+            "fmi2GetInteger" => ffi::get_integer::<M>(c, &vr, 1, &mut integer),
+            "fmi2GetBoolean" => ffi::get_boolean::<M>(c, &vr, 1, &mut boolean),
+            "fmi2GetString" => ffi::get_string::<M>(c, &vr, 0, &mut string),
+            "fmi2SetReal" => ffi::set_real::<M>(c, &vr, 1, &real),
+            "fmi2SetInteger" => ffi::set_integer::<M>(c, &vr, 0, &integer),
+            "fmi2SetBoolean" => ffi::set_boolean::<M>(c, &vr, 1, &boolean),
+            "fmi2SetString" => ffi::set_string::<M>(c, &vr, 0, &string),
+            "fmi2GetFMUstate" => ffi::get_fmu_state::<M>(c, &mut fmu_state),
+            "fmi2SetFMUstate" => {
+                ffi::set_fmu_state::<M>(c, &mut size as *mut usize as fmi2FMUstate)
+            }
+            "fmi2FreeFMUstate" => ffi::free_fmu_state::<M>(c, &mut fmu_state),
+            "fmi2SerializedFMUstateSize" => {
+                ffi::serialized_fmu_state_size::<M>(c, fmu_state, &mut size)
+            }
+            "fmi2SerializeFMUstate" => {
+                ffi::serialize_fmu_state::<M>(c, fmu_state, bytes.as_mut_ptr(), 8)
+            }
+            "fmi2DeSerializeFMUstate" => {
+                ffi::deserialize_fmu_state::<M>(c, bytes.as_ptr(), 8, &mut fmu_state)
+            }
+            "fmi2GetDirectionalDerivative" => {
+                ffi::get_directional_derivative::<M>(c, &vr, 1, &vr, 1, &real, &mut real)
+            }
+            "fmi2SetRealInputDerivatives" => {
+                ffi::set_real_input_derivatives::<M>(c, &vr, 1, &order, &real)
+            }
+            "fmi2GetRealOutputDerivatives" => {
+                ffi::get_real_output_derivatives::<M>(c, &vr, 1, &order, &mut real)
+            }
+            "fmi2DoStep" => ffi::do_step::<M>(c, 0.0, 0.1, 0),
+            "fmi2CancelStep" => ffi::cancel_step::<M>(c),
+            "fmi2GetStatus" => {
+                ffi::get_status::<M>(c, fmi2StatusKind_fmi2DoStepStatus, &mut status)
+            }
+            "fmi2GetRealStatus" => {
+                ffi::get_real_status::<M>(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut real)
+            }
+            "fmi2GetIntegerStatus" => {
+                ffi::get_integer_status::<M>(c, fmi2StatusKind_fmi2DoStepStatus, &mut integer)
+            }
+            "fmi2GetBooleanStatus" => {
+                ffi::get_boolean_status::<M>(c, fmi2StatusKind_fmi2Terminated, &mut boolean)
+            }
+            "fmi2GetStringStatus" => {
+                ffi::get_string_status::<M>(c, fmi2StatusKind_fmi2PendingStatus, &mut string)
+            }
+            "fmi2SetTime" => ffi::set_time::<M>(c, 0.0),
+            "fmi2SetContinuousStates" => ffi::set_continuous_states::<M>(c, x.as_ptr(), 2),
+            "fmi2EnterEventMode" => ffi::enter_event_mode::<M>(c),
+            "fmi2NewDiscreteStates" => ffi::new_discrete_states::<M>(c, &mut event_info),
+            "fmi2EnterContinuousTimeMode" => ffi::enter_continuous_time_mode::<M>(c),
+            "fmi2CompletedIntegratorStep" => {
+                ffi::completed_integrator_step::<M>(c, 1, &mut boolean, &mut integer)
+            }
+            "fmi2GetDerivatives" => ffi::get_derivatives::<M>(c, x.as_mut_ptr(), 2),
+            "fmi2GetEventIndicators" => ffi::get_event_indicators::<M>(c, &mut real, 1),
+            "fmi2GetContinuousStates" => ffi::get_continuous_states::<M>(c, x.as_mut_ptr(), 2),
+            "fmi2GetNominalsOfContinuousStates" => {
+                ffi::get_nominals_of_continuous_states::<M>(c, x.as_mut_ptr(), 2)
+            }
+            other => panic!("no invocation for {other}"),
+        }
+    }
+}
