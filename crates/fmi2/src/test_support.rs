@@ -1,7 +1,11 @@
-//! Test support shared by the glue's and the models' unit tests: importer callbacks whose
-//! logger records into a value of the test's own.
+//! Test support shared by the glue's and the models' unit tests and by `fmi2_harness` (the
+//! tests that load an FMU's shared library): importer callbacks, and a recording logger.
 
-use std::ffi::c_void;
+// The bindgen constants of the header keep their C names (`fmi2Status_fmi2Error`).
+#![allow(non_upper_case_globals)]
+
+use std::ffi::{c_char, c_void, CStr};
+use std::sync::Mutex;
 
 use crate::sys::*;
 
@@ -32,5 +36,123 @@ pub fn callbacks<E>(logger: PlainLogger, environment: &E) -> fmi2CallbackFunctio
         freeMemory: None,
         stepFinished: None,
         componentEnvironment: environment as *const E as *mut c_void,
+    }
+}
+
+// ----- a recording logger ------------------------------------------------------------------
+
+/// One call of the logger.
+#[derive(Clone, Debug)]
+pub struct Record {
+    pub instance: String,
+    pub status: fmi2Status,
+    pub category: String,
+    /// The message as printf would print it (the FMU passes no variadic arguments).
+    pub message: String,
+}
+
+/// A logger's environment that keeps every message. Box it (or otherwise keep its address
+/// stable) for as long as an instance may log: its address is the componentEnvironment.
+#[derive(Default)]
+pub struct Recorder {
+    pub records: Mutex<Vec<Record>>,
+    /// Formats with a conversion specification other than `%%` (would crash a printf
+    /// importer).
+    pub unsafe_formats: Mutex<Vec<String>>,
+}
+
+/// `format` printed by printf without arguments; `None` if it has a conversion specification.
+fn printf_without_arguments(format: &str) -> Option<String> {
+    let mut out = String::new();
+    let mut chars = format.chars();
+    while let Some(ch) = chars.next() {
+        if ch == '%' && chars.next() != Some('%') {
+            return None;
+        }
+        out.push(ch);
+    }
+    Some(out)
+}
+
+/// The recording logger (a [`PlainLogger`]: see there why it need not be variadic).
+extern "C" fn record(
+    env: fmi2ComponentEnvironment,
+    instance_name: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    message: fmi2String,
+) {
+    // SAFETY: `env` is the `Recorder` of `Recorder::callbacks`, alive as long as the instance.
+    let recorder = unsafe { &*(env as *const Recorder) };
+    let text = |p: *const c_char| {
+        if p.is_null() {
+            "<NULL>".to_owned()
+        } else {
+            // SAFETY: the FMU passes NUL-terminated strings.
+            unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+        }
+    };
+    let format = text(message);
+    let message = printf_without_arguments(&format).unwrap_or_else(|| {
+        recorder.unsafe_formats.lock().unwrap().push(format.clone());
+        format.clone()
+    });
+    recorder.records.lock().unwrap().push(Record {
+        instance: text(instance_name),
+        status,
+        category: text(category),
+        message,
+    });
+}
+
+impl Recorder {
+    /// Callbacks whose logger records into `self`.
+    pub fn callbacks(&self) -> fmi2CallbackFunctions {
+        callbacks(record, self)
+    }
+
+    /// Every record so far, removed from the recorder; panics if a message was unsafe as a
+    /// printf format.
+    pub fn take(&self) -> Vec<Record> {
+        let formats = std::mem::take(&mut *self.unsafe_formats.lock().unwrap());
+        assert!(
+            formats.is_empty(),
+            "log messages unsafe as printf formats: {formats:?}"
+        );
+        std::mem::take(&mut *self.records.lock().unwrap())
+    }
+
+    /// The records since the last `take` are exactly one, with `status`, the standard category
+    /// of that status, and a message containing every one of `parts`.
+    pub fn expect_one(&self, status: fmi2Status, parts: &[&str]) -> Record {
+        let records = self.take();
+        assert_eq!(
+            records.len(),
+            1,
+            "expected exactly one log message containing {parts:?}, got {records:#?}"
+        );
+        let r = records.into_iter().next().unwrap();
+        assert_eq!(r.status, status, "status of {r:?}");
+        let category = match status {
+            fmi2Status_fmi2Discard => "logStatusDiscard",
+            fmi2Status_fmi2Error => "logStatusError",
+            fmi2Status_fmi2Fatal => "logStatusFatal",
+            _ => r.category.as_str(),
+        };
+        assert_eq!(r.category, category, "category of {r:?}");
+        for part in parts {
+            assert!(
+                r.message.contains(part),
+                "message {:?} lacks {part:?}",
+                r.message
+            );
+        }
+        r
+    }
+
+    /// Nothing was logged since the last `take`.
+    pub fn expect_silent(&self) {
+        let records = self.take();
+        assert!(records.is_empty(), "unexpected log messages: {records:#?}");
     }
 }

@@ -2,32 +2,36 @@
 //! from `target/release/deps/`, as `tests/fmi2_abi.rs` does), for the default model at
 //! drive.Omega = 857 rad/s released at rotor.x = 0.9 c, over 0.2 s simulated with
 //! communication steps of 1e-4 s and 1e-5 s; and the cost of reading the 20 outputs of
-//! INTERFACE.md (17 Reals in one `fmi2GetReal`, `contact.count`, two Booleans) every step.
+//! docs/interface.md (17 Reals in one `fmi2GetReal`, `contact.count`, two Booleans) every step.
 //!
 //! Run: `cargo bench --bench dostep` (add `-- --runs 11` for more repetitions; at least 5).
-
-#[path = "../tests/fmi2_abi/harness.rs"]
-mod harness;
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use harness::*;
+use fmi2_harness::*;
 use model_description::{BaseType, Causality};
 use rotor_aux_bearing::interface::{self, vr};
+
+/// The RotorAuxBearing FMU: the cdylib of this package.
+const ROTOR: FmuLibrary = FmuLibrary::new(
+    "rotor_aux_bearing_fmu",
+    "ROTOR_AUX_BEARING_SO",
+    rotor_aux_bearing::GUID,
+);
 
 const SIMULATED: f64 = 0.2;
 const CLEARANCE: f64 = 3e-4;
 
 fn touchdown() -> Fmu {
-    let f = Fmu::new("bench", false);
+    let f = ROTOR.instantiate("bench", false);
     assert_eq!(f.set_real(&[vr::DRIVE_OMEGA], &[857.0]), OK);
     assert_eq!(f.set_real(&[vr::ROTOR_X], &[0.9 * CLEARANCE]), OK);
     f.initialize();
     f
 }
 
-/// The outputs of INTERFACE.md: every output that is not a state (states are outputs with
+/// The outputs of docs/interface.md: every output that is not a state (states are outputs with
 /// `initial="exact"` and a start value).
 struct Outputs {
     reals: Vec<u32>,
@@ -145,7 +149,7 @@ fn main() {
     let outputs = Outputs::new();
     println!(
         "fmi2DoStep through the C ABI of {} ({} runs, median)",
-        api().path.display(),
+        ROTOR.api().path.display(),
         runs
     );
     println!("default model, drive.Omega = 857 rad/s, rotor.x(0) = 0.9 c, {SIMULATED} s simulated");

@@ -1,21 +1,25 @@
 //! The real RotorAuxBearing FMU through its C ABI: the cdylib that cargo builds next to this
 //! test is loaded with `dlopen`, every `fmi2*` function is resolved by its C name, and the
-//! rules of /work/shared/FMI.md are checked with a recording logger: the status of each call
+//! rules of docs/fmi-conformance.md are checked with a recording logger: the status of each call
 //! and exactly one log message naming the function and the variable or value.
 //!
 //! Run with `cargo test --release --test fmi2_abi` (the library must exist: `cargo test`
 //! builds it together with this test).
 
-#[path = "fmi2_abi/harness.rs"]
-mod harness;
-
 use std::collections::BTreeSet;
 use std::ffi::{CStr, CString};
 use std::ptr;
 
-use harness::*;
+use fmi2_harness::*;
 use model_description::{BaseType, Causality, Variable};
 use rotor_aux_bearing::interface::{self, vr};
+
+/// The RotorAuxBearing FMU: the cdylib of this package.
+const ROTOR: FmuLibrary = FmuLibrary::new(
+    "rotor_aux_bearing_fmu",
+    "ROTOR_AUX_BEARING_SO",
+    rotor_aux_bearing::GUID,
+);
 
 const CLEARANCE: f64 = 3e-4;
 const H: f64 = 1e-4;
@@ -71,7 +75,7 @@ fn snapshot(f: &Fmu) -> Snapshot {
 /// The standard's scenario of this suite: default parameters, Ω = 857 rad/s, rotor released
 /// at x = 0.9 c (set before initialization), initialized at t = 0.
 fn touchdown(name: &str) -> Fmu {
-    let f = Fmu::new(name, false);
+    let f = ROTOR.instantiate(name, false);
     assert_eq!(f.set_real(&[vr::DRIVE_OMEGA], &[857.0]), OK);
     assert_eq!(f.set_real(&[vr::ROTOR_X], &[0.9 * CLEARANCE]), OK);
     f.initialize();
@@ -121,7 +125,7 @@ fn try_instantiate(
     guid: Option<&CStr>,
     functions: Option<&fmi2CallbackFunctions>,
 ) -> fmi2Component {
-    let api = api();
+    let api = ROTOR.api();
     unsafe {
         (api.instantiate.unwrap())(
             name.map_or(ptr::null(), CStr::as_ptr),
@@ -137,45 +141,44 @@ fn try_instantiate(
 
 // ----- the library ------------------------------------------------------------------------------
 
+/// The functions this library must export: the FMI 2.0 common, Co-Simulation and Model
+/// Exchange functions (25 + 9 + 10).
+fn expected_symbols() -> BTreeSet<&'static str> {
+    let all = [
+        COMMON_SYMBOLS,
+        CO_SIMULATION_SYMBOLS,
+        MODEL_EXCHANGE_SYMBOLS,
+    ];
+    all.iter().flat_map(|list| list.iter().copied()).collect()
+}
+
 #[test]
 fn every_fmi2_function_resolves_by_its_c_name() {
-    let api = api();
-    assert_eq!(SYMBOLS.len(), 44);
+    let api = ROTOR.api();
+    assert_eq!(expected_symbols().len(), 44);
+    assert!(api.set_time.is_some() && api.get_nominals_of_continuous_states.is_some());
     let version = unsafe { CStr::from_ptr((api.get_version.unwrap())()) };
     assert_eq!(version.to_str(), Ok("2.0"));
     let platform = unsafe { CStr::from_ptr((api.get_types_platform.unwrap())()) };
     assert_eq!(platform.to_str(), Ok("default"));
 }
 
+/// With the controller's `the_dynamic_symbol_table_exports_only_fmi2_functions`
+/// (fmus/amb_controller/tests/fmi2_abi.rs), this is what proves that `cargo build --workspace
+/// --release` builds both FMU libraries with exactly their standard exports.
 #[test]
 fn the_dynamic_symbol_table_exports_only_fmi2_functions() {
-    let path = library_path().unwrap_or_else(|e| panic!("{e}"));
-    let output = match std::process::Command::new("nm")
-        .args(["-D", "--defined-only"])
-        .arg(&path)
-        .output()
-    {
-        Ok(output) => output,
-        Err(e) => {
-            eprintln!("SKIPPED: nm is not available ({e}); install binutils to check the exports");
-            return;
-        }
+    let Some(exported) = ROTOR.exported_symbols() else {
+        return;
     };
-    assert!(output.status.success(), "nm failed: {output:?}");
-    let text = String::from_utf8_lossy(&output.stdout);
-    // Lines are `address type name` (or `type name` for absolute/versioned entries).
-    let exported: BTreeSet<&str> = text
-        .lines()
-        .filter_map(|line| line.split_whitespace().last())
-        .collect();
+    let exported: BTreeSet<&str> = exported.iter().map(String::as_str).collect();
     let foreign: Vec<&&str> = exported.iter().filter(|s| !s.starts_with("fmi2")).collect();
     assert!(
         foreign.is_empty(),
         "{} exports symbols other than fmi2*: {foreign:?}",
-        path.display()
+        ROTOR.file_name()
     );
-    let expected: BTreeSet<&str> = SYMBOLS.iter().copied().collect();
-    assert_eq!(exported, expected, "exported fmi2* functions");
+    assert_eq!(exported, expected_symbols(), "exported fmi2* functions");
 }
 
 // ----- fmi2Instantiate --------------------------------------------------------------------------
@@ -184,7 +187,7 @@ fn the_dynamic_symbol_table_exports_only_fmi2_functions() {
 fn instantiate_refuses_bad_arguments_with_one_message() {
     let recorder = Recorder::default();
     let functions = recorder.callbacks();
-    let guid = guid();
+    let guid = ROTOR.guid();
     let cs = fmi2Type_fmi2CoSimulation;
 
     let wrong = c"{00000000-0000-0000-0000-000000000000}";
@@ -213,7 +216,7 @@ fn instantiate_refuses_bad_arguments_with_one_message() {
     let me = fmi2Type_fmi2ModelExchange;
     let c = try_instantiate(Some(c"rotor"), me, Some(&guid), Some(&functions));
     assert!(!c.is_null());
-    unsafe { (api().free_instance.unwrap())(c) };
+    unsafe { (ROTOR.api().free_instance.unwrap())(c) };
     recorder.expect_silent();
     assert!(try_instantiate(Some(c"rotor"), 7, Some(&guid), Some(&functions)).is_null());
     recorder.expect_one(
@@ -235,7 +238,7 @@ fn instantiate_refuses_bad_arguments_with_one_message() {
     let c = try_instantiate(Some(&name), cs, Some(&guid), Some(&functions));
     drop(name);
     assert!(!c.is_null());
-    unsafe { (api().free_instance.unwrap())(c) };
+    unsafe { (ROTOR.api().free_instance.unwrap())(c) };
     recorder.expect_silent();
 }
 
@@ -276,7 +279,7 @@ impl St {
 /// An instance of the touchdown scenario brought into `state`, with an empty log. Beyond
 /// initialization `amb.Fx` and the tunable `amb.k` differ from their start values.
 fn in_state(state: St) -> Fmu {
-    let f = Fmu::new(state.name(), false);
+    let f = ROTOR.instantiate(state.name(), false);
     assert_eq!(
         f.set_real(&[vr::DRIVE_OMEGA, vr::AMB_FX], &[500.0, 7.0]),
         OK
@@ -477,7 +480,7 @@ fn every_function_in_a_wrong_state_is_an_illegal_call_sequence() {
 
 #[test]
 fn do_step_before_initialization_and_set_after_terminate() {
-    let f = Fmu::new("early", false);
+    let f = ROTOR.instantiate("early", false);
     assert_eq!(f.do_step(0.0, H), ERROR);
     f.expect_one(
         ERROR,
@@ -608,7 +611,7 @@ fn a_fixed_parameter_cannot_be_set_after_initialization() {
 /// mode.
 #[test]
 fn fixed_parameters_can_be_set_before_initialization() {
-    let f = Fmu::new("params", false);
+    let f = ROTOR.instantiate("params", false);
     assert_eq!(
         f.set_real(&[vr::ROTOR_M], &[4.0]),
         OK,
@@ -666,7 +669,7 @@ fn non_finite_reals_are_refused_naming_the_variable_and_value() {
 #[test]
 fn non_finite_reals_are_refused_for_a_fixed_parameter() {
     for (value, text) in non_finite() {
-        let f = Fmu::new("nan", false);
+        let f = ROTOR.instantiate("nan", false);
         assert_eq!(f.set_real(&[vr::ROTOR_M], &[value]), ERROR);
         f.expect_one(
             ERROR,
@@ -683,7 +686,7 @@ fn out_of_range_enumerations_are_errors_naming_the_variable() {
         (vr::BEARING_MOUNT, 0, "bearing.mount"),
         (vr::BEARING_MOUNT, -1, "bearing.mount"),
     ] {
-        let f = Fmu::new("enum", false);
+        let f = ROTOR.instantiate("enum", false);
         assert_eq!(f.set_integer(&[vr], &[value]), ERROR, "{name} = {value}");
         f.expect_one(
             ERROR,
@@ -698,7 +701,7 @@ fn impossible_parameters_are_rejected_at_exit_initialization() {
         (vr::ROTOR_M, -1.0, "rotor.m"),
         (vr::CLEARANCE, 0.0, "clearance"),
     ] {
-        let f = Fmu::new("impossible", false);
+        let f = ROTOR.instantiate("impossible", false);
         assert_eq!(f.set_real(&[vr], &[value]), OK, "{:#?}", f.log.take());
         assert_eq!(f.setup(None, 0.0, None), OK);
         assert_eq!(f.enter_init(), OK);
@@ -770,7 +773,7 @@ fn a_step_must_start_at_the_end_of_the_previous_one() {
 #[test]
 fn no_step_may_end_past_the_stop_time() {
     let stop = 1e-3;
-    let f = Fmu::new("stop", false);
+    let f = ROTOR.instantiate("stop", false);
     assert_eq!(f.setup(None, 0.0, Some(stop)), OK);
     assert_eq!(f.enter_init(), OK);
     assert_eq!(f.exit_init(), OK);
@@ -780,7 +783,7 @@ fn no_step_may_end_past_the_stop_time() {
     assert_eq!(f.do_step(t, H), ERROR);
     f.expect_one(ERROR, &["fmi2DoStep", "stopTime = 0.001"]);
 
-    let f = Fmu::new("stop", false);
+    let f = ROTOR.instantiate("stop", false);
     assert_eq!(f.setup(None, 0.0, Some(stop)), OK);
     assert_eq!(f.enter_init(), OK);
     assert_eq!(f.exit_init(), OK);
@@ -792,7 +795,7 @@ fn no_step_may_end_past_the_stop_time() {
 
 #[test]
 fn reset_returns_to_the_start_values_from_every_state() {
-    let fresh = Fmu::new("fresh", false);
+    let fresh = ROTOR.instantiate("fresh", false);
     assert_eq!(fresh.enter_init(), OK);
     let start = snapshot(&fresh);
     // The start values of the table, where it states them.
@@ -832,7 +835,7 @@ fn free_without_terminate_in_every_state() {
         in_state(state).free();
     }
     // NULL is a no-op; the other functions refuse it.
-    let api = api();
+    let api = ROTOR.api();
     unsafe {
         (api.free_instance.unwrap())(ptr::null_mut());
         assert_eq!((api.reset.unwrap())(ptr::null_mut()), ERROR);
@@ -849,7 +852,7 @@ fn resident_kib() -> Option<u64> {
 #[test]
 fn two_thousand_instantiate_free_cycles() {
     let cycle = |i: usize| {
-        let f = Fmu::new(&format!("cycle{i}"), i.is_multiple_of(2));
+        let f = ROTOR.instantiate(&format!("cycle{i}"), i.is_multiple_of(2));
         f.initialize();
         assert_eq!(f.do_step(0.0, H), OK);
         f.log.take();
@@ -924,7 +927,7 @@ fn a_step_the_solver_cannot_finish_is_a_discard_and_the_instance_can_be_reused()
     assert!(trajectory(&f, 100) == reference, "run after the reset");
 
     // Also from the first step, and fmi2Terminate from StepFailed.
-    let f = Fmu::new("first", false);
+    let f = ROTOR.instantiate("first", false);
     assert_eq!(f.set_debug_logging(true, &["logStatusDiscard"]), OK);
     assert_eq!(f.set_real(&[vr::AMB_FY], &[-IMPOSSIBLE_FORCE]), OK);
     f.initialize();
@@ -986,7 +989,7 @@ fn instances_alternating_and_on_two_threads_are_bit_identical_to_one_alone() {
     }
 }
 
-/// FMI.md: noSetFMUStatePriorToCurrentPoint is true from fmpy and false from fmusim; both must
+/// docs/fmi-conformance.md: noSetFMUStatePriorToCurrentPoint is true from fmpy and false from fmusim; both must
 /// work, and the flag (a promise about rollback) must not change the result.
 #[test]
 fn the_no_set_prior_flag_does_not_change_the_trajectory() {
@@ -1008,7 +1011,7 @@ fn the_no_set_prior_flag_does_not_change_the_trajectory() {
     assert_eq!(runs[0], runs[1]);
 }
 
-/// FMI.md: an importer may read outputs right after setting inputs, without a step: the
+/// docs/fmi-conformance.md: an importer may read outputs right after setting inputs, without a step: the
 /// outputs with a direct dependency on an input (modelDescription.xml lists amb.forceX as
 /// depending on amb.Fx and amb.active) show it at once.
 #[test]

@@ -24,9 +24,6 @@
 //! too), `FUZZ_LONG_STEPS=1` (also steps of 1 s and 1e300 s, seconds each). `scripts/fuzz.sh [seconds]` runs it
 //! long in release.
 
-#[path = "fmi2_abi/harness.rs"]
-mod harness;
-
 use std::collections::BTreeMap;
 use std::ffi::CString;
 use std::fmt::Write as _;
@@ -35,9 +32,16 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use harness::*;
+use fmi2_harness::*;
 use model_description::{BaseType, Variable};
 use rotor_aux_bearing::interface;
+
+/// The RotorAuxBearing FMU: the cdylib of this package.
+const ROTOR: FmuLibrary = FmuLibrary::new(
+    "rotor_aux_bearing_fmu",
+    "ROTOR_AUX_BEARING_SO",
+    rotor_aux_bearing::GUID,
+);
 
 const WARNING: fmi2Status = fmi2Status_fmi2Warning;
 const PENDING: fmi2Status = fmi2Status_fmi2Pending;
@@ -304,7 +308,7 @@ impl Fuzzer<'_> {
             1 => "x".repeat(1 + self.rng.below(5000)),
             _ => format!("fuzz{}", self.rng.below(100)),
         };
-        let fmu = Fmu::new(&name, logging_on);
+        let fmu = ROTOR.instantiate(&name, logging_on);
         Some(Slot {
             fmu,
             st: St::Instantiated,
@@ -333,7 +337,7 @@ impl Fuzzer<'_> {
 
     /// Fuzzes fmi2Instantiate itself: random arguments; only the valid combination may succeed.
     fn instantiate_call(&mut self) -> Result<(), Violation> {
-        let api = api();
+        let api = ROTOR.api();
         let recorder = Box::<Recorder>::default();
         let good = recorder.callbacks();
         let no_logger = fmi2CallbackFunctions {
@@ -348,7 +352,7 @@ impl Fuzzer<'_> {
             Some(huge.as_c_str()),
             Some(c"%s%n%d"),
         ];
-        let guid = guid();
+        let guid = ROTOR.guid();
         let guids = [Some(guid.as_c_str()), Some(c"{bad}"), None, Some(c"")];
         let types = [fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange, 7];
         let locations = [None, Some(c"file:///tmp"), Some(c"%%%"), Some(c"")];
@@ -441,7 +445,7 @@ impl Fuzzer<'_> {
 
     /// One random call on instance `i`, and the invariants.
     fn call(&mut self, i: usize) -> Result<(), Violation> {
-        let api = api();
+        let api = ROTOR.api();
         let all = self.all;
         // A state handle of another instance, or garbage that must not be dereferenced.
         let foreign: fmi2FMUstate = self

@@ -12,14 +12,18 @@
 //!
 //! Run with `cargo test --release --test fmi2_stress`.
 
-#[path = "fmi2_abi/harness.rs"]
-mod harness;
-
 use std::ffi::{c_char, CString};
 use std::ptr;
 
-use harness::*;
+use fmi2_harness::*;
 use rotor_aux_bearing::interface::vr;
+
+/// The RotorAuxBearing FMU: the cdylib of this package.
+const ROTOR: FmuLibrary = FmuLibrary::new(
+    "rotor_aux_bearing_fmu",
+    "ROTOR_AUX_BEARING_SO",
+    rotor_aux_bearing::GUID,
+);
 
 const CLEARANCE: f64 = 3e-4;
 const H: f64 = 1e-4;
@@ -30,7 +34,7 @@ const TERMINATED: fmi2StatusKind = fmi2StatusKind_fmi2Terminated;
 
 /// Default parameters, Ω = 857 rad/s, released at x = 0.9 c, initialized at t = 0.
 fn touchdown(name: &str) -> Fmu {
-    let f = Fmu::new(name, false);
+    let f = ROTOR.instantiate(name, false);
     assert_eq!(f.set_real(&[vr::DRIVE_OMEGA], &[857.0]), OK);
     assert_eq!(f.set_real(&[vr::ROTOR_X], &[0.9 * CLEARANCE]), OK);
     f.initialize();
@@ -50,7 +54,7 @@ fn run(f: &Fmu, mut t: f64, n: usize) -> (Vec<Vec<u64>>, f64) {
             f.log.take()
         );
         t += H;
-        out.push(output_bits(f));
+        out.push(output_bits(f, rotor_aux_bearing::interface::VARIABLES));
     }
     (out, t)
 }
@@ -77,7 +81,7 @@ fn eight_instances_on_eight_threads_match_one_instance_bit_for_bit() {
     let contacts = alone.integer(vr::CONTACT_COUNT);
     assert!(contacts >= 5, "a run with many contacts: {contacts}");
     drop(alone);
-    let (reals, ints, bools) = output_vrs();
+    let (reals, ints, bools) = output_vrs(rotor_aux_bearing::interface::VARIABLES);
     assert_eq!(reference[0].len(), reals.len() + ints.len() + bools.len());
 
     let runs: Vec<Vec<Vec<u64>>> = std::thread::scope(|scope| {
@@ -111,7 +115,7 @@ fn state_workout(name: &str) -> (Vec<u8>, [Vec<Vec<u64>>; 3]) {
     assert_eq!(f.free_state(&mut state), OK);
     assert!(state.is_null());
 
-    let g = Fmu::new(&format!("{name}-restored"), false);
+    let g = ROTOR.instantiate(&format!("{name}-restored"), false);
     let restored = g.deserialize(&bytes);
     assert_eq!(g.set_state(restored), OK, "{:#?}", g.log.take());
     let (from_bytes, _) = run(&g, t_mid, half);
@@ -162,7 +166,7 @@ fn fmu_state_get_set_serialize_deserialize_on_eight_threads_is_bit_identical() {
 fn a_contact_too_stiff_to_integrate_is_a_discard_at_the_last_successful_time_and_reset_recovers() {
     let (reference, _) = run(&touchdown("reference"), 0.0, 100);
 
-    let f = Fmu::new("stiff", false);
+    let f = ROTOR.instantiate("stiff", false);
     assert_eq!(f.set_debug_logging(true, &["logStatusDiscard"]), OK);
     assert_eq!(
         f.set_real(
@@ -246,7 +250,7 @@ fn a_contact_too_stiff_to_integrate_is_a_discard_at_the_last_successful_time_and
 /// completes or is a Discard — never a hang, an Error or a crash.
 #[test]
 fn a_drop_onto_an_extremely_stiff_contact_is_a_discard_or_completes() {
-    let f = Fmu::new("zeno", false);
+    let f = ROTOR.instantiate("zeno", false);
     assert_eq!(f.set_debug_logging(true, &["logStatusDiscard"]), OK);
     assert_eq!(f.set_boolean(&[vr::AMB_ACTIVE], &[false]), OK);
     assert_eq!(
@@ -282,7 +286,7 @@ fn a_drop_onto_an_extremely_stiff_contact_is_a_discard_or_completes() {
 #[test]
 fn steps_past_the_stop_time_are_errors_and_change_nothing() {
     let stop = 2e-3;
-    let f = Fmu::new("stop", false);
+    let f = ROTOR.instantiate("stop", false);
     assert_eq!(f.setup(None, 0.0, Some(stop)), OK);
     assert_eq!(f.enter_init(), OK);
     assert_eq!(f.exit_init(), OK);
@@ -292,10 +296,14 @@ fn steps_past_the_stop_time_are_errors_and_change_nothing() {
         t += H;
     }
     for h in [2.0 * H, 1.0, 1e300] {
-        let before = output_bits(&f);
+        let before = output_bits(&f, rotor_aux_bearing::interface::VARIABLES);
         assert_eq!(f.do_step(t, h), ERROR, "h = {h}");
         f.expect_one(ERROR, &["fmi2DoStep", "stopTime = 0.002"]);
-        assert_eq!(output_bits(&f), before, "unchanged by the refused step");
+        assert_eq!(
+            output_bits(&f, rotor_aux_bearing::interface::VARIABLES),
+            before,
+            "unchanged by the refused step"
+        );
         assert_eq!(f.reset(), OK);
         assert_eq!(f.setup(None, 0.0, Some(stop)), OK);
         assert_eq!(f.enter_init(), OK);
@@ -376,7 +384,7 @@ fn expect_null_refused(
 
 #[test]
 fn null_for_every_pointer_argument_is_an_error_naming_it() {
-    let api = api();
+    let api = ROTOR.api();
     let vr1 = [vr::AMB_FX];
     let order = [1];
     let value = [0.0];
@@ -549,7 +557,7 @@ fn null_for_every_pointer_argument_is_an_error_naming_it() {
 /// crash; fmi2FreeInstance(NULL) is a no-op.
 #[test]
 fn null_component_for_every_function() {
-    let api = api();
+    let api = ROTOR.api();
     let mut x = 0.0;
     let mut i = 0;
     let mut s: fmi2FMUstate = ptr::null_mut();
@@ -613,9 +621,9 @@ fn null_component_for_every_function() {
 
 fn instantiate_raw(name: *const c_char, recorder: &Recorder) -> fmi2Component {
     let functions = recorder.callbacks();
-    let guid = guid();
+    let guid = ROTOR.guid();
     unsafe {
-        (api().instantiate.unwrap())(
+        (ROTOR.api().instantiate.unwrap())(
             name,
             fmi2Type_fmi2CoSimulation,
             guid.as_ptr(),
@@ -641,7 +649,7 @@ fn huge_and_odd_instance_names_work() {
         drop(name);
         assert!(!c.is_null(), "{:#?}", recorder.take());
         recorder.take();
-        let api = api();
+        let api = ROTOR.api();
         unsafe {
             assert_eq!((api.do_step.unwrap())(c, 0.0, H, 1), ERROR);
             let records = recorder.take();
@@ -711,7 +719,7 @@ fn unknown_log_categories_are_an_error_naming_them_and_change_nothing() {
 #[test]
 fn percent_signs_in_messages_arrive_literally() {
     let name = "rotor 100% %s %d";
-    let f = Fmu::new(name, true);
+    let f = ROTOR.instantiate(name, true);
     let category = "cat%s%n%%x";
     assert_eq!(f.set_debug_logging(true, &[category]), ERROR);
     let r = f.expect_one(ERROR, &["fmi2SetDebugLogging", category]);
@@ -719,10 +727,10 @@ fn percent_signs_in_messages_arrive_literally() {
     // And in a value echoed back: an unknown value reference has no '%', so use a state.
     let mut raw = [0u8; 3];
     raw.copy_from_slice(b"%s%");
-    let f = Fmu::new(name, true);
+    let f = ROTOR.instantiate(name, true);
     let mut s: fmi2FMUstate = ptr::null_mut();
     let status = unsafe {
-        (api().deserialize_fmu_state.unwrap())(f.c, raw.as_ptr().cast(), raw.len(), &mut s)
+        (ROTOR.api().deserialize_fmu_state.unwrap())(f.c, raw.as_ptr().cast(), raw.len(), &mut s)
     };
     assert_eq!(status, ERROR);
     f.expect_one(ERROR, &["fmi2DeSerializeFMUstate", "3 bytes"]);
@@ -748,7 +756,7 @@ fn memcheck_workload() {
             assert_eq!(f.do_step(t, 5e-4), OK);
             t += 5e-4;
         }
-        let _ = output_bits(&f);
+        let _ = output_bits(&f, rotor_aux_bearing::interface::VARIABLES);
         let mut state = f.new_state();
         saved.push(f.serialize(state));
         // Reuse the handle, then restore it.
@@ -796,7 +804,7 @@ fn memcheck_workload() {
 /// overflows to inf: `src/model/outputs.rs` guards only `drive_speed != 0.0`.
 #[test]
 fn whirl_ratio_is_finite_for_a_tiny_drive_speed() {
-    let f = Fmu::new("whirl", false);
+    let f = ROTOR.instantiate("whirl", false);
     assert_eq!(
         f.set_real(
             &[vr::DRIVE_OMEGA, vr::ROTOR_X, vr::ROTOR_VY],
@@ -819,7 +827,7 @@ fn whirl_ratio_is_finite_for_a_tiny_drive_speed() {
 #[test]
 fn a_start_state_with_overflowing_outputs_is_refused_or_reports_finite_values() {
     for x in [1e200, 1e303] {
-        let f = Fmu::new("overflow", false);
+        let f = ROTOR.instantiate("overflow", false);
         assert_eq!(f.set_real(&[vr::ROTOR_X], &[x]), OK);
         assert_eq!(f.setup(None, 0.0, None), OK);
         assert_eq!(f.enter_init(), OK);
@@ -827,7 +835,7 @@ fn a_start_state_with_overflowing_outputs_is_refused_or_reports_finite_values() 
             f.expect_one(ERROR, &["fmi2ExitInitializationMode", "rotor.x"]);
             continue;
         }
-        let (reals, _, _) = output_vrs();
+        let (reals, _, _) = output_vrs(rotor_aux_bearing::interface::VARIABLES);
         let (s, values) = f.get_real(&reals);
         assert_eq!(s, OK);
         let bad: Vec<(u32, f64)> = reals
@@ -851,7 +859,7 @@ fn a_start_state_with_overflowing_outputs_is_refused_or_reports_finite_values() 
 /// FMU now gives each step a budget of steps in proportion to its length.
 #[test]
 fn a_hopeless_step_is_discarded_quickly() {
-    let f = Fmu::new("hopeless", false);
+    let f = ROTOR.instantiate("hopeless", false);
     assert_eq!(f.set_debug_logging(true, &["logStatusDiscard"]), OK);
     assert_eq!(f.set_real(&[vr::AMB_FY], &[1.2658754635417518e13]), OK);
     f.initialize();

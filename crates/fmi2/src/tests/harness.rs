@@ -3,64 +3,12 @@
 
 use super::*;
 
-// ----- a recording logger ------------------------------------------------------------------
+// ----- the recording logger (crate::test_support, shared with fmi2_harness) -----------------
 
-#[derive(Clone, Debug)]
-pub(super) struct Record {
-    pub(super) instance: String,
-    pub(super) status: fmi2Status,
-    pub(super) category: String,
-    /// The message as printf would print it.
-    pub(super) message: String,
-}
-
-#[derive(Default)]
-pub(super) struct Recorder {
-    pub(super) records: Mutex<Vec<Record>>,
-    /// Formats with a conversion specification other than `%%` (unsafe for printf).
-    pub(super) unsafe_formats: Mutex<Vec<String>>,
-}
-
-/// Prints `format` as printf would with no arguments; `None` if it has a conversion.
-pub(super) fn printf_without_arguments(format: &str) -> Option<String> {
-    let mut out = String::new();
-    let mut chars = format.chars();
-    while let Some(ch) = chars.next() {
-        if ch == '%' && chars.next() != Some('%') {
-            return None;
-        }
-        out.push(ch);
-    }
-    Some(out)
-}
-
-/// The test logger. Rust cannot define a C-variadic function; the glue never passes variadic
-/// arguments, and on the x86-64 System V and AArch64 ABIs a call through a variadic pointer
-/// without variadic arguments reaches a non-variadic callee with the same fixed arguments.
-pub(super) extern "C" fn record(
-    env: fmi2ComponentEnvironment,
-    instance_name: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    message: fmi2String,
-) {
-    let recorder = unsafe { &*(env as *const Recorder) };
-    let text = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
-    let format = text(message);
-    let message = printf_without_arguments(&format).unwrap_or_else(|| {
-        recorder.unsafe_formats.lock().unwrap().push(format.clone());
-        format.clone()
-    });
-    recorder.records.lock().unwrap().push(Record {
-        instance: text(instance_name),
-        status,
-        category: text(category),
-        message,
-    });
-}
+pub(super) use crate::test_support::{Record, Recorder};
 
 pub(super) fn callbacks(recorder: &Recorder) -> fmi2CallbackFunctions {
-    crate::test_support::callbacks(record, recorder)
+    recorder.callbacks()
 }
 
 // ----- a test harness that calls the glue like an importer ---------------------------------

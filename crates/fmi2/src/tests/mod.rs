@@ -5,7 +5,6 @@
 
 use std::ffi::{c_char, CStr, CString};
 use std::ptr;
-use std::sync::Mutex;
 
 use crate::sys::*;
 use model_description::{BaseType, Causality, Dependencies, Initial, Variability, Variable};

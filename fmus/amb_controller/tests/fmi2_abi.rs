@@ -1,0 +1,133 @@
+//! The real AmbController FMU through its C ABI: the cdylib that cargo builds next to this
+//! test is loaded with `dlopen` (fmi2_harness), every `fmi2*` function is resolved by its C
+//! name, and the Co-Simulation-only contract is checked (docs/fmi-conformance.md).
+//!
+//! Run with `cargo test --release -p amb_controller_fmu` (the library must exist: `cargo test`
+//! builds it together with this test).
+
+use std::collections::BTreeSet;
+use std::ptr;
+
+use amb_controller::interface::vr;
+use fmi2_harness::*;
+
+/// The AmbController FMU: the cdylib of this package.
+const CONTROLLER: FmuLibrary = FmuLibrary::new(
+    "amb_controller_fmu",
+    "AMB_CONTROLLER_SO",
+    amb_controller::GUID,
+);
+
+/// The functions of an FMI 2.0 Co-Simulation FMU: the 25 common functions (fmi2GetTypesPlatform,
+/// fmi2GetVersion, fmi2SetDebugLogging, fmi2Instantiate, fmi2FreeInstance,
+/// fmi2SetupExperiment, fmi2Enter/ExitInitializationMode, fmi2Terminate, fmi2Reset, the eight
+/// fmi2Get/Set{Real,Integer,Boolean,String}, the six FMU-state functions and
+/// fmi2GetDirectionalDerivative) and the 9 Co-Simulation functions
+/// (fmi2SetRealInputDerivatives, fmi2GetRealOutputDerivatives, fmi2DoStep, fmi2CancelStep and
+/// the five fmi2Get*Status): 34, and none of the 10 Model Exchange functions.
+fn expected_symbols() -> BTreeSet<&'static str> {
+    COMMON_SYMBOLS
+        .iter()
+        .chain(CO_SIMULATION_SYMBOLS)
+        .copied()
+        .collect()
+}
+
+/// With the rotor's `the_dynamic_symbol_table_exports_only_fmi2_functions`
+/// (fmus/rotor_aux_bearing/tests/fmi2_abi.rs), this is what proves that `cargo build
+/// --workspace --release` builds both FMU libraries with exactly their standard exports.
+#[test]
+fn the_dynamic_symbol_table_exports_only_fmi2_functions() {
+    assert_eq!(expected_symbols().len(), 34);
+    let Some(exported) = CONTROLLER.exported_symbols() else {
+        return;
+    };
+    let exported: BTreeSet<&str> = exported.iter().map(String::as_str).collect();
+    let foreign: Vec<&&str> = exported.iter().filter(|s| !s.starts_with("fmi2")).collect();
+    assert!(
+        foreign.is_empty(),
+        "{} exports symbols other than fmi2*: {foreign:?}",
+        CONTROLLER.file_name()
+    );
+    let model_exchange: Vec<&&str> = MODEL_EXCHANGE_SYMBOLS
+        .iter()
+        .filter(|s| exported.contains(**s))
+        .collect();
+    assert!(
+        model_exchange.is_empty(),
+        "a Co-Simulation-only FMU exports Model Exchange functions: {model_exchange:?}"
+    );
+    assert_eq!(exported, expected_symbols(), "exported fmi2* functions");
+}
+
+#[test]
+fn every_co_simulation_function_resolves_and_no_model_exchange_one() {
+    let api = CONTROLLER.api();
+    assert!(api.do_step.is_some() && api.get_string_status.is_some());
+    assert!(api.set_time.is_none() && api.get_derivatives.is_none());
+    let version = unsafe { std::ffi::CStr::from_ptr((api.get_version.unwrap())()) };
+    assert_eq!(version.to_str(), Ok("2.0"));
+}
+
+#[test]
+fn instantiate_with_the_controllers_guid_works_and_another_guid_is_refused() {
+    let fmu = CONTROLLER.instantiate("controller", false);
+    fmu.free();
+
+    let recorder = Recorder::default();
+    let functions = recorder.callbacks();
+    let wrong = c"{00000000-0000-0000-0000-000000000000}";
+    let c = unsafe {
+        (CONTROLLER.api().instantiate.unwrap())(
+            c"controller".as_ptr(),
+            fmi2Type_fmi2CoSimulation,
+            wrong.as_ptr(),
+            ptr::null(),
+            &functions,
+            0,
+            0,
+        )
+    };
+    assert!(c.is_null());
+    recorder.expect_one(ERROR, &["fmi2Instantiate", "fmuGUID", amb_controller::GUID]);
+}
+
+#[test]
+fn a_model_exchange_instantiate_is_refused_with_one_message() {
+    let recorder = Recorder::default();
+    let functions = recorder.callbacks();
+    let guid = CONTROLLER.guid();
+    let c = unsafe {
+        (CONTROLLER.api().instantiate.unwrap())(
+            c"controller".as_ptr(),
+            fmi2Type_fmi2ModelExchange,
+            guid.as_ptr(),
+            ptr::null(),
+            &functions,
+            0,
+            0,
+        )
+    };
+    assert!(c.is_null());
+    let r = recorder.expect_one(
+        ERROR,
+        &["fmi2Instantiate", "fmi2ModelExchange", "Co-Simulation only"],
+    );
+    assert_eq!(r.instance, "controller");
+}
+
+#[test]
+fn one_do_step_works_and_commands_a_restoring_force() {
+    let fmu = CONTROLLER.instantiate("controller", false);
+    fmu.initialize();
+    // The shaft off-centre in +x: the bearing pulls it back (a force towards -x).
+    assert_eq!(fmu.set_real(&[vr::SENSOR_X], &[1.0e-5]), OK);
+    assert_eq!(fmu.do_step(0.0, 1.0e-4), OK, "{:#?}", fmu.log.take());
+    fmu.log.expect_silent();
+    let (status, time) = fmu.real_status(fmi2StatusKind_fmi2LastSuccessfulTime);
+    assert_eq!(status, OK);
+    assert_eq!(time, 1.0e-4);
+    let fx = fmu.real(vr::AMB_FX);
+    assert!(fx.is_finite() && fx < 0.0, "AMB force x = {fx}");
+    assert_eq!(fmu.terminate(), OK);
+}
