@@ -17,8 +17,8 @@
 /// `model_exchange`, `fmi2Instantiate` and `fmi2ExitInitializationMode` call the `_me`
 /// variants, which know about Model Exchange instances).
 ///
-/// No argument list is written here: the lists below give each function's C name, its
-/// header type `fmi2XxxTYPE` and its arity only, and the generated function's parameter and
+/// No argument list is written here: the table of [`fmi2_functions!`] gives each function's
+/// C name, its header type `fmi2XxxTYPE`, its `ffi` function and its arity only, and the generated function's parameter and
 /// return types are read off the header type through [`CSignature`](crate::CSignature). So
 /// the C signature of each function is the standard header's, and the Rust signature of the
 /// implementation is written once, in `ffi`; a mismatch between the two does not compile
@@ -32,18 +32,19 @@
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty, model_exchange, unmangled) => {
-        $crate::export_fmi2!(@emit $model, [allow(dead_code)], model_exchange);
+        $crate::export_fmi2!(@emit $model, [allow(dead_code)], ModelExchange);
     };
     ($model:ty, model_exchange) => {
-        $crate::export_fmi2!(@emit $model, [unsafe(no_mangle)], model_exchange);
+        $crate::export_fmi2!(@emit $model, [unsafe(no_mangle)], ModelExchange);
     };
     ($model:ty, unmangled) => {
-        $crate::export_fmi2!(@emit $model, [allow(dead_code)], cosimulation);
+        $crate::export_fmi2!(@emit $model, [allow(dead_code)], CoSimulation);
     };
     ($model:ty) => {
-        $crate::export_fmi2!(@emit $model, [unsafe(no_mangle)], cosimulation);
+        $crate::export_fmi2!(@emit $model, [unsafe(no_mangle)], CoSimulation);
     };
 
+    // `$kind`: `CoSimulation` (Co-Simulation only) or `ModelExchange` (both interface types).
     (@emit $model:ty, $attr:tt, $kind:ident) => {
         #[doc(hidden)]
         pub(crate) type __Fmi2ExportedModel = $model;
@@ -51,140 +52,153 @@ macro_rules! export_fmi2 {
         #[doc(hidden)]
         pub mod __fmi2_exports {
             use super::__Fmi2ExportedModel as Model;
-            $crate::export_fmi2!(@common $attr);
-            $crate::export_fmi2!(@$kind $attr);
+            $crate::fmi2_functions!(($crate::export_fmi2) @rows $attr, $kind;);
         }
         #[allow(unused_imports)]
         pub use __fmi2_exports::*;
     };
-
-    // ----- the lists: C name, header type, `ffi` function, arity -------------------------
-
-    // The common functions and the Co-Simulation functions other than fmi2Instantiate and
-    // fmi2ExitInitializationMode.
-    (@common $attr:tt) => {
-        $crate::export_fmi2!(@list $attr, plain;
-            fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE = get_types_platform / 0;
-            fmi2GetVersion: fmi2GetVersionTYPE = get_version / 0;
-        );
-        $crate::export_fmi2!(@list $attr, generic;
-            fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE = set_debug_logging / 4;
-            fmi2FreeInstance: fmi2FreeInstanceTYPE = free_instance / 1;
-            fmi2SetupExperiment: fmi2SetupExperimentTYPE = setup_experiment / 6;
-            fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE
-                = enter_initialization_mode / 1;
-            fmi2Terminate: fmi2TerminateTYPE = terminate / 1;
-            fmi2Reset: fmi2ResetTYPE = reset / 1;
-            fmi2GetReal: fmi2GetRealTYPE = get_real / 4;
-            fmi2GetInteger: fmi2GetIntegerTYPE = get_integer / 4;
-            fmi2GetBoolean: fmi2GetBooleanTYPE = get_boolean / 4;
-            fmi2GetString: fmi2GetStringTYPE = get_string / 4;
-            fmi2SetReal: fmi2SetRealTYPE = set_real / 4;
-            fmi2SetInteger: fmi2SetIntegerTYPE = set_integer / 4;
-            fmi2SetBoolean: fmi2SetBooleanTYPE = set_boolean / 4;
-            fmi2SetString: fmi2SetStringTYPE = set_string / 4;
-            fmi2GetFMUstate: fmi2GetFMUstateTYPE = get_fmu_state / 2;
-            fmi2SetFMUstate: fmi2SetFMUstateTYPE = set_fmu_state / 2;
-            fmi2FreeFMUstate: fmi2FreeFMUstateTYPE = free_fmu_state / 2;
-            fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE
-                = serialized_fmu_state_size / 3;
-            fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE = serialize_fmu_state / 4;
-            fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE = deserialize_fmu_state / 4;
-            fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE
-                = get_directional_derivative / 7;
-            fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE
-                = set_real_input_derivatives / 5;
-            fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE
-                = get_real_output_derivatives / 5;
-            fmi2DoStep: fmi2DoStepTYPE = do_step / 4;
-            fmi2CancelStep: fmi2CancelStepTYPE = cancel_step / 1;
-            fmi2GetStatus: fmi2GetStatusTYPE = get_status / 3;
-            fmi2GetRealStatus: fmi2GetRealStatusTYPE = get_real_status / 3;
-            fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE = get_integer_status / 3;
-            fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE = get_boolean_status / 3;
-            fmi2GetStringStatus: fmi2GetStringStatusTYPE = get_string_status / 3;
-        );
+    (@rows $attr:tt, $kind:ident;
+        $($group:ident $c_name:ident: $ty:ident = $imp:ident $(| $imp_me:ident)? / $arity:tt;)*) => {
+        $( $crate::export_fmi2!(@row $attr, $kind, $group, $c_name, $ty, [$imp $($imp_me)?], $arity); )*
     };
-    // Co-Simulation only: fmi2Instantiate refuses Model Exchange.
-    (@cosimulation $attr:tt) => {
-        $crate::export_fmi2!(@list $attr, generic;
-            fmi2Instantiate: fmi2InstantiateTYPE = instantiate / 7;
-            fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE
-                = exit_initialization_mode / 1;
-        );
+    // The Model Exchange functions only with `model_exchange`; where a function has two `ffi`
+    // functions, the second knows about Model Exchange instances.
+    (@row $attr:tt, CoSimulation, ModelExchange, $($skip:tt)*) => {};
+    (@row $attr:tt, $kind:ident, $group:ident, $c_name:ident, $ty:ident, [$imp:ident], $arity:tt) => {
+        $crate::export_fmi2!(@arity $attr, $c_name, $ty, $imp, $arity);
     };
-    // Co-Simulation and Model Exchange.
-    (@model_exchange $attr:tt) => {
-        $crate::export_fmi2!(@list $attr, generic;
-            fmi2Instantiate: fmi2InstantiateTYPE = instantiate_me / 7;
-            fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE
-                = exit_initialization_mode_me / 1;
-            fmi2SetTime: fmi2SetTimeTYPE = set_time / 2;
-            fmi2SetContinuousStates: fmi2SetContinuousStatesTYPE = set_continuous_states / 3;
-            fmi2EnterEventMode: fmi2EnterEventModeTYPE = enter_event_mode / 1;
-            fmi2NewDiscreteStates: fmi2NewDiscreteStatesTYPE = new_discrete_states / 2;
-            fmi2EnterContinuousTimeMode: fmi2EnterContinuousTimeModeTYPE
-                = enter_continuous_time_mode / 1;
-            fmi2CompletedIntegratorStep: fmi2CompletedIntegratorStepTYPE
-                = completed_integrator_step / 4;
-            fmi2GetDerivatives: fmi2GetDerivativesTYPE = get_derivatives / 3;
-            fmi2GetEventIndicators: fmi2GetEventIndicatorsTYPE = get_event_indicators / 3;
-            fmi2GetContinuousStates: fmi2GetContinuousStatesTYPE = get_continuous_states / 3;
-            fmi2GetNominalsOfContinuousStates: fmi2GetNominalsOfContinuousStatesTYPE
-                = get_nominals_of_continuous_states / 3;
-        );
+    (@row $attr:tt, CoSimulation, $group:ident, $c_name:ident, $ty:ident, [$imp:ident $imp_me:ident],
+        $arity:tt) => {
+        $crate::export_fmi2!(@arity $attr, $c_name, $ty, $imp, $arity);
     };
-
-    // ----- the generation ------------------------------------------------------------------
-
-    // `plain`: `ffi::imp` does not depend on the model; `generic`: it is `ffi::imp::<Model>`.
-    (@list $attr:tt, $kind:ident; $($c_name:ident: $ty:ident = $imp:ident / $arity:tt;)*) => {
-        $( $crate::export_fmi2!(@arity $attr, $c_name, $ty, [@$kind $imp], $arity); )*
+    (@row $attr:tt, ModelExchange, $group:ident, $c_name:ident, $ty:ident,
+        [$imp:ident $imp_me:ident], $arity:tt) => {
+        $crate::export_fmi2!(@arity $attr, $c_name, $ty, $imp_me, $arity);
     };
-    // The arity as parameter names and the `CSignature` associated types they take.
-    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:tt, 0) => {
-        $crate::export_fmi2!(@fn $attr, $c_name, $ty, $imp, []);
+    // The arity as parameter names and the `CSignature` associated types they take. Only the
+    // two inquiry functions take no argument, and only they do not depend on the model.
+    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:ident, 0) => {
+        $crate::export_fmi2!(@fn $attr, $c_name, $ty, ($crate::ffi::$imp), []);
     };
-    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:tt, 1) => {
-        $crate::export_fmi2!(@fn $attr, $c_name, $ty, $imp, [a0: A0]);
+    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:ident, 1) => {
+        $crate::export_fmi2!(@fn $attr, $c_name, $ty, ($crate::ffi::$imp::<Model>), [a0: A0]);
     };
-    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:tt, 2) => {
-        $crate::export_fmi2!(@fn $attr, $c_name, $ty, $imp, [a0: A0, a1: A1]);
+    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:ident, 2) => {
+        $crate::export_fmi2!(@fn $attr, $c_name, $ty, ($crate::ffi::$imp::<Model>),
+            [a0: A0, a1: A1]);
     };
-    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:tt, 3) => {
-        $crate::export_fmi2!(@fn $attr, $c_name, $ty, $imp, [a0: A0, a1: A1, a2: A2]);
+    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:ident, 3) => {
+        $crate::export_fmi2!(@fn $attr, $c_name, $ty, ($crate::ffi::$imp::<Model>),
+            [a0: A0, a1: A1, a2: A2]);
     };
-    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:tt, 4) => {
-        $crate::export_fmi2!(@fn $attr, $c_name, $ty, $imp, [a0: A0, a1: A1, a2: A2, a3: A3]);
+    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:ident, 4) => {
+        $crate::export_fmi2!(@fn $attr, $c_name, $ty, ($crate::ffi::$imp::<Model>),
+            [a0: A0, a1: A1, a2: A2, a3: A3]);
     };
-    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:tt, 5) => {
-        $crate::export_fmi2!(@fn $attr, $c_name, $ty, $imp,
+    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:ident, 5) => {
+        $crate::export_fmi2!(@fn $attr, $c_name, $ty, ($crate::ffi::$imp::<Model>),
             [a0: A0, a1: A1, a2: A2, a3: A3, a4: A4]);
     };
-    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:tt, 6) => {
-        $crate::export_fmi2!(@fn $attr, $c_name, $ty, $imp,
+    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:ident, 6) => {
+        $crate::export_fmi2!(@fn $attr, $c_name, $ty, ($crate::ffi::$imp::<Model>),
             [a0: A0, a1: A1, a2: A2, a3: A3, a4: A4, a5: A5]);
     };
-    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:tt, 7) => {
-        $crate::export_fmi2!(@fn $attr, $c_name, $ty, $imp,
+    (@arity $attr:tt, $c_name:ident, $ty:ident, $imp:ident, 7) => {
+        $crate::export_fmi2!(@fn $attr, $c_name, $ty, ($crate::ffi::$imp::<Model>),
             [a0: A0, a1: A1, a2: A2, a3: A3, a4: A4, a5: A5, a6: A6]);
     };
     // One C function: its parameter and return types are the header type's; the body calls
     // `ffi` (whose functions contain every panic) with the arguments as they came (the two
-    // `plain` functions are safe, hence `unused_unsafe`).
-    (@fn $attr:tt, $c_name:ident, $ty:ident, [@$kind:ident $imp:ident],
-        [$($arg:ident: $at:ident),*]) => {
+    // inquiry functions are safe, hence `unused_unsafe`).
+    (@fn $attr:tt, $c_name:ident, $ty:ident, $callee:tt, [$($arg:ident: $at:ident),*]) => {
         #$attr
-        #[allow(non_snake_case, unused_unsafe, clippy::missing_safety_doc, clippy::too_many_arguments)]
+        #[allow(
+            non_snake_case,
+            unused_unsafe,
+            clippy::missing_safety_doc,
+            clippy::too_many_arguments
+        )]
         pub unsafe extern "C" fn $c_name(
             $($arg: <$crate::sys::$ty as $crate::CSignature>::$at),*
         ) -> <$crate::sys::$ty as $crate::CSignature>::Ret {
-            unsafe { $crate::export_fmi2!(@call $kind $imp)($($arg),*) }
+            unsafe { $callee($($arg),*) }
         }
         const _: $crate::sys::$ty = Some($c_name);
     };
-    (@call plain $imp:ident) => { $crate::ffi::$imp };
-    (@call generic $imp:ident) => { $crate::ffi::$imp::<Model> };
+}
+
+/// The table of every FMI 2.0 function, one row each: its group in the standard (`Common`,
+/// `CoSimulation`, `ModelExchange`), its C name, the header's function-pointer type, the
+/// [`crate::ffi`] function that implements it (for fmi2Instantiate and
+/// fmi2ExitInitializationMode, `| ` the one of an FMU with Model Exchange too) and its arity.
+/// `fmi2_functions!((path::to::macro) tokens…)` calls `path::to::macro! { tokens… rows… }`:
+/// [`export_fmi2!`] makes the C functions of it, and the test harness (`fmi2_harness`) the
+/// symbols it loads, so the list of functions is written once.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! fmi2_functions {
+    (($($callback:tt)*) $($pass:tt)*) => {
+        $($callback)*! { $($pass)*
+            Common fmi2GetTypesPlatform: fmi2GetTypesPlatformTYPE = get_types_platform / 0;
+            Common fmi2GetVersion: fmi2GetVersionTYPE = get_version / 0;
+            Common fmi2SetDebugLogging: fmi2SetDebugLoggingTYPE = set_debug_logging / 4;
+            Common fmi2Instantiate: fmi2InstantiateTYPE = instantiate | instantiate_me / 7;
+            Common fmi2FreeInstance: fmi2FreeInstanceTYPE = free_instance / 1;
+            Common fmi2SetupExperiment: fmi2SetupExperimentTYPE = setup_experiment / 6;
+            Common fmi2EnterInitializationMode: fmi2EnterInitializationModeTYPE
+                = enter_initialization_mode / 1;
+            Common fmi2ExitInitializationMode: fmi2ExitInitializationModeTYPE
+                = exit_initialization_mode | exit_initialization_mode_me / 1;
+            Common fmi2Terminate: fmi2TerminateTYPE = terminate / 1;
+            Common fmi2Reset: fmi2ResetTYPE = reset / 1;
+            Common fmi2GetReal: fmi2GetRealTYPE = get_real / 4;
+            Common fmi2GetInteger: fmi2GetIntegerTYPE = get_integer / 4;
+            Common fmi2GetBoolean: fmi2GetBooleanTYPE = get_boolean / 4;
+            Common fmi2GetString: fmi2GetStringTYPE = get_string / 4;
+            Common fmi2SetReal: fmi2SetRealTYPE = set_real / 4;
+            Common fmi2SetInteger: fmi2SetIntegerTYPE = set_integer / 4;
+            Common fmi2SetBoolean: fmi2SetBooleanTYPE = set_boolean / 4;
+            Common fmi2SetString: fmi2SetStringTYPE = set_string / 4;
+            Common fmi2GetFMUstate: fmi2GetFMUstateTYPE = get_fmu_state / 2;
+            Common fmi2SetFMUstate: fmi2SetFMUstateTYPE = set_fmu_state / 2;
+            Common fmi2FreeFMUstate: fmi2FreeFMUstateTYPE = free_fmu_state / 2;
+            Common fmi2SerializedFMUstateSize: fmi2SerializedFMUstateSizeTYPE
+                = serialized_fmu_state_size / 3;
+            Common fmi2SerializeFMUstate: fmi2SerializeFMUstateTYPE = serialize_fmu_state / 4;
+            Common fmi2DeSerializeFMUstate: fmi2DeSerializeFMUstateTYPE
+                = deserialize_fmu_state / 4;
+            Common fmi2GetDirectionalDerivative: fmi2GetDirectionalDerivativeTYPE
+                = get_directional_derivative / 7;
+            CoSimulation fmi2SetRealInputDerivatives: fmi2SetRealInputDerivativesTYPE
+                = set_real_input_derivatives / 5;
+            CoSimulation fmi2GetRealOutputDerivatives: fmi2GetRealOutputDerivativesTYPE
+                = get_real_output_derivatives / 5;
+            CoSimulation fmi2DoStep: fmi2DoStepTYPE = do_step / 4;
+            CoSimulation fmi2CancelStep: fmi2CancelStepTYPE = cancel_step / 1;
+            CoSimulation fmi2GetStatus: fmi2GetStatusTYPE = get_status / 3;
+            CoSimulation fmi2GetRealStatus: fmi2GetRealStatusTYPE = get_real_status / 3;
+            CoSimulation fmi2GetIntegerStatus: fmi2GetIntegerStatusTYPE = get_integer_status / 3;
+            CoSimulation fmi2GetBooleanStatus: fmi2GetBooleanStatusTYPE = get_boolean_status / 3;
+            CoSimulation fmi2GetStringStatus: fmi2GetStringStatusTYPE = get_string_status / 3;
+            ModelExchange fmi2EnterEventMode: fmi2EnterEventModeTYPE = enter_event_mode / 1;
+            ModelExchange fmi2NewDiscreteStates: fmi2NewDiscreteStatesTYPE
+                = new_discrete_states / 2;
+            ModelExchange fmi2EnterContinuousTimeMode: fmi2EnterContinuousTimeModeTYPE
+                = enter_continuous_time_mode / 1;
+            ModelExchange fmi2CompletedIntegratorStep: fmi2CompletedIntegratorStepTYPE
+                = completed_integrator_step / 4;
+            ModelExchange fmi2SetTime: fmi2SetTimeTYPE = set_time / 2;
+            ModelExchange fmi2SetContinuousStates: fmi2SetContinuousStatesTYPE
+                = set_continuous_states / 3;
+            ModelExchange fmi2GetDerivatives: fmi2GetDerivativesTYPE = get_derivatives / 3;
+            ModelExchange fmi2GetEventIndicators: fmi2GetEventIndicatorsTYPE
+                = get_event_indicators / 3;
+            ModelExchange fmi2GetContinuousStates: fmi2GetContinuousStatesTYPE
+                = get_continuous_states / 3;
+            ModelExchange fmi2GetNominalsOfContinuousStates: fmi2GetNominalsOfContinuousStatesTYPE
+                = get_nominals_of_continuous_states / 3;
+        }
+    };
 }
 
 /// The Co-Simulation-only form of [`export_fmi2!`] under its older name:

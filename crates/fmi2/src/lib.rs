@@ -9,7 +9,12 @@
 //! - [`state_machine`]: the state machine as a table of allowed-state masks per function;
 //! - `instance`: one instance (callbacks, state, model, clock) and the setting rules;
 //! - `logging`: category filtering and the call to the importer's logger;
-//! - [`ffi`]: the generic implementation of every FMI function, called by the macro.
+//! - [`ffi`]: the generic implementation of every FMI function, called by the macro; each
+//!   argument list is written there only (the macro takes the C types from the header);
+//! - `export`: [`export_fmi2!`] and the table of every FMI function ([`fmi2_functions!`]:
+//!   group, C name, header type, `ffi` function, arity), which `fmi2_harness` reads too;
+//! - [`test_support`]: importer callbacks and the recording logger, for the glue's and the
+//!   models' unit tests and for `fmi2_harness`.
 
 mod export;
 pub mod ffi;

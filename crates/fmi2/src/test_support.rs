@@ -4,7 +4,7 @@
 // The bindgen constants of the header keep their C names (`fmi2Status_fmi2Error`).
 #![allow(non_upper_case_globals)]
 
-use std::ffi::{c_char, c_void, CStr};
+use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 
 use crate::sys::*;
@@ -105,6 +105,28 @@ extern "C" fn record(
     });
 }
 
+impl Record {
+    /// Asserts `status`, the standard category of that status (for fmi2Discard, fmi2Error and
+    /// fmi2Fatal) and a message containing every one of `parts`.
+    pub fn assert_is(&self, status: fmi2Status, parts: &[&str]) {
+        assert_eq!(self.status, status, "status of {self:?}");
+        let category = match status {
+            fmi2Status_fmi2Discard => "logStatusDiscard",
+            fmi2Status_fmi2Error => "logStatusError",
+            fmi2Status_fmi2Fatal => "logStatusFatal",
+            _ => self.category.as_str(),
+        };
+        assert_eq!(self.category, category, "category of {self:?}");
+        for part in parts {
+            assert!(
+                self.message.contains(part),
+                "message {:?} lacks {part:?}",
+                self.message
+            );
+        }
+    }
+}
+
 impl Recorder {
     /// Callbacks whose logger records into `self`.
     pub fn callbacks(&self) -> fmi2CallbackFunctions {
@@ -132,21 +154,7 @@ impl Recorder {
             "expected exactly one log message containing {parts:?}, got {records:#?}"
         );
         let r = records.into_iter().next().unwrap();
-        assert_eq!(r.status, status, "status of {r:?}");
-        let category = match status {
-            fmi2Status_fmi2Discard => "logStatusDiscard",
-            fmi2Status_fmi2Error => "logStatusError",
-            fmi2Status_fmi2Fatal => "logStatusFatal",
-            _ => r.category.as_str(),
-        };
-        assert_eq!(r.category, category, "category of {r:?}");
-        for part in parts {
-            assert!(
-                r.message.contains(part),
-                "message {:?} lacks {part:?}",
-                r.message
-            );
-        }
+        r.assert_is(status, parts);
         r
     }
 
@@ -155,4 +163,30 @@ impl Recorder {
         let records = self.take();
         assert!(records.is_empty(), "unexpected log messages: {records:#?}");
     }
+}
+
+// ----- arguments from Rust values ------------------------------------------------------------
+
+/// The arguments of fmi2SetupExperiment after the component, from Rust options: (
+/// toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime).
+pub fn experiment_arguments(
+    tolerance: Option<f64>,
+    start: f64,
+    stop: Option<f64>,
+) -> (fmi2Boolean, fmi2Real, fmi2Real, fmi2Boolean, fmi2Real) {
+    (
+        tolerance.is_some().into(),
+        tolerance.unwrap_or(0.0),
+        start,
+        stop.is_some().into(),
+        stop.unwrap_or(0.0),
+    )
+}
+
+/// `names` as C strings and the pointers to them (valid while the first vector lives), for
+/// the categories of fmi2SetDebugLogging.
+pub fn c_strings(names: &[&str]) -> (Vec<CString>, Vec<fmi2String>) {
+    let owned: Vec<CString> = names.iter().map(|c| CString::new(*c).unwrap()).collect();
+    let pointers = owned.iter().map(|c| c.as_ptr()).collect();
+    (owned, pointers)
 }

@@ -61,11 +61,7 @@ impl Fmu {
     }
 
     pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
-        let owned: Vec<CString> = categories
-            .iter()
-            .map(|c| CString::new(*c).unwrap())
-            .collect();
-        let pointers: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
+        let (_owned, pointers) = fmi2::test_support::c_strings(categories);
         unsafe {
             (self.api.set_debug_logging.unwrap())(
                 self.c,
@@ -78,14 +74,9 @@ impl Fmu {
 
     pub fn setup(&self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> fmi2Status {
         unsafe {
-            (self.api.setup_experiment.unwrap())(
-                self.c,
-                tolerance.is_some() as fmi2Boolean,
-                tolerance.unwrap_or(0.0),
-                start,
-                stop.is_some() as fmi2Boolean,
-                stop.unwrap_or(0.0),
-            )
+            let (td, tol, t0, sd, t1) =
+                fmi2::test_support::experiment_arguments(tolerance, start, stop);
+            (self.api.setup_experiment.unwrap())(self.c, td, tol, t0, sd, t1)
         }
     }
 

@@ -5,8 +5,7 @@
 //!
 //! ```ignore
 //! use fmi2_harness::*;
-//! const ROTOR: FmuLibrary =
-//!     FmuLibrary::new("rotor_aux_bearing_fmu", "ROTOR_AUX_BEARING_SO", rotor_aux_bearing::GUID);
+//! const ROTOR: FmuLibrary = FmuLibrary::new("rotor_aux_bearing_fmu", rotor_aux_bearing::GUID);
 //! let fmu = ROTOR.instantiate("rotor", false);
 //! fmu.initialize();
 //! ```
@@ -14,11 +13,12 @@
 mod api;
 mod fmu;
 
+use std::collections::BTreeSet;
 use std::ffi::CString;
 use std::path::PathBuf;
 use std::sync::Mutex;
 
-pub use api::{Api, COMMON_SYMBOLS, CO_SIMULATION_SYMBOLS, MODEL_EXCHANGE_SYMBOLS};
+pub use api::{symbols, Api, Group, FUNCTIONS};
 pub use fmi2::sys::*;
 pub use fmi2::test_support::{Record, Recorder};
 pub use fmu::Fmu;
@@ -45,22 +45,22 @@ pub struct FmuLibrary {
     /// The library crate's name (`rotor_aux_bearing_fmu`): the file is
     /// `lib<crate_name>.so` on Linux.
     pub crate_name: &'static str,
-    /// An environment variable that, when set, is the library's path.
-    pub env_var: &'static str,
     pub guid: &'static str,
 }
 
 impl FmuLibrary {
-    pub const fn new(
-        crate_name: &'static str,
-        env_var: &'static str,
-        guid: &'static str,
-    ) -> FmuLibrary {
-        FmuLibrary {
-            crate_name,
-            env_var,
-            guid,
-        }
+    pub const fn new(crate_name: &'static str, guid: &'static str) -> FmuLibrary {
+        FmuLibrary { crate_name, guid }
+    }
+
+    /// The environment variable that, when set, is the library's path: the crate name
+    /// without `_fmu`, upper case, and `_SO` (`ROTOR_AUX_BEARING_SO`, `AMB_CONTROLLER_SO`).
+    pub fn env_var(&self) -> String {
+        let name = self
+            .crate_name
+            .strip_suffix("_fmu")
+            .unwrap_or(self.crate_name);
+        format!("{}_SO", name.to_uppercase())
     }
 
     /// File name of the cdylib on this platform (`librotor_aux_bearing_fmu.so`).
@@ -77,9 +77,9 @@ impl FmuLibrary {
     /// `target/<profile>/deps/<exe>` → `target/<profile>/deps/<file>`, which `cargo test` and
     /// `cargo bench` rebuild together with the executable of the library's own package (the
     /// copy in `target/<profile>/` is only refreshed by `cargo build` and may be stale), else
-    /// `target/<profile>/<file>`. The environment variable `env_var` overrides both.
+    /// `target/<profile>/<file>`. The environment variable [`FmuLibrary::env_var`] overrides both.
     pub fn path(&self) -> Result<PathBuf, String> {
-        if let Some(path) = std::env::var_os(self.env_var) {
+        if let Some(path) = std::env::var_os(self.env_var()) {
             return Ok(PathBuf::from(path));
         }
         let file = self.file_name();
@@ -106,7 +106,7 @@ impl FmuLibrary {
                         .collect::<Vec<_>>()
                         .join(", "),
                     self.crate_name,
-                    self.env_var
+                    self.env_var()
                 )
             })
     }
@@ -141,9 +141,10 @@ impl FmuLibrary {
         )
     }
 
-    /// The names of the library's dynamic symbol table (`nm -D --defined-only`), or `None`
-    /// (with a note on stderr) where `nm` is not available.
-    pub fn exported_symbols(&self) -> Option<Vec<String>> {
+    /// Asserts that the library's dynamic symbol table (`nm -D --defined-only`) holds exactly
+    /// `expected`, and in particular nothing but `fmi2*` functions. Skipped, with a note on
+    /// stderr, where `nm` is not available.
+    pub fn assert_exports_exactly(&self, expected: &BTreeSet<&str>) {
         let path = self.path().unwrap_or_else(|e| panic!("{e}"));
         let output = match std::process::Command::new("nm")
             .args(["-D", "--defined-only"])
@@ -155,19 +156,29 @@ impl FmuLibrary {
                 eprintln!(
                     "SKIPPED: nm is not available ({e}); install binutils to check the exports"
                 );
-                return None;
+                return;
             }
         };
         assert!(output.status.success(), "nm failed: {output:?}");
+        let text = String::from_utf8_lossy(&output.stdout);
         // Lines are `address type name` (or `type name` for absolute/versioned entries).
-        let mut names: Vec<String> = String::from_utf8_lossy(&output.stdout)
+        let exported: BTreeSet<&str> = text
             .lines()
             .filter_map(|line| line.split_whitespace().last())
-            .map(str::to_owned)
             .collect();
-        names.sort();
-        names.dedup();
-        Some(names)
+        let foreign: Vec<&&str> = exported.iter().filter(|s| !s.starts_with("fmi2")).collect();
+        assert!(
+            foreign.is_empty(),
+            "{} exports symbols other than fmi2*: {foreign:?}",
+            path.display()
+        );
+        let missing: Vec<&&str> = expected.difference(&exported).collect();
+        let extra: Vec<&&str> = exported.difference(expected).collect();
+        assert!(
+            missing.is_empty() && extra.is_empty(),
+            "{} exports the wrong fmi2* functions: missing {missing:?}, not expected {extra:?}",
+            path.display()
+        );
     }
 }
 

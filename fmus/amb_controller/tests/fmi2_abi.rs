@@ -6,17 +6,14 @@
 //! builds it together with this test).
 
 use std::collections::BTreeSet;
+use std::ffi::CStr;
 use std::ptr;
 
 use amb_controller::interface::vr;
 use fmi2_harness::*;
 
 /// The AmbController FMU: the cdylib of this package.
-const CONTROLLER: FmuLibrary = FmuLibrary::new(
-    "amb_controller_fmu",
-    "AMB_CONTROLLER_SO",
-    amb_controller::GUID,
-);
+const CONTROLLER: FmuLibrary = FmuLibrary::new("amb_controller_fmu", amb_controller::GUID);
 
 /// The functions of an FMI 2.0 Co-Simulation FMU: the 25 common functions (fmi2GetTypesPlatform,
 /// fmi2GetVersion, fmi2SetDebugLogging, fmi2Instantiate, fmi2FreeInstance,
@@ -26,11 +23,8 @@ const CONTROLLER: FmuLibrary = FmuLibrary::new(
 /// (fmi2SetRealInputDerivatives, fmi2GetRealOutputDerivatives, fmi2DoStep, fmi2CancelStep and
 /// the five fmi2Get*Status): 34, and none of the 10 Model Exchange functions.
 fn expected_symbols() -> BTreeSet<&'static str> {
-    COMMON_SYMBOLS
-        .iter()
-        .chain(CO_SIMULATION_SYMBOLS)
-        .copied()
-        .collect()
+    let groups = [Group::Common, Group::CoSimulation];
+    groups.into_iter().flat_map(symbols).collect()
 }
 
 /// With the rotor's `the_dynamic_symbol_table_exports_only_fmi2_functions`
@@ -39,25 +33,8 @@ fn expected_symbols() -> BTreeSet<&'static str> {
 #[test]
 fn the_dynamic_symbol_table_exports_only_fmi2_functions() {
     assert_eq!(expected_symbols().len(), 34);
-    let Some(exported) = CONTROLLER.exported_symbols() else {
-        return;
-    };
-    let exported: BTreeSet<&str> = exported.iter().map(String::as_str).collect();
-    let foreign: Vec<&&str> = exported.iter().filter(|s| !s.starts_with("fmi2")).collect();
-    assert!(
-        foreign.is_empty(),
-        "{} exports symbols other than fmi2*: {foreign:?}",
-        CONTROLLER.file_name()
-    );
-    let model_exchange: Vec<&&str> = MODEL_EXCHANGE_SYMBOLS
-        .iter()
-        .filter(|s| exported.contains(**s))
-        .collect();
-    assert!(
-        model_exchange.is_empty(),
-        "a Co-Simulation-only FMU exports Model Exchange functions: {model_exchange:?}"
-    );
-    assert_eq!(exported, expected_symbols(), "exported fmi2* functions");
+    assert_eq!(symbols(Group::ModelExchange).len(), 10);
+    CONTROLLER.assert_exports_exactly(&expected_symbols());
 }
 
 #[test]
@@ -65,8 +42,24 @@ fn every_co_simulation_function_resolves_and_no_model_exchange_one() {
     let api = CONTROLLER.api();
     assert!(api.do_step.is_some() && api.get_string_status.is_some());
     assert!(api.set_time.is_none() && api.get_derivatives.is_none());
-    let version = unsafe { std::ffi::CStr::from_ptr((api.get_version.unwrap())()) };
+    let version = unsafe { CStr::from_ptr((api.get_version.unwrap())()) };
     assert_eq!(version.to_str(), Ok("2.0"));
+}
+
+/// fmi2Instantiate with `fmu_type` and `guid`, logging into `recorder`; the component.
+fn try_instantiate(recorder: &Recorder, fmu_type: fmi2Type, guid: &CStr) -> fmi2Component {
+    let functions = recorder.callbacks();
+    unsafe {
+        (CONTROLLER.api().instantiate.unwrap())(
+            c"controller".as_ptr(),
+            fmu_type,
+            guid.as_ptr(),
+            ptr::null(),
+            &functions,
+            0,
+            0,
+        )
+    }
 }
 
 #[test]
@@ -75,19 +68,8 @@ fn instantiate_with_the_controllers_guid_works_and_another_guid_is_refused() {
     fmu.free();
 
     let recorder = Recorder::default();
-    let functions = recorder.callbacks();
     let wrong = c"{00000000-0000-0000-0000-000000000000}";
-    let c = unsafe {
-        (CONTROLLER.api().instantiate.unwrap())(
-            c"controller".as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            wrong.as_ptr(),
-            ptr::null(),
-            &functions,
-            0,
-            0,
-        )
-    };
+    let c = try_instantiate(&recorder, fmi2Type_fmi2CoSimulation, wrong);
     assert!(c.is_null());
     recorder.expect_one(ERROR, &["fmi2Instantiate", "fmuGUID", amb_controller::GUID]);
 }
@@ -95,19 +77,7 @@ fn instantiate_with_the_controllers_guid_works_and_another_guid_is_refused() {
 #[test]
 fn a_model_exchange_instantiate_is_refused_with_one_message() {
     let recorder = Recorder::default();
-    let functions = recorder.callbacks();
-    let guid = CONTROLLER.guid();
-    let c = unsafe {
-        (CONTROLLER.api().instantiate.unwrap())(
-            c"controller".as_ptr(),
-            fmi2Type_fmi2ModelExchange,
-            guid.as_ptr(),
-            ptr::null(),
-            &functions,
-            0,
-            0,
-        )
-    };
+    let c = try_instantiate(&recorder, fmi2Type_fmi2ModelExchange, &CONTROLLER.guid());
     assert!(c.is_null());
     let r = recorder.expect_one(
         ERROR,

@@ -13,15 +13,11 @@ use fmi2_harness::*;
 use model_description::{BaseType, Causality};
 use rotor_aux_bearing::interface::{self, vr};
 
-/// The RotorAuxBearing FMU: the cdylib of this package.
-const ROTOR: FmuLibrary = FmuLibrary::new(
-    "rotor_aux_bearing_fmu",
-    "ROTOR_AUX_BEARING_SO",
-    rotor_aux_bearing::GUID,
-);
-
 const SIMULATED: f64 = 0.2;
 const CLEARANCE: f64 = 3e-4;
+
+/// The RotorAuxBearing FMU: the cdylib of this package.
+const ROTOR: FmuLibrary = FmuLibrary::new("rotor_aux_bearing_fmu", rotor_aux_bearing::GUID);
 
 fn touchdown() -> Fmu {
     let f = ROTOR.instantiate("bench", false);

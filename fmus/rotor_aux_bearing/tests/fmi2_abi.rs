@@ -14,16 +14,12 @@ use fmi2_harness::*;
 use model_description::{BaseType, Causality, Variable};
 use rotor_aux_bearing::interface::{self, vr};
 
-/// The RotorAuxBearing FMU: the cdylib of this package.
-const ROTOR: FmuLibrary = FmuLibrary::new(
-    "rotor_aux_bearing_fmu",
-    "ROTOR_AUX_BEARING_SO",
-    rotor_aux_bearing::GUID,
-);
-
 const CLEARANCE: f64 = 3e-4;
 const H: f64 = 1e-4;
 const UNKNOWN_VR: u32 = 9999;
+
+/// The RotorAuxBearing FMU: the cdylib of this package.
+const ROTOR: FmuLibrary = FmuLibrary::new("rotor_aux_bearing_fmu", rotor_aux_bearing::GUID);
 
 const LAST_SUCCESSFUL_TIME: fmi2StatusKind = fmi2StatusKind_fmi2LastSuccessfulTime;
 const DO_STEP_STATUS: fmi2StatusKind = fmi2StatusKind_fmi2DoStepStatus;
@@ -144,12 +140,8 @@ fn try_instantiate(
 /// The functions this library must export: the FMI 2.0 common, Co-Simulation and Model
 /// Exchange functions (25 + 9 + 10).
 fn expected_symbols() -> BTreeSet<&'static str> {
-    let all = [
-        COMMON_SYMBOLS,
-        CO_SIMULATION_SYMBOLS,
-        MODEL_EXCHANGE_SYMBOLS,
-    ];
-    all.iter().flat_map(|list| list.iter().copied()).collect()
+    let groups = [Group::Common, Group::CoSimulation, Group::ModelExchange];
+    groups.into_iter().flat_map(symbols).collect()
 }
 
 #[test]
@@ -168,17 +160,7 @@ fn every_fmi2_function_resolves_by_its_c_name() {
 /// --release` builds both FMU libraries with exactly their standard exports.
 #[test]
 fn the_dynamic_symbol_table_exports_only_fmi2_functions() {
-    let Some(exported) = ROTOR.exported_symbols() else {
-        return;
-    };
-    let exported: BTreeSet<&str> = exported.iter().map(String::as_str).collect();
-    let foreign: Vec<&&str> = exported.iter().filter(|s| !s.starts_with("fmi2")).collect();
-    assert!(
-        foreign.is_empty(),
-        "{} exports symbols other than fmi2*: {foreign:?}",
-        ROTOR.file_name()
-    );
-    assert_eq!(exported, expected_symbols(), "exported fmi2* functions");
+    ROTOR.assert_exports_exactly(&expected_symbols());
 }
 
 // ----- fmi2Instantiate --------------------------------------------------------------------------

@@ -36,15 +36,11 @@ use fmi2_harness::*;
 use model_description::{BaseType, Variable};
 use rotor_aux_bearing::interface;
 
-/// The RotorAuxBearing FMU: the cdylib of this package.
-const ROTOR: FmuLibrary = FmuLibrary::new(
-    "rotor_aux_bearing_fmu",
-    "ROTOR_AUX_BEARING_SO",
-    rotor_aux_bearing::GUID,
-);
-
 const WARNING: fmi2Status = fmi2Status_fmi2Warning;
 const PENDING: fmi2Status = fmi2Status_fmi2Pending;
+
+/// The RotorAuxBearing FMU: the cdylib of this package.
+const ROTOR: FmuLibrary = FmuLibrary::new("rotor_aux_bearing_fmu", rotor_aux_bearing::GUID);
 
 // ----- the PRNG -----------------------------------------------------------------------------
 

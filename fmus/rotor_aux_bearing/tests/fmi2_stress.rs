@@ -18,19 +18,15 @@ use std::ptr;
 use fmi2_harness::*;
 use rotor_aux_bearing::interface::vr;
 
-/// The RotorAuxBearing FMU: the cdylib of this package.
-const ROTOR: FmuLibrary = FmuLibrary::new(
-    "rotor_aux_bearing_fmu",
-    "ROTOR_AUX_BEARING_SO",
-    rotor_aux_bearing::GUID,
-);
-
 const CLEARANCE: f64 = 3e-4;
 const H: f64 = 1e-4;
 const RUN_STEPS: usize = 500; // 0.05 s
 const LAST_SUCCESSFUL_TIME: fmi2StatusKind = fmi2StatusKind_fmi2LastSuccessfulTime;
 const DO_STEP_STATUS: fmi2StatusKind = fmi2StatusKind_fmi2DoStepStatus;
 const TERMINATED: fmi2StatusKind = fmi2StatusKind_fmi2Terminated;
+
+/// The RotorAuxBearing FMU: the cdylib of this package.
+const ROTOR: FmuLibrary = FmuLibrary::new("rotor_aux_bearing_fmu", rotor_aux_bearing::GUID);
 
 /// Default parameters, Ω = 857 rad/s, released at x = 0.9 c, initialized at t = 0.
 fn touchdown(name: &str) -> Fmu {

@@ -85,21 +85,7 @@ impl Fmu {
         assert_eq!(got, expected, "status; messages: {records:#?}");
         assert_eq!(records.len(), 1, "exactly one message: {records:#?}");
         let record = &records[0];
-        assert_eq!(record.status, expected, "{record:?}");
-        let category = match expected {
-            DISCARD => "logStatusDiscard",
-            ERROR => "logStatusError",
-            FATAL => "logStatusFatal",
-            _ => unreachable!(),
-        };
-        assert_eq!(record.category, category, "{record:?}");
-        for needle in needles {
-            assert!(
-                record.message.contains(needle),
-                "{needle:?} not in {:?}",
-                record.message
-            );
-        }
+        record.assert_is(expected, needles);
         assert!(self.recorder.unsafe_formats.lock().unwrap().is_empty());
     }
 
@@ -120,14 +106,9 @@ impl Fmu {
         stop: Option<f64>,
     ) -> fmi2Status {
         unsafe {
-            ffi::setup_experiment::<M>(
-                self.c,
-                tolerance.is_some() as fmi2Boolean,
-                tolerance.unwrap_or(0.0),
-                start,
-                stop.is_some() as fmi2Boolean,
-                stop.unwrap_or(0.0),
-            )
+            let (td, tol, t0, sd, t1) =
+                crate::test_support::experiment_arguments(tolerance, start, stop);
+            ffi::setup_experiment::<M>(self.c, td, tol, t0, sd, t1)
         }
     }
     pub(super) fn enter(&self) -> fmi2Status {
@@ -187,11 +168,7 @@ impl Fmu {
         value != 0
     }
     pub(super) fn set_debug_logging(&self, on: bool, categories: &[&str]) -> fmi2Status {
-        let owned: Vec<CString> = categories
-            .iter()
-            .map(|c| CString::new(*c).unwrap())
-            .collect();
-        let pointers: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
+        let (_owned, pointers) = crate::test_support::c_strings(categories);
         unsafe {
             ffi::set_debug_logging::<M>(
                 self.c,
@@ -219,31 +196,47 @@ impl Fmu {
     /// A fresh instance driven into `state` with an empty log.
     pub(super) fn in_state(state: State) -> Fmu {
         let fmu = Fmu::new("toy", true);
+        if !fmu.reach_shared_state(state) {
+            match state {
+                State::StepComplete => fmu.init(),
+                State::StepFailed | State::Fatal => {
+                    let mode = if state == State::Fatal { 4 } else { 1 };
+                    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, mode));
+                    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.05));
+                    fmu.init();
+                    let status = fmu.step(0.0, 0.1);
+                    assert_eq!(status, if mode == 4 { FATAL } else { DISCARD });
+                }
+                other => panic!("{other} is not reachable in Co-Simulation"),
+            }
+        }
+        fmu.settled_in(state)
+    }
+
+    /// Takes `self` to `state` where Co-Simulation and Model Exchange get there alike
+    /// (Instantiated, InitializationMode, Terminated, Error); `false` for another state.
+    pub(super) fn reach_shared_state(&self, state: State) -> bool {
         match state {
             State::Instantiated => {}
-            State::InitializationMode => fmu.expect_ok(fmu.enter()),
-            State::StepComplete => fmu.init(),
-            State::StepFailed | State::Fatal => {
-                let mode = if state == State::Fatal { 4 } else { 1 };
-                fmu.expect_ok(fmu.set_integer(FAILURE_MODE, mode));
-                fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.05));
-                fmu.init();
-                let status = fmu.step(0.0, 0.1);
-                assert_eq!(status, if mode == 4 { FATAL } else { DISCARD });
-            }
+            State::InitializationMode => self.expect_ok(self.enter()),
             State::Terminated => {
-                fmu.init();
-                fmu.expect_ok(fmu.terminate());
+                self.init();
+                self.expect_ok(self.terminate());
             }
             State::Error => {
-                let (status, _) = fmu.get_real(99);
+                let (status, _) = self.get_real(99);
                 assert_eq!(status, ERROR);
             }
-            other => panic!("{other} is not reachable in Co-Simulation"),
+            _ => return false,
         }
-        fmu.take();
-        assert_eq!(fmu.state(), state);
-        fmu
+        true
+    }
+
+    /// `self`, checked to be in `state`, with its log emptied.
+    pub(super) fn settled_in(self, state: State) -> Fmu {
+        self.take();
+        assert_eq!(self.state(), state);
+        self
     }
 }
 

@@ -7,27 +7,17 @@ impl Fmu {
     /// A fresh Model Exchange instance driven into `state` with an empty log.
     pub(super) fn in_me_state(state: State) -> Fmu {
         let fmu = Fmu::new_as("toy-me", true, Interface::ModelExchange);
-        match state {
-            State::Instantiated => {}
-            State::InitializationMode => fmu.expect_ok(fmu.enter()),
-            State::EventMode => fmu.init(),
-            State::ContinuousTimeMode => {
-                fmu.init();
-                fmu.expect_ok(unsafe { ffi::enter_continuous_time_mode::<M>(fmu.c) });
+        if !fmu.reach_shared_state(state) {
+            match state {
+                State::EventMode => fmu.init(),
+                State::ContinuousTimeMode => {
+                    fmu.init();
+                    fmu.expect_ok(unsafe { ffi::enter_continuous_time_mode::<M>(fmu.c) });
+                }
+                other => panic!("{other} is not reachable in Model Exchange"),
             }
-            State::Terminated => {
-                fmu.init();
-                fmu.expect_ok(fmu.terminate());
-            }
-            State::Error => {
-                let (status, _) = fmu.get_real(99);
-                assert_eq!(status, ERROR);
-            }
-            other => panic!("{other} is not reachable in Model Exchange"),
         }
-        fmu.take();
-        assert_eq!(fmu.state(), state);
-        fmu
+        fmu.settled_in(state)
     }
 
     pub(super) fn new_discrete_states(&self) -> (fmi2Status, fmi2EventInfo) {

@@ -5,32 +5,6 @@ use super::*;
 
 // ----- the toy model -----------------------------------------------------------------------
 
-pub(super) const fn var(
-    name: &'static str,
-    value_reference: u32,
-    base_type: BaseType,
-    causality: Causality,
-    variability: Variability,
-    initial: Initial,
-    start: Option<f64>,
-) -> Variable {
-    Variable {
-        name,
-        value_reference,
-        base_type,
-        causality,
-        variability,
-        initial,
-        start,
-        unit: None,
-        min: None,
-        max: None,
-        nominal: None,
-        description: "",
-        dependencies: Dependencies::All,
-    }
-}
-
 pub(super) use BaseType::{Boolean as B, Integer as I, Real as R};
 pub(super) use Causality::{Input, Local, Output, Parameter};
 pub(super) use Initial::{Approx, Calculated, Exact, Unset};
@@ -52,41 +26,35 @@ pub(super) const FAILURE_MODE: u32 = 1;
 pub(super) const DAMPING_ON: u32 = 0;
 
 pub(super) static VARIABLES: [Variable; 11] = [
-    var("force", FORCE, R, Input, Continuous, Unset, Some(0.0)),
-    var("m", MASS, R, Parameter, Fixed, Exact, Some(1.0)),
-    var("d", DAMPING, R, Parameter, Tunable, Exact, Some(0.5)),
-    var("x", X, R, Output, Continuous, Exact, Some(1.0)),
-    var("v", V, R, Output, Continuous, Calculated, None),
-    var(
+    Variable::new("force", FORCE, R, Input, Continuous, Unset, "").with_start(0.0),
+    Variable::new("m", MASS, R, Parameter, Fixed, Exact, "").with_start(1.0),
+    Variable::new("d", DAMPING, R, Parameter, Tunable, Exact, "").with_start(0.5),
+    Variable::new("x", X, R, Output, Continuous, Exact, "").with_start(1.0),
+    Variable::new("v", V, R, Output, Continuous, Calculated, ""),
+    Variable::new(
         "failure.time",
         FAILURE_TIME,
         R,
         Parameter,
         Tunable,
         Exact,
-        Some(1e9),
-    ),
-    var("guess", GUESS, R, Local, Continuous, Approx, Some(0.0)),
-    var("g", GRAVITY, R, Local, Constant, Exact, Some(9.81)),
-    var("steps", STEPS, I, Output, Discrete, Calculated, None),
-    var(
+        "",
+    )
+    .with_start(1e9),
+    Variable::new("guess", GUESS, R, Local, Continuous, Approx, "").with_start(0.0),
+    Variable::new("g", GRAVITY, R, Local, Constant, Exact, "").with_start(9.81),
+    Variable::new("steps", STEPS, I, Output, Discrete, Calculated, ""),
+    Variable::new(
         "failure.mode",
         FAILURE_MODE,
         I,
         Parameter,
         Tunable,
         Exact,
-        Some(0.0),
-    ),
-    var(
-        "damping.on",
-        DAMPING_ON,
-        B,
-        Input,
-        Discrete,
-        Unset,
-        Some(1.0),
-    ),
+        "",
+    )
+    .with_start(0.0),
+    Variable::new("damping.on", DAMPING_ON, B, Input, Discrete, Unset, "").with_start(1.0),
 ];
 
 pub(super) const GUID: &str = "{toy-oscillator-0001}";
