@@ -17,9 +17,10 @@
 /// `model_exchange`, `fmi2Instantiate` and `fmi2ExitInitializationMode` call the `_me`
 /// variants, which know about Model Exchange instances).
 ///
-/// No argument list is written here: the table of [`fmi2_functions!`] gives each function's
-/// C name, its header type `fmi2XxxTYPE`, its `ffi` function and its arity only, and the generated function's parameter and
-/// return types are read off the header type through [`CSignature`](crate::CSignature). So
+/// No argument list is written here: the table of [`fmi2_functions!`](crate::fmi2_functions)
+/// gives each function's C name, its header type `fmi2XxxTYPE`, its `ffi` function and its
+/// arity only, and the generated function's parameter and return types are read off the
+/// header type through [`CSignature`](crate::CSignature). So
 /// the C signature of each function is the standard header's, and the Rust signature of the
 /// implementation is written once, in `ffi`; a mismatch between the two does not compile
 /// (the call would not type-check), and each generated function is also assigned to the
