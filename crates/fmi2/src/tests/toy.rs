@@ -25,35 +25,19 @@ pub(super) const FAILURE_MODE: u32 = 1;
 // Boolean value references
 pub(super) const DAMPING_ON: u32 = 0;
 
+// One row a line, as a table (rustfmt would break the longer rows over eight lines).
+#[rustfmt::skip]
 pub(super) static VARIABLES: [Variable; 11] = [
     Variable::new("force", FORCE, R, Input, Continuous, Unset, "").with_start(0.0),
     Variable::new("m", MASS, R, Parameter, Fixed, Exact, "").with_start(1.0),
     Variable::new("d", DAMPING, R, Parameter, Tunable, Exact, "").with_start(0.5),
     Variable::new("x", X, R, Output, Continuous, Exact, "").with_start(1.0),
     Variable::new("v", V, R, Output, Continuous, Calculated, ""),
-    Variable::new(
-        "failure.time",
-        FAILURE_TIME,
-        R,
-        Parameter,
-        Tunable,
-        Exact,
-        "",
-    )
-    .with_start(1e9),
+    Variable::new("failure.time", FAILURE_TIME, R, Parameter, Tunable, Exact, "").with_start(1e9),
     Variable::new("guess", GUESS, R, Local, Continuous, Approx, "").with_start(0.0),
     Variable::new("g", GRAVITY, R, Local, Constant, Exact, "").with_start(9.81),
     Variable::new("steps", STEPS, I, Output, Discrete, Calculated, ""),
-    Variable::new(
-        "failure.mode",
-        FAILURE_MODE,
-        I,
-        Parameter,
-        Tunable,
-        Exact,
-        "",
-    )
-    .with_start(0.0),
+    Variable::new("failure.mode", FAILURE_MODE, I, Parameter, Tunable, Exact, "").with_start(0.0),
     Variable::new("damping.on", DAMPING_ON, B, Input, Discrete, Unset, "").with_start(1.0),
 ];
 
