@@ -438,168 +438,69 @@ fn any_value<T>(_: T) -> Result<(), String> {
     Ok(())
 }
 
-pub unsafe fn get_real<M: CoSimModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    unsafe {
-        get::<M, _>(
-            c,
-            &state_machine::GET_REAL,
-            ValueType::Real,
-            vr,
-            nvr,
-            value,
-            M::get_real,
-        )
+/// A Real value must be finite (docs/fmi-conformance.md: NaN and infinite inputs are refused).
+fn finite_real(v: f64) -> Result<(), String> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err("a Real value must be finite".into())
     }
 }
 
-pub unsafe fn get_integer<M: CoSimModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    unsafe {
-        get::<M, _>(
-            c,
-            &state_machine::GET_INTEGER,
-            ValueType::Integer,
-            vr,
-            nvr,
-            value,
-            M::get_integer,
-        )
-    }
-}
-
-pub unsafe fn get_boolean<M: CoSimModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    unsafe {
-        get::<M, _>(
-            c,
-            &state_machine::GET_BOOLEAN,
-            ValueType::Boolean,
-            vr,
-            nvr,
-            value,
-            |m: &M, vr| fmi2Boolean::from(m.get_boolean(vr)),
-        )
-    }
-}
-
-/// There are no String variables: any value reference is unknown.
-pub unsafe fn get_string<M: CoSimModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    unsafe {
-        get::<M, _>(
-            c,
-            &state_machine::GET_STRING,
-            ValueType::String,
-            vr,
-            nvr,
-            value,
-            |_: &M, _| ptr::null(),
-        )
-    }
-}
-
-pub unsafe fn set_real<M: CoSimModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    unsafe {
-        set::<M, _>(
-            c,
-            &state_machine::SET_REAL,
-            ValueType::Real,
-            vr,
-            nvr,
-            value,
-            |v: f64| {
-                if v.is_finite() {
-                    Ok(())
-                } else {
-                    Err("a Real value must be finite".into())
+/// The eight typed getters and setters, one row each: name, C value type, the state-machine
+/// entry, the value type, and the model's reader (getters) or value check and writer
+/// (setters). There are no String variables: any value reference of that type is unknown.
+macro_rules! typed_access {
+    ($(get $name:ident: $c_type:ty, $spec:ident, $kind:ident, $read:expr;)*
+     $(set $set_name:ident: $set_type:ty, $set_spec:ident, $set_kind:ident, $check:expr, $write:expr;)*) => {
+        $(
+            pub unsafe fn $name<M: CoSimModel>(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *mut $c_type,
+            ) -> fmi2Status {
+                unsafe {
+                    get::<M, _>(c, &state_machine::$spec, ValueType::$kind, vr, nvr, value, $read)
                 }
-            },
-            M::set_real,
-        )
-    }
+            }
+        )*
+        $(
+            pub unsafe fn $set_name<M: CoSimModel>(
+                c: fmi2Component,
+                vr: *const fmi2ValueReference,
+                nvr: usize,
+                value: *const $set_type,
+            ) -> fmi2Status {
+                unsafe {
+                    set::<M, _>(
+                        c,
+                        &state_machine::$set_spec,
+                        ValueType::$set_kind,
+                        vr,
+                        nvr,
+                        value,
+                        $check,
+                        $write,
+                    )
+                }
+            }
+        )*
+    };
 }
 
-pub unsafe fn set_integer<M: CoSimModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    unsafe {
-        set::<M, _>(
-            c,
-            &state_machine::SET_INTEGER,
-            ValueType::Integer,
-            vr,
-            nvr,
-            value,
-            any_value,
-            M::set_integer,
-        )
-    }
-}
-
-pub unsafe fn set_boolean<M: CoSimModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    unsafe {
-        set::<M, _>(
-            c,
-            &state_machine::SET_BOOLEAN,
-            ValueType::Boolean,
-            vr,
-            nvr,
-            value,
-            any_value,
-            |m: &mut M, vr, v| m.set_boolean(vr, v != 0),
-        )
-    }
-}
-
-/// There are no String variables: any value reference is unknown.
-pub unsafe fn set_string<M: CoSimModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
-    unsafe {
-        set::<M, _>(
-            c,
-            &state_machine::SET_STRING,
-            ValueType::String,
-            vr,
-            nvr,
-            value,
-            any_value,
-            |_: &mut M, _, _| Err("there are no String variables".into()),
-        )
-    }
+typed_access! {
+    get get_real: fmi2Real, GET_REAL, Real, M::get_real;
+    get get_integer: fmi2Integer, GET_INTEGER, Integer, M::get_integer;
+    get get_boolean: fmi2Boolean, GET_BOOLEAN, Boolean,
+        |m: &M, vr| fmi2Boolean::from(m.get_boolean(vr));
+    get get_string: fmi2String, GET_STRING, String, |_: &M, _| ptr::null();
+    set set_real: fmi2Real, SET_REAL, Real, finite_real, M::set_real;
+    set set_integer: fmi2Integer, SET_INTEGER, Integer, any_value, M::set_integer;
+    set set_boolean: fmi2Boolean, SET_BOOLEAN, Boolean, any_value,
+        |m: &mut M, vr, v| m.set_boolean(vr, v != 0);
+    set set_string: fmi2String, SET_STRING, String, any_value,
+        |_: &mut M, _, _| Err("there are no String variables".into());
 }
 
 // ----- FMU state ------------------------------------------------------------------------------
@@ -845,88 +746,56 @@ fn getter_for(kind: fmi2StatusKind) -> &'static str {
     }
 }
 
-pub unsafe fn get_status<M: CoSimModel>(
+/// One status getter: `answer` gives the value of kind `s` if this getter is the one that
+/// answers it (each kind has one getter of its type), `None` otherwise.
+unsafe fn status<M: CoSimModel, T>(
     c: fmi2Component,
+    spec: &FnSpec,
     s: fmi2StatusKind,
-    value: *mut fmi2Status,
+    value: *mut T,
+    answer: impl Fn(&Instance<M>, fmi2StatusKind) -> Option<T>,
 ) -> fmi2Status {
     unsafe {
-        run::<M>(c, &state_machine::GET_STATUS, |inst| {
+        run::<M>(c, spec, |inst| {
             let value = out_value(value, "value")?;
-            match s {
-                fmi2StatusKind_fmi2DoStepStatus => *value = inst.clock.last_step_status,
-                _ => return unavailable(s, getter_for(s)),
-            }
+            *value = match answer(inst, s) {
+                Some(answered) => answered,
+                None => return unavailable(s, getter_for(s)),
+            };
             OK
         })
     }
 }
 
-pub unsafe fn get_real_status<M: CoSimModel>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_REAL_STATUS, |inst| {
-            let value = out_value(value, "value")?;
-            match s {
-                fmi2StatusKind_fmi2LastSuccessfulTime => *value = inst.clock.last_successful_time,
-                _ => return unavailable(s, getter_for(s)),
-            }
-            OK
-        })
-    }
+/// The five status getters, one row each: name, C value type, state-machine entry, answer.
+macro_rules! status_getters {
+    ($($name:ident: $c_type:ty, $spec:ident, $answer:expr;)*) => {$(
+        pub unsafe fn $name<M: CoSimModel>(
+            c: fmi2Component,
+            s: fmi2StatusKind,
+            value: *mut $c_type,
+        ) -> fmi2Status {
+            unsafe { status::<M, _>(c, &state_machine::$spec, s, value, $answer) }
+        }
+    )*};
 }
 
-/// No status kind has an Integer value.
-pub unsafe fn get_integer_status<M: CoSimModel>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_INTEGER_STATUS, |_| {
-            out_value(value, "value")?;
-            unavailable(s, getter_for(s))
-        })
-    }
-}
-
-pub unsafe fn get_boolean_status<M: CoSimModel>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_BOOLEAN_STATUS, |inst| {
-            let value = out_value(value, "value")?;
-            match s {
-                fmi2StatusKind_fmi2Terminated => *value = fmi2Boolean::from(inst.clock.terminated),
-                _ => return unavailable(s, getter_for(s)),
-            }
-            OK
-        })
-    }
-}
-
-pub unsafe fn get_string_status<M: CoSimModel>(
-    c: fmi2Component,
-    s: fmi2StatusKind,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_STRING_STATUS, |_| {
-            let value = out_value(value, "value")?;
-            match s {
-                fmi2StatusKind_fmi2PendingStatus => {
-                    *value = c"no asynchronous step is pending".as_ptr()
-                }
-                _ => return unavailable(s, getter_for(s)),
-            }
-            OK
-        })
-    }
+status_getters! {
+    get_status: fmi2Status, GET_STATUS, |inst: &Instance<M>, s| {
+        (s == fmi2StatusKind_fmi2DoStepStatus).then_some(inst.clock.last_step_status)
+    };
+    get_real_status: fmi2Real, GET_REAL_STATUS, |inst: &Instance<M>, s| {
+        (s == fmi2StatusKind_fmi2LastSuccessfulTime).then_some(inst.clock.last_successful_time)
+    };
+    // No status kind has an Integer value.
+    get_integer_status: fmi2Integer, GET_INTEGER_STATUS, |_: &Instance<M>, _| None;
+    get_boolean_status: fmi2Boolean, GET_BOOLEAN_STATUS, |inst: &Instance<M>, s| {
+        (s == fmi2StatusKind_fmi2Terminated).then_some(fmi2Boolean::from(inst.clock.terminated))
+    };
+    get_string_status: fmi2String, GET_STRING_STATUS, |_: &Instance<M>, s| {
+        (s == fmi2StatusKind_fmi2PendingStatus)
+            .then_some(c"no asynchronous step is pending".as_ptr())
+    };
 }
 
 // ----- Model Exchange -------------------------------------------------------------------------
