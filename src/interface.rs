@@ -3,13 +3,19 @@
 //! (docs/interface.md is its rendering).
 //!
 //! Each row is `variable => accessor`: the accessor ([`crate::adapter::binding::Binding`]) is
-//! where the adapter reads and writes the variable, so a new variable is this one edit. The
-//! library expands [`variables!`](crate) with the accessors; build.rs compiles this same file
-//! (`#[path = "src/interface.rs"]`) and expands the rows without them, so apart from the
-//! accessors it may use only `model_description` items.
+//! where the adapter reads and writes the variable, so a new variable is this one edit.
+//! build.rs compiles this same file (`model_description::fmu_build_script!`) without the
+//! accessors (`ACCESSORS` and the imports they need are `#[cfg(fmu_library)]`, a cfg only
+//! the library has), so apart from them it may use only `model_description` items.
 
 use model_description::builders::*;
 use model_description::*;
+
+// The accessors' names, for the library only (see `variable_table!`).
+#[cfg(fmu_library)]
+use crate::adapter::binding::{self, Binding};
+#[cfg(fmu_library)]
+use crate::model::system::state;
 
 /// Value references, one named constant per variable. One numbering space for all base types:
 /// inputs 1.., parameters 100.., solver settings 150.., states 200.., outputs 300..,
@@ -245,7 +251,8 @@ use Variability::{Fixed, Tunable};
 /// Inputs on which the slip direction, and so the friction force, depends.
 const OMEGA: &[u32] = &[vr::DRIVE_OMEGA];
 
-variables! {
+model_description::variable_table! {
+    accessors: Binding;
     // ---- inputs
     real_input(
         "amb.Fx",

@@ -10,16 +10,6 @@
 //! - [`solver`]: an adaptive Dormand–Prince 5(4) integrator with dense output and event location;
 //! - [`model`]: the physics (parameters, contact laws, right-hand side, gap functions).
 
-/// Expands the variable table of [`interface`] with the accessors of its rows (build.rs
-/// expands the same rows without them).
-macro_rules! variables {
-    ($($rows:tt)*) => {
-        use crate::adapter::binding::{self, Binding};
-        use crate::model::system::state;
-        model_description::variable_table!(accessors: Binding; $($rows)*);
-    };
-}
-
 pub mod adapter;
 pub mod interface;
 pub mod model;

@@ -2,11 +2,16 @@
 //! modelDescription.xml, the GUID and the documentation page are derived.
 //!
 //! Each row is `variable => accessor` ([`crate::Access`]): a new variable is this one edit.
-//! build.rs compiles this same file (`#[path = "src/interface.rs"]`) and expands the rows
-//! without their accessors, so apart from them it may use only `model_description` items.
+//! build.rs compiles this same file (`model_description::fmu_build_script!`) without the
+//! accessors (they are `#[cfg(fmu_library)]`, a cfg only the library has), so apart from
+//! them it may use only `model_description` items.
 
 use model_description::builders::*;
 use model_description::*;
+
+// The accessors' names, for the library only (see `variable_table!`).
+#[cfg(fmu_library)]
+use crate::Access;
 
 /// Value references: inputs 1.., outputs 10.., parameters 100.., drive-speed profile 120...
 pub mod vr {
@@ -55,6 +60,9 @@ pub mod defaults {
     pub const RAMP_T_END: f64 = 0.5;
 }
 
+/// The controller has no enumeration types.
+pub const ENUMERATIONS: &[Enumeration] = &[];
+
 pub const UNITS: &[Unit] = &[
     si_units::METRE,
     si_units::SECOND,
@@ -77,7 +85,8 @@ pub const REAL_TYPES: &[RealType] = &[
     si_units::DAMPING_CONSTANT,
 ];
 
-variables! {
+model_description::variable_table! {
+    accessors: Access;
     // ---- inputs
     real_input("sensor.x", vr::SENSOR_X, "m", 0.0, "Measured rotor position x (connect to the rotor's rotor.x)").with_nominal(3e-4) => Access::Measured(0),
     real_input("sensor.y", vr::SENSOR_Y, "m", 0.0, "Measured rotor position y (connect to the rotor's rotor.y)").with_nominal(3e-4) => Access::Measured(1),

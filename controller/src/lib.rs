@@ -17,15 +17,6 @@
 //! t ≥ tFail on (with the glue's round-off tolerance of 1e-9 max(|t|, 1) s) the forces are 0
 //! and the states are frozen: power loss.
 
-/// Expands the variable table of [`interface`] with the accessors of its rows (build.rs
-/// expands the same rows without them).
-macro_rules! variables {
-    ($($rows:tt)*) => {
-        use crate::Access;
-        model_description::variable_table!(accessors: Access; $($rows)*);
-    };
-}
-
 pub mod interface;
 pub mod pid;
 

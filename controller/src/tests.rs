@@ -39,7 +39,7 @@ fn every_parameter_round_trips() {
     }
 }
 
-/// Each row's accessor fits its row (a row cannot lack one: `variables!` does not compile a
+/// Each row's accessor fits its row (a row cannot lack one: `variable_table!` does not compile a
 /// row without `=> accessor`), and no two rows share a field: every settable Real set to a
 /// value of its own reads back that value.
 #[test]

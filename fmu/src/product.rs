@@ -51,7 +51,7 @@ pub const ROTOR_AUX_BEARING: Product = Product {
 pub const AMB_CONTROLLER: Product = Product {
     info: amb_controller::interface::model_info(),
     variables: amb_controller::interface::VARIABLES,
-    enumerations: &[],
+    enumerations: amb_controller::interface::ENUMERATIONS,
     model_description_xml: amb_controller::MODEL_DESCRIPTION_XML,
     guid: amb_controller::GUID,
     equations_html: CONTROLLER_EQUATIONS,

@@ -1,6 +1,7 @@
-//! The one rendering routine of the FMUs' build scripts: check a variable table against the
-//! FMI 2.0 rules, then write its modelDescription.xml and GUID into `OUT_DIR`, where the
-//! library includes them (`include_str!`, `include!`).
+//! The one rendering routine of the FMUs' build scripts, and the build script itself
+//! ([`fmu_build_script!`](crate::fmu_build_script)): check a variable table against the FMI
+//! 2.0 rules, then write its modelDescription.xml and GUID into `OUT_DIR`, where the library
+//! includes them (`include_str!`, `include!`).
 
 use std::env;
 use std::fs;
@@ -22,6 +23,9 @@ pub fn render(
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed={table_file}");
     println!("cargo:rerun-if-env-changed=SOURCE_DATE_EPOCH");
+    // The library compiles the table's accessors (`variable_table!`); this script does not.
+    println!("cargo::rustc-check-cfg=cfg(fmu_library)");
+    println!("cargo::rustc-cfg=fmu_library");
     if let Err(problems) = crate::check_table(info, variables, enumerations, units) {
         panic!("{table_file} violates the FMI 2.0 rules:\n{problems}");
     }
@@ -45,4 +49,32 @@ pub fn render(
         "guid.rs",
         &format!("/// GUID of the interface in modelDescription.xml.\npub const GUID: &str = \"{guid}\";\n"),
     );
+}
+
+/// The whole build.rs of an FMU whose table is `$table` (a path relative to the package):
+/// compiles the table file as a module, without its accessors, and calls [`render`]. The
+/// table must define `model_info()`, `VARIABLES` (with
+/// [`variable_table!`](crate::variable_table)), `ENUMERATIONS` and `UNITS`.
+///
+/// ```ignore
+/// model_description::fmu_build_script!("src/interface.rs");
+/// ```
+#[macro_export]
+macro_rules! fmu_build_script {
+    ($table:literal) => {
+        // Here `fmu_library` is unset (the table's accessors are left out) and undeclared.
+        #[allow(dead_code, unexpected_cfgs)]
+        #[path = $table]
+        mod interface;
+
+        fn main() {
+            $crate::build_script::render(
+                $table,
+                &interface::model_info(),
+                interface::VARIABLES,
+                interface::ENUMERATIONS,
+                interface::UNITS,
+            );
+        }
+    };
 }

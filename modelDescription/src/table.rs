@@ -3,30 +3,29 @@
 //!
 //! Each row of a table is a [`Variable`] followed by its accessor, the one piece of code that
 //! reads or writes the variable in the model: `row => accessor`. A new variable is one edit,
-//! and a row without an accessor does not compile. The FMU's library expands the table with
-//! its accessors; a build script, which cannot see the library's types, expands the same
-//! text without them, to render modelDescription.xml (docs/architecture.md, "Adding a
+//! and a row without an accessor does not compile. The FMU's library compiles the table with
+//! its accessors; its build script, which cannot see the library's types, compiles the same
+//! file without them, to render modelDescription.xml (docs/architecture.md, "Adding a
 //! variable").
 
 use crate::Variable;
 
 /// Declares the variable table of an FMU from rows `variable => accessor`:
+/// `variable_table!(accessors: A; rows…)` defines `pub const VARIABLES: &[Variable]` and, in
+/// the same order, `pub const ACCESSORS: &[A]`.
 ///
-/// - `variable_table!(accessors: A; rows…)` defines `pub const VARIABLES: &[Variable]` and,
-///   in the same order, `pub const ACCESSORS: &[A]` (for the FMU's library);
-/// - `variable_table!(description_only; rows…)` defines `VARIABLES` alone and never compiles
-///   the accessors (for a build script).
+/// `ACCESSORS` exists only where the cfg `fmu_library` is set: in the FMU's library, whose
+/// build script ([`fmu_build_script!`](crate::fmu_build_script)) sets it. The build script
+/// compiles the same table file without it, so the accessors, which name the library's
+/// types, are never compiled there.
 #[macro_export]
 macro_rules! variable_table {
     (accessors: $accessor:ty; $($row:expr => $access:expr),* $(,)?) => {
         /// The variable table: the single source of truth for the interface.
         pub const VARIABLES: &[$crate::Variable] = &[$($row),*];
         /// The accessor of each row of [`VARIABLES`], in the same order.
+        #[cfg(fmu_library)]
         pub const ACCESSORS: &[$accessor] = &[$($access),*];
-    };
-    (description_only; $($row:expr => $access:expr),* $(,)?) => {
-        /// The variable table: the single source of truth for the interface.
-        pub const VARIABLES: &[$crate::Variable] = &[$($row),*];
     };
 }
 

@@ -115,53 +115,42 @@ pub fn get_version() -> *const c_char {
 
 // ----- creation, destruction, logging -------------------------------------------------------
 
-/// `fmi2Instantiate` of a Co-Simulation-only FMU: `fmuType = fmi2ModelExchange` is refused.
-pub unsafe fn instantiate<M: CoSimModel>(
-    instance_name: fmi2String,
-    fmu_type: fmi2Type,
-    fmu_guid: fmi2String,
-    fmu_resource_location: fmi2String,
-    functions: *const fmi2CallbackFunctions,
-    visible: fmi2Boolean,
-    logging_on: fmi2Boolean,
-) -> fmi2Component {
-    unsafe {
-        instantiate_as::<M>(
-            instance_name,
-            fmu_type,
-            fmu_guid,
-            fmu_resource_location,
-            functions,
-            visible,
-            logging_on,
-            false,
-        )
-    }
+/// The two `fmi2Instantiate` entries: the C arguments, then whether Model Exchange instances
+/// are offered.
+macro_rules! instantiate_entries {
+    ($($(#[$doc:meta])* $name:ident<$bound:ident>: $model_exchange:expr;)*) => {$(
+        $(#[$doc])*
+        pub unsafe fn $name<M: $bound>(
+            instance_name: fmi2String,
+            fmu_type: fmi2Type,
+            fmu_guid: fmi2String,
+            fmu_resource_location: fmi2String,
+            functions: *const fmi2CallbackFunctions,
+            visible: fmi2Boolean,
+            logging_on: fmi2Boolean,
+        ) -> fmi2Component {
+            unsafe {
+                instantiate_as::<M>(
+                    instance_name,
+                    fmu_type,
+                    fmu_guid,
+                    fmu_resource_location,
+                    functions,
+                    visible,
+                    logging_on,
+                    $model_exchange,
+                )
+            }
+        }
+    )*};
 }
 
-/// `fmi2Instantiate` of an FMU with both interface types: the instance is Co-Simulation or
-/// Model Exchange as `fmuType` says.
-pub unsafe fn instantiate_me<M: ModelExchange>(
-    instance_name: fmi2String,
-    fmu_type: fmi2Type,
-    fmu_guid: fmi2String,
-    fmu_resource_location: fmi2String,
-    functions: *const fmi2CallbackFunctions,
-    visible: fmi2Boolean,
-    logging_on: fmi2Boolean,
-) -> fmi2Component {
-    unsafe {
-        instantiate_as::<M>(
-            instance_name,
-            fmu_type,
-            fmu_guid,
-            fmu_resource_location,
-            functions,
-            visible,
-            logging_on,
-            true,
-        )
-    }
+instantiate_entries! {
+    /// `fmi2Instantiate` of a Co-Simulation-only FMU: `fmuType = fmi2ModelExchange` is refused.
+    instantiate<CoSimModel>: false;
+    /// `fmi2Instantiate` of an FMU with both interface types: the instance is Co-Simulation or
+    /// Model Exchange as `fmuType` says.
+    instantiate_me<ModelExchange>: true;
 }
 
 #[allow(clippy::too_many_arguments)]
