@@ -707,7 +707,7 @@ mod tests {
     }
 
     /// Each row's accessor is of the kind its causality and base type call for (a row cannot
-    /// lack one: `variables!` does not compile a row without `=> accessor`).
+    /// lack one: `variable_table!` does not compile a row without `=> accessor`).
     #[test]
     fn every_row_has_an_accessor_of_its_kind() {
         use model_description::Initial;
