@@ -113,7 +113,7 @@ model_description::variable_table! {
         BaseType::Real,
         Some("rad/s"),
         &[],
-        "Drive speed command: Omega.start until ramp.tStart, linear ramp to Omega.end at ramp.tEnd, then constant (connect to the rotor's drive.Omega)",
+        "Drive speed command: drive.OmegaStart until ramp.tStart, linear ramp to drive.OmegaEnd at ramp.tEnd, then constant (connect to the rotor's drive.Omega)",
     ) => Access::Output(|c| c.ramp.at(c.time)),
     output(
         "controller.powered",
@@ -197,20 +197,20 @@ model_description::variable_table! {
         "Failure time: from the first communication point t >= tFail on, both force commands are 0 (power loss)",
     ) => Access::Parameter(|c| &mut c.fail_time),
     real_parameter(
-        "Omega.start",
+        "drive.OmegaStart",
         vr::OMEGA_START, Variability::Tunable,
         "rad/s",
         defaults::OMEGA_START,
         None,
-        "Drive speed command before ramp.tStart",
+        "Drive speed command drive.Omega before ramp.tStart (the ramp's start value)",
     ) => Access::Parameter(|c| &mut c.ramp.omega_start),
     real_parameter(
-        "Omega.end",
+        "drive.OmegaEnd",
         vr::OMEGA_END, Variability::Tunable,
         "rad/s",
         defaults::OMEGA_END,
         None,
-        "Drive speed command from ramp.tEnd on",
+        "Drive speed command drive.Omega from ramp.tEnd on (the ramp's end value)",
     ) => Access::Parameter(|c| &mut c.ramp.omega_end),
     real_parameter(
         "ramp.tStart",
@@ -218,7 +218,7 @@ model_description::variable_table! {
         "s",
         defaults::RAMP_T_START,
         None,
-        "Start of the drive speed ramp",
+        "Start of the drive speed ramp from drive.OmegaStart",
     ) => Access::Parameter(|c| &mut c.ramp.t_start),
     real_parameter(
         "ramp.tEnd",
@@ -226,7 +226,7 @@ model_description::variable_table! {
         "s",
         defaults::RAMP_T_END,
         None,
-        "End of the drive speed ramp (>= ramp.tStart)",
+        "End of the drive speed ramp, reaching drive.OmegaEnd (>= ramp.tStart)",
     ) => Access::Parameter(|c| &mut c.ramp.t_end),
 }
 

@@ -92,8 +92,8 @@ over a step whose start command is saturated with e driving it further (anti-win
 the first step z follows e, so the first measurement causes no derivative kick. From tFail on
 (power loss) the forces are 0 and the states frozen.</p>
 <h3>Drive speed command</h3>
-<p><code>drive.Omega</code> is Omega.start until ramp.tStart, then a linear ramp to Omega.end at
-ramp.tEnd, then constant; it is sampled at the communication points.</p>
+<p><code>drive.Omega</code> is <code>drive.OmegaStart</code> until <code>ramp.tStart</code>, then a linear
+ramp to <code>drive.OmegaEnd</code> at <code>ramp.tEnd</code>, then constant; it is sampled at the communication points.</p>
 <h3>Connecting it to RotorAuxBearing</h3>
 <pre>
 RotorAuxBearing.rotor.x      → AmbController.sensor.x

@@ -1,18 +1,17 @@
 """The closed loop RotorAuxBearing + AmbController (docs/closed-loop.md), on short horizons:
 the controller FMU's archive and checks, levitation, touchdown after tFail, the Python loop
-against the FMU container, and the SSP archive."""
+against the FMU container (the SSP archive: test_ssp.py)."""
 
 import subprocess
 import sys
 import zipfile
 from pathlib import Path
-from xml.etree import ElementTree as ET
 
 import numpy as np
 import pytest
 
 from rotor_tools import closed_loop as cl
-from rotor_tools.closed_loop import container, ssp
+from rotor_tools.closed_loop import container
 
 H = 5e-5  # the system's default communication step
 C = 3e-4  # clearance (rotor default)
@@ -63,7 +62,7 @@ def test_levitation_lifts_off_and_centres():
 def test_power_loss_drops_the_spinning_rotor_into_the_bearing():
     """tFail = 0.05 s at Omega = 857 rad/s: the force drops to 0, the rotor touches down
     (contact onsets, a normal force of the order of its impact) and whirls in contact."""
-    ctrl = {"tFail": 0.05, "Omega.start": 857.0, "Omega.end": 857.0}
+    ctrl = {"tFail": 0.05, "drive.OmegaStart": 857.0, "drive.OmegaEnd": 857.0}
     r = cl.run_python_loop(H, 0.12, controller=ctrl)
     f = cl.figures(r, dict(cl.model_defaults(cl.CONTROLLER_FMU), **ctrl), C, t_centred=0.04)
     after = r["time"] > 0.05 + H
@@ -93,56 +92,3 @@ def test_python_loop_and_container_agree(tmp_path):
     dr = np.hypot(rg["rotor.x"] - rc["rotor.x"], rg["rotor.y"] - rc["rotor.y"]) / C
     assert dr.max() < 0.3
     assert dr[-1] < 0.01
-
-
-def _ssd(archive: Path) -> ET.Element:
-    with zipfile.ZipFile(archive) as z:
-        assert "SystemStructure.ssd" in z.namelist()
-        return ET.fromstring(z.read("SystemStructure.ssd")), set(z.namelist())
-
-
-def test_ssp_is_well_formed_and_its_connections_name_existing_variables(tmp_path):
-    from fmpy import read_model_description
-
-    archive = ssp.build(tmp_path / "RotorWithController.ssp")
-    root, names = _ssd(archive)
-    ns = {"ssd": ssp.SSD, "ssc": ssp.SSC, "ssv": ssp.SSV}
-    assert root.tag == f"{{{ssp.SSD}}}SystemStructureDescription" and root.get("version") == "1.0"
-    # The readable copy next to the archive is the SSD inside it, which is what the generator writes.
-    with zipfile.ZipFile(archive) as z:
-        inside = z.read("SystemStructure.ssd").decode()
-    assert (tmp_path / "SystemStructure.ssd").read_text() == inside == ssp.ssd_xml()
-
-    components = {}
-    for comp in root.findall("ssd:System/ssd:Elements/ssd:Component", ns):
-        source = comp.get("source")
-        assert source in names, source
-        with zipfile.ZipFile(archive) as z:
-            fmu = tmp_path / Path(source).name
-            fmu.write_bytes(z.read(source))
-        md = read_model_description(str(fmu), validate=False)
-        variables = {v.name: v for v in md.modelVariables}
-        connectors = {}
-        for con in comp.findall("ssd:Connectors/ssd:Connector", ns):
-            v = variables[con.get("name")]  # every connector is a variable of the FMU
-            assert con.get("kind") == v.causality, con.get("name")
-            real = con.find("ssc:Real", ns)
-            if real is not None:
-                assert real.get("unit") == v.unit, con.get("name")
-            connectors[con.get("name")] = con.get("kind")
-        for p in comp.findall(".//ssv:Parameter", ns):
-            assert p.get("name") in variables, p.get("name")
-        components[comp.get("name")] = connectors
-    assert set(components) == {"RotorAuxBearing", "AmbController"}
-
-    connections = root.findall("ssd:System/ssd:Connections/ssd:Connection", ns)
-    assert len(connections) == len(cl.LINKS) == 5
-    for con in connections:
-        start = components[con.get("startElement")][con.get("startConnector")]
-        end = components[con.get("endElement")][con.get("endConnector")]
-        assert (start, end) == ("output", "input"), ET.tostring(con)
-    # A third-party SSP consumer accepts it: fmucontainer builds a container from it.
-    fmucontainer = Path(sys.executable).with_name("fmucontainer")
-    run = subprocess.run([str(fmucontainer), "-container", f"{archive.name}:{H}",
-                          "-fmu-directory", str(tmp_path)], cwd=tmp_path, capture_output=True, text=True)
-    assert run.returncode == 0 and (tmp_path / "RotorWithController.fmu").is_file(), run.stdout + run.stderr

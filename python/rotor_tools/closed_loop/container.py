@@ -22,7 +22,7 @@ from pathlib import Path
 
 from ..fmi import model_defaults
 from ..paths import CONTAINER_FMU, CONTROLLER_FMU, ROTOR_FMU, require
-from .system import LINKS, RECORDED, rotor_start_values
+from .system import COMMUNICATION_STEP, LINKS, RECORDED, rotor_start_values
 
 
 def description(step: float, sequential: bool, starts: dict) -> dict:
@@ -49,7 +49,7 @@ def description(step: float, sequential: bool, starts: dict) -> dict:
     }
 
 
-def build(step=5e-5, sequential=False, out: Path = CONTAINER_FMU, starts=None) -> Path:
+def build(step=COMMUNICATION_STEP, sequential=False, out: Path = CONTAINER_FMU, starts=None) -> Path:
     """Runs fmucontainer in a scratch directory next to out and moves the container to out."""
     out = Path(out).resolve()
     require(ROTOR_FMU, CONTROLLER_FMU)
@@ -76,7 +76,7 @@ def build(step=5e-5, sequential=False, out: Path = CONTAINER_FMU, starts=None) -
 
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--step", type=float, default=5e-5, help="container step size (s)")
+    ap.add_argument("--step", type=float, default=COMMUNICATION_STEP, help="container step size (s)")
     ap.add_argument("--sequential", action="store_true", help="Gauss-Seidel instead of Jacobi")
     ap.add_argument("--out", type=Path, default=CONTAINER_FMU)
     ap.add_argument("--set", action="append", default=[], metavar="FMU.NAME=VALUE",

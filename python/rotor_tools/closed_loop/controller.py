@@ -74,8 +74,8 @@ class PythonController:
     def omega(self, t: float) -> float:
         p = self.p
         if t >= p["ramp.tEnd"]:
-            return p["Omega.end"]
+            return p["drive.OmegaEnd"]
         if t <= p["ramp.tStart"]:
-            return p["Omega.start"]
+            return p["drive.OmegaStart"]
         s = (t - p["ramp.tStart"]) / (p["ramp.tEnd"] - p["ramp.tStart"])
-        return p["Omega.start"] + s * (p["Omega.end"] - p["Omega.start"])
+        return p["drive.OmegaStart"] + s * (p["drive.OmegaEnd"] - p["drive.OmegaStart"])

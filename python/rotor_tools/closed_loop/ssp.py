@@ -6,6 +6,10 @@ modelDescription.xml, connections from system.LINKS, the rotor's parameter bindi
 system.rotor_start_values (amb.active = false, gravity, resting position). A copy of the SSD
 is written next to the archive (out/ssp/SystemStructure.ssd) for reading and review.
 
+The system's last child is OMSimulator's vendor annotation (type "org.openmodelica": a fixed-step
+master at the system's communication step, system.COMMUNICATION_STEP): OMSimulator imports an
+SSP only with it, and SSP 1.0 lets every other tool skip an annotation type it does not know.
+
 Usage: python -m rotor_tools.closed_loop.ssp [--out out/ssp/RotorWithController.ssp]
        (also scripts/build_ssp.py)"""
 
@@ -18,12 +22,17 @@ from xml.etree import ElementTree as ET
 
 from ..fmi import model_defaults
 from ..paths import CONTROLLER_FMU, ROTOR_FMU, SSP, require
-from .system import LINKS, RECORDED, rotor_start_values
+from .system import COMMUNICATION_STEP, LINKS, RECORDED, STOP_TIME, rotor_start_values
 
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 SSV = "http://ssp-standard.org/SSP1/SystemStructureParameterValues"
-NAMESPACES = {"ssd": SSD, "ssc": SSC, "ssv": SSV}
+OMS = "https://raw.githubusercontent.com/OpenModelica/OMSimulator/master/schema/oms.xsd"
+NAMESPACES = {"ssd": SSD, "ssc": SSC, "ssv": SSV, "oms": OMS}
+# OMSimulator's annotation type and the master it selects (its tolerances only matter to its
+# variable-step masters; the values are OMSimulator's usual ones).
+OMS_ANNOTATION_TYPE = "org.openmodelica"
+OMS_MASTER = {"description": "oms-ma", "absoluteTolerance": "1e-4", "relativeTolerance": "1e-4"}
 # Component names in the SSD (the connections name them) and their FMUs.
 COMPONENTS = {"RotorAuxBearing": ROTOR_FMU, "AmbController": CONTROLLER_FMU}
 SYSTEM = "RotorWithController"
@@ -67,7 +76,19 @@ def _parameter_bindings(component, by_name, values):
             ET.SubElement(p, q("ssv", "Real"), {"value": repr(float(value))})
 
 
-def ssd_xml() -> str:
+def _oms_annotation(system, step: float) -> None:
+    """OMSimulator's simulation settings, as the system's last child."""
+    annotations = ET.SubElement(system, q("ssd", "Annotations"))
+    annotation = ET.SubElement(annotations, q("ssc", "Annotation"), {"type": OMS_ANNOTATION_TYPE})
+    oms = ET.SubElement(annotation, q("oms", "Annotations"))
+    info = ET.SubElement(oms, q("oms", "SimulationInformation"))
+    ET.SubElement(info, q("oms", "FixedStepMaster"), {
+        "description": OMS_MASTER["description"], "stepSize": repr(float(step)),
+        "absoluteTolerance": OMS_MASTER["absoluteTolerance"],
+        "relativeTolerance": OMS_MASTER["relativeTolerance"]})
+
+
+def ssd_xml(step: float = COMMUNICATION_STEP) -> str:
     """The SystemStructure.ssd text, from the FMUs in out/."""
     from fmpy import read_model_description
 
@@ -100,7 +121,9 @@ def ssd_xml() -> str:
     for a, pa, b, pb in LINKS:
         ET.SubElement(connections, q("ssd", "Connection"), {
             "startElement": a, "startConnector": pa, "endElement": b, "endConnector": pb})
-    ET.SubElement(root, q("ssd", "DefaultExperiment"), {"startTime": "0.0", "stopTime": "0.8"})
+    _oms_annotation(system, step)
+    ET.SubElement(root, q("ssd", "DefaultExperiment"),
+                  {"startTime": "0.0", "stopTime": repr(float(STOP_TIME))})
     ET.indent(root)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 

@@ -5,6 +5,12 @@ from __future__ import annotations
 
 GRAVITY = 9.81
 
+# The system's communication step and end time: AmbController's default experiment states the
+# same (controller/src/interface.rs; tests/python/test_ssp.py checks that they agree), and the
+# container, the Python loop and the SSP's OMSimulator annotation use them.
+COMMUNICATION_STEP = 5e-5
+STOP_TIME = 0.8
+
 # Links of the system: (from FMU, from port, to FMU, to port). FMU names are the model
 # identifiers; the SSP and the container use the same list.
 LINKS = [
