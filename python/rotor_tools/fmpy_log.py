@@ -81,12 +81,13 @@ def unroute(instance_name: str) -> None:
     _SINKS.pop(instance_name, None)
 
 
-def simulate(fmu, capture=None, **kwargs):
-    """fmpy.simulate_fmu, optionally with debug logging into `capture` (a LogCapture)."""
+def simulate(fmu, capture=None, debug_logging=True, **kwargs):
+    """fmpy.simulate_fmu, optionally with its log messages (by default with debug logging on)
+    into `capture` (a LogCapture)."""
     if capture is None:
         return simulate_fmu(str(fmu), **kwargs)
     try:
-        return simulate_fmu(str(fmu), debug_logging=True, logger=capture, **kwargs)
+        return simulate_fmu(str(fmu), debug_logging=debug_logging, logger=capture, **kwargs)
     finally:
         make_callbacks()  # fmpy's logger wrapper dies with simulate_fmu: point the proxy back
 

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from ..fmi import by_type, model_defaults, set_value
+from ..fmpy_log import LogCapture, simulate
 from ..paths import CONTAINER_FMU, CONTROLLER_FMU, ROTOR_FMU
 from .controller import PythonController
 from .system import RECORDED, rotor_start_values
@@ -112,12 +113,44 @@ def run_python_loop(
     return np.rec.fromarrays(rows.T, dtype=dtype)
 
 
-def run_container(h: float, t_stop: float, container_fmu: Path = CONTAINER_FMU) -> np.ndarray:
-    """Simulates the FMU container with fmpy at its own step (output every communication point)."""
-    from fmpy import simulate_fmu
+# Messages of the tools, not of our FMUs, that a run shows and what they mean. The container
+# runtime of fmu-manipulation-toolbox (resources/linux64/container.so, its solver_new()) logs
+# this trace with status Error every time a container is instantiated, before it sets up its
+# Model Exchange solver (not used here: both FMUs are Co-Simulation); the run goes on, status OK.
+KNOWN_TOOL_MESSAGES = {
+    "Solver configure....": "a trace that fmu-manipulation-toolbox's container runtime logs at "
+                            "error level on every instantiation (its Model Exchange solver "
+                            "set-up, unused here); not a failure",
+}
+STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
-    return simulate_fmu(
-        str(container_fmu),
+
+def tool_messages(records) -> list[str]:
+    """The lines to show for the log records [(status, category, message)] of a tool: a known
+    message once, with what it means; any other message as it is."""
+    lines, explained = [], set()
+    for status, _, message in records:
+        text = message.strip()
+        label = STATUS[status] if 0 <= status < len(STATUS) else str(status)
+        if text in KNOWN_TOOL_MESSAGES:
+            if text not in explained:
+                explained.add(text)
+                lines.append(f'"[{label}] {text}": {KNOWN_TOOL_MESSAGES[text]}')
+        else:
+            lines.append(f"[{label}] {text}")
+    return lines
+
+
+def run_container(h: float, t_stop: float, container_fmu: Path = CONTAINER_FMU, log=None) -> np.ndarray:
+    """Simulates the FMU container with fmpy at its own step (output every communication point).
+
+    log: a fmpy_log.LogCapture that receives the container's log messages; without one they
+    are printed through tool_messages()."""
+    capture = LogCapture() if log is None else log
+    result = simulate(
+        container_fmu,
+        capture=capture,
+        debug_logging=False,
         start_time=0.0,
         stop_time=t_stop,
         step_size=h,
@@ -125,10 +158,16 @@ def run_container(h: float, t_stop: float, container_fmu: Path = CONTAINER_FMU) 
         output=RECORDED,
         fmi_type="CoSimulation",
     )
+    if log is None:
+        for line in tool_messages(capture.records):
+            print(f"[closed-loop] container log: {line}")
+    return result
 
 
-def max_difference(a: np.ndarray, b: np.ndarray, name: str) -> float:
-    """Largest |a - b| of a variable over the common communication points."""
+def max_difference(a: np.ndarray, b: np.ndarray, name: str, t0=-np.inf, t1=np.inf) -> float:
+    """Largest |a - b| of a variable over the common communication points in [t0, t1)."""
     n = min(len(a), len(b))
-    assert np.allclose(a["time"][:n], b["time"][:n], rtol=0, atol=1e-9), "different time grids"
-    return float(np.max(np.abs(a[name][:n] - b[name][:n])))
+    t = a["time"][:n]
+    assert np.allclose(t, b["time"][:n], rtol=0, atol=1e-9), "different time grids"
+    window = (t >= t0) & (t < t1)
+    return float(np.max(np.abs(a[name][:n][window] - b[name][:n][window])))

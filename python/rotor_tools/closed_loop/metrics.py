@@ -54,3 +54,54 @@ def figures(r: np.ndarray, controller: dict, c: float, t_centred: float) -> Figu
         if (before_fail & (t >= t_centred)).any()
         else bool(np.all(np.isfinite(radius))),
     )
+
+
+# "Centred": |r| within this fraction of the clearance c.
+CENTRED_FRACTION = 0.01
+
+
+@dataclass
+class Summary:
+    """What a user reads off a run of the closed loop (lengths in units of c)."""
+
+    lift_off_time: float  # first time out of contact after the start (nan: never)
+    centred_time: float  # from then on |r| <= CENTRED_FRACTION c until the ramp start (nan: never)
+    ramp_max_radius: float  # largest |r|/c on the speed ramp, before tFail
+    touchdown_time: float  # first contact onset after tFail (nan: none)
+    touchdown_delay: float  # touchdown_time - tFail
+    peak_force: float  # largest contact.N of the run, over every integrator step (contact.Nmax)
+    impacts_after_fail: int  # contact onsets after tFail
+    contact_fraction_after_fail: float  # fraction of the time after tFail in contact
+    backward_whirl: bool  # whirl.backward at some communication point after tFail
+    backward_fraction: float  # fraction of the in-contact time after tFail whirling backward
+    min_whirl_ratio: float  # lowest whirl ratio in contact after tFail (0: no contact)
+
+
+def summary(r: np.ndarray, controller: dict, c: float) -> Summary:
+    """The Summary of a recorded run r (controller: its parameters, c: the clearance)."""
+    t = r["time"]
+    radius = np.hypot(r["rotor.x"], r["rotor.y"]) / c
+    t_fail, ramp_start = controller["tFail"], controller["ramp.tStart"]
+    lift = figures(r, controller, c, t_centred=ramp_start)
+    # Centred from the first sample after which every sample up to the ramp start is inside.
+    window = np.nonzero(t < ramp_start)[0]
+    outside = window[radius[window] > CENTRED_FRACTION]
+    first_inside = outside[-1] + 1 if outside.size else 0
+    centred_time = float(t[first_inside]) if window.size and first_inside <= window[-1] else math.nan
+    after = t >= t_fail
+    in_contact = after & (r["contact.active"] > 0.5)
+    backward = in_contact & (r["whirl.backward"] > 0.5)
+    return Summary(
+        lift_off_time=lift.lift_off_time,
+        centred_time=centred_time,
+        ramp_max_radius=lift.spin_max_radius,
+        touchdown_time=lift.touchdown_time,
+        touchdown_delay=lift.touchdown_time - t_fail,
+        peak_force=float(np.max(r["contact.Nmax"])),
+        impacts_after_fail=lift.contacts_after_fail,
+        contact_fraction_after_fail=float(in_contact.sum() / after.sum()) if after.any() else 0.0,
+        backward_whirl=bool(backward.any()),
+        backward_fraction=float(backward.sum() / in_contact.sum()) if in_contact.any() else 0.0,
+        min_whirl_ratio=lift.min_whirl_ratio_after_fail,
+    )
+

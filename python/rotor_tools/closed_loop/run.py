@@ -4,39 +4,100 @@ AmbController law (same parameters as out/AmbController.fmu's defaults) in Pytho
 
 Usage: python -m rotor_tools.closed_loop.run [--step 5e-5] [--stop 0.8]
        [--scheme gauss-seidel|jacobi] [--container]
-       (--container: also run out/closed-loop/RotorWithController.fmu and compare;
-        also scripts/closed_loop_python.py)
-Writes out/closed-loop/closed-loop-python.csv and out/closed-loop/closed-loop.png; prints the
-figures of the run."""
+       (--container: also run out/closed-loop/RotorWithController.fmu, and the Python loop in
+        the container's scheme, and compare; also scripts/closed_loop_python.py)
+Writes out/closed-loop/closed-loop-python.csv and out/closed-loop/closed-loop.png; prints, per
+variant, lift-off, centring, touchdown after the power loss, peak contact force and backward
+whirl, and compares the variants: trajectories before tFail, statistics after it."""
 
 from __future__ import annotations
 
 import argparse
+import math
 import time
 
 from ..fmi import model_defaults, save_csv
-from ..paths import CLOSED_LOOP_CSV, CLOSED_LOOP_PNG, CONTROLLER_FMU, ROTOR_FMU, require
+from ..paths import CLOSED_LOOP_CSV, CLOSED_LOOP_PNG, CONTROLLER_FMU, ROTOR_FMU, SSP, require
 from .master import SCHEMES, max_difference, run_container, run_python_loop
-from .metrics import figures
+from .metrics import CENTRED_FRACTION, summary
 from .plot import plot_runs
+from .system import COMMUNICATION_STEP, STOP_TIME
+
+# Tolerances of the comparison before tFail, in units of c. Same scheme: the same arithmetic,
+# only the two masters' time grids differ by round-off. Different schemes: the container's
+# controller acts on positions one step older, a difference first order in h
+# (docs/communication-step.md: 0.26 c at 5e-5 s over the lift-off), gone once both are centred.
+SAME_SCHEME_TOLERANCE = 1e-5
+LIFT_OFF_TOLERANCE_PER_STEP = 0.3 / 5e-5
+CENTRED_TOLERANCE = 0.01
 
 
-def report(label, r, ctrl, c):
-    """Prints the figures of run r and returns them."""
-    f = figures(r, ctrl, c, t_centred=0.08)
-    print(f"[closed-loop] {label}:")
-    print(f"  lift-off at t = {f.lift_off_time * 1e3:.2f} ms; max |r|/c over [0.08 s, ramp start] "
-          f"= {f.centred_radius:.2e}; max |r|/c during the speed ramp = {f.spin_max_radius:.3f}")
-    print(f"  contacts before tFail = {f.contacts_before_fail}; after: {f.contacts_after_fail}, "
-          f"first touchdown at t = {f.touchdown_time:.4f} s, peak N = {f.nmax_after_fail:.0f} N, "
-          f"lowest whirl ratio in contact = {f.min_whirl_ratio_after_fail:.3f}")
-    return f
+def _ms(t: float) -> str:
+    return "none" if math.isnan(t) else f"{t * 1e3:.2f} ms"
+
+
+def summary_rows(s, t_fail: float) -> list[tuple[str, str]]:
+    """The lines of a run's Summary: (what, value)."""
+    touchdown = ("none" if math.isnan(s.touchdown_time)
+                 else f"{s.touchdown_time:.4f} s ({s.touchdown_delay * 1e3:.1f} ms after tFail)")
+    whirl = (f"yes, {100 * s.backward_fraction:.0f} % of the contact time (lowest ratio {s.min_whirl_ratio:.2f})"
+             if s.backward_whirl else "no")
+    return [
+        ("lift-off", _ms(s.lift_off_time)),
+        (f"centred (|r| <= {CENTRED_FRACTION:g} c) from", _ms(s.centred_time)),
+        ("largest orbit on the speed ramp", f"{s.ramp_max_radius:.3f} c"),
+        (f"touchdown after the power loss (tFail {t_fail:g} s)", touchdown),
+        ("peak contact force", f"{s.peak_force:.0f} N"),
+        ("impacts after tFail", f"{s.impacts_after_fail}"),
+        ("time in contact after tFail", f"{100 * s.contact_fraction_after_fail:.0f} %"),
+        ("backward whirl in contact after tFail", whirl),
+    ]
+
+
+def print_summaries(runs, ctrl: dict, c: float) -> dict:
+    """Prints the Summary of each (label, run) side by side; returns {label: Summary}."""
+    sums = {label: summary(r, ctrl, c) for label, r in runs}
+    table = [summary_rows(s, ctrl["tFail"]) for s in sums.values()]
+    width = max(len(what) for what, _ in table[0])
+    cols = [max(len(label), *(len(v) for _, v in rows)) for label, rows in zip(sums, table)]
+    print(f"[closed-loop] summary (c = {c * 1e6:.0f} um; |r| = distance from the bearing centre)")
+    print("  " + " " * width + "  " + "  ".join(f"{label:<{w}}" for label, w in zip(sums, cols)))
+    for i, (what, _) in enumerate(table[0]):
+        print(f"  {what:<{width}}  " + "  ".join(f"{rows[i][1]:<{w}}" for rows, w in zip(table, cols)))
+    return sums
+
+
+def position_difference(a, b, c: float, t0: float, t1: float) -> float:
+    """max(|x_a - x_b|, |y_a - y_b|) over [t0, t1), in units of c."""
+    return max(max_difference(a, b, k, t0, t1) for k in ("rotor.x", "rotor.y")) / c
+
+
+def verdict(value: float, tolerance: float) -> str:
+    return f"{value:.2e} c (tolerance {tolerance:g} c: {'within' if value <= tolerance else 'EXCEEDED'})"
+
+
+def compare(label_a, a, label_b, b, same_scheme: bool, h: float, ctrl: dict, c: float) -> None:
+    """Prints the comparison of two variants: positions before tFail, statistics after it."""
+    t_fail, ramp = ctrl["tFail"], ctrl["ramp.tStart"]
+    print(f"[closed-loop] {label_a} vs {label_b}, max |difference| of rotor.x, rotor.y before tFail:")
+    if same_scheme:
+        print(f"  [0, tFail): {verdict(position_difference(a, b, c, 0.0, t_fail), SAME_SCHEME_TOLERANCE)}"
+              " - the same scheme, so the same trajectory")
+    else:
+        lift = LIFT_OFF_TOLERANCE_PER_STEP * h
+        print(f"  lift-off and centring [0, {ramp:g} s): "
+              f"{verdict(position_difference(a, b, c, 0.0, ramp), lift)} - the schemes differ by one "
+              "step of delay, first order in h")
+        print(f"  at the ramp start ({ramp:g} s): "
+              f"{verdict(position_difference(a, b, c, ramp - h / 2, ramp + h / 2), CENTRED_TOLERANCE)}"
+              f"; on the ramp [{ramp:g} s, tFail): {position_difference(a, b, c, ramp, t_fail):.2e} c "
+              "(the orbits' phase differs; not a pass/fail figure)")
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--step", type=float, default=5e-5)
-    ap.add_argument("--stop", type=float, default=0.8)
+    ap.add_argument("--step", type=float, default=COMMUNICATION_STEP)
+    ap.add_argument("--stop", type=float, default=STOP_TIME)
     ap.add_argument("--scheme", default="gauss-seidel", choices=list(SCHEMES))
     ap.add_argument("--container", action="store_true",
                     help="also simulate out/closed-loop/RotorWithController.fmu (built with the same --step)")
@@ -44,20 +105,28 @@ def main(argv=None):
     require(ROTOR_FMU, CONTROLLER_FMU)
     ctrl = model_defaults(CONTROLLER_FMU)
     c = model_defaults(ROTOR_FMU)["clearance"]
-    t0 = time.time()
-    r = run_python_loop(args.step, args.stop, scheme=args.scheme)
-    print(f"[closed-loop] python loop ({args.scheme}), step {args.step:g} s to {args.stop:g} s: "
-          f"{time.time() - t0:.1f} s wall")
-    report(f"python loop ({args.scheme})", r, ctrl, c)
-    csv = save_csv(CLOSED_LOOP_CSV, r)
-    runs = [(args.scheme, r)]
+    h = args.step
+    runs = []
+    for scheme in [args.scheme] + (["jacobi"] if args.container and args.scheme != "jacobi" else []):
+        t0 = time.time()
+        runs.append((f"python loop ({scheme})", run_python_loop(h, args.stop, scheme=scheme)))
+        print(f"[closed-loop] python loop ({scheme}), step {h:g} s to {args.stop:g} s: "
+              f"{time.time() - t0:.1f} s wall")
+    csv = save_csv(CLOSED_LOOP_CSV, runs[0][1])
     if args.container:
-        rc = run_container(args.step, args.stop)
-        report("FMU container (fmucontainer, parallel)", rc, ctrl, c)
-        dx = max(max_difference(r, rc, "rotor.x"), max_difference(r, rc, "rotor.y"))
-        print(f"[closed-loop] max |position difference| python loop vs container: {dx:.3e} m "
-              f"({dx / c:.3e} c)")
-        runs.append(("container", rc))
+        t0 = time.time()
+        runs.append(("FMU container (jacobi)", run_container(h, args.stop)))
+        print(f"[closed-loop] FMU container (fmucontainer, parallel = jacobi), step {h:g} s: "
+              f"{time.time() - t0:.1f} s wall")
+    print_summaries(runs, ctrl, c)
+    if args.container:
+        container_label, rc = runs[-1]
+        for label, r in runs[:-1]:
+            compare(label, r, container_label, rc, label.endswith("(jacobi)"), h, ctrl, c)
+        print("[closed-loop] after tFail the variants are compared by the statistics above only: the "
+              "bouncing in the bearing is chaotic (it depends sensitively on the state at tFail), so "
+              "trajectories that agree before it need not agree after it")
+    print(f"[closed-loop] SSP: {SSP} is built for SSP tools and not simulated by this demo")
     png = plot_runs(runs, CLOSED_LOOP_PNG, c, ctrl["tFail"])
     print(f"[closed-loop] wrote {csv} and {png}")
 
