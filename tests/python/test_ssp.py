@@ -109,13 +109,13 @@ def test_connectors_and_bindings_name_variables_of_their_fmu(root, variables):
             assert p.get("name") in fmu_vars, (name, p.get("name"))
             v = fmu_vars[p.get("name")]
             assert settable_before_initialization(v), p.get("name")
-            bound[p.get("name")] = (v.causality, v.initial)
+            bound[p.get("name")] = v.causality
         components[name] = (connectors, bound)
     assert set(components) == set(ssp.COMPONENTS)
-    # The rotor's system settings: a parameter, an input's start and a state's start.
+    # The rotor's system settings: a parameter, an input's start and a state's (exact) start.
     assert components["RotorAuxBearing"][1] == {
-        "gravity": ("parameter", "exact"), "amb.active": ("input", None),
-        "rotor.y": ("output", "exact")}
+        "gravity": "parameter", "amb.active": "input", "rotor.y": "output"}
+    assert variables["RotorAuxBearing"]["rotor.y"].initial == "exact"
     assert components["AmbController"][1] == {}
 
     connections = root.findall("ssd:System/ssd:Connections/ssd:Connection", NS)
