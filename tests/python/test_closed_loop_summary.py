@@ -68,7 +68,7 @@ def test_printed_summary_and_comparison(capsys):
     run.compare("python loop (jacobi)", a, "FMU container (jacobi)", b, True, H, CTRL, C)
     out = capsys.readouterr().out
     for line in ("lift-off", "5.00 ms", "centred (|r| <= 0.01 c) from", "47.00 ms",
-                 "0.6100 s (10.0 ms after tFail)", "1200 N", "yes, 12 % of the contact time"):
+                 "0.6100 s (10.0 ms after tFail)", "1200 N", "yes (12 % of the contact time)", "-0.20"):
         assert line in out, line
     # Identical before tFail (the 0.5 c offset is after it): within the same-scheme tolerance.
     assert "[0, tFail): 0.00e+00 c (tolerance 1e-05 c: within)" in out
@@ -86,8 +86,10 @@ def test_different_schemes_are_compared_on_the_lift_off_and_at_the_ramp_start(ca
 
 
 def test_tool_messages_are_explained_once_and_others_shown_as_they_are():
-    records = [(3, "", "Solver configure...."), (0, "", "hello"), (3, "", "Solver configure....")]
+    records = [(1, "", "FMUContainer 'V2.0'"), (3, "", "Solver configure...."), (0, "", "hello"),
+               (3, "", "Solver configure....")]
     lines = master.tool_messages(records)
-    assert len(lines) == 2
-    assert lines[0].startswith('"[ERROR] Solver configure....": ') and "not a failure" in lines[0]
-    assert lines[1] == "[OK] hello"
+    assert len(lines) == 3
+    assert lines[0].startswith("\"[WARNING] FMUContainer 'V2.0'\": ")
+    assert lines[1].startswith('"[ERROR] Solver configure....": ') and "not a failure" in lines[1]
+    assert lines[2] == "[OK] hello"

@@ -113,14 +113,17 @@ def run_python_loop(
     return np.rec.fromarrays(rows.T, dtype=dtype)
 
 
-# Messages of the tools, not of our FMUs, that a run shows and what they mean. The container
-# runtime of fmu-manipulation-toolbox (resources/linux64/container.so, its solver_new()) logs
-# this trace with status Error every time a container is instantiated, before it sets up its
-# Model Exchange solver (not used here: both FMUs are Co-Simulation); the run goes on, status OK.
+# Messages of the tools, not of our FMUs, that a run shows, by their start, and what they mean.
+# All three come from the container runtime of fmu-manipulation-toolbox
+# (resources/linux64/container.so) on every instantiation; "Solver configure...." is a trace its
+# solver_new() logs with status Error before it sets up its Model Exchange solver (not used
+# here: both FMUs are Co-Simulation); the run goes on with status OK.
 KNOWN_TOOL_MESSAGES = {
-    "Solver configure....": "a trace that fmu-manipulation-toolbox's container runtime logs at "
-                            "error level on every instantiation (its Model Exchange solver "
-                            "set-up, unused here); not a failure",
+    "FMUContainer ": "the container runtime's version banner",
+    "Container use PARALLEL mode with MONO thread": "the container's scheduling as built: both FMUs "
+                                                    "stepped from the previous outputs (jacobi), in one thread",
+    "Solver configure....": "a trace the container runtime logs at error level on every "
+                            "instantiation (its Model Exchange solver set-up, unused here); not a failure",
 }
 STATUS = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
@@ -132,12 +135,12 @@ def tool_messages(records) -> list[str]:
     for status, _, message in records:
         text = message.strip()
         label = STATUS[status] if 0 <= status < len(STATUS) else str(status)
-        if text in KNOWN_TOOL_MESSAGES:
-            if text not in explained:
-                explained.add(text)
-                lines.append(f'"[{label}] {text}": {KNOWN_TOOL_MESSAGES[text]}')
-        else:
+        known = next((k for k in KNOWN_TOOL_MESSAGES if text.startswith(k)), None)
+        if known is None:
             lines.append(f"[{label}] {text}")
+        elif known not in explained:
+            explained.add(known)
+            lines.append(f'"[{label}] {text}": {KNOWN_TOOL_MESSAGES[known]}')
     return lines
 
 

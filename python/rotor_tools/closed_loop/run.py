@@ -40,8 +40,7 @@ def summary_rows(s, t_fail: float) -> list[tuple[str, str]]:
     """The lines of a run's Summary: (what, value)."""
     touchdown = ("none" if math.isnan(s.touchdown_time)
                  else f"{s.touchdown_time:.4f} s ({s.touchdown_delay * 1e3:.1f} ms after tFail)")
-    whirl = (f"yes, {100 * s.backward_fraction:.0f} % of the contact time (lowest ratio {s.min_whirl_ratio:.2f})"
-             if s.backward_whirl else "no")
+    whirl = f"yes ({100 * s.backward_fraction:.0f} % of the contact time)" if s.backward_whirl else "no"
     return [
         ("lift-off", _ms(s.lift_off_time)),
         (f"centred (|r| <= {CENTRED_FRACTION:g} c) from", _ms(s.centred_time)),
@@ -51,6 +50,7 @@ def summary_rows(s, t_fail: float) -> list[tuple[str, str]]:
         ("impacts after tFail", f"{s.impacts_after_fail}"),
         ("time in contact after tFail", f"{100 * s.contact_fraction_after_fail:.0f} %"),
         ("backward whirl in contact after tFail", whirl),
+        ("lowest whirl ratio in contact after tFail", f"{s.min_whirl_ratio:.2f}"),
     ]
 
 
@@ -60,7 +60,9 @@ def print_summaries(runs, ctrl: dict, c: float) -> dict:
     table = [summary_rows(s, ctrl["tFail"]) for s in sums.values()]
     width = max(len(what) for what, _ in table[0])
     cols = [max(len(label), *(len(v) for _, v in rows)) for label, rows in zip(sums, table)]
-    print(f"[closed-loop] summary (c = {c * 1e6:.0f} um; |r| = distance from the bearing centre)")
+    print(f"[closed-loop] summary (c = {c * 1e6:.0f} um; |r| = distance from the bearing centre; "
+          "gauss-seidel: each step's force from the position at its start; jacobi: from the "
+          "position one step older, as the container's parallel scheduling)")
     print("  " + " " * width + "  " + "  ".join(f"{label:<{w}}" for label, w in zip(sums, cols)))
     for i, (what, _) in enumerate(table[0]):
         print(f"  {what:<{width}}  " + "  ".join(f"{rows[i][1]:<{w}}" for rows, w in zip(table, cols)))
