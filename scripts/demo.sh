@@ -10,7 +10,7 @@ echo "[demo] $PY scripts/demo.py"
 "$PY" scripts/demo.py "$@"
 echo "[demo] rebuilding the FMU with the default run plotted in its documentation"
 ./scripts/build-fmu.sh out/default-run.csv
-echo "[demo] closed loop: FMU container, SSP archive, Python controller-in-the-loop (docs/closed-loop.md; out/closed-loop/, out/ssp/)"
+echo "[demo] closed loop: builds the FMU container and the SSP archive, then simulates the Python loop and the container and summarises them (docs/closed-loop.md; out/closed-loop/, out/ssp/)"
 "$PY" scripts/build-container.py
 "$PY" scripts/build_ssp.py
 "$PY" scripts/closed_loop_python.py --container

@@ -8,7 +8,7 @@ The system:
                                            AmbController.drive.Omega -> rotor drive.Omega
 
 Modules: system (links, recorded outputs, start values), controller (the law in Python),
-master (the Python loop and the container run), metrics (the figures of a run); the command
+master (the Python loop and the container run), metrics (the figures and the summary of a run); the command
 lines: run (Python loop, plot), container (fmucontainer), ssp (SSP archive), study
 (communication step). This package re-exports the first four, e.g.
 `from rotor_tools import closed_loop as cl; cl.run_python_loop(5e-5, 0.1)`.
@@ -18,7 +18,7 @@ from ..fmi import model_defaults
 from ..paths import CONTAINER_FMU, CONTROLLER_FMU, ROTOR_FMU, SSP
 from .controller import PidAxis, PythonController
 from .master import max_difference, run_container, run_python_loop
-from .metrics import Figures, figures
+from .metrics import Figures, Summary, figures, summary
 from .system import (COMMUNICATION_STEP, GRAVITY, LINKS, RECORDED, STOP_TIME, resting_position,
                      rotor_start_values)
 
@@ -26,5 +26,6 @@ __all__ = [
     "CONTAINER_FMU", "CONTROLLER_FMU", "ROTOR_FMU", "SSP", "COMMUNICATION_STEP", "GRAVITY",
     "LINKS", "RECORDED", "STOP_TIME",
     "Figures", "PidAxis", "PythonController", "figures", "max_difference", "model_defaults",
-    "resting_position", "rotor_start_values", "run_container", "run_python_loop",
+    "resting_position", "rotor_start_values", "run_container", "run_python_loop", "Summary",
+    "summary",
 ]

@@ -63,9 +63,11 @@ def print_summaries(runs, ctrl: dict, c: float) -> dict:
     print(f"[closed-loop] summary (c = {c * 1e6:.0f} um; |r| = distance from the bearing centre; "
           "gauss-seidel: each step's force from the position at its start; jacobi: from the "
           "position one step older, as the container's parallel scheduling)")
-    print("  " + " " * width + "  " + "  ".join(f"{label:<{w}}" for label, w in zip(sums, cols)))
-    for i, (what, _) in enumerate(table[0]):
-        print(f"  {what:<{width}}  " + "  ".join(f"{rows[i][1]:<{w}}" for rows, w in zip(table, cols)))
+    lines = [[""] + list(sums)] + [[what] + [rows[i][1] for rows in table]
+                                   for i, (what, _) in enumerate(table[0])]
+    for line in lines:
+        cells = [f"{line[0]:<{width}}"] + [f"{v:<{w}}" for v, w in zip(line[1:], cols)]
+        print(("  " + "  ".join(cells)).rstrip())
     return sums
 
 
