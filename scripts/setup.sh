@@ -2,7 +2,9 @@
 # - installs the Debian packages the build and the tests need, only when missing
 #   (one `apt-get update` first, run as root);
 # - creates .venv and installs requirements-test.txt and the rotor_tools package (python/, editable)
-#   into it, again only when requirements-test.txt or python/pyproject.toml changed.
+#   into it, again only when requirements-test.txt or python/pyproject.toml changed;
+# - installs requirements-build.txt (ziglang, cargo-zigbuild: the glibc 2.17 build of the shipped
+#   libraries) into it, only when that file changed.
 # After sourcing: ROOT is the repository root, PY the venv's python; Python's bytecode caches go
 # to out/pycache (PYTHONPYCACHEPREFIX), not next to the sources.
 
@@ -11,7 +13,8 @@ cd "$ROOT"
 
 setup_log() { printf '[setup] %s\n' "$*"; }
 
-# libclang-dev: bindgen (fmi-sys); python3-venv: the test venv; binutils: nm for the export check.
+# libclang-dev: bindgen (fmi-sys); python3-venv: the test venv; binutils: nm for the export check
+# and objdump for the glibc version check (scripts/build-fmu.sh, tests/python/test_portable_binary.py).
 APT_PACKAGES=(libclang-dev python3 python3-venv binutils)
 missing=()
 for pkg in "${APT_PACKAGES[@]}"; do
@@ -53,5 +56,19 @@ if [ "$(cat "$STAMP" 2>/dev/null || true)" != "$want" ]; then
 else
     setup_log "Python packages up to date in $VENV"
 fi
+# The build tools of the shipped libraries (scripts/build-fmu.sh), in their own stamp so that a
+# change of one requirements file does not reinstall the other's packages.
+BUILD_STAMP="$VENV/.requirements-build.sha256"
+want="$(sha256sum requirements-build.txt | cut -d' ' -f1)"
+if [ "$(cat "$BUILD_STAMP" 2>/dev/null || true)" != "$want" ]; then
+    setup_log "installing requirements-build.txt (ziglang, cargo-zigbuild) into $VENV"
+    "$PY" -m pip install --quiet --disable-pip-version-check -r requirements-build.txt
+    echo "$want" >"$BUILD_STAMP"
+else
+    setup_log "build tools up to date in $VENV (ziglang, cargo-zigbuild)"
+fi
 export PATH="$VENV/bin:$PATH"
+# cargo-zigbuild runs `python3 -m ziglang` (or a `zig` on PATH): point it at the venv's python,
+# where requirements-build.txt installed the ziglang package.
+export CARGO_ZIGBUILD_PYTHON_PATH="$PY"
 export PYTHONPYCACHEPREFIX="$ROOT/out/pycache"
