@@ -6,6 +6,8 @@ use std::path::Path;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
+use crate::binary::Platform;
+
 /// One file of the archive; `name` uses forward slashes and is relative.
 pub struct Entry {
     pub name: String,
@@ -62,25 +64,26 @@ The shared library statically links Rust crates published under MIT and/or Apach
 licences (among them libc and quick-xml); their licences apply to those parts.
 ";
 
-/// The entries of `<model_identifier>.fmu`, in archive order.
+/// The entries of `<model_identifier>.fmu`, in archive order: one shared library per platform,
+/// at `binaries/<platform>/<model_identifier>.<so|dll|dylib>`, in the order of `libraries`.
 pub fn fmu_entries(
     model_identifier: &str,
     model_description_xml: &str,
-    library: &[u8],
+    libraries: &[(Platform, Vec<u8>)],
     index_html: &str,
     license_txt: &str,
 ) -> Vec<Entry> {
-    vec![
-        Entry {
-            name: "modelDescription.xml".to_string(),
-            contents: model_description_xml.as_bytes().to_vec(),
-            mode: 0o644,
-        },
-        Entry {
-            name: format!("binaries/linux64/{model_identifier}.so"),
-            contents: library.to_vec(),
-            mode: 0o755,
-        },
+    let mut entries = vec![Entry {
+        name: "modelDescription.xml".to_string(),
+        contents: model_description_xml.as_bytes().to_vec(),
+        mode: 0o644,
+    }];
+    entries.extend(libraries.iter().map(|(platform, library)| Entry {
+        name: library_entry_name(*platform, model_identifier),
+        contents: library.clone(),
+        mode: 0o755,
+    }));
+    entries.extend([
         Entry {
             name: "documentation/index.html".to_string(),
             contents: index_html.as_bytes().to_vec(),
@@ -91,7 +94,17 @@ pub fn fmu_entries(
             contents: license_txt.as_bytes().to_vec(),
             mode: 0o644,
         },
-    ]
+    ]);
+    entries
+}
+
+/// `binaries/win64/RotorAuxBearing.dll` and the like (FMI 2.0.4 section 2.1).
+pub fn library_entry_name(platform: Platform, model_identifier: &str) -> String {
+    format!(
+        "binaries/{}/{model_identifier}.{}",
+        platform.folder(),
+        platform.extension()
+    )
 }
 
 /// An archive entry name as docs/fmi-conformance.md requires: relative, forward slashes, no part starting
@@ -131,7 +144,9 @@ mod tests {
 
     #[test]
     fn entry_names_follow_the_archive_rules() {
-        for entry in fmu_entries("AmbController", "<x/>", b"\x7fELF", "<html/>", "MIT") {
+        let libraries: Vec<(Platform, Vec<u8>)> =
+            Platform::ALL.map(|p| (p, b"lib".to_vec())).into();
+        for entry in fmu_entries("AmbController", "<x/>", &libraries, "<html/>", "MIT") {
             assert!(is_valid_entry_name(&entry.name), "{}", entry.name);
         }
         for bad in ["/abs", ".hidden", "a/.b", "a\\b", "a//b", ""] {
@@ -147,7 +162,7 @@ mod tests {
         let entries = fmu_entries(
             "RotorAuxBearing",
             "<fmiModelDescription/>",
-            b"library bytes",
+            &[(Platform::Linux64, b"library bytes".to_vec())],
             "<html></html>",
             ROTOR_LICENSE_TXT,
         );

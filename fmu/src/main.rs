@@ -1,32 +1,56 @@
 //! `package-fmu`: builds an FMU of the project (RotorAuxBearing.fmu, AmbController.fmu) from
-//! its release shared library.
+//! its release shared library, and from libraries of other platforms built elsewhere.
 //!
 //! Usage: package-fmu --lib target/release/librotor_aux_bearing_fmu.so --out out/RotorAuxBearing.fmu
+//!                    [--binary win64=rotor_aux_bearing_fmu.dll] [--binary darwin64=librotor_aux_bearing_fmu.dylib]
 //!                    [--plot-csv default-run.csv] [--model RotorAuxBearing|AmbController]
 
 mod archive;
+mod binary;
 mod documentation;
 #[cfg(test)]
 mod interface_doc;
 mod plot;
 mod product;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: package-fmu --lib <librotor_aux_bearing_fmu.so> --out <RotorAuxBearing.fmu> [--plot-csv <default-run.csv>] [--model RotorAuxBearing|AmbController]\n       (--model defaults to RotorAuxBearing)";
+use binary::Platform;
+
+const USAGE: &str = "usage: package-fmu --lib <librotor_aux_bearing_fmu.so> --out <RotorAuxBearing.fmu> [--binary <platform>=<library>]... [--plot-csv <default-run.csv>] [--model RotorAuxBearing|AmbController]\n       (--model defaults to RotorAuxBearing; <platform> is linux64, win64 or darwin64, and --binary linux64= replaces --lib)";
 
 struct Args {
-    lib: PathBuf,
+    /// One library per platform, in `Platform` order.
+    binaries: Vec<(Platform, PathBuf)>,
     out: PathBuf,
     plot_csv: Option<PathBuf>,
     product: &'static product::Product,
+}
+
+/// `win64=path/RotorAuxBearing.dll` of `--binary`.
+fn parse_binary(value: &str) -> Result<(Platform, PathBuf), String> {
+    let (folder, path) = value
+        .split_once('=')
+        .ok_or_else(|| format!("--binary {value}: expected <platform>=<library>\n{USAGE}"))?;
+    let platform = Platform::from_folder(folder).ok_or_else(|| {
+        let known: Vec<&str> = Platform::ALL.iter().map(|p| p.folder()).collect();
+        format!(
+            "--binary {value}: the platform {folder:?} is not one of {}",
+            known.join(", ")
+        )
+    })?;
+    if path.is_empty() {
+        return Err(format!("--binary {value}: no library path after '='"));
+    }
+    Ok((platform, PathBuf::from(path)))
 }
 
 fn parse_args() -> Result<Args, String> {
     let mut lib = None;
     let mut out = None;
     let mut plot_csv = None;
+    let mut binaries: Vec<(Platform, PathBuf)> = Vec::new();
     let mut product = &product::ROTOR_AUX_BEARING;
     let mut args = std::env::args_os().skip(1);
     while let Some(flag) = args.next() {
@@ -42,6 +66,13 @@ fn parse_args() -> Result<Args, String> {
             "--lib" => lib = Some(value),
             "--out" => out = Some(value),
             "--plot-csv" => plot_csv = Some(value),
+            "--binary" => {
+                let (platform, path) = parse_binary(&value.to_string_lossy())?;
+                if binaries.iter().any(|(p, _)| *p == platform) {
+                    return Err(format!("--binary {}= given twice", platform.folder()));
+                }
+                binaries.push((platform, path));
+            }
             "--model" => {
                 let name = value.to_string_lossy();
                 product = product::by_identifier(&name).ok_or_else(|| {
@@ -53,29 +84,58 @@ fn parse_args() -> Result<Args, String> {
             _ => return Err(format!("unknown argument {flag}\n{USAGE}")),
         }
     }
+    // --lib is the linux64 library unless --binary linux64= names another.
+    if let Some(lib) = lib {
+        if !binaries.iter().any(|(p, _)| *p == Platform::Linux64) {
+            binaries.push((Platform::Linux64, lib));
+        }
+    }
+    if binaries.is_empty() {
+        return Err(format!(
+            "no shared library: give --lib or --binary <platform>=<library>\n{USAGE}"
+        ));
+    }
+    binaries.sort_by_key(|(p, _)| *p);
     Ok(Args {
-        lib: lib.ok_or_else(|| format!("--lib is required\n{USAGE}"))?,
+        binaries,
         out: out.ok_or_else(|| format!("--out is required\n{USAGE}"))?,
         plot_csv,
         product,
     })
 }
 
+/// Reads each library and checks that it is `product`'s (its GUID) and a shared library of
+/// its platform exporting every function modelDescription.xml promises. An error names the
+/// file and says what is wrong with it.
+fn read_libraries(
+    product: &product::Product,
+    binaries: &[(Platform, PathBuf)],
+) -> Result<Vec<(Platform, Vec<u8>)>, String> {
+    let functions = binary::promised_functions(product.model_description_xml);
+    let mut libraries = Vec::new();
+    for (platform, path) in binaries {
+        let refused = |what: String| format!("{} ({}): {what}", path.display(), platform.folder());
+        let library = std::fs::read(path)
+            .map_err(|e| refused(format!("cannot read the shared library: {e}")))?;
+        binary::check_library(*platform, &library, &functions).map_err(refused)?;
+        // fmi2Instantiate compares against the GUID compiled into the library: a library
+        // without it is another FMU's (the library and --model do not match).
+        if !contains(&library, product.guid.as_bytes()) {
+            return Err(refused(format!(
+                "does not contain the GUID {} of {}: it is not that FMU's library",
+                product.guid,
+                product.model_identifier()
+            )));
+        }
+        libraries.push((*platform, library));
+    }
+    Ok(libraries)
+}
+
 fn run() -> Result<(), String> {
     let args = parse_args()?;
     let product = args.product;
-    let library = std::fs::read(&args.lib)
-        .map_err(|e| format!("cannot read the shared library {}: {e}", args.lib.display()))?;
-    // fmi2Instantiate compares against the GUID compiled into the library: a library without
-    // it is another FMU's (--lib and --model do not match).
-    if !contains(&library, product.guid.as_bytes()) {
-        return Err(format!(
-            "{} does not contain the GUID {} of {}: it is not that FMU's library",
-            args.lib.display(),
-            product.guid,
-            product.model_identifier()
-        ));
-    }
+    let libraries = read_libraries(product, &args.binaries)?;
 
     let plot = match &args.plot_csv {
         None => {
@@ -95,18 +155,11 @@ fn run() -> Result<(), String> {
     let entries = archive::fmu_entries(
         product.model_identifier(),
         product.model_description_xml,
-        &library,
+        &libraries,
         &html,
         product.license_txt,
     );
-    if let Some(dir) = args.out.parent() {
-        if !dir.as_os_str().is_empty() {
-            std::fs::create_dir_all(dir)
-                .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
-        }
-    }
-    archive::write_zip(&args.out, &entries)?;
-
+    write_archive(&args.out, &entries)?;
     println!("package-fmu: wrote {}", args.out.display());
     for entry in &entries {
         println!("  {:>9} bytes  {}", entry.contents.len(), entry.name);
@@ -116,6 +169,16 @@ fn run() -> Result<(), String> {
         println!("  documentation plot: the default experiment, simulated by the packager with the model's own code");
     }
     Ok(())
+}
+
+fn write_archive(out: &Path, entries: &[archive::Entry]) -> Result<(), String> {
+    if let Some(dir) = out.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir)
+                .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        }
+    }
+    archive::write_zip(out, entries)
 }
 
 fn contains(haystack: &[u8], needle: &[u8]) -> bool {
@@ -129,5 +192,133 @@ fn main() -> ExitCode {
             eprintln!("package-fmu: {message}");
             ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use binary::tests::*;
+
+    /// A temporary folder for one test's files, removed at the end.
+    struct Scratch(PathBuf);
+    impl Scratch {
+        fn new(name: &str) -> Scratch {
+            let dir =
+                std::env::temp_dir().join(format!("package-fmu-{name}-{}", std::process::id()));
+            std::fs::create_dir_all(&dir).unwrap();
+            Scratch(dir)
+        }
+        fn file(&self, name: &str, contents: &[u8]) -> PathBuf {
+            let path = self.0.join(name);
+            std::fs::write(&path, contents).unwrap();
+            path
+        }
+    }
+    impl Drop for Scratch {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    #[test]
+    fn libraries_of_three_platforms_land_in_their_folders() {
+        let product = &product::AMB_CONTROLLER;
+        let guid = product.guid.as_bytes();
+        let scratch = Scratch::new("three");
+        let all = all_functions();
+        let binaries = vec![
+            (
+                Platform::Linux64,
+                scratch.file("a.so", &elf(X86_64, ET_DYN, &all, guid)),
+            ),
+            (
+                Platform::Win64,
+                scratch.file("a.dll", &pe(PE_AMD64, PE_DLL, &all, guid)),
+            ),
+            (
+                Platform::Darwin64,
+                scratch.file("a.dylib", &macho(CPU_X86_64, MH_DYLIB, &all, guid)),
+            ),
+        ];
+        let libraries = read_libraries(product, &binaries).unwrap();
+        let entries = archive::fmu_entries(
+            product.model_identifier(),
+            product.model_description_xml,
+            &libraries,
+            "<html/>",
+            product.license_txt,
+        );
+        let out = scratch.0.join("out/AmbController.fmu");
+        write_archive(&out, &entries).unwrap();
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
+        let names: Vec<String> = zip.file_names().map(|n| n.unwrap().into_owned()).collect();
+        assert_eq!(
+            names,
+            [
+                "modelDescription.xml",
+                "binaries/linux64/AmbController.so",
+                "binaries/win64/AmbController.dll",
+                "binaries/darwin64/AmbController.dylib",
+                "documentation/index.html",
+                "documentation/licenses/LICENSE.txt"
+            ]
+        );
+        let mut dll = Vec::new();
+        std::io::Read::read_to_end(
+            &mut zip.by_name("binaries/win64/AmbController.dll").unwrap(),
+            &mut dll,
+        )
+        .unwrap();
+        assert_eq!(dll, std::fs::read(&binaries[1].1).unwrap());
+    }
+
+    #[test]
+    fn a_refused_library_is_named_with_what_is_wrong() {
+        let product = &product::ROTOR_AUX_BEARING;
+        let guid = product.guid.as_bytes();
+        let scratch = Scratch::new("refused");
+        let so = scratch.file("librotor.so", &elf(X86_64, ET_DYN, &all_functions(), guid));
+        let error = read_libraries(product, &[(Platform::Win64, so.clone())]).unwrap_err();
+        assert_eq!(
+            error,
+            format!(
+                "{} (win64): is not a PE x86-64 DLL (what win64 needs): it is an ELF 64-bit \
+                 X86_64 shared library",
+                so.display()
+            )
+        );
+        let dll = scratch.file("rotor.dll", &pe(PE_AMD64, PE_DLL, &without_do_step(), guid));
+        let error = read_libraries(product, &[(Platform::Win64, dll.clone())]).unwrap_err();
+        assert_eq!(
+            error,
+            format!(
+                "{} (win64): does not export 1 of the 44 FMI 2.0 functions the FMU's \
+                 modelDescription.xml promises: fmi2DoStep",
+                dll.display()
+            )
+        );
+        // AmbController's library where RotorAuxBearing's is wanted: its GUID is missing.
+        let other = product::AMB_CONTROLLER.guid.as_bytes();
+        let dll = scratch.file("amb.dll", &pe(PE_AMD64, PE_DLL, &all_functions(), other));
+        let error = read_libraries(product, &[(Platform::Win64, dll)]).unwrap_err();
+        assert!(error.contains("does not contain the GUID"), "{error}");
+    }
+
+    #[test]
+    fn binary_arguments_name_a_known_platform_and_a_path() {
+        assert_eq!(
+            parse_binary("win64=x/RotorAuxBearing.dll").unwrap(),
+            (Platform::Win64, PathBuf::from("x/RotorAuxBearing.dll"))
+        );
+        assert!(parse_binary("win32=a.dll")
+            .unwrap_err()
+            .contains("not one of linux64, win64, darwin64"));
+        assert!(parse_binary("a.dll")
+            .unwrap_err()
+            .contains("expected <platform>=<library>"));
+        assert!(parse_binary("darwin64=")
+            .unwrap_err()
+            .contains("no library path"));
     }
 }
