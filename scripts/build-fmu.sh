@@ -1,16 +1,58 @@
 #!/usr/bin/env bash
 # Builds and packages both FMUs of the workspace: out/RotorAuxBearing.fmu and
-# out/AmbController.fmu. One `cargo build --workspace --release` builds both shared libraries
-# (the thin crates under fmus/); each is checked to export only fmi2* symbols and packaged by
-# fmu/ (package-fmu) with its modelDescription.xml and documentation.
+# out/AmbController.fmu.
+# - `cargo build --workspace --release`: the development build (target/release/), which the Rust
+#   tests load;
+# - `cargo zigbuild --target x86_64-unknown-linux-gnu.2.17`: the SHIPPED libraries
+#   (target/x86_64-unknown-linux-gnu/release/), linked by zig against glibc 2.17 symbol versions
+#   (the manylinux2014 baseline), so that they load on RHEL/Rocky 8, Ubuntu 20.04 and newer
+#   (the Debian 12 build needs GLIBC_2.34). Each is checked with objdump -T to need no GLIBC
+#   version above 2.17 and with nm to export only fmi2* symbols, then packaged by fmu/
+#   (package-fmu) with its modelDescription.xml and documentation.
+# zig and cargo-zigbuild come from requirements-build.txt, installed into .venv by setup.sh.
 # Usage: scripts/build-fmu.sh [PLOT_CSV]   (a CSV of the rotor's default run to plot in its
 #        documentation; default: out/default-run.csv when it exists)
 set -euo pipefail
-ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$ROOT"
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 
 echo "[build-fmu] cargo build --workspace --release"
 cargo build --workspace --release
+
+SHIPPED_TARGET=x86_64-unknown-linux-gnu
+GLIBC_BASELINE=2.17
+# bindgen (fmi-sys's build script) parses the FMI headers with the system libclang. cargo-zigbuild
+# passes it zig's include directories as `-Xclang -c-isystem` after `-nostdinc`, which Debian 12's
+# libclang does not act on ('stddef.h' file not found); the same directories as plain -isystem
+# (absolute: the build script runs in the crate's folder) do work.
+zig_include_args() {
+    "$PY" -m ziglang cc -target "x86_64-linux-gnu.$GLIBC_BASELINE" -x c -E -v /dev/null 2>&1 >/dev/null |
+        sed -n '/#include <...> search starts here:/,/End of search list./p' | sed '1d;$d' |
+        while read -r dir; do printf -- '-isystem %s ' "$(realpath "$dir")"; done
+}
+echo "[build-fmu] cargo zigbuild --release --target $SHIPPED_TARGET.$GLIBC_BASELINE (the shipped libraries)"
+BINDGEN_EXTRA_CLANG_ARGS="$(zig_include_args)" \
+    cargo zigbuild --release --target "$SHIPPED_TARGET.$GLIBC_BASELINE" \
+    -p rotor_aux_bearing_fmu -p amb_controller_fmu
+SHIPPED="target/$SHIPPED_TARGET/release"
+
+# The library must load with glibc 2.17: no symbol may carry a newer GLIBC_x.y version.
+check_glibc() {
+    local lib="$1" newer
+    newer="$(objdump -T "$lib" | awk -v base="$GLIBC_BASELINE" '
+        match($0, /GLIBC_[0-9]+\.[0-9]+(\.[0-9]+)?/) {
+            split(substr($0, RSTART + 6, RLENGTH - 6), v, ".")
+            split(base, b, ".")
+            if (v[1] > b[1] || (v[1] == b[1] && v[2] > b[2])) print
+        }')"
+    if [ -n "$newer" ]; then
+        echo "[build-fmu] $lib needs glibc newer than $GLIBC_BASELINE:" >&2
+        echo "$newer" >&2
+        exit 1
+    fi
+    local highest
+    highest="$(objdump -T "$lib" | grep -o 'GLIBC_[0-9.]*' | sort -uV | tail -1)"
+    echo "[build-fmu] $lib needs at most ${highest:-no GLIBC version} (baseline GLIBC_$GLIBC_BASELINE)"
+}
 
 # An FMU must not export anything that could clash with the importer's symbols.
 check_exports() {
@@ -41,10 +83,11 @@ mkdir -p out
 package() {
     local model="$1" lib="$2"
     shift 2
+    check_glibc "$lib"
     check_exports "$lib"
     cargo run --release --quiet -p fmu_packager --bin package-fmu -- \
         --model "$model" --lib "$lib" --out "out/$model.fmu" "$@"
     echo "[build-fmu] FMU: $ROOT/out/$model.fmu"
 }
-package RotorAuxBearing target/release/librotor_aux_bearing_fmu.so "${plot_args[@]}"
-package AmbController target/release/libamb_controller_fmu.so
+package RotorAuxBearing "$SHIPPED/librotor_aux_bearing_fmu.so" "${plot_args[@]}"
+package AmbController "$SHIPPED/libamb_controller_fmu.so"
