@@ -10,6 +10,9 @@
 //! - the message is passed as the printf format with every `%` doubled, and no variadic
 //!   arguments: importers that format (fmpy, fmusim) print it literally, and importers that do
 //!   not format show `%%` instead of losing the message, as they would with a `"%s"` format.
+//! - every `#` is doubled as well: FMI 2.0.4 §2.1.5 reserves `#<type><vr>#` in a message as a
+//!   reference to a variable, which importers built on the FMI Library replace with its name
+//!   (and `##` with `#`), so a literal `#` ("contact #3", an instance name) must be `##`.
 
 use std::ffi::{c_char, CString};
 
@@ -102,7 +105,13 @@ impl Logger {
     }
 }
 
-/// Calls the importer's logger (if any) with `message` escaped as a printf format.
+/// `message` as the logger's format: `%` and `#` doubled (see the module documentation).
+pub(crate) fn escape(message: &str) -> String {
+    message.replace('%', "%%").replace('#', "##")
+}
+
+/// Calls the importer's logger (if any) with `message` escaped as a printf format and
+/// without variable references.
 pub(crate) fn log_raw(
     callbacks: &fmi2CallbackFunctions,
     instance_name: *const c_char,
@@ -114,7 +123,7 @@ pub(crate) fn log_raw(
         return;
     };
     let category = c_string(category);
-    let format = c_string(&message.replace('%', "%%"));
+    let format = c_string(&escape(message));
     // SAFETY: the logger is the importer's callback, called with valid NUL-terminated strings
     // that outlive the call and a format without conversion specifications.
     unsafe {

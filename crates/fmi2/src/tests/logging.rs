@@ -90,3 +90,72 @@ fn percent_signs_in_messages_arrive_literally() {
     // `expect_one` also asserts that every format had only `%%` escapes.
     fmu.expect_one(fmu.step(0.0, 0.1), DISCARD, &["100% %s %n %d%% failed"]);
 }
+
+/// What an importer built on the FMI Library does with a message after printf (FMI 2.0.4
+/// section 2.1.5): `##` is a literal `#`, and `#<type><vr>#` (type r, i, b or s) is replaced by
+/// the name of that variable. `Err` for a reference to no variable or an unterminated one.
+fn expand_variable_references(
+    message: &str,
+    name_of: impl Fn(char, u32) -> Option<String>,
+) -> Result<String, String> {
+    let mut out = String::new();
+    let mut rest = message;
+    while let Some(at) = rest.find('#') {
+        out.push_str(&rest[..at]);
+        rest = &rest[at + 1..];
+        if let Some(after) = rest.strip_prefix('#') {
+            out.push('#');
+            rest = after;
+            continue;
+        }
+        let end = rest
+            .find('#')
+            .ok_or_else(|| format!("unterminated reference in {message:?}"))?;
+        let reference = &rest[..end];
+        let mut chars = reference.chars();
+        let kind = chars.next().ok_or("empty reference")?;
+        let vr: u32 = chars
+            .as_str()
+            .parse()
+            .map_err(|_| format!("bad reference #{reference}# in {message:?}"))?;
+        out.push_str(&name_of(kind, vr).ok_or_else(|| format!("no variable #{reference}#"))?);
+        rest = &rest[end + 1..];
+    }
+    out.push_str(rest);
+    Ok(out)
+}
+
+#[test]
+fn hash_signs_in_messages_arrive_literally_after_variable_reference_expansion() {
+    let name_of = |kind: char, vr: u32| {
+        let base = match kind {
+            'r' => BaseType::Real,
+            'i' => BaseType::Integer,
+            'b' => BaseType::Boolean,
+            _ => return None,
+        };
+        toy::VARIABLES
+            .iter()
+            .find(|v| v.value_reference == vr && v.base_type == base)
+            .map(|v| v.name.to_owned())
+    };
+    // The expander itself: a reference is replaced, `##` is one `#`.
+    assert_eq!(
+        expand_variable_references("#r3# = 1, ## 2", name_of).unwrap(),
+        "x = 1, # 2"
+    );
+    // The toy's reason holds "contact #3" and "#r0#", which must both arrive as written.
+    let fmu = Fmu::in_state(State::Instantiated);
+    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, 5));
+    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.05));
+    fmu.init();
+    assert_eq!(fmu.step(0.0, 0.1), DISCARD);
+    let records = fmu.take();
+    assert_eq!(records.len(), 1, "{records:#?}");
+    let shown = expand_variable_references(&records[0].message, name_of).unwrap();
+    assert!(
+        shown.ends_with("100% %s %n %d%% failed at contact #3 (#r0# is x)"),
+        "{shown:?} (as sent: {:?})",
+        records[0].message
+    );
+}

@@ -198,7 +198,7 @@ impl CoSimModel for Oscillator {
             2 => StepResult::Terminate("the toy reached its end".into()),
             3 => StepResult::Error("the toy is broken".into()),
             4 => panic!("toy model panicked at t = {end}"),
-            _ => StepResult::Discard("100% %s %n %d%% failed".into()),
+            _ => StepResult::Discard("100% %s %n %d%% failed at contact #3 (#r0# is x)".into()),
         }
     }
 
