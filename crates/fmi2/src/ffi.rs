@@ -844,9 +844,14 @@ pub unsafe fn set_continuous_states<M: ModelExchange>(
         run::<M>(c, &state_machine::SET_CONTINUOUS_STATES, |inst| {
             check_state_count::<M>(nx)?;
             let x = input(x, nx, "x", "nx")?;
+            // A Discard, not an Error: a non-finite state usually comes from the importer's
+            // integrator overshooting (an explicit step that blew up), and FMI 2.0.4 section
+            // 2.1.3 has fmi2Discard for a call the FMU cannot carry out with these values
+            // while the instance stays usable, so the importer can retry with a smaller step.
+            // The states are left as they were.
             if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-                return Err(Failure::error(format!(
-                    "x[{i}] = {:?}: must be finite",
+                return Err(Failure::discard(format!(
+                    "x[{i}] = {:?} is not finite; the continuous states are unchanged",
                     x[i]
                 )));
             }

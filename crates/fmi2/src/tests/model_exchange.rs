@@ -248,11 +248,21 @@ fn vector_lengths_and_values_are_checked() {
         unsafe { ffi::get_event_indicators::<M>(fmu.c, z.as_mut_ptr(), 2) },
         &["fmi2GetEventIndicators", "ni = 2", "1 event indicators"],
     );
+    // A non-finite state is a Discard (FMI 2.0.4 section 2.1.3: the call cannot be carried out
+    // with these values, the instance stays usable), so the importer's solver can retry with
+    // a smaller step; the states stay as they were and the instance goes on.
     let fmu = Fmu::in_me_state(State::ContinuousTimeMode);
-    fmu.expect_error(
-        fmu.set_states(&[f64::NAN, 0.0]),
-        &["fmi2SetContinuousStates", "x[0] = NaN", "finite"],
+    let mut before = [0.0; 2];
+    fmu.expect_ok(unsafe { ffi::get_continuous_states::<M>(fmu.c, before.as_mut_ptr(), 2) });
+    fmu.expect_one(
+        fmu.set_states(&[1.0, f64::NAN]),
+        DISCARD,
+        &["fmi2SetContinuousStates", "x[1] = NaN", "not finite"],
     );
+    let mut after = [0.0; 2];
+    fmu.expect_ok(unsafe { ffi::get_continuous_states::<M>(fmu.c, after.as_mut_ptr(), 2) });
+    assert_eq!(after, before);
+    fmu.expect_ok(fmu.set_states(&[1.0, 0.0]));
     let fmu = Fmu::in_me_state(State::ContinuousTimeMode);
     fmu.expect_error(
         fmu.set_time(f64::INFINITY),
