@@ -469,7 +469,7 @@ model_description::variable_table! {
             "1",
             defaults::SOLVER_RTOL,
             None,
-            "Relative tolerance of the integrator (must be > 0); the tolerance of fmi2SetupExperiment replaces it when defined",
+            "Relative tolerance of the integrator (must be > 0); a tolerance given to fmi2SetupExperiment can only tighten it: the integrator uses the smaller of the two",
         ).with_bounds(0.0, 1.0) => Binding::Setting(|s| &mut s.rtol),
     real_parameter(
             "solver.maxStep",

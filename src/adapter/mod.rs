@@ -24,7 +24,7 @@ use model_description::Variable;
 pub struct RotorFmu {
     params: Parameters,
     settings: SolverSettings,
-    /// The tolerance of fmi2SetupExperiment, which replaces `solver.rtol` when defined.
+    /// The tolerance of fmi2SetupExperiment, which tightens `solver.rtol` when smaller.
     experiment_tolerance: Option<f64>,
     start_time: f64,
     inputs: Inputs,
@@ -77,6 +77,14 @@ impl RotorFmu {
         q[quadrature::FRICTION_HEAT] = ex.energies[0];
         q[quadrature::CONTACT_DAMPING] = ex.energies[1];
         q
+    }
+
+    /// The relative tolerance the integrator uses: `solver.rtol`, or the experiment's
+    /// tolerance where that is smaller (importers such as OMSimulator always pass one, 1e-4 by
+    /// default, which must not loosen the event location this model is configured for).
+    fn rtol_in_use(&self) -> f64 {
+        self.experiment_tolerance
+            .map_or(self.settings.rtol, |tol| tol.min(self.settings.rtol))
     }
 
     fn refresh_outputs(&mut self) {
@@ -362,7 +370,7 @@ impl CoSimModel for RotorFmu {
 
     fn exit_initialization(&mut self) -> Result<(), String> {
         let settings = SolverSettings {
-            rtol: self.experiment_tolerance.unwrap_or(self.settings.rtol),
+            rtol: self.rtol_in_use(),
             ..self.settings
         };
         let sim = Simulation::new(
@@ -387,6 +395,20 @@ impl CoSimModel for RotorFmu {
             ));
         }
         Ok(())
+    }
+
+    fn initialization_message(&self) -> Option<String> {
+        let rtol = self.rtol_in_use();
+        Some(match self.experiment_tolerance {
+            Some(tol) if tol < self.settings.rtol => format!(
+                "relative tolerance {rtol:e} (the experiment's tolerance, tighter than solver.rtol = {:e})",
+                self.settings.rtol
+            ),
+            Some(tol) => format!(
+                "relative tolerance {rtol:e} (solver.rtol; the experiment's tolerance {tol:e} does not loosen it)"
+            ),
+            None => format!("relative tolerance {rtol:e} (solver.rtol)"),
+        })
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn FnMut(LogCategory, &str)) -> StepResult {
@@ -788,6 +810,34 @@ mod tests {
             };
             assert_eq!(x, dx, "value reference {}", pair.state);
         }
+    }
+
+    /// The experiment's tolerance tightens solver.rtol and never loosens it, and the message
+    /// logged at initialization names the tolerance in use.
+    #[test]
+    fn the_experiment_tolerance_only_tightens_solver_rtol() {
+        let rtol = interface::defaults::SOLVER_RTOL;
+        for (tolerance, expected) in [(None, rtol), (Some(1e-4), rtol), (Some(1e-10), 1e-10)] {
+            let mut fmu = RotorFmu::new();
+            fmu.setup_experiment(0.0, tolerance);
+            fmu.exit_initialization().unwrap();
+            let used = fmu.simulation.as_ref().unwrap().integrator.settings.rtol;
+            assert_eq!(used, expected, "tolerance {tolerance:?}");
+            let message = fmu.initialization_message().unwrap();
+            assert!(
+                message.contains(&format!("relative tolerance {expected:e}")),
+                "{message}"
+            );
+        }
+        // A solver.rtol set looser than the experiment's tolerance is tightened to it.
+        let mut fmu = RotorFmu::new();
+        fmu.set_real(vr::SOLVER_RTOL, 1e-3).unwrap();
+        fmu.setup_experiment(0.0, Some(1e-6));
+        fmu.exit_initialization().unwrap();
+        assert_eq!(
+            fmu.simulation.as_ref().unwrap().integrator.settings.rtol,
+            1e-6
+        );
     }
 
     #[test]

@@ -339,6 +339,7 @@ pub unsafe fn exit_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2S
                 ));
             }
             inst.model.exit_initialization().map_err(Failure::error)?;
+            inst.log_initialization_message();
             inst.state = State::StepComplete;
             OK
         })
@@ -351,6 +352,7 @@ pub unsafe fn exit_initialization_mode_me<M: ModelExchange>(c: fmi2Component) ->
     unsafe {
         run::<M>(c, &state_machine::EXIT_INITIALIZATION_MODE, |inst| {
             inst.model.exit_initialization().map_err(Failure::error)?;
+            inst.log_initialization_message();
             inst.state = match inst.interface {
                 Interface::CoSimulation => State::StepComplete,
                 Interface::ModelExchange => {

@@ -542,6 +542,16 @@ impl<M: CoSimModel> Instance<M> {
         Ok(fmi2Status_fmi2OK)
     }
 
+    /// After a successful `exit_initialization`: the model's message, under logEvents.
+    pub(crate) fn log_initialization_message(&self) {
+        if let Some(message) = self.model.initialization_message() {
+            self.logger.log(
+                LogCategory::Events,
+                &format!("fmi2ExitInitializationMode: {message}"),
+            );
+        }
+    }
+
     // ----- Co-Simulation ------------------------------------------------------------------
 
     pub(crate) fn do_step(&mut self, current_point: f64, step_size: f64) -> Outcome {

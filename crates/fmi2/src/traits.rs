@@ -134,6 +134,12 @@ pub trait CoSimModel: Clone + Send + 'static {
     /// values of calculated variables. `Err` names the offending parameter and its value.
     fn exit_initialization(&mut self) -> Result<(), String>;
 
+    /// A message the glue logs under [`LogCategory::Events`] right after a successful
+    /// [`Self::exit_initialization`] (e.g. the tolerance the model integrates with), or `None`.
+    fn initialization_message(&self) -> Option<String> {
+        None
+    }
+
     /// Advances the model from `t` to `t + h` (`h > 0`; `t` is the end of the previous
     /// successful step, or the start time on the first step). Messages for
     /// [`LogCategory::Events`] and [`LogCategory::StatusWarning`] go through `log`; the
