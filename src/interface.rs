@@ -245,6 +245,44 @@ pub mod defaults {
     pub const SOLVER_MAX_STEP: f64 = 1.0e-3;
 }
 
+/// The nominals of the eleven Model Exchange states in their order (rotor x, y, vx, vy, θ,
+/// bearing x, y, vx, vy, the two energies), from the clearance c, the AMB stiffness k1 and the
+/// rotor mass m: c for positions, c ω_n (ω_n = √(k1/m)) for velocities, 1 for θ, ½ k1 c² for
+/// energies. The one source of the XML `nominal` attributes (at the defaults, [`NOMINALS`]),
+/// of `fmi2GetNominalsOfContinuousStates` and of the Co-Simulation integrator's error scales
+/// (at the parameters in use).
+pub const fn state_nominals(clearance: f64, amb_stiffness: f64, mass: f64) -> [f64; 11] {
+    let c = clearance;
+    let v = c * const_sqrt(amb_stiffness / mass);
+    let e = 0.5 * amb_stiffness * c * c;
+    [c, c, v, v, 1.0, c, c, v, v, e, e]
+}
+
+/// The state nominals at the default parameters (what modelDescription.xml states), in the
+/// order of [`state_nominals`] (the index of a state in the state vector, the energies at 9
+/// and 10).
+pub const NOMINALS: [f64; 11] =
+    state_nominals(defaults::CLEARANCE, defaults::AMB_K, defaults::ROTOR_M);
+
+/// √x for x > 0 and finite, usable in a constant (f64::sqrt is not a const fn): Newton's
+/// iteration from a power of two near the root, until it stops decreasing (it then sits on the
+/// root to within one unit in the last place).
+const fn const_sqrt(x: f64) -> f64 {
+    if !(x > 0.0 && x < f64::INFINITY) {
+        return f64::NAN;
+    }
+    // 2^(e/2) for x = m 2^e: the exponent field halved.
+    let exponent = ((x.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+    let mut r = f64::from_bits((((exponent / 2 + 1) + 1023) as u64) << 52);
+    loop {
+        let next = 0.5 * (r + x / r);
+        if next >= r {
+            return r;
+        }
+        r = next;
+    }
+}
+
 use BaseType::{Boolean, Integer, Real};
 use Variability::{Fixed, Tunable};
 
@@ -481,43 +519,43 @@ model_description::variable_table! {
             "Largest internal integrator step (must be > 0)",
         ).with_min(0.0) => Binding::Setting(|s| &mut s.max_step),
     // ---- states (settable before initialization)
-    state("rotor.x", vr::ROTOR_X, "m", 1e-4, "Rotor centre position x (absolute frame)") => Binding::State(state::X),
-    state("rotor.y", vr::ROTOR_Y, "m", 1e-4, "Rotor centre position y (absolute frame)") => Binding::State(state::Y),
-    state("rotor.vx", vr::ROTOR_VX, "m/s", 0.1, "Rotor centre velocity x") => Binding::State(state::VX),
-    state("rotor.vy", vr::ROTOR_VY, "m/s", 0.1, "Rotor centre velocity y") => Binding::State(state::VY),
+    state("rotor.x", vr::ROTOR_X, "m", NOMINALS[0], "Rotor centre position x (absolute frame)") => Binding::State(state::X),
+    state("rotor.y", vr::ROTOR_Y, "m", NOMINALS[1], "Rotor centre position y (absolute frame)") => Binding::State(state::Y),
+    state("rotor.vx", vr::ROTOR_VX, "m/s", NOMINALS[2], "Rotor centre velocity x") => Binding::State(state::VX),
+    state("rotor.vy", vr::ROTOR_VY, "m/s", NOMINALS[3], "Rotor centre velocity y") => Binding::State(state::VY),
     state(
         "rotor.theta",
         vr::ROTOR_THETA,
         "rad",
-        1.0,
+        NOMINALS[4],
         "Unbalance phase angle theta, dtheta/dt = drive.Omega",
     ) => Binding::State(state::THETA),
     state(
         "bearing.x",
         vr::BEARING_X,
         "m",
-        1e-5,
+        NOMINALS[5],
         "Auxiliary-bearing centre displacement x (compliant mount; 0 for a fixed mount)",
     ) => Binding::State(state::XB),
     state(
         "bearing.y",
         vr::BEARING_Y,
         "m",
-        1e-5,
+        NOMINALS[6],
         "Auxiliary-bearing centre displacement y (compliant mount; 0 for a fixed mount)",
     ) => Binding::State(state::YB),
     state(
         "bearing.vx",
         vr::BEARING_VX,
         "m/s",
-        0.01,
+        NOMINALS[7],
         "Auxiliary-bearing centre velocity x (compliant mount; 0 for a fixed mount)",
     ) => Binding::State(state::VXB),
     state(
         "bearing.vy",
         vr::BEARING_VY,
         "m/s",
-        0.01,
+        NOMINALS[8],
         "Auxiliary-bearing centre velocity y (compliant mount; 0 for a fixed mount)",
     ) => Binding::State(state::VYB),
     // ---- outputs
@@ -632,7 +670,7 @@ model_description::variable_table! {
             Some("J"),
             &[],
             "Energy dissipated by friction so far (a continuous state in Model Exchange)",
-        ).with_min(0.0) => Binding::Output(|o| o.friction_energy),
+        ).with_min(0.0).with_nominal(NOMINALS[9]) => Binding::Output(|o| o.friction_energy),
     output(
             "energy.contactDamping",
             vr::ENERGY_CONTACT_DAMPING,
@@ -640,7 +678,7 @@ model_description::variable_table! {
             Some("J"),
             &[],
             "Energy dissipated by contact (Hunt-Crossley) damping so far (a continuous state in Model Exchange)",
-        ).with_min(0.0) => Binding::Output(|o| o.contact_damping_energy),
+        ).with_min(0.0).with_nominal(NOMINALS[10]) => Binding::Output(|o| o.contact_damping_energy),
     output(
         "nd.X",
         vr::ND_X,

@@ -85,11 +85,13 @@ impl Simulation {
             });
         }
         let system = RotorSystem::new(params, inputs, &y0);
-        let c = params.clearance;
-        let v = c * params.natural_frequency();
-        let nominal = [c, c, v, v, 1.0, c, c, v, v];
-        // Energies on the scale of the AMB spring at the clearance, ½ k1 c².
-        let energy = 0.5 * params.amb_stiffness * c * c;
+        // The states' error scales are the Model Exchange nominals; the quadratures are
+        // energies, on the scale of the AMB spring at the clearance (½ k1 c²).
+        let nominals =
+            crate::interface::state_nominals(params.clearance, params.amb_stiffness, params.mass);
+        let mut nominal = [0.0; crate::model::system::state::COUNT];
+        nominal.copy_from_slice(&nominals[..crate::model::system::state::COUNT]);
+        let energy = nominals[nominals.len() - 1];
         let integrator = Integrator::new(settings, nominal, t0, y0, [0.0; quadrature::COUNT])
             .with_quadrature_nominal([energy; quadrature::COUNT]);
         Ok(Simulation { system, integrator })

@@ -352,7 +352,8 @@ fn rk4_reproduces_co_simulation(mount: i32) {
         .filter(|m| m.contains("contact onset"))
         .count();
     assert_eq!(onset_messages, me_onsets.len(), "{logged:#?}");
-    assert!(logged[0].starts_with("fmi2NewDiscreteStates: contact onset at t = "));
+    assert!(logged[0].starts_with("fmi2ExitInitializationMode: relative tolerance "));
+    assert!(logged[1].starts_with("fmi2NewDiscreteStates: contact onset at t = "));
 }
 
 #[test]
@@ -377,4 +378,45 @@ fn the_state_derivative_variables_are_the_derivatives() {
     let z = me.indicators(0.001, &x);
     assert!((z[0] - 0.05).abs() < 1e-12, "{z:?}");
     assert_eq!(z[1], 1.0 + 1.5 * 5.0 * 0.02);
+}
+
+/// The `nominal` of each continuous state in modelDescription.xml is what
+/// fmi2GetNominalsOfContinuousStates returns at the default parameters (both come from
+/// `interface::state_nominals`), for every state, the energies included.
+#[test]
+fn the_xml_nominals_are_the_nominals_of_the_default_parameters() {
+    let me = Fmu::new(fmi2Type_fmi2ModelExchange);
+    me.start(0.0, bearing_mount::FIXED);
+    let mut nominals = [f64::NAN; NX];
+    me.ok(unsafe { ffi::get_nominals_of_continuous_states::<M>(me.c, nominals.as_mut_ptr(), NX) });
+    use crate::interface::{model_info, ENUMERATIONS, UNITS, VARIABLES};
+    let xml = model_description::model_description_xml(
+        &model_info(),
+        VARIABLES,
+        ENUMERATIONS,
+        UNITS,
+        crate::GUID,
+        "2000-01-01T00:00:00Z",
+    );
+    assert_eq!(crate::interface::CONTINUOUS_STATES.len(), NX);
+    for (i, pair) in crate::interface::CONTINUOUS_STATES.iter().enumerate() {
+        let v = crate::interface::VARIABLES
+            .iter()
+            .find(|v| v.value_reference == pair.state)
+            .unwrap();
+        assert_eq!(v.nominal, Some(nominals[i]), "{}", v.name);
+        // and the XML writes that value, in a form that reads back exactly
+        let element = xml
+            .split("<ScalarVariable")
+            .find(|e| e.contains(&format!("name=\"{}\"", v.name)))
+            .unwrap();
+        let written: f64 = element
+            .split("nominal=\"")
+            .nth(1)
+            .and_then(|rest| rest.split('"').next())
+            .unwrap_or_else(|| panic!("{}: no nominal in {element}", v.name))
+            .parse()
+            .unwrap();
+        assert_eq!(written, nominals[i], "{}", v.name);
+    }
 }

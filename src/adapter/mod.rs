@@ -586,14 +586,16 @@ impl ModelExchange for RotorFmu {
         x[state::COUNT..ME_STATES].copy_from_slice(&energies);
     }
 
-    /// c for positions, c ω_n for velocities, 1 for θ, ½ k1 c² for the energies (the scales
-    /// of the Co-Simulation integrator's error control).
+    /// [`interface::state_nominals`] of the parameters in use: c for positions, c ω_n for
+    /// velocities, 1 for θ, ½ k1 c² for the energies (the scales of the Co-Simulation
+    /// integrator's error control; at the defaults, the XML's `nominal` attributes).
     fn get_nominals_of_continuous_states(&self, nominals: &mut [f64]) {
         let p = &self.params;
-        let c = p.clearance;
-        let v = c * p.natural_frequency();
-        let energy = 0.5 * p.amb_stiffness * c * c;
-        nominals.copy_from_slice(&[c, c, v, v, 1.0, c, c, v, v, energy, energy]);
+        nominals.copy_from_slice(&interface::state_nominals(
+            p.clearance,
+            p.amb_stiffness,
+            p.mass,
+        ));
     }
 
     fn get_derivatives(&self, dx: &mut [f64]) {
