@@ -6,7 +6,7 @@
 pub mod binding;
 mod snapshot;
 
-use crate::interface::{self, vr};
+use crate::interface;
 use crate::model::contact::hunt_crossley_factor;
 use crate::model::system::{event, quadrature, state, Quadratures};
 use crate::model::{
@@ -208,6 +208,7 @@ impl RotorFmu {
     }
 
     /// The state-vector index of a state's value reference.
+    #[cfg(test)]
     fn state_index(vr: u32) -> Option<usize> {
         match binding::of(vr)? {
             Binding::State(i) => Some(i),
@@ -478,54 +479,26 @@ impl CoSimModel for RotorFmu {
         Ok(())
     }
 
-    /// First derivatives at the current point, from the right-hand side: the states (rotor.x →
-    /// rotor.vx, rotor.vx → its acceleration, rotor.theta → Ω, …), nd.X, nd.Y, nd.tau (ω_n),
-    /// nd.eta (Ω'/ω_n), amb.forceX/Y, contact.penetration (δ' in contact), the energies
-    /// (their dissipation rates). Not for the contact and friction forces, contact.Nmax, the
-    /// whirl outputs and nd.N: they would need the derivative of the contact law or of the
-    /// acceleration, and jump at events.
+    /// First derivatives at the current point, from the right-hand side in the current mode
+    /// (one-sided at an event): the states' derivatives, and for every other Real output the
+    /// chain rule of [`Outputs::rates`] (the contact law's derivative, the whirl's, the
+    /// energies' dissipation rates; contact.Nmax: N' while N is at its running maximum and
+    /// increasing, else 0). Every Real output answers.
     fn get_real_output_derivative(&self, vr: u32, order: i32) -> Result<f64, String> {
         if order != 1 {
             return Err(
                 "only first derivatives are provided (maxOutputDerivativeOrder=\"1\")".into(),
             );
         }
-        let (system, _, y, _) = self.current_point();
+        let (system, t, y, _) = self.current_point();
         let (dydt, dqdt) = self.rhs();
-        if let Some(i) = Self::state_index(vr) {
-            return Ok(dydt[i]);
+        match binding::of(vr) {
+            Some(Binding::State(i)) => Ok(dydt[i]),
+            Some(Binding::Output(output)) => {
+                Ok(output(&Outputs::rates(&system, t, &y, &dydt, &dqdt)))
+            }
+            _ => Err(format!("value reference {vr} is not a Real output")),
         }
-        let p = &system.params;
-        let wn = p.natural_frequency();
-        let amb_rate = |position: usize, velocity: usize, input: usize| {
-            let internal = if system.inputs.amb_active {
-                -p.amb_stiffness * dydt[position] - p.amb_damping * dydt[velocity]
-            } else {
-                0.0
-            };
-            internal + system.inputs.amb_force[input].slope
-        };
-        Ok(match vr {
-            vr::ND_X => dydt[state::X] / p.clearance,
-            vr::ND_Y => dydt[state::Y] / p.clearance,
-            vr::ND_TAU => wn,
-            vr::ND_ETA => system.inputs.drive_speed.slope / wn,
-            vr::AMB_FORCE_X => amb_rate(state::X, state::VX, 0),
-            vr::AMB_FORCE_Y => amb_rate(state::Y, state::VY, 1),
-            vr::CONTACT_PENETRATION if system.mode.in_contact => {
-                system.kinematics(&y).penetration_rate
-            }
-            vr::CONTACT_PENETRATION => 0.0,
-            vr::ENERGY_FRICTION => dqdt[quadrature::FRICTION_HEAT],
-            vr::ENERGY_CONTACT_DAMPING => dqdt[quadrature::CONTACT_DAMPING],
-            _ => {
-                return Err(
-                    "no derivative is provided for this output (it would need the derivative \
-                     of the contact law or of the acceleration, and jumps at contact events)"
-                        .into(),
-                )
-            }
-        })
     }
 }
 
@@ -671,8 +644,12 @@ mod state_tests;
 mod me_tests;
 
 #[cfg(test)]
+mod output_rate_tests;
+
+#[cfg(test)]
 mod tests {
     use super::*;
+    use crate::interface::vr;
     use model_description::{BaseType, Causality};
 
     /// The table's start values are the physics defaults (two places state them; this keeps

@@ -497,20 +497,32 @@ fn output_derivatives_of_the_rotor() {
             rates[i]
         );
     }
-    // where there is none, and orders other than 1
-    for (r, name) in [
-        (vr::CONTACT_N, "contact.N"),
-        (vr::WHIRL_SPEED, "whirl.speed"),
-        (vr::CONTACT_NMAX, "contact.Nmax"),
-    ] {
-        let fmu = Fmu::new(true);
-        fmu.step(0.0, 0.01);
-        let (status, _) = fmu.output_derivative(r, 1);
-        fmu.error(
-            status,
-            &["fmi2GetRealOutputDerivatives", name, "no derivative"],
+    // every Real output answers (maxOutputDerivativeOrder=1 promises them all), in contact
+    // and apart, and the instance goes on stepping: the values against finite differences
+    // are src/adapter/output_rate_tests.rs
+    let fmu = Fmu::new(false);
+    fmu.set_real(vr::ROTOR_X, 1.02 * interface::defaults::CLEARANCE); // touching at the start
+    fmu.ok(unsafe { ffi::setup_experiment::<M>(fmu.c, 0, 0.0, 0.0, 0, 0.0) });
+    fmu.ok(unsafe { ffi::enter_initialization_mode::<M>(fmu.c) });
+    fmu.ok(unsafe { ffi::exit_initialization_mode::<M>(fmu.c) });
+    let mut touched = (false, false);
+    for t in 0..40 {
+        fmu.step(t as f64 * 0.0005, 0.0005);
+        let penetration = fmu.real(vr::CONTACT_PENETRATION);
+        touched = (
+            touched.0 || penetration > 0.0,
+            touched.1 || penetration == 0.0,
         );
+        for v in interface::VARIABLES.iter().filter(|v| {
+            v.causality == model_description::Causality::Output
+                && v.base_type == model_description::BaseType::Real
+        }) {
+            let (status, value) = fmu.output_derivative(v.value_reference, 1);
+            fmu.ok(status);
+            assert!(value.is_finite(), "{}: {value}", v.name);
+        }
     }
+    assert_eq!(touched, (true, true), "points in contact and apart");
     let fmu = Fmu::new(true);
     let (status, _) = fmu.output_derivative(vr::ROTOR_X, 2);
     fmu.error(

@@ -56,6 +56,27 @@ impl Kinematics {
         }
     }
 
+    /// ψ'' from the relative acceleration: d/dt (p × v_rel) / r² = (p × a_rel) / r² - 2 ψ' δ' / r
+    /// (p × v_rel has the rate p × a_rel, r² the rate 2 r δ'), 0 at the centre.
+    pub fn whirl_acceleration(&self, relative_acceleration: Vector2<f64>) -> f64 {
+        if self.radius > 0.0 {
+            self.offset.perp(&relative_acceleration) / (self.radius * self.radius)
+                - 2.0 * self.whirl_speed() * self.penetration_rate / self.radius
+        } else {
+            0.0
+        }
+    }
+
+    /// v_t' = a_rel · t - v_t δ' / r (t turns at the rate v_t / r), 0 at the centre.
+    pub fn tangential_acceleration(&self, relative_acceleration: Vector2<f64>) -> f64 {
+        if self.radius > 0.0 {
+            relative_acceleration.dot(&self.tangent)
+                - self.tangential_velocity * self.penetration_rate / self.radius
+        } else {
+            0.0
+        }
+    }
+
     /// δ'' from the relative acceleration: a_rel · n + v_t² / r.
     pub fn penetration_acceleration(&self, relative_acceleration: Vector2<f64>) -> f64 {
         let centripetal = if self.radius > 0.0 {
@@ -131,6 +152,68 @@ pub fn contact_force(
         friction_heat_rate: -friction * slip_velocity,
         friction_work_rate: friction * kin.tangential_velocity,
         damping_rate: (normal - elastic) * kin.penetration_rate,
+    }
+}
+
+/// Time derivatives of the contact force along the motion, in a fixed contact mode.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactForceRate {
+    /// N' (N/s).
+    pub normal: f64,
+    /// Rate of the friction force along t (N/s).
+    pub friction: f64,
+    /// F_c' (N/s).
+    pub force: Vector2<f64>,
+}
+
+/// The time derivative of [`contact_force`] (same mode `clamped`) for a relative
+/// acceleration `relative_acceleration` and a drive acceleration Ω', by the chain rule:
+/// N' = kc δ' (linear), N' = 3/2 kH √|δ| δ' (1 + 3/2 α δ') + kH δ√|δ| 3/2 α δ'' (Hertz, 0 while
+/// clamped); the friction -μ N sat(v_s/v_ε) has the rate -μ (N' sat + N sat'), sat' = v_s'/v_ε
+/// inside the ramp and 0 outside it (one-sided on its kinks); n and t turn at the rate v_t/r:
+/// n' = (v_t/r) t, t' = -(v_t/r) n.
+pub fn contact_force_rate(
+    params: &Parameters,
+    kin: &Kinematics,
+    relative_acceleration: Vector2<f64>,
+    drive_speed: f64,
+    drive_acceleration: f64,
+    clamped: bool,
+) -> ContactForceRate {
+    let f = contact_force(params, kin, drive_speed, clamped);
+    let delta = kin.penetration;
+    let delta_rate = kin.penetration_rate;
+    let normal = match params.contact_law {
+        ContactLaw::PiecewiseLinear => params.linear_stiffness * delta_rate,
+        ContactLaw::Hertz if clamped => 0.0,
+        ContactLaw::Hertz => {
+            let elastic_rate = 1.5 * params.hertz_stiffness * delta.abs().sqrt() * delta_rate;
+            let delta_acceleration = kin.penetration_acceleration(relative_acceleration);
+            elastic_rate * hunt_crossley_factor(params, delta_rate)
+                + f.elastic * 1.5 * params.hunt_crossley_alpha * delta_acceleration
+        }
+    };
+    let slip = f.slip_velocity / params.slip_regularisation;
+    let slip_rate = kin.tangential_acceleration(relative_acceleration)
+        + params.contact_radius * drive_acceleration;
+    let sat = slip.clamp(-1.0, 1.0);
+    let sat_rate = if slip.abs() < 1.0 {
+        slip_rate / params.slip_regularisation
+    } else {
+        0.0
+    };
+    let friction = -params.friction_coefficient * (normal * sat + f.normal * sat_rate);
+    let turn = if kin.radius > 0.0 {
+        kin.tangential_velocity / kin.radius
+    } else {
+        0.0
+    };
+    let force = -normal * kin.normal - f.normal * turn * kin.tangent + friction * kin.tangent
+        - f.friction * turn * kin.normal;
+    ContactForceRate {
+        normal,
+        friction,
+        force,
     }
 }
 

@@ -2,6 +2,7 @@
 
 use nalgebra::Vector2;
 
+use super::contact::contact_force_rate;
 use super::system::{quadrature, state, Quadratures, RotorSystem, State};
 
 /// Every output of docs/interface.md at one instant (SI units; `nd_*` nondimensional).
@@ -88,6 +89,94 @@ impl Outputs {
             nd_normal_force: normal_force / (p.amb_stiffness * p.clearance),
             nd_time: wn * t,
             nd_eta: f.drive_speed / wn,
+        }
+    }
+
+    /// The time derivatives of the Real outputs, in the fields of the outputs (the Boolean
+    /// and Integer fields are left at their defaults), along the motion `dydt`, `dqdt` (the
+    /// right-hand side at `t`, `y`) in the current mode: one-sided at an event, from that
+    /// mode's right-hand side. Outputs clamped to 0 (N, |F_f|, δ outside the contact) have
+    /// the rate 0 there; contact.Nmax has the rate N' while N is at the running maximum and
+    /// increasing, 0 otherwise; whirl.ratio the rate 0 where it is 0 for Ω = 0.
+    pub fn rates(
+        system: &RotorSystem,
+        t: f64,
+        y: &State,
+        dydt: &State,
+        dqdt: &Quadratures,
+    ) -> Self {
+        use state::*;
+        let p = &system.params;
+        let value = Outputs::of(system, t, y, &[0.0; quadrature::COUNT]);
+        let f = system.forces(t, y);
+        let kin = &f.kinematics;
+        let in_contact = system.mode.in_contact;
+        let relative_acceleration = Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]);
+        let drive_acceleration = system.inputs.drive_speed.slope;
+        let c = if in_contact {
+            contact_force_rate(
+                p,
+                kin,
+                relative_acceleration,
+                f.drive_speed,
+                drive_acceleration,
+                system.mode.damping_clamped,
+            )
+        } else {
+            Default::default()
+        };
+        let normal_rate = if in_contact && f.contact.normal > 0.0 {
+            c.normal
+        } else {
+            0.0
+        };
+        let friction_rate = match f.contact.friction {
+            _ if !in_contact => 0.0,
+            x if x != 0.0 => x.signum() * c.friction,
+            _ => c.friction.abs(),
+        };
+        let at_peak = normal_rate > 0.0 && value.normal_force >= system.peak_normal_force;
+        let amb_rate = |position: usize, velocity: usize, input: usize| {
+            let internal = if system.inputs.amb_active {
+                -p.amb_stiffness * dydt[position] - p.amb_damping * dydt[velocity]
+            } else {
+                0.0
+            };
+            internal + system.inputs.amb_force[input].slope
+        };
+        let whirl_rate = kin.whirl_acceleration(relative_acceleration);
+        let ratio_rate = if value.whirl_ratio != 0.0 {
+            whirl_rate / f.drive_speed
+                - value.whirl_speed * drive_acceleration / (f.drive_speed * f.drive_speed)
+        } else {
+            0.0
+        };
+        let wn = p.natural_frequency();
+        Outputs {
+            penetration: if in_contact && kin.penetration > 0.0 {
+                kin.penetration_rate
+            } else {
+                0.0
+            },
+            normal_force: normal_rate,
+            friction_force: friction_rate,
+            contact_force: [c.force.x, c.force.y],
+            peak_normal_force: if at_peak { normal_rate } else { 0.0 },
+            amb_force: [amb_rate(X, VX, 0), amb_rate(Y, VY, 1)],
+            whirl_speed: whirl_rate,
+            whirl_ratio: if ratio_rate.is_finite() {
+                ratio_rate
+            } else {
+                0.0
+            },
+            friction_energy: dqdt[quadrature::FRICTION_HEAT],
+            contact_damping_energy: dqdt[quadrature::CONTACT_DAMPING],
+            nd_x: dydt[X] / p.clearance,
+            nd_y: dydt[Y] / p.clearance,
+            nd_normal_force: normal_rate / (p.amb_stiffness * p.clearance),
+            nd_time: wn,
+            nd_eta: drive_acceleration / wn,
+            ..Outputs::default()
         }
     }
 }
