@@ -830,8 +830,10 @@ pub const CONTINUOUS_STATES: &[ContinuousState] = &[
 ];
 
 /// `numberOfEventIndicators`: z0 = delta / c (the gap: contact while > 0), z1 = the
-/// Hunt-Crossley factor 1 + 1.5 alpha delta' while in Hertz contact (+1 otherwise).
-pub const NUMBER_OF_EVENT_INDICATORS: u32 = 2;
+/// Hunt-Crossley factor 1 + 1.5 alpha delta' while in Hertz contact (+1 otherwise), z2 = the
+/// whirl ratio psi'/Omega while in contact (+1 otherwise: whirl.backward changes at its sign
+/// changes).
+pub const NUMBER_OF_EVENT_INDICATORS: u32 = 3;
 
 pub const LOG_CATEGORIES: &[LogCategory] = STANDARD_LOG_CATEGORIES;
 

@@ -5,6 +5,7 @@
 //! contact events must agree with the Co-Simulation integrator's: this proves the ME
 //! functions consistent (derivatives, indicators, mode switching, counters, energies).
 
+use std::cell::Cell;
 use std::ffi::{c_char, CStr, CString};
 use std::ptr;
 use std::sync::Mutex;
@@ -19,7 +20,7 @@ use fmi2::{ffi, Instance};
 type M = RotorFmu;
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const NX: usize = 11;
-const NZ: usize = 2;
+const NZ: usize = 3;
 const C: f64 = 3.0e-4;
 
 #[derive(Default)]
@@ -49,6 +50,13 @@ extern "C" fn logger(
 struct Fmu {
     c: fmi2Component,
     log: Box<Log>,
+    /// (contact.active, contact.count, whirl.backward) as of the last event, while in
+    /// Continuous-Time Mode: every point the importer sets must show them unchanged.
+    frozen: Cell<Option<(bool, i32, bool)>>,
+    /// Roots of the whirl indicator alone (no mode switch) and the whirl.backward changes
+    /// seen at events.
+    whirl_roots: Cell<usize>,
+    backward_changes: Cell<usize>,
 }
 
 impl Fmu {
@@ -69,7 +77,13 @@ impl Fmu {
             )
         };
         assert!(!c.is_null());
-        let fmu = Fmu { c, log };
+        let fmu = Fmu {
+            c,
+            log,
+            frozen: Cell::new(None),
+            whirl_roots: Cell::new(0),
+            backward_changes: Cell::new(0),
+        };
         let category = CString::new("logEvents").unwrap();
         let categories = [category.as_ptr()];
         fmu.ok(unsafe { ffi::set_debug_logging::<M>(c, 1, 1, categories.as_ptr()) });
@@ -111,9 +125,30 @@ impl Fmu {
         v
     }
 
+    fn boolean(&self, vr: u32) -> bool {
+        let mut v = -1;
+        self.ok(unsafe { ffi::get_boolean::<M>(self.c, &vr, 1, &mut v) });
+        v != 0
+    }
+    /// The discrete outputs: contact.active, contact.count, whirl.backward.
+    fn discrete(&self) -> (bool, i32, bool) {
+        (
+            self.boolean(vr::CONTACT_ACTIVE),
+            self.integer(vr::CONTACT_COUNT),
+            self.boolean(vr::WHIRL_BACKWARD),
+        )
+    }
+
     fn set_point(&self, t: f64, x: &[f64; NX]) {
         self.ok(unsafe { ffi::set_time::<M>(self.c, t) });
         self.ok(unsafe { ffi::set_continuous_states::<M>(self.c, x.as_ptr(), NX) });
+        if let Some(frozen) = self.frozen.get() {
+            assert_eq!(
+                self.discrete(),
+                frozen,
+                "t = {t}: a discrete output changed in Continuous-Time Mode"
+            );
+        }
     }
     fn derivatives(&self, t: f64, x: &[f64; NX]) -> [f64; NX] {
         self.set_point(t, x);
@@ -169,6 +204,7 @@ impl Fmu {
         let mut events = Vec::new();
         let mut t = 0.0;
         let mut x = self.states();
+        self.frozen.set(Some(self.discrete()));
         while t < t_end - 1e-12 {
             let h = h.min(t_end - t);
             let before = sign(self.indicators(t, &x));
@@ -195,9 +231,23 @@ impl Fmu {
             });
             assert_eq!((enter, terminate), (0, 0));
             if end < h {
-                events.push(t_next);
+                let after = sign(self.indicators(t_next, &x_next));
+                if after[0] != before[0] || after[1] != before[1] {
+                    events.push(t_next);
+                } else {
+                    self.whirl_roots.set(self.whirl_roots.get() + 1);
+                }
+                let old = self.frozen.take().unwrap();
                 self.ok(unsafe { ffi::enter_event_mode::<M>(self.c) });
                 self.event_iteration();
+                let new = self.discrete();
+                if new.2 != old.2 {
+                    self.backward_changes.set(self.backward_changes.get() + 1);
+                }
+                // what the state implies at the event, from the Real outputs
+                let backward = new.0 && self.real(vr::WHIRL_RATIO) < 0.0;
+                assert_eq!(new.2, backward, "t = {t_next}: whirl.backward at the event");
+                self.frozen.set(Some(new));
                 self.ok(unsafe { ffi::enter_continuous_time_mode::<M>(self.c) });
                 // after the switch, the indicators keep the sign they had at the root:
                 // continuous across the event, so no second crossing is seen
@@ -211,6 +261,7 @@ impl Fmu {
             t = t_next;
             x = x_next;
         }
+        self.frozen.set(None);
         events
     }
 }
@@ -419,4 +470,31 @@ fn the_xml_nominals_are_the_nominals_of_the_default_parameters() {
             .unwrap();
         assert_eq!(written, nominals[i], "{}", v.name);
     }
+}
+
+/// whirl.backward (a Boolean output) changes only in Event Mode: the importer sees the value
+/// of the last event at every point of Continuous-Time Mode (checked at every point `integrate`
+/// sets, as are contact.active and contact.count), and the whirl indicator's sign changes make
+/// the events at which it changes. High friction (μ = 0.3) drives the rubbing rotor into backward
+/// whirl.
+#[test]
+fn whirl_backward_changes_only_in_event_mode() {
+    let me = Fmu::new(fmi2Type_fmi2ModelExchange);
+    let mu = 0.3;
+    me.ok(unsafe { ffi::set_real::<M>(me.c, &vr::CONTACT_MU, 1, &mu) });
+    // touching and whirling slowly forward at the start: friction turns the whirl backward
+    // within 40 µs, and it turns forward again before the contact ends (two whirl roots)
+    let vy = 1e-4;
+    me.ok(unsafe { ffi::set_real::<M>(me.c, &vr::ROTOR_VY, 1, &vy) });
+    me.start(1.02 * C, bearing_mount::FIXED);
+    assert!(!me.boolean(vr::WHIRL_BACKWARD));
+    me.event_iteration();
+    me.ok(unsafe { ffi::enter_continuous_time_mode::<M>(me.c) });
+    me.integrate(0.02, 2e-6);
+    assert!(
+        me.whirl_roots.get() >= 2 && me.backward_changes.get() >= 2,
+        "whirl roots {}, whirl.backward changes {}",
+        me.whirl_roots.get(),
+        me.backward_changes.get()
+    );
 }

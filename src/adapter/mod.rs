@@ -50,7 +50,14 @@ pub(crate) struct Exchange {
     /// `energy.friction`, `energy.contactDamping` (J): continuous states in Model Exchange,
     /// quadratures in Co-Simulation.
     pub(crate) energies: [f64; 2],
+    /// `whirl.backward` as of the last event: a Boolean output changes only in Event Mode
+    /// (its event indicator is the whirl ratio in contact).
+    pub(crate) backward_whirl: bool,
 }
+
+/// The Model Exchange event indicator of whirl.backward, after those of the Co-Simulation
+/// integrator ([`event`]).
+const WHIRL_INDICATOR: usize = event::COUNT;
 
 fn settings_default() -> SolverSettings {
     SolverSettings {
@@ -90,12 +97,15 @@ impl RotorFmu {
     fn refresh_outputs(&mut self) {
         self.outputs = match &self.simulation {
             Some(sim) => match &self.exchange {
-                Some(ex) => Outputs::of(
-                    sim.system(),
-                    ex.time,
-                    &ex.state,
-                    &Self::exchange_quadratures(ex),
-                ),
+                Some(ex) => Outputs {
+                    backward_whirl: ex.backward_whirl,
+                    ..Outputs::of(
+                        sim.system(),
+                        ex.time,
+                        &ex.state,
+                        &Self::exchange_quadratures(ex),
+                    )
+                },
                 None => sim.outputs(),
             },
             None => {
@@ -103,6 +113,17 @@ impl RotorFmu {
                 Outputs::of(&system, self.start_time, &self.initial_state, &[0.0; 7])
             }
         };
+    }
+
+    /// Model Exchange, at an event: the outputs, with whirl.backward as the state implies it
+    /// now (frozen until the next event).
+    fn refresh_discrete_outputs(&mut self) {
+        self.refresh_outputs();
+        let o = &mut self.outputs;
+        o.backward_whirl = Outputs::whirls_backward(o.contact_active, o.whirl_ratio);
+        if let Some(ex) = &mut self.exchange {
+            ex.backward_whirl = o.backward_whirl;
+        }
     }
 
     /// The input ramp of a Real input's value reference.
@@ -512,6 +533,10 @@ impl CoSimModel for RotorFmu {
 /// - z1 = 1 + 1.5 α δ', the Hunt–Crossley factor, while in Hertz contact (N is clamped to 0
 ///   while z1 < 0); +1 otherwise. It jumps only at a contact onset (to a value > 1, since
 ///   δ' > 0 there) or loss, instants that are events anyway.
+/// - z2 = ψ'/Ω, the whirl ratio, while in contact; +1 otherwise (jumps only at an onset or a
+///   loss). whirl.backward (in contact and z2 < 0) is a Boolean output, so it may change only
+///   in Event Mode: it is frozen at the value of the last event, and z2's sign changes make
+///   the events at which it changes (the mode does not switch there).
 ///
 /// In Continuous-Time Mode the mode is frozen (as in the Co-Simulation integrator, which
 /// integrates each mode past its event and interpolates back). `fmi2NewDiscreteStates`
@@ -522,7 +547,7 @@ impl CoSimModel for RotorFmu {
 /// unbalance force) is that of an input ramp only in Co-Simulation, 0 here.
 impl ModelExchange for RotorFmu {
     const NUMBER_OF_CONTINUOUS_STATES: usize = ME_STATES;
-    const NUMBER_OF_EVENT_INDICATORS: usize = event::COUNT;
+    const NUMBER_OF_EVENT_INDICATORS: usize = interface::NUMBER_OF_EVENT_INDICATORS as usize;
 
     fn enter_model_exchange(&mut self, _t: f64) -> Result<(), String> {
         let sim = self
@@ -533,8 +558,9 @@ impl ModelExchange for RotorFmu {
             time: sim.time(),
             state: *sim.state(),
             energies: [0.0; 2],
+            backward_whirl: false,
         });
-        self.refresh_outputs();
+        self.refresh_discrete_outputs();
         Ok(())
     }
 
@@ -585,6 +611,12 @@ impl ModelExchange for RotorFmu {
         } else {
             1.0
         };
+        // whirl.backward = in contact and ψ'/Ω < 0 (the outputs are those of this point).
+        z[WHIRL_INDICATOR] = if system.mode.in_contact {
+            self.outputs.whirl_ratio
+        } else {
+            1.0
+        };
     }
 
     fn new_discrete_states(
@@ -624,7 +656,7 @@ impl ModelExchange for RotorFmu {
         }
         system.observe(t, &y);
         self.log_new_events(log);
-        self.refresh_outputs();
+        self.refresh_discrete_outputs();
         Ok(EventInfo::default())
     }
 

@@ -17,7 +17,7 @@ use crate::solver::{SolverSettings, SolverStats};
 use fmi2::serial::{Reader, Writer};
 
 /// Version of the layout below (`CoSimModel::STATE_VERSION`).
-pub(super) const STATE_VERSION: u32 = 3;
+pub(super) const STATE_VERSION: u32 = 4;
 
 fn write_parameters(w: &mut Writer, p: &Parameters) {
     w.f64s(&[
@@ -327,6 +327,7 @@ pub(super) fn write(fmu: &RotorFmu, out: &mut Vec<u8>) {
         w.f64(ex.time);
         w.f64s(&ex.state);
         w.f64s(&ex.energies);
+        w.bool(ex.backward_whirl);
     }
 }
 
@@ -354,6 +355,7 @@ pub(super) fn read(bytes: &[u8]) -> Result<RotorFmu, String> {
             time: r.f64("the Model Exchange time")?,
             state: r.f64s("the Model Exchange states")?,
             energies: r.f64s("the Model Exchange energies")?,
+            backward_whirl: r.bool("the Model Exchange whirl.backward")?,
         })
     } else {
         None

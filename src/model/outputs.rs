@@ -81,7 +81,7 @@ impl Outputs {
             amb_force: [f.amb.x, f.amb.y],
             whirl_speed,
             whirl_ratio,
-            backward_whirl: in_contact && whirl_ratio < 0.0,
+            backward_whirl: Self::whirls_backward(in_contact, whirl_ratio),
             friction_energy: q[quadrature::FRICTION_HEAT],
             contact_damping_energy: q[quadrature::CONTACT_DAMPING],
             nd_x: y[state::X] / p.clearance,
@@ -90,6 +90,11 @@ impl Outputs {
             nd_time: wn * t,
             nd_eta: f.drive_speed / wn,
         }
+    }
+
+    /// whirl.backward: in contact and ψ'/Ω < 0.
+    pub fn whirls_backward(in_contact: bool, whirl_ratio: f64) -> bool {
+        in_contact && whirl_ratio < 0.0
     }
 
     /// The time derivatives of the Real outputs, in the fields of the outputs (the Boolean

@@ -139,7 +139,7 @@ def test_header_and_capabilities(md):
     assert me.canGetAndSetFMUstate is True and me.canSerializeFMUstate is True
     assert cs.canGetAndSetFMUstate is True and cs.canSerializeFMUstate is True
     assert me.canNotUseMemoryManagementFunctions is True
-    assert md.numberOfEventIndicators == 2
+    assert md.numberOfEventIndicators == 3  # the gap, the Hunt-Crossley factor, the whirl ratio
     assert md.numberOfContinuousStates == 11
     experiment = md.defaultExperiment
     assert (float(experiment.startTime), float(experiment.stopTime)) == (0.0, 0.5)
