@@ -289,6 +289,32 @@ use Variability::{Fixed, Tunable};
 /// Inputs on which the slip direction, and so the friction force, depends.
 const OMEGA: &[u32] = &[vr::DRIVE_OMEGA];
 
+// The continuous states the outputs are computed from (Model Exchange's knowns besides the
+// inputs and time). The contact kinematics (δ, δ', v_t, ψ') use the positions and velocities
+// of rotor and bearing, not θ.
+const POSITIONS: &[u32] = &[vr::ROTOR_X, vr::ROTOR_Y, vr::BEARING_X, vr::BEARING_Y];
+const KINEMATICS: &[u32] = &[
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_VX,
+    vr::ROTOR_VY,
+    vr::BEARING_X,
+    vr::BEARING_Y,
+    vr::BEARING_VX,
+    vr::BEARING_VY,
+];
+const KINEMATICS_AND_OMEGA: &[u32] = &[
+    vr::DRIVE_OMEGA,
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_VX,
+    vr::ROTOR_VY,
+    vr::BEARING_X,
+    vr::BEARING_Y,
+    vr::BEARING_VX,
+    vr::BEARING_VY,
+];
+
 model_description::variable_table! {
     accessors: Binding;
     // ---- inputs
@@ -519,52 +545,52 @@ model_description::variable_table! {
             "Largest internal integrator step (must be > 0)",
         ).with_min(0.0) => Binding::Setting(|s| &mut s.max_step),
     // ---- states (settable before initialization)
-    state("rotor.x", vr::ROTOR_X, "m", NOMINALS[0], "Rotor centre position x (absolute frame)") => Binding::State(state::X),
-    state("rotor.y", vr::ROTOR_Y, "m", NOMINALS[1], "Rotor centre position y (absolute frame)") => Binding::State(state::Y),
-    state("rotor.vx", vr::ROTOR_VX, "m/s", NOMINALS[2], "Rotor centre velocity x") => Binding::State(state::VX),
-    state("rotor.vy", vr::ROTOR_VY, "m/s", NOMINALS[3], "Rotor centre velocity y") => Binding::State(state::VY),
+    state("rotor.x", vr::ROTOR_X, "m", NOMINALS[0], "Rotor centre position x (absolute frame)").with_dependencies(&[vr::ROTOR_X]) => Binding::State(state::X),
+    state("rotor.y", vr::ROTOR_Y, "m", NOMINALS[1], "Rotor centre position y (absolute frame)").with_dependencies(&[vr::ROTOR_Y]) => Binding::State(state::Y),
+    state("rotor.vx", vr::ROTOR_VX, "m/s", NOMINALS[2], "Rotor centre velocity x").with_dependencies(&[vr::ROTOR_VX]) => Binding::State(state::VX),
+    state("rotor.vy", vr::ROTOR_VY, "m/s", NOMINALS[3], "Rotor centre velocity y").with_dependencies(&[vr::ROTOR_VY]) => Binding::State(state::VY),
     state(
         "rotor.theta",
         vr::ROTOR_THETA,
         "rad",
         NOMINALS[4],
         "Unbalance phase angle theta, dtheta/dt = drive.Omega",
-    ) => Binding::State(state::THETA),
+    ).with_dependencies(&[vr::ROTOR_THETA]) => Binding::State(state::THETA),
     state(
         "bearing.x",
         vr::BEARING_X,
         "m",
         NOMINALS[5],
         "Auxiliary-bearing centre displacement x (compliant mount; 0 for a fixed mount)",
-    ) => Binding::State(state::XB),
+    ).with_dependencies(&[vr::BEARING_X]) => Binding::State(state::XB),
     state(
         "bearing.y",
         vr::BEARING_Y,
         "m",
         NOMINALS[6],
         "Auxiliary-bearing centre displacement y (compliant mount; 0 for a fixed mount)",
-    ) => Binding::State(state::YB),
+    ).with_dependencies(&[vr::BEARING_Y]) => Binding::State(state::YB),
     state(
         "bearing.vx",
         vr::BEARING_VX,
         "m/s",
         NOMINALS[7],
         "Auxiliary-bearing centre velocity x (compliant mount; 0 for a fixed mount)",
-    ) => Binding::State(state::VXB),
+    ).with_dependencies(&[vr::BEARING_VX]) => Binding::State(state::VXB),
     state(
         "bearing.vy",
         vr::BEARING_VY,
         "m/s",
         NOMINALS[8],
         "Auxiliary-bearing centre velocity y (compliant mount; 0 for a fixed mount)",
-    ) => Binding::State(state::VYB),
+    ).with_dependencies(&[vr::BEARING_VY]) => Binding::State(state::VYB),
     // ---- outputs
     output(
         "contact.active",
         vr::CONTACT_ACTIVE,
         Boolean,
         None,
-        &[],
+        KINEMATICS,
         "Rotor touches the bearing: penetration > 0 (even while a Hunt-Crossley N is clamped to 0)",
     ) => Binding::Flag(|o| o.contact_active),
     output(
@@ -572,7 +598,7 @@ model_description::variable_table! {
             vr::CONTACT_COUNT,
             Integer,
             None,
-            &[],
+            KINEMATICS,
             "Number of contact onsets so far (a contact present at the start is not an onset)",
         ).with_min(0.0) => Binding::Count(|o| o.contact_count),
     output(
@@ -580,7 +606,7 @@ model_description::variable_table! {
             vr::CONTACT_PENETRATION,
             Real,
             Some("m"),
-            &[],
+            POSITIONS,
             "Penetration delta = r - c, 0 when apart",
         ).with_min(0.0) => Binding::Output(|o| o.penetration),
     output(
@@ -588,7 +614,7 @@ model_description::variable_table! {
             vr::CONTACT_N,
             Real,
             Some("N"),
-            &[],
+            KINEMATICS,
             "Normal contact force magnitude N (never adhesive)",
         ).with_min(0.0) => Binding::Output(|o| o.normal_force),
     output(
@@ -596,7 +622,7 @@ model_description::variable_table! {
             vr::CONTACT_FRICTION,
             Real,
             Some("N"),
-            OMEGA,
+            KINEMATICS_AND_OMEGA,
             "Friction force magnitude (mu N, regularised near zero slip v_t + R Omega)",
         ).with_min(0.0) => Binding::Output(|o| o.friction_force),
     output(
@@ -604,7 +630,7 @@ model_description::variable_table! {
         vr::CONTACT_FX,
         Real,
         Some("N"),
-        OMEGA,
+        KINEMATICS_AND_OMEGA,
         "Contact force on the rotor, x (normal plus friction)",
     ) => Binding::Output(|o| o.contact_force[0]),
     output(
@@ -612,7 +638,7 @@ model_description::variable_table! {
         vr::CONTACT_FY,
         Real,
         Some("N"),
-        OMEGA,
+        KINEMATICS_AND_OMEGA,
         "Contact force on the rotor, y (normal plus friction)",
     ) => Binding::Output(|o| o.contact_force[1]),
     output(
@@ -620,7 +646,7 @@ model_description::variable_table! {
             vr::CONTACT_NMAX,
             Real,
             Some("N"),
-            &[],
+            KINEMATICS,
             "Largest normal force N so far (over accepted integrator steps and events)",
         ).with_min(0.0) => Binding::Output(|o| o.peak_normal_force),
     output(
@@ -628,7 +654,7 @@ model_description::variable_table! {
         vr::AMB_FORCE_X,
         Real,
         Some("N"),
-        &[vr::AMB_FX, vr::AMB_ACTIVE],
+        &[vr::AMB_FX, vr::AMB_ACTIVE, vr::ROTOR_X, vr::ROTOR_VX],
         "Total AMB force on the rotor, x: internal spring-damper (if amb.active) plus amb.Fx",
     ) => Binding::Output(|o| o.amb_force[0]),
     output(
@@ -636,7 +662,7 @@ model_description::variable_table! {
         vr::AMB_FORCE_Y,
         Real,
         Some("N"),
-        &[vr::AMB_FY, vr::AMB_ACTIVE],
+        &[vr::AMB_FY, vr::AMB_ACTIVE, vr::ROTOR_Y, vr::ROTOR_VY],
         "Total AMB force on the rotor, y: internal spring-damper (if amb.active) plus amb.Fy",
     ) => Binding::Output(|o| o.amb_force[1]),
     output(
@@ -644,7 +670,7 @@ model_description::variable_table! {
         vr::WHIRL_SPEED,
         Real,
         Some("rad/s"),
-        &[],
+        KINEMATICS,
         "Whirl speed psi' = (p x v_rel) / r^2 of the rotor centre about the bearing centre",
     ) => Binding::Output(|o| o.whirl_speed),
     output(
@@ -652,7 +678,7 @@ model_description::variable_table! {
         vr::WHIRL_RATIO,
         Real,
         Some("1"),
-        OMEGA,
+        KINEMATICS_AND_OMEGA,
         "Whirl ratio psi'/Omega (0 when Omega = 0); negative is backward whirl",
     ) => Binding::Output(|o| o.whirl_ratio),
     output(
@@ -660,7 +686,7 @@ model_description::variable_table! {
         vr::WHIRL_BACKWARD,
         Boolean,
         None,
-        OMEGA,
+        KINEMATICS_AND_OMEGA,
         "In contact and whirling backward (whirl.ratio < 0)",
     ) => Binding::Flag(|o| o.backward_whirl),
     output(
@@ -668,7 +694,7 @@ model_description::variable_table! {
             vr::ENERGY_FRICTION,
             Real,
             Some("J"),
-            &[],
+            &[vr::ENERGY_FRICTION],
             "Energy dissipated by friction so far (a continuous state in Model Exchange)",
         ).with_min(0.0).with_nominal(NOMINALS[9]) => Binding::Output(|o| o.friction_energy),
     output(
@@ -676,7 +702,7 @@ model_description::variable_table! {
             vr::ENERGY_CONTACT_DAMPING,
             Real,
             Some("J"),
-            &[],
+            &[vr::ENERGY_CONTACT_DAMPING],
             "Energy dissipated by contact (Hunt-Crossley) damping so far (a continuous state in Model Exchange)",
         ).with_min(0.0).with_nominal(NOMINALS[10]) => Binding::Output(|o| o.contact_damping_energy),
     output(
@@ -684,7 +710,7 @@ model_description::variable_table! {
         vr::ND_X,
         Real,
         Some("1"),
-        &[],
+        &[vr::ROTOR_X],
         "Nondimensional rotor position X = x / c",
     ) => Binding::Output(|o| o.nd_x),
     output(
@@ -692,7 +718,7 @@ model_description::variable_table! {
         vr::ND_Y,
         Real,
         Some("1"),
-        &[],
+        &[vr::ROTOR_Y],
         "Nondimensional rotor position Y = y / c",
     ) => Binding::Output(|o| o.nd_y),
     output(
@@ -700,7 +726,7 @@ model_description::variable_table! {
             vr::ND_N,
             Real,
             Some("1"),
-            &[],
+            KINEMATICS,
             "Nondimensional normal force N / (k1 c)",
         ).with_min(0.0) => Binding::Output(|o| o.nd_normal_force),
     output(
@@ -976,7 +1002,11 @@ mod tests {
                 ),
                 "{name}"
             );
-            assert_eq!(v.dependencies, Dependencies::Only(&[]), "{name}");
+            // as an output, a state is a function of itself (Model Exchange's knowns)
+            let Dependencies::Only(vrs) = v.dependencies else {
+                panic!("{name}: dependencies not declared")
+            };
+            assert_eq!(vrs, [v.value_reference], "{name}");
         }
     }
 
@@ -995,24 +1025,31 @@ mod tests {
             .map(|v| v.name)
             .collect();
         assert_eq!(inputs, ["amb.Fx", "amb.Fy", "amb.active", "drive.Omega"]);
-        assert_eq!(
-            find("amb.forceX").dependencies,
-            Dependencies::Only(&[vr::AMB_FX, vr::AMB_ACTIVE])
-        );
-        assert_eq!(
-            find("amb.forceY").dependencies,
-            Dependencies::Only(&[vr::AMB_FY, vr::AMB_ACTIVE])
-        );
+        // the input dependencies (the Co-Simulation view; the states are for Model Exchange)
+        let inputs_of = |name: &str| -> Vec<u32> {
+            let Dependencies::Only(vrs) = find(name).dependencies else {
+                panic!("{name}: dependencies not declared")
+            };
+            let is_input = |vr: &&u32| {
+                VARIABLES
+                    .iter()
+                    .any(|v| v.value_reference == **vr && v.causality == Causality::Input)
+            };
+            vrs.iter().filter(is_input).copied().collect()
+        };
+        assert_eq!(inputs_of("amb.forceX"), [vr::AMB_FX, vr::AMB_ACTIVE]);
+        assert_eq!(inputs_of("amb.forceY"), [vr::AMB_FY, vr::AMB_ACTIVE]);
         for omega_dependent in [
             "whirl.ratio",
+            "whirl.backward",
             "nd.eta",
             "contact.Fx",
             "contact.Fy",
             "contact.friction",
         ] {
             assert_eq!(
-                find(omega_dependent).dependencies,
-                Dependencies::Only(&[vr::DRIVE_OMEGA]),
+                inputs_of(omega_dependent),
+                [vr::DRIVE_OMEGA],
                 "{omega_dependent}"
             );
         }

@@ -92,7 +92,9 @@ pub const fn enum_parameter(
 }
 
 /// A continuous state: an output with `initial="exact"` and start 0 (so settable before
-/// initialization), a nominal magnitude, and no direct dependency on any input.
+/// initialization), a nominal magnitude, and no direct dependency on any input. For Model
+/// Exchange, give it `.with_dependencies(&[its own value reference])`: as an output it is a
+/// function of the state (FMI 2.0.4 section 2.2.8).
 pub const fn state(
     name: &'static str,
     value_reference: u32,
@@ -116,8 +118,8 @@ pub const fn state(
     v
 }
 
-/// A calculated output (no start) with the inputs it depends on directly: continuous when
-/// Real, discrete otherwise.
+/// A calculated output (no start) with the inputs and continuous states it depends on:
+/// continuous when Real, discrete otherwise.
 pub const fn output(
     name: &'static str,
     value_reference: u32,

@@ -42,7 +42,10 @@ pub enum Initial {
     Calculated,
 }
 
-/// Which inputs an output depends on directly (ModelStructure/Outputs).
+/// The knowns an output depends on (ModelStructure/Outputs): the inputs it depends on
+/// directly and, for Model Exchange, the continuous states it is computed from (FMI 2.0.4
+/// section 2.2.8: the knowns of an output are the inputs, the continuous states and time). An
+/// output that is itself a continuous state lists itself.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Dependencies {
     /// No attribute: depends on everything.
@@ -70,7 +73,7 @@ pub struct Variable {
     /// Typical magnitude, written as `nominal` for Reals.
     pub nominal: Option<f64>,
     pub description: &'static str,
-    /// For outputs: direct dependencies on inputs.
+    /// For outputs: the inputs and (Model Exchange) continuous states it depends on.
     pub dependencies: Dependencies,
 }
 
@@ -380,6 +383,12 @@ impl Variable {
 
     pub const fn with_nominal(mut self, nominal: f64) -> Self {
         self.nominal = Some(nominal);
+        self
+    }
+
+    /// `dependencies` listing these value references (inputs and continuous states).
+    pub const fn with_dependencies(mut self, value_references: &'static [u32]) -> Self {
+        self.dependencies = Dependencies::Only(value_references);
         self
     }
 

@@ -346,6 +346,35 @@ fn outputs_list_every_output_with_dependencies_as_indices() {
     );
 }
 
+/// Model Exchange: an output lists the continuous states it depends on next to its inputs, as
+/// indices, and a state that is an output lists itself; the checks accept states as knowns only
+/// when the FMU has Model Exchange.
+#[test]
+fn outputs_list_the_states_they_depend_on_for_model_exchange() {
+    let mut info = info();
+    info.model_exchange = Some(ME);
+    let mut variables = table();
+    for v in &mut variables {
+        match v.value_reference {
+            X => *v = v.with_dependencies(&[X]),
+            Y_U => *v = v.with_dependencies(&[X, IN_U]),
+            _ => {}
+        }
+    }
+    check_table(&info, &variables, ENUMS, UNITS).unwrap();
+    let doc = render(&info, &variables);
+    let got: Vec<(&str, Option<&str>)> = find(&doc, OUTPUTS)
+        .iter()
+        .map(|u| (attr(u, "index").unwrap(), attr(u, "dependencies")))
+        .collect();
+    // x is index 6, u index 1
+    assert_eq!(got[0], ("6", Some("6")));
+    assert_eq!(got[2], ("9", Some("1 6")));
+    // without Model Exchange a state is no known of an output
+    let e = check_table(&self::info(), &variables, ENUMS, UNITS).unwrap_err();
+    assert!(e.contains("neither an input nor a state"), "{e}");
+}
+
 #[test]
 fn initial_unknowns_are_calculated_outputs_and_calculated_parameters() {
     let doc = render(&info(), &table());

@@ -498,3 +498,84 @@ fn whirl_backward_changes_only_in_event_mode() {
         me.backward_changes.get()
     );
 }
+
+/// ModelStructure/Outputs declares, for Model Exchange, the continuous states each output
+/// depends on: perturbing a state through fmi2SetContinuousStates leaves every output that
+/// does not declare it unchanged (bit for bit), and each declared state changes its Real
+/// continuous output at one of the points at least (in contact and apart, Hertz law,
+/// compliant mount). Not required of the discrete outputs (frozen in Continuous-Time Mode,
+/// they depend on the states at events) and of contact.Nmax (a running maximum).
+#[test]
+fn the_declared_state_dependencies_of_the_outputs_hold() {
+    use crate::interface::{CONTINUOUS_STATES, VARIABLES};
+    use model_description::{BaseType, Causality, Dependencies, Variability};
+    let outputs: Vec<_> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    let value = |me: &Fmu, v: &model_description::Variable| match v.base_type {
+        BaseType::Real => me.real(v.value_reference).to_bits(),
+        BaseType::Boolean => me.boolean(v.value_reference) as u64,
+        _ => me.integer(v.value_reference) as u64,
+    };
+    let mut seen = std::collections::HashSet::new();
+    // off the axes (so that no component of n or t is exactly 0): r = 1.015 c and 0.58 c
+    for x0 in [0.97 * C, 0.5 * C] {
+        let me = Fmu::new(fmi2Type_fmi2ModelExchange);
+        for (r, value) in [
+            (vr::ROTOR_Y, 0.3 * C),
+            (vr::ROTOR_VX, 0.05),
+            (vr::ROTOR_VY, 0.1),
+        ] {
+            me.ok(unsafe { ffi::set_real::<M>(me.c, &r, 1, &value) });
+        }
+        me.start(x0, bearing_mount::COMPLIANT);
+        me.event_iteration();
+        me.ok(unsafe { ffi::enter_continuous_time_mode::<M>(me.c) });
+        let x = me.states();
+        let mut nominals = [0.0; NX];
+        me.ok(unsafe {
+            ffi::get_nominals_of_continuous_states::<M>(me.c, nominals.as_mut_ptr(), NX)
+        });
+        for (i, pair) in CONTINUOUS_STATES.iter().enumerate() {
+            me.set_point(0.0, &x);
+            let before: Vec<u64> = outputs.iter().map(|v| value(&me, v)).collect();
+            let mut perturbed = x;
+            perturbed[i] += 1e-3 * nominals[i];
+            me.set_point(0.0, &perturbed);
+            for (v, b) in outputs.iter().zip(&before) {
+                let Dependencies::Only(deps) = v.dependencies else {
+                    panic!("{}: dependencies not declared", v.name)
+                };
+                let changed = value(&me, v) != *b;
+                let declared = deps.contains(&pair.state);
+                assert!(
+                    declared || !changed,
+                    "{} changes with state {i} (vr {}) at x0 = {x0:e} but does not declare it",
+                    v.name,
+                    pair.state
+                );
+                if changed {
+                    seen.insert((v.value_reference, pair.state));
+                }
+            }
+        }
+    }
+    for v in outputs.iter().filter(|v| {
+        v.variability == Variability::Continuous && v.value_reference != vr::CONTACT_NMAX
+    }) {
+        let Dependencies::Only(deps) = v.dependencies else {
+            unreachable!()
+        };
+        for state in deps
+            .iter()
+            .filter(|d| CONTINUOUS_STATES.iter().any(|s| s.state == **d))
+        {
+            assert!(
+                seen.contains(&(v.value_reference, *state)),
+                "{} declares state vr {state} but never changed with it",
+                v.name
+            );
+        }
+    }
+}

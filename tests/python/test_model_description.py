@@ -207,12 +207,24 @@ def test_model_structure(md, variables):
     outputs = [v for v in md.modelVariables if v.causality == "output"]
     assert [u.variable for u in md.outputs] == outputs
     deps = {u.variable.name: {d.name for d in u.dependencies} for u in md.outputs}
-    assert deps["amb.forceX"] == {"amb.Fx", "amb.active"}
-    assert deps["amb.forceY"] == {"amb.Fy", "amb.active"}
-    for name in ("whirl.ratio", "nd.eta", "contact.Fx", "contact.Fy", "contact.friction"):
-        assert deps[name] == {"drive.Omega"}, name
-    for name in STATES:
-        assert deps[name] == set(), name
+    # the Co-Simulation view: the inputs among the knowns
+    inputs = {name: d & set(INPUTS) for name, d in deps.items()}
+    assert inputs["amb.forceX"] == {"amb.Fx", "amb.active"}
+    assert inputs["amb.forceY"] == {"amb.Fy", "amb.active"}
+    for name in ("whirl.ratio", "whirl.backward", "nd.eta", "contact.Fx", "contact.Fy",
+                 "contact.friction"):
+        assert inputs[name] == {"drive.Omega"}, name
+    # the Model Exchange view: the states, each output that is a state depends on itself
+    # (FMI 2.0.4 section 2.2.8: the knowns of an output are the inputs, the continuous states
+    # and time)
+    for name in CONTINUOUS_STATES:
+        assert deps[name] == {name}, name
+    assert deps["nd.X"] == {"rotor.x"} and deps["nd.tau"] == set()
+    kinematics = {"rotor.x", "rotor.y", "rotor.vx", "rotor.vy",
+                  "bearing.x", "bearing.y", "bearing.vx", "bearing.vy"}
+    assert deps["contact.N"] == kinematics
+    assert deps["amb.forceX"] == {"amb.Fx", "amb.active", "rotor.x", "rotor.vx"}
+    assert all("rotor.theta" not in d for name, d in deps.items() if name != "rotor.theta")
     # InitialUnknowns: the outputs with initial calculated (the mechanical states are exact)
     # and the state derivatives (calculated)
     initial_unknowns = {u.variable.name for u in md.initialUnknowns}
@@ -281,3 +293,87 @@ def test_fmutool_check(fmu_path):
     log = result.stdout + result.stderr
     assert "compliant with FMI-2.0" in log and "No semantic error" in log, log
     assert not [line for line in log.splitlines() if line.startswith(("ERROR", "FATAL"))], log
+
+
+def _me_instance(fmu_dir, md, start, integers=None):
+    """A Model Exchange instance in Continuous-Time Mode after initialization from `start`
+    (Reals) and `integers` (Integers and enumerations)."""
+    from fmpy.fmi2 import FMU2Model
+    fmu = FMU2Model(guid=md.guid, unzipDirectory=str(fmu_dir),
+                    modelIdentifier=md.modelExchange.modelIdentifier, instanceName="deps")
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    refs = {v.name: v.valueReference for v in md.modelVariables}
+    fmu.setReal([refs[n] for n in start], list(start.values()))
+    integers = integers or {}
+    fmu.setInteger([refs[n] for n in integers], list(integers.values()))
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.newDiscreteStates()
+    fmu.enterContinuousTimeMode()
+    return fmu
+
+
+def _outputs(fmu, outputs):
+    values = []
+    for v in outputs:
+        get = {"Real": fmu.getReal, "Boolean": fmu.getBoolean, "Integer": fmu.getInteger}[v.type]
+        values.append(get([v.valueReference])[0])
+    return values
+
+
+# Off the axes, so that no component of the contact normal is exactly 0: in contact
+# (r = 1.015 c) and apart (r = 0.58 c), compliant mount (the bearing states matter).
+DEPENDENCY_STARTS = [
+    {"rotor.x": 0.97 * 3e-4, "rotor.y": 0.3 * 3e-4, "rotor.vx": 0.05, "rotor.vy": 0.1},
+    {"rotor.x": 0.5 * 3e-4, "rotor.y": 0.3 * 3e-4, "rotor.vx": 0.05, "rotor.vy": 0.1},
+]
+
+
+@pytest.mark.parametrize("start", DEPENDENCY_STARTS, ids=["in contact", "apart"])
+def test_declared_dependencies_hold_numerically(fmu_dir, md, start):
+    """Perturbing one continuous state (fmi2SetContinuousStates, 1e-3 of its nominal) changes
+    no output that does not declare that state among its dependencies."""
+    import numpy as np
+    from ctypes import POINTER, c_double
+    outputs = [u.variable for u in md.outputs]
+    deps = {u.variable.name: {d.name for d in u.dependencies} for u in md.outputs}
+    fmu = _me_instance(fmu_dir, md, start, {"bearing.mount": 2})  # compliant
+    try:
+        n = md.numberOfContinuousStates
+        x = np.zeros(n)
+        nominal = np.zeros(n)
+        pointer = lambda a: a.ctypes.data_as(POINTER(c_double))
+        fmu.getContinuousStates(pointer(x), n)
+        fmu.getNominalsOfContinuousStates(pointer(nominal), n)
+        for i, name in enumerate(CONTINUOUS_STATES):
+            base = x.copy()
+            fmu.setContinuousStates(pointer(base), n)
+            before = _outputs(fmu, outputs)
+            moved = x.copy()
+            moved[i] += 1e-3 * nominal[i]
+            fmu.setContinuousStates(pointer(moved), n)
+            after = _outputs(fmu, outputs)
+            for v, b, a in zip(outputs, before, after):
+                if name not in deps[v.name]:
+                    assert a == b, f"{v.name} changes with {name} but does not declare it"
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()
+
+
+def test_xml_nominals_are_the_run_time_nominals(fmu_dir, md, variables):
+    """The nominal attribute of each continuous state equals fmi2GetNominalsOfContinuousStates
+    at the default parameters."""
+    import numpy as np
+    from ctypes import POINTER, c_double
+    fmu = _me_instance(fmu_dir, md, {})
+    try:
+        n = md.numberOfContinuousStates
+        nominal = np.zeros(n)
+        fmu.getNominalsOfContinuousStates(nominal.ctypes.data_as(POINTER(c_double)), n)
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()
+    for i, name in enumerate(CONTINUOUS_STATES):
+        assert float(variables[name].nominal) == nominal[i], name

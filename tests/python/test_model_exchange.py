@@ -19,7 +19,7 @@ STOP = 0.05
 START = {"rotor.x": 0.9 * C}
 STATES = ["rotor.x", "rotor.y", "rotor.vx", "rotor.vy", "rotor.theta"]
 OUTPUTS = STATES + ["contact.count", "energy.friction", "energy.contactDamping",
-                    "contact.penetration"]
+                    "contact.penetration", "contact.active", "whirl.ratio", "whirl.backward"]
 CS_RTOL = 1e-10
 ME_RTOL = 1e-9
 ONSET_TOL = 2e-8      # s
@@ -91,3 +91,15 @@ def test_no_error_or_warning_messages(runs):
     for key in ("cs", "me"):
         records = runs[key][2].records
         assert not [r for r in records if r[0] != 0], (key, records[:5])
+
+
+def test_whirl_backward_follows_its_event_indicator(runs):
+    """whirl.backward is a Boolean output, so in Model Exchange it keeps the value of the last
+    event; its event indicator (the whirl ratio in contact) makes CVode stop where it changes,
+    so at every output point it is what the Real outputs imply (in contact and whirl.ratio < 0),
+    away from the roots themselves, and it agrees with Co-Simulation."""
+    for key in ("me", "cs"):
+        res = runs[key][0]
+        implied = res["contact.active"] & (res["whirl.ratio"] < 0)
+        clear = np.abs(res["whirl.ratio"]) > 1e-6
+        assert np.array_equal(res["whirl.backward"][clear], implied[clear]), key
