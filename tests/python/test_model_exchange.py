@@ -84,7 +84,9 @@ def test_contact_events_are_logged_once_each(runs):
     assert kinds == [kind for kind, _ in cs_capture.events()]
     assert kinds[::2] == ["onset"] * len(me_onsets)
     messages = [m for _, c, m in me_capture.records if c == "logEvents"]
-    assert all(m.startswith("fmi2NewDiscreteStates: ") for m in messages), messages[:3]
+    # first the tolerance in use, logged by fmi2ExitInitializationMode, then the events
+    assert messages[0].startswith("fmi2ExitInitializationMode: relative tolerance "), messages[0]
+    assert all(m.startswith("fmi2NewDiscreteStates: ") for m in messages[1:]), messages[:3]
 
 
 def test_no_error_or_warning_messages(runs):
