@@ -88,12 +88,19 @@ impl Fmu {
         unsafe { (self.api.exit_initialization_mode.unwrap())(self.c) }
     }
 
-    /// SetupExperiment(start 0, no stop), Enter and Exit: all OK and silent.
+    /// SetupExperiment(start 0, no stop), Enter and Exit: all OK, and nothing logged but the
+    /// model's logEvents message of fmi2ExitInitializationMode (e.g. the tolerance in use).
     pub fn initialize(&self) {
         assert_eq!(self.setup(None, 0.0, None), OK);
         assert_eq!(self.enter_init(), OK);
         assert_eq!(self.exit_init(), OK, "{:#?}", self.log.take());
-        self.log.expect_silent();
+        let records = self.log.take();
+        assert!(
+            records.iter().all(|r| r.status == OK
+                && r.category == "logEvents"
+                && r.message.starts_with("fmi2ExitInitializationMode: ")),
+            "unexpected log messages: {records:#?}"
+        );
     }
 
     pub fn terminate(&self) -> fmi2Status {
