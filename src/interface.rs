@@ -293,16 +293,7 @@ const OMEGA: &[u32] = &[vr::DRIVE_OMEGA];
 // inputs and time). The contact kinematics (δ, δ', v_t, ψ') use the positions and velocities
 // of rotor and bearing, not θ.
 const POSITIONS: &[u32] = &[vr::ROTOR_X, vr::ROTOR_Y, vr::BEARING_X, vr::BEARING_Y];
-const KINEMATICS: &[u32] = &[
-    vr::ROTOR_X,
-    vr::ROTOR_Y,
-    vr::ROTOR_VX,
-    vr::ROTOR_VY,
-    vr::BEARING_X,
-    vr::BEARING_Y,
-    vr::BEARING_VX,
-    vr::BEARING_VY,
-];
+/// drive.Omega and the kinematic states: the slip velocity and the whirl ratio need both.
 const KINEMATICS_AND_OMEGA: &[u32] = &[
     vr::DRIVE_OMEGA,
     vr::ROTOR_X,
@@ -314,6 +305,8 @@ const KINEMATICS_AND_OMEGA: &[u32] = &[
     vr::BEARING_VX,
     vr::BEARING_VY,
 ];
+/// The kinematic states alone.
+const KINEMATICS: &[u32] = KINEMATICS_AND_OMEGA.split_at(1).1;
 
 model_description::variable_table! {
     accessors: Binding;
