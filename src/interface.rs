@@ -245,11 +245,68 @@ pub mod defaults {
     pub const SOLVER_MAX_STEP: f64 = 1.0e-3;
 }
 
+/// The nominals of the eleven Model Exchange states in their order (rotor x, y, vx, vy, θ,
+/// bearing x, y, vx, vy, the two energies), from the clearance c, the AMB stiffness k1 and the
+/// rotor mass m: c for positions, c ω_n (ω_n = √(k1/m)) for velocities, 1 for θ, ½ k1 c² for
+/// energies. The one source of the XML `nominal` attributes (at the defaults, [`NOMINALS`]),
+/// of `fmi2GetNominalsOfContinuousStates` and of the Co-Simulation integrator's error scales
+/// (at the parameters in use).
+pub const fn state_nominals(clearance: f64, amb_stiffness: f64, mass: f64) -> [f64; 11] {
+    let c = clearance;
+    let v = c * const_sqrt(amb_stiffness / mass);
+    let e = 0.5 * amb_stiffness * c * c;
+    [c, c, v, v, 1.0, c, c, v, v, e, e]
+}
+
+/// The state nominals at the default parameters (what modelDescription.xml states), in the
+/// order of [`state_nominals`] (the index of a state in the state vector, the energies at 9
+/// and 10).
+pub const NOMINALS: [f64; 11] =
+    state_nominals(defaults::CLEARANCE, defaults::AMB_K, defaults::ROTOR_M);
+
+/// √x for x > 0 and finite, usable in a constant (f64::sqrt is not a const fn): Newton's
+/// iteration from a power of two near the root, until it stops decreasing (it then sits on the
+/// root to within one unit in the last place).
+const fn const_sqrt(x: f64) -> f64 {
+    if !(x > 0.0 && x < f64::INFINITY) {
+        return f64::NAN;
+    }
+    // 2^(e/2) for x = m 2^e: the exponent field halved.
+    let exponent = ((x.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+    let mut r = f64::from_bits((((exponent / 2 + 1) + 1023) as u64) << 52);
+    loop {
+        let next = 0.5 * (r + x / r);
+        if next >= r {
+            return r;
+        }
+        r = next;
+    }
+}
+
 use BaseType::{Boolean, Integer, Real};
 use Variability::{Fixed, Tunable};
 
 /// Inputs on which the slip direction, and so the friction force, depends.
 const OMEGA: &[u32] = &[vr::DRIVE_OMEGA];
+
+// The continuous states the outputs are computed from (Model Exchange's knowns besides the
+// inputs and time). The contact kinematics (δ, δ', v_t, ψ') use the positions and velocities
+// of rotor and bearing, not θ.
+const POSITIONS: &[u32] = &[vr::ROTOR_X, vr::ROTOR_Y, vr::BEARING_X, vr::BEARING_Y];
+/// drive.Omega and the kinematic states: the slip velocity and the whirl ratio need both.
+const KINEMATICS_AND_OMEGA: &[u32] = &[
+    vr::DRIVE_OMEGA,
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_VX,
+    vr::ROTOR_VY,
+    vr::BEARING_X,
+    vr::BEARING_Y,
+    vr::BEARING_VX,
+    vr::BEARING_VY,
+];
+/// The kinematic states alone.
+const KINEMATICS: &[u32] = KINEMATICS_AND_OMEGA.split_at(1).1;
 
 model_description::variable_table! {
     accessors: Binding;
@@ -469,7 +526,7 @@ model_description::variable_table! {
             "1",
             defaults::SOLVER_RTOL,
             None,
-            "Relative tolerance of the integrator (must be > 0); the tolerance of fmi2SetupExperiment replaces it when defined",
+            "Relative tolerance of the integrator (must be > 0); a tolerance given to fmi2SetupExperiment can only tighten it: the integrator uses the smaller of the two",
         ).with_bounds(0.0, 1.0) => Binding::Setting(|s| &mut s.rtol),
     real_parameter(
             "solver.maxStep",
@@ -481,52 +538,52 @@ model_description::variable_table! {
             "Largest internal integrator step (must be > 0)",
         ).with_min(0.0) => Binding::Setting(|s| &mut s.max_step),
     // ---- states (settable before initialization)
-    state("rotor.x", vr::ROTOR_X, "m", 1e-4, "Rotor centre position x (absolute frame)") => Binding::State(state::X),
-    state("rotor.y", vr::ROTOR_Y, "m", 1e-4, "Rotor centre position y (absolute frame)") => Binding::State(state::Y),
-    state("rotor.vx", vr::ROTOR_VX, "m/s", 0.1, "Rotor centre velocity x") => Binding::State(state::VX),
-    state("rotor.vy", vr::ROTOR_VY, "m/s", 0.1, "Rotor centre velocity y") => Binding::State(state::VY),
+    state("rotor.x", vr::ROTOR_X, "m", NOMINALS[0], "Rotor centre position x (absolute frame)").with_dependencies(&[vr::ROTOR_X]) => Binding::State(state::X),
+    state("rotor.y", vr::ROTOR_Y, "m", NOMINALS[1], "Rotor centre position y (absolute frame)").with_dependencies(&[vr::ROTOR_Y]) => Binding::State(state::Y),
+    state("rotor.vx", vr::ROTOR_VX, "m/s", NOMINALS[2], "Rotor centre velocity x").with_dependencies(&[vr::ROTOR_VX]) => Binding::State(state::VX),
+    state("rotor.vy", vr::ROTOR_VY, "m/s", NOMINALS[3], "Rotor centre velocity y").with_dependencies(&[vr::ROTOR_VY]) => Binding::State(state::VY),
     state(
         "rotor.theta",
         vr::ROTOR_THETA,
         "rad",
-        1.0,
+        NOMINALS[4],
         "Unbalance phase angle theta, dtheta/dt = drive.Omega",
-    ) => Binding::State(state::THETA),
+    ).with_dependencies(&[vr::ROTOR_THETA]) => Binding::State(state::THETA),
     state(
         "bearing.x",
         vr::BEARING_X,
         "m",
-        1e-5,
+        NOMINALS[5],
         "Auxiliary-bearing centre displacement x (compliant mount; 0 for a fixed mount)",
-    ) => Binding::State(state::XB),
+    ).with_dependencies(&[vr::BEARING_X]) => Binding::State(state::XB),
     state(
         "bearing.y",
         vr::BEARING_Y,
         "m",
-        1e-5,
+        NOMINALS[6],
         "Auxiliary-bearing centre displacement y (compliant mount; 0 for a fixed mount)",
-    ) => Binding::State(state::YB),
+    ).with_dependencies(&[vr::BEARING_Y]) => Binding::State(state::YB),
     state(
         "bearing.vx",
         vr::BEARING_VX,
         "m/s",
-        0.01,
+        NOMINALS[7],
         "Auxiliary-bearing centre velocity x (compliant mount; 0 for a fixed mount)",
-    ) => Binding::State(state::VXB),
+    ).with_dependencies(&[vr::BEARING_VX]) => Binding::State(state::VXB),
     state(
         "bearing.vy",
         vr::BEARING_VY,
         "m/s",
-        0.01,
+        NOMINALS[8],
         "Auxiliary-bearing centre velocity y (compliant mount; 0 for a fixed mount)",
-    ) => Binding::State(state::VYB),
+    ).with_dependencies(&[vr::BEARING_VY]) => Binding::State(state::VYB),
     // ---- outputs
     output(
         "contact.active",
         vr::CONTACT_ACTIVE,
         Boolean,
         None,
-        &[],
+        KINEMATICS,
         "Rotor touches the bearing: penetration > 0 (even while a Hunt-Crossley N is clamped to 0)",
     ) => Binding::Flag(|o| o.contact_active),
     output(
@@ -534,7 +591,7 @@ model_description::variable_table! {
             vr::CONTACT_COUNT,
             Integer,
             None,
-            &[],
+            KINEMATICS,
             "Number of contact onsets so far (a contact present at the start is not an onset)",
         ).with_min(0.0) => Binding::Count(|o| o.contact_count),
     output(
@@ -542,7 +599,7 @@ model_description::variable_table! {
             vr::CONTACT_PENETRATION,
             Real,
             Some("m"),
-            &[],
+            POSITIONS,
             "Penetration delta = r - c, 0 when apart",
         ).with_min(0.0) => Binding::Output(|o| o.penetration),
     output(
@@ -550,7 +607,7 @@ model_description::variable_table! {
             vr::CONTACT_N,
             Real,
             Some("N"),
-            &[],
+            KINEMATICS,
             "Normal contact force magnitude N (never adhesive)",
         ).with_min(0.0) => Binding::Output(|o| o.normal_force),
     output(
@@ -558,7 +615,7 @@ model_description::variable_table! {
             vr::CONTACT_FRICTION,
             Real,
             Some("N"),
-            OMEGA,
+            KINEMATICS_AND_OMEGA,
             "Friction force magnitude (mu N, regularised near zero slip v_t + R Omega)",
         ).with_min(0.0) => Binding::Output(|o| o.friction_force),
     output(
@@ -566,7 +623,7 @@ model_description::variable_table! {
         vr::CONTACT_FX,
         Real,
         Some("N"),
-        OMEGA,
+        KINEMATICS_AND_OMEGA,
         "Contact force on the rotor, x (normal plus friction)",
     ) => Binding::Output(|o| o.contact_force[0]),
     output(
@@ -574,7 +631,7 @@ model_description::variable_table! {
         vr::CONTACT_FY,
         Real,
         Some("N"),
-        OMEGA,
+        KINEMATICS_AND_OMEGA,
         "Contact force on the rotor, y (normal plus friction)",
     ) => Binding::Output(|o| o.contact_force[1]),
     output(
@@ -582,7 +639,7 @@ model_description::variable_table! {
             vr::CONTACT_NMAX,
             Real,
             Some("N"),
-            &[],
+            KINEMATICS,
             "Largest normal force N so far (over accepted integrator steps and events)",
         ).with_min(0.0) => Binding::Output(|o| o.peak_normal_force),
     output(
@@ -590,7 +647,7 @@ model_description::variable_table! {
         vr::AMB_FORCE_X,
         Real,
         Some("N"),
-        &[vr::AMB_FX, vr::AMB_ACTIVE],
+        &[vr::AMB_FX, vr::AMB_ACTIVE, vr::ROTOR_X, vr::ROTOR_VX],
         "Total AMB force on the rotor, x: internal spring-damper (if amb.active) plus amb.Fx",
     ) => Binding::Output(|o| o.amb_force[0]),
     output(
@@ -598,7 +655,7 @@ model_description::variable_table! {
         vr::AMB_FORCE_Y,
         Real,
         Some("N"),
-        &[vr::AMB_FY, vr::AMB_ACTIVE],
+        &[vr::AMB_FY, vr::AMB_ACTIVE, vr::ROTOR_Y, vr::ROTOR_VY],
         "Total AMB force on the rotor, y: internal spring-damper (if amb.active) plus amb.Fy",
     ) => Binding::Output(|o| o.amb_force[1]),
     output(
@@ -606,7 +663,7 @@ model_description::variable_table! {
         vr::WHIRL_SPEED,
         Real,
         Some("rad/s"),
-        &[],
+        KINEMATICS,
         "Whirl speed psi' = (p x v_rel) / r^2 of the rotor centre about the bearing centre",
     ) => Binding::Output(|o| o.whirl_speed),
     output(
@@ -614,7 +671,7 @@ model_description::variable_table! {
         vr::WHIRL_RATIO,
         Real,
         Some("1"),
-        OMEGA,
+        KINEMATICS_AND_OMEGA,
         "Whirl ratio psi'/Omega (0 when Omega = 0); negative is backward whirl",
     ) => Binding::Output(|o| o.whirl_ratio),
     output(
@@ -622,7 +679,7 @@ model_description::variable_table! {
         vr::WHIRL_BACKWARD,
         Boolean,
         None,
-        OMEGA,
+        KINEMATICS_AND_OMEGA,
         "In contact and whirling backward (whirl.ratio < 0)",
     ) => Binding::Flag(|o| o.backward_whirl),
     output(
@@ -630,23 +687,23 @@ model_description::variable_table! {
             vr::ENERGY_FRICTION,
             Real,
             Some("J"),
-            &[],
+            &[vr::ENERGY_FRICTION],
             "Energy dissipated by friction so far (a continuous state in Model Exchange)",
-        ).with_min(0.0) => Binding::Output(|o| o.friction_energy),
+        ).with_min(0.0).with_nominal(NOMINALS[9]) => Binding::Output(|o| o.friction_energy),
     output(
             "energy.contactDamping",
             vr::ENERGY_CONTACT_DAMPING,
             Real,
             Some("J"),
-            &[],
+            &[vr::ENERGY_CONTACT_DAMPING],
             "Energy dissipated by contact (Hunt-Crossley) damping so far (a continuous state in Model Exchange)",
-        ).with_min(0.0) => Binding::Output(|o| o.contact_damping_energy),
+        ).with_min(0.0).with_nominal(NOMINALS[10]) => Binding::Output(|o| o.contact_damping_energy),
     output(
         "nd.X",
         vr::ND_X,
         Real,
         Some("1"),
-        &[],
+        &[vr::ROTOR_X],
         "Nondimensional rotor position X = x / c",
     ) => Binding::Output(|o| o.nd_x),
     output(
@@ -654,7 +711,7 @@ model_description::variable_table! {
         vr::ND_Y,
         Real,
         Some("1"),
-        &[],
+        &[vr::ROTOR_Y],
         "Nondimensional rotor position Y = y / c",
     ) => Binding::Output(|o| o.nd_y),
     output(
@@ -662,7 +719,7 @@ model_description::variable_table! {
             vr::ND_N,
             Real,
             Some("1"),
-            &[],
+            KINEMATICS,
             "Nondimensional normal force N / (k1 c)",
         ).with_min(0.0) => Binding::Output(|o| o.nd_normal_force),
     output(
@@ -792,8 +849,10 @@ pub const CONTINUOUS_STATES: &[ContinuousState] = &[
 ];
 
 /// `numberOfEventIndicators`: z0 = delta / c (the gap: contact while > 0), z1 = the
-/// Hunt-Crossley factor 1 + 1.5 alpha delta' while in Hertz contact (+1 otherwise).
-pub const NUMBER_OF_EVENT_INDICATORS: u32 = 2;
+/// Hunt-Crossley factor 1 + 1.5 alpha delta' while in Hertz contact (+1 otherwise), z2 = the
+/// whirl ratio psi'/Omega while in contact (+1 otherwise: whirl.backward changes at its sign
+/// changes).
+pub const NUMBER_OF_EVENT_INDICATORS: u32 = 3;
 
 pub const LOG_CATEGORIES: &[LogCategory] = STANDARD_LOG_CATEGORIES;
 
@@ -936,7 +995,11 @@ mod tests {
                 ),
                 "{name}"
             );
-            assert_eq!(v.dependencies, Dependencies::Only(&[]), "{name}");
+            // as an output, a state is a function of itself (Model Exchange's knowns)
+            let Dependencies::Only(vrs) = v.dependencies else {
+                panic!("{name}: dependencies not declared")
+            };
+            assert_eq!(vrs, [v.value_reference], "{name}");
         }
     }
 
@@ -955,24 +1018,31 @@ mod tests {
             .map(|v| v.name)
             .collect();
         assert_eq!(inputs, ["amb.Fx", "amb.Fy", "amb.active", "drive.Omega"]);
-        assert_eq!(
-            find("amb.forceX").dependencies,
-            Dependencies::Only(&[vr::AMB_FX, vr::AMB_ACTIVE])
-        );
-        assert_eq!(
-            find("amb.forceY").dependencies,
-            Dependencies::Only(&[vr::AMB_FY, vr::AMB_ACTIVE])
-        );
+        // the input dependencies (the Co-Simulation view; the states are for Model Exchange)
+        let inputs_of = |name: &str| -> Vec<u32> {
+            let Dependencies::Only(vrs) = find(name).dependencies else {
+                panic!("{name}: dependencies not declared")
+            };
+            let is_input = |vr: &&u32| {
+                VARIABLES
+                    .iter()
+                    .any(|v| v.value_reference == **vr && v.causality == Causality::Input)
+            };
+            vrs.iter().filter(is_input).copied().collect()
+        };
+        assert_eq!(inputs_of("amb.forceX"), [vr::AMB_FX, vr::AMB_ACTIVE]);
+        assert_eq!(inputs_of("amb.forceY"), [vr::AMB_FY, vr::AMB_ACTIVE]);
         for omega_dependent in [
             "whirl.ratio",
+            "whirl.backward",
             "nd.eta",
             "contact.Fx",
             "contact.Fy",
             "contact.friction",
         ] {
             assert_eq!(
-                find(omega_dependent).dependencies,
-                Dependencies::Only(&[vr::DRIVE_OMEGA]),
+                inputs_of(omega_dependent),
+                [vr::DRIVE_OMEGA],
                 "{omega_dependent}"
             );
         }

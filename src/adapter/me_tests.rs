@@ -5,6 +5,7 @@
 //! contact events must agree with the Co-Simulation integrator's: this proves the ME
 //! functions consistent (derivatives, indicators, mode switching, counters, energies).
 
+use std::cell::Cell;
 use std::ffi::{c_char, CStr, CString};
 use std::ptr;
 use std::sync::Mutex;
@@ -19,7 +20,7 @@ use fmi2::{ffi, Instance};
 type M = RotorFmu;
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const NX: usize = 11;
-const NZ: usize = 2;
+const NZ: usize = 3;
 const C: f64 = 3.0e-4;
 
 #[derive(Default)]
@@ -49,6 +50,13 @@ extern "C" fn logger(
 struct Fmu {
     c: fmi2Component,
     log: Box<Log>,
+    /// (contact.active, contact.count, whirl.backward) as of the last event, while in
+    /// Continuous-Time Mode: every point the importer sets must show them unchanged.
+    frozen: Cell<Option<(bool, i32, bool)>>,
+    /// Roots of the whirl indicator alone (no mode switch) and the whirl.backward changes
+    /// seen at events.
+    whirl_roots: Cell<usize>,
+    backward_changes: Cell<usize>,
 }
 
 impl Fmu {
@@ -69,7 +77,13 @@ impl Fmu {
             )
         };
         assert!(!c.is_null());
-        let fmu = Fmu { c, log };
+        let fmu = Fmu {
+            c,
+            log,
+            frozen: Cell::new(None),
+            whirl_roots: Cell::new(0),
+            backward_changes: Cell::new(0),
+        };
         let category = CString::new("logEvents").unwrap();
         let categories = [category.as_ptr()];
         fmu.ok(unsafe { ffi::set_debug_logging::<M>(c, 1, 1, categories.as_ptr()) });
@@ -111,9 +125,30 @@ impl Fmu {
         v
     }
 
+    fn boolean(&self, vr: u32) -> bool {
+        let mut v = -1;
+        self.ok(unsafe { ffi::get_boolean::<M>(self.c, &vr, 1, &mut v) });
+        v != 0
+    }
+    /// The discrete outputs: contact.active, contact.count, whirl.backward.
+    fn discrete(&self) -> (bool, i32, bool) {
+        (
+            self.boolean(vr::CONTACT_ACTIVE),
+            self.integer(vr::CONTACT_COUNT),
+            self.boolean(vr::WHIRL_BACKWARD),
+        )
+    }
+
     fn set_point(&self, t: f64, x: &[f64; NX]) {
         self.ok(unsafe { ffi::set_time::<M>(self.c, t) });
         self.ok(unsafe { ffi::set_continuous_states::<M>(self.c, x.as_ptr(), NX) });
+        if let Some(frozen) = self.frozen.get() {
+            assert_eq!(
+                self.discrete(),
+                frozen,
+                "t = {t}: a discrete output changed in Continuous-Time Mode"
+            );
+        }
     }
     fn derivatives(&self, t: f64, x: &[f64; NX]) -> [f64; NX] {
         self.set_point(t, x);
@@ -169,6 +204,7 @@ impl Fmu {
         let mut events = Vec::new();
         let mut t = 0.0;
         let mut x = self.states();
+        self.frozen.set(Some(self.discrete()));
         while t < t_end - 1e-12 {
             let h = h.min(t_end - t);
             let before = sign(self.indicators(t, &x));
@@ -195,9 +231,23 @@ impl Fmu {
             });
             assert_eq!((enter, terminate), (0, 0));
             if end < h {
-                events.push(t_next);
+                let after = sign(self.indicators(t_next, &x_next));
+                if after[0] != before[0] || after[1] != before[1] {
+                    events.push(t_next);
+                } else {
+                    self.whirl_roots.set(self.whirl_roots.get() + 1);
+                }
+                let old = self.frozen.take().unwrap();
                 self.ok(unsafe { ffi::enter_event_mode::<M>(self.c) });
                 self.event_iteration();
+                let new = self.discrete();
+                if new.2 != old.2 {
+                    self.backward_changes.set(self.backward_changes.get() + 1);
+                }
+                // what the state implies at the event, from the Real outputs
+                let backward = new.0 && self.real(vr::WHIRL_RATIO) < 0.0;
+                assert_eq!(new.2, backward, "t = {t_next}: whirl.backward at the event");
+                self.frozen.set(Some(new));
                 self.ok(unsafe { ffi::enter_continuous_time_mode::<M>(self.c) });
                 // after the switch, the indicators keep the sign they had at the root:
                 // continuous across the event, so no second crossing is seen
@@ -211,6 +261,7 @@ impl Fmu {
             t = t_next;
             x = x_next;
         }
+        self.frozen.set(None);
         events
     }
 }
@@ -352,7 +403,8 @@ fn rk4_reproduces_co_simulation(mount: i32) {
         .filter(|m| m.contains("contact onset"))
         .count();
     assert_eq!(onset_messages, me_onsets.len(), "{logged:#?}");
-    assert!(logged[0].starts_with("fmi2NewDiscreteStates: contact onset at t = "));
+    assert!(logged[0].starts_with("fmi2ExitInitializationMode: relative tolerance "));
+    assert!(logged[1].starts_with("fmi2NewDiscreteStates: contact onset at t = "));
 }
 
 #[test]
@@ -377,4 +429,153 @@ fn the_state_derivative_variables_are_the_derivatives() {
     let z = me.indicators(0.001, &x);
     assert!((z[0] - 0.05).abs() < 1e-12, "{z:?}");
     assert_eq!(z[1], 1.0 + 1.5 * 5.0 * 0.02);
+}
+
+/// The `nominal` of each continuous state in modelDescription.xml is what
+/// fmi2GetNominalsOfContinuousStates returns at the default parameters (both come from
+/// `interface::state_nominals`), for every state, the energies included.
+#[test]
+fn the_xml_nominals_are_the_nominals_of_the_default_parameters() {
+    let me = Fmu::new(fmi2Type_fmi2ModelExchange);
+    me.start(0.0, bearing_mount::FIXED);
+    let mut nominals = [f64::NAN; NX];
+    me.ok(unsafe { ffi::get_nominals_of_continuous_states::<M>(me.c, nominals.as_mut_ptr(), NX) });
+    use crate::interface::{model_info, ENUMERATIONS, UNITS, VARIABLES};
+    let xml = model_description::model_description_xml(
+        &model_info(),
+        VARIABLES,
+        ENUMERATIONS,
+        UNITS,
+        crate::GUID,
+        "2000-01-01T00:00:00Z",
+    );
+    assert_eq!(crate::interface::CONTINUOUS_STATES.len(), NX);
+    for (i, pair) in crate::interface::CONTINUOUS_STATES.iter().enumerate() {
+        let v = crate::interface::VARIABLES
+            .iter()
+            .find(|v| v.value_reference == pair.state)
+            .unwrap();
+        assert_eq!(v.nominal, Some(nominals[i]), "{}", v.name);
+        // and the XML writes that value, in a form that reads back exactly
+        let element = xml
+            .split("<ScalarVariable")
+            .find(|e| e.contains(&format!("name=\"{}\"", v.name)))
+            .unwrap();
+        let written: f64 = element
+            .split("nominal=\"")
+            .nth(1)
+            .and_then(|rest| rest.split('"').next())
+            .unwrap_or_else(|| panic!("{}: no nominal in {element}", v.name))
+            .parse()
+            .unwrap();
+        assert_eq!(written, nominals[i], "{}", v.name);
+    }
+}
+
+/// whirl.backward (a Boolean output) changes only in Event Mode: the importer sees the value
+/// of the last event at every point of Continuous-Time Mode (checked at every point `integrate`
+/// sets, as are contact.active and contact.count), and the whirl indicator's sign changes make
+/// the events at which it changes. High friction (μ = 0.3) drives the rubbing rotor into backward
+/// whirl.
+#[test]
+fn whirl_backward_changes_only_in_event_mode() {
+    let me = Fmu::new(fmi2Type_fmi2ModelExchange);
+    let mu = 0.3;
+    me.ok(unsafe { ffi::set_real::<M>(me.c, &vr::CONTACT_MU, 1, &mu) });
+    // touching and whirling slowly forward at the start: friction turns the whirl backward
+    // within 40 µs, and it turns forward again before the contact ends (two whirl roots)
+    let vy = 1e-4;
+    me.ok(unsafe { ffi::set_real::<M>(me.c, &vr::ROTOR_VY, 1, &vy) });
+    me.start(1.02 * C, bearing_mount::FIXED);
+    assert!(!me.boolean(vr::WHIRL_BACKWARD));
+    me.event_iteration();
+    me.ok(unsafe { ffi::enter_continuous_time_mode::<M>(me.c) });
+    me.integrate(0.02, 2e-6);
+    assert!(
+        me.whirl_roots.get() >= 2 && me.backward_changes.get() >= 2,
+        "whirl roots {}, whirl.backward changes {}",
+        me.whirl_roots.get(),
+        me.backward_changes.get()
+    );
+}
+
+/// ModelStructure/Outputs declares, for Model Exchange, the continuous states each output
+/// depends on: perturbing a state through fmi2SetContinuousStates leaves every output that
+/// does not declare it unchanged (bit for bit), and each declared state changes its Real
+/// continuous output at one of the points at least (in contact and apart, Hertz law,
+/// compliant mount). Not required of the discrete outputs (frozen in Continuous-Time Mode,
+/// they depend on the states at events) and of contact.Nmax (a running maximum).
+#[test]
+fn the_declared_state_dependencies_of_the_outputs_hold() {
+    use crate::interface::{CONTINUOUS_STATES, VARIABLES};
+    use model_description::{BaseType, Causality, Dependencies, Variability};
+    let outputs: Vec<_> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    let value = |me: &Fmu, v: &model_description::Variable| match v.base_type {
+        BaseType::Real => me.real(v.value_reference).to_bits(),
+        BaseType::Boolean => me.boolean(v.value_reference) as u64,
+        _ => me.integer(v.value_reference) as u64,
+    };
+    let mut seen = std::collections::HashSet::new();
+    // off the axes (so that no component of n or t is exactly 0): r = 1.015 c and 0.58 c
+    for x0 in [0.97 * C, 0.5 * C] {
+        let me = Fmu::new(fmi2Type_fmi2ModelExchange);
+        for (r, value) in [
+            (vr::ROTOR_Y, 0.3 * C),
+            (vr::ROTOR_VX, 0.05),
+            (vr::ROTOR_VY, 0.1),
+        ] {
+            me.ok(unsafe { ffi::set_real::<M>(me.c, &r, 1, &value) });
+        }
+        me.start(x0, bearing_mount::COMPLIANT);
+        me.event_iteration();
+        me.ok(unsafe { ffi::enter_continuous_time_mode::<M>(me.c) });
+        let x = me.states();
+        let mut nominals = [0.0; NX];
+        me.ok(unsafe {
+            ffi::get_nominals_of_continuous_states::<M>(me.c, nominals.as_mut_ptr(), NX)
+        });
+        for (i, pair) in CONTINUOUS_STATES.iter().enumerate() {
+            me.set_point(0.0, &x);
+            let before: Vec<u64> = outputs.iter().map(|v| value(&me, v)).collect();
+            let mut perturbed = x;
+            perturbed[i] += 1e-3 * nominals[i];
+            me.set_point(0.0, &perturbed);
+            for (v, b) in outputs.iter().zip(&before) {
+                let Dependencies::Only(deps) = v.dependencies else {
+                    panic!("{}: dependencies not declared", v.name)
+                };
+                let changed = value(&me, v) != *b;
+                let declared = deps.contains(&pair.state);
+                assert!(
+                    declared || !changed,
+                    "{} changes with state {i} (vr {}) at x0 = {x0:e} but does not declare it",
+                    v.name,
+                    pair.state
+                );
+                if changed {
+                    seen.insert((v.value_reference, pair.state));
+                }
+            }
+        }
+    }
+    for v in outputs.iter().filter(|v| {
+        v.variability == Variability::Continuous && v.value_reference != vr::CONTACT_NMAX
+    }) {
+        let Dependencies::Only(deps) = v.dependencies else {
+            unreachable!()
+        };
+        for state in deps
+            .iter()
+            .filter(|d| CONTINUOUS_STATES.iter().any(|s| s.state == **d))
+        {
+            assert!(
+                seen.contains(&(v.value_reference, *state)),
+                "{} declares state vr {state} but never changed with it",
+                v.name
+            );
+        }
+    }
 }

@@ -6,7 +6,7 @@
 pub mod binding;
 mod snapshot;
 
-use crate::interface::{self, vr};
+use crate::interface;
 use crate::model::contact::hunt_crossley_factor;
 use crate::model::system::{event, quadrature, state, Quadratures};
 use crate::model::{
@@ -24,7 +24,7 @@ use model_description::Variable;
 pub struct RotorFmu {
     params: Parameters,
     settings: SolverSettings,
-    /// The tolerance of fmi2SetupExperiment, which replaces `solver.rtol` when defined.
+    /// The tolerance of fmi2SetupExperiment, which tightens `solver.rtol` when smaller.
     experiment_tolerance: Option<f64>,
     start_time: f64,
     inputs: Inputs,
@@ -50,7 +50,14 @@ pub(crate) struct Exchange {
     /// `energy.friction`, `energy.contactDamping` (J): continuous states in Model Exchange,
     /// quadratures in Co-Simulation.
     pub(crate) energies: [f64; 2],
+    /// `whirl.backward` as of the last event: a Boolean output changes only in Event Mode
+    /// (its event indicator is the whirl ratio in contact).
+    pub(crate) backward_whirl: bool,
 }
+
+/// The Model Exchange event indicator of whirl.backward, after those of the Co-Simulation
+/// integrator ([`event`]).
+const WHIRL_INDICATOR: usize = event::COUNT;
 
 fn settings_default() -> SolverSettings {
     SolverSettings {
@@ -79,15 +86,26 @@ impl RotorFmu {
         q
     }
 
+    /// The relative tolerance the integrator uses: `solver.rtol`, or the experiment's
+    /// tolerance where that is smaller (importers such as OMSimulator always pass one, 1e-4 by
+    /// default, which must not loosen the event location this model is configured for).
+    fn rtol_in_use(&self) -> f64 {
+        self.experiment_tolerance
+            .map_or(self.settings.rtol, |tol| tol.min(self.settings.rtol))
+    }
+
     fn refresh_outputs(&mut self) {
         self.outputs = match &self.simulation {
             Some(sim) => match &self.exchange {
-                Some(ex) => Outputs::of(
-                    sim.system(),
-                    ex.time,
-                    &ex.state,
-                    &Self::exchange_quadratures(ex),
-                ),
+                Some(ex) => Outputs {
+                    backward_whirl: ex.backward_whirl,
+                    ..Outputs::of(
+                        sim.system(),
+                        ex.time,
+                        &ex.state,
+                        &Self::exchange_quadratures(ex),
+                    )
+                },
                 None => sim.outputs(),
             },
             None => {
@@ -95,6 +113,17 @@ impl RotorFmu {
                 Outputs::of(&system, self.start_time, &self.initial_state, &[0.0; 7])
             }
         };
+    }
+
+    /// Model Exchange, at an event: the outputs, with whirl.backward as the state implies it
+    /// now (frozen until the next event).
+    fn refresh_discrete_outputs(&mut self) {
+        self.refresh_outputs();
+        let o = &mut self.outputs;
+        o.backward_whirl = Outputs::whirls_backward(o.contact_active, o.whirl_ratio);
+        if let Some(ex) = &mut self.exchange {
+            ex.backward_whirl = o.backward_whirl;
+        }
     }
 
     /// The input ramp of a Real input's value reference.
@@ -200,6 +229,7 @@ impl RotorFmu {
     }
 
     /// The state-vector index of a state's value reference.
+    #[cfg(test)]
     fn state_index(vr: u32) -> Option<usize> {
         match binding::of(vr)? {
             Binding::State(i) => Some(i),
@@ -362,7 +392,7 @@ impl CoSimModel for RotorFmu {
 
     fn exit_initialization(&mut self) -> Result<(), String> {
         let settings = SolverSettings {
-            rtol: self.experiment_tolerance.unwrap_or(self.settings.rtol),
+            rtol: self.rtol_in_use(),
             ..self.settings
         };
         let sim = Simulation::new(
@@ -387,6 +417,20 @@ impl CoSimModel for RotorFmu {
             ));
         }
         Ok(())
+    }
+
+    fn initialization_message(&self) -> Option<String> {
+        let rtol = self.rtol_in_use();
+        Some(match self.experiment_tolerance {
+            Some(tol) if tol < self.settings.rtol => format!(
+                "relative tolerance {rtol:e} (the experiment's tolerance, tighter than solver.rtol = {:e})",
+                self.settings.rtol
+            ),
+            Some(tol) => format!(
+                "relative tolerance {rtol:e} (solver.rtol; the experiment's tolerance {tol:e} does not loosen it)"
+            ),
+            None => format!("relative tolerance {rtol:e} (solver.rtol)"),
+        })
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn FnMut(LogCategory, &str)) -> StepResult {
@@ -456,54 +500,26 @@ impl CoSimModel for RotorFmu {
         Ok(())
     }
 
-    /// First derivatives at the current point, from the right-hand side: the states (rotor.x →
-    /// rotor.vx, rotor.vx → its acceleration, rotor.theta → Ω, …), nd.X, nd.Y, nd.tau (ω_n),
-    /// nd.eta (Ω'/ω_n), amb.forceX/Y, contact.penetration (δ' in contact), the energies
-    /// (their dissipation rates). Not for the contact and friction forces, contact.Nmax, the
-    /// whirl outputs and nd.N: they would need the derivative of the contact law or of the
-    /// acceleration, and jump at events.
+    /// First derivatives at the current point, from the right-hand side in the current mode
+    /// (one-sided at an event): the states' derivatives, and for every other Real output the
+    /// chain rule of [`Outputs::rates`] (the contact law's derivative, the whirl's, the
+    /// energies' dissipation rates; contact.Nmax: N' while N is at its running maximum and
+    /// increasing, else 0). Every Real output answers.
     fn get_real_output_derivative(&self, vr: u32, order: i32) -> Result<f64, String> {
         if order != 1 {
             return Err(
                 "only first derivatives are provided (maxOutputDerivativeOrder=\"1\")".into(),
             );
         }
-        let (system, _, y, _) = self.current_point();
+        let (system, t, y, _) = self.current_point();
         let (dydt, dqdt) = self.rhs();
-        if let Some(i) = Self::state_index(vr) {
-            return Ok(dydt[i]);
+        match binding::of(vr) {
+            Some(Binding::State(i)) => Ok(dydt[i]),
+            Some(Binding::Output(output)) => {
+                Ok(output(&Outputs::rates(&system, t, &y, &dydt, &dqdt)))
+            }
+            _ => Err(format!("value reference {vr} is not a Real output")),
         }
-        let p = &system.params;
-        let wn = p.natural_frequency();
-        let amb_rate = |position: usize, velocity: usize, input: usize| {
-            let internal = if system.inputs.amb_active {
-                -p.amb_stiffness * dydt[position] - p.amb_damping * dydt[velocity]
-            } else {
-                0.0
-            };
-            internal + system.inputs.amb_force[input].slope
-        };
-        Ok(match vr {
-            vr::ND_X => dydt[state::X] / p.clearance,
-            vr::ND_Y => dydt[state::Y] / p.clearance,
-            vr::ND_TAU => wn,
-            vr::ND_ETA => system.inputs.drive_speed.slope / wn,
-            vr::AMB_FORCE_X => amb_rate(state::X, state::VX, 0),
-            vr::AMB_FORCE_Y => amb_rate(state::Y, state::VY, 1),
-            vr::CONTACT_PENETRATION if system.mode.in_contact => {
-                system.kinematics(&y).penetration_rate
-            }
-            vr::CONTACT_PENETRATION => 0.0,
-            vr::ENERGY_FRICTION => dqdt[quadrature::FRICTION_HEAT],
-            vr::ENERGY_CONTACT_DAMPING => dqdt[quadrature::CONTACT_DAMPING],
-            _ => {
-                return Err(
-                    "no derivative is provided for this output (it would need the derivative \
-                     of the contact law or of the acceleration, and jumps at contact events)"
-                        .into(),
-                )
-            }
-        })
     }
 }
 
@@ -517,6 +533,10 @@ impl CoSimModel for RotorFmu {
 /// - z1 = 1 + 1.5 α δ', the Hunt–Crossley factor, while in Hertz contact (N is clamped to 0
 ///   while z1 < 0); +1 otherwise. It jumps only at a contact onset (to a value > 1, since
 ///   δ' > 0 there) or loss, instants that are events anyway.
+/// - z2 = ψ'/Ω, the whirl ratio, while in contact; +1 otherwise (jumps only at an onset or a
+///   loss). whirl.backward (in contact and z2 < 0) is a Boolean output, so it may change only
+///   in Event Mode: it is frozen at the value of the last event, and z2's sign changes make
+///   the events at which it changes (the mode does not switch there).
 ///
 /// In Continuous-Time Mode the mode is frozen (as in the Co-Simulation integrator, which
 /// integrates each mode past its event and interpolates back). `fmi2NewDiscreteStates`
@@ -527,7 +547,7 @@ impl CoSimModel for RotorFmu {
 /// unbalance force) is that of an input ramp only in Co-Simulation, 0 here.
 impl ModelExchange for RotorFmu {
     const NUMBER_OF_CONTINUOUS_STATES: usize = ME_STATES;
-    const NUMBER_OF_EVENT_INDICATORS: usize = event::COUNT;
+    const NUMBER_OF_EVENT_INDICATORS: usize = interface::NUMBER_OF_EVENT_INDICATORS as usize;
 
     fn enter_model_exchange(&mut self, _t: f64) -> Result<(), String> {
         let sim = self
@@ -538,8 +558,9 @@ impl ModelExchange for RotorFmu {
             time: sim.time(),
             state: *sim.state(),
             energies: [0.0; 2],
+            backward_whirl: false,
         });
-        self.refresh_outputs();
+        self.refresh_discrete_outputs();
         Ok(())
     }
 
@@ -564,14 +585,16 @@ impl ModelExchange for RotorFmu {
         x[state::COUNT..ME_STATES].copy_from_slice(&energies);
     }
 
-    /// c for positions, c ω_n for velocities, 1 for θ, ½ k1 c² for the energies (the scales
-    /// of the Co-Simulation integrator's error control).
+    /// [`interface::state_nominals`] of the parameters in use: c for positions, c ω_n for
+    /// velocities, 1 for θ, ½ k1 c² for the energies (the scales of the Co-Simulation
+    /// integrator's error control; at the defaults, the XML's `nominal` attributes).
     fn get_nominals_of_continuous_states(&self, nominals: &mut [f64]) {
         let p = &self.params;
-        let c = p.clearance;
-        let v = c * p.natural_frequency();
-        let energy = 0.5 * p.amb_stiffness * c * c;
-        nominals.copy_from_slice(&[c, c, v, v, 1.0, c, c, v, v, energy, energy]);
+        nominals.copy_from_slice(&interface::state_nominals(
+            p.clearance,
+            p.amb_stiffness,
+            p.mass,
+        ));
     }
 
     fn get_derivatives(&self, dx: &mut [f64]) {
@@ -585,6 +608,12 @@ impl ModelExchange for RotorFmu {
         z[event::GAP] = kin.penetration / p.clearance;
         z[event::DAMPING_FACTOR] = if system.mode.in_contact && p.contact_law == ContactLaw::Hertz {
             hunt_crossley_factor(p, kin.penetration_rate)
+        } else {
+            1.0
+        };
+        // whirl.backward = in contact and ψ'/Ω < 0 (the outputs are those of this point).
+        z[WHIRL_INDICATOR] = if system.mode.in_contact {
+            self.outputs.whirl_ratio
         } else {
             1.0
         };
@@ -627,7 +656,7 @@ impl ModelExchange for RotorFmu {
         }
         system.observe(t, &y);
         self.log_new_events(log);
-        self.refresh_outputs();
+        self.refresh_discrete_outputs();
         Ok(EventInfo::default())
     }
 
@@ -647,8 +676,12 @@ mod state_tests;
 mod me_tests;
 
 #[cfg(test)]
+mod output_rate_tests;
+
+#[cfg(test)]
 mod tests {
     use super::*;
+    use crate::interface::vr;
     use model_description::{BaseType, Causality};
 
     /// The table's start values are the physics defaults (two places state them; this keeps
@@ -788,6 +821,34 @@ mod tests {
             };
             assert_eq!(x, dx, "value reference {}", pair.state);
         }
+    }
+
+    /// The experiment's tolerance tightens solver.rtol and never loosens it, and the message
+    /// logged at initialization names the tolerance in use.
+    #[test]
+    fn the_experiment_tolerance_only_tightens_solver_rtol() {
+        let rtol = interface::defaults::SOLVER_RTOL;
+        for (tolerance, expected) in [(None, rtol), (Some(1e-4), rtol), (Some(1e-10), 1e-10)] {
+            let mut fmu = RotorFmu::new();
+            fmu.setup_experiment(0.0, tolerance);
+            fmu.exit_initialization().unwrap();
+            let used = fmu.simulation.as_ref().unwrap().integrator.settings.rtol;
+            assert_eq!(used, expected, "tolerance {tolerance:?}");
+            let message = fmu.initialization_message().unwrap();
+            assert!(
+                message.contains(&format!("relative tolerance {expected:e}")),
+                "{message}"
+            );
+        }
+        // A solver.rtol set looser than the experiment's tolerance is tightened to it.
+        let mut fmu = RotorFmu::new();
+        fmu.set_real(vr::SOLVER_RTOL, 1e-3).unwrap();
+        fmu.setup_experiment(0.0, Some(1e-6));
+        fmu.exit_initialization().unwrap();
+        assert_eq!(
+            fmu.simulation.as_ref().unwrap().integrator.settings.rtol,
+            1e-6
+        );
     }
 
     #[test]
