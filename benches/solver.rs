@@ -74,7 +74,10 @@ fn rhs_cost(case: &Case, states: &[State], runs: usize) -> f64 {
     let mut per_eval = Vec::new();
     for _ in 0..runs {
         let t0 = Instant::now();
-        let (mut dydt, mut dqdt) = ([0.0; state::COUNT], [0.0; 7]);
+        let (mut dydt, mut dqdt) = (
+            [0.0; state::COUNT],
+            [0.0; rotor_aux_bearing::model::system::quadrature::COUNT],
+        );
         for _ in 0..reps {
             for (sys, y) in systems.iter().zip(states) {
                 black_box(sys).derivatives(black_box(0.01), black_box(y), &mut dydt, &mut dqdt);

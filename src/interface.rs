@@ -49,6 +49,11 @@ pub mod vr {
     pub const CONTACT_V_SLIP: u32 = 118;
     pub const ROTOR_IP: u32 = 119;
     pub const ROTOR_IT: u32 = 120;
+    pub const RACE_MODEL: u32 = 121;
+    pub const RACE_J: u32 = 122;
+    pub const RACE_DRAG_VISCOUS: u32 = 123;
+    pub const RACE_DRAG_COULOMB: u32 = 124;
+    pub const CONTACT_FRICTION_MODEL: u32 = 125;
 
     // Solver settings
     pub const SOLVER_RTOL: u32 = 150;
@@ -64,6 +69,7 @@ pub mod vr {
     pub const BEARING_Y: u32 = 206;
     pub const BEARING_VX: u32 = 207;
     pub const BEARING_VY: u32 = 208;
+    pub const RACE_OMEGA: u32 = 209;
 
     // Outputs
     pub const CONTACT_ACTIVE: u32 = 300;
@@ -86,6 +92,9 @@ pub mod vr {
     pub const ND_N: u32 = 317;
     pub const ND_TAU: u32 = 318;
     pub const ND_ETA: u32 = 319;
+    pub const CONTACT_SLIP: u32 = 320;
+    pub const CONTACT_STICKING: u32 = 321;
+    pub const ENERGY_RACE_DRAG: u32 = 322;
 
     // State derivatives (Model Exchange), in the order of the continuous states
     pub const DER_ROTOR_X: u32 = 400;
@@ -99,6 +108,8 @@ pub mod vr {
     pub const DER_BEARING_VY: u32 = 408;
     pub const DER_ENERGY_FRICTION: u32 = 409;
     pub const DER_ENERGY_CONTACT_DAMPING: u32 = 410;
+    pub const DER_RACE_OMEGA: u32 = 411;
+    pub const DER_ENERGY_RACE_DRAG: u32 = 412;
 }
 
 /// Item values of the `contact.law` enumeration.
@@ -112,6 +123,23 @@ pub mod bearing_mount {
     pub const FIXED: i32 = 1;
     pub const COMPLIANT: i32 = 2;
 }
+
+/// Item values of the `race.motion` enumeration.
+pub mod race_model {
+    pub const FIXED: i32 = 1;
+    pub const ROTATING: i32 = 2;
+}
+
+/// Item values of the `contact.frictionModel` enumeration.
+pub mod friction_model {
+    pub const REGULARISED: i32 = 1;
+    pub const STICK_SLIP: i32 = 2;
+}
+
+/// Index of the race-model type in [`ENUMERATIONS`].
+pub const RACE_MODEL_TYPE: usize = 2;
+/// Index of the friction-model type in [`ENUMERATIONS`].
+pub const FRICTION_MODEL_TYPE: usize = 3;
 
 /// Index of the contact-law type in [`ENUMERATIONS`].
 pub const CONTACT_LAW_TYPE: usize = 0;
@@ -151,6 +179,34 @@ pub const ENUMERATIONS: &[Enumeration] = &[
             ),
         ],
     },
+    Enumeration {
+        name: "RotorAuxBearing.RaceModel",
+        description: "Whether the auxiliary bearing's inner race turns",
+        items: &[
+            ("fixed", race_model::FIXED, "The race stands still"),
+            (
+                "rotating",
+                race_model::ROTATING,
+                "The race spins at race.omega: J omega_r' = R_r f - T_d(omega_r)",
+            ),
+        ],
+    },
+    Enumeration {
+        name: "RotorAuxBearing.FrictionModel",
+        description: "Tangential law of the rotor-race contact",
+        items: &[
+            (
+                "regularised",
+                friction_model::REGULARISED,
+                "mu N clamp(v_s / contact.vSlip, -1, 1)",
+            ),
+            (
+                "stickSlip",
+                friction_model::STICK_SLIP,
+                "Coulomb friction with sticking as a contact mode (located stick and slip events)",
+            ),
+        ],
+    },
 ];
 
 pub const UNITS: &[Unit] = &[
@@ -185,6 +241,18 @@ pub const UNITS: &[Unit] = &[
     Unit {
         name: "W",
         base: si(1, 2, -3, 0),
+    },
+    Unit {
+        name: "N.m",
+        base: si(1, 2, -2, 0),
+    },
+    Unit {
+        name: "N.m.s/rad",
+        base: si(1, 2, -1, -1),
+    },
+    Unit {
+        name: "rad/s2",
+        base: si(0, 0, -2, 1),
     },
 ];
 
@@ -241,27 +309,31 @@ pub mod defaults {
     pub const CONTACT_V_SLIP: f64 = 1.0e-3;
     pub const ROTOR_IP: f64 = 0.001;
     pub const ROTOR_IT: f64 = 0.017;
+    pub const RACE_J: f64 = 2.0e-6;
+    pub const RACE_DRAG_VISCOUS: f64 = 1.0e-7;
+    pub const RACE_DRAG_COULOMB: f64 = 5.0e-4;
     pub const SOLVER_RTOL: f64 = 1.0e-8;
     pub const SOLVER_MAX_STEP: f64 = 1.0e-3;
 }
 
-/// The nominals of the eleven Model Exchange states in their order (rotor x, y, vx, vy, θ,
-/// bearing x, y, vx, vy, the two energies), from the clearance c, the AMB stiffness k1 and the
-/// rotor mass m: c for positions, c ω_n (ω_n = √(k1/m)) for velocities, 1 for θ, ½ k1 c² for
-/// energies. The one source of the XML `nominal` attributes (at the defaults, [`NOMINALS`]),
+/// The nominals of the thirteen Model Exchange states in their order (rotor x, y, vx, vy, θ,
+/// bearing x, y, vx, vy, race ω_r, the three energies), from the clearance c, the AMB stiffness
+/// k1 and the rotor mass m: c for positions, c ω_n (ω_n = √(k1/m)) for velocities, 1 for θ,
+/// ω_n for the race's spin, ½ k1 c² for energies. The one source of the XML `nominal` attributes (at the defaults, [`NOMINALS`]),
 /// of `fmi2GetNominalsOfContinuousStates` and of the Co-Simulation integrator's error scales
 /// (at the parameters in use).
-pub const fn state_nominals(clearance: f64, amb_stiffness: f64, mass: f64) -> [f64; 11] {
+pub const fn state_nominals(clearance: f64, amb_stiffness: f64, mass: f64) -> [f64; 13] {
     let c = clearance;
-    let v = c * const_sqrt(amb_stiffness / mass);
+    let wn = const_sqrt(amb_stiffness / mass);
+    let v = c * wn;
     let e = 0.5 * amb_stiffness * c * c;
-    [c, c, v, v, 1.0, c, c, v, v, e, e]
+    [c, c, v, v, 1.0, c, c, v, v, wn, e, e, e]
 }
 
 /// The state nominals at the default parameters (what modelDescription.xml states), in the
-/// order of [`state_nominals`] (the index of a state in the state vector, the energies at 9
-/// and 10).
-pub const NOMINALS: [f64; 11] =
+/// order of [`state_nominals`] (the index of a state in the state vector, the energies at 10,
+/// 11 and 12).
+pub const NOMINALS: [f64; 13] =
     state_nominals(defaults::CLEARANCE, defaults::AMB_K, defaults::ROTOR_M);
 
 /// √x for x > 0 and finite, usable in a constant (f64::sqrt is not a const fn): Newton's
@@ -422,6 +494,47 @@ model_description::variable_table! {
         bearing_mount::FIXED,
         "Auxiliary-bearing mount: fixed = 1 (rigid), compliant = 2 (mass on a spring-damper)",
     ) => Binding::Choice(binding::MOUNT),
+    enum_parameter(
+        "race.motion",
+        vr::RACE_MODEL,
+        RACE_MODEL_TYPE,
+        race_model::FIXED,
+        "Inner race: fixed = 1 (stands still), rotating = 2 (spins up, state race.omega)",
+    ) => Binding::Choice(binding::RACE_MODEL),
+    real_parameter(
+        "race.J",
+        vr::RACE_J,
+        Fixed,
+        "kg.m2",
+        defaults::RACE_J,
+        Some(0.0),
+        "Polar moment of inertia J of the inner race about the bearing centre (rotating race; must be > 0)",
+    ) => Binding::Parameter(|p| &mut p.race_inertia),
+    real_parameter(
+        "race.dragViscous",
+        vr::RACE_DRAG_VISCOUS,
+        Fixed,
+        "N.m.s/rad",
+        defaults::RACE_DRAG_VISCOUS,
+        Some(0.0),
+        "Viscous drag b of the race's ball bearing, T_d = b omega_r + T_c sgn(omega_r)",
+    ) => Binding::Parameter(|p| &mut p.race_drag_viscous),
+    real_parameter(
+        "race.dragCoulomb",
+        vr::RACE_DRAG_COULOMB,
+        Fixed,
+        "N.m",
+        defaults::RACE_DRAG_COULOMB,
+        Some(0.0),
+        "Coulomb drag T_c of the race's ball bearing (sgn ramped over R_r omega_r within contact.vSlip)",
+    ) => Binding::Parameter(|p| &mut p.race_drag_coulomb),
+    enum_parameter(
+        "contact.frictionModel",
+        vr::CONTACT_FRICTION_MODEL,
+        FRICTION_MODEL_TYPE,
+        friction_model::REGULARISED,
+        "Tangential law: regularised = 1 (ramp of width contact.vSlip), stickSlip = 2 (sticking as a contact mode)",
+    ) => Binding::Choice(binding::FRICTION_MODEL),
     real_parameter(
         "bearing.m",
         vr::BEARING_M,
@@ -577,6 +690,13 @@ model_description::variable_table! {
         NOMINALS[8],
         "Auxiliary-bearing centre velocity y (compliant mount; 0 for a fixed mount)",
     ).with_dependencies(&[vr::BEARING_VY]) => Binding::State(state::VYB),
+    state(
+        "race.omega",
+        vr::RACE_OMEGA,
+        "rad/s",
+        NOMINALS[9],
+        "Spin of the auxiliary bearing's inner race (rotating race; 0 for a fixed race)",
+    ).with_dependencies(&[vr::RACE_OMEGA]) => Binding::State(state::OMEGA_R),
     // ---- outputs
     output(
         "contact.active",
@@ -689,7 +809,7 @@ model_description::variable_table! {
             Some("J"),
             &[vr::ENERGY_FRICTION],
             "Energy dissipated by friction so far (a continuous state in Model Exchange)",
-        ).with_min(0.0).with_nominal(NOMINALS[9]) => Binding::Output(|o| o.friction_energy),
+        ).with_min(0.0).with_nominal(NOMINALS[10]) => Binding::Output(|o| o.friction_energy),
     output(
             "energy.contactDamping",
             vr::ENERGY_CONTACT_DAMPING,
@@ -697,7 +817,31 @@ model_description::variable_table! {
             Some("J"),
             &[vr::ENERGY_CONTACT_DAMPING],
             "Energy dissipated by contact (Hunt-Crossley) damping so far (a continuous state in Model Exchange)",
-        ).with_min(0.0).with_nominal(NOMINALS[10]) => Binding::Output(|o| o.contact_damping_energy),
+        ).with_min(0.0).with_nominal(NOMINALS[11]) => Binding::Output(|o| o.contact_damping_energy),
+    output(
+            "energy.raceDrag",
+            vr::ENERGY_RACE_DRAG,
+            Real,
+            Some("J"),
+            &[vr::ENERGY_RACE_DRAG],
+            "Energy dissipated by the race's drag so far (rotating race; a continuous state in Model Exchange)",
+        ).with_min(0.0).with_nominal(NOMINALS[12]) => Binding::Output(|o| o.race_drag_energy),
+    output(
+        "contact.slip",
+        vr::CONTACT_SLIP,
+        Real,
+        Some("m/s"),
+        KINEMATICS_AND_OMEGA,
+        "Slip speed v_s = v_t + R Omega - R_r race.omega at the contact, 0 when apart",
+    ) => Binding::Output(|o| o.slip_velocity),
+    output(
+        "contact.sticking",
+        vr::CONTACT_STICKING,
+        Boolean,
+        None,
+        KINEMATICS_AND_OMEGA,
+        "Stick-slip friction: in contact and sticking (v_s = 0, no friction heat)",
+    ) => Binding::Flag(|o| o.sticking),
     output(
         "nd.X",
         vr::ND_X,
@@ -784,6 +928,12 @@ model_description::variable_table! {
         "Time derivative of bearing.vy (0 for a fixed mount)",
     ) => Binding::Derivative(state::VYB),
     derivative(
+        "der(race.omega)",
+        vr::DER_RACE_OMEGA,
+        "rad/s2",
+        "Time derivative of race.omega (0 for a fixed race)",
+    ) => Binding::Derivative(state::OMEGA_R),
+    derivative(
         "der(energy.friction)",
         vr::DER_ENERGY_FRICTION,
         "W",
@@ -795,12 +945,18 @@ model_description::variable_table! {
         "W",
         "Time derivative of energy.contactDamping (contact damping power)",
     ) => Binding::Derivative(binding::ME_CONTACT_DAMPING_ENERGY),
+    derivative(
+        "der(energy.raceDrag)",
+        vr::DER_ENERGY_RACE_DRAG,
+        "W",
+        "Time derivative of energy.raceDrag (race drag power)",
+    ) => Binding::Derivative(binding::ME_RACE_DRAG_ENERGY),
 }
 
 /// The continuous states of Model Exchange, in the order of the state vector of
-/// fmi2GetContinuousStates: the nine mechanical states (the bearing's four stay 0 with
-/// derivative 0 for a fixed mount: their number is fixed per FMU) and the two dissipated
-/// energies, which Co-Simulation integrates as quadratures.
+/// fmi2GetContinuousStates: the ten mechanical states (the bearing's four stay 0 with
+/// derivative 0 for a fixed mount, race.omega for a fixed race: their number is fixed per FMU)
+/// and the three dissipated energies, which Co-Simulation integrates as quadratures.
 pub const CONTINUOUS_STATES: &[ContinuousState] = &[
     ContinuousState {
         state: vr::ROTOR_X,
@@ -839,6 +995,10 @@ pub const CONTINUOUS_STATES: &[ContinuousState] = &[
         derivative: vr::DER_BEARING_VY,
     },
     ContinuousState {
+        state: vr::RACE_OMEGA,
+        derivative: vr::DER_RACE_OMEGA,
+    },
+    ContinuousState {
         state: vr::ENERGY_FRICTION,
         derivative: vr::DER_ENERGY_FRICTION,
     },
@@ -846,13 +1006,18 @@ pub const CONTINUOUS_STATES: &[ContinuousState] = &[
         state: vr::ENERGY_CONTACT_DAMPING,
         derivative: vr::DER_ENERGY_CONTACT_DAMPING,
     },
+    ContinuousState {
+        state: vr::ENERGY_RACE_DRAG,
+        derivative: vr::DER_ENERGY_RACE_DRAG,
+    },
 ];
 
 /// `numberOfEventIndicators`: z0 = delta / c (the gap: contact while > 0), z1 = the
 /// Hunt-Crossley factor 1 + 1.5 alpha delta' while in Hertz contact (+1 otherwise), z2 = the
 /// whirl ratio psi'/Omega while in contact (+1 otherwise: whirl.backward changes at its sign
-/// changes).
-pub const NUMBER_OF_EVENT_INDICATORS: u32 = 3;
+/// changes), z3 = the slip speed times the slip direction while slipping under the stick-slip
+/// law, z4 = mu N - |f*| while sticking (+1 otherwise).
+pub const NUMBER_OF_EVENT_INDICATORS: u32 = 5;
 
 pub const LOG_CATEGORIES: &[LogCategory] = STANDARD_LOG_CATEGORIES;
 

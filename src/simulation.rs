@@ -159,7 +159,7 @@ impl Simulation {
         use quadrature::*;
         let q = self.quadratures();
         let supplied = q[UNBALANCE_WORK] + q[EXTERNAL_WORK] + q[FRICTION_WORK];
-        let dissipated = q[AMB_DAMPING] + q[CONTACT_DAMPING] + q[MOUNT_DAMPING];
+        let dissipated = q[AMB_DAMPING] + q[CONTACT_DAMPING] + q[MOUNT_DAMPING] + q[RACE_DRAG];
         self.mechanical_energy() - initial_energy - (supplied - dissipated)
     }
 }
@@ -175,4 +175,5 @@ pub const STATE_NAMES: [&str; state::COUNT] = [
     "bearing.y",
     "bearing.vx",
     "bearing.vy",
+    "race.omega",
 ];

@@ -4,7 +4,7 @@
 mod common;
 
 use common::*;
-use rotor_aux_bearing::model::system::{quadrature, state};
+use rotor_aux_bearing::model::system::state;
 use rotor_aux_bearing::model::{ContactEventKind, ContactLaw, Parameters, Ramp};
 use rotor_aux_bearing::simulation::Simulation;
 
@@ -260,28 +260,7 @@ fn row_06_energy_conservation() {
 /// unbalance): ΔE = W_unbalance - W_AMB - W_friction - W_contact, residual ≤ 1e-6 W_unbalance.
 #[test]
 fn row_07_energy_balance() {
-    let p = Parameters::default();
-    let omega = p.drive_speed_for(1.0);
-    let mut sim = simulation(
-        p,
-        inputs(omega, true),
-        1e-10,
-        rotor_state(0.9 * p.clearance, 0.0, 0.0, 0.0),
-    );
-    let e0 = sim.mechanical_energy();
-    sim.advance_to(50.0 * TWO_PI / omega).unwrap();
-    let q = *sim.quadratures();
-    assert!(
-        sim.outputs().contact_count > 0,
-        "the run must include contacts"
-    );
-    assert!(q[quadrature::FRICTION_HEAT] > 0.0 && q[quadrature::CONTACT_DAMPING] > 0.0);
-    let w_unbalance = q[quadrature::UNBALANCE_WORK].abs();
-    let residual = sim.energy_balance_residual(e0).abs();
-    assert!(
-        residual <= 1e-6 * w_unbalance,
-        "residual {residual:.3e} J against W_unbalance {w_unbalance:.3e} J"
-    );
+    row_07_energy_balance_run(Parameters::default());
 }
 
 /// The larger root A of [(1-η²)A + N̂]² + [2ζηA + μN̂]² = (e/c)²η⁴ with N̂(A), and the

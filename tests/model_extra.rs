@@ -27,7 +27,10 @@ fn compliant_mount_reaction_is_minus_the_contact_force() {
     y[state::THETA] = 0.4;
     let sys = RotorSystem::new(p, inputs(900.0, true), &y);
     assert!(sys.mode.in_contact, "the state penetrates the race");
-    let (mut dydt, mut dqdt) = ([0.0; state::COUNT], [0.0; 7]);
+    let (mut dydt, mut dqdt) = (
+        [0.0; state::COUNT],
+        [0.0; rotor_aux_bearing::model::system::quadrature::COUNT],
+    );
     sys.derivatives(0.0, &y, &mut dydt, &mut dqdt);
     let f = sys.forces(0.0, &y);
     let momentum_rate = p.mass * Vector2::new(dydt[state::VX], dydt[state::VY])

@@ -3,9 +3,11 @@
 //! and setters look the binding up by value reference and do what its kind says; no other
 //! code knows which field a value reference means.
 
-use crate::interface::{self, bearing_mount, contact_law};
+use crate::interface::{self, bearing_mount, contact_law, friction_model, race_model};
 use crate::model::system::state;
-use crate::model::{ContactLaw, Inputs, Mount, Outputs, Parameters, Ramp};
+use crate::model::{
+    ContactLaw, FrictionModel, Inputs, Mount, Outputs, Parameters, RaceModel, Ramp,
+};
 use crate::solver::SolverSettings;
 use model_description::RowIndex;
 
@@ -32,7 +34,8 @@ pub enum Binding {
     /// An Integer output (a counter).
     Count(fn(&Outputs) -> u64),
     /// A `der(...)` variable: its index in the Model Exchange state vector (the states of
-    /// [`state`], then [`ME_FRICTION_ENERGY`] and [`ME_CONTACT_DAMPING_ENERGY`]).
+    /// [`state`], then [`ME_FRICTION_ENERGY`], [`ME_CONTACT_DAMPING_ENERGY`] and
+    /// [`ME_RACE_DRAG_ENERGY`]).
     Derivative(usize),
 }
 
@@ -48,8 +51,10 @@ pub struct Choice {
 pub const ME_FRICTION_ENERGY: usize = state::COUNT;
 /// Index of `energy.contactDamping` in the Model Exchange state vector.
 pub const ME_CONTACT_DAMPING_ENERGY: usize = state::COUNT + 1;
-/// Length of the Model Exchange state vector: the nine mechanical states and two energies.
-pub const ME_STATES: usize = state::COUNT + 2;
+/// Index of `energy.raceDrag` in the Model Exchange state vector.
+pub const ME_RACE_DRAG_ENERGY: usize = state::COUNT + 2;
+/// Length of the Model Exchange state vector: the ten mechanical states and three energies.
+pub const ME_STATES: usize = state::COUNT + 3;
 
 const CONTACT_LAWS: [(i32, ContactLaw, &str); 2] = [
     (contact_law::LINEAR, ContactLaw::PiecewiseLinear, "linear"),
@@ -65,6 +70,41 @@ pub const CONTACT_LAW: Choice = Choice {
     get: |p| enum_code(&CONTACT_LAWS, &p.contact_law),
     set: |p, code| {
         p.contact_law = enum_value("contact.law", code, &CONTACT_LAWS)?;
+        Ok(())
+    },
+};
+
+const RACE_MODELS: [(i32, RaceModel, &str); 2] = [
+    (race_model::FIXED, RaceModel::Fixed, "fixed"),
+    (race_model::ROTATING, RaceModel::Rotating, "rotating"),
+];
+const FRICTION_MODELS: [(i32, FrictionModel, &str); 2] = [
+    (
+        friction_model::REGULARISED,
+        FrictionModel::Regularised,
+        "regularised",
+    ),
+    (
+        friction_model::STICK_SLIP,
+        FrictionModel::StickSlip,
+        "stickSlip",
+    ),
+];
+
+/// `race.motion`.
+pub const RACE_MODEL: Choice = Choice {
+    get: |p| enum_code(&RACE_MODELS, &p.race_model),
+    set: |p, code| {
+        p.race_model = enum_value("race.motion", code, &RACE_MODELS)?;
+        Ok(())
+    },
+};
+
+/// `contact.frictionModel`.
+pub const FRICTION_MODEL: Choice = Choice {
+    get: |p| enum_code(&FRICTION_MODELS, &p.friction_model),
+    set: |p, code| {
+        p.friction_model = enum_value("contact.frictionModel", code, &FRICTION_MODELS)?;
         Ok(())
     },
 };

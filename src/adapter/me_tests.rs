@@ -19,8 +19,10 @@ use fmi2::{ffi, Instance};
 
 type M = RotorFmu;
 const OK: fmi2Status = fmi2Status_fmi2OK;
-const NX: usize = 11;
-const NZ: usize = 3;
+/// The Model Exchange states: the mechanical states, then the three energies.
+const NX: usize = super::binding::ME_STATES;
+/// gap, Hunt-Crossley factor, whirl ratio, slip speed, stick margin.
+const NZ: usize = 5;
 const C: f64 = 3.0e-4;
 
 #[derive(Default)]
@@ -388,7 +390,9 @@ fn rk4_reproduces_co_simulation(mount: i32) {
     let x = me.states();
     if mount == bearing_mount::FIXED {
         // the fixed mount's states stay 0 with derivative 0
-        assert_eq!(&x[state::XB..state::COUNT], &[0.0; 4]);
+        assert_eq!(&x[state::XB..=state::VYB], &[0.0; 4]);
+        // and so does the fixed race's spin
+        assert_eq!(x[state::OMEGA_R], 0.0);
     } else {
         for (name, vr) in [("bearing.x", vr::BEARING_X), ("bearing.y", vr::BEARING_Y)] {
             let (a, b) = (me.real(vr), cs.real(vr));
@@ -417,13 +421,14 @@ fn the_state_derivative_variables_are_the_derivatives() {
     x[state::VX] = 0.02;
     x[state::VY] = 0.1;
     let dx = me.derivatives(0.001, &x);
-    for (i, v) in (vr::DER_ROTOR_X..=vr::DER_ENERGY_CONTACT_DAMPING).enumerate() {
-        assert_eq!(me.real(v), dx[i], "vr {v}");
+    for (i, pair) in crate::interface::CONTINUOUS_STATES.iter().enumerate() {
+        assert_eq!(me.real(pair.derivative), dx[i], "vr {}", pair.derivative);
     }
     assert_eq!(dx[state::X], 0.02);
     assert!(dx[state::VX] < 0.0, "the contact pushes the rotor back");
     assert!(
-        dx[9] > 0.0 && dx[10] > 0.0,
+        dx[super::binding::ME_FRICTION_ENERGY] > 0.0
+            && dx[super::binding::ME_CONTACT_DAMPING_ENERGY] > 0.0,
         "friction and damping dissipate"
     );
     let z = me.indicators(0.001, &x);
@@ -450,6 +455,7 @@ fn the_xml_nominals_are_the_nominals_of_the_default_parameters() {
         "2000-01-01T00:00:00Z",
     );
     assert_eq!(crate::interface::CONTINUOUS_STATES.len(), NX);
+    assert_eq!(crate::interface::NUMBER_OF_EVENT_INDICATORS as usize, NZ);
     for (i, pair) in crate::interface::CONTINUOUS_STATES.iter().enumerate() {
         let v = crate::interface::VARIABLES
             .iter()

@@ -10,11 +10,14 @@ use crate::interface;
 use crate::model::contact::hunt_crossley_factor;
 use crate::model::system::{event, quadrature, state, Quadratures};
 use crate::model::{
-    ContactEventKind, ContactLaw, Inputs, Outputs, Parameters, Ramp, RotorSystem, State,
+    ContactEventKind, ContactLaw, FrictionModel, Inputs, Outputs, Parameters, Ramp, RotorSystem,
+    State,
 };
 use crate::simulation::Simulation;
 use crate::solver::{HybridSystem, SolverSettings};
-use binding::{Binding, ME_CONTACT_DAMPING_ENERGY, ME_FRICTION_ENERGY, ME_STATES};
+use binding::{
+    Binding, ME_CONTACT_DAMPING_ENERGY, ME_FRICTION_ENERGY, ME_RACE_DRAG_ENERGY, ME_STATES,
+};
 use fmi2::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
 use model_description::Variable;
 
@@ -49,7 +52,7 @@ pub(crate) struct Exchange {
     pub(crate) state: State,
     /// `energy.friction`, `energy.contactDamping` (J): continuous states in Model Exchange,
     /// quadratures in Co-Simulation.
-    pub(crate) energies: [f64; 2],
+    pub(crate) energies: [f64; 3],
     /// `whirl.backward` as of the last event: a Boolean output changes only in Event Mode
     /// (its event indicator is the whirl ratio in contact).
     pub(crate) backward_whirl: bool,
@@ -57,7 +60,11 @@ pub(crate) struct Exchange {
 
 /// The Model Exchange event indicator of whirl.backward, after those of the Co-Simulation
 /// integrator ([`event`]).
-const WHIRL_INDICATOR: usize = event::COUNT;
+const WHIRL_INDICATOR: usize = 2;
+/// The event indicators of the stick–slip law (the mode-signed event functions
+/// `event::SLIP` and `event::STICK`, +1 where inactive), after the whirl indicator.
+const SLIP_INDICATOR: usize = 3;
+const STICK_INDICATOR: usize = 4;
 
 fn settings_default() -> SolverSettings {
     SolverSettings {
@@ -77,12 +84,13 @@ impl RotorFmu {
             .map_or(&self.initial_state, |s| s.state())
     }
 
-    /// The Co-Simulation quadratures, with the two energies of Model Exchange in their places
+    /// The Co-Simulation quadratures, with the three energies of Model Exchange in their places
     /// (the other quadratures are not integrated there: they feed no variable).
     fn exchange_quadratures(ex: &Exchange) -> Quadratures {
         let mut q = [0.0; quadrature::COUNT];
         q[quadrature::FRICTION_HEAT] = ex.energies[0];
         q[quadrature::CONTACT_DAMPING] = ex.energies[1];
+        q[quadrature::RACE_DRAG] = ex.energies[2];
         q
     }
 
@@ -110,7 +118,12 @@ impl RotorFmu {
             },
             None => {
                 let system = RotorSystem::new(self.params, self.inputs, &self.initial_state);
-                Outputs::of(&system, self.start_time, &self.initial_state, &[0.0; 7])
+                Outputs::of(
+                    &system,
+                    self.start_time,
+                    &self.initial_state,
+                    &[0.0; quadrature::COUNT],
+                )
             }
         };
     }
@@ -155,14 +168,24 @@ impl RotorFmu {
         }
     }
 
+    /// The model's event functions and their rates at the current point.
+    fn stick_slip_functions(&self) -> ([f64; event::COUNT], [f64; event::COUNT]) {
+        let (system, t, y, _) = self.current_point();
+        let (dydt, _) = self.rhs();
+        let (mut s, mut ds) = ([0.0; event::COUNT], [0.0; event::COUNT]);
+        system.event_functions(t, &y, &dydt, &mut s, &mut ds);
+        (s, ds)
+    }
+
     /// The right-hand side at the current point as the Model Exchange derivative vector (the
-    /// states' derivatives, then the two energies' rates).
+    /// states' derivatives, then the three energies' rates).
     fn derivatives(&self) -> [f64; ME_STATES] {
         let (dydt, dqdt) = self.rhs();
         let mut dx = [0.0; ME_STATES];
         dx[..state::COUNT].copy_from_slice(&dydt);
         dx[ME_FRICTION_ENERGY] = dqdt[quadrature::FRICTION_HEAT];
         dx[ME_CONTACT_DAMPING_ENERGY] = dqdt[quadrature::CONTACT_DAMPING];
+        dx[ME_RACE_DRAG_ENERGY] = dqdt[quadrature::RACE_DRAG];
         dx
     }
 
@@ -279,6 +302,18 @@ impl RotorFmu {
                     format!("Hunt-Crossley normal force reached 0 at t = {:.12} s (fast rebound, still touching)", e.time)
                 }
                 ContactEventKind::ForceRestored => format!("Hunt-Crossley normal force positive again at t = {:.12} s", e.time),
+                ContactEventKind::Stick => format!(
+                    "stick at t = {:.12} s: slip speed 0, tangential force {:.6e} N within mu N",
+                    e.time, e.peak_normal_force
+                ),
+                ContactEventKind::Slip => format!(
+                    "slip at t = {:.12} s: the force needed to stick, {:.6e} N, reached mu N",
+                    e.time, e.peak_normal_force
+                ),
+                ContactEventKind::SlipReversed => format!(
+                    "slip reversed at t = {:.12} s: sticking would need {:.6e} N, more than mu N",
+                    e.time, e.peak_normal_force
+                ),
             };
             log(LogCategory::Events, &message);
         }
@@ -523,8 +558,8 @@ impl CoSimModel for RotorFmu {
     }
 }
 
-/// Model Exchange (FMI 2.0.4 chapter 3): the importer integrates the eleven continuous states
-/// (the nine of [`state`] and the two energies) and locates the contact events.
+/// Model Exchange (FMI 2.0.4 chapter 3): the importer integrates the thirteen continuous states
+/// (the ten of [`state`] and the three energies) and locates the contact events.
 ///
 /// Event indicators are the raw, mode-independent functions, continuous across a mode switch
 /// (a mode-signed indicator would jump from -0 to +0 when the mode switches, which an importer
@@ -557,7 +592,7 @@ impl ModelExchange for RotorFmu {
         self.exchange = Some(Exchange {
             time: sim.time(),
             state: *sim.state(),
-            energies: [0.0; 2],
+            energies: [0.0; 3],
             backward_whirl: false,
         });
         self.refresh_discrete_outputs();
@@ -580,7 +615,7 @@ impl ModelExchange for RotorFmu {
     }
 
     fn get_continuous_states(&self, x: &mut [f64]) {
-        let energies = self.exchange.map_or([0.0; 2], |ex| ex.energies);
+        let energies = self.exchange.map_or([0.0; 3], |ex| ex.energies);
         x[..state::COUNT].copy_from_slice(self.state());
         x[state::COUNT..ME_STATES].copy_from_slice(&energies);
     }
@@ -617,6 +652,9 @@ impl ModelExchange for RotorFmu {
         } else {
             1.0
         };
+        let (s, _) = self.stick_slip_functions();
+        z[SLIP_INDICATOR] = s[event::SLIP];
+        z[STICK_INDICATOR] = s[event::STICK];
     }
 
     fn new_discrete_states(
@@ -654,6 +692,19 @@ impl ModelExchange for RotorFmu {
                 system.handle_event(t, &y, event::DAMPING_FACTOR);
             }
         }
+        // Stick–slip: the slip speed reached 0 in the slip direction, or sticking needs more
+        // than μ N (the mode-signed functions are negative, or 0 with a falling rate).
+        if system.mode.in_contact && system.params.friction_model == FrictionModel::StickSlip {
+            let (s, ds) = self.stick_slip_functions();
+            let system = &mut self.simulation.as_mut().expect("initialized").system;
+            for index in [event::SLIP, event::STICK] {
+                if !positive(s[index], ds[index], true) {
+                    system.handle_event(t, &y, index);
+                    break;
+                }
+            }
+        }
+        let system = &mut self.simulation.as_mut().expect("initialized").system;
         system.observe(t, &y);
         self.log_new_events(log);
         self.refresh_discrete_outputs();

@@ -8,8 +8,8 @@
 use super::RotorFmu;
 use crate::model::system::{state, ContactMode, EVENT_LOG_LEN};
 use crate::model::{
-    ContactEvent, ContactEventKind, ContactLaw, Inputs, Mount, Outputs, Parameters, Ramp,
-    RotorSystem,
+    ContactEvent, ContactEventKind, ContactLaw, FrictionModel, Inputs, Mount, Outputs, Parameters,
+    RaceModel, Ramp, RotorSystem,
 };
 use crate::simulation::{RotorIntegrator, Simulation};
 use crate::solver::Lookahead;
@@ -17,7 +17,7 @@ use crate::solver::{SolverSettings, SolverStats};
 use fmi2::serial::{Reader, Writer};
 
 /// Version of the layout below (`CoSimModel::STATE_VERSION`).
-pub(super) const STATE_VERSION: u32 = 4;
+pub(super) const STATE_VERSION: u32 = 5;
 
 fn write_parameters(w: &mut Writer, p: &Parameters) {
     w.f64s(&[
@@ -47,35 +47,75 @@ fn write_parameters(w: &mut Writer, p: &Parameters) {
     w.f64s(&[p.bearing_mass, p.mount_stiffness, p.mount_damping]);
     w.f64s(&p.misalignment);
     w.f64s(&[p.polar_inertia, p.transverse_inertia]);
+    w.u8(match p.friction_model {
+        FrictionModel::Regularised => 1,
+        FrictionModel::StickSlip => 2,
+    });
+    w.u8(match p.race_model {
+        RaceModel::Fixed => 1,
+        RaceModel::Rotating => 2,
+    });
+    w.f64s(&[p.race_inertia, p.race_drag_viscous, p.race_drag_coulomb]);
+}
+
+/// A two-item enumeration stored as its item value (1 or 2), with the items' labels for the
+/// error message.
+fn enumeration<T: Copy>(r: &mut Reader, what: &str, items: [(T, &str); 2]) -> Result<T, String> {
+    match r.u8(what)? {
+        1 => Ok(items[0].0),
+        2 => Ok(items[1].0),
+        other => Err(format!(
+            "{what} = {other} is not 1 ({}) or 2 ({})",
+            items[0].1, items[1].1
+        )),
+    }
 }
 
 fn read_parameters(r: &mut Reader) -> Result<Parameters, String> {
     let [mass, eccentricity, contact_radius, amb_stiffness, amb_damping, clearance, gravity] =
         r.f64s("parameters")?;
-    let contact_law = match r.u8("contact.law")? {
-        1 => ContactLaw::PiecewiseLinear,
-        2 => ContactLaw::Hertz,
-        other => {
-            return Err(format!(
-                "contact.law = {other} is not 1 (linear) or 2 (hertz)"
-            ))
-        }
-    };
+    let contact_law = enumeration(
+        r,
+        "contact.law",
+        [
+            (ContactLaw::PiecewiseLinear, "linear"),
+            (ContactLaw::Hertz, "hertz"),
+        ],
+    )?;
     let [linear_stiffness, hertz_stiffness, hunt_crossley_alpha, friction_coefficient, slip_regularisation] =
         r.f64s("contact parameters")?;
-    let mount = match r.u8("bearing.mount")? {
-        1 => Mount::Fixed,
-        2 => Mount::Compliant,
-        other => {
-            return Err(format!(
-                "bearing.mount = {other} is not 1 (fixed) or 2 (compliant)"
-            ))
-        }
-    };
+    let mount = enumeration(
+        r,
+        "bearing.mount",
+        [(Mount::Fixed, "fixed"), (Mount::Compliant, "compliant")],
+    )?;
     let [bearing_mass, mount_stiffness, mount_damping] = r.f64s("bearing parameters")?;
     let misalignment = r.f64s("bearing.xs, bearing.ys")?;
     let [polar_inertia, transverse_inertia] = r.f64s("rotor.Ip, rotor.It")?;
+    let friction_model = enumeration(
+        r,
+        "contact.frictionModel",
+        [
+            (FrictionModel::Regularised, "regularised"),
+            (FrictionModel::StickSlip, "stickSlip"),
+        ],
+    )?;
+    let race_model = enumeration(
+        r,
+        "race.motion",
+        [
+            (RaceModel::Fixed, "fixed"),
+            (RaceModel::Rotating, "rotating"),
+        ],
+    )?;
+    let [race_inertia, race_drag_viscous, race_drag_coulomb] =
+        r.f64s("race.J, race.dragViscous, race.dragCoulomb")?;
     Ok(Parameters {
+        friction_model,
+        race_model,
+        race_inertia,
+        race_drag_viscous,
+        race_drag_coulomb,
         polar_inertia,
         transverse_inertia,
         mass,
@@ -152,6 +192,8 @@ fn write_system(w: &mut Writer, s: &RotorSystem) {
     write_inputs(w, &s.inputs);
     w.bool(s.mode.in_contact);
     w.bool(s.mode.damping_clamped);
+    w.bool(s.mode.sticking);
+    w.bool(s.mode.slip_backward);
     w.u64(s.contact_count);
     w.f64(s.peak_normal_force);
     w.f64(s.contact_peak);
@@ -162,6 +204,9 @@ fn write_system(w: &mut Writer, s: &RotorSystem) {
             ContactEventKind::Loss => 1,
             ContactEventKind::ForceReleased => 2,
             ContactEventKind::ForceRestored => 3,
+            ContactEventKind::Stick => 4,
+            ContactEventKind::Slip => 5,
+            ContactEventKind::SlipReversed => 6,
         });
         w.f64s(&[e.time, e.penetration_rate, e.peak_normal_force]);
     }
@@ -173,9 +218,17 @@ fn read_system(r: &mut Reader) -> Result<RotorSystem, String> {
     let mode = ContactMode {
         in_contact: r.bool("contact mode")?,
         damping_clamped: r.bool("damping-clamped mode")?,
+        sticking: r.bool("sticking mode")?,
+        slip_backward: r.bool("slip direction")?,
     };
     if mode.damping_clamped && !mode.in_contact {
         return Err("the contact mode is damping-clamped but not in contact".into());
+    }
+    if (mode.sticking || mode.slip_backward) && !mode.in_contact {
+        return Err("the contact mode sticks or slips but is not in contact".into());
+    }
+    if mode.sticking && params.friction_model != FrictionModel::StickSlip {
+        return Err("the contact mode sticks but the friction model is regularised".into());
     }
     let contact_count = r.u64("contact.count")?;
     let peak_normal_force = r.f64("contact.Nmax")?;
@@ -193,7 +246,10 @@ fn read_system(r: &mut Reader) -> Result<RotorSystem, String> {
             1 => ContactEventKind::Loss,
             2 => ContactEventKind::ForceReleased,
             3 => ContactEventKind::ForceRestored,
-            other => return Err(format!("event log entry {i}: kind {other} is not 0..=3")),
+            4 => ContactEventKind::Stick,
+            5 => ContactEventKind::Slip,
+            6 => ContactEventKind::SlipReversed,
+            other => return Err(format!("event log entry {i}: kind {other} is not 0..=6")),
         };
         [e.time, e.penetration_rate, e.peak_normal_force] = r.f64s("event log entry")?;
     }
@@ -250,7 +306,9 @@ fn write_integrator(w: &mut Writer, p: &RotorIntegrator) {
     }
 }
 
-fn read_lookahead(r: &mut Reader) -> Result<Lookahead<{ state::COUNT }, 7>, String> {
+fn read_lookahead(
+    r: &mut Reader,
+) -> Result<Lookahead<{ state::COUNT }, { crate::model::system::quadrature::COUNT }>, String> {
     let pending_event = match r.u8("lookahead pending event")? {
         u8::MAX => None,
         i if (i as usize) < crate::model::system::event::COUNT => Some(i as usize),
@@ -261,7 +319,7 @@ fn read_lookahead(r: &mut Reader) -> Result<Lookahead<{ state::COUNT }, 7>, Stri
     for row in &mut c {
         *row = r.f64s("lookahead interpolant")?;
     }
-    let mut cq = [[0.0; 7]; 5];
+    let mut cq = [[0.0; crate::model::system::quadrature::COUNT]; 5];
     for row in &mut cq {
         *row = r.f64s("lookahead quadrature interpolant")?;
     }

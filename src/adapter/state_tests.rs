@@ -345,7 +345,14 @@ fn a_run_up_with_input_derivatives_over_large_steps_has_the_exact_phase() {
         },
         ..Inputs::default()
     };
-    let mut sim = Simulation::new(Parameters::default(), inputs, settings, 0.0, [0.0; 9]).unwrap();
+    let mut sim = Simulation::new(
+        Parameters::default(),
+        inputs,
+        settings,
+        0.0,
+        [0.0; crate::model::system::state::COUNT],
+    )
+    .unwrap();
     for i in 0..10 {
         let t = i as f64 * h;
         once.step(t, h);

@@ -109,6 +109,33 @@ pub struct ContactForce {
     pub damping_rate: f64,
 }
 
+/// Which tangential law acts, with what the contact mode supplies (docs/model.md 8.2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Tangential {
+    /// -μ N clamp(v_s / v_ε, -1, 1).
+    Regularised,
+    /// Stick–slip law, slipping: -μ N in the direction of the mode (`backward`: v_s < 0).
+    Slipping { backward: bool },
+    /// Stick–slip law, sticking: the force f* that holds v_s' = 0 (along t, on the rotor) and
+    /// its time derivative.
+    Sticking { force: f64, rate: f64 },
+}
+
+/// The race's surface at the contact: R_r ω_r (m/s) and its rate R_r ω_r' (m/s²); zero for
+/// a fixed race.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RaceSurface {
+    pub speed: f64,
+    pub acceleration: f64,
+}
+
+/// The rotor's spin at the contact: Ω (rad/s) and Ω' (rad/s²).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Drive {
+    pub speed: f64,
+    pub acceleration: f64,
+}
+
 /// The Hunt–Crossley damping factor 1 + 3/2 α δ'; N is clamped to 0 where it is negative.
 pub fn hunt_crossley_factor(params: &Parameters, penetration_rate: f64) -> f64 {
     1.0 + 1.5 * params.hunt_crossley_alpha * penetration_rate
@@ -122,7 +149,9 @@ pub fn contact_force(
     params: &Parameters,
     kin: &Kinematics,
     drive_speed: f64,
+    race: RaceSurface,
     clamped: bool,
+    law: Tangential,
 ) -> ContactForce {
     let delta = kin.penetration;
     let (elastic, normal) = match params.contact_law {
@@ -140,19 +169,41 @@ pub fn contact_force(
             (elastic, damped)
         }
     };
-    let slip_velocity = kin.tangential_velocity + params.contact_radius * drive_speed;
-    let sat = (slip_velocity / params.slip_regularisation).clamp(-1.0, 1.0);
-    let friction = -params.friction_coefficient * normal * sat;
+    let slip_velocity = slip_velocity(params, kin, drive_speed, race);
+    let mu_n = params.friction_coefficient * normal;
+    let (friction, friction_heat_rate) = match law {
+        Tangential::Regularised => {
+            let sat = (slip_velocity / params.slip_regularisation).clamp(-1.0, 1.0);
+            let friction = -mu_n * sat;
+            (friction, -friction * slip_velocity)
+        }
+        Tangential::Slipping { backward } => {
+            let friction = if backward { mu_n } else { -mu_n };
+            (friction, -friction * slip_velocity)
+        }
+        // Sticking: v_s = 0, no heat (exactly).
+        Tangential::Sticking { force, .. } => (force, 0.0),
+    };
     ContactForce {
         normal,
         elastic,
         friction,
         force: -normal * kin.normal + friction * kin.tangent,
         slip_velocity,
-        friction_heat_rate: -friction * slip_velocity,
-        friction_work_rate: friction * kin.tangential_velocity,
+        friction_heat_rate,
+        friction_work_rate: friction * (kin.tangential_velocity - race.speed),
         damping_rate: (normal - elastic) * kin.penetration_rate,
     }
+}
+
+/// v_s = v_t + R Ω - R_r ω_r (m/s).
+pub fn slip_velocity(
+    params: &Parameters,
+    kin: &Kinematics,
+    drive_speed: f64,
+    race: RaceSurface,
+) -> f64 {
+    kin.tangential_velocity + params.contact_radius * drive_speed - race.speed
 }
 
 /// Time derivatives of the contact force along the motion, in a fixed contact mode.
@@ -167,7 +218,7 @@ pub struct ContactForceRate {
 }
 
 /// The time derivative of [`contact_force`] (same mode `clamped`) for a relative
-/// acceleration `relative_acceleration` and a drive acceleration Ω', by the chain rule:
+/// acceleration `relative_acceleration` and the drive's Ω and Ω', by the chain rule:
 /// N' = kc δ' (linear), N' = 3/2 kH √|δ| δ' (1 + 3/2 α δ') + kH δ√|δ| 3/2 α δ'' (Hertz, 0 while
 /// clamped); the friction -μ N sat(v_s/v_ε) has the rate -μ (N' sat + N sat'), sat' = v_s'/v_ε
 /// inside the ramp and 0 outside it (one-sided on its kinks); n and t turn at the rate v_t/r:
@@ -176,11 +227,12 @@ pub fn contact_force_rate(
     params: &Parameters,
     kin: &Kinematics,
     relative_acceleration: Vector2<f64>,
-    drive_speed: f64,
-    drive_acceleration: f64,
+    drive: Drive,
+    race: RaceSurface,
     clamped: bool,
+    law: Tangential,
 ) -> ContactForceRate {
-    let f = contact_force(params, kin, drive_speed, clamped);
+    let f = contact_force(params, kin, drive.speed, race, clamped, law);
     let delta = kin.penetration;
     let delta_rate = kin.penetration_rate;
     let normal = match params.contact_law {
@@ -195,14 +247,24 @@ pub fn contact_force_rate(
     };
     let slip = f.slip_velocity / params.slip_regularisation;
     let slip_rate = kin.tangential_acceleration(relative_acceleration)
-        + params.contact_radius * drive_acceleration;
+        + params.contact_radius * drive.acceleration
+        - race.acceleration;
     let sat = slip.clamp(-1.0, 1.0);
     let sat_rate = if slip.abs() < 1.0 {
         slip_rate / params.slip_regularisation
     } else {
         0.0
     };
-    let friction = -params.friction_coefficient * (normal * sat + f.normal * sat_rate);
+    let friction = match law {
+        Tangential::Regularised => {
+            -params.friction_coefficient * (normal * sat + f.normal * sat_rate)
+        }
+        Tangential::Slipping { backward } => {
+            let d = if backward { -1.0 } else { 1.0 };
+            -params.friction_coefficient * normal * d
+        }
+        Tangential::Sticking { rate, .. } => rate,
+    };
     let turn = if kin.radius > 0.0 {
         kin.tangential_velocity / kin.radius
     } else {
@@ -244,7 +306,14 @@ mod tests {
             Vector2::zeros(),
             params.clearance,
         );
-        let f = contact_force(&params, &kin, 1000.0, false);
+        let f = contact_force(
+            &params,
+            &kin,
+            1000.0,
+            RaceSurface::default(),
+            false,
+            Tangential::Regularised,
+        );
         let n = params.hertz_stiffness * delta.powf(1.5);
         assert!((f.normal - n).abs() <= 1e-12 * n);
         assert_eq!(f.force.y, -params.friction_coefficient * f.normal);
@@ -261,7 +330,14 @@ mod tests {
                 params.clearance,
             );
             let clamped = hunt_crossley_factor(&params, kin.penetration_rate) < 0.0;
-            let f = contact_force(&params, &kin, 857.0, clamped);
+            let f = contact_force(
+                &params,
+                &kin,
+                857.0,
+                RaceSurface::default(),
+                clamped,
+                Tangential::Regularised,
+            );
             assert!(
                 f.friction_heat_rate >= 0.0 && f.damping_rate >= 0.0,
                 "{f:?}"

@@ -8,5 +8,5 @@ pub mod system;
 mod trig;
 
 pub use outputs::Outputs;
-pub use parameters::{ContactLaw, Mount, ParameterError, Parameters};
+pub use parameters::{ContactLaw, FrictionModel, Mount, ParameterError, Parameters, RaceModel};
 pub use system::{ContactEvent, ContactEventKind, ContactMode, Inputs, Ramp, RotorSystem, State};

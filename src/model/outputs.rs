@@ -2,7 +2,7 @@
 
 use nalgebra::Vector2;
 
-use super::contact::contact_force_rate;
+use super::contact::{contact_force_rate, Drive};
 use super::system::{quadrature, state, Quadratures, RotorSystem, State};
 
 /// Every output of docs/interface.md at one instant (SI units; `nd_*` nondimensional).
@@ -33,6 +33,12 @@ pub struct Outputs {
     pub friction_energy: f64,
     /// Energy dissipated by contact damping so far (J).
     pub contact_damping_energy: f64,
+    /// v_s = v_t + R Ω - R_r ω_r (m/s), 0 when apart.
+    pub slip_velocity: f64,
+    /// Stick–slip law: in contact and sticking.
+    pub sticking: bool,
+    /// Energy dissipated by the race's drag so far (J).
+    pub race_drag_energy: f64,
     /// x/c, y/c, N/(k1 c), ω_n t, Ω/ω_n.
     pub nd_x: f64,
     pub nd_y: f64,
@@ -84,6 +90,13 @@ impl Outputs {
             backward_whirl: Self::whirls_backward(in_contact, whirl_ratio),
             friction_energy: q[quadrature::FRICTION_HEAT],
             contact_damping_energy: q[quadrature::CONTACT_DAMPING],
+            slip_velocity: if in_contact {
+                f.contact.slip_velocity
+            } else {
+                0.0
+            },
+            sticking: in_contact && system.mode.sticking,
+            race_drag_energy: q[quadrature::RACE_DRAG],
             nd_x: y[state::X] / p.clearance,
             nd_y: y[state::Y] / p.clearance,
             nd_normal_force: normal_force / (p.amb_stiffness * p.clearance),
@@ -118,14 +131,22 @@ impl Outputs {
         let in_contact = system.mode.in_contact;
         let relative_acceleration = Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]);
         let drive_acceleration = system.inputs.drive_speed.slope;
+        let race = system.race_surface(y, Some(dydt));
+        let slip_rate = kin.tangential_acceleration(relative_acceleration)
+            + p.contact_radius * drive_acceleration
+            - race.acceleration;
         let c = if in_contact {
             contact_force_rate(
                 p,
                 kin,
                 relative_acceleration,
-                f.drive_speed,
-                drive_acceleration,
+                Drive {
+                    speed: f.drive_speed,
+                    acceleration: drive_acceleration,
+                },
+                race,
                 system.mode.damping_clamped,
+                system.tangential_law(t, y, Some(dydt), system.mode),
             )
         } else {
             Default::default()
@@ -176,6 +197,8 @@ impl Outputs {
             },
             friction_energy: dqdt[quadrature::FRICTION_HEAT],
             contact_damping_energy: dqdt[quadrature::CONTACT_DAMPING],
+            slip_velocity: if in_contact { slip_rate } else { 0.0 },
+            race_drag_energy: dqdt[quadrature::RACE_DRAG],
             nd_x: dydt[X] / p.clearance,
             nd_y: dydt[Y] / p.clearance,
             nd_normal_force: normal_rate / (p.amb_stiffness * p.clearance),

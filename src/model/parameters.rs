@@ -18,6 +18,24 @@ pub enum Mount {
     Compliant,
 }
 
+/// The auxiliary bearing's inner race (docs/model.md section 8.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RaceModel {
+    /// The race stands still (ω_r ≡ 0), as in the paper.
+    Fixed,
+    /// The race turns at ω_r (a state), J ω_r' = R_r f - T_d(ω_r).
+    Rotating,
+}
+
+/// The tangential law of the contact (docs/model.md sections 2 and 8.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrictionModel {
+    /// μ N clamp(v_s / v_ε, -1, 1).
+    Regularised,
+    /// Coulomb friction with sticking as a contact mode; the transitions are located events.
+    StickSlip,
+}
+
 /// Every physical parameter, SI units. Field docs give the FMU variable name.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Parameters {
@@ -62,6 +80,16 @@ pub struct Parameters {
     pub mount_damping: f64,
     /// `bearing.xs`, `bearing.ys`: misalignment of the bearing centre (m).
     pub misalignment: [f64; 2],
+    /// `contact.frictionModel`.
+    pub friction_model: FrictionModel,
+    /// `race.motion`.
+    pub race_model: RaceModel,
+    /// `race.J`: polar inertia J of the race about the bearing centre (kg m²).
+    pub race_inertia: f64,
+    /// `race.dragViscous`: viscous drag b of the race's ball bearing (N m s/rad).
+    pub race_drag_viscous: f64,
+    /// `race.dragCoulomb`: Coulomb drag T_c of the race's ball bearing (N m).
+    pub race_drag_coulomb: f64,
 }
 
 impl Default for Parameters {
@@ -87,6 +115,11 @@ impl Default for Parameters {
             mount_stiffness: 1.0e7,
             mount_damping: 500.0,
             misalignment: [0.0, 0.0],
+            friction_model: FrictionModel::Regularised,
+            race_model: RaceModel::Fixed,
+            race_inertia: 2.0e-6,
+            race_drag_viscous: 1.0e-7,
+            race_drag_coulomb: 5.0e-4,
         }
     }
 }
@@ -159,6 +192,9 @@ impl Parameters {
         check("bearing.d", self.mount_damping, NonNegative)?;
         check("bearing.xs", self.misalignment[0], Finite)?;
         check("bearing.ys", self.misalignment[1], Finite)?;
+        check("race.J", self.race_inertia, Positive)?;
+        check("race.dragViscous", self.race_drag_viscous, NonNegative)?;
+        check("race.dragCoulomb", self.race_drag_coulomb, NonNegative)?;
         Ok(())
     }
 
@@ -170,6 +206,18 @@ impl Parameters {
     /// ζ = d1 / (2√(k1 m)).
     pub fn damping_ratio(&self) -> f64 {
         self.amb_damping / (2.0 * (self.amb_stiffness * self.mass).sqrt())
+    }
+
+    /// R_r = R + c: the radius at which the rotor touches the race (m).
+    pub fn race_radius(&self) -> f64 {
+        self.contact_radius + self.clearance
+    }
+
+    /// The race's drag torque T_d = b ω_r + T_c sgn(ω_r) (N m), with sgn regularised like the
+    /// friction: clamp(R_r ω_r / v_ε, -1, 1) (docs/model.md section 8.1).
+    pub fn race_drag(&self, race_speed: f64) -> f64 {
+        let ramp = (self.race_radius() * race_speed / self.slip_regularisation).clamp(-1.0, 1.0);
+        self.race_drag_viscous * race_speed + self.race_drag_coulomb * ramp
     }
 
     /// Drive speed Ω for a frequency ratio η = Ω/ω_n.

@@ -4,9 +4,10 @@
 use nalgebra::Vector2;
 
 use super::contact::{
-    contact_force, elastic_energy, hunt_crossley_factor, ContactForce, Kinematics,
+    contact_force, elastic_energy, hunt_crossley_factor, slip_velocity, ContactForce, Kinematics,
+    RaceSurface, Tangential,
 };
-use super::parameters::{ContactLaw, Mount, Parameters};
+use super::parameters::{ContactLaw, FrictionModel, Mount, Parameters, RaceModel};
 use crate::solver::HybridSystem;
 
 /// Indices of the dynamic state vector.
@@ -24,7 +25,9 @@ pub mod state {
     pub const YB: usize = 6;
     pub const VXB: usize = 7;
     pub const VYB: usize = 8;
-    pub const COUNT: usize = 9;
+    /// Spin ω_r of the auxiliary bearing's inner race (rad/s); stays zero for a fixed race.
+    pub const OMEGA_R: usize = 9;
+    pub const COUNT: usize = 10;
 }
 
 /// Indices of the quadratures (energies, J), integrated alongside the state.
@@ -43,7 +46,9 @@ pub mod quadrature {
     pub const EXTERNAL_WORK: usize = 5;
     /// Energy dissipated by the compliant mount's damper, ∫ d2 |v_b|² dt.
     pub const MOUNT_DAMPING: usize = 6;
-    pub const COUNT: usize = 7;
+    /// Energy dissipated by the race's drag, ∫ T_d ω_r dt (rotating race only).
+    pub const RACE_DRAG: usize = 7;
+    pub const COUNT: usize = 8;
 }
 
 /// Indices of the event functions.
@@ -52,7 +57,11 @@ pub mod event {
     pub const GAP: usize = 0;
     /// The Hunt–Crossley damping factor 1 + 3/2 α δ' (N clamped at 0 while negative).
     pub const DAMPING_FACTOR: usize = 1;
-    pub const COUNT: usize = 2;
+    /// Stick–slip law, slipping: d v_s with d the slip direction of the mode (docs/model.md 8.2).
+    pub const SLIP: usize = 2;
+    /// Stick–slip law, sticking: μ N - |f*|.
+    pub const STICK: usize = 3;
+    pub const COUNT: usize = 4;
 }
 
 pub type State = [f64; state::COUNT];
@@ -109,6 +118,10 @@ pub struct ContactMode {
     pub in_contact: bool,
     /// Hertz only: the Hunt–Crossley factor is negative, so N = 0 although δ > 0.
     pub damping_clamped: bool,
+    /// Stick–slip law only: the contact sticks (v_s = 0, the tangential force is f*).
+    pub sticking: bool,
+    /// Stick–slip law only, slipping: the slip direction is negative (v_s < 0).
+    pub slip_backward: bool,
 }
 
 /// What a located event was, for logging.
@@ -120,6 +133,12 @@ pub enum ContactEventKind {
     ForceReleased,
     /// The Hunt–Crossley normal force became positive again.
     ForceRestored,
+    /// Stick–slip law: the slip speed reached 0 and the force needed to hold it is within μ N.
+    Stick,
+    /// Stick–slip law: the force needed to stick reached μ N; slipping starts.
+    Slip,
+    /// Stick–slip law: the slip speed passed 0 with more than μ N needed to stick.
+    SlipReversed,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -129,8 +148,21 @@ pub struct ContactEvent {
     pub time: f64,
     /// δ' at the event (m/s): the impact velocity at an onset.
     pub penetration_rate: f64,
-    /// Largest N of the contact that ends here (N); 0 for other kinds.
+    /// Largest N of the contact that ends here (N); for a stick or slip event the tangential
+    /// force f* needed to stick (N); 0 for other kinds.
     pub peak_normal_force: f64,
+}
+
+/// The time step of the one-sided differences that give the rates of f* (s).
+const RATE_STEP: f64 = 1e-8;
+
+/// `g` a short time `RATE_STEP` further along the motion `dydt` from (t, y).
+fn along_motion(t: f64, y: &State, dydt: &State, g: impl Fn(f64, &State) -> f64) -> f64 {
+    let mut ahead = *y;
+    for (a, d) in ahead.iter_mut().zip(dydt) {
+        *a += RATE_STEP * d;
+    }
+    g(t + RATE_STEP, &ahead)
 }
 
 /// How many of the latest events are kept for the FMU's event log.
@@ -194,10 +226,16 @@ impl RotorSystem {
     pub fn mode_of(&self, y: &State) -> ContactMode {
         let kin = self.kinematics(y);
         let in_contact = kin.penetration > 0.0;
-        ContactMode {
+        let mut mode = ContactMode {
             in_contact,
             damping_clamped: in_contact && self.damping_clamped_at(&kin),
+            ..ContactMode::default()
+        };
+        if in_contact {
+            (mode.sticking, mode.slip_backward) =
+                self.tangential_mode_at(self.inputs.drive_speed.t_ref, y, mode);
         }
+        mode
     }
 
     fn damping_clamped_at(&self, kin: &Kinematics) -> bool {
@@ -213,20 +251,102 @@ impl RotorSystem {
         Kinematics::new(offset, v_rel, self.params.clearance)
     }
 
-    /// All forces at (t, y) in the current mode.
-    pub fn forces(&self, t: f64, y: &State) -> Forces {
-        use state::*;
+    /// R_r ω_r, and R_r ω_r' from `dydt` (zero for a fixed race).
+    pub fn race_surface(&self, y: &State, dydt: Option<&State>) -> RaceSurface {
+        match self.params.race_model {
+            RaceModel::Fixed => RaceSurface::default(),
+            RaceModel::Rotating => {
+                let r = self.params.race_radius();
+                RaceSurface {
+                    speed: r * y[state::OMEGA_R],
+                    acceleration: dydt.map_or(0.0, |d| r * d[state::OMEGA_R]),
+                }
+            }
+        }
+    }
+
+    /// The tangential law in the mode `mode` at (t, y); `dydt` gives the rate of a sticking f*.
+    pub fn tangential_law(
+        &self,
+        t: f64,
+        y: &State,
+        dydt: Option<&State>,
+        mode: ContactMode,
+    ) -> Tangential {
+        match self.params.friction_model {
+            FrictionModel::Regularised => Tangential::Regularised,
+            FrictionModel::StickSlip if mode.sticking => {
+                let force = self.stick_force(t, y);
+                let rate = dydt.map_or(0.0, |d| {
+                    (along_motion(t, y, d, |t, y| self.stick_force(t, y)) - force) / RATE_STEP
+                });
+                Tangential::Sticking { force, rate }
+            }
+            FrictionModel::StickSlip => Tangential::Slipping {
+                backward: mode.slip_backward,
+            },
+        }
+    }
+
+    /// f*: the tangential force on the rotor (along t) that holds v_s' = 0 (docs/model.md 8.2):
+    /// v_s' is affine in it, v_s' = v_s'(0) + f / m_eff, where 1/m_eff sums 1/m (rotor
+    /// translation), 1/mb (compliant bearing) and R_r²/J (rotating race), and v_s'(0) contains
+    /// the curvature term of t (`Kinematics::tangential_acceleration`), R Ω' and the race's
+    /// drag. The normal force has no component along t, so f* does not depend on it.
+    pub fn stick_force(&self, t: f64, y: &State) -> f64 {
         let p = &self.params;
-        let kinematics = self.kinematics(y);
-        let omega = self.inputs.drive_speed.at(t);
-        let contact = if self.mode.in_contact {
-            contact_force(p, &kinematics, omega, self.mode.damping_clamped)
-        } else {
-            ContactForce {
-                slip_velocity: kinematics.tangential_velocity + p.contact_radius * omega,
-                ..ContactForce::default()
+        let kin = self.kinematics(y);
+        let (amb, unbalance, mount, _) = self.body_forces(t, y);
+        let gravity = Vector2::new(0.0, -p.gravity);
+        let rotor = (amb + unbalance) / p.mass + gravity;
+        let mut inverse_mass = 1.0 / p.mass;
+        let bearing = match p.mount {
+            Mount::Fixed => Vector2::zeros(),
+            Mount::Compliant => {
+                inverse_mass += 1.0 / p.bearing_mass;
+                mount / p.bearing_mass + gravity
             }
         };
+        let mut free_slip_rate = kin.tangential_acceleration(rotor - bearing)
+            + p.contact_radius * self.inputs.drive_speed.slope;
+        if p.race_model == RaceModel::Rotating {
+            let r = p.race_radius();
+            inverse_mass += r * r / p.race_inertia;
+            free_slip_rate += r * p.race_drag(y[state::OMEGA_R]) / p.race_inertia;
+        }
+        -free_slip_rate / inverse_mass
+    }
+
+    /// (sticking, slip_backward) for a contact in mode `mode` at (t, y): slipping in the
+    /// direction of v_s, or, at v_s = 0, sticking if |f*| ≤ μ N, else slipping against f*.
+    fn tangential_mode_at(&self, t: f64, y: &State, mode: ContactMode) -> (bool, bool) {
+        if self.params.friction_model == FrictionModel::Regularised {
+            return (false, false);
+        }
+        let omega = self.inputs.drive_speed.at(t);
+        let v_s = slip_velocity(
+            &self.params,
+            &self.kinematics(y),
+            omega,
+            self.race_surface(y, None),
+        );
+        if v_s != 0.0 {
+            return (false, v_s < 0.0);
+        }
+        let f = self.stick_force(t, y);
+        let limit = self.params.friction_coefficient * self.normal_force_in(t, y, mode);
+        if f.abs() <= limit {
+            (true, false)
+        } else {
+            (false, f > 0.0)
+        }
+    }
+
+    /// AMB (internal plus external), unbalance and mount forces, and Ω, at (t, y).
+    fn body_forces(&self, t: f64, y: &State) -> (Vector2<f64>, Vector2<f64>, Vector2<f64>, f64) {
+        use state::*;
+        let p = &self.params;
+        let omega = self.inputs.drive_speed.at(t);
         let position = Vector2::new(y[X], y[Y]);
         let velocity = Vector2::new(y[VX], y[VY]);
         let external = Vector2::new(
@@ -251,10 +371,28 @@ impl RotorSystem {
                     - p.mount_damping * Vector2::new(y[VXB], y[VYB])
             }
         };
+        (internal + external, unbalance, mount, omega)
+    }
+
+    /// All forces at (t, y) in the current mode.
+    pub fn forces(&self, t: f64, y: &State) -> Forces {
+        let p = &self.params;
+        let kinematics = self.kinematics(y);
+        let (amb, unbalance, mount, omega) = self.body_forces(t, y);
+        let race = self.race_surface(y, None);
+        let contact = if self.mode.in_contact {
+            let law = self.tangential_law(t, y, None, self.mode);
+            contact_force(p, &kinematics, omega, race, self.mode.damping_clamped, law)
+        } else {
+            ContactForce {
+                slip_velocity: slip_velocity(p, &kinematics, omega, race),
+                ..ContactForce::default()
+            }
+        };
         Forces {
             kinematics,
             contact,
-            amb: internal + external,
+            amb,
             unbalance,
             mount,
             drive_speed: omega,
@@ -263,19 +401,30 @@ impl RotorSystem {
 
     /// Normal force N ≥ 0 at (t, y) in the current mode.
     pub fn normal_force(&self, t: f64, y: &State) -> f64 {
-        if self.mode.in_contact {
+        self.normal_force_in(t, y, self.mode)
+    }
+
+    fn normal_force_in(&self, t: f64, y: &State, mode: ContactMode) -> f64 {
+        if mode.in_contact {
             let omega = self.inputs.drive_speed.at(t);
             contact_force(
                 &self.params,
                 &self.kinematics(y),
                 omega,
-                self.mode.damping_clamped,
+                RaceSurface::default(),
+                mode.damping_clamped,
+                Tangential::Regularised,
             )
             .normal
             .max(0.0)
         } else {
             0.0
         }
+    }
+
+    /// μ N - |f*|, the stick event function, at (t, y) in the current mode.
+    fn stick_margin(&self, t: f64, y: &State) -> f64 {
+        self.params.friction_coefficient * self.normal_force(t, y) - self.stick_force(t, y).abs()
     }
 
     /// Mechanical energy (J): kinetic, AMB spring (while active), gravity, mount spring and
@@ -295,6 +444,9 @@ impl RotorSystem {
         }
         if self.mode.in_contact {
             e += elastic_energy(p, kin.penetration);
+        }
+        if p.race_model == RaceModel::Rotating {
+            e += 0.5 * p.race_inertia * y[OMEGA_R] * y[OMEGA_R];
         }
         e
     }
@@ -352,6 +504,18 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
                 dydt[VYB] = accel_b.y;
             }
         }
+        // J ω_r' = R_r f - T_d with f = -(friction along t on the rotor).
+        let (race_accel, race_drag_rate) = match p.race_model {
+            RaceModel::Fixed => (0.0, 0.0),
+            RaceModel::Rotating => {
+                let drag = p.race_drag(y[OMEGA_R]);
+                (
+                    (-p.race_radius() * f.contact.friction - drag) / p.race_inertia,
+                    drag * y[OMEGA_R],
+                )
+            }
+        };
+        dydt[OMEGA_R] = race_accel;
         use quadrature as q;
         let amb_damping = if self.inputs.amb_active {
             p.amb_damping * velocity.norm_squared()
@@ -372,15 +536,16 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
             Mount::Fixed => 0.0,
             Mount::Compliant => p.mount_damping * bearing_velocity.norm_squared(),
         };
+        dqdt[q::RACE_DRAG] = race_drag_rate;
     }
 
     fn event_functions(
         &self,
-        _t: f64,
+        t: f64,
         y: &State,
         dydt: &State,
-        s: &mut [f64; 2],
-        dsdt: &mut [f64; 2],
+        s: &mut [f64; event::COUNT],
+        dsdt: &mut [f64; event::COUNT],
     ) {
         use state::*;
         let kin = self.kinematics(y);
@@ -398,6 +563,29 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
             s[event::DAMPING_FACTOR] = 1.0;
             dsdt[event::DAMPING_FACTOR] = 0.0;
         }
+        let stick_slip =
+            self.mode.in_contact && self.params.friction_model == FrictionModel::StickSlip;
+        (s[event::SLIP], dsdt[event::SLIP]) = if stick_slip && !self.mode.sticking {
+            let d = if self.mode.slip_backward { -1.0 } else { 1.0 };
+            let p = &self.params;
+            let omega = self.inputs.drive_speed.at(t);
+            let race = self.race_surface(y, Some(dydt));
+            let rel_accel = Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]);
+            let v_s = slip_velocity(p, &kin, omega, race);
+            let v_s_rate = kin.tangential_acceleration(rel_accel)
+                + p.contact_radius * self.inputs.drive_speed.slope
+                - race.acceleration;
+            (d * v_s, d * v_s_rate)
+        } else {
+            (1.0, 0.0)
+        };
+        (s[event::STICK], dsdt[event::STICK]) = if stick_slip && self.mode.sticking {
+            let margin = self.stick_margin(t, y);
+            let ahead = along_motion(t, y, dydt, |t, y| self.stick_margin(t, y));
+            (margin, (ahead - margin) / RATE_STEP)
+        } else {
+            (1.0, 0.0)
+        };
     }
 
     fn handle_event(&mut self, t: f64, y: &State, index: usize) {
@@ -411,13 +599,34 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
                 self.log_event(ContactEventKind::Loss, t, rate, peak);
             }
             event::GAP => {
-                self.mode = ContactMode {
+                let mut mode = ContactMode {
                     in_contact: true,
                     damping_clamped: self.damping_clamped_at(&kin),
+                    ..ContactMode::default()
                 };
+                (mode.sticking, mode.slip_backward) = self.tangential_mode_at(t, y, mode);
+                self.mode = mode;
                 self.contact_count += 1;
                 self.contact_peak = 0.0;
                 self.log_event(ContactEventKind::Onset, t, rate, 0.0);
+            }
+            event::SLIP => {
+                let f = self.stick_force(t, y);
+                let limit = self.params.friction_coefficient * self.normal_force(t, y);
+                if f.abs() <= limit {
+                    self.mode.sticking = true;
+                    self.log_event(ContactEventKind::Stick, t, rate, f);
+                } else {
+                    self.mode.slip_backward = !self.mode.slip_backward;
+                    self.log_event(ContactEventKind::SlipReversed, t, rate, f);
+                }
+            }
+            event::STICK => {
+                let f = self.stick_force(t, y);
+                self.mode.sticking = false;
+                // Slip starts in the direction of f = -f*: v_s grows against f*.
+                self.mode.slip_backward = f > 0.0;
+                self.log_event(ContactEventKind::Slip, t, rate, f);
             }
             _ => {
                 self.mode.damping_clamped = !self.mode.damping_clamped;
@@ -432,9 +641,17 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
     }
 
     fn evolving_states(&self) -> usize {
-        match self.params.mount {
-            Mount::Fixed => state::XB,
-            Mount::Compliant => state::COUNT,
+        match (self.params.race_model, self.params.mount) {
+            (RaceModel::Rotating, _) => state::COUNT,
+            (RaceModel::Fixed, Mount::Fixed) => state::XB,
+            (RaceModel::Fixed, Mount::Compliant) => state::OMEGA_R,
+        }
+    }
+
+    fn evolving_quadratures(&self) -> usize {
+        match self.params.race_model {
+            RaceModel::Fixed => quadrature::RACE_DRAG,
+            RaceModel::Rotating => quadrature::COUNT,
         }
     }
 

@@ -108,6 +108,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
         }
         let h_min = 1e-14 * self.t.abs().max(1e-3);
         let n = sys.evolving_states().min(N);
+        let nq = sys.evolving_quadratures().min(Q);
         let mut last_rejected = false;
         loop {
             let TrialSize {
@@ -121,7 +122,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
             budget.spend(self.t)?;
 
             self.stages(sys, h, n, step);
-            let err = self.error_norm(step, n);
+            let err = self.error_norm(step, n, nq);
             // A NaN error rejects too (and shrinks the step into the valid region).
             let accepted = err <= 1.0;
             let h_new = self.new_step_size(h, err, accepted, last_rejected);
@@ -226,7 +227,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
     /// The RMS norm of the embedded error estimate relative to the tolerance: the larger of
     /// the evolving states' and the quadratures' (their integrands can vary faster than the
     /// state, e.g. a power at twice the whirl frequency), so as not to dilute the state's norm.
-    fn error_norm(&self, step: &Step<N, Q>, n: usize) -> f64 {
+    fn error_norm(&self, step: &Step<N, Q>, n: usize, nq: usize) -> f64 {
         let (h, k, kq) = (step.h, &step.k, &step.kq);
         let mut sum = 0.0;
         for i in 0..n {
@@ -241,7 +242,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
             sum += (e / sk) * (e / sk);
         }
         let mut sum_q = 0.0;
-        for j in 0..Q {
+        for j in 0..nq {
             let e = h
                 * (E1 * kq[0][j]
                     + E3 * kq[2][j]
@@ -253,8 +254,8 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
                 * (self.quadrature_nominal[j] + self.q[j].abs().max(step.q1[j].abs()));
             sum_q += (e / sk) * (e / sk);
         }
-        (sum / n as f64).sqrt().max(if Q > 0 {
-            (sum_q / Q as f64).sqrt()
+        (sum / n as f64).sqrt().max(if nq > 0 {
+            (sum_q / nq as f64).sqrt()
         } else {
             0.0
         })

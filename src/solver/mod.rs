@@ -52,6 +52,12 @@ pub trait HybridSystem<const N: usize, const Q: usize, const M: usize> {
         N
     }
 
+    /// How many leading quadratures have non-zero integrands (the rest stay zero in every
+    /// mode and are left out of the error norm, like the states beyond `evolving_states`).
+    fn evolving_quadratures(&self) -> usize {
+        Q
+    }
+
     /// Called after each accepted step and each event with the state at its end, for
     /// monitoring (peak values and the like). Must not change the right-hand side.
     fn observe(&mut self, _t: f64, _y: &[f64; N]) {}

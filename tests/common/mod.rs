@@ -1,7 +1,7 @@
 //! Helpers shared by the physics tests.
 #![allow(dead_code)]
 
-use rotor_aux_bearing::model::system::state;
+use rotor_aux_bearing::model::system::{quadrature, state};
 use rotor_aux_bearing::model::{Inputs, Parameters, Ramp, State};
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::SolverSettings;
@@ -98,4 +98,32 @@ pub fn assert_abs(measured: f64, expected: f64, tol: f64, what: &str) {
         err <= tol,
         "{what}: measured {measured:.9e}, expected {expected:.9e}, error {err:.2e} > {tol:.0e}"
     );
+}
+
+/// docs/model.md row 7's run and check with the parameters `p`: η = 1, AMB on, released at
+/// x = 0.9 c, 50 revolutions with rubbing contacts; the energy balance closes to 1e-6 of the
+/// unbalance's work. Returns the simulation at the end.
+pub fn row_07_energy_balance_run(p: Parameters) -> Simulation {
+    let omega = p.drive_speed_for(1.0);
+    let mut sim = simulation(
+        p,
+        inputs(omega, true),
+        1e-10,
+        rotor_state(0.9 * p.clearance, 0.0, 0.0, 0.0),
+    );
+    let e0 = sim.mechanical_energy();
+    sim.advance_to(50.0 * TWO_PI / omega).unwrap();
+    let q = *sim.quadratures();
+    assert!(
+        sim.outputs().contact_count > 0,
+        "the run must include contacts"
+    );
+    assert!(q[quadrature::FRICTION_HEAT] > 0.0 && q[quadrature::CONTACT_DAMPING] > 0.0);
+    let w_unbalance = q[quadrature::UNBALANCE_WORK].abs();
+    let residual = sim.energy_balance_residual(e0).abs();
+    assert!(
+        residual <= 1e-6 * w_unbalance,
+        "residual {residual:.3e} J against W_unbalance {w_unbalance:.3e} J"
+    );
+    sim
 }

@@ -41,6 +41,11 @@ PARAMETERS = {
     "bearing.d": ("Real", "N.s/m", 500.0),
     "solver.rtol": ("Real", "1", 1e-8),
     "solver.maxStep": ("Real", "s", 1e-3),
+    "race.motion": ("Enumeration", None, 1),
+    "race.J": ("Real", "kg.m2", 2e-6),
+    "race.dragViscous": ("Real", "N.m.s/rad", 1e-7),
+    "race.dragCoulomb": ("Real", "N.m", 5e-4),
+    "contact.frictionModel": ("Enumeration", None, 1),
 }
 STATES = {
     "rotor.x": "m",
@@ -52,10 +57,12 @@ STATES = {
     "bearing.y": "m",
     "bearing.vx": "m/s",
     "bearing.vy": "m/s",
+    "race.omega": "rad/s",
 }
-# Model Exchange: the continuous states in order (9 mechanical + 2 energies) and their
+# Model Exchange: the continuous states in order (10 mechanical + 3 energies) and their
 # derivative variables der(...) (causality local, initial calculated).
-CONTINUOUS_STATES = list(STATES) + ["energy.friction", "energy.contactDamping"]
+CONTINUOUS_STATES = list(STATES) + ["energy.friction", "energy.contactDamping",
+                                    "energy.raceDrag"]
 DERIVATIVES = {
     "der(rotor.x)": "m/s",
     "der(rotor.y)": "m/s",
@@ -66,8 +73,10 @@ DERIVATIVES = {
     "der(bearing.y)": "m/s",
     "der(bearing.vx)": "m/s2",
     "der(bearing.vy)": "m/s2",
+    "der(race.omega)": "rad/s2",
     "der(energy.friction)": "W",
     "der(energy.contactDamping)": "W",
+    "der(energy.raceDrag)": "W",
 }
 OUTPUTS = {
     "contact.active": ("Boolean", None),
@@ -85,6 +94,9 @@ OUTPUTS = {
     "whirl.backward": ("Boolean", None),
     "energy.friction": ("Real", "J"),
     "energy.contactDamping": ("Real", "J"),
+    "energy.raceDrag": ("Real", "J"),
+    "contact.slip": ("Real", "m/s"),
+    "contact.sticking": ("Boolean", None),
     "nd.X": ("Real", "1"),
     "nd.Y": ("Real", "1"),
     "nd.N": ("Real", "1"),
@@ -139,8 +151,9 @@ def test_header_and_capabilities(md):
     assert me.canGetAndSetFMUstate is True and me.canSerializeFMUstate is True
     assert cs.canGetAndSetFMUstate is True and cs.canSerializeFMUstate is True
     assert me.canNotUseMemoryManagementFunctions is True
-    assert md.numberOfEventIndicators == 3  # the gap, the Hunt-Crossley factor, the whirl ratio
-    assert md.numberOfContinuousStates == 11
+    # the gap, the Hunt-Crossley factor, the whirl ratio, the slip speed, the stick margin
+    assert md.numberOfEventIndicators == 5
+    assert md.numberOfContinuousStates == 13
     experiment = md.defaultExperiment
     assert (float(experiment.startTime), float(experiment.stopTime)) == (0.0, 0.5)
     assert float(experiment.stepSize) == 1e-4 and float(experiment.tolerance) == 1e-8

@@ -20,7 +20,10 @@ use super::sweep::{Branch, Direction, Finished, PointResult, Protocol};
 
 pub const SUMMARY_HEADER: &str = "protocol,direction,index,value,eta,motion,period,best_return,\
 lyapunov_per_period,k01,contact_fraction,onsets,peak_N_bar,whirl_mean,whirl_contact,\
-whirl_direction,X_min,X_max,events_lost,error,end_time,y0,y1,y2,y3,y4,y5,y6,y7,y8";
+whirl_direction,X_min,X_max,events_lost,error,end_time,y0,y1,y2,y3,y4,y5,y6,y7,y8,y9";
+
+/// The column of y0 in a summary row: the end state fills the last `state::COUNT` columns.
+const SUMMARY_STATE_COLUMN: usize = 21;
 
 pub const SECTION_HEADER: &str =
     "protocol,direction,index,value,eta,k,tau,X,Y,dX_dtau,dY_dtau,whirl_ratio,contact";
@@ -201,13 +204,14 @@ pub fn read_summary(path: &Path, config: &str) -> Result<Vec<SummaryRow>, String
 
 fn parse_summary(line: &str) -> Option<SummaryRow> {
     let f: Vec<&str> = line.split(',').collect();
-    if f.len() != 30 {
+    // 21 columns, then the end state (the model's state vector, y0...)
+    if f.len() != SUMMARY_STATE_COLUMN + state::COUNT {
         return None;
     }
     let num = |i: usize| f[i].parse::<f64>().ok();
     let mut end_state = [0.0; state::COUNT];
     for (k, v) in end_state.iter_mut().enumerate() {
-        *v = num(21 + k)?;
+        *v = num(SUMMARY_STATE_COLUMN + k)?;
     }
     Some(SummaryRow {
         branch: (Protocol::from_label(f[0])?, Direction::from_label(f[1])?),
@@ -398,4 +402,18 @@ pub fn by_branch(rows: &[SummaryRow]) -> HashMap<Branch, Vec<&SummaryRow>> {
         v.sort_by_key(|r| r.index);
     }
     m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The header names one column per value a summary row writes: 21, then the end state.
+    #[test]
+    fn the_summary_header_has_a_column_per_state() {
+        let columns: Vec<&str> = SUMMARY_HEADER.split(',').collect();
+        assert_eq!(columns.len(), SUMMARY_STATE_COLUMN + state::COUNT);
+        assert_eq!(columns[SUMMARY_STATE_COLUMN], "y0");
+        assert_eq!(columns[columns.len() - 1], format!("y{}", state::COUNT - 1));
+    }
 }
