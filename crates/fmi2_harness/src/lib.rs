@@ -29,6 +29,23 @@ pub const ERROR: fmi2Status = fmi2Status_fmi2Error;
 pub const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
 
 /// The standard's log-category names.
+/// The Co-Simulation functions an instance in the Terminated or the Error state must refuse
+/// with fmi2Error (FMI 2.0 section 4.2.4's state table: after fmi2Terminate, and in Error,
+/// only the getters, fmi2Reset, fmi2FreeInstance and the FMU-state functions remain).
+pub const REFUSED_WHEN_TERMINATED_OR_IN_ERROR: &[&str] = &[
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2SetRealInputDerivatives",
+];
+
 pub const LOG_CATEGORIES: &[&str] = &[
     "logEvents",
     "logStatusWarning",

@@ -395,32 +395,7 @@ fn illegal_in(state: St) -> &'static [&'static str] {
             "fmi2SetString",
             "fmi2SetRealInputDerivatives",
         ],
-        St::Terminated => &[
-            "fmi2SetupExperiment",
-            "fmi2EnterInitializationMode",
-            "fmi2ExitInitializationMode",
-            "fmi2Terminate",
-            "fmi2DoStep",
-            "fmi2CancelStep",
-            "fmi2SetReal",
-            "fmi2SetInteger",
-            "fmi2SetBoolean",
-            "fmi2SetString",
-            "fmi2SetRealInputDerivatives",
-        ],
-        St::Error => &[
-            "fmi2SetupExperiment",
-            "fmi2EnterInitializationMode",
-            "fmi2ExitInitializationMode",
-            "fmi2Terminate",
-            "fmi2DoStep",
-            "fmi2CancelStep",
-            "fmi2SetReal",
-            "fmi2SetInteger",
-            "fmi2SetBoolean",
-            "fmi2SetString",
-            "fmi2SetRealInputDerivatives",
-        ],
+        St::Terminated | St::Error => REFUSED_WHEN_TERMINATED_OR_IN_ERROR,
     }
 }
 

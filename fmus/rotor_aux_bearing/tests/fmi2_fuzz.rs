@@ -211,21 +211,6 @@ enum St {
     Unknown,
 }
 
-/// The functions an instance in Error must refuse.
-const REFUSED_IN_ERROR: &[&str] = &[
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2SetRealInputDerivatives",
-];
-
 /// Which categories are enabled, as fmi2SetDebugLogging defines it.
 #[derive(Clone, Copy, Debug)]
 struct Logging {
@@ -1164,7 +1149,7 @@ impl Fuzzer<'_> {
             return Err(self.fail(format!("{text}: an invalid step size returned {status}")));
         }
         match st_before {
-            St::Error if REFUSED_IN_ERROR.contains(&name) && status != ERROR => {
+            St::Error if REFUSED_WHEN_TERMINATED_OR_IN_ERROR.contains(&name) && status != ERROR => {
                 return Err(self.fail(format!("{text} in state Error returned {status}")));
             }
             St::Fatal if status != ERROR && status != FATAL => {
