@@ -572,6 +572,9 @@ impl CoSimModel for RotorFmu {
 ///   loss). whirl.backward (in contact and z2 < 0) is a Boolean output, so it may change only
 ///   in Event Mode: it is frozen at the value of the last event, and z2's sign changes make
 ///   the events at which it changes (the mode does not switch there).
+/// - z3, z4: the stick–slip law's event functions (docs/model.md 8.2) while in contact with
+///   that law, +1 otherwise: z3 = d v_s while slipping in direction d (slip → stick or
+///   reversal at its root), z4 = μ N − |f*| while sticking (stick → slip at its root).
 ///
 /// In Continuous-Time Mode the mode is frozen (as in the Co-Simulation integrator, which
 /// integrates each mode past its event and interpolates back). `fmi2NewDiscreteStates`

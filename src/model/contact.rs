@@ -206,6 +206,18 @@ pub fn slip_velocity(
     kin.tangential_velocity + params.contact_radius * drive_speed - race.speed
 }
 
+/// v_s' = v_t' + R Ω' - R_r ω_r' (m/s²), for the relative acceleration of rotor and bearing.
+pub fn slip_acceleration(
+    params: &Parameters,
+    kin: &Kinematics,
+    relative_acceleration: Vector2<f64>,
+    drive_acceleration: f64,
+    race: RaceSurface,
+) -> f64 {
+    kin.tangential_acceleration(relative_acceleration) + params.contact_radius * drive_acceleration
+        - race.acceleration
+}
+
 /// Time derivatives of the contact force along the motion, in a fixed contact mode.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ContactForceRate {
@@ -246,9 +258,7 @@ pub fn contact_force_rate(
         }
     };
     let slip = f.slip_velocity / params.slip_regularisation;
-    let slip_rate = kin.tangential_acceleration(relative_acceleration)
-        + params.contact_radius * drive.acceleration
-        - race.acceleration;
+    let slip_rate = slip_acceleration(params, kin, relative_acceleration, drive.acceleration, race);
     let sat = slip.clamp(-1.0, 1.0);
     let sat_rate = if slip.abs() < 1.0 {
         slip_rate / params.slip_regularisation

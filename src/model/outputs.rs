@@ -2,7 +2,7 @@
 
 use nalgebra::Vector2;
 
-use super::contact::{contact_force_rate, Drive};
+use super::contact::{contact_force_rate, slip_acceleration, Drive};
 use super::system::{quadrature, state, Quadratures, RotorSystem, State};
 
 /// Every output of docs/interface.md at one instant (SI units; `nd_*` nondimensional).
@@ -132,9 +132,7 @@ impl Outputs {
         let relative_acceleration = Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]);
         let drive_acceleration = system.inputs.drive_speed.slope;
         let race = system.race_surface(y, Some(dydt));
-        let slip_rate = kin.tangential_acceleration(relative_acceleration)
-            + p.contact_radius * drive_acceleration
-            - race.acceleration;
+        let slip_rate = slip_acceleration(p, kin, relative_acceleration, drive_acceleration, race);
         let c = if in_contact {
             contact_force_rate(
                 p,

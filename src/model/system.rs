@@ -4,8 +4,8 @@
 use nalgebra::Vector2;
 
 use super::contact::{
-    contact_force, elastic_energy, hunt_crossley_factor, slip_velocity, ContactForce, Kinematics,
-    RaceSurface, Tangential,
+    contact_force, elastic_energy, hunt_crossley_factor, slip_acceleration, slip_velocity,
+    ContactForce, Kinematics, RaceSurface, Tangential,
 };
 use super::parameters::{ContactLaw, FrictionModel, Mount, Parameters, RaceModel};
 use crate::solver::HybridSystem;
@@ -572,9 +572,8 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
             let race = self.race_surface(y, Some(dydt));
             let rel_accel = Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]);
             let v_s = slip_velocity(p, &kin, omega, race);
-            let v_s_rate = kin.tangential_acceleration(rel_accel)
-                + p.contact_radius * self.inputs.drive_speed.slope
-                - race.acceleration;
+            let v_s_rate =
+                slip_acceleration(p, &kin, rel_accel, self.inputs.drive_speed.slope, race);
             (d * v_s, d * v_s_rate)
         } else {
             (1.0, 0.0)
