@@ -532,7 +532,7 @@ model_description::variable_table! {
         "contact.frictionModel",
         vr::CONTACT_FRICTION_MODEL,
         FRICTION_MODEL_TYPE,
-        friction_model::REGULARISED,
+        friction_model::STICK_SLIP,
         "Tangential law: regularised = 1 (ramp of width contact.vSlip), stickSlip = 2 (sticking as a contact mode)",
     ) => Binding::Choice(binding::FRICTION_MODEL),
     real_parameter(
@@ -800,7 +800,7 @@ model_description::variable_table! {
         Boolean,
         None,
         KINEMATICS_AND_OMEGA,
-        "In contact and whirling backward (whirl.ratio < 0)",
+        "In contact and whirling backward (whirl.ratio < -0.01)",
     ) => Binding::Flag(|o| o.backward_whirl),
     output(
             "energy.friction",
@@ -1014,8 +1014,8 @@ pub const CONTINUOUS_STATES: &[ContinuousState] = &[
 
 /// `numberOfEventIndicators`: z0 = delta / c (the gap: contact while > 0), z1 = the
 /// Hunt-Crossley factor 1 + 1.5 alpha delta' while in Hertz contact (+1 otherwise), z2 = the
-/// whirl ratio psi'/Omega while in contact (+1 otherwise: whirl.backward changes at its sign
-/// changes), z3 = the slip speed times the slip direction while slipping under the stick-slip
+/// whirl ratio psi'/Omega + 0.01 while in contact (+1 otherwise: whirl.backward changes at its
+/// sign changes), z3 = the slip speed times the slip direction while slipping under the stick-slip
 /// law, z4 = mu N - |f*| while sticking (+1 otherwise).
 pub const NUMBER_OF_EVENT_INDICATORS: u32 = 5;
 

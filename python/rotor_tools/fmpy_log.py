@@ -18,7 +18,9 @@ from fmpy.fmi2 import (fmi2CallbackAllocateMemoryTYPE, fmi2CallbackFreeMemoryTYP
 from fmpy.logging import addLoggerProxy
 from fmpy.simulation import simulate_fmu  # also re-exported: imported from here, the dispatcher is in place
 
-EVENT_RE = re.compile(r"contact (onset|loss) at t = ([0-9.eE+-]+) s")
+# The logEvents messages of docs/interface.md: contact onset/loss and the stick-slip law's
+# stick, slip and slip reversed (kinds "onset", "loss", "stick", "slip", "slip reversed").
+EVENT_RE = re.compile(r"(?:contact )?(onset|loss|stick|slip reversed|slip) at t = ([0-9.eE+-]+) s")
 
 
 def _text(value) -> str:
@@ -38,7 +40,7 @@ class LogCapture:
         self.records.clear()
 
     def events(self):
-        """[(kind, t)] from the logEvents contact onset/loss messages, in log order."""
+        """[(kind, t)] from the logEvents contact and stick-slip messages, in log order."""
         out = []
         for _, category, message in self.records:
             if category != "logEvents":

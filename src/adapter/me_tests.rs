@@ -13,7 +13,7 @@ use std::sync::Mutex;
 use super::RotorFmu;
 use crate::interface::{bearing_mount, vr};
 use crate::model::system::state;
-use crate::model::ContactEventKind;
+use crate::model::{ContactEventKind, BACKWARD_WHIRL_RATIO};
 use fmi2::sys::*;
 use fmi2::{ffi, Instance};
 
@@ -247,7 +247,7 @@ impl Fmu {
                     self.backward_changes.set(self.backward_changes.get() + 1);
                 }
                 // what the state implies at the event, from the Real outputs
-                let backward = new.0 && self.real(vr::WHIRL_RATIO) < 0.0;
+                let backward = new.0 && self.real(vr::WHIRL_RATIO) < BACKWARD_WHIRL_RATIO;
                 assert_eq!(new.2, backward, "t = {t_next}: whirl.backward at the event");
                 self.frozen.set(Some(new));
                 self.ok(unsafe { ffi::enter_continuous_time_mode::<M>(self.c) });
@@ -488,11 +488,12 @@ fn whirl_backward_changes_only_in_event_mode() {
     let me = Fmu::new(fmi2Type_fmi2ModelExchange);
     let mu = 0.3;
     me.ok(unsafe { ffi::set_real::<M>(me.c, &vr::CONTACT_MU, 1, &mu) });
-    // touching and whirling slowly forward at the start: friction turns the whirl backward
-    // within 40 µs, and it turns forward again before the contact ends (two whirl roots)
-    let vy = 1e-4;
+    // pressed into the race (1.1 c) and whirling slowly forward at the start (ψ'/Ω = +0.004):
+    // friction turns the whirl backward past ψ'/Ω = -0.01 (BACKWARD_WHIRL_RATIO), and it turns
+    // forward again before the contact ends (two whirl roots)
+    let vy = 1e-3;
     me.ok(unsafe { ffi::set_real::<M>(me.c, &vr::ROTOR_VY, 1, &vy) });
-    me.start(1.02 * C, bearing_mount::FIXED);
+    me.start(1.1 * C, bearing_mount::FIXED);
     assert!(!me.boolean(vr::WHIRL_BACKWARD));
     me.event_iteration();
     me.ok(unsafe { ffi::enter_continuous_time_mode::<M>(me.c) });

@@ -11,7 +11,7 @@ use crate::model::contact::hunt_crossley_factor;
 use crate::model::system::{event, quadrature, state, Quadratures};
 use crate::model::{
     ContactEventKind, ContactLaw, FrictionModel, Inputs, Outputs, Parameters, Ramp, RotorSystem,
-    State,
+    State, BACKWARD_WHIRL_RATIO,
 };
 use crate::simulation::Simulation;
 use crate::solver::{HybridSystem, SolverSettings};
@@ -568,8 +568,8 @@ impl CoSimModel for RotorFmu {
 /// - z1 = 1 + 1.5 α δ', the Hunt–Crossley factor, while in Hertz contact (N is clamped to 0
 ///   while z1 < 0); +1 otherwise. It jumps only at a contact onset (to a value > 1, since
 ///   δ' > 0 there) or loss, instants that are events anyway.
-/// - z2 = ψ'/Ω, the whirl ratio, while in contact; +1 otherwise (jumps only at an onset or a
-///   loss). whirl.backward (in contact and z2 < 0) is a Boolean output, so it may change only
+/// - z2 = ψ'/Ω + 0.01, the whirl ratio less [`BACKWARD_WHIRL_RATIO`], while in contact; +1
+///   otherwise (jumps only at an onset or a loss). whirl.backward (in contact and z2 < 0) is a Boolean output, so it may change only
 ///   in Event Mode: it is frozen at the value of the last event, and z2's sign changes make
 ///   the events at which it changes (the mode does not switch there).
 /// - z3, z4: the stick–slip law's event functions (docs/model.md 8.2) while in contact with
@@ -649,9 +649,10 @@ impl ModelExchange for RotorFmu {
         } else {
             1.0
         };
-        // whirl.backward = in contact and ψ'/Ω < 0 (the outputs are those of this point).
+        // whirl.backward = in contact and ψ'/Ω < BACKWARD_WHIRL_RATIO (the outputs are those of
+        // this point).
         z[WHIRL_INDICATOR] = if system.mode.in_contact {
-            self.outputs.whirl_ratio
+            self.outputs.whirl_ratio - BACKWARD_WHIRL_RATIO
         } else {
             1.0
         };

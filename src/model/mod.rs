@@ -7,6 +7,6 @@ pub mod parameters;
 pub mod system;
 mod trig;
 
-pub use outputs::Outputs;
+pub use outputs::{Outputs, BACKWARD_WHIRL_RATIO};
 pub use parameters::{ContactLaw, FrictionModel, Mount, ParameterError, Parameters, RaceModel};
 pub use system::{ContactEvent, ContactEventKind, ContactMode, Inputs, Ramp, RotorSystem, State};

@@ -6,6 +6,13 @@ use super::contact::{contact_force_rate, slip_acceleration, Drive};
 use super::system::{quadrature, state, Quadratures, RotorSystem, State};
 
 /// Every output of docs/interface.md at one instant (SI units; `nd_*` nondimensional).
+/// The whirl ratio ψ'/Ω below which a touching rotor counts as whirling backward
+/// (docs/model.md section 5). Not 0: a rotor resting or rolling on the race without whirling has
+/// ψ' of rounding size, or a slow pendulum swing (|ψ'/Ω| ~ 2e-3 after the race of row 18 sticks),
+/// whose sign changes are no backward whirl, and in Model Exchange each would be an event.
+/// Backward whirl proper runs at |ψ'/Ω| of order 0.1 to 30.
+pub const BACKWARD_WHIRL_RATIO: f64 = -0.01;
+
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Outputs {
     /// δ > 0 (the contact mode), even while a Hunt–Crossley N is clamped to 0.
@@ -105,9 +112,9 @@ impl Outputs {
         }
     }
 
-    /// whirl.backward: in contact and ψ'/Ω < 0.
+    /// whirl.backward: in contact and ψ'/Ω < [`BACKWARD_WHIRL_RATIO`].
     pub fn whirls_backward(in_contact: bool, whirl_ratio: f64) -> bool {
-        in_contact && whirl_ratio < 0.0
+        in_contact && whirl_ratio < BACKWARD_WHIRL_RATIO
     }
 
     /// The time derivatives of the Real outputs, in the fields of the outputs (the Boolean

@@ -115,7 +115,7 @@ impl Default for Parameters {
             mount_stiffness: 1.0e7,
             mount_damping: 500.0,
             misalignment: [0.0, 0.0],
-            friction_model: FrictionModel::Regularised,
+            friction_model: FrictionModel::StickSlip,
             race_model: RaceModel::Fixed,
             race_inertia: 2.0e-6,
             race_drag_viscous: 1.0e-7,
