@@ -389,10 +389,11 @@ fn rolling_whip_start(p: Parameters) -> Simulation {
 /// envelope over 0.1–0.15 s and 0.3–0.35 s: 14.889 1/s, asserted to 1 %), and the stick holds
 /// throughout. At t = 1 s: r and ψ' against the orbit to 1e-8 rel (measured 4.1e-10 and
 /// 3.5e-9), the friction force d1 R Ω to 1e-6 rel (measured 1.6e-7), no friction heat since
-/// the stick (exactly). The solver keeps v_s = 0 only to its tolerance: v_s is an invariant of
-/// the sticking flow that the Runge–Kutta steps do not conserve exactly, and it drifts by about
-/// 40 rtol R Ω per second of rolling (measured 3.9e-9 R Ω after 1 s at rtol 1e-10, 4.1e-11 R Ω
-/// at 1e-12); asserted: |v_s| ≤ 1e-8 R Ω.
+/// the stick (exactly). v_s = 0 is an invariant of the sticking flow that the Runge–Kutta steps
+/// do not conserve exactly: with f* aiming at v_s' = 0 alone it drifted by about 40 rtol R Ω per
+/// second of rolling (3.9e-9 R Ω after 1 s at rtol 1e-10); f* now aims at v_s' = -λ v_s
+/// (`STICK_DRIFT_RATE`), and the slip stays at 2e-12 R Ω (measured 1.1e-12 m/s = 2.2e-12 R Ω
+/// at 1 s); asserted: |v_s| ≤ 1e-11 R Ω at every sample and at 1 s.
 ///
 /// The same run with the regularised law settles instead on an orbit that slips by
 /// v_s = d1 R Ω v_ε / (μ N + d1 v_ε) ≈ 0.284 v_ε (`regularised_rolling_orbit`), whirls slower by
@@ -444,7 +445,7 @@ fn row_21_rolling_dry_whip() {
                 "rolls at {}",
                 sim.time()
             );
-            assert!(out.slip_velocity.abs() < 1e-8 * surface, "{out:?}");
+            assert!(out.slip_velocity.abs() < 1e-11 * surface, "{out:?}");
             assert_eq!(
                 sim.quadratures()[quadrature::FRICTION_HEAT],
                 heat,
@@ -469,7 +470,7 @@ fn row_21_rolling_dry_whip() {
     let out = sim.outputs();
     assert!(out.sticking && sim.system().mode.sticking);
     assert!(
-        out.slip_velocity.abs() <= 1e-8 * surface,
+        out.slip_velocity.abs() <= 1e-11 * surface,
         "v_s = {:e}",
         out.slip_velocity
     );

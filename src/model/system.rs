@@ -156,6 +156,11 @@ pub struct ContactEvent {
 /// The time step of the one-sided differences that give the rates of f* (s).
 const RATE_STEP: f64 = 1e-8;
 
+/// λ (1/s): while sticking, the slip's drift away from 0 decays as v_s' = -λ v_s
+/// ([`RotorSystem::stick_force`]). 1 ms, far slower than any step the integrator takes in
+/// contact (so it adds no stiffness) and far faster than the drift builds up.
+pub const STICK_DRIFT_RATE: f64 = 1e3;
+
 /// `g` a short time `RATE_STEP` further along the motion `dydt` from (t, y).
 fn along_motion(t: f64, y: &State, dydt: &State, g: impl Fn(f64, &State) -> f64) -> f64 {
     let mut ahead = *y;
@@ -293,6 +298,11 @@ impl RotorSystem {
     /// translation), 1/mb (compliant bearing) and R_r²/J (rotating race), and v_s'(0) contains
     /// the curvature term of t (`Kinematics::tangential_acceleration`), R Ω' and the race's
     /// drag. The normal force has no component along t, so f* does not depend on it.
+    ///
+    /// The integrator keeps v_s' = 0 only to its tolerance, so the slip would drift away from 0
+    /// while sticking (about 40 rtol R Ω per second). f* therefore aims at v_s' = -λ v_s
+    /// ([`STICK_DRIFT_RATE`]): the drift decays instead of adding up, and at v_s = 0 (the stick
+    /// event, exact sticking) it is the f* of v_s' = 0.
     pub fn stick_force(&self, t: f64, y: &State) -> f64 {
         let p = &self.params;
         let kin = self.kinematics(y);
@@ -314,7 +324,13 @@ impl RotorSystem {
             inverse_mass += r * r / p.race_inertia;
             free_slip_rate += r * p.race_drag(y[state::OMEGA_R]) / p.race_inertia;
         }
-        -free_slip_rate / inverse_mass
+        let slip = slip_velocity(
+            p,
+            &kin,
+            self.inputs.drive_speed.at(t),
+            self.race_surface(y, None),
+        );
+        -(free_slip_rate + STICK_DRIFT_RATE * slip) / inverse_mass
     }
 
     /// (sticking, slip_backward) for a contact in mode `mode` at (t, y): slipping in the
