@@ -38,7 +38,7 @@ def test_the_documents_cite_tests():
 def test_every_cited_test_exists(doc, path, name):
     files = sources(path)
     assert files, f"{doc} cites {path}::{name}, but {path} does not exist"
-    definition = re.compile(rf"^\s*(?:pub\s+)?(?:async\s+)?(?:fn|def)\s+{name}\b", re.M)
+    definition = re.compile(rf"^\s*(?:pub\s+)?(?:async\s+)?(?:fn|def|const|static|struct|enum)\s+{name}\b", re.M)
     assert any(
         definition.search(f.read_text(encoding="utf-8")) for f in files
-    ), f"{doc} cites {path}::{name}, but no fn or def {name} is there"
+    ), f"{doc} cites {path}::{name}, but no fn, def, const, static, struct or enum {name} is there"
