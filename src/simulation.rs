@@ -107,6 +107,7 @@ impl Simulation {
         if inputs != self.system.inputs {
             self.system.inputs = inputs;
             self.integrator.invalidate();
+            self.refresh_mode();
         }
     }
 
@@ -116,8 +117,15 @@ impl Simulation {
         if params != self.system.params {
             self.system.params = params;
             self.integrator.invalidate();
+            self.refresh_mode();
         }
         Ok(())
+    }
+
+    /// The stick–slip mode the state implies after a change from outside.
+    fn refresh_mode(&mut self) {
+        let (t, y) = (self.time(), *self.state());
+        self.system.refresh_tangential_mode(t, &y);
     }
 
     /// Most integrator steps (accepted and rejected) one [`Simulation::advance_to`] may take.

@@ -7,7 +7,8 @@ mod common;
 use common::*;
 use rotor_aux_bearing::model::system::{event, quadrature, state};
 use rotor_aux_bearing::model::{
-    ContactEventKind, ContactLaw, FrictionModel, Parameters, RaceModel, RotorSystem, State,
+    ContactEventKind, ContactLaw, FrictionModel, Inputs, Parameters, RaceModel, Ramp, RotorSystem,
+    State,
 };
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::{HybridSystem, Integrator, SolverSettings};
@@ -721,5 +722,44 @@ fn grazing_stick_inside_one_step_is_found() {
     assert!(
         coarse[1].time - coarse[0].time < dip,
         "a short stick inside the dip"
+    );
+}
+
+/// A jump of the drive speed from outside (an input set between communication steps) makes the
+/// slip jump, and the stick–slip mode must follow it at once (`Simulation::set_inputs`
+/// re-evaluates it as at a contact onset). The rotor rests on a fixed race at Ω = 857 rad/s,
+/// slipping forward (v_s = R Ω); Ω is then set to -857 rad/s: v_s = -R Ω < 0, so it slips
+/// backward, and the friction heats at f v_s = μ N R |Ω| > 0. With the old forward mode kept,
+/// the friction would push along the slip and the "heat" rate would be -μ N R |Ω|. Over the next
+/// 0.1 ms the rotor barely moves (|v_t| < 1e-3 R |Ω|), so the heat is μ N R |Ω| Δt to 1e-2 rel.
+#[test]
+fn a_drive_speed_jump_reverses_the_slip_mode() {
+    let p = Parameters {
+        race_model: RaceModel::Fixed,
+        ..spin_up_params(FrictionModel::StickSlip, 1e-3)
+    };
+    let mut sim = spin_up_start(p);
+    sim.advance_to(1e-3).expect("integrates");
+    assert!(sim.system().mode.in_contact && !sim.system().mode.slip_backward);
+    let reversed = Inputs {
+        drive_speed: Ramp::constant(-SPIN_UP_OMEGA),
+        ..*sim.inputs()
+    };
+    sim.set_inputs(reversed);
+    assert!(
+        sim.system().mode.slip_backward && !sim.system().mode.sticking,
+        "slips backward after the jump: {:?}",
+        sim.system().mode
+    );
+    let heat = sim.quadratures()[quadrature::FRICTION_HEAT];
+    let dt = 1e-4;
+    sim.advance_to(1e-3 + dt).expect("integrates");
+    let expected =
+        p.friction_coefficient * resting_normal_force(&p) * p.contact_radius * SPIN_UP_OMEGA * dt;
+    assert_rel(
+        sim.quadratures()[quadrature::FRICTION_HEAT] - heat,
+        expected,
+        1e-2,
+        "friction heat after the reversal, μ N R |Ω| Δt",
     );
 }

@@ -243,6 +243,17 @@ impl RotorSystem {
         mode
     }
 
+    /// After an input or parameter change from outside (a step of the drive speed, a new μ):
+    /// the stick–slip mode that the state now implies, as at a contact onset. A jump of Ω
+    /// makes the slip jump; the mode of the old slip direction would push the wrong way, and
+    /// the slip event function, already past its root, would never fire.
+    pub fn refresh_tangential_mode(&mut self, t: f64, y: &State) {
+        if self.mode.in_contact {
+            (self.mode.sticking, self.mode.slip_backward) =
+                self.tangential_mode_at(t, y, self.mode);
+        }
+    }
+
     fn damping_clamped_at(&self, kin: &Kinematics) -> bool {
         self.params.contact_law == ContactLaw::Hertz
             && hunt_crossley_factor(&self.params, kin.penetration_rate) < 0.0
