@@ -45,7 +45,7 @@ PARAMETERS = {
     "race.J": ("Real", "kg.m2", 2e-6),
     "race.dragViscous": ("Real", "N.m.s/rad", 1e-7),
     "race.dragCoulomb": ("Real", "N.m", 5e-4),
-    "contact.frictionModel": ("Enumeration", None, 1),
+    "contact.frictionModel": ("Enumeration", None, 2),
 }
 STATES = {
     "rotor.x": "m",
