@@ -1,8 +1,11 @@
 //! The picture of each study, as panels for [`plot::write_svg`]: the orbit and time
 //! histories of a run at constant speed, the section of a run, the bifurcation diagram of a
-//! sweep (from its files), and the revolutions of a run-up or run-down.
+//! sweep (from its files), the revolutions of a run-up or run-down, and touchdowns.
 
 use std::collections::BTreeMap;
+
+use plotters::style::RGBColor;
+use rotor_aux_bearing::model::RaceModel;
 
 use super::classify::Motion;
 use super::history::{Revolution, Sample};
@@ -11,9 +14,12 @@ use super::section::Section;
 use super::setup::{contact_law_name, Case};
 use super::store::{self, SectionRow, SummaryRow};
 use super::sweep::{Direction, Protocol};
+use super::touchdown::TouchdownRun;
 
 /// The orbit with the clearance circle, X and Y, N̄ and the whirl ratio against time; in SI
-/// units (mm, s, N) when `dimensional`, else nondimensional (X, τ, N̄).
+/// units (mm, s, N) when `dimensional`, else nondimensional (X, τ, N̄). With the rotating race
+/// also the surface speeds R Ω and R_r ω_r with the slip v_s, and the friction heat and the
+/// race's drag loss.
 pub fn history(rows: &[Sample], case: &Case, dimensional: bool) -> Vec<Panel> {
     let p = &case.params;
     let (c, k1c, wn) = (
@@ -44,7 +50,49 @@ pub fn history(rows: &[Sample], case: &Case, dimensional: bool) -> Vec<Panel> {
         pts(&|s| (s.tau * st, s.whirl_ratio)),
         plot::GREEN_,
     ));
-    vec![orbit, xt, nt, wt]
+    let mut panels = vec![orbit, xt, nt, wt];
+    // the rotating race adds its panels (a fixed race keeps the picture of the paper's runs)
+    if p.race_model == RaceModel::Rotating {
+        let surface = p.contact_radius * case.inputs.drive_speed.value;
+        let (t0, t1) = (
+            rows.first().map_or(0.0, |s| s.tau * st),
+            rows.last().map_or(0.0, |s| s.tau * st),
+        );
+        panels.push(
+            Panel::new(
+                "surface speeds: R Ω (rotor), R_r ω_r (race), v_s in contact",
+                tl,
+                "m/s",
+            )
+            .with(Series::line(vec![(t0, surface), (t1, surface)], plot::GREY_).labelled("R Ω"))
+            .with(
+                Series::line(pts(&|s| (s.tau * st, s.race_surface_speed)), plot::BLUE_)
+                    .labelled("R_r ω_r"),
+            )
+            .with(
+                Series::dots(
+                    rows.iter()
+                        .filter(|s| s.in_contact)
+                        .map(|s| (s.tau * st, s.slip))
+                        .collect(),
+                    plot::RED_,
+                )
+                .labelled("v_s"),
+            ),
+        );
+        panels.push(
+            Panel::new("dissipated energies", tl, "J")
+                .with(
+                    Series::line(pts(&|s| (s.tau * st, s.friction_energy)), plot::RED_)
+                        .labelled("energy.friction"),
+                )
+                .with(
+                    Series::line(pts(&|s| (s.tau * st, s.race_drag_energy)), plot::PURPLE_)
+                        .labelled("energy.raceDrag"),
+                ),
+        );
+    }
+    panels
 }
 
 /// The section in the (X, Y) and (X, X') planes, titled with η and the motion found;
@@ -242,4 +290,194 @@ pub fn run(
         k = end;
     }
     vec![radius, time, force, whirl]
+}
+
+/// At most about `max` points of a time series: per bucket of consecutive points its
+/// smallest and largest value, in time order, so that the envelope of a fast oscillation
+/// survives the thinning (a picture of 1000 px needs no more).
+fn thin(points: Vec<(f64, f64)>, max: usize) -> Vec<(f64, f64)> {
+    let per = points.len().div_ceil(max.max(2) / 2).max(1);
+    if per <= 2 {
+        return points;
+    }
+    let mut out = Vec::with_capacity(2 * points.len() / per + 2);
+    for chunk in points.chunks(per) {
+        let lo = chunk
+            .iter()
+            .copied()
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        let hi = chunk
+            .iter()
+            .copied()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        if lo.0 <= hi.0 {
+            out.extend([lo, hi]);
+        } else {
+            out.extend([hi, lo]);
+        }
+    }
+    out
+}
+
+/// A vertical line at `t` across the data of `panel` (drawn in `color`): the start of rolling.
+fn mark(panel: Panel, t: f64, color: RGBColor) -> Panel {
+    let (lo, hi) = panel.y_range.unwrap_or_else(|| {
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            })
+    });
+    if !(lo.is_finite() && hi.is_finite()) {
+        return panel;
+    }
+    panel.with(Series::line(vec![(t, lo), (t, hi)], color))
+}
+
+/// The touchdown runs `runs` (label, run) side by side, one colour each: the orbit over the
+/// last `tail` seconds, the radius, the race's surface speed R_r ω_r against R Ω, the slip
+/// v_s in contact (its axis ±`slip_zoom` m/s when given), the friction heat, the friction heat
+/// after the start of rolling, the race's drag loss and the whirl ratio in contact against
+/// t (s); a vertical line in a run's colour marks its start of rolling.
+pub fn touchdown(
+    runs: &[(String, &TouchdownRun)],
+    tail: f64,
+    slip_zoom: Option<f64>,
+) -> Vec<Panel> {
+    const COLORS: [RGBColor; 5] = [
+        plot::BLUE_,
+        plot::RED_,
+        plot::GREEN_,
+        plot::ORANGE_,
+        plot::PURPLE_,
+    ];
+    const MAX_POINTS: usize = 600;
+    let color = |k: usize| COLORS[k % COLORS.len()];
+    const MAX_DOTS: usize = 400;
+    let series = |run: &TouchdownRun, f: &dyn Fn(&Sample) -> Option<(f64, f64)>| {
+        thin(run.samples.iter().filter_map(f).collect(), MAX_POINTS)
+    };
+    // dots: every n-th point, so that their density stays that of the samples
+    let dots = |run: &TouchdownRun, f: &dyn Fn(&Sample) -> Option<(f64, f64)>| {
+        let all: Vec<(f64, f64)> = run.samples.iter().filter_map(f).collect();
+        let stride = all.len().div_ceil(MAX_DOTS).max(1);
+        all.into_iter().step_by(stride).collect::<Vec<_>>()
+    };
+    let end = runs
+        .iter()
+        .filter_map(|r| r.1.samples.last().map(|s| s.t))
+        .fold(0.0, f64::max);
+    let from = (end - tail).max(0.0);
+    let lim = runs
+        .iter()
+        .flat_map(|(_, r)| r.samples.iter().map(|s| s.radius))
+        .fold(1.0, f64::max)
+        * 1.05;
+    let mut orbit = Panel::new(
+        format!("orbit of the rotor centre, t = {from:.3} … {end:.3} s"),
+        "X = x/c",
+        "Y = y/c",
+    )
+    .with_circle(1.0, plot::GREY_)
+    .x_range(-lim, lim)
+    .y_range(-lim, lim);
+    let mut radius = Panel::new("radius", "t (s)", "r / c");
+    let mut speed = Panel::new(
+        "race surface speed R_r ω_r (grey: R Ω; vertical: rolling starts)",
+        "t (s)",
+        "m/s",
+    );
+    if let Some((_, r)) = runs.first() {
+        let p = &r.case.params;
+        let surface = p.contact_radius * r.case.inputs.drive_speed.value;
+        speed = speed.with(Series::line(
+            vec![(0.0, surface), (end, surface)],
+            plot::GREY_,
+        ));
+    }
+    let mut slip = Panel::new("slip v_s in contact", "t (s)", "v_s (m/s)");
+    if let Some(z) = slip_zoom {
+        slip = slip.y_range(-z, z);
+        slip.title = format!("slip v_s in contact (axis ±{z} m/s)");
+    }
+    let mut heat = Panel::new("friction heat energy.friction", "t (s)", "J");
+    // The heat after rolling is small: shown in mJ or µJ (the axis labels have few digits).
+    let largest_after = runs
+        .iter()
+        .filter_map(|(_, r)| {
+            let roll = r.rolling?;
+            r.samples.last().map(|s| s.friction_energy - roll.heat)
+        })
+        .fold(0.0, f64::max);
+    let (scale, unit) = match largest_after {
+        q if q >= 1.0 => (1.0, "J"),
+        q if q >= 1e-3 => (1e3, "mJ"),
+        _ => (1e6, "µJ"),
+    };
+    let mut after = Panel::new("friction heat after rolling starts", "t (s)", unit);
+    let mut drag = Panel::new("race drag loss energy.raceDrag", "t (s)", "J");
+    let mut whirl = Panel::new("whirl ratio ψ'/Ω in contact", "t (s)", "ψ'/Ω");
+    for (k, (label, run)) in runs.iter().enumerate() {
+        let c = color(k);
+        let path: Vec<(f64, f64)> = run
+            .samples
+            .iter()
+            .filter(|s| s.t >= from)
+            .map(|s| (s.x, s.y))
+            .collect();
+        let stride = path.len().div_ceil(2 * MAX_POINTS).max(1);
+        orbit = orbit.with(Series::line(path.into_iter().step_by(stride).collect(), c));
+        radius = radius.with(Series::line(series(run, &|s| Some((s.t, s.radius))), c));
+        speed = speed.with(
+            Series::line(series(run, &|s| Some((s.t, s.race_surface_speed))), c)
+                .labelled(label.clone()),
+        );
+        let shown = |v: f64| slip_zoom.is_none_or(|z| v.abs() <= z);
+        slip = slip.with(Series::dots(
+            dots(run, &|s| {
+                (s.in_contact && shown(s.slip)).then_some((s.t, s.slip))
+            }),
+            c,
+        ));
+        heat = heat.with(
+            Series::line(series(run, &|s| Some((s.t, s.friction_energy))), c)
+                .labelled(label.clone()),
+        );
+        if let Some(r) = run.rolling {
+            after = after.with(
+                Series::line(
+                    series(run, &|s| {
+                        (s.t >= r.time).then_some((s.t, scale * (s.friction_energy - r.heat)))
+                    }),
+                    c,
+                )
+                .labelled(label.clone()),
+            );
+        }
+        drag = drag.with(Series::line(
+            series(run, &|s| Some((s.t, s.race_drag_energy))),
+            c,
+        ));
+        whirl = whirl.with(Series::dots(
+            dots(run, &|s| s.in_contact.then_some((s.t, s.whirl_ratio))),
+            c,
+        ));
+    }
+    let mut panels = vec![orbit, radius, speed, slip, heat, after, drag, whirl];
+    for p in panels.iter_mut().skip(1) {
+        p.x_range = Some((0.0, end));
+    }
+    for (k, (_, run)) in runs.iter().enumerate() {
+        if let Some(r) = run.rolling {
+            for p in panels.iter_mut().skip(1) {
+                *p = mark(std::mem::take(p), r.time, color(k));
+            }
+        }
+    }
+    panels
 }

@@ -28,6 +28,20 @@ pub struct Sample {
     pub whirl_ratio: f64,
     pub in_contact: bool,
     pub contact_count: u64,
+    /// race.omega: the race's spin ω_r (rad/s), 0 for the fixed race.
+    pub race_omega: f64,
+    /// R Ω + v_t, the rotor's surface speed at the contact point relative to the bearing
+    /// centre's frame (m/s; v_t of the nearest point of the race also while apart), and
+    /// R_r ω_r, the race's surface speed (m/s). v_s = their difference.
+    pub rotor_surface_speed: f64,
+    pub race_surface_speed: f64,
+    /// contact.slip: v_s = v_t + R Ω - R_r ω_r (m/s), 0 when apart.
+    pub slip: f64,
+    /// contact.sticking: in contact and sticking (stick–slip law).
+    pub sticking: bool,
+    /// energy.friction, energy.raceDrag: heat of friction and of the race's drag so far (J).
+    pub friction_energy: f64,
+    pub race_drag_energy: f64,
 }
 
 /// The sample of the simulation's current point.
@@ -37,6 +51,7 @@ pub fn sample_now(sim: &Simulation) -> Sample {
     let y = sim.state();
     let o = sim.outputs();
     let kin = sim.system().kinematics(y);
+    let race_surface_speed = sim.system().race_surface(y, None).speed;
     Sample {
         t: sim.time(),
         tau: o.nd_time,
@@ -50,6 +65,14 @@ pub fn sample_now(sim: &Simulation) -> Sample {
         whirl_ratio: o.whirl_ratio,
         in_contact: o.contact_active,
         contact_count: o.contact_count,
+        race_omega: y[state::OMEGA_R],
+        rotor_surface_speed: kin.tangential_velocity
+            + p.contact_radius * sim.inputs().drive_speed.at(sim.time()),
+        race_surface_speed,
+        slip: o.slip_velocity,
+        sticking: o.sticking,
+        friction_energy: o.friction_energy,
+        race_drag_energy: o.race_drag_energy,
     }
 }
 

@@ -1,6 +1,7 @@
 //! The paper's studies on the physics core: time histories, stroboscopic (Poincaré)
 //! sections, classification of the motion, bifurcation sweeps under both protocols, drive
-//! speed run-ups and run-downs, their CSV files and SVG pictures. Used by the
+//! speed run-ups and run-downs, touchdowns (race spin-up, heat, stick), their CSV files and
+//! SVG pictures. Used by the
 //! `rotor-studies` command-line program.
 
 pub mod classify;
@@ -11,6 +12,7 @@ pub mod section;
 pub mod setup;
 pub mod store;
 pub mod sweep;
+pub mod touchdown;
 
 pub use classify::{classify, Classification, ClassifySettings, Motion};
 pub use section::{sample, settle, Section, SectionPoint};

@@ -4,7 +4,9 @@
 use std::f64::consts::TAU;
 
 use rotor_aux_bearing::model::system::state;
-use rotor_aux_bearing::model::{ContactLaw, Inputs, Mount, Parameters, Ramp, State};
+use rotor_aux_bearing::model::{
+    ContactLaw, FrictionModel, Inputs, Mount, Parameters, RaceModel, Ramp, State,
+};
 use rotor_aux_bearing::simulation::{SetupError, Simulation};
 use rotor_aux_bearing::solver::SolverSettings;
 
@@ -109,9 +111,9 @@ macro_rules! entry {
     };
 }
 
-/// Every real parameter of docs/interface.md (the enums `contact.law` and `bearing.mount` are not
-/// sweepable).
-pub const PARAMETERS: [ParameterEntry; 17] = [
+/// Every real parameter of docs/interface.md (the enums `contact.law`, `bearing.mount`,
+/// `race.motion` and `contact.frictionModel` are not sweepable).
+pub const PARAMETERS: [ParameterEntry; 20] = [
     entry!("rotor.m", "kg", mass),
     entry!("rotor.e", "m", eccentricity),
     entry!("rotor.R", "m", contact_radius),
@@ -129,6 +131,9 @@ pub const PARAMETERS: [ParameterEntry; 17] = [
     entry!("bearing.d", "N s/m", mount_damping),
     entry!("bearing.xs", "m", misalignment[0]),
     entry!("bearing.ys", "m", misalignment[1]),
+    entry!("race.J", "kg m^2", race_inertia),
+    entry!("race.dragViscous", "N m s/rad", race_drag_viscous),
+    entry!("race.dragCoulomb", "N m", race_drag_coulomb),
 ];
 
 fn names() -> String {
@@ -156,6 +161,45 @@ pub fn mount_named(name: &str) -> Result<Mount, String> {
         _ => Err(format!(
             "bearing.mount {name:?}: expected fixed or compliant"
         )),
+    }
+}
+
+/// The race's motion by its FMU enumeration name (`race.motion`: fixed = 1, rotating = 2).
+pub fn race_motion_named(name: &str) -> Result<RaceModel, String> {
+    match name {
+        "fixed" | "1" => Ok(RaceModel::Fixed),
+        "rotating" | "2" => Ok(RaceModel::Rotating),
+        _ => Err(format!(
+            "race.motion {name:?}: expected fixed or rotating (or 1, 2)"
+        )),
+    }
+}
+
+/// The friction law by its FMU enumeration name (`contact.frictionModel`: regularised = 1,
+/// stickSlip = 2).
+pub fn friction_model_named(name: &str) -> Result<FrictionModel, String> {
+    match name {
+        "regularised" | "1" => Ok(FrictionModel::Regularised),
+        "stickSlip" | "2" => Ok(FrictionModel::StickSlip),
+        _ => Err(format!(
+            "contact.frictionModel {name:?}: expected regularised or stickSlip (or 1, 2)"
+        )),
+    }
+}
+
+/// The FMU enumeration name of the race's motion.
+pub fn race_motion_name(model: RaceModel) -> &'static str {
+    match model {
+        RaceModel::Fixed => "fixed",
+        RaceModel::Rotating => "rotating",
+    }
+}
+
+/// The FMU enumeration name of the friction law.
+pub fn friction_model_name(model: FrictionModel) -> &'static str {
+    match model {
+        FrictionModel::Regularised => "regularised",
+        FrictionModel::StickSlip => "stickSlip",
     }
 }
 

@@ -15,8 +15,9 @@ use rotor_aux_bearing::model::system::state;
 use super::classify::Motion;
 use super::history::{Revolution, Sample};
 use super::section::{Section, SectionPoint};
-use super::setup::Case;
+use super::setup::{friction_model_name, race_motion_name, Case};
 use super::sweep::{Branch, Direction, Finished, PointResult, Protocol};
+use super::touchdown::TouchdownRun;
 
 pub const SUMMARY_HEADER: &str = "protocol,direction,index,value,eta,motion,period,best_return,\
 lyapunov_per_period,k01,contact_fraction,onsets,peak_N_bar,whirl_mean,whirl_contact,\
@@ -93,8 +94,16 @@ impl fmt::Display for SectionFields<'_> {
     }
 }
 
+/// The columns of a time history (after the optional `leg`): nondimensional, then SI, then
+/// the race and friction quantities under their FMU names.
+pub const HISTORY_HEADER: &str = "t,tau,eta,X,Y,dX_dtau,dY_dtau,radius,N_bar,whirl_ratio,contact,\
+contact_count,x_m,y_m,N,race.omega,contact.slip,contact.sticking,energy.friction,energy.raceDrag,\
+rotor_surface_speed,race_surface_speed";
+
 /// Write a time history: one row per sample, nondimensional and (`x_m`, `y_m`, `N`) in SI
-/// units; with `legs`, a first column naming each sample's leg ("up" or "down").
+/// units, then race.omega (rad/s), contact.slip (m/s), contact.sticking (0/1),
+/// energy.friction and energy.raceDrag (J), and the surface speeds R Ω + v_t and R_r ω_r
+/// (m/s); with `legs`, a first column naming each sample's leg ("up" or "down").
 pub fn write_history(
     path: &Path,
     rows: &[Sample],
@@ -106,7 +115,7 @@ pub fn write_history(
     let e = |e| io(path, e);
     writeln!(
         w,
-        "{}t,tau,eta,X,Y,dX_dtau,dY_dtau,radius,N_bar,whirl_ratio,contact,contact_count,x_m,y_m,N",
+        "{}{HISTORY_HEADER}",
         if legs.is_some() { "leg," } else { "" }
     )
     .map_err(e)?;
@@ -116,7 +125,7 @@ pub fn write_history(
         }
         writeln!(
             w,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             s.t,
             s.tau,
             s.eta,
@@ -131,9 +140,48 @@ pub fn write_history(
             s.contact_count,
             s.x * p.clearance,
             s.y * p.clearance,
-            s.normal_force * p.amb_stiffness * p.clearance
+            s.normal_force * p.amb_stiffness * p.clearance,
+            s.race_omega,
+            s.slip,
+            u8::from(s.sticking),
+            s.friction_energy,
+            s.race_drag_energy,
+            s.rotor_surface_speed,
+            s.race_surface_speed
         )
         .map_err(e)?;
+    }
+    w.flush().map_err(e)
+}
+
+/// The short name of a touchdown run's variant, `<race.motion>-<contact.frictionModel>`
+/// (e.g. `rotating-stickSlip`): the suffix of its history file and its name in the events file.
+pub fn variant_name(case: &Case) -> String {
+    format!(
+        "{}-{}",
+        race_motion_name(case.params.race_model),
+        friction_model_name(case.params.friction_model)
+    )
+}
+
+/// Write the located events of touchdown runs, one row each: the run's [`variant_name`], the
+/// event's number, kind (Onset, Loss, ForceReleased, ForceRestored, Stick, Slip,
+/// SlipReversed), time (s), δ' (m/s) and its force (N: the contact's largest N at a Loss, f*
+/// at a stick or slip event, else 0).
+pub fn write_events(path: &Path, runs: &[&TouchdownRun]) -> Result<(), String> {
+    let mut w = create(path)?;
+    let e = |e| io(path, e);
+    writeln!(w, "run,k,kind,t,penetration_rate,force").map_err(e)?;
+    for run in runs {
+        let label = variant_name(&run.case);
+        for (k, ev) in run.events.iter().enumerate() {
+            writeln!(
+                w,
+                "{label},{k},{:?},{},{},{}",
+                ev.kind, ev.time, ev.penetration_rate, ev.peak_normal_force
+            )
+            .map_err(e)?;
+        }
     }
     w.flush().map_err(e)
 }

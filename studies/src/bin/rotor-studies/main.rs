@@ -18,9 +18,11 @@ use model_args::{DriveArgs, ModelArgs};
     name = "rotor-studies",
     version,
     about = "Studies of an AMB-supported rotor touching down in its auxiliary bearing: time \
-histories, Poincaré sections, bifurcation diagrams, run-ups and run-downs (CSV + SVG).",
+histories, Poincaré sections, bifurcation diagrams, run-ups, run-downs and touchdowns (CSV + SVG).",
     long_about = "Studies of an AMB-supported rotor touching down in its auxiliary bearing \
 (Xie, Nordmann, Aeschlimann), on the RotorAuxBearing physics core.\n\n\
+The race is fixed or rotating (--race-motion) and the friction law regularised or \
+stick-slip (--contact-frictionModel); every command prints both.\n\n\
 Every subcommand reads the same model set-up: built-in defaults (docs/model.md §3), then an \
 optional TOML --scenario file, then the flags (named like the FMU variables). Nondimensional \
 quantities (docs/model.md §4): τ = ω_n t, X = x/c, Y = y/c, X' = dX/dτ, N̄ = N/(k1 c), \
@@ -46,6 +48,10 @@ enum Command {
     RunUp(RunArgs),
     /// Drive-speed run-down, linear or the exponential aerodynamic run-down Ω0 e^{-t/T}.
     RunDown(RunArgs),
+    /// A touchdown from the initial state (a drop: --amb-active false --gravity 9.81): the
+    /// race's spin-up and the start of rolling, the friction heat until then and after, how
+    /// the orbit ends; optionally the race motions and friction laws side by side.
+    Touchdown(TouchdownArgs),
 }
 
 #[derive(Args, Debug, Clone)]
@@ -225,6 +231,43 @@ pub struct RunArgs {
     pub output: OutputArgs,
 }
 
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CompareArg {
+    /// Only the case as set
+    None,
+    /// race.motion fixed and rotating, with the friction law as set
+    Race,
+    /// contact.frictionModel regularised and stickSlip, with the race as set
+    Friction,
+    /// All four combinations of race motion and friction law
+    All,
+}
+
+#[derive(Args, Debug)]
+pub struct TouchdownArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub drive: DriveArgs,
+    /// Duration of the run (s)
+    #[arg(long, default_value_t = 1.0, value_name = "S")]
+    pub duration: f64,
+    /// Samples per forcing period (1); events between samples are located exactly
+    #[arg(long, default_value_t = 64, value_name = "N")]
+    pub per_period: usize,
+    /// The window at the end in which the orbit's ending is judged (s) [a quarter of the run]
+    #[arg(long, value_name = "S")]
+    pub tail: Option<f64>,
+    /// Run these variants of the case side by side (same everything else)
+    #[arg(long, value_enum, default_value_t = CompareArg::None)]
+    pub compare: CompareArg,
+    /// Axis of the slip panel ±this (m/s), to see slip at the scale of contact.vSlip
+    #[arg(long, value_name = "M/S")]
+    pub slip_zoom: Option<f64>,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -233,6 +276,7 @@ fn main() -> ExitCode {
         Command::Bifurcation(a) => commands::bifurcation(&a),
         Command::RunUp(a) => commands::run(&a, true),
         Command::RunDown(a) => commands::run(&a, false),
+        Command::Touchdown(a) => commands::touchdown(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -9,7 +9,10 @@ use serde::Deserialize;
 
 use rotor_aux_bearing::model::system::state;
 use rotor_aux_bearing::model::Ramp;
-use rotor_studies::analysis::setup::{contact_law_named, mount_named, Case};
+use rotor_studies::analysis::setup::{
+    contact_law_named, friction_model_name, friction_model_named, mount_named, race_motion_name,
+    race_motion_named, Case,
+};
 
 /// A length or velocity: a number in SI units, or a multiple of the clearance c (suffix `c`,
 /// e.g. `0.9c`) or of c ω_n (suffix `cwn`, e.g. `-1.2cwn`).
@@ -57,7 +60,8 @@ impl Quantity {
 pub struct ModelArgs {
     /// TOML scenario file with any of the settings below under their FMU names, e.g.
     /// `clearance = 1.5e-4`, `contact.law = "linear"`, `drive.eta = 1.28`,
-    /// `rotor.x = "0.9c"`, `solver.rtol = 1e-8`; command-line flags override it.
+    /// `rotor.x = "0.9c"`, `race.motion = "rotating"`, `contact.frictionModel = "stickSlip"`,
+    /// `solver.rtol = 1e-8`; command-line flags override it.
     #[arg(long, value_name = "FILE")]
     pub scenario: Option<PathBuf>,
     /// rotor.m: rotor mass m (kg) [3.36]
@@ -99,6 +103,29 @@ pub struct ModelArgs {
     /// contact.vSlip: slip speed below which friction ramps linearly to zero (m/s) [1e-3]
     #[arg(long = "contact-vSlip", value_name = "M/S")]
     pub contact_vslip: Option<f64>,
+    // the help names the model's current default (docs/model.md 8.2)
+    #[arg(
+        long = "contact-frictionModel",
+        visible_alias = "friction",
+        value_name = "MODEL",
+        help = friction_help()
+    )]
+    pub contact_friction_model: Option<String>,
+    /// race.motion: the bearing's inner race is fixed (paper) or rotating (spun up by the
+    /// friction, J ω_r' = R_r f - T_d, docs/model.md 8.1) [fixed]
+    #[arg(long = "race-motion", visible_alias = "race", value_name = "MOTION")]
+    pub race_motion: Option<String>,
+    /// race.J: polar inertia J of the race (kg m²), rotating race [2e-6]
+    #[arg(long = "race-J", value_name = "KG M2")]
+    pub race_j: Option<f64>,
+    /// race.dragViscous: viscous drag b of the race's ball bearing (N m s/rad), rotating race
+    /// [1e-7]
+    #[arg(long = "race-dragViscous", value_name = "NMS/RAD")]
+    pub race_drag_viscous: Option<f64>,
+    /// race.dragCoulomb: Coulomb drag T_c of the race's ball bearing (N m), rotating race
+    /// [5e-4]
+    #[arg(long = "race-dragCoulomb", value_name = "NM")]
+    pub race_drag_coulomb: Option<f64>,
     /// bearing.mount: fixed or compliant [fixed]
     #[arg(long = "bearing-mount", visible_alias = "mount", value_name = "MOUNT")]
     pub bearing_mount: Option<String>,
@@ -168,6 +195,18 @@ pub struct ModelArgs {
         allow_hyphen_values = true
     )]
     pub bearing_vy: Option<Quantity>,
+    /// race.omega: initial spin ω_r of the race, rotating race (rad/s) [0]
+    #[arg(long = "race-omega", value_name = "RAD/S", allow_hyphen_values = true)]
+    pub race_omega: Option<f64>,
+}
+
+/// The help of `--contact-frictionModel`, with the default of `Parameters`.
+fn friction_help() -> String {
+    format!(
+        "contact.frictionModel: regularised (μ N clamp(v_s/v_ε, -1, 1)) or stickSlip (Coulomb \
+friction with sticking as a contact mode, docs/model.md 8.2) [{}]",
+        friction_model_name(rotor_aux_bearing::model::Parameters::default().friction_model)
+    )
 }
 
 /// The drive speed of a constant-speed study.
@@ -195,6 +234,8 @@ struct Scenario {
     contact: ContactToml,
     #[serde(default)]
     bearing: BearingToml,
+    #[serde(default)]
+    race: RaceToml,
     #[serde(default)]
     drive: DriveToml,
     #[serde(default)]
@@ -238,6 +279,21 @@ struct ContactToml {
     mu: Option<f64>,
     #[serde(rename = "vSlip")]
     vslip: Option<f64>,
+    #[serde(rename = "frictionModel")]
+    friction_model: Option<String>,
+}
+
+#[derive(Deserialize, Default, Debug)]
+#[serde(deny_unknown_fields)]
+struct RaceToml {
+    motion: Option<String>,
+    #[serde(rename = "J")]
+    j: Option<f64>,
+    #[serde(rename = "dragViscous")]
+    drag_viscous: Option<f64>,
+    #[serde(rename = "dragCoulomb")]
+    drag_coulomb: Option<f64>,
+    omega: Option<f64>,
 }
 
 #[derive(Deserialize, Default, Debug)]
@@ -311,6 +367,17 @@ impl ModelArgs {
         set!(p.bearing_mass, self.bearing_m, sc.bearing.m);
         set!(p.mount_stiffness, self.bearing_k, sc.bearing.k);
         set!(p.mount_damping, self.bearing_d, sc.bearing.d);
+        set!(p.race_inertia, self.race_j, sc.race.j);
+        set!(
+            p.race_drag_viscous,
+            self.race_drag_viscous,
+            sc.race.drag_viscous
+        );
+        set!(
+            p.race_drag_coulomb,
+            self.race_drag_coulomb,
+            sc.race.drag_coulomb
+        );
         let c = p.clearance;
         if let Some(q) = pick(&self.bearing_xs, &sc.bearing.xs) {
             p.misalignment[0] = q.resolve(c, f64::NAN)?;
@@ -323,6 +390,12 @@ impl ModelArgs {
         }
         if let Some(m) = pick(&self.bearing_mount, &sc.bearing.mount) {
             p.mount = mount_named(&m)?;
+        }
+        if let Some(m) = pick(&self.race_motion, &sc.race.motion) {
+            p.race_model = race_motion_named(&m)?;
+        }
+        if let Some(m) = pick(&self.contact_friction_model, &sc.contact.friction_model) {
+            p.friction_model = friction_model_named(&m)?;
         }
         p.validate().map_err(|e| e.to_string())?;
         let s = &mut case.settings;
@@ -359,6 +432,17 @@ impl ModelArgs {
         if let Some(th) = pick(&self.rotor_theta, &sc.rotor.theta) {
             case.initial[state::THETA] = th;
         }
+        if let Some(w) = pick(&self.race_omega, &sc.race.omega) {
+            if !w.is_finite() {
+                return Err(format!("race.omega = {w}: must be a finite number"));
+            }
+            if case.params.race_model == rotor_aux_bearing::model::RaceModel::Fixed && w != 0.0 {
+                return Err(format!(
+                    "race.omega = {w}: the fixed race does not turn (set race.motion = rotating)"
+                ));
+            }
+            case.initial[state::OMEGA_R] = w;
+        }
         let (eta, omega) = match drive {
             Some(d) if d.eta.is_some() || d.drive_omega.is_some() => (d.eta, d.drive_omega),
             _ => (sc.drive.eta, sc.drive.omega),
@@ -381,10 +465,12 @@ pub fn describe(case: &Case) -> String {
         rotor_aux_bearing::model::Mount::Compliant => "compliant",
     };
     let y = &case.initial;
+    let race = race_motion_name(p.race_model);
+    let friction = friction_model_name(p.friction_model);
     format!(
         "m={} e={} R={} k1={} d1={} c={} g={} law={law} kc={} kH={} alpha={} mu={} vSlip={} \
-mount={mount} mb={} k2={} d2={} xs={} ys={} amb.active={} Fx={} Fy={} rtol={} maxStep={} \
-y0=[{}]",
+friction={friction} mount={mount} mb={} k2={} d2={} xs={} ys={} race={race} J={} b={} Tc={} \
+amb.active={} Fx={} Fy={} rtol={} maxStep={} y0=[{}]",
         p.mass,
         p.eccentricity,
         p.contact_radius,
@@ -402,6 +488,9 @@ y0=[{}]",
         p.mount_damping,
         p.misalignment[0],
         p.misalignment[1],
+        p.race_inertia,
+        p.race_drag_viscous,
+        p.race_drag_coulomb,
         case.inputs.amb_active,
         case.inputs.amb_force[0].value,
         case.inputs.amb_force[1].value,

@@ -6,10 +6,12 @@ mod bifurcation;
 mod poincare;
 mod run;
 mod simulate;
+mod touchdown;
 
 use std::path::PathBuf;
 use std::time::Instant;
 
+use rotor_aux_bearing::model::{FrictionModel, RaceModel};
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_studies::analysis::classify::ClassifySettings;
 use rotor_studies::analysis::setup::Case;
@@ -22,6 +24,7 @@ pub use bifurcation::bifurcation;
 pub use poincare::poincare;
 pub use run::run;
 pub use simulate::simulate;
+pub use touchdown::touchdown;
 
 type Result<T> = std::result::Result<T, String>;
 
@@ -45,7 +48,35 @@ fn print_case(case: &Case) {
         p.damping_ratio(),
         p.eccentricity / p.clearance
     );
+    println!("       {}", race_and_friction(case));
     println!("       {}", describe(case));
+}
+
+/// The race's motion and the friction law in words, for the printed summaries.
+pub fn race_and_friction(case: &Case) -> String {
+    let p = &case.params;
+    let race = match p.race_model {
+        RaceModel::Fixed => "race.motion = fixed (ω_r ≡ 0)".to_string(),
+        RaceModel::Rotating => format!(
+            "race.motion = rotating (J = {} kg m², b = {} N m s/rad, T_c = {} N m, R_r = {} m, ω_r(0) = {} rad/s)",
+            p.race_inertia,
+            p.race_drag_viscous,
+            p.race_drag_coulomb,
+            p.race_radius(),
+            case.initial[rotor_aux_bearing::model::system::state::OMEGA_R]
+        ),
+    };
+    let friction = match p.friction_model {
+        FrictionModel::Regularised => format!(
+            "contact.frictionModel = regularised (μ = {}, v_ε = {} m/s)",
+            p.friction_coefficient, p.slip_regularisation
+        ),
+        FrictionModel::StickSlip => format!(
+            "contact.frictionModel = stickSlip (μ = {}, sticking as a contact mode)",
+            p.friction_coefficient
+        ),
+    };
+    format!("{race}; {friction}")
 }
 
 /// How a single run starts: the output prefix (`out/studies/<name>` by default) with its

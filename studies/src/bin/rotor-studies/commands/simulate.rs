@@ -1,8 +1,10 @@
 //! `simulate`: a time history at constant speed and its orbit.
 
+use rotor_aux_bearing::model::{FrictionModel, RaceModel};
 use rotor_studies::analysis::figures;
 use rotor_studies::analysis::history;
 use rotor_studies::analysis::section::settle;
+use rotor_studies::analysis::setup::{friction_model_name, race_motion_name};
 use rotor_studies::analysis::store;
 
 use super::{begin, Result};
@@ -23,11 +25,11 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
         history::constant_speed(&mut sim, periods, a.per_period).map_err(|e| e.to_string())?;
     let csv = store::with_suffix(&out, ".csv");
     store::write_history(&csv, &rows, &case, None)?;
-    let svg = figure(
-        &out,
-        &figures::history(&rows, &case, a.dimensional),
-        a.output.size,
-    )?;
+    let panels = figures::history(&rows, &case, a.dimensional);
+    // two panels a row: more than four get more height
+    let (w, h) = a.output.size;
+    let size = (w, h * panels.len().div_ceil(2).max(2) as u32 / 2);
+    let svg = figure(&out, &panels, size)?;
     let s = history::summary(&rows, &sim);
     let k1c = case.params.amb_stiffness * case.params.clearance;
     println!(
@@ -46,6 +48,28 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
             None => String::new(),
         }
     );
+    let last = rows.last().copied().unwrap_or(history::sample_now(&sim));
+    let p = &case.params;
+    let mut race = format!(
+        "{}, {}: energy.friction {:.6} J",
+        race_motion_name(p.race_model),
+        friction_model_name(p.friction_model),
+        last.friction_energy
+    );
+    if p.race_model == RaceModel::Rotating {
+        race += &format!(
+            ", race.omega {:.3} rad/s at the end (R Ω / R_r = {:.3}), energy.raceDrag {:.6} J",
+            last.race_omega,
+            p.contact_radius * case.inputs.drive_speed.value / p.race_radius(),
+            last.race_drag_energy
+        );
+    }
+    if p.friction_model == FrictionModel::StickSlip {
+        let contact = rows.iter().filter(|s| s.in_contact).count();
+        let sticking = rows.iter().filter(|s| s.sticking).count();
+        race += &format!(", sticking in {sticking} of {contact} samples in contact");
+    }
+    println!("{race}");
     wrote(&csv, Some(&format!("{} samples", rows.len())));
     wrote(&svg, None);
     Ok(())
