@@ -1,16 +1,24 @@
 #!/usr/bin/env bash
-# Re-make every picture of docs/figures.md (about 30 s on 2 cores).
-# Usage: docs/figures/make-figures.sh [--publish]
+# Re-make every picture of docs/figures.md (about 30 s on 2 cores) and docs/touchdown.md
+# (a few seconds).
+# Usage: docs/figures/make-figures.sh [--publish] [paper] [touchdown]
 #   Writes the pictures and their CSV files into out/figures/ (nothing into the sources).
 #   --publish then copies the pictures (SVG, and the PNG of fig3-misaligned-linear) into
-#   docs/figures/, the committed copies docs/figures.md shows.
+#   docs/figures/, the committed copies the pages show.
+#   paper, touchdown: only the pictures of docs/figures.md, or of docs/touchdown.md
+#   (default: both).
 set -euo pipefail
 publish=false
-case "${1:-}" in
-  --publish) publish=true ;;
-  "") ;;
-  *) echo "usage: $0 [--publish]" >&2; exit 2 ;;
-esac
+sections=()
+for arg in "$@"; do
+  case "$arg" in
+    --publish) publish=true ;;
+    paper|touchdown) sections+=("$arg") ;;
+    *) echo "usage: $0 [--publish] [paper] [touchdown]" >&2; exit 2 ;;
+  esac
+done
+[ ${#sections[@]} -gt 0 ] || sections=(paper touchdown)
+wants() { local s; for s in "${sections[@]}"; do [ "$s" = "$1" ] && return 0; done; return 1; }
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 cargo build --release -p rotor_studies
 rs=target/release/rotor-studies
@@ -19,6 +27,8 @@ mkdir -p "$d"
 pictures=()                                    # the pictures this run made, for --publish
 # fig NAME SUBCOMMAND ARGS...: one rotor-studies run, written to $d/NAME.{svg,csv}
 fig() { local name=$1; shift; "$rs" "$@" --out "$d/$name"; pictures+=("$name.svg"); }
+
+if wants paper; then
 mis=(--bearing-xs 0.8c)                       # bearing misaligned by 0.8 c in x
 lin=(--contact-law linear --kc 1e8)            # piecewise-linear contact, kc = 1e8 N/m
 window=(--transient 500 --duration 0.1167)     # after 500 periods, 100 units of τ
@@ -55,6 +65,21 @@ fig whip simulate --rotor-e 0 --mu 0.1 --contact-law linear --kc 1e8 --drive-Ome
 # Run-up and run-down through resonance (default parameters)
 fig run-up run-up --from-eta 0.8 --to-eta 1.5 --duration 2 --return
 fig run-down-exp run-down --profile exponential --from-eta 1.5 --to-eta 0.8 --time-constant 1
+fi
+
+# docs/touchdown.md: the default rotor dropped at η = 1 (AMB off, gravity on), the race and
+# the friction law compared; the friction law is always given (its default may change)
+if wants touchdown; then
+drop=(--amb-active false --gravity 9.81 --eta 1)
+fig touchdown-drop-centre touchdown "${drop[@]}" --race-motion rotating \
+  --contact-frictionModel stickSlip --compare race --duration 2
+fig touchdown-drop-0.9c touchdown "${drop[@]}" --rotor-x 0.9c --race-motion rotating \
+  --contact-frictionModel stickSlip --compare race --duration 2
+fig touchdown-friction touchdown "${drop[@]}" --race-motion rotating \
+  --contact-frictionModel stickSlip --compare friction --duration 2 --slip-zoom 0.01
+fig touchdown-balanced-friction touchdown "${drop[@]}" --rotor-e 0 --race-motion rotating \
+  --contact-frictionModel stickSlip --compare friction --duration 1 --slip-zoom 5e-4
+fi
 
 echo "[make-figures] ${#pictures[@]} pictures in $d"
 if $publish; then
