@@ -1,4 +1,4 @@
-//! Benchmark of the physics core (issue: physics core).
+//! Benchmark of the physics core (issue: physics core; issue 11: the rotating race).
 //!
 //! For the default Hertz model at η = 1.0 and η = 1.28 and for linear kc = 1e8 at η = 1.28,
 //! from x = 0.9 c at rest, over 200 forcing periods with communication steps of T/64 and
@@ -6,13 +6,21 @@
 //! rejected steps, events, the cost of one right-hand side, and the share of the time not
 //! spent in it (integrator overhead).
 //!
+//! The race (docs/model.md 8.1, 8.2): the same η = 1 rub (AMB on) and a drop (AMB off,
+//! g = 9.81, docs/touchdown.md), both from x = 0.9 c at rest, each with the fixed race and
+//! the rotating race under both friction laws: the wall time per forcing period and its ratio
+//! to the fixed race of the same run.
+//!
 //! Run: `cargo bench --bench solver` (add `-- --runs 21` for more repetitions).
 
 use std::hint::black_box;
 use std::time::Instant;
 
-use rotor_aux_bearing::model::system::state;
-use rotor_aux_bearing::model::{ContactLaw, Inputs, Parameters, Ramp, RotorSystem, State};
+use rotor_aux_bearing::model::system::{state, EVENT_LOG_LEN};
+use rotor_aux_bearing::model::{
+    ContactEventKind, ContactLaw, FrictionModel, Inputs, Parameters, RaceModel, Ramp, RotorSystem,
+    State,
+};
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::{HybridSystem, SolverSettings};
 
@@ -23,13 +31,15 @@ struct Case {
     name: &'static str,
     params: Parameters,
     eta: f64,
+    amb_active: bool,
 }
 
-fn start(params: &Parameters, eta: f64) -> Simulation {
+fn start(params: &Parameters, eta: f64, amb_active: bool) -> Simulation {
     let mut y0 = [0.0; state::COUNT];
     y0[state::X] = 0.9 * params.clearance;
     let inputs = Inputs {
         drive_speed: Ramp::constant(params.drive_speed_for(eta)),
+        amb_active,
         ..Inputs::default()
     };
     let settings = SolverSettings {
@@ -41,7 +51,7 @@ fn start(params: &Parameters, eta: f64) -> Simulation {
 
 /// Run the case; optionally keep every 50th communication-point state for the RHS timing.
 fn run(case: &Case, samples: Option<&mut Vec<State>>) -> Simulation {
-    let mut sim = start(&case.params, case.eta);
+    let mut sim = start(&case.params, case.eta, case.amb_active);
     let dt = 2.0 * std::f64::consts::PI
         / case.params.drive_speed_for(case.eta)
         / STEPS_PER_PERIOD as f64;
@@ -58,6 +68,44 @@ fn run(case: &Case, samples: Option<&mut Vec<State>>) -> Simulation {
     sim
 }
 
+/// The run of [`run`], counting the stick events on the way (the model's log keeps only the
+/// latest events, so they are read after every communication step).
+fn run_counting_sticks(case: &Case) -> (Simulation, usize) {
+    let mut sim = start(&case.params, case.eta, case.amb_active);
+    let dt = 2.0 * std::f64::consts::PI
+        / case.params.drive_speed_for(case.eta)
+        / STEPS_PER_PERIOD as f64;
+    let mut sticks = 0;
+    for k in 1..=PERIODS * STEPS_PER_PERIOD {
+        let seen = sim.system().event_total;
+        sim.advance_to(k as f64 * dt)
+            .expect("benchmark run integrates");
+        assert!(
+            sim.system().event_total - seen <= EVENT_LOG_LEN as u64,
+            "more events in one communication step than the log keeps"
+        );
+        sticks += sim
+            .system()
+            .events_since(seen)
+            .filter(|e| e.kind == ContactEventKind::Stick)
+            .count();
+    }
+    (sim, sticks)
+}
+
+/// Median wall time of `runs` runs of the case (s).
+fn wall_time(case: &Case, runs: usize) -> f64 {
+    median(
+        (0..runs)
+            .map(|_| {
+                let t0 = Instant::now();
+                black_box(run(case, None));
+                t0.elapsed().as_secs_f64()
+            })
+            .collect(),
+    )
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.partial_cmp(b).unwrap());
     v[v.len() / 2]
@@ -65,7 +113,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Nanoseconds per right-hand-side evaluation over states of the run, each in its own mode.
 fn rhs_cost(case: &Case, states: &[State], runs: usize) -> f64 {
-    let sim = start(&case.params, case.eta);
+    let sim = start(&case.params, case.eta, case.amb_active);
     let systems: Vec<RotorSystem> = states
         .iter()
         .map(|y| RotorSystem::new(case.params, *sim.inputs(), y))
@@ -106,16 +154,19 @@ fn main() {
             name: "Hertz, eta 1.00",
             params: Parameters::default(),
             eta: 1.0,
+            amb_active: true,
         },
         Case {
             name: "Hertz, eta 1.28",
             params: Parameters::default(),
             eta: 1.28,
+            amb_active: true,
         },
         Case {
             name: "linear kc 1e8, eta 1.28",
             params: linear,
             eta: 1.28,
+            amb_active: true,
         },
     ];
     println!(
@@ -129,14 +180,7 @@ fn main() {
         let mut samples = Vec::new();
         let sim = run(case, Some(&mut samples));
         let stats = sim.stats();
-        let times: Vec<f64> = (0..runs)
-            .map(|_| {
-                let t0 = Instant::now();
-                black_box(run(case, None));
-                t0.elapsed().as_secs_f64()
-            })
-            .collect();
-        let wall = median(times);
+        let wall = wall_time(case, runs);
         let ns_rhs = rhs_cost(case, &samples, runs);
         let overhead = 1.0 - stats.rhs_evaluations as f64 * ns_rhs * 1e-9 / wall;
         println!(
@@ -150,5 +194,101 @@ fn main() {
             ns_rhs,
             overhead * 100.0
         );
+    }
+    race_cases(runs);
+}
+
+/// The race's cost: the η = 1 rub and the drop with the fixed race and the rotating race
+/// under both friction laws: wall time per forcing period (median) and its ratio to the fixed
+/// race of the same run (median of the ratios within each round of repetitions).
+fn race_cases(runs: usize) {
+    let variants = [
+        (
+            "fixed, regularised",
+            RaceModel::Fixed,
+            FrictionModel::Regularised,
+        ),
+        (
+            "rotating, regularised",
+            RaceModel::Rotating,
+            FrictionModel::Regularised,
+        ),
+        (
+            "rotating, stickSlip",
+            RaceModel::Rotating,
+            FrictionModel::StickSlip,
+        ),
+    ];
+    let runs_of = [
+        ("rub, eta 1.00", 0.0, true),
+        ("drop, AMB off, g 9.81", 9.81, false),
+    ];
+    println!();
+    println!(
+        "race (docs/model.md 8.1, 8.2): {PERIODS} forcing periods at eta 1.00 from x = 0.9 c at rest, T/{STEPS_PER_PERIOD}, rtol 1e-8; median of {runs} runs"
+    );
+    println!(
+        "{:<22} {:<22} {:>10} {:>9} {:>9} {:>9} {:>7} {:>7} {:>9} {:>6}",
+        "run",
+        "race, friction",
+        "us/period",
+        "rhs",
+        "accepted",
+        "rejected",
+        "events",
+        "sticks",
+        "omega_r",
+        "ratio"
+    );
+    for (run_name, gravity, amb_active) in runs_of {
+        let cases: Vec<Case> = variants
+            .iter()
+            .map(|&(name, race_model, friction_model)| Case {
+                name,
+                params: Parameters {
+                    gravity,
+                    race_model,
+                    friction_model,
+                    ..Parameters::default()
+                },
+                eta: 1.0,
+                amb_active,
+            })
+            .collect();
+        // Round robin: every repetition times each variant once, so that a change of the
+        // machine's load hits them alike; the ratio is the median of the per-repetition ratios.
+        let mut walls = vec![Vec::new(); cases.len()];
+        let mut ratios = vec![Vec::new(); cases.len()];
+        for _ in 0..runs {
+            let round: Vec<f64> = cases
+                .iter()
+                .map(|case| {
+                    let t0 = Instant::now();
+                    black_box(run(case, None));
+                    t0.elapsed().as_secs_f64() / PERIODS as f64
+                })
+                .collect();
+            for (k, w) in round.iter().enumerate() {
+                walls[k].push(*w);
+                ratios[k].push(w / round[0]);
+            }
+        }
+        for (k, case) in cases.iter().enumerate() {
+            let (sim, sticks) = run_counting_sticks(case);
+            let stats = sim.stats();
+            println!(
+                "{:<22} {:<22} {:>10.2} {:>9} {:>9} {:>9} {:>7} {:>7} {:>9.2} {:>6.2}",
+                run_name,
+                case.name,
+                median(walls[k].clone()) * 1e6,
+                stats.rhs_evaluations,
+                stats.accepted_steps,
+                stats.rejected_steps,
+                stats.events,
+                sticks,
+                sim.state()[state::OMEGA_R],
+                median(ratios[k].clone())
+            );
+        }
     }
 }
