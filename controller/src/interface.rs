@@ -13,16 +13,20 @@ use model_description::*;
 #[cfg(fmu_library)]
 use crate::Access;
 
-/// Value references: inputs 1.., outputs 10.., parameters 100.., drive-speed profile 120...
+/// Value references: inputs 1.., outputs 10.., parameters 100.., drive (speed profile and
+/// speed loop) 120...
 pub mod vr {
     pub const SENSOR_X: u32 = 1;
     pub const SENSOR_Y: u32 = 2;
+    pub const SENSOR_OMEGA: u32 = 3;
 
     pub const AMB_FX: u32 = 10;
     pub const AMB_FY: u32 = 11;
     pub const DRIVE_OMEGA: u32 = 12;
     pub const POWERED: u32 = 13;
     pub const SATURATED: u32 = 14;
+    pub const DRIVE_TORQUE: u32 = 15;
+    pub const DRIVE_SATURATED: u32 = 16;
 
     pub const KP: u32 = 100;
     pub const KD: u32 = 101;
@@ -37,6 +41,10 @@ pub mod vr {
     pub const OMEGA_END: u32 = 121;
     pub const RAMP_T_START: u32 = 122;
     pub const RAMP_T_END: u32 = 123;
+    pub const DRIVE_KP: u32 = 124;
+    pub const DRIVE_KI: u32 = 125;
+    pub const DRIVE_TORQUE_MAX: u32 = 126;
+    pub const DRIVE_IP: u32 = 127;
 }
 
 /// Defaults of the table, by name.
@@ -58,6 +66,30 @@ pub mod defaults {
     pub const OMEGA_END: f64 = 1285.0;
     pub const RAMP_T_START: f64 = 0.1;
     pub const RAMP_T_END: f64 = 0.5;
+
+    // The speed loop (crate::speed): the plant is the rotor's spin, I_p Ω' = T − T_load with
+    // I_p = 1e-3 kg m² (rotor.Ip, Table 1). PI gains for the closed-loop polynomial
+    // I_p (s² + 2 ζ ω_s s + ω_s²) with ω_s = DRIVE_BANDWIDTH and ζ = 1 (critically damped: a
+    // speed step overshoots by e^-2 = 13.5 % only through the PI zero, and a load step gives
+    // no ringing). ω_s = 20 rad/s is 43 times below the AMB loop's 857 rad/s (the two loops
+    // do not interact; the unbalance's torque m g e cos θ ≈ 1e-3 N m at Ω is filtered out)
+    // and fast enough for the touchdown friction torque μ N R ≈ 0.015 · 1000 N · 9.7e-3 m
+    // = 0.15 N m: a load step of T_L costs a peak speed error T_L / (e I_p ω_s) = 2.8 rad/s
+    // (0.3 % of 857 rad/s) at t = 1/ω_s = 50 ms, and no steady-state error.
+
+    /// The speed loop's design natural frequency ω_s, rad/s.
+    pub const DRIVE_BANDWIDTH: f64 = 20.0;
+    /// kp = 2 ζ ω_s I_p = 2 · 1 · 20 · 1e-3.
+    pub const DRIVE_KP: f64 = 0.04;
+    /// ki = ω_s² I_p = 400 · 1e-3.
+    pub const DRIVE_KI: f64 = 0.4;
+    /// The torque the default ramp needs, I_p (OMEGA_END − OMEGA_START) / (RAMP_T_END −
+    /// RAMP_T_START) = 1e-3 · 1285 / 0.4 = 3.2 N m, plus the contact friction's 0.15 N m and
+    /// room for the PI's corrections: 5 N m (a limit of 1–2 N m would leave the default ramp
+    /// behind and saturated up to tFail).
+    pub const DRIVE_TORQUE_MAX: f64 = 5.0;
+    /// The rotor's polar inertia I_p (rotor.Ip) for the feed-forward I_p Ω_cmd'.
+    pub const DRIVE_IP: f64 = 1.0e-3;
 }
 
 /// The controller has no enumeration types.
@@ -74,6 +106,22 @@ pub const UNITS: &[Unit] = &[
         name: "N/(m.s)",
         base: si(1, 0, -3, 0),
     },
+    Unit {
+        name: "kg.m2",
+        base: si(1, 2, 0, 0),
+    },
+    Unit {
+        name: "N.m",
+        base: si(1, 2, -2, 0),
+    },
+    Unit {
+        name: "N.m.s/rad",
+        base: si(1, 2, -1, -1),
+    },
+    Unit {
+        name: "N.m/rad",
+        base: si(1, 2, -2, -1),
+    },
 ];
 
 pub const REAL_TYPES: &[RealType] = &[
@@ -83,6 +131,16 @@ pub const REAL_TYPES: &[RealType] = &[
     si_units::FORCE,
     si_units::SPRING_CONSTANT,
     si_units::DAMPING_CONSTANT,
+    RealType {
+        name: "Torque",
+        quantity: "Torque",
+        unit: "N.m",
+    },
+    RealType {
+        name: "MomentOfInertia",
+        quantity: "MomentOfInertia",
+        unit: "kg.m2",
+    },
 ];
 
 model_description::variable_table! {
@@ -90,6 +148,7 @@ model_description::variable_table! {
     // ---- inputs
     real_input("sensor.x", vr::SENSOR_X, "m", 0.0, "Measured rotor position x (connect to the rotor's rotor.x)").with_nominal(3e-4) => Access::Measured(0),
     real_input("sensor.y", vr::SENSOR_Y, "m", 0.0, "Measured rotor position y (connect to the rotor's rotor.y)").with_nominal(3e-4) => Access::Measured(1),
+    real_input("sensor.Omega", vr::SENSOR_OMEGA, "rad/s", 0.0, "Measured spin speed, the speed loop's feedback (connect to the rotor's rotor.Omega in torque mode)").with_nominal(1e3) => Access::Measured(crate::SPEED),
     // ---- outputs
     output(
         "amb.Fx",
@@ -121,7 +180,7 @@ model_description::variable_table! {
         BaseType::Boolean,
         None,
         &[],
-        "true before tFail; false from tFail on (power loss: zero force)",
+        "true before tFail; false from tFail on (power loss: zero forces and zero drive torque)",
     ) => Access::Flag(|c| c.powered()),
     output(
         "controller.saturated",
@@ -131,6 +190,22 @@ model_description::variable_table! {
         &[vr::SENSOR_X, vr::SENSOR_Y],
         "A force command is clipped to +-Fmax (its integrator is then held when the error drives it further into saturation)",
     ) => Access::Flag(|c| c.command(0).saturated || c.command(1).saturated),
+    output(
+        "drive.torque",
+        vr::DRIVE_TORQUE,
+        BaseType::Real,
+        Some("N.m"),
+        &[vr::SENSOR_OMEGA],
+        "Drive torque command on the rotor: sat(drive.kp e + drive.ki int(e) + drive.Ip dOmega_cmd/dt) within +-drive.torqueMax, e = drive.Omega - sensor.Omega; 0 from tFail on (connect to the rotor's drive.torque, drive.mode = torque)",
+    ) => Access::Output(|c| c.drive_torque().torque),
+    output(
+        "drive.saturated",
+        vr::DRIVE_SATURATED,
+        BaseType::Boolean,
+        None,
+        &[vr::SENSOR_OMEGA],
+        "The drive torque command is clipped to +-drive.torqueMax (its integrator is then held when the speed error drives it further into saturation)",
+    ) => Access::Flag(|c| c.drive_torque().saturated),
     // ---- parameters
     real_parameter(
         "kp",
@@ -228,6 +303,38 @@ model_description::variable_table! {
         None,
         "End of the drive speed ramp, reaching drive.OmegaEnd (>= ramp.tStart)",
     ) => Access::Parameter(|c| &mut c.ramp.t_end),
+    real_parameter(
+        "drive.kp",
+        vr::DRIVE_KP, Variability::Tunable,
+        "N.m.s/rad",
+        defaults::DRIVE_KP,
+        Some(0.0),
+        "Proportional gain of the speed loop (2 zeta omega_s Ip: omega_s = 20 rad/s, zeta = 1 for Ip = 1e-3 kg m2)",
+    ) => Access::Parameter(|c| &mut c.drive.kp),
+    real_parameter(
+        "drive.ki",
+        vr::DRIVE_KI, Variability::Tunable,
+        "N.m/rad",
+        defaults::DRIVE_KI,
+        Some(0.0),
+        "Integral gain of the speed loop (omega_s^2 Ip): no steady-state speed error under a constant load torque",
+    ) => Access::Parameter(|c| &mut c.drive.ki),
+    real_parameter(
+        "drive.torqueMax",
+        vr::DRIVE_TORQUE_MAX, Variability::Tunable,
+        "N.m",
+        defaults::DRIVE_TORQUE_MAX,
+        Some(0.0),
+        "Drive torque saturation: drive.torque is clipped to [-drive.torqueMax, drive.torqueMax]",
+    ) => Access::Parameter(|c| &mut c.drive.torque_limit),
+    real_parameter(
+        "drive.Ip",
+        vr::DRIVE_IP, Variability::Tunable,
+        "kg.m2",
+        defaults::DRIVE_IP,
+        Some(0.0),
+        "Inertia of the speed loop's feed-forward drive.Ip dOmega_cmd/dt (the rotor's rotor.Ip; 0 = no feed-forward)",
+    ) => Access::Parameter(|c| &mut c.drive.inertia),
 }
 
 /// Everything of the description besides the tables.
@@ -235,7 +342,7 @@ pub const fn model_info() -> ModelInfo {
     ModelInfo {
         model_name: "AmbController",
         model_identifier: "AmbController",
-        description: "PID position controller of an AMB-levitated rotor (per axis x and y, filtered derivative, force saturation, power loss at tFail) with a drive-speed ramp command; pairs with RotorAuxBearing (amb.active = false)",
+        description: "PID position controller of an AMB-levitated rotor (per axis x and y, filtered derivative, force saturation, power loss at tFail) with a drive-speed ramp command and a speed loop commanding the drive torque (also 0 from tFail on); pairs with RotorAuxBearing (amb.active = false; drive.mode = torque for the torque command)",
         version: "0.1.0",
         author: "RotorAuxBearing developers",
         copyright: "Copyright (c) RotorAuxBearing developers",

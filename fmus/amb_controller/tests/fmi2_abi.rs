@@ -101,3 +101,93 @@ fn one_do_step_works_and_commands_a_restoring_force() {
     assert!(fx.is_finite() && fx < 0.0, "AMB force x = {fx}");
     assert_eq!(fmu.terminate(), OK);
 }
+
+/// An initialized instance with `sensor.Omega` = 7 rad/s set.
+fn with_spin_speed() -> Fmu {
+    let fmu = CONTROLLER.instantiate("controller", false);
+    fmu.initialize();
+    assert_eq!(fmu.set_real(&[vr::SENSOR_OMEGA], &[7.0]), OK);
+    fmu
+}
+
+/// A non-finite measurement of any sensor input is refused with fmi2Error and exactly one
+/// message naming the function, the variable with its value reference and the value, and the
+/// controller never sees it (the glue checks it: docs/fmi-conformance.md).
+#[test]
+fn non_finite_sensor_inputs_are_errors_naming_function_variable_and_value() {
+    for (value, text) in [
+        (f64::NAN, "NaN"),
+        (f64::INFINITY, "inf"),
+        (f64::NEG_INFINITY, "-inf"),
+    ] {
+        for (input, name) in [
+            (vr::SENSOR_OMEGA, "'sensor.Omega' (vr 3)"),
+            (vr::SENSOR_X, "'sensor.x' (vr 1)"),
+        ] {
+            let fmu = with_spin_speed();
+            assert_eq!(fmu.set_real(&[input], &[value]), ERROR);
+            let r = fmu.expect_one(ERROR, &["fmi2SetReal", name, "finite"]);
+            assert!(r.message.contains(&format!("= {text}")), "{r:?}");
+            assert_eq!(fmu.real(vr::SENSOR_OMEGA), 7.0, "unchanged");
+        }
+    }
+}
+
+/// A refused drive parameter names itself and its value once.
+#[test]
+fn a_negative_drive_gain_is_an_error_naming_it() {
+    let fmu = with_spin_speed();
+    assert_eq!(fmu.set_real(&[vr::DRIVE_KP], &[-1.0]), ERROR);
+    fmu.expect_one(
+        ERROR,
+        &[
+            "fmi2SetReal",
+            "'drive.kp' (vr 124)",
+            "drive.kp = -1 must be >= 0",
+        ],
+    );
+}
+
+/// Through the C ABI: after one step of 1e-4 s with the command still 0 (the ramp starts at
+/// 0.1 s) and sensor.Omega = 100 rad/s, drive.torque = kp (0 − 100) + ki (−100 · 1e-4)
+/// = −4 − 0.004 N m (round-off: 1e-15); an FMU state taken then, serialized and deserialized,
+/// continues bit for bit like the original; from tFail on the torque is exactly 0.
+#[test]
+fn drive_torque_and_its_state_round_trip_through_the_c_abi() {
+    let fmu = CONTROLLER.instantiate("controller", false);
+    fmu.initialize();
+    assert_eq!(fmu.set_real(&[vr::SENSOR_OMEGA], &[100.0]), OK);
+    assert_eq!(fmu.do_step(0.0, 1e-4), OK);
+    let torque = fmu.real(vr::DRIVE_TORQUE);
+    assert!((torque - (-4.004)).abs() < 1e-15, "{torque}");
+
+    let mut state = fmu.new_state();
+    let bytes = fmu.serialize(state);
+    let mut restored = fmu.deserialize(&bytes);
+    let run = |fmu: &Fmu| -> Vec<u64> {
+        (1..20)
+            .flat_map(|k| {
+                let t = k as f64 * 1e-4;
+                assert_eq!(fmu.set_real(&[vr::SENSOR_OMEGA], &[100.0 - k as f64]), OK);
+                assert_eq!(fmu.do_step(t, 1e-4), OK);
+                [
+                    fmu.real(vr::DRIVE_TORQUE).to_bits(),
+                    fmu.real(vr::AMB_FX).to_bits(),
+                ]
+            })
+            .collect()
+    };
+    let original = run(&fmu);
+    assert_eq!(fmu.set_state(restored), OK);
+    assert_eq!(run(&fmu), original);
+    fmu.log.expect_silent();
+
+    // Power loss at the next communication point.
+    assert_eq!(fmu.set_real(&[vr::T_FAIL], &[2.1e-3]), OK);
+    assert_ne!(fmu.real(vr::DRIVE_TORQUE), 0.0);
+    assert_eq!(fmu.do_step(2.0e-3, 1e-4), OK);
+    assert_eq!(fmu.real(vr::DRIVE_TORQUE).to_bits(), 0.0f64.to_bits());
+    assert!(!fmu.boolean(vr::POWERED) && !fmu.boolean(vr::DRIVE_SATURATED));
+    assert_eq!(fmu.free_state(&mut state), OK);
+    assert_eq!(fmu.free_state(&mut restored), OK);
+}
