@@ -8,15 +8,24 @@
 //! docs/figures.md (bearing.xs = 0.8 c, linear kc = 1e8), whose chaotic points also run the
 //! Lyapunov twin.
 //!
-//! Run: `cargo bench -p rotor_studies --bench studies`.
+//! And the drop study's cost per drop (issue 12, docs/touchdown.md section 5): the median
+//! wall time of one drop (single thread) of the default drop (η = 1.5, 1 s after the failure,
+//! 64 samples per forcing period) on the fixed and the rotating race and in backward whirl,
+//! and of the μ sweep of that page on every thread.
+//!
+//! Run: `cargo bench -p rotor_studies --bench studies` (everything) or
+//! `cargo bench -p rotor_studies --bench studies -- drop` (the drop cases only).
 
 use std::time::Instant;
 
-use rotor_aux_bearing::model::ContactLaw;
+use std::collections::HashSet;
+
+use rotor_aux_bearing::model::{ContactLaw, FrictionModel, RaceModel};
 use rotor_studies::analysis::classify::{ClassifySettings, Motion};
+use rotor_studies::analysis::drop::{self, DropSpec};
 use rotor_studies::analysis::setup::Case;
 use rotor_studies::analysis::sweep::{
-    grid, run_point, run_sweep, Direction, Protocol, Start, SweepSpec,
+    grid, linspace, run_point, run_sweep, Direction, Protocol, Start, SweepSpec,
 };
 
 const SAME: (Protocol, Direction) = (Protocol::SameInitial, Direction::Up);
@@ -72,7 +81,79 @@ fn point_cost(label: &str, case: &Case, eta: f64) {
     );
 }
 
+/// The median of `runs` timed drops of `case` (ms), with the drop's figures.
+fn drop_cost(label: &str, case: &Case, runs: usize) -> f64 {
+    let spec = DropSpec::default();
+    let mut times = Vec::with_capacity(runs);
+    let mut last = None;
+    for _ in 0..runs {
+        let t = Instant::now();
+        let run = drop::run(case, &spec).expect("the drop runs");
+        times.push(1e3 * t.elapsed().as_secs_f64());
+        last = Some(run);
+    }
+    times.sort_by(f64::total_cmp);
+    let median = times[runs / 2];
+    let run = last.unwrap();
+    let f = run.figures;
+    println!(
+        "  {label:<44} median {median:>8.2} ms per drop (min {:.2}, max {:.2}; {runs} runs): {} samples, {} contact onsets, {} events, whirl {}",
+        times[0],
+        times[runs - 1],
+        run.record.samples.len(),
+        f.onsets,
+        run.record.events.len(),
+        f.whirl_time.map_or("none".into(), |t| format!("from {t:.4} s"))
+    );
+    median
+}
+
+/// The drop cases: the default drop (docs/touchdown.md section 5) on both races, a drop
+/// into backward whirl, and the page's μ sweep on every thread. Returns the median of the
+/// default drop on the rotating race (ms).
+fn drops() -> f64 {
+    let threads = rayon::current_num_threads();
+    let mut case = Case::default();
+    case.params.gravity = 9.81;
+    case.params.friction_model = FrictionModel::StickSlip;
+    case.set_eta(1.5);
+    let mut rotating = case;
+    rotating.params.race_model = RaceModel::Rotating;
+    let mut whirl = case;
+    whirl.params.friction_coefficient = 0.3;
+    println!("drop study: η = 1.5, AMB off at 0.01 s, 1 s after it, T/64 samples, stick–slip friction (single thread, median of 11)");
+    drop_cost("default drop, fixed race (μ = 0.015)", &case, 11);
+    let rot = drop_cost("default drop, rotating race (μ = 0.015)", &rotating, 11);
+    drop_cost("fixed race, μ = 0.3 (backward whirl)", &whirl, 5);
+    for (label, c) in [("fixed race", case), ("rotating race", rotating)] {
+        let values = linspace(0.05, 0.3, 11);
+        let t = Instant::now();
+        let points = drop::sweep(
+            &c,
+            &DropSpec::default(),
+            "contact.mu",
+            &values,
+            &HashSet::new(),
+            |_| {},
+        )
+        .expect("the sweep runs");
+        let wall = t.elapsed().as_secs_f64();
+        println!(
+            "  μ sweep 0.05 … 0.3 (11 drops), {label:<14} {wall:>7.3} s wall on {threads} threads ({:.1} ms per drop)",
+            1e3 * wall / points.len() as f64
+        );
+    }
+    rot
+}
+
 fn main() {
+    if std::env::args().skip(1).any(|a| a == "drop") {
+        let ms = drops();
+        println!(
+            "RESULT: the default drop (rotating race) costs {ms:.2} ms (median, single thread)"
+        );
+        return;
+    }
     let threads = rayon::current_num_threads();
     println!("studies benchmark: η 0.55 … 1.5 step 0.0073 (131 points), 500 transient + 100 sampled periods per point, {threads} threads");
     let hertz = Case::default();
@@ -101,7 +182,8 @@ fn main() {
     point_cost("Hertz, full annular rub", &hertz, 1.0);
     point_cost("misaligned, period-2 impacts", &misaligned, 1.15);
     point_cost("misaligned, chaotic (+ twin)", &misaligned, 1.30);
+    let ms = drops();
     println!(
-        "RESULT: both protocols on the paper's grid (Hertz, default parameters): {both:.3} s wall on {threads} threads (goal < 5 s)"
+        "RESULT: both protocols on the paper's grid (Hertz, default parameters): {both:.3} s wall on {threads} threads (goal < 5 s); the default drop (rotating race) {ms:.2} ms"
     );
 }

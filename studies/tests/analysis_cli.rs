@@ -40,7 +40,15 @@ fn non_empty(path: &Path, min_lines: usize) {
 
 #[test]
 fn help_explains_every_option_with_its_unit() {
-    for cmd in ["simulate", "poincare", "bifurcation", "run-up", "run-down"] {
+    for cmd in [
+        "simulate",
+        "poincare",
+        "bifurcation",
+        "run-up",
+        "run-down",
+        "touchdown",
+        "drop",
+    ] {
         let help = studies(&[cmd, "--help"]);
         for flag in [
             "--clearance",

@@ -1,6 +1,7 @@
 //! The picture of each study, as panels for [`plot::write_svg`]: the orbit and time
 //! histories of a run at constant speed, the section of a run, the bifurcation diagram of a
-//! sweep (from its files), the revolutions of a run-up or run-down, and touchdowns.
+//! sweep (from its files), the revolutions of a run-up or run-down, touchdowns, and drops
+//! with their sweeps.
 
 use std::collections::BTreeMap;
 
@@ -8,6 +9,7 @@ use plotters::style::RGBColor;
 use rotor_aux_bearing::model::RaceModel;
 
 use super::classify::Motion;
+use super::drop::{DropFigures, DropPoint, DropRun};
 use super::history::{Revolution, Sample};
 use super::plot::{self, Panel, Series};
 use super::section::Section;
@@ -480,4 +482,178 @@ pub fn touchdown(
         }
     }
     panels
+}
+
+/// A drop (docs/touchdown.md section 5) against the time since the AMB's failure: the orbit
+/// (grey while levitated), the radius, the contact force, the speeds Ω of the rotor and ω_r of
+/// the race (grey: R Ω / R_r, the race's speed when rolling), the friction heat and the race's
+/// drag loss, and the whirl ratio in contact with the backward-whirl threshold; vertical lines
+/// mark the first impact (red), the start of rolling (green) and the backward-whirl onset
+/// (purple).
+pub fn drop(run: &DropRun) -> Vec<Panel> {
+    const MAX_POINTS: usize = 1200;
+    let rec = &run.record;
+    let p = &rec.case.params;
+    let t_fail = run.spec.t_fail;
+    let f = &run.figures;
+    let k1c = p.amb_stiffness * p.clearance;
+    let series = |g: &dyn Fn(&Sample) -> Option<(f64, f64)>| {
+        thin(rec.samples.iter().filter_map(g).collect(), MAX_POINTS)
+    };
+    let path = |after: bool| -> Vec<(f64, f64)> {
+        let pts: Vec<(f64, f64)> = rec
+            .samples
+            .iter()
+            .filter(|s| (s.t >= t_fail) == after)
+            .map(|s| (s.x, s.y))
+            .collect();
+        let stride = pts.len().div_ceil(4 * MAX_POINTS).max(1);
+        pts.into_iter().step_by(stride).collect()
+    };
+    let lim = rec.samples.iter().map(|s| s.radius).fold(1.0, f64::max) * 1.05;
+    let orbit = Panel::new(
+        format!(
+            "orbit, η = {:.4} (grey: levitated until the AMB fails)",
+            rec.case.eta()
+        ),
+        "X = x/c",
+        "Y = y/c",
+    )
+    .with_circle(1.0, plot::GREY_)
+    .with(Series::line(path(false), plot::GREY_))
+    .with(Series::line(path(true), plot::BLUE_))
+    .x_range(-lim, lim)
+    .y_range(-lim, lim);
+    let tl = "t − t_fail (s)";
+    let radius = Panel::new("radius (1: the race)", tl, "r / c").with(Series::line(
+        series(&|s| Some((s.t - t_fail, s.radius))),
+        plot::BLUE_,
+    ));
+    let force = Panel::new(
+        format!("contact force (largest {:.1} N)", f.peak_force),
+        tl,
+        "N (N)",
+    )
+    .with(Series::line(
+        series(&|s| Some((s.t - t_fail, s.normal_force * k1c))),
+        plot::RED_,
+    ));
+    let end = rec.samples.last().map_or(0.0, |s| s.t - t_fail);
+    let start = -t_fail;
+    let rolling_speed = p.contact_radius * rec.case.inputs.drive_speed.value / p.race_radius();
+    let speeds = Panel::new("speeds (grey: R Ω / R_r, the race rolling)", tl, "rad/s")
+        .with(Series::line(
+            vec![(start, rolling_speed), (end, rolling_speed)],
+            plot::GREY_,
+        ))
+        .with(
+            Series::line(series(&|s| Some((s.t - t_fail, s.omega))), plot::BLUE_)
+                .labelled("Ω rotor"),
+        )
+        .with(
+            Series::line(
+                series(&|s| Some((s.t - t_fail, s.race_omega))),
+                plot::ORANGE_,
+            )
+            .labelled("ω_r race"),
+        );
+    let heat = Panel::new("dissipated energies", tl, "J")
+        .with(
+            Series::line(
+                series(&|s| Some((s.t - t_fail, s.friction_energy))),
+                plot::RED_,
+            )
+            .labelled("energy.friction"),
+        )
+        .with(
+            Series::line(
+                series(&|s| Some((s.t - t_fail, s.race_drag_energy))),
+                plot::PURPLE_,
+            )
+            .labelled("energy.raceDrag"),
+        );
+    let contact: Vec<(f64, f64)> = rec
+        .samples
+        .iter()
+        .filter(|s| s.in_contact)
+        .map(|s| (s.t - t_fail, s.whirl_ratio))
+        .collect();
+    let stride = contact.len().div_ceil(MAX_POINTS).max(1);
+    let whirl = Panel::new(
+        format!(
+            "whirl ratio in contact (grey: backward below {})",
+            rotor_aux_bearing::model::BACKWARD_WHIRL_RATIO
+        ),
+        tl,
+        "ψ'/Ω",
+    )
+    .with(Series::line(
+        vec![
+            (start, rotor_aux_bearing::model::BACKWARD_WHIRL_RATIO),
+            (end, rotor_aux_bearing::model::BACKWARD_WHIRL_RATIO),
+        ],
+        plot::GREY_,
+    ))
+    .with(Series::dots(
+        contact.into_iter().step_by(stride).collect(),
+        plot::GREEN_,
+    ));
+    let mut panels = vec![orbit, radius, force, speeds, heat, whirl];
+    for panel in panels.iter_mut().skip(1) {
+        panel.x_range = Some((start, end));
+        let marks = [
+            (f.impact_time, plot::RED_),
+            (f.rolling_time, plot::GREEN_),
+            (f.whirl_time, plot::PURPLE_),
+        ];
+        for (t, color) in marks {
+            if let Some(t) = t {
+                *panel = mark(std::mem::take(panel), t, color);
+            }
+        }
+    }
+    panels
+}
+
+/// A drop sweep over `param`: per point the first impact's velocity, the forces (first impact
+/// and largest), the largest penetration, the times of rolling and backward-whirl onset after
+/// the failure, the friction heat (in all and until rolling) and the speeds at the reading
+/// time. Points without figures are left out.
+pub fn drop_sweep(points: &[DropPoint], param: &str) -> Vec<Panel> {
+    let ok: Vec<(f64, &DropFigures)> = points
+        .iter()
+        .filter_map(|p| p.figures.as_ref().ok().map(|f| (p.value, f)))
+        .collect();
+    let xl = if param == "eta" {
+        "η = Ω/ω_n".to_string()
+    } else {
+        param.to_string()
+    };
+    let line = |g: &dyn Fn(&DropFigures) -> Option<f64>, color: RGBColor| {
+        let pts: Vec<(f64, f64)> = ok
+            .iter()
+            .filter_map(|(v, f)| g(f).map(|y| (*v, y)))
+            .collect();
+        let mut s = Series::dots(pts, color);
+        s.style = plot::Style::Dots(3);
+        s
+    };
+    vec![
+        Panel::new("first impact velocity δ'", xl.clone(), "m/s")
+            .with(line(&|f| f.impact_velocity, plot::BLUE_)),
+        Panel::new("contact force", xl.clone(), "N")
+            .with(line(&|f| Some(f.peak_force), plot::RED_).labelled("largest"))
+            .with(line(&|f| f.impact_force, plot::BLUE_).labelled("first impact")),
+        Panel::new("largest penetration δ", xl.clone(), "µm")
+            .with(line(&|f| Some(1e6 * f.max_penetration), plot::BLUE_)),
+        Panel::new("after the failure (none: not drawn)", xl.clone(), "s")
+            .with(line(&|f| f.rolling_time, plot::GREEN_).labelled("race rolls"))
+            .with(line(&|f| f.whirl_time, plot::PURPLE_).labelled("backward whirl")),
+        Panel::new("friction heat", xl.clone(), "J")
+            .with(line(&|f| Some(f.heat), plot::RED_).labelled("in all"))
+            .with(line(&|f| f.heat_until_rolling, plot::GREEN_).labelled("until rolling")),
+        Panel::new("speeds at the reading time", xl, "rad/s")
+            .with(line(&|f| Some(f.speed_after), plot::BLUE_).labelled("Ω rotor"))
+            .with(line(&|f| Some(f.race_speed_after), plot::ORANGE_).labelled("ω_r race")),
+    ]
 }

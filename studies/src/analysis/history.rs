@@ -16,6 +16,8 @@ pub struct Sample {
     pub tau: f64,
     /// η = Ω/ω_n at t.
     pub eta: f64,
+    /// Ω (rad/s) at t.
+    pub omega: f64,
     /// X, Y, X' = dX/dτ, Y', and the radius |p|/c relative to the bearing centre.
     pub x: f64,
     pub y: f64,
@@ -52,10 +54,12 @@ pub fn sample_now(sim: &Simulation) -> Sample {
     let o = sim.outputs();
     let kin = sim.system().kinematics(y);
     let race_surface_speed = sim.system().race_surface(y, None).speed;
+    let omega = sim.inputs().drive_speed.at(sim.time());
     Sample {
         t: sim.time(),
         tau: o.nd_time,
         eta: o.nd_eta,
+        omega,
         x: y[state::X] / c,
         y: y[state::Y] / c,
         vx: y[state::VX] / (c * wn),
@@ -66,8 +70,7 @@ pub fn sample_now(sim: &Simulation) -> Sample {
         in_contact: o.contact_active,
         contact_count: o.contact_count,
         race_omega: y[state::OMEGA_R],
-        rotor_surface_speed: kin.tangential_velocity
-            + p.contact_radius * sim.inputs().drive_speed.at(sim.time()),
+        rotor_surface_speed: kin.tangential_velocity + p.contact_radius * omega,
         race_surface_speed,
         slip: o.slip_velocity,
         sticking: o.sticking,

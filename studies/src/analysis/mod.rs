@@ -1,10 +1,11 @@
 //! The paper's studies on the physics core: time histories, stroboscopic (Poincaré)
 //! sections, classification of the motion, bifurcation sweeps under both protocols, drive
-//! speed run-ups and run-downs, touchdowns (race spin-up, heat, stick), their CSV files and
-//! SVG pictures. Used by the
+//! speed run-ups and run-downs, touchdowns (race spin-up, heat, stick), drops from the levitated
+//! state and their sweeps, their CSV files and SVG pictures. Used by the
 //! `rotor-studies` command-line program.
 
 pub mod classify;
+pub mod drop;
 pub mod figures;
 pub mod history;
 pub mod plot;

@@ -2,7 +2,8 @@
 //! run-up) are written at once. Those of a sweep survive interruption: every finished point
 //! is appended (its section samples first, then its summary row, each file flushed), so a
 //! restarted sweep reads the summary file, skips the finished points and continues the
-//! continuation chains from the end states stored there.
+//! continuation chains from the end states stored there. A drop sweep's table is one such
+//! file ([`ResumableTable`]).
 
 use std::collections::{HashMap, HashSet};
 use std::fmt;
@@ -13,6 +14,7 @@ use std::path::{Path, PathBuf};
 use rotor_aux_bearing::model::system::state;
 
 use super::classify::Motion;
+use super::drop::{DropFigures, FIGURE_COLUMNS};
 use super::history::{Revolution, Sample};
 use super::section::{Section, SectionPoint};
 use super::setup::{friction_model_name, race_motion_name, Case};
@@ -59,7 +61,7 @@ pub struct SectionRow {
 pub struct SweepFiles {
     pub summary_path: PathBuf,
     pub section_path: PathBuf,
-    summary: BufWriter<File>,
+    summary: ResumableTable,
     section: BufWriter<File>,
 }
 
@@ -186,6 +188,21 @@ pub fn write_events(path: &Path, runs: &[&TouchdownRun]) -> Result<(), String> {
     w.flush().map_err(e)
 }
 
+/// Write a drop's figures: the header [`FIGURE_COLUMNS`] and one row (times from the AMB's
+/// failure; an empty field where the thing did not happen).
+pub fn write_drop_figures(path: &Path, figures: &DropFigures) -> Result<(), String> {
+    let mut w = create(path)?;
+    let e = |e| io(path, e);
+    writeln!(
+        w,
+        "{}\n{}",
+        FIGURE_COLUMNS.join(","),
+        figures.fields().join(",")
+    )
+    .map_err(e)?;
+    w.flush().map_err(e)
+}
+
 /// Write the points of one run's section, numbered from 0.
 pub fn write_section(path: &Path, section: &Section) -> Result<(), String> {
     let mut w = create(path)?;
@@ -222,6 +239,20 @@ pub fn write_revolutions(path: &Path, revs: &[Revolution], legs: &[&str]) -> Res
 /// Read the summary rows of a sweep file whose first line is `# <config>`; Err if the file
 /// belongs to another configuration.
 pub fn read_summary(path: &Path, config: &str) -> Result<Vec<SummaryRow>, String> {
+    Ok(read_rows(path, config, SUMMARY_HEADER)?
+        .iter()
+        .filter_map(|l| parse_summary(l))
+        .collect())
+}
+
+/// The set-up fingerprint line of a resumable file: `# <config>`.
+fn fingerprint(config: &str) -> String {
+    format!("# {config}")
+}
+
+/// The data lines of a resumable file (after its fingerprint line, without its header and
+/// blank lines); Err if the fingerprint is not `config`'s, saying how to start over.
+pub fn read_rows(path: &Path, config: &str, header: &str) -> Result<Vec<String>, String> {
     let f = File::open(path).map_err(|e| io(path, e))?;
     let mut lines = BufReader::new(f).lines();
     let first = lines
@@ -229,25 +260,86 @@ pub fn read_summary(path: &Path, config: &str) -> Result<Vec<SummaryRow>, String
         .transpose()
         .map_err(|e| io(path, e))?
         .unwrap_or_default();
-    if first.trim_start_matches("# ") != config {
+    if first != fingerprint(config) {
         return Err(format!(
-            "{} was written by another sweep set-up:\n  file: {}\n  now:  # {}\nuse --fresh to overwrite it, or another --out",
+            "{} was written by another sweep set-up:\n  file: {}\n  now:  {}\nuse --fresh to overwrite it, or another --out",
             path.display(),
             first,
-            config
+            fingerprint(config)
         ));
     }
     let mut rows = Vec::new();
     for line in lines {
         let line = line.map_err(|e| io(path, e))?;
-        if line.starts_with("protocol") || line.trim().is_empty() {
+        if line == header || line.trim().is_empty() {
             continue;
         }
-        if let Some(r) = parse_summary(&line) {
-            rows.push(r);
-        }
+        rows.push(line);
     }
     Ok(rows)
+}
+
+/// An append-only CSV file that survives interruption: the set-up's fingerprint line
+/// `# <config>`, a header, then one row per finished point, flushed as it is written.
+pub struct ResumableTable {
+    pub path: PathBuf,
+    file: BufWriter<File>,
+}
+
+impl ResumableTable {
+    /// Open `path` for the set-up `config`. With `fresh`, or when the file does not exist,
+    /// it is created with its fingerprint and `header`. Otherwise its fingerprint must be
+    /// `config`'s (else Err): its rows that pass `complete` are kept (a row cut off
+    /// mid-write is dropped, the file rewritten through a temporary file) and returned.
+    pub fn open(
+        path: &Path,
+        config: &str,
+        header: &str,
+        fresh: bool,
+        complete: impl Fn(&str) -> bool,
+    ) -> Result<(ResumableTable, Vec<String>), String> {
+        if let Some(dir) = path.parent() {
+            if !dir.as_os_str().is_empty() {
+                std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
+            }
+        }
+        let rows: Vec<String> = if !fresh && path.exists() {
+            read_rows(path, config, header)?
+                .into_iter()
+                .filter(|l| complete(l))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let tmp = with_suffix(path, ".tmp");
+        let mut w = create(&tmp)?;
+        writeln!(w, "{}\n{header}", fingerprint(config)).map_err(|e| io(&tmp, e))?;
+        for r in &rows {
+            writeln!(w, "{r}").map_err(|e| io(&tmp, e))?;
+        }
+        w.flush().map_err(|e| io(&tmp, e))?;
+        drop(w);
+        std::fs::rename(&tmp, path).map_err(|e| io(path, e))?;
+        let file = BufWriter::new(
+            OpenOptions::new()
+                .append(true)
+                .open(path)
+                .map_err(|e| io(path, e))?,
+        );
+        Ok((
+            ResumableTable {
+                path: path.to_path_buf(),
+                file,
+            },
+            rows,
+        ))
+    }
+
+    /// Append one row and flush it.
+    pub fn append(&mut self, row: &str) -> Result<(), String> {
+        writeln!(self.file, "{row}").map_err(|e| io(&self.path, e))?;
+        self.file.flush().map_err(|e| io(&self.path, e))
+    }
 }
 
 fn parse_summary(line: &str) -> Option<SummaryRow> {
@@ -312,65 +404,53 @@ impl SweepFiles {
     ) -> Result<(SweepFiles, Finished), String> {
         let summary_path = with_suffix(prefix, "-points.csv");
         let section_path = with_suffix(prefix, "-section.csv");
-        if let Some(dir) = summary_path.parent() {
-            if !dir.as_os_str().is_empty() {
-                std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
-            }
-        }
+        let (summary, rows) =
+            ResumableTable::open(&summary_path, config, SUMMARY_HEADER, fresh, |l| {
+                parse_summary(l).is_some()
+            })?;
         let mut finished = Finished::new();
-        let resume = !fresh && summary_path.exists();
-        if resume {
-            let rows = read_summary(&summary_path, config)?;
-            for r in &rows {
-                finished.insert((r.branch, r.index), (r.end_time, r.end_state));
-            }
-            // Keep only the section rows of finished points.
-            let keep: HashSet<(Branch, usize)> = finished.keys().copied().collect();
-            let kept: Vec<String> = if section_path.exists() {
-                let f = File::open(&section_path).map_err(|e| io(&section_path, e))?;
-                BufReader::new(f)
-                    .lines()
-                    .map_while(Result::ok)
-                    .filter(|l| {
-                        let f: Vec<&str> = l.split(',').collect();
-                        f.len() == 13
-                            && match (
-                                Protocol::from_label(f[0]),
-                                Direction::from_label(f[1]),
-                                f[2].parse::<usize>(),
-                            ) {
-                                (Some(p), Some(d), Ok(i)) => keep.contains(&((p, d), i)),
-                                _ => false,
-                            }
-                    })
-                    .collect()
-            } else {
-                Vec::new()
-            };
-            let mut w =
-                BufWriter::new(File::create(&section_path).map_err(|e| io(&section_path, e))?);
-            writeln!(w, "{SECTION_HEADER}").map_err(|e| io(&section_path, e))?;
-            for l in kept {
-                writeln!(w, "{l}").map_err(|e| io(&section_path, e))?;
-            }
-            w.flush().map_err(|e| io(&section_path, e))?;
-        } else {
-            let mut s = File::create(&summary_path).map_err(|e| io(&summary_path, e))?;
-            writeln!(s, "# {config}\n{SUMMARY_HEADER}").map_err(|e| io(&summary_path, e))?;
-            let mut p = File::create(&section_path).map_err(|e| io(&section_path, e))?;
-            writeln!(p, "{SECTION_HEADER}").map_err(|e| io(&section_path, e))?;
+        for r in rows.iter().filter_map(|l| parse_summary(l)) {
+            finished.insert((r.branch, r.index), (r.end_time, r.end_state));
         }
-        let append = |p: &Path| -> Result<BufWriter<File>, String> {
-            Ok(BufWriter::new(
-                OpenOptions::new()
-                    .append(true)
-                    .open(p)
-                    .map_err(|e| io(p, e))?,
-            ))
+        // Keep only the section rows of finished points (none when starting afresh).
+        let keep: HashSet<(Branch, usize)> = finished.keys().copied().collect();
+        let kept: Vec<String> = if !keep.is_empty() && section_path.exists() {
+            let f = File::open(&section_path).map_err(|e| io(&section_path, e))?;
+            BufReader::new(f)
+                .lines()
+                .map_while(Result::ok)
+                .filter(|l| {
+                    let f: Vec<&str> = l.split(',').collect();
+                    f.len() == 13
+                        && match (
+                            Protocol::from_label(f[0]),
+                            Direction::from_label(f[1]),
+                            f[2].parse::<usize>(),
+                        ) {
+                            (Some(p), Some(d), Ok(i)) => keep.contains(&((p, d), i)),
+                            _ => false,
+                        }
+                })
+                .collect()
+        } else {
+            Vec::new()
         };
+        let mut w = create(&section_path)?;
+        writeln!(w, "{SECTION_HEADER}").map_err(|e| io(&section_path, e))?;
+        for l in kept {
+            writeln!(w, "{l}").map_err(|e| io(&section_path, e))?;
+        }
+        w.flush().map_err(|e| io(&section_path, e))?;
+        drop(w);
+        let section = BufWriter::new(
+            OpenOptions::new()
+                .append(true)
+                .open(&section_path)
+                .map_err(|e| io(&section_path, e))?,
+        );
         let files = SweepFiles {
-            summary: append(&summary_path)?,
-            section: append(&section_path)?,
+            summary,
+            section,
             summary_path,
             section_path,
         };
@@ -405,8 +485,7 @@ impl SweepFiles {
         let x_max = xs.fold(f64::NEG_INFINITY, f64::max);
         let state: Vec<String> = r.end_state.iter().map(|v| v.to_string()).collect();
         let error = r.error.as_deref().unwrap_or("").replace([',', '\n'], ";");
-        writeln!(
-            self.summary,
+        self.summary.append(&format!(
             "{p},{d},{},{},{},{},{period},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.index,
             r.value,
@@ -427,9 +506,7 @@ impl SweepFiles {
             error,
             r.end_time,
             state.join(",")
-        )
-        .map_err(|e| io(&self.summary_path, e))?;
-        self.summary.flush().map_err(|e| io(&self.summary_path, e))
+        ))
     }
 }
 

@@ -270,69 +270,84 @@ where
             }
         }
     }
-    let queue = Mutex::new(tasks);
     let results = Mutex::new(Vec::new());
+    run_queue(tasks, |task| match task {
+        Task::Chain(direction, order, mut start) => {
+            for i in order {
+                let case = case_at(i);
+                let run = run_point(&case, start, spec.transient, spec.sampled, &spec.classify);
+                let r = finish(
+                    Protocol::Continuation,
+                    direction,
+                    i,
+                    spec.values[i],
+                    &case,
+                    run,
+                );
+                start = Start::From(r.end_time, r.end_state);
+                on_point(&r);
+                let failed = r.error.is_some();
+                results.lock().unwrap().push(r);
+                if failed {
+                    break;
+                }
+            }
+        }
+        Task::Point(i) => {
+            let case = case_at(i);
+            let run = run_point(
+                &case,
+                Start::Initial,
+                spec.transient,
+                spec.sampled,
+                &spec.classify,
+            );
+            let r = finish(
+                Protocol::SameInitial,
+                Direction::Up,
+                i,
+                spec.values[i],
+                &case,
+                run,
+            );
+            on_point(&r);
+            results.lock().unwrap().push(r);
+        }
+    });
+    let mut out = results.into_inner().unwrap();
+    out.sort_by_key(|r| (r.protocol, r.direction, r.index));
+    out
+}
+
+/// Work through `tasks` on every thread of the rayon pool, each worker taking the next task
+/// from the front of the queue as it becomes free (a long task does not hold up the others).
+pub fn run_queue<T: Send>(tasks: VecDeque<T>, work: impl Fn(T) + Sync) {
+    let queue = Mutex::new(tasks);
     let workers = rayon::current_num_threads().max(1);
     rayon::scope(|s| {
         for _ in 0..workers {
             s.spawn(|_| loop {
                 let task = queue.lock().unwrap().pop_front();
                 let Some(task) = task else { break };
-                match task {
-                    Task::Chain(direction, order, mut start) => {
-                        for i in order {
-                            let case = case_at(i);
-                            let run = run_point(
-                                &case,
-                                start,
-                                spec.transient,
-                                spec.sampled,
-                                &spec.classify,
-                            );
-                            let r = finish(
-                                Protocol::Continuation,
-                                direction,
-                                i,
-                                spec.values[i],
-                                &case,
-                                run,
-                            );
-                            start = Start::From(r.end_time, r.end_state);
-                            on_point(&r);
-                            let failed = r.error.is_some();
-                            results.lock().unwrap().push(r);
-                            if failed {
-                                break;
-                            }
-                        }
-                    }
-                    Task::Point(i) => {
-                        let case = case_at(i);
-                        let run = run_point(
-                            &case,
-                            Start::Initial,
-                            spec.transient,
-                            spec.sampled,
-                            &spec.classify,
-                        );
-                        let r = finish(
-                            Protocol::SameInitial,
-                            Direction::Up,
-                            i,
-                            spec.values[i],
-                            &case,
-                            run,
-                        );
-                        on_point(&r);
-                        results.lock().unwrap().push(r);
-                    }
-                }
+                work(task);
             });
         }
     });
-    let mut out = results.into_inner().unwrap();
-    out.sort_by_key(|r| (r.protocol, r.direction, r.index));
-    out
+}
+
+/// `n` values from `from` to `to`, both included, evenly spaced (`from` alone if n = 1).
+pub fn linspace(from: f64, to: f64, n: usize) -> Vec<f64> {
+    match n {
+        0 => Vec::new(),
+        1 => vec![from],
+        // rounded to 12 digits, so that 0.05:0.3:11 gives 0.075, not 0.07500000000000001
+        _ => (0..n)
+            .map(|i| {
+                let v = from + (to - from) * i as f64 / (n - 1) as f64;
+                format!("{v:.11e}").parse().unwrap_or(v)
+            })
+            .collect(),
+    }
 }
 
 /// The number of points a sweep will run (for a progress bar).

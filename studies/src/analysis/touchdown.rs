@@ -42,7 +42,8 @@ pub struct Rolling {
 #[derive(Clone, Debug)]
 pub struct TouchdownRun {
     pub case: Case,
-    /// Samples every `1/per_period` forcing period from t = 0.
+    /// The samples: every `1/per_period` forcing period from t = 0 for [`run`] (a drop adds
+    /// the failure time, `super::drop`).
     pub samples: Vec<Sample>,
     /// Every located event, in order (those the model's log kept).
     pub events: Vec<ContactEvent>,
@@ -56,32 +57,56 @@ pub struct TouchdownRun {
 
 /// Run `case` from t = 0 for `duration` (s), `per_period` samples per forcing period.
 pub fn run(case: &Case, duration: f64, per_period: usize) -> Result<TouchdownRun, String> {
-    let mut sim = case.start().map_err(|e| e.to_string())?;
+    let sim = case.start().map_err(|e| e.to_string())?;
     let dt = case.forcing_period() / per_period.max(1) as f64;
     let steps = (duration / dt).round().max(1.0) as usize;
-    let mut samples = Vec::with_capacity(steps + 1);
-    samples.push(sample_now(&sim));
-    let mut events = Vec::new();
-    let mut events_lost = 0;
-    let mut rolling = None;
-    let stick_slip = case.params.friction_model == FrictionModel::StickSlip;
-    let v_eps = case.params.slip_regularisation;
+    let mut run = TouchdownRun::start(case, sim, steps + 1);
     for k in 1..=steps {
-        let before = sim;
-        let seen = sim.system().event_total;
-        let t = if k == steps { duration } else { k as f64 * dt };
-        sim.advance_to(t).map_err(|e: SolverError| e.to_string())?;
-        let total = sim.system().event_total;
-        events_lost += (total - seen).saturating_sub(EVENT_LOG_LEN as u64);
-        let new: Vec<ContactEvent> = sim.system().events_since(seen).collect();
-        let s = sample_now(&sim);
-        if rolling.is_none() {
+        run.advance_to(if k == steps { duration } else { k as f64 * dt })?;
+    }
+    Ok(run)
+}
+
+impl TouchdownRun {
+    /// A recording of `case` from the simulation `sim` (its current point is the first
+    /// sample), with room for `capacity` samples.
+    pub fn start(case: &Case, sim: Simulation, capacity: usize) -> TouchdownRun {
+        let mut samples = Vec::with_capacity(capacity);
+        samples.push(sample_now(&sim));
+        TouchdownRun {
+            case: *case,
+            samples,
+            events: Vec::new(),
+            events_lost: 0,
+            rolling: None,
+            end: sim,
+        }
+    }
+
+    /// Advance the simulation to `t` and record a sample there, with the events located on
+    /// the way and the start of rolling if it happened: the first `Stick` event under the
+    /// stick–slip law, else the first sample in contact with |v_s| ≤ v_ε. Returns the
+    /// simulation as it was before (the previous sample's point).
+    pub fn advance_to(&mut self, t: f64) -> Result<Simulation, String> {
+        let p = &self.case.params;
+        let stick_slip = p.friction_model == FrictionModel::StickSlip;
+        let v_eps = p.slip_regularisation;
+        let before = self.end;
+        let seen = self.end.system().event_total;
+        self.end
+            .advance_to(t)
+            .map_err(|e: SolverError| e.to_string())?;
+        let total = self.end.system().event_total;
+        self.events_lost += (total - seen).saturating_sub(EVENT_LOG_LEN as u64);
+        let new: Vec<ContactEvent> = self.end.system().events_since(seen).collect();
+        let s = sample_now(&self.end);
+        if self.rolling.is_none() {
             if stick_slip {
                 if let Some(stick) = new.iter().find(|e| e.kind == ContactEventKind::Stick) {
                     let mut at = before;
                     at.advance_to(stick.time).map_err(|e| e.to_string())?;
                     let a = sample_now(&at);
-                    rolling = Some(Rolling {
+                    self.rolling = Some(Rolling {
                         time: stick.time,
                         by: RollingBy::StickEvent,
                         heat: a.friction_energy,
@@ -91,7 +116,7 @@ pub fn run(case: &Case, duration: f64, per_period: usize) -> Result<TouchdownRun
                     });
                 }
             } else if s.in_contact && s.slip.abs() <= v_eps {
-                rolling = Some(Rolling {
+                self.rolling = Some(Rolling {
                     time: s.t,
                     by: RollingBy::SlipWithinRamp,
                     heat: s.friction_energy,
@@ -101,17 +126,10 @@ pub fn run(case: &Case, duration: f64, per_period: usize) -> Result<TouchdownRun
                 });
             }
         }
-        events.extend(new);
-        samples.push(s);
+        self.events.extend(new);
+        self.samples.push(s);
+        Ok(before)
     }
-    Ok(TouchdownRun {
-        case: *case,
-        samples,
-        events,
-        events_lost,
-        rolling,
-        end: sim,
-    })
 }
 
 /// How the orbit ends, over the last part of the run.
@@ -136,6 +154,28 @@ impl Ending {
             Ending::FullContactWhirl => "whirls in full contact",
             Ending::Bouncing => "bounces",
         }
+    }
+
+    /// A one-word name, for CSV files: free, settled, whirls, bounces.
+    pub fn key(&self) -> &'static str {
+        match self {
+            Ending::Free => "free",
+            Ending::Resting => "settled",
+            Ending::FullContactWhirl => "whirls",
+            Ending::Bouncing => "bounces",
+        }
+    }
+
+    /// The ending of a [`Ending::key`].
+    pub fn from_key(key: &str) -> Option<Ending> {
+        [
+            Ending::Free,
+            Ending::Resting,
+            Ending::FullContactWhirl,
+            Ending::Bouncing,
+        ]
+        .into_iter()
+        .find(|e| e.key() == key)
     }
 }
 

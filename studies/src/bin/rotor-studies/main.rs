@@ -1,6 +1,6 @@
 //! rotor-studies: the paper's studies (Xie, Nordmann, Aeschlimann) on the physics core —
 //! time histories and orbits, Poincaré sections, bifurcation diagrams under both protocols,
-//! run-ups and run-downs — each writing CSV plus an SVG picture.
+//! run-ups and run-downs, touchdowns and drops — each writing CSV plus an SVG picture.
 
 mod commands;
 mod model_args;
@@ -52,6 +52,13 @@ enum Command {
     /// race's spin-up and the start of rolling, the friction heat until then and after, how
     /// the orbit ends; optionally the race motions and friction laws side by side.
     Touchdown(TouchdownArgs),
+    /// The standard touchdown test: levitated at speed on the AMB's steady orbit, the AMB
+    /// (and in torque mode the drive) fails at --t-fail, the rotor falls, touches down, the
+    /// race spins up. Prints and writes the first impact (time, velocity, force), the largest
+    /// force and penetration, when the race rolls, the backward-whirl onset, the friction heat
+    /// and the speeds after a given time; with --sweep, the same per point of a parameter,
+    /// in parallel and resumable. Defaults: gravity 9.81 m/s², η = 1.5.
+    Drop(DropArgs),
 }
 
 #[derive(Args, Debug, Clone)]
@@ -268,6 +275,57 @@ pub struct TouchdownArgs {
     pub output: OutputArgs,
 }
 
+#[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
+pub enum DriveModeArg {
+    /// Ω prescribed (drive.Omega): the drive holds it, also after the failure
+    Speed,
+    /// Ω a state, zero drive torque after --drive-fail (not available in this build)
+    Torque,
+}
+
+#[derive(Args, Debug)]
+pub struct DropArgs {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub drive: DriveArgs,
+    /// The AMB fails (amb.active = false) at this time (s); levitated before
+    #[arg(long = "t-fail", default_value_t = 0.01, value_name = "S")]
+    pub t_fail: f64,
+    /// The drive: speed (Ω prescribed and held) or torque (Ω a state, the drive off at
+    /// --drive-fail)
+    #[arg(long = "drive-mode", value_enum, default_value_t = DriveModeArg::Speed)]
+    pub drive_mode: DriveModeArg,
+    /// The drive fails (zero torque) at this time (s), torque mode only [--t-fail]
+    #[arg(long = "drive-fail", value_name = "S")]
+    pub drive_fail: Option<f64>,
+    /// Run time after the AMB's failure (s)
+    #[arg(long, default_value_t = 1.0, value_name = "S")]
+    pub duration: f64,
+    /// Samples per forcing period (1); events between samples are located exactly
+    #[arg(long, default_value_t = 64, value_name = "N")]
+    pub per_period: usize,
+    /// Read the speeds Ω and ω_r this long after the AMB's failure (s) [--duration]
+    #[arg(long = "speed-after", value_name = "S")]
+    pub speed_after: Option<f64>,
+    /// Backward whirl sets in once whirl.backward (in contact, ψ'/Ω < -0.01) has held at
+    /// every sample for this many forcing periods (1)
+    #[arg(long = "whirl-periods", default_value_t = 1.0, value_name = "PERIODS")]
+    pub whirl_periods: f64,
+    /// Sweep a parameter (eta, drive.Omega, clearance, contact.mu, race.J, … any FMU
+    /// parameter name) over N evenly spaced values from FROM to TO, both included
+    #[arg(long, num_args = 2, value_names = ["NAME", "FROM:TO:N"])]
+    pub sweep: Option<Vec<String>>,
+    /// Sweep: worker threads (default: every core)
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    /// Sweep: start over instead of resuming the points already in the output file
+    #[arg(long)]
+    pub fresh: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -277,6 +335,7 @@ fn main() -> ExitCode {
         Command::RunUp(a) => commands::run(&a, true),
         Command::RunDown(a) => commands::run(&a, false),
         Command::Touchdown(a) => commands::touchdown(&a),
+        Command::Drop(a) => commands::drop_study(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -331,10 +331,35 @@ fn pick<T: Clone>(flag: &Option<T>, file: &Option<T>) -> Option<T> {
     flag.clone().or_else(|| file.clone())
 }
 
+/// What a command assumes where neither the scenario nor a flag says: the built-in model
+/// defaults (docs/model.md §3) with this gravity and drive speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Defaults {
+    /// g (m/s²).
+    pub gravity: f64,
+    /// η of the drive speed.
+    pub eta: f64,
+}
+
+impl Default for Defaults {
+    /// No gravity (the paper), η = 1.
+    fn default() -> Self {
+        Defaults {
+            gravity: rotor_aux_bearing::model::Parameters::default().gravity,
+            eta: 1.0,
+        }
+    }
+}
+
 impl ModelArgs {
     /// The case: defaults, then the scenario file, then the flags. The drive speed is
     /// `drive` if given, else the scenario's, else η = 1.
     pub fn case(&self, drive: Option<&DriveArgs>) -> Result<Case, String> {
+        self.case_with(drive, Defaults::default())
+    }
+
+    /// [`ModelArgs::case`] with a command's own `defaults` for gravity and drive speed.
+    pub fn case_with(&self, drive: Option<&DriveArgs>, defaults: Defaults) -> Result<Case, String> {
         let sc: Scenario = match &self.scenario {
             Some(path) => {
                 let text = std::fs::read_to_string(path)
@@ -344,6 +369,7 @@ impl ModelArgs {
             None => Scenario::default(),
         };
         let mut case = Case::default();
+        case.params.gravity = defaults.gravity;
         let p = &mut case.params;
         macro_rules! set {
             ($field:expr, $flag:expr, $file:expr) => {
@@ -450,7 +476,7 @@ impl ModelArgs {
         match (eta, omega) {
             (_, Some(w)) => case.inputs.drive_speed = Ramp::constant(w),
             (Some(e), None) => case.set_eta(e),
-            (None, None) => case.set_eta(1.0),
+            (None, None) => case.set_eta(defaults.eta),
         }
         Ok(case)
     }

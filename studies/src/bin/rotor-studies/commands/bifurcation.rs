@@ -4,24 +4,17 @@
 use std::sync::Mutex;
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressStyle};
-
 use rotor_studies::analysis::figures;
 use rotor_studies::analysis::store::{self, SweepFiles};
 use rotor_studies::analysis::sweep::{self, Direction, Protocol, SweepSpec};
 
-use super::{classify_settings, print_case, Result};
+use super::{classify_settings, points_to_run, print_case, progress_bar, thread_pool, Result};
 use crate::model_args::describe;
 use crate::output::{self, figure, wrote};
 use crate::{BifurcationArgs, ProtocolArg};
 
 pub fn bifurcation(a: &BifurcationArgs) -> Result<()> {
-    if let Some(n) = a.threads {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()
-            .map_err(|e| e.to_string())?;
-    }
+    thread_pool(a.threads)?;
     let case = a.model.case(Some(&a.drive))?;
     let mut probe = case;
     probe.set(&a.param, a.from)?;
@@ -71,7 +64,7 @@ period_tol={} max_period={} lyapunov={} threshold={} separation={} | {}",
     let (files, finished) = SweepFiles::open(&out, &config, a.fresh)?;
     let todo = sweep::point_count(&spec, &finished);
     println!(
-        "sweeping {} over {} values ({} … {}, step {}), {} transient + {} sampled periods per point, branches: {}; {} points to run{} on {} threads",
+        "sweeping {} over {} values ({} … {}, step {}), {} transient + {} sampled periods per point, branches: {}; {}",
         a.param,
         spec.values.len(),
         a.from,
@@ -84,23 +77,10 @@ period_tol={} max_period={} lyapunov={} threshold={} separation={} | {}",
             .map(|(p, d)| format!("{} {}", p.label(), d.label()))
             .collect::<Vec<_>>()
             .join(", "),
-        todo,
-        if finished.is_empty() {
-            String::new()
-        } else {
-            format!(" ({} already finished, resumed)", finished.len())
-        },
-        rayon::current_num_threads()
+        points_to_run(todo, finished.len())
     );
     let started = Instant::now();
-    let bar = ProgressBar::new(todo as u64);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{wide_bar}] {pos}/{len} points, {per_sec}, ETA {eta}",
-        )
-        .map_err(|e| e.to_string())?
-        .progress_chars("=> "),
-    );
+    let bar = progress_bar(todo)?;
     let files = Mutex::new(files);
     let write_error = Mutex::new(None::<String>);
     let results = sweep::run_sweep(&spec, &finished, |r| {

@@ -3,6 +3,7 @@
 //! SVG writers and to [`crate::output`].
 
 mod bifurcation;
+mod drop;
 mod poincare;
 mod run;
 mod simulate;
@@ -10,6 +11,8 @@ mod touchdown;
 
 use std::path::PathBuf;
 use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
 
 use rotor_aux_bearing::model::{FrictionModel, RaceModel};
 use rotor_aux_bearing::simulation::Simulation;
@@ -21,6 +24,7 @@ use crate::output;
 use crate::{ClassifyArgs, OutputArgs};
 
 pub use bifurcation::bifurcation;
+pub use drop::drop_study;
 pub use poincare::poincare;
 pub use run::run;
 pub use simulate::simulate;
@@ -87,4 +91,41 @@ fn begin(case: &Case, out: &OutputArgs, name: &str) -> Result<(PathBuf, Instant,
     let started = Instant::now();
     let sim = case.start().map_err(|e| e.to_string())?;
     Ok((prefix, started, sim))
+}
+
+/// Size the rayon pool of a sweep: `threads` workers, or every core when None.
+fn thread_pool(threads: Option<usize>) -> Result<()> {
+    if let Some(n) = threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// The progress bar of a sweep of `todo` points.
+fn progress_bar(todo: usize) -> Result<ProgressBar> {
+    let bar = ProgressBar::new(todo as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{wide_bar}] {pos}/{len} points, {per_sec}, ETA {eta}",
+        )
+        .map_err(|e| e.to_string())?
+        .progress_chars("=> "),
+    );
+    Ok(bar)
+}
+
+/// The line that starts a sweep's report on how much there is to do.
+fn points_to_run(todo: usize, finished: usize) -> String {
+    format!(
+        "{todo} points to run{} on {} threads",
+        if finished == 0 {
+            String::new()
+        } else {
+            format!(" ({finished} already finished, resumed)")
+        },
+        rayon::current_num_threads()
+    )
 }
