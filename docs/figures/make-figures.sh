@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Re-make every picture of docs/figures.md (about 30 s on 2 cores) and docs/touchdown.md
-# (a few seconds).
+# (about 15 s).
 # Usage: docs/figures/make-figures.sh [--publish] [paper] [touchdown]
 #   Writes the pictures and their CSV files into out/figures/ (nothing into the sources).
 #   --publish then copies the pictures (SVG, and the PNG of fig3-misaligned-linear) into
@@ -79,6 +79,14 @@ fig touchdown-friction touchdown "${drop[@]}" --race-motion rotating \
   --contact-frictionModel stickSlip --compare friction --duration 2 --slip-zoom 0.01
 fig touchdown-balanced-friction touchdown "${drop[@]}" --rotor-e 0 --race-motion rotating \
   --contact-frictionModel stickSlip --compare friction --duration 1 --slip-zoom 5e-4
+# section 5: the drop study from the levitated state (its defaults: g = 9.81, eta = 1.5, AMB
+# off at 0.01 s, 1 s after it), the default drop, a drop into backward whirl, the mu sweeps
+fig drop-rotating drop --race-motion rotating --contact-frictionModel stickSlip
+fig drop-fixed-mu0.1 drop --race-motion fixed --contact-frictionModel stickSlip --mu 0.1
+fig drop-mu-fixed drop --race-motion fixed --contact-frictionModel stickSlip \
+  --sweep contact.mu 0.05:0.3:11 --fresh
+fig drop-mu-rotating drop --race-motion rotating --contact-frictionModel stickSlip \
+  --sweep contact.mu 0.05:0.3:11 --fresh
 fi
 
 echo "[make-figures] ${#pictures[@]} pictures in $d"

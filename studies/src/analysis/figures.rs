@@ -616,9 +616,10 @@ pub fn drop(run: &DropRun) -> Vec<Panel> {
 }
 
 /// A drop sweep over `param`: per point the first impact's velocity, the forces (first impact
-/// and largest), the largest penetration, the times of rolling and backward-whirl onset after
-/// the failure, the friction heat (in all and until rolling) and the speeds at the reading
-/// time. Points without figures are left out.
+/// and largest) and the largest penetration on logarithmic axes (they span decades once the
+/// rotor whirls backward), the times of rolling and backward-whirl onset after the failure,
+/// the friction heat (in all and until rolling) and the speeds at the reading time. Points
+/// without figures are left out.
 pub fn drop_sweep(points: &[DropPoint], param: &str) -> Vec<Panel> {
     let ok: Vec<(f64, &DropFigures)> = points
         .iter()
@@ -638,14 +639,15 @@ pub fn drop_sweep(points: &[DropPoint], param: &str) -> Vec<Panel> {
         s.style = plot::Style::Dots(3);
         s
     };
-    vec![
+    let log = |v: f64| (v > 0.0).then(|| v.log10());
+    let mut panels = vec![
         Panel::new("first impact velocity δ'", xl.clone(), "m/s")
             .with(line(&|f| f.impact_velocity, plot::BLUE_)),
-        Panel::new("contact force", xl.clone(), "N")
-            .with(line(&|f| Some(f.peak_force), plot::RED_).labelled("largest"))
-            .with(line(&|f| f.impact_force, plot::BLUE_).labelled("first impact")),
-        Panel::new("largest penetration δ", xl.clone(), "µm")
-            .with(line(&|f| Some(1e6 * f.max_penetration), plot::BLUE_)),
+        Panel::new("contact force", xl.clone(), "log₁₀(N / 1 N)")
+            .with(line(&|f| log(f.peak_force), plot::RED_).labelled("largest"))
+            .with(line(&|f| f.impact_force.and_then(log), plot::BLUE_).labelled("first impact")),
+        Panel::new("largest penetration δ", xl.clone(), "log₁₀(δ / 1 µm)")
+            .with(line(&|f| log(1e6 * f.max_penetration), plot::BLUE_)),
         Panel::new("after the failure (none: not drawn)", xl.clone(), "s")
             .with(line(&|f| f.rolling_time, plot::GREEN_).labelled("race rolls"))
             .with(line(&|f| f.whirl_time, plot::PURPLE_).labelled("backward whirl")),
@@ -655,5 +657,18 @@ pub fn drop_sweep(points: &[DropPoint], param: &str) -> Vec<Panel> {
         Panel::new("speeds at the reading time", xl, "rad/s")
             .with(line(&|f| Some(f.speed_after), plot::BLUE_).labelled("Ω rotor"))
             .with(line(&|f| Some(f.race_speed_after), plot::ORANGE_).labelled("ω_r race")),
-    ]
+    ];
+    let (lo, hi) = points
+        .iter()
+        .map(|p| p.value)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    if lo < hi {
+        let pad = 0.04 * (hi - lo);
+        for panel in &mut panels {
+            panel.x_range = Some((lo - pad, hi + pad));
+        }
+    }
+    panels
 }
