@@ -197,6 +197,15 @@ fn single(a: &DropArgs, case: &Case, spec: &DropSpec) -> Result<()> {
     Ok(())
 }
 
+/// A swept value, with six significant digits at least.
+fn value(v: f64) -> String {
+    if v != 0.0 && (v.abs() < 1e-3 || v.abs() >= 1e6) {
+        format!("{v:.4e}")
+    } else {
+        format!("{v:.6}")
+    }
+}
+
 /// The sweep's table, one line per point.
 fn print_table(points: &[DropPoint], param: &str) {
     println!(
@@ -217,7 +226,7 @@ fn print_table(points: &[DropPoint], param: &str) {
         match &p.figures {
             Ok(f) => println!(
                 "{:>12} {:>10} {:>10} {:>10.2} {:>9.4} {:>10} {:>10} {:>10} {:>10.5} {:>10.3} {:>10.3}  {}",
-                format!("{:.6}", p.value),
+                value(p.value),
                 or_none(f.impact_velocity, |v| format!("{v:.6}")),
                 or_none(f.impact_force, |v| format!("{v:.2}")),
                 f.peak_force,
@@ -230,7 +239,7 @@ fn print_table(points: &[DropPoint], param: &str) {
                 f.race_speed_after,
                 f.ending.key()
             ),
-            Err(e) => println!("{:>12} failed: {e}", format!("{:.6}", p.value)),
+            Err(e) => println!("{:>12} failed: {e}", value(p.value)),
         }
     }
 }
