@@ -1,23 +1,23 @@
 #!/usr/bin/env bash
 # Re-make every picture of docs/figures.md (about 30 s on 2 cores) and docs/touchdown.md
-# (about 15 s).
-# Usage: docs/figures/make-figures.sh [--publish] [paper] [touchdown]
+# (a few seconds for sections 1-3, about 10 s for section 5).
+# Usage: docs/figures/make-figures.sh [--publish] [paper] [touchdown] [drop]
 #   Writes the pictures and their CSV files into out/figures/ (nothing into the sources).
 #   --publish then copies the pictures (SVG, and the PNG of fig3-misaligned-linear) into
 #   docs/figures/, the committed copies the pages show.
-#   paper, touchdown: only the pictures of docs/figures.md, or of docs/touchdown.md
-#   (default: both).
+#   paper, touchdown, drop: only the pictures of docs/figures.md, of docs/touchdown.md
+#   sections 1-3, or of its section 5, the drop study (default: all).
 set -euo pipefail
 publish=false
 sections=()
 for arg in "$@"; do
   case "$arg" in
     --publish) publish=true ;;
-    paper|touchdown) sections+=("$arg") ;;
-    *) echo "usage: $0 [--publish] [paper] [touchdown]" >&2; exit 2 ;;
+    paper|touchdown|drop) sections+=("$arg") ;;
+    *) echo "usage: $0 [--publish] [paper] [touchdown] [drop]" >&2; exit 2 ;;
   esac
 done
-[ ${#sections[@]} -gt 0 ] || sections=(paper touchdown)
+[ ${#sections[@]} -gt 0 ] || sections=(paper touchdown drop)
 wants() { local s; for s in "${sections[@]}"; do [ "$s" = "$1" ] && return 0; done; return 1; }
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 cargo build --release -p rotor_studies
@@ -67,7 +67,7 @@ fig run-up run-up --from-eta 0.8 --to-eta 1.5 --duration 2 --return
 fig run-down-exp run-down --profile exponential --from-eta 1.5 --to-eta 0.8 --time-constant 1
 fi
 
-# docs/touchdown.md: the default rotor dropped at η = 1 (AMB off, gravity on), the race and
+# docs/touchdown.md sections 1-3: the default rotor dropped at η = 1 (AMB off, gravity on), the race and
 # the friction law compared; the friction law is always given (its default may change)
 if wants touchdown; then
 drop=(--amb-active false --gravity 9.81 --eta 1)
@@ -79,8 +79,12 @@ fig touchdown-friction touchdown "${drop[@]}" --race-motion rotating \
   --contact-frictionModel stickSlip --compare friction --duration 2 --slip-zoom 0.01
 fig touchdown-balanced-friction touchdown "${drop[@]}" --rotor-e 0 --race-motion rotating \
   --contact-frictionModel stickSlip --compare friction --duration 1 --slip-zoom 5e-4
-# section 5: the drop study from the levitated state (its defaults: g = 9.81, eta = 1.5, AMB
-# off at 0.01 s, 1 s after it), the default drop, a drop into backward whirl, the mu sweeps
+fi
+
+# docs/touchdown.md section 5: the drop study from the levitated state (its defaults:
+# g = 9.81, eta = 1.5, AMB off at 0.01 s, 1 s after it): the default drop, a drop into
+# backward whirl, the mu sweeps on both races
+if wants drop; then
 fig drop-rotating drop --race-motion rotating --contact-frictionModel stickSlip
 fig drop-fixed-mu0.1 drop --race-motion fixed --contact-frictionModel stickSlip --mu 0.1
 fig drop-mu-fixed drop --race-motion fixed --contact-frictionModel stickSlip \
