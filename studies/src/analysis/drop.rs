@@ -53,8 +53,8 @@ impl DriveMode {
     }
 }
 
-/// What the drive's failure does to the simulation.
-type DriveFailure = fn(&mut Simulation) -> Result<(), String>;
+/// What the drive's failure does to the simulation of the (levitated) case.
+type DriveFailure = fn(&Case, &mut Simulation) -> Result<(), String>;
 
 /// The drive as the model runs it: the one place the drive mode meets the model.
 ///
@@ -62,10 +62,11 @@ type DriveFailure = fn(&mut Simulation) -> Result<(), String>;
 /// Torque mode, to wire once the model has it (`Parameters::drive_mode`, `Inputs::drive_torque`,
 /// `state::OMEGA`): the levitated phase keeps speed mode (the drive's speed loop holds Ω), and
 /// the failure switches the simulation to torque mode with zero torque, the spin state
-/// starting at the current Ω.
+/// starting at the current Ω (keeping the energies and event counts so far). The samples then
+/// read Ω from the state (`history::sample_now`, `Sample::omega`).
 fn drive(mode: DriveMode) -> Result<DriveFailure, String> {
     match mode {
-        DriveMode::Speed => Ok(|_| Ok(())),
+        DriveMode::Speed => Ok(|_, _| Ok(())),
         DriveMode::Torque => Err(TORQUE_MODE_UNAVAILABLE.to_string()),
     }
 }
@@ -599,7 +600,7 @@ pub fn run(case: &Case, spec: &DropSpec) -> Result<DropRun, String> {
             changed = true;
         }
         if !drive_failed && t >= t_drive {
-            fail_drive(&mut rec.end)?;
+            fail_drive(&case, &mut rec.end)?;
             drive_failed = true;
             changed = true;
         }
