@@ -26,6 +26,7 @@ pub mod vr {
     pub const AMB_FY: u32 = 2;
     pub const AMB_ACTIVE: u32 = 3;
     pub const DRIVE_OMEGA: u32 = 4;
+    pub const DRIVE_TORQUE: u32 = 5;
 
     // Parameters
     pub const ROTOR_M: u32 = 100;
@@ -54,6 +55,7 @@ pub mod vr {
     pub const RACE_DRAG_VISCOUS: u32 = 123;
     pub const RACE_DRAG_COULOMB: u32 = 124;
     pub const CONTACT_FRICTION_MODEL: u32 = 125;
+    pub const DRIVE_MODE: u32 = 126;
 
     // Solver settings
     pub const SOLVER_RTOL: u32 = 150;
@@ -70,6 +72,7 @@ pub mod vr {
     pub const BEARING_VX: u32 = 207;
     pub const BEARING_VY: u32 = 208;
     pub const RACE_OMEGA: u32 = 209;
+    pub const ROTOR_OMEGA: u32 = 210;
 
     // Outputs
     pub const CONTACT_ACTIVE: u32 = 300;
@@ -95,6 +98,12 @@ pub mod vr {
     pub const CONTACT_SLIP: u32 = 320;
     pub const CONTACT_STICKING: u32 = 321;
     pub const ENERGY_RACE_DRAG: u32 = 322;
+    pub const ENERGY_DRIVE: u32 = 323;
+    pub const ENERGY_EXTERNAL: u32 = 324;
+    pub const ENERGY_AMB_DAMPING: u32 = 325;
+    pub const ENERGY_MOUNT_DAMPING: u32 = 326;
+    pub const ENERGY_MECHANICAL: u32 = 327;
+    pub const ENERGY_BALANCE_RESIDUAL: u32 = 328;
 
     // State derivatives (Model Exchange), in the order of the continuous states
     pub const DER_ROTOR_X: u32 = 400;
@@ -110,6 +119,11 @@ pub mod vr {
     pub const DER_ENERGY_CONTACT_DAMPING: u32 = 410;
     pub const DER_RACE_OMEGA: u32 = 411;
     pub const DER_ENERGY_RACE_DRAG: u32 = 412;
+    pub const DER_ROTOR_OMEGA: u32 = 413;
+    pub const DER_ENERGY_DRIVE: u32 = 414;
+    pub const DER_ENERGY_EXTERNAL: u32 = 415;
+    pub const DER_ENERGY_AMB_DAMPING: u32 = 416;
+    pub const DER_ENERGY_MOUNT_DAMPING: u32 = 417;
 }
 
 /// Item values of the `contact.law` enumeration.
@@ -136,10 +150,18 @@ pub mod friction_model {
     pub const STICK_SLIP: i32 = 2;
 }
 
+/// Item values of the `drive.mode` enumeration.
+pub mod drive_mode {
+    pub const SPEED: i32 = 1;
+    pub const TORQUE: i32 = 2;
+}
+
 /// Index of the race-model type in [`ENUMERATIONS`].
 pub const RACE_MODEL_TYPE: usize = 2;
 /// Index of the friction-model type in [`ENUMERATIONS`].
 pub const FRICTION_MODEL_TYPE: usize = 3;
+/// Index of the drive-mode type in [`ENUMERATIONS`].
+pub const DRIVE_MODE_TYPE: usize = 4;
 
 /// Index of the contact-law type in [`ENUMERATIONS`].
 pub const CONTACT_LAW_TYPE: usize = 0;
@@ -204,6 +226,22 @@ pub const ENUMERATIONS: &[Enumeration] = &[
                 "stickSlip",
                 friction_model::STICK_SLIP,
                 "Coulomb friction with sticking as a contact mode (located stick and slip events)",
+            ),
+        ],
+    },
+    Enumeration {
+        name: "RotorAuxBearing.DriveMode",
+        description: "How the rotor's spin Omega is set",
+        items: &[
+            (
+                "speed",
+                drive_mode::SPEED,
+                "Prescribed by the input drive.Omega",
+            ),
+            (
+                "torque",
+                drive_mode::TORQUE,
+                "A state (rotor.Omega) driven by the input drive.torque and the friction torque",
             ),
         ],
     },
@@ -293,6 +331,8 @@ pub const REAL_TYPES: &[RealType] = &[
 /// Defaults of the table (docs/model.md section 3) that other code may want by name.
 pub mod defaults {
     pub const DRIVE_OMEGA: f64 = 857.0;
+    /// The start value of rotor.Omega, the initial spin in torque mode.
+    pub const ROTOR_OMEGA: f64 = 857.0;
     pub const ROTOR_M: f64 = 3.36;
     pub const ROTOR_E: f64 = 2.92e-5;
     pub const ROTOR_R: f64 = 9.7e-3;
@@ -316,24 +356,32 @@ pub mod defaults {
     pub const SOLVER_MAX_STEP: f64 = 1.0e-3;
 }
 
-/// The nominals of the thirteen Model Exchange states in their order (rotor x, y, vx, vy, θ,
-/// bearing x, y, vx, vy, race ω_r, the three energies), from the clearance c, the AMB stiffness
-/// k1 and the rotor mass m: c for positions, c ω_n (ω_n = √(k1/m)) for velocities, 1 for θ,
-/// ω_n for the race's spin, ½ k1 c² for energies. The one source of the XML `nominal` attributes (at the defaults, [`NOMINALS`]),
-/// of `fmi2GetNominalsOfContinuousStates` and of the Co-Simulation integrator's error scales
-/// (at the parameters in use).
-pub const fn state_nominals(clearance: f64, amb_stiffness: f64, mass: f64) -> [f64; 13] {
+/// Number of Model Exchange states: the eleven of the state vector and seven energies.
+pub const ME_STATE_COUNT: usize = 18;
+
+/// The nominals of the eighteen Model Exchange states in their order (rotor x, y, vx, vy, θ,
+/// bearing x, y, vx, vy, race ω_r, rotor Ω, the seven energies), from the clearance c, the AMB
+/// stiffness k1 and the rotor mass m: c for positions, c ω_n (ω_n = √(k1/m)) for velocities, 1
+/// for θ, ω_n for the race's and the rotor's spin, ½ k1 c² for energies. The one source of the
+/// XML `nominal` attributes (at the defaults, [`NOMINALS`]), of
+/// `fmi2GetNominalsOfContinuousStates` and of the Co-Simulation integrator's error scales (at
+/// the parameters in use).
+pub const fn state_nominals(
+    clearance: f64,
+    amb_stiffness: f64,
+    mass: f64,
+) -> [f64; ME_STATE_COUNT] {
     let c = clearance;
     let wn = const_sqrt(amb_stiffness / mass);
     let v = c * wn;
     let e = 0.5 * amb_stiffness * c * c;
-    [c, c, v, v, 1.0, c, c, v, v, wn, e, e, e]
+    [c, c, v, v, 1.0, c, c, v, v, wn, wn, e, e, e, e, e, e, e]
 }
 
 /// The state nominals at the default parameters (what modelDescription.xml states), in the
-/// order of [`state_nominals`] (the index of a state in the state vector, the energies at 10,
-/// 11 and 12).
-pub const NOMINALS: [f64; 13] =
+/// order of [`state_nominals`] (the index of a state in the state vector, the energies at 11
+/// to 17).
+pub const NOMINALS: [f64; ME_STATE_COUNT] =
     state_nominals(defaults::CLEARANCE, defaults::AMB_K, defaults::ROTOR_M);
 
 /// √x for x > 0 and finite, usable in a constant (f64::sqrt is not a const fn): Newton's
@@ -358,16 +406,17 @@ const fn const_sqrt(x: f64) -> f64 {
 use BaseType::{Boolean, Integer, Real};
 use Variability::{Fixed, Tunable};
 
-/// Inputs on which the slip direction, and so the friction force, depends.
-const OMEGA: &[u32] = &[vr::DRIVE_OMEGA];
+/// The spin Ω: the input drive.Omega in speed mode, the state rotor.Omega in torque mode.
+const OMEGA: &[u32] = &[vr::DRIVE_OMEGA, vr::ROTOR_OMEGA];
 
 // The continuous states the outputs are computed from (Model Exchange's knowns besides the
 // inputs and time). The contact kinematics (δ, δ', v_t, ψ') use the positions and velocities
 // of rotor and bearing, not θ.
 const POSITIONS: &[u32] = &[vr::ROTOR_X, vr::ROTOR_Y, vr::BEARING_X, vr::BEARING_Y];
-/// drive.Omega and the kinematic states: the slip velocity and the whirl ratio need both.
+/// Ω and the kinematic states: the slip velocity and the whirl ratio need both.
 const KINEMATICS_AND_OMEGA: &[u32] = &[
     vr::DRIVE_OMEGA,
+    vr::ROTOR_OMEGA,
     vr::ROTOR_X,
     vr::ROTOR_Y,
     vr::ROTOR_VX,
@@ -378,7 +427,61 @@ const KINEMATICS_AND_OMEGA: &[u32] = &[
     vr::BEARING_VY,
 ];
 /// The kinematic states alone.
-const KINEMATICS: &[u32] = KINEMATICS_AND_OMEGA.split_at(1).1;
+const KINEMATICS: &[u32] = KINEMATICS_AND_OMEGA.split_at(2).1;
+/// What the slip speed v_s = v_t + R Omega - R_r omega_r depends on, and with it the friction.
+const SLIP: &[u32] = &[
+    vr::DRIVE_OMEGA,
+    vr::ROTOR_OMEGA,
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_VX,
+    vr::ROTOR_VY,
+    vr::BEARING_X,
+    vr::BEARING_Y,
+    vr::BEARING_VX,
+    vr::BEARING_VY,
+    vr::RACE_OMEGA,
+];
+/// What the energy E depends on: Ω, amb.active (the AMB spring's energy counts while it is on)
+/// and every mechanical state.
+const ENERGY: &[u32] = &[
+    vr::DRIVE_OMEGA,
+    vr::AMB_ACTIVE,
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_VX,
+    vr::ROTOR_VY,
+    vr::ROTOR_THETA,
+    vr::BEARING_X,
+    vr::BEARING_Y,
+    vr::BEARING_VX,
+    vr::BEARING_VY,
+    vr::RACE_OMEGA,
+    vr::ROTOR_OMEGA,
+];
+/// The balance's residual: E and the seven energies of Model Exchange.
+const ENERGY_AND_WORKS: &[u32] = &[
+    vr::DRIVE_OMEGA,
+    vr::AMB_ACTIVE,
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_VX,
+    vr::ROTOR_VY,
+    vr::ROTOR_THETA,
+    vr::BEARING_X,
+    vr::BEARING_Y,
+    vr::BEARING_VX,
+    vr::BEARING_VY,
+    vr::RACE_OMEGA,
+    vr::ROTOR_OMEGA,
+    vr::ENERGY_FRICTION,
+    vr::ENERGY_CONTACT_DAMPING,
+    vr::ENERGY_RACE_DRAG,
+    vr::ENERGY_DRIVE,
+    vr::ENERGY_EXTERNAL,
+    vr::ENERGY_AMB_DAMPING,
+    vr::ENERGY_MOUNT_DAMPING,
+];
 
 model_description::variable_table! {
     accessors: Binding;
@@ -403,8 +506,15 @@ model_description::variable_table! {
         vr::DRIVE_OMEGA,
         "rad/s",
         defaults::DRIVE_OMEGA,
-        "Drive (spin) speed Omega; its phase rotor.theta is integrated and dOmega/dt enters the unbalance force",
+        "Drive (spin) speed Omega in speed mode (drive.mode = speed); its phase rotor.theta is integrated and dOmega/dt enters the unbalance force. Ignored in torque mode",
     ) => Binding::Input(|u| &mut u.drive_speed),
+    real_input(
+        "drive.torque",
+        vr::DRIVE_TORQUE,
+        "N.m",
+        0.0,
+        "Drive torque T on the rotor in torque mode (drive.mode = torque; 0 = power loss). Ignored in speed mode",
+    ) => Binding::Input(|u| &mut u.drive_torque),
     // ---- parameters
     real_parameter(
         "rotor.m",
@@ -535,6 +645,13 @@ model_description::variable_table! {
         friction_model::STICK_SLIP,
         "Tangential law: regularised = 1 (ramp of width contact.vSlip), stickSlip = 2 (sticking as a contact mode)",
     ) => Binding::Choice(binding::FRICTION_MODEL),
+    enum_parameter(
+        "drive.mode",
+        vr::DRIVE_MODE,
+        DRIVE_MODE_TYPE,
+        drive_mode::SPEED,
+        "Spin: speed = 1 (prescribed by drive.Omega), torque = 2 (state rotor.Omega, driven by drive.torque and the friction torque)",
+    ) => Binding::Choice(binding::DRIVE_MODE),
     real_parameter(
         "bearing.m",
         vr::BEARING_M,
@@ -612,7 +729,7 @@ model_description::variable_table! {
         "kg.m2",
         defaults::ROTOR_IP,
         Some(0.0),
-        "Polar moment of inertia of the rotor (Table 1 of the paper); unused: the model is planar and neglects the gyroscopic effect, as the paper does",
+        "Polar moment of inertia Ip of the rotor about its mass centre (Table 1 of the paper): the spin's inertia in torque mode and in the energy 0.5 Ip Omega^2 (the gyroscopic effect is neglected, as in the paper; must be > 0)",
     ) => Binding::Parameter(|p| &mut p.polar_inertia),
     real_parameter(
         "rotor.It",
@@ -660,7 +777,7 @@ model_description::variable_table! {
         vr::ROTOR_THETA,
         "rad",
         NOMINALS[4],
-        "Unbalance phase angle theta, dtheta/dt = drive.Omega",
+        "Unbalance phase angle theta, dtheta/dt = Omega (drive.Omega in speed mode, rotor.Omega in torque mode)",
     ).with_dependencies(&[vr::ROTOR_THETA]) => Binding::State(state::THETA),
     state(
         "bearing.x",
@@ -697,6 +814,13 @@ model_description::variable_table! {
         NOMINALS[9],
         "Spin of the auxiliary bearing's inner race (rotating race; 0 for a fixed race)",
     ).with_dependencies(&[vr::RACE_OMEGA]) => Binding::State(state::OMEGA_R),
+    state(
+        "rotor.Omega",
+        vr::ROTOR_OMEGA,
+        "rad/s",
+        NOMINALS[10],
+        "Spin speed Omega of the rotor: a state in torque mode (its start value is the initial spin); in speed mode it reads drive.Omega and the value set is not used",
+    ).with_start(defaults::ROTOR_OMEGA).with_dependencies(&[vr::ROTOR_OMEGA, vr::DRIVE_OMEGA]) => Binding::State(state::OMEGA),
     // ---- outputs
     output(
         "contact.active",
@@ -735,7 +859,7 @@ model_description::variable_table! {
             vr::CONTACT_FRICTION,
             Real,
             Some("N"),
-            KINEMATICS_AND_OMEGA,
+            SLIP,
             "Friction force magnitude (mu N, regularised near zero slip v_t + R Omega)",
         ).with_min(0.0) => Binding::Output(|o| o.friction_force),
     output(
@@ -743,7 +867,7 @@ model_description::variable_table! {
         vr::CONTACT_FX,
         Real,
         Some("N"),
-        KINEMATICS_AND_OMEGA,
+        SLIP,
         "Contact force on the rotor, x (normal plus friction)",
     ) => Binding::Output(|o| o.contact_force[0]),
     output(
@@ -751,7 +875,7 @@ model_description::variable_table! {
         vr::CONTACT_FY,
         Real,
         Some("N"),
-        KINEMATICS_AND_OMEGA,
+        SLIP,
         "Contact force on the rotor, y (normal plus friction)",
     ) => Binding::Output(|o| o.contact_force[1]),
     output(
@@ -809,7 +933,7 @@ model_description::variable_table! {
             Some("J"),
             &[vr::ENERGY_FRICTION],
             "Energy dissipated by friction so far (a continuous state in Model Exchange)",
-        ).with_min(0.0).with_nominal(NOMINALS[10]) => Binding::Output(|o| o.friction_energy),
+        ).with_min(0.0).with_nominal(NOMINALS[11]) => Binding::Output(|o| o.friction_energy),
     output(
             "energy.contactDamping",
             vr::ENERGY_CONTACT_DAMPING,
@@ -817,7 +941,7 @@ model_description::variable_table! {
             Some("J"),
             &[vr::ENERGY_CONTACT_DAMPING],
             "Energy dissipated by contact (Hunt-Crossley) damping so far (a continuous state in Model Exchange)",
-        ).with_min(0.0).with_nominal(NOMINALS[11]) => Binding::Output(|o| o.contact_damping_energy),
+        ).with_min(0.0).with_nominal(NOMINALS[12]) => Binding::Output(|o| o.contact_damping_energy),
     output(
             "energy.raceDrag",
             vr::ENERGY_RACE_DRAG,
@@ -825,13 +949,61 @@ model_description::variable_table! {
             Some("J"),
             &[vr::ENERGY_RACE_DRAG],
             "Energy dissipated by the race's drag so far (rotating race; a continuous state in Model Exchange)",
-        ).with_min(0.0).with_nominal(NOMINALS[12]) => Binding::Output(|o| o.race_drag_energy),
+        ).with_min(0.0).with_nominal(NOMINALS[13]) => Binding::Output(|o| o.race_drag_energy),
+    output(
+            "energy.drive",
+            vr::ENERGY_DRIVE,
+            Real,
+            Some("J"),
+            &[vr::ENERGY_DRIVE],
+            "Work of the drive torque so far, integral of T Omega dt: drive.torque in torque mode, the torque that holds Omega to drive.Omega in speed mode (a continuous state in Model Exchange)",
+        ).with_nominal(NOMINALS[14]) => Binding::Output(|o| o.drive_energy),
+    output(
+            "energy.external",
+            vr::ENERGY_EXTERNAL,
+            Real,
+            Some("J"),
+            &[vr::ENERGY_EXTERNAL],
+            "Work of the external force inputs amb.Fx, amb.Fy so far (a continuous state in Model Exchange)",
+        ).with_nominal(NOMINALS[15]) => Binding::Output(|o| o.external_energy),
+    output(
+            "energy.ambDamping",
+            vr::ENERGY_AMB_DAMPING,
+            Real,
+            Some("J"),
+            &[vr::ENERGY_AMB_DAMPING],
+            "Energy dissipated by the internal AMB damper so far (a continuous state in Model Exchange)",
+        ).with_min(0.0).with_nominal(NOMINALS[16]) => Binding::Output(|o| o.amb_damping_energy),
+    output(
+            "energy.mountDamping",
+            vr::ENERGY_MOUNT_DAMPING,
+            Real,
+            Some("J"),
+            &[vr::ENERGY_MOUNT_DAMPING],
+            "Energy dissipated by the compliant mount's damper so far (a continuous state in Model Exchange)",
+        ).with_min(0.0).with_nominal(NOMINALS[17]) => Binding::Output(|o| o.mount_damping_energy),
+    output(
+            "energy.mechanical",
+            vr::ENERGY_MECHANICAL,
+            Real,
+            Some("J"),
+            ENERGY,
+            "Mechanical energy E: kinetic (mass centre, spin 0.5 Ip Omega^2, race, bearing), AMB spring (while amb.active), contact, mount and gravity potentials",
+        ) => Binding::Output(|o| o.mechanical_energy),
+    output(
+            "energy.balanceResidual",
+            vr::ENERGY_BALANCE_RESIDUAL,
+            Real,
+            Some("J"),
+            ENERGY_AND_WORKS,
+            "Residual of the energy balance: E - E0 - (energy.drive + energy.external - energy.ambDamping - energy.mountDamping - energy.contactDamping - energy.friction - energy.raceDrag); E0 is E at the start plus its jumps where an input or parameter changed it (amb.active, amb.k, gravity, a jump of drive.Omega). Zero up to the integrator's error",
+        ) => Binding::Output(|o| o.energy_residual),
     output(
         "contact.slip",
         vr::CONTACT_SLIP,
         Real,
         Some("m/s"),
-        KINEMATICS_AND_OMEGA,
+        SLIP,
         "Slip speed v_s = v_t + R Omega - R_r race.omega at the contact, 0 when apart",
     ) => Binding::Output(|o| o.slip_velocity),
     output(
@@ -839,7 +1011,7 @@ model_description::variable_table! {
         vr::CONTACT_STICKING,
         Boolean,
         None,
-        KINEMATICS_AND_OMEGA,
+        SLIP,
         "Stick-slip friction: in contact and sticking (v_s = 0, no friction heat)",
     ) => Binding::Flag(|o| o.sticking),
     output(
@@ -934,6 +1106,12 @@ model_description::variable_table! {
         "Time derivative of race.omega (0 for a fixed race)",
     ) => Binding::Derivative(state::OMEGA_R),
     derivative(
+        "der(rotor.Omega)",
+        vr::DER_ROTOR_OMEGA,
+        "rad/s2",
+        "Time derivative of rotor.Omega: the spin's acceleration in torque mode; in speed mode the slope of drive.Omega (an input derivative of Co-Simulation; 0 in Model Exchange)",
+    ) => Binding::Derivative(state::OMEGA),
+    derivative(
         "der(energy.friction)",
         vr::DER_ENERGY_FRICTION,
         "W",
@@ -951,12 +1129,37 @@ model_description::variable_table! {
         "W",
         "Time derivative of energy.raceDrag (race drag power)",
     ) => Binding::Derivative(binding::ME_RACE_DRAG_ENERGY),
+    derivative(
+        "der(energy.drive)",
+        vr::DER_ENERGY_DRIVE,
+        "W",
+        "Time derivative of energy.drive (drive power T Omega)",
+    ) => Binding::Derivative(binding::ME_DRIVE_ENERGY),
+    derivative(
+        "der(energy.external)",
+        vr::DER_ENERGY_EXTERNAL,
+        "W",
+        "Time derivative of energy.external (power of amb.Fx, amb.Fy)",
+    ) => Binding::Derivative(binding::ME_EXTERNAL_ENERGY),
+    derivative(
+        "der(energy.ambDamping)",
+        vr::DER_ENERGY_AMB_DAMPING,
+        "W",
+        "Time derivative of energy.ambDamping (AMB damper power)",
+    ) => Binding::Derivative(binding::ME_AMB_DAMPING_ENERGY),
+    derivative(
+        "der(energy.mountDamping)",
+        vr::DER_ENERGY_MOUNT_DAMPING,
+        "W",
+        "Time derivative of energy.mountDamping (mount damper power)",
+    ) => Binding::Derivative(binding::ME_MOUNT_DAMPING_ENERGY),
 }
 
 /// The continuous states of Model Exchange, in the order of the state vector of
-/// fmi2GetContinuousStates: the ten mechanical states (the bearing's four stay 0 with
-/// derivative 0 for a fixed mount, race.omega for a fixed race: their number is fixed per FMU)
-/// and the three dissipated energies, which Co-Simulation integrates as quadratures.
+/// fmi2GetContinuousStates: the eleven mechanical states (the bearing's four stay 0 with
+/// derivative 0 for a fixed mount, race.omega for a fixed race: their number is fixed per FMU;
+/// rotor.Omega follows drive.Omega in speed mode) and seven energies, which Co-Simulation
+/// integrates as quadratures.
 pub const CONTINUOUS_STATES: &[ContinuousState] = &[
     ContinuousState {
         state: vr::ROTOR_X,
@@ -999,6 +1202,10 @@ pub const CONTINUOUS_STATES: &[ContinuousState] = &[
         derivative: vr::DER_RACE_OMEGA,
     },
     ContinuousState {
+        state: vr::ROTOR_OMEGA,
+        derivative: vr::DER_ROTOR_OMEGA,
+    },
+    ContinuousState {
         state: vr::ENERGY_FRICTION,
         derivative: vr::DER_ENERGY_FRICTION,
     },
@@ -1009,6 +1216,22 @@ pub const CONTINUOUS_STATES: &[ContinuousState] = &[
     ContinuousState {
         state: vr::ENERGY_RACE_DRAG,
         derivative: vr::DER_ENERGY_RACE_DRAG,
+    },
+    ContinuousState {
+        state: vr::ENERGY_DRIVE,
+        derivative: vr::DER_ENERGY_DRIVE,
+    },
+    ContinuousState {
+        state: vr::ENERGY_EXTERNAL,
+        derivative: vr::DER_ENERGY_EXTERNAL,
+    },
+    ContinuousState {
+        state: vr::ENERGY_AMB_DAMPING,
+        derivative: vr::DER_ENERGY_AMB_DAMPING,
+    },
+    ContinuousState {
+        state: vr::ENERGY_MOUNT_DAMPING,
+        derivative: vr::DER_ENERGY_MOUNT_DAMPING,
     },
 ];
 
@@ -1026,7 +1249,7 @@ pub const fn model_info() -> ModelInfo {
     ModelInfo {
         model_name: "RotorAuxBearing",
         model_identifier: "RotorAuxBearing",
-        description: "AMB-supported rigid rotor touching down in its auxiliary bearing (planar, after Xie, Nordmann, Aeschlimann): unbalance, Hertz/Hunt-Crossley or linear contact with Coulomb friction, fixed or compliant bearing mount",
+        description: "AMB-supported rigid rotor touching down in its auxiliary bearing (planar, after Xie, Nordmann, Aeschlimann): unbalance, Hertz/Hunt-Crossley or linear contact with Coulomb or stick-slip friction, fixed or compliant bearing mount, fixed or rotating race, prescribed spin speed or spin driven by a torque",
         version: "0.1.0",
         author: "RotorAuxBearing developers",
         copyright: "Copyright (c) RotorAuxBearing developers",
@@ -1182,7 +1405,10 @@ mod tests {
             .filter(|v| v.causality == Causality::Input)
             .map(|v| v.name)
             .collect();
-        assert_eq!(inputs, ["amb.Fx", "amb.Fy", "amb.active", "drive.Omega"]);
+        assert_eq!(
+            inputs,
+            ["amb.Fx", "amb.Fy", "amb.active", "drive.Omega", "drive.torque"]
+        );
         // the input dependencies (the Co-Simulation view; the states are for Model Exchange)
         let inputs_of = |name: &str| -> Vec<u32> {
             let Dependencies::Only(vrs) = find(name).dependencies else {

@@ -1,7 +1,7 @@
 //! A simulation run: the physics ([`RotorSystem`]) driven by the event-locating integrator.
 //! This is what the FMU and the command-line studies step.
 
-use crate::model::system::{event, quadrature, state, Quadratures, State};
+use crate::model::system::{event, quadrature, state, EnergyBalance, Quadratures, State};
 use crate::model::{Inputs, Outputs, ParameterError, Parameters, RotorSystem};
 use crate::solver::{AdvanceReport, Integrator, SolverError, SolverSettings, SolverStats};
 
@@ -84,7 +84,8 @@ impl Simulation {
                 reason: "initial state must be finite",
             });
         }
-        let system = RotorSystem::new(params, inputs, &y0);
+        let mut system = RotorSystem::new(params, inputs, &y0);
+        system.energy_reference = system.energy(t0, &y0);
         // The states' error scales are the Model Exchange nominals; the quadratures are
         // energies, on the scale of the AMB spring at the clearance (½ k1 c²).
         let nominals =
@@ -102,19 +103,42 @@ impl Simulation {
         self.integrator.advance_to(&mut self.system, t_end)
     }
 
-    /// Change the inputs from now on (ramps are referenced to their own `t_ref`).
+    /// Change the inputs from now on (ramps are referenced to their own `t_ref`). A jump of the
+    /// energy E this causes (amb.active switched, a jump of drive.Omega in speed mode) goes into
+    /// the balance's reference ([`RotorSystem::switch_to`]).
     pub fn set_inputs(&mut self, inputs: Inputs) {
+        let (t, y) = (self.time(), *self.state());
+        self.set_inputs_at(inputs, t, &y);
+    }
+
+    /// [`Simulation::set_inputs`] with the jump of E taken at (t, y): the current point of a
+    /// Model Exchange importer, whose state the integrator does not hold.
+    pub(crate) fn set_inputs_at(&mut self, inputs: Inputs, t: f64, y: &State) {
         if inputs != self.system.inputs {
-            self.system.inputs = inputs;
+            let params = self.system.params;
+            self.system.switch_to(params, inputs, t, y);
             self.integrator.invalidate();
         }
     }
 
-    /// Change parameters from now on (tunable ones, between communication steps).
+    /// Change parameters from now on (tunable ones, between communication steps); a jump of
+    /// E (amb.k, gravity) goes into the balance's reference.
     pub fn set_parameters(&mut self, params: Parameters) -> Result<(), ParameterError> {
+        let (t, y) = (self.time(), *self.state());
+        self.set_parameters_at(params, t, &y)
+    }
+
+    /// [`Simulation::set_parameters`] with the jump of E taken at (t, y).
+    pub(crate) fn set_parameters_at(
+        &mut self,
+        params: Parameters,
+        t: f64,
+        y: &State,
+    ) -> Result<(), ParameterError> {
         params.validate()?;
         if params != self.system.params {
-            self.system.params = params;
+            let inputs = self.system.inputs;
+            self.system.switch_to(params, inputs, t, y);
             self.integrator.invalidate();
         }
         Ok(())
@@ -153,8 +177,18 @@ impl Simulation {
         self.system.mechanical_energy(self.state())
     }
 
-    /// E(t) - E(0) minus the works and dissipations so far: zero up to the solver's error
-    /// (docs/model.md row 7), as long as `amb.active` did not switch.
+    /// The energy balance of docs/model.md 8.3 (both drive modes): E, its reference, the
+    /// drive's and the external forces' work and the dissipations so far; its residual is
+    /// zero up to the solver's error (row 20).
+    pub fn energy_balance(&self) -> EnergyBalance {
+        self.system
+            .energy_balance(self.time(), self.state(), self.quadratures())
+    }
+
+    /// E(t) - E(0) minus the works and dissipations so far, with the energy of the geometric
+    /// centre ([`RotorSystem::mechanical_energy`]) and the unbalance's work (speed mode):
+    /// zero up to the solver's error (docs/model.md row 7), as long as `amb.active` did not
+    /// switch.
     pub fn energy_balance_residual(&self, initial_energy: f64) -> f64 {
         use quadrature::*;
         let q = self.quadratures();
@@ -176,4 +210,5 @@ pub const STATE_NAMES: [&str; state::COUNT] = [
     "bearing.vx",
     "bearing.vy",
     "race.omega",
+    "rotor.Omega",
 ];

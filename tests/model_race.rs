@@ -10,7 +10,7 @@ use rotor_aux_bearing::model::{
     ContactEventKind, ContactLaw, FrictionModel, Parameters, RaceModel, RotorSystem, State,
 };
 use rotor_aux_bearing::simulation::Simulation;
-use rotor_aux_bearing::solver::{HybridSystem, Integrator, SolverSettings};
+use rotor_aux_bearing::solver::{HybridSystem, IndexSet, Integrator, SolverSettings};
 
 /// Drive speed of row 18's race spin-up (rad/s).
 const SPIN_UP_OMEGA: f64 = 857.0;
@@ -584,10 +584,10 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
     fn handle_event(&mut self, t: f64, y: &State, index: usize) {
         self.sys.handle_event(t, y, index)
     }
-    fn evolving_states(&self) -> usize {
+    fn evolving_states(&self) -> IndexSet {
         self.sys.evolving_states()
     }
-    fn evolving_quadratures(&self) -> usize {
+    fn evolving_quadratures(&self) -> IndexSet {
         self.sys.evolving_quadratures()
     }
     fn observe(&mut self, t: f64, y: &State) {

@@ -3,10 +3,10 @@
 //! and setters look the binding up by value reference and do what its kind says; no other
 //! code knows which field a value reference means.
 
-use crate::interface::{self, bearing_mount, contact_law, friction_model, race_model};
+use crate::interface::{self, bearing_mount, contact_law, drive_mode, friction_model, race_model};
 use crate::model::system::state;
 use crate::model::{
-    ContactLaw, FrictionModel, Inputs, Mount, Outputs, Parameters, RaceModel, Ramp,
+    ContactLaw, DriveMode, FrictionModel, Inputs, Mount, Outputs, Parameters, RaceModel, Ramp,
 };
 use crate::solver::SolverSettings;
 use model_description::RowIndex;
@@ -34,8 +34,7 @@ pub enum Binding {
     /// An Integer output (a counter).
     Count(fn(&Outputs) -> u64),
     /// A `der(...)` variable: its index in the Model Exchange state vector (the states of
-    /// [`state`], then [`ME_FRICTION_ENERGY`], [`ME_CONTACT_DAMPING_ENERGY`] and
-    /// [`ME_RACE_DRAG_ENERGY`]).
+    /// [`state`], then the energies [`ME_FRICTION_ENERGY`] to [`ME_MOUNT_DAMPING_ENERGY`]).
     Derivative(usize),
 }
 
@@ -53,8 +52,19 @@ pub const ME_FRICTION_ENERGY: usize = state::COUNT;
 pub const ME_CONTACT_DAMPING_ENERGY: usize = state::COUNT + 1;
 /// Index of `energy.raceDrag` in the Model Exchange state vector.
 pub const ME_RACE_DRAG_ENERGY: usize = state::COUNT + 2;
-/// Length of the Model Exchange state vector: the ten mechanical states and three energies.
-pub const ME_STATES: usize = state::COUNT + 3;
+/// Index of `energy.drive` in the Model Exchange state vector.
+pub const ME_DRIVE_ENERGY: usize = state::COUNT + 3;
+/// Index of `energy.external` in the Model Exchange state vector.
+pub const ME_EXTERNAL_ENERGY: usize = state::COUNT + 4;
+/// Index of `energy.ambDamping` in the Model Exchange state vector.
+pub const ME_AMB_DAMPING_ENERGY: usize = state::COUNT + 5;
+/// Index of `energy.mountDamping` in the Model Exchange state vector.
+pub const ME_MOUNT_DAMPING_ENERGY: usize = state::COUNT + 6;
+/// Number of energies among the Model Exchange states.
+pub const ME_ENERGIES: usize = 7;
+/// Length of the Model Exchange state vector: the eleven mechanical states and seven energies.
+pub const ME_STATES: usize = state::COUNT + ME_ENERGIES;
+const _: () = assert!(ME_STATES == interface::ME_STATE_COUNT);
 
 const CONTACT_LAWS: [(i32, ContactLaw, &str); 2] = [
     (contact_law::LINEAR, ContactLaw::PiecewiseLinear, "linear"),
@@ -105,6 +115,20 @@ pub const FRICTION_MODEL: Choice = Choice {
     get: |p| enum_code(&FRICTION_MODELS, &p.friction_model),
     set: |p, code| {
         p.friction_model = enum_value("contact.frictionModel", code, &FRICTION_MODELS)?;
+        Ok(())
+    },
+};
+
+const DRIVE_MODES: [(i32, DriveMode, &str); 2] = [
+    (drive_mode::SPEED, DriveMode::Speed, "speed"),
+    (drive_mode::TORQUE, DriveMode::Torque, "torque"),
+];
+
+/// `drive.mode`.
+pub const DRIVE_MODE: Choice = Choice {
+    get: |p| enum_code(&DRIVE_MODES, &p.drive_mode),
+    set: |p, code| {
+        p.drive_mode = enum_value("drive.mode", code, &DRIVE_MODES)?;
         Ok(())
     },
 };

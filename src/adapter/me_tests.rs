@@ -526,15 +526,36 @@ fn the_declared_state_dependencies_of_the_outputs_hold() {
         _ => me.integer(v.value_reference) as u64,
     };
     let mut seen = std::collections::HashSet::new();
-    // off the axes (so that no component of n or t is exactly 0): r = 1.015 c and 0.58 c
-    for x0 in [0.97 * C, 0.5 * C] {
+    // off the axes (so that no component of n or t is exactly 0): r = 1.015 c and 0.58 c; in
+    // speed mode, and in torque mode with a rotating race and the regularised friction law,
+    // spinning so that v_s = v_ε/2 at the contact (the friction then depends on Ω and ω_r)
+    let (y0, vx0, vy0) = (0.3 * C, 0.05, 0.1);
+    for (x0, torque) in [
+        (0.97 * C, false),
+        (0.5 * C, false),
+        (0.97 * C, true),
+        (0.5 * C, true),
+    ] {
         let me = Fmu::new(fmi2Type_fmi2ModelExchange);
-        for (r, value) in [
-            (vr::ROTOR_Y, 0.3 * C),
-            (vr::ROTOR_VX, 0.05),
-            (vr::ROTOR_VY, 0.1),
-        ] {
+        for (r, value) in [(vr::ROTOR_Y, y0), (vr::ROTOR_VX, vx0), (vr::ROTOR_VY, vy0)] {
             me.ok(unsafe { ffi::set_real::<M>(me.c, &r, 1, &value) });
+        }
+        if torque {
+            let r = (0.97 * C).hypot(y0);
+            let v_t = (-vx0 * y0 + vy0 * 0.97 * C) / r;
+            let omega = (0.5 * crate::interface::defaults::CONTACT_V_SLIP - v_t)
+                / crate::interface::defaults::ROTOR_R;
+            me.ok(unsafe { ffi::set_real::<M>(me.c, &vr::ROTOR_OMEGA, 1, &omega) });
+            for (r, value) in [
+                (vr::DRIVE_MODE, crate::interface::drive_mode::TORQUE),
+                (vr::RACE_MODEL, crate::interface::race_model::ROTATING),
+                (
+                    vr::CONTACT_FRICTION_MODEL,
+                    crate::interface::friction_model::REGULARISED,
+                ),
+            ] {
+                me.ok(unsafe { ffi::set_integer::<M>(me.c, &r, 1, &value) });
+            }
         }
         me.start(x0, bearing_mount::COMPLIANT);
         me.event_iteration();

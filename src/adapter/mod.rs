@@ -16,7 +16,9 @@ use crate::model::{
 use crate::simulation::Simulation;
 use crate::solver::{HybridSystem, SolverSettings};
 use binding::{
-    Binding, ME_CONTACT_DAMPING_ENERGY, ME_FRICTION_ENERGY, ME_RACE_DRAG_ENERGY, ME_STATES,
+    Binding, ME_AMB_DAMPING_ENERGY, ME_CONTACT_DAMPING_ENERGY, ME_DRIVE_ENERGY, ME_ENERGIES,
+    ME_EXTERNAL_ENERGY, ME_FRICTION_ENERGY, ME_MOUNT_DAMPING_ENERGY, ME_RACE_DRAG_ENERGY,
+    ME_STATES,
 };
 use fmi2::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
 use model_description::Variable;
@@ -50,9 +52,11 @@ pub struct RotorFmu {
 pub(crate) struct Exchange {
     pub(crate) time: f64,
     pub(crate) state: State,
-    /// `energy.friction`, `energy.contactDamping` (J): continuous states in Model Exchange,
+    /// The energies of the Model Exchange state vector in its order (`energy.friction`,
+    /// `energy.contactDamping`, `energy.raceDrag`, `energy.drive`, `energy.external`,
+    /// `energy.ambDamping`, `energy.mountDamping`; J): continuous states in Model Exchange,
     /// quadratures in Co-Simulation.
-    pub(crate) energies: [f64; 3],
+    pub(crate) energies: [f64; ME_ENERGIES],
     /// `whirl.backward` as of the last event: a Boolean output changes only in Event Mode
     /// (its event indicator is the whirl ratio in contact).
     pub(crate) backward_whirl: bool,
@@ -65,6 +69,27 @@ const WHIRL_INDICATOR: usize = 2;
 /// `event::SLIP` and `event::STICK`, +1 where inactive), after the whirl indicator.
 const SLIP_INDICATOR: usize = 3;
 const STICK_INDICATOR: usize = 4;
+
+/// The quadrature of each energy of the Model Exchange state vector, in its order (index
+/// `ME_FRICTION_ENERGY + k`).
+const ME_ENERGY_QUADRATURES: [usize; ME_ENERGIES] = [
+    quadrature::FRICTION_HEAT,
+    quadrature::CONTACT_DAMPING,
+    quadrature::RACE_DRAG,
+    quadrature::DRIVE_WORK,
+    quadrature::EXTERNAL_WORK,
+    quadrature::AMB_DAMPING,
+    quadrature::MOUNT_DAMPING,
+];
+const _: () = {
+    assert!(ME_FRICTION_ENERGY == state::COUNT);
+    assert!(ME_CONTACT_DAMPING_ENERGY == ME_FRICTION_ENERGY + 1);
+    assert!(ME_RACE_DRAG_ENERGY == ME_FRICTION_ENERGY + 2);
+    assert!(ME_DRIVE_ENERGY == ME_FRICTION_ENERGY + 3);
+    assert!(ME_EXTERNAL_ENERGY == ME_FRICTION_ENERGY + 4);
+    assert!(ME_AMB_DAMPING_ENERGY == ME_FRICTION_ENERGY + 5);
+    assert!(ME_MOUNT_DAMPING_ENERGY == ME_FRICTION_ENERGY + 6);
+};
 
 fn settings_default() -> SolverSettings {
     SolverSettings {
@@ -84,13 +109,31 @@ impl RotorFmu {
             .map_or(&self.initial_state, |s| s.state())
     }
 
-    /// The Co-Simulation quadratures, with the three energies of Model Exchange in their places
-    /// (the other quadratures are not integrated there: they feed no variable).
+    /// The spin Ω at the current point (rotor.Omega): the state in torque mode, drive.Omega
+    /// in speed mode; before initialization the value set (the start value).
+    fn spin(&self) -> f64 {
+        match &self.simulation {
+            Some(sim) => sim.system().spin(self.time(), self.state()),
+            None => self.initial_state[state::OMEGA],
+        }
+    }
+
+    /// The value of state `i` as the variable reads it: rotor.Omega is the spin.
+    fn state_value(&self, i: usize) -> f64 {
+        if i == state::OMEGA {
+            self.spin()
+        } else {
+            self.state()[i]
+        }
+    }
+
+    /// The Co-Simulation quadratures, with the seven energies of Model Exchange in their
+    /// places (the other quadratures are not integrated there: they feed no variable).
     fn exchange_quadratures(ex: &Exchange) -> Quadratures {
         let mut q = [0.0; quadrature::COUNT];
-        q[quadrature::FRICTION_HEAT] = ex.energies[0];
-        q[quadrature::CONTACT_DAMPING] = ex.energies[1];
-        q[quadrature::RACE_DRAG] = ex.energies[2];
+        for (k, &j) in ME_ENERGY_QUADRATURES.iter().enumerate() {
+            q[j] = ex.energies[k];
+        }
         q
     }
 
@@ -178,15 +221,27 @@ impl RotorFmu {
     }
 
     /// The right-hand side at the current point as the Model Exchange derivative vector (the
-    /// states' derivatives, then the three energies' rates).
+    /// states' derivatives, then the seven energies' rates). der(rotor.Omega) is Ω' in both
+    /// drive modes: in speed mode the slope of drive.Omega (0 in Model Exchange, which has no
+    /// input derivatives).
     fn derivatives(&self) -> [f64; ME_STATES] {
         let (dydt, dqdt) = self.rhs();
         let mut dx = [0.0; ME_STATES];
         dx[..state::COUNT].copy_from_slice(&dydt);
-        dx[ME_FRICTION_ENERGY] = dqdt[quadrature::FRICTION_HEAT];
-        dx[ME_CONTACT_DAMPING_ENERGY] = dqdt[quadrature::CONTACT_DAMPING];
-        dx[ME_RACE_DRAG_ENERGY] = dqdt[quadrature::RACE_DRAG];
+        dx[state::OMEGA] = self.spin_acceleration(&dydt);
+        for (k, &j) in ME_ENERGY_QUADRATURES.iter().enumerate() {
+            dx[ME_FRICTION_ENERGY + k] = dqdt[j];
+        }
         dx
+    }
+
+    /// Ω' along the right-hand side `dydt` of the current point.
+    fn spin_acceleration(&self, dydt: &State) -> f64 {
+        match &self.simulation {
+            Some(sim) => sim.system().spin_acceleration(dydt),
+            None => RotorSystem::new(self.params, self.inputs, &self.initial_state)
+                .spin_acceleration(dydt),
+        }
     }
 
     /// The right-hand side at the current point: state and quadrature derivatives.
@@ -260,17 +315,28 @@ impl RotorFmu {
         }
     }
 
-    /// A tunable parameter changed after initialization: hand it to the simulation.
+    /// A tunable parameter changed after initialization: hand it to the simulation (a jump
+    /// of the energy it causes is taken at the current point, the importer's in Model
+    /// Exchange).
     fn apply_tunable(&mut self) -> Result<(), String> {
+        let exchange = self.exchange;
         if let Some(sim) = &mut self.simulation {
-            sim.set_parameters(self.params).map_err(|e| e.to_string())?;
+            match exchange {
+                Some(ex) => sim.set_parameters_at(self.params, ex.time, &ex.state),
+                None => sim.set_parameters(self.params),
+            }
+            .map_err(|e| e.to_string())?;
         }
         Ok(())
     }
 
     fn apply_inputs(&mut self) {
+        let exchange = self.exchange;
         if let Some(sim) = &mut self.simulation {
-            sim.set_inputs(self.inputs);
+            match exchange {
+                Some(ex) => sim.set_inputs_at(self.inputs, ex.time, &ex.state),
+                None => sim.set_inputs(self.inputs),
+            }
         }
         self.refresh_outputs();
     }
@@ -340,7 +406,11 @@ impl CoSimModel for RotorFmu {
             experiment_tolerance: None,
             start_time: 0.0,
             inputs,
-            initial_state: [0.0; state::COUNT],
+            initial_state: {
+                let mut y = [0.0; state::COUNT];
+                y[state::OMEGA] = interface::defaults::ROTOR_OMEGA;
+                y
+            },
             simulation: None,
             outputs: Outputs::default(),
             events_logged: 0,
@@ -352,7 +422,7 @@ impl CoSimModel for RotorFmu {
 
     fn get_real(&self, vr: u32) -> f64 {
         match binding::of(vr) {
-            Some(Binding::State(i)) => self.state()[i],
+            Some(Binding::State(i)) => self.state_value(i),
             Some(Binding::Derivative(i)) => self.derivatives()[i],
             Some(Binding::Input(ramp)) => ramp(&mut { self.inputs }).at(self.time()),
             Some(Binding::Parameter(parameter)) => *parameter(&mut { self.params }),
@@ -419,7 +489,12 @@ impl CoSimModel for RotorFmu {
         self.experiment_tolerance = tolerance;
         // No time passes before initialization: a ramp set so far starts at the start time.
         let [fx, fy] = &mut self.inputs.amb_force;
-        for ramp in [fx, fy, &mut self.inputs.drive_speed] {
+        for ramp in [
+            fx,
+            fy,
+            &mut self.inputs.drive_speed,
+            &mut self.inputs.drive_torque,
+        ] {
             ramp.t_ref = start_time;
         }
         self.refresh_outputs();
@@ -549,6 +624,7 @@ impl CoSimModel for RotorFmu {
         let (system, t, y, _) = self.current_point();
         let (dydt, dqdt) = self.rhs();
         match binding::of(vr) {
+            Some(Binding::State(state::OMEGA)) => Ok(system.spin_acceleration(&dydt)),
             Some(Binding::State(i)) => Ok(dydt[i]),
             Some(Binding::Output(output)) => {
                 Ok(output(&Outputs::rates(&system, t, &y, &dydt, &dqdt)))
@@ -558,8 +634,8 @@ impl CoSimModel for RotorFmu {
     }
 }
 
-/// Model Exchange (FMI 2.0.4 chapter 3): the importer integrates the thirteen continuous states
-/// (the ten of [`state`] and the three energies) and locates the contact events.
+/// Model Exchange (FMI 2.0.4 chapter 3): the importer integrates the eighteen continuous states
+/// (the eleven of [`state`] and seven energies) and locates the contact events.
 ///
 /// Event indicators are the raw, mode-independent functions, continuous across a mode switch
 /// (a mode-signed indicator would jump from -0 to +0 when the mode switches, which an importer
@@ -581,8 +657,13 @@ impl CoSimModel for RotorFmu {
 /// switches the mode the signs call for (δ > 0: contact; δ = 0 exactly: the sign of δ'
 /// decides, so that an importer that stops exactly on the root switches correctly), counts the
 /// onset, and logs it under logEvents as Co-Simulation does. `fmi2CompletedIntegratorStep`
-/// samples contact.Nmax. The drive speed is what the importer sets: Ω' (which enters the
-/// unbalance force) is that of an input ramp only in Co-Simulation, 0 here.
+/// samples contact.Nmax.
+///
+/// The spin: in torque mode rotor.Omega is a state like the others, der(rotor.Omega) = Ω' of
+/// the 3×3 system of docs/model.md 8.3. In speed mode the spin is the input drive.Omega, and
+/// rotor.Omega reads it (fmi2GetContinuousStates too); its derivative is the input's slope,
+/// which Model Exchange does not know (no input derivatives), so 0, and Ω' = 0 in the
+/// unbalance force as before. The value an importer sets for it is not used in speed mode.
 impl ModelExchange for RotorFmu {
     const NUMBER_OF_CONTINUOUS_STATES: usize = ME_STATES;
     const NUMBER_OF_EVENT_INDICATORS: usize = interface::NUMBER_OF_EVENT_INDICATORS as usize;
@@ -595,7 +676,7 @@ impl ModelExchange for RotorFmu {
         self.exchange = Some(Exchange {
             time: sim.time(),
             state: *sim.state(),
-            energies: [0.0; 3],
+            energies: [0.0; ME_ENERGIES],
             backward_whirl: false,
         });
         self.refresh_discrete_outputs();
@@ -618,13 +699,14 @@ impl ModelExchange for RotorFmu {
     }
 
     fn get_continuous_states(&self, x: &mut [f64]) {
-        let energies = self.exchange.map_or([0.0; 3], |ex| ex.energies);
+        let energies = self.exchange.map_or([0.0; ME_ENERGIES], |ex| ex.energies);
         x[..state::COUNT].copy_from_slice(self.state());
+        x[state::OMEGA] = self.spin();
         x[state::COUNT..ME_STATES].copy_from_slice(&energies);
     }
 
     /// [`interface::state_nominals`] of the parameters in use: c for positions, c ω_n for
-    /// velocities, 1 for θ, ½ k1 c² for the energies (the scales of the Co-Simulation
+    /// velocities, 1 for θ, ω_n for the spins, ½ k1 c² for the energies (the scales of the Co-Simulation
     /// integrator's error control; at the defaults, the XML's `nominal` attributes).
     fn get_nominals_of_continuous_states(&self, nominals: &mut [f64]) {
         let p = &self.params;

@@ -49,9 +49,10 @@ fn rk4(system: &RotorSystem, t: f64, y: &State, q: &Quadratures, h: f64) -> (Sta
     (y1, q1)
 }
 
-/// A Real output's value through its row's accessor.
+/// A Real output's value through its row's accessor (rotor.Omega: the spin).
 fn value(vr: u32, y: &State, outputs: &Outputs) -> f64 {
     match binding::of(vr) {
+        Some(Binding::State(state::OMEGA)) => outputs.spin,
         Some(Binding::State(i)) => y[i],
         Some(Binding::Output(output)) => output(outputs),
         _ => panic!("vr {vr} is not a Real output"),
@@ -95,8 +96,14 @@ fn check_point(fmu: &RotorFmu, label: &str) -> bool {
             let at_peak = now.normal_force >= system.peak_normal_force && n_rate > 0.0;
             reference = if at_peak { n_rate } else { 0.0 };
         }
-        // Rounding of the difference quotient: ~1e-16 of the value over H.
-        let noise = 1e-7 * value(r, &y, &now).abs() + 1e-300;
+        // Rounding of the difference quotient: ~1e-16 of the value over H; the energy
+        // balance's residual is a difference of terms of the size of E, so E sets its scale.
+        let scale = if r == vr::ENERGY_BALANCE_RESIDUAL {
+            now.mechanical_energy.abs()
+        } else {
+            value(r, &y, &now).abs()
+        };
+        let noise = 1e-7 * scale + 1e-300;
         let error = (derivative - reference).abs();
         assert!(
             error <= RTOL * derivative.abs().max(reference.abs()) + noise,

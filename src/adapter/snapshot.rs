@@ -8,8 +8,8 @@
 use super::RotorFmu;
 use crate::model::system::{state, ContactMode, EVENT_LOG_LEN};
 use crate::model::{
-    ContactEvent, ContactEventKind, ContactLaw, FrictionModel, Inputs, Mount, Outputs, Parameters,
-    RaceModel, Ramp, RotorSystem,
+    ContactEvent, ContactEventKind, ContactLaw, DriveMode, FrictionModel, Inputs, Mount, Outputs,
+    Parameters, RaceModel, Ramp, RotorSystem,
 };
 use crate::simulation::{RotorIntegrator, Simulation};
 use crate::solver::Lookahead;
@@ -17,7 +17,7 @@ use crate::solver::{SolverSettings, SolverStats};
 use fmi2::serial::{Reader, Writer};
 
 /// Version of the layout below (`CoSimModel::STATE_VERSION`).
-pub(super) const STATE_VERSION: u32 = 5;
+pub(super) const STATE_VERSION: u32 = 6;
 
 fn write_parameters(w: &mut Writer, p: &Parameters) {
     w.f64s(&[
@@ -56,6 +56,10 @@ fn write_parameters(w: &mut Writer, p: &Parameters) {
         RaceModel::Rotating => 2,
     });
     w.f64s(&[p.race_inertia, p.race_drag_viscous, p.race_drag_coulomb]);
+    w.u8(match p.drive_mode {
+        DriveMode::Speed => 1,
+        DriveMode::Torque => 2,
+    });
 }
 
 /// A two-item enumeration stored as its item value (1 or 2), with the items' labels for the
@@ -110,7 +114,13 @@ fn read_parameters(r: &mut Reader) -> Result<Parameters, String> {
     )?;
     let [race_inertia, race_drag_viscous, race_drag_coulomb] =
         r.f64s("race.J, race.dragViscous, race.dragCoulomb")?;
+    let drive_mode = enumeration(
+        r,
+        "drive.mode",
+        [(DriveMode::Speed, "speed"), (DriveMode::Torque, "torque")],
+    )?;
     Ok(Parameters {
+        drive_mode,
         friction_model,
         race_model,
         race_inertia,
@@ -177,6 +187,7 @@ fn write_inputs(w: &mut Writer, inputs: &Inputs) {
     write_ramp(w, &inputs.amb_force[1]);
     w.bool(inputs.amb_active);
     write_ramp(w, &inputs.drive_speed);
+    write_ramp(w, &inputs.drive_torque);
 }
 
 fn read_inputs(r: &mut Reader) -> Result<Inputs, String> {
@@ -184,6 +195,7 @@ fn read_inputs(r: &mut Reader) -> Result<Inputs, String> {
         amb_force: [read_ramp(r, "amb.Fx")?, read_ramp(r, "amb.Fy")?],
         amb_active: r.bool("amb.active")?,
         drive_speed: read_ramp(r, "drive.Omega")?,
+        drive_torque: read_ramp(r, "drive.torque")?,
     })
 }
 
@@ -210,6 +222,7 @@ fn write_system(w: &mut Writer, s: &RotorSystem) {
         });
         w.f64s(&[e.time, e.penetration_rate, e.peak_normal_force]);
     }
+    w.f64(s.energy_reference);
 }
 
 fn read_system(r: &mut Reader) -> Result<RotorSystem, String> {
@@ -253,7 +266,9 @@ fn read_system(r: &mut Reader) -> Result<RotorSystem, String> {
         };
         [e.time, e.penetration_rate, e.peak_normal_force] = r.f64s("event log entry")?;
     }
+    let energy_reference = r.f64("the energy balance's reference")?;
     Ok(RotorSystem {
+        energy_reference,
         params,
         inputs,
         mode,

@@ -359,6 +359,12 @@ fn a_run_up_with_input_derivatives_over_large_steps_has_the_exact_phase() {
         sim.advance_to(t + h).unwrap();
         assert_eq!(once.real(vr::DRIVE_OMEGA), OMEGA0 + DOMEGA * (t + h));
         for (k, &y) in sim.state().iter().enumerate() {
+            // rotor.Omega reads the spin: in speed mode drive.Omega, not the idle state
+            let y = if k == crate::model::system::state::OMEGA {
+                sim.system().spin(sim.time(), sim.state())
+            } else {
+                y
+            };
             assert_eq!(once.real(vr::ROTOR_X + k as u32).to_bits(), y.to_bits());
         }
         let theta = once.real(vr::ROTOR_THETA);

@@ -1,4 +1,4 @@
-//! Physics of the rotor–auxiliary-bearing system (docs/model.md sections 1–5): parameters,
+//! Physics of the rotor–auxiliary-bearing system (docs/model.md sections 1–5 and 8): parameters,
 //! contact laws, the right-hand side, the gap functions and the outputs. No solver, no FMI.
 
 pub mod contact;
@@ -8,5 +8,7 @@ pub mod system;
 mod trig;
 
 pub use outputs::{Outputs, BACKWARD_WHIRL_RATIO};
-pub use parameters::{ContactLaw, FrictionModel, Mount, ParameterError, Parameters, RaceModel};
+pub use parameters::{
+    ContactLaw, DriveMode, FrictionModel, Mount, ParameterError, Parameters, RaceModel,
+};
 pub use system::{ContactEvent, ContactEventKind, ContactMode, Inputs, Ramp, RotorSystem, State};

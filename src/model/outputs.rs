@@ -46,6 +46,20 @@ pub struct Outputs {
     pub sticking: bool,
     /// Energy dissipated by the race's drag so far (J).
     pub race_drag_energy: f64,
+    /// Work of the drive torque so far, ∫ T Ω dt (J).
+    pub drive_energy: f64,
+    /// Work of the external force inputs so far, ∫ F_in · v dt (J).
+    pub external_energy: f64,
+    /// Energy dissipated by the AMB's damper so far (J).
+    pub amb_damping_energy: f64,
+    /// Energy dissipated by the compliant mount's damper so far (J).
+    pub mount_damping_energy: f64,
+    /// The energy E of docs/model.md 8.3 (J).
+    pub mechanical_energy: f64,
+    /// The residual of 8.3's energy balance (J).
+    pub energy_residual: f64,
+    /// The spin Ω (rad/s): drive.Omega in speed mode, the state in torque mode.
+    pub spin: f64,
     /// x/c, y/c, N/(k1 c), ω_n t, Ω/ω_n.
     pub nd_x: f64,
     pub nd_y: f64,
@@ -75,6 +89,7 @@ impl Outputs {
             .filter(|r| f.drive_speed != 0.0 && r.is_finite())
             .unwrap_or(0.0);
         let wn = p.natural_frequency();
+        let balance = system.energy_balance(t, y, q);
         Outputs {
             contact_active: in_contact,
             contact_count: system.contact_count,
@@ -104,6 +119,13 @@ impl Outputs {
             },
             sticking: in_contact && system.mode.sticking,
             race_drag_energy: q[quadrature::RACE_DRAG],
+            drive_energy: q[quadrature::DRIVE_WORK],
+            external_energy: q[quadrature::EXTERNAL_WORK],
+            amb_damping_energy: q[quadrature::AMB_DAMPING],
+            mount_damping_energy: q[quadrature::MOUNT_DAMPING],
+            mechanical_energy: balance.energy,
+            energy_residual: balance.residual,
+            spin: f.drive_speed,
             nd_x: y[state::X] / p.clearance,
             nd_y: y[state::Y] / p.clearance,
             nd_normal_force: normal_force / (p.amb_stiffness * p.clearance),
@@ -122,7 +144,10 @@ impl Outputs {
     /// right-hand side at `t`, `y`) in the current mode: one-sided at an event, from that
     /// mode's right-hand side. Outputs clamped to 0 (N, |F_f|, δ outside the contact) have
     /// the rate 0 there; contact.Nmax has the rate N' while N is at the running maximum and
-    /// increasing, 0 otherwise; whirl.ratio the rate 0 where it is 0 for Ω = 0.
+    /// increasing, 0 otherwise; whirl.ratio the rate 0 where it is 0 for Ω = 0. E has the rate
+    /// of its balance (the drive's and the external forces' power less the dissipations), plus
+    /// the friction's power f v_s while sticking (no heat is booked there, and v_s is 0 only to
+    /// the integrator's tolerance), which is the rate of the balance's residual.
     pub fn rates(
         system: &RotorSystem,
         t: f64,
@@ -137,7 +162,7 @@ impl Outputs {
         let kin = &f.kinematics;
         let in_contact = system.mode.in_contact;
         let relative_acceleration = Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]);
-        let drive_acceleration = system.inputs.drive_speed.slope;
+        let drive_acceleration = system.spin_acceleration(dydt);
         let race = system.race_surface(y, Some(dydt));
         let slip_rate = slip_acceleration(p, kin, relative_acceleration, drive_acceleration, race);
         let c = if in_contact {
@@ -182,6 +207,14 @@ impl Outputs {
         } else {
             0.0
         };
+        // The friction's power that no quadrature books: f v_s + heat rate, zero while
+        // slipping (the heat is -f v_s), f* v_s while sticking (no heat, and v_s is 0 only to
+        // the integrator's tolerance).
+        let untracked_power = if in_contact {
+            f.contact.friction * f.contact.slip_velocity + f.contact.friction_heat_rate
+        } else {
+            0.0
+        };
         let wn = p.natural_frequency();
         Outputs {
             penetration: if in_contact && kin.penetration > 0.0 {
@@ -204,6 +237,13 @@ impl Outputs {
             contact_damping_energy: dqdt[quadrature::CONTACT_DAMPING],
             slip_velocity: if in_contact { slip_rate } else { 0.0 },
             race_drag_energy: dqdt[quadrature::RACE_DRAG],
+            drive_energy: dqdt[quadrature::DRIVE_WORK],
+            external_energy: dqdt[quadrature::EXTERNAL_WORK],
+            amb_damping_energy: dqdt[quadrature::AMB_DAMPING],
+            mount_damping_energy: dqdt[quadrature::MOUNT_DAMPING],
+            mechanical_energy: RotorSystem::energy_rate(dqdt) + untracked_power,
+            energy_residual: untracked_power,
+            spin: drive_acceleration,
             nd_x: dydt[X] / p.clearance,
             nd_y: dydt[Y] / p.clearance,
             nd_normal_force: normal_rate / (p.amb_stiffness * p.clearance),

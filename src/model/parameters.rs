@@ -36,14 +36,26 @@ pub enum FrictionModel {
     StickSlip,
 }
 
+/// How the rotor's spin Ω is set (docs/model.md section 8.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DriveMode {
+    /// Ω is prescribed by the input `drive.Omega` (a ramp), as in the paper.
+    Speed,
+    /// Ω is a state, (I_p + m e²) Ω' - m e (x'' sin θ - y'' cos θ) = T - R f - m g e cos θ,
+    /// driven by the input torque `drive.torque` and the friction's torque.
+    Torque,
+}
+
 /// Every physical parameter, SI units. Field docs give the FMU variable name.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Parameters {
     /// `rotor.m`: rotor mass m (kg).
     pub mass: f64,
-    /// `rotor.Ip`, `rotor.It`: polar and transverse moments of inertia (kg m²) of Table 1.
-    /// Unused: the model is planar with the gyroscopic effect neglected, as in the paper.
+    /// `rotor.Ip`: polar moment of inertia I_p about the mass centre (kg m², Table 1); the
+    /// spin's inertia in torque mode (docs/model.md 8.3) and in the energy ½ I_p Ω².
     pub polar_inertia: f64,
+    /// `rotor.It`: transverse moment of inertia (kg m², Table 1). Unused: the model is planar
+    /// with the gyroscopic effect neglected, as in the paper.
     pub transverse_inertia: f64,
     /// `rotor.e`: unbalance eccentricity e (m).
     pub eccentricity: f64,
@@ -90,6 +102,8 @@ pub struct Parameters {
     pub race_drag_viscous: f64,
     /// `race.dragCoulomb`: Coulomb drag T_c of the race's ball bearing (N m).
     pub race_drag_coulomb: f64,
+    /// `drive.mode`.
+    pub drive_mode: DriveMode,
 }
 
 impl Default for Parameters {
@@ -120,6 +134,7 @@ impl Default for Parameters {
             race_inertia: 2.0e-6,
             race_drag_viscous: 1.0e-7,
             race_drag_coulomb: 5.0e-4,
+            drive_mode: DriveMode::Speed,
         }
     }
 }

@@ -1,5 +1,5 @@
 //! The rotor–auxiliary-bearing system as a hybrid ODE: state layout, inputs, right-hand side
-//! (docs/model.md section 2), gap functions and the contact mode.
+//! (docs/model.md sections 2 and 8), gap functions and the contact mode.
 
 use nalgebra::Vector2;
 
@@ -7,8 +7,8 @@ use super::contact::{
     contact_force, elastic_energy, hunt_crossley_factor, slip_acceleration, slip_velocity,
     ContactForce, Kinematics, RaceSurface, Tangential,
 };
-use super::parameters::{ContactLaw, FrictionModel, Mount, Parameters, RaceModel};
-use crate::solver::HybridSystem;
+use super::parameters::{ContactLaw, DriveMode, FrictionModel, Mount, Parameters, RaceModel};
+use crate::solver::{HybridSystem, IndexSet};
 
 /// Indices of the dynamic state vector.
 pub mod state {
@@ -27,7 +27,11 @@ pub mod state {
     pub const VYB: usize = 8;
     /// Spin ω_r of the auxiliary bearing's inner race (rad/s); stays zero for a fixed race.
     pub const OMEGA_R: usize = 9;
-    pub const COUNT: usize = 10;
+    /// The rotor's spin Ω (rad/s): a state in torque mode (docs/model.md 8.3). In speed mode it
+    /// does not evolve and means nothing: the input `drive.Omega` is the spin
+    /// ([`RotorSystem::spin`](super::RotorSystem::spin)).
+    pub const OMEGA: usize = 10;
+    pub const COUNT: usize = 11;
 }
 
 /// Indices of the quadratures (energies, J), integrated alongside the state.
@@ -48,7 +52,12 @@ pub mod quadrature {
     pub const MOUNT_DAMPING: usize = 6;
     /// Energy dissipated by the race's drag, ∫ T_d ω_r dt (rotating race only).
     pub const RACE_DRAG: usize = 7;
-    pub const COUNT: usize = 8;
+    /// Work of the drive, ∫ T Ω dt: in torque mode T is the input `drive.torque`; in speed
+    /// mode the torque that holds Ω to `drive.Omega` (8.3's third row solved for T). In speed
+    /// mode it is integrated but does not steer the step size, so that speed-mode runs stay
+    /// those of before the spin state.
+    pub const DRIVE_WORK: usize = 8;
+    pub const COUNT: usize = 9;
 }
 
 /// Indices of the event functions.
@@ -97,8 +106,10 @@ pub struct Inputs {
     pub amb_force: [Ramp; 2],
     /// `amb.active`: the internal AMB spring–damper is on.
     pub amb_active: bool,
-    /// `drive.Omega`: drive speed Ω (rad/s); its slope is Ω'.
+    /// `drive.Omega`: drive speed Ω (rad/s) in speed mode; its slope is Ω'.
     pub drive_speed: Ramp,
+    /// `drive.torque`: drive torque T on the rotor (N m) in torque mode.
+    pub drive_torque: Ramp,
 }
 
 impl Default for Inputs {
@@ -107,6 +118,7 @@ impl Default for Inputs {
             amb_force: [Ramp::default(); 2],
             amb_active: true,
             drive_speed: Ramp::constant(857.0),
+            drive_torque: Ramp::default(),
         }
     }
 }
@@ -189,6 +201,42 @@ pub struct RotorSystem {
     /// Events so far; the latest [`EVENT_LOG_LEN`] are in `event_log` (ring buffer).
     pub event_total: u64,
     pub event_log: [ContactEvent; EVENT_LOG_LEN],
+    /// The reference of the energy balance (J): the energy E of docs/model.md 8.3 at the start,
+    /// plus its jumps where an input or a parameter changed it ([`RotorSystem::switch_to`]).
+    pub energy_reference: f64,
+}
+
+/// The energy balance of docs/model.md 8.3 at one instant (J):
+/// `residual = energy - reference - (drive + external - dissipated)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EnergyBalance {
+    /// E = ½ m |v_G|² + ½ I_p Ω² + ½ J ω_r² + potentials (AMB, contact, mount, gravity) plus
+    /// the compliant bearing's kinetic energy.
+    pub energy: f64,
+    /// [`RotorSystem::energy_reference`].
+    pub reference: f64,
+    /// ∫ T Ω dt.
+    pub drive: f64,
+    /// ∫ F_in · v dt, the work of the external force inputs.
+    pub external: f64,
+    /// AMB and mount damping, contact damping, friction heat and race drag so far.
+    pub dissipated: f64,
+    pub residual: f64,
+}
+
+impl EnergyBalance {
+    /// The largest term of the balance (J), the scale of its residual.
+    pub fn largest_term(&self) -> f64 {
+        [
+            self.energy,
+            self.reference,
+            self.drive,
+            self.external,
+            self.dissipated,
+        ]
+        .iter()
+        .fold(0.0, |m, v| m.max(v.abs()))
+    }
 }
 
 /// Every force of one state, for the right-hand side and the outputs.
@@ -201,7 +249,13 @@ pub struct Forces {
     pub unbalance: Vector2<f64>,
     /// Mount spring–damper force on the bearing (N), zero for a fixed mount.
     pub mount: Vector2<f64>,
+    /// Ω (rad/s).
     pub drive_speed: f64,
+    /// Ω' (rad/s²): the ramp's slope in speed mode, from the 3×3 system in torque mode.
+    pub spin_acceleration: f64,
+    /// The drive's torque T on the rotor (N m): `drive.torque` in torque mode, the torque that
+    /// holds Ω to the ramp in speed mode.
+    pub drive_torque: f64,
 }
 
 impl RotorSystem {
@@ -222,9 +276,38 @@ impl RotorSystem {
             contact_peak: 0.0,
             event_total: 0,
             event_log: [none; EVENT_LOG_LEN],
+            energy_reference: 0.0,
         };
         sys.mode = sys.mode_of(y);
+        sys.energy_reference = sys.energy(sys.inputs.drive_speed.t_ref, y);
         sys
+    }
+
+    /// Ω at (t, y): the input `drive.Omega` in speed mode, the state in torque mode.
+    pub fn spin(&self, t: f64, y: &State) -> f64 {
+        match self.params.drive_mode {
+            DriveMode::Speed => self.inputs.drive_speed.at(t),
+            DriveMode::Torque => y[state::OMEGA],
+        }
+    }
+
+    /// Ω' along the motion `dydt`: the ramp's slope in speed mode, the state's rate in torque
+    /// mode.
+    pub fn spin_acceleration(&self, dydt: &State) -> f64 {
+        match self.params.drive_mode {
+            DriveMode::Speed => self.inputs.drive_speed.slope,
+            DriveMode::Torque => dydt[state::OMEGA],
+        }
+    }
+
+    /// Change the parameters and inputs at (t, y), carrying the jump of E into
+    /// [`RotorSystem::energy_reference`] (switching the AMB off removes its spring's energy, a
+    /// jump of drive.Omega in speed mode adds the spin's), so that the balance still closes.
+    pub fn switch_to(&mut self, params: Parameters, inputs: Inputs, t: f64, y: &State) {
+        let before = self.energy(t, y);
+        self.params = params;
+        self.inputs = inputs;
+        self.energy_reference += self.energy(t, y) - before;
     }
 
     /// The contact mode that the state itself implies (for initialization).
@@ -281,9 +364,10 @@ impl RotorSystem {
         match self.params.friction_model {
             FrictionModel::Regularised => Tangential::Regularised,
             FrictionModel::StickSlip if mode.sticking => {
-                let force = self.stick_force(t, y);
+                let force = self.stick_force_in(t, y, mode);
                 let rate = dydt.map_or(0.0, |d| {
-                    (along_motion(t, y, d, |t, y| self.stick_force(t, y)) - force) / RATE_STEP
+                    (along_motion(t, y, d, |t, y| self.stick_force_in(t, y, mode)) - force)
+                        / RATE_STEP
                 });
                 Tangential::Sticking { force, rate }
             }
@@ -297,16 +381,27 @@ impl RotorSystem {
     /// v_s' is affine in it, v_s' = v_s'(0) + f / m_eff, where 1/m_eff sums 1/m (rotor
     /// translation), 1/mb (compliant bearing) and R_r²/J (rotating race), and v_s'(0) contains
     /// the curvature term of t (`Kinematics::tangential_acceleration`), R Ω' and the race's
-    /// drag. The normal force has no component along t, so f* does not depend on it.
+    /// drag. In speed mode the normal force has no component along t, so f* does not depend on
+    /// it; torque mode adds the spin (see `stick_force_torque_mode`).
     ///
     /// The integrator keeps v_s' = 0 only to its tolerance, so the slip would drift away from 0
     /// while sticking (about 40 rtol R Ω per second). f* therefore aims at v_s' = -λ v_s
     /// ([`STICK_DRIFT_RATE`]): the drift decays instead of adding up, and at v_s = 0 (the stick
     /// event, exact sticking) it is the f* of v_s' = 0.
     pub fn stick_force(&self, t: f64, y: &State) -> f64 {
+        self.stick_force_in(t, y, self.mode)
+    }
+
+    /// f* for a contact in mode `mode` (which gives N, in torque mode; see
+    /// [`RotorSystem::stick_force`]).
+    fn stick_force_in(&self, t: f64, y: &State, mode: ContactMode) -> f64 {
         let p = &self.params;
         let kin = self.kinematics(y);
-        let (amb, unbalance, mount, _) = self.body_forces(t, y);
+        if p.drive_mode == DriveMode::Torque {
+            return self.stick_force_torque_mode(t, y, mode);
+        }
+        let (amb, mount, omega, (sin, cos)) = self.body_forces(t, y);
+        let unbalance = self.unbalance(omega, self.inputs.drive_speed.slope, sin, cos);
         let gravity = Vector2::new(0.0, -p.gravity);
         let rotor = (amb + unbalance) / p.mass + gravity;
         let mut inverse_mass = 1.0 / p.mass;
@@ -324,13 +419,74 @@ impl RotorSystem {
             inverse_mass += r * r / p.race_inertia;
             free_slip_rate += r * p.race_drag(y[state::OMEGA_R]) / p.race_inertia;
         }
-        let slip = slip_velocity(
-            p,
-            &kin,
-            self.inputs.drive_speed.at(t),
-            self.race_surface(y, None),
-        );
+        let slip = slip_velocity(p, &kin, omega, self.race_surface(y, None));
         -(free_slip_rate + STICK_DRIFT_RATE * slip) / inverse_mass
+    }
+
+    /// f* in torque mode (docs/model.md 8.2 and 8.3). The friction f along t moves the spin too,
+    /// and through the m e terms the translation: with I_p Ω' = T + R f + e (F_x sin θ - F_y
+    /// cos θ) (the 3×3 system solved, F the forces at the geometric centre), f turns the rotor
+    /// about its mass centre with the arm k = R + e (t_x sin θ - t_y cos θ), so the slope of
+    /// v_s' in f is 1/m + k²/I_p (+ 1/mb, + R_r²/J). The normal force N now enters v_s'(0):
+    /// its torque about the mass centre changes Ω', and Ω' the translation.
+    fn stick_force_torque_mode(&self, t: f64, y: &State, mode: ContactMode) -> f64 {
+        let p = &self.params;
+        let kin = self.kinematics(y);
+        let (amb, mount, omega, (sin, cos)) = self.body_forces(t, y);
+        let normal = -self.normal_force_in(t, y, mode) * kin.normal;
+        let force = amb + normal;
+        let spin_acceleration = self.torque_mode_spin_acceleration(t, sin, cos, force, 0.0);
+        let unbalance = self.unbalance(omega, spin_acceleration, sin, cos);
+        let gravity = Vector2::new(0.0, -p.gravity);
+        let rotor = (force + unbalance) / p.mass + gravity;
+        let arm = p.contact_radius + p.eccentricity * (kin.tangent.x * sin - kin.tangent.y * cos);
+        let mut inverse_mass = 1.0 / p.mass + arm * arm / p.polar_inertia;
+        let bearing = match p.mount {
+            Mount::Fixed => Vector2::zeros(),
+            Mount::Compliant => {
+                inverse_mass += 1.0 / p.bearing_mass;
+                (mount - normal) / p.bearing_mass + gravity
+            }
+        };
+        let mut free_slip_rate = kin.tangential_acceleration(rotor - bearing)
+            + p.contact_radius * spin_acceleration;
+        if p.race_model == RaceModel::Rotating {
+            let r = p.race_radius();
+            inverse_mass += r * r / p.race_inertia;
+            free_slip_rate += r * p.race_drag(y[state::OMEGA_R]) / p.race_inertia;
+        }
+        let slip = slip_velocity(p, &kin, omega, self.race_surface(y, None));
+        -(free_slip_rate + STICK_DRIFT_RATE * slip) / inverse_mass
+    }
+
+    /// Ω' in torque mode: the 3×3 system of docs/model.md 8.3 solved in closed form. Rows 1
+    /// and 2 give x'', y'' in Ω'; in row 3 the m e² terms cancel against I_p + m e² and the
+    /// gravity terms against each other, leaving I_p Ω' = T + R f_t + e (F_x sin θ - F_y cos θ):
+    /// the torques about the mass centre. `force` is F (AMB, external and contact, at the
+    /// geometric centre), `friction` the friction along t on the rotor (f_t = -f).
+    fn torque_mode_spin_acceleration(
+        &self,
+        t: f64,
+        sin: f64,
+        cos: f64,
+        force: Vector2<f64>,
+        friction: f64,
+    ) -> f64 {
+        let p = &self.params;
+        let torque = self.inputs.drive_torque.at(t)
+            + p.contact_radius * friction
+            + p.eccentricity * (force.x * sin - force.y * cos);
+        torque / p.polar_inertia
+    }
+
+    /// The unbalance (inertial coupling) force on the geometric centre,
+    /// F_u = m e (Ω² cos θ + Ω' sin θ, Ω² sin θ - Ω' cos θ) = -m d²/dt² e(cos θ, sin θ).
+    fn unbalance(&self, omega: f64, spin_acceleration: f64, sin: f64, cos: f64) -> Vector2<f64> {
+        let p = &self.params;
+        let me = p.mass * p.eccentricity;
+        let omega2 = omega * omega;
+        let domega = spin_acceleration;
+        me * Vector2::new(omega2 * cos + domega * sin, omega2 * sin - domega * cos)
     }
 
     /// (sticking, slip_backward) for a contact in mode `mode` at (t, y): slipping in the
@@ -339,7 +495,7 @@ impl RotorSystem {
         if self.params.friction_model == FrictionModel::Regularised {
             return (false, false);
         }
-        let omega = self.inputs.drive_speed.at(t);
+        let omega = self.spin(t, y);
         let v_s = slip_velocity(
             &self.params,
             &self.kinematics(y),
@@ -349,7 +505,7 @@ impl RotorSystem {
         if v_s != 0.0 {
             return (false, v_s < 0.0);
         }
-        let f = self.stick_force(t, y);
+        let f = self.stick_force_in(t, y, mode);
         let limit = self.params.friction_coefficient * self.normal_force_in(t, y, mode);
         if f.abs() <= limit {
             (true, false)
@@ -358,11 +514,16 @@ impl RotorSystem {
         }
     }
 
-    /// AMB (internal plus external), unbalance and mount forces, and Ω, at (t, y).
-    fn body_forces(&self, t: f64, y: &State) -> (Vector2<f64>, Vector2<f64>, Vector2<f64>, f64) {
+    /// AMB (internal plus external) and mount forces, Ω and (sin θ, cos θ), at (t, y).
+    #[allow(clippy::type_complexity)]
+    fn body_forces(
+        &self,
+        t: f64,
+        y: &State,
+    ) -> (Vector2<f64>, Vector2<f64>, f64, (f64, f64)) {
         use state::*;
         let p = &self.params;
-        let omega = self.inputs.drive_speed.at(t);
+        let omega = self.spin(t, y);
         let position = Vector2::new(y[X], y[Y]);
         let velocity = Vector2::new(y[VX], y[VY]);
         let external = Vector2::new(
@@ -374,12 +535,7 @@ impl RotorSystem {
         } else {
             Vector2::zeros()
         };
-        // F_u = m e (Ω² cos θ + Ω' sin θ, Ω² sin θ - Ω' cos θ) = -m d²/dt² e(cos θ, sin θ).
-        let (sin, cos) = super::trig::sin_cos(y[THETA]);
-        let me = p.mass * p.eccentricity;
-        let omega2 = omega * omega;
-        let domega = self.inputs.drive_speed.slope;
-        let unbalance = me * Vector2::new(omega2 * cos + domega * sin, omega2 * sin - domega * cos);
+        let phase = super::trig::sin_cos(y[THETA]);
         let mount = match p.mount {
             Mount::Fixed => Vector2::zeros(),
             Mount::Compliant => {
@@ -387,14 +543,14 @@ impl RotorSystem {
                     - p.mount_damping * Vector2::new(y[VXB], y[VYB])
             }
         };
-        (internal + external, unbalance, mount, omega)
+        (internal + external, mount, omega, phase)
     }
 
     /// All forces at (t, y) in the current mode.
     pub fn forces(&self, t: f64, y: &State) -> Forces {
         let p = &self.params;
         let kinematics = self.kinematics(y);
-        let (amb, unbalance, mount, omega) = self.body_forces(t, y);
+        let (amb, mount, omega, (sin, cos)) = self.body_forces(t, y);
         let race = self.race_surface(y, None);
         let contact = if self.mode.in_contact {
             let law = self.tangential_law(t, y, None, self.mode);
@@ -405,13 +561,37 @@ impl RotorSystem {
                 ..ContactForce::default()
             }
         };
+        // Ω' and the drive torque: in speed mode Ω' is the ramp's and T the torque that holds
+        // it (row 3 of 8.3 solved for T); in torque mode T is the input and Ω' follows.
+        let (spin_acceleration, drive_torque) = match p.drive_mode {
+            DriveMode::Speed => {
+                let domega = self.inputs.drive_speed.slope;
+                let force = amb + contact.force;
+                let torque = p.polar_inertia * domega
+                    - p.contact_radius * contact.friction
+                    - p.eccentricity * (force.x * sin - force.y * cos);
+                (domega, torque)
+            }
+            DriveMode::Torque => (
+                self.torque_mode_spin_acceleration(
+                    t,
+                    sin,
+                    cos,
+                    amb + contact.force,
+                    contact.friction,
+                ),
+                self.inputs.drive_torque.at(t),
+            ),
+        };
         Forces {
             kinematics,
             contact,
             amb,
-            unbalance,
+            unbalance: self.unbalance(omega, spin_acceleration, sin, cos),
             mount,
             drive_speed: omega,
+            spin_acceleration,
+            drive_torque,
         }
     }
 
@@ -422,7 +602,7 @@ impl RotorSystem {
 
     fn normal_force_in(&self, t: f64, y: &State, mode: ContactMode) -> f64 {
         if mode.in_contact {
-            let omega = self.inputs.drive_speed.at(t);
+            let omega = self.spin(t, y);
             contact_force(
                 &self.params,
                 &self.kinematics(y),
@@ -448,8 +628,18 @@ impl RotorSystem {
     pub fn mechanical_energy(&self, y: &State) -> f64 {
         use state::*;
         let p = &self.params;
+        0.5 * p.mass * (y[VX] * y[VX] + y[VY] * y[VY])
+            + p.mass * p.gravity * y[Y]
+            + self.energy_besides_the_rotor(y)
+    }
+
+    /// The AMB spring's energy (while active), the compliant bearing's kinetic and potential
+    /// energy, the contact's elastic energy and the race's kinetic energy (J).
+    fn energy_besides_the_rotor(&self, y: &State) -> f64 {
+        use state::*;
+        let p = &self.params;
         let kin = self.kinematics(y);
-        let mut e = 0.5 * p.mass * (y[VX] * y[VX] + y[VY] * y[VY]) + p.mass * p.gravity * y[Y];
+        let mut e = 0.0;
         if self.inputs.amb_active {
             e += 0.5 * p.amb_stiffness * (y[X] * y[X] + y[Y] * y[Y]);
         }
@@ -465,6 +655,56 @@ impl RotorSystem {
             e += 0.5 * p.race_inertia * y[OMEGA_R] * y[OMEGA_R];
         }
         e
+    }
+
+    /// The energy E of docs/model.md 8.3 at (t, y) (J): the rotor's kinetic energy with the
+    /// mass centre's velocity v_G = v + e Ω (-sin θ, cos θ) and the spin's ½ I_p Ω², gravity
+    /// on the mass centre, and the rest as in [`RotorSystem::mechanical_energy`] (AMB spring
+    /// while active, mount, contact, race). Its rate is the drive's and the external forces'
+    /// power less the dissipations, in both drive modes.
+    pub fn energy(&self, t: f64, y: &State) -> f64 {
+        use state::*;
+        let p = &self.params;
+        let omega = self.spin(t, y);
+        let (sin, cos) = super::trig::sin_cos(y[THETA]);
+        let e = p.eccentricity;
+        let vg = Vector2::new(y[VX] - e * omega * sin, y[VY] + e * omega * cos);
+        0.5 * p.mass * vg.norm_squared()
+            + 0.5 * p.polar_inertia * omega * omega
+            + p.mass * p.gravity * (y[Y] + e * sin)
+            + self.energy_besides_the_rotor(y)
+    }
+
+    /// The energy balance of docs/model.md 8.3 at (t, y) with the quadratures `q`.
+    pub fn energy_balance(&self, t: f64, y: &State, q: &Quadratures) -> EnergyBalance {
+        use quadrature::*;
+        let energy = self.energy(t, y);
+        let dissipated = q[AMB_DAMPING]
+            + q[MOUNT_DAMPING]
+            + q[CONTACT_DAMPING]
+            + q[FRICTION_HEAT]
+            + q[RACE_DRAG];
+        let (drive, external) = (q[DRIVE_WORK], q[EXTERNAL_WORK]);
+        EnergyBalance {
+            energy,
+            reference: self.energy_reference,
+            drive,
+            external,
+            dissipated,
+            residual: energy - self.energy_reference - (drive + external - dissipated),
+        }
+    }
+
+    /// E' by the balance: the drive's and the external forces' power less the dissipation
+    /// rates, from the quadratures' rates `dqdt` (W).
+    pub fn energy_rate(dqdt: &Quadratures) -> f64 {
+        use quadrature::*;
+        dqdt[DRIVE_WORK] + dqdt[EXTERNAL_WORK]
+            - (dqdt[AMB_DAMPING]
+                + dqdt[MOUNT_DAMPING]
+                + dqdt[CONTACT_DAMPING]
+                + dqdt[FRICTION_HEAT]
+                + dqdt[RACE_DRAG])
     }
 
     fn log_event(
@@ -503,6 +743,10 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
         dydt[VX] = accel.x;
         dydt[VY] = accel.y;
         dydt[THETA] = f.drive_speed;
+        dydt[OMEGA] = match p.drive_mode {
+            DriveMode::Speed => 0.0,
+            DriveMode::Torque => f.spin_acceleration,
+        };
         let velocity = Vector2::new(y[VX], y[VY]);
         let bearing_velocity = Vector2::new(y[VXB], y[VYB]);
         match p.mount {
@@ -553,6 +797,7 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
             Mount::Compliant => p.mount_damping * bearing_velocity.norm_squared(),
         };
         dqdt[q::RACE_DRAG] = race_drag_rate;
+        dqdt[q::DRIVE_WORK] = f.drive_torque * f.drive_speed;
     }
 
     fn event_functions(
@@ -584,12 +829,12 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
         (s[event::SLIP], dsdt[event::SLIP]) = if stick_slip && !self.mode.sticking {
             let d = if self.mode.slip_backward { -1.0 } else { 1.0 };
             let p = &self.params;
-            let omega = self.inputs.drive_speed.at(t);
+            let omega = self.spin(t, y);
             let race = self.race_surface(y, Some(dydt));
             let rel_accel = Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]);
             let v_s = slip_velocity(p, &kin, omega, race);
             let v_s_rate =
-                slip_acceleration(p, &kin, rel_accel, self.inputs.drive_speed.slope, race);
+                slip_acceleration(p, &kin, rel_accel, self.spin_acceleration(dydt), race);
             (d * v_s, d * v_s_rate)
         } else {
             (1.0, 0.0)
@@ -655,19 +900,38 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
         }
     }
 
-    fn evolving_states(&self) -> usize {
-        match (self.params.race_model, self.params.mount) {
-            (RaceModel::Rotating, _) => state::COUNT,
-            (RaceModel::Fixed, Mount::Fixed) => state::XB,
-            (RaceModel::Fixed, Mount::Compliant) => state::OMEGA_R,
+    /// The rotor's translation and phase always; the bearing's states with a compliant mount,
+    /// the race's spin with a rotating race, the rotor's spin in torque mode. A rotating race
+    /// on a fixed mount keeps the bearing's four states (zero, with zero derivatives) in the
+    /// set, as when the set was a prefix of the state vector: they count in the error norm's
+    /// mean, and runs stay bit for bit those of before.
+    fn evolving_states(&self) -> IndexSet {
+        let p = &self.params;
+        let mut set = IndexSet::range(state::X..state::XB);
+        if p.mount == Mount::Compliant || p.race_model == RaceModel::Rotating {
+            set = set.union(IndexSet::range(state::XB..state::OMEGA_R));
         }
+        if p.race_model == RaceModel::Rotating {
+            set = set.with(state::OMEGA_R);
+        }
+        if p.drive_mode == DriveMode::Torque {
+            set = set.with(state::OMEGA);
+        }
+        set
     }
 
-    fn evolving_quadratures(&self) -> usize {
-        match self.params.race_model {
-            RaceModel::Fixed => quadrature::RACE_DRAG,
-            RaceModel::Rotating => quadrature::COUNT,
+    /// Every quadrature but the race drag's with a fixed race (zero) and the drive's work in
+    /// speed mode (monitored only: see [`quadrature::DRIVE_WORK`]).
+    fn evolving_quadratures(&self) -> IndexSet {
+        let p = &self.params;
+        let mut set = IndexSet::prefix(quadrature::RACE_DRAG);
+        if p.race_model == RaceModel::Rotating {
+            set = set.with(quadrature::RACE_DRAG);
         }
+        if p.drive_mode == DriveMode::Torque {
+            set = set.with(quadrature::DRIVE_WORK);
+        }
+        set
     }
 
     fn observe(&mut self, t: f64, y: &State) {

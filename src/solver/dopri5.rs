@@ -107,8 +107,9 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
             self.h_next = self.initial_step(sys, h_max);
         }
         let h_min = 1e-14 * self.t.abs().max(1e-3);
-        let n = sys.evolving_states().min(N);
-        let nq = sys.evolving_quadratures().min(Q);
+        let (states, n) = sys.evolving_states().indices::<N>();
+        let (quads, nq) = sys.evolving_quadratures().indices::<Q>();
+        let (states, quads) = (&states[..n], &quads[..nq]);
         let mut last_rejected = false;
         loop {
             let TrialSize {
@@ -121,8 +122,8 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
             }
             budget.spend(self.t)?;
 
-            self.stages(sys, h, n, step);
-            let err = self.error_norm(step, n, nq);
+            self.stages(sys, h, states, step);
+            let err = self.error_norm(step, states, quads);
             // A NaN error rejects too (and shrinks the step into the valid region).
             let accepted = err <= 1.0;
             let h_new = self.new_step_size(h, err, accepted, last_rejected);
@@ -151,13 +152,13 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
     }
 
     /// Fill `step` with the trial stages of a step of size `h` and its 5th-order end point
-    /// (in place: a step is a kilobyte). States past `n` do not evolve in this system: they
-    /// keep their values.
+    /// (in place: a step is a kilobyte). Only the states `evolving` evolve in this system: the
+    /// others keep their values.
     fn stages<S: HybridSystem<N, Q, M>>(
         &mut self,
         sys: &S,
         h: f64,
-        n: usize,
+        evolving: &[usize],
         step: &mut Step<N, Q>,
     ) {
         let t = self.t;
@@ -172,27 +173,27 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
         kq[0] = self.dqdt;
         let mut ys = y;
 
-        for i in 0..n {
+        for &i in evolving {
             ys[i] = y[i] + h * A21 * k[0][i];
         }
         let (k1, kq1) = split(k, kq, 1);
         self.eval(sys, t + C2 * h, &ys, k1, kq1);
-        for i in 0..n {
+        for &i in evolving {
             ys[i] = y[i] + h * (A31 * k[0][i] + A32 * k[1][i]);
         }
         let (k2, kq2) = split(k, kq, 2);
         self.eval(sys, t + C3 * h, &ys, k2, kq2);
-        for i in 0..n {
+        for &i in evolving {
             ys[i] = y[i] + h * (A41 * k[0][i] + A42 * k[1][i] + A43 * k[2][i]);
         }
         let (k3, kq3) = split(k, kq, 3);
         self.eval(sys, t + C4 * h, &ys, k3, kq3);
-        for i in 0..n {
+        for &i in evolving {
             ys[i] = y[i] + h * (A51 * k[0][i] + A52 * k[1][i] + A53 * k[2][i] + A54 * k[3][i]);
         }
         let (k4, kq4) = split(k, kq, 4);
         self.eval(sys, t + C5 * h, &ys, k4, kq4);
-        for i in 0..n {
+        for &i in evolving {
             ys[i] = y[i]
                 + h * (A61 * k[0][i]
                     + A62 * k[1][i]
@@ -203,7 +204,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
         let (k5, kq5) = split(k, kq, 5);
         self.eval(sys, t + h, &ys, k5, kq5);
         *y1 = y;
-        for i in 0..n {
+        for &i in evolving {
             y1[i] = y[i]
                 + h * (A71 * k[0][i]
                     + A73 * k[2][i]
@@ -225,12 +226,14 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
     }
 
     /// The RMS norm of the embedded error estimate relative to the tolerance: the larger of
-    /// the evolving states' and the quadratures' (their integrands can vary faster than the
-    /// state, e.g. a power at twice the whirl frequency), so as not to dilute the state's norm.
-    fn error_norm(&self, step: &Step<N, Q>, n: usize, nq: usize) -> f64 {
+    /// the evolving states' and the error-controlled quadratures' (their integrands can vary
+    /// faster than the state, e.g. a power at twice the whirl frequency), so as not to dilute
+    /// the state's norm.
+    fn error_norm(&self, step: &Step<N, Q>, states: &[usize], quads: &[usize]) -> f64 {
         let (h, k, kq) = (step.h, &step.k, &step.kq);
+        let (n, nq) = (states.len(), quads.len());
         let mut sum = 0.0;
-        for i in 0..n {
+        for &i in states {
             let e = h
                 * (E1 * k[0][i]
                     + E3 * k[2][i]
@@ -242,7 +245,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
             sum += (e / sk) * (e / sk);
         }
         let mut sum_q = 0.0;
-        for j in 0..nq {
+        for &j in quads {
             let e = h
                 * (E1 * kq[0][j]
                     + E3 * kq[2][j]
@@ -318,10 +321,13 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
         self.settings.rtol * (self.nominal[i] + a.abs().max(b.abs()))
     }
 
-    /// Hairer's starting step: a step whose Euler error would be about the tolerance.
+    /// Hairer's starting step: a step whose Euler error would be about the tolerance, over
+    /// the evolving states (the others have zero derivatives and keep their values).
     fn initial_step<S: HybridSystem<N, Q, M>>(&mut self, sys: &S, h_max: f64) -> f64 {
+        let (states, n) = sys.evolving_states().indices::<N>();
+        let states = &states[..n];
         let (mut dnf, mut dny) = (0.0, 0.0);
-        for i in 0..N {
+        for &i in states {
             let sk = self.scale(i, self.y[i], self.y[i]);
             dnf += (self.dydt[i] / sk).powi(2);
             dny += (self.y[i] / sk).powi(2);
@@ -340,7 +346,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
         let t = self.t;
         self.eval(sys, t + h, &y1, &mut f1, &mut fq);
         let mut der2: f64 = 0.0;
-        for i in 0..N {
+        for &i in states {
             let sk = self.scale(i, self.y[i], self.y[i]);
             der2 += ((f1[i] - self.dydt[i]) / sk).powi(2);
         }

@@ -46,21 +46,84 @@ pub trait HybridSystem<const N: usize, const Q: usize, const M: usize> {
     /// integrator has stopped exactly there; the right-hand side is re-evaluated afterwards.
     fn handle_event(&mut self, t: f64, y: &[f64; N], index: usize);
 
-    /// How many leading states evolve; the rest have zero derivatives in every mode (a
-    /// model with optional states puts them last). The integrator skips them.
-    fn evolving_states(&self) -> usize {
-        N
+    /// The states that evolve; the others have zero derivatives in the current
+    /// configuration (a model's optional states). The integrator skips them: they keep their
+    /// values, and neither the error norm nor the starting step sees them.
+    fn evolving_states(&self) -> IndexSet {
+        IndexSet::prefix(N)
     }
 
-    /// How many leading quadratures have non-zero integrands (the rest stay zero in every
-    /// mode and are left out of the error norm, like the states beyond `evolving_states`).
-    fn evolving_quadratures(&self) -> usize {
-        Q
+    /// The quadratures in the error norm: those whose integrands can be non-zero and that the
+    /// step size must resolve. The others are integrated along with the steps but do not steer
+    /// them (an integrand that is zero in this configuration, or one only monitored).
+    fn evolving_quadratures(&self) -> IndexSet {
+        IndexSet::prefix(Q)
     }
 
     /// Called after each accepted step and each event with the state at its end, for
     /// monitoring (peak values and the like). Must not change the right-hand side.
     fn observe(&mut self, _t: f64, _y: &[f64; N]) {}
+}
+
+/// A set of indices below 64 (states or quadratures), as the bits of a word.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct IndexSet(u64);
+
+impl IndexSet {
+    /// The empty set.
+    pub const EMPTY: IndexSet = IndexSet(0);
+
+    /// The indices `0..n` (n ≤ 64).
+    pub const fn prefix(n: usize) -> Self {
+        assert!(n <= 64, "an IndexSet holds indices below 64");
+        if n == 64 {
+            IndexSet(u64::MAX)
+        } else {
+            IndexSet((1u64 << n) - 1)
+        }
+    }
+
+    /// The indices `range`.
+    pub const fn range(range: std::ops::Range<usize>) -> Self {
+        IndexSet(Self::prefix(range.end).0 & !Self::prefix(range.start).0)
+    }
+
+    /// This set and `index`.
+    pub const fn with(self, index: usize) -> Self {
+        assert!(index < 64, "an IndexSet holds indices below 64");
+        IndexSet(self.0 | (1u64 << index))
+    }
+
+    /// This set and `other`.
+    pub const fn union(self, other: IndexSet) -> Self {
+        IndexSet(self.0 | other.0)
+    }
+
+    pub const fn contains(&self, index: usize) -> bool {
+        index < 64 && self.0 & (1u64 << index) != 0
+    }
+
+    pub const fn len(&self) -> usize {
+        self.0.count_ones() as usize
+    }
+
+    pub const fn is_empty(&self) -> bool {
+        self.0 == 0
+    }
+
+    /// The indices below `n` in increasing order, packed at the front of an array, and their
+    /// number.
+    pub fn indices<const L: usize>(&self) -> ([usize; L], usize) {
+        let mut out = [0; L];
+        let mut n = 0;
+        for i in 0..L {
+            if self.contains(i) {
+                out[n] = i;
+                n += 1;
+            }
+        }
+        (out, n)
+    }
 }
 
 /// Why the integrator could not reach the requested time.
