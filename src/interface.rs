@@ -1407,7 +1407,13 @@ mod tests {
             .collect();
         assert_eq!(
             inputs,
-            ["amb.Fx", "amb.Fy", "amb.active", "drive.Omega", "drive.torque"]
+            [
+                "amb.Fx",
+                "amb.Fy",
+                "amb.active",
+                "drive.Omega",
+                "drive.torque"
+            ]
         );
         // the input dependencies (the Co-Simulation view; the states are for Model Exchange)
         let inputs_of = |name: &str| -> Vec<u32> {

@@ -448,8 +448,8 @@ impl RotorSystem {
                 (mount - normal) / p.bearing_mass + gravity
             }
         };
-        let mut free_slip_rate = kin.tangential_acceleration(rotor - bearing)
-            + p.contact_radius * spin_acceleration;
+        let mut free_slip_rate =
+            kin.tangential_acceleration(rotor - bearing) + p.contact_radius * spin_acceleration;
         if p.race_model == RaceModel::Rotating {
             let r = p.race_radius();
             inverse_mass += r * r / p.race_inertia;
@@ -516,11 +516,7 @@ impl RotorSystem {
 
     /// AMB (internal plus external) and mount forces, Ω and (sin θ, cos θ), at (t, y).
     #[allow(clippy::type_complexity)]
-    fn body_forces(
-        &self,
-        t: f64,
-        y: &State,
-    ) -> (Vector2<f64>, Vector2<f64>, f64, (f64, f64)) {
+    fn body_forces(&self, t: f64, y: &State) -> (Vector2<f64>, Vector2<f64>, f64, (f64, f64)) {
         use state::*;
         let p = &self.params;
         let omega = self.spin(t, y);
