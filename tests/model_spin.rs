@@ -470,3 +470,63 @@ fn time_of_zero(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
     }
     0.5 * (lo + hi)
 }
+
+/// The balance closes across an AMB failure: the drop of a bearing designer's test, in torque
+/// mode with the drive off (T = 0). Levitated and whirling at η = 1 with rubs (released at
+/// 0.9 c), AMB and gravity on, then at 0.03 s `amb.active` goes off: the AMB spring's energy
+/// ½ k1 |x|² leaves E at that instant, and `Simulation::set_inputs` books the jump into the
+/// balance's reference (`RotorSystem::switch_to`). The residual stays within 1e-6 of the largest
+/// term of the balance over the drop (0.03 s more), while the jump itself is far larger.
+#[test]
+fn the_balance_closes_across_an_amb_failure() {
+    let p = Parameters {
+        drive_mode: DriveMode::Torque,
+        gravity: 9.81,
+        ..Parameters::default()
+    };
+    let omega0 = p.drive_speed_for(1.0);
+    let mut sim = simulation(
+        p,
+        torque_inputs(0.0, true),
+        1e-10,
+        spinning(0.9 * p.clearance, 0.0, 0.0, 0.0, omega0),
+    );
+    sim.advance_to(0.03).unwrap();
+    let before = sim.energy_balance();
+    let failed = Inputs {
+        amb_active: false,
+        ..*sim.inputs()
+    };
+    sim.set_inputs(failed);
+    let after = sim.energy_balance();
+    let jump = after.energy - before.energy;
+    let y = sim.state();
+    assert_rel(
+        -jump,
+        0.5 * p.amb_stiffness * (y[state::X].powi(2) + y[state::Y].powi(2)),
+        1e-12,
+        "the AMB spring's energy leaves E",
+    );
+    assert_eq!(
+        after.residual,
+        before.residual + (jump - (after.reference - before.reference))
+    );
+    sim.advance_to(0.06).unwrap();
+    let b = sim.energy_balance();
+    let q = sim.quadratures();
+    let largest = [
+        b.energy - b.reference,
+        q[quadrature::AMB_DAMPING],
+        q[quadrature::CONTACT_DAMPING],
+        q[quadrature::FRICTION_HEAT],
+    ]
+    .iter()
+    .fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(sim.outputs().contact_count > 0);
+    assert!(b.residual.abs() <= 1e-6 * largest, "{b:?}");
+    assert!(jump.abs() > 1e3 * b.residual.abs());
+    eprintln!(
+        "AMB failure: jump {jump:.4e} J, residual {:.3e} J of the largest term {largest:.4e} J",
+        b.residual
+    );
+}

@@ -607,3 +607,122 @@ fn the_declared_state_dependencies_of_the_outputs_hold() {
         }
     }
 }
+
+/// A run-down in torque mode (docs/model.md 8.3), the same through Model Exchange (the RK4
+/// importer, 2 µs steps) as through Co-Simulation (rtol 1e-10): drive.mode = torque,
+/// drive.torque = 0 (the power lost), AMB off, gravity on, I_p = 1e-5 kg m² (so that the
+/// friction's torque slows the spin by tens of rad/s in 0.04 s); the rotor drops from the
+/// centre, spinning at the default 857 rad/s and moving sideways, hits the race, bounces and
+/// rubs. Every contact event agrees (onsets to 1e-8 s), and so do the spin (to 1e-6 of its
+/// loss), the phase (1e-6 of the loss times the run's length), the position (1e-6 c), the
+/// friction heat and E (1e-6 of the heat), the drive's work (0 with T = 0), and the energy
+/// balance closes in both (1e-6 of the heat).
+#[test]
+fn rk4_through_the_model_exchange_functions_reproduces_a_torque_mode_run_down() {
+    use crate::interface::drive_mode;
+    let t_end = 0.04;
+    let configure = |fmu: &Fmu| {
+        let c = fmu.c;
+        let torque = drive_mode::TORQUE;
+        fmu.ok(unsafe { ffi::set_integer::<M>(c, &vr::DRIVE_MODE, 1, &torque) });
+        for (r, value) in [
+            (vr::GRAVITY, 9.81),
+            (vr::ROTOR_IP, 1e-5),
+            (vr::ROTOR_VX, 0.02),
+            (vr::DRIVE_TORQUE, 0.0),
+        ] {
+            fmu.ok(unsafe { ffi::set_real::<M>(c, &r, 1, &value) });
+        }
+        let off = 0;
+        fmu.ok(unsafe { ffi::set_boolean::<M>(c, &vr::AMB_ACTIVE, 1, &off) });
+    };
+    let cs = Fmu::new(fmi2Type_fmi2CoSimulation);
+    cs.ok(unsafe { ffi::setup_experiment::<M>(cs.c, 1, 1e-10, 0.0, 0, 0.0) });
+    configure(&cs);
+    cs.ok(unsafe { ffi::enter_initialization_mode::<M>(cs.c) });
+    cs.ok(unsafe { ffi::exit_initialization_mode_me::<M>(cs.c) });
+    let omega0 = cs.real(vr::ROTOR_OMEGA);
+    assert_eq!(omega0, crate::interface::defaults::ROTOR_OMEGA);
+    cs.ok(unsafe { ffi::do_step::<M>(cs.c, 0.0, t_end, 1) });
+    let cs_onsets = onsets(&cs);
+    assert!(cs_onsets.len() >= 2, "{cs_onsets:?}");
+    let spin_loss = omega0 - cs.real(vr::ROTOR_OMEGA);
+    assert!(spin_loss > 10.0, "the spin runs down: {spin_loss} rad/s");
+
+    let me = Fmu::new(fmi2Type_fmi2ModelExchange);
+    me.ok(unsafe { ffi::setup_experiment::<M>(me.c, 0, 0.0, 0.0, 0, 0.0) });
+    configure(&me);
+    me.ok(unsafe { ffi::enter_initialization_mode::<M>(me.c) });
+    me.ok(unsafe { ffi::exit_initialization_mode_me::<M>(me.c) });
+    me.event_iteration();
+    me.ok(unsafe { ffi::enter_continuous_time_mode::<M>(me.c) });
+    let x = me.states();
+    assert_eq!(x[state::OMEGA], omega0, "rotor.Omega is the state");
+    let dx = me.derivatives(0.0, &x);
+    assert_eq!(dx[state::OMEGA], 0.0, "no torque, no contact yet");
+    assert_eq!(me.real(vr::DER_ROTOR_OMEGA), 0.0);
+    me.integrate(t_end, 2e-6);
+    let me_onsets = onsets(&me);
+    assert_eq!(
+        me_onsets.len(),
+        cs_onsets.len(),
+        "{me_onsets:?} {cs_onsets:?}"
+    );
+    let worst_onset = me_onsets
+        .iter()
+        .zip(&cs_onsets)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst_onset < 1e-8,
+        "onset times differ by {worst_onset:e} s"
+    );
+    let events = |fmu: &Fmu| {
+        let instance = unsafe { Instance::<M>::from_component(fmu.c) }.unwrap();
+        let system = instance.model().simulation.as_ref().unwrap().system();
+        system.events_since(0).map(|e| e.kind).collect::<Vec<_>>()
+    };
+    assert_eq!(events(&me), events(&cs));
+    for (name, vr, scale, tol) in [
+        ("rotor.Omega", vr::ROTOR_OMEGA, spin_loss, 1e-6),
+        // the phase integrates the spin: its scale is the spin's loss over the run
+        ("rotor.theta", vr::ROTOR_THETA, spin_loss * t_end, 1e-6),
+        ("rotor.x", vr::ROTOR_X, C, 1e-6),
+        ("rotor.y", vr::ROTOR_Y, C, 1e-6),
+        (
+            "energy.friction",
+            vr::ENERGY_FRICTION,
+            cs.real(vr::ENERGY_FRICTION),
+            1e-6,
+        ),
+        (
+            "energy.mechanical",
+            vr::ENERGY_MECHANICAL,
+            cs.real(vr::ENERGY_FRICTION),
+            1e-6,
+        ),
+    ] {
+        let (a, b) = (me.real(vr), cs.real(vr));
+        assert!(
+            (a - b).abs() <= tol * scale,
+            "{name}: ME {a} vs CS {b} (difference {:e} of the scale {scale:e})",
+            (a - b).abs() / scale
+        );
+    }
+    assert_eq!(me.real(vr::ENERGY_DRIVE), 0.0);
+    assert_eq!(cs.real(vr::ENERGY_DRIVE), 0.0);
+    // the balance closes in both (Model Exchange integrates its seven energies as states)
+    for fmu in [&me, &cs] {
+        let residual = fmu.real(vr::ENERGY_BALANCE_RESIDUAL);
+        assert!(
+            residual.abs() <= 1e-6 * cs.real(vr::ENERGY_FRICTION),
+            "residual {residual:e} J"
+        );
+    }
+    eprintln!(
+        "torque-mode run-down: spin loss {spin_loss:.6} rad/s, ME - CS {:.3e} rad/s; onsets {}; events {:?}",
+        me.real(vr::ROTOR_OMEGA) - cs.real(vr::ROTOR_OMEGA),
+        cs_onsets.len(),
+        events(&cs).len()
+    );
+}

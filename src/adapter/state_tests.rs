@@ -567,3 +567,84 @@ fn the_capability_flags_tell_the_truth() {
         assert!(crate::MODEL_DESCRIPTION_XML.contains(flag), "{flag}");
     }
 }
+
+/// Torque mode through the FMU: a state taken mid-run (after touchdown, with a drive-torque
+/// ramp from fmi2SetRealInputDerivatives) restores in a new instance, and both step on bit for
+/// bit; rotor.Omega is the state and der(rotor.Omega) its rate; drive.mode is checked when
+/// read back from bytes.
+#[test]
+fn a_torque_mode_state_restores_and_steps_bit_identically() {
+    let start = || {
+        let fmu = Fmu::new(false);
+        let torque = interface::drive_mode::TORQUE;
+        fmu.ok(unsafe { ffi::set_integer::<M>(fmu.c, &vr::DRIVE_MODE, 1, &torque) });
+        fmu.ok(unsafe { ffi::setup_experiment::<M>(fmu.c, 0, 0.0, 0.0, 0, 0.0) });
+        fmu.ok(unsafe { ffi::enter_initialization_mode::<M>(fmu.c) });
+        fmu.ok(unsafe { ffi::exit_initialization_mode::<M>(fmu.c) });
+        fmu
+    };
+    let fmu = start();
+    assert_eq!(fmu.real(vr::ROTOR_OMEGA), interface::defaults::ROTOR_OMEGA);
+    fmu.set_real(vr::DRIVE_TORQUE, 0.2);
+    fmu.ok(fmu.set_derivative(vr::DRIVE_TORQUE, 1, -1.0));
+    run(&fmu, 0.0, T0, 0.003);
+    assert!(fmu.real(vr::CONTACT_NMAX) > 0.0, "touched down");
+    let (status, rate) = fmu.output_derivative(vr::ROTOR_OMEGA, 1);
+    fmu.ok(status);
+    assert_eq!(rate, fmu.real(vr::DER_ROTOR_OMEGA));
+    assert!(rate != 0.0);
+    assert!(fmu.real(vr::ENERGY_DRIVE) != 0.0);
+    let mut s: fmi2FMUstate = ptr::null_mut();
+    fmu.get_state(&mut s);
+    let bytes = fmu.serialize(s);
+    let other = Fmu::new(false);
+    let mut restored: fmi2FMUstate = ptr::null_mut();
+    other.ok(other.deserialize(&bytes, &mut restored));
+    other.set_state(restored);
+    assert_eq!(other.everything(), fmu.everything());
+    run(&fmu, T0, T0 + 0.05, 0.005);
+    run(&other, T0, T0 + 0.05, 0.005);
+    assert_eq!(other.everything(), fmu.everything());
+    assert_eq!(other.serialize(restored), bytes);
+
+    // drive.mode is the last byte of the parameters (after 26 f64 and 5 enumerations)
+    let mut model = RotorFmu::new();
+    model.set_integer(vr::DRIVE_MODE, 2).unwrap();
+    let mut raw = Vec::new();
+    model.serialize(&mut raw);
+    assert_eq!(raw[180], 2);
+    raw[180] = 9;
+    let err = RotorFmu::deserialize(&raw).unwrap_err();
+    assert!(err.contains("drive.mode = 9"), "{err}");
+}
+
+/// drive.torque like every Real input: a non-finite value is refused by fmi2SetReal with one
+/// message naming the variable and the value, and a finite one that overflows the model
+/// (Ω' = T / I_p = inf) is refused after initialization and the previous value kept.
+#[test]
+fn a_bad_drive_torque_is_refused_by_name() {
+    for (value, text) in [(f64::NAN, "NaN"), (f64::INFINITY, "inf")] {
+        let fmu = Fmu::new(true);
+        let status = unsafe { ffi::set_real::<M>(fmu.c, &vr::DRIVE_TORQUE, 1, &value) };
+        fmu.error(
+            status,
+            &["fmi2SetReal", "'drive.torque' (vr 5)", text, "finite"],
+        );
+        assert_eq!(fmu.real(vr::DRIVE_TORQUE), 0.0, "unchanged");
+    }
+    let fmu = Fmu::new(false);
+    let torque = interface::drive_mode::TORQUE;
+    fmu.ok(unsafe { ffi::set_integer::<M>(fmu.c, &vr::DRIVE_MODE, 1, &torque) });
+    fmu.ok(unsafe { ffi::setup_experiment::<M>(fmu.c, 0, 0.0, 0.0, 0, 0.0) });
+    fmu.ok(unsafe { ffi::enter_initialization_mode::<M>(fmu.c) });
+    fmu.ok(unsafe { ffi::exit_initialization_mode::<M>(fmu.c) });
+    fmu.set_real(vr::DRIVE_TORQUE, 0.5);
+    let huge = 1e306;
+    let status = unsafe { ffi::set_real::<M>(fmu.c, &vr::DRIVE_TORQUE, 1, &huge) };
+    fmu.error(status, &["fmi2SetReal", "drive.torque", "overflow"]);
+    assert_eq!(
+        fmu.real(vr::DRIVE_TORQUE),
+        0.5,
+        "the previous value is kept"
+    );
+}
