@@ -510,7 +510,8 @@ fn whirl_backward_changes_only_in_event_mode() {
 /// depends on: perturbing a state through fmi2SetContinuousStates leaves every output that
 /// does not declare it unchanged (bit for bit), and each declared state changes its Real
 /// continuous output at one of the points at least (in contact and apart, Hertz law,
-/// compliant mount). Not required of the discrete outputs (frozen in Continuous-Time Mode,
+/// compliant mount; in speed mode, and in torque mode with a rotating race and the regularised
+/// friction law, where rotor.Omega and race.omega are states the outputs depend on). Not required of the discrete outputs (frozen in Continuous-Time Mode,
 /// they depend on the states at events) and of contact.Nmax (a running maximum).
 #[test]
 fn the_declared_state_dependencies_of_the_outputs_hold() {
