@@ -310,3 +310,20 @@ fn the_rotor_trajectory_does_not_depend_on_the_output_grid() {
     }
     assert!(deferred_total > 0, "no event lay beyond an output time");
 }
+
+#[test]
+fn index_sets_hold_what_they_are_built_from() {
+    use super::IndexSet;
+    assert_eq!(IndexSet::prefix(0), IndexSet::EMPTY);
+    assert!(IndexSet::EMPTY.is_empty());
+    let set = IndexSet::range(2..5).with(7).union(IndexSet::prefix(1));
+    assert_eq!(set.len(), 5);
+    assert!(set.contains(0) && !set.contains(1) && set.contains(4) && !set.contains(5));
+    assert!(set.contains(7) && !set.contains(64));
+    let (indices, n) = set.indices::<8>();
+    assert_eq!(&indices[..n], &[0, 2, 3, 4, 7]);
+    // indices at or beyond the array length are left out
+    let (indices, n) = set.indices::<5>();
+    assert_eq!(&indices[..n], &[0, 2, 3, 4]);
+    assert_eq!(IndexSet::prefix(64).len(), 64);
+}

@@ -19,6 +19,7 @@ INPUTS = {
     "amb.Fy": ("Real", "N", 0.0),
     "amb.active": ("Boolean", None, True),
     "drive.Omega": ("Real", "rad/s", 857.0),
+    "drive.torque": ("Real", "N.m", 0.0),
 }
 PARAMETERS = {
     "rotor.m": ("Real", "kg", 3.36),
@@ -45,7 +46,9 @@ PARAMETERS = {
     "race.J": ("Real", "kg.m2", 2e-6),
     "race.dragViscous": ("Real", "N.m.s/rad", 1e-7),
     "race.dragCoulomb": ("Real", "N.m", 5e-4),
-    "contact.frictionModel": ("Enumeration", None, 1),
+    "contact.frictionModel": ("Enumeration", None, 2),
+    "drive.mode": ("Enumeration", None, 1),
+    "rotor.Ip": ("Real", "kg.m2", 1e-3),
 }
 STATES = {
     "rotor.x": "m",
@@ -58,11 +61,15 @@ STATES = {
     "bearing.vx": "m/s",
     "bearing.vy": "m/s",
     "race.omega": "rad/s",
+    "rotor.Omega": "rad/s",
 }
-# Model Exchange: the continuous states in order (10 mechanical + 3 energies) and their
+# Start values of the states other than 0: rotor.Omega's is the initial spin (torque mode).
+STATE_STARTS = {"rotor.Omega": 857.0}
+# Model Exchange: the continuous states in order (11 mechanical + 7 energies) and their
 # derivative variables der(...) (causality local, initial calculated).
 CONTINUOUS_STATES = list(STATES) + ["energy.friction", "energy.contactDamping",
-                                    "energy.raceDrag"]
+                                    "energy.raceDrag", "energy.drive", "energy.external",
+                                    "energy.ambDamping", "energy.mountDamping"]
 DERIVATIVES = {
     "der(rotor.x)": "m/s",
     "der(rotor.y)": "m/s",
@@ -74,9 +81,14 @@ DERIVATIVES = {
     "der(bearing.vx)": "m/s2",
     "der(bearing.vy)": "m/s2",
     "der(race.omega)": "rad/s2",
+    "der(rotor.Omega)": "rad/s2",
     "der(energy.friction)": "W",
     "der(energy.contactDamping)": "W",
     "der(energy.raceDrag)": "W",
+    "der(energy.drive)": "W",
+    "der(energy.external)": "W",
+    "der(energy.ambDamping)": "W",
+    "der(energy.mountDamping)": "W",
 }
 OUTPUTS = {
     "contact.active": ("Boolean", None),
@@ -95,6 +107,12 @@ OUTPUTS = {
     "energy.friction": ("Real", "J"),
     "energy.contactDamping": ("Real", "J"),
     "energy.raceDrag": ("Real", "J"),
+    "energy.drive": ("Real", "J"),
+    "energy.external": ("Real", "J"),
+    "energy.ambDamping": ("Real", "J"),
+    "energy.mountDamping": ("Real", "J"),
+    "energy.mechanical": ("Real", "J"),
+    "energy.balanceResidual": ("Real", "J"),
     "contact.slip": ("Real", "m/s"),
     "contact.sticking": ("Boolean", None),
     "nd.X": ("Real", "1"),
@@ -153,7 +171,7 @@ def test_header_and_capabilities(md):
     assert me.canNotUseMemoryManagementFunctions is True
     # the gap, the Hunt-Crossley factor, the whirl ratio, the slip speed, the stick margin
     assert md.numberOfEventIndicators == 5
-    assert md.numberOfContinuousStates == 13
+    assert md.numberOfContinuousStates == 18
     experiment = md.defaultExperiment
     assert (float(experiment.startTime), float(experiment.stopTime)) == (0.0, 0.5)
     assert float(experiment.stepSize) == 1e-4 and float(experiment.tolerance) == 1e-8
@@ -192,7 +210,7 @@ def test_parameters(variables, name):
 def test_states(variables, name):
     v = variables[name]
     assert (v.causality, v.variability, v.initial) == ("output", "continuous", "exact")
-    assert (v.type, v.unit, _start(v)) == ("Real", STATES[name], 0.0)
+    assert (v.type, v.unit, _start(v)) == ("Real", STATES[name], STATE_STARTS.get(name, 0.0))
 
 
 @pytest.mark.parametrize("name", sorted(OUTPUTS))
@@ -231,13 +249,18 @@ def test_model_structure(md, variables):
     # (FMI 2.0.4 section 2.2.8: the knowns of an output are the inputs, the continuous states
     # and time)
     for name in CONTINUOUS_STATES:
-        assert deps[name] == {name}, name
+        # rotor.Omega reads drive.Omega in speed mode
+        assert deps[name] == {name} | ({"drive.Omega"} if name == "rotor.Omega" else set()), name
     assert deps["nd.X"] == {"rotor.x"} and deps["nd.tau"] == set()
     kinematics = {"rotor.x", "rotor.y", "rotor.vx", "rotor.vy",
                   "bearing.x", "bearing.y", "bearing.vx", "bearing.vy"}
     assert deps["contact.N"] == kinematics
     assert deps["amb.forceX"] == {"amb.Fx", "amb.active", "rotor.x", "rotor.vx"}
-    assert all("rotor.theta" not in d for name, d in deps.items() if name != "rotor.theta")
+    # θ enters only the energy E (the mass centre's position and velocity)
+    energy = {"energy.mechanical", "energy.balanceResidual"}
+    assert all("rotor.theta" not in d for name, d in deps.items()
+               if name != "rotor.theta" and name not in energy)
+    assert all("rotor.theta" in deps[name] for name in energy)
     # InitialUnknowns: the outputs with initial calculated (the mechanical states are exact)
     # and the state derivatives (calculated)
     initial_unknowns = {u.variable.name for u in md.initialUnknowns}
