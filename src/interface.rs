@@ -99,7 +99,7 @@ pub mod vr {
     pub const CONTACT_STICKING: u32 = 321;
     pub const ENERGY_RACE_DRAG: u32 = 322;
     pub const ENERGY_DRIVE: u32 = 323;
-    pub const ENERGY_EXTERNAL: u32 = 324;
+    pub const ENERGY_AMB_INPUT: u32 = 324;
     pub const ENERGY_AMB_DAMPING: u32 = 325;
     pub const ENERGY_MOUNT_DAMPING: u32 = 326;
     pub const ENERGY_MECHANICAL: u32 = 327;
@@ -121,7 +121,7 @@ pub mod vr {
     pub const DER_ENERGY_RACE_DRAG: u32 = 412;
     pub const DER_ROTOR_OMEGA: u32 = 413;
     pub const DER_ENERGY_DRIVE: u32 = 414;
-    pub const DER_ENERGY_EXTERNAL: u32 = 415;
+    pub const DER_ENERGY_AMB_INPUT: u32 = 415;
     pub const DER_ENERGY_AMB_DAMPING: u32 = 416;
     pub const DER_ENERGY_MOUNT_DAMPING: u32 = 417;
 }
@@ -478,7 +478,7 @@ const ENERGY_AND_WORKS: &[u32] = &[
     vr::ENERGY_CONTACT_DAMPING,
     vr::ENERGY_RACE_DRAG,
     vr::ENERGY_DRIVE,
-    vr::ENERGY_EXTERNAL,
+    vr::ENERGY_AMB_INPUT,
     vr::ENERGY_AMB_DAMPING,
     vr::ENERGY_MOUNT_DAMPING,
 ];
@@ -959,11 +959,11 @@ model_description::variable_table! {
             "Work of the drive torque so far, integral of T Omega dt: drive.torque in torque mode, the torque that holds Omega to drive.Omega in speed mode (a continuous state in Model Exchange)",
         ).with_nominal(NOMINALS[14]) => Binding::Output(|o| o.drive_energy),
     output(
-            "energy.external",
-            vr::ENERGY_EXTERNAL,
+            "energy.ambInput",
+            vr::ENERGY_AMB_INPUT,
             Real,
             Some("J"),
-            &[vr::ENERGY_EXTERNAL],
+            &[vr::ENERGY_AMB_INPUT],
             "Work of the external force inputs amb.Fx, amb.Fy so far (a continuous state in Model Exchange)",
         ).with_nominal(NOMINALS[15]) => Binding::Output(|o| o.external_energy),
     output(
@@ -996,7 +996,7 @@ model_description::variable_table! {
             Real,
             Some("J"),
             ENERGY_AND_WORKS,
-            "Residual of the energy balance: E - E0 - (energy.drive + energy.external - energy.ambDamping - energy.mountDamping - energy.contactDamping - energy.friction - energy.raceDrag); E0 is E at the start plus its jumps where an input or parameter changed it (amb.active, amb.k, gravity, a jump of drive.Omega). Zero up to the integrator's error",
+            "Residual of the energy balance: E - E0 - (energy.drive + energy.ambInput - energy.ambDamping - energy.mountDamping - energy.contactDamping - energy.friction - energy.raceDrag); E0 is E at the start plus its jumps where an input or parameter changed it (amb.active, amb.k, gravity, a jump of drive.Omega). Zero up to the integrator's error",
         ) => Binding::Output(|o| o.energy_residual),
     output(
         "contact.slip",
@@ -1136,11 +1136,11 @@ model_description::variable_table! {
         "Time derivative of energy.drive (drive power T Omega)",
     ) => Binding::Derivative(binding::ME_DRIVE_ENERGY),
     derivative(
-        "der(energy.external)",
-        vr::DER_ENERGY_EXTERNAL,
+        "der(energy.ambInput)",
+        vr::DER_ENERGY_AMB_INPUT,
         "W",
-        "Time derivative of energy.external (power of amb.Fx, amb.Fy)",
-    ) => Binding::Derivative(binding::ME_EXTERNAL_ENERGY),
+        "Time derivative of energy.ambInput (power of amb.Fx, amb.Fy)",
+    ) => Binding::Derivative(binding::ME_AMB_INPUT_ENERGY),
     derivative(
         "der(energy.ambDamping)",
         vr::DER_ENERGY_AMB_DAMPING,
@@ -1222,8 +1222,8 @@ pub const CONTINUOUS_STATES: &[ContinuousState] = &[
         derivative: vr::DER_ENERGY_DRIVE,
     },
     ContinuousState {
-        state: vr::ENERGY_EXTERNAL,
-        derivative: vr::DER_ENERGY_EXTERNAL,
+        state: vr::ENERGY_AMB_INPUT,
+        derivative: vr::DER_ENERGY_AMB_INPUT,
     },
     ContinuousState {
         state: vr::ENERGY_AMB_DAMPING,

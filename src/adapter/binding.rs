@@ -54,8 +54,8 @@ pub const ME_CONTACT_DAMPING_ENERGY: usize = state::COUNT + 1;
 pub const ME_RACE_DRAG_ENERGY: usize = state::COUNT + 2;
 /// Index of `energy.drive` in the Model Exchange state vector.
 pub const ME_DRIVE_ENERGY: usize = state::COUNT + 3;
-/// Index of `energy.external` in the Model Exchange state vector.
-pub const ME_EXTERNAL_ENERGY: usize = state::COUNT + 4;
+/// Index of `energy.ambInput` in the Model Exchange state vector.
+pub const ME_AMB_INPUT_ENERGY: usize = state::COUNT + 4;
 /// Index of `energy.ambDamping` in the Model Exchange state vector.
 pub const ME_AMB_DAMPING_ENERGY: usize = state::COUNT + 5;
 /// Index of `energy.mountDamping` in the Model Exchange state vector.

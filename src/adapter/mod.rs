@@ -16,8 +16,8 @@ use crate::model::{
 use crate::simulation::Simulation;
 use crate::solver::{HybridSystem, SolverSettings};
 use binding::{
-    Binding, ME_AMB_DAMPING_ENERGY, ME_CONTACT_DAMPING_ENERGY, ME_DRIVE_ENERGY, ME_ENERGIES,
-    ME_EXTERNAL_ENERGY, ME_FRICTION_ENERGY, ME_MOUNT_DAMPING_ENERGY, ME_RACE_DRAG_ENERGY,
+    Binding, ME_AMB_DAMPING_ENERGY, ME_AMB_INPUT_ENERGY, ME_CONTACT_DAMPING_ENERGY,
+    ME_DRIVE_ENERGY, ME_ENERGIES, ME_FRICTION_ENERGY, ME_MOUNT_DAMPING_ENERGY, ME_RACE_DRAG_ENERGY,
     ME_STATES,
 };
 use fmi2::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
@@ -53,7 +53,7 @@ pub(crate) struct Exchange {
     pub(crate) time: f64,
     pub(crate) state: State,
     /// The energies of the Model Exchange state vector in its order (`energy.friction`,
-    /// `energy.contactDamping`, `energy.raceDrag`, `energy.drive`, `energy.external`,
+    /// `energy.contactDamping`, `energy.raceDrag`, `energy.drive`, `energy.ambInput`,
     /// `energy.ambDamping`, `energy.mountDamping`; J): continuous states in Model Exchange,
     /// quadratures in Co-Simulation.
     pub(crate) energies: [f64; ME_ENERGIES],
@@ -86,7 +86,7 @@ const _: () = {
     assert!(ME_CONTACT_DAMPING_ENERGY == ME_FRICTION_ENERGY + 1);
     assert!(ME_RACE_DRAG_ENERGY == ME_FRICTION_ENERGY + 2);
     assert!(ME_DRIVE_ENERGY == ME_FRICTION_ENERGY + 3);
-    assert!(ME_EXTERNAL_ENERGY == ME_FRICTION_ENERGY + 4);
+    assert!(ME_AMB_INPUT_ENERGY == ME_FRICTION_ENERGY + 4);
     assert!(ME_AMB_DAMPING_ENERGY == ME_FRICTION_ENERGY + 5);
     assert!(ME_MOUNT_DAMPING_ENERGY == ME_FRICTION_ENERGY + 6);
 };

@@ -68,7 +68,7 @@ STATE_STARTS = {"rotor.Omega": 857.0}
 # Model Exchange: the continuous states in order (11 mechanical + 7 energies) and their
 # derivative variables der(...) (causality local, initial calculated).
 CONTINUOUS_STATES = list(STATES) + ["energy.friction", "energy.contactDamping",
-                                    "energy.raceDrag", "energy.drive", "energy.external",
+                                    "energy.raceDrag", "energy.drive", "energy.ambInput",
                                     "energy.ambDamping", "energy.mountDamping"]
 DERIVATIVES = {
     "der(rotor.x)": "m/s",
@@ -86,7 +86,7 @@ DERIVATIVES = {
     "der(energy.contactDamping)": "W",
     "der(energy.raceDrag)": "W",
     "der(energy.drive)": "W",
-    "der(energy.external)": "W",
+    "der(energy.ambInput)": "W",
     "der(energy.ambDamping)": "W",
     "der(energy.mountDamping)": "W",
 }
@@ -108,7 +108,7 @@ OUTPUTS = {
     "energy.contactDamping": ("Real", "J"),
     "energy.raceDrag": ("Real", "J"),
     "energy.drive": ("Real", "J"),
-    "energy.external": ("Real", "J"),
+    "energy.ambInput": ("Real", "J"),
     "energy.ambDamping": ("Real", "J"),
     "energy.mountDamping": ("Real", "J"),
     "energy.mechanical": ("Real", "J"),
