@@ -118,9 +118,21 @@ fn check_point(fmu: &RotorFmu, label: &str) -> bool {
 }
 
 fn run(label: &str, law: i32, mount: i32, drive_slope: f64) {
+    run_configured(label, law, mount, drive_slope, |_| {});
+}
+
+/// `run` with further settings before initialization.
+fn run_configured(
+    label: &str,
+    law: i32,
+    mount: i32,
+    drive_slope: f64,
+    configure: impl Fn(&mut RotorFmu),
+) {
     let mut fmu = RotorFmu::new();
     fmu.set_integer(vr::CONTACT_LAW, law).unwrap();
     fmu.set_integer(vr::BEARING_MOUNT, mount).unwrap();
+    configure(&mut fmu);
     // touching at the start, moving sideways: rub, rebounds and flights follow
     fmu.set_real(vr::ROTOR_X, 1.01 * defaults::CLEARANCE)
         .unwrap();
@@ -185,5 +197,28 @@ fn output_derivatives_match_central_differences_linear_compliant_mount() {
         contact_law::LINEAR,
         bearing_mount::COMPLIANT,
         0.0,
+    );
+}
+
+/// Torque mode (docs/model.md 8.3): Ω a state driven by a drive-torque ramp and the friction's
+/// torque, with the rotating race and the stick–slip law (μ = 0.1); rotor.Omega's rate is Ω'.
+#[test]
+fn output_derivatives_match_central_differences_hertz_compliant_mount_torque_mode() {
+    run_configured(
+        "Hertz, compliant, torque mode",
+        contact_law::HERTZ,
+        bearing_mount::COMPLIANT,
+        0.0,
+        |fmu| {
+            fmu.set_integer(vr::DRIVE_MODE, crate::interface::drive_mode::TORQUE)
+                .unwrap();
+            fmu.set_integer(vr::RACE_MODEL, crate::interface::race_model::ROTATING)
+                .unwrap();
+            fmu.set_real(vr::CONTACT_MU, 0.1).unwrap();
+            fmu.set_real(vr::ROTOR_IP, 1e-4).unwrap();
+            fmu.set_real(vr::DRIVE_TORQUE, 0.2).unwrap();
+            fmu.set_real_input_derivative(vr::DRIVE_TORQUE, 1, -20.0)
+                .unwrap();
+        },
     );
 }

@@ -423,9 +423,10 @@ impl RotorSystem {
         -(free_slip_rate + STICK_DRIFT_RATE * slip) / inverse_mass
     }
 
-    /// f* in torque mode (docs/model.md 8.2 and 8.3). The friction f along t moves the spin too,
-    /// and through the m e terms the translation: with I_p Ω' = T + R f + e (F_x sin θ - F_y
-    /// cos θ) (the 3×3 system solved, F the forces at the geometric centre), f turns the rotor
+    /// f* in torque mode (docs/model.md 8.2 and 8.3). The friction f_t along t (on the rotor)
+    /// moves the spin too, and through the m e terms the translation: with I_p Ω' = T + R f_t +
+    /// e (F_x sin θ - F_y cos θ) (the 3×3 system solved, F the forces at the geometric centre,
+    /// f_t among them), f_t turns the rotor
     /// about its mass centre with the arm k = R + e (t_x sin θ - t_y cos θ), so the slope of
     /// v_s' in f is 1/m + k²/I_p (+ 1/mb, + R_r²/J). The normal force N now enters v_s'(0):
     /// its torque about the mass centre changes Ω', and Ω' the translation.
