@@ -49,9 +49,10 @@ fn rk4(system: &RotorSystem, t: f64, y: &State, q: &Quadratures, h: f64) -> (Sta
     (y1, q1)
 }
 
-/// A Real output's value through its row's accessor.
+/// A Real output's value through its row's accessor (rotor.Omega: the spin).
 fn value(vr: u32, y: &State, outputs: &Outputs) -> f64 {
     match binding::of(vr) {
+        Some(Binding::State(state::OMEGA)) => outputs.spin,
         Some(Binding::State(i)) => y[i],
         Some(Binding::Output(output)) => output(outputs),
         _ => panic!("vr {vr} is not a Real output"),
@@ -95,8 +96,14 @@ fn check_point(fmu: &RotorFmu, label: &str) -> bool {
             let at_peak = now.normal_force >= system.peak_normal_force && n_rate > 0.0;
             reference = if at_peak { n_rate } else { 0.0 };
         }
-        // Rounding of the difference quotient: ~1e-16 of the value over H.
-        let noise = 1e-7 * value(r, &y, &now).abs() + 1e-300;
+        // Rounding of the difference quotient: ~1e-16 of the value over H; the energy
+        // balance's residual is a difference of terms of the size of E, so E sets its scale.
+        let scale = if r == vr::ENERGY_BALANCE_RESIDUAL {
+            now.mechanical_energy.abs()
+        } else {
+            value(r, &y, &now).abs()
+        };
+        let noise = 1e-7 * scale + 1e-300;
         let error = (derivative - reference).abs();
         assert!(
             error <= RTOL * derivative.abs().max(reference.abs()) + noise,
@@ -111,9 +118,21 @@ fn check_point(fmu: &RotorFmu, label: &str) -> bool {
 }
 
 fn run(label: &str, law: i32, mount: i32, drive_slope: f64) {
+    run_configured(label, law, mount, drive_slope, |_| {});
+}
+
+/// `run` with further settings before initialization.
+fn run_configured(
+    label: &str,
+    law: i32,
+    mount: i32,
+    drive_slope: f64,
+    configure: impl Fn(&mut RotorFmu),
+) {
     let mut fmu = RotorFmu::new();
     fmu.set_integer(vr::CONTACT_LAW, law).unwrap();
     fmu.set_integer(vr::BEARING_MOUNT, mount).unwrap();
+    configure(&mut fmu);
     // touching at the start, moving sideways: rub, rebounds and flights follow
     fmu.set_real(vr::ROTOR_X, 1.01 * defaults::CLEARANCE)
         .unwrap();
@@ -178,5 +197,28 @@ fn output_derivatives_match_central_differences_linear_compliant_mount() {
         contact_law::LINEAR,
         bearing_mount::COMPLIANT,
         0.0,
+    );
+}
+
+/// Torque mode (docs/model.md 8.3): Ω a state driven by a drive-torque ramp and the friction's
+/// torque, with the rotating race and the stick–slip law (μ = 0.1); rotor.Omega's rate is Ω'.
+#[test]
+fn output_derivatives_match_central_differences_hertz_compliant_mount_torque_mode() {
+    run_configured(
+        "Hertz, compliant, torque mode",
+        contact_law::HERTZ,
+        bearing_mount::COMPLIANT,
+        0.0,
+        |fmu| {
+            fmu.set_integer(vr::DRIVE_MODE, crate::interface::drive_mode::TORQUE)
+                .unwrap();
+            fmu.set_integer(vr::RACE_MODEL, crate::interface::race_model::ROTATING)
+                .unwrap();
+            fmu.set_real(vr::CONTACT_MU, 0.1).unwrap();
+            fmu.set_real(vr::ROTOR_IP, 1e-4).unwrap();
+            fmu.set_real(vr::DRIVE_TORQUE, 0.2).unwrap();
+            fmu.set_real_input_derivative(vr::DRIVE_TORQUE, 1, -20.0)
+                .unwrap();
+        },
     );
 }
