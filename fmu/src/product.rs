@@ -94,6 +94,10 @@ the first step z follows e, so the first measurement causes no derivative kick. 
 <h3>Drive speed command</h3>
 <p><code>drive.Omega</code> is <code>drive.OmegaStart</code> until <code>ramp.tStart</code>, then a linear
 ramp to <code>drive.OmegaEnd</code> at <code>ramp.tEnd</code>, then constant; it is sampled at the communication points.</p>
+<p><code>drive.torque</code> makes the rotor follow that command when the rotor runs in torque mode:
+a PI speed loop on <code>sensor.Omega</code> with the feed-forward <code>drive.Ip</code> times the
+command's slope, T = sat(kp e + ki ∫e dt + Ip Ω<sub>cmd</sub>'), limited to
+<code>drive.torqueMax</code> with the same anti-windup (<code>drive.saturated</code>), 0 from tFail on.</p>
 <h3>Connecting it to RotorAuxBearing</h3>
 <pre>
 RotorAuxBearing.rotor.x      → AmbController.sensor.x
@@ -103,6 +107,13 @@ AmbController.amb.Fy         → RotorAuxBearing.amb.Fy
 AmbController.drive.Omega    → RotorAuxBearing.drive.Omega
 RotorAuxBearing: amb.active = false (the controller replaces the internal spring–damper)
 </pre>
+<p>For the joint power failure of AMB and drive, run the rotor in torque mode
+(<code>drive.mode = torque</code>) and replace the <code>drive.Omega</code> link by the speed loop:</p>
+<pre>
+AmbController.drive.torque   → RotorAuxBearing.drive.torque
+RotorAuxBearing.rotor.Omega  → AmbController.sensor.Omega
+</pre>
+<p>From tFail on the torque command is 0 together with the forces.</p>
 <p>The rotor's AMB force input is a pure force: the negative stiffness of a real magnetic bearing
 is not modelled, so kp is the net bearing stiffness.</p>
 "#;

@@ -19,12 +19,12 @@ from ..paths import CONTAINER_FMU, CONTROLLER_FMU, ROTOR_FMU, SSP
 from .controller import PidAxis, PythonController
 from .master import max_difference, run_container, run_python_loop
 from .metrics import Figures, Summary, figures, summary
-from .system import (COMMUNICATION_STEP, GRAVITY, LINKS, RECORDED, STOP_TIME, resting_position,
-                     rotor_start_values)
+from .system import (COMMUNICATION_STEP, GRAVITY, LINKS, RECORDED, STOP_TIME, TORQUE_LINKS,
+                     TORQUE_RECORDED, links, recorded, resting_position, rotor_start_values)
 
 __all__ = [
     "CONTAINER_FMU", "CONTROLLER_FMU", "ROTOR_FMU", "SSP", "COMMUNICATION_STEP", "GRAVITY",
-    "LINKS", "RECORDED", "STOP_TIME",
+    "LINKS", "RECORDED", "STOP_TIME", "TORQUE_LINKS", "TORQUE_RECORDED", "links", "recorded",
     "Figures", "PidAxis", "PythonController", "figures", "max_difference", "model_defaults",
     "resting_position", "rotor_start_values", "run_container", "run_python_loop", "Summary",
     "summary",

@@ -144,11 +144,12 @@ def tool_messages(records) -> list[str]:
     return lines
 
 
-def run_container(h: float, t_stop: float, container_fmu: Path = CONTAINER_FMU, log=None) -> np.ndarray:
+def run_container(h: float, t_stop: float, container_fmu: Path = CONTAINER_FMU, log=None,
+                  output=None) -> np.ndarray:
     """Simulates the FMU container with fmpy at its own step (output every communication point).
 
     log: a fmpy_log.LogCapture that receives the container's log messages; without one they
-    are printed through tool_messages()."""
+    are printed through tool_messages(). output: the names to record (default RECORDED)."""
     capture = LogCapture() if log is None else log
     result = simulate(
         container_fmu,
@@ -158,7 +159,7 @@ def run_container(h: float, t_stop: float, container_fmu: Path = CONTAINER_FMU, 
         stop_time=t_stop,
         step_size=h,
         output_interval=h,
-        output=RECORDED,
+        output=RECORDED if output is None else output,
         fmi_type="CoSimulation",
     )
     if log is None:

@@ -21,6 +21,26 @@ LINKS = [
     ("AmbController", "drive.Omega", "RotorAuxBearing", "drive.Omega"),
 ]
 
+# The joint power failure (docs/closed-loop.md, "The drive loop"): the rotor in torque mode,
+# its spin driven by the controller's speed loop, which measures rotor.Omega; from tFail the
+# AMB forces and the drive torque are 0 together. These links replace the drive.Omega link.
+TORQUE_LINKS = [link for link in LINKS if link[1] != "drive.Omega"] + [
+    ("AmbController", "drive.torque", "RotorAuxBearing", "drive.torque"),
+    ("RotorAuxBearing", "rotor.Omega", "AmbController", "sensor.Omega"),
+]
+# drive.mode = torque (2); the spin starts where the controller's speed command starts
+# (drive.OmegaStart, 0 by default: the rotor is lifted at rest, then run up by the loop).
+TORQUE_MODE = 2
+
+
+def links(drive: str = "speed") -> list[tuple[str, str, str, str]]:
+    """The links of the system for the drive `speed` (drive.Omega prescribed by the controller's
+    ramp) or `torque` (the joint power failure)."""
+    if drive not in ("speed", "torque"):
+        raise ValueError(f"drive {drive!r}: speed or torque")
+    return TORQUE_LINKS if drive == "torque" else LINKS
+
+
 # Rotor outputs recorded by every variant (the container exposes them under these names).
 RECORDED = [
     "rotor.x",
@@ -50,9 +70,24 @@ def resting_position(rotor: dict[str, float]) -> float:
     return -(rotor["clearance"] + penetration)
 
 
-def rotor_start_values(rotor_defaults: dict[str, float], **overrides) -> dict[str, float]:
-    """Start values the system sets on the rotor (besides its connected inputs)."""
+# Also recorded in torque mode: the spin and the energies of its balance.
+TORQUE_RECORDED = RECORDED + ["rotor.Omega", "energy.drive", "energy.friction",
+                              "energy.mechanical", "energy.balanceResidual"]
+
+
+def recorded(drive: str = "speed") -> list[str]:
+    return TORQUE_RECORDED if drive == "torque" else RECORDED
+
+
+def rotor_start_values(rotor_defaults: dict[str, float], drive: str = "speed",
+                       controller_defaults: dict[str, float] | None = None,
+                       **overrides) -> dict[str, float]:
+    """Start values the system sets on the rotor (besides its connected inputs). In torque mode
+    the spin starts at the controller's speed command at t = 0 (drive.OmegaStart)."""
     values = {"amb.active": False, "gravity": GRAVITY}
+    if drive == "torque":
+        values["drive.mode"] = TORQUE_MODE
+        values["rotor.Omega"] = (controller_defaults or {}).get("drive.OmegaStart", 0.0)
     values.update(overrides)
     merged = dict(rotor_defaults, **values)
     values.setdefault("rotor.y", resting_position(merged))
