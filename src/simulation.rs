@@ -2,7 +2,7 @@
 //! This is what the FMU and the command-line studies step.
 
 use crate::model::system::{event, quadrature, state, EnergyBalance, Quadratures, State};
-use crate::model::{Inputs, Outputs, ParameterError, Parameters, RotorSystem};
+use crate::model::{DriveMode, Inputs, Outputs, ParameterError, Parameters, Ramp, RotorSystem};
 use crate::solver::{AdvanceReport, Integrator, SolverError, SolverSettings, SolverStats};
 
 pub type RotorIntegrator = Integrator<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }>;
@@ -144,6 +144,33 @@ impl Simulation {
             self.refresh_mode();
         }
         Ok(())
+    }
+
+    /// Give the rotor's spin its own state from now on: switch to torque mode
+    /// (`drive.mode = torque`) with the drive torque `drive_torque`, the spin state
+    /// `rotor.Omega` starting at the current Ω (in speed mode `drive.Omega` at this time; in
+    /// torque mode the state as it is, and only the torque changes). The time, the rest of
+    /// the state, the quadratures (the energies so far) and the contact mode and event counts
+    /// carry on, unlike a new [`Simulation::new`]. Ω is continuous across the switch, so E of
+    /// docs/model.md 8.3 does not jump and the balance's reference stays (whatever E's jump,
+    /// [`RotorSystem::switch_to`] books it). A drive that held the speed until now and fails
+    /// is `switch_to_torque_mode(Ramp::constant(0.0))`.
+    pub fn switch_to_torque_mode(&mut self, drive_torque: Ramp) {
+        self.integrator.invalidate();
+        let (t, q) = (self.time(), *self.quadratures());
+        let mut y = *self.state();
+        y[state::OMEGA] = self.system.spin(t, &y);
+        self.integrator.set_state(t, y, q);
+        let params = Parameters {
+            drive_mode: DriveMode::Torque,
+            ..self.system.params
+        };
+        let inputs = Inputs {
+            drive_torque,
+            ..self.system.inputs
+        };
+        self.system.switch_to(params, inputs, t, &y);
+        self.refresh_mode();
     }
 
     /// The stick–slip mode the state implies after a change from outside.

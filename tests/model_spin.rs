@@ -530,3 +530,74 @@ fn the_balance_closes_across_an_amb_failure() {
         b.residual
     );
 }
+
+/// The drive's failure mid-run (`Simulation::switch_to_torque_mode`, the drop study's torque
+/// mode): speed mode with the AMB on, a rotating race on a compliant mount, stick–slip
+/// friction (μ = 0.1), gravity and unbalance, released at 0.9 c at η = 1 (rubbing contacts);
+/// at 0.03 s the drive switches to torque mode with T = 0. At the switch the spin state takes
+/// drive.Omega, and the time, the rest of the state, the quadratures, the contact count and
+/// the balance (E, its reference, its residual) are bit for bit those before (Ω is
+/// continuous, so E does not jump). After it the friction decelerates the free spin, and the
+/// balance closes to 1e-6 of its largest term at 0.06 s (row 20's tolerance), rtol 1e-10.
+#[test]
+fn switching_to_torque_mode_keeps_the_run_and_its_balance() {
+    let p = Parameters {
+        race_model: RaceModel::Rotating,
+        mount: Mount::Compliant,
+        friction_model: FrictionModel::StickSlip,
+        friction_coefficient: 0.1,
+        gravity: 9.81,
+        ..Parameters::default()
+    };
+    let omega0 = p.drive_speed_for(1.0);
+    let mut sim = simulation(
+        p,
+        Inputs {
+            drive_speed: Ramp::constant(omega0),
+            amb_active: true,
+            ..Inputs::default()
+        },
+        1e-10,
+        rotor_state(0.9 * p.clearance, 0.0, 0.0, 0.0),
+    );
+    sim.advance_to(0.03).unwrap();
+    let (t, y, q) = (sim.time(), *sim.state(), *sim.quadratures());
+    let (count, before) = (sim.outputs().contact_count, sim.energy_balance());
+    assert!(count > 0, "the run must include contacts");
+    sim.switch_to_torque_mode(Ramp::constant(0.0));
+    assert_eq!(sim.params().drive_mode, DriveMode::Torque);
+    assert_eq!(sim.inputs().drive_torque, Ramp::constant(0.0));
+    assert_eq!(sim.time(), t);
+    let mut expected = y;
+    expected[state::OMEGA] = omega0;
+    assert_eq!(*sim.state(), expected);
+    assert_eq!(*sim.quadratures(), q);
+    assert_eq!(sim.outputs().contact_count, count);
+    assert_eq!(sim.energy_balance(), before);
+    sim.advance_to(0.06).unwrap();
+    let omega = sim.state()[state::OMEGA];
+    assert!(omega < omega0, "the friction decelerates the spin: {omega}");
+    assert!(sim.outputs().contact_count > count, "contacts go on");
+    let b = sim.energy_balance();
+    let q = sim.quadratures();
+    let terms = [
+        b.energy - b.reference,
+        q[quadrature::DRIVE_WORK],
+        q[quadrature::AMB_DAMPING],
+        q[quadrature::MOUNT_DAMPING],
+        q[quadrature::CONTACT_DAMPING],
+        q[quadrature::FRICTION_HEAT],
+        q[quadrature::RACE_DRAG],
+    ];
+    let largest = terms.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(
+        b.residual.abs() <= 1e-6 * largest,
+        "residual {:.3e} J against the largest term {largest:.3e} J ({terms:?})",
+        b.residual
+    );
+    eprintln!(
+        "switch to torque mode: Omega {omega0:.3} -> {omega:.3} rad/s, residual {:.3e} J of {largest:.4e} J ({:.2e})",
+        b.residual,
+        b.residual.abs() / largest
+    );
+}
