@@ -6,9 +6,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use rotor_aux_bearing::model::{FrictionModel, RaceModel, BACKWARD_WHIRL_RATIO};
+use rotor_aux_bearing::model::system::{quadrature, state};
+use rotor_aux_bearing::model::{DriveMode, FrictionModel, RaceModel, BACKWARD_WHIRL_RATIO};
 use rotor_studies::analysis::drop::{
-    self, backward_whirl_onset, DropFigures, DropPoint, DropSpec, FIGURE_COLUMNS,
+    self, backward_whirl_onset, DropFigures, DropPoint, DropRun, DropSpec, FIGURE_COLUMNS,
 };
 use rotor_studies::analysis::history::Sample;
 use rotor_studies::analysis::touchdown::Ending;
@@ -131,6 +132,173 @@ fn a_balanced_drop_falls_through_the_gap_and_stops_on_the_hertz_spring() {
         assert!((at_fail.y * p.clearance + m * g / p.amb_stiffness).abs() < 1e-15);
         assert!(at_fail.vx == 0.0 && at_fail.vy.abs() < 1e-12);
     }
+}
+
+/// The drop in torque mode: the drive holds Ω until the failure, zero torque after it.
+fn torque_spec(duration: f64) -> DropSpec {
+    DropSpec {
+        drive_mode: drop::DriveMode::Torque,
+        duration,
+        speed_after: duration,
+        ..DropSpec::default()
+    }
+}
+
+/// The balance of docs/model.md 8.3 at the end of a drop: its residual against the largest of
+/// its terms (the change of E since the start, with the AMB spring's energy that left it at
+/// the failure booked into the reference, the works and the dissipations; E itself holds
+/// ½ I_p Ω², whose size says nothing about the balance).
+fn balance_ratio(run: &DropRun) -> f64 {
+    let sim = &run.record.end;
+    let b = sim.energy_balance();
+    let q = sim.quadratures();
+    let largest = [
+        b.energy - b.reference,
+        q[quadrature::DRIVE_WORK],
+        q[quadrature::EXTERNAL_WORK],
+        q[quadrature::AMB_DAMPING],
+        q[quadrature::MOUNT_DAMPING],
+        q[quadrature::CONTACT_DAMPING],
+        q[quadrature::FRICTION_HEAT],
+        q[quadrature::RACE_DRAG],
+    ]
+    .iter()
+    .fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(largest > 0.0);
+    b.residual.abs() / largest
+}
+
+/// A balanced rotor (e = 0) dropped in torque mode on the fixed race (μ = 0.015, rtol 1e-10)
+/// bounces and settles on the race, where it slips at R Ω, so that the friction μ N at the
+/// radius R is the only torque: I_p Ω' = −μ N R with N = m g / √(1 + μ²) (docs/model.md row 17;
+/// the rotor leans by atan μ). Ω' by a straight-line fit over the last 0.5 s of a 1 s drop, in
+/// which there is no contact onset: 1e-3 rel. Until the failure the drive holds Ω (speed mode:
+/// every sample before it has the drive speed), from it on Ω is the state and falls; the
+/// figure "speed after 1 s" is the last sample's Ω, below the drive speed by about 4.8 rad/s.
+/// The run's energy balance closes to 1e-6 of its largest term (row 20's tolerance).
+#[test]
+fn a_balanced_drop_in_torque_mode_spins_down_at_the_friction_rate() {
+    let mut case = drop_case();
+    case.params.eccentricity = 0.0;
+    case.settings.rtol = 1e-10;
+    let p = case.params;
+    let spec = torque_spec(1.0);
+    let run = drop::run(&case, &spec).unwrap();
+    let f = run.figures;
+    let samples = &run.record.samples;
+    let omega0 = case.inputs.drive_speed.value;
+    assert!(samples
+        .iter()
+        .filter(|s| s.t <= spec.t_fail)
+        .all(|s| s.omega == omega0));
+    assert_eq!(run.record.end.params().drive_mode, DriveMode::Torque);
+    let tail: Vec<&Sample> = samples
+        .iter()
+        .filter(|s| s.t >= spec.t_fail + 0.5)
+        .collect();
+    assert!(tail.iter().all(|s| s.in_contact), "settled on the race");
+    assert_eq!(
+        tail.first().unwrap().contact_count,
+        tail.last().unwrap().contact_count,
+        "no onset in the window"
+    );
+    let n = tail.len() as f64;
+    let (mt, mo) = (
+        tail.iter().map(|s| s.t).sum::<f64>() / n,
+        tail.iter().map(|s| s.omega).sum::<f64>() / n,
+    );
+    let slope = tail
+        .iter()
+        .map(|s| (s.t - mt) * (s.omega - mo))
+        .sum::<f64>()
+        / tail.iter().map(|s| (s.t - mt).powi(2)).sum::<f64>();
+    let mu = p.friction_coefficient;
+    let normal = p.mass * p.gravity / (1.0 + mu * mu).sqrt();
+    let expected = -mu * normal * p.contact_radius / p.polar_inertia;
+    assert!(
+        rel(slope, expected) < 1e-3,
+        "Ω' = {slope} rad/s² against −μ N R / I_p = {expected}"
+    );
+    let last = samples.last().unwrap();
+    assert_eq!(f.speed_after, last.omega);
+    assert_eq!(last.omega, run.record.end.state()[state::OMEGA]);
+    assert!(
+        omega0 - f.speed_after > 4.0 && omega0 - f.speed_after < 6.0,
+        "{f:?}"
+    );
+    assert_eq!(f.ending, Ending::Resting);
+    let ratio = balance_ratio(&run);
+    assert!(
+        ratio <= 1e-6,
+        "balance residual {ratio:.3e} of the largest term"
+    );
+    eprintln!(
+        "torque-mode balanced drop: Omega' = {slope:.6} against {expected:.6} rad/s2 (rel {:.2e}); Omega after 1 s {:.4}; balance {ratio:.2e}",
+        rel(slope, expected),
+        f.speed_after
+    );
+}
+
+/// The default drop (e = 2.92e-5 m) in torque mode on both races, and with the drive failing
+/// later than the AMB (--drive-fail): the energy balance of the run (the AMB's failure, the
+/// drive's switch to torque mode, the bounces, the race's spin-up) closes to 1e-6 of its
+/// largest term (docs/model.md row 20's tolerance); Ω is the drive speed until the drive
+/// fails and falls after it; the friction heat differs from the speed-mode drop's. rtol 1e-10
+/// as row 20's (at the default 1e-8 the ratio is 4e-7 to 1.3e-6: in speed mode the drive's
+/// work is integrated without steering the step, docs/model.md 8.3).
+#[test]
+fn the_energy_balance_of_a_torque_mode_drop_closes() {
+    for (race, drive_fail) in [
+        (RaceModel::Fixed, None),
+        (RaceModel::Rotating, None),
+        (RaceModel::Rotating, Some(0.1)),
+    ] {
+        let mut case = drop_case();
+        case.params.race_model = race;
+        case.settings.rtol = 1e-10;
+        let spec = DropSpec {
+            drive_fail,
+            ..torque_spec(0.3)
+        };
+        let run = drop::run(&case, &spec).unwrap();
+        let ratio = balance_ratio(&run);
+        assert!(
+            ratio <= 1e-6,
+            "{race:?} {drive_fail:?}: balance {ratio:.3e}"
+        );
+        let omega0 = case.inputs.drive_speed.value;
+        let t_drive = spec.drive_fail_time();
+        let samples = &run.record.samples;
+        assert!(samples
+            .iter()
+            .filter(|s| s.t <= t_drive)
+            .all(|s| s.omega == omega0));
+        assert!(run.figures.speed_after < omega0, "{:?}", run.figures);
+        let speed = drop::run(
+            &case,
+            &DropSpec {
+                drive_mode: drop::DriveMode::Speed,
+                drive_fail: None,
+                ..spec
+            },
+        )
+        .unwrap();
+        assert_eq!(speed.figures.speed_after, omega0);
+        assert_ne!(speed.figures.heat, run.figures.heat);
+        eprintln!(
+            "{race:?}, drive fails at {t_drive}: balance {ratio:.2e}; Omega after {} s {:.4} (speed mode {omega0:.4}); heat {:.6} J (speed mode {:.6} J)",
+            spec.speed_after, run.figures.speed_after, run.figures.heat, speed.figures.heat
+        );
+    }
+}
+
+/// The drop refuses a case already in torque mode: its drive mode is the spec's.
+#[test]
+fn the_drop_case_is_in_speed_mode() {
+    let mut case = drop_case();
+    case.set_torque_mode(0.0);
+    let err = drop::run(&case, &torque_spec(0.01)).unwrap_err();
+    assert!(err.contains("speed mode"), "{err}");
 }
 
 fn sample(t: f64, in_contact: bool, whirl_ratio: f64) -> Sample {
@@ -406,15 +574,10 @@ fn drop_writes_its_table_and_a_sweep_resumes_to_the_same_table() {
     std::fs::remove_dir_all(&d).ok();
 }
 
-/// Torque mode is refused until the model has it, --drive-fail needs it, and a speed at which
-/// the AMB cannot hold the rotor clear has no levitated start.
+/// --drive-fail needs torque mode, and a speed at which the AMB cannot hold the rotor clear
+/// has no levitated start.
 #[test]
 fn drop_refuses_what_it_cannot_run() {
-    let err = refused(&["drop", "--drive-mode", "torque"]);
-    assert!(
-        err.contains("torque mode is not available in this build"),
-        "{err}"
-    );
     let err = refused(&["drop", "--drive-fail", "0.02"]);
     assert!(
         err.contains("--drive-fail") && err.contains("speed mode"),
@@ -426,4 +589,83 @@ fn drop_refuses_what_it_cannot_run() {
     assert!(err.contains("--t-fail 0"), "{err}");
     let err = refused(&["drop", "--sweep", "contact.mu", "0.05:0.3"]);
     assert!(err.contains("FROM:TO:N"), "{err}");
+}
+
+/// The drive mode is part of a drop's set-up: the single drop says it, a torque-mode sweep's
+/// table names it in its fingerprint (first line), and the same sweep in speed mode is
+/// refused on that table. The torque-mode row at μ = 0.075 equals the single torque-mode
+/// drop's figures, whose Ω after the run is below the drive speed. `touchdown` and `simulate`
+/// take --drive-mode torque with --drive-torque (refused in speed mode) and print the mode.
+#[test]
+fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
+    let d = dir("torque");
+    let base = [
+        "drop",
+        "--drive-mode",
+        "torque",
+        "--duration",
+        "0.03",
+        "--threads",
+        "2",
+    ];
+    let one = d.join("one");
+    let mut args = base.to_vec();
+    args.extend(["--mu", "0.075", "--out", one.to_str().unwrap()]);
+    let out = studies(&args);
+    assert!(
+        out.contains("drive: torque (zero torque from t = 0.01 s)"),
+        "{out}"
+    );
+    let figures = std::fs::read_to_string(d.join("one-figures.csv")).unwrap();
+    let row = figures.lines().nth(1).unwrap().to_string();
+    let f = DropFigures::parse(&row.split(',').collect::<Vec<_>>()).unwrap();
+    assert!(f.speed_after < 1285.3, "{f:?}");
+
+    let sweep = d.join("mu");
+    let mut args = base.to_vec();
+    args.extend([
+        "--sweep",
+        "contact.mu",
+        "0.05:0.1:3",
+        "--out",
+        sweep.to_str().unwrap(),
+    ]);
+    studies(&args);
+    let points = d.join("mu-points.csv");
+    let text = std::fs::read_to_string(&points).unwrap();
+    let fingerprint = text.lines().next().unwrap();
+    assert!(fingerprint.contains("drive_mode=torque"), "{fingerprint}");
+    let rows = table_rows(&points);
+    let at = rows.iter().find(|r| r.starts_with("1,0.075,")).unwrap();
+    assert!(at.contains(&format!(",{row},")), "{at}\n{row}");
+    let speed: Vec<&str> = args
+        .iter()
+        .map(|&a| if a == "torque" { "speed" } else { a })
+        .collect();
+    let err = refused(&speed);
+    assert!(err.contains("written by another sweep set-up"), "{err}");
+
+    let td = d.join("td");
+    let out = studies(&[
+        "touchdown",
+        "--amb-active",
+        "false",
+        "--gravity",
+        "9.81",
+        "--drive-mode",
+        "torque",
+        "--drive-torque",
+        "0.5",
+        "--duration",
+        "0.01",
+        "--out",
+        td.to_str().unwrap(),
+    ]);
+    assert!(out.contains("drive=torque T=0.5"), "{out}");
+    let err = refused(&["simulate", "--drive-torque", "0.5"]);
+    assert!(
+        err.contains("--drive-torque") && err.contains("speed mode"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&d).ok();
 }

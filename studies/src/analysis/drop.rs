@@ -11,7 +11,9 @@
 //!   unbalance orbit z = H m e Ω² e^{iθ}, H = 1/(k1 − m Ω² + i d1 Ω) (docs/model.md row 2),
 //!   so the levitated phase has no transient; refused if that orbit reaches the clearance.
 //! - **The failure**: at `t_fail` `amb.active` goes false. The drive fails at `drive_fail`
-//!   (default: with the AMB), which only torque mode can model ([`DriveMode`]).
+//!   (default: with the AMB), which only torque mode can model ([`DriveMode`]): until then
+//!   the drive holds Ω (the run is in speed mode), from then on Ω is a state with zero drive
+//!   torque, decelerated by the friction.
 //! - **Backward-whirl onset** ([`backward_whirl_onset`]): the first sample of the first run of
 //!   consecutive samples with `whirl.backward` (in contact and ψ'/Ω < −0.01,
 //!   `rotor_aux_bearing::model::BACKWARD_WHIRL_RATIO`) that lasts at least `whirl_periods`
@@ -23,7 +25,7 @@ use std::collections::{HashSet, VecDeque};
 use std::sync::Mutex;
 
 use rotor_aux_bearing::model::system::state;
-use rotor_aux_bearing::model::{Mount, Outputs, RaceModel};
+use rotor_aux_bearing::model::{Mount, Outputs, RaceModel, Ramp};
 use rotor_aux_bearing::simulation::Simulation;
 
 use super::history::Sample;
@@ -31,16 +33,13 @@ use super::setup::Case;
 use super::sweep::run_queue;
 use super::touchdown::{self, Ending, TouchdownRun};
 
-/// The error of `--drive-mode torque` until the model has it.
-pub const TORQUE_MODE_UNAVAILABLE: &str = "torque mode is not available in this build: the \
-model has no spin state yet (drive.mode = torque, docs/model.md 8.3); use --drive-mode speed";
-
 /// How the rotor's spin is driven.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum DriveMode {
     /// Ω is prescribed (`drive.Omega`): the drive holds it, also after the failure.
     Speed,
-    /// Ω is a state driven by `drive.torque`; the drive's failure sets the torque to 0.
+    /// Ω is held by the drive until its failure, a state (`rotor.Omega`) with zero drive
+    /// torque from then on: the friction decelerates the rotor.
     Torque,
 }
 
@@ -59,15 +58,18 @@ type DriveFailure = fn(&Case, &mut Simulation) -> Result<(), String>;
 /// The drive as the model runs it: the one place the drive mode meets the model.
 ///
 /// Speed mode: Ω is the input `drive.Omega` before and after the failure (nothing changes).
-/// Torque mode, to wire once the model has it (`Parameters::drive_mode`, `Inputs::drive_torque`,
-/// `state::OMEGA`): the levitated phase keeps speed mode (the drive's speed loop holds Ω), and
-/// the failure switches the simulation to torque mode with zero torque, the spin state
-/// starting at the current Ω (keeping the energies and event counts so far). The samples then
-/// read Ω from the state (`history::sample_now`, `Sample::omega`).
-fn drive(mode: DriveMode) -> Result<DriveFailure, String> {
+/// Torque mode: the levitated phase keeps speed mode (the drive's speed loop holds Ω, so the
+/// levitated orbit is the steady one of [`levitated_orbit`]), and the failure switches the
+/// simulation to torque mode with zero torque, the spin state starting at the current Ω,
+/// keeping the energies and event counts so far ([`Simulation::switch_to_torque_mode`]). The
+/// samples read Ω from the state from then on ([`super::history::sample_now`]).
+fn drive(mode: DriveMode) -> DriveFailure {
     match mode {
-        DriveMode::Speed => Ok(|_, _| Ok(())),
-        DriveMode::Torque => Err(TORQUE_MODE_UNAVAILABLE.to_string()),
+        DriveMode::Speed => |_, _| Ok(()),
+        DriveMode::Torque => |_, sim| {
+            sim.switch_to_torque_mode(Ramp::constant(0.0));
+            Ok(())
+        },
     }
 }
 
@@ -76,7 +78,8 @@ fn drive(mode: DriveMode) -> Result<DriveFailure, String> {
 pub struct DropSpec {
     /// The AMB fails (`amb.active` = false) at this time.
     pub t_fail: f64,
-    /// The drive fails at this time; None: with the AMB. Torque mode only.
+    /// The drive fails at this time; None: with the AMB. Torque mode only (before it, the
+    /// drive holds Ω).
     pub drive_fail: Option<f64>,
     pub drive_mode: DriveMode,
     /// Run time after the AMB's failure.
@@ -106,7 +109,6 @@ impl Default for DropSpec {
 impl DropSpec {
     /// Refuse what cannot run, saying why.
     pub fn check(&self) -> Result<(), String> {
-        drive(self.drive_mode)?;
         let finite_non_negative = |v: f64| v.is_finite() && v >= 0.0;
         if !finite_non_negative(self.t_fail) {
             return Err(format!("--t-fail {}: must be ≥ 0", self.t_fail));
@@ -221,6 +223,12 @@ states (rotor.x, rotor.vx, bearing.x, …) are not used and must not be set"
     }
     if case.inputs.drive_speed.slope != 0.0 {
         return Err("the drop starts at a constant drive speed".into());
+    }
+    if case.params.drive_mode != rotor_aux_bearing::model::DriveMode::Speed {
+        return Err(
+            "the drop's case is in speed mode: the drive holds Ω until it fails, and DropSpec::drive_mode (--drive-mode) says what its failure does"
+                .into(),
+        );
     }
     let orbit = levitated_orbit(case);
     if orbit.reach >= p.clearance {
@@ -576,7 +584,7 @@ fn sample_times(dt: f64, end: f64, extra: &[f64]) -> Vec<f64> {
 /// Drop `case` (levitated first, see [`levitated`]) as `spec` says.
 pub fn run(case: &Case, spec: &DropSpec) -> Result<DropRun, String> {
     spec.check()?;
-    let fail_drive = drive(spec.drive_mode)?;
+    let fail_drive = drive(spec.drive_mode);
     let case = levitated(case)?;
     let sim = case.start().map_err(|e| e.to_string())?;
     let period = case.forcing_period();

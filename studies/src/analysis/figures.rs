@@ -540,10 +540,11 @@ pub fn drop(run: &DropRun) -> Vec<Panel> {
     ));
     let end = rec.samples.last().map_or(0.0, |s| s.t - t_fail);
     let start = -t_fail;
-    let rolling_speed = p.contact_radius * rec.case.inputs.drive_speed.value / p.race_radius();
+    // the race rolling: R Ω / R_r, following Ω (it falls with the spin in torque mode)
+    let rolling_ratio = p.contact_radius / p.race_radius();
     let speeds = Panel::new("speeds (grey: R Ω / R_r, the race rolling)", tl, "rad/s")
         .with(Series::line(
-            vec![(start, rolling_speed), (end, rolling_speed)],
+            series(&|s| Some((s.t - t_fail, rolling_ratio * s.omega))),
             plot::GREY_,
         ))
         .with(

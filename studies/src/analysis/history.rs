@@ -54,7 +54,8 @@ pub fn sample_now(sim: &Simulation) -> Sample {
     let o = sim.outputs();
     let kin = sim.system().kinematics(y);
     let race_surface_speed = sim.system().race_surface(y, None).speed;
-    let omega = sim.inputs().drive_speed.at(sim.time());
+    // drive.Omega in speed mode, the spin state rotor.Omega in torque mode
+    let omega = sim.system().spin(sim.time(), y);
     Sample {
         t: sim.time(),
         tau: o.nd_time,

@@ -5,7 +5,7 @@ use std::f64::consts::TAU;
 
 use rotor_aux_bearing::model::system::state;
 use rotor_aux_bearing::model::{
-    ContactLaw, FrictionModel, Inputs, Mount, Parameters, RaceModel, Ramp, State,
+    ContactLaw, DriveMode, FrictionModel, Inputs, Mount, Parameters, RaceModel, Ramp, State,
 };
 use rotor_aux_bearing::simulation::{SetupError, Simulation};
 use rotor_aux_bearing::solver::SolverSettings;
@@ -40,12 +40,29 @@ impl Case {
 
     /// Set the constant drive speed from η.
     pub fn set_eta(&mut self, eta: f64) {
-        self.inputs.drive_speed = Ramp::constant(self.params.drive_speed_for(eta));
+        self.set_drive_speed(self.params.drive_speed_for(eta));
+    }
+
+    /// Set the constant drive speed Ω (rad/s); in torque mode also the spin state's start.
+    pub fn set_drive_speed(&mut self, omega: f64) {
+        self.inputs.drive_speed = Ramp::constant(omega);
+        if self.params.drive_mode == DriveMode::Torque {
+            self.initial[state::OMEGA] = omega;
+        }
     }
 
     /// Forcing period 2π/Ω (s) of the constant drive speed.
     pub fn forcing_period(&self) -> f64 {
         TAU / self.inputs.drive_speed.value
+    }
+
+    /// Run the case in torque mode (`drive.mode = torque`) with the constant drive torque
+    /// `torque` (N m), the spin state `rotor.Omega` starting at the drive speed Ω (which
+    /// then is the initial spin only: η and the forcing period of the case are the start's).
+    pub fn set_torque_mode(&mut self, torque: f64) {
+        self.params.drive_mode = DriveMode::Torque;
+        self.inputs.drive_torque = Ramp::constant(torque);
+        self.set_drive_speed(self.inputs.drive_speed.value);
     }
 
     /// A simulation from the initial state at t = 0.
@@ -60,7 +77,7 @@ impl Case {
             return Ok(());
         }
         if name == "drive.Omega" {
-            self.inputs.drive_speed = Ramp::constant(value);
+            self.set_drive_speed(value);
             return Ok(());
         }
         let eta = self.eta();
@@ -113,10 +130,11 @@ macro_rules! entry {
 
 /// Every real parameter of docs/interface.md (the enums `contact.law`, `bearing.mount`,
 /// `race.motion` and `contact.frictionModel` are not sweepable).
-pub const PARAMETERS: [ParameterEntry; 20] = [
+pub const PARAMETERS: [ParameterEntry; 21] = [
     entry!("rotor.m", "kg", mass),
     entry!("rotor.e", "m", eccentricity),
     entry!("rotor.R", "m", contact_radius),
+    entry!("rotor.Ip", "kg m^2", polar_inertia),
     entry!("amb.k", "N/m", amb_stiffness),
     entry!("amb.d", "N s/m", amb_damping),
     entry!("clearance", "m", clearance),

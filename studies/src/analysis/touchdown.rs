@@ -276,7 +276,8 @@ pub struct Report {
     /// ω_r at the end (rad/s) and the smallest and largest ω_r after rolling started.
     pub race_omega_end: f64,
     pub race_omega_after: Option<(f64, f64)>,
-    /// R Ω / R_r: the race speed of rolling with the rotor's centre at rest (rad/s).
+    /// R Ω / R_r with Ω at the end (the drive speed in speed mode): the race speed of rolling
+    /// with the rotor's centre at rest (rad/s).
     pub rolling_race_omega: f64,
 }
 
@@ -342,6 +343,6 @@ pub fn report(run: &TouchdownRun) -> Report {
         rolling_share,
         race_omega_end: end.race_omega,
         race_omega_after,
-        rolling_race_omega: p.contact_radius * run.case.inputs.drive_speed.value / p.race_radius(),
+        rolling_race_omega: p.contact_radius * end.omega / p.race_radius(),
     }
 }

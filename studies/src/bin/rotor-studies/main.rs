@@ -11,7 +11,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
-use model_args::{DriveArgs, ModelArgs};
+use model_args::{DriveArgs, DriveModeArgs, ModelArgs};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -88,6 +88,8 @@ pub struct SimulateArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub drive: DriveArgs,
+    #[command(flatten)]
+    pub drive_mode: DriveModeArgs,
     /// Forcing periods run before recording starts (1)
     #[arg(long, default_value_t = 0, value_name = "PERIODS")]
     pub transient: usize,
@@ -256,6 +258,8 @@ pub struct TouchdownArgs {
     pub model: ModelArgs,
     #[command(flatten)]
     pub drive: DriveArgs,
+    #[command(flatten)]
+    pub drive_mode: DriveModeArgs,
     /// Duration of the run (s)
     #[arg(long, default_value_t = 1.0, value_name = "S")]
     pub duration: f64,
@@ -277,9 +281,10 @@ pub struct TouchdownArgs {
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
 pub enum DriveModeArg {
-    /// Ω prescribed (drive.Omega): the drive holds it, also after the failure
+    /// Ω prescribed (drive.Omega): the drive holds it (drop: also after the failure)
     Speed,
-    /// Ω a state, zero drive torque after --drive-fail (not available in this build)
+    /// Ω a state (rotor.Omega), starting at drive.Omega (drop: the drive holds Ω until
+    /// --drive-fail, zero torque after; simulate, touchdown: the torque --drive-torque)
     Torque,
 }
 

@@ -221,6 +221,39 @@ pub struct DriveArgs {
     pub drive_omega: Option<f64>,
 }
 
+/// The drive's mode of a run from the initial state (simulate, touchdown).
+#[derive(Args, Clone, Debug)]
+#[command(next_help_heading = "Drive mode")]
+pub struct DriveModeArgs {
+    /// drive.mode: speed (Ω = drive.Omega prescribed) or torque (Ω the state rotor.Omega,
+    /// starting at drive.Omega, driven by --drive-torque and the friction torque)
+    #[arg(long = "drive-mode", value_enum, default_value_t = crate::DriveModeArg::Speed)]
+    pub drive_mode: crate::DriveModeArg,
+    /// drive.torque: constant drive torque T on the rotor in torque mode (N m) [0]
+    #[arg(long = "drive-torque", value_name = "N_M", allow_hyphen_values = true)]
+    pub drive_torque: Option<f64>,
+}
+
+impl DriveModeArgs {
+    /// Set `case`'s drive mode ([`Case::set_torque_mode`] in torque mode).
+    pub fn apply(&self, case: &mut Case) -> Result<(), String> {
+        match (self.drive_mode, self.drive_torque) {
+            (crate::DriveModeArg::Speed, None) => Ok(()),
+            (crate::DriveModeArg::Speed, Some(_)) => Err(
+                "--drive-torque: in speed mode Ω is prescribed (use --drive-mode torque)".into(),
+            ),
+            (crate::DriveModeArg::Torque, torque) => {
+                let torque = torque.unwrap_or(0.0);
+                if !torque.is_finite() {
+                    return Err(format!("--drive-torque {torque}: must be finite"));
+                }
+                case.set_torque_mode(torque);
+                Ok(())
+            }
+        }
+    }
+}
+
 #[derive(Deserialize, Default, Debug)]
 #[serde(deny_unknown_fields)]
 struct Scenario {
@@ -493,13 +526,20 @@ pub fn describe(case: &Case) -> String {
     let y = &case.initial;
     let race = race_motion_name(p.race_model);
     let friction = friction_model_name(p.friction_model);
+    let drive = match p.drive_mode {
+        rotor_aux_bearing::model::DriveMode::Speed => "speed".to_string(),
+        rotor_aux_bearing::model::DriveMode::Torque => {
+            format!("torque T={}", case.inputs.drive_torque.value)
+        }
+    };
     format!(
-        "m={} e={} R={} k1={} d1={} c={} g={} law={law} kc={} kH={} alpha={} mu={} vSlip={} \
+        "drive={drive} m={} e={} R={} Ip={} k1={} d1={} c={} g={} law={law} kc={} kH={} alpha={} mu={} vSlip={} \
 friction={friction} mount={mount} mb={} k2={} d2={} xs={} ys={} race={race} J={} b={} Tc={} \
 amb.active={} Fx={} Fy={} rtol={} maxStep={} y0=[{}]",
         p.mass,
         p.eccentricity,
         p.contact_radius,
+        p.polar_inertia,
         p.amb_stiffness,
         p.amb_damping,
         p.clearance,

@@ -12,7 +12,8 @@ use crate::output::{figure, wrote};
 use crate::SimulateArgs;
 
 pub fn simulate(a: &SimulateArgs) -> Result<()> {
-    let case = a.model.case(Some(&a.drive))?;
+    let mut case = a.model.case(Some(&a.drive))?;
+    a.drive_mode.apply(&mut case)?;
     let (out, started, mut sim) = begin(&case, &a.output, "simulate")?;
     if a.transient > 0 {
         settle(&mut sim, a.transient).map_err(|e| e.to_string())?;
@@ -60,7 +61,7 @@ pub fn simulate(a: &SimulateArgs) -> Result<()> {
         race += &format!(
             ", race.omega {:.3} rad/s at the end (R Ω / R_r = {:.3}), energy.raceDrag {:.6} J",
             last.race_omega,
-            p.contact_radius * case.inputs.drive_speed.value / p.race_radius(),
+            p.contact_radius * last.omega / p.race_radius(),
             last.race_drag_energy
         );
     }

@@ -40,7 +40,8 @@ fn label(race: RaceModel, friction: FrictionModel) -> String {
 }
 
 pub fn touchdown(a: &TouchdownArgs) -> Result<()> {
-    let base = a.model.case(Some(&a.drive))?;
+    let mut base = a.model.case(Some(&a.drive))?;
+    a.drive_mode.apply(&mut base)?;
     if !(a.duration > 0.0 && a.duration.is_finite()) {
         return Err(format!("--duration {}: must be positive", a.duration));
     }
