@@ -11,7 +11,8 @@
 //! And the drop study's cost per drop (issue 12, docs/touchdown.md section 5): the median
 //! wall time of one drop (single thread) of the default drop (η = 1.5, 1 s after the failure,
 //! 64 samples per forcing period) on the fixed and the rotating race and in backward whirl,
-//! and of the μ sweep of that page on every thread.
+//! in speed mode and in torque mode (the drive off with the AMB), and of the μ sweep of that
+//! page on every thread.
 //!
 //! Run: `cargo bench -p rotor_studies --bench studies` (everything) or
 //! `cargo bench -p rotor_studies --bench studies -- drop` (the drop cases only).
@@ -82,13 +83,12 @@ fn point_cost(label: &str, case: &Case, eta: f64) {
 }
 
 /// The median of `runs` timed drops of `case` (ms), with the drop's figures.
-fn drop_cost(label: &str, case: &Case, runs: usize) -> f64 {
-    let spec = DropSpec::default();
+fn drop_cost(label: &str, case: &Case, spec: &DropSpec, runs: usize) -> f64 {
     let mut times = Vec::with_capacity(runs);
     let mut last = None;
     for _ in 0..runs {
         let t = Instant::now();
-        let run = drop::run(case, &spec).expect("the drop runs");
+        let run = drop::run(case, spec).expect("the drop runs");
         times.push(1e3 * t.elapsed().as_secs_f64());
         last = Some(run);
     }
@@ -97,13 +97,14 @@ fn drop_cost(label: &str, case: &Case, runs: usize) -> f64 {
     let run = last.unwrap();
     let f = run.figures;
     println!(
-        "  {label:<44} median {median:>8.2} ms per drop (min {:.2}, max {:.2}; {runs} runs): {} samples, {} contact onsets, {} events, whirl {}",
+        "  {label:<52} median {median:>8.2} ms per drop (min {:.2}, max {:.2}; {runs} runs): {} samples, {} contact onsets, {} events, whirl {}, Ω after {:.3} rad/s",
         times[0],
         times[runs - 1],
         run.record.samples.len(),
         f.onsets,
         run.record.events.len(),
-        f.whirl_time.map_or("none".into(), |t| format!("from {t:.4} s"))
+        f.whirl_time.map_or("none".into(), |t| format!("from {t:.4} s")),
+        f.speed_after
     );
     median
 }
@@ -122,21 +123,36 @@ fn drops() -> f64 {
     let mut whirl = case;
     whirl.params.friction_coefficient = 0.3;
     println!("drop study: η = 1.5, AMB off at 0.01 s, 1 s after it, T/64 samples, stick–slip friction (single thread, median of 11)");
-    drop_cost("default drop, fixed race (μ = 0.015)", &case, 11);
-    let rot = drop_cost("default drop, rotating race (μ = 0.015)", &rotating, 11);
-    drop_cost("fixed race, μ = 0.3 (backward whirl)", &whirl, 5);
-    for (label, c) in [("fixed race", case), ("rotating race", rotating)] {
+    let speed = DropSpec::default();
+    let torque = DropSpec {
+        drive_mode: drop::DriveMode::Torque,
+        ..speed
+    };
+    drop_cost("default drop, fixed race (μ = 0.015)", &case, &speed, 11);
+    let rot = drop_cost(
+        "default drop, rotating race (μ = 0.015)",
+        &rotating,
+        &speed,
+        11,
+    );
+    drop_cost("fixed race, μ = 0.3 (backward whirl)", &whirl, &speed, 5);
+    drop_cost("torque mode: default drop, fixed race", &case, &torque, 11);
+    drop_cost(
+        "torque mode: default drop, rotating race",
+        &rotating,
+        &torque,
+        11,
+    );
+    drop_cost("torque mode: fixed race, μ = 0.3", &whirl, &torque, 5);
+    for (label, c, s) in [
+        ("fixed race", case, speed),
+        ("rotating race", rotating, speed),
+        ("fixed, torque", case, torque),
+    ] {
         let values = linspace(0.05, 0.3, 11);
         let t = Instant::now();
-        let points = drop::sweep(
-            &c,
-            &DropSpec::default(),
-            "contact.mu",
-            &values,
-            &HashSet::new(),
-            |_| {},
-        )
-        .expect("the sweep runs");
+        let points = drop::sweep(&c, &s, "contact.mu", &values, &HashSet::new(), |_| {})
+            .expect("the sweep runs");
         let wall = t.elapsed().as_secs_f64();
         println!(
             "  μ sweep 0.05 … 0.3 (11 drops), {label:<14} {wall:>7.3} s wall on {threads} threads ({:.1} ms per drop)",
