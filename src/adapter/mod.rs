@@ -341,9 +341,16 @@ impl RotorFmu {
         self.refresh_outputs();
     }
 
+    /// The events since the last call, one logEvents message each. Nothing is formatted when
+    /// logEvents would not be delivered (`fmi2::log_enabled`): then `fmi2DoStep` allocates
+    /// nothing (docs/fmi-conformance.md, real-time use).
     fn log_new_events(&mut self, log: &mut dyn FnMut(LogCategory, &str)) {
         let Some(sim) = &self.simulation else { return };
         let system = sim.system();
+        if !fmi2::log_enabled(LogCategory::Events) {
+            self.events_logged = system.event_total;
+            return;
+        }
         let lost = system
             .event_total
             .saturating_sub(self.events_logged)

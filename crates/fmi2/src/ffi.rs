@@ -27,7 +27,7 @@ use super::fmu_state::Snapshot;
 use super::instance::{run, Failure, Instance, Outcome, ValueType};
 use super::logging::log_raw;
 use super::state_machine::{self, FnSpec, Interface, State};
-use super::traits::{CoSimModel, LogCategory, ModelExchange};
+use super::traits::{CoSimModel, ModelExchange};
 
 const OK: Outcome = Ok(fmi2Status_fmi2OK);
 
@@ -945,11 +945,10 @@ pub unsafe fn new_discrete_states<M: ModelExchange>(
         run::<M>(c, &state_machine::NEW_DISCRETE_STATES, |inst| {
             let out = out_value(event_info, "fmi2eventInfo")?;
             let Instance { model, logger, .. } = inst;
-            let mut log = |category: LogCategory, message: &str| {
-                logger.log(category, &format!("fmi2NewDiscreteStates: {message}"));
-            };
-            let info = model
-                .new_discrete_states(&mut log)
+            let info = logger
+                .with_model_log("fmi2NewDiscreteStates", |log| {
+                    model.new_discrete_states(log)
+                })
                 .map_err(Failure::error)?;
             *out = fmi2EventInfo {
                 newDiscreteStatesNeeded: info.new_discrete_states_needed.into(),
@@ -988,10 +987,9 @@ pub unsafe fn completed_integrator_step<M: ModelExchange>(
             let enter = out_value(enter_event_mode, "enterEventMode")?;
             let terminate = out_value(terminate_simulation, "terminateSimulation")?;
             let Instance { model, logger, .. } = inst;
-            let mut log = |category: LogCategory, message: &str| {
-                logger.log(category, &format!("fmi2CompletedIntegratorStep: {message}"));
-            };
-            let event = model.completed_integrator_step(&mut log);
+            let event = logger.with_model_log("fmi2CompletedIntegratorStep", |log| {
+                model.completed_integrator_step(log)
+            });
             *enter = event.enter_event_mode.into();
             *terminate = event.terminate_simulation.into();
             inst.clock.terminated = event.terminate_simulation;

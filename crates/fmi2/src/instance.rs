@@ -134,8 +134,9 @@ pub(crate) fn describe(variable: &Variable) -> String {
 
 /// The FMI 2.0 rules for which variables `fmi2Set*` may change in which state
 /// (FMI 2.0.4 §4.2.4, footnotes to `fmi2SetXXX`).
+/// Allocates only to say why not (it runs for every element of every `fmi2Set*`).
 pub(crate) fn check_settable(variable: &Variable, state: State) -> Result<(), String> {
-    let what = describe(variable);
+    let what = || describe(variable);
     let is_input = variable.causality == Causality::Input;
     // An omitted `initial` means the standard's default (exact for parameters).
     let initial = variable.effective_initial();
@@ -144,12 +145,14 @@ pub(crate) fn check_settable(variable: &Variable, state: State) -> Result<(), St
         Causality::CalculatedParameter | Causality::Independent
     ) || (initial == Some(Initial::Calculated) && !is_input);
     if variable.variability == Variability::Constant {
-        return Err(format!("{what} is a constant and cannot be set"));
+        return Err(format!("{} is a constant and cannot be set", what()));
     }
     if calculated {
         return Err(format!(
-            "{what} is calculated by the FMU (causality {:?}, initial {:?}) and cannot be set",
-            variable.causality, initial
+            "{} is calculated by the FMU (causality {:?}, initial {:?}) and cannot be set",
+            what(),
+            variable.causality,
+            initial
         ));
     }
     let allowed = match state {
@@ -169,6 +172,7 @@ pub(crate) fn check_settable(variable: &Variable, state: State) -> Result<(), St
     if allowed {
         return Ok(());
     }
+    let what = what();
     Err(match state {
         State::InitializationMode => format!(
             "{what} has initial=\"approx\" and can only be set before fmi2EnterInitializationMode"
@@ -583,10 +587,8 @@ impl<M: CoSimModel> Instance<M> {
             )));
         }
         let Instance { model, logger, .. } = self;
-        let mut log = |category: LogCategory, message: &str| {
-            logger.log(category, &format!("fmi2DoStep: {message}"));
-        };
-        let result = model.do_step(time, end - time, &mut log);
+        let result =
+            logger.with_model_log("fmi2DoStep", |log| model.do_step(time, end - time, log));
         match result {
             StepResult::Ok => {
                 self.clock = Clock::at(end);

@@ -45,6 +45,7 @@ pub mod sys {
 #[doc(hidden)]
 pub use export::CSignature;
 pub use instance::Instance;
+pub use logging::log_enabled;
 pub use state_machine::Interface;
 pub use traits::{
     CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult, LOG_ALL,

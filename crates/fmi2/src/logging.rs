@@ -13,7 +13,14 @@
 //! - every `#` is doubled as well: FMI 2.0.4 §2.1.5 reserves `#<type><vr>#` in a message as a
 //!   reference to a variable, which importers built on the FMI Library replace with its name
 //!   (and `##` with `#`), so a literal `#` ("contact #3", an instance name) must be `##`.
+//!
+//! Real time: a message that is not delivered costs no allocation. The closure a model logs
+//! through ([`Logger::with_model_log`]) formats nothing for a disabled category, and while the
+//! model runs [`log_enabled`] tells it whether a category would be delivered, so that it need
+//! not format its own message either. A delivered message allocates (the prefix, the escaping,
+//! the C strings).
 
+use std::cell::Cell;
 use std::ffi::{c_char, CString};
 
 use crate::sys::{
@@ -49,10 +56,35 @@ impl Logger {
     }
 
     pub(crate) fn is_enabled(&self, category: LogCategory) -> bool {
-        matches!(
-            category,
-            LogCategory::StatusError | LogCategory::StatusFatal
-        ) || self.enabled & category.bit() != 0
+        self.delivered() & category.bit() != 0
+    }
+
+    /// The categories whose messages reach the importer: the enabled ones, and always
+    /// `logStatusError` and `logStatusFatal`.
+    fn delivered(&self) -> u32 {
+        self.enabled | LogCategory::StatusError.bit() | LogCategory::StatusFatal.bit()
+    }
+
+    /// Runs `f` with the log closure of a model's call inside the FMI function `function`: a
+    /// message goes to the importer as `"<function>: <message>"` if its category is enabled,
+    /// and is not even formatted otherwise. While `f` runs, [`log_enabled`] answers for this
+    /// logger (afterwards it answers as before, also if `f` panics).
+    pub(crate) fn with_model_log<R>(
+        &self,
+        function: &str,
+        f: impl FnOnce(&mut dyn FnMut(LogCategory, &str)) -> R,
+    ) -> R {
+        let _scope = Scope::enter(self.delivered());
+        let mut log = |category: LogCategory, message: &str| {
+            if self.is_enabled(category) {
+                self.log_always(
+                    status_of(category),
+                    category.name(),
+                    &format!("{function}: {message}"),
+                );
+            }
+        };
+        f(&mut log)
     }
 
     /// Applies `fmi2SetDebugLogging`. The categories are checked first, so an unknown name
@@ -102,6 +134,45 @@ impl Logger {
             category,
             message,
         );
+    }
+}
+
+thread_local! {
+    /// The categories [`log_enabled`] reports as delivered: every category outside a model
+    /// call of the glue, the instance's inside one.
+    static DELIVERED: Cell<u32> = const { Cell::new(u32::MAX) };
+}
+
+/// Whether a message of `category` passed to the log closure now would reach the importer.
+///
+/// Inside a model's method that the glue calls with a log closure (`do_step`,
+/// `new_discrete_states`, `completed_integrator_step`), the answer follows the instance's
+/// `fmi2SetDebugLogging` (and `logStatusError`/`logStatusFatal` are always delivered); anywhere
+/// else, e.g. a model's unit test calling `do_step` with its own closure, it is `true`. A model
+/// asks before it formats a message, so that a disabled category costs nothing (no allocation
+/// inside `fmi2DoStep`: docs/fmi-conformance.md, real-time use).
+pub fn log_enabled(category: LogCategory) -> bool {
+    DELIVERED
+        .try_with(|mask| mask.get() & category.bit() != 0)
+        .unwrap_or(true)
+}
+
+/// Sets what [`log_enabled`] answers on this thread, until dropped.
+struct Scope {
+    previous: u32,
+}
+
+impl Scope {
+    fn enter(delivered: u32) -> Scope {
+        Scope {
+            previous: DELIVERED.with(|mask| mask.replace(delivered)),
+        }
+    }
+}
+
+impl Drop for Scope {
+    fn drop(&mut self) {
+        let _ = DELIVERED.try_with(|mask| mask.set(self.previous));
     }
 }
 

@@ -159,3 +159,41 @@ fn hash_signs_in_messages_arrive_literally_after_variable_reference_expansion() 
         records[0].message
     );
 }
+
+/// `log_enabled` answers for the instance inside a model call that gets a log closure (errors
+/// and fatals always delivered), `true` outside one, and is restored after a panic; the
+/// closure formats nothing for a disabled category.
+#[test]
+fn log_enabled_follows_the_instance_inside_a_model_call_only() {
+    use crate::logging::Logger;
+    use crate::{log_enabled, LogCategory};
+    let recorder = Box::<Recorder>::default();
+    let all = |expected: [bool; 5]| {
+        let answers = LogCategory::ALL.map(log_enabled);
+        assert_eq!(answers, expected, "log_enabled of {:?}", LogCategory::ALL);
+    };
+    all([true; 5]);
+    let mut logger = Logger::new(recorder.callbacks(), "scoped", false);
+    logger.with_model_log("fmi2DoStep", |log| {
+        all([false, false, false, true, true]);
+        log(LogCategory::Events, "not delivered");
+    });
+    recorder.expect_silent();
+    all([true; 5]);
+    logger.set_debug_logging(true, &["logEvents"]).unwrap();
+    logger.with_model_log("fmi2DoStep", |log| {
+        all([true, false, false, true, true]);
+        log(LogCategory::Events, "delivered");
+        log(LogCategory::StatusWarning, "not delivered");
+    });
+    recorder.expect_one(OK, &["fmi2DoStep: delivered"]);
+    logger.set_debug_logging(false, &[]).unwrap();
+    let panicked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        logger.with_model_log("fmi2DoStep", |_| {
+            all([false, false, false, true, true]);
+            panic!("inside the model");
+        })
+    }));
+    assert!(panicked.is_err());
+    all([true; 5]);
+}
