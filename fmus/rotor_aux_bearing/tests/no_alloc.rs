@@ -100,7 +100,6 @@ extern "C" fn counting_logger(
 
 const CLEARANCE: f64 = 3e-4;
 const H: f64 = 1e-4;
-const FRAMES: usize = 2000;
 
 #[derive(Clone, Copy, Debug)]
 enum Logging {
@@ -113,9 +112,29 @@ enum Logging {
     All,
 }
 
-/// One instance at the drop of the test suites (default parameters, drive.Omega = 857 rad/s,
-/// rotor.x(0) = 0.9 c), optionally with the rotating race and stick–slip friction, and the
-/// buffers of one frame, all allocated before the counting starts.
+/// The two drops: default parameters, drive.Omega = 857 rad/s, rotor released at
+/// rotor.x(0) = 0.9 c.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Drop {
+    /// The AMB on (the test suites' touchdown): 13 contacts in the first 0.05 s.
+    Levitated,
+    /// The AMB off, the rotating race and stick–slip friction: bouncing contacts throughout,
+    /// and stick and slip events once the race has spun up.
+    StickSlip,
+}
+
+impl Drop {
+    /// The frames counted: 0.2 s, and 1 s for stick–slip to set in.
+    fn frames(self) -> usize {
+        match self {
+            Drop::Levitated => 2000,
+            Drop::StickSlip => 10_000,
+        }
+    }
+}
+
+/// One instance at a drop and the buffers of one frame, all allocated before the counting
+/// starts.
 struct Frame {
     c: fmi2Component,
     log: Box<Counter>,
@@ -143,7 +162,7 @@ fn ok(status: fmi2Status, what: &str) {
 }
 
 impl Frame {
-    fn new(logging: Logging, rotating_stick_slip: bool) -> Frame {
+    fn new(logging: Logging, drop: Drop) -> Frame {
         let log = Box::<Counter>::default();
         let callbacks = fmi2::test_support::callbacks(counting_logger, &*log);
         let name = CString::new("no_alloc").unwrap();
@@ -195,7 +214,12 @@ impl Frame {
             for (r, value) in [(vr::DRIVE_OMEGA, 857.0), (vr::ROTOR_X, 0.9 * CLEARANCE)] {
                 ok(fmu::fmi2SetReal(c, &r, 1, &value), "fmi2SetReal");
             }
-            if rotating_stick_slip {
+            if drop == Drop::StickSlip {
+                let off = fmi2False as fmi2Boolean;
+                ok(
+                    fmu::fmi2SetBoolean(c, &vr::AMB_ACTIVE, 1, &off),
+                    "fmi2SetBoolean",
+                );
                 for (r, value) in [
                     (vr::RACE_MODEL, race_model::ROTATING),
                     (vr::CONTACT_FRICTION_MODEL, friction_model::STICK_SLIP),
@@ -273,63 +297,93 @@ impl Frame {
         n
     }
 
-    /// `FRAMES` frames; the allocations inside them, the contacts they saw, and whether every
-    /// call returned fmi2OK.
-    fn run(&mut self) -> (u64, i32, bool) {
+    /// The drop's frames: the allocations inside them, the contacts they saw, how often
+    /// contact.sticking changed, and whether every call returned fmi2OK.
+    fn run(&mut self, frames: usize) -> Window {
         let before = self.contact_count();
-        let (allocations, all_ok) = allocations_in(|| {
-            let mut all_ok = true;
-            for _ in 0..FRAMES {
+        let sticking = self
+            .booleans
+            .iter()
+            .position(|&r| r == vr::CONTACT_STICKING)
+            .expect("contact.sticking is a Boolean output");
+        let (allocations, (all_ok, stick_changes)) = allocations_in(|| {
+            let (mut all_ok, mut changes, mut was) = (true, 0, 0);
+            for _ in 0..frames {
                 all_ok &= self.step() == [fmi2Status_fmi2OK; 5];
+                changes += usize::from(self.bool_out[sticking] != was);
+                was = self.bool_out[sticking];
             }
-            all_ok
+            (all_ok, changes)
         });
-        (allocations, self.contact_count() - before, all_ok)
+        Window {
+            allocations,
+            contacts: self.contact_count() - before,
+            stick_changes,
+            all_ok,
+        }
     }
 }
 
-impl Drop for Frame {
+struct Window {
+    allocations: u64,
+    contacts: i32,
+    stick_changes: usize,
+    all_ok: bool,
+}
+
+impl std::ops::Drop for Frame {
     fn drop(&mut self) {
         // SAFETY: the instance is live and freed once.
         unsafe { fmu::fmi2FreeInstance(self.c) };
     }
 }
 
-/// Zero allocations over `FRAMES` frames with contacts, and nothing delivered to the logger.
-fn assert_no_allocation(logging: Logging, rotating_stick_slip: bool) {
-    let mut frame = Frame::new(logging, rotating_stick_slip);
+/// Zero allocations over the drop's frames with contacts, and nothing delivered to the logger.
+/// Over the stick–slip drop, also stick and slip events.
+fn assert_no_allocation(logging: Logging, drop: Drop) {
+    let mut frame = Frame::new(logging, drop);
     let messages_before = frame.log.messages.load(Ordering::Relaxed);
-    let (allocations, contacts, all_ok) = frame.run();
+    let w = frame.run(drop.frames());
     let messages = frame.log.messages.load(Ordering::Relaxed) - messages_before;
     let case = format!(
-        "logging {logging:?}, rotating race and stick-slip: {rotating_stick_slip}: {FRAMES} \
-         frames of {H} s: {allocations} allocations, {contacts} contacts, {messages} messages"
+        "logging {logging:?}, drop {drop:?}: {} frames of {H} s: {} allocations, {} \
+         contacts, {} changes of contact.sticking, {messages} messages",
+        drop.frames(),
+        w.allocations,
+        w.contacts,
+        w.stick_changes
     );
     println!("{case}");
-    assert!(all_ok, "a call did not return fmi2OK ({case})");
-    assert!(contacts >= 2, "too few contacts to test anything ({case})");
+    assert!(w.all_ok, "a call did not return fmi2OK ({case})");
+    assert!(
+        w.contacts >= 5,
+        "too few contacts to test anything ({case})"
+    );
+    if drop == Drop::StickSlip {
+        assert!(w.stick_changes >= 2, "no stick-slip events ({case})");
+    }
     assert_eq!(messages, 0, "the logger was called ({case})");
-    assert_eq!(allocations, 0, "{case}");
+    assert_eq!(w.allocations, 0, "{case}");
 }
 
 #[test]
 fn no_allocation_with_logging_off() {
-    assert_no_allocation(Logging::Off, false);
+    assert_no_allocation(Logging::Off, Drop::Levitated);
 }
 
 #[test]
 fn no_allocation_with_log_events_disabled() {
-    assert_no_allocation(Logging::OnWithoutEvents, false);
+    assert_no_allocation(Logging::OnWithoutEvents, Drop::Levitated);
 }
 
 #[test]
-fn no_allocation_with_rotating_race_and_stick_slip_logging_off() {
-    assert_no_allocation(Logging::Off, true);
+fn no_allocation_with_stick_slip_logging_off() {
+    assert_no_allocation(Logging::Off, Drop::StickSlip);
 }
 
 #[test]
-fn no_allocation_with_rotating_race_and_stick_slip_log_events_disabled() {
-    assert_no_allocation(Logging::OnWithoutEvents, true);
+fn no_allocation_with_stick_slip_log_events_disabled() {
+    assert_no_allocation(Logging::OnWithoutEvents, Drop::StickSlip);
 }
 
 /// With logEvents on the same frames deliver one message per event, which may allocate
@@ -337,21 +391,26 @@ fn no_allocation_with_rotating_race_and_stick_slip_log_events_disabled() {
 /// sees allocations at all, so that the zeros above are not vacuous.
 #[test]
 fn messages_of_log_events_are_delivered_and_counted() {
-    let mut frame = Frame::new(Logging::All, false);
+    let mut frame = Frame::new(Logging::All, Drop::StickSlip);
     let before = frame.log.events.load(Ordering::Relaxed);
-    let (allocations, contacts, all_ok) = frame.run();
+    let w = frame.run(Drop::StickSlip.frames());
     let events = frame.log.events.load(Ordering::Relaxed) - before;
     println!(
-        "logging All: {FRAMES} frames: {allocations} allocations, {contacts} contacts, \
-         {events} logEvents messages"
+        "logging All, drop StickSlip: {} frames: {} allocations, {} contacts, {} \
+         changes of contact.sticking, {events} logEvents messages",
+        Drop::StickSlip.frames(),
+        w.allocations,
+        w.contacts,
+        w.stick_changes
     );
-    assert!(all_ok);
+    assert!(w.all_ok);
     assert!(
-        events as i32 >= contacts,
-        "{events} logEvents messages for {contacts} contacts"
+        events > w.contacts as usize,
+        "{events} logEvents messages for {} contacts (onset and loss each)",
+        w.contacts
     );
     assert!(
-        allocations > 0,
+        w.allocations > 0,
         "{events} messages delivered without an allocation: is the counter armed?"
     );
 }
