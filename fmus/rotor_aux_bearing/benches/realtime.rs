@@ -116,7 +116,7 @@ fn run(case: Case, h: f64, n: usize) -> (Vec<f64>, Vec<bool>, i32) {
 }
 
 /// The machine's noise floor: `n` timings of a fixed computation of about a microsecond (a
-/// chain of dependent multiply-adds), the same way as the steps.
+/// chain of dependent multiply-adds), timed the same way as the steps.
 fn noise(n: usize) -> Vec<f64> {
     (0..n)
         .map(|_| {
@@ -298,7 +298,7 @@ fn main() {
     let column = |k: usize| median(floor.iter().map(|s| s[k]).collect()) * 1e6;
     println!(
         "{:<36} {:>7} {:>6} {:>7} {:>7.2} {:>7.2} {:>8.2} {:>9.2}",
-        "noise floor: a fixed ~1 µs loop",
+        "noise floor: a fixed loop (~1.5 µs)",
         "",
         n,
         "",
