@@ -13,11 +13,11 @@ use crate::model::{
 };
 use crate::simulation::{RotorIntegrator, Simulation};
 use crate::solver::Lookahead;
-use crate::solver::{SolverSettings, SolverStats};
+use crate::solver::{Method, SolverSettings, SolverStats};
 use fmi2::serial::{Reader, Writer};
 
 /// Version of the layout below (`CoSimModel::STATE_VERSION`).
-pub(super) const STATE_VERSION: u32 = 6;
+pub(super) const STATE_VERSION: u32 = 7;
 
 fn write_parameters(w: &mut Writer, p: &Parameters) {
     w.f64s(&[
@@ -154,6 +154,22 @@ fn write_settings(w: &mut Writer, s: &SolverSettings) {
     w.u32(s.zeno_limit);
     w.u64(s.max_steps);
     w.bool(s.interpolate_outputs);
+    write_method(w, s.method);
+}
+
+fn write_method(w: &mut Writer, m: Method) {
+    w.u8(match m {
+        Method::Dopri5 => 1,
+        Method::Dop853 => 2,
+    });
+}
+
+fn read_method(r: &mut Reader, what: &str) -> Result<Method, String> {
+    match r.u8(what)? {
+        1 => Ok(Method::Dopri5),
+        2 => Ok(Method::Dop853),
+        other => Err(format!("{what}: {other} is not 1 (dopri5) or 2 (dop853)")),
+    }
 }
 
 fn read_settings(r: &mut Reader) -> Result<SolverSettings, String> {
@@ -166,6 +182,7 @@ fn read_settings(r: &mut Reader) -> Result<SolverSettings, String> {
         zeno_limit: r.u32("solver zeno limit")?,
         max_steps: r.u64("solver max steps")?,
         interpolate_outputs: r.bool("solver interpolate_outputs")?,
+        method: read_method(r, "solver.method")?,
     })
 }
 
@@ -309,6 +326,7 @@ fn write_integrator(w: &mut Writer, p: &RotorIntegrator) {
     if let Some(l) = &p.lookahead {
         // Event indices are < 2: 0 and 1 are the gap and the damping factor, 255 is none.
         w.u8(l.pending_event.map_or(u8::MAX, |i| i as u8));
+        write_method(w, l.method);
         w.f64s(&[l.t0, l.h, l.t]);
         for row in &l.c {
             w.f64s(row);
@@ -329,17 +347,19 @@ fn read_lookahead(
         i if (i as usize) < crate::model::system::event::COUNT => Some(i as usize),
         other => return Err(format!("pending event index {other} does not exist")),
     };
+    let method = read_method(r, "lookahead method")?;
     let [t0, h, t] = r.f64s("lookahead times")?;
-    let mut c = [[0.0; state::COUNT]; 5];
+    let mut c = [[0.0; state::COUNT]; 8];
     for row in &mut c {
         *row = r.f64s("lookahead interpolant")?;
     }
-    let mut cq = [[0.0; crate::model::system::quadrature::COUNT]; 5];
+    let mut cq = [[0.0; crate::model::system::quadrature::COUNT]; 8];
     for row in &mut cq {
         *row = r.f64s("lookahead quadrature interpolant")?;
     }
     Ok(Lookahead {
         pending_event,
+        method,
         t0,
         h,
         c,

@@ -10,8 +10,9 @@
 
 use std::ops::ControlFlow;
 
-use super::dopri5::Step;
 use super::events;
+use super::integrator::Method;
+use super::step::{ensure_dense, Step};
 use super::{AdvanceReport, HybridSystem, Integrator, SolverError};
 
 /// The output point of a step that went past the requested end time, and that step's
@@ -21,17 +22,20 @@ use super::{AdvanceReport, HybridSystem, Integrator, SolverError};
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Lookahead<const N: usize, const Q: usize> {
     pub(crate) pending_event: Option<usize>,
+    /// The method whose continuous extension `c`, `cq` are (rows beyond its own are zero).
+    pub(crate) method: Method,
     pub(crate) t0: f64,
     pub(crate) h: f64,
-    pub(crate) c: [[f64; N]; 5],
-    pub(crate) cq: [[f64; Q]; 5],
+    pub(crate) c: [[f64; N]; 8],
+    pub(crate) cq: [[f64; Q]; 8],
     pub(crate) t: f64,
     pub(crate) y: [f64; N],
     pub(crate) q: [f64; Q],
 }
 
 impl<const N: usize, const Q: usize> Lookahead<N, Q> {
-    /// The interpolant of `step` from `(y0, q0)`, answering `t`.
+    /// The interpolant of `step` from `(y0, q0)`, answering `t` (the step's dense stages
+    /// evaluated).
     fn new(
         step: &Step<N, Q>,
         y0: &[f64; N],
@@ -41,10 +45,11 @@ impl<const N: usize, const Q: usize> Lookahead<N, Q> {
     ) -> Self {
         let mut l = Lookahead {
             pending_event: pending,
+            method: step.method,
             t0: step.t0,
             h: step.h,
-            c: events::coefficients(step.h, y0, &step.y1, &step.k),
-            cq: events::coefficients(step.h, q0, &step.q1, &step.kq),
+            c: events::coefficients(step.method, step.h, y0, &step.y1, &step.k),
+            cq: events::coefficients(step.method, step.h, q0, &step.q1, &step.kq),
             t,
             y: *y0,
             q: *q0,
@@ -57,8 +62,8 @@ impl<const N: usize, const Q: usize> Lookahead<N, Q> {
     fn answer(&mut self, t: f64) {
         let theta = (t - self.t0) / self.h;
         self.t = t;
-        self.y = events::interpolate(&self.c, theta);
-        self.q = events::interpolate(&self.cq, theta);
+        self.y = events::interpolate(self.method, &self.c, theta);
+        self.q = events::interpolate(self.method, &self.cq, theta);
     }
 }
 
@@ -169,10 +174,10 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
             used: 0,
             max: self.settings.max_steps,
         };
-        let mut step = Step::new();
+        let mut step = Step::new(self.settings.method);
         while self.t < t_end {
             self.step(sys, target, &mut budget, &mut step)?;
-            if self.follow(sys, &step, t_end, &mut report)?.is_break() {
+            if self.follow(sys, &mut step, t_end, &mut report)?.is_break() {
                 break;
             }
         }
@@ -189,18 +194,23 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
     fn follow<S: HybridSystem<N, Q, M>>(
         &mut self,
         sys: &mut S,
-        step: &Step<N, Q>,
+        step: &mut Step<N, Q>,
         t_end: f64,
         report: &mut AdvanceReport,
     ) -> Result<ControlFlow<()>, SolverError> {
-        let dydt1 = step.k[6];
+        let (dydt1, dqdt1) = step.end_derivative();
+        let (dydt1, dqdt1) = (*dydt1, *dqdt1);
         let mut s1 = [0.0; M];
         let mut dsdt1 = [0.0; M];
         sys.event_functions(step.t1, &step.y1, &dydt1, &mut s1, &mut dsdt1);
         let y0 = self.y;
+        let stats = &mut self.stats;
         let found = events::locate(
             sys,
-            || step.dense(&y0),
+            || {
+                ensure_dense(sys, step, &y0, stats);
+                step.dense(&y0)
+            },
             (&self.s, &self.dsdt),
             (&s1, &dsdt1),
             self.settings.event_time_tolerance,
@@ -210,13 +220,15 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
             if !step.y1.iter().all(|v| v.is_finite()) {
                 return Err(SolverError::NonFinite { t: step.t1 });
             }
-            let lookahead =
-                (step.t1 > t_end).then(|| Lookahead::new(step, &self.y, &self.q, None, t_end));
+            let lookahead = (step.t1 > t_end).then(|| {
+                ensure_dense(sys, step, &y0, &mut self.stats);
+                Lookahead::new(step, &self.y, &self.q, None, t_end)
+            });
             self.t = step.t1;
             self.y = step.y1;
             self.q = step.q1;
             self.dydt = dydt1;
-            self.dqdt = step.kq[6];
+            self.dqdt = dqdt1;
             self.s = s1;
             self.dsdt = dsdt1;
             match &lookahead {
@@ -239,7 +251,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
         let deferred = (self.settings.interpolate_outputs && t_event > t_end)
             .then(|| Lookahead::new(step, &self.y, &self.q, Some(event.index), t_end));
         self.y = dense.state(theta);
-        self.q = events::dense_quadratures(step.t0, step.h, &self.q, &step.q1, &step.kq, theta);
+        self.q = step.dense_quadratures(&self.q).state(theta);
         self.t = t_event;
         match deferred {
             Some(l) => {

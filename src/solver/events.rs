@@ -13,81 +13,131 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use super::HybridSystem;
+use super::integrator::Method;
+use super::step::STAGES;
+use super::{dop853, dopri5, HybridSystem};
 
-// Continuous extension of order 4 for DOPRI5 (Hairer, Nørsett & Wanner, "contd5").
-const D1: f64 = -12715105075.0 / 11282082432.0;
-const D3: f64 = 87487479700.0 / 32700410799.0;
-const D4: f64 = -10690763975.0 / 1880347072.0;
-const D5: f64 = 701980252875.0 / 199316789632.0;
-const D6: f64 = -1453857185.0 / 822651844.0;
-const D7: f64 = 69997945.0 / 29380423.0;
-
-/// The interpolating polynomial of one accepted step:
-/// `y(θ) = c1 + θ c2 + θ(1-θ) c3 + θ²(1-θ) c4 + θ²(1-θ)² c5`, θ = (t - t0)/h.
+/// The interpolating polynomial of one accepted step, in Hairer's nested form
+/// `y(θ) = c0 + θ (c1 + (1-θ) (c2 + θ (c3 + (1-θ) (c4 + ...))))`, θ = (t - t0)/h, with 5 rows
+/// (DOPRI5, 4th order) or 8 (DOP853, 7th order).
 pub(crate) struct Dense<const N: usize> {
     pub t0: f64,
     pub h: f64,
-    c: [[f64; N]; 5],
+    method: Method,
+    c: [[f64; N]; 8],
 }
 
-/// Coefficients of the continuous extension from the end points and stages.
+/// Coefficients of the continuous extension of `method` from the end points and stages (the
+/// rows beyond the method's are zero).
 pub(crate) fn coefficients<const L: usize>(
+    method: Method,
     h: f64,
     y0: &[f64; L],
     y1: &[f64; L],
-    k: &[[f64; L]; 7],
-) -> [[f64; L]; 5] {
-    let mut c = [[0.0; L]; 5];
-    for i in 0..L {
-        let ydiff = y1[i] - y0[i];
-        let bspl = h * k[0][i] - ydiff;
-        c[0][i] = y0[i];
-        c[1][i] = ydiff;
-        c[2][i] = bspl;
-        c[3][i] = ydiff - h * k[6][i] - bspl;
-        c[4][i] = h
-            * (D1 * k[0][i]
-                + D3 * k[2][i]
-                + D4 * k[3][i]
-                + D5 * k[4][i]
-                + D6 * k[5][i]
-                + D7 * k[6][i]);
+    k: &[[f64; L]; STAGES],
+) -> [[f64; L]; 8] {
+    let mut c = [[0.0; L]; 8];
+    match method {
+        Method::Dopri5 => dopri5::dense_coefficients(h, y0, y1, k, &mut c),
+        Method::Dop853 => dop853::dense_coefficients(h, y0, y1, k, &mut c),
     }
     c
 }
 
-pub(crate) fn interpolate<const L: usize>(c: &[[f64; L]; 5], theta: f64) -> [f64; L] {
+/// The interpolant with coefficients `c` of `method` at `theta`.
+pub(crate) fn interpolate<const L: usize>(
+    method: Method,
+    c: &[[f64; L]; 8],
+    theta: f64,
+) -> [f64; L] {
     let th1 = 1.0 - theta;
     let mut y = [0.0; L];
-    for i in 0..L {
-        y[i] = c[0][i] + theta * (c[1][i] + th1 * (c[2][i] + theta * (c[3][i] + th1 * c[4][i])));
+    match method {
+        Method::Dopri5 => {
+            for i in 0..L {
+                y[i] = c[0][i]
+                    + theta * (c[1][i] + th1 * (c[2][i] + theta * (c[3][i] + th1 * c[4][i])));
+            }
+        }
+        Method::Dop853 => {
+            for i in 0..L {
+                y[i] = c[0][i]
+                    + theta
+                        * (c[1][i]
+                            + th1
+                                * (c[2][i]
+                                    + theta
+                                        * (c[3][i]
+                                            + th1
+                                                * (c[4][i]
+                                                    + theta
+                                                        * (c[5][i]
+                                                            + th1
+                                                                * (c[6][i] + theta * c[7][i]))))));
+            }
+        }
     }
     y
 }
 
 impl<const N: usize> Dense<N> {
-    pub fn new(t0: f64, h: f64, y0: &[f64; N], y1: &[f64; N], k: &[[f64; N]; 7]) -> Self {
+    pub fn new(
+        method: Method,
+        t0: f64,
+        h: f64,
+        y0: &[f64; N],
+        y1: &[f64; N],
+        k: &[[f64; N]; STAGES],
+    ) -> Self {
         Dense {
             t0,
             h,
-            c: coefficients(h, y0, y1, k),
+            method,
+            c: coefficients(method, h, y0, y1, k),
         }
     }
 
+    /// The interpolant with coefficients `c` (as kept by a lookahead).
+    #[cfg(test)]
+    pub fn from_coefficients(method: Method, t0: f64, h: f64, c: [[f64; N]; 8]) -> Self {
+        Dense { t0, h, method, c }
+    }
+
     pub fn state(&self, theta: f64) -> [f64; N] {
-        interpolate(&self.c, theta)
+        interpolate(self.method, &self.c, theta)
     }
 
     /// dy/dt of the interpolant.
     pub fn derivative(&self, theta: f64) -> [f64; N] {
         let c = &self.c;
-        let w3 = 1.0 - 2.0 * theta;
-        let w4 = theta * (2.0 - 3.0 * theta);
-        let w5 = 2.0 * theta * (1.0 - theta) * (1.0 - 2.0 * theta);
         let mut d = [0.0; N];
-        for i in 0..N {
-            d[i] = (c[1][i] + w3 * c[2][i] + w4 * c[3][i] + w5 * c[4][i]) / self.h;
+        match self.method {
+            Method::Dopri5 => {
+                let w3 = 1.0 - 2.0 * theta;
+                let w4 = theta * (2.0 - 3.0 * theta);
+                let w5 = 2.0 * theta * (1.0 - theta) * (1.0 - 2.0 * theta);
+                for i in 0..N {
+                    d[i] = (c[1][i] + w3 * c[2][i] + w4 * c[3][i] + w5 * c[4][i]) / self.h;
+                }
+            }
+            Method::Dop853 => {
+                // Horner from the innermost row, carrying the derivative: the factor of row
+                // j + 1 is θ for even j and 1 - θ for odd j (derivatives +1 and -1).
+                let th1 = 1.0 - theta;
+                for i in 0..N {
+                    let (mut p, mut dp) = (c[7][i], 0.0);
+                    for j in (0..7).rev() {
+                        let (m, dm) = if j % 2 == 0 {
+                            (theta, 1.0)
+                        } else {
+                            (th1, -1.0)
+                        };
+                        dp = dm * p + m * dp;
+                        p = c[j][i] + m * p;
+                    }
+                    d[i] = dp / self.h;
+                }
+            }
         }
         d
     }
@@ -95,18 +145,6 @@ impl<const N: usize> Dense<N> {
     fn time(&self, theta: f64) -> f64 {
         self.t0 + theta * self.h
     }
-}
-
-/// Quadratures at `theta` of the step, from the same continuous extension.
-pub(crate) fn dense_quadratures<const Q: usize>(
-    _t0: f64,
-    h: f64,
-    q0: &[f64; Q],
-    q1: &[f64; Q],
-    kq: &[[f64; Q]; 7],
-    theta: f64,
-) -> [f64; Q] {
-    interpolate(&coefficients(h, q0, q1, kq), theta)
 }
 
 /// The first event inside a step.

@@ -1,7 +1,21 @@
 //! The integrator's settings, work counters and whole state, and what can be asked of it or
-//! set between calls. The step is in `dopri5`, the output/event driver in `driver`.
+//! set between calls. The step is in `step` (tableaux in `dopri5`, `dop853`), the output/event
+//! driver in `driver`.
 
 use super::driver::Lookahead;
+
+/// The embedded Runge–Kutta pair, each with the continuous extension of its own order that the
+/// event location, the grazing search and the output interpolation use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Method {
+    /// Dormand–Prince 5(4), 7 stages (6 evaluations per step, first same as last), with a
+    /// 4th-order continuous extension (Hairer's DOPRI5).
+    #[default]
+    Dopri5,
+    /// Dormand–Prince 8(5,3), 12 evaluations per step, with a 7th-order continuous extension
+    /// that costs 3 more, only for steps whose interior is looked at (Hairer's DOP853).
+    Dop853,
+}
 
 /// Integrator settings. `rtol` applies to every dynamic state; the absolute tolerance of
 /// state `i` is `rtol * nominal[i]` (see [`Integrator::new`]).
@@ -25,6 +39,8 @@ pub struct SolverSettings {
     /// grid. Any change of inputs, parameters or state (see [`Integrator::invalidate`])
     /// restarts exactly at the output time.
     pub interpolate_outputs: bool,
+    /// The Runge–Kutta pair.
+    pub method: Method,
 }
 
 impl Default for SolverSettings {
@@ -37,6 +53,7 @@ impl Default for SolverSettings {
             zeno_limit: 100,
             max_steps: 10_000_000,
             interpolate_outputs: true,
+            method: Method::default(),
         }
     }
 }

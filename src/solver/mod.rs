@@ -11,18 +11,21 @@
 //! snapshot is a copy) and allocates nothing per step.
 
 //!
-//! The work is split in layers: `integrator` holds the state and settings, `dopri5` takes one
-//! step (Dormand–Prince 5(4) with PI step-size control), `driver` runs the steps to a requested
-//! time and owns the output policy, events and limits, `events` locates events on a step's
-//! continuous extension.
+//! The work is split in layers: `integrator` holds the state and settings, `step` takes one
+//! step (PI step-size control around the tableau of the chosen [`Method`]: Dormand–Prince
+//! 5(4) in `dopri5` or 8(5,3) in `dop853`), `driver` runs the steps to a requested time and
+//! owns the output policy, events and limits, `events` locates events on a step's continuous
+//! extension (of the method's order: 4 or 7).
 
+mod dop853;
 mod dopri5;
 mod driver;
 mod events;
 mod integrator;
+mod step;
 
 pub(crate) use driver::Lookahead;
-pub use integrator::{Integrator, SolverSettings, SolverStats};
+pub use integrator::{Integrator, Method, SolverSettings, SolverStats};
 
 /// A system of ODEs with discrete modes switched at the zeros of event functions.
 pub trait HybridSystem<const N: usize, const Q: usize, const M: usize> {

@@ -1,6 +1,6 @@
 //! The integrator on systems with known solutions.
 
-use super::{HybridSystem, Integrator, SolverError, SolverSettings};
+use super::{HybridSystem, Integrator, Method, SolverError, SolverSettings};
 
 /// x'' = -x, with an event when x crosses `level` (mode-signed: s = ±(x - level)).
 struct Oscillator {
@@ -165,7 +165,7 @@ fn rejects_an_end_time_in_the_past() {
 fn the_controller_power_is_accurate_to_1e_4() {
     for &x in &[1e-12, 3.7e-5, 0.02, 0.5, 1.0, 1.9, 7.0, 1e4] {
         for &p in &[0.17, 0.04, 0.2, -0.2] {
-            let (approx, exact) = (super::dopri5::approx_pow(x, p), x.powf(p));
+            let (approx, exact) = (super::step::approx_pow(x, p), x.powf(p));
             assert!(
                 ((approx - exact) / exact).abs() < 1e-4,
                 "{x}^{p}: {approx} vs {exact}"
@@ -326,4 +326,171 @@ fn index_sets_hold_what_they_are_built_from() {
     let (indices, n) = set.indices::<5>();
     assert_eq!(&indices[..n], &[0, 2, 3, 4]);
     assert_eq!(IndexSet::prefix(64).len(), 64);
+}
+
+/// The Kepler problem q'' = -q / |q|³ from the pericentre of an orbit of eccentricity `E`
+/// (a = 1, period 2π): a smooth nonlinear test problem with a closed-form solution.
+struct Kepler;
+
+const KEPLER_E: f64 = 0.5;
+
+impl HybridSystem<4, 0, 0> for Kepler {
+    fn derivatives(&self, _t: f64, y: &[f64; 4], dydt: &mut [f64; 4], _dq: &mut [f64; 0]) {
+        let r3 = (y[0] * y[0] + y[1] * y[1]).powf(1.5);
+        *dydt = [y[2], y[3], -y[0] / r3, -y[1] / r3];
+    }
+    fn event_functions(
+        &self,
+        _: f64,
+        _: &[f64; 4],
+        _: &[f64; 4],
+        _: &mut [f64; 0],
+        _: &mut [f64; 0],
+    ) {
+    }
+    fn handle_event(&mut self, _t: f64, _y: &[f64; 4], _index: usize) {}
+}
+
+/// The exact Kepler orbit at time `t`: Kepler's equation E - e sin E = t by Newton.
+fn kepler_exact(t: f64) -> [f64; 4] {
+    let e = KEPLER_E;
+    let mut ea = t;
+    for _ in 0..50 {
+        ea -= (ea - e * ea.sin() - t) / (1.0 - e * ea.cos());
+    }
+    let (s, c) = ea.sin_cos();
+    let b = (1.0 - e * e).sqrt();
+    let de = 1.0 / (1.0 - e * c);
+    [c - e, b * s, -s * de, b * c * de]
+}
+
+fn kepler_integrator(method: Method, t0: f64, h: f64, interpolate: bool) -> Integrator<4, 0, 0> {
+    // rtol 1: the error never rejects, the step is h throughout (max_step and the first step).
+    let settings = SolverSettings {
+        rtol: 1.0,
+        max_step: h,
+        interpolate_outputs: interpolate,
+        method,
+        ..SolverSettings::default()
+    };
+    let mut integ = Integrator::new(settings, [1.0; 4], t0, kepler_exact(t0), []);
+    integ.h_next = h;
+    integ
+}
+
+fn max_error(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+fn sci(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| format!("{x:.2e}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// log2 of the ratios of successive errors as the step halves.
+fn slopes(errors: &[f64]) -> Vec<f64> {
+    errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+}
+
+#[test]
+fn the_global_error_has_the_order_of_the_method() {
+    // One period of the Kepler orbit with constant steps 2π/n (n = 32 ... 256): the global
+    // error falls as h^p, p = 5 (DOPRI5) and 8 (DOP853) (Hairer, Nørsett & Wanner I, II.10,
+    // Fig. 10.3 shows the same slopes on this problem). The mean of log2 of the error ratios
+    // over the halvings must be within 0.5 of p, each within 1.2 (the error constant of the
+    // next order makes single ratios scatter: DOP853 gives 7.9, 6.9, 7.8).
+    let period = 2.0 * std::f64::consts::PI;
+    for (method, order, ns) in [
+        (Method::Dopri5, 5.0, [128, 256, 512, 1024]),
+        (Method::Dop853, 8.0, [32, 64, 128, 256]),
+    ] {
+        let errors: Vec<f64> = ns
+            .iter()
+            .map(|&n| {
+                let mut integ = kepler_integrator(method, 0.0, period / n as f64, false);
+                integ.advance_to(&mut Kepler, period).unwrap();
+                let steps = integ.stats().accepted_steps;
+                assert!(
+                    steps >= n && steps <= n + 2,
+                    "{method:?}, n {n}: {steps} steps"
+                );
+                max_error(integ.state(), &kepler_exact(period))
+            })
+            .collect();
+        let s = slopes(&errors);
+        println!("{method:?}: global errors {}, slopes {s:.2?}", sci(&errors));
+        let mean = (errors[0] / errors[errors.len() - 1]).log2() / (errors.len() - 1) as f64;
+        assert!(
+            (mean - order).abs() < 0.5,
+            "{method:?}: mean slope {mean}, errors {}",
+            sci(&errors)
+        );
+        for slope in s {
+            assert!(
+                (slope - order).abs() < 1.2,
+                "{method:?}: slope {slope}, errors {}",
+                sci(&errors)
+            );
+        }
+    }
+}
+
+#[test]
+fn the_dense_output_has_the_order_of_the_method() {
+    // One step of size h from the exact solution at t0 = 5.8 (approaching the pericentre at
+    // 2π, where the orbit bends most), the state interpolated at θ = 0.3, 0.5, 0.8: the local error of a
+    // continuous extension of order q is O(h^(q+1)): q = 4 for DOPRI5, 7 for DOP853. Its time
+    // derivative (the grazing search uses it) is checked to order q as well. Each log2 of the
+    // error ratio must be at least q + 1 - 0.7, for the rate q - 0.8 (measured: DOPRI5 4.8 to
+    // 5.3 and 4.0 to 4.7; DOP853 8.3 to 9.4, where the longest step is not yet asymptotic, and
+    // 7.1 to 8.0).
+    let t0 = 5.8;
+    for (method, order, hs) in [
+        (Method::Dopri5, 4.0, [0.1, 0.05, 0.025, 0.0125]),
+        (Method::Dop853, 7.0, [0.4, 0.2, 0.1, 0.05]),
+    ] {
+        for theta in [0.3, 0.5, 0.8] {
+            let mut errors = Vec::new();
+            let mut rate_errors = Vec::new();
+            for h in hs {
+                let mut integ = kepler_integrator(method, t0, h, true);
+                let t = t0 + theta * h;
+                integ.advance_to(&mut Kepler, t).unwrap();
+                assert_eq!(integ.stats().accepted_steps, 1);
+                errors.push(max_error(integ.state(), &kepler_exact(t)));
+                // The derivative of the dense output against the exact rate.
+                let l = integ.lookahead.unwrap();
+                let dense = super::events::Dense::from_coefficients(l.method, l.t0, l.h, l.c);
+                let rate = dense.derivative(theta);
+                let mut exact_rate = [0.0; 4];
+                Kepler.derivatives(t, &kepler_exact(t), &mut exact_rate, &mut []);
+                rate_errors.push(max_error(&rate, &exact_rate));
+            }
+            let (s, sr) = (slopes(&errors), slopes(&rate_errors));
+            println!(
+                "{method:?} θ {theta}: errors {} slopes {s:.2?}; rate errors {} slopes {sr:.2?}",
+                sci(&errors),
+                sci(&rate_errors)
+            );
+            for slope in s {
+                assert!(
+                    slope > order + 1.0 - 0.7,
+                    "{method:?}, θ {theta}: slope {slope}, errors {}",
+                    sci(&errors)
+                );
+            }
+            for slope in sr {
+                assert!(
+                    slope > order - 0.8,
+                    "{method:?}, θ {theta}: rate slope {slope}, errors {}",
+                    sci(&rate_errors)
+                );
+            }
+        }
+    }
 }
