@@ -60,6 +60,7 @@ pub mod vr {
     // Solver settings
     pub const SOLVER_RTOL: u32 = 150;
     pub const SOLVER_MAX_STEP: u32 = 151;
+    pub const SOLVER_METHOD: u32 = 152;
 
     // States
     pub const ROTOR_X: u32 = 200;
@@ -150,6 +151,12 @@ pub mod friction_model {
     pub const STICK_SLIP: i32 = 2;
 }
 
+/// Item values of the `solver.method` enumeration.
+pub mod solver_method {
+    pub const DOPRI5: i32 = 1;
+    pub const DOP853: i32 = 2;
+}
+
 /// Item values of the `drive.mode` enumeration.
 pub mod drive_mode {
     pub const SPEED: i32 = 1;
@@ -162,6 +169,8 @@ pub const RACE_MODEL_TYPE: usize = 2;
 pub const FRICTION_MODEL_TYPE: usize = 3;
 /// Index of the drive-mode type in [`ENUMERATIONS`].
 pub const DRIVE_MODE_TYPE: usize = 4;
+/// Index of the solver-method type in [`ENUMERATIONS`].
+pub const SOLVER_METHOD_TYPE: usize = 5;
 
 /// Index of the contact-law type in [`ENUMERATIONS`].
 pub const CONTACT_LAW_TYPE: usize = 0;
@@ -242,6 +251,22 @@ pub const ENUMERATIONS: &[Enumeration] = &[
                 "torque",
                 drive_mode::TORQUE,
                 "A state (rotor.Omega) driven by the input drive.torque and the friction torque",
+            ),
+        ],
+    },
+    Enumeration {
+        name: "RotorAuxBearing.SolverMethod",
+        description: "Embedded Runge-Kutta pair of the integrator",
+        items: &[
+            (
+                "dopri5",
+                solver_method::DOPRI5,
+                "Dormand-Prince 5(4) with a 4th-order dense output (Hairer's DOPRI5)",
+            ),
+            (
+                "dop853",
+                solver_method::DOP853,
+                "Dormand-Prince 8(5,3) with a 7th-order dense output (Hairer's DOP853)",
             ),
         ],
     },
@@ -767,6 +792,13 @@ model_description::variable_table! {
             None,
             "Largest internal integrator step (must be > 0)",
         ).with_min(0.0) => Binding::Setting(|s| &mut s.max_step),
+    enum_parameter(
+        "solver.method",
+        vr::SOLVER_METHOD,
+        SOLVER_METHOD_TYPE,
+        solver_method::DOPRI5,
+        "Runge-Kutta pair: dopri5 = 1 (5th order, 4th-order dense output), dop853 = 2 (8th order, 7th-order dense output); events, grazing and outputs use the method's own dense output",
+    ) => Binding::SettingChoice(binding::SOLVER_METHOD),
     // ---- states (settable before initialization)
     state("rotor.x", vr::ROTOR_X, "m", NOMINALS[0], "Rotor centre position x (absolute frame)").with_dependencies(&[vr::ROTOR_X]) => Binding::State(state::X),
     state("rotor.y", vr::ROTOR_Y, "m", NOMINALS[1], "Rotor centre position y (absolute frame)").with_dependencies(&[vr::ROTOR_Y]) => Binding::State(state::Y),

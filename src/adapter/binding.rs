@@ -3,12 +3,14 @@
 //! and setters look the binding up by value reference and do what its kind says; no other
 //! code knows which field a value reference means.
 
-use crate::interface::{self, bearing_mount, contact_law, drive_mode, friction_model, race_model};
+use crate::interface::{
+    self, bearing_mount, contact_law, drive_mode, friction_model, race_model, solver_method,
+};
 use crate::model::system::state;
 use crate::model::{
     ContactLaw, DriveMode, FrictionModel, Inputs, Mount, Outputs, Parameters, RaceModel, Ramp,
 };
-use crate::solver::SolverSettings;
+use crate::solver::{Method, SolverSettings};
 use model_description::RowIndex;
 
 /// Where a variable lives, by kind. The function pointers name one field each: a new
@@ -23,8 +25,10 @@ pub enum Binding {
     Parameter(fn(&mut Parameters) -> &mut f64),
     /// A Real setting of the integrator.
     Setting(fn(&mut SolverSettings) -> &mut f64),
-    /// An enumeration parameter.
+    /// An enumeration parameter of the physics.
     Choice(Choice),
+    /// An enumeration setting of the integrator.
+    SettingChoice(SettingChoice),
     /// A continuous state: its index in the state vector ([`state`]).
     State(usize),
     /// A Real output.
@@ -45,6 +49,27 @@ pub struct Choice {
     pub get: fn(&Parameters) -> i32,
     pub set: fn(&mut Parameters, i32) -> Result<(), String>,
 }
+
+/// An enumeration setting of the integrator, like [`Choice`].
+#[derive(Clone, Copy)]
+pub struct SettingChoice {
+    pub get: fn(&SolverSettings) -> i32,
+    pub set: fn(&mut SolverSettings, i32) -> Result<(), String>,
+}
+
+const SOLVER_METHODS: [(i32, Method, &str); 2] = [
+    (solver_method::DOPRI5, Method::Dopri5, "dopri5"),
+    (solver_method::DOP853, Method::Dop853, "dop853"),
+];
+
+/// `solver.method`.
+pub const SOLVER_METHOD: SettingChoice = SettingChoice {
+    get: |s| enum_code(&SOLVER_METHODS, &s.method),
+    set: |s, code| {
+        s.method = enum_value("solver.method", code, &SOLVER_METHODS)?;
+        Ok(())
+    },
+};
 
 /// Index of `energy.friction` in the Model Exchange state vector.
 pub const ME_FRICTION_ENERGY: usize = state::COUNT;

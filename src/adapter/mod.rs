@@ -436,6 +436,7 @@ impl CoSimModel for RotorFmu {
         match binding::of(vr) {
             Some(Binding::Count(count)) => count(&self.outputs).min(i32::MAX as u64) as i32,
             Some(Binding::Choice(choice)) => (choice.get)(&self.params),
+            Some(Binding::SettingChoice(choice)) => (choice.get)(&self.settings),
             _ => 0,
         }
     }
@@ -469,6 +470,7 @@ impl CoSimModel for RotorFmu {
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
         match binding::of(vr) {
             Some(Binding::Choice(choice)) => (choice.set)(&mut self.params, value)?,
+            Some(Binding::SettingChoice(choice)) => (choice.set)(&mut self.settings, value)?,
             _ => return Err(format!("value reference {vr} is not a settable Integer")),
         }
         self.refresh_outputs();
@@ -891,7 +893,7 @@ mod tests {
                 Binding::Parameter(_) | Binding::Setting(_) => {
                     (v.causality, v.base_type) == (Parameter, Real)
                 }
-                Binding::Choice(_) => {
+                Binding::Choice(_) | Binding::SettingChoice(_) => {
                     v.causality == Parameter && matches!(v.base_type, Enumeration(_))
                 }
                 Binding::State(_) => {

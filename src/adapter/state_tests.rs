@@ -648,3 +648,37 @@ fn a_bad_drive_torque_is_refused_by_name() {
         "the previous value is kept"
     );
 }
+
+/// With solver.method = dop853 the FMU state holds the DOP853 integrator (its 7th-order
+/// interpolant past the communication point included): it restores in a new instance and
+/// steps bit for bit; the method reads back and an unknown code is refused by name.
+#[test]
+fn a_dop853_state_restores_and_steps_bit_identically() {
+    let fmu = Fmu::new(false);
+    let dop853 = interface::solver_method::DOP853;
+    fmu.ok(unsafe { ffi::set_integer::<M>(fmu.c, &vr::SOLVER_METHOD, 1, &dop853) });
+    fmu.ok(unsafe { ffi::setup_experiment::<M>(fmu.c, 0, 0.0, 0.0, 0, 0.0) });
+    fmu.ok(unsafe { ffi::enter_initialization_mode::<M>(fmu.c) });
+    fmu.ok(unsafe { ffi::exit_initialization_mode::<M>(fmu.c) });
+    run(&fmu, 0.0, T0, 0.003);
+    assert!(fmu.real(vr::CONTACT_NMAX) > 0.0, "touched down");
+    let mut s: fmi2FMUstate = ptr::null_mut();
+    fmu.get_state(&mut s);
+    let bytes = fmu.serialize(s);
+    let other = Fmu::new(false);
+    let mut restored: fmi2FMUstate = ptr::null_mut();
+    other.ok(other.deserialize(&bytes, &mut restored));
+    other.set_state(restored);
+    assert_eq!(other.everything(), fmu.everything());
+    run(&fmu, T0, T0 + 0.05, 0.005);
+    run(&other, T0, T0 + 0.05, 0.005);
+    assert_eq!(other.everything(), fmu.everything());
+    assert_eq!(other.serialize(restored), bytes);
+
+    let mut model = RotorFmu::new();
+    assert_eq!(model.get_integer(vr::SOLVER_METHOD), 1, "dopri5 by default");
+    model.set_integer(vr::SOLVER_METHOD, 2).unwrap();
+    assert_eq!(model.get_integer(vr::SOLVER_METHOD), 2);
+    let err = model.set_integer(vr::SOLVER_METHOD, 3).unwrap_err();
+    assert!(err.contains("solver.method"), "{err}");
+}
