@@ -4,12 +4,14 @@
 //! from x = 0.9 c at rest, over 200 forcing periods with communication steps of T/64 and
 //! rtol 1e-8: wall time (median of the runs), right-hand-side evaluations, accepted and
 //! rejected steps, events, the cost of one right-hand side, and the share of the time not
-//! spent in it (integrator overhead).
+//! spent in it (integrator overhead); each case with DOPRI5 and DOP853 (issue 13) side by
+//! side, with the error against a reference run (DOP853, rtol 1e-12): the largest distance of
+//! the rotor's centre from the reference's over the communication points, over c.
 //!
 //! The race (docs/model.md 8.1, 8.2): the same η = 1 rub (AMB on) and a drop (AMB off,
 //! g = 9.81, docs/touchdown.md), both from x = 0.9 c at rest, each with the fixed race and
-//! the rotating race under both friction laws: the wall time per forcing period and its ratio
-//! to the fixed race of the same run.
+//! the rotating race under both friction laws, with both methods: the wall time per forcing
+//! period and its ratio to the fixed race with DOPRI5 of the same run.
 //!
 //! Run: `cargo bench --bench solver` (add `-- --runs 21` for more repetitions).
 
@@ -22,7 +24,7 @@ use rotor_aux_bearing::model::{
     State,
 };
 use rotor_aux_bearing::simulation::Simulation;
-use rotor_aux_bearing::solver::{HybridSystem, SolverSettings};
+use rotor_aux_bearing::solver::{HybridSystem, Method, SolverSettings};
 
 const PERIODS: usize = 200;
 const STEPS_PER_PERIOD: usize = 64;
@@ -32,9 +34,12 @@ struct Case {
     params: Parameters,
     eta: f64,
     amb_active: bool,
+    method: Method,
+    rtol: f64,
 }
 
-fn start(params: &Parameters, eta: f64, amb_active: bool) -> Simulation {
+fn start(case: &Case) -> Simulation {
+    let (params, eta, amb_active) = (&case.params, case.eta, case.amb_active);
     let mut y0 = [0.0; state::COUNT];
     y0[state::X] = 0.9 * params.clearance;
     let inputs = Inputs {
@@ -43,7 +48,8 @@ fn start(params: &Parameters, eta: f64, amb_active: bool) -> Simulation {
         ..Inputs::default()
     };
     let settings = SolverSettings {
-        rtol: 1e-8,
+        rtol: case.rtol,
+        method: case.method,
         ..SolverSettings::default()
     };
     Simulation::new(*params, inputs, settings, 0.0, y0).expect("valid benchmark set-up")
@@ -51,7 +57,7 @@ fn start(params: &Parameters, eta: f64, amb_active: bool) -> Simulation {
 
 /// Run the case; optionally keep every 50th communication-point state for the RHS timing.
 fn run(case: &Case, samples: Option<&mut Vec<State>>) -> Simulation {
-    let mut sim = start(&case.params, case.eta, case.amb_active);
+    let mut sim = start(case);
     let dt = 2.0 * std::f64::consts::PI
         / case.params.drive_speed_for(case.eta)
         / STEPS_PER_PERIOD as f64;
@@ -71,7 +77,7 @@ fn run(case: &Case, samples: Option<&mut Vec<State>>) -> Simulation {
 /// The run of [`run`], counting the stick events on the way (the model's log keeps only the
 /// latest events, so they are read after every communication step).
 fn run_counting_sticks(case: &Case) -> (Simulation, usize) {
-    let mut sim = start(&case.params, case.eta, case.amb_active);
+    let mut sim = start(case);
     let dt = 2.0 * std::f64::consts::PI
         / case.params.drive_speed_for(case.eta)
         / STEPS_PER_PERIOD as f64;
@@ -91,6 +97,28 @@ fn run_counting_sticks(case: &Case) -> (Simulation, usize) {
             .count();
     }
     (sim, sticks)
+}
+
+/// The rotor's position (x, y) at every communication point of the case.
+fn trajectory(case: &Case) -> Vec<[f64; 2]> {
+    let mut sim = start(case);
+    let dt = 2.0 * std::f64::consts::PI
+        / case.params.drive_speed_for(case.eta)
+        / STEPS_PER_PERIOD as f64;
+    (1..=PERIODS * STEPS_PER_PERIOD)
+        .map(|k| {
+            sim.advance_to(k as f64 * dt)
+                .expect("benchmark run integrates");
+            [sim.state()[state::X], sim.state()[state::Y]]
+        })
+        .collect()
+}
+
+fn method_name(method: Method) -> &'static str {
+    match method {
+        Method::Dopri5 => "dopri5",
+        Method::Dop853 => "dop853",
+    }
 }
 
 /// Median wall time of `runs` runs of the case (s).
@@ -113,7 +141,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 /// Nanoseconds per right-hand-side evaluation over states of the run, each in its own mode.
 fn rhs_cost(case: &Case, states: &[State], runs: usize) -> f64 {
-    let sim = start(&case.params, case.eta, case.amb_active);
+    let sim = start(case);
     let systems: Vec<RotorSystem> = states
         .iter()
         .map(|y| RotorSystem::new(case.params, *sim.inputs(), y))
@@ -150,50 +178,67 @@ fn main() {
         ..Parameters::default()
     };
     let cases = [
-        Case {
-            name: "Hertz, eta 1.00",
-            params: Parameters::default(),
-            eta: 1.0,
-            amb_active: true,
-        },
-        Case {
-            name: "Hertz, eta 1.28",
-            params: Parameters::default(),
-            eta: 1.28,
-            amb_active: true,
-        },
-        Case {
-            name: "linear kc 1e8, eta 1.28",
-            params: linear,
-            eta: 1.28,
-            amb_active: true,
-        },
+        ("Hertz, eta 1.00", Parameters::default(), 1.0),
+        ("Hertz, eta 1.28", Parameters::default(), 1.28),
+        ("linear kc 1e8, eta 1.28", linear, 1.28),
     ];
     println!(
         "{PERIODS} forcing periods, communication step T/{STEPS_PER_PERIOD}, rtol 1e-8, start x = 0.9 c at rest; median of {runs} runs"
     );
     println!(
-        "{:<24} {:>10} {:>9} {:>9} {:>9} {:>7} {:>9} {:>9}",
-        "case", "wall ms", "rhs", "accepted", "rejected", "events", "ns/rhs", "overhead"
+        "error: largest |x - x_ref| / c over the communication points, x_ref the same case with DOP853 at rtol 1e-12"
     );
-    for case in &cases {
-        let mut samples = Vec::new();
-        let sim = run(case, Some(&mut samples));
-        let stats = sim.stats();
-        let wall = wall_time(case, runs);
-        let ns_rhs = rhs_cost(case, &samples, runs);
-        let overhead = 1.0 - stats.rhs_evaluations as f64 * ns_rhs * 1e-9 / wall;
-        println!(
-            "{:<24} {:>10.3} {:>9} {:>9} {:>9} {:>7} {:>9.1} {:>8.0}%",
-            case.name,
-            wall * 1e3,
-            stats.rhs_evaluations,
-            stats.accepted_steps,
-            stats.rejected_steps,
-            stats.events,
-            ns_rhs,
-            overhead * 100.0
-        );
+    println!(
+        "{:<24} {:<7} {:>10} {:>9} {:>9} {:>9} {:>7} {:>9} {:>9} {:>10}",
+        "case",
+        "method",
+        "wall ms",
+        "rhs",
+        "accepted",
+        "rejected",
+        "events",
+        "ns/rhs",
+        "overhead",
+        "error/c"
+    );
+    for &(name, params, eta) in &cases {
+        let case_of = |method, rtol| Case {
+            name,
+            params,
+            eta,
+            amb_active: true,
+            method,
+            rtol,
+        };
+        let reference = trajectory(&case_of(Method::Dop853, 1e-12));
+        for method in [Method::Dopri5, Method::Dop853] {
+            let case = case_of(method, 1e-8);
+            let mut samples = Vec::new();
+            let sim = run(&case, Some(&mut samples));
+            let stats = sim.stats();
+            let error = trajectory(&case)
+                .iter()
+                .zip(&reference)
+                .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+                .fold(0.0, f64::max)
+                / params.clearance;
+            let wall = wall_time(&case, runs);
+            let ns_rhs = rhs_cost(&case, &samples, runs);
+            let overhead = 1.0 - stats.rhs_evaluations as f64 * ns_rhs * 1e-9 / wall;
+            println!(
+                "{:<24} {:<7} {:>10.3} {:>9} {:>9} {:>9} {:>7} {:>9.1} {:>8.0}% {:>10.2e}",
+                case.name,
+                method_name(method),
+                wall * 1e3,
+                stats.rhs_evaluations,
+                stats.accepted_steps,
+                stats.rejected_steps,
+                stats.events,
+                ns_rhs,
+                overhead * 100.0,
+                error
+            );
+        }
     }
     race_cases(runs);
 }
@@ -228,8 +273,9 @@ fn race_cases(runs: usize) {
         "race (docs/model.md 8.1, 8.2): {PERIODS} forcing periods at eta 1.00 from x = 0.9 c at rest, T/{STEPS_PER_PERIOD}, rtol 1e-8; median of {runs} runs"
     );
     println!(
-        "{:<22} {:<22} {:>10} {:>9} {:>9} {:>9} {:>7} {:>7} {:>9} {:>6}",
+        "{:<22} {:<7} {:<22} {:>10} {:>9} {:>9} {:>9} {:>7} {:>7} {:>9} {:>6}",
         "run",
+        "method",
         "race, friction",
         "us/period",
         "rhs",
@@ -241,18 +287,24 @@ fn race_cases(runs: usize) {
         "ratio"
     );
     for (run_name, gravity, amb_active) in runs_of {
-        let cases: Vec<Case> = variants
-            .iter()
-            .map(|&(name, race_model, friction_model)| Case {
-                name,
-                params: Parameters {
-                    gravity,
-                    race_model,
-                    friction_model,
-                    ..Parameters::default()
-                },
-                eta: 1.0,
-                amb_active,
+        let cases: Vec<Case> = [Method::Dopri5, Method::Dop853]
+            .into_iter()
+            .flat_map(|method| {
+                variants
+                    .iter()
+                    .map(move |&(name, race_model, friction_model)| Case {
+                        name,
+                        params: Parameters {
+                            gravity,
+                            race_model,
+                            friction_model,
+                            ..Parameters::default()
+                        },
+                        eta: 1.0,
+                        amb_active,
+                        method,
+                        rtol: 1e-8,
+                    })
             })
             .collect();
         // Round robin: every repetition times each variant once, so that a change of the
@@ -270,6 +322,7 @@ fn race_cases(runs: usize) {
                 .collect();
             for (k, w) in round.iter().enumerate() {
                 walls[k].push(*w);
+                // relative to the fixed race with DOPRI5
                 ratios[k].push(w / round[0]);
             }
         }
@@ -277,8 +330,9 @@ fn race_cases(runs: usize) {
             let (sim, sticks) = run_counting_sticks(case);
             let stats = sim.stats();
             println!(
-                "{:<22} {:<22} {:>10.2} {:>9} {:>9} {:>9} {:>7} {:>7} {:>9.2} {:>6.2}",
+                "{:<22} {:<7} {:<22} {:>10.2} {:>9} {:>9} {:>9} {:>7} {:>7} {:>9.2} {:>6.2}",
                 run_name,
+                method_name(case.method),
                 case.name,
                 median(walls[k].clone()) * 1e6,
                 stats.rhs_evaluations,
