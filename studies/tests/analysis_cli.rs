@@ -1,28 +1,10 @@
 //! The `rotor-studies` program: every subcommand writes a non-empty CSV and SVG picture and
 //! says where; a bifurcation sweep resumes after an interruption.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rotor-studies-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn studies(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_rotor-studies"))
-        .args(args)
-        .output()
-        .expect("rotor-studies runs");
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(
-        out.status.success(),
-        "rotor-studies {args:?} failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
-}
+mod common;
+use common::*;
 
 fn non_empty(path: &Path, min_lines: usize) {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));

@@ -3,8 +3,10 @@
 //! closed form, backward whirl counts only once sustained, and `rotor-studies drop` writes its
 //! table, resumes an interrupted sweep to the same table and refuses a changed set-up.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+
+mod common;
+use common::*;
 
 use rotor_aux_bearing::model::system::{quadrature, state};
 use rotor_aux_bearing::model::{DriveMode, FrictionModel, RaceModel, BACKWARD_WHIRL_RATIO};
@@ -435,40 +437,6 @@ fn figures_and_sweep_rows_read_back_exactly() {
         figures: Err("no levitated start".into()),
     };
     assert_eq!(DropPoint::parse(&failed.row()), Some(failed));
-}
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rotor-studies-drop-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotor-studies"))
-        .args(args)
-        .output()
-        .expect("rotor-studies runs")
-}
-
-fn studies(args: &[&str]) -> String {
-    let out = run(args);
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(
-        out.status.success(),
-        "rotor-studies {args:?} failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
-}
-
-fn refused(args: &[&str]) -> String {
-    let out = run(args);
-    assert!(
-        !out.status.success(),
-        "rotor-studies {args:?} should have failed:\n{}",
-        String::from_utf8_lossy(&out.stdout)
-    );
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 /// The data rows of a sweep table, sorted by index.

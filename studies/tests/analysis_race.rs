@@ -3,46 +3,13 @@
 //! do, every summary says which race and friction law ran, a resumed sweep refuses a changed
 //! race or friction setting, and `touchdown` measures row 18's spin-up.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+
+mod common;
+use common::*;
 
 use rotor_aux_bearing::model::Parameters;
 use rotor_studies::analysis::setup::{friction_model_name, Case};
-
-fn dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("rotor-studies-race-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rotor-studies"))
-        .args(args)
-        .output()
-        .expect("rotor-studies runs")
-}
-
-fn studies(args: &[&str]) -> String {
-    let out = run(args);
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    assert!(
-        out.status.success(),
-        "rotor-studies {args:?} failed:\n{stdout}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    stdout
-}
-
-/// The error message of a run that must fail.
-fn refused(args: &[&str]) -> String {
-    let out = run(args);
-    assert!(
-        !out.status.success(),
-        "rotor-studies {args:?} should have failed:\n{}",
-        String::from_utf8_lossy(&out.stdout)
-    );
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
 
 /// The CSV as columns by header name.
 fn columns(path: &Path) -> std::collections::HashMap<String, Vec<f64>> {
