@@ -147,6 +147,19 @@ fn first_contact_times(sim: &Simulation) -> (f64, f64) {
     (onset.time, loss.time)
 }
 
+/// A rotor launched 1 µm short of the race at speed `v` (AMB off, rtol 1e-10), run until its
+/// first contact has ended: the start, the end, and the contact's onset and loss times.
+fn first_impact(p: Parameters, v: f64) -> (Simulation, Simulation, f64, f64) {
+    let start = rotor_state(p.clearance - 1e-6, 0.0, v, 0.0);
+    let sim0 = simulation(p, inputs(0.0, false), 1e-10, start);
+    let mut sim = sim0;
+    run_until(&mut sim, 1e-4, 0.1, |s| {
+        s.outputs().contact_count == 1 && !s.outputs().contact_active
+    });
+    let (onset, loss) = first_contact_times(&sim);
+    (sim0, sim, onset, loss)
+}
+
 /// Largest penetration of the first impact: where the radial velocity turns negative.
 fn impact_peak(sim: &Simulation, onset: f64, loss: f64) -> f64 {
     let t_peak = time_of_sign_change(sim, onset, loss, |s| s.state()[state::VX]);
@@ -175,13 +188,7 @@ fn row_04_undamped_hertz_impact() {
         "Fmax formula",
     );
 
-    let start = rotor_state(p.clearance - 1e-6, 0.0, v, 0.0);
-    let sim0 = simulation(p, inputs(0.0, false), 1e-10, start);
-    let mut sim = sim0;
-    run_until(&mut sim, 1e-4, 0.1, |s| {
-        s.outputs().contact_count == 1 && !s.outputs().contact_active
-    });
-    let (onset, loss) = first_contact_times(&sim);
+    let (sim0, sim, onset, loss) = first_impact(p, v);
     assert_rel(loss - onset, 1465.70e-6, 1e-4, "impact duration");
     let peak = impact_peak(&sim0, onset, loss);
     assert_rel(peak, 49.798e-6, 1e-4, "δmax");
@@ -208,13 +215,7 @@ fn row_05_linear_impact() {
     let v: f64 = 0.1;
     let duration = std::f64::consts::PI * (p.mass / p.linear_stiffness).sqrt();
     assert_rel(duration, 1821.0e-6, 1e-4, "duration formula");
-    let start = rotor_state(p.clearance - 1e-6, 0.0, v, 0.0);
-    let sim0 = simulation(p, inputs(0.0, false), 1e-10, start);
-    let mut sim = sim0;
-    run_until(&mut sim, 1e-4, 0.1, |s| {
-        s.outputs().contact_count == 1 && !s.outputs().contact_active
-    });
-    let (onset, loss) = first_contact_times(&sim);
+    let (sim0, sim, onset, loss) = first_impact(p, v);
     assert_rel(loss - onset, duration, 1e-4, "impact duration");
     let fmax = v * (p.mass * p.linear_stiffness).sqrt();
     let peak = impact_peak(&sim0, onset, loss);
@@ -379,14 +380,8 @@ fn row_10_backward_dry_whip() {
         linear_stiffness: 1e8,
         ..Parameters::default()
     };
-    let (wn, zeta, mu) = (
-        p.natural_frequency(),
-        p.damping_ratio(),
-        p.friction_coefficient,
-    );
-    let w = zeta / mu + (1.0 + (zeta / mu).powi(2)).sqrt();
-    let kappa = p.linear_stiffness / p.amb_stiffness;
-    let a = 1.0 / (1.0 - (w * w - 1.0) / kappa);
+    let wn = p.natural_frequency();
+    let (w, a) = dry_whip(&p);
     assert_abs(w, 1.1886, 1e-4, "whip speed formula");
     assert_abs(a, 1.01029, 1e-4, "whip radius formula");
     let r = a * p.clearance;

@@ -357,21 +357,16 @@ fn regularised_rolling_orbit(p: &Parameters) -> (f64, f64) {
     (r, slip)
 }
 
-/// Row 21's start: row 10's slipping backward dry whip (radius A c, whirl -W ω_n), 1 % faster.
-/// At Ω = 50 rad/s it slips forward (v_s = R Ω + v_t = 0.485 - 0.309 m/s > 0); the orbit is
-/// unstable (row 10) and the 1 % excess makes the friction outgrow the AMB damping.
 /// The tolerance of the rolling-whip runs.
 const ROLLING_RTOL: f64 = 1e-10;
 
+/// Row 21's start: row 10's slipping backward dry whip (radius A c, whirl -W ω_n), 1 % faster.
+/// At Ω = 50 rad/s it slips forward (v_s = R Ω + v_t = 0.485 - 0.309 m/s > 0); the orbit is
+/// unstable (row 10) and the 1 % excess makes the friction outgrow the AMB damping.
 fn rolling_whip_start(p: Parameters) -> Simulation {
-    let (wn, zeta, mu) = (
-        p.natural_frequency(),
-        p.damping_ratio(),
-        p.friction_coefficient,
-    );
-    let w = zeta / mu + (1.0 + (zeta / mu).powi(2)).sqrt();
-    let kappa = p.linear_stiffness / p.amb_stiffness;
-    let r = p.clearance / (1.0 - (w * w - 1.0) / kappa);
+    let wn = p.natural_frequency();
+    let (w, a) = dry_whip(&p);
+    let r = p.clearance * a;
     simulation(
         p,
         inputs(ROLLING_OMEGA, true),

@@ -87,6 +87,16 @@ pub fn radius(sim: &Simulation) -> f64 {
     y[state::X].hypot(y[state::Y])
 }
 
+/// The slipping backward dry whip of MODEL row 10 (linear contact, no unbalance): its whirl
+/// speed W = |ψ'|/ω_n = ζ/μ + √(1 + ζ²/μ²) and radius A = 1/(1 - (W² - 1)/κ) in units of the
+/// clearance, κ = kc/k1.
+pub fn dry_whip(p: &Parameters) -> (f64, f64) {
+    let (zeta, mu) = (p.damping_ratio(), p.friction_coefficient);
+    let w = zeta / mu + (1.0 + (zeta / mu).powi(2)).sqrt();
+    let kappa = p.linear_stiffness / p.amb_stiffness;
+    (w, 1.0 / (1.0 - (w * w - 1.0) / kappa))
+}
+
 pub fn assert_rel(measured: f64, expected: f64, tol: f64, what: &str) {
     let rel = ((measured - expected) / expected).abs();
     assert!(rel <= tol, "{what}: measured {measured:.9e}, expected {expected:.9e}, relative error {rel:.2e} > {tol:.0e}");
