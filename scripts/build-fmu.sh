@@ -8,7 +8,7 @@
 #   (target/x86_64-unknown-linux-gnu/release/), linked by zig against glibc 2.17 symbol versions
 #   (the manylinux2014 baseline), so that they load on RHEL/Rocky 8, Ubuntu 20.04 and newer
 #   (the Debian 12 build needs GLIBC_2.34). Each is checked with objdump -T to need no GLIBC
-#   version above 2.17 and with nm to export only fmi2* and fmi3* symbols, then packaged by fmu/
+#   version above 2.17 and with nm to export only fmi2* and fmi3* symbols, then packaged by fmu/packager/
 #   (package-fmu) with its modelDescription.xml (FMI 2.0, and FMI 3.0 for the fmi3 archive) and
 #   documentation.
 # zig and cargo-zigbuild come from requirements-build.txt, installed into .venv by setup.sh.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the call-sequence fuzz test (fmus/rotor_aux_bearing/tests/fmi2_fuzz.rs) on the release cdylib for a while.
+# Runs the call-sequence fuzz test (fmu/rotor_aux_bearing/tests/fmi2_fuzz.rs) on the release cdylib for a while.
 #   scripts/fuzz.sh [seconds]        default 600; FUZZ_SEED, FUZZ_KEEP_GOING, FUZZ_LENIENT pass on
 # Long steps (1 s, 1e300 s: seconds of CPU each) are included here, not in the normal suite.
 set -euo pipefail

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # memcheck of the real cdylib driven through its C ABI: the `memcheck_workload` test of
-# fmus/rotor_aux_bearing/tests/fmi2_stress.rs (instantiate, step through contacts, get/serialize/deserialize/set/free
+# fmu/rotor_aux_bearing/tests/fmi2_stress.rs (instantiate, step through contacts, get/serialize/deserialize/set/free
 # FMU states, states left for fmi2FreeInstance, refused bytes, a forced Discard, reset, free in
 # every state) for MEMCHECK_INSTANCES instances (default 24), plus the NULL-pointer and
 # odd-name tests. Exits non-zero on any leak (definite, indirect, possible) or invalid access;

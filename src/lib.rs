@@ -4,7 +4,7 @@
 //! Layers, each knowing less than the one above (docs/architecture.md):
 //! - [`adapter`]: the FMU's model behind the FMI glue (crate `fmi2`): maps the variable table
 //!   onto the physics and the simulation; the shared library that exports it is the thin
-//!   crate `fmus/rotor_aux_bearing`;
+//!   crate `fmu/rotor_aux_bearing`;
 //! - [`interface`]: the FMU's variable table, the single source of truth for its interface;
 //! - [`simulation`]: the physics driven by the solver;
 //! - [`solver`]: an adaptive Dormand–Prince 5(4) integrator with dense output and event location;

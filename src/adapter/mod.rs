@@ -1,6 +1,6 @@
 //! The RotorAuxBearing FMU's model behind the FMI glue (crate `fmi2`): maps the variable
 //! table of [`crate::interface`] onto the physics and the simulation, through the
-//! [`binding::Binding`] each row carries. The thin crate `fmus/rotor_aux_bearing` exports it
+//! [`binding::Binding`] each row carries. The thin crate `fmu/rotor_aux_bearing` exports it
 //! as the shared library.
 
 pub mod binding;

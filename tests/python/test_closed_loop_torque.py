@@ -7,7 +7,7 @@ Run through the FMU container (fmucontainer, parallel scheduling, step 5e-5 s) o
 Checks, with their sources:
 - the speed loop tracks the command: the ramp 0 -> 1285 rad/s over [0.1, 0.5] s with the
   feed-forward drive.Ip Omega_cmd' lags by about half a ramp step (0.16 rad/s on the model
-  plant, controller/src/speed.rs tests); the rotor adds the unbalance's m e coupling, so over
+  plant, models/amb_controller/src/speed.rs tests); the rotor adds the unbalance's m e coupling, so over
   [0.55, 0.6) |Omega - 1285| < 1 rad/s (the loop's 20 rad/s bandwidth damps the ramp's end
   transient within 0.05 s: exp(-20 * 0.05) ~ 0.37 of a lag below 1 rad/s);
 - from tFail the controller's drive.torque is exactly 0 and controller.powered false;

@@ -1,4 +1,4 @@
-"""AmbController's law in Python, the same arithmetic as controller/src/pid.rs: two PID axes
+"""AmbController's law in Python, the same arithmetic as models/amb_controller/src/pid.rs: two PID axes
 with saturation and anti-windup, the power loss at tFail and the drive-speed ramp."""
 
 from __future__ import annotations

@@ -53,7 +53,7 @@ def bisect(scheme: str, ctrl: dict, c: float, lo: float, hi: float, rel=0.02) ->
 
 def linear_spectral_radius(p: dict, m: float, h: float, scheme: str) -> float:
     """Spectral radius of the sampled loop: free mass m, force held over each step, the law of
-    controller/src/pid.rs (no saturation), one axis."""
+    models/amb_controller/src/pid.rs (no saturation), one axis."""
     kp, kd, ki, tf = p["kp"], p["kd"], p["ki"], p["Tf"]
     a = math.exp(-h / tf)
     size = 4 if scheme == "gauss-seidel" else 5

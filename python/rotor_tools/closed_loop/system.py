@@ -6,7 +6,7 @@ from __future__ import annotations
 GRAVITY = 9.81
 
 # The system's communication step and end time: AmbController's default experiment states the
-# same (controller/src/interface.rs; tests/python/test_ssp.py checks that they agree), and the
+# same (models/amb_controller/src/interface.rs; tests/python/test_ssp.py checks that they agree), and the
 # container, the Python loop and the SSP's OMSimulator annotation use them.
 COMMUNICATION_STEP = 5e-5
 STOP_TIME = 0.8

@@ -1,5 +1,5 @@
 //! AmbController through the `CoSimModel` trait the glue drives (the glue itself is tested in
-//! crates/fmi2; the packaged FMU through fmpy in tests/python/test_closed_loop.py).
+//! fmi/fmi2; the packaged FMU through fmpy in tests/python/test_closed_loop.py).
 
 use super::*;
 use interface::vr;

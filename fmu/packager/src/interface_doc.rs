@@ -11,8 +11,8 @@ use crate::product::{Product, ALL};
 pub fn interface_markdown() -> String {
     let mut md = String::from(
         "# The interface\n\n\
-         <!-- Generated from src/interface.rs and controller/src/interface.rs by \
-         fmu/src/interface_doc.rs; do not edit by hand: \
+         <!-- Generated from src/interface.rs and models/amb_controller/src/interface.rs by \
+         fmu/packager/src/interface_doc.rs; do not edit by hand: \
          `UPDATE_DOCS=1 cargo test -p fmu_packager interface_doc` rewrites it. -->\n\n\
          The variables of the project's two FMUs, exactly as their modelDescription.xml \
          declares them. Names are structured (`component.quantity`), units are SI, and each \
@@ -71,7 +71,7 @@ mod tests {
     /// table, or checked against it by a test": both).
     #[test]
     fn docs_interface_md_is_rendered_from_the_tables() {
-        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../docs/interface.md");
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/interface.md");
         let expected = interface_markdown();
         if std::env::var_os("UPDATE_DOCS").is_some() {
             std::fs::write(&path, &expected).unwrap();

@@ -5,7 +5,7 @@
 //!   row carries its [`Access`];
 //! - [`pid`]: the control law of one axis (plain Rust);
 //! - [`speed`]: the drive's speed loop, the torque command `drive.torque` (plain Rust);
-//! - [`AmbController`]: the model behind the glue; the thin crate `fmus/amb_controller`
+//! - [`AmbController`]: the model behind the glue; the thin crate `fmu/amb_controller`
 //!   exports it as the shared library.
 //!
 //! # Behaviour inside a communication step

@@ -28,7 +28,7 @@ fn expected_symbols() -> BTreeSet<&'static str> {
 }
 
 /// With the rotor's `the_dynamic_symbol_table_exports_only_fmi_functions`
-/// (fmus/rotor_aux_bearing/tests/fmi2_abi.rs), this is what proves that `cargo build
+/// (fmu/rotor_aux_bearing/tests/fmi2_abi.rs), this is what proves that `cargo build
 /// --workspace --release` builds both FMU libraries with exactly their standard exports: the
 /// FMI 2.0 Co-Simulation functions and every function of the FMI 3.0 header (all of them,
 /// Model Exchange included: FMI 3.0 importers resolve every symbol; tests/fmi3_abi.rs).

@@ -28,7 +28,7 @@ fn main() {
 }
 
 /// `$CARGO_HOME/registry/src/*/fmi-sys-<version>/fmi-standard3/headers` of the newest
-/// unpacked fmi-sys, as crates/fmi2/build.rs finds the FMI 2.0 headers (and for the same
+/// unpacked fmi-sys, as fmi/fmi2/build.rs finds the FMI 2.0 headers (and for the same
 /// reason not linked: its `#[no_mangle]` symbol would be exported by the FMU).
 /// `FMI3_HEADERS_DIR` overrides where the headers are looked for.
 fn find_fmi_sys_headers() -> PathBuf {

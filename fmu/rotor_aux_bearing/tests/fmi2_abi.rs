@@ -156,7 +156,7 @@ fn every_fmi2_function_resolves_by_its_c_name() {
 }
 
 /// With the controller's `the_dynamic_symbol_table_exports_only_fmi_functions`
-/// (fmus/amb_controller/tests/fmi2_abi.rs), this is what proves that `cargo build --workspace
+/// (fmu/amb_controller/tests/fmi2_abi.rs), this is what proves that `cargo build --workspace
 /// --release` builds both FMU libraries with exactly their standard exports: the FMI 2.0
 /// functions above and every function of the FMI 3.0 header (the same library serves both
 /// archives; its FMI 3.0 side is tested in tests/fmi3_abi.rs), nothing else.
