@@ -20,7 +20,7 @@ use binding::{
     ME_DRIVE_ENERGY, ME_ENERGIES, ME_FRICTION_ENERGY, ME_MOUNT_DAMPING_ENERGY, ME_RACE_DRAG_ENERGY,
     ME_STATES,
 };
-use fmi2::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
+use fmi_core::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
 use model_description::Variable;
 
 /// One FMU instance's model: parameters, inputs and initial state as set by the importer, and
@@ -388,12 +388,12 @@ impl RotorFmu {
     }
 
     /// The events since the last call, one logEvents message each. Nothing is formatted when
-    /// logEvents would not be delivered (`fmi2::log_enabled`): then `fmi2DoStep` allocates
+    /// logEvents would not be delivered (`fmi_core::log_enabled`): then `fmi2DoStep` allocates
     /// nothing (docs/fmi-conformance.md, real-time use).
     fn log_new_events(&mut self, log: &mut dyn FnMut(LogCategory, &str)) {
         let Some(sim) = &self.simulation else { return };
         let system = sim.system();
-        if !fmi2::log_enabled(LogCategory::Events) {
+        if !fmi_core::log_enabled(LogCategory::Events) {
             self.events_logged = system.event_total;
             return;
         }

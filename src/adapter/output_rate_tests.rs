@@ -11,7 +11,7 @@ use crate::interface::{bearing_mount, contact_law, defaults, vr, VARIABLES};
 use crate::model::system::{quadrature, state, Quadratures, RotorSystem, State};
 use crate::model::Outputs;
 use crate::solver::HybridSystem;
-use fmi2::{CoSimModel, StepResult};
+use fmi_core::{CoSimModel, StepResult};
 use model_description::{BaseType, Causality};
 
 /// Half the difference interval (s): ω h ≈ 1e-4 for the stiffest contact oscillation

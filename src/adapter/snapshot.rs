@@ -14,7 +14,7 @@ use crate::model::{
 use crate::simulation::{RotorIntegrator, Simulation};
 use crate::solver::Lookahead;
 use crate::solver::{Method, SolverSettings, SolverStats};
-use fmi2::serial::{Reader, Writer};
+use fmi_core::serial::{Reader, Writer};
 
 /// Version of the layout below (`CoSimModel::STATE_VERSION`).
 pub(super) const STATE_VERSION: u32 = 8;

@@ -11,9 +11,9 @@ use crate::model::{Inputs, Parameters, Ramp};
 use crate::simulation::Simulation;
 use crate::solver::SolverSettings;
 use fmi2::ffi;
-use fmi2::serial;
 use fmi2::sys::*;
-use fmi2::CoSimModel;
+use fmi_core::serial;
+use fmi_core::CoSimModel;
 use model_description::BaseType;
 
 type M = RotorFmu;

@@ -22,52 +22,19 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
 use crate::sys::*;
+use fmi_core::index::ValueType;
+use fmi_core::logging::Log;
+use fmi_core::model_exchange::{self as me, Names};
+use fmi_core::pointers::{c_str, c_strings, input, out_value, output};
+use fmi_core::values::{any_value, not_supported};
+use fmi_core::{CoSimModel, Failure, ModelExchange};
 
 use super::fmu_state::Snapshot;
-use super::instance::{run, Failure, Instance, Outcome, ValueType};
+use super::instance::{run, Instance, Outcome};
 use super::logging::log_raw;
 use super::state_machine::{self, FnSpec, Interface, State};
-use super::traits::{CoSimModel, ModelExchange};
 
 const OK: Outcome = Ok(fmi2Status_fmi2OK);
-
-// ----- pointer checks ---------------------------------------------------------------------
-
-/// [`crate::pointers::input`] with the failure an `fmi2Error`.
-unsafe fn input<'a, T>(
-    ptr: *const T,
-    n: usize,
-    name: &str,
-    count: &str,
-) -> Result<&'a [T], Failure> {
-    unsafe { crate::pointers::input(ptr, n, name, count) }.map_err(Failure::error)
-}
-
-/// [`crate::pointers::output`] with the failure an `fmi2Error`.
-unsafe fn output<'a, T>(
-    ptr: *mut T,
-    n: usize,
-    name: &str,
-    count: &str,
-) -> Result<&'a mut [T], Failure> {
-    unsafe { crate::pointers::output(ptr, n, name, count) }.map_err(Failure::error)
-}
-
-/// [`crate::pointers::out_value`] with the failure an `fmi2Error`.
-unsafe fn out_value<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, Failure> {
-    unsafe { crate::pointers::out_value(ptr, name) }.map_err(Failure::error)
-}
-
-/// A C string argument (lossy UTF-8), `None` for NULL.
-unsafe fn c_str(ptr: fmi2String) -> Option<String> {
-    unsafe { crate::pointers::c_str(ptr) }
-}
-
-fn not_supported(what: &str) -> Outcome {
-    Err(Failure::error(format!(
-        "not supported by this FMU ({what})"
-    )))
-}
 
 // ----- inquiry ------------------------------------------------------------------------------
 
@@ -227,11 +194,10 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
 ) -> fmi2Status {
     unsafe {
         run::<M>(c, &state_machine::SET_DEBUG_LOGGING, |inst| {
-            let names =
-                crate::pointers::c_strings(categories, n_categories, "categories", "nCategories")
-                    .map_err(Failure::error)?;
+            let names = c_strings(categories, n_categories, "categories", "nCategories")?;
             let names: Vec<&str> = names.iter().map(String::as_str).collect();
             inst.logger
+                .filter
                 .set_debug_logging(logging_on != 0, &names)
                 .map_err(Failure::error)?;
             OK
@@ -253,7 +219,7 @@ pub unsafe fn setup_experiment<M: CoSimModel>(
         run::<M>(c, &state_machine::SETUP_EXPERIMENT, |inst| {
             let tolerance = (tolerance_defined != 0).then_some(tolerance);
             let stop_time = (stop_time_defined != 0).then_some(stop_time);
-            crate::instance::check_experiment(tolerance, start_time, stop_time)
+            fmi_core::setting::check_experiment(tolerance, start_time, stop_time)
                 .map_err(Failure::error)?;
             inst.experiment.start_time = start_time;
             inst.experiment.stop_time = stop_time;
@@ -368,10 +334,6 @@ unsafe fn set<M: CoSimModel, T: Copy + std::fmt::Debug>(
             inst.set_values(value_type, vrs, values, check, write)
         })
     }
-}
-
-fn any_value<T>(_: T) -> Result<(), String> {
-    Ok(())
 }
 
 /// A Real value must be finite (docs/fmi-conformance.md: NaN and infinite inputs are refused).
@@ -736,140 +698,35 @@ status_getters! {
 
 // ----- Model Exchange -------------------------------------------------------------------------
 
-/// The `n` of a vector argument must be the FMU's fixed length.
-fn check_length(n: usize, name: &str, expected: usize, what: &str) -> Result<(), Failure> {
-    if n == expected {
-        Ok(())
-    } else {
-        Err(Failure::error(format!(
-            "{name} = {n}, but the FMU has {expected} {what}"
-        )))
-    }
-}
-
-/// `nx` of a continuous-state vector argument must be the FMU's number of states.
-fn check_state_count<M: ModelExchange>(nx: usize) -> Result<(), Failure> {
-    check_length(
-        nx,
-        "nx",
-        M::NUMBER_OF_CONTINUOUS_STATES,
-        "continuous states",
-    )
-}
-
-/// A non-finite element computed by the model: `fmi2Discard`, so that the importer can retry
-/// with a smaller step (FMI 2.0.4 section 2.1.3).
-fn check_finite(values: &[f64], what: &str) -> Outcome {
-    match values.iter().position(|v| !v.is_finite()) {
-        None => OK,
-        Some(i) => Err(Failure::discard(format!(
-            "{what}[{i}] = {:?} is not finite at the current time and states",
-            values[i]
-        ))),
-    }
-}
+/// The FMI 2.0 names of the Model Exchange arguments.
+const NAMES: Names = Names {
+    n_states: "nx",
+    states: "x",
+    nominals: "x_nominal",
+    n_indicators: "ni",
+};
 
 pub unsafe fn set_time<M: ModelExchange>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
     unsafe {
         run::<M>(c, &state_machine::SET_TIME, |inst| {
-            if !time.is_finite() {
-                return Err(Failure::error(format!("time = {time:?}: must be finite")));
-            }
-            inst.clock.time = time;
-            inst.model.set_time(time);
+            me::set_time(&mut inst.model, &mut inst.clock.time, time)?;
             OK
         })
     }
 }
 
-pub unsafe fn set_continuous_states<M: ModelExchange>(
-    c: fmi2Component,
-    x: *const fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::SET_CONTINUOUS_STATES, |inst| {
-            check_state_count::<M>(nx)?;
-            let x = input(x, nx, "x", "nx")?;
-            // A Discard, not an Error: a non-finite state usually comes from the importer's
-            // integrator overshooting (an explicit step that blew up), and FMI 2.0.4 section
-            // 2.1.3 has fmi2Discard for a call the FMU cannot carry out with these values
-            // while the instance stays usable, so the importer can retry with a smaller step.
-            // The states are left as they were.
-            if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-                return Err(Failure::discard(format!(
-                    "x[{i}] = {:?} is not finite; the continuous states are unchanged",
-                    x[i]
-                )));
-            }
-            inst.model.set_continuous_states(x);
-            OK
-        })
-    }
-}
-
-pub unsafe fn get_continuous_states<M: ModelExchange>(
-    c: fmi2Component,
-    x: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_CONTINUOUS_STATES, |inst| {
-            check_state_count::<M>(nx)?;
-            let x = output(x, nx, "x", "nx")?;
-            inst.model.get_continuous_states(x);
-            OK
-        })
-    }
-}
-
-pub unsafe fn get_nominals_of_continuous_states<M: ModelExchange>(
-    c: fmi2Component,
-    x_nominal: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(
-            c,
-            &state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES,
-            |inst| {
-                check_state_count::<M>(nx)?;
-                let nominals = output(x_nominal, nx, "x_nominal", "nx")?;
-                inst.model.get_nominals_of_continuous_states(nominals);
-                check_finite(nominals, "x_nominal")
-            },
-        )
-    }
-}
-
-pub unsafe fn get_derivatives<M: ModelExchange>(
-    c: fmi2Component,
-    derivatives: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_DERIVATIVES, |inst| {
-            check_state_count::<M>(nx)?;
-            let dx = output(derivatives, nx, "derivatives", "nx")?;
-            inst.model.get_derivatives(dx);
-            check_finite(dx, "derivatives")
-        })
-    }
-}
-
-pub unsafe fn get_event_indicators<M: ModelExchange>(
-    c: fmi2Component,
-    event_indicators: *mut fmi2Real,
-    ni: usize,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_EVENT_INDICATORS, |inst| {
-            check_length(ni, "ni", M::NUMBER_OF_EVENT_INDICATORS, "event indicators")?;
-            let z = output(event_indicators, ni, "eventIndicators", "ni")?;
-            inst.model.get_event_indicators(z);
-            check_finite(z, "eventIndicators")
-        })
-    }
+fmi_core::model_exchange_vector_calls! {
+    fmi2Component, fmi2Status, NAMES;
+    set_continuous_states(x: *const fmi2Real), state_machine::SET_CONTINUOUS_STATES =>
+        set_continuous_states(&mut);
+    get_continuous_states(x: *mut fmi2Real), state_machine::GET_CONTINUOUS_STATES =>
+        get_continuous_states(&);
+    get_nominals_of_continuous_states(x_nominal: *mut fmi2Real),
+        state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES => get_nominals_of_continuous_states(&);
+    get_derivatives(derivatives: *mut fmi2Real), state_machine::GET_DERIVATIVES =>
+        get_derivatives(&);
+    get_event_indicators(event_indicators: *mut fmi2Real), state_machine::GET_EVENT_INDICATORS =>
+        get_event_indicators(&);
 }
 
 pub unsafe fn enter_event_mode<M: ModelExchange>(c: fmi2Component) -> fmi2Status {
@@ -929,15 +786,14 @@ pub unsafe fn completed_integrator_step<M: ModelExchange>(
 ) -> fmi2Status {
     unsafe {
         run::<M>(c, &state_machine::COMPLETED_INTEGRATOR_STEP, |inst| {
-            let enter = out_value(enter_event_mode, "enterEventMode")?;
-            let terminate = out_value(terminate_simulation, "terminateSimulation")?;
             let Instance { model, logger, .. } = inst;
-            let event = logger.with_model_log("fmi2CompletedIntegratorStep", |log| {
-                model.completed_integrator_step(log)
-            });
-            *enter = event.enter_event_mode.into();
-            *terminate = event.terminate_simulation.into();
-            inst.clock.terminated = event.terminate_simulation;
+            inst.clock.terminated = me::completed_integrator_step(
+                model,
+                logger,
+                "fmi2CompletedIntegratorStep",
+                enter_event_mode,
+                terminate_simulation,
+            )?;
             OK
         })
     }

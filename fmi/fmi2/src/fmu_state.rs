@@ -10,9 +10,10 @@
 use crate::sys::{fmi2Status, fmi2Status_fmi2Pending};
 
 use super::instance::{Clock, Experiment, Instance};
-use super::serial::{self, Reader, Writer};
 use super::state_machine::{self, State};
-use super::traits::CoSimModel;
+use fmi_core::registry::Tagged;
+use fmi_core::serial::{self, Reader, Writer};
+use fmi_core::CoSimModel;
 
 const SNAPSHOT_MAGIC: u64 = 0x5275_7374_5374_6174;
 
@@ -99,15 +100,6 @@ impl<M: CoSimModel> Snapshot<M> {
     }
 }
 
-/// A value handed to the importer as an opaque FMU-state pointer: it carries a tag that
-/// [`Registry`] checks before trusting an address and clears when it frees the value.
-pub trait Tagged {
-    /// The tag of a live value.
-    const TAG: u64;
-    fn tag(&self) -> u64;
-    fn clear_tag(&mut self);
-}
-
 impl<M: CoSimModel> Tagged for Snapshot<M> {
     const TAG: u64 = SNAPSHOT_MAGIC;
     fn tag(&self) -> u64 {
@@ -115,100 +107,5 @@ impl<M: CoSimModel> Tagged for Snapshot<M> {
     }
     fn clear_tag(&mut self) {
         self.magic = 0;
-    }
-}
-
-/// The FMU states an instance created and has not freed (shared by the FMI 2.0 and FMI 3.0
-/// glue: an FMU-state pointer is a `*mut T` of the glue's snapshot type `T`).
-#[derive(Debug)]
-pub struct Registry {
-    addresses: Vec<usize>,
-    /// The functions that create FMU states, for messages.
-    creators: &'static str,
-}
-
-impl Default for Registry {
-    fn default() -> Self {
-        Registry::new("fmi2GetFMUstate or fmi2DeSerializeFMUstate")
-    }
-}
-
-impl Registry {
-    /// An empty registry; `creators` names the functions that create FMU states.
-    pub fn new(creators: &'static str) -> Self {
-        Registry {
-            addresses: Vec::new(),
-            creators,
-        }
-    }
-
-    /// Hands `snapshot` to the importer: into `*slot`, reusing the snapshot already there when
-    /// `*slot` is non-NULL (and one of ours).
-    pub fn store<T: Tagged>(
-        &mut self,
-        slot: &mut *mut std::ffi::c_void,
-        snapshot: T,
-    ) -> Result<(), String> {
-        if slot.is_null() {
-            let raw = Box::into_raw(Box::new(snapshot));
-            self.addresses.push(raw as usize);
-            *slot = raw.cast();
-            return Ok(());
-        }
-        let existing = self
-            .get::<T>(*slot)
-            .map_err(|why| format!("*FMUstate {why}"))?;
-        *existing = snapshot;
-        Ok(())
-    }
-
-    /// The snapshot behind `p`, if this instance created it and has not freed it.
-    pub fn get<'a, T: Tagged>(&self, p: *mut std::ffi::c_void) -> Result<&'a mut T, String> {
-        if p.is_null() {
-            return Err("is NULL".into());
-        }
-        if !self.addresses.contains(&(p as usize)) {
-            return Err(format!(
-                "= {p:p} is not an FMU state of this instance (one returned by its \
-                 {} and not yet freed)",
-                self.creators
-            ));
-        }
-        // SAFETY: the address is one of our live boxes of `T` (an instance registers
-        // snapshots of one type only).
-        let snapshot = unsafe { &mut *(p as *mut T) };
-        if snapshot.tag() != T::TAG {
-            return Err(format!("= {p:p} is a corrupted FMU state (bad magic tag)"));
-        }
-        Ok(snapshot)
-    }
-
-    /// Frees the snapshot behind `p` (which must be ours).
-    pub fn free<T: Tagged>(&mut self, p: *mut std::ffi::c_void) -> Result<(), String> {
-        let snapshot = self.get::<T>(p)?;
-        snapshot.clear_tag();
-        self.addresses.retain(|&a| a != p as usize);
-        // SAFETY: created by `Box::into_raw` in `store`, removed from the registry above.
-        drop(unsafe { Box::from_raw(p as *mut T) });
-        Ok(())
-    }
-
-    /// Frees every snapshot still registered (from `FreeInstance`).
-    pub fn free_all<T: Tagged>(&mut self) {
-        for address in std::mem::take(&mut self.addresses) {
-            // SAFETY: as in `free`.
-            let mut boxed = unsafe { Box::from_raw(address as *mut T) };
-            boxed.clear_tag();
-            drop(boxed);
-        }
-    }
-
-    /// How many snapshots are registered.
-    pub fn len(&self) -> usize {
-        self.addresses.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.addresses.is_empty()
     }
 }

@@ -2,136 +2,29 @@
 //! communication-point bookkeeping. Everything here is safe Rust; `ffi` turns raw pointers
 //! into the arguments of these methods.
 
-use std::any::Any;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::sys::{
     fmi2CallbackFunctions, fmi2Component, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error,
     fmi2Status_fmi2Fatal, fmi2Status_fmi2OK,
 };
-use model_description::{BaseType, Causality, Initial, Variability, Variable};
+use fmi_core::frame::{self, Frame};
+use fmi_core::index::{describe, ValueType, VariableIndex};
+use fmi_core::logging::Log;
+use fmi_core::registry::Registry;
+use fmi_core::setting::{settable, SettingPhase};
+use fmi_core::{step, values, CoSimModel, Failure, LogCategory, Severity, StepResult};
+use model_description::{Causality, Variable};
 
-use super::fmu_state::{Registry, Snapshot};
-use super::frame::{self, Frame};
+use super::fmu_state::Snapshot;
 use super::logging::Logger;
 use super::state_machine::{FnSpec, Interface, State};
-use super::traits::{CoSimModel, LogCategory, StepResult};
 
 /// Marks a live instance, so that a pointer that is not one of ours (or was freed and
 /// overwritten) is refused instead of used.
 const MAGIC: u64 = 0x5275_7374_464d_4932;
 
-/// How a call failed: the status returned to the importer and the one message logged with it.
-/// Messages name the variable or argument, the value and the reason; the glue prefixes the
-/// function name.
-#[derive(Debug)]
-pub struct Failure {
-    status: fmi2Status,
-    message: String,
-}
-
-impl Failure {
-    pub(crate) fn error(message: impl Into<String>) -> Self {
-        Failure {
-            status: fmi2Status_fmi2Error,
-            message: message.into(),
-        }
-    }
-
-    pub(crate) fn discard(message: impl Into<String>) -> Self {
-        Failure {
-            status: fmi2Status_fmi2Discard,
-            message: message.into(),
-        }
-    }
-}
-
 pub(crate) type Outcome = Result<fmi2Status, Failure>;
-
-/// The FMI base types as far as value references are concerned (enumerations are Integers;
-/// each type has its own value-reference space).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
-pub enum ValueType {
-    Real,
-    Integer,
-    Boolean,
-    String,
-}
-
-impl ValueType {
-    pub fn of(base_type: BaseType) -> Self {
-        match base_type {
-            BaseType::Real => ValueType::Real,
-            BaseType::Integer | BaseType::Enumeration(_) => ValueType::Integer,
-            BaseType::Boolean => ValueType::Boolean,
-        }
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            ValueType::Real => "Real",
-            ValueType::Integer => "Integer",
-            ValueType::Boolean => "Boolean",
-            ValueType::String => "String",
-        }
-    }
-}
-
-/// `(type, value reference) → variable`, sorted for binary search. With aliases (several
-/// variables sharing a value reference) the first in table order wins.
-pub struct VariableIndex {
-    variables: &'static [Variable],
-    sorted: Vec<(ValueType, u32, usize)>,
-}
-
-impl VariableIndex {
-    pub fn new(variables: &'static [Variable]) -> Self {
-        let mut sorted: Vec<_> = variables
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (ValueType::of(v.base_type), v.value_reference, i))
-            .collect();
-        sorted.sort();
-        VariableIndex { variables, sorted }
-    }
-
-    pub fn find(&self, value_type: ValueType, vr: u32) -> Option<&'static Variable> {
-        let start = self
-            .sorted
-            .partition_point(|&(t, r, _)| (t, r) < (value_type, vr));
-        match self.sorted.get(start) {
-            Some(&(t, r, i)) if t == value_type && r == vr => Some(&self.variables[i]),
-            _ => None,
-        }
-    }
-
-    /// The variable, or a message that says no variable of that type has `vr` (mentioning a
-    /// variable of another type with that value reference, a likely mix-up).
-    pub fn lookup(&self, value_type: ValueType, vr: u32) -> Result<&'static Variable, String> {
-        self.find(value_type, vr).ok_or_else(|| {
-            let mut message = format!(
-                "unknown value reference {vr}: no {} variable has it",
-                value_type.name()
-            );
-            if let Some(other) = self.variables.iter().find(|v| v.value_reference == vr) {
-                message += &format!(
-                    " (vr {vr} is the {} variable '{}')",
-                    ValueType::of(other.base_type).name(),
-                    other.name
-                );
-            }
-            message
-        })
-    }
-}
-
-/// `variable 'name' (vr 3)`, the way every message names a variable.
-pub fn describe(variable: &Variable) -> String {
-    format!(
-        "variable '{}' (vr {})",
-        variable.name, variable.value_reference
-    )
-}
 
 /// The FMI 2.0 rules for which variables `fmi2Set*` may change in which state
 /// (FMI 2.0.4 §4.2.4, footnotes to `fmi2SetXXX`).
@@ -143,119 +36,6 @@ pub(crate) fn check_settable(variable: &Variable, state: State) -> Result<(), St
         _ => SettingPhase::Running,
     };
     settable(variable, phase, state.name(), "fmi2")
-}
-
-/// Where a variable is being set, as far as the setting rules care (the same in FMI 2.0 and
-/// FMI 3.0).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SettingPhase {
-    /// Before initialization: inputs and everything with a start value that is not
-    /// calculated.
-    Instantiated,
-    /// Initialization Mode: inputs and `initial="exact"` variables.
-    Initialization,
-    /// Model Exchange's Continuous-Time Mode: continuous-time inputs only.
-    ContinuousTime,
-    /// After initialization otherwise (Event Mode, a Co-Simulation step's end): inputs and
-    /// tunable parameters.
-    Running,
-}
-
-/// The setting rules (FMI 2.0.4 §4.2.4, FMI 3.0 §2.2.10): whether `variable` may be set in
-/// `phase`; `state` names the state in messages and `api` (`"fmi2"`, `"fmi3"`) prefixes the
-/// function names they mention. Allocates only to say why not (it runs for every element of
-/// every `Set*`).
-pub fn settable(
-    variable: &Variable,
-    phase: SettingPhase,
-    state: &str,
-    api: &str,
-) -> Result<(), String> {
-    let what = || describe(variable);
-    let is_input = variable.causality == Causality::Input;
-    // An omitted `initial` means the standard's default (exact for parameters).
-    let initial = variable.effective_initial();
-    let calculated = matches!(
-        variable.causality,
-        Causality::CalculatedParameter | Causality::Independent
-    ) || (initial == Some(Initial::Calculated) && !is_input);
-    if variable.variability == Variability::Constant {
-        return Err(format!("{} is a constant and cannot be set", what()));
-    }
-    if calculated {
-        return Err(format!(
-            "{} is calculated by the FMU (causality {:?}, initial {:?}) and cannot be set",
-            what(),
-            variable.causality,
-            initial
-        ));
-    }
-    let allowed = match phase {
-        SettingPhase::Instantiated => {
-            is_input || matches!(initial, Some(Initial::Exact | Initial::Approx))
-        }
-        SettingPhase::Initialization => is_input || initial == Some(Initial::Exact),
-        // Model Exchange: relations are frozen between events, so only continuous-time inputs
-        // may change there; discrete inputs and tunable parameters wait for Event Mode.
-        SettingPhase::ContinuousTime => is_input && variable.variability == Variability::Continuous,
-        SettingPhase::Running => {
-            is_input
-                || (variable.causality == Causality::Parameter
-                    && variable.variability == Variability::Tunable)
-        }
-    };
-    if allowed {
-        return Ok(());
-    }
-    let what = what();
-    Err(match phase {
-        SettingPhase::Initialization => format!(
-            "{what} has initial=\"approx\" and can only be set before {api}EnterInitializationMode"
-        ),
-        SettingPhase::ContinuousTime
-            if is_input || variable.variability == Variability::Tunable =>
-        {
-            format!(
-                "{what} (variability {:?}) cannot be set in ContinuousTimeMode: only \
-                 continuous-time inputs can; set it in EventMode ({api}EnterEventMode first)",
-                variable.variability
-            )
-        }
-        _ if variable.causality == Causality::Parameter => format!(
-            "{what} is a fixed parameter and can only be set before {api}ExitInitializationMode"
-        ),
-        _ => format!(
-            "{what} (causality {:?}) cannot be set in state {state}: only inputs and tunable \
-             parameters can be set after initialization",
-            variable.causality
-        ),
-    })
-}
-
-/// The experiment of `fmi2SetupExperiment` (and of `fmi3EnterInitializationMode`, which
-/// takes the same three settings) checked: a tolerance, if given, finite and > 0, a finite
-/// start time, a stop time, if given, finite and not before the start time.
-pub fn check_experiment(
-    tolerance: Option<f64>,
-    start_time: f64,
-    stop_time: Option<f64>,
-) -> Result<(), String> {
-    if let Some(tol) = tolerance {
-        if !(tol.is_finite() && tol > 0.0) {
-            return Err(format!("tolerance = {tol:?}: must be finite and > 0"));
-        }
-    }
-    if !start_time.is_finite() {
-        return Err(format!("startTime = {start_time:?}: must be finite"));
-    }
-    if let Some(stop) = stop_time {
-        if !stop.is_finite() || stop < start_time {
-            return Err(format!(
-                "stopTime = {stop:?}: must be finite and not before startTime = {start_time:?}"
-            ));
-        }
-    }
-    Ok(())
 }
 
 /// Experiment settings of `fmi2SetupExperiment`.
@@ -296,13 +76,6 @@ impl Clock {
             terminated: false,
         }
     }
-}
-
-/// How far `currentCommunicationPoint` may be from the previous step's end (and a step's end
-/// beyond the stop time) and still count as equal: a few thousand ulps of accumulated
-/// round-off of `t += h` in the importer.
-pub(crate) fn time_tolerance(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
 }
 
 /// An instance of the FMU; the `fmi2Component` is a pointer to a boxed `Instance`.
@@ -350,7 +123,7 @@ impl<M: CoSimModel> Instance<M> {
             experiment: Experiment::default(),
             clock: Clock::at(0.0),
             index: VariableIndex::new(M::variables()),
-            fmu_states: Registry::default(),
+            fmu_states: Registry::new("fmi2GetFMUstate or fmi2DeSerializeFMUstate"),
         }
     }
 
@@ -427,12 +200,14 @@ impl<M: CoSimModel> Instance<M> {
         out: &mut [T],
         read: impl Fn(&M, u32) -> T,
     ) -> Outcome {
-        for &vr in vrs {
-            self.index.lookup(value_type, vr).map_err(Failure::error)?;
-        }
-        for (slot, &vr) in out.iter_mut().zip(vrs) {
-            *slot = read(&self.model, vr);
-        }
+        let lookup = |vr| self.index.lookup(value_type, vr).map(|_| ());
+        values::get_values(
+            &self.model,
+            vrs,
+            out,
+            |vr| lookup(vr).map_err(Failure::error),
+            read,
+        )?;
         Ok(fmi2Status_fmi2OK)
     }
 
@@ -444,21 +219,20 @@ impl<M: CoSimModel> Instance<M> {
         vrs: &[u32],
         values: &[T],
         check_value: impl Fn(T) -> Result<(), String>,
-        mut write: impl FnMut(&mut M, u32, T) -> Result<(), String>,
+        write: impl FnMut(&mut M, u32, T) -> Result<(), String>,
     ) -> Outcome {
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let variable = self.index.lookup(value_type, vr).map_err(Failure::error)?;
-            check_settable(variable, self.state).map_err(Failure::error)?;
-            check_value(value).map_err(|why| {
-                Failure::error(format!("{} = {value:?}: {why}", describe(variable)))
-            })?;
-        }
-        for (&vr, &value) in vrs.iter().zip(values) {
-            write(&mut self.model, vr, value).map_err(|why| {
-                let variable = self.index.find(value_type, vr).expect("checked above");
-                Failure::error(format!("{} = {value:?}: {why}", describe(variable)))
-            })?;
-        }
+        let Instance {
+            model,
+            index,
+            state,
+            ..
+        } = self;
+        let settable = |vr| {
+            let variable = index.lookup(value_type, vr).map_err(Failure::error)?;
+            check_settable(variable, *state).map_err(Failure::error)?;
+            Ok(variable)
+        };
+        values::set_values(model, vrs, values, settable, check_value, write)?;
         Ok(fmi2Status_fmi2OK)
     }
 
@@ -523,39 +297,12 @@ impl<M: CoSimModel> Instance<M> {
         orders: &[i32],
         out: &mut [f64],
     ) -> Outcome {
-        let max = M::MAX_OUTPUT_DERIVATIVE_ORDER;
-        for (&vr, &order) in vrs.iter().zip(orders) {
-            let variable = self
-                .index
+        let lookup = |vr| {
+            self.index
                 .lookup(ValueType::Real, vr)
-                .map_err(Failure::error)?;
-            if variable.causality != Causality::Output {
-                return Err(Failure::error(format!(
-                    "{} has causality {:?}: only outputs have output derivatives",
-                    describe(variable),
-                    variable.causality
-                )));
-            }
-            if !(1..=max).contains(&order) {
-                return Err(Failure::error(format!(
-                    "derivative of order {order} of {}: the order must lie in 1..={max} \
-                     (maxOutputDerivativeOrder=\"{max}\")",
-                    describe(variable)
-                )));
-            }
-        }
-        for ((slot, &vr), &order) in out.iter_mut().zip(vrs).zip(orders) {
-            *slot = self
-                .model
-                .get_real_output_derivative(vr, order)
-                .map_err(|why| {
-                    let variable = self.index.find(ValueType::Real, vr).expect("checked above");
-                    Failure::error(format!(
-                        "derivative of order {order} of {}: {why}",
-                        describe(variable)
-                    ))
-                })?;
-        }
+                .map_err(Failure::error)
+        };
+        values::get_output_derivatives(&self.model, vrs, orders, out, lookup)?;
         Ok(fmi2Status_fmi2OK)
     }
 
@@ -572,33 +319,14 @@ impl<M: CoSimModel> Instance<M> {
     // ----- Co-Simulation ------------------------------------------------------------------
 
     pub(crate) fn do_step(&mut self, current_point: f64, step_size: f64) -> Outcome {
-        if !(step_size.is_finite() && step_size > 0.0) {
-            return Err(Failure::error(format!(
-                "communicationStepSize = {step_size:?}: must be finite and > 0"
-            )));
-        }
         let time = self.clock.time;
-        if !current_point.is_finite() || (current_point - time).abs() > time_tolerance(time) {
-            return Err(Failure::error(format!(
-                "currentCommunicationPoint = {current_point:?} is not the end of the previous \
-                 step, t = {time:?}: this FMU can only continue from there"
-            )));
-        }
-        let mut end = current_point + step_size;
-        if let Some(stop) = self.experiment.stop_time {
-            if end > stop + time_tolerance(stop) {
-                return Err(Failure::error(format!(
-                    "step from {current_point:?} by communicationStepSize = {step_size:?} ends \
-                     at {end:?}, after stopTime = {stop:?} of fmi2SetupExperiment"
-                )));
-            }
-            end = end.min(stop);
-        }
-        if end <= time {
-            return Err(Failure::error(format!(
-                "communicationStepSize = {step_size:?} is too small to advance from t = {time:?}"
-            )));
-        }
+        let end = step::step_end(
+            time,
+            current_point,
+            step_size,
+            self.experiment.stop_time,
+            "fmi2SetupExperiment",
+        )?;
         let Instance { model, logger, .. } = self;
         let result =
             logger.with_model_log("fmi2DoStep", |log| model.do_step(time, end - time, log));
@@ -611,9 +339,7 @@ impl<M: CoSimModel> Instance<M> {
             StepResult::Terminate(reason) => Err(self.step_failed(time, end, true, &reason)),
             StepResult::Error(reason) => {
                 self.clock.last_step_status = fmi2Status_fmi2Error;
-                Err(Failure::error(format!(
-                    "step from t = {time:?} to {end:?} failed: {reason}"
-                )))
+                Err(step::failed(time, end, &reason))
             }
         }
     }
@@ -625,25 +351,8 @@ impl<M: CoSimModel> Instance<M> {
         self.clock.last_successful_time = reached;
         self.clock.last_step_status = fmi2Status_fmi2Discard;
         self.clock.terminated = terminate;
-        let what = if terminate {
-            "the model requested termination"
-        } else {
-            "the step could not be completed"
-        };
-        Failure::discard(format!(
-            "step from t = {from:?} to {to:?} stopped at last successful time {reached:?}: \
-             {what}: {reason}"
-        ))
+        step::stopped(from, to, reached, terminate, reason)
     }
-}
-
-/// The message of a panic's payload (a `&str` or a `String`), or "(no message)".
-pub fn panic_message(payload: &(dyn Any + Send)) -> &str {
-    payload
-        .downcast_ref::<&str>()
-        .copied()
-        .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
-        .unwrap_or("(no message)")
 }
 
 impl<M: CoSimModel> Frame for Instance<M> {
@@ -675,7 +384,11 @@ impl<M: CoSimModel> Frame for Instance<M> {
     }
 
     fn into_parts(failure: Failure) -> (fmi2Status, String) {
-        (failure.status, failure.message)
+        let status = match failure.severity {
+            Severity::Discard => fmi2Status_fmi2Discard,
+            Severity::Error => fmi2Status_fmi2Error,
+        };
+        (status, failure.message)
     }
 }
 

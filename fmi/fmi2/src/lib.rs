@@ -1,16 +1,17 @@
 //! FMI 2.0 glue, generic over a model: the exported C functions, the instance and its state
 //! machine, value-reference dispatch, logging, and panic containment.
 //!
-//! A model implements [`CoSimModel`] (plain Rust, no `unsafe`, no FMI types), and
-//! [`ModelExchange`] too if it offers Model Exchange; one crate exports it with
+//! A model implements `fmi_core::CoSimModel` (plain Rust, no `unsafe`, no FMI types), and
+//! `fmi_core::ModelExchange` too if it offers Model Exchange; one crate exports it with
 //! [`export_fmi2!`] (`export_fmi2!(M)` for Co-Simulation only,
-//! `export_fmi2!(M, model_exchange)` for both interface types in one library). Layout:
-//! - [`traits`]: the model traits, [`StepResult`], [`LogCategory`];
-//! - [`state_machine`]: the state machine as a table of allowed-state masks per function;
-//! - [`frame`]: what the FMI 2.0 and FMI 3.0 glues share of their state machines and of the
-//!   frame of every function (state check, one message per failure, Error and Fatal);
-//! - `instance`: one instance (callbacks, state, model, clock) and the setting rules;
-//! - `logging`: category filtering and the call to the importer's logger;
+//! `export_fmi2!(M, model_exchange)` for both interface types in one library). The
+//! version-neutral parts (the model traits, the frame of every function, the pointer checks,
+//! the FMU-state envelope and registry, the category filter, the value-reference index, the
+//! setting rules and the slice-level bodies) are crate `fmi_core`'s. Layout:
+//! - [`state_machine`]: the FMI 2.0 states and one mask of allowed states per function;
+//! - `instance`: one instance (callbacks, state, model, clock) and the FMI 2.0 setting phases;
+//! - `logging`: the call to the importer's logger (a printf format, `%` and `#` escaped);
+//! - `fmu_state`: the FMU-state snapshot and its bytes;
 //! - [`ffi`]: the generic implementation of every FMI function, called by the macro; each
 //!   argument list is written there only (the macro takes the C types from the header);
 //! - `export`: [`export_fmi2!`] and the table of every FMI function ([`fmi2_functions!`]:
@@ -21,13 +22,9 @@
 mod export;
 pub mod ffi;
 mod fmu_state;
-pub mod frame;
 mod instance;
 mod logging;
-pub mod pointers;
-pub mod serial;
 pub mod state_machine;
-pub mod traits;
 
 pub mod test_support;
 #[cfg(test)]
@@ -49,21 +46,4 @@ pub mod sys {
 #[doc(hidden)]
 pub use export::CSignature;
 pub use instance::Instance;
-pub use logging::log_enabled;
-
-/// The pieces the FMI 3.0 glue (crate `fmi3`) shares with this one rather than copying: the
-/// category filter of the logger, the value-reference index and the setting rules, the
-/// checks of the experiment settings, the
-/// registry of FMU-state pointers, the panic message. See also [`frame`], [`pointers`] and
-/// [`serial`].
-pub mod shared {
-    pub use crate::fmu_state::{Registry, Tagged};
-    pub use crate::instance::{
-        check_experiment, describe, panic_message, settable, SettingPhase, ValueType, VariableIndex,
-    };
-    pub use crate::logging::CategoryFilter;
-}
 pub use state_machine::Interface;
-pub use traits::{
-    CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult, LOG_ALL,
-};

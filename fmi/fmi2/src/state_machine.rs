@@ -1,8 +1,8 @@
 //! The FMI 2.0 state machine as data: one bit per state, one mask of allowed states per
 //! function (FMI 2.0.4 §4.2.4 for Co-Simulation, §3.2.3 for Model Exchange), checked by
-//! the frame of every function ([`crate::frame::run`], shared with the FMI 3.0 glue).
+//! the frame of every function (`fmi_core::frame::run`, shared with the FMI 3.0 glue).
 
-crate::fmi_states! {
+fmi_core::fmi_states! {
     /// The state of an instance, of either interface type (EventMode and ContinuousTimeMode are
     /// Model Exchange only, the Step* states Co-Simulation only).
     pub enum State {
@@ -43,9 +43,9 @@ impl Interface {
     }
 }
 
-/// One exported function ([`crate::frame::FnSpec`]): its C name, the states in which it may
+/// One exported function (`fmi_core::frame::FnSpec`): its C name, the states in which it may
 /// be called and, for the functions of one interface type only, that type.
-pub type FnSpec = crate::frame::FnSpec<Interface>;
+pub type FnSpec = fmi_core::frame::FnSpec<Interface>;
 
 const INST: u16 = State::Instantiated.bit();
 const INIT: u16 = State::InitializationMode.bit();
@@ -87,7 +87,7 @@ const COMMON: Option<Interface> = None;
 const CS: Option<Interface> = Some(Interface::CoSimulation);
 const ME: Option<Interface> = Some(Interface::ModelExchange);
 
-crate::fmi_fn_specs! {
+fmi_core::fmi_fn_specs! {
     SET_DEBUG_LOGGING = "fmi2SetDebugLogging": ANY & !FATAL, COMMON;
     FREE_INSTANCE = "fmi2FreeInstance": ANY, COMMON;
     SETUP_EXPERIMENT = "fmi2SetupExperiment": INST, COMMON;

@@ -4,7 +4,7 @@
 //! `fmi3XxxTYPE`, so a signature here that differs from the header's does not compile.
 //!
 //! All `unsafe` of the glue is here and in `instance::run`: raw pointers become checked
-//! slices and strings (`fmi2::pointers`), every body runs inside `catch_unwind`.
+//! slices and strings (`fmi_core::pointers`), every body runs inside `catch_unwind`.
 //!
 //! # Safety
 //! Every function is `unsafe`: the importer must pass pointers that are NULL or valid for the
@@ -19,44 +19,19 @@ use std::ffi::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
-use fmi2::shared::describe;
-use fmi2::{CoSimModel, ModelExchange};
+use fmi_core::index::describe;
+use fmi_core::logging::Log;
+use fmi_core::model_exchange::{self as me, Names};
+use fmi_core::pointers::{c_str, c_strings, input, out_value, output};
+use fmi_core::values::{self, any_value, not_supported};
+use fmi_core::{CoSimModel, EventInfo, Failure, ModelExchange};
 use model_description::fmi3::AccessType;
 use model_description::fmi3::{event_indicator_index, TIME_VALUE_REFERENCE};
-use model_description::Causality;
 
 use crate::fmu_state::Snapshot;
-use crate::instance::{log_raw, run, Failure, Instance, Logger, Outcome, StepReport, OK};
+use crate::instance::{log_raw, run, Instance, Logger, StepReport, OK};
 use crate::state_machine::{self, FnSpec, Interface, State};
 use crate::sys::*;
-
-// ----- pointer checks ---------------------------------------------------------------------
-
-unsafe fn input<'a, T>(
-    ptr: *const T,
-    n: usize,
-    name: &str,
-    count: &str,
-) -> Result<&'a [T], Failure> {
-    unsafe { fmi2::pointers::input(ptr, n, name, count) }.map_err(Failure::error)
-}
-
-unsafe fn output<'a, T>(
-    ptr: *mut T,
-    n: usize,
-    name: &str,
-    count: &str,
-) -> Result<&'a mut [T], Failure> {
-    unsafe { fmi2::pointers::output(ptr, n, name, count) }.map_err(Failure::error)
-}
-
-unsafe fn out_value<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, Failure> {
-    unsafe { fmi2::pointers::out_value(ptr, name) }.map_err(Failure::error)
-}
-
-unsafe fn c_str(ptr: fmi3String) -> Option<String> {
-    unsafe { fmi2::pointers::c_str(ptr) }
-}
 
 /// Every variable of this FMU is a scalar: one value per value reference (FMI 3.0 §2.2.6.2,
 /// `nValues` is the sum of the variables' sizes).
@@ -69,12 +44,6 @@ fn check_scalar(n_value_references: usize, n_values: usize) -> Result<(), Failur
              of this FMU is a scalar (one value per value reference)"
         )))
     }
-}
-
-fn not_supported(what: &str) -> Outcome {
-    Err(Failure::error(format!(
-        "not supported by this FMU ({what})"
-    )))
 }
 
 // ----- inquiry ------------------------------------------------------------------------------
@@ -294,9 +263,7 @@ pub unsafe fn set_debug_logging<M: CoSimModel>(
 ) -> fmi3Status {
     unsafe {
         run::<M>(c, &state_machine::SET_DEBUG_LOGGING, |inst| {
-            let names =
-                fmi2::pointers::c_strings(categories, n_categories, "categories", "nCategories")
-                    .map_err(Failure::error)?;
+            let names = c_strings(categories, n_categories, "categories", "nCategories")?;
             let names: Vec<&str> = names.iter().map(String::as_str).collect();
             inst.logger
                 .filter
@@ -323,7 +290,7 @@ pub unsafe fn enter_initialization_mode<M: CoSimModel>(
         run::<M>(c, &state_machine::ENTER_INITIALIZATION_MODE, |inst| {
             let tolerance = (tolerance_defined != 0).then_some(tolerance);
             let stop_time = (stop_time_defined != 0).then_some(stop_time);
-            fmi2::shared::check_experiment(tolerance, start_time, stop_time)
+            fmi_core::setting::check_experiment(tolerance, start_time, stop_time)
                 .map_err(Failure::error)?;
             inst.experiment.start_time = start_time;
             inst.experiment.stop_time = stop_time;
@@ -522,12 +489,8 @@ unsafe fn get_table<M: CoSimModel, T>(
             check_scalar(n_vrs, n_values)?;
             let vrs = input(vrs, n_vrs, "valueReferences", "nValueReferences")?;
             let values = output(values, n_values, "values", "nValues")?;
-            for &vr in vrs {
-                inst.variable(access, vr)?;
-            }
-            for (slot, &vr) in values.iter_mut().zip(vrs) {
-                *slot = read(&inst.model, vr);
-            }
+            let lookup = |vr| inst.variable(access, vr).map(|_| ());
+            values::get_values(&inst.model, vrs, values, lookup, read)?;
             OK
         })
     }
@@ -741,10 +704,6 @@ fn finite_real(v: f64) -> Result<(), String> {
     } else {
         Err("a Float64 value must be finite".into())
     }
-}
-
-fn any_value<T>(_: T) -> Result<(), String> {
-    Ok(())
 }
 
 unsafe fn set_table<M: CoSimModel, T: Copy + std::fmt::Debug>(
@@ -1177,7 +1136,7 @@ impl<'a> DiscreteOutputs<'a> {
         }
     }
 
-    fn write(self, info: &fmi2::EventInfo) {
+    fn write(self, info: &EventInfo) {
         *self.need_update = info.new_discrete_states_needed.into();
         *self.terminate = info.terminate_simulation.into();
         *self.nominals_changed = info.nominals_of_continuous_states_changed.into();
@@ -1191,11 +1150,11 @@ impl<'a> DiscreteOutputs<'a> {
 /// switched the contact mode where it located the event, and the controller's power loss
 /// happened at its time), so nothing needs another update; the model's next time event
 /// after the current time, if any, is `nextEventTime`.
-fn co_simulation_event_info<M: CoSimModel>(inst: &Instance<M>) -> fmi2::EventInfo {
+fn co_simulation_event_info<M: CoSimModel>(inst: &Instance<M>) -> EventInfo {
     let now = inst.clock.time;
-    fmi2::EventInfo {
+    EventInfo {
         next_event_time: inst.model.next_event_time().filter(|&t| t > now),
-        ..fmi2::EventInfo::default()
+        ..EventInfo::default()
     }
 }
 
@@ -1289,36 +1248,8 @@ pub unsafe fn get_output_derivatives<M: CoSimModel>(
             let vrs = input(vrs, n_vrs, "valueReferences", "nValueReferences")?;
             let orders = input(orders, n_vrs, "orders", "nValueReferences")?;
             let values = output(values, n_values, "values", "nValues")?;
-            let max = M::MAX_OUTPUT_DERIVATIVE_ORDER;
-            for (&vr, &order) in vrs.iter().zip(orders) {
-                let variable = inst.variable(AccessType::Float64, vr)?;
-                if variable.causality != Causality::Output {
-                    return Err(Failure::error(format!(
-                        "{} has causality {:?}: only outputs have output derivatives",
-                        describe(variable),
-                        variable.causality
-                    )));
-                }
-                if !(1..=max).contains(&order) {
-                    return Err(Failure::error(format!(
-                        "derivative of order {order} of {}: the order must lie in 1..={max} \
-                         (maxOutputDerivativeOrder=\"{max}\")",
-                        describe(variable)
-                    )));
-                }
-            }
-            for ((slot, &vr), &order) in values.iter_mut().zip(vrs).zip(orders) {
-                *slot = inst
-                    .model
-                    .get_real_output_derivative(vr, order)
-                    .map_err(|why| {
-                        let variable = inst.variable(AccessType::Float64, vr).expect("checked");
-                        Failure::error(format!(
-                            "derivative of order {order} of {}: {why}",
-                            describe(variable)
-                        ))
-                    })?;
-            }
+            let lookup = |vr| inst.variable(AccessType::Float64, vr);
+            values::get_output_derivatives(&inst.model, vrs, orders, values, lookup)?;
             OK
         })
     }
@@ -1370,36 +1301,13 @@ pub unsafe fn not_model_exchange<M: CoSimModel>(c: fmi3Instance, spec: &FnSpec) 
     }
 }
 
-fn check_length(n: usize, name: &str, expected: usize, what: &str) -> Result<(), Failure> {
-    if n == expected {
-        Ok(())
-    } else {
-        Err(Failure::error(format!(
-            "{name} = {n}, but the FMU has {expected} {what}"
-        )))
-    }
-}
-
-fn check_state_count<M: ModelExchange>(n: usize) -> Result<(), Failure> {
-    check_length(
-        n,
-        "nContinuousStates",
-        M::NUMBER_OF_CONTINUOUS_STATES,
-        "continuous states",
-    )
-}
-
-/// A non-finite element computed by the model: `fmi3Discard`, so that the importer can retry
-/// with a smaller step (FMI 3.0 §2.2.3).
-fn check_finite(values: &[f64], what: &str) -> Outcome {
-    match values.iter().position(|v| !v.is_finite()) {
-        None => OK,
-        Some(i) => Err(Failure::discard(format!(
-            "{what}[{i}] = {:?} is not finite at the current time and states",
-            values[i]
-        ))),
-    }
-}
+/// The FMI 3.0 names of the Model Exchange arguments.
+const NAMES: Names = Names {
+    n_states: "nContinuousStates",
+    states: "continuousStates",
+    nominals: "nominals",
+    n_indicators: "nEventIndicators",
+};
 
 pub unsafe fn enter_continuous_time_mode<M: ModelExchange>(c: fmi3Instance) -> fmi3Status {
     unsafe {
@@ -1419,15 +1327,14 @@ pub unsafe fn completed_integrator_step<M: ModelExchange>(
 ) -> fmi3Status {
     unsafe {
         run::<M>(c, &state_machine::COMPLETED_INTEGRATOR_STEP, |inst| {
-            let enter = out_value(enter_event_mode, "enterEventMode")?;
-            let terminate = out_value(terminate_simulation, "terminateSimulation")?;
             let Instance { model, logger, .. } = inst;
-            let event = logger.with_model_log("fmi3CompletedIntegratorStep", |log| {
-                model.completed_integrator_step(log)
-            });
-            *enter = event.enter_event_mode.into();
-            *terminate = event.terminate_simulation.into();
-            inst.clock.terminated = event.terminate_simulation;
+            inst.clock.terminated = me::completed_integrator_step(
+                model,
+                logger,
+                "fmi3CompletedIntegratorStep",
+                enter_event_mode,
+                terminate_simulation,
+            )?;
             OK
         })
     }
@@ -1436,111 +1343,24 @@ pub unsafe fn completed_integrator_step<M: ModelExchange>(
 pub unsafe fn set_time<M: ModelExchange>(c: fmi3Instance, time: fmi3Float64) -> fmi3Status {
     unsafe {
         run::<M>(c, &state_machine::SET_TIME, |inst| {
-            if !time.is_finite() {
-                return Err(Failure::error(format!("time = {time:?}: must be finite")));
-            }
-            inst.clock.time = time;
-            inst.model.set_time(time);
+            me::set_time(&mut inst.model, &mut inst.clock.time, time)?;
             OK
         })
     }
 }
 
-pub unsafe fn set_continuous_states<M: ModelExchange>(
-    c: fmi3Instance,
-    x: *const fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::SET_CONTINUOUS_STATES, |inst| {
-            check_state_count::<M>(n)?;
-            let x = input(x, n, "continuousStates", "nContinuousStates")?;
-            // A Discard, as in the FMI 2.0 glue: a non-finite state usually comes from an
-            // explicit integrator step that blew up; the importer can retry smaller.
-            if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-                return Err(Failure::discard(format!(
-                    "continuousStates[{i}] = {:?} is not finite; the continuous states are \
-                     unchanged",
-                    x[i]
-                )));
-            }
-            inst.model.set_continuous_states(x);
-            OK
-        })
-    }
-}
-
-pub unsafe fn get_continuous_states<M: ModelExchange>(
-    c: fmi3Instance,
-    x: *mut fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_CONTINUOUS_STATES, |inst| {
-            check_state_count::<M>(n)?;
-            let x = output(x, n, "continuousStates", "nContinuousStates")?;
-            inst.model.get_continuous_states(x);
-            OK
-        })
-    }
-}
-
-pub unsafe fn get_nominals_of_continuous_states<M: ModelExchange>(
-    c: fmi3Instance,
-    nominals: *mut fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(
-            c,
-            &state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES,
-            |inst| {
-                check_state_count::<M>(n)?;
-                let nominals = output(nominals, n, "nominals", "nContinuousStates")?;
-                inst.model.get_nominals_of_continuous_states(nominals);
-                check_finite(nominals, "nominals")
-            },
-        )
-    }
-}
-
-pub unsafe fn get_continuous_state_derivatives<M: ModelExchange>(
-    c: fmi3Instance,
-    derivatives: *mut fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(
-            c,
-            &state_machine::GET_CONTINUOUS_STATE_DERIVATIVES,
-            |inst| {
-                check_state_count::<M>(n)?;
-                let dx = output(derivatives, n, "derivatives", "nContinuousStates")?;
-                inst.model.get_derivatives(dx);
-                check_finite(dx, "derivatives")
-            },
-        )
-    }
-}
-
-pub unsafe fn get_event_indicators<M: ModelExchange>(
-    c: fmi3Instance,
-    event_indicators: *mut fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_EVENT_INDICATORS, |inst| {
-            check_length(
-                n,
-                "nEventIndicators",
-                M::NUMBER_OF_EVENT_INDICATORS,
-                "event indicators",
-            )?;
-            let z = output(event_indicators, n, "eventIndicators", "nEventIndicators")?;
-            inst.model.get_event_indicators(z);
-            check_finite(z, "eventIndicators")
-        })
-    }
+fmi_core::model_exchange_vector_calls! {
+    fmi3Instance, fmi3Status, NAMES;
+    set_continuous_states(x: *const fmi3Float64), state_machine::SET_CONTINUOUS_STATES =>
+        set_continuous_states(&mut);
+    get_continuous_states(x: *mut fmi3Float64), state_machine::GET_CONTINUOUS_STATES =>
+        get_continuous_states(&);
+    get_nominals_of_continuous_states(nominals: *mut fmi3Float64),
+        state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES => get_nominals_of_continuous_states(&);
+    get_continuous_state_derivatives(derivatives: *mut fmi3Float64),
+        state_machine::GET_CONTINUOUS_STATE_DERIVATIVES => get_derivatives(&);
+    get_event_indicators(event_indicators: *mut fmi3Float64),
+        state_machine::GET_EVENT_INDICATORS => get_event_indicators(&);
 }
 
 pub unsafe fn get_number_of_event_indicators<M: ModelExchange>(

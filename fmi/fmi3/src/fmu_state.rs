@@ -1,13 +1,13 @@
 //! FMU states (`fmi3GetFMUState` & co.): a snapshot holds the state machine's state, the
 //! experiment, the clock and a clone of the model, no pointers. Its bytes are the FMI 2.0
-//! glue's sealed envelope (`fmi2::serial`: magic, versions, GUID, length, checksum) around a
+//! glue's sealed envelope (`fmi_core::serial`: magic, versions, GUID, length, checksum) around a
 //! payload whose glue part starts with the tag [`GLUE_TAG`], so a state serialized by one
 //! process restores in another, and a state of the FMI 2.0 interface of the same library is
 //! refused by name (and the other way round: the tag is no FMI 2.0 state bit).
 
-use fmi2::serial::{self, Reader, Writer};
-use fmi2::shared::Tagged;
-use fmi2::CoSimModel;
+use fmi_core::registry::Tagged;
+use fmi_core::serial::{self, Reader, Writer};
+use fmi_core::CoSimModel;
 
 use crate::instance::{Clock, Experiment, Instance};
 use crate::state_machine::{self, Interface, State};

@@ -1,17 +1,17 @@
 //! One FMI 3.0 instance: the importer's logger, the state machine, the model and the time
 //! bookkeeping, and the frame ([`run`]) of every function that takes an instance. Safe Rust
 //! except the pointer round trip; `ffi` turns the raw arguments into these methods' ones.
-//! The category filter, the value-reference index, the setting rules and the FMU-state
-//! registry are the FMI 2.0 glue's (`fmi2::shared`).
+//! The category filter, the value-reference index, the setting rules, the FMU-state
+//! registry and the frame are the core's (`fmi_core`).
 
-use std::ffi::CString;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use fmi2::frame::{self, Frame};
-use fmi2::shared::{
-    describe, settable, CategoryFilter, Registry, SettingPhase, ValueType, VariableIndex,
-};
-use fmi2::{CoSimModel, LogCategory, StepResult};
+use fmi_core::frame::{self, Frame};
+use fmi_core::index::{describe, ValueType, VariableIndex};
+use fmi_core::logging::{c_string, CategoryFilter, Log};
+use fmi_core::registry::Registry;
+use fmi_core::setting::{settable, SettingPhase};
+use fmi_core::{step, values, CoSimModel, Failure, LogCategory, Severity, StepResult};
 use model_description::fmi3::{access_type, AccessType};
 use model_description::Variable;
 
@@ -25,30 +25,6 @@ use crate::sys::{
 
 /// Marks a live instance, so that a pointer that is not one of ours is refused.
 const MAGIC: u64 = 0x5275_7374_464d_4933;
-
-/// How a call failed: the status returned and the one message logged with it (the frame
-/// prefixes the function name).
-#[derive(Debug)]
-pub struct Failure {
-    pub(crate) status: fmi3Status,
-    pub(crate) message: String,
-}
-
-impl Failure {
-    pub(crate) fn error(message: impl Into<String>) -> Self {
-        Failure {
-            status: fmi3Status_fmi3Error,
-            message: message.into(),
-        }
-    }
-
-    pub(crate) fn discard(message: impl Into<String>) -> Self {
-        Failure {
-            status: fmi3Status_fmi3Discard,
-            message: message.into(),
-        }
-    }
-}
 
 pub(crate) type Outcome = Result<fmi3Status, Failure>;
 pub(crate) const OK: Outcome = Ok(fmi3Status_fmi3OK);
@@ -87,32 +63,19 @@ impl Logger {
         }
     }
 
-    pub(crate) fn log(&self, category: LogCategory, message: &str) {
-        if self.filter.is_enabled(category) {
-            self.log_always(status_of(category), category.name(), message);
-        }
-    }
-
     pub(crate) fn log_always(&self, status: fmi3Status, category: &str, message: &str) {
         log_raw(self.environment, self.callback, status, category, message);
     }
-
-    /// A model call with its log closure ([`CategoryFilter::with_model_log`]).
-    pub(crate) fn with_model_log<R>(
-        &self,
-        function: &str,
-        f: impl FnOnce(&mut dyn FnMut(LogCategory, &str)) -> R,
-    ) -> R {
-        let deliver = |category: LogCategory, message: &str| {
-            self.log_always(status_of(category), category.name(), message)
-        };
-        self.filter.with_model_log(function, &deliver, f)
-    }
 }
 
-/// A C string of `text`, with interior NUL bytes shown as `\0`.
-fn c_string(text: &str) -> CString {
-    CString::new(text.replace('\0', "\\0")).unwrap_or_default()
+impl Log for Logger {
+    fn filter(&self) -> &CategoryFilter {
+        &self.filter
+    }
+
+    fn deliver(&self, category: LogCategory, message: &str) {
+        self.log_always(status_of(category), category.name(), message);
+    }
 }
 
 /// Calls the importer's `logMessage` (if any).
@@ -145,12 +108,6 @@ pub(crate) struct Clock {
     pub(crate) time: f64,
     /// The model asked to end the simulation.
     pub(crate) terminated: bool,
-}
-
-/// How far `currentCommunicationPoint` may be from the previous step's end (and a step's end
-/// beyond the stop time) and still count as equal (as in the FMI 2.0 glue).
-pub(crate) fn time_tolerance(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
 }
 
 /// What `fmi3DoStep` reports besides its status.
@@ -273,49 +230,7 @@ impl<M: CoSimModel> Instance<M> {
         access: AccessType,
         vr: u32,
     ) -> Result<&'static Variable, Failure> {
-        let value_type = match access {
-            AccessType::Float64 => ValueType::Real,
-            AccessType::Int32 | AccessType::Enumeration => ValueType::Integer,
-            AccessType::Boolean => ValueType::Boolean,
-        };
-        match self.index.find(value_type, vr) {
-            Some(variable) if access_type(variable.base_type) == access => Ok(variable),
-            found => {
-                let mut message = format!(
-                    "unknown value reference {vr}: no variable served by fmi3Get{0}/fmi3Set{0} \
-                     has it",
-                    access.function_suffix()
-                );
-                let other =
-                    found.or_else(|| M::variables().iter().find(|v| v.value_reference == vr));
-                if let Some(other) = other {
-                    let its = access_type(other.base_type);
-                    let article = if its == AccessType::Enumeration {
-                        "an"
-                    } else {
-                        "a"
-                    };
-                    message += &format!(
-                        " ({} is {article} {}: use fmi3Get{2}/fmi3Set{2})",
-                        describe(other),
-                        its.element(),
-                        its.function_suffix(),
-                    );
-                }
-                Err(Failure::error(message))
-            }
-        }
-    }
-
-    /// The setting rules of `fmi2::shared::settable` in this state.
-    pub(crate) fn check_settable(&self, variable: &Variable) -> Result<(), Failure> {
-        let phase = match self.state {
-            State::Instantiated => SettingPhase::Instantiated,
-            State::InitializationMode => SettingPhase::Initialization,
-            State::ContinuousTimeMode => SettingPhase::ContinuousTime,
-            _ => SettingPhase::Running,
-        };
-        settable(variable, phase, self.state.name(), "fmi3").map_err(Failure::error)
+        find_variable::<M>(&self.index, access, vr)
     }
 
     /// Writes `values` to `vrs`: every value reference, setting rule and value check first.
@@ -325,47 +240,23 @@ impl<M: CoSimModel> Instance<M> {
         vrs: &[u32],
         values: &[T],
         check_value: impl Fn(T) -> Result<(), String>,
-        mut write: impl FnMut(&mut M, u32, T) -> Result<(), String>,
+        write: impl FnMut(&mut M, u32, T) -> Result<(), String>,
     ) -> Outcome {
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let variable = self.settable_variable(access, vr)?;
-            check_value(value).map_err(|why| {
-                Failure::error(format!("{} = {value:?}: {why}", describe(variable)))
-            })?;
-        }
-        for (&vr, &value) in vrs.iter().zip(values) {
-            write(&mut self.model, vr, value).map_err(|why| {
-                let variable = self.variable(access, vr).expect("checked above");
-                Failure::error(format!("{} = {value:?}: {why}", describe(variable)))
-            })?;
-        }
+        let Instance {
+            model,
+            index,
+            state,
+            event_indicators,
+            ..
+        } = self;
+        let settable = |vr| settable_variable::<M>(index, *state, *event_indicators, access, vr);
+        values::set_values(model, vrs, values, settable, check_value, write)?;
         OK
     }
 
-    /// The variable of `vr` if it may be set now. The FMI 3.0 additions (`time`, the event
-    /// indicators) are calculated.
-    fn settable_variable(&self, access: AccessType, vr: u32) -> Result<&'static Variable, Failure> {
-        if access == AccessType::Float64 {
-            if let Some(what) = self.fmi3_float64_name(vr) {
-                return Err(Failure::error(format!(
-                    "{what} is calculated by the FMU and cannot be set"
-                )));
-            }
-        }
-        let variable = self.variable(access, vr)?;
-        self.check_settable(variable)?;
-        Ok(variable)
-    }
-
-    /// The Float64 variables FMI 3.0 adds to the table (modelDescription `fmi3` module):
-    /// `time` and the event indicators, named as a message names them.
+    /// The Float64 variables FMI 3.0 adds to the table: `time` and the event indicators.
     pub(crate) fn fmi3_float64_name(&self, vr: u32) -> Option<String> {
-        use model_description::fmi3::{event_indicator_index, TIME_VALUE_REFERENCE};
-        if vr == TIME_VALUE_REFERENCE {
-            return Some(format!("variable 'time' (vr {vr})"));
-        }
-        event_indicator_index(vr, self.event_indicators as u32)
-            .map(|i| format!("event indicator {i} (vr {vr})"))
+        fmi3_float64_name(self.event_indicators, vr)
     }
 
     /// The current time as `time` reads it.
@@ -399,32 +290,13 @@ impl<M: CoSimModel> Instance<M> {
     ) -> Outcome {
         let time = self.clock.time;
         report.last_successful_time = time;
-        if !(step_size.is_finite() && step_size > 0.0) {
-            return Err(Failure::error(format!(
-                "communicationStepSize = {step_size:?}: must be finite and > 0"
-            )));
-        }
-        if !current_point.is_finite() || (current_point - time).abs() > time_tolerance(time) {
-            return Err(Failure::error(format!(
-                "currentCommunicationPoint = {current_point:?} is not the end of the previous \
-                 step, t = {time:?}: this FMU can only continue from there"
-            )));
-        }
-        let mut end = current_point + step_size;
-        if let Some(stop) = self.experiment.stop_time {
-            if end > stop + time_tolerance(stop) {
-                return Err(Failure::error(format!(
-                    "step from {current_point:?} by communicationStepSize = {step_size:?} ends \
-                     at {end:?}, after stopTime = {stop:?} of fmi3EnterInitializationMode"
-                )));
-            }
-            end = end.min(stop);
-        }
-        if end <= time {
-            return Err(Failure::error(format!(
-                "communicationStepSize = {step_size:?} is too small to advance from t = {time:?}"
-            )));
-        }
+        let end = step::step_end(
+            time,
+            current_point,
+            step_size,
+            self.experiment.stop_time,
+            "fmi3EnterInitializationMode",
+        )?;
         let early = self.interface.returns_early();
         let Instance { model, logger, .. } = self;
         let (result, event) = logger.with_model_log("fmi3DoStep", |log| {
@@ -465,9 +337,7 @@ impl<M: CoSimModel> Instance<M> {
             StepResult::Terminate(reason) => {
                 Err(self.step_failed(time, end, true, &reason, report))
             }
-            StepResult::Error(reason) => Err(Failure::error(format!(
-                "step from t = {time:?} to {end:?} failed: {reason}"
-            ))),
+            StepResult::Error(reason) => Err(step::failed(time, end, &reason)),
         }
     }
 
@@ -487,16 +357,88 @@ impl<M: CoSimModel> Instance<M> {
         report.last_successful_time = reached;
         report.terminate_simulation = terminate;
         report.early_return = false;
-        let what = if terminate {
-            "the model requested termination"
-        } else {
-            "the step could not be completed"
-        };
-        Failure::discard(format!(
-            "step from t = {from:?} to {to:?} stopped at last successful time {reached:?}: \
-             {what}: {reason}"
-        ))
+        step::stopped(from, to, reached, terminate, reason)
     }
+}
+
+/// The table's variable of `vr` that the `fmi3Get/Set{access}` functions serve, or why not.
+/// FMI 3.0 §2.2.6.2 serves an Enumeration through `fmi3GetInt64`/`fmi3SetInt64`, so an
+/// Integer and an Enumeration are told apart here, though FMI 2 serves both as Integers
+/// (docs/fmi-conformance.md, "FMI 3.0").
+fn find_variable<M: CoSimModel>(
+    index: &VariableIndex,
+    access: AccessType,
+    vr: u32,
+) -> Result<&'static Variable, Failure> {
+    let value_type = match access {
+        AccessType::Float64 => ValueType::Real,
+        AccessType::Int32 | AccessType::Enumeration => ValueType::Integer,
+        AccessType::Boolean => ValueType::Boolean,
+    };
+    match index.find(value_type, vr) {
+        Some(variable) if access_type(variable.base_type) == access => Ok(variable),
+        found => {
+            let mut message = format!(
+                "unknown value reference {vr}: no variable served by fmi3Get{0}/fmi3Set{0} \
+                 has it",
+                access.function_suffix()
+            );
+            let other = found.or_else(|| M::variables().iter().find(|v| v.value_reference == vr));
+            if let Some(other) = other {
+                let its = access_type(other.base_type);
+                let article = if its == AccessType::Enumeration {
+                    "an"
+                } else {
+                    "a"
+                };
+                message += &format!(
+                    " ({} is {article} {}: use fmi3Get{2}/fmi3Set{2})",
+                    describe(other),
+                    its.element(),
+                    its.function_suffix(),
+                );
+            }
+            Err(Failure::error(message))
+        }
+    }
+}
+
+/// The variable of `vr` if it may be set now in `state` (the FMI 3.0 setting phases of the
+/// core's rules). The FMI 3.0 additions (`time`, the event indicators) are calculated.
+fn settable_variable<M: CoSimModel>(
+    index: &VariableIndex,
+    state: State,
+    event_indicators: usize,
+    access: AccessType,
+    vr: u32,
+) -> Result<&'static Variable, Failure> {
+    if access == AccessType::Float64 {
+        if let Some(what) = fmi3_float64_name(event_indicators, vr) {
+            return Err(Failure::error(format!(
+                "{what} is calculated by the FMU and cannot be set"
+            )));
+        }
+    }
+    let variable = find_variable::<M>(index, access, vr)?;
+    let phase = match state {
+        State::Instantiated => SettingPhase::Instantiated,
+        State::InitializationMode => SettingPhase::Initialization,
+        State::ContinuousTimeMode => SettingPhase::ContinuousTime,
+        _ => SettingPhase::Running,
+    };
+    settable(variable, phase, state.name(), "fmi3").map_err(Failure::error)?;
+    Ok(variable)
+}
+
+/// The Float64 variables FMI 3.0 adds to the table (modelDescription `fmi3` module):
+/// `time` and the event indicators, named as a message names them.
+fn fmi3_float64_name(event_indicators: usize, vr: u32) -> Option<String> {
+    use model_description::fmi3::{event_indicator_index, TIME_VALUE_REFERENCE};
+    if vr == TIME_VALUE_REFERENCE {
+        return Some(format!("variable 'time' (vr {vr})"));
+    }
+    event_indicator_index(vr, event_indicators as u32)
+        .map(|i| format!("event indicator {i} (vr {vr})"))
 }
 
 impl<M: CoSimModel> Frame for Instance<M> {
@@ -528,12 +470,16 @@ impl<M: CoSimModel> Frame for Instance<M> {
     }
 
     fn into_parts(failure: Failure) -> (fmi3Status, String) {
-        (failure.status, failure.message)
+        let status = match failure.severity {
+            Severity::Discard => fmi3Status_fmi3Discard,
+            Severity::Error => fmi3Status_fmi3Error,
+        };
+        (status, failure.message)
     }
 }
 
 /// The frame of every function that takes an instance: NULL/foreign pointer check, then the
-/// FMI 2.0 glue's [`fmi2::frame::run`] (the state-machine check, the body, one log message
+/// core's [`fmi_core::frame::run`] (the state-machine check, the body, one log message
 /// per failure, panics turned into `fmi3Fatal`). Nothing unwinds out of here.
 ///
 /// # Safety

@@ -13,7 +13,7 @@
 //! FMU-state functions, `fmi3Reset` and `fmi3FreeInstance` remain) and a panic into Fatal
 //! (only `fmi3FreeInstance`).
 
-fmi2::fmi_states! {
+fmi_core::fmi_states! {
     /// The state of an instance.
     pub enum State {
         Instantiated = 1 << 0,
@@ -90,9 +90,9 @@ impl Interface {
     }
 }
 
-/// One exported function ([`fmi2::frame::FnSpec`]): its C name, the states in which it may
+/// One exported function ([`fmi_core::frame::FnSpec`]): its C name, the states in which it may
 /// be called and, for the functions of one interface type only, that type.
-pub type FnSpec = fmi2::frame::FnSpec<Kind>;
+pub type FnSpec = fmi_core::frame::FnSpec<Kind>;
 
 const INST: u16 = State::Instantiated.bit();
 const INIT: u16 = State::InitializationMode.bit();
@@ -120,7 +120,7 @@ const BOTH: Option<Kind> = None;
 const CS: Option<Kind> = Some(Kind::CoSimulation);
 const ME: Option<Kind> = Some(Kind::ModelExchange);
 
-fmi2::fmi_fn_specs! {
+fmi_core::fmi_fn_specs! {
     SET_DEBUG_LOGGING = "fmi3SetDebugLogging": ANY & !FATAL, BOTH;
     FREE_INSTANCE = "fmi3FreeInstance": ANY, BOTH;
     ENTER_INITIALIZATION_MODE = "fmi3EnterInitializationMode": INST, BOTH;

@@ -1,7 +1,7 @@
 //! The FMUs this packager builds: everything it needs of each, from the FMU's own crate
 //! (variable table, generated modelDescription.xml, GUID) plus its documentation texts.
 
-use fmi2::{CoSimModel, StepResult};
+use fmi_core::{CoSimModel, StepResult};
 use model_description::{BaseType, Enumeration, ModelInfo, Unit, Variable};
 
 use crate::plot::Series;
@@ -174,7 +174,7 @@ fn default_run<M: CoSimModel>(info: &ModelInfo, outputs: &[&str]) -> Result<Seri
             .map(|n| (n.to_string(), Vec::new()))
             .collect(),
     };
-    let mut silent = |_: fmi2::LogCategory, _: &str| {};
+    let mut silent = |_: fmi_core::LogCategory, _: &str| {};
     for k in 0..=steps {
         let t = exp.start_time + k as f64 * exp.step_size;
         if k % 10 == 0 {

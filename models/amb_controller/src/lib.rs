@@ -25,8 +25,8 @@ pub mod interface;
 pub mod pid;
 pub mod speed;
 
-use fmi2::serial::{Reader, Writer};
-use fmi2::{CoSimModel, LogCategory, StepResult};
+use fmi_core::serial::{Reader, Writer};
+use fmi_core::{CoSimModel, LogCategory, StepResult};
 use interface::defaults;
 use model_description::{RowIndex, Variable};
 use pid::{Axis, Command, Gains};

@@ -224,7 +224,7 @@ fn foreign_truncated_corrupted_or_other_guid_bytes_are_refused_with_one_message(
     let name = "fmi2DeSerializeFMUstate";
 
     let mut other_guid =
-        crate::serial::seal("{another-fmu}", M::STATE_VERSION, &good[good.len() - 64..]);
+        fmi_core::serial::seal("{another-fmu}", M::STATE_VERSION, &good[good.len() - 64..]);
     let mut other_version = good.clone();
     other_version[12] ^= 1; // the model's state version, checksum left stale
     let mut corrupted = good.clone();
@@ -258,7 +258,7 @@ fn foreign_truncated_corrupted_or_other_guid_bytes_are_refused_with_one_message(
     }
     // a correctly sealed envelope of another state version
     let payload_at = good.len() - (good.len() - (8 + 4 + 4 + 4 + GUID.len() + 8 + 8));
-    let resealed = crate::serial::seal(GUID, M::STATE_VERSION + 1, &good[payload_at..]);
+    let resealed = fmi_core::serial::seal(GUID, M::STATE_VERSION + 1, &good[payload_at..]);
     let fmu = Fmu::in_state(State::StepComplete);
     let mut out: fmi2FMUstate = ptr::null_mut();
     fmu.expect_error(
@@ -271,7 +271,7 @@ fn foreign_truncated_corrupted_or_other_guid_bytes_are_refused_with_one_message(
     let damping_on_at = payload.len() - (1 + 8 + 9 + 2);
     assert_eq!(payload[damping_on_at], 1, "damping.on");
     payload[damping_on_at] = 7;
-    let bad_bool = crate::serial::seal(GUID, M::STATE_VERSION, &payload);
+    let bad_bool = fmi_core::serial::seal(GUID, M::STATE_VERSION, &payload);
     let fmu = Fmu::in_state(State::StepComplete);
     fmu.expect_error(
         fmu.deserialize(&bad_bool, &mut out),

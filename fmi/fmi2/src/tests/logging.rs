@@ -76,7 +76,7 @@ fn an_unknown_log_category_is_an_error_naming_it_and_changes_nothing() {
         .unwrap()
         .logger;
     assert!(
-        logger.is_enabled(LogCategory::StatusDiscard),
+        logger.filter.is_enabled(LogCategory::StatusDiscard),
         "still everything enabled"
     );
 }
@@ -134,7 +134,7 @@ fn hash_signs_in_messages_arrive_literally_after_variable_reference_expansion() 
             'b' => BaseType::Boolean,
             _ => return None,
         };
-        toy::VARIABLES
+        fmi_core::toy::VARIABLES
             .iter()
             .find(|v| v.value_reference == vr && v.base_type == base)
             .map(|v| v.name.to_owned())
@@ -166,7 +166,8 @@ fn hash_signs_in_messages_arrive_literally_after_variable_reference_expansion() 
 #[test]
 fn log_enabled_follows_the_instance_inside_a_model_call_only() {
     use crate::logging::Logger;
-    use crate::{log_enabled, LogCategory};
+    use fmi_core::logging::Log;
+    use fmi_core::{log_enabled, LogCategory};
     let recorder = Box::<Recorder>::default();
     let all = |expected: [bool; 5]| {
         let answers = LogCategory::ALL.map(log_enabled);
@@ -180,14 +181,17 @@ fn log_enabled_follows_the_instance_inside_a_model_call_only() {
     });
     recorder.expect_silent();
     all([true; 5]);
-    logger.set_debug_logging(true, &["logEvents"]).unwrap();
+    logger
+        .filter
+        .set_debug_logging(true, &["logEvents"])
+        .unwrap();
     logger.with_model_log("fmi2DoStep", |log| {
         all([true, false, false, true, true]);
         log(LogCategory::Events, "delivered");
         log(LogCategory::StatusWarning, "not delivered");
     });
     recorder.expect_one(OK, &["fmi2DoStep: delivered"]);
-    logger.set_debug_logging(false, &[]).unwrap();
+    logger.filter.set_debug_logging(false, &[]).unwrap();
     let panicked = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         logger.with_model_log("fmi2DoStep", |_| {
             all([false, false, false, true, true]);

@@ -7,13 +7,12 @@ use std::ffi::{c_char, CStr, CString};
 use std::ptr;
 
 use crate::sys::*;
-use model_description::{BaseType, Causality, Dependencies, Initial, Variability, Variable};
+use model_description::{BaseType, Dependencies, Variable};
 
 use super::ffi;
 use super::instance::Instance;
-use super::serial::{Reader, Writer};
 use super::state_machine::{self, Interface, State};
-use super::traits::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
+use fmi_core::{CoSimModel, LogCategory};
 
 mod derivatives;
 mod exports;
@@ -25,7 +24,6 @@ mod model_exchange;
 mod setting;
 mod states;
 mod step;
-mod toy;
 
+use fmi_core::toy::*;
 use harness::*;
-use toy::*;

@@ -185,7 +185,7 @@ fn exit_initialization_reports_an_invalid_parameter() {
 /// their exact texts (FMI 2.0.4 §2.1.6: a tolerance > 0, stopTime not before startTime).
 #[test]
 fn the_shared_experiment_check_names_the_bad_setting_and_its_value() {
-    use crate::shared::check_experiment;
+    use fmi_core::setting::check_experiment;
     assert_eq!(check_experiment(Some(1e-6), 0.0, Some(1.0)), Ok(()));
     assert_eq!(check_experiment(None, 1.0, Some(1.0)), Ok(()));
     assert_eq!(

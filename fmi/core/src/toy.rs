@@ -1,33 +1,37 @@
 //! The toy models: a damped spring–mass oscillator (Co-Simulation and Model Exchange) and
-//! `CoSimOnly`, the same oscillator without Model Exchange.
+//! `CoSimOnly`, the same oscillator without Model Exchange. Version-neutral (the core's traits
+//! only), so the core's own tests and both glues' tests drive the same model (feature `toy`).
 
-use super::*;
+use model_description::{BaseType, Causality, Initial, Variability, Variable};
+
+use crate::serial::{Reader, Writer};
+use crate::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
 
 // ----- the toy model -----------------------------------------------------------------------
 
-pub(super) use BaseType::{Boolean as B, Integer as I, Real as R};
-pub(super) use Causality::{Input, Local, Output, Parameter};
-pub(super) use Initial::{Approx, Calculated, Exact, Unset};
-pub(super) use Variability::{Constant, Continuous, Discrete, Fixed, Tunable};
+pub use BaseType::{Boolean as B, Integer as I, Real as R};
+pub use Causality::{Input, Local, Output, Parameter};
+pub use Initial::{Approx, Calculated, Exact, Unset};
+pub use Variability::{Constant, Continuous, Discrete, Fixed, Tunable};
 
 // Real value references
-pub(super) const FORCE: u32 = 0;
-pub(super) const MASS: u32 = 1;
-pub(super) const DAMPING: u32 = 2;
-pub(super) const X: u32 = 3;
-pub(super) const V: u32 = 4;
-pub(super) const FAILURE_TIME: u32 = 5;
-pub(super) const GUESS: u32 = 6;
-pub(super) const GRAVITY: u32 = 7;
+pub const FORCE: u32 = 0;
+pub const MASS: u32 = 1;
+pub const DAMPING: u32 = 2;
+pub const X: u32 = 3;
+pub const V: u32 = 4;
+pub const FAILURE_TIME: u32 = 5;
+pub const GUESS: u32 = 6;
+pub const GRAVITY: u32 = 7;
 // Integer value references (a separate space: 0 is also a Real)
-pub(super) const STEPS: u32 = 0;
-pub(super) const FAILURE_MODE: u32 = 1;
+pub const STEPS: u32 = 0;
+pub const FAILURE_MODE: u32 = 1;
 // Boolean value references
-pub(super) const DAMPING_ON: u32 = 0;
+pub const DAMPING_ON: u32 = 0;
 
 // One row a line, as a table (rustfmt would break the longer rows over eight lines).
 #[rustfmt::skip]
-pub(super) static VARIABLES: [Variable; 11] = [
+pub static VARIABLES: [Variable; 11] = [
     Variable::new("force", FORCE, R, Input, Continuous, Unset, "").with_start(0.0),
     Variable::new("m", MASS, R, Parameter, Fixed, Exact, "").with_start(1.0),
     Variable::new("d", DAMPING, R, Parameter, Tunable, Exact, "").with_start(0.5),
@@ -41,7 +45,7 @@ pub(super) static VARIABLES: [Variable; 11] = [
     Variable::new("damping.on", DAMPING_ON, B, Input, Discrete, Unset, "").with_start(1.0),
 ];
 
-pub(super) const GUID: &str = "{toy-oscillator-0001}";
+pub const GUID: &str = "{toy-oscillator-0001}";
 
 /// `m x'' + d x' + x = force`, integrated by symplectic Euler with substeps ≤ 1 ms.
 /// `failure.mode` makes a step that crosses `failure.time` fail:
@@ -49,25 +53,25 @@ pub(super) const GUID: &str = "{toy-oscillator-0001}";
 /// The input `force` may be a ramp: `force + force_slope (t - force_t_ref)`
 /// (`fmi2SetRealInputDerivatives`); `x` and `v` have first derivatives.
 #[derive(Clone, Debug)]
-pub(super) struct Oscillator {
-    pub(super) force: f64,
-    pub(super) force_slope: f64,
-    pub(super) force_t_ref: f64,
-    pub(super) m: f64,
-    pub(super) d: f64,
-    pub(super) x: f64,
-    pub(super) v: f64,
-    pub(super) failure_time: f64,
-    pub(super) guess: f64,
-    pub(super) steps: i32,
-    pub(super) failure_mode: i32,
-    pub(super) damping_on: bool,
-    pub(super) t: f64,
-    pub(super) tolerance: Option<f64>,
+pub struct Oscillator {
+    pub force: f64,
+    pub force_slope: f64,
+    pub force_t_ref: f64,
+    pub m: f64,
+    pub d: f64,
+    pub x: f64,
+    pub v: f64,
+    pub failure_time: f64,
+    pub guess: f64,
+    pub steps: i32,
+    pub failure_mode: i32,
+    pub damping_on: bool,
+    pub t: f64,
+    pub tolerance: Option<f64>,
     /// Model Exchange: the relation x > 0, frozen in Continuous-Time Mode.
-    pub(super) positive: bool,
+    pub positive: bool,
     /// Model Exchange: a crossing was handled and one more event iteration is requested.
-    pub(super) pending: bool,
+    pub pending: bool,
 }
 
 impl CoSimModel for Oscillator {
@@ -280,11 +284,11 @@ impl CoSimModel for Oscillator {
 }
 
 impl Oscillator {
-    pub(super) fn force_at(&self, t: f64) -> f64 {
+    pub fn force_at(&self, t: f64) -> f64 {
         self.force + self.force_slope * (t - self.force_t_ref)
     }
 
-    pub(super) fn acceleration(&self, t: f64, x: f64, v: f64) -> f64 {
+    pub fn acceleration(&self, t: f64, x: f64, v: f64) -> f64 {
         let damping = if self.damping_on { self.d } else { 0.0 };
         (self.force_at(t) - damping * v - x) / self.m
     }
@@ -370,7 +374,7 @@ impl ModelExchange for Oscillator {
 /// A Co-Simulation-only model: it implements `CoSimModel` but not `ModelExchange`, and
 /// `export_fmi2!` without `model_exchange` still exports it.
 #[derive(Clone)]
-pub(super) struct CoSimOnly(pub(super) Oscillator);
+pub struct CoSimOnly(pub Oscillator);
 
 impl CoSimModel for CoSimOnly {
     const MODEL_IDENTIFIER: &'static str = "CoSimOnly";

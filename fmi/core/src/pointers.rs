@@ -1,6 +1,6 @@
 //! Raw pointers from the importer turned into checked slices, values and strings; shared by
-//! the FMI 2.0 and the FMI 3.0 glue (each turns the `Err` message into its own `Error`
-//! status). A NULL pointer with a non-zero length is refused naming the argument.
+//! the FMI 2.0 and the FMI 3.0 glue (an `Err` is an Error [`Failure`]). A NULL pointer with a
+//! non-zero length is refused naming the argument.
 //!
 //! # Safety
 //! The importer must pass pointers that are NULL or valid for the lengths it passes, as both
@@ -10,26 +10,30 @@
 
 use std::ffi::{c_char, CStr};
 
+use crate::Failure;
+
 /// `n` elements at `ptr` as a slice; NULL is allowed only for `n == 0`.
 pub unsafe fn input<'a, T>(
     ptr: *const T,
     n: usize,
     name: &str,
     count: &str,
-) -> Result<&'a [T], String> {
+) -> Result<&'a [T], Failure> {
     if n == 0 {
         return Ok(&[]);
     }
     if ptr.is_null() {
-        return Err(format!("argument {name} is NULL but {count} = {n}"));
+        return Err(Failure::error(format!(
+            "argument {name} is NULL but {count} = {n}"
+        )));
     }
     if !ptr.is_aligned()
         || n.checked_mul(size_of::<T>())
             .is_none_or(|b| b > isize::MAX as usize)
     {
-        return Err(format!(
+        return Err(Failure::error(format!(
             "argument {name} is not a valid array of {count} = {n} elements"
-        ));
+        )));
     }
     // SAFETY: non-NULL, aligned, and the importer guarantees `n` readable elements.
     Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
@@ -41,7 +45,7 @@ pub unsafe fn output<'a, T>(
     n: usize,
     name: &str,
     count: &str,
-) -> Result<&'a mut [T], String> {
+) -> Result<&'a mut [T], Failure> {
     if n == 0 {
         return Ok(&mut []);
     }
@@ -51,12 +55,12 @@ pub unsafe fn output<'a, T>(
 }
 
 /// The single value an out-pointer points to.
-pub unsafe fn out_value<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, String> {
+pub unsafe fn out_value<'a, T>(ptr: *mut T, name: &str) -> Result<&'a mut T, Failure> {
     if ptr.is_null() {
-        return Err(format!("argument {name} is NULL"));
+        return Err(Failure::error(format!("argument {name} is NULL")));
     }
     if !ptr.is_aligned() {
-        return Err(format!("argument {name} is not aligned"));
+        return Err(Failure::error(format!("argument {name} is not aligned")));
     }
     // SAFETY: non-NULL and aligned; the importer guarantees it points to a `T`.
     Ok(unsafe { &mut *ptr })
@@ -80,11 +84,13 @@ pub unsafe fn c_strings(
     n: usize,
     name: &str,
     count: &str,
-) -> Result<Vec<String>, String> {
+) -> Result<Vec<String>, Failure> {
     let pointers = unsafe { input(ptr, n, name, count)? };
     pointers
         .iter()
         .enumerate()
-        .map(|(i, &p)| unsafe { c_str(p) }.ok_or_else(|| format!("{name}[{i}] is NULL")))
+        .map(|(i, &p)| {
+            unsafe { c_str(p) }.ok_or_else(|| Failure::error(format!("{name}[{i}] is NULL")))
+        })
         .collect()
 }
