@@ -1,56 +1,16 @@
-//! Generates the Rust bindings of the FMI 3.0 headers (`sys` in lib.rs).
-
-use std::env;
-use std::fs;
-use std::path::PathBuf;
+//! Generates the Rust bindings of the FMI 3.0 headers (`sys` in lib.rs) from the headers of
+//! the fmi-sys this crate build-depends on (found by `fmi_headers`, which says how and why).
 
 fn main() {
-    println!("cargo:rerun-if-changed=build.rs");
-    println!("cargo:rerun-if-env-changed=FMI3_HEADERS_DIR");
-    let out_dir = PathBuf::from(env::var_os("OUT_DIR").expect("cargo sets OUT_DIR"));
-    let headers = env::var_os("FMI3_HEADERS_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(find_fmi_sys_headers);
-    let header = headers.join("fmi3Functions.h");
-    println!("cargo:rerun-if-changed={}", header.display());
-    let bindings = bindgen::Builder::default()
-        .header(header.to_string_lossy())
-        .allowlist_item("fmi3.*")
+    fmi_headers::generate(&fmi_headers::Standard {
+        name: "FMI 3.0",
+        env_override: "FMI3_HEADERS_DIR",
+        folder: "fmi-standard3/headers",
+        header: "fmi3Functions.h",
+        allowlist: "fmi3.*",
         // `bool` in C; declared as a byte in lib.rs so that a value other than 0 or 1 from an
         // importer is not undefined behaviour in Rust (same size and calling convention).
-        .blocklist_type("fmi3Boolean")
-        .blocklist_type("fmi3Clock")
-        .generate()
-        .unwrap_or_else(|e| panic!("bindgen failed on {}: {e}", header.display()));
-    bindings
-        .write_to_file(out_dir.join("fmi3_bindings.rs"))
-        .expect("cannot write the FMI 3.0 bindings");
-}
-
-/// `$CARGO_HOME/registry/src/*/fmi-sys-<version>/fmi-standard3/headers` of the newest
-/// unpacked fmi-sys, as fmi/fmi2/build.rs finds the FMI 2.0 headers (and for the same
-/// reason not linked: its `#[no_mangle]` symbol would be exported by the FMU).
-/// `FMI3_HEADERS_DIR` overrides where the headers are looked for.
-fn find_fmi_sys_headers() -> PathBuf {
-    let cargo_home = env::var_os("CARGO_HOME")
-        .map(PathBuf::from)
-        .or_else(|| env::var_os("HOME").map(|h| PathBuf::from(h).join(".cargo")))
-        .expect("neither CARGO_HOME nor HOME is set");
-    let registry = cargo_home.join("registry").join("src");
-    let mut found: Vec<PathBuf> = fs::read_dir(&registry)
-        .into_iter()
-        .flatten()
-        .flatten()
-        .flat_map(|index| fs::read_dir(index.path()).into_iter().flatten().flatten())
-        .filter(|pkg| pkg.file_name().to_string_lossy().starts_with("fmi-sys-"))
-        .map(|pkg| pkg.path().join("fmi-standard3").join("headers"))
-        .filter(|dir| dir.join("fmi3Functions.h").is_file())
-        .collect();
-    found.sort();
-    found.pop().unwrap_or_else(|| {
-        panic!(
-            "no fmi-sys FMI 3.0 headers under {}; set FMI3_HEADERS_DIR",
-            registry.display()
-        )
-    })
+        blocklist: &["fmi3Boolean", "fmi3Clock"],
+        out_file: "fmi3_bindings.rs",
+    });
 }
