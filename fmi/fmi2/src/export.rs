@@ -133,7 +133,7 @@ macro_rules! export_fmi2 {
 /// [`crate::ffi`] function that implements it (for fmi2Instantiate and
 /// fmi2ExitInitializationMode, `| ` the one of an FMU with Model Exchange too) and its arity.
 /// `fmi2_functions!((path::to::macro) tokens…)` calls `path::to::macro! { tokens… rows… }`:
-/// [`export_fmi2!`] makes the C functions of it, and the test harness (`fmi2_harness`) the
+/// [`export_fmi2!`] makes the C functions of it, and the test harness (`fmi_harness`) the
 /// symbols it loads, so the list of functions is written once.
 #[doc(hidden)]
 #[macro_export]

@@ -15,9 +15,9 @@
 //! - [`ffi`]: the generic implementation of every FMI function, called by the macro; each
 //!   argument list is written there only (the macro takes the C types from the header);
 //! - `export`: [`export_fmi2!`] and the table of every FMI function ([`fmi2_functions!`]:
-//!   group, C name, header type, `ffi` function, arity), which `fmi2_harness` reads too;
+//!   group, C name, header type, `ffi` function, arity), which `fmi_harness` reads too;
 //! - [`test_support`]: importer callbacks and the recording logger, for the glue's and the
-//!   models' unit tests and for `fmi2_harness`.
+//!   models' unit tests and for `fmi_harness`.
 
 mod export;
 pub mod ffi;

@@ -1,4 +1,4 @@
-//! Test support shared by the glue's and the models' unit tests and by `fmi2_harness` (the
+//! Test support shared by the glue's and the models' unit tests and by `fmi_harness` (the
 //! tests that load an FMU's shared library): importer callbacks, and a recording logger.
 
 // The bindgen constants of the header keep their C names (`fmi2Status_fmi2Error`).

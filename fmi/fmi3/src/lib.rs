@@ -2,27 +2,24 @@
 //! machine, value-reference dispatch (with `time` and the event indicators FMI 3.0 adds),
 //! logging, FMU state, early return from `fmi3DoStep`, and panic containment.
 //!
-//! A model is the FMI 2.0 glue's: it implements [`fmi2::CoSimModel`] (and
-//! [`fmi2::ModelExchange`] for Model Exchange); the methods FMI 3.0 adds
-//! (`do_step_to_event`, `next_event_time`) have defaults there. One shared library exports
-//! both standards: `fmi2::export_fmi2!` and [`export_fmi3!`] side by side
-//! (docs/architecture.md). What this crate shares with `fmi2` rather than copying: the model
-//! traits, the category filter of the logger and `fmi2::log_enabled`, the value-reference
-//! index and the setting rules, the FMU-state registry and the sealed, checksummed envelope
-//! of serialized states, the pointer checks (`fmi2::shared`, `fmi2::pointers`,
-//! `fmi2::serial`). Layout:
+//! A model implements the core's `fmi_core::CoSimModel` (and `fmi_core::ModelExchange` for
+//! Model Exchange); the methods FMI 3.0 adds (`do_step_to_event`, `next_event_time`) have
+//! defaults there. One shared library exports both standards: `fmi2::export_fmi2!` and
+//! [`export_fmi3!`] side by side (docs/architecture.md). What this crate takes from the
+//! version-neutral core (crate `fmi_core`; it does not depend on `fmi2`): the model traits,
+//! the frame, the category filter and `log_enabled`, the value-reference index and the
+//! setting rules, the FMU-state registry and the sealed, checksummed envelope of serialized
+//! states, the pointer checks and the slice-level bodies of the getters, setters, steps and
+//! Model Exchange calls. Layout:
 //! - [`state_machine`]: the FMI 3.0 states and one mask of allowed states per function;
 //! - `instance`: one instance, its logger and the frame of every function ([`Instance`]);
 //! - `fmu_state`: the FMU-state snapshot and its bytes;
 //! - [`ffi`]: the generic implementation of every FMI 3.0 function;
 //! - `export`: [`export_fmi3!`] and the table of every function ([`fmi3_functions!`]);
-//! - `harness` (feature `harness`): a library's FMI 3.0 symbols, for the FMUs' tests.
 
 mod export;
 pub mod ffi;
 mod fmu_state;
-#[cfg(feature = "harness")]
-pub mod harness;
 mod instance;
 pub mod state_machine;
 

@@ -1,5 +1,5 @@
 //! The real AmbController FMU through its C ABI: the cdylib that cargo builds next to this
-//! test is loaded with `dlopen` (fmi2_harness), every `fmi2*` function is resolved by its C
+//! test is loaded with `dlopen` (fmi_harness), every `fmi2*` function is resolved by its C
 //! name, and the Co-Simulation-only contract is checked (docs/fmi-conformance.md).
 //!
 //! Run with `cargo test --release -p amb_controller_fmu` (the library must exist: `cargo test`
@@ -10,7 +10,7 @@ use std::ffi::CStr;
 use std::ptr;
 
 use amb_controller::interface::vr;
-use fmi2_harness::*;
+use fmi_harness::fmi2::*;
 
 /// The AmbController FMU: the cdylib of this package.
 const CONTROLLER: FmuLibrary = FmuLibrary::new("amb_controller_fmu", amb_controller::GUID);
@@ -37,9 +37,9 @@ fn the_dynamic_symbol_table_exports_only_fmi_functions() {
     assert_eq!(expected_symbols().len(), 34);
     assert_eq!(symbols(Group::ModelExchange).len(), 10);
     let mut expected = expected_symbols();
-    expected.extend(fmi3::harness::NAMES.iter().copied());
+    expected.extend(fmi_harness::fmi3::NAMES.iter().copied());
     assert_eq!(expected.len(), 34 + 75);
-    fmi3::harness::assert_exports_exactly(&CONTROLLER.path().unwrap(), &expected);
+    fmi_harness::fmi3::assert_exports_exactly(&CONTROLLER.path().unwrap(), &expected);
 }
 
 #[test]

@@ -7,8 +7,8 @@
 //! Run with `cargo test --release -p amb_controller_fmu --test fmi3_abi`.
 
 use amb_controller::interface::vr;
-use fmi2_harness::FmuLibrary;
-use fmi3::harness::{Api, Fmu3, ERROR, NAMES, OK};
+use fmi_harness::fmi3::{Api, Fmu3, ERROR, NAMES, OK};
+use fmi_harness::FmuLibrary;
 use model_description::fmi3::TIME_VALUE_REFERENCE;
 
 const CONTROLLER: FmuLibrary = FmuLibrary::new("amb_controller_fmu", amb_controller::GUID);
@@ -76,13 +76,13 @@ fn every_fmi3_function_resolves_and_model_exchange_is_refused() {
 #[test]
 fn without_early_return_the_controller_is_its_fmi2_self() {
     let f2 = CONTROLLER.instantiate("fmi2", false);
-    assert_eq!(f2.set_real(&[vr::T_FAIL], &[T_FAIL]), fmi2_harness::OK);
+    assert_eq!(f2.set_real(&[vr::T_FAIL], &[T_FAIL]), fmi_harness::fmi2::OK);
     f2.initialize();
     let mut reference = Vec::new();
     let mut t = 0.0;
     for _ in 0..STEPS {
-        assert_eq!(f2.set_real(&SENSORS, &sensors(t)), fmi2_harness::OK);
-        assert_eq!(f2.do_step(t, H), fmi2_harness::OK);
+        assert_eq!(f2.set_real(&SENSORS, &sensors(t)), fmi_harness::fmi2::OK);
+        assert_eq!(f2.do_step(t, H), fmi_harness::fmi2::OK);
         t += H;
         reference.push(f2.get_real(&OUTPUTS).1);
     }
@@ -157,14 +157,14 @@ fn early_return_stops_exactly_at_t_fail() {
     assert_eq!(early, 1);
     // FMI 2.0 with tFail on the grid.
     let f2 = CONTROLLER.instantiate("fmi2", false);
-    assert_eq!(f2.set_real(&[vr::T_FAIL], &[T_FAIL]), fmi2_harness::OK);
+    assert_eq!(f2.set_real(&[vr::T_FAIL], &[T_FAIL]), fmi_harness::fmi2::OK);
     f2.initialize();
     let mut t = 0.0;
     for (end, expected) in &points {
-        assert_eq!(f2.set_real(&SENSORS, &sensors(t)), fmi2_harness::OK);
+        assert_eq!(f2.set_real(&SENSORS, &sensors(t)), fmi_harness::fmi2::OK);
         assert_eq!(
             f2.do_step(t, end - t),
-            fmi2_harness::OK,
+            fmi_harness::fmi2::OK,
             "{:#?}",
             f2.log.take()
         );

@@ -9,7 +9,7 @@
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-use fmi2_harness::*;
+use fmi_harness::fmi2::*;
 use model_description::{BaseType, Causality};
 use rotor_aux_bearing::interface::{self, vr};
 

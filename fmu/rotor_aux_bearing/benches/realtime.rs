@@ -24,7 +24,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
-use fmi2_harness::*;
+use fmi_harness::fmi2::*;
 use rotor_aux_bearing::interface::{self, friction_model, race_model, vr};
 use rotor_aux_bearing::model::system::state;
 use rotor_aux_bearing::model::{Inputs, Parameters, RaceModel, Ramp};

@@ -10,7 +10,7 @@ use std::collections::BTreeSet;
 use std::ffi::{CStr, CString};
 use std::ptr;
 
-use fmi2_harness::*;
+use fmi_harness::fmi2::*;
 use model_description::{BaseType, Causality, Variable};
 use rotor_aux_bearing::interface::{self, vr};
 
@@ -163,9 +163,9 @@ fn every_fmi2_function_resolves_by_its_c_name() {
 #[test]
 fn the_dynamic_symbol_table_exports_only_fmi_functions() {
     let mut expected = expected_symbols();
-    expected.extend(fmi3::harness::NAMES.iter().copied());
+    expected.extend(fmi_harness::fmi3::NAMES.iter().copied());
     assert_eq!(expected.len(), 44 + 75);
-    fmi3::harness::assert_exports_exactly(&ROTOR.path().unwrap(), &expected);
+    fmi_harness::fmi3::assert_exports_exactly(&ROTOR.path().unwrap(), &expected);
 }
 
 // ----- fmi2Instantiate --------------------------------------------------------------------------

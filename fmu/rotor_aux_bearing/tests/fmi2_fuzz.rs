@@ -1,5 +1,6 @@
 //! A deterministic fuzz/property test of the real FMU through its C ABI: random sequences of
-//! calls of every `fmi2*` function with random (valid and invalid) value references, values
+//! calls of every `fmi2*` function (and, in `fmi3_random_call_sequences_keep_every_invariant`,
+//! of the `fmi3*` Co-Simulation functions, with the invariants FMI 3.0 shares) with random (valid and invalid) value references, values
 //! (NaN, ±inf, huge, denormals), step sizes (also <= 0), pointers (NULL where the standard
 //! requires an array), FMU states (own, foreign, garbage) and serialized bytes (own, truncated,
 //! corrupted), on one or two instances at a time.
@@ -32,7 +33,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-use fmi2_harness::*;
+use fmi_harness::fmi2::*;
+use fmi_harness::fmi3::{self as f3, Fmu3};
 use model_description::{BaseType, Variable};
 use rotor_aux_bearing::interface;
 
@@ -1369,4 +1371,278 @@ fn random_call_sequences_keep_every_invariant() {
         }
         panic!("{} distinct fuzz violations", violations.len());
     }
+}
+
+// ----- FMI 3.0: the same library through its fmi3* functions ----------------------------------
+
+/// The expected state of an FMI 3.0 Co-Simulation instance (no event mode).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum St3 {
+    Instantiated,
+    Init,
+    Step,
+    Discarded,
+    Terminated,
+    Error,
+}
+
+struct Call3 {
+    name: String,
+    refused: bool,
+    status: f3::fmi3Status,
+    restored: Option<St3>,
+}
+
+/// One FMI 3.0 instance under fuzzing, its expected state and time, and its FMU states.
+struct Slot3 {
+    fmu: Fmu3,
+    st: St3,
+    t: f64,
+    states: Vec<(f3::fmi3FMUState, St3, f64)>,
+}
+
+/// One random fmi3* call on `slot`: its name, whether the state machine refuses it in the
+/// expected state (it must then be an fmi3Error), its status and, for fmi3SetFMUState, the
+/// expected state it restores.
+fn fmi3_call(rng: &mut Rng, all: &Interface, slot: &mut Slot3) -> Call3 {
+    use St3::*;
+    let f = &slot.fmu;
+    let st = slot.st;
+    let settable = matches!(st, Instantiated | Init | Step);
+    let gettable = !matches!(st, Instantiated);
+    // Mostly the call that moves on from the expected state, so that the instance spends its
+    // time stepping rather than in Error.
+    let pick = match (st, rng.chance(50)) {
+        (Instantiated, true) => 5,
+        (Init, true) => 6,
+        (Step, true) => 7,
+        (Error | Discarded | Terminated, true) if rng.chance(50) => 11,
+        _ => rng.below(14),
+    };
+    let (name, refused, status) = match pick {
+        0 | 1 => {
+            let vr = random_vr(rng, &all.reals, all);
+            let value = random_real(rng, vr, all);
+            let s = f.set_float64(&[vr], &[value]);
+            (format!("fmi3SetFloat64(vr {vr}, {value:e})"), !settable, s)
+        }
+        2 => {
+            let vr = random_vr(rng, &all.integers, all);
+            let value = i64::from(random_integer(rng));
+            let s = if rng.chance(50) {
+                f.set_int64(&[vr], &[value])
+            } else {
+                f.set_int32(&[vr], &[value as i32])
+            };
+            (
+                format!("fmi3SetInt64/Int32(vr {vr}, {value})"),
+                !settable,
+                s,
+            )
+        }
+        3 => {
+            let vrs: Vec<u32> = (0..1 + rng.below(4))
+                .map(|_| random_vr(rng, &all.reals, all))
+                .collect();
+            let (s, _) = f.get_float64(&vrs);
+            (format!("fmi3GetFloat64({vrs:?})"), !gettable, s)
+        }
+        4 => {
+            let vr = random_vr(rng, &all.booleans, all);
+            let (s, _) = f.get_boolean(&[vr]);
+            (format!("fmi3GetBoolean(vr {vr})"), !gettable, s)
+        }
+        5 => {
+            let start = if rng.chance(90) {
+                0.0
+            } else {
+                random_step(rng)
+            };
+            let stop = rng
+                .chance(20)
+                .then(|| start + 10.0 * random_step(rng).abs());
+            let tolerance = rng.chance(50).then(|| random_step(rng));
+            let s = f.enter_initialization_mode(tolerance, start, stop);
+            if s == f3::OK {
+                slot.t = start;
+            }
+            let name = format!("fmi3EnterInitializationMode({tolerance:?}, {start:e}, {stop:?})");
+            (name, st != Instantiated, s)
+        }
+        6 => (
+            "fmi3ExitInitializationMode".into(),
+            st != Init,
+            f.exit_initialization_mode(),
+        ),
+        7..=9 => {
+            // Steps of at most 2 ms: the long ones are the FMI 2.0 fuzz's (the glue's step
+            // code is the core's, shared).
+            let h = match random_step(rng) {
+                h if h.is_finite() && h > 2e-3 => 2e-3,
+                h => h,
+            };
+            let t = if rng.chance(95) { slot.t } else { slot.t + h };
+            let step = f.do_step(t, h);
+            if matches!(step.status, f3::OK | f3::DISCARD) {
+                slot.t = step.last_successful_time;
+            }
+            (format!("fmi3DoStep({t:e}, {h:e})"), st != Step, step.status)
+        }
+        10 => (
+            "fmi3Terminate".into(),
+            !matches!(st, Step | Discarded),
+            f.terminate(),
+        ),
+        11 => {
+            let s = f.reset();
+            if s == f3::OK {
+                slot.t = 0.0;
+            }
+            ("fmi3Reset".into(), false, s)
+        }
+        12 => {
+            let mut state: f3::fmi3FMUState = std::ptr::null_mut();
+            let s = f.get_fmu_state(&mut state);
+            if s == f3::OK {
+                slot.states.push((state, st, slot.t));
+            }
+            ("fmi3GetFMUState".into(), false, s)
+        }
+        _ => match slot.states.len() {
+            0 => (
+                "fmi3EnterEventMode (no event mode)".into(),
+                true,
+                f.enter_event_mode(),
+            ),
+            n => {
+                let (state, saved, t) = slot.states[rng.below(n)];
+                let s = if rng.chance(50) {
+                    f.set_fmu_state(state)
+                } else {
+                    // Through bytes: serialize, deserialize into a new FMU state, restore it.
+                    let bytes = f.serialize(state);
+                    let mut copy: f3::fmi3FMUState = std::ptr::null_mut();
+                    let s = f.deserialize(&bytes, &mut copy);
+                    assert_eq!(s, f3::OK, "{:#?}", f.log.take());
+                    slot.states.push((copy, saved, t));
+                    f.set_fmu_state(copy)
+                };
+                if s == f3::OK {
+                    slot.t = t;
+                }
+                let name = format!("fmi3SetFMUState(saved in {saved:?})");
+                return Call3 {
+                    name,
+                    refused: false,
+                    status: s,
+                    restored: Some(saved),
+                };
+            }
+        },
+    };
+    Call3 {
+        name,
+        refused,
+        status,
+        restored: None,
+    }
+}
+
+/// The state after a call that returned `status` in `st` (`name` is the call).
+fn fmi3_next(st: St3, name: &str, status: f3::fmi3Status, restored: Option<St3>) -> St3 {
+    use St3::*;
+    match status {
+        f3::ERROR => Error,
+        f3::DISCARD if name.starts_with("fmi3DoStep") => Discarded,
+        f3::OK if name == "fmi3Reset" => Instantiated,
+        f3::OK if name.starts_with("fmi3EnterInitializationMode") => Init,
+        f3::OK if name == "fmi3ExitInitializationMode" => Step,
+        f3::OK if name == "fmi3Terminate" => Terminated,
+        f3::OK => restored.unwrap_or(st),
+        _ => st,
+    }
+}
+
+/// Random call sequences of the fmi3* functions on one Co-Simulation instance, with the
+/// invariants of [`random_call_sequences_keep_every_invariant`] that FMI 3.0 shares: a valid
+/// status and never Fatal; a call the state machine refuses in the expected state is an
+/// fmi3Error; an Error or a Discard comes with exactly one message of that status (logging
+/// on for discards only), an OK with none; every state the importer saved restores.
+#[test]
+fn fmi3_random_call_sequences_keep_every_invariant() {
+    let seed = env_u64("FUZZ_SEED").unwrap_or(0x5EED) ^ 0x0F3;
+    let seconds = env_u64("FUZZ_SECONDS").unwrap_or(5);
+    let all = Interface::new();
+    let api = ROTOR.api3();
+    let watchdog = Watchdog::start(Duration::from_secs(
+        env_u64("FUZZ_CALL_LIMIT").unwrap_or(120),
+    ));
+    let started = Instant::now();
+    let (mut sequences, mut calls) = (0u64, 0u64);
+    let mut by_status = [0u64; 5];
+    while started.elapsed() < Duration::from_secs(seconds) {
+        let mut rng = Rng(seed ^ sequences.wrapping_mul(0xa076_1d64_78bd_642f));
+        let fmu = Fmu3::co_simulation(api, rotor_aux_bearing::GUID, false, false, false);
+        assert_eq!(fmu.set_debug_logging(true, &["logStatusDiscard"]), f3::OK);
+        let mut slot = Slot3 {
+            fmu,
+            st: St3::Instantiated,
+            t: 0.0,
+            states: Vec::new(),
+        };
+        let mut trace = Vec::new();
+        for _ in 0..20 + rng.below(200) {
+            if started.elapsed() >= Duration::from_secs(seconds) {
+                break;
+            }
+            let before = slot.st;
+            watchdog.set(&format!(
+                "fmi3, sequence {sequences}, after {:?}",
+                trace.last()
+            ));
+            let Call3 {
+                name,
+                refused,
+                status,
+                restored,
+            } = fmi3_call(&mut rng, &all, &mut slot);
+            trace.push(format!("{before:?}: {name} -> {status}"));
+            let context = || {
+                format!(
+                    "seed {seed:#x}, sequence {sequences}:\n  {}",
+                    trace.join("\n  ")
+                )
+            };
+            calls += 1;
+            assert!(
+                status <= f3::ERROR,
+                "status {status} (Fatal?): {}",
+                context()
+            );
+            by_status[status as usize] += 1;
+            if refused {
+                assert_eq!(
+                    status,
+                    f3::ERROR,
+                    "an illegal call was not refused: {}",
+                    context()
+                );
+            }
+            let records = slot.fmu.log.take();
+            match status {
+                f3::OK => assert!(records.is_empty(), "{records:#?}: {}", context()),
+                f3::ERROR | f3::DISCARD => {
+                    assert_eq!(records.len(), 1, "{records:#?}: {}", context());
+                    assert_eq!(records[0].status, status, "{records:#?}: {}", context());
+                }
+                _ => assert!(records.len() <= 1, "{records:#?}: {}", context()),
+            }
+            slot.st = fmi3_next(before, &name, status, restored);
+        }
+        sequences += 1;
+    }
+    eprintln!(
+        "fuzz fmi3: seed {seed:#x}: {sequences} sequences, {calls} calls; statuses \
+         OK/Warning/Discard/Error/Fatal = {by_status:?}"
+    );
 }

@@ -1,5 +1,6 @@
 //! Concurrency, FMU-state and hostile-input tests of the real FMU through its C ABI (the
-//! cdylib cargo builds next to this test, loaded with `dlopen`; see `fmi2_abi/harness.rs`).
+//! cdylib cargo builds next to this test, loaded with `dlopen` by `fmi_harness`), through its
+//! FMI 2.0 functions and, in the last section, its FMI 3.0 functions:
 //!
 //! - eight instances on eight threads match one instance bit for bit, also through FMU-state
 //!   get/set/serialize/deserialize;
@@ -15,8 +16,10 @@
 use std::ffi::{c_char, CString};
 use std::ptr;
 
-use fmi2_harness::*;
-use rotor_aux_bearing::interface::vr;
+use fmi_harness::fmi2::*;
+use fmi_harness::fmi3::{self as f3, Fmu3};
+use model_description::{BaseType, Causality};
+use rotor_aux_bearing::interface::{self, vr};
 
 const CLEARANCE: f64 = 3e-4;
 const H: f64 = 1e-4;
@@ -871,4 +874,285 @@ fn a_hopeless_step_is_discarded_quickly() {
             .contains(&format!("more than {budget} integrator steps"))),
         "the Discard names the step budget {budget}: {records:#?}"
     );
+}
+
+// ----- FMI 3.0: the same library through its fmi3* functions ----------------------------------
+
+/// The touchdown scenario through FMI 3.0 Co-Simulation (no event mode, no early return).
+fn touchdown3() -> Fmu3 {
+    let f = Fmu3::co_simulation(ROTOR.api3(), rotor_aux_bearing::GUID, false, false, false);
+    assert!(!f.c.is_null(), "{:#?}", f.log.take());
+    assert_eq!(f.set_float64(&[vr::DRIVE_OMEGA], &[857.0]), f3::OK);
+    assert_eq!(f.set_float64(&[vr::ROTOR_X], &[0.9 * CLEARANCE]), f3::OK);
+    assert_eq!(f.enter_initialization_mode(None, 0.0, None), f3::OK);
+    assert_eq!(f.exit_initialization_mode(), f3::OK, "{:#?}", f.log.take());
+    f
+}
+
+fn real_outputs() -> Vec<u32> {
+    interface::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.base_type == BaseType::Real)
+        .map(|v| v.value_reference)
+        .collect()
+}
+
+/// Every Real output (bits) after each of `n` fmi3DoStep calls of `H` from `t`; the end time.
+fn run3(f: &Fmu3, mut t: f64, n: usize) -> (Vec<Vec<u64>>, f64) {
+    let outputs = real_outputs();
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        let step = f.do_step(t, H);
+        assert_eq!(
+            step.status,
+            f3::OK,
+            "step {i} at t = {t}: {:#?}",
+            f.log.take()
+        );
+        t += H;
+        let (status, values) = f.get_float64(&outputs);
+        assert_eq!(status, f3::OK, "{:#?}", f.log.take());
+        out.push(values.iter().map(|x| x.to_bits()).collect());
+    }
+    (out, t)
+}
+
+#[test]
+fn fmi3_eight_instances_on_eight_threads_match_one_instance_bit_for_bit() {
+    let (reference, _) = run3(&touchdown3(), 0.0, RUN_STEPS);
+    let results: Vec<_> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..8)
+            .map(|_| scope.spawn(|| run3(&touchdown3(), 0.0, RUN_STEPS).0))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for (k, r) in results.iter().enumerate() {
+        assert!(
+            first_difference(r, &reference).is_none(),
+            "thread {k}: differs at {:?}",
+            first_difference(r, &reference)
+        );
+    }
+}
+
+/// [`state_workout`] through fmi3GetFMUState, fmi3SerializeFMUState, fmi3SetFMUState,
+/// fmi3FreeFMUState and fmi3DeserializeFMUState into a fresh instance.
+fn state_workout3() -> (Vec<u8>, [Vec<Vec<u64>>; 3]) {
+    let half = RUN_STEPS / 2;
+    let f = touchdown3();
+    let (_, t_mid) = run3(&f, 0.0, half);
+    let mut state: f3::fmi3FMUState = ptr::null_mut();
+    assert_eq!(f.get_fmu_state(&mut state), f3::OK, "{:#?}", f.log.take());
+    let bytes = f.serialize(state);
+    let (second, _) = run3(&f, t_mid, half);
+    assert_eq!(f.set_fmu_state(state), f3::OK, "{:#?}", f.log.take());
+    let (again, _) = run3(&f, t_mid, half);
+    assert_eq!(f.free_fmu_state(&mut state), f3::OK);
+    assert!(state.is_null());
+
+    let g = Fmu3::co_simulation(ROTOR.api3(), rotor_aux_bearing::GUID, false, false, false);
+    let mut restored: f3::fmi3FMUState = ptr::null_mut();
+    assert_eq!(
+        g.deserialize(&bytes, &mut restored),
+        f3::OK,
+        "{:#?}",
+        g.log.take()
+    );
+    assert_eq!(g.set_fmu_state(restored), f3::OK, "{:#?}", g.log.take());
+    let (from_bytes, _) = run3(&g, t_mid, half);
+    assert!(f.log.take().is_empty() && g.log.take().is_empty());
+    (bytes, [second, again, from_bytes])
+}
+
+#[test]
+fn fmi3_fmu_state_get_set_serialize_deserialize_on_eight_threads_is_bit_identical() {
+    let (bytes, [second, again, from_bytes]) = state_workout3();
+    assert!(first_difference(&again, &second).is_none(), "set state");
+    assert!(
+        first_difference(&from_bytes, &second).is_none(),
+        "deserialize"
+    );
+    let results: Vec<_> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..8).map(|_| scope.spawn(state_workout3)).collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for (k, (b, runs)) in results.iter().enumerate() {
+        assert!(b == &bytes, "thread {k}: serialized bytes differ");
+        for (what, r) in ["run on", "after set state", "after deserialize"]
+            .iter()
+            .zip(runs)
+        {
+            assert!(first_difference(r, &second).is_none(), "thread {k}, {what}");
+        }
+    }
+}
+
+/// As [`expect_null_refused`], through FMI 3.0: fmi3Error, one message naming the function
+/// and the argument, and the instance usable again after fmi3SetFMUState.
+fn expect_null_refused3(
+    what: &str,
+    argument: &str,
+    call: impl FnOnce(&Fmu3, f3::fmi3FMUState) -> f3::fmi3Status,
+) {
+    let f = touchdown3();
+    assert_eq!(f.do_step(0.0, H).status, f3::OK);
+    let mut state: f3::fmi3FMUState = ptr::null_mut();
+    assert_eq!(f.get_fmu_state(&mut state), f3::OK);
+    assert_eq!(call(&f, state), f3::ERROR, "{what} with {argument} NULL");
+    let records = f.log.take();
+    assert_eq!(records.len(), 1, "{records:#?}");
+    assert_eq!(records[0].status, f3::ERROR);
+    for part in [what, argument, "NULL"] {
+        assert!(
+            records[0].message.contains(part),
+            "{records:#?} lacks {part}"
+        );
+    }
+    assert_eq!(f.set_fmu_state(state), f3::OK, "{:#?}", f.log.take());
+    assert_eq!(f.do_step(H, H).status, f3::OK, "{:#?}", f.log.take());
+}
+
+#[test]
+fn fmi3_null_for_every_pointer_argument_is_an_error_naming_it() {
+    let api = ROTOR.api3();
+    let (x, n) = ([vr::ROTOR_X], [vr::CONTACT_COUNT]);
+    let (mut real, mut int, mut long, mut flag) = ([0.0], [0i32], [0i64], [0u8]);
+    let bytes = {
+        let f = touchdown3();
+        let mut state: f3::fmi3FMUState = ptr::null_mut();
+        assert_eq!(f.get_fmu_state(&mut state), f3::OK);
+        f.serialize(state)
+    };
+    let (mut b1, mut b2, mut b3, mut t) = (0u8, 0u8, 0u8, 0.0);
+    unsafe {
+        macro_rules! refused {
+            ($what:literal, $argument:literal, |$f:ident, $s:ident| $call:expr) => {
+                expect_null_refused3($what, $argument, |$f, $s| {
+                    let _ = $s;
+                    $call
+                })
+            };
+        }
+        refused!("fmi3GetFloat64", "valueReferences", |f, s| {
+            (api.fmi3GetFloat64.unwrap())(f.c, ptr::null(), 1, real.as_mut_ptr(), 1)
+        });
+        refused!("fmi3GetFloat64", "values", |f, s| {
+            (api.fmi3GetFloat64.unwrap())(f.c, x.as_ptr(), 1, ptr::null_mut(), 1)
+        });
+        refused!("fmi3SetFloat64", "valueReferences", |f, s| {
+            (api.fmi3SetFloat64.unwrap())(f.c, ptr::null(), 1, real.as_ptr(), 1)
+        });
+        refused!("fmi3SetFloat64", "values", |f, s| {
+            (api.fmi3SetFloat64.unwrap())(f.c, [vr::AMB_FX].as_ptr(), 1, ptr::null(), 1)
+        });
+        refused!("fmi3GetInt32", "values", |f, s| {
+            (api.fmi3GetInt32.unwrap())(f.c, n.as_ptr(), 1, ptr::null_mut(), 1)
+        });
+        refused!("fmi3GetInt32", "valueReferences", |f, s| {
+            (api.fmi3GetInt32.unwrap())(f.c, ptr::null(), 1, int.as_mut_ptr(), 1)
+        });
+        refused!("fmi3GetInt64", "valueReferences", |f, s| {
+            (api.fmi3GetInt64.unwrap())(f.c, ptr::null(), 1, long.as_mut_ptr(), 1)
+        });
+        refused!("fmi3SetInt64", "valueReferences", |f, s| {
+            (api.fmi3SetInt64.unwrap())(f.c, ptr::null(), 1, long.as_ptr(), 1)
+        });
+        refused!("fmi3GetBoolean", "valueReferences", |f, s| {
+            (api.fmi3GetBoolean.unwrap())(f.c, ptr::null(), 1, flag.as_mut_ptr(), 1)
+        });
+        refused!("fmi3SetBoolean", "valueReferences", |f, s| {
+            (api.fmi3SetBoolean.unwrap())(f.c, ptr::null(), 1, flag.as_ptr(), 1)
+        });
+        refused!("fmi3SetDebugLogging", "categories", |f, s| {
+            (api.fmi3SetDebugLogging.unwrap())(f.c, 1, 1, ptr::null())
+        });
+        refused!("fmi3GetFMUState", "FMUState", |f, s| {
+            (api.fmi3GetFMUState.unwrap())(f.c, ptr::null_mut())
+        });
+        refused!("fmi3FreeFMUState", "FMUState", |f, s| {
+            (api.fmi3FreeFMUState.unwrap())(f.c, ptr::null_mut())
+        });
+        refused!("fmi3SerializedFMUStateSize", "size", |f, s| {
+            (api.fmi3SerializedFMUStateSize.unwrap())(f.c, s, ptr::null_mut())
+        });
+        refused!("fmi3SerializeFMUState", "serializedState", |f, s| {
+            (api.fmi3SerializeFMUState.unwrap())(f.c, s, ptr::null_mut(), bytes.len())
+        });
+        refused!("fmi3DeserializeFMUState", "serializedState", |f, s| {
+            (api.fmi3DeserializeFMUState.unwrap())(f.c, ptr::null(), bytes.len(), &mut { s })
+        });
+        refused!("fmi3DeserializeFMUState", "FMUState", |f, s| {
+            (api.fmi3DeserializeFMUState.unwrap())(
+                f.c,
+                bytes.as_ptr(),
+                bytes.len(),
+                ptr::null_mut(),
+            )
+        });
+        refused!("fmi3DoStep", "eventHandlingNeeded", |f, s| {
+            (api.fmi3DoStep.unwrap())(f.c, H, H, 1, ptr::null_mut(), &mut b2, &mut b3, &mut t)
+        });
+        refused!("fmi3DoStep", "terminateSimulation", |f, s| {
+            (api.fmi3DoStep.unwrap())(f.c, H, H, 1, &mut b1, ptr::null_mut(), &mut b3, &mut t)
+        });
+        refused!("fmi3DoStep", "earlyReturn", |f, s| {
+            (api.fmi3DoStep.unwrap())(f.c, H, H, 1, &mut b1, &mut b2, ptr::null_mut(), &mut t)
+        });
+        refused!("fmi3DoStep", "lastSuccessfulTime", |f, s| {
+            (api.fmi3DoStep.unwrap())(f.c, H, H, 1, &mut b1, &mut b2, &mut b3, ptr::null_mut())
+        });
+        refused!("fmi3GetOutputDerivatives", "valueReferences", |f, s| {
+            (api.fmi3GetOutputDerivatives.unwrap())(
+                f.c,
+                ptr::null(),
+                1,
+                [1].as_ptr(),
+                real.as_mut_ptr(),
+                1,
+            )
+        });
+    }
+}
+
+/// Every fmi3 function given a NULL instance returns fmi3Error (nothing to log to) and does
+/// not crash; fmi3FreeInstance(NULL) is a no-op.
+#[test]
+fn fmi3_null_instance_for_every_function() {
+    let api = ROTOR.api3();
+    let c = ptr::null_mut();
+    let (mut real, mut b, mut size) = ([0.0], [0u8], 0usize);
+    let mut s: f3::fmi3FMUState = ptr::null_mut();
+    let (mut b1, mut b2, mut b3, mut b4, mut b5, mut t) = (0u8, 0u8, 0u8, 0u8, 0u8, 0.0);
+    unsafe {
+        let statuses = [
+            (api.fmi3SetDebugLogging.unwrap())(c, 1, 0, ptr::null()),
+            (api.fmi3EnterInitializationMode.unwrap())(c, 0, 0.0, 0.0, 0, 0.0),
+            (api.fmi3ExitInitializationMode.unwrap())(c),
+            (api.fmi3EnterEventMode.unwrap())(c),
+            (api.fmi3EnterStepMode.unwrap())(c),
+            (api.fmi3Terminate.unwrap())(c),
+            (api.fmi3Reset.unwrap())(c),
+            (api.fmi3GetFloat64.unwrap())(c, [1].as_ptr(), 1, real.as_mut_ptr(), 1),
+            (api.fmi3SetFloat64.unwrap())(c, [1].as_ptr(), 1, real.as_ptr(), 1),
+            (api.fmi3GetBoolean.unwrap())(c, [1].as_ptr(), 1, b.as_mut_ptr(), 1),
+            (api.fmi3GetFMUState.unwrap())(c, &mut s),
+            (api.fmi3SetFMUState.unwrap())(c, s),
+            (api.fmi3FreeFMUState.unwrap())(c, &mut s),
+            (api.fmi3SerializedFMUStateSize.unwrap())(c, s, &mut size),
+            (api.fmi3SerializeFMUState.unwrap())(c, s, ptr::null_mut(), 0),
+            (api.fmi3DeserializeFMUState.unwrap())(c, ptr::null(), 0, &mut s),
+            (api.fmi3DoStep.unwrap())(c, 0.0, H, 1, &mut b1, &mut b2, &mut b3, &mut t),
+            (api.fmi3UpdateDiscreteStates.unwrap())(
+                c, &mut b1, &mut b2, &mut b3, &mut b4, &mut b5, &mut t,
+            ),
+            (api.fmi3SetTime.unwrap())(c, 0.0),
+            (api.fmi3SetContinuousStates.unwrap())(c, real.as_ptr(), 1),
+            (api.fmi3GetContinuousStateDerivatives.unwrap())(c, real.as_mut_ptr(), 1),
+            (api.fmi3GetEventIndicators.unwrap())(c, real.as_mut_ptr(), 1),
+            (api.fmi3CompletedIntegratorStep.unwrap())(c, 1, &mut b1, &mut b2),
+            (api.fmi3GetNumberOfContinuousStates.unwrap())(c, &mut size),
+        ];
+        assert!(statuses.iter().all(|&s| s == f3::ERROR), "{statuses:?}");
+        (api.fmi3FreeInstance.unwrap())(c);
+    }
 }

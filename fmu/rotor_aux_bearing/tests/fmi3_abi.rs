@@ -6,8 +6,8 @@
 //!
 //! Run with `cargo test --release -p rotor_aux_bearing_fmu --test fmi3_abi`.
 
-use fmi2_harness::FmuLibrary;
-use fmi3::harness::{Api, Fmu3, DISCARD, ERROR, NAMES, OK};
+use fmi_harness::fmi3::{Api, Fmu3, DISCARD, ERROR, NAMES, OK};
+use fmi_harness::FmuLibrary;
 use model_description::fmi3::{event_indicator_value_reference, TIME_VALUE_REFERENCE};
 use model_description::{BaseType, Causality};
 use rotor_aux_bearing::interface::{self, vr};
@@ -64,12 +64,15 @@ fn touchdown_cs(event_mode: bool, early_return: bool) -> Fmu3 {
     f
 }
 
-fn touchdown_fmi2(logging: bool) -> fmi2_harness::Fmu {
+fn touchdown_fmi2(logging: bool) -> fmi_harness::fmi2::Fmu {
     let f = ROTOR.instantiate("fmi2", logging);
-    assert_eq!(f.set_real(&[vr::DRIVE_OMEGA], &[857.0]), fmi2_harness::OK);
+    assert_eq!(
+        f.set_real(&[vr::DRIVE_OMEGA], &[857.0]),
+        fmi_harness::fmi2::OK
+    );
     assert_eq!(
         f.set_real(&[vr::ROTOR_X], &[0.9 * CLEARANCE]),
-        fmi2_harness::OK
+        fmi_harness::fmi2::OK
     );
     f.initialize();
     f
@@ -100,7 +103,7 @@ fn instantiation_refuses_a_wrong_token_and_scheduled_execution_with_one_message(
     assert!(f.c.is_null());
     assert_eq!(f.log.take().len(), 1);
     // Scheduled Execution: NULL, one message naming it.
-    let log = Box::<fmi3::harness::Recorder>::default();
+    let log = Box::<fmi_harness::fmi3::Recorder>::default();
     let token = std::ffi::CString::new(TOKEN).unwrap();
     let c = unsafe {
         (api().fmi3InstantiateScheduledExecution.unwrap())(
@@ -110,7 +113,7 @@ fn instantiation_refuses_a_wrong_token_and_scheduled_execution_with_one_message(
             0,
             0,
             log.environment(),
-            fmi3::harness::Recorder::callback(),
+            fmi_harness::fmi3::Recorder::callback(),
             None,
             None,
             None,
@@ -443,7 +446,12 @@ fn fmi2_trajectory(n: usize) -> Vec<Vec<u64>> {
     let mut t = 0.0;
     (0..n)
         .map(|_| {
-            assert_eq!(f.do_step(t, H), fmi2_harness::OK, "{:#?}", f.log.take());
+            assert_eq!(
+                f.do_step(t, H),
+                fmi_harness::fmi2::OK,
+                "{:#?}",
+                f.log.take()
+            );
             t += H;
             f.get_real(&outputs).1.iter().map(|x| x.to_bits()).collect()
         })
@@ -480,7 +488,7 @@ fn fmi2_logged_event_times(n: usize) -> (Vec<f64>, Vec<u64>) {
     let mut t = 0.0;
     let mut times = Vec::new();
     for _ in 0..n {
-        assert_eq!(f.do_step(t, H), fmi2_harness::OK);
+        assert_eq!(f.do_step(t, H), fmi_harness::fmi2::OK);
         t += H;
         for r in f.log.take() {
             if r.category == "logEvents" {

@@ -3,7 +3,7 @@
 
 use super::*;
 
-// ----- the recording logger (crate::test_support, shared with fmi2_harness) -----------------
+// ----- the recording logger (crate::test_support, shared with fmi_harness) -----------------
 
 pub(super) use crate::test_support::{Record, Recorder};
 

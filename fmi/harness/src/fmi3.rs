@@ -1,11 +1,10 @@
-//! Calling an FMU's real shared library through its FMI 3.0 symbols, as an importer does
-//! (feature `harness`, for the FMUs' tests): [`Api`] resolves every function of
-//! `fmi3Functions.h` by its C name, [`Recorder`] keeps the log, [`Fmu3`] wraps one instance
-//! with Rust arguments and frees it on drop. It knows no model.
+//! The FMI 3.0 part: [`Api`] resolves every function of `fmi3Functions.h` by its C name,
+//! [`Recorder`] keeps the log, [`Fmu3`] wraps one instance with Rust arguments and frees it on
+//! drop. It knows no model.
 
 #![allow(non_upper_case_globals, clippy::missing_safety_doc)]
 // The FMU-state pointers passed on are opaque to the harness: the FMU checks each against the
-// states its instance created before it uses it (fmi2::shared::Registry), so a wrong one is
+// states its instance created before it uses it (fmi_core::registry::Registry), so a wrong one is
 // an fmi3Error, which the tests rely on.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
@@ -14,7 +13,19 @@ use std::path::Path;
 use std::ptr;
 use std::sync::Mutex;
 
-use crate::sys::*;
+pub use ::fmi3::sys::*;
+
+use crate::Loaded;
+pub use crate::{assert_exports_exactly, FmuLibrary};
+
+impl FmuLibrary {
+    /// The library's FMI 3.0 functions, loaded once per process; panics if the library is
+    /// missing or lacks one.
+    pub fn api3(&self) -> &'static Api {
+        static LOADED: Loaded<Api> = Mutex::new(Vec::new());
+        self.load_once(&LOADED, Api::load)
+    }
+}
 
 pub const OK: fmi3Status = fmi3Status_fmi3OK;
 pub const WARNING: fmi3Status = fmi3Status_fmi3Warning;
@@ -61,7 +72,7 @@ macro_rules! api {
     };
 }
 
-crate::fmi3_functions!((api));
+::fmi3::fmi3_functions!((api));
 
 /// The getter and setter of one C value type, one row each: the methods, the two C functions,
 /// the Rust type and the value the getter's buffer starts with (so that an entry the FMU did
@@ -448,43 +459,4 @@ impl Fmu3 {
         let status = unsafe { (self.api.fmi3GetNumberOfEventIndicators.unwrap())(self.c, &mut n) };
         (status, n)
     }
-}
-
-/// Asserts that the dynamic symbol table of the library at `path` (`nm -D --defined-only`)
-/// holds exactly `expected`, and nothing but `fmi2*` and `fmi3*` functions (the one library
-/// of an FMU serves both standards). Skipped, with a note on stderr, where `nm` is missing.
-pub fn assert_exports_exactly(path: &Path, expected: &std::collections::BTreeSet<&str>) {
-    let output = match std::process::Command::new("nm")
-        .args(["-D", "--defined-only"])
-        .arg(path)
-        .output()
-    {
-        Ok(output) => output,
-        Err(e) => {
-            eprintln!("SKIPPED: nm is not available ({e}); install binutils to check the exports");
-            return;
-        }
-    };
-    assert!(output.status.success(), "nm failed: {output:?}");
-    let text = String::from_utf8_lossy(&output.stdout);
-    let exported: std::collections::BTreeSet<&str> = text
-        .lines()
-        .filter_map(|line| line.split_whitespace().last())
-        .collect();
-    let foreign: Vec<&&str> = exported
-        .iter()
-        .filter(|s| !s.starts_with("fmi2") && !s.starts_with("fmi3"))
-        .collect();
-    assert!(
-        foreign.is_empty(),
-        "{} exports symbols other than fmi2* and fmi3*: {foreign:?}",
-        path.display()
-    );
-    let missing: Vec<&&str> = expected.difference(&exported).collect();
-    let extra: Vec<&&str> = exported.difference(expected).collect();
-    assert!(
-        missing.is_empty() && extra.is_empty(),
-        "{} exports the wrong functions: missing {missing:?}, not expected {extra:?}",
-        path.display()
-    );
 }

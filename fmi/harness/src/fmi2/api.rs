@@ -4,7 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-use fmi2::sys::*;
+use ::fmi2::sys::*;
 use libloading::Library;
 
 /// Where the standard puts a function (FMI 2.0.4 sections 2.1, 3.2 and 4.2).
@@ -61,7 +61,7 @@ macro_rules! api {
     };
 }
 
-fmi2::fmi2_functions!((api));
+::fmi2::fmi2_functions!((api));
 
 /// The C names of the functions of `group`, in the standard's order.
 pub fn symbols(group: Group) -> Vec<&'static str> {

@@ -4,9 +4,9 @@
 use std::ffi::{CStr, CString};
 use std::ptr;
 
-use fmi2::sys::*;
+use ::fmi2::sys::*;
 
-use crate::{Api, Record, Recorder, OK};
+use super::{Api, Record, Recorder, OK};
 
 /// One instance of the FMU with its own recording logger; freed on drop.
 pub struct Fmu {
