@@ -17,6 +17,7 @@
 //!   setters, of the Model Exchange calls and of a Co-Simulation step that both glues call.
 
 pub mod frame;
+pub mod glue;
 pub mod index;
 pub mod logging;
 pub mod model_exchange;

@@ -25,11 +25,10 @@ use crate::sys::*;
 use fmi_core::index::ValueType;
 use fmi_core::logging::Log;
 use fmi_core::model_exchange::{self as me, Names};
-use fmi_core::pointers::{c_str, c_strings, input, out_value, output};
+use fmi_core::pointers::{c_str, input, out_value, output};
 use fmi_core::values::{any_value, not_supported};
 use fmi_core::{CoSimModel, Failure, ModelExchange};
 
-use super::fmu_state::Snapshot;
 use super::instance::{run, Instance, Outcome};
 use super::logging::log_raw;
 use super::state_machine::{self, FnSpec, Interface, State};
@@ -186,25 +185,6 @@ pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
     let _ = catch_unwind(|| unsafe { Instance::<M>::free(c) });
 }
 
-pub unsafe fn set_debug_logging<M: CoSimModel>(
-    c: fmi2Component,
-    logging_on: fmi2Boolean,
-    n_categories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::SET_DEBUG_LOGGING, |inst| {
-            let names = c_strings(categories, n_categories, "categories", "nCategories")?;
-            let names: Vec<&str> = names.iter().map(String::as_str).collect();
-            inst.logger
-                .filter
-                .set_debug_logging(logging_on != 0, &names)
-                .map_err(Failure::error)?;
-            OK
-        })
-    }
-}
-
 // ----- initialization, termination, reset ---------------------------------------------------
 
 pub unsafe fn setup_experiment<M: CoSimModel>(
@@ -272,24 +252,6 @@ pub unsafe fn exit_initialization_mode_me<M: ModelExchange>(c: fmi2Component) ->
                     State::EventMode
                 }
             };
-            OK
-        })
-    }
-}
-
-pub unsafe fn terminate<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::TERMINATE, |inst| {
-            inst.state = State::Terminated;
-            OK
-        })
-    }
-}
-
-pub unsafe fn reset<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::RESET, |inst| {
-            inst.reset();
             OK
         })
     }
@@ -401,145 +363,16 @@ typed_access! {
         |_: &mut M, _, _| Err("there are no String variables".into());
 }
 
-// ----- FMU state ------------------------------------------------------------------------------
+// ----- SetDebugLogging, Terminate, Reset and the FMU state: the core's bodies (fmi_core::glue)
 
-/// `fmi2GetFMUstate`: a snapshot into `*FMUstate`, overwriting the one already there when
-/// `*FMUstate` is non-NULL.
-pub unsafe fn get_fmu_state<M: CoSimModel>(
-    c: fmi2Component,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_FMU_STATE, |inst| {
-            let slot = out_value(fmu_state, "FMUstate")?;
-            let snapshot = Snapshot::of(inst);
-            inst.fmu_states
-                .store(slot, snapshot)
-                .map_err(Failure::error)?;
-            OK
-        })
-    }
-}
-
-/// `fmi2SetFMUstate`: also the way out of the Error state, to a state saved before the error.
-pub unsafe fn set_fmu_state<M: CoSimModel>(
-    c: fmi2Component,
-    fmu_state: fmi2FMUstate,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::SET_FMU_STATE, |inst| {
-            let snapshot = inst
-                .fmu_states
-                .get::<Snapshot<M>>(fmu_state)
-                .map_err(|why| Failure::error(format!("argument FMUstate {why}")))?;
-            if !inst.can_be_in(snapshot.state) {
-                return Err(Failure::error(format!(
-                    "argument FMUstate was taken in state {} of an instance of the other \
-                     interface type: this instance is {}",
-                    snapshot.state,
-                    inst.interface.name()
-                )));
-            }
-            inst.restore(snapshot);
-            OK
-        })
-    }
-}
-
-/// Freeing a NULL state is a no-op; `*FMUstate` is NULL afterwards.
-pub unsafe fn free_fmu_state<M: CoSimModel>(
-    c: fmi2Component,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::FREE_FMU_STATE, |inst| {
-            let slot = out_value(fmu_state, "FMUstate")?;
-            if slot.is_null() {
-                return OK;
-            }
-            inst.fmu_states
-                .free::<Snapshot<M>>(*slot)
-                .map_err(|why| Failure::error(format!("*FMUstate {why}")))?;
-            *slot = ptr::null_mut();
-            OK
-        })
-    }
-}
-
-pub unsafe fn serialized_fmu_state_size<M: CoSimModel>(
-    c: fmi2Component,
-    fmu_state: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::SERIALIZED_FMU_STATE_SIZE, |inst| {
-            let size = out_value(size, "size")?;
-            let snapshot = inst
-                .fmu_states
-                .get::<Snapshot<M>>(fmu_state)
-                .map_err(|why| Failure::error(format!("argument FMUstate {why}")))?;
-            *size = snapshot.to_bytes().len();
-            OK
-        })
-    }
-}
-
-/// Writes the bytes of `fmu_state` to the first `fmi2SerializedFMUstateSize` bytes of
-/// `serializedState` (`size` may be larger).
-pub unsafe fn serialize_fmu_state<M: CoSimModel>(
-    c: fmi2Component,
-    fmu_state: fmi2FMUstate,
-    serialized_state: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::SERIALIZE_FMU_STATE, |inst| {
-            output(serialized_state, size, "serializedState", "size")?;
-            let snapshot = inst
-                .fmu_states
-                .get::<Snapshot<M>>(fmu_state)
-                .map_err(|why| Failure::error(format!("argument FMUstate {why}")))?;
-            let bytes = snapshot.to_bytes();
-            if size < bytes.len() {
-                return Err(Failure::error(format!(
-                    "size = {size} is smaller than the {} bytes of the serialized state (ask \
-                     fmi2SerializedFMUstateSize)",
-                    bytes.len()
-                )));
-            }
-            let out = output(serialized_state, bytes.len(), "serializedState", "size")?;
-            for (o, b) in out.iter_mut().zip(&bytes) {
-                *o = *b as fmi2Byte;
-            }
-            OK
-        })
-    }
-}
-
-/// Checks the bytes (magic, format and state versions, GUID, length, checksum, every field)
-/// and makes an FMU state of them, reusing `*FMUstate` when it is non-NULL.
-pub unsafe fn deserialize_fmu_state<M: CoSimModel>(
-    c: fmi2Component,
-    serialized_state: *const fmi2Byte,
-    size: usize,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::DESERIALIZE_FMU_STATE, |inst| {
-            let bytes = input(serialized_state, size, "serializedState", "size")?;
-            let slot = out_value(fmu_state, "FMUstate")?;
-            // fmi2Byte is a C char: reinterpret as bytes.
-            let bytes: &[u8] = std::slice::from_raw_parts(bytes.as_ptr().cast(), bytes.len());
-            let snapshot = Snapshot::<M>::from_bytes(bytes).map_err(|why| {
-                Failure::error(format!("serializedState ({size} bytes) refused: {why}"))
-            })?;
-            inst.fmu_states
-                .store(slot, snapshot)
-                .map_err(Failure::error)?;
-            OK
-        })
-    }
-}
+fmi_core::common_calls!(
+    fmi2Component,
+    fmi2Status,
+    fmi2FMUstate,
+    fmi2Boolean,
+    fmi2String,
+    fmi2Byte
+);
 
 // ----- derivatives ----------------------------------------------------------------------------
 

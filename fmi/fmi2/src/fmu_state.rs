@@ -11,6 +11,7 @@ use crate::sys::{fmi2Status, fmi2Status_fmi2Pending};
 
 use super::instance::{Clock, Experiment, Instance};
 use super::state_machine::{self, State};
+use fmi_core::glue;
 use fmi_core::registry::Tagged;
 use fmi_core::serial::{self, Reader, Writer};
 use fmi_core::CoSimModel;
@@ -19,7 +20,7 @@ const SNAPSHOT_MAGIC: u64 = 0x5275_7374_5374_6174;
 
 /// Everything `fmi2SetFMUstate` restores.
 #[derive(Clone, Debug)]
-pub(crate) struct Snapshot<M: CoSimModel> {
+pub struct Snapshot<M: CoSimModel> {
     magic: u64,
     pub(crate) state: State,
     pub(crate) experiment: Experiment,
@@ -37,9 +38,11 @@ impl<M: CoSimModel> Snapshot<M> {
             model: instance.model.clone(),
         }
     }
+}
 
+impl<M: CoSimModel> glue::Snapshot for Snapshot<M> {
     /// The bytes of `fmi2SerializeFMUstate`: envelope, glue part, model part.
-    pub(crate) fn to_bytes(&self) -> Vec<u8> {
+    fn to_bytes(&self) -> Vec<u8> {
         let mut payload = Vec::new();
         let mut w = Writer::new(&mut payload);
         w.u32(u32::from(self.state.bit()));
@@ -56,7 +59,7 @@ impl<M: CoSimModel> Snapshot<M> {
     }
 
     /// The snapshot of bytes written by [`Self::to_bytes`], or why they are refused.
-    pub(crate) fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
+    fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
         let payload = serial::open(bytes, M::GUID, M::STATE_VERSION)?;
         let mut r = Reader::new(payload);
         let bit = r.u32("the instance state")?;

@@ -9,7 +9,9 @@ use crate::sys::{
     fmi2Status_fmi2Fatal, fmi2Status_fmi2OK,
 };
 use fmi_core::frame::{self, Frame};
+use fmi_core::glue::Glue;
 use fmi_core::index::{describe, ValueType, VariableIndex};
+use fmi_core::logging::CategoryFilter;
 use fmi_core::logging::Log;
 use fmi_core::registry::Registry;
 use fmi_core::setting::{settable, SettingPhase};
@@ -389,6 +391,45 @@ impl<M: CoSimModel> Frame for Instance<M> {
             Severity::Error => fmi2Status_fmi2Error,
         };
         (status, failure.message)
+    }
+}
+
+impl<M: CoSimModel> Glue for Instance<M> {
+    type Snapshot = Snapshot<M>;
+    const FMU_STATE: &'static str = "FMUstate";
+    const SIZE_FUNCTION: &'static str = "fmi2SerializedFMUstateSize";
+
+    fn filter_mut(&mut self) -> &mut CategoryFilter {
+        &mut self.logger.filter
+    }
+
+    fn registry(&mut self) -> &mut Registry {
+        &mut self.fmu_states
+    }
+
+    fn snapshot(&self) -> Snapshot<M> {
+        Snapshot::of(self)
+    }
+
+    fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), Failure> {
+        if !self.can_be_in(snapshot.state) {
+            return Err(Failure::error(format!(
+                "argument FMUstate was taken in state {} of an instance of the other \
+                 interface type: this instance is {}",
+                snapshot.state,
+                self.interface.name()
+            )));
+        }
+        Instance::restore(self, snapshot);
+        Ok(())
+    }
+
+    fn terminate(&mut self) {
+        self.state = State::Terminated;
+    }
+
+    fn reset(&mut self) {
+        Instance::reset(self);
     }
 }
 

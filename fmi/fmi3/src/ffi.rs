@@ -22,13 +22,12 @@ use std::ptr;
 use fmi_core::index::describe;
 use fmi_core::logging::Log;
 use fmi_core::model_exchange::{self as me, Names};
-use fmi_core::pointers::{c_str, c_strings, input, out_value, output};
+use fmi_core::pointers::{c_str, input, out_value, output};
 use fmi_core::values::{self, any_value, not_supported};
 use fmi_core::{CoSimModel, EventInfo, Failure, ModelExchange};
 use model_description::fmi3::AccessType;
 use model_description::fmi3::{event_indicator_index, TIME_VALUE_REFERENCE};
 
-use crate::fmu_state::Snapshot;
 use crate::instance::{log_raw, run, Instance, Logger, StepReport, OK};
 use crate::state_machine::{self, FnSpec, Interface, State};
 use crate::sys::*;
@@ -255,25 +254,6 @@ pub unsafe fn free_instance<M: CoSimModel>(c: fmi3Instance) {
     let _ = catch_unwind(|| unsafe { Instance::<M>::free(c) });
 }
 
-pub unsafe fn set_debug_logging<M: CoSimModel>(
-    c: fmi3Instance,
-    logging_on: fmi3Boolean,
-    n_categories: usize,
-    categories: *const fmi3String,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::SET_DEBUG_LOGGING, |inst| {
-            let names = c_strings(categories, n_categories, "categories", "nCategories")?;
-            let names: Vec<&str> = names.iter().map(String::as_str).collect();
-            inst.logger
-                .filter
-                .set_debug_logging(logging_on != 0, &names)
-                .map_err(Failure::error)?;
-            OK
-        })
-    }
-}
-
 // ----- initialization, termination, reset ---------------------------------------------------
 
 /// `fmi3EnterInitializationMode`: the experiment (FMI 2.0's `fmi2SetupExperiment`) and the
@@ -370,24 +350,6 @@ pub unsafe fn enter_event_mode_me<M: ModelExchange>(c: fmi3Instance) -> fmi3Stat
                 inst.model.enter_event_mode();
             }
             inst.state = State::EventMode;
-            OK
-        })
-    }
-}
-
-pub unsafe fn terminate<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::TERMINATE, |inst| {
-            inst.state = State::Terminated;
-            OK
-        })
-    }
-}
-
-pub unsafe fn reset<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::RESET, |inst| {
-            inst.reset();
             OK
         })
     }
@@ -973,135 +935,16 @@ pub unsafe fn activate_model_partition<M: CoSimModel>(
     }
 }
 
-// ----- FMU state ------------------------------------------------------------------------------
+// ----- SetDebugLogging, Terminate, Reset and the FMU state: the core's bodies (fmi_core::glue)
 
-pub unsafe fn get_fmu_state<M: CoSimModel>(
-    c: fmi3Instance,
-    fmu_state: *mut fmi3FMUState,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_FMU_STATE, |inst| {
-            let slot = out_value(fmu_state, "FMUState")?;
-            let snapshot = Snapshot::of(inst);
-            inst.fmu_states
-                .store(slot, snapshot)
-                .map_err(Failure::error)?;
-            OK
-        })
-    }
-}
-
-/// `fmi3SetFMUState`: also the way out of the Error state, to a state saved before it.
-pub unsafe fn set_fmu_state<M: CoSimModel>(c: fmi3Instance, fmu_state: fmi3FMUState) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::SET_FMU_STATE, |inst| {
-            let snapshot = inst
-                .fmu_states
-                .get::<Snapshot<M>>(fmu_state)
-                .map_err(|why| Failure::error(format!("argument FMUState {why}")))?;
-            if snapshot.interface.kind() != inst.interface.kind() || !inst.can_be_in(snapshot.state)
-            {
-                return Err(Failure::error(format!(
-                    "argument FMUState was taken in state {} of an instance for {}: this \
-                     instance is for {}",
-                    snapshot.state,
-                    snapshot.interface.name(),
-                    inst.interface.name()
-                )));
-            }
-            inst.model = snapshot.model.clone();
-            inst.experiment = snapshot.experiment;
-            inst.clock = snapshot.clock;
-            inst.state = snapshot.state;
-            OK
-        })
-    }
-}
-
-pub unsafe fn free_fmu_state<M: CoSimModel>(
-    c: fmi3Instance,
-    fmu_state: *mut fmi3FMUState,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::FREE_FMU_STATE, |inst| {
-            let slot = out_value(fmu_state, "FMUState")?;
-            if slot.is_null() {
-                return OK;
-            }
-            inst.fmu_states
-                .free::<Snapshot<M>>(*slot)
-                .map_err(|why| Failure::error(format!("*FMUState {why}")))?;
-            *slot = ptr::null_mut();
-            OK
-        })
-    }
-}
-
-pub unsafe fn serialized_fmu_state_size<M: CoSimModel>(
-    c: fmi3Instance,
-    fmu_state: fmi3FMUState,
-    size: *mut usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::SERIALIZED_FMU_STATE_SIZE, |inst| {
-            let size = out_value(size, "size")?;
-            let snapshot = inst
-                .fmu_states
-                .get::<Snapshot<M>>(fmu_state)
-                .map_err(|why| Failure::error(format!("argument FMUState {why}")))?;
-            *size = snapshot.to_bytes().len();
-            OK
-        })
-    }
-}
-
-pub unsafe fn serialize_fmu_state<M: CoSimModel>(
-    c: fmi3Instance,
-    fmu_state: fmi3FMUState,
-    serialized_state: *mut fmi3Byte,
-    size: usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::SERIALIZE_FMU_STATE, |inst| {
-            let out = output(serialized_state, size, "serializedState", "size")?;
-            let snapshot = inst
-                .fmu_states
-                .get::<Snapshot<M>>(fmu_state)
-                .map_err(|why| Failure::error(format!("argument FMUState {why}")))?;
-            let bytes = snapshot.to_bytes();
-            if size < bytes.len() {
-                return Err(Failure::error(format!(
-                    "size = {size} is smaller than the {} bytes of the serialized state (ask \
-                     fmi3SerializedFMUStateSize)",
-                    bytes.len()
-                )));
-            }
-            out[..bytes.len()].copy_from_slice(&bytes);
-            OK
-        })
-    }
-}
-
-pub unsafe fn deserialize_fmu_state<M: CoSimModel>(
-    c: fmi3Instance,
-    serialized_state: *const fmi3Byte,
-    size: usize,
-    fmu_state: *mut fmi3FMUState,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::DESERIALIZE_FMU_STATE, |inst| {
-            let bytes = input(serialized_state, size, "serializedState", "size")?;
-            let slot = out_value(fmu_state, "FMUState")?;
-            let snapshot = Snapshot::<M>::from_bytes(bytes).map_err(|why| {
-                Failure::error(format!("serializedState ({size} bytes) refused: {why}"))
-            })?;
-            inst.fmu_states
-                .store(slot, snapshot)
-                .map_err(Failure::error)?;
-            OK
-        })
-    }
-}
+fmi_core::common_calls!(
+    fmi3Instance,
+    fmi3Status,
+    fmi3FMUState,
+    fmi3Boolean,
+    fmi3String,
+    fmi3Byte
+);
 
 // ----- Event Mode -----------------------------------------------------------------------------
 

@@ -5,6 +5,7 @@
 //! process restores in another, and a state of the FMI 2.0 interface of the same library is
 //! refused by name (and the other way round: the tag is no FMI 2.0 state bit).
 
+use fmi_core::glue;
 use fmi_core::registry::Tagged;
 use fmi_core::serial::{self, Reader, Writer};
 use fmi_core::CoSimModel;
@@ -19,7 +20,7 @@ pub const GLUE_TAG: u32 = u32::from_le_bytes(*b"FMI3");
 
 /// Everything `fmi3SetFMUState` restores.
 #[derive(Clone, Debug)]
-pub(crate) struct Snapshot<M: CoSimModel> {
+pub struct Snapshot<M: CoSimModel> {
     magic: u64,
     pub(crate) state: State,
     /// The interface the state was taken with (a state restores only into an instance of the
@@ -72,9 +73,11 @@ impl<M: CoSimModel> Snapshot<M> {
             model: instance.model.clone(),
         }
     }
+}
 
+impl<M: CoSimModel> glue::Snapshot for Snapshot<M> {
     /// The bytes of `fmi3SerializeFMUState`: envelope, glue part, model part.
-    pub(crate) fn to_bytes(&self) -> Vec<u8> {
+    fn to_bytes(&self) -> Vec<u8> {
         let mut payload = Vec::new();
         let mut w = Writer::new(&mut payload);
         w.u32(GLUE_TAG);
@@ -89,7 +92,7 @@ impl<M: CoSimModel> Snapshot<M> {
     }
 
     /// The snapshot of bytes written by [`Self::to_bytes`], or why they are refused.
-    pub(crate) fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
+    fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
         let payload = serial::open(bytes, M::GUID, M::STATE_VERSION)?;
         let mut r = Reader::new(payload);
         let tag = r.u32("the FMI 3.0 tag")?;

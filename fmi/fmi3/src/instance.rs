@@ -7,6 +7,7 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_core::frame::{self, Frame};
+use fmi_core::glue::Glue;
 use fmi_core::index::{describe, ValueType, VariableIndex};
 use fmi_core::logging::{c_string, CategoryFilter, Log};
 use fmi_core::registry::Registry;
@@ -475,6 +476,49 @@ impl<M: CoSimModel> Frame for Instance<M> {
             Severity::Error => fmi3Status_fmi3Error,
         };
         (status, failure.message)
+    }
+}
+
+impl<M: CoSimModel> Glue for Instance<M> {
+    type Snapshot = Snapshot<M>;
+    const FMU_STATE: &'static str = "FMUState";
+    const SIZE_FUNCTION: &'static str = "fmi3SerializedFMUStateSize";
+
+    fn filter_mut(&mut self) -> &mut CategoryFilter {
+        &mut self.logger.filter
+    }
+
+    fn registry(&mut self) -> &mut Registry {
+        &mut self.fmu_states
+    }
+
+    fn snapshot(&self) -> Snapshot<M> {
+        Snapshot::of(self)
+    }
+
+    fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), Failure> {
+        if snapshot.interface.kind() != self.interface.kind() || !self.can_be_in(snapshot.state) {
+            return Err(Failure::error(format!(
+                "argument FMUState was taken in state {} of an instance for {}: this \
+                 instance is for {}",
+                snapshot.state,
+                snapshot.interface.name(),
+                self.interface.name()
+            )));
+        }
+        self.model = snapshot.model.clone();
+        self.experiment = snapshot.experiment;
+        self.clock = snapshot.clock;
+        self.state = snapshot.state;
+        Ok(())
+    }
+
+    fn terminate(&mut self) {
+        self.state = State::Terminated;
+    }
+
+    fn reset(&mut self) {
+        Instance::reset(self);
     }
 }
 

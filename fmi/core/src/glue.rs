@@ -1,0 +1,208 @@
+//! What both glues' instances offer the version-neutral bodies of the calls that do not
+//! depend on the FMI version's types: logging settings, termination, reset and the six
+//! FMU-state functions ([`Glue`]); the bodies themselves; and [`common_calls!`], which
+//! writes each glue's thin `extern`-facing functions of them from one place.
+//!
+//! # Safety
+//! As for [`crate::pointers`]: the importer passes pointers that are NULL or valid for the
+//! lengths it passes, and FMU-state pointers are checked against the instance's registry
+//! before they are used.
+
+#![allow(clippy::missing_safety_doc)]
+
+use std::ffi::{c_char, c_void};
+
+use crate::logging::CategoryFilter;
+use crate::pointers::{c_strings, input, out_value, output};
+use crate::registry::{Registry, Tagged};
+use crate::Failure;
+
+/// An FMU-state snapshot of a glue: its bytes and back (the envelope is [`crate::serial`]'s).
+pub trait Snapshot: Tagged + Sized {
+    fn to_bytes(&self) -> Vec<u8>;
+    /// The snapshot of bytes written by [`Self::to_bytes`], or why they are refused.
+    fn from_bytes(bytes: &[u8]) -> Result<Self, String>;
+}
+
+/// One glue's instance, as the version-neutral bodies see it.
+pub trait Glue {
+    type Snapshot: Snapshot;
+    /// The FMU-state argument as the header spells it (`FMUstate`, `FMUState`).
+    const FMU_STATE: &'static str;
+    /// The function that tells the size of a serialized state, for messages.
+    const SIZE_FUNCTION: &'static str;
+
+    fn filter_mut(&mut self) -> &mut CategoryFilter;
+    fn registry(&mut self) -> &mut Registry;
+    /// A snapshot of the instance now.
+    fn snapshot(&self) -> Self::Snapshot;
+    /// Restores `snapshot` (state machine, experiment, clock and model), or says why this
+    /// instance cannot be in its state.
+    fn restore(&mut self, snapshot: &Self::Snapshot) -> Result<(), Failure>;
+    /// The state machine to Terminated.
+    fn terminate(&mut self);
+    /// Start values, experiment defaults, state Instantiated; the logging settings stay.
+    fn reset(&mut self);
+}
+
+/// `SetDebugLogging`: the categories checked (each non-NULL, each known) before any changes.
+pub unsafe fn set_debug_logging<I: Glue>(
+    inst: &mut I,
+    logging_on: bool,
+    n_categories: usize,
+    categories: *const *const c_char,
+) -> Result<(), Failure> {
+    let names = unsafe { c_strings(categories, n_categories, "categories", "nCategories")? };
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    inst.filter_mut()
+        .set_debug_logging(logging_on, &names)
+        .map_err(Failure::error)
+}
+
+fn stored<'a, I: Glue>(
+    inst: &mut I,
+    fmu_state: *mut c_void,
+) -> Result<&'a mut I::Snapshot, Failure> {
+    inst.registry()
+        .get::<I::Snapshot>(fmu_state)
+        .map_err(|why| Failure::error(format!("argument {} {why}", I::FMU_STATE)))
+}
+
+/// `GetFMUstate`: a new snapshot into `*fmu_state`, reusing the one there if it is ours.
+pub unsafe fn get_fmu_state<I: Glue>(
+    inst: &mut I,
+    fmu_state: *mut *mut c_void,
+) -> Result<(), Failure> {
+    let slot = unsafe { out_value(fmu_state, I::FMU_STATE)? };
+    let snapshot = inst.snapshot();
+    inst.registry()
+        .store(slot, snapshot)
+        .map_err(Failure::error)
+}
+
+/// `SetFMUstate`: also the way out of the Error state, to a state saved before the error.
+pub unsafe fn set_fmu_state<I: Glue>(inst: &mut I, fmu_state: *mut c_void) -> Result<(), Failure> {
+    let snapshot = stored(inst, fmu_state)?;
+    inst.restore(snapshot)
+}
+
+/// `FreeFMUstate`: freeing a NULL state is a no-op; `*fmu_state` is NULL afterwards.
+pub unsafe fn free_fmu_state<I: Glue>(
+    inst: &mut I,
+    fmu_state: *mut *mut c_void,
+) -> Result<(), Failure> {
+    let slot = unsafe { out_value(fmu_state, I::FMU_STATE)? };
+    if slot.is_null() {
+        return Ok(());
+    }
+    inst.registry()
+        .free::<I::Snapshot>(*slot)
+        .map_err(|why| Failure::error(format!("*{} {why}", I::FMU_STATE)))?;
+    *slot = std::ptr::null_mut();
+    Ok(())
+}
+
+pub unsafe fn serialized_fmu_state_size<I: Glue>(
+    inst: &mut I,
+    fmu_state: *mut c_void,
+    size: *mut usize,
+) -> Result<(), Failure> {
+    let size = unsafe { out_value(size, "size")? };
+    *size = stored(inst, fmu_state)?.to_bytes().len();
+    Ok(())
+}
+
+/// Writes the bytes of `fmu_state` to the first bytes of `serialized_state` (`size` may be
+/// larger than needed); the bytes are the header's one-byte type.
+pub unsafe fn serialize_fmu_state<I: Glue, B>(
+    inst: &mut I,
+    fmu_state: *mut c_void,
+    serialized_state: *mut B,
+    size: usize,
+) -> Result<(), Failure> {
+    const { assert!(size_of::<B>() == 1) };
+    let out = unsafe {
+        output(
+            serialized_state.cast::<u8>(),
+            size,
+            "serializedState",
+            "size",
+        )?
+    };
+    let bytes = stored(inst, fmu_state)?.to_bytes();
+    if size < bytes.len() {
+        return Err(Failure::error(format!(
+            "size = {size} is smaller than the {} bytes of the serialized state (ask {})",
+            bytes.len(),
+            I::SIZE_FUNCTION
+        )));
+    }
+    out[..bytes.len()].copy_from_slice(&bytes);
+    Ok(())
+}
+
+/// Checks the bytes (magic, format and state versions, GUID, length, checksum, every field)
+/// and makes an FMU state of them, reusing `*fmu_state` when it is non-NULL.
+pub unsafe fn deserialize_fmu_state<I: Glue, B>(
+    inst: &mut I,
+    serialized_state: *const B,
+    size: usize,
+    fmu_state: *mut *mut c_void,
+) -> Result<(), Failure> {
+    const { assert!(size_of::<B>() == 1) };
+    let bytes = unsafe {
+        input(
+            serialized_state.cast::<u8>(),
+            size,
+            "serializedState",
+            "size",
+        )?
+    };
+    let slot = unsafe { out_value(fmu_state, I::FMU_STATE)? };
+    let snapshot = I::Snapshot::from_bytes(bytes)
+        .map_err(|why| Failure::error(format!("serializedState ({size} bytes) refused: {why}")))?;
+    inst.registry()
+        .store(slot, snapshot)
+        .map_err(Failure::error)
+}
+
+/// The thin functions of the calls whose bodies are [`Glue`]'s, for a glue whose `ffi`
+/// module has `run::<M>(instance, &spec, body)`, `OK`, `state_machine` (with the entries
+/// `SET_DEBUG_LOGGING`, `TERMINATE`, `RESET` and the six FMU-state ones) and `Instance<M>`
+/// implementing [`Glue`] in scope. The arguments: the header's instance, status, FMU-state,
+/// boolean, string and byte types.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! common_calls {
+    ($instance:ty, $status:ty, $fmu_state:ty, $boolean:ty, $string:ty, $byte:ty) => {
+        $crate::common_calls!(@rows $instance, $status;
+            set_debug_logging(logging_on: $boolean, n: usize, categories: *const $string)
+                SET_DEBUG_LOGGING => set_debug_logging(logging_on != 0, n, categories);
+            terminate() TERMINATE => terminate();
+            reset() RESET => reset();
+            get_fmu_state(s: *mut $fmu_state) GET_FMU_STATE => get_fmu_state(s);
+            set_fmu_state(s: $fmu_state) SET_FMU_STATE => set_fmu_state(s);
+            free_fmu_state(s: *mut $fmu_state) FREE_FMU_STATE => free_fmu_state(s);
+            serialized_fmu_state_size(s: $fmu_state, size: *mut usize)
+                SERIALIZED_FMU_STATE_SIZE => serialized_fmu_state_size(s, size);
+            serialize_fmu_state(s: $fmu_state, bytes: *mut $byte, size: usize)
+                SERIALIZE_FMU_STATE => serialize_fmu_state(s, bytes, size);
+            deserialize_fmu_state(bytes: *const $byte, size: usize, s: *mut $fmu_state)
+                DESERIALIZE_FMU_STATE => deserialize_fmu_state(bytes, size, s);
+        );
+    };
+    (@rows $instance:ty, $status:ty;
+     $($name:ident($($arg:ident: $ty:ty),*) $spec:ident => $body:ident($($e:expr),*);)*) => {$(
+        pub unsafe fn $name<M: $crate::CoSimModel>(c: $instance, $($arg: $ty),*) -> $status {
+            unsafe {
+                run::<M>(c, &state_machine::$spec, |inst| {
+                    $crate::common_calls!(@body inst, $body($($e),*));
+                    OK
+                })
+            }
+        }
+    )*};
+    (@body $inst:ident, terminate()) => { $crate::glue::Glue::terminate($inst) };
+    (@body $inst:ident, reset()) => { $crate::glue::Glue::reset($inst) };
+    (@body $inst:ident, $body:ident($($e:expr),*)) => { $crate::glue::$body($inst, $($e),*)? };
+}
