@@ -206,3 +206,64 @@ macro_rules! common_calls {
     (@body $inst:ident, reset()) => { $crate::glue::Glue::reset($inst) };
     (@body $inst:ident, $body:ident($($e:expr),*)) => { $crate::glue::$body($inst, $($e),*)? };
 }
+
+/// The [`Glue`] and [`crate::model_exchange::Glue`] impls of a glue's `Instance<M>` (in scope
+/// with its `Snapshot<M>`, `Logger` and `State`), whose fields are named alike in both glues:
+/// `logger.filter`, `fmu_states`, `state`, `model`, `clock.time`, `clock.terminated`; its
+/// inherent `restore` (with the version's check) and `reset` do the rest. The arguments: the
+/// header's spelling of the FMU-state argument and the C names of the size inquiry and of
+/// `CompletedIntegratorStep`.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! impl_glue {
+    ($fmu_state:literal, $size_function:literal, $completed_integrator_step:literal) => {
+        impl<M: $crate::CoSimModel> $crate::glue::Glue for Instance<M> {
+            type Snapshot = Snapshot<M>;
+            const FMU_STATE: &'static str = $fmu_state;
+            const SIZE_FUNCTION: &'static str = $size_function;
+
+            fn filter_mut(&mut self) -> &mut $crate::logging::CategoryFilter {
+                &mut self.logger.filter
+            }
+
+            fn registry(&mut self) -> &mut $crate::registry::Registry {
+                &mut self.fmu_states
+            }
+
+            fn snapshot(&self) -> Snapshot<M> {
+                Snapshot::of(self)
+            }
+
+            fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), $crate::Failure> {
+                Instance::restore(self, snapshot)
+            }
+
+            fn terminate(&mut self) {
+                self.state = State::Terminated;
+            }
+
+            fn reset(&mut self) {
+                Instance::reset(self);
+            }
+        }
+
+        impl<M: $crate::ModelExchange> $crate::model_exchange::Glue for Instance<M> {
+            type Model = M;
+            type Logger = Logger;
+            const COMPLETED_INTEGRATOR_STEP: &'static str = $completed_integrator_step;
+
+            fn parts(&mut self) -> $crate::model_exchange::Parts<'_, M, Logger> {
+                $crate::model_exchange::Parts {
+                    model: &mut self.model,
+                    logger: &self.logger,
+                    time: &mut self.clock.time,
+                    terminated: &mut self.clock.terminated,
+                }
+            }
+
+            fn to_continuous_time_mode(&mut self) {
+                self.state = State::ContinuousTimeMode;
+            }
+        }
+    };
+}

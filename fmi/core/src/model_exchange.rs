@@ -163,13 +163,109 @@ pub unsafe fn completed_integrator_step<M: ModelExchange, B: From<bool>>(
     Ok(event.terminate_simulation)
 }
 
-/// The thin wrappers of the Model Exchange calls on one vector, for a glue whose `ffi`
-/// module has `run::<M>(instance, &spec, body)` and `OK` in scope: one row per function
-/// (name, C argument, state-machine entry, the body here and how it borrows the model).
+/// One glue's instance of a Model Exchange model, as the bodies of `SetTime`,
+/// `EnterContinuousTimeMode` and `CompletedIntegratorStep` see it.
+pub trait Glue {
+    type Model: ModelExchange;
+    type Logger: Log;
+    /// The C name of `CompletedIntegratorStep`, for the model's log messages.
+    const COMPLETED_INTEGRATOR_STEP: &'static str;
+    /// The parts these calls change, borrowed together.
+    fn parts(&mut self) -> Parts<'_, Self::Model, Self::Logger>;
+    /// The state machine to Continuous-Time Mode.
+    fn to_continuous_time_mode(&mut self);
+}
+
+/// What [`Glue::parts`] lends: the model, the logger, the clock's time and whether the model
+/// asked to end the simulation.
+pub struct Parts<'a, M, L> {
+    pub model: &'a mut M,
+    pub logger: &'a L,
+    pub time: &'a mut f64,
+    pub terminated: &'a mut bool,
+}
+
+/// `SetTime` of an instance.
+pub fn set_time_of<I: Glue>(inst: &mut I, time: f64) -> Result<(), Failure> {
+    let parts = inst.parts();
+    set_time(parts.model, parts.time, time)
+}
+
+/// `EnterContinuousTimeMode`: the model, then the state machine.
+pub fn enter_continuous_time_mode<I: Glue>(inst: &mut I) -> Result<(), Failure> {
+    inst.parts().model.enter_continuous_time_mode();
+    inst.to_continuous_time_mode();
+    Ok(())
+}
+
+/// `CompletedIntegratorStep` of an instance (see [`completed_integrator_step`]).
+pub unsafe fn completed_integrator_step_of<I: Glue, B: From<bool>>(
+    inst: &mut I,
+    enter_event_mode: *mut B,
+    terminate_simulation: *mut B,
+) -> Result<(), Failure> {
+    let parts = inst.parts();
+    *parts.terminated = unsafe {
+        completed_integrator_step(
+            parts.model,
+            parts.logger,
+            I::COMPLETED_INTEGRATOR_STEP,
+            enter_event_mode,
+            terminate_simulation,
+        )?
+    };
+    Ok(())
+}
+
+/// The thin wrappers of the Model Exchange calls, for a glue whose `ffi` module has
+/// `run::<M>(instance, &spec, body)`, `OK` and `state_machine` in scope and whose instance
+/// implements [`Glue`]: `SetTime`, `EnterContinuousTimeMode`, `CompletedIntegratorStep`,
+/// and one row per call on a vector (name, C argument, state-machine entry, the body here and
+/// how it borrows the model).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! model_exchange_vector_calls {
-    ($instance:ty, $status:ty, $names:expr;
+    ($instance:ty, $status:ty, $boolean:ty, $names:expr;
+     $($name:ident($arg:ident: $ptr:ty), $spec:expr => $body:ident($($borrow:tt)*);)*) => {
+        pub unsafe fn set_time<M: $crate::ModelExchange>(c: $instance, time: f64) -> $status {
+            unsafe {
+                run::<M>(c, &state_machine::SET_TIME, |inst| {
+                    $crate::model_exchange::set_time_of(inst, time)?;
+                    OK
+                })
+            }
+        }
+
+        pub unsafe fn enter_continuous_time_mode<M: $crate::ModelExchange>(c: $instance) -> $status {
+            unsafe {
+                run::<M>(c, &state_machine::ENTER_CONTINUOUS_TIME_MODE, |inst| {
+                    $crate::model_exchange::enter_continuous_time_mode(inst)?;
+                    OK
+                })
+            }
+        }
+
+        pub unsafe fn completed_integrator_step<M: $crate::ModelExchange>(
+            c: $instance,
+            _no_set_fmu_state_prior_to_current_point: $boolean,
+            enter_event_mode: *mut $boolean,
+            terminate_simulation: *mut $boolean,
+        ) -> $status {
+            unsafe {
+                run::<M>(c, &state_machine::COMPLETED_INTEGRATOR_STEP, |inst| {
+                    $crate::model_exchange::completed_integrator_step_of(
+                        inst,
+                        enter_event_mode,
+                        terminate_simulation,
+                    )?;
+                    OK
+                })
+            }
+        }
+        $crate::model_exchange_vector_calls!(@rows $instance, $status, $names;
+            $($name($arg: $ptr), $spec => $body($($borrow)*);)*);
+    };
+    (@rows $instance:ty, $status:ty, $names:expr;
      $($name:ident($arg:ident: $ptr:ty), $spec:expr => $body:ident($($borrow:tt)*);)*) => {$(
         pub unsafe fn $name<M: $crate::ModelExchange>(c: $instance, $arg: $ptr, n: usize) -> $status {
             unsafe {

@@ -24,7 +24,7 @@ use std::ptr;
 use crate::sys::*;
 use fmi_core::index::ValueType;
 use fmi_core::logging::Log;
-use fmi_core::model_exchange::{self as me, Names};
+use fmi_core::model_exchange::Names;
 use fmi_core::pointers::{c_str, input, out_value, output};
 use fmi_core::values::{any_value, not_supported};
 use fmi_core::{CoSimModel, Failure, ModelExchange};
@@ -539,17 +539,8 @@ const NAMES: Names = Names {
     n_indicators: "ni",
 };
 
-pub unsafe fn set_time<M: ModelExchange>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::SET_TIME, |inst| {
-            me::set_time(&mut inst.model, &mut inst.clock.time, time)?;
-            OK
-        })
-    }
-}
-
 fmi_core::model_exchange_vector_calls! {
-    fmi2Component, fmi2Status, NAMES;
+    fmi2Component, fmi2Status, fmi2Boolean, NAMES;
     set_continuous_states(x: *const fmi2Real), state_machine::SET_CONTINUOUS_STATES =>
         set_continuous_states(&mut);
     get_continuous_states(x: *mut fmi2Real), state_machine::GET_CONTINUOUS_STATES =>
@@ -596,37 +587,6 @@ pub unsafe fn new_discrete_states<M: ModelExchange>(
                 nextEventTime: info.next_event_time.unwrap_or(0.0),
             };
             inst.clock.terminated = info.terminate_simulation;
-            OK
-        })
-    }
-}
-
-pub unsafe fn enter_continuous_time_mode<M: ModelExchange>(c: fmi2Component) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::ENTER_CONTINUOUS_TIME_MODE, |inst| {
-            inst.model.enter_continuous_time_mode();
-            inst.state = State::ContinuousTimeMode;
-            OK
-        })
-    }
-}
-
-pub unsafe fn completed_integrator_step<M: ModelExchange>(
-    c: fmi2Component,
-    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
-    enter_event_mode: *mut fmi2Boolean,
-    terminate_simulation: *mut fmi2Boolean,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::COMPLETED_INTEGRATOR_STEP, |inst| {
-            let Instance { model, logger, .. } = inst;
-            inst.clock.terminated = me::completed_integrator_step(
-                model,
-                logger,
-                "fmi2CompletedIntegratorStep",
-                enter_event_mode,
-                terminate_simulation,
-            )?;
             OK
         })
     }

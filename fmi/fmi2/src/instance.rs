@@ -9,9 +9,7 @@ use crate::sys::{
     fmi2Status_fmi2Fatal, fmi2Status_fmi2OK,
 };
 use fmi_core::frame::{self, Frame};
-use fmi_core::glue::Glue;
 use fmi_core::index::{describe, ValueType, VariableIndex};
-use fmi_core::logging::CategoryFilter;
 use fmi_core::logging::Log;
 use fmi_core::registry::Registry;
 use fmi_core::setting::{settable, SettingPhase};
@@ -145,11 +143,23 @@ impl<M: CoSimModel> Instance<M> {
         }
     }
 
-    pub(crate) fn restore(&mut self, snapshot: &Snapshot<M>) {
+    /// `SetFMUstate`: everything of the snapshot, including the state machine's state (so
+    /// restoring a state saved before an error leaves the Error state), if this instance can
+    /// be in its state.
+    pub(crate) fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), Failure> {
+        if !self.can_be_in(snapshot.state) {
+            return Err(Failure::error(format!(
+                "argument FMUstate was taken in state {} of an instance of the other \
+                 interface type: this instance is {}",
+                snapshot.state,
+                self.interface.name()
+            )));
+        }
         self.model = snapshot.model.clone();
         self.experiment = snapshot.experiment;
         self.clock = snapshot.clock;
         self.state = snapshot.state;
+        Ok(())
     }
 
     /// The instance behind `c`, or `None` for NULL or a pointer that is not a live instance.
@@ -394,44 +404,11 @@ impl<M: CoSimModel> Frame for Instance<M> {
     }
 }
 
-impl<M: CoSimModel> Glue for Instance<M> {
-    type Snapshot = Snapshot<M>;
-    const FMU_STATE: &'static str = "FMUstate";
-    const SIZE_FUNCTION: &'static str = "fmi2SerializedFMUstateSize";
-
-    fn filter_mut(&mut self) -> &mut CategoryFilter {
-        &mut self.logger.filter
-    }
-
-    fn registry(&mut self) -> &mut Registry {
-        &mut self.fmu_states
-    }
-
-    fn snapshot(&self) -> Snapshot<M> {
-        Snapshot::of(self)
-    }
-
-    fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), Failure> {
-        if !self.can_be_in(snapshot.state) {
-            return Err(Failure::error(format!(
-                "argument FMUstate was taken in state {} of an instance of the other \
-                 interface type: this instance is {}",
-                snapshot.state,
-                self.interface.name()
-            )));
-        }
-        Instance::restore(self, snapshot);
-        Ok(())
-    }
-
-    fn terminate(&mut self) {
-        self.state = State::Terminated;
-    }
-
-    fn reset(&mut self) {
-        Instance::reset(self);
-    }
-}
+fmi_core::impl_glue!(
+    "FMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2CompletedIntegratorStep"
+);
 
 /// The frame of every function that takes an instance: NULL/foreign pointer check, then
 /// [`frame::run`] (the state-machine check, the body, one log message per failure, and panics

@@ -29,7 +29,7 @@ use fmi_core::LogCategory;
 
 /// The logger of one instance: the importer's callbacks (copied at `fmi2Instantiate`), the
 /// instance name and the enabled categories.
-pub(crate) struct Logger {
+pub struct Logger {
     callbacks: fmi2CallbackFunctions,
     instance_name: CString,
     pub(crate) filter: CategoryFilter,

@@ -21,7 +21,7 @@ use std::ptr;
 
 use fmi_core::index::describe;
 use fmi_core::logging::Log;
-use fmi_core::model_exchange::{self as me, Names};
+use fmi_core::model_exchange::Names;
 use fmi_core::pointers::{c_str, input, out_value, output};
 use fmi_core::values::{self, any_value, not_supported};
 use fmi_core::{CoSimModel, EventInfo, Failure, ModelExchange};
@@ -1001,51 +1001,43 @@ fn co_simulation_event_info<M: CoSimModel>(inst: &Instance<M>) -> EventInfo {
     }
 }
 
-pub unsafe fn update_discrete_states<M: CoSimModel>(
-    c: fmi3Instance,
-    need_update: *mut fmi3Boolean,
-    terminate: *mut fmi3Boolean,
-    nominals_changed: *mut fmi3Boolean,
-    values_changed: *mut fmi3Boolean,
-    next_defined: *mut fmi3Boolean,
-    next_time: *mut fmi3Float64,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::UPDATE_DISCRETE_STATES, |inst| {
-            let out = DiscreteOutputs::new(
-                need_update,
-                terminate,
-                nominals_changed,
-                values_changed,
-                next_defined,
-                next_time,
-            )?;
-            out.write(&co_simulation_event_info(inst));
-            OK
-        })
-    }
+/// The two `fmi3UpdateDiscreteStates` entries, one row each: the model bound and how the
+/// event information is found (Co-Simulation: the model's next time event; Model Exchange:
+/// the model's `new_discrete_states`).
+macro_rules! update_discrete_states_entries {
+    ($($name:ident<$bound:ident>: $info:expr;)*) => {$(
+        pub unsafe fn $name<M: $bound>(
+            c: fmi3Instance,
+            need_update: *mut fmi3Boolean,
+            terminate: *mut fmi3Boolean,
+            nominals_changed: *mut fmi3Boolean,
+            values_changed: *mut fmi3Boolean,
+            next_defined: *mut fmi3Boolean,
+            next_time: *mut fmi3Float64,
+        ) -> fmi3Status {
+            unsafe {
+                run::<M>(c, &state_machine::UPDATE_DISCRETE_STATES, |inst| {
+                    let out = DiscreteOutputs::new(
+                        need_update,
+                        terminate,
+                        nominals_changed,
+                        values_changed,
+                        next_defined,
+                        next_time,
+                    )?;
+                    let info: fn(&mut Instance<M>) -> Result<EventInfo, Failure> = $info;
+                    out.write(&info(inst)?);
+                    OK
+                })
+            }
+        }
+    )*};
 }
 
-pub unsafe fn update_discrete_states_me<M: ModelExchange>(
-    c: fmi3Instance,
-    need_update: *mut fmi3Boolean,
-    terminate: *mut fmi3Boolean,
-    nominals_changed: *mut fmi3Boolean,
-    values_changed: *mut fmi3Boolean,
-    next_defined: *mut fmi3Boolean,
-    next_time: *mut fmi3Float64,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::UPDATE_DISCRETE_STATES, |inst| {
-            let out = DiscreteOutputs::new(
-                need_update,
-                terminate,
-                nominals_changed,
-                values_changed,
-                next_defined,
-                next_time,
-            )?;
-            let info = match inst.interface {
+update_discrete_states_entries! {
+    update_discrete_states<CoSimModel>: |inst| Ok(co_simulation_event_info(inst));
+    update_discrete_states_me<ModelExchange>: |inst| {
+        Ok(match inst.interface {
                 Interface::CoSimulation { .. } => co_simulation_event_info(inst),
                 Interface::ModelExchange => {
                     let Instance { model, logger, .. } = inst;
@@ -1057,11 +1049,8 @@ pub unsafe fn update_discrete_states_me<M: ModelExchange>(
                     inst.clock.terminated = info.terminate_simulation;
                     info
                 }
-            };
-            out.write(&info);
-            OK
-        })
-    }
+            })
+    };
 }
 
 // ----- Co-Simulation --------------------------------------------------------------------------
@@ -1152,48 +1141,8 @@ const NAMES: Names = Names {
     n_indicators: "nEventIndicators",
 };
 
-pub unsafe fn enter_continuous_time_mode<M: ModelExchange>(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::ENTER_CONTINUOUS_TIME_MODE, |inst| {
-            inst.model.enter_continuous_time_mode();
-            inst.state = State::ContinuousTimeMode;
-            OK
-        })
-    }
-}
-
-pub unsafe fn completed_integrator_step<M: ModelExchange>(
-    c: fmi3Instance,
-    _no_set_fmu_state_prior_to_current_point: fmi3Boolean,
-    enter_event_mode: *mut fmi3Boolean,
-    terminate_simulation: *mut fmi3Boolean,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::COMPLETED_INTEGRATOR_STEP, |inst| {
-            let Instance { model, logger, .. } = inst;
-            inst.clock.terminated = me::completed_integrator_step(
-                model,
-                logger,
-                "fmi3CompletedIntegratorStep",
-                enter_event_mode,
-                terminate_simulation,
-            )?;
-            OK
-        })
-    }
-}
-
-pub unsafe fn set_time<M: ModelExchange>(c: fmi3Instance, time: fmi3Float64) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::SET_TIME, |inst| {
-            me::set_time(&mut inst.model, &mut inst.clock.time, time)?;
-            OK
-        })
-    }
-}
-
 fmi_core::model_exchange_vector_calls! {
-    fmi3Instance, fmi3Status, NAMES;
+    fmi3Instance, fmi3Status, fmi3Boolean, NAMES;
     set_continuous_states(x: *const fmi3Float64), state_machine::SET_CONTINUOUS_STATES =>
         set_continuous_states(&mut);
     get_continuous_states(x: *mut fmi3Float64), state_machine::GET_CONTINUOUS_STATES =>

@@ -7,7 +7,6 @@
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_core::frame::{self, Frame};
-use fmi_core::glue::Glue;
 use fmi_core::index::{describe, ValueType, VariableIndex};
 use fmi_core::logging::{c_string, CategoryFilter, Log};
 use fmi_core::registry::Registry;
@@ -45,7 +44,7 @@ pub(crate) const fn status_of(category: LogCategory) -> fmi3Status {
 /// (the same categories and rules as FMI 2.0: docs/fmi-conformance.md). FMI 3.0 passes the
 /// message as plain text (no printf format, no `#r1#` variable references), so nothing is
 /// escaped.
-pub(crate) struct Logger {
+pub struct Logger {
     environment: fmi3InstanceEnvironment,
     callback: fmi3LogMessageCallback,
     pub(crate) filter: CategoryFilter,
@@ -205,6 +204,26 @@ impl<M: CoSimModel> Instance<M> {
             terminated: false,
         };
         self.state = State::Instantiated;
+    }
+
+    /// `SetFMUstate`: everything of the snapshot, including the state machine's state (so
+    /// restoring a state saved before an error leaves the Error state), if this instance can
+    /// be in its state.
+    pub(crate) fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), Failure> {
+        if snapshot.interface.kind() != self.interface.kind() || !self.can_be_in(snapshot.state) {
+            return Err(Failure::error(format!(
+                "argument FMUState was taken in state {} of an instance for {}: this \
+                 instance is for {}",
+                snapshot.state,
+                snapshot.interface.name(),
+                self.interface.name()
+            )));
+        }
+        self.model = snapshot.model.clone();
+        self.experiment = snapshot.experiment;
+        self.clock = snapshot.clock;
+        self.state = snapshot.state;
+        Ok(())
     }
 
     /// Whether an instance of this interface type can be in `state` (a deserialized FMU
@@ -479,48 +498,11 @@ impl<M: CoSimModel> Frame for Instance<M> {
     }
 }
 
-impl<M: CoSimModel> Glue for Instance<M> {
-    type Snapshot = Snapshot<M>;
-    const FMU_STATE: &'static str = "FMUState";
-    const SIZE_FUNCTION: &'static str = "fmi3SerializedFMUStateSize";
-
-    fn filter_mut(&mut self) -> &mut CategoryFilter {
-        &mut self.logger.filter
-    }
-
-    fn registry(&mut self) -> &mut Registry {
-        &mut self.fmu_states
-    }
-
-    fn snapshot(&self) -> Snapshot<M> {
-        Snapshot::of(self)
-    }
-
-    fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), Failure> {
-        if snapshot.interface.kind() != self.interface.kind() || !self.can_be_in(snapshot.state) {
-            return Err(Failure::error(format!(
-                "argument FMUState was taken in state {} of an instance for {}: this \
-                 instance is for {}",
-                snapshot.state,
-                snapshot.interface.name(),
-                self.interface.name()
-            )));
-        }
-        self.model = snapshot.model.clone();
-        self.experiment = snapshot.experiment;
-        self.clock = snapshot.clock;
-        self.state = snapshot.state;
-        Ok(())
-    }
-
-    fn terminate(&mut self) {
-        self.state = State::Terminated;
-    }
-
-    fn reset(&mut self) {
-        Instance::reset(self);
-    }
-}
+fmi_core::impl_glue!(
+    "FMUState",
+    "fmi3SerializedFMUStateSize",
+    "fmi3CompletedIntegratorStep"
+);
 
 /// The frame of every function that takes an instance: NULL/foreign pointer check, then the
 /// core's [`fmi_core::frame::run`] (the state-machine check, the body, one log message
