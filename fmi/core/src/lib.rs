@@ -13,9 +13,13 @@
 //! - [`logging`]: the category filter, the log closure handed to the model, [`log_enabled`];
 //! - [`index`]: the value-reference index; [`setting`]: the setting rules and the
 //!   experiment checks;
+//! - [`export`]: the C exports of a glue's table of functions ([`export_glue!`]);
+//! - [`glue`]: the calls both glues' instances answer alike (logging settings, termination,
+//!   reset, FMU states) and the macros of their thin functions;
 //! - [`values`], [`model_exchange`], [`step`]: the slice-level bodies of the getters and
 //!   setters, of the Model Exchange calls and of a Co-Simulation step that both glues call.
 
+pub mod export;
 pub mod frame;
 pub mod glue;
 pub mod index;

@@ -44,6 +44,6 @@ pub mod sys {
 }
 
 #[doc(hidden)]
-pub use export::CSignature;
+pub use fmi_core as __core;
 pub use instance::Instance;
 pub use state_machine::Interface;

@@ -43,7 +43,7 @@ pub mod sys {
 }
 
 #[doc(hidden)]
-pub use export::CSignature;
+pub use fmi_core as __core;
 pub use fmu_state::GLUE_TAG;
 pub use instance::Instance;
 pub use state_machine::{Interface, State};
