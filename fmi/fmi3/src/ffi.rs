@@ -127,52 +127,34 @@ unsafe fn instantiate_as<M: CoSimModel>(
     attempt.unwrap_or(ptr::null_mut())
 }
 
-/// `fmi3InstantiateModelExchange` of a Co-Simulation-only FMU: refused.
-pub unsafe fn instantiate_model_exchange<M: CoSimModel>(
-    instance_name: fmi3String,
-    instantiation_token: fmi3String,
-    _resource_path: fmi3String,
-    _visible: fmi3Boolean,
-    logging_on: fmi3Boolean,
-    environment: fmi3InstanceEnvironment,
-    log_message: fmi3LogMessageCallback,
-) -> fmi3Instance {
-    unsafe {
-        instantiate_as::<M>(
-            "fmi3InstantiateModelExchange",
-            instance_name,
-            instantiation_token,
-            logging_on,
-            environment,
-            log_message,
-            None,
-            0,
-        )
-    }
+/// The two `fmi3InstantiateModelExchange` entries: refused by a Co-Simulation-only FMU (no
+/// interface), and of an FMU with both interface types.
+macro_rules! instantiate_model_exchange_entries {
+    ($($name:ident<$bound:ident>: $interface:expr, $indicators:expr;)*) => {$(
+        pub unsafe fn $name<M: $bound>(
+            instance_name: fmi3String,
+            instantiation_token: fmi3String,
+            _resource_path: fmi3String,
+            _visible: fmi3Boolean,
+            logging_on: fmi3Boolean,
+            environment: fmi3InstanceEnvironment,
+            log_message: fmi3LogMessageCallback,
+        ) -> fmi3Instance {
+            let function = "fmi3InstantiateModelExchange";
+            let (name, token) = (instance_name, instantiation_token);
+            let (interface, indicators) = ($interface, $indicators);
+            unsafe {
+                instantiate_as::<M>(function, name, token, logging_on, environment, log_message,
+                    interface, indicators)
+            }
+        }
+    )*};
 }
 
-/// `fmi3InstantiateModelExchange` of an FMU with both interface types.
-pub unsafe fn instantiate_model_exchange_me<M: ModelExchange>(
-    instance_name: fmi3String,
-    instantiation_token: fmi3String,
-    _resource_path: fmi3String,
-    _visible: fmi3Boolean,
-    logging_on: fmi3Boolean,
-    environment: fmi3InstanceEnvironment,
-    log_message: fmi3LogMessageCallback,
-) -> fmi3Instance {
-    unsafe {
-        instantiate_as::<M>(
-            "fmi3InstantiateModelExchange",
-            instance_name,
-            instantiation_token,
-            logging_on,
-            environment,
-            log_message,
-            Some(Interface::ModelExchange),
-            M::NUMBER_OF_EVENT_INDICATORS,
-        )
-    }
+instantiate_model_exchange_entries! {
+    instantiate_model_exchange<CoSimModel>: None, 0;
+    instantiate_model_exchange_me<ModelExchange>: Some(Interface::ModelExchange),
+        M::NUMBER_OF_EVENT_INDICATORS;
 }
 
 /// The two `fmi3InstantiateCoSimulation` entries: Co-Simulation only (no event indicators)
@@ -458,70 +440,6 @@ unsafe fn get_table<M: CoSimModel, T>(
     }
 }
 
-pub unsafe fn get_int32<M: CoSimModel>(
-    c: fmi3Instance,
-    vrs: *const fmi3ValueReference,
-    n_vrs: usize,
-    values: *mut fmi3Int32,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        get_table::<M, _>(
-            c,
-            &state_machine::GET_INT32,
-            AccessType::Int32,
-            vrs,
-            n_vrs,
-            values,
-            n_values,
-            M::get_integer,
-        )
-    }
-}
-
-/// `fmi3GetInt64` serves the Enumerations (FMI 3.0 §2.2.6.2); the table holds them as i32.
-pub unsafe fn get_int64<M: CoSimModel>(
-    c: fmi3Instance,
-    vrs: *const fmi3ValueReference,
-    n_vrs: usize,
-    values: *mut fmi3Int64,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        get_table::<M, _>(
-            c,
-            &state_machine::GET_INT64,
-            AccessType::Enumeration,
-            vrs,
-            n_vrs,
-            values,
-            n_values,
-            |m: &M, vr| fmi3Int64::from(m.get_integer(vr)),
-        )
-    }
-}
-
-pub unsafe fn get_boolean<M: CoSimModel>(
-    c: fmi3Instance,
-    vrs: *const fmi3ValueReference,
-    n_vrs: usize,
-    values: *mut fmi3Boolean,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        get_table::<M, _>(
-            c,
-            &state_machine::GET_BOOLEAN,
-            AccessType::Boolean,
-            vrs,
-            n_vrs,
-            values,
-            n_values,
-            |m: &M, vr| fmi3Boolean::from(m.get_boolean(vr)),
-        )
-    }
-}
-
 /// A getter or setter of a type this FMU has no variables of: `fmi3OK` for no value
 /// references, else an unknown value reference (naming the variable of another type that has
 /// it, if one does).
@@ -632,32 +550,6 @@ pub unsafe fn set_binary<M: CoSimModel>(
     }
 }
 
-pub unsafe fn get_clock<M: CoSimModel>(
-    c: fmi3Instance,
-    _vrs: *const fmi3ValueReference,
-    _n_vrs: usize,
-    _values: *mut fmi3Clock,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_CLOCK, |_| {
-            not_supported("it has no Clock variables")
-        })
-    }
-}
-
-pub unsafe fn set_clock<M: CoSimModel>(
-    c: fmi3Instance,
-    _vrs: *const fmi3ValueReference,
-    _n_vrs: usize,
-    _values: *const fmi3Clock,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::SET_CLOCK, |_| {
-            not_supported("it has no Clock variables")
-        })
-    }
-}
-
 /// A Float64 value must be finite (docs/fmi-conformance.md: NaN and infinite inputs are
 /// refused).
 fn finite_real(v: f64) -> Result<(), String> {
@@ -711,228 +603,121 @@ pub unsafe fn set_float64<M: CoSimModel>(
     }
 }
 
-pub unsafe fn set_int32<M: CoSimModel>(
-    c: fmi3Instance,
-    vrs: *const fmi3ValueReference,
-    n_vrs: usize,
-    values: *const fmi3Int32,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        set_table::<M, _>(
-            c,
-            &state_machine::SET_INT32,
-            AccessType::Int32,
-            vrs,
-            n_vrs,
-            values,
-            n_values,
-            any_value,
-            M::set_integer,
-        )
-    }
-}
-
-/// `fmi3SetInt64` sets the Enumerations (FMI 3.0 §2.2.6.2); a value outside the i32 range the
-/// table holds them in is refused (no item of any enumeration has one).
-pub unsafe fn set_int64<M: CoSimModel>(
-    c: fmi3Instance,
-    vrs: *const fmi3ValueReference,
-    n_vrs: usize,
-    values: *const fmi3Int64,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        set_table::<M, _>(
-            c,
-            &state_machine::SET_INT64,
-            AccessType::Enumeration,
-            vrs,
-            n_vrs,
-            values,
-            n_values,
-            |v: fmi3Int64| {
-                i32::try_from(v)
-                    .map(|_| ())
-                    .map_err(|_| "no enumeration item has this value".to_string())
-            },
-            |m: &mut M, vr, v: fmi3Int64| m.set_integer(vr, v as i32),
-        )
-    }
-}
-
-pub unsafe fn set_boolean<M: CoSimModel>(
-    c: fmi3Instance,
-    vrs: *const fmi3ValueReference,
-    n_vrs: usize,
-    values: *const fmi3Boolean,
-    n_values: usize,
-) -> fmi3Status {
-    unsafe {
-        set_table::<M, _>(
-            c,
-            &state_machine::SET_BOOLEAN,
-            AccessType::Boolean,
-            vrs,
-            n_vrs,
-            values,
-            n_values,
-            any_value,
-            |m: &mut M, vr, v: fmi3Boolean| m.set_boolean(vr, v != 0),
-        )
-    }
-}
-
-// ----- variable dependencies, derivatives, clocks, configuration: not provided ---------------
-
-pub unsafe fn get_number_of_variable_dependencies<M: CoSimModel>(
-    c: fmi3Instance,
-    _vr: fmi3ValueReference,
-    _n_dependencies: *mut usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(
-            c,
-            &state_machine::GET_NUMBER_OF_VARIABLE_DEPENDENCIES,
-            |_| {
-                not_supported(
-                    "providesPerElementDependencies=\"false\"; the dependencies are those of \
-                 <ModelStructure> in modelDescription.xml",
-                )
-            },
-        )
-    }
-}
-
-pub unsafe fn get_variable_dependencies<M: CoSimModel>(
-    c: fmi3Instance,
-    _dependent: fmi3ValueReference,
-    _element_indices_of_dependent: *mut usize,
-    _independents: *mut fmi3ValueReference,
-    _element_indices_of_independents: *mut usize,
-    _dependency_kinds: *mut fmi3DependencyKind,
-    _n_dependencies: usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_VARIABLE_DEPENDENCIES, |_| {
-            not_supported(
-                "providesPerElementDependencies=\"false\"; the dependencies are those of \
-                 <ModelStructure> in modelDescription.xml",
-            )
-        })
-    }
-}
-
-pub unsafe fn get_directional_derivative<M: CoSimModel>(
-    c: fmi3Instance,
-    _unknowns: *const fmi3ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const fmi3ValueReference,
-    _n_knowns: usize,
-    _seed: *const fmi3Float64,
-    _n_seed: usize,
-    _sensitivity: *mut fmi3Float64,
-    _n_sensitivity: usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_DIRECTIONAL_DERIVATIVE, |_| {
-            not_supported("providesDirectionalDerivatives=\"false\"")
-        })
-    }
-}
-
-pub unsafe fn get_adjoint_derivative<M: CoSimModel>(
-    c: fmi3Instance,
-    _unknowns: *const fmi3ValueReference,
-    _n_unknowns: usize,
-    _knowns: *const fmi3ValueReference,
-    _n_knowns: usize,
-    _seed: *const fmi3Float64,
-    _n_seed: usize,
-    _sensitivity: *mut fmi3Float64,
-    _n_sensitivity: usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_ADJOINT_DERIVATIVE, |_| {
-            not_supported("providesAdjointDerivatives=\"false\"")
-        })
-    }
-}
-
-pub unsafe fn enter_configuration_mode<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::ENTER_CONFIGURATION_MODE, |_| {
-            not_supported("it has no structural parameters, so no Configuration Mode")
-        })
-    }
-}
-
-pub unsafe fn exit_configuration_mode<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::EXIT_CONFIGURATION_MODE, |_| {
-            not_supported("it has no structural parameters, so no Configuration Mode")
-        })
-    }
-}
-
-/// The clock interval and shift functions: no clocks.
-macro_rules! clock_functions {
-    ($($name:ident, $spec:ident: ($($arg:ident: $ty:ty),*);)*) => {$(
-        pub unsafe fn $name<M: CoSimModel>(
+/// The typed getters and setters of the table besides Float64, one row each: the two
+/// functions and their state-machine entries, the C value type, the access type, the
+/// model's reader, the value check and the model's writer. `fmi3GetInt64`/`fmi3SetInt64`
+/// serve the Enumerations (FMI 3.0 §2.2.6.2), which the table holds as i32: a value outside
+/// that range is refused (no item of any enumeration has one).
+macro_rules! typed_access {
+    ($($get:ident, $get_spec:ident, $set:ident, $set_spec:ident: $c_type:ty, $access:ident,
+        $read:expr, $check:expr, $write:expr;)*) => {$(
+        pub unsafe fn $get<M: CoSimModel>(
             c: fmi3Instance,
-            $($arg: $ty),*
+            vrs: *const fmi3ValueReference,
+            n_vrs: usize,
+            values: *mut $c_type,
+            n_values: usize,
         ) -> fmi3Status {
-            let _ = ($($arg),*);
+            let spec = &state_machine::$get_spec;
+            let access = AccessType::$access;
+            unsafe { get_table::<M, _>(c, spec, access, vrs, n_vrs, values, n_values, $read) }
+        }
+
+        pub unsafe fn $set<M: CoSimModel>(
+            c: fmi3Instance,
+            vrs: *const fmi3ValueReference,
+            n_vrs: usize,
+            values: *const $c_type,
+            n_values: usize,
+        ) -> fmi3Status {
+            let spec = &state_machine::$set_spec;
+            let access = AccessType::$access;
             unsafe {
-                run::<M>(c, &state_machine::$spec, |_| {
-                    not_supported("it has no Clock variables")
-                })
+                set_table::<M, _>(c, spec, access, vrs, n_vrs, values, n_values, $check, $write)
             }
         }
     )*};
 }
 
-clock_functions! {
+typed_access! {
+    get_int32, GET_INT32, set_int32, SET_INT32: fmi3Int32, Int32,
+        M::get_integer, any_value, M::set_integer;
+    get_int64, GET_INT64, set_int64, SET_INT64: fmi3Int64, Enumeration,
+        |m: &M, vr| fmi3Int64::from(m.get_integer(vr)),
+        |v: fmi3Int64| {
+            i32::try_from(v)
+                .map(|_| ())
+                .map_err(|_| "no enumeration item has this value".to_string())
+        },
+        |m: &mut M, vr, v: fmi3Int64| m.set_integer(vr, v as i32);
+    get_boolean, GET_BOOLEAN, set_boolean, SET_BOOLEAN: fmi3Boolean, Boolean,
+        |m: &M, vr| fmi3Boolean::from(m.get_boolean(vr)), any_value,
+        |m: &mut M, vr, v: fmi3Boolean| m.set_boolean(vr, v != 0);
+}
+
+// ----- variable dependencies, derivatives, clocks, configuration: not provided ---------------
+
+/// "providesPerElementDependencies" is false: why the dependency functions refuse.
+const DEPENDENCIES: &str = "providesPerElementDependencies=\"false\"; the dependencies are \
+                            those of <ModelStructure> in modelDescription.xml";
+const NO_CLOCKS: &str = "it has no Clock variables";
+const NO_CONFIGURATION: &str = "it has no structural parameters, so no Configuration Mode";
+
+/// The functions this FMU does not provide, one row each: the function, its state-machine
+/// entry, its arguments and why not.
+macro_rules! not_provided {
+    ($($name:ident, $spec:ident: ($($arg:ident: $ty:ty),*) => $why:expr;)*) => {$(
+        pub unsafe fn $name<M: CoSimModel>(c: fmi3Instance, $($arg: $ty),*) -> fmi3Status {
+            let _ = ($($arg),*);
+            unsafe { run::<M>(c, &state_machine::$spec, |_| not_supported($why)) }
+        }
+    )*};
+}
+
+not_provided! {
+    get_clock, GET_CLOCK: (vrs: *const fmi3ValueReference, n: usize, values: *mut fmi3Clock)
+        => NO_CLOCKS;
+    set_clock, SET_CLOCK: (vrs: *const fmi3ValueReference, n: usize, values: *const fmi3Clock)
+        => NO_CLOCKS;
+    get_number_of_variable_dependencies, GET_NUMBER_OF_VARIABLE_DEPENDENCIES:
+        (vr: fmi3ValueReference, n_dependencies: *mut usize) => DEPENDENCIES;
+    get_variable_dependencies, GET_VARIABLE_DEPENDENCIES: (dependent: fmi3ValueReference,
+        element_indices_of_dependent: *mut usize, independents: *mut fmi3ValueReference,
+        element_indices_of_independents: *mut usize, dependency_kinds: *mut fmi3DependencyKind,
+        n_dependencies: usize) => DEPENDENCIES;
+    get_directional_derivative, GET_DIRECTIONAL_DERIVATIVE: (unknowns: *const fmi3ValueReference,
+        n_unknowns: usize, knowns: *const fmi3ValueReference, n_knowns: usize,
+        seed: *const fmi3Float64, n_seed: usize, sensitivity: *mut fmi3Float64,
+        n_sensitivity: usize) => "providesDirectionalDerivatives=\"false\"";
+    get_adjoint_derivative, GET_ADJOINT_DERIVATIVE: (unknowns: *const fmi3ValueReference,
+        n_unknowns: usize, knowns: *const fmi3ValueReference, n_knowns: usize,
+        seed: *const fmi3Float64, n_seed: usize, sensitivity: *mut fmi3Float64,
+        n_sensitivity: usize) => "providesAdjointDerivatives=\"false\"";
+    enter_configuration_mode, ENTER_CONFIGURATION_MODE: () => NO_CONFIGURATION;
+    exit_configuration_mode, EXIT_CONFIGURATION_MODE: () => NO_CONFIGURATION;
     get_interval_decimal, GET_INTERVAL_DECIMAL: (vrs: *const fmi3ValueReference, n: usize,
-        intervals: *mut fmi3Float64, qualifiers: *mut fmi3IntervalQualifier);
+        intervals: *mut fmi3Float64, qualifiers: *mut fmi3IntervalQualifier) => NO_CLOCKS;
     get_interval_fraction, GET_INTERVAL_FRACTION: (vrs: *const fmi3ValueReference, n: usize,
         counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64,
-        qualifiers: *mut fmi3IntervalQualifier);
+        qualifiers: *mut fmi3IntervalQualifier) => NO_CLOCKS;
     get_shift_decimal, GET_SHIFT_DECIMAL: (vrs: *const fmi3ValueReference, n: usize,
-        shifts: *mut fmi3Float64);
+        shifts: *mut fmi3Float64) => NO_CLOCKS;
     get_shift_fraction, GET_SHIFT_FRACTION: (vrs: *const fmi3ValueReference, n: usize,
-        counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64);
+        counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64) => NO_CLOCKS;
     set_interval_decimal, SET_INTERVAL_DECIMAL: (vrs: *const fmi3ValueReference, n: usize,
-        intervals: *const fmi3Float64);
+        intervals: *const fmi3Float64) => NO_CLOCKS;
     set_interval_fraction, SET_INTERVAL_FRACTION: (vrs: *const fmi3ValueReference, n: usize,
-        counters: *const fmi3UInt64, resolutions: *const fmi3UInt64);
+        counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) => NO_CLOCKS;
     set_shift_decimal, SET_SHIFT_DECIMAL: (vrs: *const fmi3ValueReference, n: usize,
-        shifts: *const fmi3Float64);
+        shifts: *const fmi3Float64) => NO_CLOCKS;
     set_shift_fraction, SET_SHIFT_FRACTION: (vrs: *const fmi3ValueReference, n: usize,
-        counters: *const fmi3UInt64, resolutions: *const fmi3UInt64);
-}
-
-pub unsafe fn evaluate_discrete_states<M: CoSimModel>(c: fmi3Instance) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::EVALUATE_DISCRETE_STATES, |_| {
-            not_supported(
-                "providesEvaluateDiscreteStates=\"false\": the discrete states change only in \
-                 Event Mode (fmi3UpdateDiscreteStates)",
-            )
-        })
-    }
-}
-
-pub unsafe fn activate_model_partition<M: CoSimModel>(
-    c: fmi3Instance,
-    _clock_reference: fmi3ValueReference,
-    _activation_time: fmi3Float64,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::ACTIVATE_MODEL_PARTITION, |_| {
-            not_supported("no Scheduled Execution, so no model partitions")
-        })
-    }
+        counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) => NO_CLOCKS;
+    evaluate_discrete_states, EVALUATE_DISCRETE_STATES: () =>
+        "providesEvaluateDiscreteStates=\"false\": the discrete states change only in Event \
+         Mode (fmi3UpdateDiscreteStates)";
+    activate_model_partition, ACTIVATE_MODEL_PARTITION:
+        (clock_reference: fmi3ValueReference, activation_time: fmi3Float64)
+        => "no Scheduled Execution, so no model partitions";
 }
 
 // ----- SetDebugLogging, Terminate, Reset and the FMU state: the core's bodies (fmi_core::glue)
