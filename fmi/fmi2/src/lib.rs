@@ -14,14 +14,16 @@
 //! - `fmu_state`: the FMU-state snapshot and its bytes;
 //! - [`ffi`]: the generic implementation of every FMI function, called by the macro; each
 //!   argument list is written there only (the macro takes the C types from the header);
-//! - `export`: [`export_fmi2!`] and the table of every FMI function ([`fmi2_functions!`]:
-//!   group, C name, header type, `ffi` function, arity), which `fmi_harness` reads too;
+//! - `export`: [`export_fmi2!`] (one call of the core's `export_glue!`);
+//! - `functions`: the table of every FMI function ([`fmi2_functions!`]: group, C name, header
+//!   type, `ffi` function, arity), which `fmi_harness` reads too;
 //! - [`test_support`]: importer callbacks and the recording logger, for the glue's and the
 //!   models' unit tests and for `fmi_harness`.
 
 mod export;
 pub mod ffi;
 mod fmu_state;
+mod functions;
 mod instance;
 mod logging;
 pub mod state_machine;

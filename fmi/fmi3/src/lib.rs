@@ -15,11 +15,14 @@
 //! - `instance`: one instance, its logger and the frame of every function ([`Instance`]);
 //! - `fmu_state`: the FMU-state snapshot and its bytes;
 //! - [`ffi`]: the generic implementation of every FMI 3.0 function;
-//! - `export`: [`export_fmi3!`] and the table of every function ([`fmi3_functions!`]);
+//! - `export`: [`export_fmi3!`] (one call of the core's `export_glue!`);
+//! - `functions`: the table of every function ([`fmi3_functions!`]), which `fmi_harness`
+//!   reads too;
 
 mod export;
 pub mod ffi;
 mod fmu_state;
+mod functions;
 mod instance;
 pub mod state_machine;
 
