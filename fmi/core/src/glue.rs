@@ -39,10 +39,26 @@ pub trait Glue {
     /// Restores `snapshot` (state machine, experiment, clock and model), or says why this
     /// instance cannot be in its state.
     fn restore(&mut self, snapshot: &Self::Snapshot) -> Result<(), Failure>;
+    /// The experiment (already checked) into the instance and the model, with the version's
+    /// own bookkeeping (FMI 2.0: the last successful time; FMI 3.0: Initialization Mode).
+    fn set_experiment(&mut self, start_time: f64, stop_time: Option<f64>, tolerance: Option<f64>);
     /// The state machine to Terminated.
     fn terminate(&mut self);
     /// Start values, experiment defaults, state Instantiated; the logging settings stay.
     fn reset(&mut self);
+}
+
+/// `fmi2SetupExperiment`, and the experiment of `fmi3EnterInitializationMode` (the same
+/// three settings): checked ([`crate::setting::check_experiment`]), then set.
+pub fn setup_experiment<I: Glue>(
+    inst: &mut I,
+    tolerance: Option<f64>,
+    start_time: f64,
+    stop_time: Option<f64>,
+) -> Result<(), Failure> {
+    crate::setting::check_experiment(tolerance, start_time, stop_time).map_err(Failure::error)?;
+    inst.set_experiment(start_time, stop_time, tolerance);
+    Ok(())
 }
 
 /// `SetDebugLogging`: the categories checked (each non-NULL, each known) before any changes.
@@ -170,12 +186,18 @@ pub unsafe fn deserialize_fmu_state<I: Glue, B>(
 /// module has `run::<M>(instance, &spec, body)`, `OK`, `state_machine` (with the entries
 /// `SET_DEBUG_LOGGING`, `TERMINATE`, `RESET` and the six FMU-state ones) and `Instance<M>`
 /// implementing [`Glue`] in scope. The arguments: the header's instance, status, FMU-state,
-/// boolean, string and byte types.
+/// boolean, string, byte and real types, and the name and state-machine entry of the
+/// function that sets the experiment (`fmi2SetupExperiment`, `fmi3EnterInitializationMode`).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! common_calls {
-    ($instance:ty, $status:ty, $fmu_state:ty, $boolean:ty, $string:ty, $byte:ty) => {
+    ($instance:ty, $status:ty, $fmu_state:ty, $boolean:ty, $string:ty, $byte:ty, $real:ty;
+     experiment: $experiment:ident $experiment_spec:ident) => {
         $crate::common_calls!(@rows $instance, $status;
+            $experiment(tolerance_defined: $boolean, tolerance: $real, start_time: $real,
+                stop_time_defined: $boolean, stop_time: $real) $experiment_spec
+                => setup_experiment((tolerance_defined != 0).then_some(tolerance), start_time,
+                    (stop_time_defined != 0).then_some(stop_time));
             set_debug_logging(logging_on: $boolean, n: usize, categories: *const $string)
                 SET_DEBUG_LOGGING => set_debug_logging(logging_on != 0, n, categories);
             terminate() TERMINATE => terminate();
@@ -236,6 +258,10 @@ macro_rules! impl_glue {
 
             fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), $crate::Failure> {
                 Instance::restore(self, snapshot)
+            }
+
+            fn set_experiment(&mut self, start: f64, stop: Option<f64>, tolerance: Option<f64>) {
+                Instance::set_experiment(self, start, stop, tolerance);
             }
 
             fn terminate(&mut self) {

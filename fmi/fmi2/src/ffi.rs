@@ -187,30 +187,6 @@ pub unsafe fn free_instance<M: CoSimModel>(c: fmi2Component) {
 
 // ----- initialization, termination, reset ---------------------------------------------------
 
-pub unsafe fn setup_experiment<M: CoSimModel>(
-    c: fmi2Component,
-    tolerance_defined: fmi2Boolean,
-    tolerance: fmi2Real,
-    start_time: fmi2Real,
-    stop_time_defined: fmi2Boolean,
-    stop_time: fmi2Real,
-) -> fmi2Status {
-    unsafe {
-        run::<M>(c, &state_machine::SETUP_EXPERIMENT, |inst| {
-            let tolerance = (tolerance_defined != 0).then_some(tolerance);
-            let stop_time = (stop_time_defined != 0).then_some(stop_time);
-            fmi_core::setting::check_experiment(tolerance, start_time, stop_time)
-                .map_err(Failure::error)?;
-            inst.experiment.start_time = start_time;
-            inst.experiment.stop_time = stop_time;
-            inst.clock.time = start_time;
-            inst.clock.last_successful_time = start_time;
-            inst.model.setup_experiment(start_time, tolerance);
-            OK
-        })
-    }
-}
-
 pub unsafe fn enter_initialization_mode<M: CoSimModel>(c: fmi2Component) -> fmi2Status {
     unsafe {
         run::<M>(c, &state_machine::ENTER_INITIALIZATION_MODE, |inst| {
@@ -371,7 +347,9 @@ fmi_core::common_calls!(
     fmi2FMUstate,
     fmi2Boolean,
     fmi2String,
-    fmi2Byte
+    fmi2Byte,
+    fmi2Real;
+    experiment: setup_experiment SETUP_EXPERIMENT
 );
 
 // ----- derivatives ----------------------------------------------------------------------------

@@ -202,6 +202,20 @@ impl<M: CoSimModel> Instance<M> {
         self.state = State::Instantiated;
     }
 
+    /// The experiment of `fmi_core::glue::setup_experiment`.
+    pub(crate) fn set_experiment(
+        &mut self,
+        start_time: f64,
+        stop_time: Option<f64>,
+        tolerance: Option<f64>,
+    ) {
+        self.experiment.start_time = start_time;
+        self.experiment.stop_time = stop_time;
+        self.clock.time = start_time;
+        self.clock.last_successful_time = start_time;
+        self.model.setup_experiment(start_time, tolerance);
+    }
+
     // ----- value access -------------------------------------------------------------------
 
     /// Reads `vrs` into `out` (same length); every value reference is checked first.

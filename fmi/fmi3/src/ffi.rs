@@ -238,32 +238,6 @@ pub unsafe fn free_instance<M: CoSimModel>(c: fmi3Instance) {
 
 // ----- initialization, termination, reset ---------------------------------------------------
 
-/// `fmi3EnterInitializationMode`: the experiment (FMI 2.0's `fmi2SetupExperiment`) and the
-/// state InitializationMode.
-pub unsafe fn enter_initialization_mode<M: CoSimModel>(
-    c: fmi3Instance,
-    tolerance_defined: fmi3Boolean,
-    tolerance: fmi3Float64,
-    start_time: fmi3Float64,
-    stop_time_defined: fmi3Boolean,
-    stop_time: fmi3Float64,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::ENTER_INITIALIZATION_MODE, |inst| {
-            let tolerance = (tolerance_defined != 0).then_some(tolerance);
-            let stop_time = (stop_time_defined != 0).then_some(stop_time);
-            fmi_core::setting::check_experiment(tolerance, start_time, stop_time)
-                .map_err(Failure::error)?;
-            inst.experiment.start_time = start_time;
-            inst.experiment.stop_time = stop_time;
-            inst.clock.time = start_time;
-            inst.model.setup_experiment(start_time, tolerance);
-            inst.state = State::InitializationMode;
-            OK
-        })
-    }
-}
-
 /// The state after initialization: Co-Simulation with event mode and Model Exchange go to
 /// EventMode (FMI 3.0 §3.2, §4.2), Co-Simulation without event mode to StepMode.
 fn after_initialization(interface: Interface) -> State {
@@ -728,7 +702,9 @@ fmi_core::common_calls!(
     fmi3FMUState,
     fmi3Boolean,
     fmi3String,
-    fmi3Byte
+    fmi3Byte,
+    fmi3Float64;
+    experiment: enter_initialization_mode ENTER_INITIALIZATION_MODE
 );
 
 // ----- Event Mode -----------------------------------------------------------------------------

@@ -239,6 +239,20 @@ impl<M: CoSimModel> Instance<M> {
         }
     }
 
+    /// The experiment of `fmi_core::glue::setup_experiment`.
+    pub(crate) fn set_experiment(
+        &mut self,
+        start_time: f64,
+        stop_time: Option<f64>,
+        tolerance: Option<f64>,
+    ) {
+        self.experiment.start_time = start_time;
+        self.experiment.stop_time = stop_time;
+        self.clock.time = start_time;
+        self.state = State::InitializationMode;
+        self.model.setup_experiment(start_time, tolerance);
+    }
+
     // ----- value access -------------------------------------------------------------------
 
     /// The table's variable of `vr` that the `fmi3Get/Set{access}` functions serve, or why not.
