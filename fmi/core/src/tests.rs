@@ -74,46 +74,26 @@ fn a_setter_checks_every_element_before_the_model_sees_any() {
             Err("must be finite".to_owned())
         }
     };
+    let refused = |model: &mut Oscillator, vrs: &[u32], values: &[f64]| {
+        let set = Oscillator::set_real;
+        values::set_values(model, vrs, values, settable_now, finite, set)
+            .unwrap_err()
+            .message
+    };
     // The second element is refused, so the first is not written either.
-    let failure = values::set_values(
-        &mut model,
-        &[FORCE, DAMPING],
-        &[2.0, f64::NAN],
-        settable_now,
-        finite,
-        Oscillator::set_real,
-    )
-    .unwrap_err();
-    assert_eq!(failure.message, "variable 'd' (vr 2) = NaN: must be finite");
-    assert_eq!(model.get_real(FORCE), 0.0);
-
-    // A value the model refuses is named with the variable.
-    let failure = values::set_values(
-        &mut model,
-        &[DAMPING],
-        &[-1.0],
-        settable_now,
-        finite,
-        Oscillator::set_real,
-    )
-    .unwrap_err();
     assert_eq!(
-        failure.message,
+        refused(&mut model, &[FORCE, DAMPING], &[2.0, f64::NAN]),
+        "variable 'd' (vr 2) = NaN: must be finite"
+    );
+    assert_eq!(model.get_real(FORCE), 0.0);
+    // A value the model refuses is named with the variable.
+    assert_eq!(
+        refused(&mut model, &[DAMPING], &[-1.0]),
         "variable 'd' (vr 2) = -1.0: a damping coefficient must be >= 0"
     );
-
     // A fixed parameter after initialization: the setting rules' message.
-    let failure = values::set_values(
-        &mut model,
-        &[MASS],
-        &[2.0],
-        settable_now,
-        finite,
-        Oscillator::set_real,
-    )
-    .unwrap_err();
     assert_eq!(
-        failure.message,
+        refused(&mut model, &[MASS], &[2.0]),
         "variable 'm' (vr 1) is a fixed parameter and can only be set before \
          fmiXExitInitializationMode"
     );

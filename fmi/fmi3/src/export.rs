@@ -1,8 +1,8 @@
 //! [`export_fmi3!`]: the C symbols of an FMI 3.0 FMU, every function of `fmi3Functions.h`.
 
 /// Exports every FMI 3.0 function for a model type implementing
-/// [`fmi2::CoSimModel`]; with `model_exchange`, the Model Exchange functions work for a
-/// model implementing [`fmi2::ModelExchange`] (without it they exist, as importers resolve
+/// `fmi_core::CoSimModel`; with `model_exchange`, the Model Exchange functions work for a
+/// model implementing `fmi_core::ModelExchange` (without it they exist, as importers resolve
 /// every symbol, and refuse: `fmi3InstantiateModelExchange` returns NULL).
 ///
 /// ```ignore

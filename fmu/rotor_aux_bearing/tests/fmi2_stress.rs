@@ -18,7 +18,6 @@ use std::ptr;
 
 use fmi_harness::fmi2::*;
 use fmi_harness::fmi3::{self as f3, Fmu3};
-use model_description::{BaseType, Causality};
 use rotor_aux_bearing::interface::{self, vr};
 
 const CLEARANCE: f64 = 3e-4;
@@ -889,17 +888,9 @@ fn touchdown3() -> Fmu3 {
     f
 }
 
-fn real_outputs() -> Vec<u32> {
-    interface::VARIABLES
-        .iter()
-        .filter(|v| v.causality == Causality::Output && v.base_type == BaseType::Real)
-        .map(|v| v.value_reference)
-        .collect()
-}
-
 /// Every Real output (bits) after each of `n` fmi3DoStep calls of `H` from `t`; the end time.
 fn run3(f: &Fmu3, mut t: f64, n: usize) -> (Vec<Vec<u64>>, f64) {
-    let outputs = real_outputs();
+    let (outputs, _, _) = output_vrs(interface::VARIABLES);
     let mut out = Vec::with_capacity(n);
     for i in 0..n {
         let step = f.do_step(t, H);
