@@ -143,6 +143,8 @@ pub trait Frame {
     /// The glue's failure: a status and the one message logged with it.
     type Failure;
     const DISCARD: Self::Status;
+    /// The answer to a call without a live instance (nothing to log to).
+    const ERROR: Self::Status;
     const FATAL: Self::Status;
 
     fn state_mut(&mut self) -> &mut Self::State;
@@ -227,6 +229,23 @@ pub fn run<I: Frame>(
         *instance.state_mut() = I::State::FATAL;
         I::FATAL
     })
+}
+
+/// [`run`] on the instance behind an opaque pointer the glue handed out
+/// ([`crate::registry::live`]): NULL or a pointer that is not a live instance is
+/// `I::ERROR`, with nothing logged (there is no logger to report to).
+///
+/// # Safety
+/// `c` must be NULL or a live instance of type `I` handed out by the glue.
+pub unsafe fn run_raw<I: Frame + crate::registry::Tagged>(
+    c: *mut std::ffi::c_void,
+    spec: &FnSpec<I::Kind>,
+    body: impl FnOnce(&mut I) -> Result<I::Status, I::Failure>,
+) -> I::Status {
+    match unsafe { crate::registry::live::<I>(c) } {
+        Some(instance) => run(instance, spec, body),
+        None => I::ERROR,
+    }
 }
 
 #[cfg(test)]

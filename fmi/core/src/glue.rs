@@ -229,16 +229,86 @@ macro_rules! common_calls {
     (@body $inst:ident, $body:ident($($e:expr),*)) => { $crate::glue::$body($inst, $($e),*)? };
 }
 
-/// The [`Glue`] and [`crate::model_exchange::Glue`] impls of a glue's `Instance<M>` (in scope
-/// with its `Snapshot<M>`, `Logger` and `State`), whose fields are named alike in both glues:
-/// `logger.filter`, `fmu_states`, `state`, `model`, `clock.time`, `clock.terminated`; its
+/// The frame of a glue's instance ([`crate::frame::Frame`] and the `run` of every function)
+/// and the [`crate::registry::Tagged`], [`Glue`] and [`crate::model_exchange::Glue`] impls of
+/// its `Instance<M>` (in scope with its `Snapshot<M>`, `Logger`, `State`, `FnSpec` and `MAGIC`;
+/// its interface has `kind()` and `name()`),
+/// whose fields are named alike in both glues: `magic`, `logger.filter`, `fmu_states`,
+/// `state`, `model`, `clock.time`, `clock.terminated`; its
 /// inherent `restore` (with the version's check) and `reset` do the rest. The arguments: the
-/// header's spelling of the FMU-state argument and the C names of the size inquiry and of
-/// `CompletedIntegratorStep`.
+/// header's instance and status types and statuses, the interface kind, how messages say
+/// how an instance was instantiated, the header's spelling of the FMU-state argument and the
+/// C names of the size inquiry and of `CompletedIntegratorStep`.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! impl_glue {
-    ($fmu_state:literal, $size_function:literal, $completed_integrator_step:literal) => {
+    (handle: $handle:ty, status: $status:ty, discard: $discard:expr, error: $error:expr,
+     fatal: $fatal:expr, kind: $kind:ty, instantiated: $instantiated:literal,
+     fmu_state: $fmu_state:literal, size_function: $size_function:literal,
+     completed_integrator_step: $completed_integrator_step:literal) => {
+        impl<M: $crate::CoSimModel> $crate::frame::Frame for Instance<M> {
+            type Status = $status;
+            type State = State;
+            type Kind = $kind;
+            type Failure = $crate::Failure;
+            const DISCARD: $status = $discard;
+            const ERROR: $status = $error;
+            const FATAL: $status = $fatal;
+
+            fn state_mut(&mut self) -> &mut State {
+                &mut self.state
+            }
+
+            fn kind(&self) -> $kind {
+                self.interface.kind()
+            }
+
+            fn instantiated(&self) -> String {
+                format!(concat!($instantiated, " {}"), self.interface.name())
+            }
+
+            fn log(&self, category: $crate::LogCategory, message: &str) {
+                $crate::logging::Log::log(&self.logger, category, message);
+            }
+
+            fn error(message: String) -> $crate::Failure {
+                $crate::Failure::error(message)
+            }
+
+            fn into_parts(failure: $crate::Failure) -> ($status, String) {
+                let status = match failure.severity {
+                    $crate::Severity::Discard => $discard,
+                    $crate::Severity::Error => $error,
+                };
+                (status, failure.message)
+            }
+        }
+
+        /// The frame of every function that takes an instance: NULL/foreign pointer check,
+        /// then the core's frame (the state-machine check, the body, one log message per
+        /// failure, panics turned into Fatal). Nothing unwinds out of here.
+        ///
+        /// # Safety
+        /// `c` must be NULL or a live instance of this FMU; the body's own pointer arguments
+        /// are its responsibility.
+        pub(crate) unsafe fn run<M: $crate::CoSimModel>(
+            c: $handle,
+            spec: &FnSpec,
+            body: impl FnOnce(&mut Instance<M>) -> Result<$status, $crate::Failure>,
+        ) -> $status {
+            unsafe { $crate::frame::run_raw(c, spec, body) }
+        }
+
+        impl<M: $crate::CoSimModel> $crate::registry::Tagged for Instance<M> {
+            const TAG: u64 = MAGIC;
+            fn tag(&self) -> u64 {
+                self.magic
+            }
+            fn clear_tag(&mut self) {
+                self.magic = 0;
+            }
+        }
+
         impl<M: $crate::CoSimModel> $crate::glue::Glue for Instance<M> {
             type Snapshot = Snapshot<M>;
             const FMU_STATE: &'static str = $fmu_state;

@@ -99,3 +99,31 @@ impl Registry {
         self.addresses.is_empty()
     }
 }
+
+/// The live value behind an opaque pointer the glue handed to the importer (an instance):
+/// `None` for NULL or a pointer whose tag is not `T::TAG` (freed, or not one of ours).
+///
+/// # Safety
+/// `p` must be NULL or a pointer returned by [`into_raw`] for a `T`, not yet freed.
+pub unsafe fn live<'a, T: Tagged>(p: *mut std::ffi::c_void) -> Option<&'a mut T> {
+    let value = unsafe { (p as *mut T).as_mut()? };
+    (value.tag() == T::TAG).then_some(value)
+}
+
+/// A boxed value as the opaque pointer handed to the importer.
+pub fn into_raw<T>(value: Box<T>) -> *mut std::ffi::c_void {
+    Box::into_raw(value).cast()
+}
+
+/// Frees the value behind `p` (a no-op for NULL or a pointer that is not a live `T`); a
+/// panicking `Drop` does not unwind into the importer.
+///
+/// # Safety
+/// As for [`live`]; `p` must not be used afterwards.
+pub unsafe fn free_live<T: Tagged>(p: *mut std::ffi::c_void) {
+    if let Some(value) = unsafe { live::<T>(p) } {
+        value.clear_tag();
+        let boxed = unsafe { Box::from_raw(value as *mut T) };
+        let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || drop(boxed)));
+    }
+}

@@ -2,18 +2,15 @@
 //! communication-point bookkeeping. Everything here is safe Rust; `ffi` turns raw pointers
 //! into the arguments of these methods.
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
-
 use crate::sys::{
     fmi2CallbackFunctions, fmi2Component, fmi2Status, fmi2Status_fmi2Discard, fmi2Status_fmi2Error,
     fmi2Status_fmi2Fatal, fmi2Status_fmi2OK,
 };
-use fmi_core::frame::{self, Frame};
 use fmi_core::index::{describe, ValueType, VariableIndex};
 use fmi_core::logging::Log;
-use fmi_core::registry::Registry;
+use fmi_core::registry::{self, Registry};
 use fmi_core::setting::{settable, SettingPhase};
-use fmi_core::{step, values, CoSimModel, Failure, LogCategory, Severity, StepResult};
+use fmi_core::{step, values, CoSimModel, Failure, LogCategory, StepResult};
 use model_description::{Causality, Variable};
 
 use super::fmu_state::Snapshot;
@@ -167,8 +164,7 @@ impl<M: CoSimModel> Instance<M> {
     /// # Safety
     /// `c` must be NULL or a pointer returned by [`Self::into_component`] and not yet freed.
     pub unsafe fn from_component<'a>(c: fmi2Component) -> Option<&'a mut Self> {
-        let instance = unsafe { (c as *mut Self).as_mut()? };
-        (instance.magic == MAGIC).then_some(instance)
+        unsafe { registry::live(c) }
     }
 
     /// The model inside (for a model's own tests, which look behind the C functions).
@@ -177,7 +173,7 @@ impl<M: CoSimModel> Instance<M> {
     }
 
     pub(crate) fn into_component(self: Box<Self>) -> fmi2Component {
-        Box::into_raw(self) as fmi2Component
+        registry::into_raw(self)
     }
 
     /// Frees the instance behind `c` (a no-op for NULL or a pointer that is not an instance).
@@ -185,12 +181,7 @@ impl<M: CoSimModel> Instance<M> {
     /// # Safety
     /// As for [`Self::from_component`]; `c` must not be used afterwards.
     pub(crate) unsafe fn free(c: fmi2Component) {
-        if let Some(instance) = unsafe { Self::from_component(c) } {
-            instance.magic = 0;
-            let boxed = unsafe { Box::from_raw(instance as *mut Self) };
-            // A panicking Drop of the model must not unwind into the importer.
-            let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
-        }
+        unsafe { registry::free_live::<Self>(c) }
     }
 
     /// `fmi2Reset`: start values, experiment defaults, state Instantiated; the logging settings
@@ -381,64 +372,15 @@ impl<M: CoSimModel> Instance<M> {
     }
 }
 
-impl<M: CoSimModel> Frame for Instance<M> {
-    type Status = fmi2Status;
-    type State = State;
-    type Kind = Interface;
-    type Failure = Failure;
-    const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
-    const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
-
-    fn state_mut(&mut self) -> &mut State {
-        &mut self.state
-    }
-
-    fn kind(&self) -> Interface {
-        self.interface
-    }
-
-    fn instantiated(&self) -> String {
-        format!("as {}", self.interface.name())
-    }
-
-    fn log(&self, category: LogCategory, message: &str) {
-        self.logger.log(category, message);
-    }
-
-    fn error(message: String) -> Failure {
-        Failure::error(message)
-    }
-
-    fn into_parts(failure: Failure) -> (fmi2Status, String) {
-        let status = match failure.severity {
-            Severity::Discard => fmi2Status_fmi2Discard,
-            Severity::Error => fmi2Status_fmi2Error,
-        };
-        (status, failure.message)
-    }
-}
-
-fmi_core::impl_glue!(
-    "FMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2CompletedIntegratorStep"
-);
-
-/// The frame of every function that takes an instance: NULL/foreign pointer check, then
-/// [`frame::run`] (the state-machine check, the body, one log message per failure, and panics
-/// turned into `fmi2Fatal`). Nothing unwinds out of here.
-///
-/// # Safety
-/// `c` must be NULL or a live component of this FMU; the body's own pointer arguments are
-/// its responsibility.
-pub(crate) unsafe fn run<M: CoSimModel>(
-    c: fmi2Component,
-    spec: &FnSpec,
-    body: impl FnOnce(&mut Instance<M>) -> Outcome,
-) -> fmi2Status {
-    // Without an instance there is no logger to report to.
-    let Some(instance) = (unsafe { Instance::<M>::from_component(c) }) else {
-        return fmi2Status_fmi2Error;
-    };
-    frame::run(instance, spec, body)
+fmi_core::impl_glue! {
+    handle: fmi2Component,
+    status: fmi2Status,
+    discard: fmi2Status_fmi2Discard,
+    error: fmi2Status_fmi2Error,
+    fatal: fmi2Status_fmi2Fatal,
+    kind: Interface,
+    instantiated: "as",
+    fmu_state: "FMUstate",
+    size_function: "fmi2SerializedFMUstateSize",
+    completed_integrator_step: "fmi2CompletedIntegratorStep"
 }

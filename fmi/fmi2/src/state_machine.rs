@@ -35,6 +35,11 @@ pub enum Interface {
 }
 
 impl Interface {
+    /// What the state table's entries name (the interface itself: FMI 2.0 has no flags).
+    pub const fn kind(self) -> Interface {
+        self
+    }
+
     pub const fn name(self) -> &'static str {
         match self {
             Interface::CoSimulation => "fmi2CoSimulation",

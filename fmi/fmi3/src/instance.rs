@@ -4,14 +4,11 @@
 //! The category filter, the value-reference index, the setting rules, the FMU-state
 //! registry and the frame are the core's (`fmi_core`).
 
-use std::panic::{catch_unwind, AssertUnwindSafe};
-
-use fmi_core::frame::{self, Frame};
 use fmi_core::index::{describe, ValueType, VariableIndex};
 use fmi_core::logging::{c_string, CategoryFilter, Log};
-use fmi_core::registry::Registry;
+use fmi_core::registry::{self, Registry};
 use fmi_core::setting::{settable, SettingPhase};
-use fmi_core::{step, values, CoSimModel, Failure, LogCategory, Severity, StepResult};
+use fmi_core::{step, values, CoSimModel, Failure, LogCategory, StepResult};
 use model_description::fmi3::{access_type, AccessType};
 use model_description::Variable;
 
@@ -167,8 +164,7 @@ impl<M: CoSimModel> Instance<M> {
     /// # Safety
     /// `c` must be NULL or a pointer returned by [`Self::into_raw`] and not yet freed.
     pub unsafe fn from_raw<'a>(c: fmi3Instance) -> Option<&'a mut Self> {
-        let instance = unsafe { (c as *mut Self).as_mut()? };
-        (instance.magic == MAGIC).then_some(instance)
+        unsafe { registry::live(c) }
     }
 
     /// The model inside (for tests that look behind the C functions).
@@ -177,7 +173,7 @@ impl<M: CoSimModel> Instance<M> {
     }
 
     pub(crate) fn into_raw(self: Box<Self>) -> fmi3Instance {
-        Box::into_raw(self) as fmi3Instance
+        registry::into_raw(self)
     }
 
     /// Frees the instance behind `c` (a no-op for NULL or a foreign pointer).
@@ -185,11 +181,7 @@ impl<M: CoSimModel> Instance<M> {
     /// # Safety
     /// As for [`Self::from_raw`]; `c` must not be used afterwards.
     pub(crate) unsafe fn free(c: fmi3Instance) {
-        if let Some(instance) = unsafe { Self::from_raw(c) } {
-            instance.magic = 0;
-            let boxed = unsafe { Box::from_raw(instance as *mut Self) };
-            let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
-        }
+        unsafe { registry::free_live::<Self>(c) }
     }
 
     /// `fmi3Reset`: start values, state Instantiated; logging settings stay.
@@ -475,62 +467,15 @@ fn fmi3_float64_name(event_indicators: usize, vr: u32) -> Option<String> {
         .map(|i| format!("event indicator {i} (vr {vr})"))
 }
 
-impl<M: CoSimModel> Frame for Instance<M> {
-    type Status = fmi3Status;
-    type State = State;
-    type Kind = Kind;
-    type Failure = Failure;
-    const DISCARD: fmi3Status = fmi3Status_fmi3Discard;
-    const FATAL: fmi3Status = fmi3Status_fmi3Fatal;
-
-    fn state_mut(&mut self) -> &mut State {
-        &mut self.state
-    }
-
-    fn kind(&self) -> Kind {
-        self.interface.kind()
-    }
-
-    fn instantiated(&self) -> String {
-        format!("for {}", self.interface.name())
-    }
-
-    fn log(&self, category: LogCategory, message: &str) {
-        self.logger.log(category, message);
-    }
-
-    fn error(message: String) -> Failure {
-        Failure::error(message)
-    }
-
-    fn into_parts(failure: Failure) -> (fmi3Status, String) {
-        let status = match failure.severity {
-            Severity::Discard => fmi3Status_fmi3Discard,
-            Severity::Error => fmi3Status_fmi3Error,
-        };
-        (status, failure.message)
-    }
-}
-
-fmi_core::impl_glue!(
-    "FMUState",
-    "fmi3SerializedFMUStateSize",
-    "fmi3CompletedIntegratorStep"
-);
-
-/// The frame of every function that takes an instance: NULL/foreign pointer check, then the
-/// core's [`fmi_core::frame::run`] (the state-machine check, the body, one log message
-/// per failure, panics turned into `fmi3Fatal`). Nothing unwinds out of here.
-///
-/// # Safety
-/// `c` must be NULL or a live instance of this FMU.
-pub(crate) unsafe fn run<M: CoSimModel>(
-    c: fmi3Instance,
-    spec: &FnSpec,
-    body: impl FnOnce(&mut Instance<M>) -> Outcome,
-) -> fmi3Status {
-    let Some(instance) = (unsafe { Instance::<M>::from_raw(c) }) else {
-        return fmi3Status_fmi3Error;
-    };
-    frame::run(instance, spec, body)
+fmi_core::impl_glue! {
+    handle: fmi3Instance,
+    status: fmi3Status,
+    discard: fmi3Status_fmi3Discard,
+    error: fmi3Status_fmi3Error,
+    fatal: fmi3Status_fmi3Fatal,
+    kind: Kind,
+    instantiated: "for",
+    fmu_state: "FMUState",
+    size_function: "fmi3SerializedFMUStateSize",
+    completed_integrator_step: "fmi3CompletedIntegratorStep"
 }

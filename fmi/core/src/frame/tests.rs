@@ -31,6 +31,7 @@ impl Frame for Fake {
     type Kind = u8;
     type Failure = (i32, String);
     const DISCARD: i32 = DISCARD;
+    const ERROR: i32 = ERROR;
     const FATAL: i32 = FATAL;
 
     fn state_mut(&mut self) -> &mut Test {
