@@ -1,0 +1,114 @@
+//! FMU states (`fmi2GetFMUstate` & co.): a snapshot is a boxed value holding a clone of the
+//! model, the state machine's state, the experiment and the clock. No pointers, so it
+//! serializes to bytes that restore in any instance of the same FMU.
+//!
+//! An `fmi2FMUstate` handed to the importer points to a [`Snapshot`]. Each instance keeps the
+//! addresses of the snapshots it created and not yet freed: a pointer that is not one of them
+//! is refused without being dereferenced, and `fmi2FreeInstance` frees the ones the importer
+//! forgot. A magic tag in the snapshot guards against a stale address being reused.
+
+use crate::sys::{fmi2Status, fmi2Status_fmi2Pending};
+
+use super::instance::{Clock, Experiment, Instance};
+use super::state_machine::{self, State};
+use fmi_core::glue;
+use fmi_core::registry::Tagged;
+use fmi_core::serial::{self, Reader, Writer};
+use fmi_core::CoSimModel;
+
+const SNAPSHOT_MAGIC: u64 = 0x5275_7374_5374_6174;
+
+/// Everything `fmi2SetFMUstate` restores.
+#[derive(Clone, Debug)]
+pub struct Snapshot<M: CoSimModel> {
+    magic: u64,
+    pub(crate) state: State,
+    pub(crate) experiment: Experiment,
+    pub(crate) clock: Clock,
+    pub(crate) model: M,
+}
+
+impl<M: CoSimModel> Snapshot<M> {
+    pub(crate) fn of(instance: &Instance<M>) -> Self {
+        Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            state: instance.state,
+            experiment: instance.experiment,
+            clock: instance.clock,
+            model: instance.model.clone(),
+        }
+    }
+}
+
+impl<M: CoSimModel> glue::Snapshot for Snapshot<M> {
+    /// The bytes of `fmi2SerializeFMUstate`: envelope, glue part, model part.
+    fn to_bytes(&self) -> Vec<u8> {
+        let mut payload = Vec::new();
+        let mut w = Writer::new(&mut payload);
+        w.u32(u32::from(self.state.bit()));
+        w.f64(self.experiment.start_time);
+        w.option_f64(self.experiment.stop_time);
+        w.f64(self.clock.time);
+        w.f64(self.clock.last_successful_time);
+        // fmi2Status is an unsigned or a signed C enum, depending on the platform's bindgen.
+        #[allow(clippy::unnecessary_cast)]
+        w.u32(self.clock.last_step_status as u32);
+        w.bool(self.clock.terminated);
+        self.model.serialize(&mut payload);
+        serial::seal(M::GUID, M::STATE_VERSION, &payload)
+    }
+
+    /// The snapshot of bytes written by [`Self::to_bytes`], or why they are refused.
+    fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
+        let payload = serial::open(bytes, M::GUID, M::STATE_VERSION)?;
+        let mut r = Reader::new(payload);
+        let bit = r.u32("the instance state")?;
+        let state = u16::try_from(bit)
+            .ok()
+            .and_then(State::from_bit)
+            .filter(|s| state_machine::GET_FMU_STATE.allows(*s))
+            .ok_or_else(|| {
+                format!("instance state {bit:#x} is not a state an FMU state can be taken in")
+            })?;
+        let start_time = r.f64("experiment.startTime")?;
+        let stop_time = r.option_f64("experiment.stopTime")?;
+        let time = r.f64("clock.time")?;
+        let last_successful_time = r.f64("clock.lastSuccessfulTime")?;
+        let status = r.u32("clock.lastStepStatus")?;
+        #[allow(clippy::unnecessary_cast)]
+        let pending = fmi2Status_fmi2Pending as u32;
+        if status > pending {
+            return Err(format!(
+                "clock.lastStepStatus = {status} is not an fmi2Status"
+            ));
+        }
+        let terminated = r.bool("clock.terminated")?;
+        let model_bytes = &payload[r.position()..];
+        let model = M::deserialize(model_bytes).map_err(|why| format!("model state: {why}"))?;
+        Ok(Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            state,
+            experiment: Experiment {
+                start_time,
+                stop_time,
+            },
+            clock: Clock {
+                time,
+                last_successful_time,
+                last_step_status: status as fmi2Status,
+                terminated,
+            },
+            model,
+        })
+    }
+}
+
+impl<M: CoSimModel> Tagged for Snapshot<M> {
+    const TAG: u64 = SNAPSHOT_MAGIC;
+    fn tag(&self) -> u64 {
+        self.magic
+    }
+    fn clear_tag(&mut self) {
+        self.magic = 0;
+    }
+}

@@ -1,0 +1,183 @@
+//! The .fmu archive: its entries and the zip writer.
+
+use std::io::Write;
+use std::path::Path;
+
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+use crate::binary::Platform;
+
+/// One file of the archive; `name` uses forward slashes and is relative.
+pub struct Entry {
+    pub name: String,
+    pub contents: Vec<u8>,
+    /// Unix permissions (the shared library is executable).
+    pub mode: u32,
+}
+
+/// documentation/licenses/LICENSE.txt of RotorAuxBearing.fmu.
+pub const ROTOR_LICENSE_TXT: &str = "\
+RotorAuxBearing FMU
+===================
+
+SPDX-License-Identifier: MIT OR Apache-2.0
+
+This FMU (its model description, shared library and documentation) is part of the
+RotorAuxBearing project. You may use, copy, modify and distribute it under the terms of
+either of these licences, at your option:
+
+  - the MIT licence (SPDX identifier MIT), or
+  - the Apache License, Version 2.0 (SPDX identifier Apache-2.0).
+
+The full texts of both licences are published by the SPDX project under those identifiers.
+
+The software is provided \"as is\", without warranty of any kind, express or implied. The
+model is a planar rigid-rotor idealisation of an AMB-supported rotor touching its auxiliary
+bearing; check its assumptions (documentation/index.html) before relying on its results.
+
+The shared library statically links Rust crates published under MIT and/or Apache-2.0
+licences (among them nalgebra, libc, fmi-sys, quick-xml); their licences apply to those parts.
+";
+
+/// documentation/licenses/LICENSE.txt of AmbController.fmu.
+pub const CONTROLLER_LICENSE_TXT: &str = "\
+AmbController FMU
+=================
+
+SPDX-License-Identifier: MIT OR Apache-2.0
+
+This FMU (its model description, shared library and documentation) is part of the
+RotorAuxBearing project. You may use, copy, modify and distribute it under the terms of
+either of these licences, at your option:
+
+  - the MIT licence (SPDX identifier MIT), or
+  - the Apache License, Version 2.0 (SPDX identifier Apache-2.0).
+
+The full texts of both licences are published by the SPDX project under those identifiers.
+
+The software is provided \"as is\", without warranty of any kind, express or implied. The
+controller is a textbook PID law acting on a pure force input; it does not model the
+current-to-force nonlinearity or the negative stiffness of a real magnetic bearing.
+
+The shared library statically links Rust crates published under MIT and/or Apache-2.0
+licences (among them libc and quick-xml); their licences apply to those parts.
+";
+
+/// The entries of `<model_identifier>.fmu`, in archive order: one shared library per platform,
+/// at `binaries/<platform>/<model_identifier>.<so|dll|dylib>`, in the order of `libraries`.
+pub fn fmu_entries(
+    model_identifier: &str,
+    model_description_xml: &str,
+    libraries: &[(Platform, Vec<u8>)],
+    index_html: &str,
+    license_txt: &str,
+) -> Vec<Entry> {
+    let mut entries = vec![Entry {
+        name: "modelDescription.xml".to_string(),
+        contents: model_description_xml.as_bytes().to_vec(),
+        mode: 0o644,
+    }];
+    entries.extend(libraries.iter().map(|(platform, library)| Entry {
+        name: library_entry_name(*platform, model_identifier),
+        contents: library.clone(),
+        mode: 0o755,
+    }));
+    entries.extend([
+        Entry {
+            name: "documentation/index.html".to_string(),
+            contents: index_html.as_bytes().to_vec(),
+            mode: 0o644,
+        },
+        Entry {
+            name: "documentation/licenses/LICENSE.txt".to_string(),
+            contents: license_txt.as_bytes().to_vec(),
+            mode: 0o644,
+        },
+    ]);
+    entries
+}
+
+/// The entries of the FMI 3.0 `<model_identifier>.fmu` (FMI 3.0 §2.5.1, "Structure of the ZIP
+/// file"): its modelDescription.xml, one shared library per platform at
+/// `binaries/<platform tuple>/<model_identifier>.<so|dll|dylib>` (the same libraries as the
+/// FMI 2.0 archive's, which export the fmi3* functions too), documentation/index.html, and the
+/// licence at `documentation/licenses/license.txt`, the entry point FMI 3.0 names.
+pub fn fmu3_entries(
+    model_identifier: &str,
+    model_description_xml: &str,
+    libraries: &[(Platform, Vec<u8>)],
+    index_html: &str,
+    license_txt: &str,
+) -> Vec<Entry> {
+    let mut entries = vec![Entry {
+        name: "modelDescription.xml".to_string(),
+        contents: model_description_xml.as_bytes().to_vec(),
+        mode: 0o644,
+    }];
+    entries.extend(libraries.iter().map(|(platform, library)| Entry {
+        name: format!(
+            "binaries/{}/{model_identifier}.{}",
+            platform.tuple(),
+            platform.extension()
+        ),
+        contents: library.clone(),
+        mode: 0o755,
+    }));
+    entries.extend([
+        Entry {
+            name: "documentation/index.html".to_string(),
+            contents: index_html.as_bytes().to_vec(),
+            mode: 0o644,
+        },
+        Entry {
+            name: "documentation/licenses/license.txt".to_string(),
+            contents: license_txt.as_bytes().to_vec(),
+            mode: 0o644,
+        },
+    ]);
+    entries
+}
+
+/// `binaries/win64/RotorAuxBearing.dll` and the like (FMI 2.0.4 section 2.1).
+pub fn library_entry_name(platform: Platform, model_identifier: &str) -> String {
+    format!(
+        "binaries/{}/{model_identifier}.{}",
+        platform.folder(),
+        platform.extension()
+    )
+}
+
+/// An archive entry name as docs/fmi-conformance.md requires: relative, forward slashes, no part starting
+/// with '.', no empty parts.
+pub fn is_valid_entry_name(name: &str) -> bool {
+    !name.is_empty()
+        && !name.contains('\\')
+        && name
+            .split('/')
+            .all(|part| !part.is_empty() && !part.starts_with('.'))
+}
+
+/// Writes the entries, deflated, with a fixed timestamp so that equal inputs give equal bytes.
+pub fn write_zip(path: &Path, entries: &[Entry]) -> Result<(), String> {
+    let failed = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", path.display());
+    let file = std::fs::File::create(path).map_err(|e| failed(&e))?;
+    let mut zip = ZipWriter::new(file);
+    for entry in entries {
+        if !is_valid_entry_name(&entry.name) {
+            return Err(format!("illegal archive entry name {:?}", entry.name));
+        }
+        let options = SimpleFileOptions::default()
+            .compression_method(CompressionMethod::Deflated)
+            .last_modified_time(DateTime::default())
+            .unix_permissions(entry.mode);
+        zip.start_file(entry.name.as_str(), options)
+            .map_err(|e| failed(&e))?;
+        zip.write_all(&entry.contents).map_err(|e| failed(&e))?;
+    }
+    zip.finish().map_err(|e| failed(&e))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests;
