@@ -84,7 +84,8 @@ fn point_cost(label: &str, case: &Case, eta: f64) {
     let t = Instant::now();
     let mut motion = None;
     for _ in 0..runs {
-        let (_, cls, _, _) = run_point(&c, Start::Initial, 500, 100, &ClassifySettings::default());
+        let cls =
+            run_point(&c, Start::Initial, 500, 100, &ClassifySettings::default()).classification;
         motion = Some(cls.motion);
     }
     let ms = 1e3 * t.elapsed().as_secs_f64() / runs as f64;

@@ -3,9 +3,8 @@
 
 use rotor_studies::analysis::classify::{ClassifySettings, Motion};
 use rotor_studies::analysis::setup::Case;
-use rotor_studies::analysis::store::{read_summary, SweepFiles};
 use rotor_studies::analysis::sweep::{
-    grid, point_count, run_sweep, Direction, Protocol, SweepSpec,
+    grid, point_count, read_summary, run_sweep, Direction, Protocol, SweepFiles, SweepSpec,
 };
 
 /// η where the linear steady amplitude (e/c) η² / √((1-η²)² + (2ζη)²) reaches 1 (below

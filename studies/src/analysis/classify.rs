@@ -33,7 +33,7 @@ use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::{SolverError, SolverSettings};
 
 pub use super::lyapunov::LyapunovMethod;
-use super::lyapunov::{lyapunov_spectrum, SpectrumSettings};
+use super::lyapunov::{lyapunov_spectrum, Spectrum, SpectrumSettings};
 use super::section::{Section, SectionPoint};
 use super::setup::next_section_time;
 
@@ -93,6 +93,10 @@ pub struct ClassifySettings {
     /// pass the threshold (η = 1.2143 of the misaligned linear grid: 0.028, over 1000 periods
     /// −0.0007); a weakly chaotic orbit stays above it.
     pub lyapunov_confirm: usize,
+    /// Also compute the whole variational spectrum over the sampled periods, for every
+    /// motion ([`classify_with_spectrum`]): a periodic orbit's exponents are its Floquet
+    /// exponents, and its λ is then their largest instead of NaN.
+    pub spectrum: bool,
 }
 
 /// See [`ClassifySettings::lyapunov_confirm`].
@@ -108,6 +112,7 @@ impl Default for ClassifySettings {
             separation: 1e-6,
             lyapunov_method: LyapunovMethod::default(),
             lyapunov_confirm: 10,
+            spectrum: false,
         }
     }
 }
@@ -325,7 +330,46 @@ pub fn classify(
     solver: SolverSettings,
     settings: &ClassifySettings,
 ) -> Result<Classification, SolverError> {
+    let settings = ClassifySettings {
+        spectrum: false,
+        ..*settings
+    };
+    classify_with_spectrum(section, after_transient, solver, &settings).map(|(c, _)| c)
+}
+
+/// [`classify`], and with [`ClassifySettings::spectrum`] the whole Lyapunov spectrum of the
+/// motion over the sampled periods by the variational equations ([`lyapunov_spectrum`]),
+/// whatever the motion: for a periodic orbit its exponents are the Floquet exponents
+/// ln |μ_i| per period, and its λ is their largest (NaN without the spectrum). The motion
+/// found is the same with or without it; where the variational method decides, its λ is the
+/// spectrum's largest exponent (the same computation, not repeated).
+pub fn classify_with_spectrum(
+    section: &Section,
+    after_transient: &Simulation,
+    solver: SolverSettings,
+    settings: &ClassifySettings,
+) -> Result<(Classification, Option<Spectrum>), SolverError> {
     let points = &section.points;
+    let spectrum = if settings.spectrum {
+        Some(lyapunov_spectrum(
+            after_transient,
+            solver,
+            &SpectrumSettings::new(points.len()),
+        )?)
+    } else {
+        None
+    };
+    let exponent = |periods: usize| match &spectrum {
+        Some(s)
+            if periods == points.len()
+                && effective_method(after_transient, settings.lyapunov_method)
+                    == LyapunovMethod::Variational =>
+        {
+            Ok((s.largest(), LyapunovMethod::Variational))
+        }
+        _ => largest_exponent(after_transient, solver, periods, settings),
+    };
+    let floquet = spectrum.as_ref().map_or(f64::NAN, Spectrum::largest);
     let (best_period, best_return) = (1..=settings.max_period)
         .take_while(|&n| points.len() >= 3 * n)
         .map(|n| (n, return_distance(points, n)))
@@ -348,13 +392,12 @@ pub fn classify(
     let phi: Vec<f64> = points.iter().map(|p| p.x).collect();
     let no_contact = section.onsets == 0 && section.contact_fraction == 0.0;
     let (motion, lyapunov, k01) = match period {
-        Some(1) if no_contact => (Motion::NoContactPeriod1, f64::NAN, 0.0),
-        Some(n) => (Motion::Periodic(n), f64::NAN, 0.0),
+        Some(1) if no_contact => (Motion::NoContactPeriod1, floquet, 0.0),
+        Some(n) => (Motion::Periodic(n), floquet, 0.0),
         None => {
             let k01 = zero_one_test(&phi);
             if settings.lyapunov {
-                let (mut lambda, method) =
-                    largest_exponent(after_transient, solver, points.len(), settings)?;
+                let (mut lambda, method) = exponent(points.len())?;
                 let threshold = settings.lyapunov_threshold;
                 if method == LyapunovMethod::Variational
                     && settings.lyapunov_confirm > 1
@@ -362,7 +405,7 @@ pub fn classify(
                     && lambda < CONFIRM_BELOW * threshold
                 {
                     let periods = points.len() * settings.lyapunov_confirm;
-                    lambda = largest_exponent(after_transient, solver, periods, settings)?.0;
+                    lambda = exponent(periods)?.0;
                 }
                 let motion = if lambda > settings.lyapunov_threshold {
                     Motion::Chaotic
@@ -377,11 +420,12 @@ pub fn classify(
             }
         }
     };
-    Ok(Classification {
+    let classification = Classification {
         motion,
         best_return,
         best_period,
         lyapunov,
         k01,
-    })
+    };
+    Ok((classification, spectrum))
 }

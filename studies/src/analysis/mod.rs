@@ -6,7 +6,6 @@
 
 pub mod classify;
 pub mod drop;
-pub mod figures;
 pub mod history;
 pub mod lyapunov;
 pub mod map;

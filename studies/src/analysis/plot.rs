@@ -379,3 +379,50 @@ fn ramp(anchors: &[(f64, f64, f64)], t: f64) -> RGBColor {
     let mix = |u: f64, v: f64| (u + f * (v - u)).round().clamp(0.0, 255.0) as u8;
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
+
+/// At most about `max` points of a time series: per bucket of consecutive points its
+/// smallest and largest value, in time order, so that the envelope of a fast oscillation
+/// survives the thinning (a picture of 1000 px needs no more).
+pub fn thin(points: Vec<(f64, f64)>, max: usize) -> Vec<(f64, f64)> {
+    let per = points.len().div_ceil(max.max(2) / 2).max(1);
+    if per <= 2 {
+        return points;
+    }
+    let mut out = Vec::with_capacity(2 * points.len() / per + 2);
+    for chunk in points.chunks(per) {
+        let lo = chunk
+            .iter()
+            .copied()
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        let hi = chunk
+            .iter()
+            .copied()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        if lo.0 <= hi.0 {
+            out.extend([lo, hi]);
+        } else {
+            out.extend([hi, lo]);
+        }
+    }
+    out
+}
+
+/// A vertical line at `t` across the data of `panel` (drawn in `color`): the start of rolling.
+pub fn mark(panel: Panel, t: f64, color: RGBColor) -> Panel {
+    let (lo, hi) = panel.y_range.unwrap_or_else(|| {
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            })
+    });
+    if !(lo.is_finite() && hi.is_finite()) {
+        return panel;
+    }
+    panel.with(Series::line(vec![(t, lo), (t, hi)], color))
+}

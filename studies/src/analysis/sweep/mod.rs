@@ -9,13 +9,18 @@
 //! Points run in parallel on the rayon thread pool: the two continuation chains first (each
 //! strictly in order), every same-initial-state point as its own task.
 
+pub mod files;
+
 use std::collections::{HashMap, VecDeque};
 use std::sync::Mutex;
 
 use rotor_aux_bearing::model::State;
 use rotor_aux_bearing::simulation::Simulation;
 
-use super::classify::{classify, Classification, ClassifySettings};
+pub use files::{by_branch, read_sections, read_summary, SectionRow, SummaryRow, SweepFiles};
+
+use super::classify::{classify_with_spectrum, Classification, ClassifySettings};
+use super::lyapunov::Spectrum;
 use super::section::{sample_at, settle_at, Section};
 use super::setup::Case;
 
@@ -99,6 +104,9 @@ pub struct PointResult {
     pub eta: f64,
     pub section: Section,
     pub classification: Classification,
+    /// The whole Lyapunov spectrum over the sampled periods, when
+    /// [`ClassifySettings::spectrum`] asked for it (None: not asked, or the run failed).
+    pub spectrum: Option<Spectrum>,
     /// Mean whirl ratio ψ'/Ω over the section samples, and over those in contact (NaN if none).
     pub whirl_mean: f64,
     pub whirl_contact: f64,
@@ -131,6 +139,18 @@ pub enum Start {
     From(f64, State),
 }
 
+/// One point's run ([`run_point`]): its section, classification and spectrum (when asked
+/// for), where it ended, and its error if the integration failed (then the section is what
+/// was reached).
+#[derive(Clone, Debug)]
+pub struct PointRun {
+    pub section: Section,
+    pub classification: Classification,
+    pub spectrum: Option<Spectrum>,
+    pub sim: Simulation,
+    pub error: Option<String>,
+}
+
 /// Run one point: `case` already holds the point's parameter value.
 pub fn run_point(
     case: &Case,
@@ -138,7 +158,7 @@ pub fn run_point(
     transient: usize,
     sampled: usize,
     settings: &ClassifySettings,
-) -> (Section, Classification, Simulation, Option<String>) {
+) -> PointRun {
     let sim = match start {
         Start::Initial => case.start(),
         Start::From(t, y) => Simulation::new(case.params, case.inputs, case.settings, t, y)
@@ -151,37 +171,46 @@ pub fn run_point(
         Err(super::setup::StartError::Placement(e)) => {
             let sim = Simulation::new(case.params, case.inputs, case.settings, 0.0, case.initial)
                 .unwrap_or_else(|e| panic!("invalid case: {e}"));
-            return failed(sim, e);
+            return failed(Section::default(), sim, e);
         }
         Err(e) => panic!("invalid case: {e}"),
     };
     if let Err(e) = settle_at(&mut sim, transient, case.section_phase) {
-        return failed(sim, e.to_string());
+        return failed(Section::default(), sim, e.to_string());
     }
     let after_transient = sim;
     let section = match sample_at(&mut sim, sampled, case.section_phase) {
         Ok(s) => s,
-        Err(e) => return failed(sim, e.to_string()),
+        Err(e) => return failed(Section::default(), sim, e.to_string()),
     };
-    match classify(&section, &after_transient, case.settings, settings) {
-        Ok(c) => (section, c, sim, None),
-        Err(e) => {
-            let (_, c, _, _) = failed(sim, String::new());
-            (section, c, sim, Some(format!("Lyapunov run: {e}")))
-        }
+    match classify_with_spectrum(&section, &after_transient, case.settings, settings) {
+        Ok((classification, spectrum)) => PointRun {
+            section,
+            classification,
+            spectrum,
+            sim,
+            error: None,
+        },
+        Err(e) => failed(section, sim, format!("Lyapunov run: {e}")),
     }
 }
 
-/// The result of a point whose run failed with `e`, ending in `sim`.
-fn failed(sim: Simulation, e: String) -> (Section, Classification, Simulation, Option<String>) {
-    let class = Classification {
+/// The run of a point that failed with `e` after reaching `section`, ending in `sim`.
+fn failed(section: Section, sim: Simulation, e: String) -> PointRun {
+    let classification = Classification {
         motion: super::classify::Motion::QuasiPeriodic,
         best_return: f64::NAN,
         best_period: 0,
         lyapunov: f64::NAN,
         k01: f64::NAN,
     };
-    (Section::default(), class, sim, Some(e))
+    PointRun {
+        section,
+        classification,
+        spectrum: None,
+        sim,
+        error: Some(e),
+    }
 }
 
 /// The [`PointResult`] of a run of [`run_point`] for grid point `index` (value `value`) of
@@ -192,9 +221,15 @@ pub fn finish(
     index: usize,
     value: f64,
     case: &Case,
-    run: (Section, Classification, Simulation, Option<String>),
+    run: PointRun,
 ) -> PointResult {
-    let (section, classification, sim, error) = run;
+    let PointRun {
+        section,
+        classification,
+        spectrum,
+        sim,
+        error,
+    } = run;
     let n = section.points.len().max(1) as f64;
     let whirl_mean = section.points.iter().map(|p| p.whirl_ratio).sum::<f64>() / n;
     let contact: Vec<f64> = section
@@ -216,6 +251,7 @@ pub fn finish(
         eta: case.eta(),
         section,
         classification,
+        spectrum,
         whirl_mean,
         whirl_contact,
         end_time: sim.time(),
@@ -239,11 +275,12 @@ pub fn run_sweep<F>(spec: &SweepSpec, finished: &Finished, on_point: F) -> Vec<P
 where
     F: Fn(&PointResult) + Sync,
 {
-    let case_at = |i: usize| -> Case {
-        let mut c = spec.case;
-        c.set(&spec.parameter, spec.values[i])
+    let point = |protocol: Protocol, direction: Direction, i: usize, start: Start| {
+        let mut case = spec.case;
+        case.set(&spec.parameter, spec.values[i])
             .unwrap_or_else(|e| panic!("sweep value: {e}"));
-        c
+        let run = run_point(&case, start, spec.transient, spec.sampled, &spec.classify);
+        finish(protocol, direction, i, spec.values[i], &case, run)
     };
     let mut tasks = VecDeque::new();
     let n = spec.values.len();
@@ -286,16 +323,7 @@ where
     run_queue(tasks, |task| match task {
         Task::Chain(direction, order, mut start) => {
             for i in order {
-                let case = case_at(i);
-                let run = run_point(&case, start, spec.transient, spec.sampled, &spec.classify);
-                let r = finish(
-                    Protocol::Continuation,
-                    direction,
-                    i,
-                    spec.values[i],
-                    &case,
-                    run,
-                );
+                let r = point(Protocol::Continuation, direction, i, start);
                 start = Start::From(r.end_time, r.end_state);
                 on_point(&r);
                 let failed = r.error.is_some();
@@ -306,22 +334,7 @@ where
             }
         }
         Task::Point(i) => {
-            let case = case_at(i);
-            let run = run_point(
-                &case,
-                Start::Initial,
-                spec.transient,
-                spec.sampled,
-                &spec.classify,
-            );
-            let r = finish(
-                Protocol::SameInitial,
-                Direction::Up,
-                i,
-                spec.values[i],
-                &case,
-                run,
-            );
+            let r = point(Protocol::SameInitial, Direction::Up, i, Start::Initial);
             on_point(&r);
             results.lock().unwrap().push(r);
         }
