@@ -41,13 +41,13 @@ macro_rules! studies {
     ($($variant:ident($study:ty),)*) => {
         #[derive(Subcommand, Debug)]
         enum Command {
-            $($variant($study),)*
+            $($variant(study::WithOutput<$study>),)*
         }
 
         impl Command {
             fn execute(&self) -> study::Result<()> {
                 match self {
-                    $(Command::$variant(a) => study::execute(a),)*
+                    $(Command::$variant(a) => a.execute(),)*
                 }
             }
         }

@@ -12,19 +12,15 @@ use rotor_studies::analysis::sweep::{self, by_branch, Direction, Protocol, Sweep
 use rotor_studies::analysis::sweep::{SectionRow, SummaryRow, SweepFiles};
 
 use super::{param_label, points_to_run, print_case, run_points, start_and_section, thread_pool};
-use super::{ClassifyArgs, Figure, Out, OutputArgs, Result, SectionArgs, Study, Written};
-use crate::model_args::{describe, DriveArgs, ModelArgs, StartArgs};
+use super::{ClassifyArgs, Figure, Out, Result, SectionArgs, SectionSetup, Study, Written};
+use crate::model_args::describe;
 
 /// Sweep η (or any parameter): X on the section against the parameter, every point
 /// classified, under the same-initial-state protocol and/or continuation up and down.
 #[derive(Args, Debug)]
 pub struct Bifurcation {
     #[command(flatten)]
-    pub model: ModelArgs,
-    #[command(flatten)]
-    pub drive: DriveArgs,
-    #[command(flatten)]
-    pub start: StartArgs,
+    pub setup: SectionSetup,
     /// Swept parameter: eta, drive.Omega, an FMU parameter name (clearance, contact.mu, …),
     /// or a start or section setting (start.ratio, start.radius, start.angle, rotor.theta,
     /// section.phase)
@@ -58,8 +54,6 @@ pub struct Bifurcation {
     pub fresh: bool,
     #[command(flatten)]
     pub classify: ClassifyArgs,
-    #[command(flatten)]
-    pub output: OutputArgs,
 }
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -106,21 +100,13 @@ pub struct Results {
 impl Study for Bifurcation {
     type Results = Results;
 
-    fn name(&self) -> &'static str {
-        "bifurcation"
-    }
-
-    fn output(&self) -> &OutputArgs {
-        &self.output
-    }
+    const NAME: &'static str = "bifurcation";
 
     fn run(&self, out: &mut Out) -> Result<Results> {
         let a = self;
         let (from, to, step) = a.range()?;
         thread_pool(a.threads)?;
-        let mut case = a.model.case(Some(&a.drive))?;
-        a.start.apply(&mut case, &a.model)?;
-        case.set("section.phase", a.section.section_phase)?;
+        let case = a.setup.case(a.section.section_phase, true)?;
         let mut probe = case;
         probe.set(&a.param, from)?;
         probe.check_start()?;
@@ -221,9 +207,9 @@ sampled={} {}{} | {}",
         ])
     }
 
-    fn plot(&self, r: &Results) -> Figure {
+    fn plot(&self, r: &Results, size: (u32, u32)) -> Figure {
         let panels = panels(&r.rows, &r.sections, &self.param, &r.case);
-        Figure::charts(panels, self.output.size)
+        Figure::charts(panels, size)
     }
 }
 

@@ -19,7 +19,7 @@ use rotor_studies::analysis::sweep::linspace;
 use rotor_studies::analysis::Case;
 
 use super::{param_label, points_to_run, print_case, run_points, thread_pool};
-use super::{DriveModeArg, Figure, Out, OutputArgs, Result, Study, Written};
+use super::{DriveModeArg, Figure, Out, Result, Study, Written};
 use crate::model_args::{describe, Defaults, DriveArgs, ModelArgs};
 
 /// The standard touchdown test: levitated at speed on the AMB's steady orbit, the AMB
@@ -67,8 +67,6 @@ pub struct Drop {
     /// Sweep: start over instead of resuming the points already in the output file
     #[arg(long)]
     pub fresh: bool,
-    #[command(flatten)]
-    pub output: OutputArgs,
 }
 
 /// One drop, or the points of a sweep read back from its file.
@@ -131,15 +129,13 @@ fn parse_values(text: &str) -> Result<Vec<f64>> {
 impl Study for Drop {
     type Results = Results;
 
+    const NAME: &'static str = "drop";
+
     fn name(&self) -> &'static str {
         match self.sweep {
-            None => "drop",
+            None => Self::NAME,
             Some(_) => "drop-sweep",
         }
-    }
-
-    fn output(&self) -> &OutputArgs {
-        &self.output
     }
 
     fn run(&self, out: &mut Out) -> Result<Results> {
@@ -187,8 +183,7 @@ impl Study for Drop {
         }
     }
 
-    fn plot(&self, r: &Results) -> Figure {
-        let (w, h) = self.output.size;
+    fn plot(&self, r: &Results, (w, h): (u32, u32)) -> Figure {
         let panels = match r {
             Results::Single { run, .. } => panels(run),
             Results::Sweep { points, param, .. } => sweep_panels(points, param),

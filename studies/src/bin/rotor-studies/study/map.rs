@@ -15,9 +15,9 @@ use rotor_studies::analysis::setup::{self, contact_law_name, Case};
 use rotor_studies::analysis::store;
 
 use super::{points_to_run, print_case, run_points, spectrum_lines, start_and_section};
-use super::{thread_pool, ClassifyArgs, Figure, Out, OutputArgs, Panels, Result, SectionArgs};
-use super::{Study, Written};
-use crate::model_args::{describe, DriveArgs, ModelArgs, Quantity, StartArgs};
+use super::{thread_pool, ClassifyArgs, Figure, Out, Panels, Result, SectionArgs};
+use super::{SectionSetup, Study, Written};
+use crate::model_args::{describe, Quantity};
 
 /// A two-parameter map of the motion: every point of a grid over two settings (η and a
 /// parameter, or two start settings for a basin of attraction) run from the same start
@@ -26,11 +26,7 @@ use crate::model_args::{describe, DriveArgs, ModelArgs, Quantity, StartArgs};
 #[derive(Args, Debug)]
 pub struct Map {
     #[command(flatten)]
-    pub model: ModelArgs,
-    #[command(flatten)]
-    pub drive: DriveArgs,
-    #[command(flatten)]
-    pub start: StartArgs,
+    pub setup: SectionSetup,
     /// The horizontal axis: a setting (eta, drive.Omega, an FMU parameter name, start.ratio,
     /// start.radius, start.angle, rotor.theta, section.phase) and N evenly spaced values
     /// from FROM to TO, both included (its unit; lengths may carry the suffix c, e.g.
@@ -62,8 +58,6 @@ pub struct Map {
     pub fresh: bool,
     #[command(flatten)]
     pub classify: ClassifyArgs,
-    #[command(flatten)]
-    pub output: OutputArgs,
 }
 
 /// A map's rows read back from its file.
@@ -100,20 +94,12 @@ fn parse_axis(flag: &str, spec: &[String], c: f64, cwn: f64) -> Result<Axis> {
 impl Study for Map {
     type Results = Results;
 
-    fn name(&self) -> &'static str {
-        "map"
-    }
-
-    fn output(&self) -> &OutputArgs {
-        &self.output
-    }
+    const NAME: &'static str = "map";
 
     fn run(&self, out: &mut Out) -> Result<Results> {
         let a = self;
         thread_pool(a.threads)?;
-        let mut case = a.model.case(Some(&a.drive))?;
-        a.start.apply_unchecked(&mut case, &a.model)?;
-        case.set("section.phase", a.section.section_phase)?;
+        let case = a.setup.case(a.section.section_phase, false)?;
         let (c, cwn) = (
             case.params.clearance,
             case.params.clearance * case.params.natural_frequency(),
@@ -207,8 +193,7 @@ periods per point; {}",
         Ok(vec![(r.path.clone(), Some("one row per point".into()))])
     }
 
-    fn plot(&self, r: &Results) -> Figure {
-        let (w, h) = self.output.size;
+    fn plot(&self, r: &Results, (w, h): (u32, u32)) -> Figure {
         Figure {
             panels: Panels::Map(panels(&r.rows, &r.spec.x, &r.spec.y, &r.spec.case)),
             size: (w, h * 3 / 2),

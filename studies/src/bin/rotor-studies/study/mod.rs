@@ -35,49 +35,91 @@ use rotor_studies::analysis::plot::{self, MapPanel, Panel};
 use rotor_studies::analysis::setup::Case;
 use rotor_studies::analysis::store;
 
-use crate::model_args::{describe, describe_start};
+use crate::model_args::{describe, describe_start, DriveArgs, ModelArgs, StartArgs};
 
 pub type Result<T> = std::result::Result<T, String>;
 
 /// A file a study wrote, with what it holds (said in parentheses) when given.
 pub type Written = (PathBuf, Option<String>);
 
-/// One study: `Self` is its arguments (the subcommand's flags).
+/// One study: `Self` is its flags (the subcommand's, less --out and --size: [`WithOutput`]).
 pub trait Study: Args {
     /// What [`Study::run`] found: what the files, the figure and the report are made of.
     type Results;
-    /// The name of its files without --out: `out/studies/<name>.*`.
-    fn name(&self) -> &'static str;
-    /// Its --out and --size.
-    fn output(&self) -> &OutputArgs;
-    /// Check the arguments and run the study, printing the set-up and what it does; `out`
-    /// gives the output prefix (its folder made on first use). A sweep appends its points to
-    /// its files as they finish and reads them back.
+    /// The name of its files without --out: `out/studies/<NAME>.*`.
+    const NAME: &'static str;
+    /// [`Study::NAME`], unless the flags choose another (a drop's sweep).
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+    /// Check the flags and run the study, printing the set-up and what it does; `out` gives
+    /// the output prefix (its folder made on first use). A sweep appends its points to its
+    /// files as they finish and reads them back.
     fn run(&self, out: &mut Out) -> Result<Self::Results>;
     /// Write the study's CSV files under the prefix `out`; returns every file written, the
     /// sweeps' included, in the order they are listed.
     fn save(&self, results: &Self::Results, out: &Path) -> Result<Vec<Written>>;
-    /// The figure drawn into `<prefix>.svg`.
-    fn plot(&self, results: &Self::Results) -> Figure;
+    /// The figure drawn into `<prefix>.svg`; `size` is --size.
+    fn plot(&self, results: &Self::Results, size: (u32, u32)) -> Figure;
     /// Printed once the files are written, before they are listed.
     fn report(&self, _results: &Self::Results) {}
 }
 
-/// Run, save, plot and report `study`, then list the files written.
-pub fn execute<S: Study>(study: &S) -> Result<()> {
-    let mut out = Out::new(study.output(), study.name());
-    let results = study.run(&mut out)?;
-    let prefix = out.prefix()?;
-    let mut files = study.save(&results, &prefix)?;
-    files.push((study.plot(&results).write(&prefix)?, None));
-    study.report(&results);
-    for (path, what) in &files {
-        match what {
-            Some(w) => println!("wrote {} ({w})", path.display()),
-            None => println!("wrote {}", path.display()),
+// A study's flags and the output flags every study ends with (--out, --size): a subcommand
+// (a plain comment: the subcommand's help is the study's doc comment).
+#[derive(Args, Debug)]
+pub struct WithOutput<S: Study> {
+    #[command(flatten)]
+    pub study: S,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+impl<S: Study> WithOutput<S> {
+    /// Run, save, plot and report the study, then list the files written.
+    pub fn execute(&self) -> Result<()> {
+        let study = &self.study;
+        let mut out = Out::new(&self.output, study.name());
+        let results = study.run(&mut out)?;
+        let prefix = out.prefix()?;
+        let mut files = study.save(&results, &prefix)?;
+        let figure = study.plot(&results, self.output.size);
+        files.push((figure.write(&prefix)?, None));
+        study.report(&results);
+        for (path, what) in &files {
+            match what {
+                Some(w) => println!("wrote {} ({w})", path.display()),
+                None => println!("wrote {}", path.display()),
+            }
         }
+        Ok(())
     }
-    Ok(())
+}
+
+/// The model, the drive speed and the start: the set-up of the studies on the section.
+#[derive(Args, Debug)]
+pub struct SectionSetup {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub drive: DriveArgs,
+    #[command(flatten)]
+    pub start: StartArgs,
+}
+
+impl SectionSetup {
+    /// The case with its start placed (`checked`: refused where the start does not exist;
+    /// a map places it anew at each point) and its section at θ ≡ `phase`.
+    pub fn case(&self, phase: f64, checked: bool) -> Result<Case> {
+        let mut case = self.model.case(Some(&self.drive))?;
+        if checked {
+            self.start.apply(&mut case, &self.model)?;
+        } else {
+            self.start.apply_unchecked(&mut case, &self.model)?;
+        }
+        case.set("section.phase", phase)?;
+        Ok(case)
+    }
 }
 
 /// The output prefix of a study: `--out` or `out/studies/<name>`, its folder made when it is

@@ -13,19 +13,14 @@ use rotor_studies::analysis::section::{sample_at, settle_at, Section};
 use rotor_studies::analysis::setup::Case;
 use rotor_studies::analysis::store::{self, SectionFields};
 
-use super::{begin, spectrum_lines, ClassifyArgs, Figure, Out, OutputArgs, Result, SectionArgs};
-use super::{Study, Written};
-use crate::model_args::{DriveArgs, ModelArgs, StartArgs};
+use super::{begin, spectrum_lines, ClassifyArgs, Figure, Out, Result, SectionArgs};
+use super::{SectionSetup, Study, Written};
 
 /// The stroboscopic section once per forcing period after a transient, classified.
 #[derive(Args, Debug)]
 pub struct Poincare {
     #[command(flatten)]
-    pub model: ModelArgs,
-    #[command(flatten)]
-    pub drive: DriveArgs,
-    #[command(flatten)]
-    pub start: StartArgs,
+    pub setup: SectionSetup,
     /// Forcing periods discarded before sampling (1)
     #[arg(long, default_value_t = 500, value_name = "PERIODS")]
     pub transient: usize,
@@ -41,8 +36,6 @@ pub struct Poincare {
     pub spectrum: bool,
     #[command(flatten)]
     pub classify: ClassifyArgs,
-    #[command(flatten)]
-    pub output: OutputArgs,
 }
 
 /// A classified section.
@@ -58,18 +51,10 @@ pub struct Results {
 impl Study for Poincare {
     type Results = Results;
 
-    fn name(&self) -> &'static str {
-        "poincare"
-    }
-
-    fn output(&self) -> &OutputArgs {
-        &self.output
-    }
+    const NAME: &'static str = "poincare";
 
     fn run(&self, out: &mut Out) -> Result<Results> {
-        let mut case = self.model.case(Some(&self.drive))?;
-        self.start.apply(&mut case, &self.model)?;
-        case.set("section.phase", self.section.section_phase)?;
+        let case = self.setup.case(self.section.section_phase, true)?;
         let (started, mut sim) = begin(&case, out)?;
         settle_at(&mut sim, self.transient, case.section_phase).map_err(|e| e.to_string())?;
         let after = sim;
@@ -101,7 +86,7 @@ impl Study for Poincare {
         Ok(vec![(csv, None)])
     }
 
-    fn plot(&self, r: &Results) -> Figure {
+    fn plot(&self, r: &Results, size: (u32, u32)) -> Figure {
         let mut panels = section_panels(
             &r.section,
             r.case.eta(),
@@ -117,7 +102,7 @@ impl Study for Poincare {
                 r.classification.motion.label()
             );
         }
-        let width = self.output.size.0;
+        let width = size.0;
         Figure::charts(panels, (width, width / 2))
     }
 

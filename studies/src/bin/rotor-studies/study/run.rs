@@ -13,7 +13,7 @@ use rotor_studies::analysis::section::settle;
 use rotor_studies::analysis::setup::{contact_law_name, Case};
 use rotor_studies::analysis::store;
 
-use super::{begin, Figure, Out, OutputArgs, Result, Study, Written};
+use super::{begin, Figure, Out, Result, Study, Written};
 use crate::model_args::ModelArgs;
 
 /// Linear drive-speed ramp up through resonance: the largest radius per revolution
@@ -71,8 +71,6 @@ pub struct RunArgs {
     /// hysteresis
     #[arg(long = "return")]
     pub and_back: bool,
-    #[command(flatten)]
-    pub output: OutputArgs,
 }
 
 /// A ramp's samples and revolutions, each with its leg ("up" or "down").
@@ -90,22 +88,17 @@ macro_rules! ramp_study {
     ($ty:ty, $up:expr, $name:expr) => {
         impl Study for $ty {
             type Results = Results;
-            fn name(&self) -> &'static str {
-                $name
-            }
-            fn output(&self) -> &OutputArgs {
-                &self.ramp.output
-            }
+            const NAME: &'static str = $name;
             fn run(&self, out: &mut Out) -> Result<Results> {
                 self.ramp.run($up, out)
             }
             fn save(&self, r: &Results, out: &Path) -> Result<Vec<Written>> {
                 self.ramp.save(r, out)
             }
-            fn plot(&self, r: &Results) -> Figure {
+            fn plot(&self, r: &Results, size: (u32, u32)) -> Figure {
                 Figure::charts(
                     panels(&r.samples, &r.legs, &r.revs, &r.rev_legs, &r.case),
-                    self.ramp.output.size,
+                    size,
                 )
             }
             fn report(&self, r: &Results) {

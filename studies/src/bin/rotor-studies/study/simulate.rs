@@ -12,7 +12,7 @@ use rotor_studies::analysis::section::settle;
 use rotor_studies::analysis::setup::{friction_model_name, race_motion_name, Case};
 use rotor_studies::analysis::store;
 
-use super::{begin, Figure, Out, OutputArgs, Result, Study, Written};
+use super::{begin, Figure, Out, Result, Study, Written};
 use crate::model_args::{DriveArgs, DriveModeArgs, ModelArgs, StartArgs};
 
 /// Time history of X, Y, N̄ and the whirl ratio, and the orbit with the clearance circle.
@@ -41,8 +41,6 @@ pub struct Simulate {
     /// Plot axes in SI units (mm, s, N, rad/s) instead of nondimensional (X, τ, N̄)
     #[arg(long)]
     pub dimensional: bool,
-    #[command(flatten)]
-    pub output: OutputArgs,
 }
 
 /// A recorded run.
@@ -58,13 +56,7 @@ pub struct Results {
 impl Study for Simulate {
     type Results = Results;
 
-    fn name(&self) -> &'static str {
-        "simulate"
-    }
-
-    fn output(&self) -> &OutputArgs {
-        &self.output
-    }
+    const NAME: &'static str = "simulate";
 
     fn run(&self, out: &mut Out) -> Result<Results> {
         let mut case = self.model.case(Some(&self.drive))?;
@@ -98,10 +90,10 @@ impl Study for Simulate {
         Ok(vec![(csv, Some(format!("{} samples", r.rows.len())))])
     }
 
-    fn plot(&self, r: &Results) -> Figure {
+    fn plot(&self, r: &Results, size: (u32, u32)) -> Figure {
         let panels = panels(&r.rows, &r.case, self.dimensional);
         // two panels a row: more than four get more height
-        let (w, h) = self.output.size;
+        let (w, h) = size;
         let size = (w, h * panels.len().div_ceil(2).max(2) as u32 / 2);
         Figure::charts(panels, size)
     }

@@ -16,7 +16,7 @@ use rotor_studies::analysis::setup::{friction_model_name, race_motion_name, Case
 use rotor_studies::analysis::store;
 use rotor_studies::analysis::touchdown::{self, RollingBy, TouchdownRun};
 
-use super::{print_case, Figure, Out, OutputArgs, Result, Study, Written};
+use super::{print_case, Figure, Out, Result, Study, Written};
 use crate::model_args::{DriveArgs, DriveModeArgs, ModelArgs};
 
 /// A touchdown from the initial state (a drop: --amb-active false --gravity 9.81): the
@@ -45,8 +45,6 @@ pub struct Touchdown {
     /// Axis of the slip panel ±this (m/s), to see slip at the scale of contact.vSlip
     #[arg(long, value_name = "M/S")]
     pub slip_zoom: Option<f64>,
-    #[command(flatten)]
-    pub output: OutputArgs,
 }
 
 #[derive(Copy, Clone, Debug, PartialEq, Eq, ValueEnum)]
@@ -95,13 +93,7 @@ fn label(race: RaceModel, friction: FrictionModel) -> String {
 impl Study for Touchdown {
     type Results = Results;
 
-    fn name(&self) -> &'static str {
-        "touchdown"
-    }
-
-    fn output(&self) -> &OutputArgs {
-        &self.output
-    }
+    const NAME: &'static str = "touchdown";
 
     fn run(&self, out: &mut Out) -> Result<Results> {
         let a = self;
@@ -260,10 +252,10 @@ impl Study for Touchdown {
         Ok(files)
     }
 
-    fn plot(&self, r: &Results) -> Figure {
+    fn plot(&self, r: &Results, size: (u32, u32)) -> Figure {
         let refs: Vec<(String, &TouchdownRun)> =
             r.runs.iter().map(|(n, run)| (n.clone(), run)).collect();
-        let (w, h) = self.output.size;
+        let (w, h) = size;
         Figure::charts(panels(&refs, r.window, self.slip_zoom), (w, h * 2))
     }
 
