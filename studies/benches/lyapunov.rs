@@ -34,7 +34,7 @@
 
 use std::time::Instant;
 
-use rotor_aux_bearing::model::{ContactEventKind, ContactLaw, Mount, RaceModel, State};
+use rotor_aux_bearing::model::{ContactEventKind, Mount, RaceModel, State};
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::SolverSettings;
 use rotor_studies::analysis::classify::{largest_lyapunov, ClassifySettings, LyapunovMethod};
@@ -45,14 +45,9 @@ use rotor_studies::analysis::section::{sample, settle};
 use rotor_studies::analysis::setup::Case;
 use rotor_studies::analysis::sweep::{grid, run_sweep, Direction, Protocol, SweepSpec};
 
-fn misaligned(eta: f64) -> Case {
-    let mut case = Case::default();
-    case.params.contact_law = ContactLaw::PiecewiseLinear;
-    case.params.linear_stiffness = 1e8;
-    case.params.misalignment = [0.8 * case.params.clearance, 0.0];
-    case.set_eta(eta);
-    case
-}
+#[path = "../tests/support/cases.rs"]
+mod cases;
+use cases::misaligned;
 
 fn hertz(eta: f64, alpha: f64) -> Case {
     let mut case = Case::default();

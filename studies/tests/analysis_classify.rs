@@ -5,21 +5,15 @@
 //! sweeping η with `rotor-studies bifurcation` (docs/figures.md, Fig. 3b): period-3 at
 //! η = 0.825, period-2 at η = 1.15 and chaos at η = 1.30, the same under both protocols.
 
-use rotor_aux_bearing::model::ContactLaw;
 use rotor_studies::analysis::classify::{
     classify, find_period, zero_one_test, ClassifySettings, Motion,
 };
 use rotor_studies::analysis::section::{sample, settle, Section};
 use rotor_studies::analysis::setup::Case;
 
-fn misaligned(eta: f64) -> Case {
-    let mut case = Case::default();
-    case.params.contact_law = ContactLaw::PiecewiseLinear;
-    case.params.linear_stiffness = 1e8;
-    case.params.misalignment = [0.8 * case.params.clearance, 0.0];
-    case.set_eta(eta);
-    case
-}
+#[path = "support/cases.rs"]
+mod cases;
+use cases::misaligned;
 
 fn run(case: &Case, sampled: usize) -> (Section, rotor_studies::analysis::Classification) {
     let mut sim = case.start().unwrap();

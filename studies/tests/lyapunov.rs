@@ -31,15 +31,9 @@ use rotor_studies::analysis::lyapunov::{
 use rotor_studies::analysis::section::{sample, settle};
 use rotor_studies::analysis::setup::Case;
 
-/// docs/figures.md's misaligned set-up: xs = 0.8 c, linear contact kc = 1e8 N/m.
-fn misaligned(eta: f64) -> Case {
-    let mut case = Case::default();
-    case.params.contact_law = ContactLaw::PiecewiseLinear;
-    case.params.linear_stiffness = 1e8;
-    case.params.misalignment = [0.8 * case.params.clearance, 0.0];
-    case.set_eta(eta);
-    case
-}
+#[path = "support/cases.rs"]
+mod cases;
+use cases::misaligned;
 
 /// The case after `transient` periods, standing on the section.
 fn settled(case: &Case, transient: usize) -> Simulation {

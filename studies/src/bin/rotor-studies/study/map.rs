@@ -160,27 +160,37 @@ periods per point; {}",
             a.sampled,
             points_to_run(todo, finished.len())
         );
-        run_points(
+        let done = run_points(
             todo,
             "point",
             |on_point| map::run_map(&spec, &finished, on_point),
             |p| table.append(p),
             |p| {
-                let at = format!("point {} = {}, {} = {}", spec.x.name, p.x, spec.y.name, p.y);
-                let r = &p.result;
-                match (&r.error, &r.spectrum) {
-                    (Some(e), _) => Some(format!("{at}: {e}")),
-                    (None, Some(s)) => {
-                        let [l1, l2] = spectrum_lines(s, r.classification.motion);
-                        Some(format!(
-                            "{at}: {}\n{l1}\n{l2}",
-                            r.classification.motion.label()
-                        ))
-                    }
-                    (None, None) => None,
-                }
+                p.result.error.as_ref().map(|e| {
+                    format!(
+                        "point {} = {}, {} = {}: {e}",
+                        spec.x.name, p.x, spec.y.name, p.y
+                    )
+                })
             },
         )?;
+        for p in &done {
+            let r = &p.result;
+            if let (None, Some(s)) = (&r.error, &r.spectrum) {
+                let motion = r.classification.motion;
+                println!(
+                    "point {} = {}, {} = {}: {}",
+                    spec.x.name,
+                    p.x,
+                    spec.y.name,
+                    p.y,
+                    motion.label()
+                );
+                for line in spectrum_lines(s, motion) {
+                    println!("  {line}");
+                }
+            }
+        }
         let path = store::with_suffix(&out, ".csv");
         let mut rows = map::read_map(&path, &config)?;
         rows.sort_by_key(|r| (r.iy, r.ix));
