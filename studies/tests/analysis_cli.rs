@@ -54,23 +54,7 @@ fn help_explains_every_option_with_its_unit() {
 fn simulate_and_poincare_write_csv_and_svg() {
     let d = dir("sim");
     let p = d.join("sim");
-    let out = studies(&[
-        "simulate",
-        "--eta",
-        "1.28",
-        "--contact-law",
-        "linear",
-        "--bearing-xs",
-        "0.8c",
-        "--kc",
-        "1e8",
-        "--periods",
-        "20",
-        "--per-period",
-        "16",
-        "--out",
-        p.to_str().unwrap(),
-    ]);
+    let out = studies(&words(&format!("simulate --eta 1.28 --contact-law linear --bearing-xs 0.8c --kc 1e8 --periods 20 --per-period 16 --out {}", p.display())));
     assert!(out.contains("wrote") && out.contains("sim.svg"), "{out}");
     non_empty(&d.join("sim.csv"), 20 * 16 + 2);
     non_empty(&d.join("sim.svg"), 10);
@@ -82,17 +66,11 @@ fn simulate_and_poincare_write_csv_and_svg() {
     )
     .unwrap();
     let p = d.join("sec");
-    let out = studies(&[
-        "poincare",
-        "--scenario",
-        scenario.to_str().unwrap(),
-        "--transient",
-        "500",
-        "--sampled",
-        "60",
-        "--out",
-        p.to_str().unwrap(),
-    ]);
+    let out = studies(&words(&format!(
+        "poincare --scenario {} --transient 500 --sampled 60 --out {}",
+        scenario.display(),
+        p.display()
+    )));
     assert!(out.contains(": P2 "), "the scenario's period-2 case: {out}");
     non_empty(&d.join("sec.csv"), 61);
     non_empty(&d.join("sec.svg"), 10);
@@ -103,21 +81,11 @@ fn simulate_and_poincare_write_csv_and_svg() {
 fn bifurcation_writes_files_and_resumes() {
     let d = dir("bif");
     let p = d.join("bif");
-    let args = [
-        "bifurcation",
-        "--from",
-        "0.94",
-        "--to",
-        "0.98",
-        "--step",
-        "0.01",
-        "--transient",
-        "300",
-        "--sampled",
-        "30",
-        "--out",
-        p.to_str().unwrap(),
-    ];
+    let args_line = format!(
+        "bifurcation --from 0.94 --to 0.98 --step 0.01 --transient 300 --sampled 30 --out {}",
+        p.display()
+    );
+    let args = words(&args_line);
     let out = studies(&args);
     assert!(out.contains("15 points to run"), "{out}");
     let points = d.join("bif-points.csv");
@@ -142,40 +110,16 @@ fn bifurcation_writes_files_and_resumes() {
 fn run_up_and_down_write_csv_and_svg() {
     let d = dir("run");
     let p = d.join("up");
-    let out = studies(&[
-        "run-up",
-        "--from-eta",
-        "0.9",
-        "--to-eta",
-        "1.1",
-        "--duration",
-        "0.3",
-        "--settle",
-        "50",
-        "--return",
-        "--out",
-        p.to_str().unwrap(),
-    ]);
+    let out = studies(&words(&format!(
+        "run-up --from-eta 0.9 --to-eta 1.1 --duration 0.3 --settle 50 --return --out {}",
+        p.display()
+    )));
     assert!(out.contains("contact starts"), "{out}");
     non_empty(&d.join("up.csv"), 100);
     non_empty(&d.join("up-revolutions.csv"), 20);
     non_empty(&d.join("up.svg"), 10);
     let p = d.join("down");
-    let out = studies(&[
-        "run-down",
-        "--profile",
-        "exponential",
-        "--from-eta",
-        "1.1",
-        "--to-eta",
-        "0.9",
-        "--time-constant",
-        "1.0",
-        "--settle",
-        "50",
-        "--out",
-        p.to_str().unwrap(),
-    ]);
+    let out = studies(&words(&format!("run-down --profile exponential --from-eta 1.1 --to-eta 0.9 --time-constant 1.0 --settle 50 --out {}", p.display())));
     assert!(out.contains("Ω0 e^(-t/T)"), "{out}");
     non_empty(&d.join("down.csv"), 100);
     non_empty(&d.join("down.svg"), 10);

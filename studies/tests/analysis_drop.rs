@@ -443,15 +443,7 @@ fn table_rows(path: &Path) -> Vec<String> {
 #[test]
 fn drop_writes_its_table_and_a_sweep_resumes_to_the_same_table() {
     let d = dir("cli");
-    let base = [
-        "drop",
-        "--race-motion",
-        "rotating",
-        "--duration",
-        "0.03",
-        "--threads",
-        "2",
-    ];
+    let base = words("drop --race-motion rotating --duration 0.03 --threads 2");
     let one = d.join("one");
     let mut args = base.to_vec();
     args.extend(["--mu", "0.075", "--out", one.to_str().unwrap()]);
@@ -555,15 +547,7 @@ fn drop_refuses_what_it_cannot_run() {
 #[test]
 fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     let d = dir("torque");
-    let base = [
-        "drop",
-        "--drive-mode",
-        "torque",
-        "--duration",
-        "0.03",
-        "--threads",
-        "2",
-    ];
+    let base = words("drop --drive-mode torque --duration 0.03 --threads 2");
     let one = d.join("one");
     let mut args = base.to_vec();
     args.extend(["--mu", "0.075", "--out", one.to_str().unwrap()]);
@@ -602,21 +586,7 @@ fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     assert!(err.contains("written by another sweep set-up"), "{err}");
 
     let td = d.join("td");
-    let out = studies(&[
-        "touchdown",
-        "--amb-active",
-        "false",
-        "--gravity",
-        "9.81",
-        "--drive-mode",
-        "torque",
-        "--drive-torque",
-        "0.5",
-        "--duration",
-        "0.01",
-        "--out",
-        td.to_str().unwrap(),
-    ]);
+    let out = studies(&words(&format!("touchdown --amb-active false --gravity 9.81 --drive-mode torque --drive-torque 0.5 --duration 0.01 --out {}", td.display())));
     assert!(out.contains("drive=torque T=0.5"), "{out}");
     let err = refused(&["simulate", "--drive-torque", "0.5"]);
     assert!(

@@ -130,27 +130,7 @@ fn race_flags_reach_the_model() {
     let mut momentum = Vec::new();
     for j in ["2e-6", "4e-6"] {
         let p = d.join(format!("drop-{j}"));
-        let out = studies(&[
-            "simulate",
-            "--amb-active",
-            "false",
-            "--gravity",
-            "9.81",
-            "--race-motion",
-            "rotating",
-            "--race-J",
-            j,
-            "--race-dragViscous",
-            "0",
-            "--race-dragCoulomb",
-            "0",
-            "--contact-frictionModel",
-            "regularised",
-            "--duration",
-            "0.05",
-            "--out",
-            p.to_str().unwrap(),
-        ]);
+        let out = studies(&words(&format!("simulate --amb-active false --gravity 9.81 --race-motion rotating --race-J {} --race-dragViscous 0 --race-dragCoulomb 0 --contact-frictionModel regularised --duration 0.05 --out {}", j, p.display())));
         assert!(out.contains("contact.frictionModel = regularised"), "{out}");
         let cols = columns(&p.with_extension("csv"));
         assert!(last(&cols, "contact_count") > 0.0, "the rotor lands");
@@ -176,13 +156,9 @@ fn bad_names_are_refused_with_the_names_that_would_do() {
         err.contains("race.motion \"spinning\": expected fixed or rotating"),
         "{err}"
     );
-    let err = refused(&[
-        "simulate",
-        "--contact-frictionModel",
-        "coulomb",
-        "--periods",
-        "1",
-    ]);
+    let err = refused(&words(
+        "simulate --contact-frictionModel coulomb --periods 1",
+    ));
     assert!(
         err.contains("contact.frictionModel \"coulomb\": expected regularised or stickSlip"),
         "{err}"
@@ -251,24 +227,8 @@ fn the_race_parameters_are_sweepable_by_name() {
 fn a_resumed_sweep_notices_a_changed_race_or_friction_law() {
     let d = dir("fingerprint");
     let p = d.join("sweep");
-    let base = [
-        "bifurcation",
-        "--from",
-        "1.0",
-        "--to",
-        "1.0",
-        "--step",
-        "0.1",
-        "--transient",
-        "2",
-        "--sampled",
-        "2",
-        "--protocol",
-        "same-ic",
-        "--no-lyapunov",
-        "--out",
-        p.to_str().unwrap(),
-    ];
+    let base_line = format!("bifurcation --from 1.0 --to 1.0 --step 0.1 --transient 2 --sampled 2 --protocol same-ic --no-lyapunov --out {}", p.display());
+    let base = words(&base_line);
     studies(&base);
     let again = studies(&base);
     assert!(
@@ -338,33 +298,7 @@ fn touchdown_measures_row_18_spin_up_and_heat() {
     let (xs, ys) = (format!("{x0:e}"), format!("{y0:e}"));
     let duration = 0.6;
     let prefix = d.join("row18");
-    let out = studies(&[
-        "touchdown",
-        "--rotor-e",
-        "0",
-        "--amb-active",
-        "false",
-        "--gravity",
-        "9.81",
-        "--drive-Omega",
-        "857",
-        "--rotor-x",
-        &xs,
-        "--rotor-y",
-        &ys,
-        "--rtol",
-        "1e-10",
-        "--race-motion",
-        "rotating",
-        "--contact-frictionModel",
-        "stickSlip",
-        "--compare",
-        "friction",
-        "--duration",
-        "0.6",
-        "--out",
-        prefix.to_str().unwrap(),
-    ]);
+    let out = studies(&words(&format!("touchdown --rotor-e 0 --amb-active false --gravity 9.81 --drive-Omega 857 --rotor-x {} --rotor-y {} --rtol 1e-10 --race-motion rotating --contact-frictionModel stickSlip --compare friction --duration 0.6 --out {}", &xs, &ys, prefix.display())));
     let block = |name: &str| {
         let at = out
             .find(&format!("{name}:\n"))

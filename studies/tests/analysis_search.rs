@@ -147,25 +147,7 @@ fn the_start_flags_place_the_rotor_and_refuse_what_does_not_exist() {
     let d = dir("start");
     let p = d.join("whirl");
     // ψ'/ω_n = −2.688 at r = 1.5 c: the first sample of the history (t = 0)
-    let out = studies(&[
-        "simulate",
-        "--eta",
-        "0.55",
-        "--start",
-        "whirl",
-        "--start-ratio",
-        "-2.688",
-        "--start-radius",
-        "1.5",
-        "--start-angle",
-        "0.3",
-        "--periods",
-        "1",
-        "--per-period",
-        "8",
-        "--out",
-        p.to_str().unwrap(),
-    ]);
+    let out = studies(&words(&format!("simulate --eta 0.55 --start whirl --start-ratio -2.688 --start-radius 1.5 --start-angle 0.3 --periods 1 --per-period 8 --out {}", p.display())));
     assert!(out.contains("start in whirl"), "{out}");
     let text = std::fs::read_to_string(d.join("whirl.csv")).unwrap();
     let mut lines = text.lines();
@@ -208,21 +190,7 @@ fn the_section_phase_sets_where_the_section_samples() {
     let d = dir("phase");
     for phase in ["0", "1.0", "-2.5"] {
         let p = d.join(format!("phase{phase}"));
-        let out = studies(&[
-            "poincare",
-            "--bearing-xs",
-            "0.8c",
-            "--eta",
-            "1.28",
-            "--transient",
-            "200",
-            "--sampled",
-            "100",
-            "--section-phase",
-            phase,
-            "--out",
-            p.to_str().unwrap(),
-        ]);
+        let out = studies(&words(&format!("poincare --bearing-xs 0.8c --eta 1.28 --transient 200 --sampled 100 --section-phase {} --out {}", phase, p.display())));
         // α = 5 s/m at η = 1.28: one impact per period (docs/figures.md, Fig. 7 as stated)
         assert!(out.contains(": P1 ("), "{out}");
         let theta0: f64 = phase.parse().unwrap();
@@ -294,25 +262,8 @@ fn poincare_line(out: &str) -> (String, f64, f64) {
 fn the_map_has_every_grid_point_and_agrees_with_single_poincare_runs() {
     let d = dir("map");
     let p = d.join("map");
-    let args = [
-        "map",
-        "--bearing-xs",
-        "0.8c",
-        "--x",
-        "eta",
-        "1.26:1.30:3",
-        "--y",
-        "contact.alpha",
-        "0.001:5:2:log",
-        "--transient",
-        "300",
-        "--sampled",
-        "200",
-        "--threads",
-        "2",
-        "--out",
-        p.to_str().unwrap(),
-    ];
+    let args_line = format!("map --bearing-xs 0.8c --x eta 1.26:1.30:3 --y contact.alpha 0.001:5:2:log --transient 300 --sampled 200 --threads 2 --out {}", p.display());
+    let args = words(&args_line);
     let out = studies(&args);
     assert!(out.contains("6 points to run"), "{out}");
     let rows = map_rows(&d.join("map.csv"));
@@ -388,28 +339,7 @@ fn the_map_has_every_grid_point_and_agrees_with_single_poincare_runs() {
 fn a_basin_map_over_the_start_radius_tells_where_the_whirl_starts_end() {
     let d = dir("basin");
     let p = d.join("basin");
-    studies(&[
-        "map",
-        "--eta",
-        "0.55",
-        "--start",
-        "whirl",
-        "--x",
-        "start.radius",
-        "1.70:1.80:2",
-        "--y",
-        "start.ratio",
-        "-2.6876:-2.6876:1",
-        "--transient",
-        "200",
-        "--sampled",
-        "50",
-        "--no-lyapunov",
-        "--threads",
-        "2",
-        "--out",
-        p.to_str().unwrap(),
-    ]);
+    studies(&words(&format!("map --eta 0.55 --start whirl --x start.radius 1.70:1.80:2 --y start.ratio -2.6876:-2.6876:1 --transient 200 --sampled 50 --no-lyapunov --threads 2 --out {}", p.display())));
     let rows = map_rows(&d.join("basin.csv"));
     assert_eq!(rows.len(), 2);
     let inner = rows.iter().find(|r| r.ix == 0).unwrap();

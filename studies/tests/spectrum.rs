@@ -196,37 +196,11 @@ fn bifurcation_over_another_parameter_needs_its_range() {
         e.contains("--param contact.mu") && e.contains("--from, --to and --step"),
         "{e}"
     );
-    let e = refused(&[
-        "bifurcation",
-        "--param",
-        "contact.mu",
-        "--from",
-        "0.1",
-        "--to",
-        "0.2",
-    ]);
+    let e = refused(&words("bifurcation --param contact.mu --from 0.1 --to 0.2"));
     assert!(e.contains("--param contact.mu"), "{e}");
     let d = dir("bif-mu");
     let out = d.join("mu");
-    let text = studies(&[
-        "bifurcation",
-        "--param",
-        "contact.mu",
-        "--from",
-        "0.1",
-        "--to",
-        "0.2",
-        "--step",
-        "0.1",
-        "--protocol",
-        "same-ic",
-        "--transient",
-        "10",
-        "--sampled",
-        "10",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let text = studies(&words(&format!("bifurcation --param contact.mu --from 0.1 --to 0.2 --step 0.1 --protocol same-ic --transient 10 --sampled 10 --out {}", out.display())));
     assert!(
         text.contains("sweeping contact.mu over 2 values (0.1 … 0.2, step 0.1)"),
         "{text}"

@@ -45,3 +45,9 @@ pub fn refused(args: &[&str]) -> String {
     );
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
+
+/// The words of a command line, split at spaces (for [`studies`], [`refused`] and [`run`];
+/// the paths in it are the scratch directory's, without spaces).
+pub fn words(line: &str) -> Vec<&str> {
+    line.split_whitespace().collect()
+}
