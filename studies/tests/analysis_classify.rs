@@ -5,28 +5,20 @@
 //! sweeping η with `rotor-studies bifurcation` (docs/figures.md, Fig. 3b): period-3 at
 //! η = 0.825, period-2 at η = 1.15 and chaos at η = 1.30, the same under both protocols.
 
-use rotor_studies::analysis::classify::{
-    classify, find_period, zero_one_test, ClassifySettings, Motion,
-};
+use rotor_studies::analysis::classify::{find_period, zero_one_test, Motion};
 use rotor_studies::analysis::section::{sample, settle, Section};
 use rotor_studies::analysis::setup::Case;
 
 #[path = "support/cases.rs"]
 mod cases;
-use cases::misaligned;
+use cases::{classified, misaligned};
 
 fn run(case: &Case, sampled: usize) -> (Section, rotor_studies::analysis::Classification) {
     let mut sim = case.start().unwrap();
     settle(&mut sim, 500).unwrap();
     let after = sim;
     let section = sample(&mut sim, sampled).unwrap();
-    let c = classify(
-        &section,
-        &after,
-        case.settings,
-        &ClassifySettings::default(),
-    )
-    .unwrap();
+    let c = classified(case, &section, &after);
     (section, c)
 }
 

@@ -443,11 +443,12 @@ fn table_rows(path: &Path) -> Vec<String> {
 #[test]
 fn drop_writes_its_table_and_a_sweep_resumes_to_the_same_table() {
     let d = dir("cli");
-    let base = words("drop --race-motion rotating --duration 0.03 --threads 2");
+    let base = "drop --race-motion rotating --duration 0.03 --threads 2";
     let one = d.join("one");
-    let mut args = base.to_vec();
-    args.extend(["--mu", "0.075", "--out", one.to_str().unwrap()]);
-    let out = studies(&args);
+    let out = studies(&words(&format!(
+        "{base} --mu 0.075 --out {}",
+        one.display()
+    )));
     assert!(
         out.contains("first impact") && out.contains("levitated at Ω = 1285.30"),
         "{out}"
@@ -460,14 +461,11 @@ fn drop_writes_its_table_and_a_sweep_resumes_to_the_same_table() {
     assert_eq!(lines[0], FIGURE_COLUMNS.join(","));
 
     let sweep = d.join("mu");
-    let mut args = base.to_vec();
-    args.extend([
-        "--sweep",
-        "contact.mu",
-        "0.05:0.1:3",
-        "--out",
-        sweep.to_str().unwrap(),
-    ]);
+    let sweep_line = format!(
+        "{base} --sweep contact.mu 0.05:0.1:3 --out {}",
+        sweep.display()
+    );
+    let args = words(&sweep_line);
     let out = studies(&args);
     assert!(out.contains("3 points to run on 2 threads"), "{out}");
     let points = d.join("mu-points.csv");
@@ -547,11 +545,12 @@ fn drop_refuses_what_it_cannot_run() {
 #[test]
 fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     let d = dir("torque");
-    let base = words("drop --drive-mode torque --duration 0.03 --threads 2");
+    let base = "drop --drive-mode torque --duration 0.03 --threads 2";
     let one = d.join("one");
-    let mut args = base.to_vec();
-    args.extend(["--mu", "0.075", "--out", one.to_str().unwrap()]);
-    let out = studies(&args);
+    let out = studies(&words(&format!(
+        "{base} --mu 0.075 --out {}",
+        one.display()
+    )));
     assert!(
         out.contains("drive: torque (zero torque from t = 0.01 s)"),
         "{out}"
@@ -562,14 +561,11 @@ fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     assert!(f.speed_after < 1285.3, "{f:?}");
 
     let sweep = d.join("mu");
-    let mut args = base.to_vec();
-    args.extend([
-        "--sweep",
-        "contact.mu",
-        "0.05:0.1:3",
-        "--out",
-        sweep.to_str().unwrap(),
-    ]);
+    let sweep_line = format!(
+        "{base} --sweep contact.mu 0.05:0.1:3 --out {}",
+        sweep.display()
+    );
+    let args = words(&sweep_line);
     studies(&args);
     let points = d.join("mu-points.csv");
     let text = std::fs::read_to_string(&points).unwrap();

@@ -4,7 +4,7 @@
 use rotor_studies::analysis::classify::{ClassifySettings, Motion};
 use rotor_studies::analysis::setup::Case;
 use rotor_studies::analysis::sweep::{
-    grid, point_count, read_summary, run_sweep, Direction, Protocol, SweepFiles, SweepSpec,
+    grid, point_count, read_summary, run_sweep, Branch, Direction, Protocol, SweepFiles, SweepSpec,
 };
 
 /// η where the linear steady amplitude (e/c) η² / √((1-η²)² + (2ζη)²) reaches 1 (below
@@ -26,7 +26,12 @@ fn contact_free_branch_end(case: &Case) -> f64 {
     0.5 * (lo + hi)
 }
 
-fn spec(branches: Vec<(Protocol, Direction)>, from: f64, to: f64, step: f64) -> SweepSpec {
+/// The branches: the same initial state, continuation up and down.
+const SAME: Branch = (Protocol::SameInitial, Direction::Up);
+const UP: Branch = (Protocol::Continuation, Direction::Up);
+const DOWN: Branch = (Protocol::Continuation, Direction::Down);
+
+fn spec(branches: Vec<Branch>, from: f64, to: f64, step: f64) -> SweepSpec {
     SweepSpec {
         case: Case::default(),
         parameter: "eta".into(),
@@ -44,12 +49,7 @@ fn spec(branches: Vec<(Protocol, Direction)>, from: f64, to: f64, step: f64) -> 
 #[test]
 fn contact_free_branch_ends_where_the_linear_amplitude_reaches_the_clearance() {
     let step = 0.004;
-    let s = spec(
-        vec![(Protocol::SameInitial, Direction::Up)],
-        0.93,
-        0.99,
-        step,
-    );
+    let s = spec(vec![SAME], 0.93, 0.99, step);
     let eta_end = contact_free_branch_end(&s.case);
     assert!((eta_end - 0.958).abs() < 1e-3, "formula: {eta_end}");
     let points = run_sweep(&s, &Default::default(), |_| {});
@@ -100,15 +100,7 @@ fn contact_free_branch_ends_where_the_linear_amplitude_reaches_the_clearance() {
 /// (hysteresis), while the down chain, started from rest at the top, is contact-free there.
 #[test]
 fn continuation_shows_the_hysteresis_of_the_rub() {
-    let s = spec(
-        vec![
-            (Protocol::Continuation, Direction::Up),
-            (Protocol::Continuation, Direction::Down),
-        ],
-        0.98,
-        1.10,
-        0.04,
-    );
+    let s = spec(vec![UP, DOWN], 0.98, 1.10, 0.04);
     let points = run_sweep(&s, &Default::default(), |_| {});
     let at = |d: Direction, eta: f64| {
         points
@@ -132,15 +124,7 @@ fn continuation_shows_the_hysteresis_of_the_rub() {
 fn interrupted_sweep_resumes_from_its_files() {
     let dir = std::env::temp_dir().join(format!("rotor-studies-resume-{}", std::process::id()));
     let prefix = dir.join("sweep");
-    let s = spec(
-        vec![
-            (Protocol::SameInitial, Direction::Up),
-            (Protocol::Continuation, Direction::Up),
-        ],
-        0.94,
-        1.00,
-        0.02,
-    );
+    let s = spec(vec![SAME, UP], 0.94, 1.00, 0.02);
     let full = run_sweep(&s, &Default::default(), |_| {});
 
     // First run: keep only the first two points of each branch (as if interrupted).

@@ -33,7 +33,7 @@ use rotor_studies::analysis::setup::Case;
 
 #[path = "support/cases.rs"]
 mod cases;
-use cases::misaligned;
+use cases::{assert_sum_is, classified, misaligned};
 
 /// The case after `transient` periods, standing on the section.
 fn settled(case: &Case, transient: usize) -> Simulation {
@@ -259,8 +259,7 @@ fn the_sum_of_the_exponents_is_the_mean_divergence() {
         s.saltations
     );
     assert!(s.saltations > 300, "impacts: {}", s.saltations);
-    assert!((s.divergence - exact).abs() <= 1e-8 * exact.abs());
-    assert!((s.sum() - exact).abs() <= 1e-6 * exact.abs());
+    assert_sum_is(&s, exact);
 
     // Torque mode (drive torque 0, the spin Ω a fifth tangent state): Ω' does not depend on Ω,
     // but through I_p Ω' = … + e (F_x sin θ − F_y cos θ) (docs/model.md 8.3) it takes the AMB
@@ -283,8 +282,7 @@ fn the_sum_of_the_exponents_is_the_mean_divergence() {
     );
     assert_eq!(s.states.len(), 5);
     let exact = exact - p.amb_damping * p.eccentricity.powi(2) / p.polar_inertia * s.period;
-    assert!((s.divergence - exact).abs() <= 1e-8 * exact.abs());
-    assert!((s.sum() - exact).abs() <= 1e-6 * exact.abs());
+    assert_sum_is(&s, exact);
 
     let mut hertz = Case::default();
     hertz.params.misalignment = [0.8 * hertz.params.clearance, 0.0];
@@ -826,13 +824,7 @@ fn a_torus_is_quasi_periodic_by_the_variational_estimate() {
     let case = misaligned(1.0318);
     let after = from_state(&case, TORUS, 0);
     let section = sample(&mut after.clone(), 100).unwrap();
-    let c = classify(
-        &section,
-        &after,
-        case.settings,
-        &ClassifySettings::default(),
-    )
-    .unwrap();
+    let c = classified(&case, &section, &after);
     eprintln!(
         "η = 1.0318 over 100 periods: {:?} λ = {:.5} K = {:.3}",
         c.motion, c.lyapunov, c.k01
@@ -1004,8 +996,7 @@ fn compliant_mount_in_contact_sum_is_the_divergence_with_the_mount_damping() {
         s.largest_saltation_deviation
     );
     assert!(s.saltations > 100, "impacts: {}", s.saltations);
-    assert!((s.divergence - exact).abs() <= 1e-8 * exact.abs());
-    assert!((s.sum() - exact).abs() <= 1e-6 * exact.abs());
+    assert_sum_is(&s, exact);
 
     let tight = with_rtol(case.settings, 1e-12);
     let start = restarted(&sim, tight);

@@ -17,10 +17,10 @@ use common::*;
 
 #[path = "support/cases.rs"]
 mod cases;
-use cases::misaligned;
+use cases::{assert_sum_is, classified, misaligned};
 
 use rotor_studies::analysis::classify::Motion;
-use rotor_studies::analysis::classify::{classify, classify_with_spectrum, ClassifySettings};
+use rotor_studies::analysis::classify::{classify_with_spectrum, ClassifySettings};
 use rotor_studies::analysis::section::{sample, settle};
 
 /// −2 d1/m T of the misaligned linear case at η = 1.15: the closed-form sum per period.
@@ -36,13 +36,7 @@ fn a_periodic_orbit_has_a_finite_spectrum_summing_to_the_divergence() {
     settle(&mut sim, 500).unwrap();
     let after = sim;
     let section = sample(&mut sim, 100).unwrap();
-    let plain = classify(
-        &section,
-        &after,
-        case.settings,
-        &ClassifySettings::default(),
-    )
-    .unwrap();
+    let plain = classified(&case, &section, &after);
     assert_eq!(plain.motion, Motion::Periodic(2));
     assert!(plain.lyapunov.is_nan(), "no exponent without the spectrum");
 
@@ -76,12 +70,11 @@ fn a_periodic_orbit_has_a_finite_spectrum_summing_to_the_divergence() {
         s.divergence,
         s.saltation_log_det
     );
-    assert!((s.divergence - exact).abs() <= 1e-8 * exact.abs());
     assert!(
         s.saltation_log_det.abs() <= 1e-9,
         "det S = 1 at every impact"
     );
-    assert!((s.sum() - exact).abs() <= 1e-6 * exact.abs());
+    assert_sum_is(&s, exact);
 }
 
 /// The number after `key` in `text` (up to the next space, comma, semicolon or parenthesis).

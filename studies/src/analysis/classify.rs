@@ -28,12 +28,11 @@
 //!   points it is noisy and is reported, not used for the decision when λ is available.
 
 use rotor_aux_bearing::model::system::state;
-use rotor_aux_bearing::model::Mount;
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::{SolverError, SolverSettings};
 
 pub use super::lyapunov::LyapunovMethod;
-use super::lyapunov::{lyapunov_spectrum, Spectrum, SpectrumSettings};
+use super::lyapunov::{lyapunov_spectrum, tangent_states, Spectrum, SpectrumSettings};
 use super::section::{Section, SectionPoint};
 use super::setup::next_section_time;
 
@@ -217,20 +216,13 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
     }
 }
 
-/// Indices of the states that the separation is measured in, with their scales.
+/// Indices of the states that the separation is measured in, with their scales: the
+/// tangent states' positions and velocities (the rotor's, and the mount's if compliant).
 fn perturbed_states(sim: &Simulation) -> Vec<(usize, f64)> {
-    let p = sim.params();
-    let (c, v) = (p.clearance, p.clearance * p.natural_frequency());
-    let mut idx = vec![(state::X, c), (state::Y, c), (state::VX, v), (state::VY, v)];
-    if p.mount == Mount::Compliant {
-        idx.extend([
-            (state::XB, c),
-            (state::YB, c),
-            (state::VXB, v),
-            (state::VYB, v),
-        ]);
-    }
-    idx
+    tangent_states(sim)
+        .into_iter()
+        .filter(|&(i, _)| i != state::OMEGA_R && i != state::OMEGA)
+        .collect()
 }
 
 /// Largest Lyapunov exponent per forcing period (natural log) of the motion that `sim`

@@ -765,11 +765,7 @@ pub fn renormalised_spectrum(
         }
         let mut growth = 0.0;
         for j in 1..=m {
-            let t = if j == m {
-                t0 + k as f64 * period
-            } else {
-                t0 + ((k - 1) as f64 + j as f64 / m as f64) * period
-            };
+            let t = super::section::substep_time(t0, period, k, j, m);
             flow.advance_to(t)?;
             let (q, r) = gram_schmidt(&flow.tangent());
             if k > skip {

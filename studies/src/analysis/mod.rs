@@ -20,3 +20,12 @@ pub use classify::{classify, Classification, ClassifySettings, Motion};
 pub use section::{sample, settle, Section, SectionPoint};
 pub use setup::Case;
 pub use sweep::{run_sweep, Direction, Protocol, SweepSpec};
+
+/// The mean of `values` (their sum over their number), NaN when there are none.
+pub fn mean_or_nan(values: &[f64]) -> f64 {
+    if values.is_empty() {
+        f64::NAN
+    } else {
+        values.iter().sum::<f64>() / values.len() as f64
+    }
+}

@@ -126,12 +126,20 @@ fn range_of(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (mid - half, mid + half)
 }
 
-/// Draw the panels in a grid of `cols` columns into an SVG file of `size` px.
-pub fn write_svg(
+/// The drawing area of one panel.
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+/// An error of drawing into a file, as its message.
+type DrawError<'e> = &'e dyn Fn(&dyn std::fmt::Display) -> String;
+
+/// Draw `panels` in a grid of `cols` columns into an SVG file of `size` px: `draw` draws one
+/// panel on its area (the error messages name the file).
+fn in_grid<P>(
     path: &Path,
-    panels: &[Panel],
+    panels: &[P],
     cols: usize,
     size: (u32, u32),
+    draw: impl Fn(&P, &Area, DrawError) -> Result<(), String>,
 ) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("plot {}: {e}", path.display());
     let root = SVGBackend::new(path, size).into_drawing_area();
@@ -139,24 +147,60 @@ pub fn write_svg(
     let rows = panels.len().div_ceil(cols.max(1));
     let areas = root.split_evenly((rows, cols.max(1)));
     for (panel, area) in panels.iter().zip(areas.iter()) {
+        draw(panel, area, &err)?;
+    }
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// The axes of a chart on `area`: its title with its font size and margin (px), the axis
+/// labels, the ranges, six labels an axis, and a light mesh or none.
+fn axes<'a, 'b>(
+    area: &'a Area<'b>,
+    (title, (font, margin)): (&str, (u32, u32)),
+    (x_label, y_label): (&str, &str),
+    (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
+    mesh: bool,
+    err: DrawError,
+) -> Result<
+    ChartContext<
+        'a,
+        SVGBackend<'b>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    String,
+> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", font))
+        .margin(margin)
+        .x_label_area_size(36)
+        .y_label_area_size(56)
+        .build_cartesian_2d(x, y)
+        .map_err(|e| err(&e))?;
+    let mut m = chart.configure_mesh();
+    m.x_desc(x_label).y_desc(y_label).x_labels(6).y_labels(6);
+    if mesh {
+        m.light_line_style(WHITE);
+    } else {
+        m.disable_mesh();
+    }
+    m.draw().map_err(|e| err(&e))?;
+    Ok(chart)
+}
+
+/// Draw the panels in a grid of `cols` columns into an SVG file of `size` px.
+pub fn write_svg(
+    path: &Path,
+    panels: &[Panel],
+    cols: usize,
+    size: (u32, u32),
+) -> Result<(), String> {
+    in_grid(path, panels, cols, size, |panel, area, err| {
         let (x0, x1) = panel.x_range.unwrap_or_else(|| panel.data_range(|p| p.0));
         let (y0, y1) = panel.y_range.unwrap_or_else(|| panel.data_range(|p| p.1));
-        let mut chart = ChartBuilder::on(area)
-            .caption(&panel.title, ("sans-serif", 15))
-            .margin(8)
-            .x_label_area_size(36)
-            .y_label_area_size(56)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc(panel.x_label.as_str())
-            .y_desc(panel.y_label.as_str())
-            .x_labels(6)
-            .y_labels(6)
-            .light_line_style(WHITE)
-            .draw()
-            .map_err(|e| err(&e))?;
+        let titles = (panel.title.as_str(), (15, 8));
+        let labels = (panel.x_label.as_str(), panel.y_label.as_str());
+        let mut chart = axes(area, titles, labels, (x0..x1, y0..y1), true, err)?;
         let mut any_label = false;
         for s in &panel.series {
             let color = s.color;
@@ -209,9 +253,8 @@ pub fn write_svg(
                 .draw()
                 .map_err(|e| err(&e))?;
         }
-    }
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
+        Ok(())
+    })
 }
 
 /// One chart of a two-parameter map: a coloured cell per grid point, with a legend of
@@ -265,36 +308,18 @@ pub fn write_map_svg(
     cols: usize,
     size: (u32, u32),
 ) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Display| format!("plot {}: {e}", path.display());
-    let root = SVGBackend::new(path, size).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let rows = panels.len().div_ceil(cols.max(1));
-    let areas = root.split_evenly((rows, cols.max(1)));
-    for (panel, area) in panels.iter().zip(areas.iter()) {
+    in_grid(path, panels, cols, size, |panel, area, err| {
         let (w, _) = area.dim_in_pixel();
         let (chart_area, legend_area) = area.split_horizontally((w as f64 * 0.74) as u32);
         let (xe, ye) = (cell_edges(&panel.xs), cell_edges(&panel.ys));
         let (Some(&x0), Some(&x1), Some(&y0), Some(&y1)) =
             (xe.first(), xe.last(), ye.first(), ye.last())
         else {
-            continue;
+            return Ok(());
         };
-        let mut chart = ChartBuilder::on(&chart_area)
-            .caption(&panel.title, ("sans-serif", 14))
-            .margin(6)
-            .x_label_area_size(36)
-            .y_label_area_size(56)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc(panel.x_label.as_str())
-            .y_desc(panel.y_label.as_str())
-            .x_labels(6)
-            .y_labels(6)
-            .disable_mesh()
-            .draw()
-            .map_err(|e| err(&e))?;
+        let titles = (panel.title.as_str(), (14, 6));
+        let labels = (panel.x_label.as_str(), panel.y_label.as_str());
+        let mut chart = axes(&chart_area, titles, labels, (x0..x1, y0..y1), false, err)?;
         let nx = panel.xs.len();
         let cells = panel.cells.iter().enumerate().filter_map(|(k, c)| {
             let (ix, iy) = (k % nx.max(1), k / nx.max(1));
@@ -337,9 +362,8 @@ pub fn write_map_svg(
                 ))
                 .map_err(|e| err(&e))?;
         }
-    }
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
+        Ok(())
+    })
 }
 
 /// A colour on a sequential ramp (dark blue → teal → yellow, after viridis) at `t` in [0, 1].

@@ -55,6 +55,16 @@ pub struct Section {
 /// bearing centre for [`Section::whirl_time_mean`].
 pub const WHIRL_SUBSTEPS: usize = 32;
 
+/// The time of step `j` of `m` within period `k` (from 1) after `t0`: t0 + (k − 1 + j/m) T,
+/// the period's end exactly t0 + k T at j = m (so that the section times do not drift).
+pub fn substep_time(t0: f64, period: f64, k: usize, j: usize, m: usize) -> f64 {
+    if j == m {
+        t0 + k as f64 * period
+    } else {
+        t0 + ((k - 1) as f64 + j as f64 / m as f64) * period
+    }
+}
+
 /// The angle of the rotor centre about the bearing centre (rad).
 fn whirl_angle(sim: &Simulation) -> f64 {
     let p = sim.params();
@@ -164,11 +174,7 @@ pub fn sample_at(sim: &mut Simulation, periods: usize, phase: f64) -> Result<Sec
     let mut turned = 0.0;
     for k in 1..=periods {
         for j in 1..=WHIRL_SUBSTEPS {
-            let t = if j == WHIRL_SUBSTEPS {
-                t0 + k as f64 * period
-            } else {
-                t0 + ((k - 1) as f64 + j as f64 / WHIRL_SUBSTEPS as f64) * period
-            };
+            let t = substep_time(t0, period, k, j, WHIRL_SUBSTEPS);
             sim.advance_to(t)?;
             let now = whirl_angle(sim);
             let d = now - angle;

@@ -224,11 +224,7 @@ pub fn tail(run: &TouchdownRun, window: f64) -> Tail {
         .filter(|s| s.in_contact)
         .map(|s| s.whirl_ratio)
         .collect();
-    let contact_whirl = if whirl.is_empty() {
-        f64::NAN
-    } else {
-        whirl.iter().sum::<f64>() / whirl.len() as f64
-    };
+    let contact_whirl = super::mean_or_nan(&whirl);
     let full = in_contact == rows.len() && onsets == 0;
     let ending = match () {
         _ if in_contact == 0 => Ending::Free,

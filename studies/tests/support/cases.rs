@@ -2,6 +2,10 @@
 #![allow(dead_code)] // each test binary uses its own subset
 
 use rotor_aux_bearing::model::ContactLaw;
+use rotor_aux_bearing::simulation::Simulation;
+use rotor_studies::analysis::classify::{classify, Classification, ClassifySettings};
+use rotor_studies::analysis::lyapunov::Spectrum;
+use rotor_studies::analysis::section::Section;
 use rotor_studies::analysis::setup::Case;
 
 /// docs/figures.md's misaligned set-up at `eta`: bearing.xs = 0.8 c, linear contact
@@ -13,4 +17,25 @@ pub fn misaligned(eta: f64) -> Case {
     case.params.misalignment = [0.8 * case.params.clearance, 0.0];
     case.set_eta(eta);
     case
+}
+
+/// The default classification of `section`, sampled from `after` on.
+pub fn classified(case: &Case, section: &Section, after: &Simulation) -> Classification {
+    classify(section, after, case.settings, &ClassifySettings::default()).unwrap()
+}
+
+/// A spectrum whose exponents sum to `exact` per period by Liouville (S = I or det S = 1):
+/// its divergence quadrature to 1e-8 relative and the sum of its exponents to 1e-6 (the
+/// integration's error; docs/lyapunov.md's table of checks).
+pub fn assert_sum_is(s: &Spectrum, exact: f64) {
+    assert!(
+        (s.divergence - exact).abs() <= 1e-8 * exact.abs(),
+        "divergence {} against {exact}",
+        s.divergence
+    );
+    assert!(
+        (s.sum() - exact).abs() <= 1e-6 * exact.abs(),
+        "Σλ = {} against {exact}",
+        s.sum()
+    );
 }

@@ -238,11 +238,7 @@ pub fn finish(
         .filter(|p| p.in_contact)
         .map(|p| p.whirl_ratio)
         .collect();
-    let whirl_contact = if contact.is_empty() {
-        f64::NAN
-    } else {
-        contact.iter().sum::<f64>() / contact.len() as f64
-    };
+    let whirl_contact = super::mean_or_nan(&contact);
     PointResult {
         protocol,
         direction,
