@@ -12,7 +12,9 @@ use rotor_studies::analysis::sweep::{self, by_branch, Direction, Protocol, Sweep
 use rotor_studies::analysis::sweep::{SectionRow, SummaryRow, SweepFiles};
 
 use super::{param_label, points_to_run, print_case, run_points, start_and_section, thread_pool};
-use super::{ClassifyArgs, Figure, Out, Result, SectionArgs, SectionSetup, Study, Written};
+use super::{
+    ClassifyArgs, Figure, Out, Periods, Result, Resume, SectionArgs, SectionSetup, Study, Written,
+};
 use crate::model_args::describe;
 
 /// Sweep η (or any parameter): X on the section against the parameter, every point
@@ -37,21 +39,13 @@ pub struct Bifurcation {
     /// Step (its unit) [eta: 0.0073; required for any other]
     #[arg(long, value_name = "VALUE")]
     pub step: Option<f64>,
-    /// Forcing periods discarded per point (1)
-    #[arg(long, default_value_t = 500, value_name = "PERIODS")]
-    pub transient: usize,
-    /// Forcing periods sampled on the section per point (1)
-    #[arg(long, default_value_t = 100, value_name = "PERIODS")]
-    pub sampled: usize,
+    #[command(flatten)]
+    pub periods: Periods<100, true>,
     /// Protocol
     #[arg(long, value_enum, default_value_t = ProtocolArg::Both)]
     pub protocol: ProtocolArg,
-    /// Worker threads (default: every core)
-    #[arg(long, value_name = "N")]
-    pub threads: Option<usize>,
-    /// Start over instead of resuming the points already in the output files
-    #[arg(long)]
-    pub fresh: bool,
+    #[command(flatten)]
+    pub resume: Resume<true>,
     #[command(flatten)]
     pub classify: ClassifyArgs,
 }
@@ -105,7 +99,7 @@ impl Study for Bifurcation {
     fn run(&self, out: &mut Out) -> Result<Results> {
         let a = self;
         let (from, to, step) = a.range()?;
-        thread_pool(a.threads)?;
+        thread_pool(a.resume.threads)?;
         let case = a.setup.case(a.section.section_phase, true)?;
         let mut probe = case;
         probe.set(&a.param, from)?;
@@ -132,8 +126,8 @@ impl Study for Bifurcation {
             case,
             parameter: a.param.clone(),
             values: sweep::grid(from, to, step),
-            transient: a.transient,
-            sampled: a.sampled,
+            transient: a.periods.transient,
+            sampled: a.periods.sampled,
             classify: a.classify.settings(false),
             branches,
         };
@@ -142,13 +136,13 @@ impl Study for Bifurcation {
             "rotor-studies bifurcation param={} from={from} to={to} step={step} transient={} \
 sampled={} {}{} | {}",
             a.param,
-            a.transient,
-            a.sampled,
+            a.periods.transient,
+            a.periods.sampled,
             a.classify.fingerprint(),
             start_and_section(&case),
             describe(&case)
         );
-        let (mut files, finished) = SweepFiles::open(&out, &config, a.fresh)?;
+        let (mut files, finished) = SweepFiles::open(&out, &config, a.resume.fresh)?;
         let todo = sweep::point_count(&spec, &finished);
         println!(
             "sweeping {} over {} values ({} … {}, step {}), {} transient + {} sampled periods per point, branches: {}; {}",
@@ -157,8 +151,8 @@ sampled={} {}{} | {}",
             from,
             spec.values.last().copied().unwrap_or(from),
             step,
-            a.transient,
-            a.sampled,
+            a.periods.transient,
+            a.periods.sampled,
             spec.branches
                 .iter()
                 .map(|(p, d)| format!("{} {}", p.label(), d.label()))

@@ -475,37 +475,17 @@ fn panels(run: &DropRun) -> Vec<Panel> {
     let start = -t_fail;
     // the race rolling: R Ω / R_r, following Ω (it falls with the spin in torque mode)
     let rolling_ratio = p.contact_radius / p.race_radius();
+    // a quantity of the samples against the time from the failure
+    let line = |f: &dyn Fn(&Sample) -> f64, color: RGBColor| {
+        Series::line(series(&|s| Some((s.t - t_fail, f(s)))), color)
+    };
     let speeds = Panel::new("speeds (grey: R Ω / R_r, the race rolling)", tl, "rad/s")
-        .with(Series::line(
-            series(&|s| Some((s.t - t_fail, rolling_ratio * s.omega))),
-            plot::GREY_,
-        ))
-        .with(
-            Series::line(series(&|s| Some((s.t - t_fail, s.omega))), plot::BLUE_)
-                .labelled("Ω rotor"),
-        )
-        .with(
-            Series::line(
-                series(&|s| Some((s.t - t_fail, s.race_omega))),
-                plot::ORANGE_,
-            )
-            .labelled("ω_r race"),
-        );
+        .with(line(&|s| rolling_ratio * s.omega, plot::GREY_))
+        .with(line(&|s| s.omega, plot::BLUE_).labelled("Ω rotor"))
+        .with(line(&|s| s.race_omega, plot::ORANGE_).labelled("ω_r race"));
     let heat = Panel::new("dissipated energies", tl, "J")
-        .with(
-            Series::line(
-                series(&|s| Some((s.t - t_fail, s.friction_energy))),
-                plot::RED_,
-            )
-            .labelled("energy.friction"),
-        )
-        .with(
-            Series::line(
-                series(&|s| Some((s.t - t_fail, s.race_drag_energy))),
-                plot::PURPLE_,
-            )
-            .labelled("energy.raceDrag"),
-        );
+        .with(line(&|s| s.friction_energy, plot::RED_).labelled("energy.friction"))
+        .with(line(&|s| s.race_drag_energy, plot::PURPLE_).labelled("energy.raceDrag"));
     let contact: Vec<(f64, f64)> = rec
         .samples
         .iter()

@@ -15,7 +15,7 @@ use rotor_studies::analysis::setup::{self, contact_law_name, Case};
 use rotor_studies::analysis::store;
 
 use super::{points_to_run, print_case, run_points, spectrum_lines, start_and_section};
-use super::{thread_pool, ClassifyArgs, Figure, Out, Panels, Result, SectionArgs};
+use super::{thread_pool, ClassifyArgs, Figure, Out, Panels, Periods, Result, Resume, SectionArgs};
 use super::{SectionSetup, Study, Written};
 use crate::model_args::{describe, Quantity};
 
@@ -36,12 +36,8 @@ pub struct Map {
     /// The vertical axis, as --x
     #[arg(long, num_args = 2, value_names = ["NAME", "FROM:TO:N"], required = true, allow_hyphen_values = true)]
     pub y: Vec<String>,
-    /// Forcing periods discarded per point (1)
-    #[arg(long, default_value_t = 500, value_name = "PERIODS")]
-    pub transient: usize,
-    /// Forcing periods sampled on the section per point (1)
-    #[arg(long, default_value_t = 200, value_name = "PERIODS")]
-    pub sampled: usize,
+    #[command(flatten)]
+    pub periods: Periods<200, true>,
     #[command(flatten)]
     pub section: SectionArgs,
     /// Also compute every point's whole Lyapunov spectrum over the sampled periods
@@ -50,12 +46,8 @@ pub struct Map {
     /// too (not NaN)
     #[arg(long)]
     pub spectrum: bool,
-    /// Worker threads (default: every core)
-    #[arg(long, value_name = "N")]
-    pub threads: Option<usize>,
-    /// Start over instead of resuming the points already in the output file
-    #[arg(long)]
-    pub fresh: bool,
+    #[command(flatten)]
+    pub resume: Resume<false>,
     #[command(flatten)]
     pub classify: ClassifyArgs,
 }
@@ -98,7 +90,7 @@ impl Study for Map {
 
     fn run(&self, out: &mut Out) -> Result<Results> {
         let a = self;
-        thread_pool(a.threads)?;
+        thread_pool(a.resume.threads)?;
         let case = a.setup.case(a.section.section_phase, false)?;
         let (c, cwn) = (
             case.params.clearance,
@@ -108,8 +100,8 @@ impl Study for Map {
             case,
             x: parse_axis("x", &a.x, c, cwn)?,
             y: parse_axis("y", &a.y, c, cwn)?,
-            transient: a.transient,
-            sampled: a.sampled,
+            transient: a.periods.transient,
+            sampled: a.periods.sampled,
             classify: a.classify.settings(a.spectrum),
         };
         spec.check()?;
@@ -130,15 +122,15 @@ impl Study for Map {
             spec.y.name,
             if spec.y.log { " log" } else { "" },
             values(&spec.y),
-            a.transient,
-            a.sampled,
+            a.periods.transient,
+            a.periods.sampled,
             a.classify.fingerprint(),
             if a.spectrum { " spectrum=true" } else { "" },
             start_and_section(&case),
             describe(&case)
         );
         let (nx, ny) = (spec.x.values.len(), spec.y.values.len());
-        let (mut table, rows) = MapTable::open(&out, &config, a.fresh)?;
+        let (mut table, rows) = MapTable::open(&out, &config, a.resume.fresh)?;
         let finished: HashSet<(usize, usize)> = rows
             .iter()
             .filter(|r| r.ix < nx && r.iy < ny)
@@ -156,8 +148,8 @@ periods per point; {}",
             ny,
             spec.y.values[0],
             spec.y.values[ny - 1],
-            a.transient,
-            a.sampled,
+            a.periods.transient,
+            a.periods.sampled,
             points_to_run(todo, finished.len())
         );
         let done = run_points(

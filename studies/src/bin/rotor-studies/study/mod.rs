@@ -35,7 +35,7 @@ use rotor_studies::analysis::plot::{self, MapPanel, Panel};
 use rotor_studies::analysis::setup::Case;
 use rotor_studies::analysis::store;
 
-use crate::model_args::{describe, describe_start, DriveArgs, ModelArgs, StartArgs};
+use crate::model_args::{describe, describe_start, DriveArgs, DriveModeArgs, ModelArgs, StartArgs};
 
 pub type Result<T> = std::result::Result<T, String>;
 
@@ -93,6 +93,26 @@ impl<S: Study> WithOutput<S> {
             }
         }
         Ok(())
+    }
+}
+
+/// The model, the drive speed and the drive's mode: the set-up of a run at speed or torque.
+#[derive(Args, Debug)]
+pub struct DrivenSetup {
+    #[command(flatten)]
+    pub model: ModelArgs,
+    #[command(flatten)]
+    pub drive: DriveArgs,
+    #[command(flatten)]
+    pub drive_mode: DriveModeArgs,
+}
+
+impl DrivenSetup {
+    /// The case, driven at speed or by torque.
+    pub fn case(&self) -> Result<Case> {
+        let mut case = self.model.case(Some(&self.drive))?;
+        self.drive_mode.apply(&mut case)?;
+        Ok(case)
     }
 }
 
@@ -209,6 +229,50 @@ fn parse_size(s: &str) -> Result<(u32, u32)> {
         w.parse().map_err(|_| "bad width")?,
         h.parse().map_err(|_| "bad height")?,
     ))
+}
+
+/// The workers of a resumable sweep and whether it starts over; `FILES`: its output is
+/// several files (a bifurcation's), else one (a map's).
+#[derive(Args, Debug, Clone)]
+pub struct Resume<const FILES: bool> {
+    /// Worker threads (default: every core)
+    #[arg(long, value_name = "N")]
+    pub threads: Option<usize>,
+    #[arg(long, help = if FILES {
+        "Start over instead of resuming the points already in the output files"
+    } else {
+        "Start over instead of resuming the points already in the output file"
+    })]
+    pub fresh: bool,
+}
+
+/// The forcing periods of a run on the section: discarded, then sampled (`SAMPLED` by
+/// default); `PER_POINT`: per point of a sweep or map.
+#[derive(Args, Debug, Clone)]
+pub struct Periods<const SAMPLED: usize, const PER_POINT: bool> {
+    #[arg(long, default_value_t = 500, value_name = "PERIODS", help = if PER_POINT {
+        "Forcing periods discarded per point (1)"
+    } else {
+        "Forcing periods discarded before sampling (1)"
+    })]
+    pub transient: usize,
+    #[arg(long, default_value = sampled_default(SAMPLED), value_name = "PERIODS", help = if PER_POINT {
+        "Forcing periods sampled on the section per point (1)"
+    } else {
+        "Forcing periods sampled on the section (1)"
+    })]
+    pub sampled: usize,
+}
+
+/// The text of [`Periods`]'s default of --sampled (clap's `default_value_t` keeps one text
+/// for every `SAMPLED`).
+fn sampled_default(sampled: usize) -> &'static str {
+    match sampled {
+        100 => "100",
+        200 => "200",
+        1000 => "1000",
+        n => unreachable!("add the text of --sampled {n}"),
+    }
 }
 
 /// The phase of the stroboscopic section.

@@ -14,19 +14,15 @@ use rotor_studies::analysis::setup::Case;
 use rotor_studies::analysis::store::{self, SectionFields};
 
 use super::{begin, spectrum_lines, ClassifyArgs, Figure, Out, Result, SectionArgs};
-use super::{SectionSetup, Study, Written};
+use super::{Periods, SectionSetup, Study, Written};
 
 /// The stroboscopic section once per forcing period after a transient, classified.
 #[derive(Args, Debug)]
 pub struct Poincare {
     #[command(flatten)]
     pub setup: SectionSetup,
-    /// Forcing periods discarded before sampling (1)
-    #[arg(long, default_value_t = 500, value_name = "PERIODS")]
-    pub transient: usize,
-    /// Forcing periods sampled on the section (1)
-    #[arg(long, default_value_t = 1000, value_name = "PERIODS")]
-    pub sampled: usize,
+    #[command(flatten)]
+    pub periods: Periods<1000, false>,
     #[command(flatten)]
     pub section: SectionArgs,
     /// Also print the whole Lyapunov spectrum over the sampled periods (variational, every
@@ -56,21 +52,21 @@ impl Study for Poincare {
     fn run(&self, out: &mut Out) -> Result<Results> {
         let case = self.setup.case(self.section.section_phase, true)?;
         let (started, mut sim) = begin(&case, out)?;
-        settle_at(&mut sim, self.transient, case.section_phase).map_err(|e| e.to_string())?;
+        settle_at(&mut sim, self.periods.transient, case.section_phase)
+            .map_err(|e| e.to_string())?;
         let after = sim;
-        let section =
-            sample_at(&mut sim, self.sampled, case.section_phase).map_err(|e| e.to_string())?;
+        let section = sample_at(&mut sim, self.periods.sampled, case.section_phase)
+            .map_err(|e| e.to_string())?;
         let settings = self.classify.settings(self.spectrum);
         let (classification, spectrum) =
             classify_with_spectrum(&section, &after, case.settings, &settings)
                 .map_err(|e| e.to_string())?;
-        let method = effective_method(&after, settings.lyapunov_method).label();
         Ok(Results {
             case,
             section,
             classification,
             spectrum,
-            method,
+            method: effective_method(&after, settings.lyapunov_method).label(),
             started,
         })
     }
@@ -91,8 +87,8 @@ impl Study for Poincare {
             &r.section,
             r.case.eta(),
             &r.classification.motion.label(),
-            self.sampled,
-            self.transient,
+            self.periods.sampled,
+            self.periods.transient,
         );
         if self.section.section_phase != 0.0 {
             panels[0].title = format!(
@@ -110,8 +106,8 @@ impl Study for Poincare {
         let (cls, section) = (&r.classification, &r.section);
         println!(
             "sampled {} periods after {} in {:.2} s: {} (best return {:.2e} at n = {}; λ = {:.4} per period ({}); 0–1 test K = {:.3}); contact fraction {:.4}, {} onsets, time-mean whirl ratio ψ'/Ω {:.4}",
-            self.sampled,
-            self.transient,
+            self.periods.sampled,
+            self.periods.transient,
             r.started.elapsed().as_secs_f64(),
             cls.motion.label(),
             cls.best_return,

@@ -12,18 +12,14 @@ use rotor_studies::analysis::section::settle;
 use rotor_studies::analysis::setup::{friction_model_name, race_motion_name, Case};
 use rotor_studies::analysis::store;
 
-use super::{begin, Figure, Out, Result, Study, Written};
-use crate::model_args::{DriveArgs, DriveModeArgs, ModelArgs, StartArgs};
+use super::{begin, DrivenSetup, Figure, Out, Result, Study, Written};
+use crate::model_args::StartArgs;
 
 /// Time history of X, Y, N̄ and the whirl ratio, and the orbit with the clearance circle.
 #[derive(Args, Debug)]
 pub struct Simulate {
     #[command(flatten)]
-    pub model: ModelArgs,
-    #[command(flatten)]
-    pub drive: DriveArgs,
-    #[command(flatten)]
-    pub drive_mode: DriveModeArgs,
+    pub setup: DrivenSetup,
     #[command(flatten)]
     pub start: StartArgs,
     /// Forcing periods run before recording starts (1)
@@ -59,9 +55,8 @@ impl Study for Simulate {
     const NAME: &'static str = "simulate";
 
     fn run(&self, out: &mut Out) -> Result<Results> {
-        let mut case = self.model.case(Some(&self.drive))?;
-        self.drive_mode.apply(&mut case)?;
-        self.start.apply(&mut case, &self.model)?;
+        let mut case = self.setup.case()?;
+        self.start.apply(&mut case, &self.setup.model)?;
         let (started, mut sim) = begin(&case, out)?;
         if self.transient > 0 {
             settle(&mut sim, self.transient).map_err(|e| e.to_string())?;
@@ -72,14 +67,12 @@ impl Study for Simulate {
         };
         let rows = history::constant_speed(&mut sim, periods, self.per_period)
             .map_err(|e| e.to_string())?;
-        let summary = history::summary(&rows, &sim);
-        let last = rows.last().copied().unwrap_or(history::sample_now(&sim));
         Ok(Results {
             case,
             periods,
+            summary: history::summary(&rows, &sim),
+            last: rows.last().copied().unwrap_or(history::sample_now(&sim)),
             rows,
-            summary,
-            last,
             started,
         })
     }

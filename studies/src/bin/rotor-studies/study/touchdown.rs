@@ -16,8 +16,7 @@ use rotor_studies::analysis::setup::{friction_model_name, race_motion_name, Case
 use rotor_studies::analysis::store;
 use rotor_studies::analysis::touchdown::{self, RollingBy, TouchdownRun};
 
-use super::{print_case, Figure, Out, Result, Study, Written};
-use crate::model_args::{DriveArgs, DriveModeArgs, ModelArgs};
+use super::{print_case, DrivenSetup, Figure, Out, Result, Study, Written};
 
 /// A touchdown from the initial state (a drop: --amb-active false --gravity 9.81): the
 /// race's spin-up and the start of rolling, the friction heat until then and after, how
@@ -25,11 +24,7 @@ use crate::model_args::{DriveArgs, DriveModeArgs, ModelArgs};
 #[derive(Args, Debug)]
 pub struct Touchdown {
     #[command(flatten)]
-    pub model: ModelArgs,
-    #[command(flatten)]
-    pub drive: DriveArgs,
-    #[command(flatten)]
-    pub drive_mode: DriveModeArgs,
+    pub setup: DrivenSetup,
     /// Duration of the run (s)
     #[arg(long, default_value_t = 1.0, value_name = "S")]
     pub duration: f64,
@@ -97,8 +92,7 @@ impl Study for Touchdown {
 
     fn run(&self, out: &mut Out) -> Result<Results> {
         let a = self;
-        let mut base = a.model.case(Some(&a.drive))?;
-        a.drive_mode.apply(&mut base)?;
+        let base = a.setup.case()?;
         if !(a.duration > 0.0 && a.duration.is_finite()) {
             return Err(format!("--duration {}: must be positive", a.duration));
         }
