@@ -449,22 +449,17 @@ fn main() {
         .collect();
     let all = args.is_empty();
     let wants = |name: &str| all || args.iter().any(|a| a == name);
-    if wants("cost") {
-        cost();
-    }
-    if wants("estimates") {
-        estimates();
-    }
-    if wants("grazing") {
-        grazing();
-    }
-    if wants("torus") {
-        torus();
-    }
-    if wants("windows") {
-        windows();
-    }
-    if wants("grid") {
-        grid_labels();
+    let benches: [(&str, fn()); 6] = [
+        ("cost", cost),
+        ("estimates", estimates),
+        ("grazing", grazing),
+        ("torus", torus),
+        ("windows", windows),
+        ("grid", grid_labels),
+    ];
+    for (name, bench) in benches {
+        if wants(name) {
+            bench();
+        }
     }
 }

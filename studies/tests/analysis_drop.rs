@@ -445,10 +445,7 @@ fn drop_writes_its_table_and_a_sweep_resumes_to_the_same_table() {
     let d = dir("cli");
     let base = "drop --race-motion rotating --duration 0.03 --threads 2";
     let one = d.join("one");
-    let out = studies(&words(&format!(
-        "{base} --mu 0.075 --out {}",
-        one.display()
-    )));
+    let out = studies(&words(&with_out(&format!("{base} --mu 0.075"), &one)));
     assert!(
         out.contains("first impact") && out.contains("levitated at Ω = 1285.30"),
         "{out}"
@@ -461,10 +458,7 @@ fn drop_writes_its_table_and_a_sweep_resumes_to_the_same_table() {
     assert_eq!(lines[0], FIGURE_COLUMNS.join(","));
 
     let sweep = d.join("mu");
-    let sweep_line = format!(
-        "{base} --sweep contact.mu 0.05:0.1:3 --out {}",
-        sweep.display()
-    );
+    let sweep_line = with_out(&format!("{base} --sweep contact.mu 0.05:0.1:3"), &sweep);
     let args = words(&sweep_line);
     let out = studies(&args);
     assert!(out.contains("3 points to run on 2 threads"), "{out}");
@@ -547,10 +541,7 @@ fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     let d = dir("torque");
     let base = "drop --drive-mode torque --duration 0.03 --threads 2";
     let one = d.join("one");
-    let out = studies(&words(&format!(
-        "{base} --mu 0.075 --out {}",
-        one.display()
-    )));
+    let out = studies(&words(&with_out(&format!("{base} --mu 0.075"), &one)));
     assert!(
         out.contains("drive: torque (zero torque from t = 0.01 s)"),
         "{out}"
@@ -561,10 +552,7 @@ fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     assert!(f.speed_after < 1285.3, "{f:?}");
 
     let sweep = d.join("mu");
-    let sweep_line = format!(
-        "{base} --sweep contact.mu 0.05:0.1:3 --out {}",
-        sweep.display()
-    );
+    let sweep_line = with_out(&format!("{base} --sweep contact.mu 0.05:0.1:3"), &sweep);
     let args = words(&sweep_line);
     studies(&args);
     let points = d.join("mu-points.csv");
@@ -582,7 +570,7 @@ fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     assert!(err.contains("written by another sweep set-up"), "{err}");
 
     let td = d.join("td");
-    let out = studies(&words(&format!("touchdown --amb-active false --gravity 9.81 --drive-mode torque --drive-torque 0.5 --duration 0.01 --out {}", td.display())));
+    let out = studies(&words(&with_out("touchdown --amb-active false --gravity 9.81 --drive-mode torque --drive-torque 0.5 --duration 0.01", &td)));
     assert!(out.contains("drive=torque T=0.5"), "{out}");
     let err = refused(&["simulate", "--drive-torque", "0.5"]);
     assert!(

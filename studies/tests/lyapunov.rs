@@ -42,6 +42,12 @@ fn settled(case: &Case, transient: usize) -> Simulation {
     sim
 }
 
+/// The spectrum over `periods` periods of the case after `transient` periods.
+fn spectrum_after(case: &Case, transient: usize, periods: usize) -> Spectrum {
+    let sim = settled(case, transient);
+    lyapunov_spectrum(&sim, case.settings, &SpectrumSettings::new(periods)).unwrap()
+}
+
 /// The case started from a stored state `y` (on an attractor that coexists with others, so
 /// that the transient from rest, which reaches one or the other depending on the model's
 /// rounding, does not decide the test), after `periods` more periods.
@@ -244,22 +250,10 @@ fn linear_damped_response_has_every_exponent_at_minus_zeta_omega_n() {
 fn the_sum_of_the_exponents_is_the_mean_divergence() {
     let case = misaligned(1.28);
     let p = case.params;
-    let s = lyapunov_spectrum(
-        &settled(&case, 500),
-        case.settings,
-        &SpectrumSettings::new(200),
-    )
-    .unwrap();
+    let s = spectrum_after(&case, 500, 200);
     let exact = -2.0 * p.amb_damping / p.mass * s.period;
-    eprintln!(
-        "linear 1.28: Σλ = {:.9}, divergence {:.9}, −2 d1/m T = {exact:.9}, ln det S {:e}, {} saltations",
-        s.sum(),
-        s.divergence,
-        s.saltation_log_det,
-        s.saltations
-    );
     assert!(s.saltations > 300, "impacts: {}", s.saltations);
-    assert_sum_is(&s, exact);
+    assert_sum_is("linear 1.28", &s, exact);
 
     // Torque mode (drive torque 0, the spin Ω a fifth tangent state): Ω' does not depend on Ω,
     // but through I_p Ω' = … + e (F_x sin θ − F_y cos θ) (docs/model.md 8.3) it takes the AMB
@@ -268,31 +262,15 @@ fn the_sum_of_the_exponents_is_the_mean_divergence() {
     // of the initial drive speed.
     let mut torque = case;
     torque.set_torque_mode(0.0);
-    let s = lyapunov_spectrum(
-        &settled(&torque, 100),
-        torque.settings,
-        &SpectrumSettings::new(100),
-    )
-    .unwrap();
-    eprintln!(
-        "torque mode 1.28: {} exponents, Σλ = {:.9}, divergence {:.9}",
-        s.exponents.len(),
-        s.sum(),
-        s.divergence
-    );
+    let s = spectrum_after(&torque, 100, 100);
     assert_eq!(s.states.len(), 5);
     let exact = exact - p.amb_damping * p.eccentricity.powi(2) / p.polar_inertia * s.period;
-    assert_sum_is(&s, exact);
+    assert_sum_is("torque mode 1.28", &s, exact);
 
     let mut hertz = Case::default();
     hertz.params.misalignment = [0.8 * hertz.params.clearance, 0.0];
     hertz.set_eta(1.28);
-    let s = lyapunov_spectrum(
-        &settled(&hertz, 500),
-        hertz.settings,
-        &SpectrumSettings::new(200),
-    )
-    .unwrap();
+    let s = spectrum_after(&hertz, 500, 200);
     let expected = s.divergence + s.saltation_log_det;
     eprintln!(
         "Hertz 1.28: Σλ = {:.9}, divergence {:.9} (−2 d1/m T = {:.9}), ln det S {:e}",
@@ -986,17 +964,8 @@ fn compliant_mount_in_contact_sum_is_the_divergence_with_the_mount_damping() {
     let sim = settled(&case, 100);
     let s = lyapunov_spectrum(&sim, case.settings, &SpectrumSettings::new(100)).unwrap();
     let exact = (-2.0 * p.amb_damping / p.mass - 2.0 * p.mount_damping / p.bearing_mass) * s.period;
-    eprintln!(
-        "compliant 1.28: λ = {:?} per period, Σλ = {:.9}, divergence {:.9}, exact {exact:.9}, \
-         {} saltations (largest |S − I| {:.1e})",
-        s.exponents,
-        s.sum(),
-        s.divergence,
-        s.saltations,
-        s.largest_saltation_deviation
-    );
     assert!(s.saltations > 100, "impacts: {}", s.saltations);
-    assert_sum_is(&s, exact);
+    assert_sum_is("compliant 1.28", &s, exact);
 
     let tight = with_rtol(case.settings, 1e-12);
     let start = restarted(&sim, tight);

@@ -63,18 +63,11 @@ fn a_periodic_orbit_has_a_finite_spectrum_summing_to_the_divergence() {
         s.saltations
     );
     let exact = closed_form_sum();
-    eprintln!(
-        "P2 at 1.15: λ = {:?} per period, Σ = {:.9}, divergence {:.9} + ln|det S| {:e}, −2 d1/m T = {exact:.9}",
-        s.exponents,
-        s.sum(),
-        s.divergence,
-        s.saltation_log_det
-    );
     assert!(
         s.saltation_log_det.abs() <= 1e-9,
         "det S = 1 at every impact"
     );
-    assert_sum_is(&s, exact);
+    assert_sum_is("P2 at 1.15", &s, exact);
 }
 
 /// The number after `key` in `text` (up to the next space, comma, semicolon or parenthesis).
@@ -193,7 +186,7 @@ fn bifurcation_over_another_parameter_needs_its_range() {
     assert!(e.contains("--param contact.mu"), "{e}");
     let d = dir("bif-mu");
     let out = d.join("mu");
-    let text = studies(&words(&format!("bifurcation --param contact.mu --from 0.1 --to 0.2 --step 0.1 --protocol same-ic --transient 10 --sampled 10 --out {}", out.display())));
+    let text = studies(&words(&with_out("bifurcation --param contact.mu --from 0.1 --to 0.2 --step 0.1 --protocol same-ic --transient 10 --sampled 10", &out)));
     assert!(
         text.contains("sweeping contact.mu over 2 values (0.1 … 0.2, step 0.1)"),
         "{text}"

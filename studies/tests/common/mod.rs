@@ -2,7 +2,7 @@
 //! binary and process, and the program's run, success and refusal.
 #![allow(dead_code)] // each test binary uses its own subset
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// A fresh scratch directory for `name`, unique to this test binary and process.
@@ -50,4 +50,9 @@ pub fn refused(args: &[&str]) -> String {
 /// the paths in it are the scratch directory's, without spaces).
 pub fn words(line: &str) -> Vec<&str> {
     line.split_whitespace().collect()
+}
+
+/// `line` with `--out <out>` appended.
+pub fn with_out(line: &str, out: &Path) -> String {
+    format!("{line} --out {}", out.display())
 }

@@ -27,7 +27,18 @@ pub fn classified(case: &Case, section: &Section, after: &Simulation) -> Classif
 /// A spectrum whose exponents sum to `exact` per period by Liouville (S = I or det S = 1):
 /// its divergence quadrature to 1e-8 relative and the sum of its exponents to 1e-6 (the
 /// integration's error; docs/lyapunov.md's table of checks).
-pub fn assert_sum_is(s: &Spectrum, exact: f64) {
+/// Printed first (for docs/lyapunov.md) under `label`.
+pub fn assert_sum_is(label: &str, s: &Spectrum, exact: f64) {
+    eprintln!(
+        "{label}: λ = {:?} per period, Σλ = {:.9}, divergence {:.9}, ln|det S| {:e}, \
+         exact {exact:.9}, {} saltations (largest |S − I| {:.1e})",
+        s.exponents,
+        s.sum(),
+        s.divergence,
+        s.saltation_log_det,
+        s.saltations,
+        s.largest_saltation_deviation
+    );
     assert!(
         (s.divergence - exact).abs() <= 1e-8 * exact.abs(),
         "divergence {} against {exact}",
