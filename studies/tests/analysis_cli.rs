@@ -54,7 +54,7 @@ fn help_explains_every_option_with_its_unit() {
 fn simulate_and_poincare_write_csv_and_svg() {
     let d = dir("sim");
     let p = d.join("sim");
-    let out = studies(&words(&with_out("simulate --eta 1.28 --contact-law linear --bearing-xs 0.8c --kc 1e8 --periods 20 --per-period 16", &p)));
+    let out = studies(&command("simulate --eta 1.28 --contact-law linear --bearing-xs 0.8c --kc 1e8 --periods 20 --per-period 16", &p));
     assert!(out.contains("wrote") && out.contains("sim.svg"), "{out}");
     non_empty(&d.join("sim.csv"), 20 * 16 + 2);
     non_empty(&d.join("sim.svg"), 10);
@@ -81,11 +81,10 @@ fn simulate_and_poincare_write_csv_and_svg() {
 fn bifurcation_writes_files_and_resumes() {
     let d = dir("bif");
     let p = d.join("bif");
-    let args_line = with_out(
+    let args = command(
         "bifurcation --from 0.94 --to 0.98 --step 0.01 --transient 300 --sampled 30",
         &p,
     );
-    let args = words(&args_line);
     let out = studies(&args);
     assert!(out.contains("15 points to run"), "{out}");
     let points = d.join("bif-points.csv");
@@ -110,16 +109,16 @@ fn bifurcation_writes_files_and_resumes() {
 fn run_up_and_down_write_csv_and_svg() {
     let d = dir("run");
     let p = d.join("up");
-    let out = studies(&words(&with_out(
+    let out = studies(&command(
         "run-up --from-eta 0.9 --to-eta 1.1 --duration 0.3 --settle 50 --return",
         &p,
-    )));
+    ));
     assert!(out.contains("contact starts"), "{out}");
     non_empty(&d.join("up.csv"), 100);
     non_empty(&d.join("up-revolutions.csv"), 20);
     non_empty(&d.join("up.svg"), 10);
     let p = d.join("down");
-    let out = studies(&words(&with_out("run-down --profile exponential --from-eta 1.1 --to-eta 0.9 --time-constant 1.0 --settle 50", &p)));
+    let out = studies(&command("run-down --profile exponential --from-eta 1.1 --to-eta 0.9 --time-constant 1.0 --settle 50", &p));
     assert!(out.contains("Ω0 e^(-t/T)"), "{out}");
     non_empty(&d.join("down.csv"), 100);
     non_empty(&d.join("down.svg"), 10);

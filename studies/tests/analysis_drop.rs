@@ -445,7 +445,7 @@ fn drop_writes_its_table_and_a_sweep_resumes_to_the_same_table() {
     let d = dir("cli");
     let base = "drop --race-motion rotating --duration 0.03 --threads 2";
     let one = d.join("one");
-    let out = studies(&words(&with_out(&format!("{base} --mu 0.075"), &one)));
+    let out = studies(&command(&format!("{base} --mu 0.075"), &one));
     assert!(
         out.contains("first impact") && out.contains("levitated at Ω = 1285.30"),
         "{out}"
@@ -541,7 +541,7 @@ fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     let d = dir("torque");
     let base = "drop --drive-mode torque --duration 0.03 --threads 2";
     let one = d.join("one");
-    let out = studies(&words(&with_out(&format!("{base} --mu 0.075"), &one)));
+    let out = studies(&command(&format!("{base} --mu 0.075"), &one));
     assert!(
         out.contains("drive: torque (zero torque from t = 0.01 s)"),
         "{out}"
@@ -570,7 +570,7 @@ fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     assert!(err.contains("written by another sweep set-up"), "{err}");
 
     let td = d.join("td");
-    let out = studies(&words(&with_out("touchdown --amb-active false --gravity 9.81 --drive-mode torque --drive-torque 0.5 --duration 0.01", &td)));
+    let out = studies(&command("touchdown --amb-active false --gravity 9.81 --drive-mode torque --drive-torque 0.5 --duration 0.01", &td));
     assert!(out.contains("drive=torque T=0.5"), "{out}");
     let err = refused(&["simulate", "--drive-torque", "0.5"]);
     assert!(

@@ -227,8 +227,7 @@ fn the_race_parameters_are_sweepable_by_name() {
 fn a_resumed_sweep_notices_a_changed_race_or_friction_law() {
     let d = dir("fingerprint");
     let p = d.join("sweep");
-    let base_line = with_out("bifurcation --from 1.0 --to 1.0 --step 0.1 --transient 2 --sampled 2 --protocol same-ic --no-lyapunov", &p);
-    let base = words(&base_line);
+    let base = command("bifurcation --from 1.0 --to 1.0 --step 0.1 --transient 2 --sampled 2 --protocol same-ic --no-lyapunov", &p);
     studies(&base);
     let again = studies(&base);
     assert!(

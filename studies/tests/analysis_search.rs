@@ -147,7 +147,7 @@ fn the_start_flags_place_the_rotor_and_refuse_what_does_not_exist() {
     let d = dir("start");
     let p = d.join("whirl");
     // ψ'/ω_n = −2.688 at r = 1.5 c: the first sample of the history (t = 0)
-    let out = studies(&words(&with_out("simulate --eta 0.55 --start whirl --start-ratio -2.688 --start-radius 1.5 --start-angle 0.3 --periods 1 --per-period 8", &p)));
+    let out = studies(&command("simulate --eta 0.55 --start whirl --start-ratio -2.688 --start-radius 1.5 --start-angle 0.3 --periods 1 --per-period 8", &p));
     assert!(out.contains("start in whirl"), "{out}");
     let text = std::fs::read_to_string(d.join("whirl.csv")).unwrap();
     let mut lines = text.lines();
@@ -262,8 +262,7 @@ fn poincare_line(out: &str) -> (String, f64, f64) {
 fn the_map_has_every_grid_point_and_agrees_with_single_poincare_runs() {
     let d = dir("map");
     let p = d.join("map");
-    let args_line = with_out("map --bearing-xs 0.8c --x eta 1.26:1.30:3 --y contact.alpha 0.001:5:2:log --transient 300 --sampled 200 --threads 2", &p);
-    let args = words(&args_line);
+    let args = command("map --bearing-xs 0.8c --x eta 1.26:1.30:3 --y contact.alpha 0.001:5:2:log --transient 300 --sampled 200 --threads 2", &p);
     let out = studies(&args);
     assert!(out.contains("6 points to run"), "{out}");
     let rows = map_rows(&d.join("map.csv"));
@@ -285,7 +284,7 @@ fn the_map_has_every_grid_point_and_agrees_with_single_poincare_runs() {
         let line = format!(
             "poincare --bearing-xs 0.8c --eta 1.3 --alpha {alpha} --transient 300 --sampled 200"
         );
-        let single = studies(&words(&with_out(&line, &d.join(format!("single{iy}")))));
+        let single = studies(&command(&line, &d.join(format!("single{iy}"))));
         let (motion, lambda, fraction) = poincare_line(&single);
         let r = rows.iter().find(|r| r.ix == 2 && r.iy == iy).unwrap();
         assert_eq!(r.motion.unwrap().label(), motion, "α = {alpha}");
@@ -328,7 +327,7 @@ fn the_map_has_every_grid_point_and_agrees_with_single_poincare_runs() {
 fn a_basin_map_over_the_start_radius_tells_where_the_whirl_starts_end() {
     let d = dir("basin");
     let p = d.join("basin");
-    studies(&words(&with_out("map --eta 0.55 --start whirl --x start.radius 1.70:1.80:2 --y start.ratio -2.6876:-2.6876:1 --transient 200 --sampled 50 --no-lyapunov --threads 2", &p)));
+    studies(&command("map --eta 0.55 --start whirl --x start.radius 1.70:1.80:2 --y start.ratio -2.6876:-2.6876:1 --transient 200 --sampled 50 --no-lyapunov --threads 2", &p));
     let rows = map_rows(&d.join("basin.csv"));
     assert_eq!(rows.len(), 2);
     let inner = rows.iter().find(|r| r.ix == 0).unwrap();
@@ -348,7 +347,7 @@ fn fig_7_under_the_reading_is_chaotic_by_both_estimates() {
     let d = dir("fig7");
     let run = |alpha: &str, d0: &str| {
         let line = format!("poincare --bearing-xs 0.75c --alpha {alpha} --eta 1.28 --rtol 1e-10 --separation {d0} --transient 1000 --sampled 1000");
-        let out = studies(&words(&with_out(&line, &d.join(format!("a{alpha}-{d0}")))));
+        let out = studies(&command(&line, &d.join(format!("a{alpha}-{d0}"))));
         let (motion, lambda, _) = poincare_line(&out);
         let k: f64 = out
             .split("K = ")

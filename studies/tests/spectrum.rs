@@ -186,7 +186,7 @@ fn bifurcation_over_another_parameter_needs_its_range() {
     assert!(e.contains("--param contact.mu"), "{e}");
     let d = dir("bif-mu");
     let out = d.join("mu");
-    let text = studies(&words(&with_out("bifurcation --param contact.mu --from 0.1 --to 0.2 --step 0.1 --protocol same-ic --transient 10 --sampled 10", &out)));
+    let text = studies(&command("bifurcation --param contact.mu --from 0.1 --to 0.2 --step 0.1 --protocol same-ic --transient 10 --sampled 10", &out));
     assert!(
         text.contains("sweeping contact.mu over 2 values (0.1 … 0.2, step 0.1)"),
         "{text}"

@@ -127,19 +127,23 @@ fn range_of(values: impl Iterator<Item = f64>) -> (f64, f64) {
 }
 
 /// The drawing area of one panel.
-type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+pub type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
 
 /// An error of drawing into a file, as its message.
-type DrawError<'e> = &'e dyn Fn(&dyn std::fmt::Display) -> String;
+pub type DrawError<'e> = &'e dyn Fn(&dyn std::fmt::Display) -> String;
 
-/// Draw `panels` in a grid of `cols` columns into an SVG file of `size` px: `draw` draws one
-/// panel on its area (the error messages name the file).
-fn in_grid<P>(
+/// A panel that draws itself on its area of a picture (the error messages name the file).
+pub trait Drawn {
+    fn draw(&self, area: &Area, err: DrawError) -> Result<(), String>;
+}
+
+/// Draw the panels (charts [`Panel`] or maps [`MapPanel`]) in a grid of `cols` columns into
+/// an SVG file of `size` px.
+pub fn write_svg<P: Drawn>(
     path: &Path,
     panels: &[P],
     cols: usize,
     size: (u32, u32),
-    draw: impl Fn(&P, &Area, DrawError) -> Result<(), String>,
 ) -> Result<(), String> {
     let err = |e: &dyn std::fmt::Display| format!("plot {}: {e}", path.display());
     let root = SVGBackend::new(path, size).into_drawing_area();
@@ -147,7 +151,7 @@ fn in_grid<P>(
     let rows = panels.len().div_ceil(cols.max(1));
     let areas = root.split_evenly((rows, cols.max(1)));
     for (panel, area) in panels.iter().zip(areas.iter()) {
-        draw(panel, area, &err)?;
+        panel.draw(area, &err)?;
     }
     root.present().map_err(|e| err(&e))?;
     Ok(())
@@ -188,14 +192,9 @@ fn axes<'a, 'b>(
     Ok(chart)
 }
 
-/// Draw the panels in a grid of `cols` columns into an SVG file of `size` px.
-pub fn write_svg(
-    path: &Path,
-    panels: &[Panel],
-    cols: usize,
-    size: (u32, u32),
-) -> Result<(), String> {
-    in_grid(path, panels, cols, size, |panel, area, err| {
+impl Drawn for Panel {
+    fn draw(&self, area: &Area, err: DrawError) -> Result<(), String> {
+        let panel = self;
         let (x0, x1) = panel.x_range.unwrap_or_else(|| panel.data_range(|p| p.0));
         let (y0, y1) = panel.y_range.unwrap_or_else(|| panel.data_range(|p| p.1));
         let titles = (panel.title.as_str(), (15, 8));
@@ -254,7 +253,7 @@ pub fn write_svg(
                 .map_err(|e| err(&e))?;
         }
         Ok(())
-    })
+    }
 }
 
 /// One chart of a two-parameter map: a coloured cell per grid point, with a legend of
@@ -301,14 +300,9 @@ fn cell_edges(values: &[f64]) -> Vec<f64> {
     }
 }
 
-/// Draw the map panels in a grid of `cols` columns into an SVG file of `size` px.
-pub fn write_map_svg(
-    path: &Path,
-    panels: &[MapPanel],
-    cols: usize,
-    size: (u32, u32),
-) -> Result<(), String> {
-    in_grid(path, panels, cols, size, |panel, area, err| {
+impl Drawn for MapPanel {
+    fn draw(&self, area: &Area, err: DrawError) -> Result<(), String> {
+        let panel = self;
         let (w, _) = area.dim_in_pixel();
         let (chart_area, legend_area) = area.split_horizontally((w as f64 * 0.74) as u32);
         let (xe, ye) = (cell_edges(&panel.xs), cell_edges(&panel.ys));
@@ -363,7 +357,7 @@ pub fn write_map_svg(
                 .map_err(|e| err(&e))?;
         }
         Ok(())
-    })
+    }
 }
 
 /// A colour on a sequential ramp (dark blue → teal → yellow, after viridis) at `t` in [0, 1].

@@ -56,3 +56,9 @@ pub fn words(line: &str) -> Vec<&str> {
 pub fn with_out(line: &str, out: &Path) -> String {
     format!("{line} --out {}", out.display())
 }
+
+/// The words of `line` with `--out <out>` appended (kept for the test binary's life, so that
+/// a test can extend them).
+pub fn command(line: &str, out: &Path) -> Vec<&'static str> {
+    words(Box::leak(with_out(line, out).into_boxed_str()))
+}

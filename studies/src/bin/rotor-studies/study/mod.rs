@@ -204,7 +204,7 @@ impl Figure {
         let svg = store::with_suffix(prefix, ".svg");
         match &self.panels {
             Panels::Charts(p) => plot::write_svg(&svg, p, 2, self.size)?,
-            Panels::Map(p) => plot::write_map_svg(&svg, p, 2, self.size)?,
+            Panels::Map(p) => plot::write_svg(&svg, p, 2, self.size)?,
         }
         Ok(svg)
     }
