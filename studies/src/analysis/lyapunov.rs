@@ -119,201 +119,203 @@ impl Saltation {
     }
 }
 
-/// Any hybrid system and its tangent vectors as one hybrid system: state [y (NY); U (d × d,
-/// row major)], quadratures [the system's QY; ∫ tr J dt]. `N` must be NY + d² and `NQ`
-/// QY + 1 (checked when a [`VariationalFlow`] is built: stable Rust cannot compute them).
-pub struct Variational<
-    S,
-    const NY: usize,
-    const QY: usize,
-    const M: usize,
-    const D: usize,
-    const N: usize,
-    const NQ: usize,
-> {
-    system: S,
-    /// Tangent state indices and their scales.
-    dofs: [(usize, f64); D],
-    /// The central differences' relative step.
-    h: f64,
-    /// The right factor of W = U B (row major).
-    b: [[f64; D]; D],
-    /// The saltations so far, in order, up to `keep`; `count` counts them all.
-    saltations: Vec<Saltation>,
-    keep: usize,
-    count: u64,
-    largest_deviation: f64,
-    /// Σ ln |det S| over the saltations so far.
-    log_det: f64,
+/// The items over the variational types' parameters, written once: `S` a hybrid system of NY
+/// states, QY quadratures and M event functions, D tangent vectors, N = NY + D², NQ = QY + 1.
+/// `pub struct T { … }` declares T over them; `impl T { … }` and `impl Trait => T { … }`
+/// implement T, or Trait for T, for every `S: HybridSystem<NY, QY, M>`.
+macro_rules! over_variational {
+    ($(#[$attr:meta])* pub struct $ty:ident { $($body:tt)* }) => {
+        $(#[$attr])*
+        pub struct $ty<S, const NY: usize, const QY: usize, const M: usize, const D: usize, const N: usize, const NQ: usize> {
+            $($body)*
+        }
+    };
+    (impl $ty:ident { $($body:tt)* }) => {
+        over_variational!(@impl $ty [] { $($body)* });
+    };
+    (impl $tr:path => $ty:ident { $($body:tt)* }) => {
+        over_variational!(@impl $ty [$tr for] { $($body)* });
+    };
+    (@impl $ty:ident [$($tr:tt)*] { $($body:tt)* }) => {
+        impl<S, const NY: usize, const QY: usize, const M: usize, const D: usize, const N: usize, const NQ: usize>
+            $($tr)* $ty<S, NY, QY, M, D, N, NQ>
+        where
+            S: HybridSystem<NY, QY, M>,
+        { $($body)* }
+    };
 }
 
-impl<
-        S,
-        const NY: usize,
-        const QY: usize,
-        const M: usize,
-        const D: usize,
-        const N: usize,
-        const NQ: usize,
-    > Variational<S, NY, QY, M, D, N, NQ>
-where
-    S: HybridSystem<NY, QY, M>,
-{
-    const LAYOUT: () = assert!(
-        N == NY + D * D && NQ == QY + 1,
-        "N must be NY + D² and NQ must be QY + 1"
-    );
-
-    fn split(z: &[f64; N]) -> [f64; NY] {
-        let mut y = [0.0; NY];
-        y.copy_from_slice(&z[..NY]);
-        y
-    }
-
-    fn u(z: &[f64; N]) -> [[f64; D]; D] {
-        let mut u = [[0.0; D]; D];
-        for (i, row) in u.iter_mut().enumerate() {
-            row.copy_from_slice(&z[NY + i * D..NY + (i + 1) * D]);
-        }
-        u
-    }
-
-    fn event_value(&self, t: f64, y: &[f64; NY], dydt: &[f64; NY], index: usize) -> (f64, f64) {
-        let (mut s, mut ds) = ([0.0; M], [0.0; M]);
-        self.system.event_functions(t, y, dydt, &mut s, &mut ds);
-        (s[index], ds[index])
+over_variational! {
+    /// Any hybrid system and its tangent vectors as one hybrid system: state [y (NY); U (d × d,
+    /// row major)], quadratures [the system's QY; ∫ tr J dt]. `N` must be NY + d² and `NQ`
+    /// QY + 1 (checked when a [`VariationalFlow`] is built: stable Rust cannot compute them).
+    pub struct Variational {
+        system: S,
+        /// Tangent state indices and their scales.
+        dofs: [(usize, f64); D],
+        /// The central differences' relative step.
+        h: f64,
+        /// The right factor of W = U B (row major).
+        b: [[f64; D]; D],
+        /// The saltations so far, in order, up to `keep`; `count` counts them all.
+        saltations: Vec<Saltation>,
+        keep: usize,
+        count: u64,
+        largest_deviation: f64,
+        /// Σ ln |det S| over the saltations so far.
+        log_det: f64,
     }
 }
 
-impl<
-        S,
-        const NY: usize,
-        const QY: usize,
-        const M: usize,
-        const D: usize,
-        const N: usize,
-        const NQ: usize,
-    > HybridSystem<N, NQ, M> for Variational<S, NY, QY, M, D, N, NQ>
-where
-    S: HybridSystem<NY, QY, M>,
-{
-    fn derivatives(&self, t: f64, z: &[f64; N], dz: &mut [f64; N], dq: &mut [f64; NQ]) {
-        let y = Self::split(z);
-        let (mut dy, mut q) = ([0.0; NY], [0.0; QY]);
-        self.system.derivatives(t, &y, &mut dy, &mut q);
-        dz[..NY].copy_from_slice(&dy);
-        dq[..QY].copy_from_slice(&q);
-        // J̃ by central differences, column by column.
-        let mut jac = [[0.0; D]; D];
-        let (mut fp, mut fm) = ([0.0; NY], [0.0; NY]);
-        for (j, &(k, sk)) in self.dofs.iter().enumerate() {
-            let (mut yp, mut ym) = (y, y);
-            yp[k] += self.h * sk;
-            ym[k] -= self.h * sk;
-            let width = yp[k] - ym[k];
-            self.system.derivatives(t, &yp, &mut fp, &mut q);
-            self.system.derivatives(t, &ym, &mut fm, &mut q);
-            for (i, &(r, sr)) in self.dofs.iter().enumerate() {
-                jac[i][j] = (fp[r] - fm[r]) / width * sk / sr;
-            }
+over_variational! {
+    impl Variational {
+        const LAYOUT: () = assert!(
+            N == NY + D * D && NQ == QY + 1,
+            "N must be NY + D² and NQ must be QY + 1"
+        );
+
+        fn split(z: &[f64; N]) -> [f64; NY] {
+            let mut y = [0.0; NY];
+            y.copy_from_slice(&z[..NY]);
+            y
         }
-        dq[QY] = (0..D).map(|i| jac[i][i]).sum();
-        let u = Self::u(z);
-        for i in 0..D {
-            for j in 0..D {
-                dz[NY + i * D + j] = (0..D).map(|k| jac[i][k] * u[k][j]).sum();
+
+        fn u(z: &[f64; N]) -> [[f64; D]; D] {
+            let mut u = [[0.0; D]; D];
+            for (i, row) in u.iter_mut().enumerate() {
+                row.copy_from_slice(&z[NY + i * D..NY + (i + 1) * D]);
             }
+            u
+        }
+
+        fn event_value(&self, t: f64, y: &[f64; NY], dydt: &[f64; NY], index: usize) -> (f64, f64) {
+            let (mut s, mut ds) = ([0.0; M], [0.0; M]);
+            self.system.event_functions(t, y, dydt, &mut s, &mut ds);
+            (s[index], ds[index])
         }
     }
+}
 
-    fn event_functions(
-        &self,
-        t: f64,
-        z: &[f64; N],
-        dzdt: &[f64; N],
-        s: &mut [f64; M],
-        dsdt: &mut [f64; M],
-    ) {
-        let (y, dy) = (Self::split(z), Self::split(dzdt));
-        self.system.event_functions(t, &y, &dy, s, dsdt);
-    }
-
-    fn handle_event(&mut self, t: f64, z: &[f64; N], index: usize) {
-        let y = Self::split(z);
-        let mut q = [0.0; QY];
-        let (mut before, mut after) = ([0.0; NY], [0.0; NY]);
-        self.system.derivatives(t, &y, &mut before, &mut q);
-        let (_, rate) = self.event_value(t, &y, &before, index);
-        // n = ∂s/∂y over the tangent states, nondimensional (∂s/∂ỹ_j = ∂s/∂y_j s_j).
-        let mut normal = [0.0; D];
-        for (j, &(k, sk)) in self.dofs.iter().enumerate() {
-            let (mut yp, mut ym) = (y, y);
-            yp[k] += self.h * sk;
-            ym[k] -= self.h * sk;
-            let width = yp[k] - ym[k];
-            let (sp, _) = self.event_value(t, &yp, &before, index);
-            let (sm, _) = self.event_value(t, &ym, &before, index);
-            normal[j] = (sp - sm) / width * sk;
-        }
-        self.system.handle_event(t, &y, index);
-        self.system.derivatives(t, &y, &mut after, &mut q);
-        // S̃ = I + a nᵀ with a = (f⁺ − f⁻)/ṡ⁻, nondimensional.
-        let mut a = [0.0; D];
-        for (i, &(r, sr)) in self.dofs.iter().enumerate() {
-            a[i] = (after[r] - before[r]) / sr / rate;
-        }
-        let mut matrix = DMatrix::<f64>::identity(D, D);
-        for i in 0..D {
-            for j in 0..D {
-                matrix[(i, j)] += a[i] * normal[j];
+over_variational! {
+    impl HybridSystem<N, NQ, M> => Variational {
+        fn derivatives(&self, t: f64, z: &[f64; N], dz: &mut [f64; N], dq: &mut [f64; NQ]) {
+            let y = Self::split(z);
+            let (mut dy, mut q) = ([0.0; NY], [0.0; QY]);
+            self.system.derivatives(t, &y, &mut dy, &mut q);
+            dz[..NY].copy_from_slice(&dy);
+            dq[..QY].copy_from_slice(&q);
+            // J̃ by central differences, column by column.
+            let mut jac = [[0.0; D]; D];
+            let (mut fp, mut fm) = ([0.0; NY], [0.0; NY]);
+            for (j, &(k, sk)) in self.dofs.iter().enumerate() {
+                let (mut yp, mut ym) = (y, y);
+                yp[k] += self.h * sk;
+                ym[k] -= self.h * sk;
+                let width = yp[k] - ym[k];
+                self.system.derivatives(t, &yp, &mut fp, &mut q);
+                self.system.derivatives(t, &ym, &mut fm, &mut q);
+                for (i, &(r, sr)) in self.dofs.iter().enumerate() {
+                    jac[i][j] = (fp[r] - fm[r]) / width * sk / sr;
+                }
             }
-        }
-        let salt = Saltation {
-            time: t,
-            event: index,
-            matrix,
-            event_rate: rate,
-        };
-        self.largest_deviation = self.largest_deviation.max(salt.deviation_from_identity());
-        self.count += 1;
-        // det(I + a nᵀ) = 1 + nᵀ a.
-        let det = 1.0 + (0..D).map(|i| normal[i] * a[i]).sum::<f64>();
-        if det.is_finite() {
-            self.log_det += det.abs().max(1e-300).ln();
-        }
-        if a.iter().all(|v| v.is_finite()) && a.iter().any(|&v| v != 0.0) {
-            // B ← U⁻¹ S U B = B + (U⁻¹ a)(nᵀ U B).
-            let u = DMatrix::from_fn(D, D, |i, j| z[NY + i * D + j]);
-            let ub = &u * DMatrix::from_fn(D, D, |i, j| self.b[i][j]);
-            let x = u
-                .lu()
-                .solve(&nalgebra::DVector::from_column_slice(&a))
-                .expect("a fundamental matrix is invertible");
-            let row = nalgebra::RowDVector::from_row_slice(&normal) * ub;
+            dq[QY] = (0..D).map(|i| jac[i][i]).sum();
+            let u = Self::u(z);
             for i in 0..D {
                 for j in 0..D {
-                    self.b[i][j] += x[i] * row[j];
+                    dz[NY + i * D + j] = (0..D).map(|k| jac[i][k] * u[k][j]).sum();
                 }
             }
         }
-        if self.saltations.len() < self.keep {
-            self.saltations.push(salt);
+
+        fn event_functions(
+            &self,
+            t: f64,
+            z: &[f64; N],
+            dzdt: &[f64; N],
+            s: &mut [f64; M],
+            dsdt: &mut [f64; M],
+        ) {
+            let (y, dy) = (Self::split(z), Self::split(dzdt));
+            self.system.event_functions(t, &y, &dy, s, dsdt);
         }
-    }
 
-    fn evolving_states(&self) -> IndexSet {
-        self.system
-            .evolving_states()
-            .union(IndexSet::range(NY..NY + D * D))
-    }
+        fn handle_event(&mut self, t: f64, z: &[f64; N], index: usize) {
+            let y = Self::split(z);
+            let mut q = [0.0; QY];
+            let (mut before, mut after) = ([0.0; NY], [0.0; NY]);
+            self.system.derivatives(t, &y, &mut before, &mut q);
+            let (_, rate) = self.event_value(t, &y, &before, index);
+            // n = ∂s/∂y over the tangent states, nondimensional (∂s/∂ỹ_j = ∂s/∂y_j s_j).
+            let mut normal = [0.0; D];
+            for (j, &(k, sk)) in self.dofs.iter().enumerate() {
+                let (mut yp, mut ym) = (y, y);
+                yp[k] += self.h * sk;
+                ym[k] -= self.h * sk;
+                let width = yp[k] - ym[k];
+                let (sp, _) = self.event_value(t, &yp, &before, index);
+                let (sm, _) = self.event_value(t, &ym, &before, index);
+                normal[j] = (sp - sm) / width * sk;
+            }
+            self.system.handle_event(t, &y, index);
+            self.system.derivatives(t, &y, &mut after, &mut q);
+            // S̃ = I + a nᵀ with a = (f⁺ − f⁻)/ṡ⁻, nondimensional.
+            let mut a = [0.0; D];
+            for (i, &(r, sr)) in self.dofs.iter().enumerate() {
+                a[i] = (after[r] - before[r]) / sr / rate;
+            }
+            let mut matrix = DMatrix::<f64>::identity(D, D);
+            for i in 0..D {
+                for j in 0..D {
+                    matrix[(i, j)] += a[i] * normal[j];
+                }
+            }
+            let salt = Saltation {
+                time: t,
+                event: index,
+                matrix,
+                event_rate: rate,
+            };
+            self.largest_deviation = self.largest_deviation.max(salt.deviation_from_identity());
+            self.count += 1;
+            // det(I + a nᵀ) = 1 + nᵀ a.
+            let det = 1.0 + (0..D).map(|i| normal[i] * a[i]).sum::<f64>();
+            if det.is_finite() {
+                self.log_det += det.abs().max(1e-300).ln();
+            }
+            if a.iter().all(|v| v.is_finite()) && a.iter().any(|&v| v != 0.0) {
+                // B ← U⁻¹ S U B = B + (U⁻¹ a)(nᵀ U B).
+                let u = DMatrix::from_fn(D, D, |i, j| z[NY + i * D + j]);
+                let ub = &u * DMatrix::from_fn(D, D, |i, j| self.b[i][j]);
+                let x = u
+                    .lu()
+                    .solve(&nalgebra::DVector::from_column_slice(&a))
+                    .expect("a fundamental matrix is invertible");
+                let row = nalgebra::RowDVector::from_row_slice(&normal) * ub;
+                for i in 0..D {
+                    for j in 0..D {
+                        self.b[i][j] += x[i] * row[j];
+                    }
+                }
+            }
+            if self.saltations.len() < self.keep {
+                self.saltations.push(salt);
+            }
+        }
 
-    /// The system's; ∫ tr J dt does not steer the step size.
-    fn evolving_quadratures(&self) -> IndexSet {
-        self.system.evolving_quadratures()
-    }
+        fn evolving_states(&self) -> IndexSet {
+            self.system
+                .evolving_states()
+                .union(IndexSet::range(NY..NY + D * D))
+        }
 
-    fn observe(&mut self, t: f64, z: &[f64; N]) {
-        self.system.observe(t, &Self::split(z));
+        /// The system's; ∫ tr J dt does not steer the step size.
+        fn evolving_quadratures(&self) -> IndexSet {
+            self.system.evolving_quadratures()
+        }
+
+        fn observe(&mut self, t: f64, z: &[f64; N]) {
+            self.system.observe(t, &Self::split(z));
+        }
     }
 }
 
@@ -340,21 +342,15 @@ pub trait TangentIntegration {
     fn tangent_states(&self) -> &[(usize, f64)];
 }
 
-/// A hybrid system `S` (NY states, QY quadratures, M event functions) integrated with d = D
-/// tangent vectors over the states `dofs` (index, scale: the tangent's coordinates are the
-/// states over their scales), N = NY + D², NQ = QY + 1.
-pub struct VariationalFlow<
-    S,
-    const NY: usize,
-    const QY: usize,
-    const M: usize,
-    const D: usize,
-    const N: usize,
-    const NQ: usize,
-> {
-    system: Variational<S, NY, QY, M, D, N, NQ>,
-    integrator: Integrator<N, NQ, M>,
-    states: Vec<(usize, f64)>,
+over_variational! {
+    /// A hybrid system `S` (NY states, QY quadratures, M event functions) integrated with d = D
+    /// tangent vectors over the states `dofs` (index, scale: the tangent's coordinates are the
+    /// states over their scales), N = NY + D², NQ = QY + 1.
+    pub struct VariationalFlow {
+        system: Variational<S, NY, QY, M, D, N, NQ>,
+        integrator: Integrator<N, NQ, M>,
+        states: Vec<(usize, f64)>,
+    }
 }
 
 /// Where a [`VariationalFlow`] starts and how it integrates.
@@ -376,124 +372,106 @@ pub struct FlowStart<const NY: usize, const QY: usize> {
     pub keep: usize,
 }
 
-impl<
-        S,
-        const NY: usize,
-        const QY: usize,
-        const M: usize,
-        const D: usize,
-        const N: usize,
-        const NQ: usize,
-    > VariationalFlow<S, NY, QY, M, D, N, NQ>
-where
-    S: HybridSystem<NY, QY, M>,
-{
-    /// `system` (in the mode of `start.state`) with W = I over `dofs`.
-    pub fn new(system: S, dofs: [(usize, f64); D], start: &FlowStart<NY, QY>) -> Self {
-        #[allow(clippy::let_unit_value)]
-        let () = Variational::<S, NY, QY, M, D, N, NQ>::LAYOUT;
-        let mut nominal = [1.0; N];
-        nominal[..NY].copy_from_slice(&start.state_nominal);
-        let mut z = [0.0; N];
-        z[..NY].copy_from_slice(&start.state);
-        let mut b = [[0.0; D]; D];
-        for (i, row) in b.iter_mut().enumerate() {
-            row[i] = 1.0;
-            z[NY + i * D + i] = 1.0;
+over_variational! {
+    impl VariationalFlow {
+        /// `system` (in the mode of `start.state`) with W = I over `dofs`.
+        pub fn new(system: S, dofs: [(usize, f64); D], start: &FlowStart<NY, QY>) -> Self {
+            #[allow(clippy::let_unit_value)]
+            let () = Variational::<S, NY, QY, M, D, N, NQ>::LAYOUT;
+            let mut nominal = [1.0; N];
+            nominal[..NY].copy_from_slice(&start.state_nominal);
+            let mut z = [0.0; N];
+            z[..NY].copy_from_slice(&start.state);
+            let mut b = [[0.0; D]; D];
+            for (i, row) in b.iter_mut().enumerate() {
+                row[i] = 1.0;
+                z[NY + i * D + i] = 1.0;
+            }
+            let mut q = [0.0; NQ];
+            q[..QY].copy_from_slice(&start.quadratures);
+            let settings = SolverSettings {
+                interpolate_outputs: false,
+                ..start.solver
+            };
+            let mut qn = [1.0; NQ];
+            qn[..QY].copy_from_slice(&start.quadrature_nominal);
+            let integrator =
+                Integrator::new(settings, nominal, start.time, z, q).with_quadrature_nominal(qn);
+            VariationalFlow {
+                system: Variational {
+                    system,
+                    dofs,
+                    h: start.fd_step,
+                    b,
+                    saltations: Vec::new(),
+                    keep: start.keep,
+                    count: 0,
+                    largest_deviation: 0.0,
+                    log_det: 0.0,
+                },
+                integrator,
+                states: dofs.to_vec(),
+            }
         }
-        let mut q = [0.0; NQ];
-        q[..QY].copy_from_slice(&start.quadratures);
-        let settings = SolverSettings {
-            interpolate_outputs: false,
-            ..start.solver
-        };
-        let mut qn = [1.0; NQ];
-        qn[..QY].copy_from_slice(&start.quadrature_nominal);
-        let integrator =
-            Integrator::new(settings, nominal, start.time, z, q).with_quadrature_nominal(qn);
-        VariationalFlow {
-            system: Variational {
-                system,
-                dofs,
-                h: start.fd_step,
-                b,
-                saltations: Vec::new(),
-                keep: start.keep,
-                count: 0,
-                largest_deviation: 0.0,
-                log_det: 0.0,
-            },
-            integrator,
-            states: dofs.to_vec(),
+
+        /// The system (its mode and counters) as the integration left it.
+        pub fn system(&self) -> &S {
+            &self.system.system
         }
-    }
 
-    /// The system (its mode and counters) as the integration left it.
-    pub fn system(&self) -> &S {
-        &self.system.system
-    }
-
-    /// The system's state.
-    pub fn state(&self) -> [f64; NY] {
-        Variational::<S, NY, QY, M, D, N, NQ>::split(self.integrator.state())
+        /// The system's state.
+        pub fn state(&self) -> [f64; NY] {
+            Variational::<S, NY, QY, M, D, N, NQ>::split(self.integrator.state())
+        }
     }
 }
 
-impl<
-        S,
-        const NY: usize,
-        const QY: usize,
-        const M: usize,
-        const D: usize,
-        const N: usize,
-        const NQ: usize,
-    > TangentIntegration for VariationalFlow<S, NY, QY, M, D, N, NQ>
-where
-    S: HybridSystem<NY, QY, M>,
-{
-    fn advance_to(&mut self, t: f64) -> Result<(), SolverError> {
-        self.integrator.advance_to(&mut self.system, t).map(|_| ())
-    }
-    fn time(&self) -> f64 {
-        self.integrator.t()
-    }
-    fn tangent(&self) -> DMatrix<f64> {
-        let z = self.integrator.state();
-        let u = DMatrix::from_fn(D, D, |i, j| z[NY + i * D + j]);
-        u * DMatrix::from_fn(D, D, |i, j| self.system.b[i][j])
-    }
-    fn set_tangent(&mut self, w: &DMatrix<f64>) {
-        assert_eq!(w.shape(), (D, D));
-        let mut z = *self.integrator.state();
-        for i in 0..D {
-            for j in 0..D {
-                z[NY + i * D + j] = w[(i, j)];
-                self.system.b[i][j] = if i == j { 1.0 } else { 0.0 };
-            }
+over_variational! {
+    impl TangentIntegration => VariationalFlow {
+        fn advance_to(&mut self, t: f64) -> Result<(), SolverError> {
+            self.integrator.advance_to(&mut self.system, t).map(|_| ())
         }
-        let (t, q) = (self.integrator.t(), *self.integrator.quadratures());
-        self.integrator.set_state(t, z, q);
-    }
-    fn divergence_integral(&self) -> f64 {
-        self.integrator.quadratures()[QY]
-    }
-    fn saltations(&self) -> &[Saltation] {
-        &self.system.saltations
-    }
-    fn saltation_count(&self) -> u64 {
-        self.system.count
-    }
-    fn largest_saltation_deviation(&self) -> f64 {
-        self.system.largest_deviation
-    }
-    fn saltation_log_det(&self) -> f64 {
-        self.system.log_det
-    }
-    fn rhs_evaluations(&self) -> u64 {
-        self.integrator.stats().rhs_evaluations
-    }
-    fn tangent_states(&self) -> &[(usize, f64)] {
-        &self.states
+        fn time(&self) -> f64 {
+            self.integrator.t()
+        }
+        fn tangent(&self) -> DMatrix<f64> {
+            let z = self.integrator.state();
+            let u = DMatrix::from_fn(D, D, |i, j| z[NY + i * D + j]);
+            u * DMatrix::from_fn(D, D, |i, j| self.system.b[i][j])
+        }
+        fn set_tangent(&mut self, w: &DMatrix<f64>) {
+            assert_eq!(w.shape(), (D, D));
+            let mut z = *self.integrator.state();
+            for i in 0..D {
+                for j in 0..D {
+                    z[NY + i * D + j] = w[(i, j)];
+                    self.system.b[i][j] = if i == j { 1.0 } else { 0.0 };
+                }
+            }
+            let (t, q) = (self.integrator.t(), *self.integrator.quadratures());
+            self.integrator.set_state(t, z, q);
+        }
+        fn divergence_integral(&self) -> f64 {
+            self.integrator.quadratures()[QY]
+        }
+        fn saltations(&self) -> &[Saltation] {
+            &self.system.saltations
+        }
+        fn saltation_count(&self) -> u64 {
+            self.system.count
+        }
+        fn largest_saltation_deviation(&self) -> f64 {
+            self.system.largest_deviation
+        }
+        fn saltation_log_det(&self) -> f64 {
+            self.system.log_det
+        }
+        fn rhs_evaluations(&self) -> u64 {
+            self.integrator.stats().rhs_evaluations
+        }
+        fn tangent_states(&self) -> &[(usize, f64)] {
+            &self.states
+        }
     }
 }
 
