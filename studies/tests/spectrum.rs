@@ -177,13 +177,18 @@ fn map_fills_lambda_of_periodic_points_with_the_spectrum() {
 
 #[test]
 fn bifurcation_over_another_parameter_needs_its_range() {
-    let e = refused(&["bifurcation", "--param", "contact.mu"]);
-    assert!(
-        e.contains("--param contact.mu") && e.contains("--from, --to and --step"),
-        "{e}"
-    );
-    let e = refused(&words("bifurcation --param contact.mu --from 0.1 --to 0.2"));
-    assert!(e.contains("--param contact.mu"), "{e}");
+    for line in [
+        "bifurcation --param contact.mu",
+        "bifurcation --param contact.mu --from 0.1 --to 0.2",
+    ] {
+        let e = refused(&words(line));
+        assert!(
+            e.contains(
+                "bifurcation --param contact.mu: give its range with --from, --to and --step"
+            ),
+            "{line}: {e}"
+        );
+    }
     let d = dir("bif-mu");
     let out = d.join("mu");
     let text = studies(&command("bifurcation --param contact.mu --from 0.1 --to 0.2 --step 0.1 --protocol same-ic --transient 10 --sampled 10", &out));

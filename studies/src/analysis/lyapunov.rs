@@ -227,14 +227,8 @@ over_variational! {
             }
         }
 
-        fn event_functions(
-            &self,
-            t: f64,
-            z: &[f64; N],
-            dzdt: &[f64; N],
-            s: &mut [f64; M],
-            dsdt: &mut [f64; M],
-        ) {
+        fn event_functions(&self, t: f64, z: &[f64; N], dzdt: &[f64; N],
+                           s: &mut [f64; M], dsdt: &mut [f64; M]) {
             let (y, dy) = (Self::split(z), Self::split(dzdt));
             self.system.event_functions(t, &y, &dy, s, dsdt);
         }

@@ -83,16 +83,22 @@ fn parse_summary(line: &str) -> Option<SummaryRow> {
     for (k, v) in end_state.iter_mut().enumerate() {
         *v = num(SUMMARY_STATE_COLUMN + k)?;
     }
+    // the columns value, eta, lyapunov_per_period, contact_fraction, whirl_mean, end_time
+    let [Some(value), Some(eta), Some(lyapunov), Some(contact_fraction), Some(whirl_mean), Some(end_time)] =
+        [3, 4, 8, 10, 13, 20].map(num)
+    else {
+        return None;
+    };
     Some(SummaryRow {
         branch: (Protocol::from_label(f[0])?, Direction::from_label(f[1])?),
         index: f[2].parse().ok()?,
-        value: num(3)?,
-        eta: num(4)?,
         motion: Motion::from_label(f[5]),
-        lyapunov: num(8)?,
-        contact_fraction: num(10)?,
-        whirl_mean: num(13)?,
-        end_time: num(20)?,
+        value,
+        eta,
+        lyapunov,
+        contact_fraction,
+        whirl_mean,
+        end_time,
         end_state,
     })
 }

@@ -44,7 +44,7 @@ pub struct RunArgs {
     #[command(flatten)]
     pub model: ModelArgs,
     /// η at the start of the ramp (1) [run-up 0.6, run-down 1.4]
-    #[arg(long = "from-eta", value_name = "1")]
+    #[arg(long, value_name = "1")]
     pub from_eta: Option<f64>,
     /// η at the end of the ramp (1) [run-up 1.4, run-down 0.6]; exponential: ends here
     #[arg(long = "to-eta", value_name = "1")]
@@ -56,7 +56,7 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value_t = ProfileArg::Linear)]
     pub profile: ProfileArg,
     /// Exponential profile: time constant T of Ω0 e^{-t/T} (s)
-    #[arg(long = "time-constant", default_value_t = 1.0, value_name = "S")]
+    #[arg(long, default_value_t = 1.0, value_name = "S")]
     pub time_constant: f64,
     /// Exponential profile: length of the linear pieces approximating it (s)
     #[arg(long, default_value_t = 1e-3, value_name = "S")]
@@ -65,7 +65,7 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 300, value_name = "PERIODS")]
     pub settle: usize,
     /// Samples per revolution (1)
-    #[arg(long = "per-revolution", default_value_t = 32, value_name = "N")]
+    #[arg(long, default_value_t = 32, value_name = "N")]
     pub per_revolution: usize,
     /// Then ramp back from the end to the start (same profile, reversed; linear) to show
     /// hysteresis
