@@ -3,14 +3,14 @@
 //! run-ups and run-downs, touchdowns and drops — each writing CSV plus an SVG picture.
 //!
 //! Each study is one module of [`study`] (its flags, run, CSV files and figure behind
-//! [`study::Study`]) and one line of the `studies!` list below.
+//! [`study::Study`]) and one line of the list of studies there.
 
 mod model_args;
 mod study;
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::Parser;
 
 pub use study::DriveModeArg;
 
@@ -32,37 +32,7 @@ Each command prints what it did and the files it wrote."
 )]
 struct Cli {
     #[command(subcommand)]
-    command: Command,
-}
-
-/// The subcommands: `Variant(study type)`, one line per study; the subcommand's name is the
-/// variant's in kebab case, its help the study type's doc comment.
-macro_rules! studies {
-    ($($variant:ident($study:ty),)*) => {
-        #[derive(Subcommand, Debug)]
-        enum Command {
-            $($variant(study::WithOutput<$study>),)*
-        }
-
-        impl Command {
-            fn execute(&self) -> study::Result<()> {
-                match self {
-                    $(Command::$variant(a) => a.execute(),)*
-                }
-            }
-        }
-    };
-}
-
-studies! {
-    Simulate(study::simulate::Simulate),
-    Poincare(study::poincare::Poincare),
-    Bifurcation(study::bifurcation::Bifurcation),
-    Map(study::map::Map),
-    RunUp(study::run::RunUp),
-    RunDown(study::run::RunDown),
-    Touchdown(study::touchdown::Touchdown),
-    Drop(study::drop::Drop),
+    command: study::Command,
 }
 
 fn main() -> ExitCode {

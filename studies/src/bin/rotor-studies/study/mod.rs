@@ -2,8 +2,8 @@
 //! module holds its arguments (the subcommand's flags, a clap `Args` struct), its run, its CSV
 //! files and its figure. [`execute`] drives every study the same way: run it (it prints the
 //! set-up and what it finds), save its CSV files, draw its figure, print its report and list
-//! the files written. Adding a study is one module here and one line in main.rs's `studies!`
-//! list.
+//! the files written. Adding a study is one module here and one line of the `studies!` list
+//! below.
 //!
 //! The shared pieces live here, written once: the output prefix and the "wrote" lines, the
 //! flags every study of a section shares ([`OutputArgs`], [`ClassifyArgs`], [`SectionArgs`]),
@@ -12,13 +12,38 @@
 //! library's ([`rotor_studies::analysis`]), as are the CSV helpers several studies share
 //! ([`rotor_studies::analysis::store`]) and the SVG writer ([`rotor_studies::analysis::plot`]).
 
-pub mod bifurcation;
-pub mod drop;
-pub mod map;
-pub mod poincare;
-pub mod run;
-pub mod simulate;
-pub mod touchdown;
+/// The studies, one line each: `module: Study…` declares the module (its file here) and a
+/// subcommand per study type in it, named after the type in kebab case (`RunUp`: `run-up`),
+/// its help the type's doc comment, in the order listed.
+macro_rules! studies {
+    ($($module:ident: $($study:ident)+,)*) => {
+        $(pub mod $module;)*
+
+        /// The subcommands.
+        #[derive(clap::Subcommand, Debug)]
+        pub enum Command {
+            $($($study(WithOutput<$module::$study>),)+)*
+        }
+
+        impl Command {
+            pub fn execute(&self) -> Result<()> {
+                match self {
+                    $($(Command::$study(a) => a.execute(),)+)*
+                }
+            }
+        }
+    };
+}
+
+studies! {
+    simulate: Simulate,
+    poincare: Poincare,
+    bifurcation: Bifurcation,
+    map: Map,
+    run: RunUp RunDown,
+    touchdown: Touchdown,
+    drop: Drop,
+}
 
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
