@@ -443,19 +443,9 @@ fn table_rows(path: &Path) -> Vec<String> {
 #[test]
 fn drop_writes_its_table_and_a_sweep_resumes_to_the_same_table() {
     let d = dir("cli");
-    let base = [
-        "drop",
-        "--race-motion",
-        "rotating",
-        "--duration",
-        "0.03",
-        "--threads",
-        "2",
-    ];
+    let base = "drop --race-motion rotating --duration 0.03 --threads 2";
     let one = d.join("one");
-    let mut args = base.to_vec();
-    args.extend(["--mu", "0.075", "--out", one.to_str().unwrap()]);
-    let out = studies(&args);
+    let out = studies(&command(&format!("{base} --mu 0.075"), &one));
     assert!(
         out.contains("first impact") && out.contains("levitated at Ω = 1285.30"),
         "{out}"
@@ -468,14 +458,8 @@ fn drop_writes_its_table_and_a_sweep_resumes_to_the_same_table() {
     assert_eq!(lines[0], FIGURE_COLUMNS.join(","));
 
     let sweep = d.join("mu");
-    let mut args = base.to_vec();
-    args.extend([
-        "--sweep",
-        "contact.mu",
-        "0.05:0.1:3",
-        "--out",
-        sweep.to_str().unwrap(),
-    ]);
+    let sweep_line = with_out(&format!("{base} --sweep contact.mu 0.05:0.1:3"), &sweep);
+    let args = words(&sweep_line);
     let out = studies(&args);
     assert!(out.contains("3 points to run on 2 threads"), "{out}");
     let points = d.join("mu-points.csv");
@@ -555,19 +539,9 @@ fn drop_refuses_what_it_cannot_run() {
 #[test]
 fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     let d = dir("torque");
-    let base = [
-        "drop",
-        "--drive-mode",
-        "torque",
-        "--duration",
-        "0.03",
-        "--threads",
-        "2",
-    ];
+    let base = "drop --drive-mode torque --duration 0.03 --threads 2";
     let one = d.join("one");
-    let mut args = base.to_vec();
-    args.extend(["--mu", "0.075", "--out", one.to_str().unwrap()]);
-    let out = studies(&args);
+    let out = studies(&command(&format!("{base} --mu 0.075"), &one));
     assert!(
         out.contains("drive: torque (zero torque from t = 0.01 s)"),
         "{out}"
@@ -578,14 +552,8 @@ fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     assert!(f.speed_after < 1285.3, "{f:?}");
 
     let sweep = d.join("mu");
-    let mut args = base.to_vec();
-    args.extend([
-        "--sweep",
-        "contact.mu",
-        "0.05:0.1:3",
-        "--out",
-        sweep.to_str().unwrap(),
-    ]);
+    let sweep_line = with_out(&format!("{base} --sweep contact.mu 0.05:0.1:3"), &sweep);
+    let args = words(&sweep_line);
     studies(&args);
     let points = d.join("mu-points.csv");
     let text = std::fs::read_to_string(&points).unwrap();
@@ -602,21 +570,7 @@ fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
     assert!(err.contains("written by another sweep set-up"), "{err}");
 
     let td = d.join("td");
-    let out = studies(&[
-        "touchdown",
-        "--amb-active",
-        "false",
-        "--gravity",
-        "9.81",
-        "--drive-mode",
-        "torque",
-        "--drive-torque",
-        "0.5",
-        "--duration",
-        "0.01",
-        "--out",
-        td.to_str().unwrap(),
-    ]);
+    let out = studies(&command("touchdown --amb-active false --gravity 9.81 --drive-mode torque --drive-torque 0.5 --duration 0.01", &td));
     assert!(out.contains("drive=torque T=0.5"), "{out}");
     let err = refused(&["simulate", "--drive-torque", "0.5"]);
     assert!(

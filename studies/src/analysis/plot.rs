@@ -126,10 +126,22 @@ fn range_of(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (mid - half, mid + half)
 }
 
-/// Draw the panels in a grid of `cols` columns into an SVG file of `size` px.
-pub fn write_svg(
+/// The drawing area of one panel.
+pub type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+
+/// An error of drawing into a file, as its message.
+pub type DrawError<'e> = &'e dyn Fn(&dyn std::fmt::Display) -> String;
+
+/// A panel that draws itself on its area of a picture (the error messages name the file).
+pub trait Drawn {
+    fn draw(&self, area: &Area, err: DrawError) -> Result<(), String>;
+}
+
+/// Draw the panels (charts [`Panel`] or maps [`MapPanel`]) in a grid of `cols` columns into
+/// an SVG file of `size` px.
+pub fn write_svg<P: Drawn>(
     path: &Path,
-    panels: &[Panel],
+    panels: &[P],
     cols: usize,
     size: (u32, u32),
 ) -> Result<(), String> {
@@ -139,24 +151,55 @@ pub fn write_svg(
     let rows = panels.len().div_ceil(cols.max(1));
     let areas = root.split_evenly((rows, cols.max(1)));
     for (panel, area) in panels.iter().zip(areas.iter()) {
+        panel.draw(area, &err)?;
+    }
+    root.present().map_err(|e| err(&e))?;
+    Ok(())
+}
+
+/// The axes of a chart on `area`: its title with its font size and margin (px), the axis
+/// labels, the ranges, six labels an axis, and a light mesh or none.
+fn axes<'a, 'b>(
+    area: &'a Area<'b>,
+    (title, (font, margin)): (&str, (u32, u32)),
+    (x_label, y_label): (&str, &str),
+    (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
+    mesh: bool,
+    err: DrawError,
+) -> Result<
+    ChartContext<
+        'a,
+        SVGBackend<'b>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    String,
+> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", font))
+        .margin(margin)
+        .x_label_area_size(36)
+        .y_label_area_size(56)
+        .build_cartesian_2d(x, y)
+        .map_err(|e| err(&e))?;
+    let mut m = chart.configure_mesh();
+    m.x_desc(x_label).y_desc(y_label).x_labels(6).y_labels(6);
+    if mesh {
+        m.light_line_style(WHITE);
+    } else {
+        m.disable_mesh();
+    }
+    m.draw().map_err(|e| err(&e))?;
+    Ok(chart)
+}
+
+impl Drawn for Panel {
+    fn draw(&self, area: &Area, err: DrawError) -> Result<(), String> {
+        let panel = self;
         let (x0, x1) = panel.x_range.unwrap_or_else(|| panel.data_range(|p| p.0));
         let (y0, y1) = panel.y_range.unwrap_or_else(|| panel.data_range(|p| p.1));
-        let mut chart = ChartBuilder::on(area)
-            .caption(&panel.title, ("sans-serif", 15))
-            .margin(8)
-            .x_label_area_size(36)
-            .y_label_area_size(56)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc(panel.x_label.as_str())
-            .y_desc(panel.y_label.as_str())
-            .x_labels(6)
-            .y_labels(6)
-            .light_line_style(WHITE)
-            .draw()
-            .map_err(|e| err(&e))?;
+        let titles = (panel.title.as_str(), (15, 8));
+        let labels = (panel.x_label.as_str(), panel.y_label.as_str());
+        let mut chart = axes(area, titles, labels, (x0..x1, y0..y1), true, err)?;
         let mut any_label = false;
         for s in &panel.series {
             let color = s.color;
@@ -209,9 +252,8 @@ pub fn write_svg(
                 .draw()
                 .map_err(|e| err(&e))?;
         }
+        Ok(())
     }
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
 }
 
 /// One chart of a two-parameter map: a coloured cell per grid point, with a legend of
@@ -258,43 +300,20 @@ fn cell_edges(values: &[f64]) -> Vec<f64> {
     }
 }
 
-/// Draw the map panels in a grid of `cols` columns into an SVG file of `size` px.
-pub fn write_map_svg(
-    path: &Path,
-    panels: &[MapPanel],
-    cols: usize,
-    size: (u32, u32),
-) -> Result<(), String> {
-    let err = |e: &dyn std::fmt::Display| format!("plot {}: {e}", path.display());
-    let root = SVGBackend::new(path, size).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let rows = panels.len().div_ceil(cols.max(1));
-    let areas = root.split_evenly((rows, cols.max(1)));
-    for (panel, area) in panels.iter().zip(areas.iter()) {
+impl Drawn for MapPanel {
+    fn draw(&self, area: &Area, err: DrawError) -> Result<(), String> {
+        let panel = self;
         let (w, _) = area.dim_in_pixel();
         let (chart_area, legend_area) = area.split_horizontally((w as f64 * 0.74) as u32);
         let (xe, ye) = (cell_edges(&panel.xs), cell_edges(&panel.ys));
         let (Some(&x0), Some(&x1), Some(&y0), Some(&y1)) =
             (xe.first(), xe.last(), ye.first(), ye.last())
         else {
-            continue;
+            return Ok(());
         };
-        let mut chart = ChartBuilder::on(&chart_area)
-            .caption(&panel.title, ("sans-serif", 14))
-            .margin(6)
-            .x_label_area_size(36)
-            .y_label_area_size(56)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| err(&e))?;
-        chart
-            .configure_mesh()
-            .x_desc(panel.x_label.as_str())
-            .y_desc(panel.y_label.as_str())
-            .x_labels(6)
-            .y_labels(6)
-            .disable_mesh()
-            .draw()
-            .map_err(|e| err(&e))?;
+        let titles = (panel.title.as_str(), (14, 6));
+        let labels = (panel.x_label.as_str(), panel.y_label.as_str());
+        let mut chart = axes(&chart_area, titles, labels, (x0..x1, y0..y1), false, err)?;
         let nx = panel.xs.len();
         let cells = panel.cells.iter().enumerate().filter_map(|(k, c)| {
             let (ix, iy) = (k % nx.max(1), k / nx.max(1));
@@ -337,9 +356,8 @@ pub fn write_map_svg(
                 ))
                 .map_err(|e| err(&e))?;
         }
+        Ok(())
     }
-    root.present().map_err(|e| err(&e))?;
-    Ok(())
 }
 
 /// A colour on a sequential ramp (dark blue → teal → yellow, after viridis) at `t` in [0, 1].
@@ -378,4 +396,51 @@ fn ramp(anchors: &[(f64, f64, f64)], t: f64) -> RGBColor {
     let (a, b) = (anchors[k], anchors[k + 1]);
     let mix = |u: f64, v: f64| (u + f * (v - u)).round().clamp(0.0, 255.0) as u8;
     RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// At most about `max` points of a time series: per bucket of consecutive points its
+/// smallest and largest value, in time order, so that the envelope of a fast oscillation
+/// survives the thinning (a picture of 1000 px needs no more).
+pub fn thin(points: Vec<(f64, f64)>, max: usize) -> Vec<(f64, f64)> {
+    let per = points.len().div_ceil(max.max(2) / 2).max(1);
+    if per <= 2 {
+        return points;
+    }
+    let mut out = Vec::with_capacity(2 * points.len() / per + 2);
+    for chunk in points.chunks(per) {
+        let lo = chunk
+            .iter()
+            .copied()
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        let hi = chunk
+            .iter()
+            .copied()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        if lo.0 <= hi.0 {
+            out.extend([lo, hi]);
+        } else {
+            out.extend([hi, lo]);
+        }
+    }
+    out
+}
+
+/// A vertical line at `t` across the data of `panel` (drawn in `color`): the start of rolling.
+pub fn mark(panel: Panel, t: f64, color: RGBColor) -> Panel {
+    let (lo, hi) = panel.y_range.unwrap_or_else(|| {
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.1))
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            })
+    });
+    if !(lo.is_finite() && hi.is_finite()) {
+        return panel;
+    }
+    panel.with(Series::line(vec![(t, lo), (t, hi)], color))
 }

@@ -2,7 +2,7 @@
 //! binary and process, and the program's run, success and refusal.
 #![allow(dead_code)] // each test binary uses its own subset
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// A fresh scratch directory for `name`, unique to this test binary and process.
@@ -44,4 +44,21 @@ pub fn refused(args: &[&str]) -> String {
         String::from_utf8_lossy(&out.stdout)
     );
     String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// The words of a command line, split at spaces (for [`studies`], [`refused`] and [`run`];
+/// the paths in it are the scratch directory's, without spaces).
+pub fn words(line: &str) -> Vec<&str> {
+    line.split_whitespace().collect()
+}
+
+/// `line` with `--out <out>` appended.
+pub fn with_out(line: &str, out: &Path) -> String {
+    format!("{line} --out {}", out.display())
+}
+
+/// The words of `line` with `--out <out>` appended (kept for the test binary's life, so that
+/// a test can extend them).
+pub fn command(line: &str, out: &Path) -> Vec<&'static str> {
+    words(Box::leak(with_out(line, out).into_boxed_str()))
 }
