@@ -1,276 +1,80 @@
 //! The RotorAuxBearing interface: the one variable table from which the FMI get/set dispatch,
-//! modelDescription.xml, the GUID, the documentation page and the name tests are derived
-//! (docs/interface.md is its rendering).
+//! both modelDescription.xml files, the GUID, the documentation page, the parameters'
+//! defaults, bounds and FMU-state layout, and the name tests are derived (docs/interface.md is
+//! its rendering).
 //!
-//! Each row is `variable => accessor`: the accessor ([`crate::adapter::binding::Binding`]) is
-//! where the adapter reads and writes the variable, so a new variable is this one edit.
-//! build.rs compiles this same file (`model_description::fmu_build_script!`) without the
-//! accessors (`ACCESSORS` and the imports they need are `#[cfg(fmu_library)]`, a cfg only
-//! the library has), so apart from them it may use only `model_description` items.
+//! Each row is `NAME = value reference: variable => accessor`: the constant [`vr`]`::NAME`,
+//! the variable with its start value, bounds and description, and the accessor
+//! ([`crate::adapter::binding::Binding`]) where the adapter reads and writes it, so a new
+//! variable is this one edit (docs/architecture.md, "Adding a variable"). The enumeration
+//! types are declared once each, with their Rust enums ([`crate::model::ContactLaw`], …).
 
 use model_description::builders::*;
 use model_description::*;
 
-// The accessors' names, for the library only (see `variable_table!`).
-#[cfg(fmu_library)]
-use crate::adapter::binding::{self, Binding};
-#[cfg(fmu_library)]
+use crate::adapter::binding::{self, Binding, Min::Exclusive, Min::Inclusive};
 use crate::model::system::state;
+use crate::model::{ContactLaw, DriveMode, FrictionModel, Mount, Parameters, RaceModel};
+use crate::solver::Method;
 
-/// Value references, one named constant per variable. One numbering space for all base types:
-/// inputs 1.., parameters 100.., solver settings 150.., states 200.., outputs 300..,
-/// state derivatives 400...
-pub mod vr {
-    // Inputs
-    pub const AMB_FX: u32 = 1;
-    pub const AMB_FY: u32 = 2;
-    pub const AMB_ACTIVE: u32 = 3;
-    pub const DRIVE_OMEGA: u32 = 4;
-    pub const DRIVE_TORQUE: u32 = 5;
-
-    // Parameters
-    pub const ROTOR_M: u32 = 100;
-    pub const ROTOR_E: u32 = 101;
-    pub const ROTOR_R: u32 = 102;
-    pub const AMB_K: u32 = 103;
-    pub const AMB_D: u32 = 104;
-    pub const CLEARANCE: u32 = 105;
-    pub const GRAVITY: u32 = 106;
-    pub const BEARING_XS: u32 = 107;
-    pub const BEARING_YS: u32 = 108;
-    pub const BEARING_MOUNT: u32 = 109;
-    pub const BEARING_M: u32 = 110;
-    pub const BEARING_K: u32 = 111;
-    pub const BEARING_D: u32 = 112;
-    pub const CONTACT_LAW: u32 = 113;
-    pub const CONTACT_KC: u32 = 114;
-    pub const CONTACT_KH: u32 = 115;
-    pub const CONTACT_ALPHA: u32 = 116;
-    pub const CONTACT_MU: u32 = 117;
-    pub const CONTACT_V_SLIP: u32 = 118;
-    pub const ROTOR_IP: u32 = 119;
-    pub const ROTOR_IT: u32 = 120;
-    pub const RACE_MODEL: u32 = 121;
-    pub const RACE_J: u32 = 122;
-    pub const RACE_DRAG_VISCOUS: u32 = 123;
-    pub const RACE_DRAG_COULOMB: u32 = 124;
-    pub const CONTACT_FRICTION_MODEL: u32 = 125;
-    pub const DRIVE_MODE: u32 = 126;
-
-    // Solver settings
-    pub const SOLVER_RTOL: u32 = 150;
-    pub const SOLVER_MAX_STEP: u32 = 151;
-    pub const SOLVER_METHOD: u32 = 152;
-
-    // States
-    pub const ROTOR_X: u32 = 200;
-    pub const ROTOR_Y: u32 = 201;
-    pub const ROTOR_VX: u32 = 202;
-    pub const ROTOR_VY: u32 = 203;
-    pub const ROTOR_THETA: u32 = 204;
-    pub const BEARING_X: u32 = 205;
-    pub const BEARING_Y: u32 = 206;
-    pub const BEARING_VX: u32 = 207;
-    pub const BEARING_VY: u32 = 208;
-    pub const RACE_OMEGA: u32 = 209;
-    pub const ROTOR_OMEGA: u32 = 210;
-
-    // Outputs
-    pub const CONTACT_ACTIVE: u32 = 300;
-    pub const CONTACT_COUNT: u32 = 301;
-    pub const CONTACT_PENETRATION: u32 = 302;
-    pub const CONTACT_N: u32 = 303;
-    pub const CONTACT_FRICTION: u32 = 304;
-    pub const CONTACT_FX: u32 = 305;
-    pub const CONTACT_FY: u32 = 306;
-    pub const CONTACT_NMAX: u32 = 307;
-    pub const AMB_FORCE_X: u32 = 308;
-    pub const AMB_FORCE_Y: u32 = 309;
-    pub const WHIRL_SPEED: u32 = 310;
-    pub const WHIRL_RATIO: u32 = 311;
-    pub const WHIRL_BACKWARD: u32 = 312;
-    pub const ENERGY_FRICTION: u32 = 313;
-    pub const ENERGY_CONTACT_DAMPING: u32 = 314;
-    pub const ND_X: u32 = 315;
-    pub const ND_Y: u32 = 316;
-    pub const ND_N: u32 = 317;
-    pub const ND_TAU: u32 = 318;
-    pub const ND_ETA: u32 = 319;
-    pub const CONTACT_SLIP: u32 = 320;
-    pub const CONTACT_STICKING: u32 = 321;
-    pub const ENERGY_RACE_DRAG: u32 = 322;
-    pub const ENERGY_DRIVE: u32 = 323;
-    pub const ENERGY_AMB_INPUT: u32 = 324;
-    pub const ENERGY_AMB_DAMPING: u32 = 325;
-    pub const ENERGY_MOUNT_DAMPING: u32 = 326;
-    pub const ENERGY_MECHANICAL: u32 = 327;
-    pub const ENERGY_BALANCE_RESIDUAL: u32 = 328;
-
-    // State derivatives (Model Exchange), in the order of the continuous states
-    pub const DER_ROTOR_X: u32 = 400;
-    pub const DER_ROTOR_Y: u32 = 401;
-    pub const DER_ROTOR_VX: u32 = 402;
-    pub const DER_ROTOR_VY: u32 = 403;
-    pub const DER_ROTOR_THETA: u32 = 404;
-    pub const DER_BEARING_X: u32 = 405;
-    pub const DER_BEARING_Y: u32 = 406;
-    pub const DER_BEARING_VX: u32 = 407;
-    pub const DER_BEARING_VY: u32 = 408;
-    pub const DER_ENERGY_FRICTION: u32 = 409;
-    pub const DER_ENERGY_CONTACT_DAMPING: u32 = 410;
-    pub const DER_RACE_OMEGA: u32 = 411;
-    pub const DER_ENERGY_RACE_DRAG: u32 = 412;
-    pub const DER_ROTOR_OMEGA: u32 = 413;
-    pub const DER_ENERGY_DRIVE: u32 = 414;
-    pub const DER_ENERGY_AMB_INPUT: u32 = 415;
-    pub const DER_ENERGY_AMB_DAMPING: u32 = 416;
-    pub const DER_ENERGY_MOUNT_DAMPING: u32 = 417;
-}
-
-/// Item values of the `contact.law` enumeration.
-pub mod contact_law {
-    pub const LINEAR: i32 = 1;
-    pub const HERTZ: i32 = 2;
-}
-
-/// Item values of the `bearing.mount` enumeration.
-pub mod bearing_mount {
-    pub const FIXED: i32 = 1;
-    pub const COMPLIANT: i32 = 2;
-}
-
-/// Item values of the `race.motion` enumeration.
-pub mod race_model {
-    pub const FIXED: i32 = 1;
-    pub const ROTATING: i32 = 2;
-}
-
-/// Item values of the `contact.frictionModel` enumeration.
-pub mod friction_model {
-    pub const REGULARISED: i32 = 1;
-    pub const STICK_SLIP: i32 = 2;
-}
-
-/// Item values of the `solver.method` enumeration.
-pub mod solver_method {
-    pub const DOPRI5: i32 = 1;
-    pub const DOP853: i32 = 2;
-}
-
-/// Item values of the `drive.mode` enumeration.
-pub mod drive_mode {
-    pub const SPEED: i32 = 1;
-    pub const TORQUE: i32 = 2;
-}
-
-/// Index of the race-model type in [`ENUMERATIONS`].
-pub const RACE_MODEL_TYPE: usize = 2;
-/// Index of the friction-model type in [`ENUMERATIONS`].
-pub const FRICTION_MODEL_TYPE: usize = 3;
-/// Index of the drive-mode type in [`ENUMERATIONS`].
-pub const DRIVE_MODE_TYPE: usize = 4;
-/// Index of the solver-method type in [`ENUMERATIONS`].
-pub const SOLVER_METHOD_TYPE: usize = 5;
-
-/// Index of the contact-law type in [`ENUMERATIONS`].
-pub const CONTACT_LAW_TYPE: usize = 0;
-/// Index of the bearing-mount type in [`ENUMERATIONS`].
-pub const BEARING_MOUNT_TYPE: usize = 1;
-
+/// The FMU's enumeration types, in the order of the XML's TypeDefinitions; each is declared
+/// with its Rust enum ([`model_description::enumeration!`]).
 pub const ENUMERATIONS: &[Enumeration] = &[
-    Enumeration {
-        name: "RotorAuxBearing.ContactLaw",
-        description: "Normal-force law of the rotor-bearing contact",
-        items: &[
-            (
-                "linear",
-                contact_law::LINEAR,
-                "Piecewise linear: N = kc delta",
-            ),
-            (
-                "hertz",
-                contact_law::HERTZ,
-                "Hertz with Hunt-Crossley damping: N = kH delta^1.5 (1 + 1.5 alpha delta')",
-            ),
-        ],
-    },
-    Enumeration {
-        name: "RotorAuxBearing.BearingMount",
-        description: "How the auxiliary bearing is mounted",
-        items: &[
-            (
-                "fixed",
-                bearing_mount::FIXED,
-                "Rigid: the bearing centre does not move",
-            ),
-            (
-                "compliant",
-                bearing_mount::COMPLIANT,
-                "Mass on a spring-damper (bearing.m, bearing.k, bearing.d)",
-            ),
-        ],
-    },
-    Enumeration {
-        name: "RotorAuxBearing.RaceModel",
-        description: "Whether the auxiliary bearing's inner race turns",
-        items: &[
-            ("fixed", race_model::FIXED, "The race stands still"),
-            (
-                "rotating",
-                race_model::ROTATING,
-                "The race spins at race.omega: J omega_r' = R_r f - T_d(omega_r)",
-            ),
-        ],
-    },
-    Enumeration {
-        name: "RotorAuxBearing.FrictionModel",
-        description: "Tangential law of the rotor-race contact",
-        items: &[
-            (
-                "regularised",
-                friction_model::REGULARISED,
-                "mu N clamp(v_s / contact.vSlip, -1, 1)",
-            ),
-            (
-                "stickSlip",
-                friction_model::STICK_SLIP,
-                "Coulomb friction with sticking as a contact mode (located stick and slip events)",
-            ),
-        ],
-    },
-    Enumeration {
-        name: "RotorAuxBearing.DriveMode",
-        description: "How the rotor's spin Omega is set",
-        items: &[
-            (
-                "speed",
-                drive_mode::SPEED,
-                "Prescribed by the input drive.Omega",
-            ),
-            (
-                "torque",
-                drive_mode::TORQUE,
-                "A state (rotor.Omega) driven by the input drive.torque and the friction torque",
-            ),
-        ],
-    },
-    Enumeration {
-        name: "RotorAuxBearing.SolverMethod",
-        description: "Embedded Runge-Kutta pair of the integrator",
-        items: &[
-            (
-                "dopri5",
-                solver_method::DOPRI5,
-                "Dormand-Prince 5(4) with a 4th-order dense output (Hairer's DOPRI5)",
-            ),
-            (
-                "dop853",
-                solver_method::DOP853,
-                "Dormand-Prince 8(5,3) with a 7th-order dense output (Hairer's DOP853)",
-            ),
-        ],
-    },
+    ContactLaw::ENUMERATION,
+    Mount::ENUMERATION,
+    RaceModel::ENUMERATION,
+    FrictionModel::ENUMERATION,
+    DriveMode::ENUMERATION,
+    Method::ENUMERATION,
 ];
+
+/// The index in [`ENUMERATIONS`] of `E`'s type (an enumeration row's base type).
+const fn type_of<E: Enumerated>() -> usize {
+    enumeration_index(ENUMERATIONS, E::ENUMERATION.name)
+}
+
+/// The enumeration codes by name, for the tests of the FMU crates: derived from the
+/// enumerations' one declaration, not a second list of codes.
+pub mod contact_law {
+    use crate::model::ContactLaw;
+    pub const LINEAR: i32 = ContactLaw::PiecewiseLinear.code();
+    pub const HERTZ: i32 = ContactLaw::Hertz.code();
+}
+
+/// Codes of `bearing.mount` (see [`contact_law`]).
+pub mod bearing_mount {
+    use crate::model::Mount;
+    pub const FIXED: i32 = Mount::Fixed.code();
+    pub const COMPLIANT: i32 = Mount::Compliant.code();
+}
+
+/// Codes of `race.motion` (see [`contact_law`]).
+pub mod race_model {
+    use crate::model::RaceModel;
+    pub const FIXED: i32 = RaceModel::Fixed.code();
+    pub const ROTATING: i32 = RaceModel::Rotating.code();
+}
+
+/// Codes of `contact.frictionModel` (see [`contact_law`]).
+pub mod friction_model {
+    use crate::model::FrictionModel;
+    pub const REGULARISED: i32 = FrictionModel::Regularised.code();
+    pub const STICK_SLIP: i32 = FrictionModel::StickSlip.code();
+}
+
+/// Codes of `solver.method` (see [`contact_law`]).
+pub mod solver_method {
+    use crate::solver::Method;
+    pub const DOPRI5: i32 = Method::Dopri5.code();
+    pub const DOP853: i32 = Method::Dop853.code();
+}
+
+/// Codes of `drive.mode` (see [`contact_law`]).
+pub mod drive_mode {
+    use crate::model::DriveMode;
+    pub const SPEED: i32 = DriveMode::Speed.code();
+    pub const TORQUE: i32 = DriveMode::Torque.code();
+}
 
 pub const UNITS: &[Unit] = &[
     si_units::ONE,
@@ -353,61 +157,87 @@ pub const REAL_TYPES: &[RealType] = &[
     },
 ];
 
-/// Defaults of the table (docs/model.md section 3) that other code may want by name.
+/// Start values of the table by name, for code that wants one. The clearance, the AMB
+/// stiffness and the rotor mass are the one place of their literal (their rows use these):
+/// the states' nominals are scaled by them, and a row cannot read another row of the table it
+/// is part of. The others are read from their rows.
 pub mod defaults {
-    pub const DRIVE_OMEGA: f64 = 857.0;
-    /// The start value of rotor.Omega, the initial spin in torque mode.
-    pub const ROTOR_OMEGA: f64 = 857.0;
+    use super::{start_of, vr, VARIABLES};
+
     pub const ROTOR_M: f64 = 3.36;
-    pub const ROTOR_E: f64 = 2.92e-5;
-    pub const ROTOR_R: f64 = 9.7e-3;
     pub const AMB_K: f64 = 2.467e6;
-    pub const AMB_D: f64 = 100.0;
     pub const CLEARANCE: f64 = 3.0e-4;
-    pub const BEARING_M: f64 = 0.069;
-    pub const BEARING_K: f64 = 1.0e7;
-    pub const BEARING_D: f64 = 500.0;
-    pub const CONTACT_KC: f64 = 1.0e7;
-    pub const CONTACT_KH: f64 = 2.4e9;
-    pub const CONTACT_ALPHA: f64 = 5.0;
-    pub const CONTACT_MU: f64 = 0.015;
-    pub const CONTACT_V_SLIP: f64 = 1.0e-3;
-    pub const ROTOR_IP: f64 = 0.001;
-    pub const ROTOR_IT: f64 = 0.017;
-    pub const RACE_J: f64 = 2.0e-6;
-    pub const RACE_DRAG_VISCOUS: f64 = 1.0e-7;
-    pub const RACE_DRAG_COULOMB: f64 = 5.0e-4;
-    pub const SOLVER_RTOL: f64 = 1.0e-8;
-    pub const SOLVER_MAX_STEP: f64 = 1.0e-3;
+
+    pub const DRIVE_OMEGA: f64 = start_of(VARIABLES, vr::DRIVE_OMEGA);
+    /// The start value of rotor.Omega, the initial spin in torque mode.
+    pub const ROTOR_OMEGA: f64 = start_of(VARIABLES, vr::ROTOR_OMEGA);
+    pub const ROTOR_R: f64 = start_of(VARIABLES, vr::ROTOR_R);
+    pub const CONTACT_V_SLIP: f64 = start_of(VARIABLES, vr::CONTACT_V_SLIP);
+    pub const SOLVER_RTOL: f64 = start_of(VARIABLES, vr::SOLVER_RTOL);
+    pub const SOLVER_MAX_STEP: f64 = start_of(VARIABLES, vr::SOLVER_MAX_STEP);
 }
 
-/// Number of Model Exchange states: the eleven of the state vector and seven energies.
-pub const ME_STATE_COUNT: usize = 18;
+/// The nominal of a continuous state of unit `unit`, from the clearance c, the AMB stiffness
+/// k1 and the rotor mass m: c for positions, c ω_n (ω_n = √(k1/m)) for velocities, 1 for
+/// angles, ω_n for spins, ½ k1 c² for energies. The one source of the XML `nominal`
+/// attributes (at the defaults), of `fmi2GetNominalsOfContinuousStates` and of the
+/// Co-Simulation integrator's error scales (at the parameters in use).
+pub const fn nominal(unit: &str, clearance: f64, amb_stiffness: f64, mass: f64) -> f64 {
+    let c = clearance;
+    let wn = const_sqrt(amb_stiffness / mass);
+    if str_eq(unit, "m") {
+        c
+    } else if str_eq(unit, "m/s") {
+        c * wn
+    } else if str_eq(unit, "rad") {
+        1.0
+    } else if str_eq(unit, "rad/s") {
+        wn
+    } else if str_eq(unit, "J") {
+        0.5 * amb_stiffness * c * c
+    } else {
+        panic!("no nominal scale for this unit")
+    }
+}
 
-/// The nominals of the eighteen Model Exchange states in their order (rotor x, y, vx, vy, θ,
-/// bearing x, y, vx, vy, race ω_r, rotor Ω, the seven energies), from the clearance c, the AMB
-/// stiffness k1 and the rotor mass m: c for positions, c ω_n (ω_n = √(k1/m)) for velocities, 1
-/// for θ, ω_n for the race's and the rotor's spin, ½ k1 c² for energies. The one source of the
-/// XML `nominal` attributes (at the defaults, [`NOMINALS`]), of
-/// `fmi2GetNominalsOfContinuousStates` and of the Co-Simulation integrator's error scales (at
-/// the parameters in use).
+/// [`nominal`] at the default parameters (what modelDescription.xml states).
+const fn default_nominal(unit: &str) -> f64 {
+    nominal(
+        unit,
+        defaults::CLEARANCE,
+        defaults::AMB_K,
+        defaults::ROTOR_M,
+    )
+}
+
+/// A continuous state ([`state`]) with its nominal at the defaults ([`default_nominal`]).
+const fn scaled_state(
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+) -> Variable {
+    state(name, unit, default_nominal(unit), description)
+}
+
+/// The nominals of the Model Exchange states in their order ([`CONTINUOUS_STATES`]): each
+/// state's [`nominal`] by its unit.
 pub const fn state_nominals(
     clearance: f64,
     amb_stiffness: f64,
     mass: f64,
 ) -> [f64; ME_STATE_COUNT] {
-    let c = clearance;
-    let wn = const_sqrt(amb_stiffness / mass);
-    let v = c * wn;
-    let e = 0.5 * amb_stiffness * c * c;
-    [c, c, v, v, 1.0, c, c, v, v, wn, wn, e, e, e, e, e, e, e]
+    let mut nominals = [0.0; ME_STATE_COUNT];
+    let mut i = 0;
+    while i < ME_STATE_COUNT {
+        let unit = match row(VARIABLES, CONTINUOUS_STATES[i].state).unit {
+            Some(unit) => unit,
+            None => panic!("a continuous state has no unit"),
+        };
+        nominals[i] = nominal(unit, clearance, amb_stiffness, mass);
+        i += 1;
+    }
+    nominals
 }
-
-/// The state nominals at the default parameters (what modelDescription.xml states), in the
-/// order of [`state_nominals`] (the index of a state in the state vector, the energies at 11
-/// to 17).
-pub const NOMINALS: [f64; ME_STATE_COUNT] =
-    state_nominals(defaults::CLEARANCE, defaults::AMB_K, defaults::ROTOR_M);
 
 /// √x for x > 0 and finite, usable in a constant (f64::sqrt is not a const fn): Newton's
 /// iteration from a power of two near the root, until it stops decreasing (it then sits on the
@@ -511,768 +341,703 @@ const ENERGY_AND_WORKS: &[u32] = &[
 model_description::variable_table! {
     accessors: Binding;
     // ---- inputs
-    real_input(
+    AMB_FX = 1: real_input(
         "amb.Fx",
-        vr::AMB_FX,
         "N",
         0.0,
         "External AMB force on the rotor, x (a controller's command); added to the internal spring-damper force",
     ) => Binding::Input(|u| &mut u.amb_force[0]),
-    real_input(
+    AMB_FY = 2: real_input(
         "amb.Fy",
-        vr::AMB_FY,
         "N",
         0.0,
         "External AMB force on the rotor, y (a controller's command); added to the internal spring-damper force",
     ) => Binding::Input(|u| &mut u.amb_force[1]),
-    boolean_input("amb.active", vr::AMB_ACTIVE, true, "Internal AMB spring-damper on (false = AMB failure: only amb.Fx, amb.Fy act)") => Binding::Switch(|u| &mut u.amb_active),
-    real_input(
+    AMB_ACTIVE = 3: boolean_input("amb.active", true, "Internal AMB spring-damper on (false = AMB failure: only amb.Fx, amb.Fy act)") => Binding::Switch(|u| &mut u.amb_active),
+    DRIVE_OMEGA = 4: real_input(
         "drive.Omega",
-        vr::DRIVE_OMEGA,
         "rad/s",
-        defaults::DRIVE_OMEGA,
+        857.0,
         "Drive (spin) speed Omega in speed mode (drive.mode = speed); its phase rotor.theta is integrated and dOmega/dt enters the unbalance force. Ignored in torque mode",
     ) => Binding::Input(|u| &mut u.drive_speed),
-    real_input(
+    DRIVE_TORQUE = 5: real_input(
         "drive.torque",
-        vr::DRIVE_TORQUE,
         "N.m",
         0.0,
         "Drive torque T on the rotor in torque mode (drive.mode = torque; 0 = power loss). Ignored in speed mode",
     ) => Binding::Input(|u| &mut u.drive_torque),
     // ---- parameters
-    real_parameter(
+    ROTOR_M = 100: real_parameter(
         "rotor.m",
-        vr::ROTOR_M,
         Fixed,
         "kg",
         defaults::ROTOR_M,
         Some(0.0),
         "Rotor mass m (must be > 0)",
-    ) => Binding::Parameter(|p| &mut p.mass),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.mass, Exclusive),
+    ROTOR_E = 101: real_parameter(
         "rotor.e",
-        vr::ROTOR_E,
         Fixed,
         "m",
-        defaults::ROTOR_E,
+        2.92e-5,
         Some(0.0),
         "Unbalance eccentricity e",
-    ) => Binding::Parameter(|p| &mut p.eccentricity),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.eccentricity, Inclusive),
+    ROTOR_R = 102: real_parameter(
         "rotor.R",
-        vr::ROTOR_R,
         Fixed,
         "m",
-        defaults::ROTOR_R,
+        9.7e-3,
         Some(0.0),
         "Rotor radius R at the contact (slip velocity v_t + R Omega)",
-    ) => Binding::Parameter(|p| &mut p.contact_radius),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.contact_radius, Inclusive),
+    AMB_K = 103: real_parameter(
         "amb.k",
-        vr::AMB_K,
         Tunable,
         "N/m",
         defaults::AMB_K,
         Some(0.0),
         "AMB stiffness k1 (tunable: may be changed between communication steps)",
-    ) => Binding::Parameter(|p| &mut p.amb_stiffness),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.amb_stiffness, Exclusive),
+    AMB_D = 104: real_parameter(
         "amb.d",
-        vr::AMB_D,
         Tunable,
         "N.s/m",
-        defaults::AMB_D,
+        100.0,
         Some(0.0),
         "AMB damping d1 (tunable: may be changed between communication steps)",
-    ) => Binding::Parameter(|p| &mut p.amb_damping),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.amb_damping, Inclusive),
+    CLEARANCE = 105: real_parameter(
         "clearance",
-        vr::CLEARANCE,
         Fixed,
         "m",
         defaults::CLEARANCE,
         Some(0.0),
         "Radial clearance c between rotor and auxiliary bearing (must be > 0)",
-    ) => Binding::Parameter(|p| &mut p.clearance),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.clearance, Exclusive),
+    GRAVITY = 106: real_parameter(
         "gravity",
-        vr::GRAVITY,
         Tunable,
         "m/s2",
         0.0,
         None,
         "Gravitational acceleration g in -y (0: off, as in the paper; tunable: may be changed between communication steps)",
-    ) => Binding::Parameter(|p| &mut p.gravity),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.gravity, Inclusive),
+    BEARING_XS = 107: real_parameter(
         "bearing.xs",
-        vr::BEARING_XS,
         Fixed,
         "m",
         0.0,
         None,
         "Misalignment of the auxiliary-bearing centre, x",
-    ) => Binding::Parameter(|p| &mut p.misalignment[0]),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.misalignment[0], Inclusive),
+    BEARING_YS = 108: real_parameter(
         "bearing.ys",
-        vr::BEARING_YS,
         Fixed,
         "m",
         0.0,
         None,
         "Misalignment of the auxiliary-bearing centre, y",
-    ) => Binding::Parameter(|p| &mut p.misalignment[1]),
-    enum_parameter(
+    ) => Binding::Parameter(|p| &mut p.misalignment[1], Inclusive),
+    BEARING_MOUNT = 109: enum_parameter(
         "bearing.mount",
-        vr::BEARING_MOUNT,
-        BEARING_MOUNT_TYPE,
-        bearing_mount::FIXED,
+        type_of::<Mount>(),
+        Mount::Fixed.code(),
         "Auxiliary-bearing mount: fixed = 1 (rigid), compliant = 2 (mass on a spring-damper)",
-    ) => Binding::Choice(binding::MOUNT),
-    enum_parameter(
+    ) => binding::choice!(mount),
+    RACE_MODEL = 121: enum_parameter(
         "race.motion",
-        vr::RACE_MODEL,
-        RACE_MODEL_TYPE,
-        race_model::FIXED,
+        type_of::<RaceModel>(),
+        RaceModel::Fixed.code(),
         "Inner race: fixed = 1 (stands still), rotating = 2 (spins up, state race.omega)",
-    ) => Binding::Choice(binding::RACE_MODEL),
-    real_parameter(
+    ) => binding::choice!(race_model),
+    RACE_J = 122: real_parameter(
         "race.J",
-        vr::RACE_J,
         Fixed,
         "kg.m2",
-        defaults::RACE_J,
+        2.0e-6,
         Some(0.0),
         "Polar moment of inertia J of the inner race about the bearing centre (rotating race; must be > 0)",
-    ) => Binding::Parameter(|p| &mut p.race_inertia),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.race_inertia, Exclusive),
+    RACE_DRAG_VISCOUS = 123: real_parameter(
         "race.dragViscous",
-        vr::RACE_DRAG_VISCOUS,
         Fixed,
         "N.m.s/rad",
-        defaults::RACE_DRAG_VISCOUS,
+        1.0e-7,
         Some(0.0),
         "Viscous drag b of the race's ball bearing, T_d = b omega_r + T_c sgn(omega_r)",
-    ) => Binding::Parameter(|p| &mut p.race_drag_viscous),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.race_drag_viscous, Inclusive),
+    RACE_DRAG_COULOMB = 124: real_parameter(
         "race.dragCoulomb",
-        vr::RACE_DRAG_COULOMB,
         Fixed,
         "N.m",
-        defaults::RACE_DRAG_COULOMB,
+        5.0e-4,
         Some(0.0),
         "Coulomb drag T_c of the race's ball bearing (sgn ramped over R_r omega_r within contact.vSlip)",
-    ) => Binding::Parameter(|p| &mut p.race_drag_coulomb),
-    enum_parameter(
+    ) => Binding::Parameter(|p| &mut p.race_drag_coulomb, Inclusive),
+    CONTACT_FRICTION_MODEL = 125: enum_parameter(
         "contact.frictionModel",
-        vr::CONTACT_FRICTION_MODEL,
-        FRICTION_MODEL_TYPE,
-        friction_model::STICK_SLIP,
+        type_of::<FrictionModel>(),
+        FrictionModel::StickSlip.code(),
         "Tangential law: regularised = 1 (ramp of width contact.vSlip), stickSlip = 2 (sticking as a contact mode)",
-    ) => Binding::Choice(binding::FRICTION_MODEL),
-    enum_parameter(
+    ) => binding::choice!(friction_model),
+    DRIVE_MODE = 126: enum_parameter(
         "drive.mode",
-        vr::DRIVE_MODE,
-        DRIVE_MODE_TYPE,
-        drive_mode::SPEED,
+        type_of::<DriveMode>(),
+        DriveMode::Speed.code(),
         "Spin: speed = 1 (prescribed by drive.Omega), torque = 2 (state rotor.Omega, driven by drive.torque and the friction torque)",
-    ) => Binding::Choice(binding::DRIVE_MODE),
-    real_parameter(
+    ) => binding::choice!(drive_mode),
+    BEARING_M = 110: real_parameter(
         "bearing.m",
-        vr::BEARING_M,
         Fixed,
         "kg",
-        defaults::BEARING_M,
+        0.069,
         Some(0.0),
         "Auxiliary-bearing mass mb (compliant mount; must be > 0)",
-    ) => Binding::Parameter(|p| &mut p.bearing_mass),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.bearing_mass, Exclusive),
+    BEARING_K = 111: real_parameter(
         "bearing.k",
-        vr::BEARING_K,
         Fixed,
         "N/m",
-        defaults::BEARING_K,
+        1.0e7,
         Some(0.0),
         "Mount stiffness k2 (compliant mount)",
-    ) => Binding::Parameter(|p| &mut p.mount_stiffness),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.mount_stiffness, Exclusive),
+    BEARING_D = 112: real_parameter(
         "bearing.d",
-        vr::BEARING_D,
         Fixed,
         "N.s/m",
-        defaults::BEARING_D,
+        500.0,
         Some(0.0),
         "Mount damping d2 (compliant mount)",
-    ) => Binding::Parameter(|p| &mut p.mount_damping),
-    enum_parameter(
+    ) => Binding::Parameter(|p| &mut p.mount_damping, Inclusive),
+    CONTACT_LAW = 113: enum_parameter(
         "contact.law",
-        vr::CONTACT_LAW,
-        CONTACT_LAW_TYPE,
-        contact_law::HERTZ,
+        type_of::<ContactLaw>(),
+        ContactLaw::Hertz.code(),
         "Normal-force law: linear = 1 (N = kc delta), hertz = 2 (Hertz with Hunt-Crossley damping)",
-    ) => Binding::Choice(binding::CONTACT_LAW),
-    real_parameter(
+    ) => binding::choice!(contact_law),
+    CONTACT_KC = 114: real_parameter(
         "contact.kc",
-        vr::CONTACT_KC,
         Fixed,
         "N/m",
-        defaults::CONTACT_KC,
+        1.0e7,
         Some(0.0),
         "Contact stiffness kc of the linear law",
-    ) => Binding::Parameter(|p| &mut p.linear_stiffness),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.linear_stiffness, Exclusive),
+    CONTACT_KH = 115: real_parameter(
         "contact.kH",
-        vr::CONTACT_KH,
         Fixed,
         "N/m1.5",
-        defaults::CONTACT_KH,
+        2.4e9,
         Some(0.0),
         "Hertz contact stiffness kH (N = kH delta^1.5 (1 + 1.5 alpha delta'))",
-    ) => Binding::Parameter(|p| &mut p.hertz_stiffness),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.hertz_stiffness, Exclusive),
+    CONTACT_ALPHA = 116: real_parameter(
         "contact.alpha",
-        vr::CONTACT_ALPHA,
         Fixed,
         "s/m",
-        defaults::CONTACT_ALPHA,
+        5.0,
         Some(0.0),
         "Hunt-Crossley damping coefficient alpha of the Hertz law",
-    ) => Binding::Parameter(|p| &mut p.hunt_crossley_alpha),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.hunt_crossley_alpha, Inclusive),
+    CONTACT_MU = 117: real_parameter(
         "contact.mu",
-        vr::CONTACT_MU,
         Tunable,
         "1",
-        defaults::CONTACT_MU,
+        0.015,
         Some(0.0),
         "Coulomb friction coefficient mu (tunable: may be changed between communication steps)",
-    ) => Binding::Parameter(|p| &mut p.friction_coefficient),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.friction_coefficient, Inclusive),
+    ROTOR_IP = 119: real_parameter(
         "rotor.Ip",
-        vr::ROTOR_IP,
         Fixed,
         "kg.m2",
-        defaults::ROTOR_IP,
+        0.001,
         Some(0.0),
         "Polar moment of inertia Ip of the rotor about its mass centre (Table 1 of the paper): the spin's inertia in torque mode and in the energy 0.5 Ip Omega^2 (the gyroscopic effect is neglected, as in the paper; must be > 0)",
-    ) => Binding::Parameter(|p| &mut p.polar_inertia),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.polar_inertia, Exclusive),
+    ROTOR_IT = 120: real_parameter(
         "rotor.It",
-        vr::ROTOR_IT,
         Fixed,
         "kg.m2",
-        defaults::ROTOR_IT,
+        0.017,
         Some(0.0),
         "Transverse moment of inertia of the rotor (Table 1 of the paper); unused by the planar model",
-    ) => Binding::Parameter(|p| &mut p.transverse_inertia),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.transverse_inertia, Exclusive),
+    CONTACT_V_SLIP = 118: real_parameter(
         "contact.vSlip",
-        vr::CONTACT_V_SLIP,
         Fixed,
         "m/s",
-        defaults::CONTACT_V_SLIP,
+        1.0e-3,
         Some(0.0),
         "Slip speed below which the Coulomb friction force ramps linearly to zero (regularisation of sgn(v_s), must be > 0)",
-    ) => Binding::Parameter(|p| &mut p.slip_regularisation),
-    real_parameter(
+    ) => Binding::Parameter(|p| &mut p.slip_regularisation, Exclusive),
+    SOLVER_RTOL = 150: real_parameter(
             "solver.rtol",
-            vr::SOLVER_RTOL,
             Fixed,
             "1",
-            defaults::SOLVER_RTOL,
+            1.0e-8,
             None,
             "Relative tolerance of the integrator (must be > 0); a tolerance given to fmi2SetupExperiment can only tighten it: the integrator uses the smaller of the two",
         ).with_bounds(0.0, 1.0) => Binding::Setting(|s| &mut s.rtol),
-    real_parameter(
+    SOLVER_MAX_STEP = 151: real_parameter(
             "solver.maxStep",
-            vr::SOLVER_MAX_STEP,
             Fixed,
             "s",
-            defaults::SOLVER_MAX_STEP,
+            1.0e-3,
             None,
             "Largest internal integrator step (must be > 0)",
         ).with_min(0.0) => Binding::Setting(|s| &mut s.max_step),
-    enum_parameter(
+    SOLVER_METHOD = 152: enum_parameter(
         "solver.method",
-        vr::SOLVER_METHOD,
-        SOLVER_METHOD_TYPE,
-        solver_method::DOP853,
+        type_of::<Method>(),
+        Method::Dop853.code(),
         "Runge-Kutta pair: dopri5 = 1 (5th order, 4th-order dense output), dop853 = 2 (8th order, 7th-order dense output); events, grazing and outputs use the method's own dense output",
-    ) => Binding::SettingChoice(binding::SOLVER_METHOD),
+    ) => binding::setting_choice!(method),
     // ---- states (settable before initialization)
-    state("rotor.x", vr::ROTOR_X, "m", NOMINALS[0], "Rotor centre position x (absolute frame)").with_dependencies(&[vr::ROTOR_X]) => Binding::State(state::X),
-    state("rotor.y", vr::ROTOR_Y, "m", NOMINALS[1], "Rotor centre position y (absolute frame)").with_dependencies(&[vr::ROTOR_Y]) => Binding::State(state::Y),
-    state("rotor.vx", vr::ROTOR_VX, "m/s", NOMINALS[2], "Rotor centre velocity x").with_dependencies(&[vr::ROTOR_VX]) => Binding::State(state::VX),
-    state("rotor.vy", vr::ROTOR_VY, "m/s", NOMINALS[3], "Rotor centre velocity y").with_dependencies(&[vr::ROTOR_VY]) => Binding::State(state::VY),
-    state(
+    ROTOR_X = 200: scaled_state("rotor.x", "m", "Rotor centre position x (absolute frame)").with_dependencies(&[vr::ROTOR_X]) => Binding::State(state::X),
+    ROTOR_Y = 201: scaled_state("rotor.y", "m", "Rotor centre position y (absolute frame)").with_dependencies(&[vr::ROTOR_Y]) => Binding::State(state::Y),
+    ROTOR_VX = 202: scaled_state("rotor.vx", "m/s", "Rotor centre velocity x").with_dependencies(&[vr::ROTOR_VX]) => Binding::State(state::VX),
+    ROTOR_VY = 203: scaled_state("rotor.vy", "m/s", "Rotor centre velocity y").with_dependencies(&[vr::ROTOR_VY]) => Binding::State(state::VY),
+    ROTOR_THETA = 204: scaled_state(
         "rotor.theta",
-        vr::ROTOR_THETA,
         "rad",
-        NOMINALS[4],
         "Unbalance phase angle theta, dtheta/dt = Omega (drive.Omega in speed mode, rotor.Omega in torque mode)",
     ).with_dependencies(&[vr::ROTOR_THETA]) => Binding::State(state::THETA),
-    state(
+    BEARING_X = 205: scaled_state(
         "bearing.x",
-        vr::BEARING_X,
         "m",
-        NOMINALS[5],
         "Auxiliary-bearing centre displacement x (compliant mount; 0 for a fixed mount)",
     ).with_dependencies(&[vr::BEARING_X]) => Binding::State(state::XB),
-    state(
+    BEARING_Y = 206: scaled_state(
         "bearing.y",
-        vr::BEARING_Y,
         "m",
-        NOMINALS[6],
         "Auxiliary-bearing centre displacement y (compliant mount; 0 for a fixed mount)",
     ).with_dependencies(&[vr::BEARING_Y]) => Binding::State(state::YB),
-    state(
+    BEARING_VX = 207: scaled_state(
         "bearing.vx",
-        vr::BEARING_VX,
         "m/s",
-        NOMINALS[7],
         "Auxiliary-bearing centre velocity x (compliant mount; 0 for a fixed mount)",
     ).with_dependencies(&[vr::BEARING_VX]) => Binding::State(state::VXB),
-    state(
+    BEARING_VY = 208: scaled_state(
         "bearing.vy",
-        vr::BEARING_VY,
         "m/s",
-        NOMINALS[8],
         "Auxiliary-bearing centre velocity y (compliant mount; 0 for a fixed mount)",
     ).with_dependencies(&[vr::BEARING_VY]) => Binding::State(state::VYB),
-    state(
+    RACE_OMEGA = 209: scaled_state(
         "race.omega",
-        vr::RACE_OMEGA,
         "rad/s",
-        NOMINALS[9],
         "Spin of the auxiliary bearing's inner race (rotating race; 0 for a fixed race)",
     ).with_dependencies(&[vr::RACE_OMEGA]) => Binding::State(state::OMEGA_R),
-    state(
+    ROTOR_OMEGA = 210: scaled_state(
         "rotor.Omega",
-        vr::ROTOR_OMEGA,
         "rad/s",
-        NOMINALS[10],
         "Spin speed Omega of the rotor: a state in torque mode (its start value is the initial spin); in speed mode it reads drive.Omega and the value set is not used",
-    ).with_start(defaults::ROTOR_OMEGA).with_dependencies(&[vr::ROTOR_OMEGA, vr::DRIVE_OMEGA]) => Binding::State(state::OMEGA),
+    ).with_start(857.0).with_dependencies(&[vr::ROTOR_OMEGA, vr::DRIVE_OMEGA]) => Binding::State(state::OMEGA),
     // ---- outputs
-    output(
+    CONTACT_ACTIVE = 300: output(
         "contact.active",
-        vr::CONTACT_ACTIVE,
         Boolean,
         None,
         KINEMATICS,
         "Rotor touches the bearing: penetration > 0 (even while a Hunt-Crossley N is clamped to 0)",
     ) => Binding::Flag(|o| o.contact_active),
-    output(
+    CONTACT_COUNT = 301: output(
             "contact.count",
-            vr::CONTACT_COUNT,
             Integer,
             None,
             KINEMATICS,
             "Number of contact onsets so far (a contact present at the start is not an onset)",
         ).with_min(0.0) => Binding::Count(|o| o.contact_count),
-    output(
+    CONTACT_PENETRATION = 302: output(
             "contact.penetration",
-            vr::CONTACT_PENETRATION,
             Real,
             Some("m"),
             POSITIONS,
             "Penetration delta = r - c, 0 when apart",
         ).with_min(0.0) => Binding::Output(|o| o.penetration),
-    output(
+    CONTACT_N = 303: output(
             "contact.N",
-            vr::CONTACT_N,
             Real,
             Some("N"),
             KINEMATICS,
             "Normal contact force magnitude N (never adhesive)",
         ).with_min(0.0) => Binding::Output(|o| o.normal_force),
-    output(
+    CONTACT_FRICTION = 304: output(
             "contact.friction",
-            vr::CONTACT_FRICTION,
             Real,
             Some("N"),
             SLIP,
             "Friction force magnitude (mu N, regularised near zero slip v_t + R Omega)",
         ).with_min(0.0) => Binding::Output(|o| o.friction_force),
-    output(
+    CONTACT_FX = 305: output(
         "contact.Fx",
-        vr::CONTACT_FX,
         Real,
         Some("N"),
         SLIP,
         "Contact force on the rotor, x (normal plus friction)",
     ) => Binding::Output(|o| o.contact_force[0]),
-    output(
+    CONTACT_FY = 306: output(
         "contact.Fy",
-        vr::CONTACT_FY,
         Real,
         Some("N"),
         SLIP,
         "Contact force on the rotor, y (normal plus friction)",
     ) => Binding::Output(|o| o.contact_force[1]),
-    output(
+    CONTACT_NMAX = 307: output(
             "contact.Nmax",
-            vr::CONTACT_NMAX,
             Real,
             Some("N"),
             KINEMATICS,
             "Largest normal force N so far (over accepted integrator steps and events)",
         ).with_min(0.0) => Binding::Output(|o| o.peak_normal_force),
-    output(
+    AMB_FORCE_X = 308: output(
         "amb.forceX",
-        vr::AMB_FORCE_X,
         Real,
         Some("N"),
         &[vr::AMB_FX, vr::AMB_ACTIVE, vr::ROTOR_X, vr::ROTOR_VX],
         "Total AMB force on the rotor, x: internal spring-damper (if amb.active) plus amb.Fx",
     ) => Binding::Output(|o| o.amb_force[0]),
-    output(
+    AMB_FORCE_Y = 309: output(
         "amb.forceY",
-        vr::AMB_FORCE_Y,
         Real,
         Some("N"),
         &[vr::AMB_FY, vr::AMB_ACTIVE, vr::ROTOR_Y, vr::ROTOR_VY],
         "Total AMB force on the rotor, y: internal spring-damper (if amb.active) plus amb.Fy",
     ) => Binding::Output(|o| o.amb_force[1]),
-    output(
+    WHIRL_SPEED = 310: output(
         "whirl.speed",
-        vr::WHIRL_SPEED,
         Real,
         Some("rad/s"),
         KINEMATICS,
         "Whirl speed psi' = (p x v_rel) / r^2 of the rotor centre about the bearing centre",
     ) => Binding::Output(|o| o.whirl_speed),
-    output(
+    WHIRL_RATIO = 311: output(
         "whirl.ratio",
-        vr::WHIRL_RATIO,
         Real,
         Some("1"),
         KINEMATICS_AND_OMEGA,
         "Whirl ratio psi'/Omega (0 when Omega = 0); negative is backward whirl",
     ) => Binding::Output(|o| o.whirl_ratio),
-    output(
+    WHIRL_BACKWARD = 312: output(
         "whirl.backward",
-        vr::WHIRL_BACKWARD,
         Boolean,
         None,
         KINEMATICS_AND_OMEGA,
         "In contact and whirling backward (whirl.ratio < -0.01)",
     ) => Binding::Flag(|o| o.backward_whirl),
-    output(
+    ENERGY_FRICTION = 313: output(
             "energy.friction",
-            vr::ENERGY_FRICTION,
             Real,
             Some("J"),
             &[vr::ENERGY_FRICTION],
             "Energy dissipated by friction so far (a continuous state in Model Exchange)",
-        ).with_min(0.0).with_nominal(NOMINALS[11]) => Binding::Output(|o| o.friction_energy),
-    output(
+        ).with_min(0.0).with_nominal(default_nominal("J")) => Binding::Output(|o| o.friction_energy),
+    ENERGY_CONTACT_DAMPING = 314: output(
             "energy.contactDamping",
-            vr::ENERGY_CONTACT_DAMPING,
             Real,
             Some("J"),
             &[vr::ENERGY_CONTACT_DAMPING],
             "Energy dissipated by contact (Hunt-Crossley) damping so far (a continuous state in Model Exchange)",
-        ).with_min(0.0).with_nominal(NOMINALS[12]) => Binding::Output(|o| o.contact_damping_energy),
-    output(
+        ).with_min(0.0).with_nominal(default_nominal("J")) => Binding::Output(|o| o.contact_damping_energy),
+    ENERGY_RACE_DRAG = 322: output(
             "energy.raceDrag",
-            vr::ENERGY_RACE_DRAG,
             Real,
             Some("J"),
             &[vr::ENERGY_RACE_DRAG],
             "Energy dissipated by the race's drag so far (rotating race; a continuous state in Model Exchange)",
-        ).with_min(0.0).with_nominal(NOMINALS[13]) => Binding::Output(|o| o.race_drag_energy),
-    output(
+        ).with_min(0.0).with_nominal(default_nominal("J")) => Binding::Output(|o| o.race_drag_energy),
+    ENERGY_DRIVE = 323: output(
             "energy.drive",
-            vr::ENERGY_DRIVE,
             Real,
             Some("J"),
             &[vr::ENERGY_DRIVE],
             "Work of the drive torque so far, integral of T Omega dt: drive.torque in torque mode, the torque that holds Omega to drive.Omega in speed mode (a continuous state in Model Exchange)",
-        ).with_nominal(NOMINALS[14]) => Binding::Output(|o| o.drive_energy),
-    output(
+        ).with_nominal(default_nominal("J")) => Binding::Output(|o| o.drive_energy),
+    ENERGY_AMB_INPUT = 324: output(
             "energy.ambInput",
-            vr::ENERGY_AMB_INPUT,
             Real,
             Some("J"),
             &[vr::ENERGY_AMB_INPUT],
             "Work of the external force inputs amb.Fx, amb.Fy so far (a continuous state in Model Exchange)",
-        ).with_nominal(NOMINALS[15]) => Binding::Output(|o| o.external_energy),
-    output(
+        ).with_nominal(default_nominal("J")) => Binding::Output(|o| o.external_energy),
+    ENERGY_AMB_DAMPING = 325: output(
             "energy.ambDamping",
-            vr::ENERGY_AMB_DAMPING,
             Real,
             Some("J"),
             &[vr::ENERGY_AMB_DAMPING],
             "Energy dissipated by the internal AMB damper so far (a continuous state in Model Exchange)",
-        ).with_min(0.0).with_nominal(NOMINALS[16]) => Binding::Output(|o| o.amb_damping_energy),
-    output(
+        ).with_min(0.0).with_nominal(default_nominal("J")) => Binding::Output(|o| o.amb_damping_energy),
+    ENERGY_MOUNT_DAMPING = 326: output(
             "energy.mountDamping",
-            vr::ENERGY_MOUNT_DAMPING,
             Real,
             Some("J"),
             &[vr::ENERGY_MOUNT_DAMPING],
             "Energy dissipated by the compliant mount's damper so far (a continuous state in Model Exchange)",
-        ).with_min(0.0).with_nominal(NOMINALS[17]) => Binding::Output(|o| o.mount_damping_energy),
-    output(
+        ).with_min(0.0).with_nominal(default_nominal("J")) => Binding::Output(|o| o.mount_damping_energy),
+    ENERGY_MECHANICAL = 327: output(
             "energy.mechanical",
-            vr::ENERGY_MECHANICAL,
             Real,
             Some("J"),
             ENERGY,
             "Mechanical energy E: kinetic (mass centre, spin 0.5 Ip Omega^2, race, bearing), AMB spring (while amb.active), contact, mount and gravity potentials",
         ) => Binding::Output(|o| o.mechanical_energy),
-    output(
+    ENERGY_BALANCE_RESIDUAL = 328: output(
             "energy.balanceResidual",
-            vr::ENERGY_BALANCE_RESIDUAL,
             Real,
             Some("J"),
             ENERGY_AND_WORKS,
             "Residual of the energy balance: E - E0 - (energy.drive + energy.ambInput - energy.ambDamping - energy.mountDamping - energy.contactDamping - energy.friction - energy.raceDrag); E0 is E at the start plus its jumps where an input or parameter changed it (amb.active, amb.k, gravity, a jump of drive.Omega). Zero up to the integrator's error",
         ) => Binding::Output(|o| o.energy_residual),
-    output(
+    CONTACT_SLIP = 320: output(
         "contact.slip",
-        vr::CONTACT_SLIP,
         Real,
         Some("m/s"),
         SLIP,
         "Slip speed v_s = v_t + R Omega - R_r race.omega at the contact, 0 when apart",
     ) => Binding::Output(|o| o.slip_velocity),
-    output(
+    CONTACT_STICKING = 321: output(
         "contact.sticking",
-        vr::CONTACT_STICKING,
         Boolean,
         None,
         SLIP,
         "Stick-slip friction: in contact and sticking (v_s = 0, no friction heat)",
     ) => Binding::Flag(|o| o.sticking),
-    output(
+    ND_X = 315: output(
         "nd.X",
-        vr::ND_X,
         Real,
         Some("1"),
         &[vr::ROTOR_X],
         "Nondimensional rotor position X = x / c",
     ) => Binding::Output(|o| o.nd_x),
-    output(
+    ND_Y = 316: output(
         "nd.Y",
-        vr::ND_Y,
         Real,
         Some("1"),
         &[vr::ROTOR_Y],
         "Nondimensional rotor position Y = y / c",
     ) => Binding::Output(|o| o.nd_y),
-    output(
+    ND_N = 317: output(
             "nd.N",
-            vr::ND_N,
             Real,
             Some("1"),
             KINEMATICS,
             "Nondimensional normal force N / (k1 c)",
         ).with_min(0.0) => Binding::Output(|o| o.nd_normal_force),
-    output(
+    ND_TAU = 318: output(
         "nd.tau",
-        vr::ND_TAU,
         Real,
         Some("1"),
         &[],
         "Nondimensional time tau = omega_n t, omega_n = sqrt(k1 / m)",
     ) => Binding::Output(|o| o.nd_time),
-    output(
+    ND_ETA = 319: output(
         "nd.eta",
-        vr::ND_ETA,
         Real,
         Some("1"),
         OMEGA,
         "Nondimensional drive speed eta = Omega / omega_n",
     ) => Binding::Output(|o| o.nd_eta),
     // ---- state derivatives (the right-hand side at the current point, in the current mode)
-    derivative("der(rotor.x)", vr::DER_ROTOR_X, "m/s", "Time derivative of rotor.x") => Binding::Derivative(state::X),
-    derivative("der(rotor.y)", vr::DER_ROTOR_Y, "m/s", "Time derivative of rotor.y") => Binding::Derivative(state::Y),
-    derivative(
+    DER_ROTOR_X = 400: derivative("der(rotor.x)", "m/s", "Time derivative of rotor.x") => Binding::Derivative(state::X),
+    DER_ROTOR_Y = 401: derivative("der(rotor.y)", "m/s", "Time derivative of rotor.y") => Binding::Derivative(state::Y),
+    DER_ROTOR_VX = 402: derivative(
         "der(rotor.vx)",
-        vr::DER_ROTOR_VX,
         "m/s2",
         "Time derivative of rotor.vx (rotor acceleration x)",
     ) => Binding::Derivative(state::VX),
-    derivative(
+    DER_ROTOR_VY = 403: derivative(
         "der(rotor.vy)",
-        vr::DER_ROTOR_VY,
         "m/s2",
         "Time derivative of rotor.vy (rotor acceleration y)",
     ) => Binding::Derivative(state::VY),
-    derivative(
+    DER_ROTOR_THETA = 404: derivative(
         "der(rotor.theta)",
-        vr::DER_ROTOR_THETA,
         "rad/s",
         "Time derivative of rotor.theta (= drive.Omega)",
     ) => Binding::Derivative(state::THETA),
-    derivative(
+    DER_BEARING_X = 405: derivative(
         "der(bearing.x)",
-        vr::DER_BEARING_X,
         "m/s",
         "Time derivative of bearing.x (0 for a fixed mount)",
     ) => Binding::Derivative(state::XB),
-    derivative(
+    DER_BEARING_Y = 406: derivative(
         "der(bearing.y)",
-        vr::DER_BEARING_Y,
         "m/s",
         "Time derivative of bearing.y (0 for a fixed mount)",
     ) => Binding::Derivative(state::YB),
-    derivative(
+    DER_BEARING_VX = 407: derivative(
         "der(bearing.vx)",
-        vr::DER_BEARING_VX,
         "m/s2",
         "Time derivative of bearing.vx (0 for a fixed mount)",
     ) => Binding::Derivative(state::VXB),
-    derivative(
+    DER_BEARING_VY = 408: derivative(
         "der(bearing.vy)",
-        vr::DER_BEARING_VY,
         "m/s2",
         "Time derivative of bearing.vy (0 for a fixed mount)",
     ) => Binding::Derivative(state::VYB),
-    derivative(
+    DER_RACE_OMEGA = 411: derivative(
         "der(race.omega)",
-        vr::DER_RACE_OMEGA,
         "rad/s2",
         "Time derivative of race.omega (0 for a fixed race)",
     ) => Binding::Derivative(state::OMEGA_R),
-    derivative(
+    DER_ROTOR_OMEGA = 413: derivative(
         "der(rotor.Omega)",
-        vr::DER_ROTOR_OMEGA,
         "rad/s2",
         "Time derivative of rotor.Omega: the spin's acceleration in torque mode; in speed mode the slope of drive.Omega (an input derivative of Co-Simulation; 0 in Model Exchange)",
     ) => Binding::Derivative(state::OMEGA),
-    derivative(
+    DER_ENERGY_FRICTION = 409: derivative(
         "der(energy.friction)",
-        vr::DER_ENERGY_FRICTION,
         "W",
         "Time derivative of energy.friction (friction heat rate)",
     ) => Binding::Derivative(binding::ME_FRICTION_ENERGY),
-    derivative(
+    DER_ENERGY_CONTACT_DAMPING = 410: derivative(
         "der(energy.contactDamping)",
-        vr::DER_ENERGY_CONTACT_DAMPING,
         "W",
         "Time derivative of energy.contactDamping (contact damping power)",
     ) => Binding::Derivative(binding::ME_CONTACT_DAMPING_ENERGY),
-    derivative(
+    DER_ENERGY_RACE_DRAG = 412: derivative(
         "der(energy.raceDrag)",
-        vr::DER_ENERGY_RACE_DRAG,
         "W",
         "Time derivative of energy.raceDrag (race drag power)",
     ) => Binding::Derivative(binding::ME_RACE_DRAG_ENERGY),
-    derivative(
+    DER_ENERGY_DRIVE = 414: derivative(
         "der(energy.drive)",
-        vr::DER_ENERGY_DRIVE,
         "W",
         "Time derivative of energy.drive (drive power T Omega)",
     ) => Binding::Derivative(binding::ME_DRIVE_ENERGY),
-    derivative(
+    DER_ENERGY_AMB_INPUT = 415: derivative(
         "der(energy.ambInput)",
-        vr::DER_ENERGY_AMB_INPUT,
         "W",
         "Time derivative of energy.ambInput (power of amb.Fx, amb.Fy)",
     ) => Binding::Derivative(binding::ME_AMB_INPUT_ENERGY),
-    derivative(
+    DER_ENERGY_AMB_DAMPING = 416: derivative(
         "der(energy.ambDamping)",
-        vr::DER_ENERGY_AMB_DAMPING,
         "W",
         "Time derivative of energy.ambDamping (AMB damper power)",
     ) => Binding::Derivative(binding::ME_AMB_DAMPING_ENERGY),
-    derivative(
+    DER_ENERGY_MOUNT_DAMPING = 417: derivative(
         "der(energy.mountDamping)",
-        vr::DER_ENERGY_MOUNT_DAMPING,
         "W",
         "Time derivative of energy.mountDamping (mount damper power)",
     ) => Binding::Derivative(binding::ME_MOUNT_DAMPING_ENERGY),
 }
 
+/// Number of Model Exchange states: one per `der(x)` row.
+pub const ME_STATE_COUNT: usize = count_derivatives(VARIABLES);
+
 /// The continuous states of Model Exchange, in the order of the state vector of
-/// fmi2GetContinuousStates: the eleven mechanical states (the bearing's four stay 0 with
-/// derivative 0 for a fixed mount, race.omega for a fixed race: their number is fixed per FMU;
-/// rotor.Omega follows drive.Omega in speed mode) and seven energies, which Co-Simulation
-/// integrates as quadratures.
-pub const CONTINUOUS_STATES: &[ContinuousState] = &[
-    ContinuousState {
-        state: vr::ROTOR_X,
-        derivative: vr::DER_ROTOR_X,
+/// fmi2GetContinuousStates: the `der(x)` rows in table order, each paired with its row `x`
+/// (the eleven mechanical states: the bearing's four stay 0 with derivative 0 for a fixed
+/// mount, race.omega for a fixed race, rotor.Omega follows drive.Omega in speed mode; and
+/// seven energies, which Co-Simulation integrates as quadratures).
+pub const CONTINUOUS_STATES: &[ContinuousState] = &continuous_states::<ME_STATE_COUNT>(VARIABLES);
+
+/// The event indicators in the order of `fmi2GetEventIndicators`/`fmi3GetEventIndicators`
+/// (docs/interface.md); the descriptions say where each is zero. FMI 3.0 declares a
+/// variable for each.
+pub const EVENT_INDICATORS: &[fmi3::EventIndicator] = &[
+    fmi3::EventIndicator {
+        name: "eventIndicator.gap",
+        description: "z0 = delta / c, the signed penetration (negative: the gap) over the clearance: the rotor touches the \
+                      race while z0 > 0 (contact onset and loss at its roots)",
     },
-    ContinuousState {
-        state: vr::ROTOR_Y,
-        derivative: vr::DER_ROTOR_Y,
+    fmi3::EventIndicator {
+        name: "eventIndicator.huntCrossley",
+        description: "z1 = 1 + 1.5 alpha delta', the Hunt-Crossley factor, while in Hertz \
+                      contact (the normal force is clamped to 0 while z1 < 0); +1 otherwise",
     },
-    ContinuousState {
-        state: vr::ROTOR_VX,
-        derivative: vr::DER_ROTOR_VX,
+    fmi3::EventIndicator {
+        name: "eventIndicator.whirl",
+        description: "z2 = whirl.ratio + 0.01 while in contact, +1 otherwise: whirl.backward \
+                      changes at its sign changes",
     },
-    ContinuousState {
-        state: vr::ROTOR_VY,
-        derivative: vr::DER_ROTOR_VY,
+    fmi3::EventIndicator {
+        name: "eventIndicator.slip",
+        description: "z3 = d v_s, the slip speed in the slip direction d, while slipping under \
+                      the stick-slip law (slip to stick or reversal at its root); +1 otherwise",
     },
-    ContinuousState {
-        state: vr::ROTOR_THETA,
-        derivative: vr::DER_ROTOR_THETA,
-    },
-    ContinuousState {
-        state: vr::BEARING_X,
-        derivative: vr::DER_BEARING_X,
-    },
-    ContinuousState {
-        state: vr::BEARING_Y,
-        derivative: vr::DER_BEARING_Y,
-    },
-    ContinuousState {
-        state: vr::BEARING_VX,
-        derivative: vr::DER_BEARING_VX,
-    },
-    ContinuousState {
-        state: vr::BEARING_VY,
-        derivative: vr::DER_BEARING_VY,
-    },
-    ContinuousState {
-        state: vr::RACE_OMEGA,
-        derivative: vr::DER_RACE_OMEGA,
-    },
-    ContinuousState {
-        state: vr::ROTOR_OMEGA,
-        derivative: vr::DER_ROTOR_OMEGA,
-    },
-    ContinuousState {
-        state: vr::ENERGY_FRICTION,
-        derivative: vr::DER_ENERGY_FRICTION,
-    },
-    ContinuousState {
-        state: vr::ENERGY_CONTACT_DAMPING,
-        derivative: vr::DER_ENERGY_CONTACT_DAMPING,
-    },
-    ContinuousState {
-        state: vr::ENERGY_RACE_DRAG,
-        derivative: vr::DER_ENERGY_RACE_DRAG,
-    },
-    ContinuousState {
-        state: vr::ENERGY_DRIVE,
-        derivative: vr::DER_ENERGY_DRIVE,
-    },
-    ContinuousState {
-        state: vr::ENERGY_AMB_INPUT,
-        derivative: vr::DER_ENERGY_AMB_INPUT,
-    },
-    ContinuousState {
-        state: vr::ENERGY_AMB_DAMPING,
-        derivative: vr::DER_ENERGY_AMB_DAMPING,
-    },
-    ContinuousState {
-        state: vr::ENERGY_MOUNT_DAMPING,
-        derivative: vr::DER_ENERGY_MOUNT_DAMPING,
+    fmi3::EventIndicator {
+        name: "eventIndicator.stick",
+        description: "z4 = mu N - |f*| while sticking under the stick-slip law (stick to slip \
+                      at its root); +1 otherwise",
     },
 ];
 
-/// `numberOfEventIndicators`: z0 = delta / c (the gap: contact while > 0), z1 = the
-/// Hunt-Crossley factor 1 + 1.5 alpha delta' while in Hertz contact (+1 otherwise), z2 = the
-/// whirl ratio psi'/Omega + 0.01 while in contact (+1 otherwise: whirl.backward changes at its
-/// sign changes), z3 = the slip speed times the slip direction while slipping under the stick-slip
-/// law, z4 = mu N - |f*| while sticking (+1 otherwise).
-pub const NUMBER_OF_EVENT_INDICATORS: u32 = 5;
+/// `numberOfEventIndicators`: [`EVENT_INDICATORS`].
+pub const NUMBER_OF_EVENT_INDICATORS: u32 = EVENT_INDICATORS.len() as u32;
+
+/// The whole interface, what both modelDescription.xml files are rendered from.
+pub const INTERFACE: Interface = Interface {
+    info: model_info(),
+    variables: VARIABLES,
+    enumerations: ENUMERATIONS,
+    units: UNITS,
+};
+
+/// The interface GUID (FMI 2.0 `guid`, FMI 3.0 `instantiationToken`), computed at compile
+/// time from the table by the function the XML writers use.
+pub const GUID: Guid = INTERFACE.guid();
+
+/// The parameters at the start values of the table's rows: each Real parameter row's start
+/// written through its accessor, each enumeration row's start code set.
+pub fn default_parameters() -> Parameters {
+    let mut p = Parameters::BLANK;
+    for (v, access) in VARIABLES.iter().zip(ACCESSORS) {
+        match access {
+            Binding::Parameter(field, _) => *field(&mut p) = v.start.unwrap_or(f64::NAN),
+            Binding::Choice(choice) => {
+                let code = v.start.unwrap_or(0.0) as i32;
+                (choice.set)(&mut p, v.name, code).expect("a row's start is one of its codes");
+            }
+            _ => {}
+        }
+    }
+    p
+}
+
+/// Checks every Real parameter row's value against the row's bounds (`min`, exclusive where
+/// the accessor says [`binding::Min::Exclusive`]; `max`) and for being finite, in table order.
+pub fn validate_parameters(p: &Parameters) -> Result<(), crate::model::ParameterError> {
+    for (v, access) in VARIABLES.iter().zip(ACCESSORS) {
+        let Binding::Parameter(field, min) = access else {
+            continue;
+        };
+        let value = *field(&mut { *p });
+        let fail = |reason| {
+            Err(crate::model::ParameterError {
+                name: v.name,
+                value,
+                reason,
+            })
+        };
+        if !value.is_finite() {
+            return fail("must be a finite number");
+        }
+        match (v.min, min) {
+            (Some(m), binding::Min::Exclusive) if value <= m => {
+                return fail(if m == 0.0 {
+                    "must be positive"
+                } else {
+                    "is at or below its minimum"
+                })
+            }
+            (Some(m), binding::Min::Inclusive) if value < m => {
+                return fail(if m == 0.0 {
+                    "must not be negative"
+                } else {
+                    "is below its minimum"
+                })
+            }
+            _ => {}
+        }
+        if v.max.is_some_and(|m| value > m) {
+            return fail("is above its maximum");
+        }
+    }
+    Ok(())
+}
 
 pub const LOG_CATEGORIES: &[LogCategory] = STANDARD_LOG_CATEGORIES;
 
@@ -1318,6 +1083,7 @@ pub const fn model_info() -> ModelInfo {
         }),
         log_categories: LOG_CATEGORIES,
         number_of_event_indicators: NUMBER_OF_EVENT_INDICATORS,
+        event_indicators: EVENT_INDICATORS,
         continuous_states: CONTINUOUS_STATES,
         real_types: REAL_TYPES,
     }
@@ -1337,6 +1103,7 @@ mod tests {
     #[test]
     fn table_passes_the_fmi_checks() {
         check_table(&model_info(), VARIABLES, ENUMERATIONS, UNITS).unwrap();
+        check_table_fmi3(&model_info(), VARIABLES, ENUMERATIONS, UNITS).unwrap();
     }
 
     #[test]
@@ -1486,10 +1253,13 @@ mod tests {
     }
 
     #[test]
-    fn generated_description_carries_the_build_guid() {
+    fn both_descriptions_carry_the_library_guid() {
         let guid = interface_guid(&model_info(), VARIABLES, ENUMERATIONS, UNITS);
-        assert_eq!(crate::GUID, guid);
-        assert!(crate::MODEL_DESCRIPTION_XML.contains(&format!("guid=\"{guid}\"")));
-        assert!(crate::MODEL_DESCRIPTION_XML.contains("modelIdentifier=\"RotorAuxBearing\""));
+        assert_eq!(crate::GUID, guid.as_str());
+        let xml = INTERFACE.fmi2_xml("2000-01-01T00:00:00Z");
+        assert!(xml.contains(&format!("guid=\"{guid}\"")));
+        assert!(xml.contains("modelIdentifier=\"RotorAuxBearing\""));
+        let xml3 = INTERFACE.fmi3_xml("2000-01-01T00:00:00Z");
+        assert!(xml3.contains(&format!("instantiationToken=\"{guid}\"")));
     }
 }

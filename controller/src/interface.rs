@@ -1,52 +1,17 @@
 //! The AmbController interface: the one variable table from which the get/set dispatch,
 //! modelDescription.xml, the GUID and the documentation page are derived.
 //!
-//! Each row is `variable => accessor` ([`crate::Access`]): a new variable is this one edit.
-//! build.rs compiles this same file (`model_description::fmu_build_script!`) without the
-//! accessors (they are `#[cfg(fmu_library)]`, a cfg only the library has), so apart from
-//! them it may use only `model_description` items.
+//! Each row is `NAME = value reference: variable => accessor` ([`vr`]`::NAME` and
+//! [`crate::Access`]): a new variable is this one edit. Value references: inputs 1..,
+//! outputs 10.., parameters 100.., drive (speed profile and speed loop) 120...
 
 use model_description::builders::*;
 use model_description::*;
 
-// The accessors' names, for the library only (see `variable_table!`).
-#[cfg(fmu_library)]
 use crate::Access;
 
 /// Value references: inputs 1.., outputs 10.., parameters 100.., drive (speed profile and
 /// speed loop) 120...
-pub mod vr {
-    pub const SENSOR_X: u32 = 1;
-    pub const SENSOR_Y: u32 = 2;
-    pub const SENSOR_OMEGA: u32 = 3;
-
-    pub const AMB_FX: u32 = 10;
-    pub const AMB_FY: u32 = 11;
-    pub const DRIVE_OMEGA: u32 = 12;
-    pub const POWERED: u32 = 13;
-    pub const SATURATED: u32 = 14;
-    pub const DRIVE_TORQUE: u32 = 15;
-    pub const DRIVE_SATURATED: u32 = 16;
-
-    pub const KP: u32 = 100;
-    pub const KD: u32 = 101;
-    pub const KI: u32 = 102;
-    pub const TF: u32 = 103;
-    pub const X0: u32 = 104;
-    pub const Y0: u32 = 105;
-    pub const FMAX: u32 = 106;
-    pub const T_FAIL: u32 = 107;
-
-    pub const OMEGA_START: u32 = 120;
-    pub const OMEGA_END: u32 = 121;
-    pub const RAMP_T_START: u32 = 122;
-    pub const RAMP_T_END: u32 = 123;
-    pub const DRIVE_KP: u32 = 124;
-    pub const DRIVE_KI: u32 = 125;
-    pub const DRIVE_TORQUE_MAX: u32 = 126;
-    pub const DRIVE_IP: u32 = 127;
-}
-
 /// Defaults of the table, by name.
 pub mod defaults {
     /// Equal to the rotor's k1 = `amb.k`, so that the closed loop's natural frequency is the
@@ -146,196 +111,185 @@ pub const REAL_TYPES: &[RealType] = &[
 model_description::variable_table! {
     accessors: Access;
     // ---- inputs
-    real_input("sensor.x", vr::SENSOR_X, "m", 0.0, "Measured rotor position x (connect to the rotor's rotor.x)").with_nominal(3e-4) => Access::Measured(0),
-    real_input("sensor.y", vr::SENSOR_Y, "m", 0.0, "Measured rotor position y (connect to the rotor's rotor.y)").with_nominal(3e-4) => Access::Measured(1),
-    real_input("sensor.Omega", vr::SENSOR_OMEGA, "rad/s", 0.0, "Measured spin speed, the speed loop's feedback (connect to the rotor's rotor.Omega in torque mode)").with_nominal(1e3) => Access::Measured(crate::SPEED),
+    SENSOR_X = 1: real_input("sensor.x", "m", 0.0, "Measured rotor position x (connect to the rotor's rotor.x)").with_nominal(3e-4) => Access::Measured(0),
+    SENSOR_Y = 2: real_input("sensor.y", "m", 0.0, "Measured rotor position y (connect to the rotor's rotor.y)").with_nominal(3e-4) => Access::Measured(1),
+    SENSOR_OMEGA = 3: real_input("sensor.Omega", "rad/s", 0.0, "Measured spin speed, the speed loop's feedback (connect to the rotor's rotor.Omega in torque mode)").with_nominal(1e3) => Access::Measured(crate::SPEED),
     // ---- outputs
-    output(
+    AMB_FX = 10: output(
         "amb.Fx",
-        vr::AMB_FX,
         BaseType::Real,
         Some("N"),
         &[vr::SENSOR_X],
         "Commanded AMB force in x on the rotor: sat(kp e + ki int(e) + kd de/dt filtered), e = x0 - sensor.x; 0 from tFail on",
     ) => Access::Output(|c| c.command(0).force),
-    output(
+    AMB_FY = 11: output(
         "amb.Fy",
-        vr::AMB_FY,
         BaseType::Real,
         Some("N"),
         &[vr::SENSOR_Y],
         "Commanded AMB force in y on the rotor: sat(kp e + ki int(e) + kd de/dt filtered), e = y0 - sensor.y; 0 from tFail on",
     ) => Access::Output(|c| c.command(1).force),
-    output(
+    DRIVE_OMEGA = 12: output(
         "drive.Omega",
-        vr::DRIVE_OMEGA,
         BaseType::Real,
         Some("rad/s"),
         &[],
         "Drive speed command: drive.OmegaStart until ramp.tStart, linear ramp to drive.OmegaEnd at ramp.tEnd, then constant (connect to the rotor's drive.Omega)",
     ) => Access::Output(|c| c.ramp.at(c.time)),
-    output(
+    POWERED = 13: output(
         "controller.powered",
-        vr::POWERED,
         BaseType::Boolean,
         None,
         &[],
         "true before tFail; false from tFail on (power loss: zero forces and zero drive torque)",
     ) => Access::Flag(|c| c.powered()),
-    output(
+    SATURATED = 14: output(
         "controller.saturated",
-        vr::SATURATED,
         BaseType::Boolean,
         None,
         &[vr::SENSOR_X, vr::SENSOR_Y],
         "A force command is clipped to +-Fmax (its integrator is then held when the error drives it further into saturation)",
     ) => Access::Flag(|c| c.command(0).saturated || c.command(1).saturated),
-    output(
+    DRIVE_TORQUE = 15: output(
         "drive.torque",
-        vr::DRIVE_TORQUE,
         BaseType::Real,
         Some("N.m"),
         &[vr::SENSOR_OMEGA],
         "Drive torque command on the rotor: sat(drive.kp e + drive.ki int(e) + drive.Ip dOmega_cmd/dt) within +-drive.torqueMax, e = drive.Omega - sensor.Omega; 0 from tFail on (connect to the rotor's drive.torque, drive.mode = torque)",
     ) => Access::Output(|c| c.drive_torque().torque),
-    output(
+    DRIVE_SATURATED = 16: output(
         "drive.saturated",
-        vr::DRIVE_SATURATED,
         BaseType::Boolean,
         None,
         &[vr::SENSOR_OMEGA],
         "The drive torque command is clipped to +-drive.torqueMax (its integrator is then held when the speed error drives it further into saturation)",
     ) => Access::Flag(|c| c.drive_torque().saturated),
     // ---- parameters
-    real_parameter(
-        "kp",
-        vr::KP, Variability::Tunable,
+    KP = 100: real_parameter(
+        "kp", Variability::Tunable,
         "N/m",
         defaults::KP,
         Some(0.0),
         "Proportional gain (equivalent bearing stiffness) of both axes",
     ) => Access::Parameter(|c| &mut c.gains.kp),
-    real_parameter(
-        "kd",
-        vr::KD, Variability::Tunable,
+    KD = 101: real_parameter(
+        "kd", Variability::Tunable,
         "N.s/m",
         defaults::KD,
         Some(0.0),
         "Derivative gain (equivalent bearing damping) of both axes",
     ) => Access::Parameter(|c| &mut c.gains.kd),
-    real_parameter(
-        "ki",
-        vr::KI, Variability::Tunable,
+    KI = 102: real_parameter(
+        "ki", Variability::Tunable,
         "N/(m.s)",
         defaults::KI,
         Some(0.0),
         "Integral gain of both axes",
     ) => Access::Parameter(|c| &mut c.gains.ki),
-    real_parameter(
-        "Tf",
-        vr::TF, Variability::Fixed,
+    TF = 103: real_parameter(
+        "Tf", Variability::Fixed,
         "s",
         defaults::TF,
         Some(0.0),
         "Time constant of the first-order filter of the derivative term, kd s / (Tf s + 1); > 0",
     ) => Access::Parameter(|c| &mut c.gains.filter_time),
-    real_parameter(
-        "x0",
-        vr::X0, Variability::Tunable,
+    X0 = 104: real_parameter(
+        "x0", Variability::Tunable,
         "m",
         0.0,
         None,
         "Position set point x",
     ) => Access::Parameter(|c| &mut c.set_point[0]),
-    real_parameter(
-        "y0",
-        vr::Y0, Variability::Tunable,
+    Y0 = 105: real_parameter(
+        "y0", Variability::Tunable,
         "m",
         0.0,
         None,
         "Position set point y",
     ) => Access::Parameter(|c| &mut c.set_point[1]),
-    real_parameter(
-        "Fmax",
-        vr::FMAX, Variability::Tunable,
+    FMAX = 106: real_parameter(
+        "Fmax", Variability::Tunable,
         "N",
         defaults::FMAX,
         Some(0.0),
         "Force saturation: each axis' command is clipped to [-Fmax, Fmax]",
     ) => Access::Parameter(|c| &mut c.gains.force_limit),
-    real_parameter(
-        "tFail",
-        vr::T_FAIL, Variability::Tunable,
+    T_FAIL = 107: real_parameter(
+        "tFail", Variability::Tunable,
         "s",
         defaults::T_FAIL,
         None,
         "Failure time: from the first communication point t >= tFail on, both force commands are 0 (power loss)",
     ) => Access::Parameter(|c| &mut c.fail_time),
-    real_parameter(
-        "drive.OmegaStart",
-        vr::OMEGA_START, Variability::Tunable,
+    OMEGA_START = 120: real_parameter(
+        "drive.OmegaStart", Variability::Tunable,
         "rad/s",
         defaults::OMEGA_START,
         None,
         "Drive speed command drive.Omega before ramp.tStart (the ramp's start value)",
     ) => Access::Parameter(|c| &mut c.ramp.omega_start),
-    real_parameter(
-        "drive.OmegaEnd",
-        vr::OMEGA_END, Variability::Tunable,
+    OMEGA_END = 121: real_parameter(
+        "drive.OmegaEnd", Variability::Tunable,
         "rad/s",
         defaults::OMEGA_END,
         None,
         "Drive speed command drive.Omega from ramp.tEnd on (the ramp's end value)",
     ) => Access::Parameter(|c| &mut c.ramp.omega_end),
-    real_parameter(
-        "ramp.tStart",
-        vr::RAMP_T_START, Variability::Tunable,
+    RAMP_T_START = 122: real_parameter(
+        "ramp.tStart", Variability::Tunable,
         "s",
         defaults::RAMP_T_START,
         None,
         "Start of the drive speed ramp from drive.OmegaStart",
     ) => Access::Parameter(|c| &mut c.ramp.t_start),
-    real_parameter(
-        "ramp.tEnd",
-        vr::RAMP_T_END, Variability::Tunable,
+    RAMP_T_END = 123: real_parameter(
+        "ramp.tEnd", Variability::Tunable,
         "s",
         defaults::RAMP_T_END,
         None,
         "End of the drive speed ramp, reaching drive.OmegaEnd (>= ramp.tStart)",
     ) => Access::Parameter(|c| &mut c.ramp.t_end),
-    real_parameter(
-        "drive.kp",
-        vr::DRIVE_KP, Variability::Tunable,
+    DRIVE_KP = 124: real_parameter(
+        "drive.kp", Variability::Tunable,
         "N.m.s/rad",
         defaults::DRIVE_KP,
         Some(0.0),
         "Proportional gain of the speed loop (2 zeta omega_s Ip: omega_s = 20 rad/s, zeta = 1 for Ip = 1e-3 kg m2)",
     ) => Access::Parameter(|c| &mut c.drive.kp),
-    real_parameter(
-        "drive.ki",
-        vr::DRIVE_KI, Variability::Tunable,
+    DRIVE_KI = 125: real_parameter(
+        "drive.ki", Variability::Tunable,
         "N.m/rad",
         defaults::DRIVE_KI,
         Some(0.0),
         "Integral gain of the speed loop (omega_s^2 Ip): no steady-state speed error under a constant load torque",
     ) => Access::Parameter(|c| &mut c.drive.ki),
-    real_parameter(
-        "drive.torqueMax",
-        vr::DRIVE_TORQUE_MAX, Variability::Tunable,
+    DRIVE_TORQUE_MAX = 126: real_parameter(
+        "drive.torqueMax", Variability::Tunable,
         "N.m",
         defaults::DRIVE_TORQUE_MAX,
         Some(0.0),
         "Drive torque saturation: drive.torque is clipped to [-drive.torqueMax, drive.torqueMax]",
     ) => Access::Parameter(|c| &mut c.drive.torque_limit),
-    real_parameter(
-        "drive.Ip",
-        vr::DRIVE_IP, Variability::Tunable,
+    DRIVE_IP = 127: real_parameter(
+        "drive.Ip", Variability::Tunable,
         "kg.m2",
         defaults::DRIVE_IP,
         Some(0.0),
         "Inertia of the speed loop's feed-forward drive.Ip dOmega_cmd/dt (the rotor's rotor.Ip; 0 = no feed-forward)",
     ) => Access::Parameter(|c| &mut c.drive.inertia),
 }
+
+/// The whole interface, what both modelDescription.xml files are rendered from.
+pub const INTERFACE: Interface = Interface {
+    info: model_info(),
+    variables: VARIABLES,
+    enumerations: ENUMERATIONS,
+    units: UNITS,
+};
+
+/// The interface GUID, computed at compile time from the table by the function the XML
+/// writers use.
+pub const GUID: Guid = INTERFACE.guid();
 
 /// Everything of the description besides the tables.
 pub const fn model_info() -> ModelInfo {
@@ -371,6 +325,7 @@ pub const fn model_info() -> ModelInfo {
         model_exchange: None,
         log_categories: STANDARD_LOG_CATEGORIES,
         number_of_event_indicators: 0,
+        event_indicators: &[],
         continuous_states: &[],
         real_types: REAL_TYPES,
     }

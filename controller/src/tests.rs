@@ -5,6 +5,10 @@ use super::*;
 use interface::vr;
 use model_description::{BaseType, Causality};
 
+/// The FMI 2.0 modelDescription.xml of the table.
+static MODEL_DESCRIPTION_XML: std::sync::LazyLock<String> =
+    std::sync::LazyLock::new(|| interface::INTERFACE.fmi2_xml("2000-01-01T00:00:00Z"));
+
 fn no_log(_: LogCategory, _: &str) {}
 
 fn initialized() -> AmbController {
@@ -546,7 +550,7 @@ fn error_integral_of_the_ramp_is_exact() {
 
 /// The ScalarVariable element of `name` in the generated modelDescription.xml.
 fn scalar_variable(name: &str) -> &'static str {
-    let xml = MODEL_DESCRIPTION_XML;
+    let xml: &'static str = &MODEL_DESCRIPTION_XML;
     let start = xml
         .find(&format!("<ScalarVariable name=\"{name}\""))
         .unwrap_or_else(|| panic!("{name} is not in modelDescription.xml"));

@@ -129,7 +129,7 @@ pub enum Standard {
 
 /// What the FMI 3.0 archive's page says of its interface (docs/fmi3.md).
 fn fmi3_note(product: &Product) -> String {
-    let me = if product.info.model_exchange.is_some() {
+    let me = if product.interface.info.model_exchange.is_some() {
         " and Model Exchange (event indicators as variables from value reference 1000000 on)"
     } else {
         ""
@@ -141,17 +141,17 @@ fn fmi3_note(product: &Product) -> String {
          Integers <code>Int32</code>, and Enumerations are read and set with \
          <code>fmi3GetInt64</code>/<code>fmi3SetInt64</code>. The FMI 3.0 description also \
          declares the independent variable <code>time</code> (value reference 0).</p>\n",
-        id = escape(product.info.model_identifier),
-        version = escape(product.info.version),
-        license = escape(product.info.license),
+        id = escape(product.interface.info.model_identifier),
+        version = escape(product.interface.info.version),
+        license = escape(product.interface.info.license),
     )
 }
 
 /// The whole page of `product` in its archive of `standard`; `plot` is an `<svg>` element of
 /// the default experiment, if one was rendered.
 pub fn index_html(product: &Product, plot: Option<&str>, standard: Standard) -> String {
-    let info = product.info;
-    let enumerations = product.enumerations;
+    let info = product.interface.info;
+    let enumerations = product.interface.enumerations;
     let experiment = info.default_experiment;
     let mut h = String::new();
     let _ = write!(
@@ -204,7 +204,7 @@ pub fn index_html(product: &Product, plot: Option<&str>, standard: Standard) -> 
     }
 
     h.push_str("<h2>Variables</h2>\n");
-    for (title, rows) in sections(product.variables) {
+    for (title, rows) in sections(product.interface.variables) {
         let _ = writeln!(h, "<h3>{title}</h3>");
         h.push_str(
             "<table>\n<tr><th>name</th><th>value ref.</th><th>type</th><th>causality</th>\
@@ -257,7 +257,7 @@ mod tests {
 
     fn lists_every_variable(product: &Product) {
         let html = index_html(product, None, Standard::Fmi2);
-        for v in product.variables {
+        for v in product.interface.variables {
             let row_start = format!(
                 "<tr><td><code>{}</code></td><td>{}</td>",
                 v.name, v.value_reference

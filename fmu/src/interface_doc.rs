@@ -27,7 +27,7 @@ pub fn interface_markdown() -> String {
 }
 
 fn product_section(md: &mut String, product: &Product) {
-    let info = &product.info;
+    let info = &product.interface.info;
     let _ = write!(
         md,
         "\n## {}\n\n{}.\n\nGUID `{}`; default experiment {} s to {} s, step {} s, tolerance {}.\n",
@@ -39,7 +39,7 @@ fn product_section(md: &mut String, product: &Product) {
         number(Some(info.default_experiment.step_size)),
         number(Some(info.default_experiment.tolerance)),
     );
-    for (title, rows) in sections(product.variables) {
+    for (title, rows) in sections(product.interface.variables) {
         let _ = write!(
             md,
             "\n### {title}\n\n| name | vr | type | variability | initial | unit | start | min | max | description |\n|---|---|---|---|---|---|---|---|---|---|\n"
@@ -50,11 +50,11 @@ fn product_section(md: &mut String, product: &Product) {
                 "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 v.name,
                 v.value_reference,
-                type_name(v, product.enumerations),
+                type_name(v, product.interface.enumerations),
                 v.variability.as_str(),
                 v.effective_initial().and_then(|i| i.as_str()).unwrap_or(""),
                 v.unit.unwrap_or(""),
-                start_text(v, product.enumerations),
+                start_text(v, product.interface.enumerations),
                 number(v.min),
                 number(v.max),
                 v.description.replace('|', "\\|"),
@@ -89,7 +89,7 @@ mod tests {
     fn every_variable_of_both_fmus_has_a_row() {
         let md = interface_markdown();
         for product in ALL {
-            for v in product.variables {
+            for v in product.interface.variables {
                 let row = format!("| `{}` | {} |", v.name, v.value_reference);
                 assert!(
                     md.contains(&row),

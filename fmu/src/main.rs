@@ -122,7 +122,8 @@ fn read_libraries(
     product: &product::Product,
     binaries: &[(Platform, PathBuf)],
 ) -> Result<Vec<(Platform, Vec<u8>)>, String> {
-    let functions = binary::promised_functions(product.model_description_xml);
+    let xml = product.model_description_xml(&model_description::generation_date_and_time());
+    let functions = binary::promised_functions(&xml);
     read_libraries_exporting(product, binaries, &functions)
 }
 
@@ -156,10 +157,13 @@ fn run() -> Result<(), String> {
     let args = parse_args()?;
     let product = args.product;
     let libraries = read_libraries(product, &args.binaries)?;
+    // One stamp for both descriptions (SOURCE_DATE_EPOCH if set).
+    let generated = model_description::generation_date_and_time();
+    let xml = product.model_description_xml(&generated);
 
     let plot = match &args.plot_csv {
         None => {
-            let series = (product.default_run)(&product.info, product.plot_outputs)?;
+            let series = (product.default_run)(&product.interface.info, product.plot_outputs)?;
             Some(plot::svg(&series))
         }
         Some(path) => {
@@ -174,7 +178,7 @@ fn run() -> Result<(), String> {
 
     let entries = archive::fmu_entries(
         product.model_identifier(),
-        product.model_description_xml,
+        &xml,
         &libraries,
         &html,
         product.license_txt,
@@ -189,20 +193,22 @@ fn run() -> Result<(), String> {
         println!("  documentation plot: the default experiment, simulated by the packager with the model's own code");
     }
     if let Some(out3) = &args.out3 {
-        write_fmi3_archive(product, &args.binaries, plot.as_deref(), out3)?;
+        write_fmi3_archive(product, &args.binaries, plot.as_deref(), out3, &generated)?;
     }
     Ok(())
 }
 
 /// The FMI 3.0 archive of the same libraries, which must export every fmi3* function of the
-/// interface types the FMI 3.0 description declares.
+/// interface types the FMI 3.0 description declares; its description stamped `generated`, as
+/// the FMI 2.0 one.
 fn write_fmi3_archive(
     product: &product::Product,
     binaries: &[(Platform, PathBuf)],
     plot: Option<&str>,
     out: &Path,
+    generated: &str,
 ) -> Result<(), String> {
-    let xml = product.model_description_fmi3_xml();
+    let xml = product.model_description_fmi3_xml(generated);
     let functions = binary::promised_functions_fmi3(&xml);
     let libraries = read_libraries_exporting(product, binaries, &functions)?;
     let html = documentation::index_html(product, plot, Standard::Fmi3);
@@ -249,6 +255,9 @@ fn main() -> ExitCode {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The generation time of the descriptions the tests render.
+    const STAMP: &str = "2024-01-02T03:04:05Z";
     use binary::tests::*;
 
     /// A temporary folder for one test's files, removed at the end.
@@ -295,7 +304,7 @@ mod tests {
         let libraries = read_libraries(product, &binaries).unwrap();
         let entries = archive::fmu_entries(
             product.model_identifier(),
-            product.model_description_xml,
+            &product.model_description_xml(STAMP),
             &libraries,
             "<html/>",
             product.license_txt,
@@ -381,7 +390,7 @@ mod tests {
         let product = &product::ROTOR_AUX_BEARING;
         let guid = product.guid.as_bytes();
         let scratch = Scratch::new("fmi3");
-        let xml = product.model_description_fmi3_xml();
+        let xml = product.model_description_fmi3_xml(STAMP);
         let mut both = all_functions();
         both.extend(binary::promised_functions_fmi3(&xml));
         let binaries = vec![
@@ -395,7 +404,7 @@ mod tests {
             ),
         ];
         let out = scratch.0.join("out/fmi3/RotorAuxBearing.fmu");
-        write_fmi3_archive(product, &binaries, None, &out).unwrap();
+        write_fmi3_archive(product, &binaries, None, &out, STAMP).unwrap();
         let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
         let names: Vec<String> = zip.file_names().map(|n| n.unwrap().into_owned()).collect();
         assert_eq!(
@@ -429,6 +438,7 @@ mod tests {
             &[(Platform::Linux64, fmi2_only)],
             None,
             &scratch.0.join("b.fmu"),
+            STAMP,
         )
         .unwrap_err();
         assert!(
@@ -445,21 +455,14 @@ mod tests {
     fn the_fmi3_descriptions_declare_every_row_and_the_fmi2_guid() {
         use model_description::fmi3;
         for product in product::ALL {
-            let xml = product.model_description_fmi3_xml();
-            model_description::check_table_fmi3(
-                &product.info,
-                product.variables,
-                product.enumerations,
-                product.units,
-                fmi3::event_indicators(product.model_identifier()),
-            )
-            .unwrap();
+            let xml = product.model_description_fmi3_xml(STAMP);
+            product.interface.check().unwrap();
             assert!(
                 xml.contains(&format!("instantiationToken=\"{}\"", product.guid)),
                 "{}",
                 product.model_identifier()
             );
-            for v in product.variables {
+            for v in product.interface.variables {
                 let element = fmi3::access_type(v.base_type).element();
                 let declared = format!(
                     "<{element} name=\"{}\" valueReference=\"{}\"",
@@ -472,8 +475,8 @@ mod tests {
                  causality=\"independent\" variability=\"continuous\""
             ));
             let indicators = xml.matches("<EventIndicator valueReference=").count();
-            let expected = if product.info.model_exchange.is_some() {
-                product.info.number_of_event_indicators as usize
+            let expected = if product.interface.info.model_exchange.is_some() {
+                product.interface.info.event_indicators.len()
             } else {
                 0
             };
@@ -481,7 +484,7 @@ mod tests {
             // the same generation time as the FMI 2.0 description
             let stamp =
                 |x: &str| x.split("generationDateAndTime=\"").nth(1).unwrap()[..20].to_string();
-            assert_eq!(stamp(&xml), stamp(product.model_description_xml));
+            assert_eq!(stamp(&xml), stamp(&product.model_description_xml(STAMP)));
         }
     }
 }

@@ -1,8 +1,9 @@
 //! The FMUs this packager builds: everything it needs of each, from the FMU's own crate
-//! (variable table, generated modelDescription.xml, GUID) plus its documentation texts.
+//! (its interface, from which both modelDescription.xml files are rendered, and the GUID its
+//! library checks) plus its documentation texts.
 
 use fmi2::{CoSimModel, StepResult};
-use model_description::{BaseType, Enumeration, ModelInfo, Unit, Variable};
+use model_description::{BaseType, Interface, ModelInfo};
 
 use crate::plot::Series;
 
@@ -11,11 +12,9 @@ use crate::documentation::ROTOR_EQUATIONS;
 
 /// One FMU of the project.
 pub struct Product {
-    pub info: ModelInfo,
-    pub variables: &'static [Variable],
-    pub enumerations: &'static [Enumeration],
-    pub units: &'static [Unit],
-    pub model_description_xml: &'static str,
+    /// The variable table and the rest of the description.
+    pub interface: Interface,
+    /// The GUID compiled into the FMU's library (the interface's, computed at its build).
     pub guid: &'static str,
     /// HTML of the "Equations" section of documentation/index.html.
     pub equations_html: &'static str,
@@ -31,44 +30,23 @@ pub struct Product {
 
 impl Product {
     pub fn model_identifier(&self) -> &'static str {
-        self.info.model_identifier
+        self.interface.info.model_identifier
     }
 
-    /// The FMI 3.0 modelDescription.xml of the FMU: the one its build writes next to the FMI
-    /// 2.0 one (model_description::build_script, `modelDescription-fmi3.xml` in OUT_DIR),
-    /// rendered here with the same routine from the same table, the FMI 2.0 GUID as
-    /// `instantiationToken` and the FMI 2.0 description's `generationDateAndTime`.
-    pub fn model_description_fmi3_xml(&self) -> String {
-        model_description::model_description_fmi3_xml(
-            &self.info,
-            self.variables,
-            self.enumerations,
-            self.units,
-            model_description::fmi3::event_indicators(self.model_identifier()),
-            self.guid,
-            &self.generation_date_and_time(),
-        )
+    /// The FMI 2.0 modelDescription.xml, stamped `generation_time`.
+    pub fn model_description_xml(&self, generation_time: &str) -> String {
+        self.interface.fmi2_xml(generation_time)
     }
 
-    /// `generationDateAndTime` of the FMI 2.0 description the library was built with.
-    fn generation_date_and_time(&self) -> String {
-        let key = "generationDateAndTime=\"";
-        let xml = self.model_description_xml;
-        xml.find(key)
-            .and_then(|i| {
-                let rest = &xml[i + key.len()..];
-                rest.find('"').map(|j| rest[..j].to_string())
-            })
-            .unwrap_or_else(model_description::generation_date_and_time)
+    /// The FMI 3.0 modelDescription.xml, stamped `generation_time`: the same table, the FMI
+    /// 2.0 GUID as `instantiationToken`.
+    pub fn model_description_fmi3_xml(&self, generation_time: &str) -> String {
+        self.interface.fmi3_xml(generation_time)
     }
 }
 
 pub const ROTOR_AUX_BEARING: Product = Product {
-    info: rotor_aux_bearing::interface::model_info(),
-    variables: rotor_aux_bearing::interface::VARIABLES,
-    enumerations: rotor_aux_bearing::interface::ENUMERATIONS,
-    units: rotor_aux_bearing::interface::UNITS,
-    model_description_xml: rotor_aux_bearing::MODEL_DESCRIPTION_XML,
+    interface: rotor_aux_bearing::interface::INTERFACE,
     guid: rotor_aux_bearing::GUID,
     equations_html: ROTOR_EQUATIONS,
     experiment_note: "all parameters and inputs at their defaults, starting from rest at the \
@@ -79,11 +57,7 @@ pub const ROTOR_AUX_BEARING: Product = Product {
 };
 
 pub const AMB_CONTROLLER: Product = Product {
-    info: amb_controller::interface::model_info(),
-    variables: amb_controller::interface::VARIABLES,
-    enumerations: amb_controller::interface::ENUMERATIONS,
-    units: amb_controller::interface::UNITS,
-    model_description_xml: amb_controller::MODEL_DESCRIPTION_XML,
+    interface: amb_controller::interface::INTERFACE,
     guid: amb_controller::GUID,
     equations_html: CONTROLLER_EQUATIONS,
     experiment_note: "all parameters at their defaults and the sensor inputs held at 0 (the \
@@ -207,7 +181,7 @@ mod tests {
     #[test]
     fn the_rotor_default_run_ends_in_forward_rub() {
         let p = &ROTOR_AUX_BEARING;
-        let series = (p.default_run)(&p.info, p.plot_outputs).unwrap();
+        let series = (p.default_run)(&p.interface.info, p.plot_outputs).unwrap();
         assert_eq!(series.time.len(), 501, "0 to 0.5 s every 1 ms");
         let column = |name: &str| &series.columns.iter().find(|c| c.0 == name).unwrap().1;
         assert!(*column("contact.N").last().unwrap() > 0.0);
@@ -218,7 +192,7 @@ mod tests {
     #[test]
     fn the_controller_default_run_holds_zero_force_for_a_centred_sensor() {
         let p = &AMB_CONTROLLER;
-        let series = (p.default_run)(&p.info, p.plot_outputs).unwrap();
+        let series = (p.default_run)(&p.interface.info, p.plot_outputs).unwrap();
         let force = &series.columns.iter().find(|c| c.0 == "amb.Fx").unwrap().1;
         assert!(
             force.iter().all(|&f| f == 0.0),

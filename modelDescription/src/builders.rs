@@ -1,21 +1,22 @@
 //! The row builders both FMUs' variable tables are written with: one `const fn` per kind of
 //! variable, so that a table row reads as what the variable is (an input, a parameter, a
 //! state, an output, a state derivative). The rules they encode are FMI 2.0's table of legal
-//! causality, variability and initial combinations (docs/fmi-conformance.md).
+//! causality, variability and initial combinations (docs/fmi-conformance.md). A row's value
+//! reference is not an argument: [`variable_table!`](crate::variable_table) sets it from the
+//! row's `NAME = vr:` ([`Variable::at`]).
 
 use crate::{BaseType, Causality, Dependencies, Initial, Variability, Variable};
 
 /// A continuous Real input with its start value and unit (no `initial`: inputs have none).
 pub const fn real_input(
     name: &'static str,
-    value_reference: u32,
     unit: &'static str,
     start: f64,
     description: &'static str,
 ) -> Variable {
     Variable::new(
         name,
-        value_reference,
+        0,
         BaseType::Real,
         Causality::Input,
         Variability::Continuous,
@@ -27,15 +28,10 @@ pub const fn real_input(
 }
 
 /// A discrete Boolean input (a switch) with its start value.
-pub const fn boolean_input(
-    name: &'static str,
-    value_reference: u32,
-    start: bool,
-    description: &'static str,
-) -> Variable {
+pub const fn boolean_input(name: &'static str, start: bool, description: &'static str) -> Variable {
     Variable::new(
         name,
-        value_reference,
+        0,
         BaseType::Boolean,
         Causality::Input,
         Variability::Discrete,
@@ -49,7 +45,6 @@ pub const fn boolean_input(
 /// optional lower bound.
 pub const fn real_parameter(
     name: &'static str,
-    value_reference: u32,
     variability: Variability,
     unit: &'static str,
     start: f64,
@@ -58,7 +53,7 @@ pub const fn real_parameter(
 ) -> Variable {
     let mut v = Variable::new(
         name,
-        value_reference,
+        0,
         BaseType::Real,
         Causality::Parameter,
         variability,
@@ -74,14 +69,13 @@ pub const fn real_parameter(
 /// A fixed enumeration parameter; `enumeration` indexes the FMU's enumeration table.
 pub const fn enum_parameter(
     name: &'static str,
-    value_reference: u32,
     enumeration: usize,
     start: i32,
     description: &'static str,
 ) -> Variable {
     Variable::new(
         name,
-        value_reference,
+        0,
         BaseType::Enumeration(enumeration),
         Causality::Parameter,
         Variability::Fixed,
@@ -97,14 +91,13 @@ pub const fn enum_parameter(
 /// function of the state (FMI 2.0.4 section 2.2.8).
 pub const fn state(
     name: &'static str,
-    value_reference: u32,
     unit: &'static str,
     nominal: f64,
     description: &'static str,
 ) -> Variable {
     let mut v = Variable::new(
         name,
-        value_reference,
+        0,
         BaseType::Real,
         Causality::Output,
         Variability::Continuous,
@@ -122,7 +115,6 @@ pub const fn state(
 /// continuous when Real, discrete otherwise.
 pub const fn output(
     name: &'static str,
-    value_reference: u32,
     base_type: BaseType,
     unit: Option<&'static str>,
     dependencies: &'static [u32],
@@ -134,7 +126,7 @@ pub const fn output(
     };
     let mut v = Variable::new(
         name,
-        value_reference,
+        0,
         base_type,
         Causality::Output,
         variability,
@@ -150,13 +142,12 @@ pub const fn output(
 /// calculated local.
 pub const fn derivative(
     name: &'static str,
-    value_reference: u32,
     unit: &'static str,
     description: &'static str,
 ) -> Variable {
     Variable::new(
         name,
-        value_reference,
+        0,
         BaseType::Real,
         Causality::Local,
         Variability::Continuous,

@@ -332,8 +332,8 @@ pub fn check_table_fmi3(
     variables: &[Variable],
     enumerations: &[Enumeration],
     units: &[Unit],
-    event_indicators: &[fmi3::EventIndicator],
 ) -> Result<(), String> {
+    let event_indicators = info.event_indicators;
     let mut errors: Vec<String> = match check_table(info, variables, enumerations, units) {
         Ok(()) => Vec::new(),
         Err(e) => e.lines().map(str::to_string).collect(),
@@ -377,7 +377,7 @@ pub fn check_table_fmi3(
     };
     if event_indicators.len() != expected {
         errors.push(format!(
-            "event indicators: {} named (model_description::fmi3::event_indicators) but the FMI \
+            "event indicators: {} named (ModelInfo::event_indicators) but the FMI \
              3.0 description needs {expected} (numberOfEventIndicators {} with{} Model Exchange)",
             event_indicators.len(),
             info.number_of_event_indicators,

@@ -86,52 +86,13 @@ pub const fn access_type(base_type: BaseType) -> AccessType {
 
 /// The variable an FMI 3.0 description declares for one event indicator (FMI 3.0 §2.4.8: each
 /// `<EventIndicator>` names a continuous floating-point variable): a local, continuous,
-/// calculated `Float64` without start value.
+/// calculated `Float64` without start value. An FMU names its indicators in its
+/// [`ModelInfo::event_indicators`](crate::ModelInfo::event_indicators).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct EventIndicator {
     /// A structured name no table row uses.
     pub name: &'static str,
     pub description: &'static str,
-}
-
-/// RotorAuxBearing's event indicators in the order of `fmi3GetEventIndicators` (the order of
-/// its FMI 2.0 `fmi2GetEventIndicators`, src/interface.rs `NUMBER_OF_EVENT_INDICATORS` and
-/// docs/interface.md); the descriptions say where each is zero.
-pub const ROTOR_AUX_BEARING_EVENT_INDICATORS: &[EventIndicator] = &[
-    EventIndicator {
-        name: "eventIndicator.gap",
-        description: "z0 = delta / c, the signed penetration (negative: the gap) over the clearance: the rotor touches the \
-                      race while z0 > 0 (contact onset and loss at its roots)",
-    },
-    EventIndicator {
-        name: "eventIndicator.huntCrossley",
-        description: "z1 = 1 + 1.5 alpha delta', the Hunt-Crossley factor, while in Hertz \
-                      contact (the normal force is clamped to 0 while z1 < 0); +1 otherwise",
-    },
-    EventIndicator {
-        name: "eventIndicator.whirl",
-        description: "z2 = whirl.ratio + 0.01 while in contact, +1 otherwise: whirl.backward \
-                      changes at its sign changes",
-    },
-    EventIndicator {
-        name: "eventIndicator.slip",
-        description: "z3 = d v_s, the slip speed in the slip direction d, while slipping under \
-                      the stick-slip law (slip to stick or reversal at its root); +1 otherwise",
-    },
-    EventIndicator {
-        name: "eventIndicator.stick",
-        description: "z4 = mu N - |f*| while sticking under the stick-slip law (stick to slip \
-                      at its root); +1 otherwise",
-    },
-];
-
-/// The event indicators of the FMU `model_identifier` (none for an FMU without Model
-/// Exchange). [`crate::check_table_fmi3`] requires as many as `numberOfEventIndicators`.
-pub fn event_indicators(model_identifier: &str) -> &'static [EventIndicator] {
-    match model_identifier {
-        "RotorAuxBearing" => ROTOR_AUX_BEARING_EVENT_INDICATORS,
-        _ => &[],
-    }
 }
 
 /// The `<CoSimulation>` capabilities FMI 3.0 adds to FMI 2.0's, the same for every FMU of

@@ -9,36 +9,38 @@ impl Fnv1a128 {
     const OFFSET_BASIS: u128 = 0x6c62_272e_07bb_0142_62b8_2175_6295_c58d;
     const PRIME: u128 = 0x0000_0000_0100_0000_0000_0000_0000_013b;
 
-    fn new() -> Self {
+    const fn new() -> Self {
         Fnv1a128(Self::OFFSET_BASIS)
     }
 
-    fn bytes(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 ^= u128::from(b);
+    const fn bytes(&mut self, bytes: &[u8]) {
+        let mut i = 0;
+        while i < bytes.len() {
+            self.0 ^= bytes[i] as u128;
             self.0 = self.0.wrapping_mul(Self::PRIME);
+            i += 1;
         }
     }
 
     /// A length-prefixed field, so that ("ab", "c") and ("a", "bc") hash differently.
-    fn field(&mut self, bytes: &[u8]) {
+    const fn field(&mut self, bytes: &[u8]) {
         self.bytes(&(bytes.len() as u64).to_le_bytes());
         self.bytes(bytes);
     }
 
-    fn str(&mut self, s: &str) {
+    const fn str(&mut self, s: &str) {
         self.field(s.as_bytes());
     }
 
-    fn u64(&mut self, x: u64) {
+    const fn u64(&mut self, x: u64) {
         self.field(&x.to_le_bytes());
     }
 
-    fn f64(&mut self, x: f64) {
+    const fn f64(&mut self, x: f64) {
         self.field(&x.to_bits().to_le_bytes());
     }
 
-    fn opt_f64(&mut self, x: Option<f64>) {
+    const fn opt_f64(&mut self, x: Option<f64>) {
         match x {
             None => self.u64(0),
             Some(x) => {
@@ -48,7 +50,7 @@ impl Fnv1a128 {
         }
     }
 
-    fn opt_str(&mut self, x: Option<&str>) {
+    const fn opt_str(&mut self, x: Option<&str>) {
         match x {
             None => self.u64(0),
             Some(s) => {
@@ -58,24 +60,59 @@ impl Fnv1a128 {
         }
     }
 
-    fn bool(&mut self, x: bool) {
-        self.u64(u64::from(x));
+    const fn bool(&mut self, x: bool) {
+        self.u64(x as u64);
     }
 }
 
-/// The GUID of an FMU interface, `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` (lower-case hex).
+/// An interface GUID, `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` (lower-case hex), as computed by
+/// [`interface_guid`] (in a `const`: the library's GUID and the one its modelDescription.xml
+/// states are this one value).
+#[derive(Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Guid([u8; 38]);
+
+impl Guid {
+    /// The GUID's text.
+    pub const fn as_str(&self) -> &str {
+        match core::str::from_utf8(&self.0) {
+            Ok(s) => s,
+            Err(_) => panic!("a GUID is ASCII"),
+        }
+    }
+}
+
+impl std::fmt::Display for Guid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl std::fmt::Debug for Guid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl PartialEq<&str> for Guid {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_str() == *other
+    }
+}
+
+/// The GUID of an FMU interface (the FMI 2.0 `guid`, the FMI 3.0 `instantiationToken`).
 ///
 /// Every field that the modelDescription.xml carries enters the hash (names, value references,
 /// types, causality, variability, initial, start, min, max, nominal, units, descriptions,
 /// dependencies, enumerations, capability flags, default experiment, log categories), so the
 /// GUID changes whenever the interface changes and stays the same across builds otherwise.
-/// The generation time does not enter it.
-pub fn interface_guid(
+/// The generation time does not enter it. A `const fn`: the library evaluates it at compile
+/// time, the XML writers at run time, from the same table.
+pub const fn interface_guid(
     info: &ModelInfo,
     variables: &[Variable],
     enumerations: &[Enumeration],
     units: &[Unit],
-) -> String {
+) -> Guid {
     let mut h = Fnv1a128::new();
     h.str("fmi2-interface-v1");
 
@@ -88,16 +125,17 @@ pub fn interface_guid(
     h.str(info.license);
     h.str(info.generation_tool);
     let e = &info.default_experiment;
-    for x in [e.start_time, e.stop_time, e.step_size, e.tolerance] {
-        h.f64(x);
-    }
+    h.f64(e.start_time);
+    h.f64(e.stop_time);
+    h.f64(e.step_size);
+    h.f64(e.tolerance);
     match &info.co_simulation {
         None => h.u64(0),
         Some(cs) => {
             h.u64(1);
             h.bool(cs.can_handle_variable_communication_step_size);
             h.bool(cs.can_interpolate_inputs);
-            h.u64(u64::from(cs.max_output_derivative_order));
+            h.u64(cs.max_output_derivative_order as u64);
             h.bool(cs.can_run_asynchronuously);
             h.bool(cs.can_be_instantiated_only_once_per_process);
             h.bool(cs.can_not_use_memory_management_functions);
@@ -119,53 +157,72 @@ pub fn interface_guid(
         }
     }
     h.u64(info.log_categories.len() as u64);
-    for c in info.log_categories {
-        h.str(c.name);
-        h.str(c.description);
+    let mut i = 0;
+    while i < info.log_categories.len() {
+        h.str(info.log_categories[i].name);
+        h.str(info.log_categories[i].description);
+        i += 1;
     }
-    h.u64(u64::from(info.number_of_event_indicators));
+    h.u64(info.number_of_event_indicators as u64);
     h.u64(info.continuous_states.len() as u64);
-    for s in info.continuous_states {
-        h.u64(u64::from(s.state));
-        h.u64(u64::from(s.derivative));
+    let mut i = 0;
+    while i < info.continuous_states.len() {
+        h.u64(info.continuous_states[i].state as u64);
+        h.u64(info.continuous_states[i].derivative as u64);
+        i += 1;
     }
     h.u64(info.real_types.len() as u64);
-    for t in info.real_types {
+    let mut i = 0;
+    while i < info.real_types.len() {
+        let t = &info.real_types[i];
         h.str(t.name);
         h.str(t.quantity);
         h.str(t.unit);
+        i += 1;
     }
 
     h.u64(units.len() as u64);
-    for u in units {
-        h.str(u.name);
-        match u.base {
+    let mut i = 0;
+    while i < units.len() {
+        h.str(units[i].name);
+        match units[i].base {
             None => h.u64(0),
             Some(exponents) => {
                 h.u64(1);
-                for x in exponents {
-                    h.u64(x as u64);
+                let mut k = 0;
+                while k < exponents.len() {
+                    h.u64(exponents[k] as u64);
+                    k += 1;
                 }
             }
         }
+        i += 1;
     }
 
     h.u64(enumerations.len() as u64);
-    for en in enumerations {
+    let mut i = 0;
+    while i < enumerations.len() {
+        let en = &enumerations[i];
         h.str(en.name);
         h.str(en.description);
         h.u64(en.items.len() as u64);
-        for (name, value, description) in en.items {
+        let mut k = 0;
+        while k < en.items.len() {
+            let (name, value, description) = en.items[k];
             h.str(name);
-            h.u64(*value as u64);
+            h.u64(value as u64);
             h.str(description);
+            k += 1;
         }
+        i += 1;
     }
 
     h.u64(variables.len() as u64);
-    for v in variables {
+    let mut i = 0;
+    while i < variables.len() {
+        let v = &variables[i];
         h.str(v.name);
-        h.u64(u64::from(v.value_reference));
+        h.u64(v.value_reference as u64);
         match v.base_type {
             BaseType::Real => h.u64(1),
             BaseType::Integer => h.u64(2),
@@ -188,27 +245,38 @@ pub fn interface_guid(
             Dependencies::All => h.u64(u64::MAX),
             Dependencies::Only(vrs) => {
                 h.u64(vrs.len() as u64);
-                for vr in vrs {
-                    h.u64(u64::from(*vr));
+                let mut k = 0;
+                while k < vrs.len() {
+                    h.u64(vrs[k] as u64);
+                    k += 1;
                 }
             }
         }
+        i += 1;
     }
 
     format_guid(h.0)
 }
 
 /// `{8-4-4-4-12}` hex digits of a 128-bit value, most significant first.
-fn format_guid(x: u128) -> String {
-    let hex = format!("{x:032x}");
-    format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &hex[0..8],
-        &hex[8..12],
-        &hex[12..16],
-        &hex[16..20],
-        &hex[20..32]
-    )
+const fn format_guid(x: u128) -> Guid {
+    const HEX: &[u8; 16] = b"0123456789abcdef";
+    let mut out = [0u8; 38];
+    out[0] = b'{';
+    out[37] = b'}';
+    let mut digit = 0; // 0..32, most significant first
+    let mut pos = 1;
+    while digit < 32 {
+        if digit == 8 || digit == 12 || digit == 16 || digit == 20 {
+            out[pos] = b'-';
+            pos += 1;
+        }
+        let nibble = (x >> (4 * (31 - digit))) & 0xf;
+        out[pos] = HEX[nibble as usize];
+        pos += 1;
+        digit += 1;
+    }
+    Guid(out)
 }
 
 #[cfg(test)]
@@ -229,6 +297,6 @@ mod tests {
     #[test]
     fn guid_format_is_8_4_4_4_12() {
         let g = format_guid(0x0123_4567_89ab_cdef_0011_2233_4455_6677);
-        assert_eq!(g, "{01234567-89ab-cdef-0011-223344556677}");
+        assert_eq!(g.as_str(), "{01234567-89ab-cdef-0011-223344556677}");
     }
 }

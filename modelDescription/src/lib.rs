@@ -1,11 +1,13 @@
-//! FMI 2.0 variable-table types and the modelDescription.xml writers (FMI 2.0, and FMI 3.0 from
-//! the same table: [`model_description_fmi3_xml`], [`fmi3`]).
+//! The variable-table types of an FMU and the modelDescription.xml writers of FMI 2.0
+//! ([`model_description_xml`]) and FMI 3.0 ([`model_description_fmi3_xml`], [`fmi3`]) over one
+//! table. The crate knows no model: each FMU's library declares its table with
+//! [`variable_table!`] and its enumerations with [`enumeration!`].
 //!
 //! One table of [`Variable`]s per FMU is the single source of truth for the
-//! interface: the FMU's get/set dispatch, the generated modelDescription.xml,
-//! the GUID and the documentation page are all derived from it.
+//! interface: the FMU's get/set dispatch, both modelDescription.xml files,
+//! the GUID ([`interface_guid`]) and the documentation page are all derived from it.
 
-/// FMI 2.0 base type of a scalar variable.
+/// Base type of a scalar variable (FMI 2.0's names; FMI 3.0's are [`fmi3::access_type`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum BaseType {
     Real,
@@ -96,9 +98,9 @@ pub struct Unit {
     pub base: Option<[i32; 8]>,
 }
 
-pub mod build_script;
 pub mod builders;
 mod check;
+mod enumeration;
 pub mod fmi3;
 mod guid;
 mod table;
@@ -107,11 +109,57 @@ mod xml;
 mod xml3;
 
 pub use check::{check_table, check_table_fmi3};
-pub use guid::interface_guid;
-pub use table::RowIndex;
+pub use enumeration::{enumeration_index, Enumerated, Placeholder};
+pub use guid::{interface_guid, Guid};
+pub use table::{
+    check_value_references, continuous_states, count_derivatives, row, start_of, str_eq, RowIndex,
+};
 pub use time::{format_utc, generation_date_and_time};
 pub use xml::model_description_xml;
 pub use xml3::model_description_fmi3_xml;
+
+/// An FMU's whole interface: what its two descriptions and its GUID are rendered from.
+#[derive(Clone, Copy, Debug)]
+pub struct Interface {
+    pub info: ModelInfo,
+    pub variables: &'static [Variable],
+    pub enumerations: &'static [Enumeration],
+    pub units: &'static [Unit],
+}
+
+impl Interface {
+    /// The GUID ([`interface_guid`]); a `const fn`, so the library's is a constant.
+    pub const fn guid(&self) -> Guid {
+        interface_guid(&self.info, self.variables, self.enumerations, self.units)
+    }
+
+    /// The FMI 2.0 modelDescription.xml ([`model_description_xml`]).
+    pub fn fmi2_xml(&self, generation_time: &str) -> String {
+        model_description_xml(
+            &self.info,
+            self.variables,
+            self.enumerations,
+            self.units,
+            generation_time,
+        )
+    }
+
+    /// The FMI 3.0 modelDescription.xml ([`model_description_fmi3_xml`]).
+    pub fn fmi3_xml(&self, generation_time: &str) -> String {
+        model_description_fmi3_xml(
+            &self.info,
+            self.variables,
+            self.enumerations,
+            self.units,
+            generation_time,
+        )
+    }
+
+    /// The FMI 2.0 and FMI 3.0 rules ([`check_table_fmi3`]), every broken one listed.
+    pub fn check(&self) -> Result<(), String> {
+        check_table_fmi3(&self.info, self.variables, self.enumerations, self.units)
+    }
+}
 
 /// A declared Real type of the TypeDefinitions (e.g. `Length`, unit `m`).
 ///
@@ -192,6 +240,10 @@ pub struct ModelInfo {
     pub log_categories: &'static [LogCategory],
     /// `numberOfEventIndicators`; written only with a `ModelExchange` element.
     pub number_of_event_indicators: u32,
+    /// The event indicators' names and descriptions, in the order of `fmi2GetEventIndicators`
+    /// (as many as `number_of_event_indicators` with Model Exchange): FMI 3.0 declares a
+    /// variable for each ([`fmi3`]).
+    pub event_indicators: &'static [fmi3::EventIndicator],
     /// Continuous states with their derivatives (Model Exchange). Written (as `derivative`
     /// attributes and `ModelStructure/Derivatives`) only with a `ModelExchange` element.
     pub continuous_states: &'static [ContinuousState],
@@ -229,7 +281,7 @@ pub const STANDARD_LOG_CATEGORIES: &[LogCategory] = &[
 
 impl Causality {
     /// The attribute value of FMI 2.0.
-    pub fn as_str(self) -> &'static str {
+    pub const fn as_str(self) -> &'static str {
         match self {
             Causality::Parameter => "parameter",
             Causality::CalculatedParameter => "calculatedParameter",
@@ -243,7 +295,7 @@ impl Causality {
 
 impl Variability {
     /// The attribute value of FMI 2.0.
-    pub fn as_str(self) -> &'static str {
+    pub const fn as_str(self) -> &'static str {
         match self {
             Variability::Constant => "constant",
             Variability::Fixed => "fixed",
@@ -256,7 +308,7 @@ impl Variability {
 
 impl Initial {
     /// The attribute value of FMI 2.0; `None` for [`Initial::Unset`].
-    pub fn as_str(self) -> Option<&'static str> {
+    pub const fn as_str(self) -> Option<&'static str> {
         match self {
             Initial::Unset => None,
             Initial::Exact => Some("exact"),
@@ -362,6 +414,13 @@ impl Variable {
             description,
             dependencies: Dependencies::All,
         }
+    }
+
+    /// This variable with value reference `value_reference` (what
+    /// [`variable_table!`](crate::variable_table) gives each row).
+    pub const fn at(mut self, value_reference: u32) -> Self {
+        self.value_reference = value_reference;
+        self
     }
 
     pub const fn with_start(mut self, start: f64) -> Self {

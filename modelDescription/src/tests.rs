@@ -143,6 +143,7 @@ fn info() -> ModelInfo {
         model_exchange: None,
         log_categories: STANDARD_LOG_CATEGORIES,
         number_of_event_indicators: 1,
+        event_indicators: &[],
         continuous_states: &[ContinuousState {
             state: X,
             derivative: DER_X,
@@ -209,8 +210,7 @@ fn parse(xml: &str) -> Vec<Element> {
 
 fn render(info: &ModelInfo, variables: &[Variable]) -> Vec<Element> {
     check_table(info, variables, ENUMS, UNITS).expect("the toy table is legal");
-    let guid = interface_guid(info, variables, ENUMS, UNITS);
-    let xml = model_description_xml(info, variables, ENUMS, UNITS, &guid, "2024-01-02T03:04:05Z");
+    let xml = model_description_xml(info, variables, ENUMS, UNITS, "2024-01-02T03:04:05Z");
     parse(&xml)
 }
 
@@ -238,7 +238,10 @@ fn root_attributes_follow_fmi_md() {
         Some("2024-01-02T03:04:05Z")
     );
     let guid = attr(root, "guid").unwrap();
-    assert_eq!(guid, interface_guid(&info(), &table(), ENUMS, UNITS));
+    assert_eq!(
+        guid,
+        interface_guid(&info(), &table(), ENUMS, UNITS).as_str()
+    );
     // Co-Simulation only: no event indicators, no ModelExchange element
     assert_eq!(attr(root, "numberOfEventIndicators"), None);
     assert!(find(&doc, "fmiModelDescription/ModelExchange").is_empty());
@@ -602,9 +605,9 @@ fn check_validates_model_info() {
 fn guid_is_stable_and_changes_with_the_interface() {
     let base = interface_guid(&info(), &table(), ENUMS, UNITS);
     assert_eq!(base, interface_guid(&info(), &table(), ENUMS, UNITS));
-    assert_eq!(base.len(), 38);
-    let mut seen = vec![base.clone()];
-    let mut expect_new = |g: String| {
+    assert_eq!(base.as_str().len(), 38);
+    let mut seen = vec![base];
+    let mut expect_new = |g: Guid| {
         assert!(!seen.contains(&g), "GUID did not change: {g}");
         seen.push(g);
     };
@@ -660,18 +663,18 @@ mod fmi3_description {
         info
     }
 
+    /// `info` naming `indicators` (leaked: a ModelInfo holds a static list).
+    fn naming(info: &ModelInfo, indicators: &[EventIndicator]) -> ModelInfo {
+        ModelInfo {
+            event_indicators: Box::leak(indicators.to_vec().into_boxed_slice()),
+            ..*info
+        }
+    }
+
     fn render3(info: &ModelInfo, indicators: &[EventIndicator]) -> Vec<Element> {
-        check_table_fmi3(info, &table(), ENUMS, UNITS, indicators).expect("legal for FMI 3.0");
-        let token = interface_guid(info, &table(), ENUMS, UNITS);
-        let xml = model_description_fmi3_xml(
-            info,
-            &table(),
-            ENUMS,
-            UNITS,
-            indicators,
-            &token,
-            "2024-01-02T03:04:05Z",
-        );
+        let info = &naming(info, indicators);
+        check_table_fmi3(info, &table(), ENUMS, UNITS).expect("legal for FMI 3.0");
+        let xml = model_description_fmi3_xml(info, &table(), ENUMS, UNITS, "2024-01-02T03:04:05Z");
         parse(&xml)
     }
 
@@ -891,7 +894,8 @@ mod fmi3_description {
     }
 
     fn violations3(info: &ModelInfo, t: &[Variable], indicators: &[EventIndicator]) -> String {
-        check_table_fmi3(info, t, ENUMS, UNITS, indicators).expect_err("should be rejected")
+        check_table_fmi3(&naming(info, indicators), t, ENUMS, UNITS)
+            .expect_err("should be rejected")
     }
 
     #[test]
@@ -938,13 +942,5 @@ mod fmi3_description {
         ];
         let e = violations3(&me_info(), &table(), &blank);
         assert!(e.contains("has no description"), "{e}");
-    }
-
-    #[test]
-    fn the_rotor_names_as_many_indicators_as_it_has() {
-        // src/interface.rs NUMBER_OF_EVENT_INDICATORS = 5 (z0 … z4); the build of the rotor
-        // runs check_table_fmi3 with this list and fails on a mismatch
-        assert_eq!(fmi3::event_indicators("RotorAuxBearing").len(), 5);
-        assert!(fmi3::event_indicators("AmbController").is_empty());
     }
 }

@@ -10,17 +10,18 @@ use crate::{BaseType, Causality, Dependencies, Enumeration, Initial, ModelInfo, 
 
 /// Renders the complete modelDescription.xml of an FMU.
 ///
-/// `guid` is written as is (see [`crate::interface_guid`]); `generation_time` is the
-/// `generationDateAndTime` attribute (see [`crate::generation_date_and_time`]). The table is
-/// expected to have passed [`crate::check_table`].
+/// The `guid` is [`crate::interface_guid`] of the table (the one the library checks);
+/// `generation_time` is the `generationDateAndTime` attribute (see
+/// [`crate::generation_date_and_time`]). The table is expected to have passed
+/// [`crate::check_table`].
 pub fn model_description_xml(
     info: &ModelInfo,
     variables: &[Variable],
     enumerations: &[Enumeration],
     units: &[Unit],
-    guid: &str,
     generation_time: &str,
 ) -> String {
+    let guid = crate::interface_guid(info, variables, enumerations, units);
     let mut writer = Writer::new_with_indent(Vec::new(), b' ', 2);
     write_document(
         &mut writer,
@@ -28,7 +29,7 @@ pub fn model_description_xml(
         variables,
         enumerations,
         units,
-        guid,
+        guid.as_str(),
         generation_time,
     )
     .expect("writing XML into memory cannot fail");

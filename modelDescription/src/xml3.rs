@@ -23,29 +23,27 @@ use crate::{BaseType, Causality, Dependencies, Enumeration, ModelInfo, Unit, Var
 
 /// Renders the complete FMI 3.0 modelDescription.xml of an FMU.
 ///
-/// `instantiation_token` is written as is (the FMI 2.0 GUID, [`crate::interface_guid`]);
-/// `event_indicators` name the `numberOfEventIndicators` indicators of a Model Exchange FMU
-/// ([`fmi3::event_indicators`]). The table is expected to have passed
-/// [`crate::check_table_fmi3`].
+/// The `instantiationToken` is the FMI 2.0 GUID ([`crate::interface_guid`]);
+/// [`ModelInfo::event_indicators`] name the `numberOfEventIndicators` indicators of a Model
+/// Exchange FMU. The table is expected to have passed [`crate::check_table_fmi3`].
 pub fn model_description_fmi3_xml(
     info: &ModelInfo,
     variables: &[Variable],
     enumerations: &[Enumeration],
     units: &[Unit],
-    event_indicators: &[EventIndicator],
-    instantiation_token: &str,
     generation_time: &str,
 ) -> String {
+    let token = crate::interface_guid(info, variables, enumerations, units);
     let mut writer = Writer::new_with_indent(Vec::new(), b' ', 2);
     let document = Document {
         info,
         variables,
         enumerations,
         units,
-        event_indicators,
+        event_indicators: info.event_indicators,
     };
     document
-        .write(&mut writer, instantiation_token, generation_time)
+        .write(&mut writer, token.as_str(), generation_time)
         .expect("writing XML into memory cannot fail");
     let mut xml = String::from_utf8(writer.into_inner()).expect("the writer emits UTF-8");
     xml.push('\n');

@@ -3,14 +3,10 @@
 //! and setters look the binding up by value reference and do what its kind says; no other
 //! code knows which field a value reference means.
 
-use crate::interface::{
-    self, bearing_mount, contact_law, drive_mode, friction_model, race_model, solver_method,
-};
+use crate::interface;
 use crate::model::system::state;
-use crate::model::{
-    ContactLaw, DriveMode, FrictionModel, Inputs, Mount, Outputs, Parameters, RaceModel, Ramp,
-};
-use crate::solver::{Method, SolverSettings};
+use crate::model::{Inputs, Outputs, Parameters, Ramp};
+use crate::solver::SolverSettings;
 use model_description::RowIndex;
 
 /// Where a variable lives, by kind. The function pointers name one field each: a new
@@ -21,8 +17,9 @@ pub enum Binding {
     Input(fn(&mut Inputs) -> &mut Ramp),
     /// A Boolean input.
     Switch(fn(&mut Inputs) -> &mut bool),
-    /// A Real parameter of the physics.
-    Parameter(fn(&mut Parameters) -> &mut f64),
+    /// A Real parameter of the physics, and whether its row's `min` is exclusive (the
+    /// parameter must exceed it) or inclusive ([`Parameters::validate`]).
+    Parameter(fn(&mut Parameters) -> &mut f64, Min),
     /// A Real setting of the integrator.
     Setting(fn(&mut SolverSettings) -> &mut f64),
     /// An enumeration parameter of the physics.
@@ -42,34 +39,57 @@ pub enum Binding {
     Derivative(usize),
 }
 
+/// Whether a Real parameter's row `min` is a bound it may take (`min="0"` and `>= 0`) or
+/// one it must exceed (`min="0"` and `> 0`: a mass, a stiffness).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Min {
+    Inclusive,
+    Exclusive,
+}
+
 /// An enumeration parameter: its integer code and how a code is set (refused, naming the
-/// variable and the allowed codes, when it is not one of them).
+/// variable, given as the second argument, and the allowed codes, when it is not one of them).
 #[derive(Clone, Copy)]
 pub struct Choice {
     pub get: fn(&Parameters) -> i32,
-    pub set: fn(&mut Parameters, i32) -> Result<(), String>,
+    pub set: fn(&mut Parameters, &str, i32) -> Result<(), String>,
 }
 
 /// An enumeration setting of the integrator, like [`Choice`].
 #[derive(Clone, Copy)]
 pub struct SettingChoice {
     pub get: fn(&SolverSettings) -> i32,
-    pub set: fn(&mut SolverSettings, i32) -> Result<(), String>,
+    pub set: fn(&mut SolverSettings, &str, i32) -> Result<(), String>,
 }
 
-const SOLVER_METHODS: [(i32, Method, &str); 2] = [
-    (solver_method::DOPRI5, Method::Dopri5, "dopri5"),
-    (solver_method::DOP853, Method::Dop853, "dop853"),
-];
+/// The [`Binding::Choice`] of the [`Parameters`] field `$field`, an enum declared with
+/// [`model_description::enumeration!`]: its codes are the enum's.
+macro_rules! choice {
+    ($field:ident) => {
+        $crate::adapter::binding::Binding::Choice($crate::adapter::binding::Choice {
+            get: |p| p.$field.code(),
+            set: |p, name, code| {
+                p.$field = model_description::Enumerated::from_code_of(name, code)?;
+                Ok(())
+            },
+        })
+    };
+}
+pub(crate) use choice;
 
-/// `solver.method`.
-pub const SOLVER_METHOD: SettingChoice = SettingChoice {
-    get: |s| enum_code(&SOLVER_METHODS, &s.method),
-    set: |s, code| {
-        s.method = enum_value("solver.method", code, &SOLVER_METHODS)?;
-        Ok(())
-    },
-};
+/// The [`Binding::SettingChoice`] of the [`SolverSettings`] field `$field` (see [`choice!`]).
+macro_rules! setting_choice {
+    ($field:ident) => {
+        $crate::adapter::binding::Binding::SettingChoice($crate::adapter::binding::SettingChoice {
+            get: |s| s.$field.code(),
+            set: |s, name, code| {
+                s.$field = model_description::Enumerated::from_code_of(name, code)?;
+                Ok(())
+            },
+        })
+    };
+}
+pub(crate) use setting_choice;
 
 /// Index of `energy.friction` in the Model Exchange state vector.
 pub const ME_FRICTION_ENERGY: usize = state::COUNT;
@@ -91,108 +111,17 @@ pub const ME_ENERGIES: usize = 7;
 pub const ME_STATES: usize = state::COUNT + ME_ENERGIES;
 const _: () = assert!(ME_STATES == interface::ME_STATE_COUNT);
 
-const CONTACT_LAWS: [(i32, ContactLaw, &str); 2] = [
-    (contact_law::LINEAR, ContactLaw::PiecewiseLinear, "linear"),
-    (contact_law::HERTZ, ContactLaw::Hertz, "hertz"),
-];
-const MOUNTS: [(i32, Mount, &str); 2] = [
-    (bearing_mount::FIXED, Mount::Fixed, "fixed"),
-    (bearing_mount::COMPLIANT, Mount::Compliant, "compliant"),
-];
-
-/// `contact.law`.
-pub const CONTACT_LAW: Choice = Choice {
-    get: |p| enum_code(&CONTACT_LAWS, &p.contact_law),
-    set: |p, code| {
-        p.contact_law = enum_value("contact.law", code, &CONTACT_LAWS)?;
-        Ok(())
-    },
-};
-
-const RACE_MODELS: [(i32, RaceModel, &str); 2] = [
-    (race_model::FIXED, RaceModel::Fixed, "fixed"),
-    (race_model::ROTATING, RaceModel::Rotating, "rotating"),
-];
-const FRICTION_MODELS: [(i32, FrictionModel, &str); 2] = [
-    (
-        friction_model::REGULARISED,
-        FrictionModel::Regularised,
-        "regularised",
-    ),
-    (
-        friction_model::STICK_SLIP,
-        FrictionModel::StickSlip,
-        "stickSlip",
-    ),
-];
-
-/// `race.motion`.
-pub const RACE_MODEL: Choice = Choice {
-    get: |p| enum_code(&RACE_MODELS, &p.race_model),
-    set: |p, code| {
-        p.race_model = enum_value("race.motion", code, &RACE_MODELS)?;
-        Ok(())
-    },
-};
-
-/// `contact.frictionModel`.
-pub const FRICTION_MODEL: Choice = Choice {
-    get: |p| enum_code(&FRICTION_MODELS, &p.friction_model),
-    set: |p, code| {
-        p.friction_model = enum_value("contact.frictionModel", code, &FRICTION_MODELS)?;
-        Ok(())
-    },
-};
-
-const DRIVE_MODES: [(i32, DriveMode, &str); 2] = [
-    (drive_mode::SPEED, DriveMode::Speed, "speed"),
-    (drive_mode::TORQUE, DriveMode::Torque, "torque"),
-];
-
-/// `drive.mode`.
-pub const DRIVE_MODE: Choice = Choice {
-    get: |p| enum_code(&DRIVE_MODES, &p.drive_mode),
-    set: |p, code| {
-        p.drive_mode = enum_value("drive.mode", code, &DRIVE_MODES)?;
-        Ok(())
-    },
-};
-
-/// `bearing.mount`.
-pub const MOUNT: Choice = Choice {
-    get: |p| enum_code(&MOUNTS, &p.mount),
-    set: |p, code| {
-        p.mount = enum_value("bearing.mount", code, &MOUNTS)?;
-        Ok(())
-    },
-};
-
-/// The FMU's integer code of an enumeration value.
-fn enum_code<T: PartialEq>(options: &[(i32, T, &str)], wanted: &T) -> i32 {
-    options
-        .iter()
-        .find(|(_, t, _)| t == wanted)
-        .map_or(0, |(v, _, _)| *v)
-}
-
-fn enum_value<T: Copy>(name: &str, value: i32, options: &[(i32, T, &str)]) -> Result<T, String> {
-    options
-        .iter()
-        .find(|(v, _, _)| *v == value)
-        .map(|(_, t, _)| *t)
-        .ok_or_else(|| {
-            let list: Vec<String> = options
-                .iter()
-                .map(|(v, _, n)| format!("{v} ({n})"))
-                .collect();
-            format!("{name} = {value} is not one of {}", list.join(", "))
-        })
-}
-
 /// Value reference → row, checked at compile time (unique, below 512).
 const INDEX: RowIndex<512> = RowIndex::new(interface::VARIABLES);
 
 /// The binding of value reference `vr` (the glue only passes value references of the table).
 pub fn of(vr: u32) -> Option<Binding> {
     INDEX.row(vr).map(|row| interface::ACCESSORS[row])
+}
+
+/// The name of value reference `vr`'s row.
+pub fn name(vr: u32) -> &'static str {
+    INDEX
+        .row(vr)
+        .map_or("(no variable)", |row| interface::VARIABLES[row].name)
 }

@@ -445,15 +445,7 @@ fn the_xml_nominals_are_the_nominals_of_the_default_parameters() {
     me.start(0.0, bearing_mount::FIXED);
     let mut nominals = [f64::NAN; NX];
     me.ok(unsafe { ffi::get_nominals_of_continuous_states::<M>(me.c, nominals.as_mut_ptr(), NX) });
-    use crate::interface::{model_info, ENUMERATIONS, UNITS, VARIABLES};
-    let xml = model_description::model_description_xml(
-        &model_info(),
-        VARIABLES,
-        ENUMERATIONS,
-        UNITS,
-        crate::GUID,
-        "2000-01-01T00:00:00Z",
-    );
+    let xml = crate::interface::INTERFACE.fmi2_xml("2000-01-01T00:00:00Z");
     assert_eq!(crate::interface::CONTINUOUS_STATES.len(), NX);
     assert_eq!(crate::interface::NUMBER_OF_EVENT_INDICATORS as usize, NZ);
     for (i, pair) in crate::interface::CONTINUOUS_STATES.iter().enumerate() {

@@ -292,7 +292,7 @@ impl RotorFmu {
             }
             Some(Binding::Input(ramp)) => *ramp(&mut self.inputs) = Ramp::constant(value),
             Some(Binding::Setting(setting)) => *setting(&mut self.settings) = value,
-            Some(Binding::Parameter(parameter)) => {
+            Some(Binding::Parameter(parameter, _)) => {
                 let before = self.params;
                 *parameter(&mut self.params) = value;
                 if let Err(e) = self.apply_tunable() {
@@ -478,7 +478,7 @@ impl CoSimModel for RotorFmu {
             Some(Binding::State(i)) => self.state_value(i),
             Some(Binding::Derivative(i)) => self.derivatives()[i],
             Some(Binding::Input(ramp)) => ramp(&mut { self.inputs }).at(self.time()),
-            Some(Binding::Parameter(parameter)) => *parameter(&mut { self.params }),
+            Some(Binding::Parameter(parameter, _)) => *parameter(&mut { self.params }),
             Some(Binding::Setting(setting)) => *setting(&mut { self.settings }),
             Some(Binding::Output(output)) => output(&self.outputs),
             _ => f64::NAN,
@@ -522,8 +522,12 @@ impl CoSimModel for RotorFmu {
 
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
         match binding::of(vr) {
-            Some(Binding::Choice(choice)) => (choice.set)(&mut self.params, value)?,
-            Some(Binding::SettingChoice(choice)) => (choice.set)(&mut self.settings, value)?,
+            Some(Binding::Choice(choice)) => {
+                (choice.set)(&mut self.params, binding::name(vr), value)?
+            }
+            Some(Binding::SettingChoice(choice)) => {
+                (choice.set)(&mut self.settings, binding::name(vr), value)?
+            }
             _ => return Err(format!("value reference {vr} is not a settable Integer")),
         }
         self.refresh_outputs();
@@ -937,7 +941,7 @@ mod tests {
             let fits = match binding {
                 Binding::Input(_) => (v.causality, v.base_type) == (Input, Real),
                 Binding::Switch(_) => (v.causality, v.base_type) == (Input, Boolean),
-                Binding::Parameter(_) | Binding::Setting(_) => {
+                Binding::Parameter(..) | Binding::Setting(_) => {
                     (v.causality, v.base_type) == (Parameter, Real)
                 }
                 Binding::Choice(_) | Binding::SettingChoice(_) => {
@@ -971,7 +975,7 @@ mod tests {
                 matches!(
                     b,
                     Binding::Input(_)
-                        | Binding::Parameter(_)
+                        | Binding::Parameter(..)
                         | Binding::Setting(_)
                         | Binding::State(_)
                 )

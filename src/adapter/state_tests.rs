@@ -574,7 +574,8 @@ fn the_capability_flags_tell_the_truth() {
         "canInterpolateInputs=\"true\"",
         "maxOutputDerivativeOrder=\"1\"",
     ] {
-        assert!(crate::MODEL_DESCRIPTION_XML.contains(flag), "{flag}");
+        let xml = crate::interface::INTERFACE.fmi2_xml("2000-01-01T00:00:00Z");
+        assert!(xml.contains(flag), "{flag}");
     }
 }
 

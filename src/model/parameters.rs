@@ -1,52 +1,83 @@
-//! Model parameters (docs/model.md section 3) with their defaults and validation.
+//! Model parameters (docs/model.md section 3) and the enumerations they choose from. Their
+//! defaults, bounds and codes are the variable table's rows ([`crate::interface`]): one
+//! declaration each.
 
-/// Normal contact law between rotor and auxiliary-bearing race.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ContactLaw {
-    /// N = kc δ.
-    PiecewiseLinear,
-    /// N = kH δ^{3/2} (1 + 3/2 α δ'), clamped at 0 (Hunt–Crossley damping).
-    Hertz,
+use model_description::{enumeration, Placeholder};
+
+enumeration! {
+    /// Normal contact law between rotor and auxiliary-bearing race.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum ContactLaw: "RotorAuxBearing.ContactLaw", "Normal-force law of the rotor-bearing contact" {
+        /// N = kc δ.
+        PiecewiseLinear = 1, "linear", "Piecewise linear: N = kc delta";
+        /// N = kH δ^{3/2} (1 + 3/2 α δ'), clamped at 0 (Hunt–Crossley damping).
+        Hertz = 2, "hertz", "Hertz with Hunt-Crossley damping: N = kH delta^1.5 (1 + 1.5 alpha delta')";
+    }
 }
 
-/// How the auxiliary bearing sits in the housing.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Mount {
-    /// Rigid: the bearing centre stays at the misalignment offset.
-    Fixed,
-    /// On a spring–damper (k2, d2) with the bearing mass mb.
-    Compliant,
+enumeration! {
+    /// How the auxiliary bearing sits in the housing.
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum Mount: "RotorAuxBearing.BearingMount", "How the auxiliary bearing is mounted" {
+        /// Rigid: the bearing centre stays at the misalignment offset.
+        Fixed = 1, "fixed", "Rigid: the bearing centre does not move";
+        /// On a spring–damper (k2, d2) with the bearing mass mb.
+        Compliant = 2, "compliant", "Mass on a spring-damper (bearing.m, bearing.k, bearing.d)";
+    }
 }
 
-/// The auxiliary bearing's inner race (docs/model.md section 8.1).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RaceModel {
-    /// The race stands still (ω_r ≡ 0), as in the paper.
-    Fixed,
-    /// The race turns at ω_r (a state), J ω_r' = R_r f - T_d(ω_r).
-    Rotating,
+enumeration! {
+    /// The auxiliary bearing's inner race (docs/model.md section 8.1).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum RaceModel: "RotorAuxBearing.RaceModel", "Whether the auxiliary bearing's inner race turns" {
+        /// The race stands still (ω_r ≡ 0), as in the paper.
+        Fixed = 1, "fixed", "The race stands still";
+        /// The race turns at ω_r (a state), J ω_r' = R_r f - T_d(ω_r).
+        Rotating = 2, "rotating", "The race spins at race.omega: J omega_r' = R_r f - T_d(omega_r)";
+    }
 }
 
-/// The tangential law of the contact (docs/model.md sections 2 and 8.2).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum FrictionModel {
-    /// μ N clamp(v_s / v_ε, -1, 1).
-    Regularised,
-    /// Coulomb friction with sticking as a contact mode; the transitions are located events.
-    StickSlip,
+enumeration! {
+    /// The tangential law of the contact (docs/model.md sections 2 and 8.2).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum FrictionModel: "RotorAuxBearing.FrictionModel", "Tangential law of the rotor-race contact" {
+        /// μ N clamp(v_s / v_ε, -1, 1).
+        Regularised = 1, "regularised", "mu N clamp(v_s / contact.vSlip, -1, 1)";
+        /// Coulomb friction with sticking as a contact mode; the transitions are located events.
+        StickSlip = 2, "stickSlip", "Coulomb friction with sticking as a contact mode (located stick and slip events)";
+    }
 }
 
-/// How the rotor's spin Ω is set (docs/model.md section 8.3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum DriveMode {
-    /// Ω is prescribed by the input `drive.Omega` (a ramp), as in the paper.
-    Speed,
-    /// Ω is a state, (I_p + m e²) Ω' - m e (x'' sin θ - y'' cos θ) = T - R f - m g e cos θ,
-    /// driven by the input torque `drive.torque` and the friction's torque.
-    Torque,
+enumeration! {
+    /// How the rotor's spin Ω is set (docs/model.md section 8.3).
+    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+    pub enum DriveMode: "RotorAuxBearing.DriveMode", "How the rotor's spin Omega is set" {
+        /// Ω is prescribed by the input `drive.Omega` (a ramp), as in the paper.
+        Speed = 1, "speed", "Prescribed by the input drive.Omega";
+        /// Ω is a state, (I_p + m e²) Ω' - m e (x'' sin θ - y'' cos θ) = T - R f - m g e cos θ,
+        /// driven by the input torque `drive.torque` and the friction's torque.
+        Torque = 2, "torque", "A state (rotor.Omega) driven by the input drive.torque and the friction torque";
+    }
 }
 
-/// Every physical parameter, SI units. Field docs give the FMU variable name.
+/// Declares [`Parameters`] and `Parameters::BLANK`, every field at its
+/// [`Placeholder`] (NaN, the first enumeration item), which [`Default`] overwrites with the
+/// start values of the variable table's rows.
+macro_rules! parameters {
+    ($(#[$m:meta])* pub struct $name:ident { $($(#[$fm:meta])* pub $field:ident: $ty:ty,)* }) => {
+        $(#[$m])*
+        pub struct $name { $($(#[$fm])* pub $field: $ty,)* }
+
+        impl $name {
+            /// Every field at its placeholder, before the table's start values are written.
+            pub const BLANK: $name = $name { $($field: <$ty as Placeholder>::PLACEHOLDER,)* };
+        }
+    };
+}
+
+parameters! {
+/// Every physical parameter, SI units. Field docs give the FMU variable name; the defaults,
+/// bounds and codes are the variable table's rows ([`crate::interface`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Parameters {
     /// `rotor.m`: rotor mass m (kg).
@@ -105,37 +136,12 @@ pub struct Parameters {
     /// `drive.mode`.
     pub drive_mode: DriveMode,
 }
+}
 
 impl Default for Parameters {
+    /// The start values of the variable table's rows (docs/model.md section 3).
     fn default() -> Self {
-        Parameters {
-            mass: 3.36,
-            polar_inertia: 0.001,
-            transverse_inertia: 0.017,
-            eccentricity: 2.92e-5,
-            contact_radius: 9.7e-3,
-            amb_stiffness: 2.467e6,
-            amb_damping: 100.0,
-            clearance: 3.0e-4,
-            gravity: 0.0,
-            contact_law: ContactLaw::Hertz,
-            linear_stiffness: 1.0e7,
-            hertz_stiffness: 2.4e9,
-            hunt_crossley_alpha: 5.0,
-            friction_coefficient: 0.015,
-            slip_regularisation: 1.0e-3,
-            mount: Mount::Fixed,
-            bearing_mass: 0.069,
-            mount_stiffness: 1.0e7,
-            mount_damping: 500.0,
-            misalignment: [0.0, 0.0],
-            friction_model: FrictionModel::StickSlip,
-            race_model: RaceModel::Fixed,
-            race_inertia: 2.0e-6,
-            race_drag_viscous: 1.0e-7,
-            race_drag_coulomb: 5.0e-4,
-            drive_mode: DriveMode::Speed,
-        }
+        crate::interface::default_parameters()
     }
 }
 
@@ -160,57 +166,11 @@ impl std::fmt::Display for ParameterError {
 
 impl std::error::Error for ParameterError {}
 
-enum Bound {
-    Positive,
-    NonNegative,
-    Finite,
-}
-
-fn check(name: &'static str, value: f64, bound: Bound) -> Result<(), ParameterError> {
-    let fail = |reason| {
-        Err(ParameterError {
-            name,
-            value,
-            reason,
-        })
-    };
-    if !value.is_finite() {
-        return fail("must be a finite number");
-    }
-    match bound {
-        Bound::Positive if value <= 0.0 => fail("must be positive"),
-        Bound::NonNegative if value < 0.0 => fail("must not be negative"),
-        _ => Ok(()),
-    }
-}
-
 impl Parameters {
-    /// Reject impossible values; the error names the parameter and its value.
+    /// Reject impossible values (outside a row's bounds, or not finite); the error names the
+    /// parameter and its value.
     pub fn validate(&self) -> Result<(), ParameterError> {
-        use Bound::*;
-        check("rotor.m", self.mass, Positive)?;
-        check("rotor.Ip", self.polar_inertia, Positive)?;
-        check("rotor.It", self.transverse_inertia, Positive)?;
-        check("rotor.e", self.eccentricity, NonNegative)?;
-        check("rotor.R", self.contact_radius, NonNegative)?;
-        check("amb.k", self.amb_stiffness, Positive)?;
-        check("amb.d", self.amb_damping, NonNegative)?;
-        check("clearance", self.clearance, Positive)?;
-        check("gravity", self.gravity, Finite)?;
-        check("contact.kc", self.linear_stiffness, Positive)?;
-        check("contact.kH", self.hertz_stiffness, Positive)?;
-        check("contact.alpha", self.hunt_crossley_alpha, NonNegative)?;
-        check("contact.mu", self.friction_coefficient, NonNegative)?;
-        check("contact.vSlip", self.slip_regularisation, Positive)?;
-        check("bearing.m", self.bearing_mass, Positive)?;
-        check("bearing.k", self.mount_stiffness, Positive)?;
-        check("bearing.d", self.mount_damping, NonNegative)?;
-        check("bearing.xs", self.misalignment[0], Finite)?;
-        check("bearing.ys", self.misalignment[1], Finite)?;
-        check("race.J", self.race_inertia, Positive)?;
-        check("race.dragViscous", self.race_drag_viscous, NonNegative)?;
-        check("race.dragCoulomb", self.race_drag_coulomb, NonNegative)?;
-        Ok(())
+        crate::interface::validate_parameters(self)
     }
 
     /// ω_n = √(k1/m), rad/s.
@@ -256,6 +216,13 @@ mod tests {
     #[test]
     fn defaults_are_valid() {
         assert_eq!(Parameters::default().validate(), Ok(()));
+    }
+
+    /// Every field has a table row that gives its default: none keeps its NaN placeholder.
+    #[test]
+    fn every_field_has_a_default() {
+        let text = format!("{:?}", Parameters::default());
+        assert!(!text.contains("NaN"), "{text}");
     }
 
     #[test]

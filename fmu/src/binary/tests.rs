@@ -444,14 +444,15 @@ fn a_universal_dylib_is_checked_by_its_x86_64_slice() {
 
 #[test]
 fn the_promised_functions_follow_the_interface_types_of_the_description() {
-    let both = promised_functions(rotor_aux_bearing::MODEL_DESCRIPTION_XML);
+    let stamp = "2024-01-02T03:04:05Z";
+    let both = promised_functions(&rotor_aux_bearing::interface::INTERFACE.fmi2_xml(stamp));
     assert_eq!(
         both.len(),
         44,
         "RotorAuxBearing: Co-Simulation and Model Exchange"
     );
     assert!(both.contains(&"fmi2DoStep") && both.contains(&"fmi2GetDerivatives"));
-    let cs = promised_functions(amb_controller::MODEL_DESCRIPTION_XML);
+    let cs = promised_functions(&amb_controller::interface::INTERFACE.fmi2_xml(stamp));
     assert_eq!(cs.len(), 34, "AmbController: Co-Simulation only");
     assert!(!cs.contains(&"fmi2GetDerivatives"));
 }
