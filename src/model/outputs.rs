@@ -140,7 +140,7 @@ impl Outputs {
     }
 
     /// The time derivatives of the Real outputs, in the fields of the outputs (the Boolean
-    /// and Integer fields are left at their defaults), along the motion `dydt`, `dqdt` (the
+    /// and Integer fields are false and 0), along the motion `dydt`, `dqdt` (the
     /// right-hand side at `t`, `y`) in the current mode: one-sided at an event, from that
     /// mode's right-hand side. Outputs clamped to 0 (N, |F_f|, δ outside the contact) have
     /// the rate 0 there; contact.Nmax has the rate N' while N is at the running maximum and
@@ -216,7 +216,14 @@ impl Outputs {
             0.0
         };
         let wn = p.natural_frequency();
+        // Every field is named (no `..Default::default()`): an output added to `Outputs`
+        // without its rate does not compile.
         Outputs {
+            // Boolean and Integer outputs have no rate.
+            contact_active: false,
+            contact_count: 0,
+            backward_whirl: false,
+            sticking: false,
             penetration: if in_contact && kin.penetration > 0.0 {
                 kin.penetration_rate
             } else {
@@ -249,7 +256,6 @@ impl Outputs {
             nd_normal_force: normal_rate / (p.amb_stiffness * p.clearance),
             nd_time: wn,
             nd_eta: drive_acceleration / wn,
-            ..Outputs::default()
         }
     }
 }
