@@ -3,150 +3,71 @@
 //! and enumerations are checked when read. The outputs are not stored: they are a function of
 //! the rest and are recomputed, bit for bit, by `refresh_outputs`.
 //!
-//! Bump [`STATE_VERSION`] whenever this layout changes.
+//! The parameters follow the variable table ([`write_parameters`]); bump [`STATE_VERSION`]
+//! whenever the rest of this layout changes. A snapshot of an older layout is refused by the
+//! envelope (`model state version`).
 
+use super::binding::Binding;
 use super::RotorFmu;
+use crate::interface;
 use crate::model::system::{state, ContactMode, EVENT_LOG_LEN};
 use crate::model::{
-    ContactEvent, ContactEventKind, ContactLaw, DriveMode, FrictionModel, Inputs, Mount, Outputs,
-    Parameters, RaceModel, Ramp, RotorSystem,
+    ContactEvent, ContactEventKind, FrictionModel, Inputs, Outputs, Parameters, Ramp, RotorSystem,
 };
 use crate::simulation::{RotorIntegrator, Simulation};
 use crate::solver::Lookahead;
 use crate::solver::{Method, SolverSettings, SolverStats};
 use fmi2::serial::{Reader, Writer};
+use model_description::Enumerated;
 
 /// Version of the layout below (`CoSimModel::STATE_VERSION`).
-pub(super) const STATE_VERSION: u32 = 8;
+pub(super) const STATE_VERSION: u32 = 9;
 
+/// The parameters: the value of every Real parameter row (its bit pattern) and the code of
+/// every enumeration row, in table order. Generic over the table: a new parameter row needs
+/// no code here and no [`STATE_VERSION`] bump (it changes the GUID, which the envelope checks).
 fn write_parameters(w: &mut Writer, p: &Parameters) {
-    w.f64s(&[
-        p.mass,
-        p.eccentricity,
-        p.contact_radius,
-        p.amb_stiffness,
-        p.amb_damping,
-        p.clearance,
-        p.gravity,
-    ]);
-    w.u8(match p.contact_law {
-        ContactLaw::PiecewiseLinear => 1,
-        ContactLaw::Hertz => 2,
-    });
-    w.f64s(&[
-        p.linear_stiffness,
-        p.hertz_stiffness,
-        p.hunt_crossley_alpha,
-        p.friction_coefficient,
-        p.slip_regularisation,
-    ]);
-    w.u8(match p.mount {
-        Mount::Fixed => 1,
-        Mount::Compliant => 2,
-    });
-    w.f64s(&[p.bearing_mass, p.mount_stiffness, p.mount_damping]);
-    w.f64s(&p.misalignment);
-    w.f64s(&[p.polar_inertia, p.transverse_inertia]);
-    w.u8(match p.friction_model {
-        FrictionModel::Regularised => 1,
-        FrictionModel::StickSlip => 2,
-    });
-    w.u8(match p.race_model {
-        RaceModel::Fixed => 1,
-        RaceModel::Rotating => 2,
-    });
-    w.f64s(&[p.race_inertia, p.race_drag_viscous, p.race_drag_coulomb]);
-    w.u8(match p.drive_mode {
-        DriveMode::Speed => 1,
-        DriveMode::Torque => 2,
-    });
-}
-
-/// A two-item enumeration stored as its item value (1 or 2), with the items' labels for the
-/// error message.
-fn enumeration<T: Copy>(r: &mut Reader, what: &str, items: [(T, &str); 2]) -> Result<T, String> {
-    match r.u8(what)? {
-        1 => Ok(items[0].0),
-        2 => Ok(items[1].0),
-        other => Err(format!(
-            "{what} = {other} is not 1 ({}) or 2 ({})",
-            items[0].1, items[1].1
-        )),
+    let mut p = *p;
+    for access in interface::ACCESSORS {
+        match access {
+            Binding::Parameter(field, _) => w.f64(*field(&mut p)),
+            Binding::Choice(choice) => w.u32((choice.get)(&p) as u32),
+            _ => {}
+        }
     }
 }
 
+/// Where the value of parameter row `vr` starts in [`write_parameters`]'s bytes (8 bytes per
+/// Real, 4 per enumeration code before it).
+#[cfg(test)]
+pub(super) fn parameter_offset(vr: u32) -> usize {
+    let mut offset = 0;
+    for (v, access) in interface::VARIABLES.iter().zip(interface::ACCESSORS) {
+        if v.value_reference == vr {
+            return offset;
+        }
+        offset += match access {
+            Binding::Parameter(..) => 8,
+            Binding::Choice(_) => 4,
+            _ => 0,
+        };
+    }
+    panic!("vr {vr} is not a parameter row")
+}
+
+/// The parameters of [`write_parameters`]; an enumeration code that is none of the row's
+/// items is refused, naming the variable and its codes.
 fn read_parameters(r: &mut Reader) -> Result<Parameters, String> {
-    let [mass, eccentricity, contact_radius, amb_stiffness, amb_damping, clearance, gravity] =
-        r.f64s("parameters")?;
-    let contact_law = enumeration(
-        r,
-        "contact.law",
-        [
-            (ContactLaw::PiecewiseLinear, "linear"),
-            (ContactLaw::Hertz, "hertz"),
-        ],
-    )?;
-    let [linear_stiffness, hertz_stiffness, hunt_crossley_alpha, friction_coefficient, slip_regularisation] =
-        r.f64s("contact parameters")?;
-    let mount = enumeration(
-        r,
-        "bearing.mount",
-        [(Mount::Fixed, "fixed"), (Mount::Compliant, "compliant")],
-    )?;
-    let [bearing_mass, mount_stiffness, mount_damping] = r.f64s("bearing parameters")?;
-    let misalignment = r.f64s("bearing.xs, bearing.ys")?;
-    let [polar_inertia, transverse_inertia] = r.f64s("rotor.Ip, rotor.It")?;
-    let friction_model = enumeration(
-        r,
-        "contact.frictionModel",
-        [
-            (FrictionModel::Regularised, "regularised"),
-            (FrictionModel::StickSlip, "stickSlip"),
-        ],
-    )?;
-    let race_model = enumeration(
-        r,
-        "race.motion",
-        [
-            (RaceModel::Fixed, "fixed"),
-            (RaceModel::Rotating, "rotating"),
-        ],
-    )?;
-    let [race_inertia, race_drag_viscous, race_drag_coulomb] =
-        r.f64s("race.J, race.dragViscous, race.dragCoulomb")?;
-    let drive_mode = enumeration(
-        r,
-        "drive.mode",
-        [(DriveMode::Speed, "speed"), (DriveMode::Torque, "torque")],
-    )?;
-    Ok(Parameters {
-        drive_mode,
-        friction_model,
-        race_model,
-        race_inertia,
-        race_drag_viscous,
-        race_drag_coulomb,
-        polar_inertia,
-        transverse_inertia,
-        mass,
-        eccentricity,
-        contact_radius,
-        amb_stiffness,
-        amb_damping,
-        clearance,
-        gravity,
-        contact_law,
-        linear_stiffness,
-        hertz_stiffness,
-        hunt_crossley_alpha,
-        friction_coefficient,
-        slip_regularisation,
-        mount,
-        bearing_mass,
-        mount_stiffness,
-        mount_damping,
-        misalignment,
-    })
+    // Every field is read: each has a row (`Parameters::default` has no placeholder left).
+    let mut p = Parameters::BLANK;
+    for (v, access) in interface::VARIABLES.iter().zip(interface::ACCESSORS) {
+        match access {
+            Binding::Parameter(field, _) => *field(&mut p) = r.f64(v.name)?,
+            Binding::Choice(choice) => (choice.set)(&mut p, v.name, r.u32(v.name)? as i32)?,
+            _ => {}
+        }
+    }
+    Ok(p)
 }
 
 fn write_settings(w: &mut Writer, s: &SolverSettings) {
@@ -157,19 +78,14 @@ fn write_settings(w: &mut Writer, s: &SolverSettings) {
     write_method(w, s.method);
 }
 
+/// A method as its `solver.method` code.
 fn write_method(w: &mut Writer, m: Method) {
-    w.u8(match m {
-        Method::Dopri5 => 1,
-        Method::Dop853 => 2,
-    });
+    w.u8(m.code() as u8);
 }
 
 fn read_method(r: &mut Reader, what: &str) -> Result<Method, String> {
-    match r.u8(what)? {
-        1 => Ok(Method::Dopri5),
-        2 => Ok(Method::Dop853),
-        other => Err(format!("{what}: {other} is not 1 (dopri5) or 2 (dop853)")),
-    }
+    let code = r.u8(what)?;
+    Method::from_code_of(what, i32::from(code))
 }
 
 fn read_settings(r: &mut Reader) -> Result<SolverSettings, String> {

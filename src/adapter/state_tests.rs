@@ -293,10 +293,11 @@ fn the_model_bytes_are_validated_field_by_field() {
     let mut again = Vec::new();
     back.serialize(&mut again);
     assert_eq!(again, bytes);
-    // contact.law follows the seven leading f64 parameters
+    // contact.law's code (little-endian u32) among the parameters, which lead the bytes
+    let at = super::snapshot::parameter_offset(vr::CONTACT_LAW);
     let mut bad = bytes.clone();
-    assert_eq!(bad[56], 2);
-    bad[56] = 9;
+    assert_eq!(bad[at..at + 4], [2, 0, 0, 0]);
+    bad[at] = 9;
     let err = RotorFmu::deserialize(&bad).unwrap_err();
     assert!(err.contains("contact.law = 9"), "{err}");
     let err = RotorFmu::deserialize(&bytes[..bytes.len() - 3]).unwrap_err();
@@ -618,13 +619,14 @@ fn a_torque_mode_state_restores_and_steps_bit_identically() {
     assert_eq!(other.everything(), fmu.everything());
     assert_eq!(other.serialize(restored), bytes);
 
-    // drive.mode is the last byte of the parameters (after 26 f64 and 5 enumerations)
+    // drive.mode's code among the parameters (in table order, little-endian u32)
+    let at = super::snapshot::parameter_offset(vr::DRIVE_MODE);
     let mut model = RotorFmu::new();
     model.set_integer(vr::DRIVE_MODE, 2).unwrap();
     let mut raw = Vec::new();
     model.serialize(&mut raw);
-    assert_eq!(raw[180], 2);
-    raw[180] = 9;
+    assert_eq!(raw[at..at + 4], [2, 0, 0, 0]);
+    raw[at] = 9;
     let err = RotorFmu::deserialize(&raw).unwrap_err();
     assert!(err.contains("drive.mode = 9"), "{err}");
 }
