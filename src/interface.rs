@@ -444,13 +444,13 @@ model_description::variable_table! {
         type_of::<Mount>(),
         Mount::Fixed.code(),
         "Auxiliary-bearing mount: fixed = 1 (rigid), compliant = 2 (mass on a spring-damper)",
-    ) => binding::choice!(mount),
+    ) => binding::choice!(Choice, mount),
     RACE_MODEL = 121: enum_parameter(
         "race.motion",
         type_of::<RaceModel>(),
         RaceModel::Fixed.code(),
         "Inner race: fixed = 1 (stands still), rotating = 2 (spins up, state race.omega)",
-    ) => binding::choice!(race_model),
+    ) => binding::choice!(Choice, race_model),
     RACE_J = 122: real_parameter(
         "race.J",
         Fixed,
@@ -480,13 +480,13 @@ model_description::variable_table! {
         type_of::<FrictionModel>(),
         FrictionModel::StickSlip.code(),
         "Tangential law: regularised = 1 (ramp of width contact.vSlip), stickSlip = 2 (sticking as a contact mode)",
-    ) => binding::choice!(friction_model),
+    ) => binding::choice!(Choice, friction_model),
     DRIVE_MODE = 126: enum_parameter(
         "drive.mode",
         type_of::<DriveMode>(),
         DriveMode::Speed.code(),
         "Spin: speed = 1 (prescribed by drive.Omega), torque = 2 (state rotor.Omega, driven by drive.torque and the friction torque)",
-    ) => binding::choice!(drive_mode),
+    ) => binding::choice!(Choice, drive_mode),
     BEARING_M = 110: real_parameter(
         "bearing.m",
         Fixed,
@@ -516,7 +516,7 @@ model_description::variable_table! {
         type_of::<ContactLaw>(),
         ContactLaw::Hertz.code(),
         "Normal-force law: linear = 1 (N = kc delta), hertz = 2 (Hertz with Hunt-Crossley damping)",
-    ) => binding::choice!(contact_law),
+    ) => binding::choice!(Choice, contact_law),
     CONTACT_KC = 114: real_parameter(
         "contact.kc",
         Fixed,
@@ -594,7 +594,7 @@ model_description::variable_table! {
         type_of::<Method>(),
         Method::Dop853.code(),
         "Runge-Kutta pair: dopri5 = 1 (5th order, 4th-order dense output), dop853 = 2 (8th order, 7th-order dense output); events, grazing and outputs use the method's own dense output",
-    ) => binding::setting_choice!(method),
+    ) => binding::choice!(SettingChoice, method),
     // ---- states (settable before initialization)
     ROTOR_X = 200: scaled_state("rotor.x", "m", "Rotor centre position x (absolute frame)").with_dependencies(&[vr::ROTOR_X]) => Binding::State(state::X),
     ROTOR_Y = 201: scaled_state("rotor.y", "m", "Rotor centre position y (absolute frame)").with_dependencies(&[vr::ROTOR_Y]) => Binding::State(state::Y),
@@ -969,12 +969,7 @@ pub const EVENT_INDICATORS: &[fmi3::EventIndicator] = &[
 pub const NUMBER_OF_EVENT_INDICATORS: u32 = EVENT_INDICATORS.len() as u32;
 
 /// The whole interface, what both modelDescription.xml files are rendered from.
-pub const INTERFACE: Interface = Interface {
-    info: model_info(),
-    variables: VARIABLES,
-    enumerations: ENUMERATIONS,
-    units: UNITS,
-};
+pub const INTERFACE: Interface = Interface::new(model_info(), VARIABLES, ENUMERATIONS, UNITS);
 
 /// The interface GUID (FMI 2.0 `guid`, FMI 3.0 `instantiationToken`), computed at compile
 /// time from the table by the function the XML writers use.

@@ -280,12 +280,7 @@ model_description::variable_table! {
 }
 
 /// The whole interface, what both modelDescription.xml files are rendered from.
-pub const INTERFACE: Interface = Interface {
-    info: model_info(),
-    variables: VARIABLES,
-    enumerations: ENUMERATIONS,
-    units: UNITS,
-};
+pub const INTERFACE: Interface = Interface::new(model_info(), VARIABLES, ENUMERATIONS, UNITS);
 
 /// The interface GUID, computed at compile time from the table by the function the XML
 /// writers use.

@@ -65,36 +65,33 @@ impl<const N: usize> Placeholder for [f64; N] {
     const PLACEHOLDER: Self = [f64::NAN; N];
 }
 
-/// Declares an enum whose values are the items of an FMI Enumeration type:
+/// Declares enums whose values are the items of FMI Enumeration types, one line each:
 ///
 /// ```ignore
 /// model_description::enumeration! {
 ///     /// How the bearing is mounted.
-///     #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-///     pub enum Mount: "Model.Mount", "How the auxiliary bearing is mounted" {
-///         /// Rigid.
-///         Fixed = 1, "fixed", "Rigid: the bearing centre does not move";
-///         Compliant = 2, "compliant", "Mass on a spring-damper";
-///     }
+///     pub enum Mount: "Model.Mount", "How the auxiliary bearing is mounted" { Fixed = 1, "fixed", "Rigid"; Compliant = 2, "compliant", "On a spring-damper"; }
 /// }
 /// ```
 ///
-/// gives the enum (`#[repr(i32)]`, its discriminants the FMI codes), its
-/// [`Enumerated`](crate::Enumerated) implementation (`Mount::ENUMERATION` is the XML type)
-/// and a `const fn code`. The attributes are the caller's (derive at least `Clone, Copy,
-/// PartialEq`); the first variant is the [`Placeholder`](crate::Placeholder).
+/// gives each enum (`Clone, Copy, Debug, PartialEq, Eq`, `#[repr(i32)]`, its discriminants
+/// the FMI codes, each variant documented by its item's description), its
+/// [`Enumerated`](crate::Enumerated) implementation (`Mount::ENUMERATION` is the XML type) and
+/// a `const fn code`. Further attributes (`#[derive(Default)]`, `#[default]` on a variant) are
+/// the caller's; the first variant is the [`Placeholder`](crate::Placeholder).
 #[macro_export]
 macro_rules! enumeration {
-    (
+    ($(
         $(#[$meta:meta])*
         $vis:vis enum $ty:ident : $type_name:literal, $type_description:literal {
             $( $(#[$vmeta:meta])* $variant:ident = $code:literal, $item:literal, $item_description:literal; )+
         }
-    ) => {
+    )+) => {$(
         $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
         #[repr(i32)]
         $vis enum $ty {
-            $( $(#[$vmeta])* $variant = $code, )+
+            $( #[doc = $item_description] $(#[$vmeta])* $variant = $code, )+
         }
 
         impl $ty {
@@ -119,7 +116,7 @@ macro_rules! enumeration {
         impl $crate::Placeholder for $ty {
             const PLACEHOLDER: Self = <$ty as $crate::Enumerated>::ALL[0];
         }
-    };
+    )+};
 }
 
 /// The index of the enumeration type named `name` in `enumerations` (an FMU's table of

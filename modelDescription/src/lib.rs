@@ -128,6 +128,20 @@ pub struct Interface {
 }
 
 impl Interface {
+    pub const fn new(
+        info: ModelInfo,
+        variables: &'static [Variable],
+        enumerations: &'static [Enumeration],
+        units: &'static [Unit],
+    ) -> Self {
+        Interface {
+            info,
+            variables,
+            enumerations,
+            units,
+        }
+    }
+
     /// The GUID ([`interface_guid`]); a `const fn`, so the library's is a constant.
     pub const fn guid(&self) -> Guid {
         interface_guid(&self.info, self.variables, self.enumerations, self.units)

@@ -62,11 +62,12 @@ pub struct SettingChoice {
     pub set: fn(&mut SolverSettings, &str, i32) -> Result<(), String>,
 }
 
-/// The [`Binding::Choice`] of the [`Parameters`] field `$field`, an enum declared with
-/// [`model_description::enumeration!`]: its codes are the enum's.
+/// `choice!(Choice, field)`: the [`Binding::Choice`] of the [`Parameters`] field `field`, an
+/// enum declared with [`model_description::enumeration!`] (its codes are the enum's);
+/// `choice!(SettingChoice, field)` likewise for a [`SolverSettings`] field.
 macro_rules! choice {
-    ($field:ident) => {
-        $crate::adapter::binding::Binding::Choice($crate::adapter::binding::Choice {
+    ($kind:ident, $field:ident) => {
+        $crate::adapter::binding::Binding::$kind($crate::adapter::binding::$kind {
             get: |p| p.$field.code(),
             set: |p, name, code| {
                 p.$field = model_description::Enumerated::from_code_of(name, code)?;
@@ -76,20 +77,6 @@ macro_rules! choice {
     };
 }
 pub(crate) use choice;
-
-/// The [`Binding::SettingChoice`] of the [`SolverSettings`] field `$field` (see [`choice!`]).
-macro_rules! setting_choice {
-    ($field:ident) => {
-        $crate::adapter::binding::Binding::SettingChoice($crate::adapter::binding::SettingChoice {
-            get: |s| s.$field.code(),
-            set: |s, name, code| {
-                s.$field = model_description::Enumerated::from_code_of(name, code)?;
-                Ok(())
-            },
-        })
-    };
-}
-pub(crate) use setting_choice;
 
 /// Index of `energy.friction` in the Model Exchange state vector.
 pub const ME_FRICTION_ENERGY: usize = state::COUNT;

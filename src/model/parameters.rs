@@ -4,60 +4,26 @@
 
 use model_description::{enumeration, Placeholder};
 
+// One line per enumeration: its Rust enum, FMI type, codes, names and descriptions.
 enumeration! {
-    /// Normal contact law between rotor and auxiliary-bearing race.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    pub enum ContactLaw: "RotorAuxBearing.ContactLaw", "Normal-force law of the rotor-bearing contact" {
-        /// N = kc δ.
-        PiecewiseLinear = 1, "linear", "Piecewise linear: N = kc delta";
-        /// N = kH δ^{3/2} (1 + 3/2 α δ'), clamped at 0 (Hunt–Crossley damping).
-        Hertz = 2, "hertz", "Hertz with Hunt-Crossley damping: N = kH delta^1.5 (1 + 1.5 alpha delta')";
-    }
-}
-
-enumeration! {
-    /// How the auxiliary bearing sits in the housing.
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    pub enum Mount: "RotorAuxBearing.BearingMount", "How the auxiliary bearing is mounted" {
-        /// Rigid: the bearing centre stays at the misalignment offset.
-        Fixed = 1, "fixed", "Rigid: the bearing centre does not move";
-        /// On a spring–damper (k2, d2) with the bearing mass mb.
-        Compliant = 2, "compliant", "Mass on a spring-damper (bearing.m, bearing.k, bearing.d)";
-    }
-}
-
-enumeration! {
-    /// The auxiliary bearing's inner race (docs/model.md section 8.1).
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    pub enum RaceModel: "RotorAuxBearing.RaceModel", "Whether the auxiliary bearing's inner race turns" {
-        /// The race stands still (ω_r ≡ 0), as in the paper.
-        Fixed = 1, "fixed", "The race stands still";
-        /// The race turns at ω_r (a state), J ω_r' = R_r f - T_d(ω_r).
-        Rotating = 2, "rotating", "The race spins at race.omega: J omega_r' = R_r f - T_d(omega_r)";
-    }
-}
-
-enumeration! {
-    /// The tangential law of the contact (docs/model.md sections 2 and 8.2).
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    pub enum FrictionModel: "RotorAuxBearing.FrictionModel", "Tangential law of the rotor-race contact" {
-        /// μ N clamp(v_s / v_ε, -1, 1).
-        Regularised = 1, "regularised", "mu N clamp(v_s / contact.vSlip, -1, 1)";
-        /// Coulomb friction with sticking as a contact mode; the transitions are located events.
-        StickSlip = 2, "stickSlip", "Coulomb friction with sticking as a contact mode (located stick and slip events)";
-    }
-}
-
-enumeration! {
-    /// How the rotor's spin Ω is set (docs/model.md section 8.3).
-    #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-    pub enum DriveMode: "RotorAuxBearing.DriveMode", "How the rotor's spin Omega is set" {
-        /// Ω is prescribed by the input `drive.Omega` (a ramp), as in the paper.
-        Speed = 1, "speed", "Prescribed by the input drive.Omega";
-        /// Ω is a state, (I_p + m e²) Ω' - m e (x'' sin θ - y'' cos θ) = T - R f - m g e cos θ,
-        /// driven by the input torque `drive.torque` and the friction's torque.
-        Torque = 2, "torque", "A state (rotor.Omega) driven by the input drive.torque and the friction torque";
-    }
+    /// Normal contact law between rotor and auxiliary-bearing race: N = kc δ, or
+    /// N = kH δ^{3/2} (1 + 3/2 α δ') clamped at 0 (Hunt–Crossley damping).
+    pub enum ContactLaw: "RotorAuxBearing.ContactLaw", "Normal-force law of the rotor-bearing contact" { PiecewiseLinear = 1, "linear", "Piecewise linear: N = kc delta"; Hertz = 2, "hertz", "Hertz with Hunt-Crossley damping: N = kH delta^1.5 (1 + 1.5 alpha delta')"; }
+    /// How the auxiliary bearing sits in the housing: rigid, the bearing centre at the
+    /// misalignment offset, or on a spring–damper (k2, d2) with the bearing mass mb.
+    pub enum Mount: "RotorAuxBearing.BearingMount", "How the auxiliary bearing is mounted" { Fixed = 1, "fixed", "Rigid: the bearing centre does not move"; Compliant = 2, "compliant", "Mass on a spring-damper (bearing.m, bearing.k, bearing.d)"; }
+    /// The auxiliary bearing's inner race (docs/model.md section 8.1): standing still
+    /// (ω_r ≡ 0, as in the paper) or turning at the state ω_r, J ω_r' = R_r f - T_d(ω_r).
+    pub enum RaceModel: "RotorAuxBearing.RaceModel", "Whether the auxiliary bearing's inner race turns" { Fixed = 1, "fixed", "The race stands still"; Rotating = 2, "rotating", "The race spins at race.omega: J omega_r' = R_r f - T_d(omega_r)"; }
+    /// The tangential law of the contact (docs/model.md sections 2 and 8.2): μ N
+    /// clamp(v_s / v_ε, -1, 1), or Coulomb friction with sticking as a contact mode whose
+    /// transitions are located events.
+    pub enum FrictionModel: "RotorAuxBearing.FrictionModel", "Tangential law of the rotor-race contact" { Regularised = 1, "regularised", "mu N clamp(v_s / contact.vSlip, -1, 1)"; StickSlip = 2, "stickSlip", "Coulomb friction with sticking as a contact mode (located stick and slip events)"; }
+    /// How the rotor's spin Ω is set (docs/model.md section 8.3): prescribed by the input
+    /// `drive.Omega` (a ramp, as in the paper), or a state, (I_p + m e²) Ω' - m e (x'' sin θ -
+    /// y'' cos θ) = T - R f - m g e cos θ, driven by the input torque `drive.torque` and the
+    /// friction's torque.
+    pub enum DriveMode: "RotorAuxBearing.DriveMode", "How the rotor's spin Omega is set" { Speed = 1, "speed", "Prescribed by the input drive.Omega"; Torque = 2, "torque", "A state (rotor.Omega) driven by the input drive.torque and the friction torque"; }
 }
 
 /// Declares [`Parameters`] and `Parameters::BLANK`, every field at its

@@ -7,18 +7,12 @@ use super::driver::Lookahead;
 model_description::enumeration! {
     /// The embedded Runge–Kutta pair, each with the continuous extension of its own order that
     /// the event location, the grazing search and the output interpolation use (the FMU's
-    /// `solver.method`).
-    #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-    pub enum Method: "RotorAuxBearing.SolverMethod", "Embedded Runge-Kutta pair of the integrator" {
-        /// Dormand–Prince 5(4), 7 stages (6 evaluations per step, first same as last), with a
-        /// 4th-order continuous extension (Hairer's DOPRI5).
-        Dopri5 = 1, "dopri5", "Dormand-Prince 5(4) with a 4th-order dense output (Hairer's DOPRI5)";
-        /// Dormand–Prince 8(5,3), 12 evaluations per step, with a 7th-order continuous
-        /// extension that costs 3 more, only for steps whose interior is looked at (Hairer's
-        /// DOP853).
-        #[default]
-        Dop853 = 2, "dop853", "Dormand-Prince 8(5,3) with a 7th-order dense output (Hairer's DOP853)";
-    }
+    /// `solver.method`): Dormand–Prince 5(4), 7 stages (6 evaluations per step, first same as
+    /// last), with a 4th-order continuous extension (Hairer's DOPRI5); or Dormand–Prince
+    /// 8(5,3), 12 evaluations per step, with a 7th-order continuous extension that costs 3
+    /// more, only for steps whose interior is looked at (Hairer's DOP853), the default.
+    #[derive(Default)]
+    pub enum Method: "RotorAuxBearing.SolverMethod", "Embedded Runge-Kutta pair of the integrator" { Dopri5 = 1, "dopri5", "Dormand-Prince 5(4) with a 4th-order dense output (Hairer's DOPRI5)"; #[default] Dop853 = 2, "dop853", "Dormand-Prince 8(5,3) with a 7th-order dense output (Hairer's DOP853)"; }
 }
 
 /// Integrator settings. `rtol` applies to every dynamic state; the absolute tolerance of
