@@ -975,6 +975,33 @@ pub const INTERFACE: Interface = Interface::new(model_info(), VARIABLES, ENUMERA
 /// time from the table by the function the XML writers use.
 pub const GUID: Guid = INTERFACE.guid();
 
+/// The Real parameter rows of the physics, each with the field it sets (the studies' flags,
+/// scenario keys and sweepable parameters).
+pub fn real_parameters(
+) -> impl Iterator<Item = (&'static Variable, fn(&mut Parameters) -> &mut f64)> {
+    VARIABLES
+        .iter()
+        .zip(ACCESSORS)
+        .filter_map(|(v, a)| match a {
+            Binding::Parameter(field, _) => Some((v, *field)),
+            _ => None,
+        })
+}
+
+/// The enumeration parameter rows of the physics, each with its binding and its type.
+pub fn choice_parameters(
+) -> impl Iterator<Item = (&'static Variable, binding::Choice, &'static Enumeration)> {
+    VARIABLES
+        .iter()
+        .zip(ACCESSORS)
+        .filter_map(|(v, a)| match (a, v.base_type) {
+            (Binding::Choice(choice), BaseType::Enumeration(i)) => {
+                Some((v, *choice, &ENUMERATIONS[i]))
+            }
+            _ => None,
+        })
+}
+
 /// The parameters at the start values of the table's rows: each Real parameter row's start
 /// written through its accessor, each enumeration row's start code set.
 pub fn default_parameters() -> Parameters {

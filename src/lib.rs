@@ -10,6 +10,10 @@
 //! - [`solver`]: adaptive Dormand–Prince integrators (8(5,3) by default, 5(4)) with dense output and event location;
 //! - [`model`]: the physics (parameters, contact laws, right-hand side, gap functions).
 
+/// The variable-table crate the interface is written with (for the studies' table-driven
+/// flags).
+pub use model_description;
+
 pub mod adapter;
 pub mod interface;
 pub mod model;

@@ -7,6 +7,7 @@ use rotor_aux_bearing::model::system::state;
 use rotor_aux_bearing::model::{
     ContactLaw, DriveMode, FrictionModel, Inputs, Mount, Parameters, RaceModel, Ramp, State,
 };
+use rotor_aux_bearing::model_description::{Enumerated, Enumeration};
 use rotor_aux_bearing::simulation::{SetupError, Simulation};
 use rotor_aux_bearing::solver::SolverSettings;
 
@@ -264,7 +265,7 @@ impl Case {
                 names()
             )
         })?;
-        (entry.set)(&mut self.params, value);
+        entry.set(&mut self.params, value);
         // η stays what it was when ω_n changes (rotor.m, amb.k): the sweep variable is η.
         if name == "rotor.m" || name == "amb.k" {
             self.set_eta(eta);
@@ -337,56 +338,60 @@ impl Case {
             _ => PARAMETERS
                 .iter()
                 .find(|p| p.name == name)
-                .map(|p| (p.get)(&self.params)),
+                .map(|p| p.get(&self.params)),
         }
     }
 }
 
-/// A real parameter that studies can set or sweep.
+/// A real parameter that studies can set or sweep: a Real parameter row of the FMU's
+/// variable table ([`rotor_aux_bearing::interface::real_parameters`]).
 pub struct ParameterEntry {
     /// FMU variable name (docs/interface.md).
     pub name: &'static str,
+    /// The row's unit as the studies print it (`kg m^2` for the table's `kg.m2`).
     pub unit: &'static str,
-    pub set: fn(&mut Parameters, f64),
-    pub get: fn(&Parameters) -> f64,
+    field: fn(&mut Parameters) -> &mut f64,
 }
 
-macro_rules! entry {
-    ($name:literal, $unit:literal, $($field:tt)+) => {
-        ParameterEntry {
-            name: $name,
-            unit: $unit,
-            set: |p, v| p.$($field)+ = v,
-            get: |p| p.$($field)+,
+impl ParameterEntry {
+    pub fn set(&self, p: &mut Parameters, value: f64) {
+        *(self.field)(p) = value;
+    }
+
+    pub fn get(&self, p: &Parameters) -> f64 {
+        *(self.field)(&mut { *p })
+    }
+}
+
+/// An FMI unit as text for people: `kg.m2` is `kg m^2`, `N/m1.5` is `N/m^1.5`.
+pub fn display_unit(unit: &str) -> String {
+    let mut out = String::new();
+    let mut previous = ' ';
+    for c in unit.chars() {
+        match c {
+            '.' if previous.is_ascii_alphabetic() => out.push(' '),
+            d if d.is_ascii_digit() && previous.is_ascii_alphabetic() => {
+                out.push('^');
+                out.push(d);
+            }
+            other => out.push(other),
         }
-    };
+        previous = c;
+    }
+    out
 }
 
-/// Every real parameter of docs/interface.md (the enums `contact.law`, `bearing.mount`,
-/// `race.motion` and `contact.frictionModel` are not sweepable).
-pub const PARAMETERS: [ParameterEntry; 21] = [
-    entry!("rotor.m", "kg", mass),
-    entry!("rotor.e", "m", eccentricity),
-    entry!("rotor.R", "m", contact_radius),
-    entry!("rotor.Ip", "kg m^2", polar_inertia),
-    entry!("amb.k", "N/m", amb_stiffness),
-    entry!("amb.d", "N s/m", amb_damping),
-    entry!("clearance", "m", clearance),
-    entry!("gravity", "m/s^2", gravity),
-    entry!("contact.kc", "N/m", linear_stiffness),
-    entry!("contact.kH", "N/m^1.5", hertz_stiffness),
-    entry!("contact.alpha", "s/m", hunt_crossley_alpha),
-    entry!("contact.mu", "1", friction_coefficient),
-    entry!("contact.vSlip", "m/s", slip_regularisation),
-    entry!("bearing.m", "kg", bearing_mass),
-    entry!("bearing.k", "N/m", mount_stiffness),
-    entry!("bearing.d", "N s/m", mount_damping),
-    entry!("bearing.xs", "m", misalignment[0]),
-    entry!("bearing.ys", "m", misalignment[1]),
-    entry!("race.J", "kg m^2", race_inertia),
-    entry!("race.dragViscous", "N m s/rad", race_drag_viscous),
-    entry!("race.dragCoulomb", "N m", race_drag_coulomb),
-];
+/// Every Real parameter of the FMU's table, in table order (the enumerations are not
+/// sweepable).
+pub static PARAMETERS: std::sync::LazyLock<Vec<ParameterEntry>> = std::sync::LazyLock::new(|| {
+    rotor_aux_bearing::interface::real_parameters()
+        .map(|(v, field)| ParameterEntry {
+            name: v.name,
+            unit: Box::leak(display_unit(v.unit.unwrap_or("1")).into_boxed_str()),
+            field,
+        })
+        .collect()
+});
 
 /// The settings of a run's start and section that studies can set or sweep besides the
 /// parameters (nondimensional where noted): `start.ratio` (ψ'/ω_n of a start in whirl),
@@ -409,71 +414,64 @@ fn names() -> String {
         .join(", ")
 }
 
+/// The code of the item of `enumeration` named `text` (or given by its code), or the refusal
+/// `race.motion "spin": expected fixed or rotating (or 1, 2)` for the variable `variable`.
+pub fn code_named(variable: &str, enumeration: &Enumeration, text: &str) -> Result<i32, String> {
+    let items = enumeration.items;
+    items
+        .iter()
+        .find(|(name, code, _)| *name == text || code.to_string() == text)
+        .map(|(_, code, _)| *code)
+        .ok_or_else(|| {
+            let names: Vec<&str> = items.iter().map(|i| i.0).collect();
+            let codes: Vec<String> = items.iter().map(|i| i.1.to_string()).collect();
+            format!(
+                "{variable} {text:?}: expected {} (or {})",
+                names.join(" or "),
+                codes.join(", ")
+            )
+        })
+}
+
+/// An enumeration value by its FMU item name or code (see [`code_named`]).
+pub fn named<E: Enumerated>(variable: &str, text: &str) -> Result<E, String> {
+    code_named(variable, &E::ENUMERATION, text).map(|code| E::from_code(code).expect("a code of E"))
+}
+
 /// The contact law by its docs/interface.md enumeration name.
 pub fn contact_law_named(name: &str) -> Result<ContactLaw, String> {
-    match name {
-        "hertz" | "2" => Ok(ContactLaw::Hertz),
-        "linear" | "1" => Ok(ContactLaw::PiecewiseLinear),
-        _ => Err(format!("contact.law {name:?}: expected hertz or linear")),
-    }
+    named("contact.law", name)
 }
 
 /// The mount by its docs/interface.md enumeration name.
 pub fn mount_named(name: &str) -> Result<Mount, String> {
-    match name {
-        "fixed" | "1" => Ok(Mount::Fixed),
-        "compliant" | "2" => Ok(Mount::Compliant),
-        _ => Err(format!(
-            "bearing.mount {name:?}: expected fixed or compliant"
-        )),
-    }
+    named("bearing.mount", name)
 }
 
 /// The race's motion by its FMU enumeration name (`race.motion`: fixed = 1, rotating = 2).
 pub fn race_motion_named(name: &str) -> Result<RaceModel, String> {
-    match name {
-        "fixed" | "1" => Ok(RaceModel::Fixed),
-        "rotating" | "2" => Ok(RaceModel::Rotating),
-        _ => Err(format!(
-            "race.motion {name:?}: expected fixed or rotating (or 1, 2)"
-        )),
-    }
+    named("race.motion", name)
 }
 
 /// The friction law by its FMU enumeration name (`contact.frictionModel`: regularised = 1,
 /// stickSlip = 2).
 pub fn friction_model_named(name: &str) -> Result<FrictionModel, String> {
-    match name {
-        "regularised" | "1" => Ok(FrictionModel::Regularised),
-        "stickSlip" | "2" => Ok(FrictionModel::StickSlip),
-        _ => Err(format!(
-            "contact.frictionModel {name:?}: expected regularised or stickSlip (or 1, 2)"
-        )),
-    }
+    named("contact.frictionModel", name)
 }
 
 /// The FMU enumeration name of the race's motion.
 pub fn race_motion_name(model: RaceModel) -> &'static str {
-    match model {
-        RaceModel::Fixed => "fixed",
-        RaceModel::Rotating => "rotating",
-    }
+    model.name()
 }
 
 /// The FMU enumeration name of the friction law.
 pub fn friction_model_name(model: FrictionModel) -> &'static str {
-    match model {
-        FrictionModel::Regularised => "regularised",
-        FrictionModel::StickSlip => "stickSlip",
-    }
+    model.name()
 }
 
-/// A short label of the contact law for file contents.
+/// A short label of the contact law for file contents (its FMU enumeration name).
 pub fn contact_law_name(law: ContactLaw) -> &'static str {
-    match law {
-        ContactLaw::Hertz => "hertz",
-        ContactLaw::PiecewiseLinear => "linear",
-    }
+    law.name()
 }
 
 /// The first time ≥ `t` at which the unbalance phase θ is a multiple of 2π, for the constant

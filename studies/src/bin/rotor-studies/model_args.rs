@@ -10,8 +10,7 @@ use serde::Deserialize;
 use rotor_aux_bearing::model::system::state;
 use rotor_aux_bearing::model::Ramp;
 use rotor_studies::analysis::setup::{
-    contact_law_named, friction_model_name, friction_model_named, mount_named, race_motion_name,
-    race_motion_named, Case,
+    code_named, friction_model_name, race_motion_name, Case, PARAMETERS,
 };
 
 /// A length or velocity: a number in SI units, or a multiple of the clearance c (suffix `c`,
@@ -54,97 +53,197 @@ impl Quantity {
     }
 }
 
-/// Model parameters, inputs, initial state and solver settings.
-#[derive(Args, Clone, Debug, Default)]
-#[command(next_help_heading = "Model (FMU parameter names; default: docs/model.md §3)")]
+/// Model parameters, inputs, initial state and solver settings. The parameters' flags come
+/// from the FMU's variable table ([`parameter_flags`]): `--contact-alpha` for the row
+/// `contact.alpha`, with the row's description, unit and default as help; the inputs,
+/// solver settings and initial state are [`CaseArgs`].
+#[derive(Clone, Debug, Default)]
 pub struct ModelArgs {
-    /// TOML scenario file with any of the settings below under their FMU names, e.g.
-    /// `clearance = 1.5e-4`, `contact.law = "linear"`, `drive.eta = 1.28`,
-    /// `rotor.x = "0.9c"`, `race.motion = "rotating"`, `contact.frictionModel = "stickSlip"`,
-    /// `solver.rtol = 1e-8`; command-line flags override it.
-    #[arg(long, value_name = "FILE")]
+    /// TOML scenario file with any of the settings under their FMU names.
     pub scenario: Option<PathBuf>,
-    /// rotor.m: rotor mass m (kg) [3.36]
-    #[arg(long = "rotor-m", value_name = "KG")]
-    pub rotor_m: Option<f64>,
-    /// rotor.e: unbalance eccentricity e (m) [2.92e-5]
-    #[arg(long = "rotor-e", value_name = "M")]
-    pub rotor_e: Option<f64>,
-    /// rotor.R: rotor radius at the contact R (m), slip velocity v_t + R Ω [9.7e-3]
-    #[arg(long = "rotor-R", value_name = "M")]
-    pub rotor_r: Option<f64>,
-    /// amb.k: AMB stiffness k1 (N/m) [2.467e6]
-    #[arg(long = "amb-k", value_name = "N/M")]
-    pub amb_k: Option<f64>,
-    /// amb.d: AMB damping d1 (N s/m) [100]
-    #[arg(long = "amb-d", value_name = "NS/M")]
-    pub amb_d: Option<f64>,
-    /// clearance: radial clearance c (m) [3e-4]
-    #[arg(long, value_name = "M")]
-    pub clearance: Option<f64>,
-    /// gravity: g (m/s²) acting in -y [0]
-    #[arg(long, value_name = "M/S2")]
-    pub gravity: Option<f64>,
-    /// contact.law: hertz (N = kH δ^1.5 (1 + 1.5 α δ')) or linear (N = kc δ) [hertz]
-    #[arg(long = "contact-law", value_name = "LAW")]
-    pub contact_law: Option<String>,
-    /// contact.kc: piecewise-linear contact stiffness kc (N/m) [1e7]
-    #[arg(long = "contact-kc", visible_alias = "kc", value_name = "N/M")]
-    pub contact_kc: Option<f64>,
-    /// contact.kH: Hertz contact stiffness kH (N/m^1.5) [2.4e9]
-    #[arg(long = "contact-kH", visible_alias = "kH", value_name = "N/M^1.5")]
-    pub contact_kh: Option<f64>,
-    /// contact.alpha: Hunt–Crossley damping α (s/m) [5]
-    #[arg(long = "contact-alpha", visible_alias = "alpha", value_name = "S/M")]
-    pub contact_alpha: Option<f64>,
-    /// contact.mu: Coulomb friction coefficient μ (1) [0.015]
-    #[arg(long = "contact-mu", visible_alias = "mu", value_name = "1")]
-    pub contact_mu: Option<f64>,
-    /// contact.vSlip: slip speed below which friction ramps linearly to zero (m/s) [1e-3]
-    #[arg(long = "contact-vSlip", value_name = "M/S")]
-    pub contact_vslip: Option<f64>,
-    // the help names the model's current default (docs/model.md 8.2)
-    #[arg(
-        long = "contact-frictionModel",
-        visible_alias = "friction",
-        value_name = "MODEL",
-        help = friction_help()
-    )]
-    pub contact_friction_model: Option<String>,
-    /// race.motion: the bearing's inner race is fixed (paper) or rotating (spun up by the
-    /// friction, J ω_r' = R_r f - T_d, docs/model.md 8.1) [fixed]
-    #[arg(long = "race-motion", visible_alias = "race", value_name = "MOTION")]
-    pub race_motion: Option<String>,
-    /// race.J: polar inertia J of the race (kg m²), rotating race [2e-6]
-    #[arg(long = "race-J", value_name = "KG M2")]
-    pub race_j: Option<f64>,
-    /// race.dragViscous: viscous drag b of the race's ball bearing (N m s/rad), rotating race
-    /// [1e-7]
-    #[arg(long = "race-dragViscous", value_name = "NMS/RAD")]
-    pub race_drag_viscous: Option<f64>,
-    /// race.dragCoulomb: Coulomb drag T_c of the race's ball bearing (N m), rotating race
-    /// [5e-4]
-    #[arg(long = "race-dragCoulomb", value_name = "NM")]
-    pub race_drag_coulomb: Option<f64>,
-    /// bearing.mount: fixed or compliant [fixed]
-    #[arg(long = "bearing-mount", visible_alias = "mount", value_name = "MOUNT")]
-    pub bearing_mount: Option<String>,
-    /// bearing.m: bearing mass mb (kg), compliant mount [0.069]
-    #[arg(long = "bearing-m", value_name = "KG")]
-    pub bearing_m: Option<f64>,
-    /// bearing.k: mount stiffness k2 (N/m), compliant mount [1e7]
-    #[arg(long = "bearing-k", value_name = "N/M")]
-    pub bearing_k: Option<f64>,
-    /// bearing.d: mount damping d2 (N s/m), compliant mount [500]
-    #[arg(long = "bearing-d", value_name = "NS/M")]
-    pub bearing_d: Option<f64>,
-    /// bearing.xs: misalignment of the bearing centre in x (m, or with suffix c: times the
-    /// clearance, e.g. 0.8c) [0]
-    #[arg(long = "bearing-xs", value_name = "M|Nc", allow_hyphen_values = true)]
-    pub bearing_xs: Option<Quantity>,
-    /// bearing.ys: misalignment of the bearing centre in y (m, or Nc) [0]
-    #[arg(long = "bearing-ys", value_name = "M|Nc", allow_hyphen_values = true)]
-    pub bearing_ys: Option<Quantity>,
+    /// The parameters given as flags, by FMU name, in table order.
+    pub parameters: Vec<(&'static str, FlagValue)>,
+    /// The inputs, solver settings and initial state.
+    pub run: CaseArgs,
+}
+
+/// The value of a parameter's flag or scenario key.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FlagValue {
+    /// A Real parameter.
+    Number(f64),
+    /// A length that may be given in clearances ([`LENGTHS_IN_C`]).
+    Length(Quantity),
+    /// An enumeration item, by name or code.
+    Item(String),
+}
+
+const SCENARIO_HELP: &str = "TOML scenario file with any of the settings below under their FMU \
+names, e.g. `clearance = 1.5e-4`, `contact.law = \"linear\"`, `drive.eta = 1.28`, `rotor.x = \
+\"0.9c\"`, `race.motion = \"rotating\"`, `contact.frictionModel = \"stickSlip\"`, `solver.rtol = \
+1e-8`; command-line flags override it.";
+
+/// The short aliases of parameter flags, besides the flag the name gives.
+const ALIASES: &[(&str, &[&str])] = &[
+    ("contact.kc", &["kc"]),
+    ("contact.kH", &["kH"]),
+    ("contact.alpha", &["alpha"]),
+    ("contact.mu", &["mu"]),
+    ("contact.frictionModel", &["friction"]),
+    ("race.motion", &["race"]),
+    ("bearing.mount", &["mount"]),
+];
+
+/// The parameters that also take a length in clearances (suffix `c`, e.g. `0.8c`).
+pub const LENGTHS_IN_C: &[&str] = &["bearing.xs", "bearing.ys"];
+
+/// Parameter rows with a flag of their own elsewhere: `drive.mode` ([`DriveModeArgs`]).
+const OWN_FLAG: &[&str] = &["drive.mode"];
+
+/// What kind of value a parameter flag takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Number,
+    Length,
+    Item,
+}
+
+/// The flag of one parameter row of the table.
+struct ParameterFlag {
+    /// The FMU variable name, `contact.alpha`.
+    name: &'static str,
+    /// The flag without `--`: the name with `-` for `.`, `contact-alpha`.
+    long: &'static str,
+    aliases: &'static [&'static str],
+    value_name: &'static str,
+    help: String,
+    kind: Kind,
+}
+
+/// A number as the help shows defaults: `2.92e-5`, `3.36`, `1e7`.
+fn number_text(x: f64) -> String {
+    if x != 0.0 && !(1e-2..1e4).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        x.to_string()
+    }
+}
+
+fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
+
+/// The flags of the table's parameter rows (Real and enumeration parameters of the physics),
+/// in table order.
+fn parameter_flags() -> &'static [ParameterFlag] {
+    use rotor_aux_bearing::interface::{choice_parameters, real_parameters};
+    use rotor_studies::analysis::setup::display_unit;
+    static FLAGS: std::sync::LazyLock<Vec<ParameterFlag>> = std::sync::LazyLock::new(|| {
+        let flag = |name: &'static str, value_name: String, help: String, kind| ParameterFlag {
+            name,
+            long: leak(name.replace('.', "-")),
+            aliases: ALIASES.iter().find(|a| a.0 == name).map_or(&[], |a| a.1),
+            value_name: leak(value_name),
+            help,
+            kind,
+        };
+        let reals = real_parameters().map(|(v, _)| {
+            let unit = display_unit(v.unit.unwrap_or("1"));
+            let default = number_text(v.start.unwrap_or(f64::NAN));
+            let value_name = unit.to_uppercase().replace(' ', "");
+            let help = format!("{}: {} ({unit}) [{default}]", v.name, v.description);
+            match LENGTHS_IN_C.contains(&v.name) {
+                true => flag(v.name, format!("{value_name}|Nc"), help, Kind::Length),
+                false => flag(v.name, value_name, help, Kind::Number),
+            }
+        });
+        let items = choice_parameters()
+            .filter(|(v, _, _)| !OWN_FLAG.contains(&v.name))
+            .map(|(v, _, e)| {
+                let names: Vec<&str> = e.items.iter().map(|i| i.0).collect();
+                let start = v.start.unwrap_or(0.0) as i32;
+                let default = e.items.iter().find(|i| i.1 == start).map_or("", |i| i.0);
+                let last = v.name.rsplit('.').next().unwrap_or(v.name);
+                let help = format!(
+                    "{}: {} ({}) [{default}]",
+                    v.name,
+                    names.join(" or "),
+                    v.description
+                );
+                flag(v.name, last.to_uppercase(), help, Kind::Item)
+            });
+        reals.chain(items).collect()
+    });
+    &FLAGS
+}
+
+impl clap::Args for ModelArgs {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        use clap::{value_parser, Arg};
+        let mut cmd = cmd
+            .next_help_heading("Model (FMU parameter names; default: docs/model.md §3)")
+            .arg(
+                Arg::new("scenario")
+                    .long("scenario")
+                    .value_name("FILE")
+                    .value_parser(value_parser!(PathBuf))
+                    .help(SCENARIO_HELP),
+            );
+        for f in parameter_flags() {
+            let arg = Arg::new(f.long)
+                .long(f.long)
+                .visible_aliases(f.aliases.iter().copied())
+                .value_name(f.value_name)
+                .help(f.help.clone());
+            cmd = cmd.arg(match f.kind {
+                Kind::Number => arg.value_parser(value_parser!(f64)),
+                Kind::Length => arg
+                    .value_parser(value_parser!(Quantity))
+                    .allow_hyphen_values(true),
+                Kind::Item => arg,
+            });
+        }
+        CaseArgs::augment_args(cmd)
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
+}
+
+impl clap::FromArgMatches for ModelArgs {
+    fn from_arg_matches(m: &clap::ArgMatches) -> Result<Self, clap::Error> {
+        let mut parameters = Vec::new();
+        for f in parameter_flags() {
+            let value = match f.kind {
+                Kind::Number => m.get_one::<f64>(f.long).map(|v| FlagValue::Number(*v)),
+                Kind::Length => m
+                    .get_one::<Quantity>(f.long)
+                    .cloned()
+                    .map(FlagValue::Length),
+                Kind::Item => m.get_one::<String>(f.long).cloned().map(FlagValue::Item),
+            };
+            if let Some(value) = value {
+                parameters.push((f.name, value));
+            }
+        }
+        Ok(ModelArgs {
+            scenario: m.get_one::<PathBuf>("scenario").cloned(),
+            parameters,
+            run: CaseArgs::from_arg_matches(m)?,
+        })
+    }
+
+    fn update_from_arg_matches(&mut self, m: &clap::ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(m)?;
+        Ok(())
+    }
+}
+
+/// The inputs, solver settings and initial state of a run (the model's parameters are
+/// [`ModelArgs`]' flags from the table).
+#[derive(Args, Clone, Debug, Default)]
+pub struct CaseArgs {
     /// amb.active: the AMB spring–damper is on (false = AMB failure) [true]
     #[arg(long = "amb-active", value_name = "BOOL")]
     pub amb_active: Option<bool>,
@@ -200,15 +299,6 @@ pub struct ModelArgs {
     pub race_omega: Option<f64>,
 }
 
-/// The help of `--contact-frictionModel`, with the default of `Parameters`.
-fn friction_help() -> String {
-    format!(
-        "contact.frictionModel: regularised (μ N clamp(v_s/v_ε, -1, 1)) or stickSlip (Coulomb \
-friction with sticking as a contact mode, docs/model.md 8.2) [{}]",
-        friction_model_name(rotor_aux_bearing::model::Parameters::default().friction_model)
-    )
-}
-
 /// The drive speed of a constant-speed study.
 #[derive(Args, Clone, Debug, Default)]
 #[command(next_help_heading = "Drive speed")]
@@ -254,114 +344,126 @@ impl DriveModeArgs {
     }
 }
 
-#[derive(Deserialize, Default, Debug)]
-#[serde(deny_unknown_fields)]
-struct Scenario {
-    clearance: Option<f64>,
-    gravity: Option<f64>,
-    #[serde(default)]
-    rotor: RotorToml,
-    #[serde(default)]
-    amb: AmbToml,
-    #[serde(default)]
-    contact: ContactToml,
-    #[serde(default)]
-    bearing: BearingToml,
-    #[serde(default)]
-    race: RaceToml,
-    #[serde(default)]
-    drive: DriveToml,
-    #[serde(default)]
-    solver: SolverToml,
+/// The scenario keys besides the parameters': the inputs, solver settings, initial state
+/// and drive speed.
+const RUN_KEYS: &[&str] = &[
+    "amb.active",
+    "amb.Fx",
+    "amb.Fy",
+    "solver.rtol",
+    "solver.maxStep",
+    "rotor.x",
+    "rotor.y",
+    "rotor.vx",
+    "rotor.vy",
+    "rotor.theta",
+    "bearing.x",
+    "bearing.y",
+    "bearing.vx",
+    "bearing.vy",
+    "race.omega",
+    "drive.eta",
+    "drive.Omega",
+];
+
+/// A scenario file's keys by FMU name (`[contact] alpha = 5` and `contact.alpha = 5` are
+/// `contact.alpha`); a key that is neither a parameter's nor one of [`RUN_KEYS`] is refused.
+struct Scenario(std::collections::BTreeMap<String, toml::Value>);
+
+impl Scenario {
+    fn parse(text: &str) -> Result<Self, String> {
+        fn flatten(
+            prefix: &str,
+            table: &toml::Table,
+            out: &mut std::collections::BTreeMap<String, toml::Value>,
+        ) {
+            for (key, value) in table {
+                let name = match prefix {
+                    "" => key.clone(),
+                    _ => format!("{prefix}.{key}"),
+                };
+                match value {
+                    toml::Value::Table(inner) => flatten(&name, inner, out),
+                    other => {
+                        out.insert(name, other.clone());
+                    }
+                }
+            }
+        }
+        let table: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
+        let mut keys = std::collections::BTreeMap::new();
+        flatten("", &table, &mut keys);
+        let known =
+            |k: &str| RUN_KEYS.contains(&k) || parameter_flags().iter().any(|f| f.name == k);
+        if let Some(unknown) = keys.keys().find(|k| !known(k)) {
+            return Err(format!("unknown key {unknown}"));
+        }
+        Ok(Scenario(keys))
+    }
+
+    fn number(&self, key: &str) -> Result<Option<f64>, String> {
+        match self.0.get(key) {
+            None => Ok(None),
+            Some(toml::Value::Float(x)) => Ok(Some(*x)),
+            Some(toml::Value::Integer(i)) => Ok(Some(*i as f64)),
+            Some(other) => Err(format!("{key} = {other}: expected a number")),
+        }
+    }
+
+    fn quantity(&self, key: &str) -> Result<Option<Quantity>, String> {
+        match self.0.get(key) {
+            Some(toml::Value::String(s)) => Ok(Some(Quantity::Text(s.clone()))),
+            _ => Ok(self.number(key)?.map(Quantity::Number)),
+        }
+    }
+
+    fn text(&self, key: &str) -> Result<Option<String>, String> {
+        match self.0.get(key) {
+            None => Ok(None),
+            Some(toml::Value::String(s)) => Ok(Some(s.clone())),
+            Some(other) => Err(format!("{key} = {other}: expected a string")),
+        }
+    }
+
+    fn boolean(&self, key: &str) -> Result<Option<bool>, String> {
+        match self.0.get(key) {
+            None => Ok(None),
+            Some(toml::Value::Boolean(b)) => Ok(Some(*b)),
+            Some(other) => Err(format!("{key} = {other}: expected true or false")),
+        }
+    }
+
+    /// The value of parameter `name` in the scenario, of its flag's kind.
+    fn parameter(&self, name: &str, kind: Kind) -> Result<Option<FlagValue>, String> {
+        Ok(match kind {
+            Kind::Number => self.number(name)?.map(FlagValue::Number),
+            Kind::Length => self.quantity(name)?.map(FlagValue::Length),
+            Kind::Item => self.text(name)?.map(FlagValue::Item),
+        })
+    }
 }
 
-#[derive(Deserialize, Default, Debug)]
-#[serde(deny_unknown_fields)]
-struct RotorToml {
-    m: Option<f64>,
-    e: Option<f64>,
-    #[serde(rename = "R")]
-    r: Option<f64>,
-    x: Option<Quantity>,
-    y: Option<Quantity>,
-    vx: Option<Quantity>,
-    vy: Option<Quantity>,
-    theta: Option<f64>,
+fn pick<T: Clone>(flag: &Option<T>, file: Option<T>) -> Option<T> {
+    flag.clone().or(file)
 }
 
-#[derive(Deserialize, Default, Debug)]
-#[serde(deny_unknown_fields)]
-struct AmbToml {
-    k: Option<f64>,
-    d: Option<f64>,
-    active: Option<bool>,
-    #[serde(rename = "Fx")]
-    fx: Option<f64>,
-    #[serde(rename = "Fy")]
-    fy: Option<f64>,
+/// Set the Real parameter row `name` (one of [`PARAMETERS`]).
+fn set_real(p: &mut rotor_aux_bearing::model::Parameters, name: &str, value: f64) {
+    if let Some(entry) = PARAMETERS.iter().find(|e| e.name == name) {
+        entry.set(p, value);
+    }
 }
 
-#[derive(Deserialize, Default, Debug)]
-#[serde(deny_unknown_fields)]
-struct ContactToml {
-    law: Option<String>,
-    kc: Option<f64>,
-    #[serde(rename = "kH")]
-    kh: Option<f64>,
-    alpha: Option<f64>,
-    mu: Option<f64>,
-    #[serde(rename = "vSlip")]
-    vslip: Option<f64>,
-    #[serde(rename = "frictionModel")]
-    friction_model: Option<String>,
-}
-
-#[derive(Deserialize, Default, Debug)]
-#[serde(deny_unknown_fields)]
-struct RaceToml {
-    motion: Option<String>,
-    #[serde(rename = "J")]
-    j: Option<f64>,
-    #[serde(rename = "dragViscous")]
-    drag_viscous: Option<f64>,
-    #[serde(rename = "dragCoulomb")]
-    drag_coulomb: Option<f64>,
-    omega: Option<f64>,
-}
-
-#[derive(Deserialize, Default, Debug)]
-#[serde(deny_unknown_fields)]
-struct BearingToml {
-    mount: Option<String>,
-    m: Option<f64>,
-    k: Option<f64>,
-    d: Option<f64>,
-    xs: Option<Quantity>,
-    ys: Option<Quantity>,
-    x: Option<Quantity>,
-    y: Option<Quantity>,
-    vx: Option<Quantity>,
-    vy: Option<Quantity>,
-}
-
-#[derive(Deserialize, Default, Debug)]
-#[serde(deny_unknown_fields)]
-struct DriveToml {
-    eta: Option<f64>,
-    #[serde(rename = "Omega")]
-    omega: Option<f64>,
-}
-
-#[derive(Deserialize, Default, Debug)]
-#[serde(deny_unknown_fields)]
-struct SolverToml {
-    rtol: Option<f64>,
-    #[serde(rename = "maxStep")]
-    max_step: Option<f64>,
-}
-
-fn pick<T: Clone>(flag: &Option<T>, file: &Option<T>) -> Option<T> {
-    flag.clone().or_else(|| file.clone())
+/// Set the enumeration row `name` to the item named (or numbered) `text`.
+fn set_item(
+    p: &mut rotor_aux_bearing::model::Parameters,
+    name: &str,
+    text: &str,
+) -> Result<(), String> {
+    let (v, choice, enumeration) = rotor_aux_bearing::interface::choice_parameters()
+        .find(|(v, _, _)| v.name == name)
+        .ok_or_else(|| format!("{name} is not an enumeration parameter"))?;
+    (choice.set)(p, v.name, code_named(v.name, enumeration, text)?)
 }
 
 /// What a command assumes where neither the scenario nor a flag says: the built-in model
@@ -393,80 +495,67 @@ impl ModelArgs {
 
     /// [`ModelArgs::case`] with a command's own `defaults` for gravity and drive speed.
     pub fn case_with(&self, drive: Option<&DriveArgs>, defaults: Defaults) -> Result<Case, String> {
-        let sc: Scenario = match &self.scenario {
+        let sc = match &self.scenario {
             Some(path) => {
                 let text = std::fs::read_to_string(path)
                     .map_err(|e| format!("scenario {}: {e}", path.display()))?;
-                toml::from_str(&text).map_err(|e| format!("scenario {}: {e}", path.display()))?
+                Scenario::parse(&text).map_err(|e| format!("scenario {}: {e}", path.display()))?
             }
-            None => Scenario::default(),
+            None => Scenario(Default::default()),
+        };
+        let in_file = |e: String| match &self.scenario {
+            Some(path) => format!("scenario {}: {e}", path.display()),
+            None => e,
         };
         let mut case = Case::default();
         case.params.gravity = defaults.gravity;
-        let p = &mut case.params;
+        // The table's parameters: the flag's value, else the scenario's; numbers first, then
+        // the lengths in clearances (they need the clearance), then the enumerations.
+        let mut given = Vec::new();
+        for f in parameter_flags() {
+            let flag = self
+                .parameters
+                .iter()
+                .find(|(n, _)| *n == f.name)
+                .map(|(_, v)| v.clone());
+            if let Some(value) = pick(&flag, sc.parameter(f.name, f.kind).map_err(in_file)?) {
+                given.push((f.name, value));
+            }
+        }
+        given.sort_by_key(|(_, v)| match v {
+            FlagValue::Number(_) => 0,
+            FlagValue::Length(_) => 1,
+            FlagValue::Item(_) => 2,
+        });
+        for (name, value) in given {
+            let p = &mut case.params;
+            match value {
+                FlagValue::Number(x) => set_real(p, name, x),
+                FlagValue::Length(q) => set_real(p, name, q.resolve(p.clearance, f64::NAN)?),
+                FlagValue::Item(text) => set_item(p, name, &text)?,
+            }
+        }
+        case.params.validate().map_err(|e| e.to_string())?;
+        let r = &self.run;
+        let s = &mut case.settings;
         macro_rules! set {
-            ($field:expr, $flag:expr, $file:expr) => {
-                if let Some(v) = pick(&$flag, &$file) {
+            ($field:expr, $flag:expr, $key:literal) => {
+                if let Some(v) = pick(&$flag, sc.number($key).map_err(in_file)?) {
                     $field = v;
                 }
             };
         }
-        set!(p.mass, self.rotor_m, sc.rotor.m);
-        set!(p.eccentricity, self.rotor_e, sc.rotor.e);
-        set!(p.contact_radius, self.rotor_r, sc.rotor.r);
-        set!(p.amb_stiffness, self.amb_k, sc.amb.k);
-        set!(p.amb_damping, self.amb_d, sc.amb.d);
-        set!(p.clearance, self.clearance, sc.clearance);
-        set!(p.gravity, self.gravity, sc.gravity);
-        set!(p.linear_stiffness, self.contact_kc, sc.contact.kc);
-        set!(p.hertz_stiffness, self.contact_kh, sc.contact.kh);
-        set!(p.hunt_crossley_alpha, self.contact_alpha, sc.contact.alpha);
-        set!(p.friction_coefficient, self.contact_mu, sc.contact.mu);
-        set!(p.slip_regularisation, self.contact_vslip, sc.contact.vslip);
-        set!(p.bearing_mass, self.bearing_m, sc.bearing.m);
-        set!(p.mount_stiffness, self.bearing_k, sc.bearing.k);
-        set!(p.mount_damping, self.bearing_d, sc.bearing.d);
-        set!(p.race_inertia, self.race_j, sc.race.j);
-        set!(
-            p.race_drag_viscous,
-            self.race_drag_viscous,
-            sc.race.drag_viscous
-        );
-        set!(
-            p.race_drag_coulomb,
-            self.race_drag_coulomb,
-            sc.race.drag_coulomb
-        );
-        let c = p.clearance;
-        if let Some(q) = pick(&self.bearing_xs, &sc.bearing.xs) {
-            p.misalignment[0] = q.resolve(c, f64::NAN)?;
-        }
-        if let Some(q) = pick(&self.bearing_ys, &sc.bearing.ys) {
-            p.misalignment[1] = q.resolve(c, f64::NAN)?;
-        }
-        if let Some(law) = pick(&self.contact_law, &sc.contact.law) {
-            p.contact_law = contact_law_named(&law)?;
-        }
-        if let Some(m) = pick(&self.bearing_mount, &sc.bearing.mount) {
-            p.mount = mount_named(&m)?;
-        }
-        if let Some(m) = pick(&self.race_motion, &sc.race.motion) {
-            p.race_model = race_motion_named(&m)?;
-        }
-        if let Some(m) = pick(&self.contact_friction_model, &sc.contact.friction_model) {
-            p.friction_model = friction_model_named(&m)?;
-        }
-        p.validate().map_err(|e| e.to_string())?;
-        let s = &mut case.settings;
-        set!(s.rtol, self.rtol, sc.solver.rtol);
-        set!(s.max_step, self.max_step, sc.solver.max_step);
+        set!(s.rtol, r.rtol, "solver.rtol");
+        set!(s.max_step, r.max_step, "solver.maxStep");
         rotor_aux_bearing::simulation::validate_settings(s).map_err(|e| e.to_string())?;
         let i = &mut case.inputs;
-        set!(i.amb_active, self.amb_active, sc.amb.active);
-        if let Some(v) = pick(&self.amb_fx, &sc.amb.fx) {
+        if let Some(v) = pick(&r.amb_active, sc.boolean("amb.active").map_err(in_file)?) {
+            i.amb_active = v;
+        }
+        if let Some(v) = pick(&r.amb_fx, sc.number("amb.Fx").map_err(in_file)?) {
             i.amb_force[0] = Ramp::constant(v);
         }
-        if let Some(v) = pick(&self.amb_fy, &sc.amb.fy) {
+        if let Some(v) = pick(&r.amb_fy, sc.number("amb.Fy").map_err(in_file)?) {
             i.amb_force[1] = Ramp::constant(v);
         }
         let (c, cwn) = (
@@ -474,24 +563,24 @@ impl ModelArgs {
             case.params.clearance * case.params.natural_frequency(),
         );
         let quantities = [
-            (state::X, &self.rotor_x, &sc.rotor.x),
-            (state::Y, &self.rotor_y, &sc.rotor.y),
-            (state::VX, &self.rotor_vx, &sc.rotor.vx),
-            (state::VY, &self.rotor_vy, &sc.rotor.vy),
-            (state::XB, &self.bearing_x, &sc.bearing.x),
-            (state::YB, &self.bearing_y, &sc.bearing.y),
-            (state::VXB, &self.bearing_vx, &sc.bearing.vx),
-            (state::VYB, &self.bearing_vy, &sc.bearing.vy),
+            (state::X, &r.rotor_x, "rotor.x"),
+            (state::Y, &r.rotor_y, "rotor.y"),
+            (state::VX, &r.rotor_vx, "rotor.vx"),
+            (state::VY, &r.rotor_vy, "rotor.vy"),
+            (state::XB, &r.bearing_x, "bearing.x"),
+            (state::YB, &r.bearing_y, "bearing.y"),
+            (state::VXB, &r.bearing_vx, "bearing.vx"),
+            (state::VYB, &r.bearing_vy, "bearing.vy"),
         ];
-        for (index, flag, file) in quantities {
-            if let Some(q) = pick(flag, file) {
+        for (index, flag, key) in quantities {
+            if let Some(q) = pick(flag, sc.quantity(key).map_err(in_file)?) {
                 case.initial[index] = q.resolve(c, cwn)?;
             }
         }
-        if let Some(th) = pick(&self.rotor_theta, &sc.rotor.theta) {
+        if let Some(th) = pick(&r.rotor_theta, sc.number("rotor.theta").map_err(in_file)?) {
             case.initial[state::THETA] = th;
         }
-        if let Some(w) = pick(&self.race_omega, &sc.race.omega) {
+        if let Some(w) = pick(&r.race_omega, sc.number("race.omega").map_err(in_file)?) {
             if !w.is_finite() {
                 return Err(format!("race.omega = {w}: must be a finite number"));
             }
@@ -504,7 +593,10 @@ impl ModelArgs {
         }
         let (eta, omega) = match drive {
             Some(d) if d.eta.is_some() || d.drive_omega.is_some() => (d.eta, d.drive_omega),
-            _ => (sc.drive.eta, sc.drive.omega),
+            _ => (
+                sc.number("drive.eta").map_err(in_file)?,
+                sc.number("drive.Omega").map_err(in_file)?,
+            ),
         };
         match (eta, omega) {
             (_, Some(w)) => case.inputs.drive_speed = Ramp::constant(w),
@@ -640,10 +732,11 @@ impl StartArgs {
         if kind == StartKind::Race && self.start_ratio.is_some() {
             return Err("--start-ratio: a start on the race is at rest (use --start whirl)".into());
         }
-        if model.rotor_x.is_some()
-            || model.rotor_y.is_some()
-            || model.rotor_vx.is_some()
-            || model.rotor_vy.is_some()
+        let r = &model.run;
+        if r.rotor_x.is_some()
+            || r.rotor_y.is_some()
+            || r.rotor_vx.is_some()
+            || r.rotor_vy.is_some()
         {
             return Err(
                 "--start race/whirl places the rotor itself: leave out --rotor-x, --rotor-y, \
