@@ -2,6 +2,20 @@
 
 use crate::{BaseType, Dependencies, Enumeration, ModelInfo, Unit, Variable};
 
+/// `each!(x in slice => body)`: `for x in slice { body }` for a `const fn` (no iterators there),
+/// `x` a reference to each element.
+macro_rules! each {
+    ($x:ident in $slice:expr => $body:expr) => {{
+        let slice = $slice;
+        let mut i = 0;
+        while i < slice.len() {
+            let $x = &slice[i];
+            $body;
+            i += 1;
+        }
+    }};
+}
+
 /// FNV-1a with the 128-bit parameters (offset basis and prime of the FNV specification).
 struct Fnv1a128(u128);
 
@@ -63,6 +77,55 @@ impl Fnv1a128 {
     const fn bool(&mut self, x: bool) {
         self.u64(x as u64);
     }
+
+    /// A count of what follows.
+    const fn len(&mut self, n: usize) {
+        self.u64(n as u64);
+    }
+
+    const fn strs(&mut self, xs: &[&str]) {
+        each!(x in xs => self.str(x));
+    }
+
+    const fn f64s(&mut self, xs: &[f64]) {
+        each!(x in xs => self.f64(*x));
+    }
+
+    const fn bools(&mut self, xs: &[bool]) {
+        each!(x in xs => self.bool(*x));
+    }
+
+    const fn u32s(&mut self, xs: &[u32]) {
+        each!(x in xs => self.u64(*x as u64));
+    }
+
+    /// Every attribute of a variable.
+    const fn variable(&mut self, v: &Variable) {
+        self.str(v.name);
+        self.u64(v.value_reference as u64);
+        match v.base_type {
+            BaseType::Real => self.u64(1),
+            BaseType::Integer => self.u64(2),
+            BaseType::Boolean => self.u64(3),
+            BaseType::Enumeration(i) => self.u32s(&[4, i as u32]),
+        }
+        self.str(v.causality.as_str());
+        self.str(v.variability.as_str());
+        self.opt_str(v.initial.as_str());
+        self.opt_f64(v.start);
+        self.opt_str(v.unit);
+        self.opt_f64(v.min);
+        self.opt_f64(v.max);
+        self.opt_f64(v.nominal);
+        self.str(v.description);
+        match v.dependencies {
+            Dependencies::All => self.u64(u64::MAX),
+            Dependencies::Only(vrs) => {
+                self.len(vrs.len());
+                self.u32s(vrs);
+            }
+        }
+    }
 }
 
 /// An interface GUID, `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` (lower-case hex), as computed by
@@ -116,31 +179,37 @@ pub const fn interface_guid(
     let mut h = Fnv1a128::new();
     h.str("fmi2-interface-v1");
 
-    h.str(info.model_name);
-    h.str(info.model_identifier);
-    h.str(info.description);
-    h.str(info.version);
-    h.str(info.author);
-    h.str(info.copyright);
-    h.str(info.license);
-    h.str(info.generation_tool);
+    let texts = [
+        info.model_name,
+        info.model_identifier,
+        info.description,
+        info.version,
+    ];
+    h.strs(&texts);
+    h.strs(&[
+        info.author,
+        info.copyright,
+        info.license,
+        info.generation_tool,
+    ]);
     let e = &info.default_experiment;
-    h.f64(e.start_time);
-    h.f64(e.stop_time);
-    h.f64(e.step_size);
-    h.f64(e.tolerance);
+    h.f64s(&[e.start_time, e.stop_time, e.step_size, e.tolerance]);
     match &info.co_simulation {
         None => h.u64(0),
         Some(cs) => {
             h.u64(1);
-            h.bool(cs.can_handle_variable_communication_step_size);
-            h.bool(cs.can_interpolate_inputs);
+            h.bools(&[
+                cs.can_handle_variable_communication_step_size,
+                cs.can_interpolate_inputs,
+            ]);
             h.u64(cs.max_output_derivative_order as u64);
-            h.bool(cs.can_run_asynchronuously);
-            h.bool(cs.can_be_instantiated_only_once_per_process);
-            h.bool(cs.can_not_use_memory_management_functions);
-            h.bool(cs.can_get_and_set_fmu_state);
-            h.bool(cs.can_serialize_fmu_state);
+            let (once, memory) = (
+                cs.can_be_instantiated_only_once_per_process,
+                cs.can_not_use_memory_management_functions,
+            );
+            h.bools(&[cs.can_run_asynchronuously, once, memory]);
+            let state = [cs.can_get_and_set_fmu_state, cs.can_serialize_fmu_state];
+            h.bools(&state);
             h.bool(cs.provides_directional_derivative);
         }
     }
@@ -149,111 +218,45 @@ pub const fn interface_guid(
         Some(me) => {
             h.u64(1);
             h.bool(me.completed_integrator_step_not_needed);
-            h.bool(me.can_be_instantiated_only_once_per_process);
-            h.bool(me.can_not_use_memory_management_functions);
-            h.bool(me.can_get_and_set_fmu_state);
-            h.bool(me.can_serialize_fmu_state);
+            let once = me.can_be_instantiated_only_once_per_process;
+            h.bools(&[once, me.can_not_use_memory_management_functions]);
+            h.bools(&[me.can_get_and_set_fmu_state, me.can_serialize_fmu_state]);
             h.bool(me.provides_directional_derivative);
         }
     }
-    h.u64(info.log_categories.len() as u64);
-    let mut i = 0;
-    while i < info.log_categories.len() {
-        h.str(info.log_categories[i].name);
-        h.str(info.log_categories[i].description);
-        i += 1;
-    }
+    h.len(info.log_categories.len());
+    each!(c in info.log_categories => h.strs(&[c.name, c.description]));
     h.u64(info.number_of_event_indicators as u64);
-    h.u64(info.continuous_states.len() as u64);
-    let mut i = 0;
-    while i < info.continuous_states.len() {
-        h.u64(info.continuous_states[i].state as u64);
-        h.u64(info.continuous_states[i].derivative as u64);
-        i += 1;
-    }
-    h.u64(info.real_types.len() as u64);
-    let mut i = 0;
-    while i < info.real_types.len() {
-        let t = &info.real_types[i];
-        h.str(t.name);
-        h.str(t.quantity);
-        h.str(t.unit);
-        i += 1;
-    }
+    h.len(info.continuous_states.len());
+    each!(s in info.continuous_states => h.u32s(&[s.state, s.derivative]));
+    h.len(info.real_types.len());
+    each!(t in info.real_types => h.strs(&[t.name, t.quantity, t.unit]));
 
-    h.u64(units.len() as u64);
-    let mut i = 0;
-    while i < units.len() {
-        h.str(units[i].name);
-        match units[i].base {
+    h.len(units.len());
+    each!(u in units => {
+        h.str(u.name);
+        match u.base {
             None => h.u64(0),
             Some(exponents) => {
                 h.u64(1);
-                let mut k = 0;
-                while k < exponents.len() {
-                    h.u64(exponents[k] as u64);
-                    k += 1;
-                }
+                each!(x in &exponents => h.u64(*x as u64));
             }
         }
-        i += 1;
-    }
+    });
 
-    h.u64(enumerations.len() as u64);
-    let mut i = 0;
-    while i < enumerations.len() {
-        let en = &enumerations[i];
-        h.str(en.name);
-        h.str(en.description);
-        h.u64(en.items.len() as u64);
-        let mut k = 0;
-        while k < en.items.len() {
-            let (name, value, description) = en.items[k];
-            h.str(name);
-            h.u64(value as u64);
-            h.str(description);
-            k += 1;
-        }
-        i += 1;
-    }
+    h.len(enumerations.len());
+    each!(en in enumerations => {
+        h.strs(&[en.name, en.description]);
+        h.len(en.items.len());
+        each!(item in en.items => {
+            h.str(item.0);
+            h.u64(item.1 as u64);
+            h.str(item.2);
+        });
+    });
 
-    h.u64(variables.len() as u64);
-    let mut i = 0;
-    while i < variables.len() {
-        let v = &variables[i];
-        h.str(v.name);
-        h.u64(v.value_reference as u64);
-        match v.base_type {
-            BaseType::Real => h.u64(1),
-            BaseType::Integer => h.u64(2),
-            BaseType::Boolean => h.u64(3),
-            BaseType::Enumeration(i) => {
-                h.u64(4);
-                h.u64(i as u64);
-            }
-        }
-        h.str(v.causality.as_str());
-        h.str(v.variability.as_str());
-        h.opt_str(v.initial.as_str());
-        h.opt_f64(v.start);
-        h.opt_str(v.unit);
-        h.opt_f64(v.min);
-        h.opt_f64(v.max);
-        h.opt_f64(v.nominal);
-        h.str(v.description);
-        match v.dependencies {
-            Dependencies::All => h.u64(u64::MAX),
-            Dependencies::Only(vrs) => {
-                h.u64(vrs.len() as u64);
-                let mut k = 0;
-                while k < vrs.len() {
-                    h.u64(vrs[k] as u64);
-                    k += 1;
-                }
-            }
-        }
-        i += 1;
-    }
+    h.len(variables.len());
+    each!(v in variables => h.variable(v));
 
     format_guid(h.0)
 }
