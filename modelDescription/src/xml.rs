@@ -92,22 +92,7 @@ fn write_document(
     writer.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
 
     let event_indicators = info.number_of_event_indicators.to_string();
-    let mut root = BytesStart::new("fmiModelDescription");
-    root.push_attribute(("fmiVersion", "2.0"));
-    root.push_attribute(("modelName", info.model_name));
-    root.push_attribute(("guid", guid));
-    root.push_attribute(("description", info.description));
-    root.push_attribute(("author", info.author));
-    root.push_attribute(("version", info.version));
-    if !info.copyright.is_empty() {
-        root.push_attribute(("copyright", info.copyright));
-    }
-    if !info.license.is_empty() {
-        root.push_attribute(("license", info.license));
-    }
-    root.push_attribute(("generationTool", info.generation_tool));
-    root.push_attribute(("generationDateAndTime", generation_time));
-    root.push_attribute(("variableNamingConvention", "structured"));
+    let mut root = root_element(info, "2.0", ("guid", guid), generation_time);
     if info.model_exchange.is_some() {
         root.push_attribute(("numberOfEventIndicators", event_indicators.as_str()));
     }
@@ -186,12 +171,54 @@ fn write_document(
     write_units(writer, units)?;
     write_type_definitions(writer, info, enumerations)?;
 
+    write_categories_and_experiment(writer, info, |d| d.to_string())?;
+
+    write_variables(writer, info, variables, enumerations)?;
+    write_model_structure(writer, info, variables)?;
+
+    end(writer, "fmiModelDescription")
+}
+
+/// The root element's attributes both versions share: `fmiVersion` `version`, the interface's
+/// identity, `token` (FMI 2.0 `guid`, FMI 3.0 `instantiationToken`) and the generation.
+pub(crate) fn root_element<'a>(
+    info: &'a ModelInfo,
+    version: &'a str,
+    token: (&'a str, &'a str),
+    generation_time: &'a str,
+) -> BytesStart<'a> {
+    let mut root = BytesStart::new("fmiModelDescription");
+    root.push_attribute(("fmiVersion", version));
+    root.push_attribute(("modelName", info.model_name));
+    root.push_attribute(token);
+    root.push_attribute(("description", info.description));
+    root.push_attribute(("author", info.author));
+    root.push_attribute(("version", info.version));
+    if !info.copyright.is_empty() {
+        root.push_attribute(("copyright", info.copyright));
+    }
+    if !info.license.is_empty() {
+        root.push_attribute(("license", info.license));
+    }
+    root.push_attribute(("generationTool", info.generation_tool));
+    root.push_attribute(("generationDateAndTime", generation_time));
+    root.push_attribute(("variableNamingConvention", "structured"));
+    root
+}
+
+/// `LogCategories` (each description in the version's words, `wording`) and
+/// `DefaultExperiment`, the same in both versions.
+pub(crate) fn write_categories_and_experiment(
+    writer: &mut XmlWriter,
+    info: &ModelInfo,
+    wording: fn(&str) -> String,
+) -> io::Result<()> {
     if !info.log_categories.is_empty() {
         start(writer, BytesStart::new("LogCategories"))?;
         for category in info.log_categories {
             let mut e = BytesStart::new("Category");
             e.push_attribute(("name", category.name));
-            e.push_attribute(("description", category.description));
+            e.push_attribute(("description", wording(category.description).as_str()));
             empty(writer, e)?;
         }
         end(writer, "LogCategories")?;
@@ -207,12 +234,7 @@ fn write_document(
     ] {
         e.push_attribute((name, format_real(value).as_str()));
     }
-    empty(writer, e)?;
-
-    write_variables(writer, info, variables, enumerations)?;
-    write_model_structure(writer, info, variables)?;
-
-    end(writer, "fmiModelDescription")
+    empty(writer, e)
 }
 
 pub(crate) fn write_units(writer: &mut XmlWriter, units: &[Unit]) -> io::Result<()> {

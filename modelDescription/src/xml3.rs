@@ -18,7 +18,10 @@ use quick_xml::events::{BytesDecl, BytesStart, Event};
 use quick_xml::Writer;
 
 use crate::fmi3::{self, AccessType, EventIndicator};
-use crate::xml::{empty, end, format_bool, format_real, start, write_units, XmlWriter};
+use crate::xml::{
+    empty, end, format_bool, format_real, root_element, start, write_categories_and_experiment,
+    write_units, XmlWriter,
+};
 use crate::{BaseType, Causality, Dependencies, Enumeration, ModelInfo, Unit, Variable};
 
 /// Renders the complete FMI 3.0 modelDescription.xml of an FMU.
@@ -91,23 +94,8 @@ impl Document<'_> {
         let info = self.info;
         writer.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
 
-        let mut root = BytesStart::new("fmiModelDescription");
-        root.push_attribute(("fmiVersion", "3.0"));
-        root.push_attribute(("modelName", info.model_name));
-        root.push_attribute(("instantiationToken", token));
-        root.push_attribute(("description", info.description));
-        root.push_attribute(("author", info.author));
-        root.push_attribute(("version", info.version));
-        if !info.copyright.is_empty() {
-            root.push_attribute(("copyright", info.copyright));
-        }
-        if !info.license.is_empty() {
-            root.push_attribute(("license", info.license));
-        }
-        root.push_attribute(("generationTool", info.generation_tool));
-        root.push_attribute(("generationDateAndTime", generation_time));
-        root.push_attribute(("variableNamingConvention", "structured"));
-        start(writer, root)?;
+        let token = ("instantiationToken", token);
+        start(writer, root_element(info, "3.0", token, generation_time))?;
 
         if let Some(me) = &info.model_exchange {
             let mut e = BytesStart::new("ModelExchange");
@@ -188,28 +176,7 @@ impl Document<'_> {
         write_units(writer, self.units)?;
         self.write_type_definitions(writer)?;
 
-        if !info.log_categories.is_empty() {
-            start(writer, BytesStart::new("LogCategories"))?;
-            for category in info.log_categories {
-                let mut e = BytesStart::new("Category");
-                e.push_attribute(("name", category.name));
-                e.push_attribute(("description", fmi3_wording(category.description).as_str()));
-                empty(writer, e)?;
-            }
-            end(writer, "LogCategories")?;
-        }
-
-        let experiment = &info.default_experiment;
-        let mut e = BytesStart::new("DefaultExperiment");
-        for (name, value) in [
-            ("startTime", experiment.start_time),
-            ("stopTime", experiment.stop_time),
-            ("stepSize", experiment.step_size),
-            ("tolerance", experiment.tolerance),
-        ] {
-            e.push_attribute((name, format_real(value).as_str()));
-        }
-        empty(writer, e)?;
+        write_categories_and_experiment(writer, info, fmi3_wording)?;
 
         self.write_variables(writer)?;
         self.write_model_structure(writer)?;
