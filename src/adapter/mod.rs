@@ -908,17 +908,21 @@ mod tests {
                         .unwrap_or_else(|e| panic!("{}: {e}", v.name));
                     assert_eq!(fmu.get_real(v.value_reference), value, "{}", v.name);
                 }
-                BaseType::Enumeration(_) | BaseType::Integer
-                    if v.causality == Causality::Parameter =>
-                {
-                    for value in [1, 2] {
+                BaseType::Enumeration(i) if v.causality == Causality::Parameter => {
+                    // every code of the type, then one past the largest
+                    let items = interface::ENUMERATIONS[i].items;
+                    for &(_, value, _) in items {
                         fmu.set_integer(v.value_reference, value).unwrap();
                         assert_eq!(fmu.get_integer(v.value_reference), value, "{}", v.name);
                     }
+                    let past = items.iter().map(|item| item.1).max().unwrap() + 1;
                     assert!(fmu
-                        .set_integer(v.value_reference, 3)
+                        .set_integer(v.value_reference, past)
                         .unwrap_err()
                         .contains(v.name));
+                }
+                BaseType::Integer if v.causality == Causality::Parameter => {
+                    panic!("{}: the table has no Integer parameters", v.name)
                 }
                 BaseType::Boolean if v.causality == Causality::Input => {
                     fmu.set_boolean(v.value_reference, false).unwrap();
