@@ -33,56 +33,31 @@ const fn type_of<E: Enumerated>() -> usize {
     enumeration_index(ENUMERATIONS, E::ENUMERATION.name)
 }
 
-/// The enumeration codes by name, for the tests of the FMU crates: derived from the
-/// enumerations' one declaration, not a second list of codes.
-pub mod contact_law {
-    use crate::model::ContactLaw;
-    pub const LINEAR: i32 = ContactLaw::PiecewiseLinear.code();
-    pub const HERTZ: i32 = ContactLaw::Hertz.code();
+/// `codes!(module: Enum { NAME = Variant, … })`: a module of the enumeration's codes by name.
+macro_rules! codes {
+    ($($module:ident: $ty:ident { $($name:ident = $variant:ident),+ })+) => {$(
+        #[doc = concat!("The codes of [`", stringify!($ty), "`] by name.")]
+        pub mod $module {
+            $(pub const $name: i32 = super::$ty::$variant.code();)+
+        }
+    )+};
 }
 
-/// Codes of `bearing.mount` (see [`contact_law`]).
-pub mod bearing_mount {
-    use crate::model::Mount;
-    pub const FIXED: i32 = Mount::Fixed.code();
-    pub const COMPLIANT: i32 = Mount::Compliant.code();
-}
-
-/// Codes of `race.motion` (see [`contact_law`]).
-pub mod race_model {
-    use crate::model::RaceModel;
-    pub const FIXED: i32 = RaceModel::Fixed.code();
-    pub const ROTATING: i32 = RaceModel::Rotating.code();
-}
-
-/// Codes of `contact.frictionModel` (see [`contact_law`]).
-pub mod friction_model {
-    use crate::model::FrictionModel;
-    pub const REGULARISED: i32 = FrictionModel::Regularised.code();
-    pub const STICK_SLIP: i32 = FrictionModel::StickSlip.code();
-}
-
-/// Codes of `solver.method` (see [`contact_law`]).
-pub mod solver_method {
-    use crate::solver::Method;
-    pub const DOPRI5: i32 = Method::Dopri5.code();
-    pub const DOP853: i32 = Method::Dop853.code();
-}
-
-/// Codes of `drive.mode` (see [`contact_law`]).
-pub mod drive_mode {
-    use crate::model::DriveMode;
-    pub const SPEED: i32 = DriveMode::Speed.code();
-    pub const TORQUE: i32 = DriveMode::Torque.code();
+// The enumeration codes by name, for the tests of the FMU crates: derived from the
+// enumerations' one declaration, not a second list of codes.
+codes! {
+    contact_law: ContactLaw { LINEAR = PiecewiseLinear, HERTZ = Hertz }
+    bearing_mount: Mount { FIXED = Fixed, COMPLIANT = Compliant }
+    race_model: RaceModel { FIXED = Fixed, ROTATING = Rotating }
+    friction_model: FrictionModel { REGULARISED = Regularised, STICK_SLIP = StickSlip }
+    solver_method: Method { DOPRI5 = Dopri5, DOP853 = Dop853 }
+    drive_mode: DriveMode { SPEED = Speed, TORQUE = Torque }
 }
 
 pub const UNITS: &[Unit] = &[
     si_units::ONE,
     si_units::KILOGRAM,
-    Unit {
-        name: "kg.m2",
-        base: si(1, 2, 0, 0),
-    },
+    si_units::KILOGRAM_METRE2,
     si_units::METRE,
     si_units::SECOND,
     si_units::METRE_PER_SECOND,
@@ -93,68 +68,27 @@ pub const UNITS: &[Unit] = &[
     si_units::NEWTON_PER_METRE,
     si_units::NEWTON_SECOND_PER_METRE,
     // kg m^-0.5 s^-2: no whole-number exponents, so no BaseUnit element
-    Unit {
-        name: "N/m1.5",
-        base: None,
-    },
-    Unit {
-        name: "s/m",
-        base: si(0, -1, 1, 0),
-    },
-    Unit {
-        name: "J",
-        base: si(1, 2, -2, 0),
-    },
-    Unit {
-        name: "W",
-        base: si(1, 2, -3, 0),
-    },
-    Unit {
-        name: "N.m",
-        base: si(1, 2, -2, 0),
-    },
-    Unit {
-        name: "N.m.s/rad",
-        base: si(1, 2, -1, -1),
-    },
-    Unit {
-        name: "rad/s2",
-        base: si(0, 0, -2, 1),
-    },
+    si_units::unit("N/m1.5", None),
+    si_units::unit("s/m", si(0, -1, 1, 0)),
+    si_units::unit("J", si(1, 2, -2, 0)),
+    si_units::unit("W", si(1, 2, -3, 0)),
+    si_units::NEWTON_METRE,
+    si_units::NEWTON_METRE_SECOND_PER_RADIAN,
+    si_units::unit("rad/s2", si(0, 0, -2, 1)),
 ];
 
 pub const REAL_TYPES: &[RealType] = &[
-    RealType {
-        name: "Mass",
-        quantity: "Mass",
-        unit: "kg",
-    },
+    si_units::typed("Mass", "kg"),
     si_units::LENGTH,
     si_units::TIME,
-    RealType {
-        name: "Velocity",
-        quantity: "Velocity",
-        unit: "m/s",
-    },
-    RealType {
-        name: "Acceleration",
-        quantity: "Acceleration",
-        unit: "m/s2",
-    },
-    RealType {
-        name: "Angle",
-        quantity: "Angle",
-        unit: "rad",
-    },
+    si_units::typed("Velocity", "m/s"),
+    si_units::typed("Acceleration", "m/s2"),
+    si_units::typed("Angle", "rad"),
     si_units::ANGULAR_VELOCITY,
     si_units::FORCE,
     si_units::SPRING_CONSTANT,
     si_units::DAMPING_CONSTANT,
-    RealType {
-        name: "Energy",
-        quantity: "Energy",
-        unit: "J",
-    },
+    si_units::typed("Energy", "J"),
 ];
 
 /// Start values of the table by name, for code that wants one. The clearance, the AMB

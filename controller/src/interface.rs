@@ -67,26 +67,11 @@ pub const UNITS: &[Unit] = &[
     si_units::NEWTON,
     si_units::NEWTON_PER_METRE,
     si_units::NEWTON_SECOND_PER_METRE,
-    Unit {
-        name: "N/(m.s)",
-        base: si(1, 0, -3, 0),
-    },
-    Unit {
-        name: "kg.m2",
-        base: si(1, 2, 0, 0),
-    },
-    Unit {
-        name: "N.m",
-        base: si(1, 2, -2, 0),
-    },
-    Unit {
-        name: "N.m.s/rad",
-        base: si(1, 2, -1, -1),
-    },
-    Unit {
-        name: "N.m/rad",
-        base: si(1, 2, -2, -1),
-    },
+    si_units::unit("N/(m.s)", si(1, 0, -3, 0)),
+    si_units::KILOGRAM_METRE2,
+    si_units::NEWTON_METRE,
+    si_units::NEWTON_METRE_SECOND_PER_RADIAN,
+    si_units::unit("N.m/rad", si(1, 2, -2, -1)),
 ];
 
 pub const REAL_TYPES: &[RealType] = &[
@@ -96,16 +81,8 @@ pub const REAL_TYPES: &[RealType] = &[
     si_units::FORCE,
     si_units::SPRING_CONSTANT,
     si_units::DAMPING_CONSTANT,
-    RealType {
-        name: "Torque",
-        quantity: "Torque",
-        unit: "N.m",
-    },
-    RealType {
-        name: "MomentOfInertia",
-        quantity: "MomentOfInertia",
-        unit: "kg.m2",
-    },
+    si_units::typed("Torque", "N.m"),
+    si_units::typed("MomentOfInertia", "kg.m2"),
 ];
 
 model_description::variable_table! {

@@ -73,29 +73,13 @@ pub fn fmu_entries(
     index_html: &str,
     license_txt: &str,
 ) -> Vec<Entry> {
-    let mut entries = vec![Entry {
-        name: "modelDescription.xml".to_string(),
-        contents: model_description_xml.as_bytes().to_vec(),
-        mode: 0o644,
-    }];
-    entries.extend(libraries.iter().map(|(platform, library)| Entry {
-        name: library_entry_name(*platform, model_identifier),
-        contents: library.clone(),
-        mode: 0o755,
-    }));
-    entries.extend([
-        Entry {
-            name: "documentation/index.html".to_string(),
-            contents: index_html.as_bytes().to_vec(),
-            mode: 0o644,
-        },
-        Entry {
-            name: "documentation/licenses/LICENSE.txt".to_string(),
-            contents: license_txt.as_bytes().to_vec(),
-            mode: 0o644,
-        },
-    ]);
-    entries
+    let library_name = |platform| library_entry_name(platform, model_identifier);
+    let documents = Documents {
+        index_html,
+        license_txt,
+        license_name: "documentation/licenses/LICENSE.txt",
+    };
+    entries(model_description_xml, libraries, library_name, documents)
 }
 
 /// The entries of the FMI 3.0 `<model_identifier>.fmu` (FMI 3.0 §2.5.1, "Structure of the ZIP
@@ -110,32 +94,47 @@ pub fn fmu3_entries(
     index_html: &str,
     license_txt: &str,
 ) -> Vec<Entry> {
-    let mut entries = vec![Entry {
-        name: "modelDescription.xml".to_string(),
-        contents: model_description_xml.as_bytes().to_vec(),
+    let library_name = |platform: Platform| {
+        let (tuple, extension) = (platform.tuple(), platform.extension());
+        format!("binaries/{tuple}/{model_identifier}.{extension}")
+    };
+    let documents = Documents {
+        index_html,
+        license_txt,
+        license_name: "documentation/licenses/license.txt",
+    };
+    entries(model_description_xml, libraries, library_name, documents)
+}
+
+/// The documentation entries of an archive.
+struct Documents<'a> {
+    index_html: &'a str,
+    license_txt: &'a str,
+    /// Where the licence goes (FMI 2.0 and FMI 3.0 spell it differently).
+    license_name: &'a str,
+}
+
+/// The description, the libraries (named by `library_name`) and the documentation, in
+/// archive order: the layout both versions share.
+fn entries(
+    model_description_xml: &str,
+    libraries: &[(Platform, Vec<u8>)],
+    library_name: impl Fn(Platform) -> String,
+    documents: Documents,
+) -> Vec<Entry> {
+    let file = |name: &str, contents: &str| Entry {
+        name: name.to_string(),
+        contents: contents.as_bytes().to_vec(),
         mode: 0o644,
-    }];
+    };
+    let mut entries = vec![file("modelDescription.xml", model_description_xml)];
     entries.extend(libraries.iter().map(|(platform, library)| Entry {
-        name: format!(
-            "binaries/{}/{model_identifier}.{}",
-            platform.tuple(),
-            platform.extension()
-        ),
+        name: library_name(*platform),
         contents: library.clone(),
         mode: 0o755,
     }));
-    entries.extend([
-        Entry {
-            name: "documentation/index.html".to_string(),
-            contents: index_html.as_bytes().to_vec(),
-            mode: 0o644,
-        },
-        Entry {
-            name: "documentation/licenses/license.txt".to_string(),
-            contents: license_txt.as_bytes().to_vec(),
-            mode: 0o644,
-        },
-    ]);
+    entries.push(file("documentation/index.html", documents.index_html));
+    entries.push(file(documents.license_name, documents.license_txt));
     entries
 }
 

@@ -341,52 +341,25 @@ pub const fn si(kg: i32, m: i32, s: i32, rad: i32) -> Option<[i32; 8]> {
 pub mod si_units {
     use super::{si, RealType, Unit};
 
-    pub const ONE: Unit = Unit {
-        name: "1",
-        base: si(0, 0, 0, 0),
-    };
-    pub const KILOGRAM: Unit = Unit {
-        name: "kg",
-        base: si(1, 0, 0, 0),
-    };
-    pub const METRE: Unit = Unit {
-        name: "m",
-        base: si(0, 1, 0, 0),
-    };
-    pub const SECOND: Unit = Unit {
-        name: "s",
-        base: si(0, 0, 1, 0),
-    };
-    pub const METRE_PER_SECOND: Unit = Unit {
-        name: "m/s",
-        base: si(0, 1, -1, 0),
-    };
-    pub const METRE_PER_SECOND2: Unit = Unit {
-        name: "m/s2",
-        base: si(0, 1, -2, 0),
-    };
-    pub const RADIAN: Unit = Unit {
-        name: "rad",
-        base: si(0, 0, 0, 1),
-    };
-    pub const RADIAN_PER_SECOND: Unit = Unit {
-        name: "rad/s",
-        base: si(0, 0, -1, 1),
-    };
-    pub const NEWTON: Unit = Unit {
-        name: "N",
-        base: si(1, 1, -2, 0),
-    };
-    pub const NEWTON_PER_METRE: Unit = Unit {
-        name: "N/m",
-        base: si(1, 0, -2, 0),
-    };
-    pub const NEWTON_SECOND_PER_METRE: Unit = Unit {
-        name: "N.s/m",
-        base: si(1, 0, -1, 0),
-    };
+    /// A unit and its base-unit exponents ([`si`]).
+    pub const fn unit(name: &'static str, base: Option<[i32; 8]>) -> Unit {
+        Unit { name, base }
+    }
 
-    const fn typed(name: &'static str, unit: &'static str) -> RealType {
+    pub const ONE: Unit = unit("1", si(0, 0, 0, 0));
+    pub const KILOGRAM: Unit = unit("kg", si(1, 0, 0, 0));
+    pub const METRE: Unit = unit("m", si(0, 1, 0, 0));
+    pub const SECOND: Unit = unit("s", si(0, 0, 1, 0));
+    pub const METRE_PER_SECOND: Unit = unit("m/s", si(0, 1, -1, 0));
+    pub const METRE_PER_SECOND2: Unit = unit("m/s2", si(0, 1, -2, 0));
+    pub const RADIAN: Unit = unit("rad", si(0, 0, 0, 1));
+    pub const RADIAN_PER_SECOND: Unit = unit("rad/s", si(0, 0, -1, 1));
+    pub const NEWTON: Unit = unit("N", si(1, 1, -2, 0));
+    pub const NEWTON_PER_METRE: Unit = unit("N/m", si(1, 0, -2, 0));
+    pub const NEWTON_SECOND_PER_METRE: Unit = unit("N.s/m", si(1, 0, -1, 0));
+
+    /// A declared type whose quantity is its name.
+    pub const fn typed(name: &'static str, unit: &'static str) -> RealType {
         RealType {
             name,
             quantity: name,
@@ -399,6 +372,11 @@ pub mod si_units {
     pub const FORCE: RealType = typed("Force", "N");
     pub const SPRING_CONSTANT: RealType = typed("TranslationalSpringConstant", "N/m");
     pub const DAMPING_CONSTANT: RealType = typed("TranslationalDampingConstant", "N.s/m");
+
+    // Rotational units.
+    pub const KILOGRAM_METRE2: Unit = unit("kg.m2", si(1, 2, 0, 0));
+    pub const NEWTON_METRE: Unit = unit("N.m", si(1, 2, -2, 0));
+    pub const NEWTON_METRE_SECOND_PER_RADIAN: Unit = unit("N.m.s/rad", si(1, 2, -1, -1));
 }
 
 impl Variable {

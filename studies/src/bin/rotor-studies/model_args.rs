@@ -344,30 +344,30 @@ impl DriveModeArgs {
     }
 }
 
-/// The scenario keys besides the parameters': the inputs, solver settings, initial state
-/// and drive speed.
+/// The scenario keys besides the parameters' and the initial states' (the state vector's
+/// names but `rotor.Omega`): the inputs, solver settings and drive speed.
 const RUN_KEYS: &[&str] = &[
     "amb.active",
     "amb.Fx",
     "amb.Fy",
     "solver.rtol",
     "solver.maxStep",
-    "rotor.x",
-    "rotor.y",
-    "rotor.vx",
-    "rotor.vy",
-    "rotor.theta",
-    "bearing.x",
-    "bearing.y",
-    "bearing.vx",
-    "bearing.vy",
-    "race.omega",
-    "drive.eta",
-    "drive.Omega",
 ];
+const DRIVE_KEYS: &[&str] = &["drive.eta", "drive.Omega"];
+
+/// Whether `key` may stand in a scenario file.
+fn known_key(key: &str) -> bool {
+    use rotor_aux_bearing::simulation::STATE_NAMES;
+    let state = STATE_NAMES.contains(&key) && key != "rotor.Omega";
+    state || RUN_KEYS.contains(&key) || DRIVE_KEYS.contains(&key) || is_parameter(key)
+}
+
+fn is_parameter(key: &str) -> bool {
+    parameter_flags().iter().any(|f| f.name == key)
+}
 
 /// A scenario file's keys by FMU name (`[contact] alpha = 5` and `contact.alpha = 5` are
-/// `contact.alpha`); a key that is neither a parameter's nor one of [`RUN_KEYS`] is refused.
+/// `contact.alpha`); a key that is not [`known_key`] is refused.
 struct Scenario(std::collections::BTreeMap<String, toml::Value>);
 
 impl Scenario {
@@ -393,9 +393,7 @@ impl Scenario {
         let table: toml::Table = toml::from_str(text).map_err(|e| e.to_string())?;
         let mut keys = std::collections::BTreeMap::new();
         flatten("", &table, &mut keys);
-        let known =
-            |k: &str| RUN_KEYS.contains(&k) || parameter_flags().iter().any(|f| f.name == k);
-        if let Some(unknown) = keys.keys().find(|k| !known(k)) {
+        if let Some(unknown) = keys.keys().find(|k| !known_key(k)) {
             return Err(format!("unknown key {unknown}"));
         }
         Ok(Scenario(keys))
