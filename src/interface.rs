@@ -1018,15 +1018,9 @@ pub const fn model_info() -> ModelInfo {
             tolerance: 1e-8,
         },
         co_simulation: Some(CoSimulationCapabilities {
-            can_handle_variable_communication_step_size: true,
             can_interpolate_inputs: true,
             max_output_derivative_order: 1,
-            can_run_asynchronuously: false,
-            can_be_instantiated_only_once_per_process: false,
-            can_not_use_memory_management_functions: true,
-            can_get_and_set_fmu_state: true,
-            can_serialize_fmu_state: true,
-            provides_directional_derivative: false,
+            ..CoSimulationCapabilities::BASE
         }),
         model_exchange: Some(ModelExchangeCapabilities {
             // fmi2CompletedIntegratorStep samples contact.Nmax at every accepted step.
@@ -1116,17 +1110,8 @@ mod tests {
             assert_eq!(v.unit, unit, "{name}");
             assert_eq!(v.start, start, "{name}");
         }
-        for name in [
-            "rotor.x",
-            "rotor.y",
-            "rotor.vx",
-            "rotor.vy",
-            "rotor.theta",
-            "bearing.x",
-            "bearing.y",
-            "bearing.vx",
-            "bearing.vy",
-        ] {
+        // the positions, velocities and angle of the state vector
+        for name in &crate::simulation::STATE_NAMES[..crate::model::system::state::OMEGA_R] {
             let v = find(name);
             assert_eq!(
                 (v.causality, v.variability, v.initial, v.start),

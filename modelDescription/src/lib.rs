@@ -216,6 +216,24 @@ pub struct CoSimulationCapabilities {
     pub provides_directional_derivative: bool,
 }
 
+impl CoSimulationCapabilities {
+    /// Variable communication steps, no input interpolation and no output derivatives, any
+    /// number of instances, no memory-management callbacks, FMU states got, set and
+    /// serialized, no directional derivatives; an FMU states what it does otherwise with
+    /// `..CoSimulationCapabilities::BASE`.
+    pub const BASE: Self = CoSimulationCapabilities {
+        can_handle_variable_communication_step_size: true,
+        can_interpolate_inputs: false,
+        max_output_derivative_order: 0,
+        can_run_asynchronuously: false,
+        can_be_instantiated_only_once_per_process: false,
+        can_not_use_memory_management_functions: true,
+        can_get_and_set_fmu_state: true,
+        can_serialize_fmu_state: true,
+        provides_directional_derivative: false,
+    };
+}
+
 /// Capability flags of the `ModelExchange` element.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ModelExchangeCapabilities {

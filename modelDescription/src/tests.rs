@@ -102,16 +102,11 @@ fn table() -> Vec<Variable> {
     vec![u, on, k, mode, w, x, der_x, y_all, y_u, y_none, count]
 }
 
+/// The base capabilities without FMU states.
 const CS: CoSimulationCapabilities = CoSimulationCapabilities {
-    can_handle_variable_communication_step_size: true,
-    can_interpolate_inputs: false,
-    max_output_derivative_order: 0,
-    can_run_asynchronuously: false,
-    can_be_instantiated_only_once_per_process: false,
-    can_not_use_memory_management_functions: true,
     can_get_and_set_fmu_state: false,
     can_serialize_fmu_state: false,
-    provides_directional_derivative: false,
+    ..CoSimulationCapabilities::BASE
 };
 
 const ME: ModelExchangeCapabilities = ModelExchangeCapabilities {
