@@ -7,6 +7,7 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
 use crate::binary::Platform;
+use crate::documentation::Standard;
 
 /// One file of the archive; `name` uses forward slashes and is relative.
 pub struct Entry {
@@ -16,13 +17,15 @@ pub struct Entry {
     pub mode: u32,
 }
 
-/// documentation/licenses/LICENSE.txt of RotorAuxBearing.fmu.
-pub const ROTOR_LICENSE_TXT: &str = "\
-RotorAuxBearing FMU
-===================
-
-SPDX-License-Identifier: MIT OR Apache-2.0
-
+/// The licence text of an FMU: its title (underlined by `$rule`), the terms, what the model is
+/// not (`$caveat`, after "The ") and the crates its library links statically (`$linked`).
+macro_rules! license_txt {
+    ($title:literal, $rule:literal, $caveat:literal, $linked:literal) => {
+        concat!(
+            $title,
+            "\n",
+            $rule,
+            "\n\nSPDX-License-Identifier: MIT OR Apache-2.0\n\n\
 This FMU (its model description, shared library and documentation) is part of the
 RotorAuxBearing project. You may use, copy, modify and distribute it under the terms of
 either of these licences, at your option:
@@ -32,76 +35,65 @@ either of these licences, at your option:
 
 The full texts of both licences are published by the SPDX project under those identifiers.
 
-The software is provided \"as is\", without warranty of any kind, express or implied. The
-model is a planar rigid-rotor idealisation of an AMB-supported rotor touching its auxiliary
-bearing; check its assumptions (documentation/index.html) before relying on its results.
-
-The shared library statically links Rust crates published under MIT and/or Apache-2.0
-licences (among them nalgebra, libc, fmi-sys, quick-xml); their licences apply to those parts.
-";
-
-/// documentation/licenses/LICENSE.txt of AmbController.fmu.
-pub const CONTROLLER_LICENSE_TXT: &str = "\
-AmbController FMU
-=================
-
-SPDX-License-Identifier: MIT OR Apache-2.0
-
-This FMU (its model description, shared library and documentation) is part of the
-RotorAuxBearing project. You may use, copy, modify and distribute it under the terms of
-either of these licences, at your option:
-
-  - the MIT licence (SPDX identifier MIT), or
-  - the Apache License, Version 2.0 (SPDX identifier Apache-2.0).
-
-The full texts of both licences are published by the SPDX project under those identifiers.
-
-The software is provided \"as is\", without warranty of any kind, express or implied. The
-controller is a textbook PID law acting on a pure force input; it does not model the
-current-to-force nonlinearity or the negative stiffness of a real magnetic bearing.
-
-The shared library statically links Rust crates published under MIT and/or Apache-2.0
-licences (among them libc and quick-xml); their licences apply to those parts.
-";
-
-/// The entries of `<model_identifier>.fmu`, in archive order: one shared library per platform,
-/// at `binaries/<platform>/<model_identifier>.<so|dll|dylib>`, in the order of `libraries`.
-pub fn fmu_entries(
-    model_identifier: &str,
-    model_description_xml: &str,
-    libraries: &[(Platform, Vec<u8>)],
-    index_html: &str,
-    license_txt: &str,
-) -> Vec<Entry> {
-    let library_name = |platform| library_entry_name(platform, model_identifier);
-    let documents = Documents {
-        index_html,
-        license_txt,
-        license_name: "documentation/licenses/LICENSE.txt",
+The software is provided \"as is\", without warranty of any kind, express or implied. The\n",
+            $caveat,
+            "\n\nThe shared library statically links Rust crates published under MIT and/or Apache-2.0
+licences (among them ",
+            $linked,
+            "); their licences apply to those parts.\n"
+        )
     };
-    entries(model_description_xml, libraries, library_name, documents)
 }
 
-/// The entries of the FMI 3.0 `<model_identifier>.fmu` (FMI 3.0 §2.5.1, "Structure of the ZIP
-/// file"): its modelDescription.xml, one shared library per platform at
-/// `binaries/<platform tuple>/<model_identifier>.<so|dll|dylib>` (the same libraries as the
-/// FMI 2.0 archive's, which export the fmi3* functions too), documentation/index.html, and the
-/// licence at `documentation/licenses/license.txt`, the entry point FMI 3.0 names.
-pub fn fmu3_entries(
+/// documentation/licenses/LICENSE.txt of RotorAuxBearing.fmu.
+pub const ROTOR_LICENSE_TXT: &str = license_txt!(
+    "RotorAuxBearing FMU",
+    "===================",
+    "model is a planar rigid-rotor idealisation of an AMB-supported rotor touching its auxiliary
+bearing; check its assumptions (documentation/index.html) before relying on its results.",
+    "nalgebra, libc, fmi-sys, quick-xml"
+);
+
+/// documentation/licenses/LICENSE.txt of AmbController.fmu.
+pub const CONTROLLER_LICENSE_TXT: &str = license_txt!(
+    "AmbController FMU",
+    "=================",
+    "controller is a textbook PID law acting on a pure force input; it does not model the
+current-to-force nonlinearity or the negative stiffness of a real magnetic bearing.",
+    "libc and quick-xml"
+);
+
+/// The entries of `<model_identifier>.fmu` of `standard`, in archive order: its
+/// modelDescription.xml, one shared library per platform in the order of `libraries`,
+/// documentation/index.html and the licence.
+/// - FMI 2.0: the libraries at `binaries/<platform>/<model_identifier>.<so|dll|dylib>`, the
+///   licence at `documentation/licenses/LICENSE.txt`;
+/// - FMI 3.0 (§2.5.1, "Structure of the ZIP file"): the same libraries (they export the fmi3*
+///   functions too) at `binaries/<platform tuple>/<model_identifier>.<so|dll|dylib>`, the
+///   licence at `documentation/licenses/license.txt`, the entry point FMI 3.0 names.
+pub fn fmu_entries(
+    standard: Standard,
     model_identifier: &str,
     model_description_xml: &str,
     libraries: &[(Platform, Vec<u8>)],
-    index_html: &str,
-    license_txt: &str,
+    documentation: (&str, &str),
 ) -> Vec<Entry> {
-    let library_name = |platform: Platform| {
-        let (tuple, extension) = (platform.tuple(), platform.extension());
-        format!("binaries/{tuple}/{model_identifier}.{extension}")
+    let (index_html, license_txt) = documentation;
+    let library_name = |platform: Platform| match standard {
+        Standard::Fmi2 => library_entry_name(platform, model_identifier),
+        Standard::Fmi3 => {
+            let (tuple, extension) = (platform.tuple(), platform.extension());
+            format!("binaries/{tuple}/{model_identifier}.{extension}")
+        }
+    };
+    let license_name = match standard {
+        Standard::Fmi2 => "documentation/licenses/LICENSE.txt",
+        Standard::Fmi3 => "documentation/licenses/license.txt",
     };
     let documents = Documents {
         index_html,
         license_txt,
-        license_name: "documentation/licenses/license.txt",
+        license_name,
     };
     entries(model_description_xml, libraries, library_name, documents)
 }
@@ -186,7 +178,14 @@ mod tests {
     fn entry_names_follow_the_archive_rules() {
         let libraries: Vec<(Platform, Vec<u8>)> =
             Platform::ALL.map(|p| (p, b"lib".to_vec())).into();
-        for entry in fmu_entries("AmbController", "<x/>", &libraries, "<html/>", "MIT") {
+        let documentation = ("<html/>", "MIT");
+        for entry in fmu_entries(
+            Standard::Fmi2,
+            "AmbController",
+            "<x/>",
+            &libraries,
+            documentation,
+        ) {
             assert!(is_valid_entry_name(&entry.name), "{}", entry.name);
         }
         for bad in ["/abs", ".hidden", "a/.b", "a\\b", "a//b", ""] {
@@ -200,11 +199,11 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("t.fmu");
         let entries = fmu_entries(
+            Standard::Fmi2,
             "RotorAuxBearing",
             "<fmiModelDescription/>",
             &[(Platform::Linux64, b"library bytes".to_vec())],
-            "<html></html>",
-            ROTOR_LICENSE_TXT,
+            ("<html></html>", ROTOR_LICENSE_TXT),
         );
         write_zip(&path, &entries).unwrap();
         let mut archive = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();

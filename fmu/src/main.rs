@@ -177,11 +177,11 @@ fn run() -> Result<(), String> {
     let html = documentation::index_html(product, plot.as_deref(), Standard::Fmi2);
 
     let entries = archive::fmu_entries(
+        Standard::Fmi2,
         product.model_identifier(),
         &xml,
         &libraries,
-        &html,
-        product.license_txt,
+        (&html, product.license_txt),
     );
     write_archive(&args.out, &entries)?;
     println!("package-fmu: wrote {}", args.out.display());
@@ -212,12 +212,12 @@ fn write_fmi3_archive(
     let functions = binary::promised_functions_fmi3(&xml);
     let libraries = read_libraries_exporting(product, binaries, &functions)?;
     let html = documentation::index_html(product, plot, Standard::Fmi3);
-    let entries = archive::fmu3_entries(
+    let entries = archive::fmu_entries(
+        Standard::Fmi3,
         product.model_identifier(),
         &xml,
         &libraries,
-        &html,
-        product.license_txt,
+        (&html, product.license_txt),
     );
     write_archive(out, &entries)?;
     println!("package-fmu: wrote {} (FMI 3.0)", out.display());
@@ -303,11 +303,11 @@ mod tests {
         ];
         let libraries = read_libraries(product, &binaries).unwrap();
         let entries = archive::fmu_entries(
+            Standard::Fmi2,
             product.model_identifier(),
             &product.model_description_xml(STAMP),
             &libraries,
-            "<html/>",
-            product.license_txt,
+            ("<html/>", product.license_txt),
         );
         let out = scratch.0.join("out/AmbController.fmu");
         write_archive(&out, &entries).unwrap();
