@@ -18,34 +18,35 @@ use quick_xml::events::{BytesDecl, BytesStart, Event};
 use quick_xml::Writer;
 
 use crate::fmi3::{self, AccessType, EventIndicator};
-use crate::xml::{empty, end, format_bool, format_real, start, write_units, XmlWriter};
+use crate::xml::{
+    empty, end, format_bool, format_real, root_element, start, write_categories_and_experiment,
+    write_units, XmlWriter,
+};
 use crate::{BaseType, Causality, Dependencies, Enumeration, ModelInfo, Unit, Variable};
 
 /// Renders the complete FMI 3.0 modelDescription.xml of an FMU.
 ///
-/// `instantiation_token` is written as is (the FMI 2.0 GUID, [`crate::interface_guid`]);
-/// `event_indicators` name the `numberOfEventIndicators` indicators of a Model Exchange FMU
-/// ([`fmi3::event_indicators`]). The table is expected to have passed
-/// [`crate::check_table_fmi3`].
+/// The `instantiationToken` is the FMI 2.0 GUID ([`crate::interface_guid`]);
+/// [`ModelInfo::event_indicators`] name the `numberOfEventIndicators` indicators of a Model
+/// Exchange FMU. The table is expected to have passed [`crate::check_table_fmi3`].
 pub fn model_description_fmi3_xml(
     info: &ModelInfo,
     variables: &[Variable],
     enumerations: &[Enumeration],
     units: &[Unit],
-    event_indicators: &[EventIndicator],
-    instantiation_token: &str,
     generation_time: &str,
 ) -> String {
+    let token = crate::interface_guid(info, variables, enumerations, units);
     let mut writer = Writer::new_with_indent(Vec::new(), b' ', 2);
     let document = Document {
         info,
         variables,
         enumerations,
         units,
-        event_indicators,
+        event_indicators: info.event_indicators,
     };
     document
-        .write(&mut writer, instantiation_token, generation_time)
+        .write(&mut writer, token.as_str(), generation_time)
         .expect("writing XML into memory cannot fail");
     let mut xml = String::from_utf8(writer.into_inner()).expect("the writer emits UTF-8");
     xml.push('\n');
@@ -93,23 +94,8 @@ impl Document<'_> {
         let info = self.info;
         writer.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
 
-        let mut root = BytesStart::new("fmiModelDescription");
-        root.push_attribute(("fmiVersion", "3.0"));
-        root.push_attribute(("modelName", info.model_name));
-        root.push_attribute(("instantiationToken", token));
-        root.push_attribute(("description", info.description));
-        root.push_attribute(("author", info.author));
-        root.push_attribute(("version", info.version));
-        if !info.copyright.is_empty() {
-            root.push_attribute(("copyright", info.copyright));
-        }
-        if !info.license.is_empty() {
-            root.push_attribute(("license", info.license));
-        }
-        root.push_attribute(("generationTool", info.generation_tool));
-        root.push_attribute(("generationDateAndTime", generation_time));
-        root.push_attribute(("variableNamingConvention", "structured"));
-        start(writer, root)?;
+        let token = ("instantiationToken", token);
+        start(writer, root_element(info, "3.0", token, generation_time))?;
 
         if let Some(me) = &info.model_exchange {
             let mut e = BytesStart::new("ModelExchange");
@@ -190,28 +176,7 @@ impl Document<'_> {
         write_units(writer, self.units)?;
         self.write_type_definitions(writer)?;
 
-        if !info.log_categories.is_empty() {
-            start(writer, BytesStart::new("LogCategories"))?;
-            for category in info.log_categories {
-                let mut e = BytesStart::new("Category");
-                e.push_attribute(("name", category.name));
-                e.push_attribute(("description", fmi3_wording(category.description).as_str()));
-                empty(writer, e)?;
-            }
-            end(writer, "LogCategories")?;
-        }
-
-        let experiment = &info.default_experiment;
-        let mut e = BytesStart::new("DefaultExperiment");
-        for (name, value) in [
-            ("startTime", experiment.start_time),
-            ("stopTime", experiment.stop_time),
-            ("stepSize", experiment.step_size),
-            ("tolerance", experiment.tolerance),
-        ] {
-            e.push_attribute((name, format_real(value).as_str()));
-        }
-        empty(writer, e)?;
+        write_categories_and_experiment(writer, info, fmi3_wording)?;
 
         self.write_variables(writer)?;
         self.write_model_structure(writer)?;

@@ -122,7 +122,8 @@ fn read_libraries(
     product: &product::Product,
     binaries: &[(Platform, PathBuf)],
 ) -> Result<Vec<(Platform, Vec<u8>)>, String> {
-    let functions = binary::promised_functions(product.model_description_xml);
+    let xml = product.model_description_xml(&model_description::generation_date_and_time());
+    let functions = binary::promised_functions(&xml);
     read_libraries_exporting(product, binaries, &functions)
 }
 
@@ -156,10 +157,13 @@ fn run() -> Result<(), String> {
     let args = parse_args()?;
     let product = args.product;
     let libraries = read_libraries(product, &args.binaries)?;
+    // One stamp for both descriptions (SOURCE_DATE_EPOCH if set).
+    let generated = model_description::generation_date_and_time();
+    let xml = product.model_description_xml(&generated);
 
     let plot = match &args.plot_csv {
         None => {
-            let series = (product.default_run)(&product.info, product.plot_outputs)?;
+            let series = (product.default_run)(&product.interface.info, product.plot_outputs)?;
             Some(plot::svg(&series))
         }
         Some(path) => {
@@ -173,11 +177,11 @@ fn run() -> Result<(), String> {
     let html = documentation::index_html(product, plot.as_deref(), Standard::Fmi2);
 
     let entries = archive::fmu_entries(
+        Standard::Fmi2,
         product.model_identifier(),
-        product.model_description_xml,
+        &xml,
         &libraries,
-        &html,
-        product.license_txt,
+        (&html, product.license_txt),
     );
     write_archive(&args.out, &entries)?;
     println!("package-fmu: wrote {}", args.out.display());
@@ -189,29 +193,31 @@ fn run() -> Result<(), String> {
         println!("  documentation plot: the default experiment, simulated by the packager with the model's own code");
     }
     if let Some(out3) = &args.out3 {
-        write_fmi3_archive(product, &args.binaries, plot.as_deref(), out3)?;
+        write_fmi3_archive(product, &args.binaries, plot.as_deref(), out3, &generated)?;
     }
     Ok(())
 }
 
 /// The FMI 3.0 archive of the same libraries, which must export every fmi3* function of the
-/// interface types the FMI 3.0 description declares.
+/// interface types the FMI 3.0 description declares; its description stamped `generated`, as
+/// the FMI 2.0 one.
 fn write_fmi3_archive(
     product: &product::Product,
     binaries: &[(Platform, PathBuf)],
     plot: Option<&str>,
     out: &Path,
+    generated: &str,
 ) -> Result<(), String> {
-    let xml = product.model_description_fmi3_xml();
+    let xml = product.model_description_fmi3_xml(generated);
     let functions = binary::promised_functions_fmi3(&xml);
     let libraries = read_libraries_exporting(product, binaries, &functions)?;
     let html = documentation::index_html(product, plot, Standard::Fmi3);
-    let entries = archive::fmu3_entries(
+    let entries = archive::fmu_entries(
+        Standard::Fmi3,
         product.model_identifier(),
         &xml,
         &libraries,
-        &html,
-        product.license_txt,
+        (&html, product.license_txt),
     );
     write_archive(out, &entries)?;
     println!("package-fmu: wrote {} (FMI 3.0)", out.display());

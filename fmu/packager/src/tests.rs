@@ -1,6 +1,9 @@
 use super::*;
 use binary::tests::*;
 
+/// The generation time of the descriptions the tests render.
+const STAMP: &str = "2024-01-02T03:04:05Z";
+
 /// A temporary folder for one test's files, removed at the end.
 struct Scratch(PathBuf);
 impl Scratch {
@@ -43,11 +46,11 @@ fn libraries_of_three_platforms_land_in_their_folders() {
     ];
     let libraries = read_libraries(product, &binaries).unwrap();
     let entries = archive::fmu_entries(
+        Standard::Fmi2,
         product.model_identifier(),
-        product.model_description_xml,
+        &product.model_description_xml(STAMP),
         &libraries,
-        "<html/>",
-        product.license_txt,
+        ("<html/>", product.license_txt),
     );
     let out = scratch.0.join("out/AmbController.fmu");
     write_archive(&out, &entries).unwrap();
@@ -130,7 +133,7 @@ fn the_fmi3_archive_has_the_fmi3_layout_and_wants_the_fmi3_functions() {
     let product = &product::ROTOR_AUX_BEARING;
     let guid = product.guid.as_bytes();
     let scratch = Scratch::new("fmi3");
-    let xml = product.model_description_fmi3_xml();
+    let xml = product.model_description_fmi3_xml(STAMP);
     let mut both = all_functions();
     both.extend(binary::promised_functions_fmi3(&xml));
     let binaries = vec![
@@ -144,7 +147,7 @@ fn the_fmi3_archive_has_the_fmi3_layout_and_wants_the_fmi3_functions() {
         ),
     ];
     let out = scratch.0.join("out/fmi3/RotorAuxBearing.fmu");
-    write_fmi3_archive(product, &binaries, None, &out).unwrap();
+    write_fmi3_archive(product, &binaries, None, &out, STAMP).unwrap();
     let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
     let names: Vec<String> = zip.file_names().map(|n| n.unwrap().into_owned()).collect();
     assert_eq!(
@@ -178,6 +181,7 @@ fn the_fmi3_archive_has_the_fmi3_layout_and_wants_the_fmi3_functions() {
         &[(Platform::Linux64, fmi2_only)],
         None,
         &scratch.0.join("b.fmu"),
+        STAMP,
     )
     .unwrap_err();
     assert!(
@@ -194,21 +198,14 @@ fn the_fmi3_archive_has_the_fmi3_layout_and_wants_the_fmi3_functions() {
 fn the_fmi3_descriptions_declare_every_row_and_the_fmi2_guid() {
     use model_description::fmi3;
     for product in product::ALL {
-        let xml = product.model_description_fmi3_xml();
-        model_description::check_table_fmi3(
-            &product.info,
-            product.variables,
-            product.enumerations,
-            product.units,
-            fmi3::event_indicators(product.model_identifier()),
-        )
-        .unwrap();
+        let xml = product.model_description_fmi3_xml(STAMP);
+        product.interface.check().unwrap();
         assert!(
             xml.contains(&format!("instantiationToken=\"{}\"", product.guid)),
             "{}",
             product.model_identifier()
         );
-        for v in product.variables {
+        for v in product.interface.variables {
             let element = fmi3::access_type(v.base_type).element();
             let declared = format!(
                 "<{element} name=\"{}\" valueReference=\"{}\"",
@@ -221,14 +218,14 @@ fn the_fmi3_descriptions_declare_every_row_and_the_fmi2_guid() {
              causality=\"independent\" variability=\"continuous\""
         ));
         let indicators = xml.matches("<EventIndicator valueReference=").count();
-        let expected = if product.info.model_exchange.is_some() {
-            product.info.number_of_event_indicators as usize
+        let expected = if product.interface.info.model_exchange.is_some() {
+            product.interface.info.event_indicators.len()
         } else {
             0
         };
         assert_eq!(indicators, expected, "{}", product.model_identifier());
         // the same generation time as the FMI 2.0 description
         let stamp = |x: &str| x.split("generationDateAndTime=\"").nth(1).unwrap()[..20].to_string();
-        assert_eq!(stamp(&xml), stamp(product.model_description_xml));
+        assert_eq!(stamp(&xml), stamp(&product.model_description_xml(STAMP)));
     }
 }

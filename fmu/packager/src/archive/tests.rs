@@ -2,8 +2,16 @@ use super::*;
 
 #[test]
 fn entry_names_follow_the_archive_rules() {
-    let libraries: Vec<(Platform, Vec<u8>)> = Platform::ALL.map(|p| (p, b"lib".to_vec())).into();
-    for entry in fmu_entries("AmbController", "<x/>", &libraries, "<html/>", "MIT") {
+    let libraries: Vec<(Platform, Vec<u8>)> =
+        Platform::ALL.map(|p| (p, b"lib".to_vec())).into();
+    let documentation = ("<html/>", "MIT");
+    for entry in fmu_entries(
+        Standard::Fmi2,
+        "AmbController",
+        "<x/>",
+        &libraries,
+        documentation,
+    ) {
         assert!(is_valid_entry_name(&entry.name), "{}", entry.name);
     }
     for bad in ["/abs", ".hidden", "a/.b", "a\\b", "a//b", ""] {
@@ -17,11 +25,11 @@ fn archive_round_trips_through_the_zip_reader() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("t.fmu");
     let entries = fmu_entries(
+        Standard::Fmi2,
         "RotorAuxBearing",
         "<fmiModelDescription/>",
         &[(Platform::Linux64, b"library bytes".to_vec())],
-        "<html></html>",
-        ROTOR_LICENSE_TXT,
+        ("<html></html>", ROTOR_LICENSE_TXT),
     );
     write_zip(&path, &entries).unwrap();
     let mut archive = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();

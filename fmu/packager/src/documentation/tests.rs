@@ -18,7 +18,7 @@ fn lists_every_variable_with_its_unit_and_causality() {
 
 fn lists_every_variable(product: &Product) {
     let html = index_html(product, None, Standard::Fmi2);
-    for v in product.variables {
+    for v in product.interface.variables {
         let row_start = format!(
             "<tr><td><code>{}</code></td><td>{}</td>",
             v.name, v.value_reference

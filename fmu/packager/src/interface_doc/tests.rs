@@ -22,7 +22,7 @@ fn docs_interface_md_is_rendered_from_the_tables() {
 fn every_variable_of_both_fmus_has_a_row() {
     let md = interface_markdown();
     for product in ALL {
-        for v in product.variables {
+        for v in product.interface.variables {
             let row = format!("| `{}` | {} |", v.name, v.value_reference);
             assert!(
                 md.contains(&row),

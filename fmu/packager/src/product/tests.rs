@@ -6,7 +6,7 @@ use super::*;
 #[test]
 fn the_rotor_default_run_ends_in_forward_rub() {
     let p = &ROTOR_AUX_BEARING;
-    let series = (p.default_run)(&p.info, p.plot_outputs).unwrap();
+    let series = (p.default_run)(&p.interface.info, p.plot_outputs).unwrap();
     assert_eq!(series.time.len(), 501, "0 to 0.5 s every 1 ms");
     let column = |name: &str| &series.columns.iter().find(|c| c.0 == name).unwrap().1;
     assert!(*column("contact.N").last().unwrap() > 0.0);
@@ -17,7 +17,7 @@ fn the_rotor_default_run_ends_in_forward_rub() {
 #[test]
 fn the_controller_default_run_holds_zero_force_for_a_centred_sensor() {
     let p = &AMB_CONTROLLER;
-    let series = (p.default_run)(&p.info, p.plot_outputs).unwrap();
+    let series = (p.default_run)(&p.interface.info, p.plot_outputs).unwrap();
     let force = &series.columns.iter().find(|c| c.0 == "amb.Fx").unwrap().1;
     assert!(
         force.iter().all(|&f| f == 0.0),
