@@ -2,8 +2,7 @@ use super::*;
 
 #[test]
 fn entry_names_follow_the_archive_rules() {
-    let libraries: Vec<(Platform, Vec<u8>)> =
-        Platform::ALL.map(|p| (p, b"lib".to_vec())).into();
+    let libraries: Vec<(Platform, Vec<u8>)> = Platform::ALL.map(|p| (p, b"lib".to_vec())).into();
     let documentation = ("<html/>", "MIT");
     for entry in fmu_entries(
         Standard::Fmi2,
