@@ -14,11 +14,11 @@
 //! keeps cargo from asking for the packages of other platforms, which it has not downloaded.
 //! An environment variable (`FMI2_HEADERS_DIR`, `FMI3_HEADERS_DIR`) overrides the search.
 
-mod json;
-
 use std::env;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+
+use serde_json::Value;
 
 /// One FMI version's headers and bindings.
 pub struct Standard {
@@ -77,7 +77,7 @@ pub fn fmi_sys_dir() -> PathBuf {
     })
 }
 
-fn cargo_metadata(manifest: &Path) -> json::Value {
+fn cargo_metadata(manifest: &Path) -> Value {
     let cargo = env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let mut command = Command::new(cargo);
     command
@@ -101,25 +101,22 @@ fn cargo_metadata(manifest: &Path) -> json::Value {
         );
     }
     let text = String::from_utf8(output.stdout).expect("cargo metadata writes UTF-8");
-    json::parse(&text).unwrap_or_else(|why| panic!("cannot read cargo metadata's output: {why}"))
+    serde_json::from_str(&text)
+        .unwrap_or_else(|why| panic!("cannot read cargo metadata's output: {why}"))
 }
 
-fn manifest_path(package: &json::Value) -> Option<&str> {
-    package.get("manifest_path").and_then(json::Value::as_str)
+fn manifest_path(package: &Value) -> Option<&str> {
+    package.get("manifest_path").and_then(Value::as_str)
 }
 
-fn id(package: &json::Value) -> Option<&str> {
-    package.get("id").and_then(json::Value::as_str)
+fn id(package: &Value) -> Option<&str> {
+    package.get("id").and_then(Value::as_str)
 }
 
 /// The folder of the package that the package of `manifest` depends on under `dep_name`
 /// (the name as the code sees it: `fmi_sys`).
-fn find_dependency(
-    metadata: &json::Value,
-    manifest: &Path,
-    dep_name: &str,
-) -> Result<PathBuf, String> {
-    let packages = metadata.get("packages").and_then(json::Value::as_array);
+fn find_dependency(metadata: &Value, manifest: &Path, dep_name: &str) -> Result<PathBuf, String> {
+    let packages = metadata.get("packages").and_then(Value::as_array);
     let packages = packages.ok_or("no packages")?;
     let same = |a: &str| Path::new(a) == manifest;
     let me = packages
@@ -130,19 +127,19 @@ fn find_dependency(
     let nodes = metadata
         .get("resolve")
         .and_then(|r| r.get("nodes"))
-        .and_then(json::Value::as_array)
+        .and_then(Value::as_array)
         .ok_or("no resolve graph")?;
     let node = nodes
         .iter()
-        .find(|n| n.get("id").and_then(json::Value::as_str) == Some(me))
+        .find(|n| n.get("id").and_then(Value::as_str) == Some(me))
         .ok_or("no node of the package being built")?;
     let dep = node
         .get("deps")
-        .and_then(json::Value::as_array)
+        .and_then(Value::as_array)
         .into_iter()
         .flatten()
-        .find(|d| d.get("name").and_then(json::Value::as_str) == Some(dep_name))
-        .and_then(|d| d.get("pkg").and_then(json::Value::as_str))
+        .find(|d| d.get("name").and_then(Value::as_str) == Some(dep_name))
+        .and_then(|d| d.get("pkg").and_then(Value::as_str))
         .ok_or_else(|| format!("the package being built has no dependency {dep_name}"))?;
     let path = packages
         .iter()
