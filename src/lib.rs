@@ -2,7 +2,7 @@
 //! (touchdown) bearing, after Xie, Nordmann and Aeschlimann (docs/model.md).
 //!
 //! Layers, each knowing less than the one above (docs/architecture.md):
-//! - [`adapter`]: the FMU's model behind the FMI glue (crate `fmi2`): maps the variable table
+//! - [`adapter`]: the FMU's model behind the FMI core's traits (crate `fmi_core`): maps the variable table
 //!   onto the physics and the simulation; the shared library that exports it is the thin
 //!   crate `fmu/rotor_aux_bearing`;
 //! - [`interface`]: the FMU's variable table, the single source of truth for its interface;
