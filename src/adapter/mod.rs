@@ -20,7 +20,7 @@ use binding::{
     ME_DRIVE_ENERGY, ME_ENERGIES, ME_FRICTION_ENERGY, ME_MOUNT_DAMPING_ENERGY, ME_RACE_DRAG_ENERGY,
     ME_STATES,
 };
-use fmi_core::{CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult};
+use fmi_core::{CoSimModel, EventInfo, LogCategory, LogSink, ModelExchange, StepEvent, StepResult};
 use model_description::Variable;
 
 /// One FMU instance's model: parameters, inputs and initial state as set by the importer, and
@@ -609,12 +609,7 @@ impl CoSimModel for RotorFmu {
     /// FMI 3.0 early return: the step ends right after the first contact onset or loss (or
     /// stick–slip transition, Hunt–Crossley force release) the integrator locates inside it,
     /// with the mode switched ([`Simulation::advance_to_first_event`]).
-    fn do_step_to_event(
-        &mut self,
-        t: f64,
-        h: f64,
-        log: &mut dyn FnMut(LogCategory, &str),
-    ) -> (StepResult, Option<f64>) {
+    fn do_step_to_event(&mut self, t: f64, h: f64, log: LogSink<'_>) -> (StepResult, Option<f64>) {
         self.step(t, h, true, log)
     }
 

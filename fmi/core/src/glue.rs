@@ -229,6 +229,24 @@ macro_rules! common_calls {
     (@body $inst:ident, $body:ident($($e:expr),*)) => { $crate::glue::$body($inst, $($e),*)? };
 }
 
+/// [`Tagged`](crate::registry::Tagged) for a glue's `$ty<M>` (its instance or its FMU-state
+/// snapshot), whose field `magic` holds the tag `$tag` while the value is live.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! impl_tagged {
+    ($ty:ident, $tag:expr) => {
+        impl<M: $crate::CoSimModel> $crate::registry::Tagged for $ty<M> {
+            const TAG: u64 = $tag;
+            fn tag(&self) -> u64 {
+                self.magic
+            }
+            fn clear_tag(&mut self) {
+                self.magic = 0;
+            }
+        }
+    };
+}
+
 /// The frame of a glue's instance ([`crate::frame::Frame`] and the `run` of every function)
 /// and the [`crate::registry::Tagged`], [`Glue`] and [`crate::model_exchange::Glue`] impls of
 /// its `Instance<M>` (in scope with its `Snapshot<M>`, `Logger`, `State`, `FnSpec` and `MAGIC`;
@@ -299,15 +317,7 @@ macro_rules! impl_glue {
             unsafe { $crate::frame::run_raw(c, spec, body) }
         }
 
-        impl<M: $crate::CoSimModel> $crate::registry::Tagged for Instance<M> {
-            const TAG: u64 = MAGIC;
-            fn tag(&self) -> u64 {
-                self.magic
-            }
-            fn clear_tag(&mut self) {
-                self.magic = 0;
-            }
-        }
+        $crate::impl_tagged!(Instance, MAGIC);
 
         impl<M: $crate::CoSimModel> $crate::glue::Glue for Instance<M> {
             type Snapshot = Snapshot<M>;

@@ -9,7 +9,8 @@
 //!   of every function (state check, one message per failure, Error and Fatal, panics);
 //! - [`pointers`]: raw pointers from the importer turned into checked slices and strings;
 //! - [`serial`]: the byte writer and reader of FMU states and the sealed envelope;
-//! - [`registry`]: the FMU-state pointers an instance handed out;
+//! - [`registry`]: the FMU-state pointers an instance handed out; [`snapshot`]: the
+//!   experiment and the instance state of an FMU state;
 //! - [`logging`]: the category filter, the log closure handed to the model, [`log_enabled`];
 //! - [`index`]: the value-reference index; [`setting`]: the setting rules and the
 //!   experiment checks;
@@ -29,6 +30,7 @@ pub mod pointers;
 pub mod registry;
 pub mod serial;
 pub mod setting;
+pub mod snapshot;
 pub mod step;
 pub mod traits;
 pub mod values;
@@ -43,7 +45,7 @@ use std::any::Any;
 
 pub use logging::log_enabled;
 pub use traits::{
-    CoSimModel, EventInfo, LogCategory, ModelExchange, StepEvent, StepResult, LOG_ALL,
+    CoSimModel, EventInfo, LogCategory, LogSink, ModelExchange, StepEvent, StepResult, LOG_ALL,
 };
 
 /// How bad a failure is, as the version-neutral code says it (each glue maps it to its

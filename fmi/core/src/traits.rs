@@ -2,6 +2,10 @@
 
 use model_description::Variable;
 
+/// Where a model's calls write their log messages: the glue's logging context, one message
+/// and its category at a time.
+pub type LogSink<'a> = &'a mut dyn FnMut(LogCategory, &str);
+
 /// A log message category, named as in the FMI 2.0 standard's list of log categories
 /// (`fmiModelDescription.LogCategories`).
 ///
@@ -157,12 +161,7 @@ pub trait CoSimModel: Clone + Send + 'static {
     /// inside `(t, t + h]`, and return its time (`None`: no event, the model reached `t + h`).
     /// After `Some(t_e)`, [`Self::time`] is `t_e` and the next step starts there. The default
     /// has no events of its own: a plain [`Self::do_step`].
-    fn do_step_to_event(
-        &mut self,
-        t: f64,
-        h: f64,
-        log: &mut dyn FnMut(LogCategory, &str),
-    ) -> (StepResult, Option<f64>) {
+    fn do_step_to_event(&mut self, t: f64, h: f64, log: LogSink<'_>) -> (StepResult, Option<f64>) {
         (self.do_step(t, h, log), None)
     }
 

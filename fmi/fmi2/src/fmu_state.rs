@@ -9,11 +9,10 @@
 
 use crate::sys::{fmi2Status, fmi2Status_fmi2Pending};
 
-use super::instance::{Clock, Experiment, Instance};
+use super::instance::{Clock, Instance};
 use super::state_machine::{self, State};
 use fmi_core::glue;
-use fmi_core::registry::Tagged;
-use fmi_core::serial::{self, Reader, Writer};
+use fmi_core::snapshot::{self as parts, Experiment};
 use fmi_core::CoSimModel;
 
 const SNAPSHOT_MAGIC: u64 = 0x5275_7374_5374_6174;
@@ -43,72 +42,50 @@ impl<M: CoSimModel> Snapshot<M> {
 impl<M: CoSimModel> glue::Snapshot for Snapshot<M> {
     /// The bytes of `fmi2SerializeFMUstate`: envelope, glue part, model part.
     fn to_bytes(&self) -> Vec<u8> {
-        let mut payload = Vec::new();
-        let mut w = Writer::new(&mut payload);
-        w.u32(u32::from(self.state.bit()));
-        w.f64(self.experiment.start_time);
-        w.option_f64(self.experiment.stop_time);
-        w.f64(self.clock.time);
-        w.f64(self.clock.last_successful_time);
-        // fmi2Status is an unsigned or a signed C enum, depending on the platform's bindgen.
-        #[allow(clippy::unnecessary_cast)]
-        w.u32(self.clock.last_step_status as u32);
-        w.bool(self.clock.terminated);
-        self.model.serialize(&mut payload);
-        serial::seal(M::GUID, M::STATE_VERSION, &payload)
+        parts::seal(&self.model, |w| {
+            parts::write_state(w, self.state);
+            self.experiment.write(w);
+            w.f64(self.clock.time);
+            w.f64(self.clock.last_successful_time);
+            // fmi2Status is an unsigned or a signed C enum, depending on the platform's bindgen.
+            #[allow(clippy::unnecessary_cast)]
+            w.u32(self.clock.last_step_status as u32);
+            w.bool(self.clock.terminated);
+        })
     }
 
     /// The snapshot of bytes written by [`Self::to_bytes`], or why they are refused.
     fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
-        let payload = serial::open(bytes, M::GUID, M::STATE_VERSION)?;
-        let mut r = Reader::new(payload);
-        let bit = r.u32("the instance state")?;
-        let state = u16::try_from(bit)
-            .ok()
-            .and_then(State::from_bit)
-            .filter(|s| state_machine::GET_FMU_STATE.allows(*s))
-            .ok_or_else(|| {
-                format!("instance state {bit:#x} is not a state an FMU state can be taken in")
-            })?;
-        let start_time = r.f64("experiment.startTime")?;
-        let stop_time = r.option_f64("experiment.stopTime")?;
-        let time = r.f64("clock.time")?;
-        let last_successful_time = r.f64("clock.lastSuccessfulTime")?;
-        let status = r.u32("clock.lastStepStatus")?;
-        #[allow(clippy::unnecessary_cast)]
-        let pending = fmi2Status_fmi2Pending as u32;
-        if status > pending {
-            return Err(format!(
-                "clock.lastStepStatus = {status} is not an fmi2Status"
-            ));
-        }
-        let terminated = r.bool("clock.terminated")?;
-        let model_bytes = &payload[r.position()..];
-        let model = M::deserialize(model_bytes).map_err(|why| format!("model state: {why}"))?;
-        Ok(Snapshot {
-            magic: SNAPSHOT_MAGIC,
-            state,
-            experiment: Experiment {
-                start_time,
-                stop_time,
-            },
-            clock: Clock {
+        let ((state, experiment, clock), model) = parts::open(bytes, |r| {
+            let state: State = parts::read_state(r, |s| state_machine::GET_FMU_STATE.allows(s))?;
+            let experiment = Experiment::read(r)?;
+            let time = r.f64("clock.time")?;
+            let last_successful_time = r.f64("clock.lastSuccessfulTime")?;
+            let status = r.u32("clock.lastStepStatus")?;
+            #[allow(clippy::unnecessary_cast)]
+            let pending = fmi2Status_fmi2Pending as u32;
+            if status > pending {
+                return Err(format!(
+                    "clock.lastStepStatus = {status} is not an fmi2Status"
+                ));
+            }
+            let terminated = r.bool("clock.terminated")?;
+            let clock = Clock {
                 time,
                 last_successful_time,
                 last_step_status: status as fmi2Status,
                 terminated,
-            },
+            };
+            Ok((state, experiment, clock))
+        })?;
+        Ok(Snapshot {
+            magic: SNAPSHOT_MAGIC,
+            state,
+            experiment,
+            clock,
             model,
         })
     }
 }
 
-impl<M: CoSimModel> Tagged for Snapshot<M> {
-    const TAG: u64 = SNAPSHOT_MAGIC;
-    fn tag(&self) -> u64 {
-        self.magic
-    }
-    fn clear_tag(&mut self) {
-        self.magic = 0;
-    }
-}
+fmi_core::impl_tagged!(Snapshot, SNAPSHOT_MAGIC);

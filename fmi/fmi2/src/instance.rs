@@ -10,6 +10,7 @@ use fmi_core::index::{describe, ValueType, VariableIndex};
 use fmi_core::logging::Log;
 use fmi_core::registry::{self, Registry};
 use fmi_core::setting::{settable, SettingPhase};
+use fmi_core::snapshot::Experiment;
 use fmi_core::{step, values, CoSimModel, Failure, LogCategory, StepResult};
 use model_description::{Causality, Variable};
 
@@ -33,22 +34,6 @@ pub(crate) fn check_settable(variable: &Variable, state: State) -> Result<(), St
         _ => SettingPhase::Running,
     };
     settable(variable, phase, state.name(), "fmi2")
-}
-
-/// Experiment settings of `fmi2SetupExperiment`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Experiment {
-    pub(crate) start_time: f64,
-    pub(crate) stop_time: Option<f64>,
-}
-
-impl Default for Experiment {
-    fn default() -> Self {
-        Experiment {
-            start_time: 0.0,
-            stop_time: None,
-        }
-    }
 }
 
 /// Co-Simulation time bookkeeping, reset together with the model.

@@ -6,11 +6,10 @@
 //! refused by name (and the other way round: the tag is no FMI 2.0 state bit).
 
 use fmi_core::glue;
-use fmi_core::registry::Tagged;
-use fmi_core::serial::{self, Reader, Writer};
+use fmi_core::snapshot::{self as parts, Experiment};
 use fmi_core::CoSimModel;
 
-use crate::instance::{Clock, Experiment, Instance};
+use crate::instance::{Clock, Instance};
 use crate::state_machine::{self, Interface, State};
 
 const SNAPSHOT_MAGIC: u64 = 0x5275_7374_5374_3033;
@@ -31,15 +30,7 @@ pub struct Snapshot<M: CoSimModel> {
     pub(crate) model: M,
 }
 
-impl<M: CoSimModel> Tagged for Snapshot<M> {
-    const TAG: u64 = SNAPSHOT_MAGIC;
-    fn tag(&self) -> u64 {
-        self.magic
-    }
-    fn clear_tag(&mut self) {
-        self.magic = 0;
-    }
-}
+fmi_core::impl_tagged!(Snapshot, SNAPSHOT_MAGIC);
 
 fn interface_code(interface: Interface) -> u32 {
     match interface {
@@ -78,56 +69,41 @@ impl<M: CoSimModel> Snapshot<M> {
 impl<M: CoSimModel> glue::Snapshot for Snapshot<M> {
     /// The bytes of `fmi3SerializeFMUState`: envelope, glue part, model part.
     fn to_bytes(&self) -> Vec<u8> {
-        let mut payload = Vec::new();
-        let mut w = Writer::new(&mut payload);
-        w.u32(GLUE_TAG);
-        w.u32(u32::from(self.state.bit()));
-        w.u32(interface_code(self.interface));
-        w.f64(self.experiment.start_time);
-        w.option_f64(self.experiment.stop_time);
-        w.f64(self.clock.time);
-        w.bool(self.clock.terminated);
-        self.model.serialize(&mut payload);
-        serial::seal(M::GUID, M::STATE_VERSION, &payload)
+        parts::seal(&self.model, |w| {
+            w.u32(GLUE_TAG);
+            parts::write_state(w, self.state);
+            w.u32(interface_code(self.interface));
+            self.experiment.write(w);
+            w.f64(self.clock.time);
+            w.bool(self.clock.terminated);
+        })
     }
 
     /// The snapshot of bytes written by [`Self::to_bytes`], or why they are refused.
     fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
-        let payload = serial::open(bytes, M::GUID, M::STATE_VERSION)?;
-        let mut r = Reader::new(payload);
-        let tag = r.u32("the FMI 3.0 tag")?;
-        if tag != GLUE_TAG {
-            return Err(format!(
-                "not an FMI 3.0 state: the payload starts with {tag:#010x}, not the tag \"FMI3\" \
-                 (a state of this FMU's FMI 2.0 interface?)"
-            ));
-        }
-        let bit = r.u32("the instance state")?;
-        let state = u16::try_from(bit)
-            .ok()
-            .and_then(State::from_bit)
-            .filter(|s| state_machine::GET_FMU_STATE.allows(*s))
-            .ok_or_else(|| {
-                format!("instance state {bit:#x} is not a state an FMU state can be taken in")
-            })?;
-        let code = r.u32("the interface type")?;
-        let interface =
-            interface_of(code).ok_or_else(|| format!("interface code {code} is not one"))?;
-        let start_time = r.f64("experiment.startTime")?;
-        let stop_time = r.option_f64("experiment.stopTime")?;
-        let time = r.f64("clock.time")?;
-        let terminated = r.bool("clock.terminated")?;
-        let model = M::deserialize(&payload[r.position()..])
-            .map_err(|why| format!("model state: {why}"))?;
+        let ((state, interface, experiment, clock), model) = parts::open(bytes, |r| {
+            let tag = r.u32("the FMI 3.0 tag")?;
+            if tag != GLUE_TAG {
+                return Err(format!(
+                    "not an FMI 3.0 state: the payload starts with {tag:#010x}, not the tag \"FMI3\" \
+                     (a state of this FMU's FMI 2.0 interface?)"
+                ));
+            }
+            let state: State = parts::read_state(r, |s| state_machine::GET_FMU_STATE.allows(s))?;
+            let code = r.u32("the interface type")?;
+            let interface =
+                interface_of(code).ok_or_else(|| format!("interface code {code} is not one"))?;
+            let experiment = Experiment::read(r)?;
+            let time = r.f64("clock.time")?;
+            let terminated = r.bool("clock.terminated")?;
+            Ok((state, interface, experiment, Clock { time, terminated }))
+        })?;
         Ok(Snapshot {
             magic: SNAPSHOT_MAGIC,
             state,
             interface,
-            experiment: Experiment {
-                start_time,
-                stop_time,
-            },
-            clock: Clock { time, terminated },
+            experiment,
+            clock,
             model,
         })
     }

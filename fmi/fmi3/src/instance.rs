@@ -8,6 +8,7 @@ use fmi_core::index::{describe, ValueType, VariableIndex};
 use fmi_core::logging::{c_string, CategoryFilter, Log};
 use fmi_core::registry::{self, Registry};
 use fmi_core::setting::{settable, SettingPhase};
+use fmi_core::snapshot::Experiment;
 use fmi_core::{step, values, CoSimModel, Failure, LogCategory, StepResult};
 use model_description::fmi3::{access_type, AccessType};
 use model_description::Variable;
@@ -90,13 +91,6 @@ pub(crate) fn log_raw(
     unsafe { callback(environment, status, category.as_ptr(), message.as_ptr()) };
 }
 
-/// Experiment settings of `fmi3EnterInitializationMode`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct Experiment {
-    pub(crate) start_time: f64,
-    pub(crate) stop_time: Option<f64>,
-}
-
 /// Time bookkeeping, reset together with the model.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Clock {
@@ -145,10 +139,7 @@ impl<M: CoSimModel> Instance<M> {
             state: State::Instantiated,
             interface,
             model: M::new(),
-            experiment: Experiment {
-                start_time: 0.0,
-                stop_time: None,
-            },
+            experiment: Experiment::default(),
             clock: Clock {
                 time: 0.0,
                 terminated: false,
@@ -187,10 +178,7 @@ impl<M: CoSimModel> Instance<M> {
     /// `fmi3Reset`: start values, state Instantiated; logging settings stay.
     pub(crate) fn reset(&mut self) {
         self.model = M::new();
-        self.experiment = Experiment {
-            start_time: 0.0,
-            stop_time: None,
-        };
+        self.experiment = Experiment::default();
         self.clock = Clock {
             time: 0.0,
             terminated: false,

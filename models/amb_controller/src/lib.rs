@@ -26,7 +26,7 @@ pub mod pid;
 pub mod speed;
 
 use fmi_core::serial::{Reader, Writer};
-use fmi_core::{CoSimModel, LogCategory, StepResult};
+use fmi_core::{CoSimModel, LogCategory, LogSink, StepResult};
 use interface::defaults;
 use model_description::{RowIndex, Variable};
 use pid::{Axis, Command, Gains};
@@ -342,12 +342,7 @@ impl CoSimModel for AmbController {
     /// instead of at the first communication point `t >= tFail`; its time is returned. A
     /// step ending within the tolerance of [`AmbController::powered`] of tFail is a plain
     /// step whose end is the event. Otherwise as [`CoSimModel::do_step`].
-    fn do_step_to_event(
-        &mut self,
-        t: f64,
-        h: f64,
-        log: &mut dyn FnMut(LogCategory, &str),
-    ) -> (StepResult, Option<f64>) {
+    fn do_step_to_event(&mut self, t: f64, h: f64, log: LogSink<'_>) -> (StepResult, Option<f64>) {
         let was_powered = self.powered();
         let fail = self.fail_time;
         let tolerance = 1e-9 * fail.abs().max(1.0);
