@@ -339,54 +339,38 @@ fn rk4_reproduces_co_simulation(mount: i32) {
         .event_total;
     assert_eq!(events.len() as u64, total, "{events:?}");
 
-    assert_eq!(
-        me_onsets.len(),
-        cs_onsets.len(),
-        "{me_onsets:?} {cs_onsets:?}"
-    );
-    let worst_onset = me_onsets
-        .iter()
-        .zip(&cs_onsets)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    assert!(
-        worst_onset < 1e-8,
-        "onset times differ by {worst_onset:e} s"
-    );
+    assert_same_onsets(&me_onsets, &cs_onsets);
     assert_eq!(me.integer(vr::CONTACT_COUNT), cs.integer(vr::CONTACT_COUNT));
-    for (name, vr, scale, tol) in [
-        ("rotor.x", vr::ROTOR_X, C, 1e-6),
-        ("rotor.y", vr::ROTOR_Y, C, 1e-6),
-        ("rotor.vx", vr::ROTOR_VX, C * 856.87, 1e-6),
-        ("rotor.theta", vr::ROTOR_THETA, 1.0, 1e-9),
-        (
-            "energy.friction",
-            vr::ENERGY_FRICTION,
-            cs.real(vr::ENERGY_FRICTION),
-            1e-6,
-        ),
-        (
-            "energy.contactDamping",
-            vr::ENERGY_CONTACT_DAMPING,
-            cs.real(vr::ENERGY_CONTACT_DAMPING),
-            1e-6,
-        ),
-        // a maximum over the accepted steps: the RK4 importer samples every 2 µs, the
-        // Co-Simulation integrator at its (longer) steps, so it finds a slightly lower peak
-        (
-            "contact.Nmax",
-            vr::CONTACT_NMAX,
-            cs.real(vr::CONTACT_NMAX),
-            5e-4,
-        ),
-    ] {
-        let (a, b) = (me.real(vr), cs.real(vr));
-        assert!(
-            (a - b).abs() <= tol * scale,
-            "{name}: ME {a} vs CS {b} (difference {:e} of the scale {scale:e})",
-            (a - b).abs() / scale
-        );
-    }
+    assert_agree(
+        &me,
+        &cs,
+        [
+            ("rotor.x", vr::ROTOR_X, C, 1e-6),
+            ("rotor.y", vr::ROTOR_Y, C, 1e-6),
+            ("rotor.vx", vr::ROTOR_VX, C * 856.87, 1e-6),
+            ("rotor.theta", vr::ROTOR_THETA, 1.0, 1e-9),
+            (
+                "energy.friction",
+                vr::ENERGY_FRICTION,
+                cs.real(vr::ENERGY_FRICTION),
+                1e-6,
+            ),
+            (
+                "energy.contactDamping",
+                vr::ENERGY_CONTACT_DAMPING,
+                cs.real(vr::ENERGY_CONTACT_DAMPING),
+                1e-6,
+            ),
+            // a maximum over the accepted steps: the RK4 importer samples every 2 µs, the
+            // Co-Simulation integrator at its (longer) steps, so it finds a slightly lower peak
+            (
+                "contact.Nmax",
+                vr::CONTACT_NMAX,
+                cs.real(vr::CONTACT_NMAX),
+                5e-4,
+            ),
+        ],
+    );
     let x = me.states();
     if mount == bearing_mount::FIXED {
         // the fixed mount's states stay 0 with derivative 0
@@ -656,52 +640,36 @@ fn rk4_through_the_model_exchange_functions_reproduces_a_torque_mode_run_down() 
     assert_eq!(me.real(vr::DER_ROTOR_OMEGA), 0.0);
     me.integrate(t_end, 2e-6);
     let me_onsets = onsets(&me);
-    assert_eq!(
-        me_onsets.len(),
-        cs_onsets.len(),
-        "{me_onsets:?} {cs_onsets:?}"
-    );
-    let worst_onset = me_onsets
-        .iter()
-        .zip(&cs_onsets)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    assert!(
-        worst_onset < 1e-8,
-        "onset times differ by {worst_onset:e} s"
-    );
+    assert_same_onsets(&me_onsets, &cs_onsets);
     let events = |fmu: &Fmu| {
         let instance = unsafe { Instance::<M>::from_component(fmu.c) }.unwrap();
         let system = instance.model().simulation.as_ref().unwrap().system();
         system.events_since(0).map(|e| e.kind).collect::<Vec<_>>()
     };
     assert_eq!(events(&me), events(&cs));
-    for (name, vr, scale, tol) in [
-        ("rotor.Omega", vr::ROTOR_OMEGA, spin_loss, 1e-6),
-        // the phase integrates the spin: its scale is the spin's loss over the run
-        ("rotor.theta", vr::ROTOR_THETA, spin_loss * t_end, 1e-6),
-        ("rotor.x", vr::ROTOR_X, C, 1e-6),
-        ("rotor.y", vr::ROTOR_Y, C, 1e-6),
-        (
-            "energy.friction",
-            vr::ENERGY_FRICTION,
-            cs.real(vr::ENERGY_FRICTION),
-            1e-6,
-        ),
-        (
-            "energy.mechanical",
-            vr::ENERGY_MECHANICAL,
-            cs.real(vr::ENERGY_FRICTION),
-            1e-6,
-        ),
-    ] {
-        let (a, b) = (me.real(vr), cs.real(vr));
-        assert!(
-            (a - b).abs() <= tol * scale,
-            "{name}: ME {a} vs CS {b} (difference {:e} of the scale {scale:e})",
-            (a - b).abs() / scale
-        );
-    }
+    assert_agree(
+        &me,
+        &cs,
+        [
+            ("rotor.Omega", vr::ROTOR_OMEGA, spin_loss, 1e-6),
+            // the phase integrates the spin: its scale is the spin's loss over the run
+            ("rotor.theta", vr::ROTOR_THETA, spin_loss * t_end, 1e-6),
+            ("rotor.x", vr::ROTOR_X, C, 1e-6),
+            ("rotor.y", vr::ROTOR_Y, C, 1e-6),
+            (
+                "energy.friction",
+                vr::ENERGY_FRICTION,
+                cs.real(vr::ENERGY_FRICTION),
+                1e-6,
+            ),
+            (
+                "energy.mechanical",
+                vr::ENERGY_MECHANICAL,
+                cs.real(vr::ENERGY_FRICTION),
+                1e-6,
+            ),
+        ],
+    );
     assert_eq!(me.real(vr::ENERGY_DRIVE), 0.0);
     assert_eq!(cs.real(vr::ENERGY_DRIVE), 0.0);
     // the balance closes in both (Model Exchange integrates its seven energies as states)
@@ -718,4 +686,36 @@ fn rk4_through_the_model_exchange_functions_reproduces_a_torque_mode_run_down() 
         cs_onsets.len(),
         events(&cs).len()
     );
+}
+
+/// The contact onsets the Model Exchange importer found agree with the Co-Simulation
+/// integrator's, in number and to 1e-8 s.
+fn assert_same_onsets(me_onsets: &[f64], cs_onsets: &[f64]) {
+    assert_eq!(
+        me_onsets.len(),
+        cs_onsets.len(),
+        "{me_onsets:?} {cs_onsets:?}"
+    );
+    let worst_onset = me_onsets
+        .iter()
+        .zip(cs_onsets)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst_onset < 1e-8,
+        "onset times differ by {worst_onset:e} s"
+    );
+}
+
+/// Each `(name, vr, scale, tol)`: the Real `vr` of the Model Exchange instance `me` and of the
+/// Co-Simulation instance `cs` differ by at most `tol` of `scale`.
+fn assert_agree<const N: usize>(me: &Fmu, cs: &Fmu, rows: [(&str, u32, f64, f64); N]) {
+    for (name, vr, scale, tol) in rows {
+        let (a, b) = (me.real(vr), cs.real(vr));
+        assert!(
+            (a - b).abs() <= tol * scale,
+            "{name}: ME {a} vs CS {b} (difference {:e} of the scale {scale:e})",
+            (a - b).abs() / scale
+        );
+    }
 }

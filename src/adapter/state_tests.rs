@@ -227,22 +227,27 @@ fn a_serialized_state_restores_in_a_new_instance_and_steps_bit_identically() {
     fmu.set_real(vr::AMB_FX, 3.0);
     fmu.ok(fmu.set_derivative(vr::DRIVE_OMEGA, 1, 150.0));
     run(&fmu, 0.0, T0, 0.003);
+    let other = restore_in_a_new_instance_and_step(&fmu);
+    assert!(other.real(vr::CONTACT_NMAX) > 0.0);
+}
+
+/// Serializes `fmu`'s state and restores it in a new instance that was never initialized;
+/// both show the same values, and again after stepping both from `T0` to `T0 + 0.05`, and
+/// serializing the restored state gives the same bytes. Returns the new instance.
+fn restore_in_a_new_instance_and_step(fmu: &Fmu) -> Fmu {
     let mut s: fmi2FMUstate = ptr::null_mut();
     fmu.get_state(&mut s);
     let bytes = fmu.serialize(s);
-
-    // a new instance that was never initialized takes the state over
     let other = Fmu::new(false);
     let mut restored: fmi2FMUstate = ptr::null_mut();
     other.ok(other.deserialize(&bytes, &mut restored));
     other.set_state(restored);
     assert_eq!(other.everything(), fmu.everything());
-    run(&fmu, T0, T0 + 0.05, 0.005);
+    run(fmu, T0, T0 + 0.05, 0.005);
     run(&other, T0, T0 + 0.05, 0.005);
     assert_eq!(other.everything(), fmu.everything());
-    assert!(other.real(vr::CONTACT_NMAX) > 0.0);
-    // serializing the restored state gives the same bytes
     assert_eq!(other.serialize(restored), bytes);
+    other
 }
 
 #[test]
@@ -606,18 +611,7 @@ fn a_torque_mode_state_restores_and_steps_bit_identically() {
     assert_eq!(rate, fmu.real(vr::DER_ROTOR_OMEGA));
     assert!(rate != 0.0);
     assert!(fmu.real(vr::ENERGY_DRIVE) != 0.0);
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    fmu.get_state(&mut s);
-    let bytes = fmu.serialize(s);
-    let other = Fmu::new(false);
-    let mut restored: fmi2FMUstate = ptr::null_mut();
-    other.ok(other.deserialize(&bytes, &mut restored));
-    other.set_state(restored);
-    assert_eq!(other.everything(), fmu.everything());
-    run(&fmu, T0, T0 + 0.05, 0.005);
-    run(&other, T0, T0 + 0.05, 0.005);
-    assert_eq!(other.everything(), fmu.everything());
-    assert_eq!(other.serialize(restored), bytes);
+    restore_in_a_new_instance_and_step(&fmu);
 
     // drive.mode's code among the parameters (in table order, little-endian u32)
     let at = super::snapshot::parameter_offset(vr::DRIVE_MODE);
@@ -676,18 +670,7 @@ fn a_state_of_either_method_restores_and_steps_bit_identically() {
 
         run(&fmu, 0.0, T0, 0.003);
         assert!(fmu.real(vr::CONTACT_NMAX) > 0.0, "touched down");
-        let mut s: fmi2FMUstate = ptr::null_mut();
-        fmu.get_state(&mut s);
-        let bytes = fmu.serialize(s);
-        let other = Fmu::new(false);
-        let mut restored: fmi2FMUstate = ptr::null_mut();
-        other.ok(other.deserialize(&bytes, &mut restored));
-        other.set_state(restored);
-        assert_eq!(other.everything(), fmu.everything());
-        run(&fmu, T0, T0 + 0.05, 0.005);
-        run(&other, T0, T0 + 0.05, 0.005);
-        assert_eq!(other.everything(), fmu.everything());
-        assert_eq!(other.serialize(restored), bytes);
+        restore_in_a_new_instance_and_step(&fmu);
     }
     let mut model = RotorFmu::new();
     assert_eq!(model.get_integer(vr::SOLVER_METHOD), 2, "dop853 by default");
