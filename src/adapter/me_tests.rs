@@ -341,36 +341,33 @@ fn rk4_reproduces_co_simulation(mount: i32) {
 
     assert_same_onsets(&me_onsets, &cs_onsets);
     assert_eq!(me.integer(vr::CONTACT_COUNT), cs.integer(vr::CONTACT_COUNT));
-    assert_agree(
-        &me,
-        &cs,
-        [
-            ("rotor.x", vr::ROTOR_X, C, 1e-6),
-            ("rotor.y", vr::ROTOR_Y, C, 1e-6),
-            ("rotor.vx", vr::ROTOR_VX, C * 856.87, 1e-6),
-            ("rotor.theta", vr::ROTOR_THETA, 1.0, 1e-9),
-            (
-                "energy.friction",
-                vr::ENERGY_FRICTION,
-                cs.real(vr::ENERGY_FRICTION),
-                1e-6,
-            ),
-            (
-                "energy.contactDamping",
-                vr::ENERGY_CONTACT_DAMPING,
-                cs.real(vr::ENERGY_CONTACT_DAMPING),
-                1e-6,
-            ),
-            // a maximum over the accepted steps: the RK4 importer samples every 2 µs, the
-            // Co-Simulation integrator at its (longer) steps, so it finds a slightly lower peak
-            (
-                "contact.Nmax",
-                vr::CONTACT_NMAX,
-                cs.real(vr::CONTACT_NMAX),
-                5e-4,
-            ),
-        ],
-    );
+    let rows = [
+        ("rotor.x", vr::ROTOR_X, C, 1e-6),
+        ("rotor.y", vr::ROTOR_Y, C, 1e-6),
+        ("rotor.vx", vr::ROTOR_VX, C * 856.87, 1e-6),
+        ("rotor.theta", vr::ROTOR_THETA, 1.0, 1e-9),
+        (
+            "energy.friction",
+            vr::ENERGY_FRICTION,
+            cs.real(vr::ENERGY_FRICTION),
+            1e-6,
+        ),
+        (
+            "energy.contactDamping",
+            vr::ENERGY_CONTACT_DAMPING,
+            cs.real(vr::ENERGY_CONTACT_DAMPING),
+            1e-6,
+        ),
+        // a maximum over the accepted steps: the RK4 importer samples every 2 µs, the
+        // Co-Simulation integrator at its (longer) steps, so it finds a slightly lower peak
+        (
+            "contact.Nmax",
+            vr::CONTACT_NMAX,
+            cs.real(vr::CONTACT_NMAX),
+            5e-4,
+        ),
+    ];
+    assert_agree(&me, &cs, rows);
     let x = me.states();
     if mount == bearing_mount::FIXED {
         // the fixed mount's states stay 0 with derivative 0
@@ -647,29 +644,26 @@ fn rk4_through_the_model_exchange_functions_reproduces_a_torque_mode_run_down() 
         system.events_since(0).map(|e| e.kind).collect::<Vec<_>>()
     };
     assert_eq!(events(&me), events(&cs));
-    assert_agree(
-        &me,
-        &cs,
-        [
-            ("rotor.Omega", vr::ROTOR_OMEGA, spin_loss, 1e-6),
-            // the phase integrates the spin: its scale is the spin's loss over the run
-            ("rotor.theta", vr::ROTOR_THETA, spin_loss * t_end, 1e-6),
-            ("rotor.x", vr::ROTOR_X, C, 1e-6),
-            ("rotor.y", vr::ROTOR_Y, C, 1e-6),
-            (
-                "energy.friction",
-                vr::ENERGY_FRICTION,
-                cs.real(vr::ENERGY_FRICTION),
-                1e-6,
-            ),
-            (
-                "energy.mechanical",
-                vr::ENERGY_MECHANICAL,
-                cs.real(vr::ENERGY_FRICTION),
-                1e-6,
-            ),
-        ],
-    );
+    let rows = [
+        ("rotor.Omega", vr::ROTOR_OMEGA, spin_loss, 1e-6),
+        // the phase integrates the spin: its scale is the spin's loss over the run
+        ("rotor.theta", vr::ROTOR_THETA, spin_loss * t_end, 1e-6),
+        ("rotor.x", vr::ROTOR_X, C, 1e-6),
+        ("rotor.y", vr::ROTOR_Y, C, 1e-6),
+        (
+            "energy.friction",
+            vr::ENERGY_FRICTION,
+            cs.real(vr::ENERGY_FRICTION),
+            1e-6,
+        ),
+        (
+            "energy.mechanical",
+            vr::ENERGY_MECHANICAL,
+            cs.real(vr::ENERGY_FRICTION),
+            1e-6,
+        ),
+    ];
+    assert_agree(&me, &cs, rows);
     assert_eq!(me.real(vr::ENERGY_DRIVE), 0.0);
     assert_eq!(cs.real(vr::ENERGY_DRIVE), 0.0);
     // the balance closes in both (Model Exchange integrates its seven energies as states)

@@ -90,3 +90,25 @@ pub fn panic_message(payload: &(dyn Any + Send)) -> &str {
         .or_else(|| payload.downcast_ref::<String>().map(String::as_str))
         .unwrap_or("(no message)")
 }
+
+/// A glue's module of bindgen bindings: `$file`, which the glue's build script wrote into its
+/// `OUT_DIR`, with bindgen's C names and unused items allowed, after the glue's own items
+/// (which the bindings may use).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! bindings {
+    ($(#[$meta:meta])* pub mod $name:ident = $file:literal { $($item:item)* }) => {
+        $(#[$meta])*
+        pub mod $name {
+            #![allow(
+                non_upper_case_globals,
+                non_camel_case_types,
+                non_snake_case,
+                dead_code,
+                clippy::all
+            )]
+            $($item)*
+            include!(concat!(env!("OUT_DIR"), "/", $file));
+        }
+    };
+}
