@@ -6,10 +6,9 @@
 //! functions consistent (derivatives, indicators, mode switching, counters, energies).
 
 use std::cell::Cell;
-use std::ffi::{c_char, CStr, CString};
-use std::ptr;
-use std::sync::Mutex;
+use std::ffi::CString;
 
+use super::test_fmu::{instantiate, Log};
 use super::RotorFmu;
 use crate::interface::{bearing_mount, vr};
 use crate::model::system::state;
@@ -24,30 +23,6 @@ const NX: usize = super::binding::ME_STATES;
 /// gap, Hunt-Crossley factor, whirl ratio, slip speed, stick margin.
 const NZ: usize = 5;
 const C: f64 = 3.0e-4;
-
-#[derive(Default)]
-struct Log(Mutex<Vec<(fmi2Status, String, String)>>);
-
-/// Reached through the variadic logger type without variadic arguments (the glue passes
-/// none), as in `state_tests`.
-extern "C" fn logger(
-    env: fmi2ComponentEnvironment,
-    _instance: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    message: fmi2String,
-) {
-    let log = unsafe { &*(env as *const Log) };
-    let text = |p: fmi2String| {
-        unsafe { CStr::from_ptr(p as *const c_char) }
-            .to_string_lossy()
-            .replace("%%", "%")
-    };
-    log.0
-        .lock()
-        .unwrap()
-        .push((status, text(category), text(message)));
-}
 
 struct Fmu {
     c: fmi2Component,
@@ -64,21 +39,7 @@ struct Fmu {
 impl Fmu {
     fn new(fmu_type: fmi2Type) -> Fmu {
         let log = Box::<Log>::default();
-        let functions = fmi2::test_support::callbacks(logger, &*log);
-        let name = CString::new("rotor").unwrap();
-        let guid = CString::new(crate::GUID).unwrap();
-        let c = unsafe {
-            ffi::instantiate_me::<M>(
-                name.as_ptr(),
-                fmu_type,
-                guid.as_ptr(),
-                ptr::null(),
-                &functions,
-                0,
-                1,
-            )
-        };
-        assert!(!c.is_null());
+        let c = instantiate(ffi::instantiate_me::<M>, fmu_type, &log);
         let fmu = Fmu {
             c,
             log,

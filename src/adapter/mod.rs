@@ -855,6 +855,9 @@ impl ModelExchange for RotorFmu {
 }
 
 #[cfg(test)]
+mod test_fmu;
+
+#[cfg(test)]
 mod state_tests;
 
 #[cfg(test)]

@@ -1,10 +1,9 @@
 //! The RotorAuxBearing FMU's state and input interpolation, driven through the generic glue
 //! functions (`fmi2::ffi::*::<RotorFmu>`) the way an importer calls the C symbols.
 
-use std::ffi::{c_char, CStr, CString};
 use std::ptr;
-use std::sync::Mutex;
 
+use super::test_fmu::{instantiate, Log};
 use super::RotorFmu;
 use crate::interface::{self, vr};
 use crate::model::{Inputs, Parameters, Ramp};
@@ -20,26 +19,6 @@ type M = RotorFmu;
 const OK: fmi2Status = fmi2Status_fmi2OK;
 const ERROR: fmi2Status = fmi2Status_fmi2Error;
 
-/// Messages of the instance as (status, message).
-#[derive(Default)]
-struct Log(Mutex<Vec<(fmi2Status, String)>>);
-
-/// Called through the variadic `fmi2CallbackLogger` type with no variadic arguments (the glue
-/// passes none), which reaches this non-variadic function on x86-64 and AArch64.
-extern "C" fn logger(
-    env: fmi2ComponentEnvironment,
-    _instance: fmi2String,
-    status: fmi2Status,
-    _category: fmi2String,
-    message: fmi2String,
-) {
-    let log = unsafe { &*(env as *const Log) };
-    let text = unsafe { CStr::from_ptr(message as *const c_char) }
-        .to_string_lossy()
-        .replace("%%", "%");
-    log.0.lock().unwrap().push((status, text));
-}
-
 struct Fmu {
     c: fmi2Component,
     log: Box<Log>,
@@ -49,21 +28,7 @@ impl Fmu {
     /// An instance; `setup` makes it start at 0 without a stop time and initializes it.
     fn new(initialize: bool) -> Fmu {
         let log = Box::<Log>::default();
-        let functions = fmi2::test_support::callbacks(logger, &*log);
-        let name = CString::new("rotor").unwrap();
-        let guid = CString::new(crate::GUID).unwrap();
-        let c = unsafe {
-            ffi::instantiate::<M>(
-                name.as_ptr(),
-                fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                ptr::null(),
-                &functions,
-                0,
-                1,
-            )
-        };
-        assert!(!c.is_null());
+        let c = instantiate(ffi::instantiate::<M>, fmi2Type_fmi2CoSimulation, &log);
         let fmu = Fmu { c, log };
         if initialize {
             fmu.initialize();
@@ -79,8 +44,12 @@ impl Fmu {
         self.ok(unsafe { ffi::exit_initialization_mode::<M>(c) });
     }
 
+    /// The messages so far as (status, message), taken out of the log.
     fn take(&self) -> Vec<(fmi2Status, String)> {
         std::mem::take(&mut *self.log.0.lock().unwrap())
+            .into_iter()
+            .map(|(status, _, message)| (status, message))
+            .collect()
     }
 
     fn ok(&self, status: fmi2Status) {
