@@ -736,9 +736,7 @@ fn a_step_must_start_at_the_end_of_the_previous_one() {
 fn no_step_may_end_past_the_stop_time() {
     let stop = 1e-3;
     let f = ROTOR.instantiate("stop", false);
-    assert_eq!(f.setup(None, 0.0, Some(stop)), OK);
-    assert_eq!(f.enter_init(), OK);
-    assert_eq!(f.exit_init(), OK);
+    f.initialize_until(stop);
     // Ten steps of t += h reach the stop time up to round-off: accepted.
     let t = steps(&f, 0.0, H, 10);
     assert_eq!(f.real_status(LAST_SUCCESSFUL_TIME).0, OK);
@@ -746,9 +744,7 @@ fn no_step_may_end_past_the_stop_time() {
     f.expect_one(ERROR, &["fmi2DoStep", "stopTime = 0.001"]);
 
     let f = ROTOR.instantiate("stop", false);
-    assert_eq!(f.setup(None, 0.0, Some(stop)), OK);
-    assert_eq!(f.enter_init(), OK);
-    assert_eq!(f.exit_init(), OK);
+    f.initialize_until(stop);
     assert_eq!(f.do_step(0.0, 2.0 * stop), ERROR);
     f.expect_one(ERROR, &["fmi2DoStep", "ends at 0.002", "stopTime = 0.001"]);
 }

@@ -285,9 +285,7 @@ fn a_drop_onto_an_extremely_stiff_contact_is_a_discard_or_completes() {
 fn steps_past_the_stop_time_are_errors_and_change_nothing() {
     let stop = 2e-3;
     let f = ROTOR.instantiate("stop", false);
-    assert_eq!(f.setup(None, 0.0, Some(stop)), OK);
-    assert_eq!(f.enter_init(), OK);
-    assert_eq!(f.exit_init(), OK);
+    f.initialize_until(stop);
     let mut t = 0.0;
     for _ in 0..19 {
         assert_eq!(f.do_step(t, H), OK);
@@ -303,9 +301,7 @@ fn steps_past_the_stop_time_are_errors_and_change_nothing() {
             "unchanged by the refused step"
         );
         assert_eq!(f.reset(), OK);
-        assert_eq!(f.setup(None, 0.0, Some(stop)), OK);
-        assert_eq!(f.enter_init(), OK);
-        assert_eq!(f.exit_init(), OK);
+        f.initialize_until(stop);
         t = 0.0;
         for _ in 0..19 {
             assert_eq!(f.do_step(t, H), OK);

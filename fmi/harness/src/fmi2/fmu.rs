@@ -103,6 +103,14 @@ impl Fmu {
         );
     }
 
+    /// SetupExperiment(start 0, stop `stop`), Enter and Exit: all OK (the log stays as it is).
+    #[track_caller]
+    pub fn initialize_until(&self, stop: f64) {
+        assert_eq!(self.setup(None, 0.0, Some(stop)), OK);
+        assert_eq!(self.enter_init(), OK);
+        assert_eq!(self.exit_init(), OK);
+    }
+
     pub fn terminate(&self) -> fmi2Status {
         unsafe { (self.api.terminate.unwrap())(self.c) }
     }
