@@ -119,6 +119,20 @@ impl FmuLibrary {
     }
 }
 
+/// Asserts that the library at `path` exports exactly `fmi2` (its FMI 2.0 functions,
+/// `fmi2_count` of them) and every function of the FMI 3.0 header ([`fmi3::NAMES`], 75),
+/// nothing else ([`assert_exports_exactly`]).
+pub fn assert_exports_fmi2_and_all_of_fmi3(
+    path: &Path,
+    fmi2: std::collections::BTreeSet<&str>,
+    fmi2_count: usize,
+) {
+    let mut expected = fmi2;
+    expected.extend(fmi3::NAMES.iter().copied());
+    assert_eq!(expected.len(), fmi2_count + 75);
+    assert_exports_exactly(path, &expected);
+}
+
 /// Asserts that the dynamic symbol table of the library at `path` (`nm -D --defined-only`)
 /// holds exactly `expected`, and nothing but `fmi2*` and `fmi3*` functions (the one library
 /// of an FMU serves both standards). Skipped, with a note on stderr, where `nm` is missing.

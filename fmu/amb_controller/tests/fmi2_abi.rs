@@ -36,10 +36,11 @@ fn expected_symbols() -> BTreeSet<&'static str> {
 fn the_dynamic_symbol_table_exports_only_fmi_functions() {
     assert_eq!(expected_symbols().len(), 34);
     assert_eq!(symbols(Group::ModelExchange).len(), 10);
-    let mut expected = expected_symbols();
-    expected.extend(fmi_harness::fmi3::NAMES.iter().copied());
-    assert_eq!(expected.len(), 34 + 75);
-    fmi_harness::fmi3::assert_exports_exactly(&CONTROLLER.path().unwrap(), &expected);
+    fmi_harness::assert_exports_fmi2_and_all_of_fmi3(
+        &CONTROLLER.path().unwrap(),
+        expected_symbols(),
+        34,
+    );
 }
 
 #[test]

@@ -162,10 +162,11 @@ fn every_fmi2_function_resolves_by_its_c_name() {
 /// archives; its FMI 3.0 side is tested in tests/fmi3_abi.rs), nothing else.
 #[test]
 fn the_dynamic_symbol_table_exports_only_fmi_functions() {
-    let mut expected = expected_symbols();
-    expected.extend(fmi_harness::fmi3::NAMES.iter().copied());
-    assert_eq!(expected.len(), 44 + 75);
-    fmi_harness::fmi3::assert_exports_exactly(&ROTOR.path().unwrap(), &expected);
+    fmi_harness::assert_exports_fmi2_and_all_of_fmi3(
+        &ROTOR.path().unwrap(),
+        expected_symbols(),
+        44,
+    );
 }
 
 // ----- fmi2Instantiate --------------------------------------------------------------------------
