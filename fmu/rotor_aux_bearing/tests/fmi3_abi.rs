@@ -147,8 +147,22 @@ fn instantiation_refuses_a_wrong_token_and_scheduled_execution_with_one_message(
 
 // ----- the state machine ------------------------------------------------------------------------
 
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum St {
+/// The states the tests put an instance in: the enum `St` and `St::ALL`, every state in the
+/// order written.
+macro_rules! states {
+    ($($(#[$doc:meta])* $state:ident,)*) => {
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        enum St {
+            $($(#[$doc])* $state,)*
+        }
+
+        impl St {
+            const ALL: &'static [St] = &[$(St::$state),*];
+        }
+    };
+}
+
+states! {
     Instantiated,
     Initialization,
     /// Co-Simulation with event mode, after initialization.
@@ -239,16 +253,7 @@ fn legal(call: &str, state: St) -> bool {
 /// still usable: fmi3Reset returns it to Instantiated and it initializes again.
 #[test]
 fn every_function_in_a_wrong_state_is_an_illegal_call_sequence() {
-    use St::*;
-    for state in [
-        Instantiated,
-        Initialization,
-        CsEvent,
-        Step,
-        MeEvent,
-        Continuous,
-        Terminated,
-    ] {
+    for &state in St::ALL {
         for &(name, call) in CALLS {
             let f = in_state(state);
             let status = call(&f);
