@@ -164,8 +164,13 @@ impl Fmu {
     }
 
     pub fn real(&self, vr: u32) -> f64 {
-        let (status, v) = self.get_real(&[vr]);
-        assert_eq!(status, OK, "fmi2GetReal(vr {vr}): {:#?}", self.log.take());
+        self.one("fmi2GetReal", vr, |vrs| self.get_real(vrs))
+    }
+
+    /// The value of `vr` by the getter `get` (the C function `name`), which must return OK.
+    fn one<T: Copy>(&self, name: &str, vr: u32, get: impl Fn(&[u32]) -> (fmi2Status, Vec<T>)) -> T {
+        let (status, v) = get(&[vr]);
+        assert_eq!(status, OK, "{name}(vr {vr}): {:#?}", self.log.take());
         v[0]
     }
 
@@ -178,14 +183,7 @@ impl Fmu {
     }
 
     pub fn integer(&self, vr: u32) -> i32 {
-        let (status, v) = self.get_integer(&[vr]);
-        assert_eq!(
-            status,
-            OK,
-            "fmi2GetInteger(vr {vr}): {:#?}",
-            self.log.take()
-        );
-        v[0]
+        self.one("fmi2GetInteger", vr, |vrs| self.get_integer(vrs))
     }
 
     pub fn get_boolean(&self, vrs: &[u32]) -> (fmi2Status, Vec<fmi2Boolean>) {
@@ -197,14 +195,7 @@ impl Fmu {
     }
 
     pub fn boolean(&self, vr: u32) -> bool {
-        let (status, v) = self.get_boolean(&[vr]);
-        assert_eq!(
-            status,
-            OK,
-            "fmi2GetBoolean(vr {vr}): {:#?}",
-            self.log.take()
-        );
-        v[0] != 0
+        self.one("fmi2GetBoolean", vr, |vrs| self.get_boolean(vrs)) != 0
     }
 
     pub fn get_string(&self, vrs: &[u32]) -> (fmi2Status, Vec<fmi2String>) {
