@@ -5,6 +5,8 @@
 //! the other. Layout:
 //! - [`traits`]: the model traits ([`CoSimModel`], [`ModelExchange`]), [`StepResult`],
 //!   [`LogCategory`], [`EventInfo`], [`StepEvent`];
+//! - [`access`]: the table-driven default getters, setters and FMU-state bytes of a model
+//!   whose rows carry an [`access::Access`] ([`field!`]);
 //! - [`frame`]: the state enum macro, the table of allowed states per function and the frame
 //!   of every function (state check, one message per failure, Error and Fatal, panics);
 //! - [`pointers`]: raw pointers from the importer turned into checked slices and strings;
@@ -20,6 +22,7 @@
 //! - [`values`], [`model_exchange`], [`step`]: the slice-level bodies of the getters and
 //!   setters, of the Model Exchange calls and of a Co-Simulation step that both glues call.
 
+pub mod access;
 pub mod export;
 pub mod frame;
 pub mod glue;
@@ -43,6 +46,7 @@ mod tests;
 
 use std::any::Any;
 
+pub use access::Access;
 pub use logging::log_enabled;
 pub use traits::{
     CoSimModel, EventInfo, LogCategory, LogSink, ModelExchange, StepEvent, StepResult, LOG_ALL,

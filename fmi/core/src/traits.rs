@@ -2,6 +2,8 @@
 
 use model_description::Variable;
 
+use crate::access::{self, Access, Value};
+
 /// Where a model's calls write their log messages: the glue's logging context, one message
 /// and its category at a time.
 pub type LogSink<'a> = &'a mut dyn FnMut(LogCategory, &str);
@@ -113,21 +115,50 @@ pub trait CoSimModel: Clone + Send + 'static {
     /// `fmi2Reset`).
     fn new() -> Self;
 
+    /// The accessor of the variable `vr` (the [`Access`] column of the model's variable
+    /// table), for the default getters and setters below and for
+    /// [`crate::access::write_settable`]. `None` (the default) for a model that overrides
+    /// all six instead.
+    fn access(vr: u32) -> Option<Access<Self>> {
+        let _ = vr;
+        None
+    }
+
+    /// Called by the default setters after they changed `vr`: `Err` refuses the value, and
+    /// the model is put back as it was before the call (e.g. a tunable parameter changed
+    /// after initialization that makes the parameters inconsistent).
+    fn check_set(&self, vr: u32) -> Result<(), String> {
+        let _ = vr;
+        Ok(())
+    }
+
     /// Value of a Real variable, reflecting the inputs and parameters set so far.
-    fn get_real(&self, vr: u32) -> f64;
+    fn get_real(&self, vr: u32) -> f64 {
+        access::real::<Self>(vr).map_or(f64::NAN, |get| get(self))
+    }
     /// Value of an Integer or enumeration variable.
-    fn get_integer(&self, vr: u32) -> i32;
+    fn get_integer(&self, vr: u32) -> i32 {
+        access::integer::<Self>(vr).map_or(0, |get| get(self))
+    }
     /// Value of a Boolean variable.
-    fn get_boolean(&self, vr: u32) -> bool;
+    fn get_boolean(&self, vr: u32) -> bool {
+        access::boolean::<Self>(vr).is_some_and(|get| get(self))
+    }
 
     /// Sets a Real variable. The glue has checked that the variable may be set now and that
     /// `value` is finite. `Err` says why the model refuses the value (the glue adds the
     /// function, the variable's name and value reference and the value).
-    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String>;
+    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        access::set(self, vr, Value::Real(value))
+    }
     /// Sets an Integer or enumeration variable (see [`Self::set_real`]).
-    fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String>;
+    fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), String> {
+        access::set(self, vr, Value::Integer(value))
+    }
     /// Sets a Boolean variable (see [`Self::set_real`]).
-    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String>;
+    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
+        access::set(self, vr, Value::Boolean(value))
+    }
 
     /// `fmi2SetupExperiment`: the start time (finite) and the relative tolerance when the
     /// importer defines one (already checked finite and positive), `None` to use the model's

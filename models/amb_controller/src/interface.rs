@@ -2,13 +2,15 @@
 //! modelDescription.xml, the GUID and the documentation page are derived.
 //!
 //! Each row is `NAME = value reference: variable => accessor` ([`vr`]`::NAME` and
-//! [`crate::Access`]): a new variable is this one edit. Value references: inputs 1..,
+//! [`fmi_core::Access`]): a new variable is this one edit. Value references: inputs 1..,
 //! outputs 10.., parameters 100.., drive (speed profile and speed loop) 120...
 
 use model_description::builders::*;
 use model_description::*;
 
-use crate::Access;
+use fmi_core::{field, Access};
+
+use crate::AmbController;
 
 /// Value references: inputs 1.., outputs 10.., parameters 100.., drive (speed profile and
 /// speed loop) 120...
@@ -86,11 +88,11 @@ pub const REAL_TYPES: &[RealType] = &[
 ];
 
 model_description::variable_table! {
-    accessors: Access;
+    accessors: Access<AmbController>;
     // ---- inputs
-    SENSOR_X = 1: real_input("sensor.x", "m", 0.0, "Measured rotor position x (connect to the rotor's rotor.x)").with_nominal(3e-4) => Access::Measured(0),
-    SENSOR_Y = 2: real_input("sensor.y", "m", 0.0, "Measured rotor position y (connect to the rotor's rotor.y)").with_nominal(3e-4) => Access::Measured(1),
-    SENSOR_OMEGA = 3: real_input("sensor.Omega", "rad/s", 0.0, "Measured spin speed, the speed loop's feedback (connect to the rotor's rotor.Omega in torque mode)").with_nominal(1e3) => Access::Measured(crate::SPEED),
+    SENSOR_X = 1: real_input("sensor.x", "m", 0.0, "Measured rotor position x (connect to the rotor's rotor.x)").with_nominal(3e-4) => field!(Real, measured[0]),
+    SENSOR_Y = 2: real_input("sensor.y", "m", 0.0, "Measured rotor position y (connect to the rotor's rotor.y)").with_nominal(3e-4) => field!(Real, measured[1]),
+    SENSOR_OMEGA = 3: real_input("sensor.Omega", "rad/s", 0.0, "Measured spin speed, the speed loop's feedback (connect to the rotor's rotor.Omega in torque mode)").with_nominal(1e3) => field!(Real, measured[crate::SPEED]),
     // ---- outputs
     AMB_FX = 10: output(
         "amb.Fx",
@@ -98,49 +100,49 @@ model_description::variable_table! {
         Some("N"),
         &[vr::SENSOR_X],
         "Commanded AMB force in x on the rotor: sat(kp e + ki int(e) + kd de/dt filtered), e = x0 - sensor.x; 0 from tFail on",
-    ) => Access::Output(|c| c.command(0).force),
+    ) => Access::RealOf(|c| c.command(0).force),
     AMB_FY = 11: output(
         "amb.Fy",
         BaseType::Real,
         Some("N"),
         &[vr::SENSOR_Y],
         "Commanded AMB force in y on the rotor: sat(kp e + ki int(e) + kd de/dt filtered), e = y0 - sensor.y; 0 from tFail on",
-    ) => Access::Output(|c| c.command(1).force),
+    ) => Access::RealOf(|c| c.command(1).force),
     DRIVE_OMEGA = 12: output(
         "drive.Omega",
         BaseType::Real,
         Some("rad/s"),
         &[],
         "Drive speed command: drive.OmegaStart until ramp.tStart, linear ramp to drive.OmegaEnd at ramp.tEnd, then constant (connect to the rotor's drive.Omega)",
-    ) => Access::Output(|c| c.ramp.at(c.time)),
+    ) => Access::RealOf(|c| c.ramp.at(c.time)),
     POWERED = 13: output(
         "controller.powered",
         BaseType::Boolean,
         None,
         &[],
         "true before tFail; false from tFail on (power loss: zero forces and zero drive torque)",
-    ) => Access::Flag(|c| c.powered()),
+    ) => Access::BooleanOf(|c| c.powered()),
     SATURATED = 14: output(
         "controller.saturated",
         BaseType::Boolean,
         None,
         &[vr::SENSOR_X, vr::SENSOR_Y],
         "A force command is clipped to +-Fmax (its integrator is then held when the error drives it further into saturation)",
-    ) => Access::Flag(|c| c.command(0).saturated || c.command(1).saturated),
+    ) => Access::BooleanOf(|c| c.command(0).saturated || c.command(1).saturated),
     DRIVE_TORQUE = 15: output(
         "drive.torque",
         BaseType::Real,
         Some("N.m"),
         &[vr::SENSOR_OMEGA],
         "Drive torque command on the rotor: sat(drive.kp e + drive.ki int(e) + drive.Ip dOmega_cmd/dt) within +-drive.torqueMax, e = drive.Omega - sensor.Omega; 0 from tFail on (connect to the rotor's drive.torque, drive.mode = torque)",
-    ) => Access::Output(|c| c.drive_torque().torque),
+    ) => Access::RealOf(|c| c.drive_torque().torque),
     DRIVE_SATURATED = 16: output(
         "drive.saturated",
         BaseType::Boolean,
         None,
         &[vr::SENSOR_OMEGA],
         "The drive torque command is clipped to +-drive.torqueMax (its integrator is then held when the speed error drives it further into saturation)",
-    ) => Access::Flag(|c| c.drive_torque().saturated),
+    ) => Access::BooleanOf(|c| c.drive_torque().saturated),
     // ---- parameters
     KP = 100: real_parameter(
         "kp", Variability::Tunable,
@@ -148,112 +150,112 @@ model_description::variable_table! {
         defaults::KP,
         Some(0.0),
         "Proportional gain (equivalent bearing stiffness) of both axes",
-    ) => Access::Parameter(|c| &mut c.gains.kp),
+    ) => field!(Real, gains.kp),
     KD = 101: real_parameter(
         "kd", Variability::Tunable,
         "N.s/m",
         defaults::KD,
         Some(0.0),
         "Derivative gain (equivalent bearing damping) of both axes",
-    ) => Access::Parameter(|c| &mut c.gains.kd),
+    ) => field!(Real, gains.kd),
     KI = 102: real_parameter(
         "ki", Variability::Tunable,
         "N/(m.s)",
         defaults::KI,
         Some(0.0),
         "Integral gain of both axes",
-    ) => Access::Parameter(|c| &mut c.gains.ki),
+    ) => field!(Real, gains.ki),
     TF = 103: real_parameter(
         "Tf", Variability::Fixed,
         "s",
         defaults::TF,
         Some(0.0),
         "Time constant of the first-order filter of the derivative term, kd s / (Tf s + 1); > 0",
-    ) => Access::Parameter(|c| &mut c.gains.filter_time),
+    ) => field!(Real, gains.filter_time),
     X0 = 104: real_parameter(
         "x0", Variability::Tunable,
         "m",
         0.0,
         None,
         "Position set point x",
-    ) => Access::Parameter(|c| &mut c.set_point[0]),
+    ) => field!(Real, set_point[0]),
     Y0 = 105: real_parameter(
         "y0", Variability::Tunable,
         "m",
         0.0,
         None,
         "Position set point y",
-    ) => Access::Parameter(|c| &mut c.set_point[1]),
+    ) => field!(Real, set_point[1]),
     FMAX = 106: real_parameter(
         "Fmax", Variability::Tunable,
         "N",
         defaults::FMAX,
         Some(0.0),
         "Force saturation: each axis' command is clipped to [-Fmax, Fmax]",
-    ) => Access::Parameter(|c| &mut c.gains.force_limit),
+    ) => field!(Real, gains.force_limit),
     T_FAIL = 107: real_parameter(
         "tFail", Variability::Tunable,
         "s",
         defaults::T_FAIL,
         None,
         "Failure time: from the first communication point t >= tFail on, both force commands are 0 (power loss)",
-    ) => Access::Parameter(|c| &mut c.fail_time),
+    ) => field!(Real, fail_time),
     OMEGA_START = 120: real_parameter(
         "drive.OmegaStart", Variability::Tunable,
         "rad/s",
         defaults::OMEGA_START,
         None,
         "Drive speed command drive.Omega before ramp.tStart (the ramp's start value)",
-    ) => Access::Parameter(|c| &mut c.ramp.omega_start),
+    ) => field!(Real, ramp.omega_start),
     OMEGA_END = 121: real_parameter(
         "drive.OmegaEnd", Variability::Tunable,
         "rad/s",
         defaults::OMEGA_END,
         None,
         "Drive speed command drive.Omega from ramp.tEnd on (the ramp's end value)",
-    ) => Access::Parameter(|c| &mut c.ramp.omega_end),
+    ) => field!(Real, ramp.omega_end),
     RAMP_T_START = 122: real_parameter(
         "ramp.tStart", Variability::Tunable,
         "s",
         defaults::RAMP_T_START,
         None,
         "Start of the drive speed ramp from drive.OmegaStart",
-    ) => Access::Parameter(|c| &mut c.ramp.t_start),
+    ) => field!(Real, ramp.t_start),
     RAMP_T_END = 123: real_parameter(
         "ramp.tEnd", Variability::Tunable,
         "s",
         defaults::RAMP_T_END,
         None,
         "End of the drive speed ramp, reaching drive.OmegaEnd (>= ramp.tStart)",
-    ) => Access::Parameter(|c| &mut c.ramp.t_end),
+    ) => field!(Real, ramp.t_end),
     DRIVE_KP = 124: real_parameter(
         "drive.kp", Variability::Tunable,
         "N.m.s/rad",
         defaults::DRIVE_KP,
         Some(0.0),
         "Proportional gain of the speed loop (2 zeta omega_s Ip: omega_s = 20 rad/s, zeta = 1 for Ip = 1e-3 kg m2)",
-    ) => Access::Parameter(|c| &mut c.drive.kp),
+    ) => field!(Real, drive.kp),
     DRIVE_KI = 125: real_parameter(
         "drive.ki", Variability::Tunable,
         "N.m/rad",
         defaults::DRIVE_KI,
         Some(0.0),
         "Integral gain of the speed loop (omega_s^2 Ip): no steady-state speed error under a constant load torque",
-    ) => Access::Parameter(|c| &mut c.drive.ki),
+    ) => field!(Real, drive.ki),
     DRIVE_TORQUE_MAX = 126: real_parameter(
         "drive.torqueMax", Variability::Tunable,
         "N.m",
         defaults::DRIVE_TORQUE_MAX,
         Some(0.0),
         "Drive torque saturation: drive.torque is clipped to [-drive.torqueMax, drive.torqueMax]",
-    ) => Access::Parameter(|c| &mut c.drive.torque_limit),
+    ) => field!(Real, drive.torque_limit),
     DRIVE_IP = 127: real_parameter(
         "drive.Ip", Variability::Tunable,
         "kg.m2",
         defaults::DRIVE_IP,
         Some(0.0),
         "Inertia of the speed loop's feed-forward drive.Ip dOmega_cmd/dt (the rotor's rotor.Ip; 0 = no feed-forward)",
-    ) => Access::Parameter(|c| &mut c.drive.inertia),
+    ) => field!(Real, drive.inertia),
 }
 
 /// The whole interface, what both modelDescription.xml files are rendered from.

@@ -2,7 +2,8 @@
 //! Co-Simulation FMU on the generic FMI glue (crate `fmi2`), like RotorAuxBearing.
 //!
 //! - [`interface`]: the variable table, the single source of truth of the interface; each
-//!   row carries its [`Access`];
+//!   row carries its [`Access`], through which fmi_core's default getters, setters and
+//!   FMU-state bytes reach the fields;
 //! - [`pid`]: the control law of one axis (plain Rust);
 //! - [`speed`]: the drive's speed loop, the torque command `drive.torque` (plain Rust);
 //! - [`AmbController`]: the model behind the glue; the thin crate `fmu/amb_controller`
@@ -26,8 +27,7 @@ pub mod pid;
 pub mod speed;
 
 use fmi_core::serial::{Reader, Writer};
-use fmi_core::{CoSimModel, LogCategory, LogSink, StepResult};
-use interface::defaults;
+use fmi_core::{access, Access, CoSimModel, LogCategory, LogSink, StepResult};
 use model_description::{RowIndex, Variable};
 use pid::{Axis, Command, Gains};
 use speed::{DriveGains, SpeedLoop, Torque};
@@ -37,39 +37,14 @@ use speed::{DriveGains, SpeedLoop, Torque};
 /// Its modelDescription.xml files are [`interface::INTERFACE`]'s `fmi2_xml` and `fmi3_xml`.
 pub const GUID: &str = interface::GUID.as_str();
 
-/// Where a variable of the table lives: the accessor each row of [`interface`] carries.
-#[derive(Clone, Copy)]
-pub enum Access {
-    /// A sensor input: `sensor.x` (0), `sensor.y` (1) or `sensor.Omega` ([`SPEED`]).
-    Measured(usize),
-    /// A Real parameter.
-    Parameter(fn(&mut AmbController) -> &mut f64),
-    /// A Real output, computed from the states and the inputs.
-    Output(fn(&AmbController) -> f64),
-    /// A Boolean output.
-    Flag(fn(&AmbController) -> bool),
-}
-
 /// Index of `sensor.Omega` in the measured inputs.
 pub const SPEED: usize = 2;
 
 /// Value reference → row of [`interface::VARIABLES`], checked at compile time.
 const INDEX: RowIndex<128> = RowIndex::new(interface::VARIABLES);
 
-fn access(vr: u32) -> Option<Access> {
-    INDEX.row(vr).map(|row| interface::ACCESSORS[row])
-}
-
-/// The Real parameters' accessors in table order (the order they are serialized in).
-fn parameters() -> impl Iterator<Item = fn(&mut AmbController) -> &mut f64> {
-    interface::ACCESSORS.iter().filter_map(|a| match a {
-        Access::Parameter(parameter) => Some(*parameter),
-        _ => None,
-    })
-}
-
 /// The drive-speed command: constant, linear ramp, constant.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SpeedRamp {
     pub omega_start: f64,
     pub omega_end: f64,
@@ -211,84 +186,35 @@ impl CoSimModel for AmbController {
         interface::VARIABLES
     }
 
+    /// Every parameter at its table start value, the states at rest.
     fn new() -> Self {
-        AmbController {
-            gains: Gains {
-                kp: defaults::KP,
-                kd: defaults::KD,
-                ki: defaults::KI,
-                filter_time: defaults::TF,
-                force_limit: defaults::FMAX,
-            },
+        access::with_starts(AmbController {
+            gains: Gains::default(),
             set_point: [0.0; 2],
-            fail_time: defaults::T_FAIL,
-            ramp: SpeedRamp {
-                omega_start: defaults::OMEGA_START,
-                omega_end: defaults::OMEGA_END,
-                t_start: defaults::RAMP_T_START,
-                t_end: defaults::RAMP_T_END,
-            },
-            drive: DriveGains {
-                kp: defaults::DRIVE_KP,
-                ki: defaults::DRIVE_KI,
-                torque_limit: defaults::DRIVE_TORQUE_MAX,
-                inertia: defaults::DRIVE_IP,
-            },
+            fail_time: 0.0,
+            ramp: SpeedRamp::default(),
+            drive: DriveGains::default(),
             measured: [0.0; 3],
             axes: [Axis::default(); 2],
             speed: SpeedLoop::default(),
             primed: false,
             initialized: false,
             time: 0.0,
+        })
+    }
+
+    fn access(vr: u32) -> Option<Access<Self>> {
+        INDEX.row(vr).map(|row| interface::ACCESSORS[row])
+    }
+
+    /// After initialization a tunable change must keep the law meaningful; before,
+    /// exit_initialization checks the final combination.
+    fn check_set(&self, _vr: u32) -> Result<(), String> {
+        if self.initialized {
+            self.validate()
+        } else {
+            Ok(())
         }
-    }
-
-    fn get_real(&self, vr: u32) -> f64 {
-        match access(vr) {
-            Some(Access::Measured(axis)) => self.measured[axis],
-            Some(Access::Output(output)) => output(self),
-            Some(Access::Parameter(parameter)) => *parameter(&mut self.clone()),
-            _ => f64::NAN,
-        }
-    }
-
-    fn get_integer(&self, _vr: u32) -> i32 {
-        0
-    }
-
-    fn get_boolean(&self, vr: u32) -> bool {
-        match access(vr) {
-            Some(Access::Flag(flag)) => flag(self),
-            _ => false,
-        }
-    }
-
-    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
-        match access(vr) {
-            Some(Access::Measured(axis)) => self.measured[axis] = value,
-            Some(Access::Parameter(parameter)) => {
-                let before = self.clone();
-                *parameter(self) = value;
-                // After initialization a tunable change must keep the law meaningful; before,
-                // exit_initialization checks the final combination.
-                if self.initialized {
-                    if let Err(e) = self.validate() {
-                        *self = before;
-                        return Err(e);
-                    }
-                }
-            }
-            _ => return Err(format!("value reference {vr} is not settable")),
-        }
-        Ok(())
-    }
-
-    fn set_integer(&mut self, vr: u32, _value: i32) -> Result<(), String> {
-        Err(format!("value reference {vr} is not settable"))
-    }
-
-    fn set_boolean(&mut self, vr: u32, _value: bool) -> Result<(), String> {
-        Err(format!("value reference {vr} is not settable"))
     }
 
     fn setup_experiment(&mut self, start_time: f64, _tolerance: Option<f64>) {
@@ -362,17 +288,14 @@ impl CoSimModel for AmbController {
         (self.powered() && self.fail_time.is_finite()).then_some(self.fail_time)
     }
 
-    /// 3: `sensor.Omega` and the speed loop's integrator (2: the parameters in table order;
-    /// 1 had an order of its own).
-    const STATE_VERSION: u32 = 3;
+    /// 4: the inputs and parameters in table order ([`access::write_settable`]; 3 had the
+    /// parameters first), then the states; 3 added `sensor.Omega` and the speed loop's
+    /// integrator.
+    const STATE_VERSION: u32 = 4;
 
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer::new(out);
-        let mut copy = self.clone();
-        for parameter in parameters() {
-            w.f64(*parameter(&mut copy));
-        }
-        w.f64s(&self.measured);
+        access::write_settable(self, &mut w);
         for axis in &self.axes {
             w.f64s(&[axis.integral, axis.filter]);
         }
@@ -385,10 +308,7 @@ impl CoSimModel for AmbController {
     fn deserialize(bytes: &[u8]) -> Result<Self, String> {
         let mut r = Reader::new(bytes);
         let mut model = AmbController::new();
-        for parameter in parameters() {
-            *parameter(&mut model) = r.f64("parameter")?;
-        }
-        model.measured = r.f64s("sensor inputs")?;
+        access::read_settable(&mut model, &mut r)?;
         for axis in 0..2 {
             let [integral, filter] = r.f64s("axis states")?;
             model.axes[axis] = Axis { integral, filter };

@@ -21,7 +21,7 @@
 //! further into saturation (conditional integration).
 
 /// Gains and limits shared by both axes.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Gains {
     /// Proportional gain, N/m.
     pub kp: f64,

@@ -29,7 +29,7 @@
 //! [`crate::interface::defaults`] for the chosen values.
 
 /// Gains and limit of the speed loop.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DriveGains {
     /// Proportional gain, N m s/rad.
     pub kp: f64,

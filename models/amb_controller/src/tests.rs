@@ -2,7 +2,7 @@
 //! fmi/fmi2; the packaged FMU through fmpy in tests/python/test_closed_loop.py).
 
 use super::*;
-use interface::vr;
+use interface::{defaults, vr};
 use model_description::{BaseType, Causality};
 
 /// The FMI 2.0 modelDescription.xml of the table.
@@ -18,7 +18,7 @@ fn initialized() -> AmbController {
     c
 }
 
-/// The table's start values are the model's defaults (two places state them).
+/// The table's start values are the model's defaults (`new` takes them from the table).
 #[test]
 fn table_start_values_are_the_model_defaults() {
     let c = AmbController::new();
@@ -49,17 +49,7 @@ fn every_parameter_round_trips() {
 #[test]
 fn every_row_has_an_accessor_of_its_kind_and_its_own_field() {
     assert_eq!(interface::ACCESSORS.len(), interface::VARIABLES.len());
-    for (v, access) in interface::VARIABLES.iter().zip(interface::ACCESSORS) {
-        let fits = match access {
-            Access::Measured(_) => (v.causality, v.base_type) == (Causality::Input, BaseType::Real),
-            Access::Parameter(_) => {
-                (v.causality, v.base_type) == (Causality::Parameter, BaseType::Real)
-            }
-            Access::Output(_) => (v.causality, v.base_type) == (Causality::Output, BaseType::Real),
-            Access::Flag(_) => (v.causality, v.base_type) == (Causality::Output, BaseType::Boolean),
-        };
-        assert!(fits, "{}: its accessor is of the wrong kind", v.name);
-    }
+    assert_eq!(access::misfits::<AmbController>(), Vec::<String>::new());
     let mut c = AmbController::new();
     let settable: Vec<(u32, f64)> = interface::VARIABLES
         .iter()
