@@ -773,6 +773,42 @@ model_description::variable_table! {
         OMEGA,
         "Nondimensional drive speed eta = Omega / omega_n",
     ) => Binding::Output(|o| o.nd_eta),
+    // ---- the first touchdown (docs/ensembles.md: the drop quantities an importer reads exactly)
+    TOUCHDOWN_IMPACT_TIME = 329: output(
+        "touchdown.impactTime",
+        Real,
+        Some("s"),
+        KINEMATICS,
+        "Time of the first contact onset (located exactly); 0 before it",
+    ).discrete() => Binding::Output(|o| o.impact_time),
+    TOUCHDOWN_IMPACT_VELOCITY = 330: output(
+        "touchdown.impactVelocity",
+        Real,
+        Some("m/s"),
+        KINEMATICS,
+        "Impact velocity of the first contact onset: the penetration rate delta' there; 0 before it",
+    ).discrete() => Binding::Output(|o| o.impact_velocity),
+    TOUCHDOWN_IMPACT_FORCE = 331: output(
+            "touchdown.impactForce",
+            Real,
+            Some("N"),
+            KINEMATICS,
+            "Largest normal force N of the first contact (so far, while it lasts)",
+        ).with_min(0.0) => Binding::Output(|o| o.impact_force),
+    TOUCHDOWN_ROLLED = 332: output(
+        "touchdown.rolled",
+        Boolean,
+        None,
+        &[],
+        "Stick-slip friction: the contact has stuck at least once (rolling without slip; with a rotating race, the race has caught up with the rotor)",
+    ) => Binding::Flag(|o| o.rolled),
+    TOUCHDOWN_ROLLING_TIME = 333: output(
+        "touchdown.rollingTime",
+        Real,
+        Some("s"),
+        SLIP,
+        "Time of the first stick (located exactly; see touchdown.rolled); 0 before it",
+    ).discrete() => Binding::Output(|o| o.rolling_time),
     // ---- state derivatives (the right-hand side at the current point, in the current mode)
     DER_ROTOR_X = 400: derivative("der(rotor.x)", "m/s", "Time derivative of rotor.x") => Binding::Derivative(state::X),
     DER_ROTOR_Y = 401: derivative("der(rotor.y)", "m/s", "Time derivative of rotor.y") => Binding::Derivative(state::Y),

@@ -459,6 +459,14 @@ impl Variable {
         self
     }
 
+    /// `variability="discrete"`: a value that changes only at events (and so depends on no
+    /// input or continuous state between them: `dependencies` empty).
+    pub const fn discrete(mut self) -> Self {
+        self.variability = Variability::Discrete;
+        self.dependencies = Dependencies::Only(&[]);
+        self
+    }
+
     /// `dependencies` listing these value references (inputs and continuous states).
     pub const fn with_dependencies(mut self, value_references: &'static [u32]) -> Self {
         self.dependencies = Dependencies::Only(value_references);

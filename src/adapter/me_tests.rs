@@ -525,7 +525,9 @@ fn the_declared_state_dependencies_of_the_outputs_hold() {
         }
     }
     for v in outputs.iter().filter(|v| {
-        v.variability == Variability::Continuous && v.value_reference != vr::CONTACT_NMAX
+        // Running maxima change with a state only at their peak.
+        v.variability == Variability::Continuous
+            && ![vr::CONTACT_NMAX, vr::TOUCHDOWN_IMPACT_FORCE].contains(&v.value_reference)
     }) {
         let Dependencies::Only(deps) = v.dependencies else {
             unreachable!()

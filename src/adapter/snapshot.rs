@@ -10,7 +10,7 @@
 use super::binding::Binding;
 use super::RotorFmu;
 use crate::interface;
-use crate::model::system::{state, ContactMode, EVENT_LOG_LEN};
+use crate::model::system::{state, ContactMode, Touchdown, EVENT_LOG_LEN};
 use crate::model::{
     ContactEvent, ContactEventKind, FrictionModel, Inputs, Outputs, Parameters, Ramp, RotorSystem,
 };
@@ -21,7 +21,7 @@ use fmi_core::serial::{Reader, Writer};
 use model_description::Enumerated;
 
 /// Version of the layout below (`CoSimModel::STATE_VERSION`).
-pub(super) const STATE_VERSION: u32 = 9;
+pub(super) const STATE_VERSION: u32 = 10;
 
 /// The parameters: the value of every Real parameter row (its bit pattern) and the code of
 /// every enumeration row, in table order. Generic over the table: a new parameter row needs
@@ -142,6 +142,11 @@ fn write_system(w: &mut Writer, s: &RotorSystem) {
     w.u64(s.contact_count);
     w.f64(s.peak_normal_force);
     w.f64(s.contact_peak);
+    let td = &s.touchdown;
+    w.bool(td.impact.is_some());
+    let (impact_time, impact_velocity) = td.impact.unwrap_or_default();
+    w.f64s(&[impact_time, impact_velocity, td.impact_force]);
+    w.option_f64(td.rolling_time);
     w.u64(s.event_total);
     for e in &s.event_log {
         w.u8(match e.kind {
@@ -179,6 +184,13 @@ fn read_system(r: &mut Reader) -> Result<RotorSystem, String> {
     let contact_count = r.u64("contact.count")?;
     let peak_normal_force = r.f64("contact.Nmax")?;
     let contact_peak = r.f64("contact peak")?;
+    let impacted = r.bool("touchdown impact")?;
+    let [impact_time, impact_velocity, impact_force] = r.f64s("touchdown impact")?;
+    let touchdown = Touchdown {
+        impact: impacted.then_some((impact_time, impact_velocity)),
+        impact_force,
+        rolling_time: r.option_f64("touchdown.rollingTime")?,
+    };
     let event_total = r.u64("event total")?;
     let mut event_log = [ContactEvent {
         kind: ContactEventKind::Onset,
@@ -208,6 +220,7 @@ fn read_system(r: &mut Reader) -> Result<RotorSystem, String> {
         contact_count,
         peak_normal_force,
         contact_peak,
+        touchdown,
         event_total,
         event_log,
     })

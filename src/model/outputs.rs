@@ -28,6 +28,14 @@ pub struct Outputs {
     pub contact_force: [f64; 2],
     /// Largest N so far (N).
     pub peak_normal_force: f64,
+    /// The first contact onset's time (s) and impact velocity δ' (m/s), 0 before it; the
+    /// largest N of that contact (N).
+    pub impact_time: f64,
+    pub impact_velocity: f64,
+    pub impact_force: f64,
+    /// The first stick has happened (stick–slip law), and its time (s; 0 before it).
+    pub rolled: bool,
+    pub rolling_time: f64,
     /// Total AMB force on the rotor, internal spring–damper plus external input (N).
     pub amb_force: [f64; 2],
     /// ψ' (rad/s).
@@ -90,6 +98,7 @@ impl Outputs {
             .unwrap_or(0.0);
         let wn = p.natural_frequency();
         let balance = system.energy_balance(t, y, q);
+        let touchdown = &system.touchdown;
         Outputs {
             contact_active: in_contact,
             contact_count: system.contact_count,
@@ -106,6 +115,15 @@ impl Outputs {
             },
             contact_force: [contact_force.x, contact_force.y],
             peak_normal_force: system.peak_normal_force.max(normal_force),
+            impact_time: touchdown.impact.map_or(0.0, |(t, _)| t),
+            impact_velocity: touchdown.impact.map_or(0.0, |(_, v)| v),
+            impact_force: if system.in_first_contact() {
+                touchdown.impact_force.max(normal_force)
+            } else {
+                touchdown.impact_force
+            },
+            rolled: touchdown.rolling_time.is_some(),
+            rolling_time: touchdown.rolling_time.unwrap_or(0.0),
             amb_force: [f.amb.x, f.amb.y],
             whirl_speed,
             whirl_ratio,
@@ -192,6 +210,9 @@ impl Outputs {
             _ => c.friction.abs(),
         };
         let at_peak = normal_rate > 0.0 && value.normal_force >= system.peak_normal_force;
+        let at_first_peak = normal_rate > 0.0
+            && system.in_first_contact()
+            && value.normal_force >= system.touchdown.impact_force;
         let amb_rate = |position: usize, velocity: usize, input: usize| {
             let internal = if system.inputs.amb_active {
                 -p.amb_stiffness * dydt[position] - p.amb_damping * dydt[velocity]
@@ -224,6 +245,12 @@ impl Outputs {
             contact_count: 0,
             backward_whirl: false,
             sticking: false,
+            rolled: false,
+            // Event times and the impact velocity change only at events.
+            impact_time: 0.0,
+            impact_velocity: 0.0,
+            rolling_time: 0.0,
+            impact_force: if at_first_peak { normal_rate } else { 0.0 },
             penetration: if in_contact && kin.penetration > 0.0 {
                 kin.penetration_rate
             } else {

@@ -198,12 +198,28 @@ pub struct RotorSystem {
     pub peak_normal_force: f64,
     /// Largest N of the current contact (N).
     pub contact_peak: f64,
+    /// The run's first touchdown: the first impact and the first stick.
+    pub touchdown: Touchdown,
     /// Events so far; the latest [`EVENT_LOG_LEN`] are in `event_log` (ring buffer).
     pub event_total: u64,
     pub event_log: [ContactEvent; EVENT_LOG_LEN],
     /// The reference of the energy balance (J): the energy E of docs/model.md 8.3 at the start,
     /// plus its jumps where an input or a parameter changed it ([`RotorSystem::switch_to`]).
     pub energy_reference: f64,
+}
+
+/// What a drop's first touchdown was (docs/model.md section 5; the robust quantities of a
+/// drop, docs/ensembles.md): kept by the model so that an FMU's importer reads them exactly,
+/// not between communication points.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Touchdown {
+    /// The first contact onset: its time (s) and δ' there, the impact velocity (m/s).
+    pub impact: Option<(f64, f64)>,
+    /// The largest N of the first contact so far (N).
+    pub impact_force: f64,
+    /// The first stick of the stick–slip law (rolling without slip; with a rotating race, the
+    /// race has caught up with the rotor): its time (s).
+    pub rolling_time: Option<f64>,
 }
 
 /// The energy balance of docs/model.md 8.3 at one instant (J):
@@ -316,6 +332,12 @@ macro_rules! with_constant_shape {
 }
 
 impl RotorSystem {
+    /// In the run's first contact (the contact of the first onset; a contact present at the
+    /// start is no onset).
+    pub fn in_first_contact(&self) -> bool {
+        self.mode.in_contact && self.contact_count == 1
+    }
+
     /// A system at rest in its mode for the initial state `y`.
     pub fn new(params: Parameters, inputs: Inputs, y: &State) -> Self {
         let none = ContactEvent {
@@ -331,6 +353,7 @@ impl RotorSystem {
             contact_count: 0,
             peak_normal_force: 0.0,
             contact_peak: 0.0,
+            touchdown: Touchdown::default(),
             event_total: 0,
             event_log: [none; EVENT_LOG_LEN],
             energy_reference: 0.0,
@@ -1023,6 +1046,9 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
                 self.mode = mode;
                 self.contact_count += 1;
                 self.contact_peak = 0.0;
+                if self.contact_count == 1 {
+                    self.touchdown.impact = Some((t, rate));
+                }
                 self.log_event(ContactEventKind::Onset, t, rate, 0.0);
             }
             event::SLIP => {
@@ -1030,6 +1056,7 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
                 let limit = self.params.friction_coefficient * self.normal_force(t, y);
                 if f.abs() <= limit {
                     self.mode.sticking = true;
+                    self.touchdown.rolling_time.get_or_insert(t);
                     self.log_event(ContactEventKind::Stick, t, rate, f);
                 } else {
                     self.mode.slip_backward = !self.mode.slip_backward;
@@ -1102,6 +1129,9 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
             let n = self.normal_force(t, y);
             self.contact_peak = self.contact_peak.max(n);
             self.peak_normal_force = self.peak_normal_force.max(n);
+            if self.in_first_contact() {
+                self.touchdown.impact_force = self.touchdown.impact_force.max(n);
+            }
         }
     }
 }
