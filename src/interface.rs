@@ -421,6 +421,11 @@ model_description::variable_table! {
         DriveMode::Speed.code(),
         "Spin: speed = 1 (prescribed by drive.Omega), torque = 2 (state rotor.Omega, driven by drive.torque and the friction torque)",
     ) => binding::choice!(Choice, drive_mode),
+    START_LEVITATED = 127: boolean_parameter(
+        "rotor.startLevitated",
+        false,
+        "Start on the AMB's steady orbit without contact (static sag plus the unbalance response at the initial spin and rotor.theta; a compliant bearing at its sag) instead of the start values of rotor.x, rotor.y, rotor.vx, rotor.vy and the bearing's states: no levitated transient. Needs amb.active and an orbit inside the clearance",
+    ) => Binding::StartLevitated,
     BEARING_M = 110: real_parameter(
         "bearing.m",
         Fixed,

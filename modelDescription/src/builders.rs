@@ -41,6 +41,24 @@ pub const fn boolean_input(name: &'static str, start: bool, description: &'stati
     .with_start(if start { 1.0 } else { 0.0 })
 }
 
+/// A fixed Boolean parameter (a choice made before initialization) with its start value.
+pub const fn boolean_parameter(
+    name: &'static str,
+    start: bool,
+    description: &'static str,
+) -> Variable {
+    Variable::new(
+        name,
+        0,
+        BaseType::Boolean,
+        Causality::Parameter,
+        Variability::Fixed,
+        Initial::Unset,
+        description,
+    )
+    .with_start(if start { 1.0 } else { 0.0 })
+}
+
 /// A Real parameter (`fixed` or `tunable`; no `initial` attribute, which means exact) with an
 /// optional lower bound.
 pub const fn real_parameter(

@@ -24,6 +24,9 @@ pub enum Binding {
     Setting(fn(&mut SolverSettings) -> &mut f64),
     /// An enumeration parameter of the physics.
     Choice(Choice),
+    /// `rotor.startLevitated`: the initial state is the AMB's steady orbit
+    /// ([`crate::model::levitated`]), computed at initialization.
+    StartLevitated,
     /// An enumeration setting of the integrator.
     SettingChoice(SettingChoice),
     /// A continuous state: its index in the state vector ([`state`]).

@@ -8,10 +8,11 @@ mod snapshot;
 
 use crate::interface;
 use crate::model::contact::hunt_crossley_factor;
+use crate::model::levitated;
 use crate::model::system::{event, quadrature, state, Quadratures};
 use crate::model::{
-    ContactEventKind, ContactLaw, FrictionModel, Inputs, Outputs, Parameters, Ramp, RotorSystem,
-    State, BACKWARD_WHIRL_RATIO,
+    ContactEventKind, ContactLaw, DriveMode, FrictionModel, Inputs, Outputs, Parameters, Ramp,
+    RotorSystem, State, BACKWARD_WHIRL_RATIO,
 };
 use crate::simulation::Simulation;
 use crate::solver::{HybridSystem, SolverSettings};
@@ -35,6 +36,9 @@ pub struct RotorFmu {
     inputs: Inputs,
     /// States as set before initialization.
     initial_state: State,
+    /// `rotor.startLevitated`: initialization replaces the rotor's and the bearing's states
+    /// of `initial_state` by the AMB's steady orbit.
+    start_levitated: bool,
     /// From fmi2ExitInitializationMode on.
     simulation: Option<Simulation>,
     /// Outputs at the current point, refreshed after every step and every set.
@@ -143,6 +147,31 @@ impl RotorFmu {
     fn rtol_in_use(&self) -> f64 {
         self.experiment_tolerance
             .map_or(self.settings.rtol, |tol| tol.min(self.settings.rtol))
+    }
+
+    /// The state the simulation starts from: the start values set, or with
+    /// `rotor.startLevitated` the AMB's steady orbit ([`levitated::start`]) at the initial
+    /// spin (drive.Omega at the start in speed mode, rotor.Omega's start value in torque mode).
+    fn start_state(&self) -> Result<State, String> {
+        if !self.start_levitated {
+            return Ok(self.initial_state);
+        }
+        // Invalid parameters are refused by their own message first.
+        self.params.validate().map_err(|e| e.to_string())?;
+        let speed = &self.inputs.drive_speed;
+        let omega = match self.params.drive_mode {
+            DriveMode::Speed if speed.slope != 0.0 => {
+                return Err(format!(
+                    "rotor.startLevitated = true needs a constant drive.Omega at the start (its \
+                     derivative is {} rad/s2)",
+                    speed.slope
+                ))
+            }
+            DriveMode::Speed => speed.at(self.start_time),
+            DriveMode::Torque => self.initial_state[state::OMEGA],
+        };
+        levitated::start(&self.params, &self.inputs, omega, &self.initial_state)
+            .map_err(|e| format!("rotor.startLevitated = true: {e}"))
     }
 
     fn refresh_outputs(&mut self) {
@@ -464,6 +493,7 @@ impl CoSimModel for RotorFmu {
                 y[state::OMEGA] = interface::defaults::ROTOR_OMEGA;
                 y
             },
+            start_levitated: false,
             simulation: None,
             outputs: Outputs::default(),
             events_logged: 0,
@@ -497,6 +527,7 @@ impl CoSimModel for RotorFmu {
     fn get_boolean(&self, vr: u32) -> bool {
         match binding::of(vr) {
             Some(Binding::Switch(switch)) => *switch(&mut { self.inputs }),
+            Some(Binding::StartLevitated) => self.start_levitated,
             Some(Binding::Flag(flag)) => flag(&self.outputs),
             _ => false,
         }
@@ -537,6 +568,10 @@ impl CoSimModel for RotorFmu {
     fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
         match binding::of(vr) {
             Some(Binding::Switch(switch)) => *switch(&mut self.inputs) = value,
+            Some(Binding::StartLevitated) => {
+                self.start_levitated = value;
+                return Ok(());
+            }
             _ => return Err(format!("value reference {vr} is not a settable Boolean")),
         }
         self.apply_inputs();
@@ -564,14 +599,9 @@ impl CoSimModel for RotorFmu {
             rtol: self.rtol_in_use(),
             ..self.settings
         };
-        let sim = Simulation::new(
-            self.params,
-            self.inputs,
-            settings,
-            self.start_time,
-            self.initial_state,
-        )
-        .map_err(|e| e.to_string())?;
+        let initial = self.start_state()?;
+        let sim = Simulation::new(self.params, self.inputs, settings, self.start_time, initial)
+            .map_err(|e| e.to_string())?;
         self.simulation = Some(sim);
         self.exchange = None;
         self.events_logged = 0;
@@ -922,9 +952,10 @@ mod tests {
                 BaseType::Integer if v.causality == Causality::Parameter => {
                     panic!("{}: the table has no Integer parameters", v.name)
                 }
-                BaseType::Boolean if v.causality == Causality::Input => {
-                    fmu.set_boolean(v.value_reference, false).unwrap();
-                    assert!(!fmu.get_boolean(v.value_reference), "{}", v.name);
+                BaseType::Boolean => {
+                    let value = !fmu.get_boolean(v.value_reference);
+                    fmu.set_boolean(v.value_reference, value).unwrap();
+                    assert_eq!(fmu.get_boolean(v.value_reference), value, "{}", v.name);
                 }
                 _ => {}
             }
@@ -943,6 +974,7 @@ mod tests {
             let fits = match binding {
                 Binding::Input(_) => (v.causality, v.base_type) == (Input, Real),
                 Binding::Switch(_) => (v.causality, v.base_type) == (Input, Boolean),
+                Binding::StartLevitated => (v.causality, v.base_type) == (Parameter, Boolean),
                 Binding::Parameter(..) | Binding::Setting(_) => {
                     (v.causality, v.base_type) == (Parameter, Real)
                 }
@@ -1049,5 +1081,68 @@ mod tests {
         fmu.set_real(vr::ROTOR_M, -3.0).unwrap();
         let err = fmu.exit_initialization().unwrap_err();
         assert!(err.contains("rotor.m") && err.contains("-3"), "{err}");
+    }
+
+    /// rotor.startLevitated: the rotor starts on the AMB's steady orbit (docs/model.md row 2),
+    /// so over one forcing period with the AMB on its distance from the bearing centre stays
+    /// |H| m e Ω² and it comes back to its start (both to 1e-6 of the radius: no transient,
+    /// which from rest would ring at ζ = 0.017 for seconds). η = 1.5 (orbit 0.175 c).
+    #[test]
+    fn a_levitated_start_is_the_steady_orbit() {
+        let omega = 1.5 * Parameters::default().natural_frequency();
+        let mut fmu = RotorFmu::new();
+        fmu.set_real(vr::DRIVE_OMEGA, omega).unwrap();
+        fmu.set_real(vr::ROTOR_THETA, 0.7).unwrap();
+        fmu.set_boolean(vr::START_LEVITATED, true).unwrap();
+        fmu.setup_experiment(0.0, None);
+        fmu.exit_initialization().unwrap();
+        let orbit = levitated::orbit(&fmu.params, &fmu.inputs, omega, 0.7);
+        let p = &fmu.params;
+        assert!(
+            (orbit.radius / p.clearance - 0.175).abs() < 1e-3,
+            "{orbit:?}"
+        );
+        let start = [fmu.get_real(vr::ROTOR_X), fmu.get_real(vr::ROTOR_Y)];
+        assert_eq!(start, orbit.position);
+        let period = std::f64::consts::TAU / omega;
+        for k in 0..64 {
+            let t = k as f64 * period / 64.0;
+            assert_eq!(
+                fmu.do_step(t, period / 64.0, &mut |_, _| {}),
+                StepResult::Ok
+            );
+            let r = fmu.get_real(vr::ROTOR_X).hypot(fmu.get_real(vr::ROTOR_Y));
+            assert!(
+                (r - orbit.radius).abs() < 1e-6 * orbit.radius,
+                "r = {r:e} at step {k}"
+            );
+        }
+        let end = [fmu.get_real(vr::ROTOR_X), fmu.get_real(vr::ROTOR_Y)];
+        let moved = (end[0] - start[0]).hypot(end[1] - start[1]);
+        assert!(
+            moved < 1e-6 * orbit.radius,
+            "moved {moved:e} m over a period"
+        );
+        assert_eq!(fmu.get_integer(vr::CONTACT_COUNT), 0);
+    }
+
+    /// At η = 1 the steady orbit would be e/(2ζ) = 2.8 c, and with the AMB off there is none:
+    /// initialization refuses both, naming the parameter.
+    #[test]
+    fn a_levitated_start_the_amb_cannot_hold_is_refused() {
+        let mut fmu = RotorFmu::new();
+        fmu.set_boolean(vr::START_LEVITATED, true).unwrap();
+        let err = fmu.exit_initialization().unwrap_err();
+        assert!(
+            err.starts_with("rotor.startLevitated = true: at Omega"),
+            "{err}"
+        );
+        assert!(err.contains("reaches 2.8"), "{err}");
+        let mut fmu = RotorFmu::new();
+        fmu.set_real(vr::DRIVE_OMEGA, 1285.0).unwrap();
+        fmu.set_boolean(vr::START_LEVITATED, true).unwrap();
+        fmu.set_boolean(vr::AMB_ACTIVE, false).unwrap();
+        let err = fmu.exit_initialization().unwrap_err();
+        assert!(err.contains("amb.active = false"), "{err}");
     }
 }

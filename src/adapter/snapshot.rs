@@ -344,6 +344,7 @@ pub(super) fn write(fmu: &RotorFmu, out: &mut Vec<u8>) {
     w.f64(fmu.start_time);
     write_inputs(&mut w, &fmu.inputs);
     w.f64s(&fmu.initial_state);
+    w.bool(fmu.start_levitated);
     w.bool(fmu.simulation.is_some());
     if let Some(sim) = &fmu.simulation {
         write_system(&mut w, &sim.system);
@@ -367,6 +368,7 @@ pub(super) fn read(bytes: &[u8]) -> Result<RotorFmu, String> {
     let start_time = r.f64("the start time")?;
     let inputs = read_inputs(&mut r)?;
     let initial_state: [f64; state::COUNT] = r.f64s("the initial state")?;
+    let start_levitated = r.bool("rotor.startLevitated")?;
     let simulation = if r.bool("simulation present")? {
         let system = read_system(&mut r)?;
         let integrator = read_integrator(&mut r)?;
@@ -396,6 +398,7 @@ pub(super) fn read(bytes: &[u8]) -> Result<RotorFmu, String> {
         start_time,
         inputs,
         initial_state,
+        start_levitated,
         simulation,
         outputs: Outputs::default(),
         events_logged,

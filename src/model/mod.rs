@@ -2,6 +2,7 @@
 //! contact laws, the right-hand side, the gap functions and the outputs. No solver, no FMI.
 
 pub mod contact;
+pub mod levitated;
 pub mod outputs;
 pub mod parameters;
 pub mod system;

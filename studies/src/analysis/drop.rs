@@ -24,8 +24,9 @@
 use std::collections::{HashSet, VecDeque};
 use std::sync::Mutex;
 
+use rotor_aux_bearing::model::levitated::{self, LevitatedOrbit};
 use rotor_aux_bearing::model::system::state;
-use rotor_aux_bearing::model::{Mount, Outputs, RaceModel, Ramp};
+use rotor_aux_bearing::model::{Outputs, RaceModel, Ramp};
 use rotor_aux_bearing::simulation::Simulation;
 
 use super::history::Sample;
@@ -148,53 +149,16 @@ cannot fail (that needs --drive-mode torque)"
     }
 }
 
-/// The AMB's steady state without contact at the case's constant drive speed (SI).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LevitatedOrbit {
-    /// The static sag: the orbit's centre (x, y), (F_x, F_y − m g) / k1.
-    pub centre: [f64; 2],
-    /// The unbalance orbit's radius, |H| m e Ω² (docs/model.md row 2), and the rotor's
-    /// position and velocity on it at t = 0 (unbalance phase `rotor.theta`).
-    pub radius: f64,
-    pub position: [f64; 2],
-    pub velocity: [f64; 2],
-    /// The bearing centre (a compliant bearing at its own static sag −m_b g / k2).
-    pub bearing: [f64; 2],
-    /// The largest distance of the orbit from the bearing centre: levitated if below c.
-    pub reach: f64,
-}
-
-/// The steady state of the AMB at the drive speed of `case` (see the module).
+/// The AMB's steady state without contact at the case's constant drive speed and its initial
+/// unbalance phase (the model's [`levitated::orbit`]).
 pub fn levitated_orbit(case: &Case) -> LevitatedOrbit {
-    let p = &case.params;
-    let (m, k, d) = (p.mass, p.amb_stiffness, p.amb_damping);
     let omega = case.inputs.drive_speed.value;
-    let centre = [
-        case.inputs.amb_force[0].value / k,
-        (case.inputs.amb_force[1].value - m * p.gravity) / k,
-    ];
-    // u = H m e Ω² e^{iθ}, H = 1 / (k - m Ω² + i d Ω)
-    let (re, im) = (k - m * omega * omega, d * omega);
-    let h2 = re * re + im * im;
-    let (hr, hi) = (re / h2, -im / h2);
-    let f0 = m * p.eccentricity * omega * omega;
-    let theta = case.initial[state::THETA];
-    let (c, s) = (theta.cos(), theta.sin());
-    let (ux, uy) = (f0 * (hr * c - hi * s), f0 * (hr * s + hi * c));
-    let bearing_sag = match p.mount {
-        Mount::Fixed => 0.0,
-        Mount::Compliant => -p.bearing_mass * p.gravity / p.mount_stiffness,
-    };
-    let bearing = [p.misalignment[0], p.misalignment[1] + bearing_sag];
-    let radius = f0 / h2.sqrt();
-    LevitatedOrbit {
-        centre,
-        radius,
-        position: [centre[0] + ux, centre[1] + uy],
-        velocity: [-omega * uy, omega * ux],
-        bearing,
-        reach: (centre[0] - bearing[0]).hypot(centre[1] - bearing[1]) + radius,
-    }
+    levitated::orbit(
+        &case.params,
+        &case.inputs,
+        omega,
+        case.initial[state::THETA],
+    )
 }
 
 /// `case` starting on its [`levitated_orbit`] at t = 0: the rotor on the sagged, steady
@@ -243,10 +207,12 @@ hold the rotor clear, so there is no levitated start; choose another speed",
         ));
     }
     let mut out = *case;
-    let y = &mut out.initial;
-    [y[X], y[Y]] = orbit.position;
-    [y[VX], y[VY]] = orbit.velocity;
-    y[YB] = orbit.bearing[1] - p.misalignment[1];
+    out.initial = levitated::start(
+        p,
+        &case.inputs,
+        case.inputs.drive_speed.value,
+        &case.initial,
+    )?;
     Ok(out)
 }
 
