@@ -6,6 +6,7 @@
 
 pub mod classify;
 pub mod drop;
+pub mod ensemble;
 pub mod history;
 pub mod lyapunov;
 pub mod map;

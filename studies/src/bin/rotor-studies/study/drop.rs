@@ -6,12 +6,14 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
+use rayon::prelude::*;
 use plotters::style::RGBColor;
 
 use rotor_aux_bearing::model::RaceModel;
 use rotor_studies::analysis::drop::{
     self, DropFigures, DropPoint, DropRun, DropSpec, FIGURE_COLUMNS,
 };
+use rotor_studies::analysis::ensemble::{self, store::Store as EnsembleStore, Ensemble};
 use rotor_studies::analysis::history::Sample;
 use rotor_studies::analysis::plot::{self, mark, thin, Panel, Series};
 use rotor_studies::analysis::store::{self, ResumableTable};
@@ -67,6 +69,11 @@ pub struct Drop {
     /// Sweep: start over instead of resuming the points already in the output file
     #[arg(long)]
     pub fresh: bool,
+    /// Run the ensemble of FILE (docs/ensembles.md) on the worker threads instead: one row
+    /// per case in <--out>/cases.csv, resumed where a run stopped; the ensemble file says
+    /// everything (the model and drop flags above do not apply)
+    #[arg(long, value_name = "FILE", conflicts_with = "sweep")]
+    pub ensemble: Option<PathBuf>,
 }
 
 /// One drop, or the points of a sweep read back from its file.
@@ -79,6 +86,11 @@ pub enum Results {
         points: Vec<DropPoint>,
         param: String,
         path: PathBuf,
+    },
+    /// An ensemble's store and the outputs' values of the cases that ran.
+    Ensemble {
+        path: PathBuf,
+        outputs: Vec<(&'static str, Vec<f64>)>,
     },
 }
 
@@ -132,13 +144,18 @@ impl Study for Drop {
     const NAME: &'static str = "drop";
 
     fn name(&self) -> &'static str {
-        match self.sweep {
-            None => Self::NAME,
-            Some(_) => "drop-sweep",
+        match (&self.sweep, &self.ensemble) {
+            (_, Some(_)) => "drop-ensemble",
+            (None, None) => Self::NAME,
+            (Some(_), None) => "drop-sweep",
         }
     }
 
     fn run(&self, out: &mut Out) -> Result<Results> {
+        if let Some(file) = &self.ensemble {
+            thread_pool(self.threads)?;
+            return run_ensemble(file, &out.prefix()?);
+        }
         let case = self.model.case_with(Some(&self.drive), DEFAULTS)?;
         let spec = spec(self);
         spec.check()?;
@@ -180,6 +197,9 @@ impl Study for Drop {
             Results::Sweep { path, .. } => {
                 Ok(vec![(path.clone(), Some("one row per point".into()))])
             }
+            Results::Ensemble { path, .. } => {
+                Ok(vec![(path.clone(), Some("one row per case".into()))])
+            }
         }
     }
 
@@ -187,6 +207,7 @@ impl Study for Drop {
         let panels = match r {
             Results::Single { run, .. } => panels(run),
             Results::Sweep { points, param, .. } => sweep_panels(points, param),
+            Results::Ensemble { outputs, .. } => ecdf_panels(outputs),
         };
         Figure::charts(panels, (w, h * 3 / 2))
     }
@@ -415,6 +436,81 @@ fn sweep(
         param: param.to_string(),
         path,
     })
+}
+
+/// Runs the ensemble of `file` into the store `dir` on the rayon pool, appending each case's
+/// row as it finishes (docs/ensembles.md).
+fn run_ensemble(file: &Path, dir: &Path) -> Result<Results> {
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
+    let e = Ensemble::parse(&text).map_err(|err| format!("{}: {err}", file.display()))?;
+    let mut store = EnsembleStore::open(dir, &e)?;
+    let todo: Vec<u64> = (0..e.cases()).filter(|i| !store.done.contains(i)).collect();
+    println!(
+        "ensemble {}: {} cases, {}",
+        file.display(),
+        e.cases(),
+        points_to_run(todo.len(), store.done.len())
+    );
+    let path = store.path.clone();
+    run_points(
+        todo.len(),
+        "case",
+        |on_case| {
+            Ok(todo
+                .par_iter()
+                .map(|&i| {
+                    let outcome = ensemble::case::run(&e, i);
+                    let row = (i, ensemble::store::row(&e, i, &outcome), outcome.err());
+                    on_case(&row);
+                    row
+                })
+                .collect())
+        },
+        |(i, row, _)| store.append(*i, row),
+        |(i, _, err)| err.as_ref().map(|err| format!("case {i}: {err}")),
+    )?;
+    Ok(Results::Ensemble {
+        outputs: read_outputs(&path, &e)?,
+        path,
+    })
+}
+
+/// The values of each Real output over the cases in the store that ran.
+fn read_outputs(path: &Path, e: &Ensemble) -> Result<Vec<(&'static str, Vec<f64>)>> {
+    let text = std::fs::read_to_string(path).map_err(|err| format!("{}: {err}", path.display()))?;
+    let first = 1 + e.varied().len();
+    let mut outputs: Vec<(&'static str, Vec<f64>)> =
+        e.outputs.iter().map(|v| (v.name, Vec::new())).collect();
+    for line in text.lines().skip(1).filter(|l| !l.ends_with('"')) {
+        let fields: Vec<&str> = line.split(',').collect();
+        for (k, (_, values)) in outputs.iter_mut().enumerate() {
+            if let Some(x) = fields.get(first + k).and_then(|f| f.parse().ok()) {
+                values.push(x);
+            }
+        }
+    }
+    Ok(outputs)
+}
+
+/// The empirical CDF of each Real output of an ensemble (up to six).
+fn ecdf_panels(outputs: &[(&'static str, Vec<f64>)]) -> Vec<Panel> {
+    outputs
+        .iter()
+        .filter(|(_, v)| v.len() > 1)
+        .take(6)
+        .map(|(name, values)| {
+            let mut sorted = values.clone();
+            sorted.sort_by(f64::total_cmp);
+            let n = sorted.len() as f64;
+            let points = sorted
+                .iter()
+                .enumerate()
+                .map(|(k, &x)| (x, (k + 1) as f64 / n))
+                .collect();
+            Panel::new(format!("{name}: empirical CDF over {n} cases"), *name, "fraction ≤")
+                .with(Series::line(points, plot::BLUE_))
+        })
+        .collect()
 }
 
 /// A drop (docs/touchdown.md section 5) against the time since the AMB's failure: the orbit

@@ -1,0 +1,340 @@
+//! Ensembles of drops (issue 22, docs/ensembles.md): an ensemble file (TOML) says the base
+//! settings, the variables drawn and their distributions, a grid, the count and the seed;
+//! each case is a pure function of (seed, case index), runs the FMU's model in-process
+//! ([`case`]) exactly as the Python engine runs the packaged FMU, and becomes one row of the
+//! CSV store ([`store`]). `rotor-studies drop --ensemble FILE` runs them on this machine.
+
+pub mod case;
+pub mod draws;
+pub mod store;
+
+use std::collections::BTreeMap;
+
+use model_description::{BaseType, Causality, Initial, Variable};
+use rotor_aux_bearing::interface;
+use toml::Value as Toml;
+
+use draws::Distribution;
+
+/// A value of an FMU variable.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+}
+
+/// A variable of the ensemble: its table row.
+pub type Var = &'static Variable;
+
+/// An ensemble file, checked against the FMU's table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ensemble {
+    /// The file's text: the store keeps a copy and refuses another file.
+    pub text: String,
+    pub count: u64,
+    pub seed: u64,
+    pub run: Run,
+    pub base: BTreeMap<&'static str, Value>,
+    pub draws: BTreeMap<&'static str, Distribution<Value>>,
+    pub grid: BTreeMap<&'static str, Vec<Value>>,
+    pub outputs: Vec<Var>,
+}
+
+/// The `[run]` table: the run's length, the communication step, the AMB's failure time and
+/// the experiment's tolerance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Run {
+    pub stop: f64,
+    pub step: f64,
+    pub fail: f64,
+    pub tolerance: Option<f64>,
+    /// stop / step, a whole number.
+    pub steps: u64,
+}
+
+/// The default `outputs`: the drop quantities of docs/ensembles.md ("The row").
+pub const DEFAULT_OUTPUTS: [&str; 13] = [
+    "touchdown.impactTime",
+    "touchdown.impactVelocity",
+    "touchdown.impactForce",
+    "contact.Nmax",
+    "contact.count",
+    "touchdown.rolled",
+    "touchdown.rollingTime",
+    "energy.friction",
+    "energy.raceDrag",
+    "rotor.Omega",
+    "race.omega",
+    "rotor.x",
+    "rotor.y",
+];
+
+fn variable(name: &str, key: &str) -> Result<Var, String> {
+    interface::VARIABLES
+        .iter()
+        .find(|v| v.name == name)
+        .ok_or_else(|| format!("{key}: {name:?} is no variable of RotorAuxBearing"))
+}
+
+/// A variable the importer may set before initialization: a parameter, an input, or a
+/// continuous state's start value (an output with `initial="exact"`, e.g. rotor.theta).
+fn settable(name: &str, key: &str) -> Result<Var, String> {
+    let v = variable(name, key)?;
+    let ok = matches!(v.causality, Causality::Parameter | Causality::Input)
+        || (v.causality == Causality::Output && v.initial == Initial::Exact);
+    if ok {
+        Ok(v)
+    } else {
+        Err(format!(
+            "{key}: {name} is not a parameter, an input or a state's start value"
+        ))
+    }
+}
+
+/// `toml` as a value of `v` (numbers for Reals, integers or item names for Integers and
+/// enumerations, booleans for Booleans).
+fn value_of(v: Var, toml: &Toml, key: &str) -> Result<Value, String> {
+    let wrong = || {
+        format!(
+            "{key}: {toml} is not a value of {} ({:?})",
+            v.name, v.base_type
+        )
+    };
+    match (v.base_type, toml) {
+        (BaseType::Real, Toml::Float(x)) if x.is_finite() => Ok(Value::Real(*x)),
+        (BaseType::Real, Toml::Integer(i)) => Ok(Value::Real(*i as f64)),
+        (BaseType::Integer, Toml::Integer(i)) => {
+            i32::try_from(*i).map(Value::Integer).map_err(|_| wrong())
+        }
+        (BaseType::Enumeration(e), Toml::Integer(i)) => {
+            let items = interface::ENUMERATIONS[e].items;
+            items
+                .iter()
+                .find(|item| i64::from(item.1) == *i)
+                .map(|item| Value::Integer(item.1))
+                .ok_or_else(wrong)
+        }
+        (BaseType::Enumeration(e), Toml::String(s)) => interface::ENUMERATIONS[e]
+            .items
+            .iter()
+            .find(|item| item.0 == s)
+            .map(|item| Value::Integer(item.1))
+            .ok_or_else(wrong),
+        (BaseType::Boolean, Toml::Boolean(b)) => Ok(Value::Boolean(*b)),
+        _ => Err(wrong()),
+    }
+}
+
+fn number(toml: Option<&Toml>, key: &str) -> Result<f64, String> {
+    match toml {
+        Some(Toml::Float(x)) if x.is_finite() => Ok(*x),
+        Some(Toml::Integer(i)) => Ok(*i as f64),
+        Some(other) => Err(format!("{key}: {other} is not a finite number")),
+        None => Err(format!("{key} is missing")),
+    }
+}
+
+fn table<'a>(toml: &'a Toml, key: &str) -> Result<&'a toml::Table, String> {
+    toml.as_table()
+        .ok_or_else(|| format!("{key}: expected a table"))
+}
+
+fn only_keys(t: &toml::Table, allowed: &[&str], key: &str) -> Result<(), String> {
+    match t.keys().find(|k| !allowed.contains(&k.as_str())) {
+        Some(k) => Err(format!(
+            "{key}: unknown key {k:?} (allowed: {})",
+            allowed.join(", ")
+        )),
+        None => Ok(()),
+    }
+}
+
+fn pair(toml: &Toml, key: &str) -> Result<(f64, f64), String> {
+    match toml.as_array().map(Vec::as_slice) {
+        Some([a, b]) => Ok((number(Some(a), key)?, number(Some(b), key)?)),
+        _ => Err(format!("{key}: expected two numbers [a, b]")),
+    }
+}
+
+fn distribution(v: Var, toml: &Toml, key: &str) -> Result<Distribution<Value>, String> {
+    let t = table(toml, key)?;
+    if t.len() != 1 {
+        return Err(format!("{key}: give exactly one of uniform, normal, list"));
+    }
+    let (kind, args) = t.iter().next().expect("one entry");
+    let key = format!("{key}.{kind}");
+    if kind != "list" && v.base_type != BaseType::Real {
+        return Err(format!(
+            "{key}: {} is not a Real: draw it from a list",
+            v.name
+        ));
+    }
+    match kind.as_str() {
+        "uniform" => {
+            let (a, b) = pair(args, &key)?;
+            Ok(Distribution::Uniform(a, b))
+        }
+        "normal" => {
+            let (mean, sd) = pair(args, &key)?;
+            if sd < 0.0 {
+                return Err(format!("{key}: the standard deviation {sd} is negative"));
+            }
+            Ok(Distribution::Normal(mean, sd))
+        }
+        "list" => Ok(Distribution::List(values(v, args, &key)?)),
+        other => Err(format!(
+            "{key}: unknown distribution {other:?} (uniform, normal, list)"
+        )),
+    }
+}
+
+/// A non-empty array of values of `v`.
+fn values(v: Var, toml: &Toml, key: &str) -> Result<Vec<Value>, String> {
+    let items = toml
+        .as_array()
+        .filter(|a| !a.is_empty())
+        .ok_or_else(|| format!("{key}: expected a non-empty array of values"))?;
+    items.iter().map(|x| value_of(v, x, key)).collect()
+}
+
+impl Ensemble {
+    /// Parses and checks an ensemble file, saying which key is wrong.
+    pub fn parse(text: &str) -> Result<Ensemble, String> {
+        let doc: toml::Table = text.parse().map_err(|e| format!("not TOML: {e}"))?;
+        only_keys(
+            &doc,
+            &[
+                "model", "count", "seed", "run", "base", "draw", "grid", "outputs",
+            ],
+            "the ensemble file",
+        )?;
+        match doc.get("model").and_then(Toml::as_str) {
+            Some("RotorAuxBearing") => {}
+            Some(other) => return Err(format!("model: {other:?} is not RotorAuxBearing")),
+            None => return Err("model is missing (model = \"RotorAuxBearing\")".into()),
+        }
+        let count = match doc.get("count") {
+            Some(Toml::Integer(n)) if *n >= 1 => *n as u64,
+            _ => return Err("count: expected a whole number >= 1".into()),
+        };
+        let seed = match doc.get("seed") {
+            Some(Toml::Integer(s)) if *s >= 0 => *s as u64,
+            _ => return Err("seed: expected a whole number >= 0".into()),
+        };
+        let run = table(doc.get("run").ok_or("[run] is missing")?, "run")?;
+        only_keys(run, &["stop", "step", "fail", "tolerance"], "run")?;
+        let (stop, step, fail) = (
+            number(run.get("stop"), "run.stop")?,
+            number(run.get("step"), "run.step")?,
+            number(run.get("fail"), "run.fail")?,
+        );
+        if !(stop > 0.0 && step > 0.0) {
+            return Err(format!("run: stop = {stop} and step = {step} must be > 0"));
+        }
+        let steps = (stop / step).round();
+        if steps < 1.0 || (steps * step - stop).abs() > 1e-9 * stop {
+            return Err(format!(
+                "run: stop / step = {} is not a whole number",
+                stop / step
+            ));
+        }
+        let tolerance = match run.get("tolerance") {
+            None => None,
+            Some(t) => match number(Some(t), "run.tolerance")? {
+                t if t > 0.0 => Some(t),
+                t => return Err(format!("run.tolerance: {t} must be > 0")),
+            },
+        };
+        let mut base = BTreeMap::new();
+        if let Some(t) = doc.get("base") {
+            for (name, value) in table(t, "base")? {
+                let key = format!("base.{name}");
+                let v = settable(name, &key)?;
+                base.insert(v.name, value_of(v, value, &key)?);
+            }
+        }
+        let mut draws = BTreeMap::new();
+        if let Some(t) = doc.get("draw") {
+            for (name, d) in table(t, "draw")? {
+                let key = format!("draw.{name}");
+                let v = settable(name, &key)?;
+                draws.insert(v.name, distribution(v, d, &key)?);
+            }
+        }
+        let mut grid = BTreeMap::new();
+        if let Some(t) = doc.get("grid") {
+            for (name, vs) in table(t, "grid")? {
+                let key = format!("grid.{name}");
+                let v = settable(name, &key)?;
+                if draws.contains_key(v.name) {
+                    return Err(format!("{key}: {name} is drawn too ([draw.{name}])"));
+                }
+                grid.insert(v.name, values(v, vs, &key)?);
+            }
+        }
+        let outputs = match doc.get("outputs") {
+            None => DEFAULT_OUTPUTS
+                .iter()
+                .map(|name| variable(name, "outputs"))
+                .collect::<Result<_, _>>()?,
+            Some(list) => list
+                .as_array()
+                .ok_or("outputs: expected an array of variable names")?
+                .iter()
+                .map(|n| {
+                    n.as_str()
+                        .ok_or_else(|| format!("outputs: {n} is not a name"))
+                        .and_then(|n| variable(n, "outputs"))
+                })
+                .collect::<Result<_, _>>()?,
+        };
+        Ok(Ensemble {
+            text: text.to_string(),
+            count,
+            seed,
+            run: Run {
+                stop,
+                step,
+                fail,
+                tolerance,
+                steps: steps as u64,
+            },
+            base,
+            draws,
+            grid,
+            outputs,
+        })
+    }
+
+    /// The number of cases: count × the number of grid points.
+    pub fn cases(&self) -> u64 {
+        self.grid.values().map(|v| v.len() as u64).product::<u64>() * self.count
+    }
+
+    /// The drawn and grid variables, in name order: the columns after `case`.
+    pub fn varied(&self) -> Vec<&'static str> {
+        let mut names: Vec<_> = self.draws.keys().chain(self.grid.keys()).copied().collect();
+        names.sort_unstable();
+        names
+    }
+
+    /// Every value case `i` sets, by name: the base, overridden by its grid point's values
+    /// (the grid sorted by name, the last variable fastest) and its draws.
+    pub fn values(&self, i: u64) -> BTreeMap<&'static str, Value> {
+        let mut values = self.base.clone();
+        let mut point = i / self.count;
+        for (name, vs) in self.grid.iter().rev() {
+            let n = vs.len() as u64;
+            values.insert(name, vs[(point % n) as usize]);
+            point /= n;
+        }
+        for (name, d) in &self.draws {
+            values.insert(name, d.sample(self.seed, i, name, Value::Real));
+        }
+        values
+    }
+}
+
+#[cfg(test)]
+mod tests;
