@@ -128,3 +128,46 @@ fn a_case_is_reproducible_and_a_refused_value_is_its_error() {
     let line = store::row(&bad, 0, &Err(err));
     assert!(line.ends_with('"') && line.starts_with("0,"), "{line}");
 }
+
+/// The store resumes: the cases present are skipped, a torn last line is cut off (its case
+/// runs again), a row appended twice is kept once, and another ensemble file is refused.
+#[test]
+fn the_store_resumes_and_refuses_another_file() {
+    let dir = std::env::temp_dir().join(format!("ensemble-store-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let e = Ensemble::parse(FILE).unwrap();
+    let row = |i| {
+        store::row(
+            &e,
+            i,
+            &Ok(vec![
+                Value::Integer(1),
+                Value::Real(0.5),
+                Value::Real(-1e-5),
+                Value::Boolean(true),
+            ]),
+        )
+    };
+    let mut s = store::Store::open(&dir, &e).unwrap();
+    s.append(0, &row(0)).unwrap();
+    s.append(2, &row(2)).unwrap();
+    s.append(2, &row(2)).unwrap();
+    drop(s);
+    let path = dir.join("cases.csv");
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    assert_eq!(text.lines().count(), 3, "{text}");
+    assert!(
+        text.lines().nth(2).unwrap().ends_with(",1,0.5,-1e-5,1,"),
+        "{text}"
+    );
+    text.push_str("5,0.1,2.0");
+    std::fs::write(&path, &text).unwrap();
+    let s = store::Store::open(&dir, &e).unwrap();
+    assert_eq!(s.done, [0, 2].into_iter().collect());
+    assert_eq!(std::fs::read_to_string(&path).unwrap().lines().count(), 3);
+    drop(s);
+    let other = Ensemble::parse(&FILE.replace("seed = 7", "seed = 8")).unwrap();
+    let err = store::Store::open(&dir, &other).err().unwrap();
+    assert!(err.contains("another ensemble file"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
