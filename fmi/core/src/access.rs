@@ -157,9 +157,17 @@ pub fn read_settable<M: CoSimModel>(model: &mut M, r: &mut Reader) -> Result<(),
 /// all fit): every row has one, of its base type (Integer for an enumeration), with a setter
 /// exactly when the importer may set it (an input or a parameter). For a model's own test.
 pub fn misfits<M: CoSimModel>() -> Vec<String> {
+    misfits_of(M::variables(), M::access)
+}
+
+/// [`misfits`] of the rows `variables` with the accessors `access`.
+pub fn misfits_of<M>(
+    variables: &[model_description::Variable],
+    access: impl Fn(u32) -> Option<Access<M>>,
+) -> Vec<String> {
     let mut misfits = Vec::new();
-    for row in M::variables() {
-        let Some(access) = M::access(row.value_reference) else {
+    for row in variables {
+        let Some(access) = access(row.value_reference) else {
             misfits.push(format!("{}: no accessor", row.name));
             continue;
         };

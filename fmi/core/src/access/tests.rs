@@ -172,46 +172,16 @@ fn every_row_of_the_tank_fits_its_accessor() {
     assert_eq!(misfits::<Tank>(), Vec::<String>::new());
 }
 
-/// The tank's accessors shifted by one row: each misfit is named.
-#[derive(Clone)]
-struct Shifted;
-
-impl CoSimModel for Shifted {
-    const MODEL_IDENTIFIER: &'static str = "Shifted";
-    const GUID: &'static str = "{shifted}";
-    fn variables() -> &'static [Variable] {
-        &VARIABLES
-    }
-    fn new() -> Self {
-        Shifted
-    }
-    fn access(vr: u32) -> Option<Access<Self>> {
-        match vr {
-            LEVEL => Some(Access::RealOf(|_| 0.0)),
-            CAPACITY => Some(Access::BooleanOf(|_| true)),
-            _ => None,
-        }
-    }
-    fn setup_experiment(&mut self, _start_time: f64, _tolerance: Option<f64>) {}
-    fn exit_initialization(&mut self) -> Result<(), String> {
-        Ok(())
-    }
-    fn do_step(&mut self, _t: f64, _h: f64, _log: &mut dyn FnMut(LogCategory, &str)) -> StepResult {
-        StepResult::Ok
-    }
-    fn time(&self) -> f64 {
-        0.0
-    }
-    fn serialize(&self, _out: &mut Vec<u8>) {}
-    fn deserialize(_bytes: &[u8]) -> Result<Self, String> {
-        Ok(Shifted)
-    }
-}
-
+/// Accessors that do not fit the tank's rows: each misfit is named.
 #[test]
 fn misfits_name_the_row_and_what_is_wrong() {
+    let shifted = |vr| match vr {
+        LEVEL => Some(Access::<Tank>::RealOf(|_| 0.0)),
+        CAPACITY => Some(Access::BooleanOf(|_| true)),
+        _ => None,
+    };
     assert_eq!(
-        misfits::<Shifted>(),
+        misfits_of(&VARIABLES, shifted),
         [
             "level: a read-only accessor on a Input row",
             "capacity: a Boolean accessor on a Real row",

@@ -198,6 +198,26 @@ fn values(v: Var, toml: &Toml, key: &str) -> Result<Vec<Value>, String> {
     items.iter().map(|x| value_of(v, x, key)).collect()
 }
 
+/// The settable variables of the table `section` of `doc` (absent: none), each entry read by
+/// `read` (given the variable, the entry and its key for messages).
+fn settings<T>(
+    doc: &toml::Table,
+    section: &str,
+    read: impl Fn(Var, &Toml, &str) -> Result<T, String>,
+) -> Result<BTreeMap<&'static str, T>, String> {
+    let Some(t) = doc.get(section) else {
+        return Ok(BTreeMap::new());
+    };
+    table(t, section)?
+        .iter()
+        .map(|(name, entry)| {
+            let key = format!("{section}.{name}");
+            let v = settable(name, &key)?;
+            Ok((v.name, read(v, entry, &key)?))
+        })
+        .collect()
+}
+
 impl Ensemble {
     /// Parses and checks an ensemble file, saying which key is wrong.
     pub fn parse(text: &str) -> Result<Ensemble, String> {
@@ -246,32 +266,11 @@ impl Ensemble {
                 t => return Err(format!("run.tolerance: {t} must be > 0")),
             },
         };
-        let mut base = BTreeMap::new();
-        if let Some(t) = doc.get("base") {
-            for (name, value) in table(t, "base")? {
-                let key = format!("base.{name}");
-                let v = settable(name, &key)?;
-                base.insert(v.name, value_of(v, value, &key)?);
-            }
-        }
-        let mut draws = BTreeMap::new();
-        if let Some(t) = doc.get("draw") {
-            for (name, d) in table(t, "draw")? {
-                let key = format!("draw.{name}");
-                let v = settable(name, &key)?;
-                draws.insert(v.name, distribution(v, d, &key)?);
-            }
-        }
-        let mut grid = BTreeMap::new();
-        if let Some(t) = doc.get("grid") {
-            for (name, vs) in table(t, "grid")? {
-                let key = format!("grid.{name}");
-                let v = settable(name, &key)?;
-                if draws.contains_key(v.name) {
-                    return Err(format!("{key}: {name} is drawn too ([draw.{name}])"));
-                }
-                grid.insert(v.name, values(v, vs, &key)?);
-            }
+        let base = settings(&doc, "base", value_of)?;
+        let draws = settings(&doc, "draw", distribution)?;
+        let grid = settings(&doc, "grid", values)?;
+        if let Some(name) = grid.keys().find(|name| draws.contains_key(*name)) {
+            return Err(format!("grid.{name}: {name} is drawn too ([draw.{name}])"));
         }
         let outputs = match doc.get("outputs") {
             None => DEFAULT_OUTPUTS

@@ -98,7 +98,10 @@ fn bad_files_are_refused_naming_the_key() {
             "draw.contact.law.uniform: contact.law is not a Real",
         ),
         (
-            ("\"contact.law\" = [", "\"contact.mu\" = ["),
+            (
+                "\"contact.law\" = [\"linear\", \"hertz\"]",
+                "\"contact.mu\" = [0.01, 0.02]",
+            ),
             "grid.contact.mu: contact.mu is drawn too",
         ),
         (("seed = 7", "seed = 7\nextra = 1"), "unknown key \"extra\""),
