@@ -272,7 +272,7 @@ impl Ensemble {
         if let Some(name) = grid.keys().find(|name| draws.contains_key(*name)) {
             return Err(format!("grid.{name}: {name} is drawn too ([draw.{name}])"));
         }
-        let outputs = match doc.get("outputs") {
+        let outputs: Vec<Var> = match doc.get("outputs") {
             None => DEFAULT_OUTPUTS
                 .iter()
                 .map(|name| variable(name, "outputs"))
@@ -288,6 +288,14 @@ impl Ensemble {
                 })
                 .collect::<Result<_, _>>()?,
         };
+        let varied = |name: &str| draws.contains_key(name) || grid.contains_key(name);
+        if let Some(v) = outputs.iter().find(|v: &&Var| varied(v.name)) {
+            return Err(format!(
+                "outputs: {0} is drawn or on the grid, so its column holds the value set; \
+                 list the outputs without {0} (the default list reads rotor.x and rotor.y)",
+                v.name
+            ));
+        }
         Ok(Ensemble {
             text: text.to_string(),
             count,

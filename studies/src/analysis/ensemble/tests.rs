@@ -107,6 +107,10 @@ fn bad_files_are_refused_naming_the_key() {
         (("seed = 7", "seed = 7\nextra = 1"), "unknown key \"extra\""),
         (("step = 1e-4", "step = 3e-4"), "run: stop / step"),
         (
+            ("\"rotor.x\", \"touchdown.rolled\"", "\"rotor.theta\""),
+            "outputs: rotor.theta is drawn or on the grid",
+        ),
+        (
             ("\"contact.Nmax\",", "\"contact.Nmux\","),
             "outputs: \"contact.Nmux\" is no variable",
         ),
