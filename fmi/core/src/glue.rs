@@ -373,3 +373,33 @@ macro_rules! impl_glue {
         }
     };
 }
+
+/// One generic C entry per model bound, all of one signature: for a function that an FMU
+/// exports in two forms, Co-Simulation only (`M: CoSimModel`) and with Model Exchange
+/// (`M: ModelExchange`), which differ only in a value the shared body gets (the FMU's
+/// interface types, its number of event indicators). The signature and the body are written
+/// once; each row gives the entry's docs, its name, its bound and the value, bound to the
+/// body's pattern:
+///
+/// ```ignore
+/// fmi_core::entries_per_bound! {
+///     (instance_name: fmi2String, /* ... */) -> fmi2Component;
+///     |model_exchange| unsafe { instantiate_as::<M>(instance_name, /* ... */, model_exchange) };
+///     /// Co-Simulation only.
+///     instantiate<CoSimModel>: false;
+///     instantiate_me<ModelExchange>: true;
+/// }
+/// ```
+#[doc(hidden)]
+#[macro_export]
+macro_rules! entries_per_bound {
+    ($params:tt -> $ret:ty; |$value:pat_param| $body:block;
+     $($(#[$doc:meta])* $name:ident<$bound:ident>: $arg:expr;)*) => {$(
+        $(#[$doc])*
+        #[allow(clippy::too_many_arguments)]
+        pub unsafe fn $name<M: $bound> $params -> $ret {
+            let $value = $arg;
+            $body
+        }
+    )*};
+}

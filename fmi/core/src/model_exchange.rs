@@ -220,13 +220,20 @@ pub unsafe fn completed_integrator_step_of<I: Glue, B: From<bool>>(
 /// The thin wrappers of the Model Exchange calls, for a glue whose `ffi` module has
 /// `run::<M>(instance, &spec, body)`, `OK` and `state_machine` in scope and whose instance
 /// implements [`Glue`]: `SetTime`, `EnterContinuousTimeMode`, `CompletedIntegratorStep`,
-/// and one row per call on a vector (name, C argument, state-machine entry, the body here and
-/// how it borrows the model).
+/// and the five calls on a vector (`SetContinuousStates`, `GetContinuousStates`,
+/// `GetNominalsOfContinuousStates`, the derivatives and `GetEventIndicators`), each the body
+/// here of the same name. A glue gives its C types (instance, status, boolean, real), the
+/// [`Names`] its header gives the arguments, and the name and state-machine entry of the one
+/// call the two versions name differently, the derivatives (`fmi2GetDerivatives`,
+/// `fmi3GetContinuousStateDerivatives`).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! model_exchange_vector_calls {
-    ($instance:ty, $status:ty, $boolean:ty, $names:expr;
-     $($name:ident($arg:ident: $ptr:ty), $spec:expr => $body:ident($($borrow:tt)*);)*) => {
+    ($instance:ty, $status:ty, $boolean:ty, $real:ty; $names:expr;
+     $derivatives:ident = $derivatives_spec:expr;) => {
+        /// The argument names of this version's Model Exchange functions.
+        const NAMES: $crate::model_exchange::Names = $names;
+
         pub unsafe fn set_time<M: $crate::ModelExchange>(c: $instance, time: f64) -> $status {
             unsafe {
                 run::<M>(c, &state_machine::SET_TIME, |inst| {
@@ -262,15 +269,24 @@ macro_rules! model_exchange_vector_calls {
                 })
             }
         }
-        $crate::model_exchange_vector_calls!(@rows $instance, $status, $names;
-            $($name($arg: $ptr), $spec => $body($($borrow)*);)*);
+        $crate::model_exchange_vector_calls!(@rows $instance, $status;
+            set_continuous_states(x: *const $real), state_machine::SET_CONTINUOUS_STATES =>
+                set_continuous_states(&mut);
+            get_continuous_states(x: *mut $real), state_machine::GET_CONTINUOUS_STATES =>
+                get_continuous_states(&);
+            get_nominals_of_continuous_states(nominals: *mut $real),
+                state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES =>
+                get_nominals_of_continuous_states(&);
+            $derivatives(derivatives: *mut $real), $derivatives_spec => get_derivatives(&);
+            get_event_indicators(event_indicators: *mut $real),
+                state_machine::GET_EVENT_INDICATORS => get_event_indicators(&););
     };
-    (@rows $instance:ty, $status:ty, $names:expr;
+    (@rows $instance:ty, $status:ty;
      $($name:ident($arg:ident: $ptr:ty), $spec:expr => $body:ident($($borrow:tt)*);)*) => {$(
         pub unsafe fn $name<M: $crate::ModelExchange>(c: $instance, $arg: $ptr, n: usize) -> $status {
             unsafe {
                 run::<M>(c, &$spec, |inst| {
-                    $crate::model_exchange::$body($($borrow)* inst.model, $arg, n, &$names)?;
+                    $crate::model_exchange::$body($($borrow)* inst.model, $arg, n, &NAMES)?;
                     OK
                 })
             }

@@ -47,37 +47,25 @@ pub fn get_version() -> *const c_char {
 
 // ----- creation, destruction, logging -------------------------------------------------------
 
-/// The two `fmi2Instantiate` entries: the C arguments, then whether Model Exchange instances
-/// are offered.
-macro_rules! instantiate_entries {
-    ($($(#[$doc:meta])* $name:ident<$bound:ident>: $model_exchange:expr;)*) => {$(
-        $(#[$doc])*
-        pub unsafe fn $name<M: $bound>(
-            instance_name: fmi2String,
-            fmu_type: fmi2Type,
-            fmu_guid: fmi2String,
-            fmu_resource_location: fmi2String,
-            functions: *const fmi2CallbackFunctions,
-            visible: fmi2Boolean,
-            logging_on: fmi2Boolean,
-        ) -> fmi2Component {
-            unsafe {
-                instantiate_as::<M>(
-                    instance_name,
-                    fmu_type,
-                    fmu_guid,
-                    fmu_resource_location,
-                    functions,
-                    visible,
-                    logging_on,
-                    $model_exchange,
-                )
-            }
+// The two `fmi2Instantiate` entries: the C arguments, then whether Model Exchange instances
+// are offered.
+fmi_core::entries_per_bound! {
+    (
+        instance_name: fmi2String,
+        fmu_type: fmi2Type,
+        fmu_guid: fmi2String,
+        fmu_resource_location: fmi2String,
+        functions: *const fmi2CallbackFunctions,
+        visible: fmi2Boolean,
+        logging_on: fmi2Boolean,
+    ) -> fmi2Component;
+    |model_exchange| {
+        let (guid, resources) = (fmu_guid, fmu_resource_location);
+        unsafe {
+            instantiate_as::<M>(instance_name, fmu_type, guid, resources, functions, visible,
+                logging_on, model_exchange)
         }
-    )*};
-}
-
-instantiate_entries! {
+    };
     /// `fmi2Instantiate` of a Co-Simulation-only FMU: `fmuType = fmi2ModelExchange` is refused.
     instantiate<CoSimModel>: false;
     /// `fmi2Instantiate` of an FMU with both interface types: the instance is Co-Simulation or
@@ -509,26 +497,11 @@ status_getters! {
 
 // ----- Model Exchange -------------------------------------------------------------------------
 
-/// The FMI 2.0 names of the Model Exchange arguments.
-const NAMES: Names = Names {
-    n_states: "nx",
-    states: "x",
-    nominals: "x_nominal",
-    n_indicators: "ni",
-};
-
+// The FMI 2.0 names of the Model Exchange arguments, and its name of the derivatives' call.
 fmi_core::model_exchange_vector_calls! {
-    fmi2Component, fmi2Status, fmi2Boolean, NAMES;
-    set_continuous_states(x: *const fmi2Real), state_machine::SET_CONTINUOUS_STATES =>
-        set_continuous_states(&mut);
-    get_continuous_states(x: *mut fmi2Real), state_machine::GET_CONTINUOUS_STATES =>
-        get_continuous_states(&);
-    get_nominals_of_continuous_states(x_nominal: *mut fmi2Real),
-        state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES => get_nominals_of_continuous_states(&);
-    get_derivatives(derivatives: *mut fmi2Real), state_machine::GET_DERIVATIVES =>
-        get_derivatives(&);
-    get_event_indicators(event_indicators: *mut fmi2Real), state_machine::GET_EVENT_INDICATORS =>
-        get_event_indicators(&);
+    fmi2Component, fmi2Status, fmi2Boolean, fmi2Real;
+    Names { n_states: "nx", states: "x", nominals: "x_nominal", n_indicators: "ni" };
+    get_derivatives = state_machine::GET_DERIVATIVES;
 }
 
 pub unsafe fn enter_event_mode<M: ModelExchange>(c: fmi2Component) -> fmi2Status {

@@ -127,77 +127,69 @@ unsafe fn instantiate_as<M: CoSimModel>(
     attempt.unwrap_or(ptr::null_mut())
 }
 
-/// The two `fmi3InstantiateModelExchange` entries: refused by a Co-Simulation-only FMU (no
-/// interface), and of an FMU with both interface types.
-macro_rules! instantiate_model_exchange_entries {
-    ($($name:ident<$bound:ident>: $interface:expr, $indicators:expr;)*) => {$(
-        pub unsafe fn $name<M: $bound>(
-            instance_name: fmi3String,
-            instantiation_token: fmi3String,
-            _resource_path: fmi3String,
-            _visible: fmi3Boolean,
-            logging_on: fmi3Boolean,
-            environment: fmi3InstanceEnvironment,
-            log_message: fmi3LogMessageCallback,
-        ) -> fmi3Instance {
-            let function = "fmi3InstantiateModelExchange";
-            let (name, token) = (instance_name, instantiation_token);
-            let (interface, indicators) = ($interface, $indicators);
-            unsafe {
-                instantiate_as::<M>(function, name, token, logging_on, environment, log_message,
-                    interface, indicators)
-            }
+// The two `fmi3InstantiateModelExchange` entries: refused by a Co-Simulation-only FMU (no
+// interface), and of an FMU with both interface types; the value is (interface, number of
+// event indicators).
+fmi_core::entries_per_bound! {
+    (
+        instance_name: fmi3String,
+        instantiation_token: fmi3String,
+        _resource_path: fmi3String,
+        _visible: fmi3Boolean,
+        logging_on: fmi3Boolean,
+        environment: fmi3InstanceEnvironment,
+        log_message: fmi3LogMessageCallback,
+    ) -> fmi3Instance;
+    |(interface, indicators)| {
+        let function = "fmi3InstantiateModelExchange";
+        let (name, token) = (instance_name, instantiation_token);
+        unsafe {
+            instantiate_as::<M>(function, name, token, logging_on, environment, log_message,
+                interface, indicators)
         }
-    )*};
+    };
+    instantiate_model_exchange<CoSimModel>: (None, 0);
+    instantiate_model_exchange_me<ModelExchange>:
+        (Some(Interface::ModelExchange), M::NUMBER_OF_EVENT_INDICATORS);
 }
 
-instantiate_model_exchange_entries! {
-    instantiate_model_exchange<CoSimModel>: None, 0;
-    instantiate_model_exchange_me<ModelExchange>: Some(Interface::ModelExchange),
-        M::NUMBER_OF_EVENT_INDICATORS;
-}
-
-/// The two `fmi3InstantiateCoSimulation` entries: Co-Simulation only (no event indicators)
-/// and with Model Exchange (the event indicators are Float64 variables of either instance).
-macro_rules! instantiate_co_simulation_entries {
-    ($($(#[$doc:meta])* $name:ident<$bound:ident>: $indicators:expr;)*) => {$(
-        $(#[$doc])*
-        pub unsafe fn $name<M: $bound>(
-            instance_name: fmi3String,
-            instantiation_token: fmi3String,
-            _resource_path: fmi3String,
-            _visible: fmi3Boolean,
-            logging_on: fmi3Boolean,
-            event_mode_used: fmi3Boolean,
-            early_return_allowed: fmi3Boolean,
-            // This FMU never calls intermediateUpdate, so it needs no intermediate variables.
-            _required_intermediate_variables: *const fmi3ValueReference,
-            _n_required_intermediate_variables: usize,
-            environment: fmi3InstanceEnvironment,
-            log_message: fmi3LogMessageCallback,
-            _intermediate_update: fmi3IntermediateUpdateCallback,
-        ) -> fmi3Instance {
-            let interface = Interface::CoSimulation {
-                event_mode_used: event_mode_used != 0,
-                early_return_allowed: early_return_allowed != 0,
-            };
-            unsafe {
-                instantiate_as::<M>(
-                    "fmi3InstantiateCoSimulation",
-                    instance_name,
-                    instantiation_token,
-                    logging_on,
-                    environment,
-                    log_message,
-                    Some(interface),
-                    $indicators,
-                )
-            }
+// The two `fmi3InstantiateCoSimulation` entries: Co-Simulation only (no event indicators)
+// and with Model Exchange (the event indicators are Float64 variables of either instance);
+// the value is the number of event indicators.
+fmi_core::entries_per_bound! {
+    (
+        instance_name: fmi3String,
+        instantiation_token: fmi3String,
+        _resource_path: fmi3String,
+        _visible: fmi3Boolean,
+        logging_on: fmi3Boolean,
+        event_mode_used: fmi3Boolean,
+        early_return_allowed: fmi3Boolean,
+        // This FMU never calls intermediateUpdate, so it needs no intermediate variables.
+        _required_intermediate_variables: *const fmi3ValueReference,
+        _n_required_intermediate_variables: usize,
+        environment: fmi3InstanceEnvironment,
+        log_message: fmi3LogMessageCallback,
+        _intermediate_update: fmi3IntermediateUpdateCallback,
+    ) -> fmi3Instance;
+    |indicators| {
+        let interface = Interface::CoSimulation {
+            event_mode_used: event_mode_used != 0,
+            early_return_allowed: early_return_allowed != 0,
+        };
+        unsafe {
+            instantiate_as::<M>(
+                "fmi3InstantiateCoSimulation",
+                instance_name,
+                instantiation_token,
+                logging_on,
+                environment,
+                log_message,
+                Some(interface),
+                indicators,
+            )
         }
-    )*};
-}
-
-instantiate_co_simulation_entries! {
+    };
     instantiate_co_simulation<CoSimModel>: 0;
     instantiate_co_simulation_me<ModelExchange>: M::NUMBER_OF_EVENT_INDICATORS;
 }
@@ -894,48 +886,36 @@ pub unsafe fn not_model_exchange<M: CoSimModel>(c: fmi3Instance, spec: &FnSpec) 
     }
 }
 
-/// The FMI 3.0 names of the Model Exchange arguments.
-const NAMES: Names = Names {
-    n_states: "nContinuousStates",
-    states: "continuousStates",
-    nominals: "nominals",
-    n_indicators: "nEventIndicators",
-};
-
+// The FMI 3.0 names of the Model Exchange arguments, and its name of the derivatives' call.
 fmi_core::model_exchange_vector_calls! {
-    fmi3Instance, fmi3Status, fmi3Boolean, NAMES;
-    set_continuous_states(x: *const fmi3Float64), state_machine::SET_CONTINUOUS_STATES =>
-        set_continuous_states(&mut);
-    get_continuous_states(x: *mut fmi3Float64), state_machine::GET_CONTINUOUS_STATES =>
-        get_continuous_states(&);
-    get_nominals_of_continuous_states(nominals: *mut fmi3Float64),
-        state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES => get_nominals_of_continuous_states(&);
-    get_continuous_state_derivatives(derivatives: *mut fmi3Float64),
-        state_machine::GET_CONTINUOUS_STATE_DERIVATIVES => get_derivatives(&);
-    get_event_indicators(event_indicators: *mut fmi3Float64),
-        state_machine::GET_EVENT_INDICATORS => get_event_indicators(&);
+    fmi3Instance, fmi3Status, fmi3Boolean, fmi3Float64;
+    Names {
+        n_states: "nContinuousStates",
+        states: "continuousStates",
+        nominals: "nominals",
+        n_indicators: "nEventIndicators",
+    };
+    get_continuous_state_derivatives = state_machine::GET_CONTINUOUS_STATE_DERIVATIVES;
 }
 
-pub unsafe fn get_number_of_event_indicators<M: ModelExchange>(
-    c: fmi3Instance,
-    n: *mut usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_NUMBER_OF_EVENT_INDICATORS, |_| {
-            *out_value(n, "nEventIndicators")? = M::NUMBER_OF_EVENT_INDICATORS;
-            OK
-        })
-    }
+/// `fmi3GetNumberOfEventIndicators` and `fmi3GetNumberOfContinuousStates`: a fixed length of
+/// the model, written to `n` (the argument's name in messages).
+macro_rules! number_getters {
+    ($($name:ident: $spec:ident, $arg:literal = $value:ident;)*) => {$(
+        pub unsafe fn $name<M: ModelExchange>(c: fmi3Instance, n: *mut usize) -> fmi3Status {
+            unsafe {
+                run::<M>(c, &state_machine::$spec, |_| {
+                    *out_value(n, $arg)? = M::$value;
+                    OK
+                })
+            }
+        }
+    )*};
 }
 
-pub unsafe fn get_number_of_continuous_states<M: ModelExchange>(
-    c: fmi3Instance,
-    n: *mut usize,
-) -> fmi3Status {
-    unsafe {
-        run::<M>(c, &state_machine::GET_NUMBER_OF_CONTINUOUS_STATES, |_| {
-            *out_value(n, "nContinuousStates")? = M::NUMBER_OF_CONTINUOUS_STATES;
-            OK
-        })
-    }
+number_getters! {
+    get_number_of_event_indicators: GET_NUMBER_OF_EVENT_INDICATORS,
+        "nEventIndicators" = NUMBER_OF_EVENT_INDICATORS;
+    get_number_of_continuous_states: GET_NUMBER_OF_CONTINUOUS_STATES,
+        "nContinuousStates" = NUMBER_OF_CONTINUOUS_STATES;
 }
