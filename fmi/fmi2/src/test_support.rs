@@ -9,6 +9,14 @@ use std::sync::Mutex;
 
 use crate::sys::*;
 
+/// The non-finite reals a test sets, with how a message shows each (`{:?}`), for the tests
+/// that every setter refuses them naming the value.
+pub const NON_FINITE: [(f64, &str); 3] = [
+    (f64::NAN, "NaN"),
+    (f64::INFINITY, "inf"),
+    (f64::NEG_INFINITY, "-inf"),
+];
+
 /// A logger without the variadic tail. The glue never passes variadic arguments (its messages
 /// carry no format directives), and on the x86-64 and AArch64 calling conventions a
 /// non-variadic callee reads the fixed arguments where a variadic caller puts them.

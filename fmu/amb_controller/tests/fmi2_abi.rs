@@ -121,11 +121,7 @@ fn with_spin_speed() -> Fmu {
 /// controller never sees it (the glue checks it: docs/fmi-conformance.md).
 #[test]
 fn non_finite_sensor_inputs_are_errors_naming_function_variable_and_value() {
-    for (value, text) in [
-        (f64::NAN, "NaN"),
-        (f64::INFINITY, "inf"),
-        (f64::NEG_INFINITY, "-inf"),
-    ] {
+    for (value, text) in NON_FINITE {
         for (input, name) in [
             (vr::SENSOR_OMEGA, "'sensor.Omega' (vr 3)"),
             (vr::SENSOR_X, "'sensor.x' (vr 1)"),

@@ -603,17 +603,9 @@ fn fixed_parameters_can_be_set_before_initialization() {
     steps(&f, 0.0, H, 2);
 }
 
-fn non_finite() -> [(f64, &'static str); 3] {
-    [
-        (f64::NAN, "NaN"),
-        (f64::INFINITY, "inf"),
-        (f64::NEG_INFINITY, "-inf"),
-    ]
-}
-
 #[test]
 fn non_finite_reals_are_refused_naming_the_variable_and_value() {
-    for (value, text) in non_finite() {
+    for (value, text) in NON_FINITE {
         for state in [St::Instantiated, St::InitializationMode, St::StepComplete] {
             let f = in_state(state);
             assert_eq!(f.set_real(&[vr::AMB_FX], &[value]), ERROR);
@@ -631,7 +623,7 @@ fn non_finite_reals_are_refused_naming_the_variable_and_value() {
 
 #[test]
 fn non_finite_reals_are_refused_for_a_fixed_parameter() {
-    for (value, text) in non_finite() {
+    for (value, text) in NON_FINITE {
         let f = ROTOR.instantiate("nan", false);
         assert_eq!(f.set_real(&[vr::ROTOR_M], &[value]), ERROR);
         f.expect_one(

@@ -90,59 +90,52 @@ fn the_state_table_follows_the_standard_for_model_exchange() {
             .filter(|s| spec.allows(*s))
             .collect()
     };
-    assert_eq!(
-        legal(&state_machine::EXIT_INITIALIZATION_MODE),
-        [InitializationMode]
-    );
-    assert_eq!(
-        legal(&state_machine::SET_TIME),
-        [EventMode, ContinuousTimeMode]
-    );
-    assert_eq!(
-        legal(&state_machine::SET_CONTINUOUS_STATES),
-        [ContinuousTimeMode]
-    );
-    assert_eq!(
-        legal(&state_machine::ENTER_EVENT_MODE),
-        [EventMode, ContinuousTimeMode]
-    );
-    assert_eq!(legal(&state_machine::NEW_DISCRETE_STATES), [EventMode]);
-    assert_eq!(
-        legal(&state_machine::ENTER_CONTINUOUS_TIME_MODE),
-        [EventMode]
-    );
-    assert_eq!(
-        legal(&state_machine::COMPLETED_INTEGRATOR_STEP),
-        [ContinuousTimeMode]
-    );
-    assert_eq!(
-        legal(&state_machine::GET_DERIVATIVES),
-        [EventMode, ContinuousTimeMode, Terminated, Error]
-    );
-    assert_eq!(
-        legal(&state_machine::GET_EVENT_INDICATORS),
-        [
-            InitializationMode,
-            EventMode,
-            ContinuousTimeMode,
-            Terminated,
-            Error
-        ]
-    );
-    assert_eq!(
-        legal(&state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES),
-        [
-            Instantiated,
-            EventMode,
-            ContinuousTimeMode,
-            Terminated,
-            Error
-        ]
-    );
-    assert_eq!(
-        legal(&state_machine::TERMINATE),
-        [EventMode, ContinuousTimeMode]
-    );
+    let expected: [(&state_machine::FnSpec, &[State]); 11] = [
+        (
+            &state_machine::EXIT_INITIALIZATION_MODE,
+            &[InitializationMode],
+        ),
+        (&state_machine::SET_TIME, &[EventMode, ContinuousTimeMode]),
+        (&state_machine::SET_CONTINUOUS_STATES, &[ContinuousTimeMode]),
+        (
+            &state_machine::ENTER_EVENT_MODE,
+            &[EventMode, ContinuousTimeMode],
+        ),
+        (&state_machine::NEW_DISCRETE_STATES, &[EventMode]),
+        (&state_machine::ENTER_CONTINUOUS_TIME_MODE, &[EventMode]),
+        (
+            &state_machine::COMPLETED_INTEGRATOR_STEP,
+            &[ContinuousTimeMode],
+        ),
+        (
+            &state_machine::GET_DERIVATIVES,
+            &[EventMode, ContinuousTimeMode, Terminated, Error],
+        ),
+        (
+            &state_machine::GET_EVENT_INDICATORS,
+            &[
+                InitializationMode,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ],
+        ),
+        (
+            &state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES,
+            &[
+                Instantiated,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ],
+        ),
+        (&state_machine::TERMINATE, &[EventMode, ContinuousTimeMode]),
+    ];
+    for (spec, states) in expected {
+        assert_eq!(legal(spec), states, "{}", spec.name);
+    }
 }
 
 #[test]

@@ -68,11 +68,7 @@ fn a_multi_value_get_and_set_works_on_all_elements() {
 
 #[test]
 fn non_finite_reals_are_errors_naming_variable_and_value() {
-    for (value, shown) in [
-        (f64::NAN, "NaN"),
-        (f64::INFINITY, "inf"),
-        (f64::NEG_INFINITY, "-inf"),
-    ] {
+    for (value, shown) in crate::test_support::NON_FINITE {
         let fmu = Fmu::in_state(State::StepComplete);
         let status = fmu.set_real(FORCE, value);
         fmu.expect_error(

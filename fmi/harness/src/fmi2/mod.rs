@@ -10,7 +10,7 @@ use std::sync::Mutex;
 use crate::Loaded;
 
 pub use ::fmi2::sys::*;
-pub use ::fmi2::test_support::{Record, Recorder};
+pub use ::fmi2::test_support::{Record, Recorder, NON_FINITE};
 pub use api::{symbols, Api, Group, FUNCTIONS};
 pub use fmu::Fmu;
 
