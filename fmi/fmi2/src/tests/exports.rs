@@ -11,9 +11,7 @@ mod exported {
 #[test]
 fn the_exported_functions_run_a_simulation() {
     use exported::*;
-    let recorder = Recorder::default();
-    let functions = callbacks(&recorder);
-    let guid = CString::new(GUID).unwrap();
+    let importer = importer();
     unsafe {
         assert_eq!(CStr::from_ptr(fmi2GetVersion()).to_str(), Ok("2.0"));
         assert_eq!(
@@ -23,9 +21,9 @@ fn the_exported_functions_run_a_simulation() {
         let c = fmi2Instantiate(
             c"via-macro".as_ptr(),
             fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
+            importer.guid.as_ptr(),
             c"file:///tmp".as_ptr(),
-            &functions,
+            &importer.functions,
             0,
             1,
         );
@@ -51,7 +49,7 @@ fn the_exported_functions_run_a_simulation() {
         assert_eq!(fmi2Terminate(c), ERROR); // Instantiated: illegal
         fmi2FreeInstance(c);
     }
-    let records = recorder.records.lock().unwrap();
+    let records = importer.recorder.records.lock().unwrap();
     assert_eq!(records.iter().filter(|r| r.status == ERROR).count(), 2);
 }
 
@@ -77,9 +75,7 @@ mod exported_with_c_names {
 
     #[test]
     fn the_c_symbols_exist_under_their_standard_names() {
-        let recorder = super::Recorder::default();
-        let functions = super::callbacks(&recorder);
-        let guid = std::ffi::CString::new(super::GUID).unwrap();
+        let importer = super::importer();
         unsafe {
             assert_eq!(
                 std::ffi::CStr::from_ptr(fmi2GetVersion()).to_str(),
@@ -88,9 +84,9 @@ mod exported_with_c_names {
             let c = fmi2Instantiate(
                 c"by-symbol".as_ptr(),
                 super::fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
+                importer.guid.as_ptr(),
                 std::ptr::null(),
-                &functions,
+                &importer.functions,
                 0,
                 0,
             );
@@ -110,34 +106,24 @@ mod exported_with_model_exchange {
 
 #[test]
 fn a_co_simulation_only_export_refuses_model_exchange_and_the_me_export_accepts_it() {
-    let recorder = Recorder::default();
-    let functions = callbacks(&recorder);
-    let guid = CString::new(GUID).unwrap();
+    let importer = importer();
     unsafe {
-        let c = exported_co_simulation_only::fmi2Instantiate(
-            c"cs-only".as_ptr(),
+        let c = importer.instantiate(
+            Some(exported_co_simulation_only::fmi2Instantiate),
+            c"cs-only",
             fmi2Type_fmi2ModelExchange,
-            guid.as_ptr(),
-            ptr::null(),
-            &functions,
-            0,
-            1,
         );
         assert!(c.is_null());
-        let c = exported_co_simulation_only::fmi2Instantiate(
-            c"cs-only".as_ptr(),
+        let c = importer.instantiate(
+            Some(exported_co_simulation_only::fmi2Instantiate),
+            c"cs-only",
             fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            ptr::null(),
-            &functions,
-            0,
-            1,
         );
         assert!(!c.is_null());
         exported_co_simulation_only::fmi2FreeInstance(c);
     }
     {
-        let records = recorder.records.lock().unwrap();
+        let records = importer.recorder.records.lock().unwrap();
         assert_eq!(records.len(), 1, "{records:?}");
         assert!(records[0].message.contains(
             "fmi2ModelExchange) is not supported: CoSimOnly implements Co-Simulation only"
@@ -145,15 +131,7 @@ fn a_co_simulation_only_export_refuses_model_exchange_and_the_me_export_accepts_
     }
     use exported_with_model_exchange::*;
     unsafe {
-        let c = fmi2Instantiate(
-            c"me".as_ptr(),
-            fmi2Type_fmi2ModelExchange,
-            guid.as_ptr(),
-            ptr::null(),
-            &functions,
-            0,
-            1,
-        );
+        let c = importer.instantiate(Some(fmi2Instantiate), c"me", fmi2Type_fmi2ModelExchange);
         assert!(!c.is_null());
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!(fmi2EnterInitializationMode(c), OK);
@@ -193,15 +171,7 @@ fn a_co_simulation_only_export_refuses_model_exchange_and_the_me_export_accepts_
         assert_eq!(fmi2Terminate(c), OK);
         fmi2FreeInstance(c);
         // the same library also instantiates Co-Simulation
-        let c = fmi2Instantiate(
-            c"cs".as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            ptr::null(),
-            &functions,
-            0,
-            1,
-        );
+        let c = importer.instantiate(Some(fmi2Instantiate), c"cs", fmi2Type_fmi2CoSimulation);
         assert_eq!(fmi2EnterInitializationMode(c), OK);
         assert_eq!(fmi2ExitInitializationMode(c), OK);
         assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), OK);

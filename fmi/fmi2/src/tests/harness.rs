@@ -11,6 +11,49 @@ pub(super) fn callbacks(recorder: &Recorder) -> fmi2CallbackFunctions {
     recorder.callbacks()
 }
 
+/// What an importer hands `fmi2Instantiate`: a recorder (boxed, so that the callbacks'
+/// environment stays where it is), its callbacks and the toy's GUID.
+pub(super) struct Importer {
+    pub(super) recorder: Box<Recorder>,
+    pub(super) functions: fmi2CallbackFunctions,
+    pub(super) guid: CString,
+}
+
+impl Importer {
+    /// `instantiate` (one export's `fmi2Instantiate`) with these callbacks and GUID, no
+    /// resource location, not visible, logging on.
+    pub(super) unsafe fn instantiate(
+        &self,
+        instantiate: fmi2InstantiateTYPE,
+        name: &CStr,
+        fmu_type: fmi2Type,
+    ) -> fmi2Component {
+        let (instantiate, guid) = (instantiate.unwrap(), self.guid.as_ptr());
+        unsafe {
+            instantiate(
+                name.as_ptr(),
+                fmu_type,
+                guid,
+                ptr::null(),
+                &self.functions,
+                0,
+                1,
+            )
+        }
+    }
+}
+
+pub(super) fn importer() -> Importer {
+    let recorder = Box::<Recorder>::default();
+    let functions = callbacks(&recorder);
+    let guid = CString::new(GUID).unwrap();
+    Importer {
+        recorder,
+        functions,
+        guid,
+    }
+}
+
 // ----- a test harness that calls the glue like an importer ---------------------------------
 
 pub(super) const OK: fmi2Status = fmi2Status_fmi2OK;
@@ -124,6 +167,19 @@ impl Fmu {
         self.expect_ok(self.enter());
         self.expect_ok(self.exit());
     }
+    /// Sets the toy's failure (`FAILURE_MODE`, `FAILURE_TIME`), then initializes: Step
+    /// Complete with the failure ahead.
+    pub(super) fn init_failing(&self, mode: fmi2Integer, time: f64) {
+        self.expect_ok(self.set_integer(FAILURE_MODE, mode));
+        self.expect_ok(self.set_real(FAILURE_TIME, time));
+        self.init();
+    }
+    /// A fresh instance initialized with the toy's failure (see [`Fmu::init_failing`]).
+    pub(super) fn failing(mode: fmi2Integer, time: f64) -> Fmu {
+        let fmu = Fmu::in_state(State::Instantiated);
+        fmu.init_failing(mode, time);
+        fmu
+    }
     pub(super) fn step(&self, t: f64, h: f64) -> fmi2Status {
         unsafe { ffi::do_step::<M>(self.c, t, h, 1) }
     }
@@ -201,9 +257,7 @@ impl Fmu {
                 State::StepComplete => fmu.init(),
                 State::StepFailed | State::Fatal => {
                     let mode = if state == State::Fatal { 4 } else { 1 };
-                    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, mode));
-                    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.05));
-                    fmu.init();
+                    fmu.init_failing(mode, 0.05);
                     let status = fmu.step(0.0, 0.1);
                     assert_eq!(status, if mode == 4 { FATAL } else { DISCARD });
                 }

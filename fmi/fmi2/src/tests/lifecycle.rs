@@ -181,10 +181,7 @@ fn instances_on_two_threads_compute_what_they_compute_alone() {
 
 #[test]
 fn a_panicking_model_makes_the_instance_fatal_and_only_free_works() {
-    let fmu = Fmu::in_state(State::Instantiated);
-    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, 4));
-    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.05));
-    fmu.init();
+    let fmu = Fmu::failing(4, 0.05);
     fmu.expect_one(
         fmu.step(0.0, 0.1),
         FATAL,
@@ -214,16 +211,14 @@ fn a_panicking_model_makes_the_instance_fatal_and_only_free_works() {
 
 #[test]
 fn thousands_of_instantiate_free_cycles() {
-    let recorder = Recorder::default();
-    let functions = callbacks(&recorder);
-    let guid = CString::new(GUID).unwrap();
+    let importer = importer();
     for i in 0..5000 {
         let name = CString::new(format!("cycle-{i}")).unwrap();
         let c = try_instantiate(
             Some(&name),
             fmi2Type_fmi2CoSimulation,
-            Some(&guid),
-            &functions,
+            Some(&importer.guid),
+            &importer.functions,
         );
         assert!(!c.is_null());
         unsafe {
@@ -233,5 +228,5 @@ fn thousands_of_instantiate_free_cycles() {
             ffi::free_instance::<M>(c);
         }
     }
-    assert!(recorder.records.lock().unwrap().is_empty());
+    assert!(importer.recorder.records.lock().unwrap().is_empty());
 }

@@ -6,9 +6,7 @@ use super::*;
 fn logging_follows_the_enabled_categories_and_errors_always_pass() {
     // loggingOn = false: events and discards are silent, errors are not.
     let fmu = Fmu::new("quiet", false);
-    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, 1));
-    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 3.5));
-    fmu.init();
+    fmu.init_failing(1, 3.5);
     assert_eq!(fmu.step(0.0, 3.0), OK); // x crosses zero: an event
     assert_eq!(fmu.step(3.0, 1.0), DISCARD);
     assert!(fmu.take().is_empty());
@@ -36,9 +34,7 @@ fn logging_follows_the_enabled_categories_and_errors_always_pass() {
     // Only logStatusDiscard: the event is filtered, the discard passes.
     let fmu = Fmu::new("picky", true);
     fmu.expect_ok(fmu.set_debug_logging(true, &["logStatusDiscard"]));
-    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, 1));
-    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 3.5));
-    fmu.init();
+    fmu.init_failing(1, 3.5);
     assert_eq!(fmu.step(0.0, 3.0), OK);
     assert!(fmu.take().is_empty());
     fmu.expect_one(fmu.step(3.0, 1.0), DISCARD, &["gave up"]);
@@ -83,10 +79,7 @@ fn an_unknown_log_category_is_an_error_naming_it_and_changes_nothing() {
 
 #[test]
 fn percent_signs_in_messages_arrive_literally() {
-    let fmu = Fmu::in_state(State::Instantiated);
-    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, 5));
-    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.05));
-    fmu.init();
+    let fmu = Fmu::failing(5, 0.05);
     // `expect_one` also asserts that every format had only `%%` escapes.
     fmu.expect_one(fmu.step(0.0, 0.1), DISCARD, &["100% %s %n %d%% failed"]);
 }
@@ -145,10 +138,7 @@ fn hash_signs_in_messages_arrive_literally_after_variable_reference_expansion() 
         "x = 1, # 2"
     );
     // The toy's reason holds "contact #3" and "#r0#", which must both arrive as written.
-    let fmu = Fmu::in_state(State::Instantiated);
-    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, 5));
-    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.05));
-    fmu.init();
+    let fmu = Fmu::failing(5, 0.05);
     assert_eq!(fmu.step(0.0, 0.1), DISCARD);
     let records = fmu.take();
     assert_eq!(records.len(), 1, "{records:#?}");

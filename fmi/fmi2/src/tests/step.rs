@@ -5,10 +5,7 @@ use super::*;
 
 #[test]
 fn a_discarded_step_reports_the_last_successful_time() {
-    let fmu = Fmu::in_state(State::Instantiated);
-    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, 1));
-    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.25));
-    fmu.init();
+    let fmu = Fmu::failing(1, 0.25);
     fmu.expect_ok(fmu.step(0.0, 0.1));
     fmu.expect_ok(fmu.step(0.1, 0.1));
     let status = fmu.step(0.2, 0.1);
@@ -44,10 +41,7 @@ fn a_discarded_step_reports_the_last_successful_time() {
 
 #[test]
 fn a_model_requesting_termination_sets_fmi2_terminated() {
-    let fmu = Fmu::in_state(State::Instantiated);
-    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, 2));
-    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.15));
-    fmu.init();
+    let fmu = Fmu::failing(2, 0.15);
     fmu.expect_ok(fmu.step(0.0, 0.1));
     fmu.expect_one(
         fmu.step(0.1, 0.1),
@@ -61,10 +55,7 @@ fn a_model_requesting_termination_sets_fmi2_terminated() {
 
 #[test]
 fn a_model_error_in_a_step_is_an_error() {
-    let fmu = Fmu::in_state(State::Instantiated);
-    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, 3));
-    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.05));
-    fmu.init();
+    let fmu = Fmu::failing(3, 0.05);
     fmu.expect_error(
         fmu.step(0.0, 0.1),
         &["fmi2DoStep", "failed", "the toy is broken"],
