@@ -310,6 +310,37 @@ pub(super) const REACHABLE: [State; 7] = [
     State::Fatal,
 ];
 
+/// Asserts the states, of `reachable`, in which each function of `expected` is legal.
+pub(super) fn assert_legal_states(
+    reachable: &[State],
+    expected: &[(&state_machine::FnSpec, &[State])],
+) {
+    for (spec, states) in expected {
+        let legal: Vec<State> = reachable
+            .iter()
+            .copied()
+            .filter(|s| spec.allows(*s))
+            .collect();
+        assert_eq!(legal, *states, "{}", spec.name);
+    }
+}
+
+/// Calls every function in a fresh instance in each of the `reachable` states (made by
+/// `in_state`), and hands the instance, the function, the state and the status to `check`.
+pub(super) fn call_every_function_in(
+    reachable: &[State],
+    in_state: fn(State) -> Fmu,
+    mut check: impl FnMut(&Fmu, &state_machine::FnSpec, State, fmi2Status),
+) {
+    for spec in state_machine::ALL_SPECS {
+        for &state in reachable {
+            let fmu = in_state(state);
+            let status = invoke(fmu.c, spec.name);
+            check(&fmu, spec, state, status);
+        }
+    }
+}
+
 /// Calls the function named `name` with valid arguments (every pointer valid, `nvr = 1` with
 /// the input `force`/`steps`/`damping.on`, a String vr that does not exist).
 pub(super) fn invoke(c: fmi2Component, name: &str) -> fmi2Status {

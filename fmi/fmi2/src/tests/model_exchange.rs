@@ -83,13 +83,6 @@ const ME_REACHABLE: [State; 6] = [
 #[test]
 fn the_state_table_follows_the_standard_for_model_exchange() {
     use State::*;
-    let legal = |spec: &state_machine::FnSpec| -> Vec<State> {
-        ME_REACHABLE
-            .iter()
-            .copied()
-            .filter(|s| spec.allows(*s))
-            .collect()
-    };
     let expected: [(&state_machine::FnSpec, &[State]); 11] = [
         (
             &state_machine::EXIT_INITIALIZATION_MODE,
@@ -133,17 +126,15 @@ fn the_state_table_follows_the_standard_for_model_exchange() {
         ),
         (&state_machine::TERMINATE, &[EventMode, ContinuousTimeMode]),
     ];
-    for (spec, states) in expected {
-        assert_eq!(legal(spec), states, "{}", spec.name);
-    }
+    assert_legal_states(&ME_REACHABLE, &expected);
 }
 
 #[test]
 fn every_function_outside_its_states_or_interface_is_an_illegal_call_sequence_in_me() {
-    for &spec in state_machine::ALL_SPECS {
-        for &state in &ME_REACHABLE {
-            let fmu = Fmu::in_me_state(state);
-            let status = invoke(fmu.c, spec.name);
+    call_every_function_in(
+        &ME_REACHABLE,
+        Fmu::in_me_state,
+        |fmu, spec, state, status| {
             let needles: Vec<&str> = if !spec.allows(state) {
                 vec!["illegal call sequence", spec.name, state.name()]
             } else if !spec.belongs_to_kind(Interface::ModelExchange) {
@@ -153,12 +144,12 @@ fn every_function_outside_its_states_or_interface_is_an_illegal_call_sequence_in
                     spec.name,
                 ]
             } else {
-                continue; // legal calls are specified by the other tests
+                return; // legal calls are specified by the other tests
             };
             fmu.expect_error(status, &needles);
             assert_eq!(fmu.state(), State::Error, "{} in {state}", spec.name);
-        }
-    }
+        },
+    );
 }
 
 #[test]

@@ -5,58 +5,52 @@ use super::*;
 
 #[test]
 fn every_function_outside_its_states_is_an_illegal_call_sequence() {
-    for &spec in state_machine::ALL_SPECS {
-        for &state in &REACHABLE {
-            let fmu = Fmu::in_state(state);
-            let status = invoke(fmu.c, spec.name);
-            if spec.allows(state) {
-                continue; // legal calls are specified by the other tests
-            }
-            let needles = ["illegal call sequence", spec.name, state.name()];
-            fmu.expect_error(status, &needles);
-            let after = if state == State::Fatal {
-                State::Fatal
-            } else {
-                State::Error
-            };
-            assert_eq!(fmu.state(), after, "{} in {state}", spec.name);
+    call_every_function_in(&REACHABLE, Fmu::in_state, |fmu, spec, state, status| {
+        if spec.allows(state) {
+            return; // legal calls are specified by the other tests
         }
-    }
+        let needles = ["illegal call sequence", spec.name, state.name()];
+        fmu.expect_error(status, &needles);
+        let after = if state == State::Fatal {
+            State::Fatal
+        } else {
+            State::Error
+        };
+        assert_eq!(fmu.state(), after, "{} in {state}", spec.name);
+    });
 }
 
 #[test]
 fn the_state_table_follows_the_standard_for_co_simulation() {
     use State::*;
-    let legal = |spec: &state_machine::FnSpec| -> Vec<State> {
-        REACHABLE
-            .iter()
-            .copied()
-            .filter(|s| spec.allows(*s))
-            .collect()
-    };
-    assert_eq!(legal(&state_machine::DO_STEP), [StepComplete]);
-    assert_eq!(legal(&state_machine::CANCEL_STEP), []);
-    assert_eq!(legal(&state_machine::SETUP_EXPERIMENT), [Instantiated]);
-    assert_eq!(
-        legal(&state_machine::EXIT_INITIALIZATION_MODE),
-        [InitializationMode]
-    );
-    assert_eq!(legal(&state_machine::TERMINATE), [StepComplete, StepFailed]);
-    assert_eq!(legal(&state_machine::FREE_INSTANCE), REACHABLE);
-    assert_eq!(legal(&state_machine::RESET), &REACHABLE[..6]);
-    assert_eq!(
-        legal(&state_machine::SET_REAL),
-        [Instantiated, InitializationMode, StepComplete]
-    );
-    assert_eq!(
-        legal(&state_machine::GET_REAL),
-        [
-            InitializationMode,
-            StepComplete,
-            StepFailed,
-            Terminated,
-            Error
-        ]
+    assert_legal_states(
+        &REACHABLE,
+        &[
+            (&state_machine::DO_STEP, &[StepComplete]),
+            (&state_machine::CANCEL_STEP, &[]),
+            (&state_machine::SETUP_EXPERIMENT, &[Instantiated]),
+            (
+                &state_machine::EXIT_INITIALIZATION_MODE,
+                &[InitializationMode],
+            ),
+            (&state_machine::TERMINATE, &[StepComplete, StepFailed]),
+            (&state_machine::FREE_INSTANCE, &REACHABLE),
+            (&state_machine::RESET, &REACHABLE[..6]),
+            (
+                &state_machine::SET_REAL,
+                &[Instantiated, InitializationMode, StepComplete],
+            ),
+            (
+                &state_machine::GET_REAL,
+                &[
+                    InitializationMode,
+                    StepComplete,
+                    StepFailed,
+                    Terminated,
+                    Error,
+                ],
+            ),
+        ],
     );
 }
 
