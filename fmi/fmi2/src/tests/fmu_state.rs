@@ -45,8 +45,7 @@ impl Fmu {
 fn a_restored_state_re_steps_bit_identically_like_a_master_rejecting_a_step() {
     let fmu = Fmu::in_state(State::StepComplete);
     fmu.expect_ok(fmu.step(0.0, 0.25));
-    let mut saved: fmi2FMUstate = ptr::null_mut();
-    fmu.expect_ok(fmu.get_state(&mut saved));
+    let mut saved = fmu.saved_state();
     assert!(!saved.is_null());
     // the master tries a step of 0.5, rejects it and retries with two of 0.25
     fmu.expect_ok(fmu.step(0.25, 0.5));
@@ -69,8 +68,7 @@ fn a_restored_state_re_steps_bit_identically_like_a_master_rejecting_a_step() {
 #[test]
 fn get_fmu_state_reuses_a_non_null_state_and_free_of_null_is_a_no_op() {
     let fmu = Fmu::in_state(State::StepComplete);
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    fmu.expect_ok(fmu.get_state(&mut s));
+    let mut s = fmu.saved_state();
     let first = s;
     fmu.expect_ok(fmu.step(0.0, 0.1));
     let x = fmu.real(X);
@@ -85,8 +83,7 @@ fn get_fmu_state_reuses_a_non_null_state_and_free_of_null_is_a_no_op() {
     assert_eq!(fmu.registered_states(), 0);
     fmu.expect_ok(fmu.free_state(&mut s));
     // A state the importer forgets is freed with the instance (no leak, no crash).
-    let mut forgotten: fmi2FMUstate = ptr::null_mut();
-    fmu.expect_ok(fmu.get_state(&mut forgotten));
+    let _forgotten = fmu.saved_state();
     assert_eq!(fmu.registered_states(), 1);
 }
 
@@ -122,8 +119,7 @@ fn foreign_state_pointers_are_refused_without_being_used() {
     );
     // A state of another instance is not this instance's.
     let other = Fmu::in_state(State::StepComplete);
-    let mut theirs: fmi2FMUstate = ptr::null_mut();
-    other.expect_ok(other.get_state(&mut theirs));
+    let mut theirs = other.saved_state();
     let fmu = Fmu::in_state(State::StepComplete);
     fmu.expect_error(
         fmu.set_state(theirs),
@@ -132,8 +128,7 @@ fn foreign_state_pointers_are_refused_without_being_used() {
     other.expect_ok(other.free_state(&mut theirs));
     // A freed state is no longer ours.
     let fmu = Fmu::in_state(State::StepComplete);
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    fmu.expect_ok(fmu.get_state(&mut s));
+    let mut s = fmu.saved_state();
     let stale = s;
     fmu.expect_ok(fmu.free_state(&mut s));
     fmu.expect_error(
@@ -146,8 +141,7 @@ fn foreign_state_pointers_are_refused_without_being_used() {
 fn after_an_error_a_state_saved_before_it_repairs_the_instance() {
     let fmu = Fmu::in_state(State::StepComplete);
     fmu.expect_ok(fmu.step(0.0, 0.1));
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    fmu.expect_ok(fmu.get_state(&mut s));
+    let s = fmu.saved_state();
     let x = fmu.real(X);
     let status = fmu.step(0.5, 0.1); // not the previous end time
     assert_eq!(status, ERROR);
@@ -159,8 +153,7 @@ fn after_an_error_a_state_saved_before_it_repairs_the_instance() {
     fmu.expect_ok(fmu.step(0.1, 0.1));
     // a state saved in initialization mode takes the instance back there
     let fmu = Fmu::in_state(State::InitializationMode);
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    fmu.expect_ok(fmu.get_state(&mut s));
+    let s = fmu.saved_state();
     fmu.expect_ok(fmu.exit());
     fmu.expect_ok(fmu.step(0.0, 0.1));
     fmu.expect_ok(fmu.set_state(s));
@@ -189,8 +182,7 @@ fn a_serialized_state_restores_in_a_new_instance_bit_identically() {
     fmu.expect_ok(fmu.set_real(FORCE, 0.3));
     fmu.expect_ok(fmu.set_input_derivative(FORCE, 1, -0.4));
     fmu.expect_ok(fmu.step(0.0, 0.3));
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    fmu.expect_ok(fmu.get_state(&mut s));
+    let s = fmu.saved_state();
     let bytes = fmu.serialize(s);
     assert_eq!(&bytes[..8], b"FMI2STAT");
 
@@ -218,8 +210,7 @@ fn a_serialized_state_restores_in_a_new_instance_bit_identically() {
 #[test]
 fn foreign_truncated_corrupted_or_other_guid_bytes_are_refused_with_one_message() {
     let fmu = Fmu::in_state(State::StepComplete);
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    fmu.expect_ok(fmu.get_state(&mut s));
+    let s = fmu.saved_state();
     let good = fmu.serialize(s);
     let name = "fmi2DeSerializeFMUstate";
 
@@ -279,8 +270,7 @@ fn foreign_truncated_corrupted_or_other_guid_bytes_are_refused_with_one_message(
     );
     // a size that is too small for serializing
     let fmu = Fmu::in_state(State::StepComplete);
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    fmu.expect_ok(fmu.get_state(&mut s));
+    let s = fmu.saved_state();
     let mut small = [0 as fmi2Byte; 4];
     let status = unsafe { ffi::serialize_fmu_state::<M>(fmu.c, s, small.as_mut_ptr(), 4) };
     fmu.expect_error(status, &["fmi2SerializeFMUstate", "size = 4"]);

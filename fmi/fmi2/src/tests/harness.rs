@@ -163,6 +163,12 @@ impl Fmu {
             Interface::ModelExchange => unsafe { ffi::exit_initialization_mode_me::<M>(self.c) },
         }
     }
+    /// A new FMU state of the instance (`fmi2GetFMUstate`, which must be OK).
+    pub(super) fn saved_state(&self) -> fmi2FMUstate {
+        let mut state: fmi2FMUstate = ptr::null_mut();
+        self.expect_ok(self.get_state(&mut state));
+        state
+    }
     pub(super) fn init(&self) {
         self.expect_ok(self.enter());
         self.expect_ok(self.exit());

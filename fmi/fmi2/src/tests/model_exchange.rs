@@ -396,8 +396,7 @@ fn an_importer_loop_finds_the_zero_crossings_of_the_oscillator() {
     assert_eq!(logged.len(), 3, "{logged:?}");
     assert!(logged[0].starts_with("fmi2NewDiscreteStates: x crossed zero at t = "));
     // the FMU state of an ME instance restores its time and mode
-    let mut saved: fmi2FMUstate = ptr::null_mut();
-    fmu.expect_ok(fmu.get_state(&mut saved));
+    let mut saved = fmu.saved_state();
     let x = fmu.states();
     fmu.expect_ok(fmu.set_states(&[5.0, 5.0]));
     fmu.expect_ok(fmu.set_state(saved));
