@@ -174,20 +174,15 @@ fn run() -> Result<(), String> {
             Some(plot::svg(&series))
         }
     };
-    let html = documentation::index_html(product, plot.as_deref(), Standard::Fmi2);
-
-    let entries = archive::fmu_entries(
+    write_package(
+        product,
         Standard::Fmi2,
-        product.model_identifier(),
         &xml,
         &libraries,
-        (&html, product.license_txt),
-    );
-    write_archive(&args.out, &entries)?;
-    println!("package-fmu: wrote {}", args.out.display());
-    for entry in &entries {
-        println!("  {:>9} bytes  {}", entry.contents.len(), entry.name);
-    }
+        plot.as_deref(),
+        &args.out,
+        "",
+    )?;
     println!("  GUID {}", product.guid);
     if args.plot_csv.is_none() {
         println!("  documentation plot: the default experiment, simulated by the packager with the model's own code");
@@ -211,20 +206,43 @@ fn write_fmi3_archive(
     let xml = product.model_description_fmi3_xml(generated);
     let functions = binary::promised_functions_fmi3(&xml);
     let libraries = read_libraries_exporting(product, binaries, &functions)?;
-    let html = documentation::index_html(product, plot, Standard::Fmi3);
-    let entries = archive::fmu_entries(
+    write_package(
+        product,
         Standard::Fmi3,
-        product.model_identifier(),
         &xml,
         &libraries,
+        plot,
+        out,
+        " (FMI 3.0)",
+    )?;
+    println!("  instantiationToken {}", product.guid);
+    Ok(())
+}
+
+/// Writes the archive of one standard (description, libraries, documentation with `plot`,
+/// license) to `out` and lists its entries; `label` follows the path in the first line.
+fn write_package(
+    product: &product::Product,
+    standard: Standard,
+    xml: &str,
+    libraries: &[(Platform, Vec<u8>)],
+    plot: Option<&str>,
+    out: &Path,
+    label: &str,
+) -> Result<(), String> {
+    let html = documentation::index_html(product, plot, standard);
+    let entries = archive::fmu_entries(
+        standard,
+        product.model_identifier(),
+        xml,
+        libraries,
         (&html, product.license_txt),
     );
     write_archive(out, &entries)?;
-    println!("package-fmu: wrote {} (FMI 3.0)", out.display());
+    println!("package-fmu: wrote {}{label}", out.display());
     for entry in &entries {
         println!("  {:>9} bytes  {}", entry.contents.len(), entry.name);
     }
-    println!("  instantiationToken {}", product.guid);
     Ok(())
 }
 

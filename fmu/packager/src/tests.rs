@@ -24,6 +24,30 @@ impl Drop for Scratch {
     }
 }
 
+type Zip = zip::ZipArchive<std::fs::File>;
+
+/// The archive at `out`, asserted to hold, in this order, the description, `binaries`, the
+/// documentation page and the license file `license`: an FMU's layout.
+fn fmu_with_entries(out: &Path, binaries: &[&str], license: &str) -> Zip {
+    let zip = zip::ZipArchive::new(std::fs::File::open(out).unwrap()).unwrap();
+    let names: Vec<String> = zip.file_names().map(|n| n.unwrap().into_owned()).collect();
+    let license = format!("documentation/licenses/{license}");
+    let expected: Vec<&str> = [&["modelDescription.xml"], binaries]
+        .concat()
+        .into_iter()
+        .chain(["documentation/index.html", &license])
+        .collect();
+    assert_eq!(names, expected);
+    zip
+}
+
+/// The bytes of the entry `name`.
+fn entry(zip: &mut Zip, name: &str) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    std::io::Read::read_to_end(&mut zip.by_name(name).unwrap(), &mut bytes).unwrap();
+    bytes
+}
+
 #[test]
 fn libraries_of_three_platforms_land_in_their_folders() {
     let product = &product::AMB_CONTROLLER;
@@ -54,25 +78,13 @@ fn libraries_of_three_platforms_land_in_their_folders() {
     );
     let out = scratch.0.join("out/AmbController.fmu");
     write_archive(&out, &entries).unwrap();
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
-    let names: Vec<String> = zip.file_names().map(|n| n.unwrap().into_owned()).collect();
-    assert_eq!(
-        names,
-        [
-            "modelDescription.xml",
-            "binaries/linux64/AmbController.so",
-            "binaries/win64/AmbController.dll",
-            "binaries/darwin64/AmbController.dylib",
-            "documentation/index.html",
-            "documentation/licenses/LICENSE.txt"
-        ]
-    );
-    let mut dll = Vec::new();
-    std::io::Read::read_to_end(
-        &mut zip.by_name("binaries/win64/AmbController.dll").unwrap(),
-        &mut dll,
-    )
-    .unwrap();
+    let binaries_in_zip = [
+        "binaries/linux64/AmbController.so",
+        "binaries/win64/AmbController.dll",
+        "binaries/darwin64/AmbController.dylib",
+    ];
+    let mut zip = fmu_with_entries(&out, &binaries_in_zip, "LICENSE.txt");
+    let dll = entry(&mut zip, "binaries/win64/AmbController.dll");
     assert_eq!(dll, std::fs::read(&binaries[1].1).unwrap());
 }
 
@@ -148,29 +160,15 @@ fn the_fmi3_archive_has_the_fmi3_layout_and_wants_the_fmi3_functions() {
     ];
     let out = scratch.0.join("out/fmi3/RotorAuxBearing.fmu");
     write_fmi3_archive(product, &binaries, None, &out, STAMP).unwrap();
-    let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
-    let names: Vec<String> = zip.file_names().map(|n| n.unwrap().into_owned()).collect();
-    assert_eq!(
-        names,
-        [
-            "modelDescription.xml",
-            "binaries/x86_64-linux/RotorAuxBearing.so",
-            "binaries/x86_64-windows/RotorAuxBearing.dll",
-            "documentation/index.html",
-            "documentation/licenses/license.txt"
-        ]
-    );
-    let mut text = String::new();
-    std::io::Read::read_to_string(&mut zip.by_name("modelDescription.xml").unwrap(), &mut text)
-        .unwrap();
+    let binaries_in_zip = [
+        "binaries/x86_64-linux/RotorAuxBearing.so",
+        "binaries/x86_64-windows/RotorAuxBearing.dll",
+    ];
+    let mut zip = fmu_with_entries(&out, &binaries_in_zip, "license.txt");
+    let text = String::from_utf8(entry(&mut zip, "modelDescription.xml")).unwrap();
     assert_eq!(text, xml);
     assert!(text.contains("fmiVersion=\"3.0\""));
-    let mut html = String::new();
-    std::io::Read::read_to_string(
-        &mut zip.by_name("documentation/index.html").unwrap(),
-        &mut html,
-    )
-    .unwrap();
+    let html = String::from_utf8(entry(&mut zip, "documentation/index.html")).unwrap();
     assert!(html.contains("FMI 3.0 FMU"), "the page says which standard");
 
     // the FMI 2.0-only library of today: 75 - 1 (fmi3ActivateModelPartition is Scheduled
