@@ -3,7 +3,7 @@
 //! closed form, backward whirl counts only once sustained, and `rotor-studies drop` writes its
 //! table, resumes an interrupted sweep to the same table and refuses a changed set-up.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 mod common;
 use common::*;
@@ -435,6 +435,14 @@ fn table_rows(path: &Path) -> Vec<String> {
     rows
 }
 
+/// A scratch folder `name` and the output of the single drop `{base} --mu 0.075` written in
+/// it as `one` (`one.csv`, `one-figures.csv`, …).
+fn drop_at_mu_0075(name: &str, base: &str) -> (PathBuf, String) {
+    let d = dir(name);
+    let out = studies(&command(&format!("{base} --mu 0.075"), &d.join("one")));
+    (d, out)
+}
+
 /// `drop` writes the history, the events, the figures (the columns of FIGURE_COLUMNS) and the
 /// picture; a sweep writes one row per point with the same figures: the sweep's row at
 /// μ = 0.075 equals the single drop's. An interrupted sweep (its last row gone, another cut off
@@ -442,10 +450,8 @@ fn table_rows(path: &Path) -> Vec<String> {
 /// refused, --fresh starts over.
 #[test]
 fn drop_writes_its_table_and_a_sweep_resumes_to_the_same_table() {
-    let d = dir("cli");
     let base = "drop --race-motion rotating --duration 0.03 --threads 2";
-    let one = d.join("one");
-    let out = studies(&command(&format!("{base} --mu 0.075"), &one));
+    let (d, out) = drop_at_mu_0075("cli", base);
     assert!(
         out.contains("first impact") && out.contains("levitated at Ω = 1285.30"),
         "{out}"
@@ -538,10 +544,8 @@ fn drop_refuses_what_it_cannot_run() {
 /// take --drive-mode torque with --drive-torque (refused in speed mode) and print the mode.
 #[test]
 fn the_drive_mode_is_in_the_table_and_the_fingerprint() {
-    let d = dir("torque");
     let base = "drop --drive-mode torque --duration 0.03 --threads 2";
-    let one = d.join("one");
-    let out = studies(&command(&format!("{base} --mu 0.075"), &one));
+    let (d, out) = drop_at_mu_0075("torque", base);
     assert!(
         out.contains("drive: torque (zero torque from t = 0.01 s)"),
         "{out}"

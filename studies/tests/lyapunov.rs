@@ -419,6 +419,11 @@ fn variational_equations_match_finite_differences_across_a_contact() {
     assert!(diff <= 1e-6, "{} against {fd}", flow.tangent());
 }
 
+/// |m − I|: the largest element of a 4 × 4 saltation matrix's difference from the identity.
+fn off_identity(m: &DMatrix<f64>) -> f64 {
+    (m - DMatrix::<f64>::identity(4, 4)).amax()
+}
+
 /// The saltation matrix S of an event against central differences across it: with M the
 /// derivative of the flow over [t_e − τ, t_e + τ] through the event and Φ∓ those of the
 /// single-mode flows over [t_e − τ, t_e] and [t_e, t_e + τ] (each mode's law alone, events
@@ -474,16 +479,12 @@ fn saltation_at_an_impact_is_the_identity_by_finite_differences() {
     probe.advance_to(before.time() + 2.0 * tau).unwrap();
     let t_event = probe.system().events_since(seen).next().unwrap().time;
     let (s_fd, s) = saltation_by_differences(&before, t_event, tau, tight);
-    let id = DMatrix::<f64>::identity(4, 4);
-    eprintln!(
-        "impact: |S − I| = {:.2e}, |S_fd − I| = {:.2e}",
-        (&s - &id).amax(),
-        (&s_fd - &id).amax()
-    );
+    let (s_off, s_fd_off) = (off_identity(&s), off_identity(&s_fd));
+    eprintln!("impact: |S − I| = {s_off:.2e}, |S_fd − I| = {s_fd_off:.2e}");
     let p = case.params;
     let bound =
         p.linear_stiffness / (p.mass * p.natural_frequency()) * 10.0 * tight.event_time_tolerance;
-    assert!((&s - &id).amax() <= bound, "S = {s}");
+    assert!(s_off <= bound, "S = {s}");
     assert!((&s_fd - &s).amax() <= 1e-6, "S_fd = {s_fd}");
 }
 
@@ -534,13 +535,12 @@ fn saltation_at_a_stick_matches_finite_differences() {
     let tau = 2e-5;
     let (before, t_event) = before_event(&sim, ContactEventKind::Stick, 0.05, tau);
     let (s_fd, s) = saltation_by_differences(&before, t_event, tau, tight);
-    let id = DMatrix::<f64>::identity(4, 4);
+    let s_off = off_identity(&s);
     eprintln!(
-        "stick at {t_event:.6} s: |S − I| = {:.3}, |S_fd − S| = {:.2e}\nS = {s}",
-        (&s - &id).amax(),
+        "stick at {t_event:.6} s: |S − I| = {s_off:.3}, |S_fd − S| = {:.2e}\nS = {s}",
         (&s_fd - &s).amax()
     );
-    assert!((&s - &id).amax() > 0.1, "the stick is not the identity");
+    assert!(s_off > 0.1, "the stick is not the identity");
     assert!((&s_fd - &s).amax() <= 1e-6 * s.amax(), "S_fd = {s_fd}");
     // ∇v_s in (x/c, y/c, vx/(cω_n), vy/(cω_n)) at the stick, by differences of v_s.
     let states = tangent_states(&before);

@@ -128,6 +128,19 @@ pub unsafe fn serialized_fmu_state_size<I: Glue>(
     Ok(())
 }
 
+/// The importer's `serializedState` buffer of `size` elements of the header's one-byte type,
+/// as bytes to write.
+unsafe fn serialized_bytes_mut<'a, B>(p: *mut B, size: usize) -> Result<&'a mut [u8], Failure> {
+    const { assert!(size_of::<B>() == 1) };
+    unsafe { output(p.cast::<u8>(), size, "serializedState", "size") }
+}
+
+/// The same buffer as bytes to read.
+unsafe fn serialized_bytes<'a, B>(p: *const B, size: usize) -> Result<&'a [u8], Failure> {
+    const { assert!(size_of::<B>() == 1) };
+    unsafe { input(p.cast::<u8>(), size, "serializedState", "size") }
+}
+
 /// Writes the bytes of `fmu_state` to the first bytes of `serialized_state` (`size` may be
 /// larger than needed); the bytes are the header's one-byte type.
 pub unsafe fn serialize_fmu_state<I: Glue, B>(
@@ -136,15 +149,7 @@ pub unsafe fn serialize_fmu_state<I: Glue, B>(
     serialized_state: *mut B,
     size: usize,
 ) -> Result<(), Failure> {
-    const { assert!(size_of::<B>() == 1) };
-    let out = unsafe {
-        output(
-            serialized_state.cast::<u8>(),
-            size,
-            "serializedState",
-            "size",
-        )?
-    };
+    let out = unsafe { serialized_bytes_mut(serialized_state, size)? };
     let bytes = stored(inst, fmu_state)?.to_bytes();
     if size < bytes.len() {
         return Err(Failure::error(format!(
@@ -165,15 +170,7 @@ pub unsafe fn deserialize_fmu_state<I: Glue, B>(
     size: usize,
     fmu_state: *mut *mut c_void,
 ) -> Result<(), Failure> {
-    const { assert!(size_of::<B>() == 1) };
-    let bytes = unsafe {
-        input(
-            serialized_state.cast::<u8>(),
-            size,
-            "serializedState",
-            "size",
-        )?
-    };
+    let bytes = unsafe { serialized_bytes(serialized_state, size)? };
     let slot = unsafe { out_value(fmu_state, I::FMU_STATE)? };
     let snapshot = I::Snapshot::from_bytes(bytes)
         .map_err(|why| Failure::error(format!("serializedState ({size} bytes) refused: {why}")))?;

@@ -344,7 +344,7 @@ const CALLS: &[Call] = &[
 
 /// The calls that FMI 2.0.4 §4.2.4 (Co-Simulation state machine) forbids in each state,
 /// written from the standard's table rather than from the glue's masks.
-fn illegal_in(state: St) -> &'static [&'static str] {
+fn illegal_in(state: St) -> Vec<&'static str> {
     const STATUS: [&str; 5] = [
         "fmi2GetStatus",
         "fmi2GetRealStatus",
@@ -353,7 +353,7 @@ fn illegal_in(state: St) -> &'static [&'static str] {
         "fmi2GetStringStatus",
     ];
     match state {
-        St::Instantiated => &[
+        St::Instantiated => vec![
             "fmi2ExitInitializationMode",
             "fmi2Terminate",
             "fmi2DoStep",
@@ -370,7 +370,7 @@ fn illegal_in(state: St) -> &'static [&'static str] {
             STATUS[3],
             STATUS[4],
         ],
-        St::InitializationMode => &[
+        St::InitializationMode => vec![
             "fmi2SetupExperiment",
             "fmi2EnterInitializationMode",
             "fmi2Terminate",
@@ -383,25 +383,19 @@ fn illegal_in(state: St) -> &'static [&'static str] {
             STATUS[3],
             STATUS[4],
         ],
-        St::StepComplete => &[
+        St::StepComplete => vec![
             "fmi2SetupExperiment",
             "fmi2EnterInitializationMode",
             "fmi2ExitInitializationMode",
             "fmi2CancelStep",
         ],
-        St::StepFailed => &[
-            "fmi2SetupExperiment",
-            "fmi2EnterInitializationMode",
-            "fmi2ExitInitializationMode",
-            "fmi2DoStep",
-            "fmi2CancelStep",
-            "fmi2SetReal",
-            "fmi2SetInteger",
-            "fmi2SetBoolean",
-            "fmi2SetString",
-            "fmi2SetRealInputDerivatives",
-        ],
-        St::Terminated | St::Error => REFUSED_WHEN_TERMINATED_OR_IN_ERROR,
+        // As after fmi2Terminate, but fmi2Terminate itself is legal in Step Failed.
+        St::StepFailed => REFUSED_WHEN_TERMINATED_OR_IN_ERROR
+            .iter()
+            .filter(|&&name| name != "fmi2Terminate")
+            .copied()
+            .collect(),
+        St::Terminated | St::Error => REFUSED_WHEN_TERMINATED_OR_IN_ERROR.to_vec(),
     }
 }
 
@@ -409,7 +403,7 @@ fn illegal_in(state: St) -> &'static [&'static str] {
 fn every_function_in_a_wrong_state_is_an_illegal_call_sequence() {
     let mut checked = 0;
     for state in ALL_STATES {
-        for &name in illegal_in(state) {
+        for name in illegal_in(state) {
             let (_, call) = CALLS
                 .iter()
                 .find(|(n, _)| *n == name)

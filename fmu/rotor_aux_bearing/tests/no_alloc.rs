@@ -366,24 +366,21 @@ fn assert_no_allocation(logging: Logging, drop: Drop) {
     assert_eq!(w.allocations, 0, "{case}");
 }
 
-#[test]
-fn no_allocation_with_logging_off() {
-    assert_no_allocation(Logging::Off, Drop::Levitated);
+/// One test per logging mode and drop: `name: logging, drop;`.
+macro_rules! no_allocation_tests {
+    ($($name:ident: $logging:ident, $drop:ident;)*) => {$(
+        #[test]
+        fn $name() {
+            assert_no_allocation(Logging::$logging, Drop::$drop);
+        }
+    )*};
 }
 
-#[test]
-fn no_allocation_with_log_events_disabled() {
-    assert_no_allocation(Logging::OnWithoutEvents, Drop::Levitated);
-}
-
-#[test]
-fn no_allocation_with_stick_slip_logging_off() {
-    assert_no_allocation(Logging::Off, Drop::StickSlip);
-}
-
-#[test]
-fn no_allocation_with_stick_slip_log_events_disabled() {
-    assert_no_allocation(Logging::OnWithoutEvents, Drop::StickSlip);
+no_allocation_tests! {
+    no_allocation_with_logging_off: Off, Levitated;
+    no_allocation_with_log_events_disabled: OnWithoutEvents, Levitated;
+    no_allocation_with_stick_slip_logging_off: Off, StickSlip;
+    no_allocation_with_stick_slip_log_events_disabled: OnWithoutEvents, StickSlip;
 }
 
 /// With logEvents on the same frames deliver one message per event, which may allocate
