@@ -316,6 +316,26 @@ macro_rules! impl_glue {
 
         $crate::impl_tagged!(Instance, MAGIC);
 
+        impl<M: $crate::CoSimModel> Instance<M> {
+            /// The parts of this instance an FMU state saves.
+            pub(crate) fn saved(&self) -> $crate::snapshot::Saved<State, Clock, M> {
+                $crate::snapshot::Saved {
+                    state: self.state,
+                    experiment: self.experiment,
+                    clock: self.clock,
+                    model: self.model.clone(),
+                }
+            }
+
+            /// Puts back the parts an FMU state saved (see [`Self::saved`]).
+            pub(crate) fn put_back(&mut self, saved: &$crate::snapshot::Saved<State, Clock, M>) {
+                self.model = saved.model.clone();
+                self.experiment = saved.experiment;
+                self.clock = saved.clock;
+                self.state = saved.state;
+            }
+        }
+
         impl<M: $crate::CoSimModel> $crate::glue::Glue for Instance<M> {
             type Snapshot = Snapshot<M>;
             const FMU_STATE: &'static str = $fmu_state;

@@ -5,6 +5,17 @@ use crate::frame::StateSet;
 use crate::serial::{self, Reader, Writer};
 use crate::traits::CoSimModel;
 
+/// What an FMU state saves of an instance in both glues: the state-machine state, the
+/// experiment, the clock and the model (`S` and `C`: the glue's state and clock types).
+/// [`crate::impl_glue!`] gives each instance `saved` and `put_back`.
+#[derive(Clone, Debug)]
+pub struct Saved<S, C, M> {
+    pub state: S,
+    pub experiment: Experiment,
+    pub clock: C,
+    pub model: M,
+}
+
 /// Experiment settings (`fmi2SetupExperiment`, `fmi3EnterInitializationMode`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Experiment {

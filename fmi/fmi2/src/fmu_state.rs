@@ -12,7 +12,7 @@ use crate::sys::{fmi2Status, fmi2Status_fmi2Pending};
 use super::instance::{Clock, Instance};
 use super::state_machine::{self, State};
 use fmi_core::glue;
-use fmi_core::snapshot::{self as parts, Experiment};
+use fmi_core::snapshot::{self as parts, Experiment, Saved};
 use fmi_core::CoSimModel;
 
 const SNAPSHOT_MAGIC: u64 = 0x5275_7374_5374_6174;
@@ -21,20 +21,14 @@ const SNAPSHOT_MAGIC: u64 = 0x5275_7374_5374_6174;
 #[derive(Clone, Debug)]
 pub struct Snapshot<M: CoSimModel> {
     magic: u64,
-    pub(crate) state: State,
-    pub(crate) experiment: Experiment,
-    pub(crate) clock: Clock,
-    pub(crate) model: M,
+    pub(crate) saved: Saved<State, Clock, M>,
 }
 
 impl<M: CoSimModel> Snapshot<M> {
     pub(crate) fn of(instance: &Instance<M>) -> Self {
         Snapshot {
             magic: SNAPSHOT_MAGIC,
-            state: instance.state,
-            experiment: instance.experiment,
-            clock: instance.clock,
-            model: instance.model.clone(),
+            saved: instance.saved(),
         }
     }
 }
@@ -42,15 +36,16 @@ impl<M: CoSimModel> Snapshot<M> {
 impl<M: CoSimModel> glue::Snapshot for Snapshot<M> {
     /// The bytes of `fmi2SerializeFMUstate`: envelope, glue part, model part.
     fn to_bytes(&self) -> Vec<u8> {
-        parts::seal(&self.model, |w| {
-            parts::write_state(w, self.state);
-            self.experiment.write(w);
-            w.f64(self.clock.time);
-            w.f64(self.clock.last_successful_time);
+        let saved = &self.saved;
+        parts::seal(&saved.model, |w| {
+            parts::write_state(w, saved.state);
+            saved.experiment.write(w);
+            w.f64(saved.clock.time);
+            w.f64(saved.clock.last_successful_time);
             // fmi2Status is an unsigned or a signed C enum, depending on the platform's bindgen.
             #[allow(clippy::unnecessary_cast)]
-            w.u32(self.clock.last_step_status as u32);
-            w.bool(self.clock.terminated);
+            w.u32(saved.clock.last_step_status as u32);
+            w.bool(saved.clock.terminated);
         })
     }
 
@@ -80,10 +75,12 @@ impl<M: CoSimModel> glue::Snapshot for Snapshot<M> {
         })?;
         Ok(Snapshot {
             magic: SNAPSHOT_MAGIC,
-            state,
-            experiment,
-            clock,
-            model,
+            saved: Saved {
+                state,
+                experiment,
+                clock,
+                model,
+            },
         })
     }
 }

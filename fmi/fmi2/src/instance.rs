@@ -129,18 +129,15 @@ impl<M: CoSimModel> Instance<M> {
     /// restoring a state saved before an error leaves the Error state), if this instance can
     /// be in its state.
     pub(crate) fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), Failure> {
-        if !self.can_be_in(snapshot.state) {
+        if !self.can_be_in(snapshot.saved.state) {
             return Err(Failure::error(format!(
                 "argument FMUstate was taken in state {} of an instance of the other \
                  interface type: this instance is {}",
-                snapshot.state,
+                snapshot.saved.state,
                 self.interface.name()
             )));
         }
-        self.model = snapshot.model.clone();
-        self.experiment = snapshot.experiment;
-        self.clock = snapshot.clock;
-        self.state = snapshot.state;
+        self.put_back(&snapshot.saved);
         Ok(())
     }
 

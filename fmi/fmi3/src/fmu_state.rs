@@ -6,7 +6,7 @@
 //! refused by name (and the other way round: the tag is no FMI 2.0 state bit).
 
 use fmi_core::glue;
-use fmi_core::snapshot::{self as parts, Experiment};
+use fmi_core::snapshot::{self as parts, Experiment, Saved};
 use fmi_core::CoSimModel;
 
 use crate::instance::{Clock, Instance};
@@ -21,13 +21,10 @@ pub const GLUE_TAG: u32 = u32::from_le_bytes(*b"FMI3");
 #[derive(Clone, Debug)]
 pub struct Snapshot<M: CoSimModel> {
     magic: u64,
-    pub(crate) state: State,
     /// The interface the state was taken with (a state restores only into an instance of the
     /// same interface type and Co-Simulation flags).
     pub(crate) interface: Interface,
-    pub(crate) experiment: Experiment,
-    pub(crate) clock: Clock,
-    pub(crate) model: M,
+    pub(crate) saved: Saved<State, Clock, M>,
 }
 
 fmi_core::impl_tagged!(Snapshot, SNAPSHOT_MAGIC);
@@ -57,11 +54,8 @@ impl<M: CoSimModel> Snapshot<M> {
     pub(crate) fn of(instance: &Instance<M>) -> Self {
         Snapshot {
             magic: SNAPSHOT_MAGIC,
-            state: instance.state,
             interface: instance.interface,
-            experiment: instance.experiment,
-            clock: instance.clock,
-            model: instance.model.clone(),
+            saved: instance.saved(),
         }
     }
 }
@@ -69,13 +63,14 @@ impl<M: CoSimModel> Snapshot<M> {
 impl<M: CoSimModel> glue::Snapshot for Snapshot<M> {
     /// The bytes of `fmi3SerializeFMUState`: envelope, glue part, model part.
     fn to_bytes(&self) -> Vec<u8> {
-        parts::seal(&self.model, |w| {
+        let saved = &self.saved;
+        parts::seal(&saved.model, |w| {
             w.u32(GLUE_TAG);
-            parts::write_state(w, self.state);
+            parts::write_state(w, saved.state);
             w.u32(interface_code(self.interface));
-            self.experiment.write(w);
-            w.f64(self.clock.time);
-            w.bool(self.clock.terminated);
+            saved.experiment.write(w);
+            w.f64(saved.clock.time);
+            w.bool(saved.clock.terminated);
         })
     }
 
@@ -100,11 +95,13 @@ impl<M: CoSimModel> glue::Snapshot for Snapshot<M> {
         })?;
         Ok(Snapshot {
             magic: SNAPSHOT_MAGIC,
-            state,
             interface,
-            experiment,
-            clock,
-            model,
+            saved: Saved {
+                state,
+                experiment,
+                clock,
+                model,
+            },
         })
     }
 }

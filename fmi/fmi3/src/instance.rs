@@ -190,19 +190,18 @@ impl<M: CoSimModel> Instance<M> {
     /// restoring a state saved before an error leaves the Error state), if this instance can
     /// be in its state.
     pub(crate) fn restore(&mut self, snapshot: &Snapshot<M>) -> Result<(), Failure> {
-        if snapshot.interface.kind() != self.interface.kind() || !self.can_be_in(snapshot.state) {
+        if snapshot.interface.kind() != self.interface.kind()
+            || !self.can_be_in(snapshot.saved.state)
+        {
             return Err(Failure::error(format!(
                 "argument FMUState was taken in state {} of an instance for {}: this \
                  instance is for {}",
-                snapshot.state,
+                snapshot.saved.state,
                 snapshot.interface.name(),
                 self.interface.name()
             )));
         }
-        self.model = snapshot.model.clone();
-        self.experiment = snapshot.experiment;
-        self.clock = snapshot.clock;
-        self.state = snapshot.state;
+        self.put_back(&snapshot.saved);
         Ok(())
     }
 
