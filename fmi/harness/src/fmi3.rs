@@ -267,28 +267,13 @@ impl Fmu3 {
         }
     }
 
-    pub fn exit_initialization_mode(&self) -> fmi3Status {
-        unsafe { (self.api.fmi3ExitInitializationMode.unwrap())(self.c) }
-    }
-
-    pub fn enter_event_mode(&self) -> fmi3Status {
-        unsafe { (self.api.fmi3EnterEventMode.unwrap())(self.c) }
-    }
-
-    pub fn enter_step_mode(&self) -> fmi3Status {
-        unsafe { (self.api.fmi3EnterStepMode.unwrap())(self.c) }
-    }
-
-    pub fn enter_continuous_time_mode(&self) -> fmi3Status {
-        unsafe { (self.api.fmi3EnterContinuousTimeMode.unwrap())(self.c) }
-    }
-
-    pub fn terminate(&self) -> fmi3Status {
-        unsafe { (self.api.fmi3Terminate.unwrap())(self.c) }
-    }
-
-    pub fn reset(&self) -> fmi3Status {
-        unsafe { (self.api.fmi3Reset.unwrap())(self.c) }
+    fmu_calls! {
+        exit_initialization_mode() -> fmi3Status = fmi3ExitInitializationMode;
+        enter_event_mode() -> fmi3Status = fmi3EnterEventMode;
+        enter_step_mode() -> fmi3Status = fmi3EnterStepMode;
+        enter_continuous_time_mode() -> fmi3Status = fmi3EnterContinuousTimeMode;
+        terminate() -> fmi3Status = fmi3Terminate;
+        reset() -> fmi3Status = fmi3Reset;
     }
 
     pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> fmi3Status {
@@ -385,16 +370,10 @@ impl Fmu3 {
         }
     }
 
-    pub fn get_fmu_state(&self, state: &mut fmi3FMUState) -> fmi3Status {
-        unsafe { (self.api.fmi3GetFMUState.unwrap())(self.c, state) }
-    }
-
-    pub fn set_fmu_state(&self, state: fmi3FMUState) -> fmi3Status {
-        unsafe { (self.api.fmi3SetFMUState.unwrap())(self.c, state) }
-    }
-
-    pub fn free_fmu_state(&self, state: &mut fmi3FMUState) -> fmi3Status {
-        unsafe { (self.api.fmi3FreeFMUState.unwrap())(self.c, state) }
+    fmu_calls! {
+        get_fmu_state(state: &mut fmi3FMUState) -> fmi3Status = fmi3GetFMUState;
+        set_fmu_state(state: fmi3FMUState) -> fmi3Status = fmi3SetFMUState;
+        free_fmu_state(state: &mut fmi3FMUState) -> fmi3Status = fmi3FreeFMUState;
     }
 
     /// The bytes of `state` (size, then serialize); panics unless both are OK.
@@ -417,8 +396,8 @@ impl Fmu3 {
         }
     }
 
-    pub fn set_time(&self, t: f64) -> fmi3Status {
-        unsafe { (self.api.fmi3SetTime.unwrap())(self.c, t) }
+    fmu_calls! {
+        set_time(t: f64) -> fmi3Status = fmi3SetTime;
     }
 
     pub fn set_continuous_states(&self, x: &[f64]) -> fmi3Status {

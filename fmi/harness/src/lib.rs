@@ -13,6 +13,18 @@
 //! let api3 = fmi_harness::fmi3::Api::load(&ROTOR.path().unwrap()).unwrap();
 //! ```
 
+/// Methods of an FMU wrapper (`self.api`, `self.c`) that hand their arguments, after the
+/// instance, to one C function of the API and return its status:
+/// `name(argument: Type, …) -> Status = api_field;`.
+macro_rules! fmu_calls {
+    ($($(#[$doc:meta])* $name:ident($($arg:ident: $ty:ty),*) -> $status:ty = $field:ident;)*) => {$(
+        $(#[$doc])*
+        pub fn $name(&self $(, $arg: $ty)*) -> $status {
+            unsafe { (self.api.$field.unwrap())(self.c $(, $arg)*) }
+        }
+    )*};
+}
+
 pub mod fmi2;
 pub mod fmi3;
 

@@ -80,12 +80,9 @@ impl Fmu {
         }
     }
 
-    pub fn enter_init(&self) -> fmi2Status {
-        unsafe { (self.api.enter_initialization_mode.unwrap())(self.c) }
-    }
-
-    pub fn exit_init(&self) -> fmi2Status {
-        unsafe { (self.api.exit_initialization_mode.unwrap())(self.c) }
+    fmu_calls! {
+        enter_init() -> fmi2Status = enter_initialization_mode;
+        exit_init() -> fmi2Status = exit_initialization_mode;
     }
 
     /// SetupExperiment(start 0, no stop), Enter and Exit: all OK, and nothing logged but the
@@ -111,12 +108,9 @@ impl Fmu {
         assert_eq!(self.exit_init(), OK);
     }
 
-    pub fn terminate(&self) -> fmi2Status {
-        unsafe { (self.api.terminate.unwrap())(self.c) }
-    }
-
-    pub fn reset(&self) -> fmi2Status {
-        unsafe { (self.api.reset.unwrap())(self.c) }
+    fmu_calls! {
+        terminate() -> fmi2Status = terminate;
+        reset() -> fmi2Status = reset;
     }
 
     pub fn do_step(&self, t: f64, h: f64) -> fmi2Status {
@@ -236,8 +230,8 @@ impl Fmu {
         (status, value)
     }
 
-    pub fn cancel_step(&self) -> fmi2Status {
-        unsafe { (self.api.cancel_step.unwrap())(self.c) }
+    fmu_calls! {
+        cancel_step() -> fmi2Status = cancel_step;
     }
 
     pub fn get_fmu_state(&self) -> fmi2Status {
@@ -298,9 +292,9 @@ impl Drop for Fmu {
 // refused with fmi2Error), so these wrappers pass it on without being `unsafe`.
 #[allow(clippy::not_unsafe_ptr_arg_deref)]
 impl Fmu {
-    /// `fmi2GetFMUstate` into `*state` (NULL: a new state); the status.
-    pub fn get_state_into(&self, state: &mut fmi2FMUstate) -> fmi2Status {
-        unsafe { (self.api.get_fmu_state.unwrap())(self.c, state) }
+    fmu_calls! {
+        /// `fmi2GetFMUstate` into `*state` (NULL: a new state); the status.
+        get_state_into(state: &mut fmi2FMUstate) -> fmi2Status = get_fmu_state;
     }
 
     /// A new FMU state; panics unless OK.
@@ -318,12 +312,9 @@ impl Fmu {
         state
     }
 
-    pub fn set_state(&self, state: fmi2FMUstate) -> fmi2Status {
-        unsafe { (self.api.set_fmu_state.unwrap())(self.c, state) }
-    }
-
-    pub fn free_state(&self, state: &mut fmi2FMUstate) -> fmi2Status {
-        unsafe { (self.api.free_fmu_state.unwrap())(self.c, state) }
+    fmu_calls! {
+        set_state(state: fmi2FMUstate) -> fmi2Status = set_fmu_state;
+        free_state(state: &mut fmi2FMUstate) -> fmi2Status = free_fmu_state;
     }
 
     /// The bytes of `fmi2SerializeFMUstate`; panics unless size and serialize are OK.
