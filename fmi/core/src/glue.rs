@@ -247,20 +247,25 @@ macro_rules! impl_tagged {
 /// The frame of a glue's instance ([`crate::frame::Frame`] and the `run` of every function)
 /// and the [`crate::registry::Tagged`], [`Glue`] and [`crate::model_exchange::Glue`] impls of
 /// its `Instance<M>` (in scope with its `Snapshot<M>`, `Logger`, `State`, `FnSpec` and `MAGIC`;
-/// its interface has `kind()` and `name()`),
+/// its interface has `kind()` and `name()`; its `Clock` has `Clock::at(time)`),
 /// whose fields are named alike in both glues: `magic`, `logger.filter`, `fmu_states`,
-/// `state`, `model`, `clock.time`, `clock.terminated`; its
-/// inherent `restore` (with the version's check) and `reset` do the rest. The arguments: the
-/// header's instance and status types and statuses, the interface kind, how messages say
-/// how an instance was instantiated, the header's spelling of the FMU-state argument and the
-/// C names of the size inquiry and of `CompletedIntegratorStep`.
+/// `state`, `experiment`, `model`, `clock.time`, `clock.terminated`; its
+/// inherent `restore` (with the version's check) and `on_setup_experiment` (what the version
+/// sets besides the experiment and the clock's time) do the rest. Also the instance's
+/// `Drop` (its FMU states freed), the raw-pointer functions (`from`/`into` the C handle,
+/// named as the arguments say, `free`), `model()`, `saved()` and `put_back()`. The arguments:
+/// the header's instance and status types and statuses, the interface kind, how messages say
+/// how an instance was instantiated, the header's spelling of the FMU-state argument, the
+/// C names of the size inquiry and of `CompletedIntegratorStep`, and the names of the
+/// raw-pointer functions.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! impl_glue {
     (handle: $handle:ty, status: $status:ty, discard: $discard:expr, error: $error:expr,
      fatal: $fatal:expr, kind: $kind:ty, instantiated: $instantiated:literal,
      fmu_state: $fmu_state:literal, size_function: $size_function:literal,
-     completed_integrator_step: $completed_integrator_step:literal) => {
+     completed_integrator_step: $completed_integrator_step:literal,
+     raw: $from_raw:ident $into_raw:ident) => {
         impl<M: $crate::CoSimModel> $crate::frame::Frame for Instance<M> {
             type Status = $status;
             type State = State;
@@ -316,7 +321,42 @@ macro_rules! impl_glue {
 
         $crate::impl_tagged!(Instance, MAGIC);
 
+        impl<M: $crate::CoSimModel> Drop for Instance<M> {
+            fn drop(&mut self) {
+                self.fmu_states.free_all::<Snapshot<M>>();
+            }
+        }
+
         impl<M: $crate::CoSimModel> Instance<M> {
+            /// The instance behind `c`, or `None` for NULL or a pointer that is not a live
+            /// instance.
+            ///
+            /// # Safety
+            #[doc = concat!("`c` must be NULL or a pointer returned by [`Self::",
+                        stringify!($into_raw), "`] and not yet freed.")]
+            pub unsafe fn $from_raw<'a>(c: $handle) -> Option<&'a mut Self> {
+                unsafe { $crate::registry::live(c) }
+            }
+
+            /// The model inside (for a model's own tests, which look behind the C functions).
+            pub fn model(&self) -> &M {
+                &self.model
+            }
+
+            pub(crate) fn $into_raw(self: Box<Self>) -> $handle {
+                $crate::registry::into_raw(self)
+            }
+
+            /// Frees the instance behind `c` (a no-op for NULL or a pointer that is not an
+            /// instance).
+            ///
+            /// # Safety
+            #[doc = concat!("As for [`Self::", stringify!($from_raw),
+                        "`]; `c` must not be used afterwards.")]
+            pub(crate) unsafe fn free(c: $handle) {
+                unsafe { $crate::registry::free_live::<Self>(c) }
+            }
+
             /// The parts of this instance an FMU state saves.
             pub(crate) fn saved(&self) -> $crate::snapshot::Saved<State, Clock, M> {
                 $crate::snapshot::Saved {
@@ -358,15 +398,24 @@ macro_rules! impl_glue {
             }
 
             fn set_experiment(&mut self, start: f64, stop: Option<f64>, tolerance: Option<f64>) {
-                Instance::set_experiment(self, start, stop, tolerance);
+                self.experiment.start_time = start;
+                self.experiment.stop_time = stop;
+                self.clock.time = start;
+                Instance::on_setup_experiment(self, start);
+                self.model.setup_experiment(start, tolerance);
             }
 
             fn terminate(&mut self) {
                 self.state = State::Terminated;
             }
 
+            /// Start values, experiment defaults, clock at 0, state Instantiated; the logging
+            /// settings stay as the importer set them.
             fn reset(&mut self) {
-                Instance::reset(self);
+                self.model = M::new();
+                self.experiment = $crate::snapshot::Experiment::default();
+                self.clock = Clock::at(0.0);
+                self.state = State::Instantiated;
             }
         }
 

@@ -8,7 +8,7 @@ use crate::sys::{
 };
 use fmi_core::index::{describe, ValueType, VariableIndex};
 use fmi_core::logging::Log;
-use fmi_core::registry::{self, Registry};
+use fmi_core::registry::Registry;
 use fmi_core::setting::{settable, SettingPhase};
 use fmi_core::snapshot::Experiment;
 use fmi_core::{step, values, CoSimModel, Failure, LogCategory, StepResult};
@@ -81,12 +81,6 @@ pub struct Instance<M: CoSimModel> {
     pub(crate) fmu_states: Registry,
 }
 
-impl<M: CoSimModel> Drop for Instance<M> {
-    fn drop(&mut self) {
-        self.fmu_states.free_all::<Snapshot<M>>();
-    }
-}
-
 impl<M: CoSimModel> Instance<M> {
     pub(crate) fn new(
         callbacks: fmi2CallbackFunctions,
@@ -141,52 +135,10 @@ impl<M: CoSimModel> Instance<M> {
         Ok(())
     }
 
-    /// The instance behind `c`, or `None` for NULL or a pointer that is not a live instance.
-    ///
-    /// # Safety
-    /// `c` must be NULL or a pointer returned by [`Self::into_component`] and not yet freed.
-    pub unsafe fn from_component<'a>(c: fmi2Component) -> Option<&'a mut Self> {
-        unsafe { registry::live(c) }
-    }
-
-    /// The model inside (for a model's own tests, which look behind the C functions).
-    pub fn model(&self) -> &M {
-        &self.model
-    }
-
-    pub(crate) fn into_component(self: Box<Self>) -> fmi2Component {
-        registry::into_raw(self)
-    }
-
-    /// Frees the instance behind `c` (a no-op for NULL or a pointer that is not an instance).
-    ///
-    /// # Safety
-    /// As for [`Self::from_component`]; `c` must not be used afterwards.
-    pub(crate) unsafe fn free(c: fmi2Component) {
-        unsafe { registry::free_live::<Self>(c) }
-    }
-
-    /// `fmi2Reset`: start values, experiment defaults, state Instantiated; the logging settings
-    /// stay as the importer set them.
-    pub(crate) fn reset(&mut self) {
-        self.model = M::new();
-        self.experiment = Experiment::default();
-        self.clock = Clock::at(0.0);
-        self.state = State::Instantiated;
-    }
-
-    /// The experiment of `fmi_core::glue::setup_experiment`.
-    pub(crate) fn set_experiment(
-        &mut self,
-        start_time: f64,
-        stop_time: Option<f64>,
-        tolerance: Option<f64>,
-    ) {
-        self.experiment.start_time = start_time;
-        self.experiment.stop_time = stop_time;
-        self.clock.time = start_time;
+    /// What `fmi2SetupExperiment` sets besides the experiment and the clock's time
+    /// (`fmi_core::impl_glue!`): the last successful time.
+    pub(crate) fn on_setup_experiment(&mut self, start_time: f64) {
         self.clock.last_successful_time = start_time;
-        self.model.setup_experiment(start_time, tolerance);
     }
 
     // ----- value access -------------------------------------------------------------------
@@ -364,5 +316,6 @@ fmi_core::impl_glue! {
     instantiated: "as",
     fmu_state: "FMUstate",
     size_function: "fmi2SerializedFMUstateSize",
-    completed_integrator_step: "fmi2CompletedIntegratorStep"
+    completed_integrator_step: "fmi2CompletedIntegratorStep",
+    raw: from_component into_component
 }

@@ -6,7 +6,7 @@
 
 use fmi_core::index::{describe, ValueType, VariableIndex};
 use fmi_core::logging::{c_string, CategoryFilter, Log};
-use fmi_core::registry::{self, Registry};
+use fmi_core::registry::Registry;
 use fmi_core::setting::{settable, SettingPhase};
 use fmi_core::snapshot::Experiment;
 use fmi_core::{step, values, CoSimModel, Failure, LogCategory, StepResult};
@@ -101,6 +101,15 @@ pub(crate) struct Clock {
     pub(crate) terminated: bool,
 }
 
+impl Clock {
+    fn at(time: f64) -> Self {
+        Clock {
+            time,
+            terminated: false,
+        }
+    }
+}
+
 /// What `fmi3DoStep` reports besides its status.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct StepReport {
@@ -125,12 +134,6 @@ pub struct Instance<M: CoSimModel> {
     pub(crate) fmu_states: Registry,
 }
 
-impl<M: CoSimModel> Drop for Instance<M> {
-    fn drop(&mut self) {
-        self.fmu_states.free_all::<Snapshot<M>>();
-    }
-}
-
 impl<M: CoSimModel> Instance<M> {
     pub(crate) fn new(logger: Logger, interface: Interface, event_indicators: usize) -> Self {
         Instance {
@@ -140,50 +143,11 @@ impl<M: CoSimModel> Instance<M> {
             interface,
             model: M::new(),
             experiment: Experiment::default(),
-            clock: Clock {
-                time: 0.0,
-                terminated: false,
-            },
+            clock: Clock::at(0.0),
             event_indicators,
             index: VariableIndex::new(M::variables()),
             fmu_states: Registry::new("fmi3GetFMUState or fmi3DeserializeFMUState"),
         }
-    }
-
-    /// The instance behind `c`, or `None` for NULL or a pointer that is not a live instance.
-    ///
-    /// # Safety
-    /// `c` must be NULL or a pointer returned by [`Self::into_raw`] and not yet freed.
-    pub unsafe fn from_raw<'a>(c: fmi3Instance) -> Option<&'a mut Self> {
-        unsafe { registry::live(c) }
-    }
-
-    /// The model inside (for tests that look behind the C functions).
-    pub fn model(&self) -> &M {
-        &self.model
-    }
-
-    pub(crate) fn into_raw(self: Box<Self>) -> fmi3Instance {
-        registry::into_raw(self)
-    }
-
-    /// Frees the instance behind `c` (a no-op for NULL or a foreign pointer).
-    ///
-    /// # Safety
-    /// As for [`Self::from_raw`]; `c` must not be used afterwards.
-    pub(crate) unsafe fn free(c: fmi3Instance) {
-        unsafe { registry::free_live::<Self>(c) }
-    }
-
-    /// `fmi3Reset`: start values, state Instantiated; logging settings stay.
-    pub(crate) fn reset(&mut self) {
-        self.model = M::new();
-        self.experiment = Experiment::default();
-        self.clock = Clock {
-            time: 0.0,
-            terminated: false,
-        };
-        self.state = State::Instantiated;
     }
 
     /// `SetFMUstate`: everything of the snapshot, including the state machine's state (so
@@ -218,18 +182,10 @@ impl<M: CoSimModel> Instance<M> {
         }
     }
 
-    /// The experiment of `fmi_core::glue::setup_experiment`.
-    pub(crate) fn set_experiment(
-        &mut self,
-        start_time: f64,
-        stop_time: Option<f64>,
-        tolerance: Option<f64>,
-    ) {
-        self.experiment.start_time = start_time;
-        self.experiment.stop_time = stop_time;
-        self.clock.time = start_time;
+    /// What `fmi3EnterInitializationMode` sets besides the experiment and the clock's time
+    /// (`fmi_core::impl_glue!`): the state Initialization Mode.
+    pub(crate) fn on_setup_experiment(&mut self, _start_time: f64) {
         self.state = State::InitializationMode;
-        self.model.setup_experiment(start_time, tolerance);
     }
 
     // ----- value access -------------------------------------------------------------------
@@ -464,5 +420,6 @@ fmi_core::impl_glue! {
     instantiated: "for",
     fmu_state: "FMUState",
     size_function: "fmi3SerializedFMUStateSize",
-    completed_integrator_step: "fmi3CompletedIntegratorStep"
+    completed_integrator_step: "fmi3CompletedIntegratorStep",
+    raw: from_raw into_raw
 }
