@@ -71,6 +71,119 @@ pub(crate) fn end(writer: &mut XmlWriter, name: &str) -> io::Result<()> {
     writer.write_event(Event::End(BytesEnd::new(name)))
 }
 
+/// An interface-type element (`ModelExchange`, `CoSimulation`) with its `modelIdentifier`.
+pub(crate) fn interface_element<'a>(name: &'a str, info: &ModelInfo) -> BytesStart<'a> {
+    let mut e = BytesStart::new(name);
+    e.push_attribute(("modelIdentifier", info.model_identifier));
+    e
+}
+
+/// Capability flags as `"true"`/`"false"` attributes, in the order given.
+pub(crate) fn push_flags(e: &mut BytesStart, flags: &[(&str, bool)]) {
+    for &(name, value) in flags {
+        e.push_attribute((name, format_bool(value)));
+    }
+}
+
+/// The FMI 2.0 capability flags both interface types have (`$c`: their capabilities), in the
+/// standard's order.
+macro_rules! shared_flags {
+    ($c:expr) => {
+        [
+            (
+                "canBeInstantiatedOnlyOncePerProcess",
+                $c.can_be_instantiated_only_once_per_process,
+            ),
+            (
+                "canNotUseMemoryManagementFunctions",
+                $c.can_not_use_memory_management_functions,
+            ),
+            ("canGetAndSetFMUstate", $c.can_get_and_set_fmu_state),
+            ("canSerializeFMUstate", $c.can_serialize_fmu_state),
+            (
+                "providesDirectionalDerivative",
+                $c.provides_directional_derivative,
+            ),
+        ]
+    };
+}
+
+/// The declared type a Real of unit `unit` refers to: the first of the table with that unit.
+pub(crate) fn declared_real_type(info: &ModelInfo, unit: &str) -> Option<&'static str> {
+    info.real_types
+        .iter()
+        .find(|t| t.unit == unit)
+        .map(|t| t.name)
+}
+
+/// A variable's element (`ScalarVariable`; FMI 3.0: the element of its type) with the
+/// attributes every variable starts with in both versions: name, valueReference,
+/// description, causality, variability and, where the table sets it, initial.
+pub(crate) fn variable_element<'a>(element: &'a str, v: &Variable) -> BytesStart<'a> {
+    let mut e = BytesStart::new(element);
+    e.push_attribute(("name", v.name));
+    e.push_attribute(("valueReference", v.value_reference.to_string().as_str()));
+    e.push_attribute(("description", v.description));
+    e.push_attribute(("causality", v.causality.as_str()));
+    e.push_attribute(("variability", v.variability.as_str()));
+    if let Some(initial) = v.initial.as_str() {
+        e.push_attribute(("initial", initial));
+    }
+    e
+}
+
+/// The attributes of a variable's type, the same in both versions and in this order:
+/// declaredType, unit, start, `derivative` (what the version's attribute says: FMI 2.0 the
+/// state's index, FMI 3.0 its value reference), min, max and nominal, each where the table
+/// sets it (Integers and Enumerations as whole numbers, Booleans `true`/`false`).
+pub(crate) fn type_attributes(
+    v: &Variable,
+    info: &ModelInfo,
+    enumerations: &[Enumeration],
+    derivative: Option<String>,
+) -> Vec<(&'static str, String)> {
+    let declared_type = match v.base_type {
+        BaseType::Real => v.unit.and_then(|unit| declared_real_type(info, unit)),
+        BaseType::Enumeration(e) => Some(enumerations.get(e).map_or("", |e| e.name)),
+        BaseType::Integer | BaseType::Boolean => None,
+    };
+    let (real, boolean) = (
+        v.base_type == BaseType::Real,
+        v.base_type == BaseType::Boolean,
+    );
+    let format: fn(f64) -> String = match v.base_type {
+        BaseType::Real => format_real,
+        BaseType::Integer | BaseType::Enumeration(_) => |x| format!("{}", x as i64),
+        BaseType::Boolean => |x| format_bool(x != 0.0).to_string(),
+    };
+    // A Real has a unit, a derivative and a nominal; a Boolean only a start.
+    let attributes = [
+        ("declaredType", declared_type.map(str::to_string)),
+        ("unit", v.unit.filter(|_| real).map(str::to_string)),
+        ("start", v.start.map(format)),
+        ("derivative", derivative.filter(|_| real)),
+        ("min", v.min.filter(|_| !boolean).map(format)),
+        ("max", v.max.filter(|_| !boolean).map(format)),
+        ("nominal", v.nominal.filter(|_| real).map(format)),
+    ];
+    attributes
+        .into_iter()
+        .filter_map(|(name, value)| Some((name, value?)))
+        .collect()
+}
+
+/// An enumeration's `Item` elements.
+pub(crate) fn write_items(writer: &mut XmlWriter, enumeration: &Enumeration) -> io::Result<()> {
+    for (name, value, description) in enumeration.items {
+        let mut item = BytesStart::new("Item");
+        item.push_attribute(("name", *name));
+        item.push_attribute(("value", value.to_string().as_str()));
+        item.push_attribute(("description", *description));
+        empty(writer, item)?;
+    }
+    Ok(())
+}
+
 /// 1-based indices of the variables in ModelVariables order, by value reference.
 fn indices(variables: &[Variable]) -> HashMap<u32, usize> {
     variables
@@ -99,72 +212,32 @@ fn write_document(
     start(writer, root)?;
 
     if let Some(me) = &info.model_exchange {
-        let mut e = BytesStart::new("ModelExchange");
-        e.push_attribute(("modelIdentifier", info.model_identifier));
-        e.push_attribute((
-            "completedIntegratorStepNotNeeded",
-            format_bool(me.completed_integrator_step_not_needed),
-        ));
-        e.push_attribute((
-            "canBeInstantiatedOnlyOncePerProcess",
-            format_bool(me.can_be_instantiated_only_once_per_process),
-        ));
-        e.push_attribute((
-            "canNotUseMemoryManagementFunctions",
-            format_bool(me.can_not_use_memory_management_functions),
-        ));
-        e.push_attribute((
-            "canGetAndSetFMUstate",
-            format_bool(me.can_get_and_set_fmu_state),
-        ));
-        e.push_attribute((
-            "canSerializeFMUstate",
-            format_bool(me.can_serialize_fmu_state),
-        ));
-        e.push_attribute((
-            "providesDirectionalDerivative",
-            format_bool(me.provides_directional_derivative),
-        ));
+        let mut e = interface_element("ModelExchange", info);
+        let completed = me.completed_integrator_step_not_needed;
+        push_flags(&mut e, &[("completedIntegratorStepNotNeeded", completed)]);
+        push_flags(&mut e, &shared_flags!(me));
         empty(writer, e)?;
     }
 
     if let Some(cs) = &info.co_simulation {
         let order = cs.max_output_derivative_order.to_string();
-        let mut e = BytesStart::new("CoSimulation");
-        e.push_attribute(("modelIdentifier", info.model_identifier));
-        e.push_attribute((
-            "canHandleVariableCommunicationStepSize",
-            format_bool(cs.can_handle_variable_communication_step_size),
-        ));
-        e.push_attribute((
-            "canInterpolateInputs",
-            format_bool(cs.can_interpolate_inputs),
-        ));
+        let mut e = interface_element("CoSimulation", info);
+        push_flags(
+            &mut e,
+            &[
+                (
+                    "canHandleVariableCommunicationStepSize",
+                    cs.can_handle_variable_communication_step_size,
+                ),
+                ("canInterpolateInputs", cs.can_interpolate_inputs),
+            ],
+        );
         e.push_attribute(("maxOutputDerivativeOrder", order.as_str()));
-        e.push_attribute((
-            "canRunAsynchronuously",
-            format_bool(cs.can_run_asynchronuously),
-        ));
-        e.push_attribute((
-            "canBeInstantiatedOnlyOncePerProcess",
-            format_bool(cs.can_be_instantiated_only_once_per_process),
-        ));
-        e.push_attribute((
-            "canNotUseMemoryManagementFunctions",
-            format_bool(cs.can_not_use_memory_management_functions),
-        ));
-        e.push_attribute((
-            "canGetAndSetFMUstate",
-            format_bool(cs.can_get_and_set_fmu_state),
-        ));
-        e.push_attribute((
-            "canSerializeFMUstate",
-            format_bool(cs.can_serialize_fmu_state),
-        ));
-        e.push_attribute((
-            "providesDirectionalDerivative",
-            format_bool(cs.provides_directional_derivative),
-        ));
+        push_flags(
+            &mut e,
+            &[("canRunAsynchronuously", cs.can_run_asynchronuously)],
+        );
+        push_flags(&mut e, &shared_flags!(cs));
         empty(writer, e)?;
     }
 
@@ -289,13 +362,7 @@ fn write_type_definitions(
         e.push_attribute(("description", enumeration.description));
         start(writer, e)?;
         start(writer, BytesStart::new("Enumeration"))?;
-        for (name, value, description) in enumeration.items {
-            let mut item = BytesStart::new("Item");
-            item.push_attribute(("name", *name));
-            item.push_attribute(("value", value.to_string().as_str()));
-            item.push_attribute(("description", *description));
-            empty(writer, item)?;
-        }
+        write_items(writer, enumeration)?;
         end(writer, "Enumeration")?;
         end(writer, "SimpleType")?;
     }
@@ -321,76 +388,22 @@ fn write_variables(
 
     start(writer, BytesStart::new("ModelVariables"))?;
     for (i, v) in variables.iter().enumerate() {
-        let mut sv = BytesStart::new("ScalarVariable");
-        sv.push_attribute(("name", v.name));
-        sv.push_attribute(("valueReference", v.value_reference.to_string().as_str()));
-        sv.push_attribute(("description", v.description));
-        sv.push_attribute(("causality", v.causality.as_str()));
-        sv.push_attribute(("variability", v.variability.as_str()));
-        if let Some(initial) = v.initial.as_str() {
-            sv.push_attribute(("initial", initial));
-        }
+        let sv = variable_element("ScalarVariable", v);
         writer.write_event(Event::Comment(quick_xml::events::BytesText::new(&format!(
             " index {} ",
             i + 1
         ))))?;
         start(writer, sv)?;
 
-        let mut attrs: Vec<(&str, String)> = Vec::new();
         let element = match v.base_type {
-            BaseType::Real => {
-                if let Some(unit) = v.unit {
-                    if let Some(t) = info.real_types.iter().find(|t| t.unit == unit) {
-                        attrs.push(("declaredType", t.name.to_string()));
-                    }
-                    attrs.push(("unit", unit.to_string()));
-                }
-                if let Some(start) = v.start {
-                    attrs.push(("start", format_real(start)));
-                }
-                if let Some(state_index) = derivative_of.get(&v.value_reference) {
-                    attrs.push(("derivative", state_index.to_string()));
-                }
-                if let Some(min) = v.min {
-                    attrs.push(("min", format_real(min)));
-                }
-                if let Some(max) = v.max {
-                    attrs.push(("max", format_real(max)));
-                }
-                if let Some(nominal) = v.nominal {
-                    attrs.push(("nominal", format_real(nominal)));
-                }
-                "Real"
-            }
-            BaseType::Integer | BaseType::Enumeration(_) => {
-                if let BaseType::Enumeration(e) = v.base_type {
-                    let name = enumerations.get(e).map_or("", |e| e.name);
-                    attrs.push(("declaredType", name.to_string()));
-                }
-                if let Some(start) = v.start {
-                    attrs.push(("start", format!("{}", start as i64)));
-                }
-                if let Some(min) = v.min {
-                    attrs.push(("min", format!("{}", min as i64)));
-                }
-                if let Some(max) = v.max {
-                    attrs.push(("max", format!("{}", max as i64)));
-                }
-                if matches!(v.base_type, BaseType::Enumeration(_)) {
-                    "Enumeration"
-                } else {
-                    "Integer"
-                }
-            }
-            BaseType::Boolean => {
-                if let Some(start) = v.start {
-                    attrs.push(("start", format_bool(start != 0.0).to_string()));
-                }
-                "Boolean"
-            }
+            BaseType::Real => "Real",
+            BaseType::Integer => "Integer",
+            BaseType::Enumeration(_) => "Enumeration",
+            BaseType::Boolean => "Boolean",
         };
+        let derivative = derivative_of.get(&v.value_reference).map(usize::to_string);
         let mut typed = BytesStart::new(element);
-        for (name, value) in &attrs {
+        for (name, value) in &type_attributes(v, info, enumerations, derivative) {
             typed.push_attribute((*name, value.as_str()));
         }
         empty(writer, typed)?;

@@ -17,12 +17,13 @@ use std::io;
 use quick_xml::events::{BytesDecl, BytesStart, Event};
 use quick_xml::Writer;
 
-use crate::fmi3::{self, AccessType, EventIndicator};
+use crate::fmi3::{self, EventIndicator};
 use crate::xml::{
-    empty, end, format_bool, format_real, root_element, start, write_categories_and_experiment,
-    write_units, XmlWriter,
+    declared_real_type, empty, end, interface_element, push_flags, root_element, start,
+    type_attributes, variable_element, write_categories_and_experiment, write_items, write_units,
+    XmlWriter,
 };
-use crate::{BaseType, Causality, Dependencies, Enumeration, ModelInfo, Unit, Variable};
+use crate::{Causality, Dependencies, Enumeration, ModelInfo, Unit, Variable};
 
 /// Renders the complete FMI 3.0 modelDescription.xml of an FMU.
 ///
@@ -51,6 +52,25 @@ pub fn model_description_fmi3_xml(
     let mut xml = String::from_utf8(writer.into_inner()).expect("the writer emits UTF-8");
     xml.push('\n');
     xml
+}
+
+/// The FMI 3.0 capability flags both interface types have (`$c`: their capabilities), in the
+/// standard's order.
+macro_rules! shared_flags {
+    ($c:expr) => {
+        [
+            (
+                "canBeInstantiatedOnlyOncePerProcess",
+                $c.can_be_instantiated_only_once_per_process,
+            ),
+            ("canGetAndSetFMUState", $c.can_get_and_set_fmu_state),
+            ("canSerializeFMUState", $c.can_serialize_fmu_state),
+            (
+                "providesDirectionalDerivatives",
+                $c.provides_directional_derivative,
+            ),
+        ]
+    };
 }
 
 /// The `description` of a standard log category in FMI 3.0's words (the table's say
@@ -98,78 +118,53 @@ impl Document<'_> {
         start(writer, root_element(info, "3.0", token, generation_time))?;
 
         if let Some(me) = &info.model_exchange {
-            let mut e = BytesStart::new("ModelExchange");
-            e.push_attribute(("modelIdentifier", info.model_identifier));
-            e.push_attribute((
-                "canBeInstantiatedOnlyOncePerProcess",
-                format_bool(me.can_be_instantiated_only_once_per_process),
-            ));
-            e.push_attribute((
-                "canGetAndSetFMUState",
-                format_bool(me.can_get_and_set_fmu_state),
-            ));
-            e.push_attribute((
-                "canSerializeFMUState",
-                format_bool(me.can_serialize_fmu_state),
-            ));
-            e.push_attribute((
-                "providesDirectionalDerivatives",
-                format_bool(me.provides_directional_derivative),
-            ));
-            e.push_attribute((
-                "needsCompletedIntegratorStep",
-                format_bool(!me.completed_integrator_step_not_needed),
-            ));
-            e.push_attribute((
-                "providesEvaluateDiscreteStates",
-                format_bool(fmi3::CO_SIMULATION.provides_evaluate_discrete_states),
-            ));
+            let mut e = interface_element("ModelExchange", info);
+            push_flags(&mut e, &shared_flags!(me));
+            let completed = me.completed_integrator_step_not_needed;
+            let evaluate = fmi3::CO_SIMULATION.provides_evaluate_discrete_states;
+            push_flags(
+                &mut e,
+                &[
+                    ("needsCompletedIntegratorStep", !completed),
+                    ("providesEvaluateDiscreteStates", evaluate),
+                ],
+            );
             empty(writer, e)?;
         }
 
         if let Some(cs) = &info.co_simulation {
             let flags = fmi3::CO_SIMULATION;
             let order = cs.max_output_derivative_order.to_string();
-            let mut e = BytesStart::new("CoSimulation");
-            e.push_attribute(("modelIdentifier", info.model_identifier));
-            e.push_attribute((
-                "canBeInstantiatedOnlyOncePerProcess",
-                format_bool(cs.can_be_instantiated_only_once_per_process),
-            ));
-            e.push_attribute((
-                "canGetAndSetFMUState",
-                format_bool(cs.can_get_and_set_fmu_state),
-            ));
-            e.push_attribute((
-                "canSerializeFMUState",
-                format_bool(cs.can_serialize_fmu_state),
-            ));
-            e.push_attribute((
-                "providesDirectionalDerivatives",
-                format_bool(cs.provides_directional_derivative),
-            ));
-            e.push_attribute((
-                "canHandleVariableCommunicationStepSize",
-                format_bool(cs.can_handle_variable_communication_step_size),
-            ));
+            let mut e = interface_element("CoSimulation", info);
+            push_flags(&mut e, &shared_flags!(cs));
+            let variable_step = cs.can_handle_variable_communication_step_size;
+            push_flags(
+                &mut e,
+                &[("canHandleVariableCommunicationStepSize", variable_step)],
+            );
             e.push_attribute(("maxOutputDerivativeOrder", order.as_str()));
-            e.push_attribute((
-                "providesIntermediateUpdate",
-                format_bool(flags.provides_intermediate_update),
-            ));
-            e.push_attribute((
-                "mightReturnEarlyFromDoStep",
-                format_bool(flags.might_return_early_from_do_step),
-            ));
-            e.push_attribute((
-                "canReturnEarlyAfterIntermediateUpdate",
-                format_bool(flags.can_return_early_after_intermediate_update),
-            ));
-            e.push_attribute(("hasEventMode", format_bool(flags.has_event_mode)));
-            e.push_attribute((
-                "providesEvaluateDiscreteStates",
-                format_bool(flags.provides_evaluate_discrete_states),
-            ));
+            push_flags(
+                &mut e,
+                &[
+                    (
+                        "providesIntermediateUpdate",
+                        flags.provides_intermediate_update,
+                    ),
+                    (
+                        "mightReturnEarlyFromDoStep",
+                        flags.might_return_early_from_do_step,
+                    ),
+                    (
+                        "canReturnEarlyAfterIntermediateUpdate",
+                        flags.can_return_early_after_intermediate_update,
+                    ),
+                    ("hasEventMode", flags.has_event_mode),
+                    (
+                        "providesEvaluateDiscreteStates",
+                        flags.provides_evaluate_discrete_states,
+                    ),
+                ],
+            );
             empty(writer, e)?;
         }
 
@@ -182,15 +177,6 @@ impl Document<'_> {
         self.write_model_structure(writer)?;
 
         end(writer, "fmiModelDescription")
-    }
-
-    /// The declared type a Real of unit `unit` refers to, as in FMI 2.0: the first with it.
-    fn declared_real_type(&self, unit: &str) -> Option<&'static str> {
-        self.info
-            .real_types
-            .iter()
-            .find(|t| t.unit == unit)
-            .map(|t| t.name)
     }
 
     fn write_type_definitions(&self, writer: &mut XmlWriter) -> io::Result<()> {
@@ -210,13 +196,7 @@ impl Document<'_> {
             e.push_attribute(("name", enumeration.name));
             e.push_attribute(("description", enumeration.description));
             start(writer, e)?;
-            for (name, value, description) in enumeration.items {
-                let mut item = BytesStart::new("Item");
-                item.push_attribute(("name", *name));
-                item.push_attribute(("value", value.to_string().as_str()));
-                item.push_attribute(("description", *description));
-                empty(writer, item)?;
-            }
+            write_items(writer, enumeration)?;
             end(writer, "EnumerationType")?;
         }
         end(writer, "TypeDefinitions")
@@ -245,7 +225,7 @@ impl Document<'_> {
         time.push_attribute(("causality", Causality::Independent.as_str()));
         time.push_attribute(("variability", "continuous"));
         if let Some(unit) = time_unit(self.units) {
-            if let Some(t) = self.declared_real_type(unit) {
+            if let Some(t) = declared_real_type(self.info, unit) {
                 time.push_attribute(("declaredType", t));
             }
             time.push_attribute(("unit", unit));
@@ -279,62 +259,9 @@ impl Document<'_> {
         derivative_of: &HashMap<u32, u32>,
     ) -> io::Result<()> {
         let access = fmi3::access_type(v.base_type);
-        let mut e = BytesStart::new(access.element());
-        e.push_attribute(("name", v.name));
-        e.push_attribute(("valueReference", v.value_reference.to_string().as_str()));
-        e.push_attribute(("description", v.description));
-        e.push_attribute(("causality", v.causality.as_str()));
-        e.push_attribute(("variability", v.variability.as_str()));
-        if let Some(initial) = v.initial.as_str() {
-            e.push_attribute(("initial", initial));
-        }
-        let whole = |x: f64| format!("{}", x as i64);
-        let mut attrs: Vec<(&str, String)> = Vec::new();
-        match access {
-            AccessType::Float64 => {
-                if let Some(unit) = v.unit {
-                    if let Some(t) = self.declared_real_type(unit) {
-                        attrs.push(("declaredType", t.to_string()));
-                    }
-                    attrs.push(("unit", unit.to_string()));
-                }
-                if let Some(start) = v.start {
-                    attrs.push(("start", format_real(start)));
-                }
-                if let Some(state) = derivative_of.get(&v.value_reference) {
-                    attrs.push(("derivative", state.to_string()));
-                }
-                if let Some(min) = v.min {
-                    attrs.push(("min", format_real(min)));
-                }
-                if let Some(max) = v.max {
-                    attrs.push(("max", format_real(max)));
-                }
-                if let Some(nominal) = v.nominal {
-                    attrs.push(("nominal", format_real(nominal)));
-                }
-            }
-            AccessType::Int32 | AccessType::Enumeration => {
-                if let BaseType::Enumeration(i) = v.base_type {
-                    let name = self.enumerations.get(i).map_or("", |e| e.name);
-                    attrs.push(("declaredType", name.to_string()));
-                }
-                if let Some(start) = v.start {
-                    attrs.push(("start", whole(start)));
-                }
-                if let Some(min) = v.min {
-                    attrs.push(("min", whole(min)));
-                }
-                if let Some(max) = v.max {
-                    attrs.push(("max", whole(max)));
-                }
-            }
-            AccessType::Boolean => {
-                if let Some(start) = v.start {
-                    attrs.push(("start", format_bool(start != 0.0).to_string()));
-                }
-            }
-        }
+        let mut e = variable_element(access.element(), v);
+        let derivative = derivative_of.get(&v.value_reference).map(u32::to_string);
+        let attrs = type_attributes(v, self.info, self.enumerations, derivative);
         for (name, value) in &attrs {
             e.push_attribute((*name, value.as_str()));
         }
