@@ -332,8 +332,8 @@ macro_rules! impl_glue {
             /// instance.
             ///
             /// # Safety
-            #[doc = concat!("`c` must be NULL or a pointer returned by [`Self::",
-                        stringify!($into_raw), "`] and not yet freed.")]
+            /// `c` must be NULL or a pointer that the instance's conversion into the C handle
+            /// returned, not yet freed.
             pub unsafe fn $from_raw<'a>(c: $handle) -> Option<&'a mut Self> {
                 unsafe { $crate::registry::live(c) }
             }
@@ -351,8 +351,7 @@ macro_rules! impl_glue {
             /// instance).
             ///
             /// # Safety
-            #[doc = concat!("As for [`Self::", stringify!($from_raw),
-                        "`]; `c` must not be used afterwards.")]
+            /// As for the conversion from the C handle; `c` must not be used afterwards.
             pub(crate) unsafe fn free(c: $handle) {
                 unsafe { $crate::registry::free_live::<Self>(c) }
             }
