@@ -39,14 +39,25 @@ def _description(path: Path):
     return read_model_description(str(path), validate=False)
 
 
-@pytest.fixture(scope="session")
-def fmu_path() -> Path:
-    return _existing(FMU)
+def _archive(path: Path, name: str):
+    """The session fixtures `<name>_path` (the archive, which must exist) and `<name>_dir` (the
+    archive extracted once)."""
+
+    @pytest.fixture(scope="session", name=f"{name}_path")
+    def archive_path() -> Path:
+        return _existing(path)
+
+    @pytest.fixture(scope="session", name=f"{name}_dir")
+    def archive_dir(tmp_path_factory) -> Path:
+        return _extract(_existing(path), tmp_path_factory, name)
+
+    return archive_path, archive_dir
 
 
-@pytest.fixture(scope="session")
-def fmu_dir(fmu_path, tmp_path_factory) -> Path:
-    return _extract(fmu_path, tmp_path_factory, "fmu")
+fmu_path, fmu_dir = _archive(FMU, "fmu")
+fmu3_path, fmu3_dir = _archive(FMU3, "fmu3")
+controller3_path, controller3_dir = _archive(CONTROLLER3, "controller3")
+controller2_path, controller2_dir = _archive(CONTROLLER2, "controller2")
 
 
 @pytest.fixture(scope="session")
@@ -55,30 +66,5 @@ def model_description(fmu_path):
 
 
 @pytest.fixture(scope="session")
-def fmu3_path() -> Path:
-    return _existing(FMU3)
-
-
-@pytest.fixture(scope="session")
-def fmu3_dir(fmu3_path, tmp_path_factory) -> Path:
-    return _extract(fmu3_path, tmp_path_factory, "fmu3")
-
-
-@pytest.fixture(scope="session")
 def md3(fmu3_path):
     return _description(fmu3_path)
-
-
-@pytest.fixture(scope="session")
-def controller3_path() -> Path:
-    return _existing(CONTROLLER3)
-
-
-@pytest.fixture(scope="session")
-def controller3_dir(controller3_path, tmp_path_factory) -> Path:
-    return _extract(controller3_path, tmp_path_factory, "controller3")
-
-
-@pytest.fixture(scope="session")
-def controller2_path() -> Path:
-    return _existing(CONTROLLER2)

@@ -2,16 +2,13 @@
 at the contact events, the AmbController's power loss as a time event, and an FMU state
 serialized in one process and restored in another (docs/fmi3.md)."""
 
-import json
-import subprocess
-import sys
-
 import numpy as np
 from fmpy import read_model_description
 
 from rotor_tools.fmi3 import Slave3
 from rotor_tools.fmpy_log import LogCapture, simulate
 from rotor_tools.nominal import C
+from rotor_tools.state_child import continue_in_child, take_and_continue
 
 H = 1e-4
 STOP = 0.05
@@ -52,28 +49,6 @@ def test_early_returns_happen_at_the_fmi2_log_event_times(fmu_path, fmu3_dir, md
     assert count == len([1 for kind, _ in capture.events() if kind == "onset"])
 
 
-CHILD = r"""
-import json, sys
-from fmpy import read_model_description
-from rotor_tools.fmi3 import Slave3
-
-fmu_dir, state_file, t0, steps, h = sys.argv[1], sys.argv[2], float(sys.argv[3]), int(sys.argv[4]), float(sys.argv[5])
-md = read_model_description(fmu_dir, validate=False)
-names = json.loads(sys.argv[6])
-slave = Slave3(fmu_dir, md, "child")
-state = slave.fmu.deserializeFMUState(open(state_file, "rb").read())
-slave.fmu.setFMUState(state)
-slave.fmu.freeFMUState(state)
-slave.time = t0
-rows = []
-for _ in range(steps):
-    slave.step(h)
-    rows.append([float(v).hex() for v in slave.get(names)])
-slave.close()
-print(json.dumps(rows))
-"""
-
-
 def test_a_serialized_fmi3_state_continues_bit_for_bit_in_another_process(fmu3_dir, md3,
                                                                          tmp_path):
     # FMI 3.0 canSerializeFMUState (§2.2.6.4): fmi3SerializeFMUState bytes, taken mid-run after
@@ -88,22 +63,10 @@ def test_a_serialized_fmi3_state_continues_bit_for_bit_in_another_process(fmu3_d
         for _ in range(150):
             parent.step(H)
         assert parent.get(["contact.count"])[0] >= 1, "the snapshot is taken after contacts"
-        state = parent.fmu.getFMUState()
-        blob = parent.fmu.serializeFMUState(state)
-        parent.fmu.freeFMUState(state)
-        t0 = parent.time
-        expected = []
-        for _ in range(100):
-            parent.step(H)
-            expected.append([float(v).hex() for v in parent.get(names)])
+        blob, t0, expected = take_and_continue(parent, "3", 100, H, names)
     finally:
         parent.close()
-    state_file = tmp_path / "state.bin"
-    state_file.write_bytes(bytes(blob))
-    out = subprocess.run([sys.executable, "-c", CHILD, str(fmu3_dir), str(state_file),
-                          repr(t0), "100", repr(H), json.dumps(names)],
-                         capture_output=True, text=True, check=True)
-    assert json.loads(out.stdout.strip().splitlines()[-1]) == expected
+    assert continue_in_child("3", fmu3_dir, blob, t0, 100, H, names, tmp_path) == expected
 
 
 T_FAIL = 0.0123456  # not on the 5e-5 s communication grid
