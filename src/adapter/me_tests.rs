@@ -307,26 +307,16 @@ fn rk4_reproduces_co_simulation(mount: i32) {
         ("rotor.y", vr::ROTOR_Y, C, 1e-6),
         ("rotor.vx", vr::ROTOR_VX, C * 856.87, 1e-6),
         ("rotor.theta", vr::ROTOR_THETA, 1.0, 1e-9),
-        (
-            "energy.friction",
-            vr::ENERGY_FRICTION,
-            cs.real(vr::ENERGY_FRICTION),
-            1e-6,
-        ),
-        (
+        own_scale(&cs, "energy.friction", vr::ENERGY_FRICTION, 1e-6),
+        own_scale(
+            &cs,
             "energy.contactDamping",
             vr::ENERGY_CONTACT_DAMPING,
-            cs.real(vr::ENERGY_CONTACT_DAMPING),
             1e-6,
         ),
         // a maximum over the accepted steps: the RK4 importer samples every 2 µs, the
         // Co-Simulation integrator at its (longer) steps, so it finds a slightly lower peak
-        (
-            "contact.Nmax",
-            vr::CONTACT_NMAX,
-            cs.real(vr::CONTACT_NMAX),
-            5e-4,
-        ),
+        own_scale(&cs, "contact.Nmax", vr::CONTACT_NMAX, 5e-4),
     ];
     assert_agree(&me, &cs, rows);
     let x = me.states();
@@ -611,12 +601,7 @@ fn rk4_through_the_model_exchange_functions_reproduces_a_torque_mode_run_down() 
         ("rotor.theta", vr::ROTOR_THETA, spin_loss * t_end, 1e-6),
         ("rotor.x", vr::ROTOR_X, C, 1e-6),
         ("rotor.y", vr::ROTOR_Y, C, 1e-6),
-        (
-            "energy.friction",
-            vr::ENERGY_FRICTION,
-            cs.real(vr::ENERGY_FRICTION),
-            1e-6,
-        ),
+        own_scale(&cs, "energy.friction", vr::ENERGY_FRICTION, 1e-6),
         (
             "energy.mechanical",
             vr::ENERGY_MECHANICAL,
@@ -664,6 +649,11 @@ fn assert_same_onsets(me_onsets: &[f64], cs_onsets: &[f64]) {
 
 /// Each `(name, vr, scale, tol)`: the Real `vr` of the Model Exchange instance `me` and of the
 /// Co-Simulation instance `cs` differ by at most `tol` of `scale`.
+/// A row of [`assert_agree`] whose scale is the Co-Simulation value itself.
+fn own_scale(cs: &Fmu, name: &'static str, vr: u32, tol: f64) -> (&'static str, u32, f64, f64) {
+    (name, vr, cs.real(vr), tol)
+}
+
 fn assert_agree<const N: usize>(me: &Fmu, cs: &Fmu, rows: [(&str, u32, f64, f64); N]) {
     for (name, vr, scale, tol) in rows {
         let (a, b) = (me.real(vr), cs.real(vr));
