@@ -128,6 +128,19 @@ pub unsafe fn serialized_fmu_state_size<I: Glue>(
     Ok(())
 }
 
+/// The importer's `serializedState` buffer of `size` elements of the header's one-byte type,
+/// as bytes to write.
+unsafe fn serialized_bytes_mut<'a, B>(p: *mut B, size: usize) -> Result<&'a mut [u8], Failure> {
+    const { assert!(size_of::<B>() == 1) };
+    unsafe { output(p.cast::<u8>(), size, "serializedState", "size") }
+}
+
+/// The same buffer as bytes to read.
+unsafe fn serialized_bytes<'a, B>(p: *const B, size: usize) -> Result<&'a [u8], Failure> {
+    const { assert!(size_of::<B>() == 1) };
+    unsafe { input(p.cast::<u8>(), size, "serializedState", "size") }
+}
+
 /// Writes the bytes of `fmu_state` to the first bytes of `serialized_state` (`size` may be
 /// larger than needed); the bytes are the header's one-byte type.
 pub unsafe fn serialize_fmu_state<I: Glue, B>(
@@ -136,15 +149,7 @@ pub unsafe fn serialize_fmu_state<I: Glue, B>(
     serialized_state: *mut B,
     size: usize,
 ) -> Result<(), Failure> {
-    const { assert!(size_of::<B>() == 1) };
-    let out = unsafe {
-        output(
-            serialized_state.cast::<u8>(),
-            size,
-            "serializedState",
-            "size",
-        )?
-    };
+    let out = unsafe { serialized_bytes_mut(serialized_state, size)? };
     let bytes = stored(inst, fmu_state)?.to_bytes();
     if size < bytes.len() {
         return Err(Failure::error(format!(
@@ -165,15 +170,7 @@ pub unsafe fn deserialize_fmu_state<I: Glue, B>(
     size: usize,
     fmu_state: *mut *mut c_void,
 ) -> Result<(), Failure> {
-    const { assert!(size_of::<B>() == 1) };
-    let bytes = unsafe {
-        input(
-            serialized_state.cast::<u8>(),
-            size,
-            "serializedState",
-            "size",
-        )?
-    };
+    let bytes = unsafe { serialized_bytes(serialized_state, size)? };
     let slot = unsafe { out_value(fmu_state, I::FMU_STATE)? };
     let snapshot = I::Snapshot::from_bytes(bytes)
         .map_err(|why| Failure::error(format!("serializedState ({size} bytes) refused: {why}")))?;
@@ -250,20 +247,25 @@ macro_rules! impl_tagged {
 /// The frame of a glue's instance ([`crate::frame::Frame`] and the `run` of every function)
 /// and the [`crate::registry::Tagged`], [`Glue`] and [`crate::model_exchange::Glue`] impls of
 /// its `Instance<M>` (in scope with its `Snapshot<M>`, `Logger`, `State`, `FnSpec` and `MAGIC`;
-/// its interface has `kind()` and `name()`),
+/// its interface has `kind()` and `name()`; its `Clock` has `Clock::at(time)`),
 /// whose fields are named alike in both glues: `magic`, `logger.filter`, `fmu_states`,
-/// `state`, `model`, `clock.time`, `clock.terminated`; its
-/// inherent `restore` (with the version's check) and `reset` do the rest. The arguments: the
-/// header's instance and status types and statuses, the interface kind, how messages say
-/// how an instance was instantiated, the header's spelling of the FMU-state argument and the
-/// C names of the size inquiry and of `CompletedIntegratorStep`.
+/// `state`, `experiment`, `model`, `clock.time`, `clock.terminated`; its
+/// inherent `restore` (with the version's check) and `on_setup_experiment` (what the version
+/// sets besides the experiment and the clock's time) do the rest. Also the instance's
+/// `Drop` (its FMU states freed), the raw-pointer functions (`from`/`into` the C handle,
+/// named as the arguments say, `free`), `model()`, `saved()` and `put_back()`. The arguments:
+/// the header's instance and status types and statuses, the interface kind, how messages say
+/// how an instance was instantiated, the header's spelling of the FMU-state argument, the
+/// C names of the size inquiry and of `CompletedIntegratorStep`, and the names of the
+/// raw-pointer functions.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! impl_glue {
     (handle: $handle:ty, status: $status:ty, discard: $discard:expr, error: $error:expr,
      fatal: $fatal:expr, kind: $kind:ty, instantiated: $instantiated:literal,
      fmu_state: $fmu_state:literal, size_function: $size_function:literal,
-     completed_integrator_step: $completed_integrator_step:literal) => {
+     completed_integrator_step: $completed_integrator_step:literal,
+     raw: $from_raw:ident $into_raw:ident) => {
         impl<M: $crate::CoSimModel> $crate::frame::Frame for Instance<M> {
             type Status = $status;
             type State = State;
@@ -319,6 +321,60 @@ macro_rules! impl_glue {
 
         $crate::impl_tagged!(Instance, MAGIC);
 
+        impl<M: $crate::CoSimModel> Drop for Instance<M> {
+            fn drop(&mut self) {
+                self.fmu_states.free_all::<Snapshot<M>>();
+            }
+        }
+
+        impl<M: $crate::CoSimModel> Instance<M> {
+            /// The instance behind `c`, or `None` for NULL or a pointer that is not a live
+            /// instance.
+            ///
+            /// # Safety
+            /// `c` must be NULL or a pointer that the instance's conversion into the C handle
+            /// returned, not yet freed.
+            pub unsafe fn $from_raw<'a>(c: $handle) -> Option<&'a mut Self> {
+                unsafe { $crate::registry::live(c) }
+            }
+
+            /// The model inside (for a model's own tests, which look behind the C functions).
+            pub fn model(&self) -> &M {
+                &self.model
+            }
+
+            pub(crate) fn $into_raw(self: Box<Self>) -> $handle {
+                $crate::registry::into_raw(self)
+            }
+
+            /// Frees the instance behind `c` (a no-op for NULL or a pointer that is not an
+            /// instance).
+            ///
+            /// # Safety
+            /// As for the conversion from the C handle; `c` must not be used afterwards.
+            pub(crate) unsafe fn free(c: $handle) {
+                unsafe { $crate::registry::free_live::<Self>(c) }
+            }
+
+            /// The parts of this instance an FMU state saves.
+            pub(crate) fn saved(&self) -> $crate::snapshot::Saved<State, Clock, M> {
+                $crate::snapshot::Saved {
+                    state: self.state,
+                    experiment: self.experiment,
+                    clock: self.clock,
+                    model: self.model.clone(),
+                }
+            }
+
+            /// Puts back the parts an FMU state saved (see [`Self::saved`]).
+            pub(crate) fn put_back(&mut self, saved: &$crate::snapshot::Saved<State, Clock, M>) {
+                self.model = saved.model.clone();
+                self.experiment = saved.experiment;
+                self.clock = saved.clock;
+                self.state = saved.state;
+            }
+        }
+
         impl<M: $crate::CoSimModel> $crate::glue::Glue for Instance<M> {
             type Snapshot = Snapshot<M>;
             const FMU_STATE: &'static str = $fmu_state;
@@ -341,15 +397,24 @@ macro_rules! impl_glue {
             }
 
             fn set_experiment(&mut self, start: f64, stop: Option<f64>, tolerance: Option<f64>) {
-                Instance::set_experiment(self, start, stop, tolerance);
+                self.experiment.start_time = start;
+                self.experiment.stop_time = stop;
+                self.clock.time = start;
+                Instance::on_setup_experiment(self, start);
+                self.model.setup_experiment(start, tolerance);
             }
 
             fn terminate(&mut self) {
                 self.state = State::Terminated;
             }
 
+            /// Start values, experiment defaults, clock at 0, state Instantiated; the logging
+            /// settings stay as the importer set them.
             fn reset(&mut self) {
-                Instance::reset(self);
+                self.model = M::new();
+                self.experiment = $crate::snapshot::Experiment::default();
+                self.clock = Clock::at(0.0);
+                self.state = State::Instantiated;
             }
         }
 
@@ -372,4 +437,34 @@ macro_rules! impl_glue {
             }
         }
     };
+}
+
+/// One generic C entry per model bound, all of one signature: for a function that an FMU
+/// exports in two forms, Co-Simulation only (`M: CoSimModel`) and with Model Exchange
+/// (`M: ModelExchange`), which differ only in a value the shared body gets (the FMU's
+/// interface types, its number of event indicators). The signature and the body are written
+/// once; each row gives the entry's docs, its name, its bound and the value, bound to the
+/// body's pattern:
+///
+/// ```ignore
+/// fmi_core::entries_per_bound! {
+///     (instance_name: fmi2String, /* ... */) -> fmi2Component;
+///     |model_exchange| unsafe { instantiate_as::<M>(instance_name, /* ... */, model_exchange) };
+///     /// Co-Simulation only.
+///     instantiate<CoSimModel>: false;
+///     instantiate_me<ModelExchange>: true;
+/// }
+/// ```
+#[doc(hidden)]
+#[macro_export]
+macro_rules! entries_per_bound {
+    ($params:tt -> $ret:ty; |$value:pat_param| $body:block;
+     $($(#[$doc:meta])* $name:ident<$bound:ident>: $arg:expr;)*) => {$(
+        $(#[$doc])*
+        #[allow(clippy::too_many_arguments)]
+        pub unsafe fn $name<M: $bound> $params -> $ret {
+            let $value = $arg;
+            $body
+        }
+    )*};
 }

@@ -344,7 +344,7 @@ const CALLS: &[Call] = &[
 
 /// The calls that FMI 2.0.4 §4.2.4 (Co-Simulation state machine) forbids in each state,
 /// written from the standard's table rather than from the glue's masks.
-fn illegal_in(state: St) -> &'static [&'static str] {
+fn illegal_in(state: St) -> Vec<&'static str> {
     const STATUS: [&str; 5] = [
         "fmi2GetStatus",
         "fmi2GetRealStatus",
@@ -353,7 +353,7 @@ fn illegal_in(state: St) -> &'static [&'static str] {
         "fmi2GetStringStatus",
     ];
     match state {
-        St::Instantiated => &[
+        St::Instantiated => vec![
             "fmi2ExitInitializationMode",
             "fmi2Terminate",
             "fmi2DoStep",
@@ -370,7 +370,7 @@ fn illegal_in(state: St) -> &'static [&'static str] {
             STATUS[3],
             STATUS[4],
         ],
-        St::InitializationMode => &[
+        St::InitializationMode => vec![
             "fmi2SetupExperiment",
             "fmi2EnterInitializationMode",
             "fmi2Terminate",
@@ -383,25 +383,19 @@ fn illegal_in(state: St) -> &'static [&'static str] {
             STATUS[3],
             STATUS[4],
         ],
-        St::StepComplete => &[
+        St::StepComplete => vec![
             "fmi2SetupExperiment",
             "fmi2EnterInitializationMode",
             "fmi2ExitInitializationMode",
             "fmi2CancelStep",
         ],
-        St::StepFailed => &[
-            "fmi2SetupExperiment",
-            "fmi2EnterInitializationMode",
-            "fmi2ExitInitializationMode",
-            "fmi2DoStep",
-            "fmi2CancelStep",
-            "fmi2SetReal",
-            "fmi2SetInteger",
-            "fmi2SetBoolean",
-            "fmi2SetString",
-            "fmi2SetRealInputDerivatives",
-        ],
-        St::Terminated | St::Error => REFUSED_WHEN_TERMINATED_OR_IN_ERROR,
+        // As after fmi2Terminate, but fmi2Terminate itself is legal in Step Failed.
+        St::StepFailed => REFUSED_WHEN_TERMINATED_OR_IN_ERROR
+            .iter()
+            .filter(|&&name| name != "fmi2Terminate")
+            .copied()
+            .collect(),
+        St::Terminated | St::Error => REFUSED_WHEN_TERMINATED_OR_IN_ERROR.to_vec(),
     }
 }
 
@@ -409,7 +403,7 @@ fn illegal_in(state: St) -> &'static [&'static str] {
 fn every_function_in_a_wrong_state_is_an_illegal_call_sequence() {
     let mut checked = 0;
     for state in ALL_STATES {
-        for &name in illegal_in(state) {
+        for name in illegal_in(state) {
             let (_, call) = CALLS
                 .iter()
                 .find(|(n, _)| *n == name)
@@ -603,17 +597,9 @@ fn fixed_parameters_can_be_set_before_initialization() {
     steps(&f, 0.0, H, 2);
 }
 
-fn non_finite() -> [(f64, &'static str); 3] {
-    [
-        (f64::NAN, "NaN"),
-        (f64::INFINITY, "inf"),
-        (f64::NEG_INFINITY, "-inf"),
-    ]
-}
-
 #[test]
 fn non_finite_reals_are_refused_naming_the_variable_and_value() {
-    for (value, text) in non_finite() {
+    for (value, text) in NON_FINITE {
         for state in [St::Instantiated, St::InitializationMode, St::StepComplete] {
             let f = in_state(state);
             assert_eq!(f.set_real(&[vr::AMB_FX], &[value]), ERROR);
@@ -631,7 +617,7 @@ fn non_finite_reals_are_refused_naming_the_variable_and_value() {
 
 #[test]
 fn non_finite_reals_are_refused_for_a_fixed_parameter() {
-    for (value, text) in non_finite() {
+    for (value, text) in NON_FINITE {
         let f = ROTOR.instantiate("nan", false);
         assert_eq!(f.set_real(&[vr::ROTOR_M], &[value]), ERROR);
         f.expect_one(

@@ -11,6 +11,49 @@ pub(super) fn callbacks(recorder: &Recorder) -> fmi2CallbackFunctions {
     recorder.callbacks()
 }
 
+/// What an importer hands `fmi2Instantiate`: a recorder (boxed, so that the callbacks'
+/// environment stays where it is), its callbacks and the toy's GUID.
+pub(super) struct Importer {
+    pub(super) recorder: Box<Recorder>,
+    pub(super) functions: fmi2CallbackFunctions,
+    pub(super) guid: CString,
+}
+
+impl Importer {
+    /// `instantiate` (one export's `fmi2Instantiate`) with these callbacks and GUID, no
+    /// resource location, not visible, logging on.
+    pub(super) unsafe fn instantiate(
+        &self,
+        instantiate: fmi2InstantiateTYPE,
+        name: &CStr,
+        fmu_type: fmi2Type,
+    ) -> fmi2Component {
+        let (instantiate, guid) = (instantiate.unwrap(), self.guid.as_ptr());
+        unsafe {
+            instantiate(
+                name.as_ptr(),
+                fmu_type,
+                guid,
+                ptr::null(),
+                &self.functions,
+                0,
+                1,
+            )
+        }
+    }
+}
+
+pub(super) fn importer() -> Importer {
+    let recorder = Box::<Recorder>::default();
+    let functions = callbacks(&recorder);
+    let guid = CString::new(GUID).unwrap();
+    Importer {
+        recorder,
+        functions,
+        guid,
+    }
+}
+
 // ----- a test harness that calls the glue like an importer ---------------------------------
 
 pub(super) const OK: fmi2Status = fmi2Status_fmi2OK;
@@ -120,9 +163,28 @@ impl Fmu {
             Interface::ModelExchange => unsafe { ffi::exit_initialization_mode_me::<M>(self.c) },
         }
     }
+    /// A new FMU state of the instance (`fmi2GetFMUstate`, which must be OK).
+    pub(super) fn saved_state(&self) -> fmi2FMUstate {
+        let mut state: fmi2FMUstate = ptr::null_mut();
+        self.expect_ok(self.get_state(&mut state));
+        state
+    }
     pub(super) fn init(&self) {
         self.expect_ok(self.enter());
         self.expect_ok(self.exit());
+    }
+    /// Sets the toy's failure (`FAILURE_MODE`, `FAILURE_TIME`), then initializes: Step
+    /// Complete with the failure ahead.
+    pub(super) fn init_failing(&self, mode: fmi2Integer, time: f64) {
+        self.expect_ok(self.set_integer(FAILURE_MODE, mode));
+        self.expect_ok(self.set_real(FAILURE_TIME, time));
+        self.init();
+    }
+    /// A fresh instance initialized with the toy's failure (see [`Fmu::init_failing`]).
+    pub(super) fn failing(mode: fmi2Integer, time: f64) -> Fmu {
+        let fmu = Fmu::in_state(State::Instantiated);
+        fmu.init_failing(mode, time);
+        fmu
     }
     pub(super) fn step(&self, t: f64, h: f64) -> fmi2Status {
         unsafe { ffi::do_step::<M>(self.c, t, h, 1) }
@@ -201,9 +263,7 @@ impl Fmu {
                 State::StepComplete => fmu.init(),
                 State::StepFailed | State::Fatal => {
                     let mode = if state == State::Fatal { 4 } else { 1 };
-                    fmu.expect_ok(fmu.set_integer(FAILURE_MODE, mode));
-                    fmu.expect_ok(fmu.set_real(FAILURE_TIME, 0.05));
-                    fmu.init();
+                    fmu.init_failing(mode, 0.05);
                     let status = fmu.step(0.0, 0.1);
                     assert_eq!(status, if mode == 4 { FATAL } else { DISCARD });
                 }
@@ -255,6 +315,37 @@ pub(super) const REACHABLE: [State; 7] = [
     State::Error,
     State::Fatal,
 ];
+
+/// Asserts the states, of `reachable`, in which each function of `expected` is legal.
+pub(super) fn assert_legal_states(
+    reachable: &[State],
+    expected: &[(&state_machine::FnSpec, &[State])],
+) {
+    for (spec, states) in expected {
+        let legal: Vec<State> = reachable
+            .iter()
+            .copied()
+            .filter(|s| spec.allows(*s))
+            .collect();
+        assert_eq!(legal, *states, "{}", spec.name);
+    }
+}
+
+/// Calls every function in a fresh instance in each of the `reachable` states (made by
+/// `in_state`), and hands the instance, the function, the state and the status to `check`.
+pub(super) fn call_every_function_in(
+    reachable: &[State],
+    in_state: fn(State) -> Fmu,
+    mut check: impl FnMut(&Fmu, &state_machine::FnSpec, State, fmi2Status),
+) {
+    for spec in state_machine::ALL_SPECS {
+        for &state in reachable {
+            let fmu = in_state(state);
+            let status = invoke(fmu.c, spec.name);
+            check(&fmu, spec, state, status);
+        }
+    }
+}
 
 /// Calls the function named `name` with valid arguments (every pointer valid, `nvr = 1` with
 /// the input `force`/`steps`/`damping.on`, a String vr that does not exist).

@@ -83,74 +83,58 @@ const ME_REACHABLE: [State; 6] = [
 #[test]
 fn the_state_table_follows_the_standard_for_model_exchange() {
     use State::*;
-    let legal = |spec: &state_machine::FnSpec| -> Vec<State> {
-        ME_REACHABLE
-            .iter()
-            .copied()
-            .filter(|s| spec.allows(*s))
-            .collect()
-    };
-    assert_eq!(
-        legal(&state_machine::EXIT_INITIALIZATION_MODE),
-        [InitializationMode]
-    );
-    assert_eq!(
-        legal(&state_machine::SET_TIME),
-        [EventMode, ContinuousTimeMode]
-    );
-    assert_eq!(
-        legal(&state_machine::SET_CONTINUOUS_STATES),
-        [ContinuousTimeMode]
-    );
-    assert_eq!(
-        legal(&state_machine::ENTER_EVENT_MODE),
-        [EventMode, ContinuousTimeMode]
-    );
-    assert_eq!(legal(&state_machine::NEW_DISCRETE_STATES), [EventMode]);
-    assert_eq!(
-        legal(&state_machine::ENTER_CONTINUOUS_TIME_MODE),
-        [EventMode]
-    );
-    assert_eq!(
-        legal(&state_machine::COMPLETED_INTEGRATOR_STEP),
-        [ContinuousTimeMode]
-    );
-    assert_eq!(
-        legal(&state_machine::GET_DERIVATIVES),
-        [EventMode, ContinuousTimeMode, Terminated, Error]
-    );
-    assert_eq!(
-        legal(&state_machine::GET_EVENT_INDICATORS),
-        [
-            InitializationMode,
-            EventMode,
-            ContinuousTimeMode,
-            Terminated,
-            Error
-        ]
-    );
-    assert_eq!(
-        legal(&state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES),
-        [
-            Instantiated,
-            EventMode,
-            ContinuousTimeMode,
-            Terminated,
-            Error
-        ]
-    );
-    assert_eq!(
-        legal(&state_machine::TERMINATE),
-        [EventMode, ContinuousTimeMode]
-    );
+    let expected: [(&state_machine::FnSpec, &[State]); 11] = [
+        (
+            &state_machine::EXIT_INITIALIZATION_MODE,
+            &[InitializationMode],
+        ),
+        (&state_machine::SET_TIME, &[EventMode, ContinuousTimeMode]),
+        (&state_machine::SET_CONTINUOUS_STATES, &[ContinuousTimeMode]),
+        (
+            &state_machine::ENTER_EVENT_MODE,
+            &[EventMode, ContinuousTimeMode],
+        ),
+        (&state_machine::NEW_DISCRETE_STATES, &[EventMode]),
+        (&state_machine::ENTER_CONTINUOUS_TIME_MODE, &[EventMode]),
+        (
+            &state_machine::COMPLETED_INTEGRATOR_STEP,
+            &[ContinuousTimeMode],
+        ),
+        (
+            &state_machine::GET_DERIVATIVES,
+            &[EventMode, ContinuousTimeMode, Terminated, Error],
+        ),
+        (
+            &state_machine::GET_EVENT_INDICATORS,
+            &[
+                InitializationMode,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ],
+        ),
+        (
+            &state_machine::GET_NOMINALS_OF_CONTINUOUS_STATES,
+            &[
+                Instantiated,
+                EventMode,
+                ContinuousTimeMode,
+                Terminated,
+                Error,
+            ],
+        ),
+        (&state_machine::TERMINATE, &[EventMode, ContinuousTimeMode]),
+    ];
+    assert_legal_states(&ME_REACHABLE, &expected);
 }
 
 #[test]
 fn every_function_outside_its_states_or_interface_is_an_illegal_call_sequence_in_me() {
-    for &spec in state_machine::ALL_SPECS {
-        for &state in &ME_REACHABLE {
-            let fmu = Fmu::in_me_state(state);
-            let status = invoke(fmu.c, spec.name);
+    call_every_function_in(
+        &ME_REACHABLE,
+        Fmu::in_me_state,
+        |fmu, spec, state, status| {
             let needles: Vec<&str> = if !spec.allows(state) {
                 vec!["illegal call sequence", spec.name, state.name()]
             } else if !spec.belongs_to_kind(Interface::ModelExchange) {
@@ -160,12 +144,12 @@ fn every_function_outside_its_states_or_interface_is_an_illegal_call_sequence_in
                     spec.name,
                 ]
             } else {
-                continue; // legal calls are specified by the other tests
+                return; // legal calls are specified by the other tests
             };
             fmu.expect_error(status, &needles);
             assert_eq!(fmu.state(), State::Error, "{} in {state}", spec.name);
-        }
-    }
+        },
+    );
 }
 
 #[test]
@@ -412,8 +396,7 @@ fn an_importer_loop_finds_the_zero_crossings_of_the_oscillator() {
     assert_eq!(logged.len(), 3, "{logged:?}");
     assert!(logged[0].starts_with("fmi2NewDiscreteStates: x crossed zero at t = "));
     // the FMU state of an ME instance restores its time and mode
-    let mut saved: fmi2FMUstate = ptr::null_mut();
-    fmu.expect_ok(fmu.get_state(&mut saved));
+    let mut saved = fmu.saved_state();
     let x = fmu.states();
     fmu.expect_ok(fmu.set_states(&[5.0, 5.0]));
     fmu.expect_ok(fmu.set_state(saved));
