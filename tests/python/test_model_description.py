@@ -49,6 +49,7 @@ PARAMETERS = {
     "contact.frictionModel": ("Enumeration", None, 2),
     "drive.mode": ("Enumeration", None, 1),
     "rotor.Ip": ("Real", "kg.m2", 1e-3),
+    "rotor.startLevitated": ("Boolean", None, False),
 }
 STATES = {
     "rotor.x": "m",
@@ -120,7 +121,15 @@ OUTPUTS = {
     "nd.N": ("Real", "1"),
     "nd.tau": ("Real", "1"),
     "nd.eta": ("Real", "1"),
+    "touchdown.impactTime": ("Real", "s"),
+    "touchdown.impactVelocity": ("Real", "m/s"),
+    "touchdown.impactForce": ("Real", "N"),
+    "touchdown.rolled": ("Boolean", None),
+    "touchdown.rollingTime": ("Real", "s"),
 }
+# Reals that change only at events (the first impact's and the first stick's, docs/model.md
+# section 5): discrete.
+DISCRETE_REALS = {"touchdown.impactTime", "touchdown.impactVelocity", "touchdown.rollingTime"}
 EXPECTED_ENTRIES = {
     "modelDescription.xml",
     "binaries/linux64/RotorAuxBearing.so",
@@ -219,7 +228,8 @@ def test_outputs(variables, name):
     v = variables[name]
     assert (v.causality, v.type, v.unit) == ("output", type_, unit)
     assert v.initial == "calculated" and v.start is None
-    assert v.variability == ("continuous" if type_ == "Real" else "discrete")
+    continuous = type_ == "Real" and name not in DISCRETE_REALS
+    assert v.variability == ("continuous" if continuous else "discrete")
 
 
 def test_enumerations_and_tunables(variables):
