@@ -1,0 +1,238 @@
+"""The runners of an ensemble (docs/ensembles.md, "Running on a cluster"): both append the rows
+of case.run_case() to a store.Store, so the case procedure and the row format live in one place.
+
+- run_serial(): the cases one after another in this process, on one FMU2Slave.
+- run_dask(): a Dask cluster, a LocalCluster of this machine by default (one single-threaded
+  worker process per core) or the cluster of a scheduler address. The cases go out in batches
+  (one task per `batch` cases); the FMU archive's bytes are scattered to every worker once
+  (nothing assumes a shared file system); each worker process writes them to a temporary
+  directory and keeps the loaded Model for all later batches (worker_model). Results stream
+  back with as_completed and are appended as they arrive. A worker that dies takes its running
+  task with it: the scheduler runs it again elsewhere, and the store's dedupe by case index keeps
+  every case exactly once.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import sys
+import tempfile
+import threading
+import time
+import zipfile
+from pathlib import Path
+
+from .case import Model, run_case
+from .store import Store
+
+DEFAULT_BATCH = 16
+
+
+class EngineError(RuntimeError):
+    pass
+
+
+class Progress:
+    """The progress line on stderr: cases done/total, failed, cases/s (at most one a second)."""
+
+    def __init__(self, total, done, stream=None, every=1.0):
+        self.total, self.done, self.failed = total, done, 0
+        self.start_done = done
+        self.stream = sys.stderr if stream is None else stream
+        self.every = every
+        self.t0 = time.perf_counter()
+        self.last = -1e9
+
+    def add(self, rows, appended):
+        self.done += appended
+        self.failed += sum(1 for r in rows if r.get("error"))
+        now = time.perf_counter()
+        if now - self.last >= self.every or self.done >= self.total:
+            self.last = now
+            self.line(now)
+
+    def rate(self, now=None):
+        elapsed = (now or time.perf_counter()) - self.t0
+        return (self.done - self.start_done) / elapsed if elapsed > 0 else 0.0
+
+    def line(self, now=None):
+        if self.stream is not False:
+            print(f"[rotor-ensemble] {self.done}/{self.total} cases, {self.failed} failed, "
+                  f"{self.rate(now):.1f} cases/s", file=self.stream, flush=True)
+
+
+def batches(indices, size):
+    size = max(1, int(size))
+    return [indices[k:k + size] for k in range(0, len(indices), size)]
+
+
+def platform_tag(system: str, machine: str) -> str:
+    """fmpy's platform name of the FMI 2.0 binaries/ folder for a (system, machine) pair."""
+    bits = "64" if machine.lower() in ("x86_64", "amd64", "aarch64", "arm64") else "32"
+    return {"Linux": "linux", "Darwin": "darwin", "Windows": "win"}.get(system, system.lower()) + bits
+
+
+def archive_platforms(fmu_path, model_identifier) -> set[str]:
+    """The platforms the archive has a Co-Simulation binary for (binaries/<tag>/<id>.<ext>)."""
+    with zipfile.ZipFile(fmu_path) as z:
+        names = z.namelist()
+    tags = set()
+    for name in names:
+        parts = name.split("/")
+        if len(parts) == 3 and parts[0] == "binaries" and parts[2].split(".")[0] == model_identifier:
+            tags.add(parts[1])
+    return tags
+
+
+# --------------------------------------------------------------------------- worker side
+
+_MODELS = {}  # per worker process: archive digest -> (directory, Model)
+_LOCK = threading.Lock()
+
+
+def _worker_name():
+    try:
+        from distributed import get_worker
+
+        return get_worker().address
+    except Exception:  # noqa: BLE001: not on a worker (the serial runner, a test)
+        return "this process"
+
+
+def worker_model(fmu_bytes: bytes, digest: str) -> Model:
+    """This process's Model of the archive: written to a temporary directory and instantiated on
+    the first call, the same instance afterwards. A worker lacking fmpy or the platform binary
+    raises EngineError naming the worker and what is missing."""
+    with _LOCK:
+        cached = _MODELS.get(digest)
+        if cached is not None:
+            return cached[1]
+        where = _worker_name()
+        try:
+            from fmpy import extract, platform, read_model_description
+        except ImportError as e:
+            raise EngineError(f"worker {where}: cannot import fmpy ({e}): install fmpy there") from None
+        directory = Path(tempfile.mkdtemp(prefix="rotor-ensemble-"))
+        archive = directory / "model.fmu"
+        archive.write_bytes(fmu_bytes)
+        md = read_model_description(str(archive), validate=False)
+        ident = md.coSimulation.modelIdentifier
+        if platform not in archive_platforms(archive, ident):
+            shutil.rmtree(directory, ignore_errors=True)
+            raise EngineError(f"worker {where}: the FMU has no binaries/{platform}/ "
+                              f"(its platforms: {', '.join(sorted(archive_platforms(archive, ident))) or 'none'})")
+        unzip = extract(str(archive), unzipdir=str(directory / "fmu"))
+        model = Model(unzip, md)
+        _MODELS[digest] = (directory, model)
+        return model
+
+
+def run_batch(fmu_bytes: bytes, digest: str, spec, indices) -> list[dict]:
+    """One task: the rows of the cases `indices` (run_case never raises)."""
+    model = worker_model(fmu_bytes, digest)
+    return [run_case(model, spec, i) for i in indices]
+
+
+# Evaluated on each worker with the builtin eval (pickled by name, so it runs even where this
+# package is missing): what the worker lacks and its platform.
+PROBE = ("{'missing': [m for m in ('fmpy', 'numpy', 'rotor_tools') "
+         "if __import__('importlib.util').util.find_spec(m) is None], "
+         "'system': __import__('platform').system(), 'machine': __import__('platform').machine(), "
+         "'python': __import__('sys').version.split()[0]}")
+
+
+def check_workers(client, fmu_path, model_identifier):
+    """Every worker of the cluster can run the FMU: one EngineError naming each worker and what
+    it lacks otherwise."""
+    have = archive_platforms(fmu_path, model_identifier)
+    problems = []
+    for address, info in sorted(client.run(eval, PROBE).items()):
+        lacks = list(info["missing"])
+        tag = platform_tag(info["system"], info["machine"])
+        if tag not in have:
+            lacks.append(f"the FMU's {tag} binary (the archive has: {', '.join(sorted(have)) or 'none'})")
+        if lacks:
+            problems.append(f"worker {address} (Python {info['python']}) lacks {', '.join(lacks)}")
+    if problems:
+        raise EngineError("; ".join(problems))
+
+
+# --------------------------------------------------------------------------- runners
+
+def _todo(spec, store):
+    return [i for i in range(spec.total) if i not in store.done]
+
+
+def run_serial(spec, fmu_path, out, batch=DEFAULT_BATCH, progress=None) -> dict:
+    """The cases in this process, one Model for all (the reference the Dask engine must equal)."""
+    store = Store(out, spec)
+    todo = _todo(spec, store)
+    bar = Progress(spec.total, spec.total - len(todo), progress)
+    data = Path(fmu_path).read_bytes()
+    digest = hashlib.sha256(data).hexdigest()
+    t0 = time.perf_counter()
+    for chunk in batches(todo, batch):
+        rows = run_batch(data, digest, spec, chunk)
+        bar.add(rows, store.append(rows))
+    return {"total": spec.total, "ran": len(todo), "failed": bar.failed,
+            "seconds": time.perf_counter() - t0}
+
+
+def connect(scheduler=None, workers=None):
+    """A Client of the cluster at `scheduler`, else of a new LocalCluster (`workers` processes,
+    default one per core, one thread each). Returns (client, cluster or None)."""
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        return Client(scheduler), None
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                           dashboard_address=None)
+    return Client(cluster), cluster
+
+
+def run_dask(spec, fmu_path, out, scheduler=None, workers=None, batch=DEFAULT_BATCH,
+             progress=None, client=None) -> dict:
+    """The cases on a Dask cluster (see the module's doc); `client` reuses a connected Client."""
+    from distributed import as_completed
+    from fmpy import read_model_description
+
+    store = Store(out, spec)
+    todo = _todo(spec, store)
+    bar = Progress(spec.total, spec.total - len(todo), progress)
+    t0 = time.perf_counter()
+    if not todo:
+        return {"total": spec.total, "ran": 0, "failed": 0, "seconds": 0.0}
+    own = client is None
+    cluster = None
+    if own:
+        client, cluster = connect(scheduler, workers)
+    try:
+        md = read_model_description(str(fmu_path), validate=False)
+        check_workers(client, fmu_path, md.coSimulation.modelIdentifier)
+        data = Path(fmu_path).read_bytes()
+        digest = hashlib.sha256(data).hexdigest()
+        shared = client.scatter(data, broadcast=True)
+        run_id = hashlib.sha256(f"{spec.fingerprint}{time.time_ns()}".encode()).hexdigest()[:12]
+        futures = [client.submit(run_batch, shared, digest, spec, chunk,
+                                 key=f"rotor-ensemble-{run_id}-{k}", pure=False)
+                   for k, chunk in enumerate(batches(todo, batch))]
+        try:
+            for future in as_completed(futures):
+                try:
+                    rows = future.result()
+                except Exception as e:  # noqa: BLE001: a task that failed as a whole
+                    raise EngineError(f"a batch failed: {e}") from e
+                bar.add(rows, store.append(rows))
+                future.release()
+        finally:
+            client.cancel(futures)
+    finally:
+        if own:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    return {"total": spec.total, "ran": len(todo), "failed": bar.failed,
+            "seconds": time.perf_counter() - t0}
