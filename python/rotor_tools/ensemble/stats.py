@@ -1,0 +1,237 @@
+"""Distributions of an ensemble's rows (docs/ensembles.md, "Statistics"): per numeric column
+n, mean, std, the 5/25/50/75/95 % quantiles, bootstrap 95 % confidence intervals of the mean
+and of the median, the count of true for a flag (a column of 0/1 integers), and how the mean
+converges with n; figures (histogram and ECDF per quantity, convergence) and `compare`."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from . import store
+
+QUANTILES = (0.05, 0.25, 0.50, 0.75, 0.95)
+RESAMPLES = 2000
+SEED = 20240601  # the bootstrap's generator: the same store gives the same intervals
+CONVERGENCE = (10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 50000, 100000)
+
+
+def load(directory):
+    """(columns, ok rows sorted by case, failed rows) of a store, the fields parsed."""
+    columns, rows = store.read(directory)
+    rows.sort(key=lambda r: int(r["case"]))
+    ok = [r for r in rows if not r.get("error")]
+    failed = [r for r in rows if r.get("error")]
+    return columns, ok, failed
+
+
+def numeric_columns(columns, rows):
+    """Columns other than case and error whose fields all parse as numbers: name -> (array,
+    is_flag). A flag is a column of integers 0/1 only (Booleans are written as 0 or 1)."""
+    out = {}
+    for c in columns:
+        if c in ("case", "error"):
+            continue
+        texts = [r[c] for r in rows]
+        try:
+            values = [store.parse_value(t) for t in texts]
+        except ValueError:
+            continue
+        if not values or any(v is None for v in values):
+            continue
+        flag = all(t in ("0", "1") for t in texts)
+        out[c] = (np.array(values, dtype=float), flag)
+    return out
+
+
+def bootstrap(x, statistic, resamples=RESAMPLES, seed=SEED, level=0.95):
+    """Percentile bootstrap interval of statistic (np.mean or np.median along axis 1)."""
+    x = np.asarray(x, dtype=float)
+    if len(x) < 2:
+        return (math.nan, math.nan)
+    rng = np.random.default_rng(seed)
+    values = []
+    chunk = max(1, min(resamples, 2_000_000 // len(x)))
+    done = 0
+    while done < resamples:
+        k = min(chunk, resamples - done)
+        sample = x[rng.integers(0, len(x), size=(k, len(x)))]
+        values.append(statistic(sample, axis=1))
+        done += k
+    values = np.concatenate(values)
+    alpha = (1 - level) / 2
+    low, high = np.quantile(values, [alpha, 1 - alpha])
+    return (float(low), float(high))
+
+
+def describe(x, flag=False):
+    x = np.asarray(x, dtype=float)
+    n = len(x)
+    quantiles = np.quantile(x, QUANTILES) if n else [math.nan] * len(QUANTILES)
+    out = {
+        "n": n,
+        "mean": float(np.mean(x)) if n else math.nan,
+        "std": float(np.std(x, ddof=1)) if n > 1 else math.nan,
+        "quantiles": {f"{int(q * 100)}%": float(v) for q, v in zip(QUANTILES, quantiles)},
+        "mean_ci": bootstrap(x, np.mean),
+        "median_ci": bootstrap(x, np.median),
+    }
+    if flag:
+        out["true"] = int(np.sum(x == 1))
+    return out
+
+
+def convergence(x):
+    """[(n, mean of the first n cases, its bootstrap 95 % CI)] at n = 10, 20, 50, … and at N."""
+    x = np.asarray(x, dtype=float)
+    ns = [n for n in CONVERGENCE if n < len(x)] + [len(x)]
+    return [(n, float(np.mean(x[:n])), bootstrap(x[:n], np.mean)) for n in ns if n > 0]
+
+
+def summary(directory):
+    """The statistics of a store as a dict (also written to DIR/stats.json by the CLI)."""
+    columns, ok, failed = load(directory)
+    result = {"cases": len(ok) + len(failed), "failed": len(failed), "columns": {}}
+    for name, (x, flag) in numeric_columns(columns, ok).items():
+        entry = describe(x, flag)
+        entry["convergence"] = convergence(x)
+        result["columns"][name] = entry
+    return result
+
+
+def _g(v):
+    return "nan" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.6g}"
+
+
+def table(result) -> str:
+    lines = [f"{result['cases']} cases, {result['failed']} failed"]
+    head = (f"{'quantity':<26}{'n':>6} {'mean':>12} {'mean 95% CI':>27} {'std':>11} "
+            + " ".join(f"{q:>11}" for q in ("5%", "25%", "50%", "75%", "95%"))
+            + f" {'median 95% CI':>27} {'true':>6}")
+    lines.append(head)
+    for name, e in result["columns"].items():
+        lo, hi = e["mean_ci"]
+        mlo, mhi = e["median_ci"]
+        q = e["quantiles"]
+        lines.append(f"{name:<26}{e['n']:>6} {_g(e['mean']):>12} {'[' + _g(lo) + ', ' + _g(hi) + ']':>27} "
+                     f"{_g(e['std']):>11} "
+                     + " ".join(f"{_g(q[k]):>11}" for k in ("5%", "25%", "50%", "75%", "95%"))
+                     + f" {'[' + _g(mlo) + ', ' + _g(mhi) + ']':>27} {e.get('true', ''):>6}")
+    lines.append("")
+    lines.append("convergence of the mean (n: mean [95% CI])")
+    for name, e in result["columns"].items():
+        steps = ", ".join(f"{n}: {_g(m)} [{_g(lo)}, {_g(hi)}]" for n, m, (lo, hi) in e["convergence"])
+        lines.append(f"  {name}: {steps}")
+    return "\n".join(lines)
+
+
+def _ecdf(ax, x, label=None):
+    xs = np.sort(x)
+    ax.step(xs, np.arange(1, len(xs) + 1) / len(xs), where="post", label=label)
+
+
+def _safe(name):
+    return name.replace("/", "_").replace(" ", "_")
+
+
+def plots(directory, out=None) -> list[Path]:
+    """Histogram + ECDF per quantity and one convergence figure, PNGs in DIR/plots/."""
+    from ..plotting import pyplot
+
+    plt = pyplot()
+    columns, ok, _ = load(directory)
+    out = Path(out) if out else Path(directory) / "plots"
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    data = numeric_columns(columns, ok)
+    for name, (x, _) in data.items():
+        fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.5))
+        a.hist(x, bins=min(50, max(5, int(math.sqrt(len(x))))))
+        a.set_xlabel(name)
+        a.set_ylabel("cases")
+        _ecdf(b, x)
+        b.set_xlabel(name)
+        b.set_ylabel("fraction of cases ≤ x")
+        fig.suptitle(f"{name} ({len(x)} cases)")
+        fig.tight_layout()
+        path = out / f"{_safe(name)}.png"
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        written.append(path)
+    if data:
+        k = len(data)
+        cols = min(3, k)
+        rows = math.ceil(k / cols)
+        fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3 * rows), squeeze=False)
+        for ax, (name, (x, _)) in zip(axes.flat, data.items()):
+            conv = convergence(x)
+            ns = [c[0] for c in conv]
+            ax.plot(ns, [c[1] for c in conv], "o-")
+            ax.fill_between(ns, [c[2][0] for c in conv], [c[2][1] for c in conv], alpha=0.3)
+            ax.set_xscale("log")
+            ax.set_title(name, fontsize=9)
+            ax.set_xlabel("cases n")
+        for ax in list(axes.flat)[k:]:
+            ax.set_visible(False)
+        fig.suptitle("running mean and its bootstrap 95 % CI")
+        fig.tight_layout()
+        path = out / "convergence.png"
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def compare(dir_a, dir_b):
+    """{quantity: (entry of A, entry of B)} for the numeric columns both stores have."""
+    a, b = summary(dir_a), summary(dir_b)
+    common = [n for n in a["columns"] if n in b["columns"]]
+    return a, b, {n: (a["columns"][n], b["columns"][n]) for n in common}
+
+
+def compare_table(dir_a, dir_b) -> str:
+    a, b, pairs = compare(dir_a, dir_b)
+    lines = [f"A = {dir_a}: {a['cases']} cases, {a['failed']} failed",
+             f"B = {dir_b}: {b['cases']} cases, {b['failed']} failed",
+             f"{'quantity':<26} {'A mean [95% CI]':>40} {'A median':>12} "
+             f"{'B mean [95% CI]':>40} {'B median':>12}"]
+    for name, (ea, eb) in pairs.items():
+        def cell(e):
+            lo, hi = e["mean_ci"]
+            return f"{_g(e['mean'])} [{_g(lo)}, {_g(hi)}]"
+        lines.append(f"{name:<26} {cell(ea):>40} {_g(ea['quantiles']['50%']):>12} "
+                     f"{cell(eb):>40} {_g(eb['quantiles']['50%']):>12}")
+    return "\n".join(lines)
+
+
+def compare_plots(dir_a, dir_b, out) -> list[Path]:
+    """Overlaid ECDFs of A and B per common quantity, PNGs in `out`."""
+    from ..plotting import pyplot
+
+    plt = pyplot()
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    ca, oka, _ = load(dir_a)
+    cb, okb, _ = load(dir_b)
+    da, db = numeric_columns(ca, oka), numeric_columns(cb, okb)
+    written = []
+    for name in [n for n in da if n in db]:
+        fig, ax = plt.subplots(figsize=(5, 3.5))
+        _ecdf(ax, da[name][0], f"A ({len(da[name][0])})")
+        _ecdf(ax, db[name][0], f"B ({len(db[name][0])})")
+        ax.set_xlabel(name)
+        ax.set_ylabel("fraction of cases ≤ x")
+        ax.legend()
+        fig.tight_layout()
+        path = out / f"{_safe(name)}.png"
+        fig.savefig(path, dpi=90)
+        plt.close(fig)
+        written.append(path)
+    return written
+
+
+def write_json(result, path):
+    Path(path).write_text(json.dumps(result, indent=1), encoding="utf-8")
