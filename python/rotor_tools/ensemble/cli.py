@@ -113,7 +113,7 @@ def cmd_bench(args):
     rates = {}
     for workers in (1, 2):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+                               dashboard_address=":0")
         client = Client(cluster)
         try:
             # warm-up: ships the archive and loads the model on every worker
