@@ -59,41 +59,62 @@ def wait_for_port(port, process, timeout=60):
     pytest.fail(f"no scheduler on port {port} after {timeout} s")
 
 
-@pytest.fixture
-def cluster(tmp_path):
-    """A scheduler and two single-threaded workers without nannies (a SIGKILL kills the worker
-    itself), stopped in the end whatever happened."""
-    port = free_port()
-    processes = {}
-    logs = []
+# `python -m dask` with modules hidden: the editable install's finder dropped from sys.meta_path
+# (no rotor_tools) and sys.modules[name] = None for each name of argv[1] (import fails).
+HIDING = ("import sys; "
+          "sys.meta_path[:] = [f for f in sys.meta_path if getattr(f, '__name__', '') != '_EditableFinder'] "
+          "if sys.argv[1] != '-' else sys.meta_path; "
+          "[sys.modules.__setitem__(m, None) for m in sys.argv.pop(1).split(',') if m not in ('', '-')]; "
+          "sys.argv[0] = 'dask'; from dask.cli import run_cli; run_cli()")
 
-    def start(name, *args):
-        log = open(tmp_path / f"{name}.log", "w")
-        logs.append(log)
-        processes[name] = subprocess.Popen([sys.executable, "-m", "dask", *args],
-                                           stdout=log, stderr=subprocess.STDOUT)
 
-    try:
-        start("scheduler", "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard",
-              "--dashboard-address", "127.0.0.1:0")
-        wait_for_port(port, processes["scheduler"])
-        for name in ("w0", "w1"):
-            start(name, "worker", f"tcp://127.0.0.1:{port}", "--host", "127.0.0.1", "--nthreads", "1",
-                  "--no-nanny", "--no-dashboard", "--dashboard-address", "127.0.0.1:0", "--name", name)
-        yield f"tcp://127.0.0.1:{port}", processes
-    finally:
-        for name in ("w0", "w1", "scheduler"):
-            p = processes.get(name)
-            if p is not None and p.poll() is None:
+class Cluster:
+    """A scheduler on a free localhost port and single-threaded workers without nannies (a
+    SIGKILL kills the worker itself), all stopped by stop()."""
+
+    def __init__(self, tmp_path):
+        self.tmp_path = tmp_path
+        self.port = free_port()
+        self.address = f"tcp://127.0.0.1:{self.port}"
+        self.processes = {}
+        self.logs = []
+        self._start("scheduler", "-", "scheduler", "--host", "127.0.0.1", "--port", str(self.port),
+                    "--no-dashboard", "--dashboard-address", "127.0.0.1:0")
+        wait_for_port(self.port, self.processes["scheduler"])
+
+    def _start(self, name, hide, *args):
+        log = open(self.tmp_path / f"{name}.log", "w")
+        self.logs.append(log)
+        self.processes[name] = subprocess.Popen([sys.executable, "-c", HIDING, hide, *args],
+                                                stdout=log, stderr=subprocess.STDOUT)
+
+    def worker(self, name, hide="-"):
+        """hide: "-" (nothing), "" (rotor_tools) or "fmpy" (rotor_tools and fmpy)."""
+        self._start(name, hide, "worker", self.address, "--host", "127.0.0.1", "--nthreads", "1",
+                    "--no-nanny", "--no-dashboard", "--dashboard-address", "127.0.0.1:0",
+                    "--name", name)
+
+    def stop(self):
+        for p in self.processes.values():
+            if p.poll() is None:
                 p.terminate()
-        for p in processes.values():
+        for p in self.processes.values():
             try:
                 p.wait(timeout=20)
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
-        for log in logs:
+        for log in self.logs:
             log.close()
+
+
+@pytest.fixture
+def cluster(tmp_path):
+    c = Cluster(tmp_path)
+    try:
+        yield c
+    finally:
+        c.stop()
 
 
 def rows_of(directory):
@@ -109,9 +130,11 @@ def test_a_killed_worker_loses_no_case_and_duplicates_none(cluster, model_descri
     reference = tmp_path / "localcluster"
     engine.run_dask(spec, fmu_path, reference, workers=2, batch=BATCH, progress=False)
 
-    address, processes = cluster
+    cluster.worker("w0")
+    cluster.worker("w1")
+    processes = cluster.processes
     out = tmp_path / "scheduler"
-    client = Client(address, timeout="60s")
+    client = Client(cluster.address, timeout="60s")
     try:
         client.wait_for_workers(2, timeout=60)
         w0 = next(addr for addr, info in client.scheduler_info()["workers"].items()
@@ -152,3 +175,38 @@ def test_a_killed_worker_loses_no_case_and_duplicates_none(cluster, model_descri
     assert sorted(cases) == list(range(spec.total))
     assert all(r["error"] == "" for r in rows)
     assert rows_of(out) == rows_of(reference)  # row for row, field for field
+
+
+SMALL = FILE.replace("count = 300", "count = 12")
+
+
+def test_a_worker_needs_only_fmpy_and_numpy_and_one_without_fmpy_is_named(
+        cluster, model_description, fmu_path, tmp_path):
+    from distributed import Client
+
+    spec = spec_mod.parse(SMALL, model_description)
+    reference = tmp_path / "serial"
+    engine.run_serial(spec, fmu_path, reference, progress=False)
+    cluster.worker("bare", hide="")        # no rotor_tools: the engine ships it
+    cluster.worker("nofmpy", hide="fmpy")  # no rotor_tools, no fmpy: refused by name
+    client = Client(cluster.address, timeout="60s")
+    try:
+        client.wait_for_workers(2, timeout=60)
+        names = {a: i["name"] for a, i in client.scheduler_info()["workers"].items()}
+        before = engine.probe(client)
+        assert all("rotor_tools" in info["missing"] for info in before.values())
+        with pytest.raises(engine.EngineError) as info:
+            engine.run_dask(spec, fmu_path, tmp_path / "refused", client=client, progress=False)
+        nofmpy = next(a for a, n in names.items() if n == "nofmpy")
+        assert str(info.value) == f"worker {nofmpy} (Python {sys.version.split()[0]}) lacks fmpy"
+        # The shipped package stays on the workers; without the worker lacking fmpy the run goes.
+        cluster.processes["nofmpy"].terminate()
+        cluster.processes["nofmpy"].wait(timeout=20)
+        deadline = time.monotonic() + 30
+        while len(client.scheduler_info()["workers"]) > 1 and time.monotonic() < deadline:
+            time.sleep(0.1)
+        out = tmp_path / "bare"
+        engine.run_dask(spec, fmu_path, out, client=client, batch=3, progress=False)
+    finally:
+        client.close()
+    assert rows_of(out) == rows_of(reference)

@@ -6,7 +6,10 @@ of case.run_case() to a store.Store, so the case procedure and the row format li
   worker process per core) or the cluster of a scheduler address. The cases go out in batches
   (one task per `batch` cases); the FMU archive's bytes are scattered to every worker once
   (nothing assumes a shared file system); each worker process writes them to a temporary
-  directory and keeps the loaded Model for all later batches (worker_model). Results stream
+  directory and keeps the loaded Model for all later batches (worker_model). Before the first
+  task every worker is probed (check_workers): one lacking this package gets its sources
+  (ship_package); one lacking fmpy, numpy or the FMU's binary of its platform is named in one
+  error, and nothing runs. Results stream
   back with as_completed and are appended as they arrive. A worker that dies takes its running
   task with it: the scheduler runs it again elsewhere, and the store's dedupe by case index keeps
   every case exactly once.
@@ -143,12 +146,39 @@ PROBE = ("{'missing': [m for m in ('fmpy', 'numpy', 'rotor_tools') "
          "'python': __import__('sys').version.split()[0]}")
 
 
+def probe(client) -> dict:
+    """{worker address: {missing, system, machine, python}} of every worker of the cluster."""
+    return client.run(eval, PROBE)
+
+
+def ship_package(client):
+    """Uploads this package's sources (rotor_tools/, a zip) to the scheduler and every worker,
+    present and future, with Client.upload_file: the zip goes first on their sys.path. Only
+    done when a worker lacks rotor_tools, so that a worker needs no more than fmpy and numpy."""
+    import rotor_tools
+
+    source = Path(rotor_tools.__file__).parent
+    files = sorted(p for p in source.rglob("*.py") if "__pycache__" not in p.parts)
+    digest = hashlib.sha256(b"".join(p.read_bytes() for p in files)).hexdigest()[:12]
+    with tempfile.TemporaryDirectory(prefix="rotor-ensemble-ship-") as tmp:
+        archive = Path(tmp) / f"rotor_tools-{digest}.zip"
+        with zipfile.ZipFile(archive, "w", zipfile.ZIP_DEFLATED) as z:
+            for p in files:
+                z.write(p, str(Path("rotor_tools") / p.relative_to(source)))
+        client.upload_file(str(archive), load=True)
+
+
 def check_workers(client, fmu_path, model_identifier):
-    """Every worker of the cluster can run the FMU: one EngineError naming each worker and what
-    it lacks otherwise."""
+    """Every worker of the cluster can run the FMU, after shipping rotor_tools to workers that
+    lack it: one EngineError naming each worker and what it lacks otherwise (fmpy, numpy, the
+    FMU's binary of its platform)."""
     have = archive_platforms(fmu_path, model_identifier)
+    infos = probe(client)
+    if any("rotor_tools" in info["missing"] for info in infos.values()):
+        ship_package(client)
+        infos = probe(client)
     problems = []
-    for address, info in sorted(client.run(eval, PROBE).items()):
+    for address, info in sorted(infos.items()):
         lacks = list(info["missing"])
         tag = platform_tag(info["system"], info["machine"])
         if tag not in have:
