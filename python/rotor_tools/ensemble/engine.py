@@ -9,14 +9,15 @@ of case.run_case() to a store.Store, so the case procedure and the row format li
   directory and keeps the loaded Model for all later batches (worker_model). Before the first
   task every worker is probed (check_workers): one lacking this package gets its sources
   (ship_package); one lacking fmpy, numpy or the FMU's binary of its platform is named in one
-  error, and nothing runs. Results stream
-  back with as_completed and are appended as they arrive. A worker that dies takes its running
+  error, and nothing runs. Results stream back with as_completed and are appended as they
+  arrive. A worker that dies takes its running
   task with it: the scheduler runs it again elsewhere, and the store's dedupe by case index keeps
   every case exactly once.
 """
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import os
 import shutil
@@ -95,13 +96,24 @@ _MODELS = {}  # per worker process: archive digest -> (directory, Model)
 _LOCK = threading.Lock()
 
 
-def _worker_name():
+def _worker():
     try:
         from distributed import get_worker
 
-        return get_worker().address
+        return get_worker()
     except Exception:  # noqa: BLE001: not on a worker (the serial runner, a test)
-        return "this process"
+        return None
+
+
+@atexit.register
+def _cleanup():
+    for directory, model in _MODELS.values():
+        try:
+            model.close()
+        except Exception:  # noqa: BLE001: the process is ending
+            pass
+        shutil.rmtree(directory, ignore_errors=True)
+    _MODELS.clear()
 
 
 def worker_model(fmu_bytes: bytes, digest: str) -> Model:
@@ -112,12 +124,15 @@ def worker_model(fmu_bytes: bytes, digest: str) -> Model:
         cached = _MODELS.get(digest)
         if cached is not None:
             return cached[1]
-        where = _worker_name()
+        worker = _worker()
+        where = worker.address if worker is not None else "this process"
         try:
             from fmpy import extract, platform, read_model_description
         except ImportError as e:
             raise EngineError(f"worker {where}: cannot import fmpy ({e}): install fmpy there") from None
-        directory = Path(tempfile.mkdtemp(prefix="rotor-ensemble-"))
+        # On a worker, under its local directory (Dask removes it when the worker ends).
+        directory = Path(tempfile.mkdtemp(prefix="rotor-ensemble-",
+                                          dir=worker.local_directory if worker is not None else None))
         archive = directory / "model.fmu"
         archive.write_bytes(fmu_bytes)
         md = read_model_description(str(archive), validate=False)
