@@ -155,3 +155,13 @@ def test_stats_and_compare(serial, tmp_path, capsys, model_description, fmu_path
     assert "A = " in text and "contact.Nmax" in text
     assert (tmp_path / "cmp" / "contact.Nmax.png").is_file()
 
+
+
+def test_a_worker_with_two_threads_gives_each_thread_its_own_instance(serial, fmu_path, model_description, tmp_path):
+    from distributed import Client, LocalCluster
+
+    spec = spec_mod.parse(FILE, model_description)
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=True, dashboard_address=":0") as cluster, \
+            Client(cluster) as client:
+        engine.run_dask(spec, fmu_path, tmp_path / "threads", client=client, batch=2, progress=False)
+    assert by_case(tmp_path / "threads") == by_case(serial)

@@ -92,7 +92,9 @@ def archive_platforms(fmu_path, model_identifier) -> set[str]:
 
 # --------------------------------------------------------------------------- worker side
 
-_MODELS = {}  # per worker process: archive digest -> (directory, Model)
+# (archive digest, thread) -> (directory, Model): one instance per worker thread, so that a
+# worker started with more than one thread never shares an FMU2Slave between two tasks.
+_MODELS = {}
 _LOCK = threading.Lock()
 
 
@@ -117,11 +119,12 @@ def _cleanup():
 
 
 def worker_model(fmu_bytes: bytes, digest: str) -> Model:
-    """This process's Model of the archive: written to a temporary directory and instantiated on
+    """This thread's Model of the archive: written to a temporary directory and instantiated on
     the first call, the same instance afterwards. A worker lacking fmpy or the platform binary
     raises EngineError naming the worker and what is missing."""
+    key = (digest, threading.get_ident())
     with _LOCK:
-        cached = _MODELS.get(digest)
+        cached = _MODELS.get(key)
         if cached is not None:
             return cached[1]
         worker = _worker()
@@ -143,7 +146,7 @@ def worker_model(fmu_bytes: bytes, digest: str) -> Model:
                               f"(its platforms: {', '.join(sorted(archive_platforms(archive, ident))) or 'none'})")
         unzip = extract(str(archive), unzipdir=str(directory / "fmu"))
         model = Model(unzip, md)
-        _MODELS[digest] = (directory, model)
+        _MODELS[key] = (directory, model)
         return model
 
 

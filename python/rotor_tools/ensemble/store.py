@@ -95,6 +95,8 @@ def _drop_torn_line(path: Path) -> bool:
 def read(directory) -> tuple[list[str], list[dict]]:
     """(columns, rows) of DIR/cases.csv, fields as text; a torn last line is left out."""
     path = Path(directory) / CASES
+    if not path.is_file():
+        raise StoreError(f"{path} does not exist: not a store of rotor-ensemble run")
     data = path.read_bytes()
     if not data.endswith(b"\n"):
         data = data[: data.rfind(b"\n") + 1]
