@@ -165,3 +165,13 @@ def test_a_worker_with_two_threads_gives_each_thread_its_own_instance(serial, fm
             Client(cluster) as client:
         engine.run_dask(spec, fmu_path, tmp_path / "threads", client=client, batch=2, progress=False)
     assert by_case(tmp_path / "threads") == by_case(serial)
+
+
+def test_bench_prints_its_figures(fmu_path, capsys):
+    # The figures are timings: only their presence is checked, not their values.
+    cli.main(["bench", "--fmu", str(fmu_path), "--cases", "8", "--repeats", "1", "--stop", "0.01",
+              "--batch", "4"])
+    out = capsys.readouterr().out
+    for text in ("bench: 8 cases of 0.01 s", "serial in-process:", "dask, 1 worker:",
+                 "dask, 2 workers:", "overhead", "scaling 1 -> 2 workers: x"):
+        assert text in out, out

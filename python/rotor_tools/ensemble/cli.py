@@ -3,7 +3,7 @@
   rotor-ensemble run FILE --out DIR [--fmu PATH] [--scheduler ADDR] [--workers N] [--batch N]
   rotor-ensemble stats DIR [--plots]
   rotor-ensemble compare DIR_A DIR_B [--plots OUT]
-  rotor-ensemble bench [--fmu PATH] [--cases N] [--repeats N] [--stop S]
+  rotor-ensemble bench [--fmu PATH] [--cases N] [--repeats N] [--stop S] [--batch N]
 
 run: a LocalCluster of N single-threaded worker processes (default: one per core), or the
 cluster of --scheduler; --workers 0 runs the cases serially in this process."""
@@ -11,6 +11,7 @@ cluster of --scheduler; --workers 0 runs the cases serially in this process."""
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import tempfile
@@ -99,6 +100,8 @@ def cmd_bench(args):
     n = spec.total
     print(f"bench: {n} cases of {args.stop} s (step 1e-4 s, rotating race), batch {args.batch}, "
           f"median of {args.repeats} repeats")
+    # The figures are wall times: other processes on the machine show in them.
+    print(f"load average {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
 
     def timed(run):
         with tempfile.TemporaryDirectory(prefix="rotor-ensemble-bench-") as out:
@@ -155,10 +158,10 @@ def parser():
     c.set_defaults(func=cmd_compare)
     b = sub.add_parser("bench", help="cases/s of the serial runner and the Dask engine")
     b.add_argument("--fmu", default=str(ROTOR_FMU))
-    b.add_argument("--cases", type=int, default=32)
+    b.add_argument("--cases", type=int, default=256)
     b.add_argument("--repeats", type=int, default=3)
     b.add_argument("--stop", type=float, default=0.2)
-    b.add_argument("--batch", type=int, default=4)
+    b.add_argument("--batch", type=int, default=engine.DEFAULT_BATCH)
     b.set_defaults(func=cmd_bench)
     return p
 
