@@ -53,8 +53,8 @@ def test_a_new_store_has_the_header_and_the_copy(spec, tmp_path):
 
 def test_a_case_is_stored_once_and_a_reopened_store_knows_its_cases(spec, tmp_path):
     s = Store(tmp_path, spec)
-    assert s.append([fake_row(spec, 3), fake_row(spec, 5)]) == 2
-    assert s.append([fake_row(spec, 5), fake_row(spec, 6)]) == 1  # 5 again: dropped
+    assert [r["case"] for r in s.append([fake_row(spec, 3), fake_row(spec, 5)])] == [3, 5]
+    assert [r["case"] for r in s.append([fake_row(spec, 5), fake_row(spec, 6)])] == [6]  # 5 again: dropped
     assert Store(tmp_path, spec).done == {3, 5, 6}
     assert [r["case"] for r in store.read(tmp_path)[1]] == ["3", "5", "6"]
 

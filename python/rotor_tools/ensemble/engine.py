@@ -49,9 +49,10 @@ class Progress:
         self.t0 = time.perf_counter()
         self.last = -1e9
 
-    def add(self, rows, appended):
-        self.done += appended
-        self.failed += sum(1 for r in rows if r.get("error"))
+    def add(self, appended):
+        """Counts the rows the store appended (a row that arrived twice counts once)."""
+        self.done += len(appended)
+        self.failed += sum(1 for r in appended if r.get("error"))
         now = time.perf_counter()
         if now - self.last >= self.every or self.done >= self.total:
             self.last = now
@@ -223,7 +224,7 @@ def run_serial(spec, fmu_path, out, batch=DEFAULT_BATCH, progress=None) -> dict:
     t0 = time.perf_counter()
     for chunk in batches(todo, batch):
         rows = run_batch(data, digest, spec, chunk)
-        bar.add(rows, store.append(rows))
+        bar.add(store.append(rows))
     return {"total": spec.total, "ran": len(todo), "failed": bar.failed,
             "seconds": time.perf_counter() - t0}
 
@@ -273,7 +274,7 @@ def run_dask(spec, fmu_path, out, scheduler=None, workers=None, batch=DEFAULT_BA
                     rows = future.result()
                 except Exception as e:  # noqa: BLE001: a task that failed as a whole
                     raise EngineError(f"a batch failed: {e}") from e
-                bar.add(rows, store.append(rows))
+                bar.add(store.append(rows))
                 future.release()
         finally:
             client.cancel(futures)

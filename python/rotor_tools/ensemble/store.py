@@ -145,15 +145,15 @@ class Store:
             f.flush()
             os.fsync(f.fileno())
 
-    def append(self, rows) -> int:
-        """Appends the rows of cases not yet in the store; returns how many it appended."""
-        records = []
+    def append(self, rows) -> list[dict]:
+        """Appends the rows of cases not yet in the store; returns those rows."""
+        new = []
         for row in rows:
             i = int(row["case"])
             if i in self.done:
                 continue
             self.done.add(i)
-            records.append([format_value(row.get(c)) for c in self.columns])
-        if records:
-            self._write(records)
-        return len(records)
+            new.append(row)
+        if new:
+            self._write([[format_value(row.get(c)) for c in self.columns] for row in new])
+        return new
