@@ -72,12 +72,13 @@ class Cluster:
     """A scheduler on a free localhost port and single-threaded workers without nannies (a
     SIGKILL kills the worker itself), all stopped by stop()."""
 
-    def __init__(self, tmp_path):
+    def __init__(self, tmp_path, env=None):
         self.tmp_path = tmp_path
         self.port = free_port()
         self.address = f"tcp://127.0.0.1:{self.port}"
         self.processes = {}
         self.logs = []
+        self.env = {**os.environ, **(env or {})}
         self._start("scheduler", "-", "scheduler", "--host", "127.0.0.1", "--port", str(self.port),
                     "--no-dashboard", "--dashboard-address", "127.0.0.1:0")
         wait_for_port(self.port, self.processes["scheduler"])
@@ -86,21 +87,25 @@ class Cluster:
         log = open(self.tmp_path / f"{name}.log", "w")
         self.logs.append(log)
         self.processes[name] = subprocess.Popen([sys.executable, "-c", HIDING, hide, *args],
-                                                stdout=log, stderr=subprocess.STDOUT)
+                                                stdout=log, stderr=subprocess.STDOUT, env=self.env)
 
-    def worker(self, name, hide="-"):
+    def worker(self, name, hide="-", nanny=False, preload=None):
         """hide: "-" (nothing), "" (rotor_tools) or "fmpy" (rotor_tools and fmpy)."""
+        extra = ["--preload", str(preload)] if preload else []
         self._start(name, hide, "worker", self.address, "--host", "127.0.0.1", "--nthreads", "1",
-                    "--no-nanny", "--no-dashboard", "--dashboard-address", "127.0.0.1:0",
-                    "--name", name)
+                    "--nanny" if nanny else "--no-nanny", "--no-dashboard",
+                    "--dashboard-address", "127.0.0.1:0", "--name", name, *extra)
 
     def stop(self):
-        for p in self.processes.values():
+        """The workers first, then the scheduler: SIGTERM, and SIGKILL after 5 s (a worker that
+        once fetched data from a peer that died can hang in its close)."""
+        order = [n for n in self.processes if n != "scheduler"] + ["scheduler"]
+        for name in order:
+            p = self.processes[name]
             if p.poll() is None:
                 p.terminate()
-        for p in self.processes.values():
             try:
-                p.wait(timeout=20)
+                p.wait(timeout=5)
             except subprocess.TimeoutExpired:
                 p.kill()
                 p.wait()
@@ -109,8 +114,8 @@ class Cluster:
 
 
 @pytest.fixture
-def cluster(tmp_path):
-    c = Cluster(tmp_path)
+def cluster(tmp_path, request):
+    c = Cluster(tmp_path, env=getattr(request, "param", None))
     try:
         yield c
     finally:
@@ -210,3 +215,50 @@ def test_a_worker_needs_only_fmpy_and_numpy_and_one_without_fmpy_is_named(
     finally:
         client.close()
     assert rows_of(out) == rows_of(reference)
+
+
+# Run in each worker process (dask worker --preload): case CRASH kills its process with SIGSEGV,
+# as a crash inside the FMU would (no exception to catch).
+CRASHING = """
+import os, signal
+import rotor_tools.ensemble.engine as engine
+
+if not hasattr(engine, "_crashing"):  # dask may run a preload more than once in a process
+    engine._crashing = engine.run_case
+
+    def run_case(model, spec, i):
+        if i == int(os.environ["ROTOR_ENSEMBLE_CRASH_CASE"]):
+            os.kill(os.getpid(), signal.SIGSEGV)
+        return engine._crashing(model, spec, i)
+
+    engine.run_case = run_case
+"""
+CRASH = 7
+
+
+@pytest.mark.parametrize("cluster", [{"DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES": "0",
+                                      "ROTOR_ENSEMBLE_CRASH_CASE": str(CRASH)}], indirect=True)
+def test_a_case_that_kills_its_worker_is_a_row_with_that_error(cluster, model_description, fmu_path, tmp_path):
+    from distributed import Client
+
+    spec = spec_mod.parse(SMALL.replace("count = 12", "count = 16"), model_description)
+    reference = tmp_path / "serial"
+    engine.run_serial(spec, fmu_path, reference, progress=False)
+    preload = tmp_path / "crashing.py"
+    preload.write_text(CRASHING)
+    cluster.worker("w0", nanny=True, preload=preload)  # the nanny restarts the killed worker
+    out = tmp_path / "crash"
+    client = Client(cluster.address, timeout="60s")
+    try:
+        client.wait_for_workers(1, timeout=60)
+        result = engine.run_dask(spec, fmu_path, out, client=client, batch=4, progress=False)
+    finally:
+        client.close()
+    rows = rows_of(out)
+    assert [int(r["case"]) for r in rows] == list(range(16))
+    crashed = rows[CRASH]
+    assert crashed["error"].startswith("the worker died running this case alone")
+    assert crashed["contact.Nmax"] == "" and crashed["contact.mu"] != ""
+    assert result["failed"] == 1
+    expected = rows_of(reference)
+    assert rows[:CRASH] + rows[CRASH + 1:] == expected[:CRASH] + expected[CRASH + 1:]

@@ -90,15 +90,21 @@ def _message(phase, error, log):
     text = f"{phase}: {error}"
     if logged:
         text += " | " + " | ".join(logged[-3:])
-    return " ".join(text.split())  # no newlines: one row is one CSV line (store.py)
+    return text
+
+
+def failed_row(spec: Spec, i: int, message: str) -> dict:
+    """The row of a case that did not run: its drawn and grid values, no outputs, the message."""
+    row = {"case": i, **spec.case_inputs(i)}
+    for var in spec.outputs:
+        row[var.name] = None
+    row["error"] = " ".join(message.split())  # no newlines: one row is one CSV line (store.py)
+    return row
 
 
 def run_case(model: Model, spec: Spec, i: int) -> dict:
     """The row of case i: case, the drawn and grid values, the outputs, error ("" if it ran)."""
-    inputs = spec.case_inputs(i)
-    row = {"case": i, **inputs}
-    for var in spec.outputs:
-        row[var.name] = None
+    row = failed_row(spec, i, "")
     phase = "instantiate"
     try:
         slave = model.fresh()
@@ -136,9 +142,7 @@ def run_case(model: Model, spec: Spec, i: int) -> dict:
         phase = "terminate"
         slave.terminate()
     except Exception as error:  # noqa: BLE001: every failure is the case's row
-        row["error"] = _message(phase, error, model.log)
-        return row
+        return failed_row(spec, i, _message(phase, error, model.log))
     row.update(outputs)
-    row["error"] = ""
     return row
 

@@ -4,15 +4,18 @@ of case.run_case() to a store.Store, so the case procedure and the row format li
 - run_serial(): the cases one after another in this process, on one FMU2Slave.
 - run_dask(): a Dask cluster, a LocalCluster of this machine by default (one single-threaded
   worker process per core) or the cluster of a scheduler address. The cases go out in batches
-  (one task per `batch` cases); the FMU archive's bytes are scattered to every worker once
-  (nothing assumes a shared file system); each worker process writes them to a temporary
+  (one task per `batch` cases); the FMU archive's bytes travel as the result of one task that
+  every batch depends on (nothing assumes a shared file system; the scheduler keeps the bytes,
+  so a cluster that lost every copy computes it again); each worker process writes them to a temporary
   directory and keeps the loaded Model for all later batches (worker_model). Before the first
   task every worker is probed (check_workers): one lacking this package gets its sources
   (ship_package); one lacking fmpy, numpy or the FMU's binary of its platform is named in one
   error, and nothing runs. Results stream back with as_completed and are appended as they
   arrive. A worker that dies takes its running
   task with it: the scheduler runs it again elsewhere, and the store's dedupe by case index keeps
-  every case exactly once.
+  every case exactly once. A batch whose workers keep dying (KilledWorker) is split into one task
+  per case; a case whose own task is killed too is run once more at the end, alone, and if that
+  kills its workers as well it becomes a row with that error.
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ import time
 import zipfile
 from pathlib import Path
 
-from .case import Model, run_case
+from .case import Model, failed_row, run_case
 from .store import Store
 
 DEFAULT_BATCH = 16
@@ -151,10 +154,24 @@ def worker_model(fmu_bytes: bytes, digest: str) -> Model:
         return model
 
 
+def archive_bytes(data: bytes) -> bytes:
+    """The task whose result is the FMU archive (run_dask)."""
+    return data
+
+
 def run_batch(fmu_bytes: bytes, digest: str, spec, indices) -> list[dict]:
-    """One task: the rows of the cases `indices` (run_case never raises)."""
-    model = worker_model(fmu_bytes, digest)
-    return [run_case(model, spec, i) for i in indices]
+    """One task: the rows of the cases `indices` (run_case never raises). Anything else that
+    fails is raised as one EngineError of one line with a short traceback, which the worker
+    can always send back (a deep one, say of a RecursionError, may not pickle)."""
+    try:
+        model = worker_model(fmu_bytes, digest)
+        return [run_case(model, spec, i) for i in indices]
+    except EngineError:
+        raise
+    except BaseException as e:  # noqa: BLE001
+        worker = _worker()
+        where = worker.address if worker is not None else "this process"
+        raise EngineError(f"worker {where}: {type(e).__name__}: {e}") from None
 
 
 # Evaluated on each worker with the builtin eval (pickled by name, so it runs even where this
@@ -245,7 +262,7 @@ def connect(scheduler=None, workers=None):
 def run_dask(spec, fmu_path, out, scheduler=None, workers=None, batch=DEFAULT_BATCH,
              progress=None, client=None) -> dict:
     """The cases on a Dask cluster (see the module's doc); `client` reuses a connected Client."""
-    from distributed import as_completed
+    from distributed import KilledWorker, as_completed
     from fmpy import read_model_description
 
     store = Store(out, spec)
@@ -263,16 +280,56 @@ def run_dask(spec, fmu_path, out, scheduler=None, workers=None, batch=DEFAULT_BA
         check_workers(client, fmu_path, md.coSimulation.modelIdentifier)
         data = Path(fmu_path).read_bytes()
         digest = hashlib.sha256(data).hexdigest()
-        shared = client.scatter(data, broadcast=True)
+        # The archive as the result of a task that holds its bytes: the scheduler can compute it
+        # again when every worker holding it died (scattered data would be lost for good), and
+        # a worker fetches it from a peer once (the tasks depend on it).
+        shared = client.submit(archive_bytes, data, key=f"rotor-ensemble-fmu-{digest[:16]}", pure=False)
         run_id = hashlib.sha256(f"{spec.fingerprint}{time.time_ns()}".encode()).hexdigest()[:12]
-        futures = [client.submit(run_batch, shared, digest, spec, chunk,
-                                 key=f"rotor-ensemble-{run_id}-{k}", pure=False)
-                   for k, chunk in enumerate(batches(todo, batch))]
+        cases = {}  # future key -> its case indices
+        serial_no = iter(range(10 ** 12))
+
+        def submit(chunk):
+            key = f"rotor-ensemble-{run_id}-{next(serial_no)}"
+            cases[key] = list(chunk)
+            return client.submit(run_batch, shared, digest, spec, chunk, key=key, pure=False)
+
+        futures = [submit(chunk) for chunk in batches(todo, batch)]
+        suspects = []  # cases whose one-case task was on a worker that died too often
         try:
-            for future in as_completed(futures):
+            queue = as_completed(futures)
+            for future in queue:
+                chunk = cases.pop(future.key)
                 try:
                     rows = future.result()
+                except KilledWorker:
+                    # The task's workers died more often than the scheduler's allowed-failures: a
+                    # case crashed the process (a segfault is no exception), or the task only
+                    # waited on a worker that another task crashed. Its cases run again one per
+                    # task; a one-case task that is killed again is a suspect.
+                    if len(chunk) > 1:
+                        for i in chunk:
+                            retry = submit([i])
+                            futures.append(retry)
+                            queue.add(retry)
+                    else:
+                        suspects.append(chunk[0])
+                    continue
                 except Exception as e:  # noqa: BLE001: a task that failed as a whole
+                    raise EngineError(f"a batch failed: {e}") from e
+                bar.add(store.append(rows))
+                future.release()
+            # The suspects at the end, one task at a time with nothing else running: a case whose
+            # lone task still kills its workers is the culprit, and its row says so (the run, and
+            # a rerun, get past it); the others run as usual.
+            for i in sorted(suspects):
+                future = submit([i])
+                futures.append(future)
+                cases.pop(future.key)
+                try:
+                    rows = future.result()
+                except KilledWorker as e:
+                    rows = [failed_row(spec, i, f"the worker died running this case alone ({e})")]
+                except Exception as e:  # noqa: BLE001
                     raise EngineError(f"a batch failed: {e}") from e
                 bar.add(store.append(rows))
                 future.release()
