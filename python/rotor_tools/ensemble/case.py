@@ -1,6 +1,6 @@
 """One case of docs/ensembles.md ("One case"), on an FMU2Slave that is reused across cases.
 
-A Model instantiates the FMU once (per process: per Dask worker, or once for the serial run)
+A Model instantiates the FMU once (per Dask worker thread, or once for the serial run)
 and calls fmi2Reset before every case after the first, as fmpy's parameter-variation example
 does; fmpy's freeInstance also unloads the shared library, so a fresh FMU2Slave is only made
 when a reset fails. run_case() never raises: a case whose setting, initialization or step fails

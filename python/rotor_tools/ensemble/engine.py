@@ -4,18 +4,18 @@ of case.run_case() to a store.Store, so the case procedure and the row format li
 - run_serial(): the cases one after another in this process, on one FMU2Slave.
 - run_dask(): a Dask cluster, a LocalCluster of this machine by default (one single-threaded
   worker process per core) or the cluster of a scheduler address. The cases go out in batches
-  (one task per `batch` cases); the FMU archive's bytes travel as the result of one task that
-  every batch depends on (nothing assumes a shared file system; the scheduler keeps the bytes,
-  so a cluster that lost every copy computes it again); each worker process writes them to a temporary
-  directory and keeps the loaded Model for all later batches (worker_model). Before the first
-  task every worker is probed (check_workers): one lacking this package gets its sources
-  (ship_package); one lacking fmpy, numpy or the FMU's binary of its platform is named in one
-  error, and nothing runs. Results stream back with as_completed and are appended as they
-  arrive. A worker that dies takes its running
-  task with it: the scheduler runs it again elsewhere, and the store's dedupe by case index keeps
-  every case exactly once. A batch whose workers keep dying (KilledWorker) is split into one task
-  per case; a case whose own task is killed too is run once more at the end, alone, and if that
-  kills its workers as well it becomes a row with that error.
+  (one task per `batch` cases). The FMU archive's bytes travel as the result of one task that
+  every batch depends on: nothing assumes a shared file system, and the scheduler keeps the
+  bytes, so a cluster that lost every copy computes them again. Each worker thread writes them
+  to a temporary directory and keeps the loaded Model for all later batches (worker_model).
+  Before the first task every worker is probed (check_workers): one lacking this package gets
+  its sources (ship_package); one lacking fmpy, numpy or the FMU's binary of its platform is
+  named in one error, and nothing runs. Results stream back with as_completed and are appended
+  as they arrive. A worker that dies takes its running task with it: the scheduler runs it
+  again elsewhere, and the store's dedupe by case index keeps every case exactly once. A batch
+  whose workers keep dying (KilledWorker) is split into one task per case; a case whose own
+  task is killed too is run once more at the end, alone, and if that kills its workers as well
+  it becomes a row with that error.
 """
 
 from __future__ import annotations
