@@ -4,10 +4,10 @@ of case.run_case() to a store.Store, so the case procedure and the row format li
 - run_serial(): the cases one after another in this process, on one FMU2Slave.
 - run_dask(): a Dask cluster, a LocalCluster of this machine by default (one single-threaded
   worker process per core) or the cluster of a scheduler address. The cases go out in batches
-  (one task per `batch` cases). The FMU archive's bytes travel as the result of one task that
-  every batch depends on: nothing assumes a shared file system, and the scheduler keeps the
-  bytes, so a cluster that lost every copy computes them again. Each worker thread writes them
-  to a temporary directory and keeps the loaded Model for all later batches (worker_model).
+  (one task per `batch` cases). The FMU archive's bytes travel in a worker plugin
+  (ArchivePlugin) that the scheduler keeps and hands to every worker as it joins: nothing
+  assumes a shared file system. Each worker thread writes them to a temporary directory and
+  keeps the loaded Model for all later batches (worker_model).
   Before the first task every worker is probed (check_workers): one lacking this package gets
   its sources (ship_package); one lacking fmpy, numpy or the FMU's binary of its platform is
   named in one error, and nothing runs. Results stream back with as_completed and are appended
@@ -30,6 +30,8 @@ import threading
 import time
 import zipfile
 from pathlib import Path
+
+from distributed.diagnostics.plugin import WorkerPlugin
 
 from .case import Model, failed_row, run_case
 from .store import Store
@@ -154,17 +156,44 @@ def worker_model(fmu_bytes: bytes, digest: str) -> Model:
         return model
 
 
-def archive_bytes(data: bytes) -> bytes:
-    """The task whose result is the FMU archive (run_dask)."""
+_ARCHIVES = {}  # per worker process: archive digest -> its bytes (ArchivePlugin)
+
+
+class ArchivePlugin(WorkerPlugin):
+    """A Dask worker plugin that hands the FMU archive's bytes to every worker, present and
+    future (a worker restarted by its nanny included): the scheduler keeps the plugin and runs
+    setup() on each worker as it joins. The tasks then carry only the digest, depend on no data,
+    and the scheduler spreads them over all workers (a data dependency would pin them to the
+    workers that hold it)."""
+
+    def __init__(self, data: bytes, digest: str):
+        self.data = data
+        self.digest = digest
+        self.name = f"rotor-ensemble-fmu-{digest[:16]}"
+
+    def setup(self, worker=None):
+        _ARCHIVES[self.digest] = self.data
+
+    def teardown(self, worker=None):
+        pass
+
+
+def archive(digest: str) -> bytes:
+    data = _ARCHIVES.get(digest)
+    if data is None:
+        worker = _worker()
+        where = worker.address if worker is not None else "this process"
+        raise EngineError(f"worker {where}: the FMU archive {digest[:16]} did not reach it")
     return data
 
 
-def run_batch(fmu_bytes: bytes, digest: str, spec, indices) -> list[dict]:
-    """One task: the rows of the cases `indices` (run_case never raises). Anything else that
+def run_batch(fmu_bytes, digest: str, spec, indices) -> list[dict]:
+    """One task: the rows of the cases `indices` (run_case never raises), on the archive's bytes
+    given or, when None, delivered by ArchivePlugin. Anything else that
     fails is raised as one EngineError of one line with a short traceback, which the worker
     can always send back (a deep one, say of a RecursionError, may not pickle)."""
     try:
-        model = worker_model(fmu_bytes, digest)
+        model = worker_model(archive(digest) if fmu_bytes is None else fmu_bytes, digest)
         return [run_case(model, spec, i) for i in indices]
     except EngineError:
         raise
@@ -280,10 +309,7 @@ def run_dask(spec, fmu_path, out, scheduler=None, workers=None, batch=DEFAULT_BA
         check_workers(client, fmu_path, md.coSimulation.modelIdentifier)
         data = Path(fmu_path).read_bytes()
         digest = hashlib.sha256(data).hexdigest()
-        # The archive as the result of a task that holds its bytes: the scheduler can compute it
-        # again when every worker holding it died (scattered data would be lost for good), and
-        # a worker fetches it from a peer once (the tasks depend on it).
-        shared = client.submit(archive_bytes, data, key=f"rotor-ensemble-fmu-{digest[:16]}", pure=False)
+        client.register_plugin(ArchivePlugin(data, digest))
         run_id = hashlib.sha256(f"{spec.fingerprint}{time.time_ns()}".encode()).hexdigest()[:12]
         cases = {}  # future key -> its case indices
         serial_no = iter(range(10 ** 12))
@@ -291,7 +317,7 @@ def run_dask(spec, fmu_path, out, scheduler=None, workers=None, batch=DEFAULT_BA
         def submit(chunk):
             key = f"rotor-ensemble-{run_id}-{next(serial_no)}"
             cases[key] = list(chunk)
-            return client.submit(run_batch, shared, digest, spec, chunk, key=key, pure=False)
+            return client.submit(run_batch, None, digest, spec, chunk, key=key, pure=False)
 
         futures = [submit(chunk) for chunk in batches(todo, batch)]
         suspects = []  # cases whose one-case task was on a worker that died too often
