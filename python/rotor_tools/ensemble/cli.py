@@ -88,7 +88,7 @@ normal = [0.015, 0.002]
 
 
 def cmd_bench(args):
-    from distributed import Client, LocalCluster
+    from distributed import Client, LocalCluster, get_task_stream
     from fmpy import read_model_description
 
     md = read_model_description(str(args.fmu), validate=False)
@@ -122,17 +122,24 @@ def cmd_bench(args):
             # warm-up: ships the archive and loads the model on every worker
             timed(lambda out: engine.run_dask(spec, args.fmu, out, client=client,
                                               batch=args.batch, progress=False))
-            wall = statistics.median(
-                timed(lambda out: engine.run_dask(spec, args.fmu, out, client=client,
-                                                  batch=args.batch, progress=False))
-                for _ in range(args.repeats))
+            walls, busy = [], []
+            for _ in range(args.repeats):
+                with get_task_stream(client) as stream:
+                    walls.append(timed(lambda out: engine.run_dask(spec, args.fmu, out, client=client,
+                                                                   batch=args.batch, progress=False)))
+                busy.append(sum(s["stop"] - s["start"] for task in stream.data
+                                for s in task["startstops"] if s["action"] == "compute"))
+            wall, busy = statistics.median(walls), statistics.median(busy)
         finally:
             client.close()
             cluster.close()
         rates[workers] = n / wall
         overhead = (wall * workers - serial) / n
+        # The workers' time in the tasks: above the serial time, the cores were shared (with
+        # each other, the client and scheduler, or other processes), not spent by Dask.
         print(f"dask, {workers} worker{'s' if workers > 1 else ''}: {wall:.2f} s, {n / wall:.1f} cases/s, "
-              f"{n / wall / workers:.1f} cases/s per core, overhead {overhead * 1e3:.1f} ms per case")
+              f"{n / wall / workers:.1f} cases/s per core, overhead {overhead * 1e3:.1f} ms per case; "
+              f"in the tasks {busy * 1e3 / n:.1f} ms per case (serial {serial * 1e3 / n:.1f})")
     print(f"scaling 1 -> 2 workers: x{rates[2] / rates[1]:.2f}")
 
 
