@@ -174,9 +174,6 @@ class ArchivePlugin(WorkerPlugin):
     def setup(self, worker=None):
         _ARCHIVES[self.digest] = self.data
 
-    def teardown(self, worker=None):
-        pass
-
 
 def archive(digest: str) -> bytes:
     data = _ARCHIVES.get(digest)
@@ -189,9 +186,9 @@ def archive(digest: str) -> bytes:
 
 def run_batch(fmu_bytes, digest: str, spec, indices) -> list[dict]:
     """One task: the rows of the cases `indices` (run_case never raises), on the archive's bytes
-    given or, when None, delivered by ArchivePlugin. Anything else that
-    fails is raised as one EngineError of one line with a short traceback, which the worker
-    can always send back (a deep one, say of a RecursionError, may not pickle)."""
+    given or, when None, delivered by ArchivePlugin. Anything else that fails is raised as one
+    EngineError of one line with a short traceback, which the worker can always send back (a
+    deep one, say of a RecursionError, may not pickle)."""
     try:
         model = worker_model(archive(digest) if fmu_bytes is None else fmu_bytes, digest)
         return [run_case(model, spec, i) for i in indices]
