@@ -10,7 +10,7 @@ pub mod store;
 
 use std::collections::BTreeMap;
 
-use model_description::{BaseType, Causality, Initial, Variable};
+use model_description::{BaseType, Causality, Initial, Variability, Variable};
 use rotor_aux_bearing::interface;
 use toml::Value as Toml;
 
@@ -77,12 +77,14 @@ fn variable(name: &str, key: &str) -> Result<Var, String> {
         .ok_or_else(|| format!("{key}: {name:?} is no variable of RotorAuxBearing"))
 }
 
-/// A variable the importer may set before initialization: a parameter, an input, or a
-/// continuous state's start value (an output with `initial="exact"`, e.g. rotor.theta).
+/// A variable the importer may set before initialization (docs/ensembles.md): a parameter or
+/// an input that is not a constant, or a variable with `initial` exact or approx (a
+/// continuous state's start value, e.g. rotor.theta).
 fn settable(name: &str, key: &str) -> Result<Var, String> {
     let v = variable(name, key)?;
-    let ok = matches!(v.causality, Causality::Parameter | Causality::Input)
-        || (v.causality == Causality::Output && v.initial == Initial::Exact);
+    let ok = (matches!(v.causality, Causality::Parameter | Causality::Input)
+        && v.variability != Variability::Constant)
+        || matches!(v.initial, Initial::Exact | Initial::Approx);
     if ok {
         Ok(v)
     } else {
@@ -173,6 +175,9 @@ fn distribution(v: Var, toml: &Toml, key: &str) -> Result<Distribution<Value>, S
     match kind.as_str() {
         "uniform" => {
             let (a, b) = pair(args, &key)?;
+            if a > b {
+                return Err(format!("{key}: a = {a} is larger than b = {b}"));
+            }
             Ok(Distribution::Uniform(a, b))
         }
         "normal" => {

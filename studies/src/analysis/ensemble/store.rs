@@ -1,7 +1,7 @@
 //! The ensemble's store (docs/ensembles.md, "The row"): `DIR/cases.csv`, one row per case
 //! appended as it finishes, and `DIR/ensemble.toml`, the file it belongs to. A rerun skips the
 //! cases already there; a torn last line (a run killed mid-write) is cut off and its case run
-//! again; another ensemble file is refused.
+//! again; another ensemble file (other parsed content) is refused.
 
 use std::collections::HashSet;
 use std::fs::{self, File, OpenOptions};
@@ -62,8 +62,11 @@ impl Store {
     pub fn open(dir: &Path, ensemble: &Ensemble) -> Result<Store, String> {
         fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         let copy = dir.join("ensemble.toml");
+        // The same file is the same parsed content (comments and layout may differ), as the
+        // Python engine's store decides (docs/ensembles.md, "The row").
+        let parsed = |text: &str| text.parse::<toml::Table>().ok();
         match fs::read_to_string(&copy) {
-            Ok(text) if text != ensemble.text => {
+            Ok(text) if parsed(&text).is_none() || parsed(&text) != parsed(&ensemble.text) => {
                 return Err(format!(
                     "{} holds the store of another ensemble file ({}): choose another --out",
                     dir.display(),

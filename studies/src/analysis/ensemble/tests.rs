@@ -173,6 +173,9 @@ fn the_store_resumes_and_refuses_another_file() {
     assert_eq!(s.done, [0, 2].into_iter().collect());
     assert_eq!(std::fs::read_to_string(&path).unwrap().lines().count(), 3);
     drop(s);
+    // The same content in another layout resumes; other content is refused.
+    let relaid = Ensemble::parse(&format!("# a comment\n{FILE}")).unwrap();
+    assert_eq!(store::Store::open(&dir, &relaid).unwrap().done.len(), 2);
     let other = Ensemble::parse(&FILE.replace("seed = 7", "seed = 8")).unwrap();
     let err = store::Store::open(&dir, &other).err().unwrap();
     assert!(err.contains("another ensemble file"), "{err}");
