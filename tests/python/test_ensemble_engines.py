@@ -13,15 +13,13 @@ from pathlib import Path
 
 from rotor_tools.paths import ROOT
 
-# Short levitated drops over the phase, μ and the race, one case refused (rotor.m < 0):
-# 3 x 2 grid points x 4 cases = 24 rows.
+# Short levitated drops over the phase, μ and the race, one grid point refused (rotor.m < 0):
+# 3 x 2 grid points x 4 cases = 24 rows, with the default outputs (each engine's own list: the
+# same header shows the lists are one).
 ENSEMBLE = """
 model = "RotorAuxBearing"
 count = 4
 seed = 11
-outputs = ["touchdown.impactTime", "touchdown.impactVelocity", "touchdown.impactForce",
-           "contact.Nmax", "contact.count", "touchdown.rolled", "touchdown.rollingTime",
-           "energy.friction", "race.omega", "rotor.x", "rotor.y", "contact.active"]
 
 [run]
 stop = 0.06

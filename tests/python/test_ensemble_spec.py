@@ -126,17 +126,11 @@ def test_each_refused_input_gives_its_message(model_description, text, message):
 
 
 def test_the_default_outputs_are_the_docs_list(model_description):
-    # docs/ensembles.md, "The row": the default columns, in the doc's order. Names the FMU
-    # lacks are refused like any unknown variable (nothing special-cases them).
+    # docs/ensembles.md, "The row": the default columns, in the doc's order, all in the FMU.
     doc = (ROOT / "docs" / "ensembles.md").read_text(encoding="utf-8")
     table = doc.split("The default `outputs`", 1)[1]
     named = [n for line in table.splitlines() if line.startswith("| `")
              for n in line.split("|")[1].replace("`", "").replace(" ", "").split(",")]
     assert tuple(named) == spec_mod.DEFAULT_OUTPUTS
-    have = {v.name for v in model_description.modelVariables}
     text = edit('outputs = ["contact.count", "contact.Nmax"]\n', "")
-    if not set(spec_mod.DEFAULT_OUTPUTS) <= have:
-        with pytest.raises(SpecError, match=r"^outputs \(the default list\): unknown variable"):
-            parse(text, model_description)
-    else:
-        assert [v.name for v in parse(text, model_description).outputs] == list(spec_mod.DEFAULT_OUTPUTS)
+    assert [v.name for v in parse(text, model_description).outputs] == list(spec_mod.DEFAULT_OUTPUTS)

@@ -92,8 +92,7 @@ def cmd_bench(args):
     from fmpy import read_model_description
 
     md = read_model_description(str(args.fmu), validate=False)
-    have = {v.name for v in md.modelVariables}
-    outputs = [n for n in spec_mod.DEFAULT_OUTPUTS if n in have]
+    outputs = spec_mod.DEFAULT_OUTPUTS
     text = BENCH_FILE.format(count=args.cases, stop=args.stop,
                              outputs="[" + ", ".join(f'"{n}"' for n in outputs) + "]")
     spec = spec_mod.parse(text, md)

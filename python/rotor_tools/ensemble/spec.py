@@ -22,8 +22,7 @@ from . import draws
 DEFAULT_OUTPUTS = (
     "touchdown.impactTime", "touchdown.impactVelocity", "touchdown.impactForce",
     "contact.Nmax", "contact.count",
-    "touchdown.rolled", "touchdown.rollingTime", "touchdown.rollingHeat",
-    "whirl.backwardTime",
+    "touchdown.rolled", "touchdown.rollingTime",
     "energy.friction", "energy.raceDrag",
     "rotor.Omega", "race.omega", "rotor.x", "rotor.y",
 )
