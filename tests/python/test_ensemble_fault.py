@@ -16,28 +16,8 @@ import pytest
 
 from rotor_tools.ensemble import engine, spec as spec_mod, store
 
-FILE = """
-model = "RotorAuxBearing"
-count = 300
-seed = 99
-outputs = ["contact.count", "contact.Nmax", "energy.friction", "rotor.x", "rotor.y"]
-
-[run]
-stop = 0.02
-step = 1e-4
-fail = 0.002
-
-[base]
-"gravity" = 9.81
-"drive.Omega" = 1285.30
-"race.motion" = "fixed"
-
-[draw."rotor.theta"]
-uniform = [0.0, 6.283185307179586]
-
-[draw."contact.mu"]
-normal = [0.015, 0.002]
-"""
+FILE = spec_mod.drop_file(300, seed=99, stop=0.02, fail=0.002, race="fixed",
+                          outputs=("contact.count", "contact.Nmax", "energy.friction", "rotor.x", "rotor.y"))
 BATCH = 4
 
 

@@ -61,40 +61,13 @@ def cmd_compare(args):
             print(f"wrote {path}")
 
 
-# The bench's drop: the contract's example (rotating race, gravity, the AMB failing at 10 ms),
-# over `stop` seconds, with the default outputs the FMU has.
-BENCH_FILE = """\
-model = "RotorAuxBearing"
-count = {count}
-seed = 1
-outputs = {outputs}
-
-[run]
-stop = {stop}
-step = 1e-4
-fail = 0.01
-
-[base]
-"gravity" = 9.81
-"drive.Omega" = 1285.30
-"race.motion" = "rotating"
-
-[draw."rotor.theta"]
-uniform = [0.0, 6.283185307179586]
-
-[draw."contact.mu"]
-normal = [0.015, 0.002]
-"""
-
-
 def cmd_bench(args):
     from distributed import Client, LocalCluster, get_task_stream
     from fmpy import read_model_description
 
     md = read_model_description(str(args.fmu), validate=False)
-    outputs = spec_mod.DEFAULT_OUTPUTS
-    text = BENCH_FILE.format(count=args.cases, stop=args.stop,
-                             outputs="[" + ", ".join(f'"{n}"' for n in outputs) + "]")
+    # The contract's example (rotating race, gravity, the AMB failing at 10 ms) over --stop s.
+    text = spec_mod.drop_file(args.cases, seed=1, stop=args.stop, fail=0.01, race="rotating")
     spec = spec_mod.parse(text, md)
     n = spec.total
     print(f"bench: {n} cases of {args.stop} s (step 1e-4 s, rotating race), batch {args.batch}, "

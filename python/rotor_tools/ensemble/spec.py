@@ -27,6 +27,35 @@ DEFAULT_OUTPUTS = (
     "rotor.Omega", "race.omega", "rotor.x", "rotor.y",
 )
 
+def drop_file(count: int, seed: int, stop: float, fail: float, race: str,
+              outputs=DEFAULT_OUTPUTS) -> str:
+    """The text of a short drop ensemble: gravity, Ω = 1285.30 rad/s, the race `race`, the AMB
+    failing at `fail`, `stop` seconds at h = 1e-4 s, the unbalance phase drawn uniformly and μ
+    from normal(0.015, 0.002). The bench's drop (rotor-ensemble bench) and the tests' file."""
+    names = ", ".join(f'"{name}"' for name in outputs)
+    return f"""model = "RotorAuxBearing"
+count = {count}
+seed = {seed}
+outputs = [{names}]
+
+[run]
+stop = {stop}
+step = 1e-4
+fail = {fail}
+
+[base]
+"gravity" = 9.81
+"drive.Omega" = 1285.30
+"race.motion" = "{race}"
+
+[draw."rotor.theta"]
+uniform = [0.0, 6.283185307179586]
+
+[draw."contact.mu"]
+normal = [0.015, 0.002]
+"""
+
+
 TOP_KEYS = {"model", "count", "seed", "run", "base", "draw", "grid", "outputs"}
 RUN_KEYS = {"stop", "step", "fail", "tolerance"}
 DISTRIBUTIONS = ("uniform", "normal", "list")
