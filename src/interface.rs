@@ -814,6 +814,13 @@ model_description::variable_table! {
         SLIP,
         "Time of the first stick (located exactly; see touchdown.rolled); 0 before it",
     ).discrete() => Binding::Output(|o| o.rolling_time),
+    TOUCHDOWN_ROLLING_HEAT = 334: output(
+        "touchdown.rollingHeat",
+        Real,
+        Some("J"),
+        SLIP,
+        "Friction heat energy.friction at the first stick (the heat of the race's spin-up; see touchdown.rolled); 0 before it",
+    ).discrete() => Binding::Output(|o| o.rolling_heat),
     // ---- state derivatives (the right-hand side at the current point, in the current mode)
     DER_ROTOR_X = 400: derivative("der(rotor.x)", "m/s", "Time derivative of rotor.x") => Binding::Derivative(state::X),
     DER_ROTOR_Y = 401: derivative("der(rotor.y)", "m/s", "Time derivative of rotor.y") => Binding::Derivative(state::Y),

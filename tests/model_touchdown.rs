@@ -1,11 +1,11 @@
 //! The first-touchdown observers (`touchdown.*` outputs, docs/ensembles.md): the first impact's
-//! time and velocity against free fall, and every observer against the event the model located
-//! and logged for it.
+//! time and velocity against free fall, every observer against the event the model located
+//! and logged for it, and the heat at the first stick against a run stopped there.
 
 mod common;
 
 use common::*;
-use rotor_aux_bearing::model::system::Touchdown;
+use rotor_aux_bearing::model::system::{quadrature, Touchdown};
 use rotor_aux_bearing::model::{
     ContactEvent, ContactEventKind, FrictionModel, Parameters, RaceModel,
 };
@@ -109,9 +109,32 @@ fn the_observers_are_the_first_onset_loss_and_stick() {
     let out = sim.outputs();
     assert!(out.rolled);
     assert_eq!(
-        (out.impact_time, out.impact_force, out.rolling_time),
-        (onset.time, loss.peak_normal_force, stick.time)
+        (
+            out.impact_time,
+            out.impact_force,
+            out.rolling_time,
+            out.rolling_heat
+        ),
+        (
+            onset.time,
+            loss.peak_normal_force,
+            stick.time,
+            td.rolling_heat
+        )
     );
+    // The heat at the first stick: energy.friction of a run stopped there (its own step
+    // sequence: the integrator's tolerance, 1e-10, bounds the difference), below the heat
+    // of the whole run and above zero.
+    let (_, mut to_stick) = fall();
+    to_stick.advance_to(stick.time).expect("integrates");
+    let heat = to_stick.quadratures()[quadrature::FRICTION_HEAT];
+    assert_rel(
+        td.rolling_heat,
+        heat,
+        1e-8,
+        "touchdown.rollingHeat = energy.friction at the stick",
+    );
+    assert!(td.rolling_heat > 0.0 && td.rolling_heat <= out.friction_energy);
 }
 
 /// While the first contact lasts, touchdown.impactForce follows its running peak, as

@@ -829,6 +829,7 @@ impl ModelExchange for RotorFmu {
             return Err("the model is not initialized for Model Exchange".into());
         };
         let (t, y) = (ex.time, ex.state);
+        let q = Self::exchange_quadratures(ex);
         let system = &mut sim.system;
         let kin = system.kinematics(&y);
         // The sign of a value, or of its rate where the value is exactly 0, or `current`.
@@ -863,7 +864,7 @@ impl ModelExchange for RotorFmu {
             let system = &mut self.simulation.as_mut().expect("initialized").system;
             for index in [event::SLIP, event::STICK] {
                 if !positive(s[index], ds[index], true) {
-                    system.handle_event(t, &y, index);
+                    system.handle_event_at(t, &y, &q, index);
                     break;
                 }
             }

@@ -147,6 +147,7 @@ fn write_system(w: &mut Writer, s: &RotorSystem) {
     let (impact_time, impact_velocity) = td.impact.unwrap_or_default();
     w.f64s(&[impact_time, impact_velocity, td.impact_force]);
     w.option_f64(td.rolling_time);
+    w.f64(td.rolling_heat);
     w.u64(s.event_total);
     for e in &s.event_log {
         w.u8(match e.kind {
@@ -190,6 +191,7 @@ fn read_system(r: &mut Reader) -> Result<RotorSystem, String> {
         impact: impacted.then_some((impact_time, impact_velocity)),
         impact_force,
         rolling_time: r.option_f64("touchdown.rollingTime")?,
+        rolling_heat: r.f64("touchdown.rollingHeat")?,
     };
     let event_total = r.u64("event total")?;
     let mut event_log = [ContactEvent {

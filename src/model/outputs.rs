@@ -36,6 +36,8 @@ pub struct Outputs {
     /// The first stick has happened (stick–slip law), and its time (s; 0 before it).
     pub rolled: bool,
     pub rolling_time: f64,
+    /// `energy.friction` at the first stick (J; 0 before it).
+    pub rolling_heat: f64,
     /// Total AMB force on the rotor, internal spring–damper plus external input (N).
     pub amb_force: [f64; 2],
     /// ψ' (rad/s).
@@ -124,6 +126,7 @@ impl Outputs {
             },
             rolled: touchdown.rolling_time.is_some(),
             rolling_time: touchdown.rolling_time.unwrap_or(0.0),
+            rolling_heat: touchdown.rolling_heat,
             amb_force: [f.amb.x, f.amb.y],
             whirl_speed,
             whirl_ratio,
@@ -250,6 +253,7 @@ impl Outputs {
             impact_time: 0.0,
             impact_velocity: 0.0,
             rolling_time: 0.0,
+            rolling_heat: 0.0,
             impact_force: if at_first_peak { normal_rate } else { 0.0 },
             penetration: if in_contact && kin.penetration > 0.0 {
                 kin.penetration_rate

@@ -220,6 +220,8 @@ pub struct Touchdown {
     /// The first stick of the stick–slip law (rolling without slip; with a rotating race, the
     /// race has caught up with the rotor): its time (s).
     pub rolling_time: Option<f64>,
+    /// The friction heat `energy.friction` at the first stick (J), 0 before it.
+    pub rolling_heat: f64,
 }
 
 /// The energy balance of docs/model.md 8.3 at one instant (J):
@@ -1024,6 +1026,15 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
         } else {
             (1.0, 0.0)
         };
+    }
+
+    /// As [`Self::handle_event`], and the friction heat at the first stick.
+    fn handle_event_at(&mut self, t: f64, y: &State, q: &Quadratures, index: usize) {
+        let rolled = self.touchdown.rolling_time.is_some();
+        self.handle_event(t, y, index);
+        if !rolled && self.touchdown.rolling_time.is_some() {
+            self.touchdown.rolling_heat = q[quadrature::FRICTION_HEAT];
+        }
     }
 
     fn handle_event(&mut self, t: f64, y: &State, index: usize) {

@@ -387,7 +387,7 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
     ) -> Result<(), SolverError> {
         self.derivative_valid = false;
         sys.observe(self.t, &self.y);
-        sys.handle_event(self.t, &self.y, index);
+        sys.handle_event_at(self.t, &self.y, &self.q, index);
         report.events += 1;
         self.stats.events += 1;
         self.count_chattering()

@@ -51,6 +51,14 @@ pub trait HybridSystem<const N: usize, const Q: usize, const M: usize> {
     /// integrator has stopped exactly there; the right-hand side is re-evaluated afterwards.
     fn handle_event(&mut self, t: f64, y: &[f64; N], index: usize);
 
+    /// [`Self::handle_event`] with the quadratures `q` at the event, which the integrator
+    /// calls: a system that records a quadrature at an event overrides it (the default
+    /// ignores `q`).
+    fn handle_event_at(&mut self, t: f64, y: &[f64; N], q: &[f64; Q], index: usize) {
+        let _ = q;
+        self.handle_event(t, y, index);
+    }
+
     /// The states that evolve; the others have zero derivatives in the current
     /// configuration (a model's optional states). The integrator skips them: they keep their
     /// values, and neither the error norm nor the starting step sees them.

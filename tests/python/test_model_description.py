@@ -126,10 +126,12 @@ OUTPUTS = {
     "touchdown.impactForce": ("Real", "N"),
     "touchdown.rolled": ("Boolean", None),
     "touchdown.rollingTime": ("Real", "s"),
+    "touchdown.rollingHeat": ("Real", "J"),
 }
 # Reals that change only at events (the first impact's and the first stick's, docs/model.md
 # section 5): discrete.
-DISCRETE_REALS = {"touchdown.impactTime", "touchdown.impactVelocity", "touchdown.rollingTime"}
+DISCRETE_REALS = {"touchdown.impactTime", "touchdown.impactVelocity", "touchdown.rollingTime",
+                  "touchdown.rollingHeat"}
 EXPECTED_ENTRIES = {
     "modelDescription.xml",
     "binaries/linux64/RotorAuxBearing.so",

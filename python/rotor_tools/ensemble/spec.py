@@ -22,7 +22,7 @@ from . import draws
 DEFAULT_OUTPUTS = (
     "touchdown.impactTime", "touchdown.impactVelocity", "touchdown.impactForce",
     "contact.Nmax", "contact.count",
-    "touchdown.rolled", "touchdown.rollingTime",
+    "touchdown.rolled", "touchdown.rollingTime", "touchdown.rollingHeat",
     "energy.friction", "energy.raceDrag",
     "rotor.Omega", "race.omega", "rotor.x", "rotor.y",
 )

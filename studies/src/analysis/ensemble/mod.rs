@@ -54,7 +54,7 @@ pub struct Run {
 }
 
 /// The default `outputs`: the drop quantities of docs/ensembles.md ("The row").
-pub const DEFAULT_OUTPUTS: [&str; 13] = [
+pub const DEFAULT_OUTPUTS: [&str; 14] = [
     "touchdown.impactTime",
     "touchdown.impactVelocity",
     "touchdown.impactForce",
@@ -62,6 +62,7 @@ pub const DEFAULT_OUTPUTS: [&str; 13] = [
     "contact.count",
     "touchdown.rolled",
     "touchdown.rollingTime",
+    "touchdown.rollingHeat",
     "energy.friction",
     "energy.raceDrag",
     "rotor.Omega",
