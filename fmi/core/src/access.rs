@@ -94,21 +94,30 @@ impl Value {
 }
 
 /// Sets `vr` to `value` through its row's setter, then asks [`CoSimModel::check_set`]; a
-/// refused value leaves the model as it was.
+/// refused value is set back to the variable's value before the call (through the same
+/// setter: no copy of the model, so an input set at every step costs one field write).
 pub fn set<M: CoSimModel>(model: &mut M, vr: u32, value: Value) -> Result<(), String> {
-    let before = model.clone();
     match (M::access(vr), value) {
-        (Some(Access::Real { set, .. }), Value::Real(v)) => set(model, v),
-        (Some(Access::Integer { set, .. }), Value::Integer(v)) => set(model, v),
-        (Some(Access::Boolean { set, .. }), Value::Boolean(v)) => set(model, v),
-        _ => {
-            return Err(format!(
-                "value reference {vr} is not a settable {}",
-                value.kind()
-            ))
-        }
+        (Some(Access::Real { get, set }), Value::Real(v)) => put(model, vr, get, set, v),
+        (Some(Access::Integer { get, set }), Value::Integer(v)) => put(model, vr, get, set, v),
+        (Some(Access::Boolean { get, set }), Value::Boolean(v)) => put(model, vr, get, set, v),
+        _ => Err(format!(
+            "value reference {vr} is not a settable {}",
+            value.kind()
+        )),
     }
-    model.check_set(vr).inspect_err(|_| *model = before)
+}
+
+fn put<M: CoSimModel, T: Copy>(
+    model: &mut M,
+    vr: u32,
+    get: fn(&M) -> T,
+    set: fn(&mut M, T),
+    value: T,
+) -> Result<(), String> {
+    let before = get(model);
+    set(model, value);
+    model.check_set(vr).inspect_err(|_| set(model, before))
 }
 
 /// `model` with every settable row at its table start value (a row without one keeps the

@@ -125,7 +125,7 @@ pub trait CoSimModel: Clone + Send + 'static {
     }
 
     /// Called by the default setters after they changed `vr`: `Err` refuses the value, and
-    /// the model is put back as it was before the call (e.g. a tunable parameter changed
+    /// the variable is set back to its value before the call (e.g. a tunable parameter changed
     /// after initialization that makes the parameters inconsistent).
     fn check_set(&self, vr: u32) -> Result<(), String> {
         let _ = vr;

@@ -28,7 +28,7 @@ pub mod speed;
 
 use fmi_core::serial::{Reader, Writer};
 use fmi_core::{access, Access, CoSimModel, LogCategory, LogSink, StepResult};
-use model_description::{RowIndex, Variable};
+use model_description::{Causality, RowIndex, Variable};
 use pid::{Axis, Command, Gains};
 use speed::{DriveGains, SpeedLoop, Torque};
 
@@ -209,8 +209,13 @@ impl CoSimModel for AmbController {
 
     /// After initialization a tunable change must keep the law meaningful; before,
     /// exit_initialization checks the final combination.
-    fn check_set(&self, _vr: u32) -> Result<(), String> {
-        if self.initialized {
+    fn check_set(&self, vr: u32) -> Result<(), String> {
+        // Only the parameters are validated: a sensor input, set at every step, cannot
+        // make them inconsistent.
+        let parameter = INDEX
+            .row(vr)
+            .is_some_and(|row| interface::VARIABLES[row].causality == Causality::Parameter);
+        if self.initialized && parameter {
             self.validate()
         } else {
             Ok(())
