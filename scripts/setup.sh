@@ -67,6 +67,13 @@ if [ "$(cat "$BUILD_STAMP" 2>/dev/null || true)" != "$want" ]; then
 else
     setup_log "build tools up to date in $VENV (ziglang, cargo-zigbuild)"
 fi
+# Every crate of the lock file, once: the header crate's build script reads `cargo metadata
+# --offline` (fmi/headers/src/lib.rs), which fails on a fresh machine until the whole workspace's
+# crates are in cargo's cache, e.g. when only one package is built with `cargo test -p`.
+if ! cargo metadata --format-version 1 --offline --locked >/dev/null 2>&1; then
+    setup_log "fetching the crates of Cargo.lock"
+    cargo fetch --locked
+fi
 export PATH="$VENV/bin:$PATH"
 # cargo-zigbuild runs `python3 -m ziglang` (or a `zig` on PATH): point it at the venv's python,
 # where requirements-build.txt installed the ziglang package.

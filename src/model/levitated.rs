@@ -55,24 +55,63 @@ pub fn orbit(p: &Parameters, inputs: &Inputs, omega: f64, theta: f64) -> Levitat
     }
 }
 
+/// Why there is no levitated start; each caller words it for its own flags or variables
+/// (the Display text is the FMU's).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum NoLevitatedStart {
+    /// `amb.active` is false.
+    AmbOff,
+    /// The steady orbit at `omega` reaches the clearance `clearance` (or is not finite): the
+    /// AMB does not hold the rotor clear.
+    Reaches {
+        orbit: LevitatedOrbit,
+        omega: f64,
+        clearance: f64,
+    },
+}
+
+impl std::fmt::Display for NoLevitatedStart {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NoLevitatedStart::AmbOff => {
+                write!(f, "amb.active = false: a levitated start needs the AMB on")
+            }
+            NoLevitatedStart::Reaches {
+                orbit,
+                omega,
+                clearance,
+            } => write!(
+                f,
+                "at Omega = {omega} rad/s the AMB's steady orbit (unbalance response {:.4} c \
+                 about the sag) reaches {:.4} c from the bearing centre: the AMB does not hold \
+                 the rotor clear, so there is no levitated start",
+                orbit.radius / clearance,
+                orbit.reach / clearance
+            ),
+        }
+    }
+}
+
 /// `y` with the rotor on its [`orbit`] at the phase `y[THETA]` and the spin `omega`, and a
-/// compliant bearing at rest at its sag (the phase, the spins and the race keep their values).
-/// Err, saying why, if the AMB is off or the orbit reaches the clearance (then the AMB does
-/// not hold the rotor clear: there is no levitated start).
-pub fn start(p: &Parameters, inputs: &Inputs, omega: f64, y: &State) -> Result<State, String> {
+/// compliant bearing at rest at its sag (the phase, the spins and the race keep their values),
+/// or why there is none.
+pub fn start(
+    p: &Parameters,
+    inputs: &Inputs,
+    omega: f64,
+    y: &State,
+) -> Result<State, NoLevitatedStart> {
     use state::*;
     if !inputs.amb_active {
-        return Err("amb.active = false: a levitated start needs the AMB on".into());
+        return Err(NoLevitatedStart::AmbOff);
     }
     let orbit = orbit(p, inputs, omega, y[THETA]);
     if orbit.reach.is_nan() || orbit.reach >= p.clearance {
-        return Err(format!(
-            "at Omega = {omega} rad/s the AMB's steady orbit (unbalance response {:.4} c about \
-             the sag) reaches {:.4} c from the bearing centre: the AMB does not hold the rotor \
-             clear, so there is no levitated start",
-            orbit.radius / p.clearance,
-            orbit.reach / p.clearance
-        ));
+        return Err(NoLevitatedStart::Reaches {
+            orbit,
+            omega,
+            clearance: p.clearance,
+        });
     }
     let mut out = *y;
     [out[X], out[Y]] = orbit.position;

@@ -24,7 +24,7 @@
 use std::collections::{HashSet, VecDeque};
 use std::sync::Mutex;
 
-use rotor_aux_bearing::model::levitated::{self, LevitatedOrbit};
+use rotor_aux_bearing::model::levitated::{self, LevitatedOrbit, NoLevitatedStart};
 use rotor_aux_bearing::model::system::state;
 use rotor_aux_bearing::model::{Outputs, RaceModel, Ramp};
 use rotor_aux_bearing::simulation::Simulation;
@@ -194,26 +194,20 @@ states (rotor.x, rotor.vx, bearing.x, …) are not used and must not be set"
                 .into(),
         );
     }
-    let orbit = levitated_orbit(case);
-    if orbit.reach >= p.clearance {
-        return Err(format!(
-            "at Ω = {:.2} rad/s (η = {:.4}) the levitated orbit (unbalance response {:.4} c \
+    let omega = case.inputs.drive_speed.value;
+    let initial = levitated::start(p, &case.inputs, omega, &case.initial).map_err(|e| match e {
+        NoLevitatedStart::Reaches { orbit, .. } => format!(
+            "at Ω = {omega:.2} rad/s (η = {:.4}) the levitated orbit (unbalance response {:.4} c \
 about the sag, reaching {:.4} c from the bearing centre) touches the race: the AMB does not \
 hold the rotor clear, so there is no levitated start; choose another speed",
-            case.inputs.drive_speed.value,
             case.eta(),
             orbit.radius / p.clearance,
             orbit.reach / p.clearance
-        ));
-    }
-    let mut out = *case;
-    out.initial = levitated::start(
-        p,
-        &case.inputs,
-        case.inputs.drive_speed.value,
-        &case.initial,
-    )?;
-    Ok(out)
+        ),
+        // amb.active is checked above, with the drop's own advice.
+        NoLevitatedStart::AmbOff => e.to_string(),
+    })?;
+    Ok(Case { initial, ..*case })
 }
 
 /// The peak of a quantity: its value and time.
