@@ -821,6 +821,14 @@ model_description::variable_table! {
         SLIP,
         "Friction heat energy.friction at the first stick (the heat of the race's spin-up; see touchdown.rolled); 0 before it",
     ).discrete() => Binding::Output(|o| o.rolling_heat),
+    WHIRL_BACKWARD_TIME = 335: output(
+        "whirl.backwardTime",
+        Real,
+        Some("s"),
+        // Time alone between events: no state or input acts on it at an instant.
+        &[],
+        "Time spent whirling backward so far (whirl.backward true; its switches are located events)",
+    ) => Binding::Output(|o| o.backward_whirl_time),
     // ---- state derivatives (the right-hand side at the current point, in the current mode)
     DER_ROTOR_X = 400: derivative("der(rotor.x)", "m/s", "Time derivative of rotor.x") => Binding::Derivative(state::X),
     DER_ROTOR_Y = 401: derivative("der(rotor.y)", "m/s", "Time derivative of rotor.y") => Binding::Derivative(state::Y),

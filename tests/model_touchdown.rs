@@ -7,7 +7,8 @@ mod common;
 use common::*;
 use rotor_aux_bearing::model::system::{quadrature, Touchdown};
 use rotor_aux_bearing::model::{
-    ContactEvent, ContactEventKind, FrictionModel, Parameters, RaceModel,
+    ContactEvent, ContactEventKind, FrictionModel, Outputs, Parameters, RaceModel,
+    BACKWARD_WHIRL_RATIO,
 };
 use rotor_aux_bearing::simulation::Simulation;
 
@@ -166,4 +167,61 @@ fn the_impact_force_grows_during_the_first_contact_and_regularised_friction_neve
         assert!(!out.rolled && out.rolling_time == 0.0);
     }
     assert!(during > 3, "{during} samples inside the first contact");
+}
+
+/// whirl.backwardTime is the measure of the time with whirl.backward (in contact, ψ'/Ω <
+/// BACKWARD_WHIRL_RATIO, docs/model.md section 5), its switches located as events. A balanced
+/// rotor falls from the centre onto the fixed race at Ω = 1.5 ω_n with μ = 0.3 (stick–slip),
+/// which whips backward (docs/touchdown.md section 5). Sampled every 2 µs over 0.1 s, with the
+/// predicate evaluated from each sample's own state (not the model's flag):
+/// - the flag equals the predicate at every sample where ψ'/Ω is more than 1e-6 from the
+///   threshold (the switches are located, not seen at the next sample);
+/// - the sampled measure (samples × 2 µs) equals whirl.backwardTime to one sample per switch.
+#[test]
+fn the_backward_whirl_time_is_the_measure_of_the_backward_samples() {
+    let p = Parameters {
+        gravity: 9.81,
+        eccentricity: 0.0,
+        friction_coefficient: 0.3,
+        friction_model: FrictionModel::StickSlip,
+        ..Parameters::default()
+    };
+    let omega = 1.5 * p.natural_frequency();
+    let mut sim = simulation(
+        p,
+        inputs(omega, false),
+        1e-10,
+        rotor_state(0.0, 0.0, 0.0, 0.0),
+    );
+    let dt = 2e-6;
+    let (mut sampled, mut switches, mut before) = (0.0, 0, false);
+    for k in 1..=50_000 {
+        sim.advance_to(k as f64 * dt).expect("integrates");
+        let out = sim.outputs();
+        let backward = Outputs::whirls_backward(out.contact_active, out.whirl_ratio);
+        if (out.whirl_ratio - BACKWARD_WHIRL_RATIO).abs() > 1e-6 || !out.contact_active {
+            assert_eq!(
+                out.backward_whirl,
+                backward,
+                "whirl.backward at t = {}",
+                sim.time()
+            );
+        }
+        if backward {
+            sampled += dt;
+        }
+        switches += usize::from(backward != before);
+        before = backward;
+    }
+    let time = sim.outputs().backward_whirl_time;
+    assert!(
+        time > 0.02 && switches > 0,
+        "{time} s backward, {switches} switches"
+    );
+    assert_abs(
+        time,
+        sampled,
+        dt * switches as f64,
+        "whirl.backwardTime against the sampled measure",
+    );
 }

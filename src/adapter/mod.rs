@@ -61,9 +61,6 @@ pub(crate) struct Exchange {
     /// `energy.ambDamping`, `energy.mountDamping`; J): continuous states in Model Exchange,
     /// quadratures in Co-Simulation.
     pub(crate) energies: [f64; ME_ENERGIES],
-    /// `whirl.backward` as of the last event: a Boolean output changes only in Event Mode
-    /// (its event indicator is the whirl ratio in contact).
-    pub(crate) backward_whirl: bool,
 }
 
 /// The Model Exchange event indicator of whirl.backward, after those of the Co-Simulation
@@ -177,15 +174,12 @@ impl RotorFmu {
     fn refresh_outputs(&mut self) {
         self.outputs = match &self.simulation {
             Some(sim) => match &self.exchange {
-                Some(ex) => Outputs {
-                    backward_whirl: ex.backward_whirl,
-                    ..Outputs::of(
-                        sim.system(),
-                        ex.time,
-                        &ex.state,
-                        &Self::exchange_quadratures(ex),
-                    )
-                },
+                Some(ex) => Outputs::of(
+                    sim.system(),
+                    ex.time,
+                    &ex.state,
+                    &Self::exchange_quadratures(ex),
+                ),
                 None => sim.outputs(),
             },
             None => {
@@ -198,17 +192,6 @@ impl RotorFmu {
                 )
             }
         };
-    }
-
-    /// Model Exchange, at an event: the outputs, with whirl.backward as the state implies it
-    /// now (frozen until the next event).
-    fn refresh_discrete_outputs(&mut self) {
-        self.refresh_outputs();
-        let o = &mut self.outputs;
-        o.backward_whirl = Outputs::whirls_backward(o.contact_active, o.whirl_ratio);
-        if let Some(ex) = &mut self.exchange {
-            ex.backward_whirl = o.backward_whirl;
-        }
     }
 
     /// The input ramp of a Real input's value reference.
@@ -241,7 +224,7 @@ impl RotorFmu {
     }
 
     /// The model's event functions and their rates at the current point.
-    fn stick_slip_functions(&self) -> ([f64; event::COUNT], [f64; event::COUNT]) {
+    fn mode_functions(&self) -> ([f64; event::COUNT], [f64; event::COUNT]) {
         let (system, t, y, _) = self.current_point();
         let (dydt, _) = self.rhs();
         let (mut s, mut ds) = ([0.0; event::COUNT], [0.0; event::COUNT]);
@@ -755,9 +738,8 @@ impl ModelExchange for RotorFmu {
             time: sim.time(),
             state: *sim.state(),
             energies: [0.0; ME_ENERGIES],
-            backward_whirl: false,
         });
-        self.refresh_discrete_outputs();
+        self.refresh_outputs();
         Ok(())
     }
 
@@ -816,7 +798,7 @@ impl ModelExchange for RotorFmu {
         } else {
             1.0
         };
-        let (s, _) = self.stick_slip_functions();
+        let (s, _) = self.mode_functions();
         z[SLIP_INDICATOR] = s[event::SLIP];
         z[STICK_INDICATOR] = s[event::STICK];
     }
@@ -860,7 +842,7 @@ impl ModelExchange for RotorFmu {
         // Stick–slip: the slip speed reached 0 in the slip direction, or sticking needs more
         // than μ N (the mode-signed functions are negative, or 0 with a falling rate).
         if system.mode.in_contact && system.params.friction_model == FrictionModel::StickSlip {
-            let (s, ds) = self.stick_slip_functions();
+            let (s, ds) = self.mode_functions();
             let system = &mut self.simulation.as_mut().expect("initialized").system;
             for index in [event::SLIP, event::STICK] {
                 if !positive(s[index], ds[index], true) {
@@ -869,10 +851,16 @@ impl ModelExchange for RotorFmu {
                 }
             }
         }
+        // whirl.backward, in the mode after the events above: its mode-signed function is
+        // negative, or 0 and falling (a Boolean output changes only in Event Mode).
+        let (s, ds) = self.mode_functions();
         let system = &mut self.simulation.as_mut().expect("initialized").system;
+        if !positive(s[event::WHIRL], ds[event::WHIRL], true) {
+            system.handle_event_at(t, &y, &q, event::WHIRL);
+        }
         system.observe(t, &y);
         self.log_new_events(log);
-        self.refresh_discrete_outputs();
+        self.refresh_outputs();
         Ok(EventInfo::default())
     }
 

@@ -21,7 +21,7 @@ use fmi_core::serial::{Reader, Writer};
 use model_description::Enumerated;
 
 /// Version of the layout below (`CoSimModel::STATE_VERSION`).
-pub(super) const STATE_VERSION: u32 = 10;
+pub(super) const STATE_VERSION: u32 = 11;
 
 /// The parameters: the value of every Real parameter row (its bit pattern) and the code of
 /// every enumeration row, in table order. Generic over the table: a new parameter row needs
@@ -139,6 +139,7 @@ fn write_system(w: &mut Writer, s: &RotorSystem) {
     w.bool(s.mode.damping_clamped);
     w.bool(s.mode.sticking);
     w.bool(s.mode.slip_backward);
+    w.bool(s.mode.backward_whirl);
     w.u64(s.contact_count);
     w.f64(s.peak_normal_force);
     w.f64(s.contact_peak);
@@ -148,6 +149,8 @@ fn write_system(w: &mut Writer, s: &RotorSystem) {
     w.f64s(&[impact_time, impact_velocity, td.impact_force]);
     w.option_f64(td.rolling_time);
     w.f64(td.rolling_heat);
+    w.f64(td.backward_whirl_time);
+    w.f64(td.backward_whirl_since);
     w.u64(s.event_total);
     for e in &s.event_log {
         w.u8(match e.kind {
@@ -172,12 +175,16 @@ fn read_system(r: &mut Reader) -> Result<RotorSystem, String> {
         damping_clamped: r.bool("damping-clamped mode")?,
         sticking: r.bool("sticking mode")?,
         slip_backward: r.bool("slip direction")?,
+        backward_whirl: r.bool("whirl.backward")?,
     };
     if mode.damping_clamped && !mode.in_contact {
         return Err("the contact mode is damping-clamped but not in contact".into());
     }
     if (mode.sticking || mode.slip_backward) && !mode.in_contact {
         return Err("the contact mode sticks or slips but is not in contact".into());
+    }
+    if mode.backward_whirl && !mode.in_contact {
+        return Err("the contact mode whirls backward but is not in contact".into());
     }
     if mode.sticking && params.friction_model != FrictionModel::StickSlip {
         return Err("the contact mode sticks but the friction model is regularised".into());
@@ -192,6 +199,8 @@ fn read_system(r: &mut Reader) -> Result<RotorSystem, String> {
         impact_force,
         rolling_time: r.option_f64("touchdown.rollingTime")?,
         rolling_heat: r.f64("touchdown.rollingHeat")?,
+        backward_whirl_time: r.f64("whirl.backwardTime")?,
+        backward_whirl_since: r.f64("the start of the backward whirl")?,
     };
     let event_total = r.u64("event total")?;
     let mut event_log = [ContactEvent {
@@ -358,7 +367,6 @@ pub(super) fn write(fmu: &RotorFmu, out: &mut Vec<u8>) {
         w.f64(ex.time);
         w.f64s(&ex.state);
         w.f64s(&ex.energies);
-        w.bool(ex.backward_whirl);
     }
 }
 
@@ -387,7 +395,6 @@ pub(super) fn read(bytes: &[u8]) -> Result<RotorFmu, String> {
             time: r.f64("the Model Exchange time")?,
             state: r.f64s("the Model Exchange states")?,
             energies: r.f64s("the Model Exchange energies")?,
-            backward_whirl: r.bool("the Model Exchange whirl.backward")?,
         })
     } else {
         None

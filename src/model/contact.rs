@@ -134,6 +134,41 @@ pub struct Drive {
     pub acceleration: f64,
 }
 
+/// The whirl ratio ψ'/Ω below which a touching rotor counts as whirling backward
+/// (docs/model.md section 5). Not 0: a rotor resting or rolling on the race without whirling has
+/// ψ' of rounding size, or a slow pendulum swing (|ψ'/Ω| ~ 2e-3 after the race of row 18 sticks),
+/// whose sign changes are no backward whirl, and each would be an event.
+/// Backward whirl proper runs at |ψ'/Ω| of order 0.1 to 30.
+pub const BACKWARD_WHIRL_RATIO: f64 = -0.01;
+
+/// The whirl ratio ψ'/Ω; 0 without spin, and 0 where Ω is so small (a denormal) that the ratio
+/// overflows.
+pub fn whirl_ratio(whirl_speed: f64, spin: f64) -> f64 {
+    Some(whirl_speed / spin)
+        .filter(|r| spin != 0.0 && r.is_finite())
+        .unwrap_or(0.0)
+}
+
+/// The rate of [`whirl_ratio`] `ratio`: ψ''/Ω - ψ' Ω'/Ω², 0 where the ratio is 0 or the rate
+/// is not finite.
+pub fn whirl_ratio_rate(
+    ratio: f64,
+    whirl_speed: f64,
+    whirl_acceleration: f64,
+    spin: f64,
+    spin_acceleration: f64,
+) -> f64 {
+    if ratio == 0.0 {
+        return 0.0;
+    }
+    let rate = whirl_acceleration / spin - whirl_speed * spin_acceleration / (spin * spin);
+    if rate.is_finite() {
+        rate
+    } else {
+        0.0
+    }
+}
+
 /// The Hunt–Crossley damping factor 1 + 3/2 α δ'; N is clamped to 0 where it is negative.
 pub fn hunt_crossley_factor(params: &Parameters, penetration_rate: f64) -> f64 {
     1.0 + 1.5 * params.hunt_crossley_alpha * penetration_rate

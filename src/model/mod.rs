@@ -8,7 +8,8 @@ pub mod parameters;
 pub mod system;
 mod trig;
 
-pub use outputs::{Outputs, BACKWARD_WHIRL_RATIO};
+pub use contact::BACKWARD_WHIRL_RATIO;
+pub use outputs::Outputs;
 pub use parameters::{
     ContactLaw, DriveMode, FrictionModel, Mount, ParameterError, Parameters, RaceModel,
 };

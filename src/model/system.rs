@@ -5,7 +5,8 @@ use nalgebra::Vector2;
 
 use super::contact::{
     contact_force, elastic_energy, hunt_crossley_factor, normal_force_rate, slip_acceleration,
-    slip_velocity, ContactForce, Kinematics, RaceSurface, Tangential,
+    slip_velocity, whirl_ratio, whirl_ratio_rate, ContactForce, Kinematics, RaceSurface,
+    Tangential, BACKWARD_WHIRL_RATIO,
 };
 use super::parameters::{ContactLaw, DriveMode, FrictionModel, Mount, Parameters, RaceModel};
 use crate::solver::{HybridSystem, IndexSet};
@@ -70,7 +71,11 @@ pub mod event {
     pub const SLIP: usize = 2;
     /// Stick–slip law, sticking: μ N - |f*|.
     pub const STICK: usize = 3;
-    pub const COUNT: usize = 4;
+    /// In contact: the whirl ratio ψ'/Ω less [`BACKWARD_WHIRL_RATIO`], signed by the mode's
+    /// whirl direction (whirl.backward, docs/model.md section 5). It switches no force and is
+    /// not in the event log: it times the backward whirl exactly (whirl.backwardTime).
+    pub const WHIRL: usize = 4;
+    pub const COUNT: usize = 5;
 }
 
 pub type State = [f64; state::COUNT];
@@ -134,6 +139,8 @@ pub struct ContactMode {
     pub sticking: bool,
     /// Stick–slip law only, slipping: the slip direction is negative (v_s < 0).
     pub slip_backward: bool,
+    /// In contact and whirling backward: ψ'/Ω < [`BACKWARD_WHIRL_RATIO`] (whirl.backward).
+    pub backward_whirl: bool,
 }
 
 /// What a located event was, for logging.
@@ -222,6 +229,11 @@ pub struct Touchdown {
     pub rolling_time: Option<f64>,
     /// The friction heat `energy.friction` at the first stick (J), 0 before it.
     pub rolling_heat: f64,
+    /// The time spent whirling backward in the intervals that have ended (s).
+    pub backward_whirl_time: f64,
+    /// Where the current interval of backward whirl began (s; meaningful while
+    /// `mode.backward_whirl`).
+    pub backward_whirl_since: f64,
 }
 
 /// The energy balance of docs/model.md 8.3 at one instant (J):
@@ -415,20 +427,54 @@ impl RotorSystem {
             ..ContactMode::default()
         };
         if in_contact {
-            (mode.sticking, mode.slip_backward) =
-                self.tangential_mode_at(self.inputs.drive_speed.t_ref, y, mode);
+            let t = self.inputs.drive_speed.t_ref;
+            (mode.sticking, mode.slip_backward) = self.tangential_mode_at(t, y, mode);
+            mode.backward_whirl = self.whirls_backward_at(t, y);
         }
         mode
+    }
+
+    /// In contact at (t, y), is ψ'/Ω below [`BACKWARD_WHIRL_RATIO`]?
+    fn whirls_backward_at(&self, t: f64, y: &State) -> bool {
+        let ratio = whirl_ratio(self.kinematics(y).whirl_speed(), self.spin(t, y));
+        ratio < BACKWARD_WHIRL_RATIO
+    }
+
+    /// The time spent whirling backward up to `t` (s): whirl.backwardTime.
+    pub fn backward_whirl_time(&self, t: f64) -> f64 {
+        let td = &self.touchdown;
+        if self.mode.backward_whirl {
+            td.backward_whirl_time + (t - td.backward_whirl_since)
+        } else {
+            td.backward_whirl_time
+        }
+    }
+
+    /// Set the whirl direction of the mode at `t`, closing or opening an interval of backward
+    /// whirl.
+    fn set_backward_whirl(&mut self, t: f64, backward: bool) {
+        if backward == self.mode.backward_whirl {
+            return;
+        }
+        if backward {
+            self.touchdown.backward_whirl_since = t;
+        } else {
+            self.touchdown.backward_whirl_time = self.backward_whirl_time(t);
+        }
+        self.mode.backward_whirl = backward;
     }
 
     /// After an input or parameter change from outside (a step of the drive speed, a new μ):
     /// the stick–slip mode that the state now implies, as at a contact onset. A jump of Ω
     /// makes the slip jump; the mode of the old slip direction would push the wrong way, and
     /// the slip event function, already past its root, would never fire.
+    /// The whirl direction too: a jump of Ω makes ψ'/Ω jump.
     pub fn refresh_tangential_mode(&mut self, t: f64, y: &State) {
         if self.mode.in_contact {
             (self.mode.sticking, self.mode.slip_backward) =
                 self.tangential_mode_at(t, y, self.mode);
+            let backward = self.whirls_backward_at(t, y);
+            self.set_backward_whirl(t, backward);
         }
     }
 
@@ -1026,6 +1072,22 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
         } else {
             (1.0, 0.0)
         };
+        (s[event::WHIRL], dsdt[event::WHIRL]) = if self.mode.in_contact {
+            let d = if self.mode.backward_whirl { -1.0 } else { 1.0 };
+            let rel_accel = Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]);
+            let (speed, omega) = (kin.whirl_speed(), self.spin(t, y));
+            let ratio = whirl_ratio(speed, omega);
+            let rate = whirl_ratio_rate(
+                ratio,
+                speed,
+                kin.whirl_acceleration(rel_accel),
+                omega,
+                self.spin_acceleration(dydt),
+            );
+            (d * (ratio - BACKWARD_WHIRL_RATIO), d * rate)
+        } else {
+            (1.0, 0.0)
+        };
     }
 
     /// As [`Self::handle_event`], and the friction heat at the first stick.
@@ -1042,6 +1104,7 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
         let rate = kin.penetration_rate;
         match index {
             event::GAP if self.mode.in_contact => {
+                self.set_backward_whirl(t, false);
                 self.mode = ContactMode::default();
                 let peak = self.contact_peak;
                 self.contact_peak = 0.0;
@@ -1055,6 +1118,8 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
                 };
                 (mode.sticking, mode.slip_backward) = self.tangential_mode_at(t, y, mode);
                 self.mode = mode;
+                let backward = self.whirls_backward_at(t, y);
+                self.set_backward_whirl(t, backward);
                 self.contact_count += 1;
                 self.contact_peak = 0.0;
                 if self.contact_count == 1 {
@@ -1081,6 +1146,9 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
                 self.mode.slip_backward = f > 0.0;
                 self.log_event(ContactEventKind::Slip, t, rate, f);
             }
+            // Not logged: it switches no force, and the log's ring is for the contact's
+            // events (whirl.backward and whirl.backwardTime report it).
+            event::WHIRL => self.set_backward_whirl(t, !self.mode.backward_whirl),
             _ => {
                 self.mode.damping_clamped = !self.mode.damping_clamped;
                 let kind = if self.mode.damping_clamped {

@@ -23,6 +23,7 @@ DEFAULT_OUTPUTS = (
     "touchdown.impactTime", "touchdown.impactVelocity", "touchdown.impactForce",
     "contact.Nmax", "contact.count",
     "touchdown.rolled", "touchdown.rollingTime", "touchdown.rollingHeat",
+    "whirl.backwardTime",
     "energy.friction", "energy.raceDrag",
     "rotor.Omega", "race.omega", "rotor.x", "rotor.y",
 )

@@ -54,7 +54,7 @@ pub struct Run {
 }
 
 /// The default `outputs`: the drop quantities of docs/ensembles.md ("The row").
-pub const DEFAULT_OUTPUTS: [&str; 14] = [
+pub const DEFAULT_OUTPUTS: [&str; 15] = [
     "touchdown.impactTime",
     "touchdown.impactVelocity",
     "touchdown.impactForce",
@@ -63,6 +63,7 @@ pub const DEFAULT_OUTPUTS: [&str; 14] = [
     "touchdown.rolled",
     "touchdown.rollingTime",
     "touchdown.rollingHeat",
+    "whirl.backwardTime",
     "energy.friction",
     "energy.raceDrag",
     "rotor.Omega",
