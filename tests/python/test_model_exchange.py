@@ -105,3 +105,39 @@ def test_whirl_backward_follows_its_event_indicator(runs):
         implied = res["contact.active"] & (res["whirl.ratio"] < 0)
         clear = np.abs(res["whirl.ratio"]) > 1e-6
         assert np.array_equal(res["whirl.backward"][clear], implied[clear]), key
+
+
+WHIP = {"gravity": 9.81, "rotor.e": 0.0, "contact.mu": 0.3, "contact.frictionModel": 2,
+        "amb.active": False, "drive.Omega": 1.5 * OMEGA_N}
+WHIP_STEP = 2e-5
+WHIP_OUTPUTS = ["whirl.backwardTime", "whirl.backward", "whirl.ratio", "contact.active"]
+
+
+def test_the_backward_whirl_time_agrees_in_both_interfaces(fmu_dir, model_description):
+    """whirl.backwardTime (docs/model.md section 5): the balanced rotor falls onto the fixed
+    race at 1.5 omega_n with mu = 0.3, stick-slip, and whips backward. In CS the switches of
+    whirl.backward are events of the FMU's integrator, in ME CVode's roots of the whirl
+    indicator, after which fmi2NewDiscreteStates switches the flag: both times agree (measured
+    3.8e-8 s of 0.0227 s; bound 1e-6 s, CVode's error at rtol 1e-9 over a dozen impacts, as for
+    the onsets above). In CS the output-grid measure of whirl.backward (samples x 20 us) equals
+    it to one sample per switch (the flag is exact, the grid is not)."""
+    runs = {}
+    for fmi_type, rtol in (("CoSimulation", CS_RTOL), ("ModelExchange", ME_RTOL)):
+        kwargs = {"solver": "CVode"} if fmi_type == "ModelExchange" else {}
+        runs[fmi_type] = simulate(fmu_dir, LogCapture(), model_description=model_description,
+                                  fmi_type=fmi_type, start_time=0.0, stop_time=0.1,
+                                  output_interval=WHIP_STEP, relative_tolerance=rtol,
+                                  start_values=WHIP, output=WHIP_OUTPUTS, **kwargs)
+    cs, me = runs["CoSimulation"], runs["ModelExchange"]
+    time = cs["whirl.backwardTime"][-1]
+    assert time > 0.02, time
+    assert abs(me["whirl.backwardTime"][-1] - time) < 1e-6
+    backward = cs["whirl.backward"].astype(bool)
+    switches = int(np.count_nonzero(backward[1:] != backward[:-1]))
+    assert switches > 0
+    assert abs(np.count_nonzero(backward[1:]) * WHIP_STEP - time) <= WHIP_STEP * switches
+    # the time grows at rate 1 exactly while whirl.backward holds, between samples
+    growth = np.diff(cs["whirl.backwardTime"])
+    steady = backward[1:] & backward[:-1]
+    assert np.allclose(growth[steady], WHIP_STEP, rtol=0, atol=1e-12)
+    assert np.all(growth[~backward[1:] & ~backward[:-1]] == 0.0)
