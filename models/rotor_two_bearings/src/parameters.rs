@@ -1,0 +1,248 @@
+//! The two-plane rotor's parameters and their defaults (docs/two-planes.md section 3), and the
+//! check that rejects impossible values by their FMU variable names.
+
+/// One active magnetic bearing: its station on the rotor axis and its spring–damper, the same
+/// in x and y (docs/two-planes.md section 2).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Amb {
+    /// `ambA.z` / `ambB.z`: axial station z_j from the mass centre's plane (m).
+    pub z: f64,
+    /// `ambA.k` / `ambB.k`: stiffness k_j (N/m).
+    pub stiffness: f64,
+    /// `ambA.d` / `ambB.d`: damping d_j (N s/m).
+    pub damping: f64,
+    /// `ambA.active` / `ambB.active`: the spring–damper acts (false: the AMB has failed; its
+    /// external force input still acts, as in the planar model).
+    pub active: bool,
+}
+
+/// One auxiliary (touchdown) bearing, as far as phase 1 needs it: where it sits and how much
+/// room it leaves. The contact itself comes in a later phase.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AuxBearing {
+    /// `bearingA.z` / `bearingB.z`: axial station z_k (m).
+    pub z: f64,
+    /// `bearingA.clearance` / `bearingB.clearance`: radial clearance c_k (m).
+    pub clearance: f64,
+}
+
+/// Index of AMB or bearing A (the end at negative z) in the arrays below.
+pub const A: usize = 0;
+/// Index of AMB or bearing B (the end at positive z).
+pub const B: usize = 1;
+
+/// Every physical parameter of the two-plane rotor, SI units; field docs give the FMU variable
+/// name (INTERFACE.md, "The two-plane FMU").
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Parameters {
+    /// `rotor.m`: mass m (kg).
+    pub mass: f64,
+    /// `rotor.e`: static unbalance, the mass centre's distance e from the geometric axis (m).
+    pub eccentricity: f64,
+    /// `rotor.Ip`: polar moment of inertia I_p (kg m²).
+    pub polar_inertia: f64,
+    /// `rotor.It`: transverse moment of inertia I_t about the mass centre (kg m²).
+    pub transverse_inertia: f64,
+    /// `rotor.chi`: couple unbalance, the angle χ between the principal and the geometric axis
+    /// (rad).
+    pub couple_angle: f64,
+    /// `rotor.phiChi`: the phase φ_χ of the couple unbalance ahead of the static one (rad).
+    pub couple_phase: f64,
+    /// `ambA.*`, `ambB.*`.
+    pub amb: [Amb; 2],
+    /// `bearingA.*`, `bearingB.*`.
+    pub bearing: [AuxBearing; 2],
+    /// `gravity`: g (m/s²) in −y, acting at the mass centre.
+    pub gravity: f64,
+}
+
+impl Default for Parameters {
+    /// The defaults of docs/two-planes.md section 3 (the paper's Table 1 where it has them).
+    fn default() -> Self {
+        Parameters {
+            // Table 1.
+            mass: 3.36,
+            // Table 1.
+            eccentricity: 2.92e-5,
+            // Table 1.
+            polar_inertia: 0.001,
+            // Table 1.
+            transverse_inertia: 0.017,
+            // Couple unbalance off by default.
+            couple_angle: 0.0,
+            couple_phase: 0.0,
+            amb: [
+                Amb {
+                    // *Assumed*: a 0.24 m rotor (I_t and m of a cylinder), AMBs at ±0.10 m.
+                    z: -0.10,
+                    // *Assumed*: half the paper's k1 = 2.467e6 N/m and d1 = 100 N s/m, so that
+                    // the cylindrical mode keeps the planar ω_n.
+                    stiffness: 1.2335e6,
+                    damping: 50.0,
+                    active: true,
+                },
+                Amb {
+                    // *Assumed*, as AMB A.
+                    z: 0.10,
+                    stiffness: 1.2335e6,
+                    damping: 50.0,
+                    active: true,
+                },
+            ],
+            bearing: [
+                AuxBearing {
+                    // *Assumed*: outboard of the AMBs.
+                    z: -0.12,
+                    // Table 1's radial clearance (per bearing).
+                    clearance: 3.0e-4,
+                },
+                AuxBearing {
+                    // *Assumed*, as bearing A.
+                    z: 0.12,
+                    clearance: 3.0e-4,
+                },
+            ],
+            // Off, as in the paper.
+            gravity: 0.0,
+        }
+    }
+}
+
+/// Why a parameter value is impossible.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Problem {
+    /// NaN or infinite.
+    NotFinite,
+    /// Must be > 0.
+    NotPositive,
+    /// Must be ≥ 0.
+    Negative,
+    /// The station coincides with that of the named variable.
+    SameStationAs(&'static str),
+}
+
+/// A parameter with an impossible value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParameterError {
+    /// The FMU variable name (INTERFACE.md), e.g. `ambA.z`.
+    pub name: &'static str,
+    pub value: f64,
+    pub problem: Problem,
+}
+
+impl std::fmt::Display for ParameterError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "parameter {} = {}: ", self.name, self.value)?;
+        match self.problem {
+            Problem::NotFinite => write!(f, "must be finite"),
+            Problem::NotPositive => write!(f, "must be > 0"),
+            Problem::Negative => write!(f, "must be >= 0"),
+            Problem::SameStationAs(other) => {
+                write!(f, "the same station as {other}: the two planes must differ")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ParameterError {}
+
+/// The variable names of AMB j's fields: (z, k, d).
+const AMB_NAMES: [[&str; 3]; 2] = [
+    ["ambA.z", "ambA.k", "ambA.d"],
+    ["ambB.z", "ambB.k", "ambB.d"],
+];
+/// The variable names of bearing k's fields: (z, clearance).
+const BEARING_NAMES: [[&str; 2]; 2] = [
+    ["bearingA.z", "bearingA.clearance"],
+    ["bearingB.z", "bearingB.clearance"],
+];
+
+/// A value and the rule it must satisfy.
+#[derive(Clone, Copy)]
+enum Rule {
+    Finite,
+    Positive,
+    NonNegative,
+}
+
+fn check(name: &'static str, value: f64, rule: Rule) -> Result<(), ParameterError> {
+    let problem = if !value.is_finite() {
+        Some(Problem::NotFinite)
+    } else {
+        match rule {
+            Rule::Finite => None,
+            Rule::Positive => (value <= 0.0).then_some(Problem::NotPositive),
+            Rule::NonNegative => (value < 0.0).then_some(Problem::Negative),
+        }
+    };
+    match problem {
+        Some(problem) => Err(ParameterError {
+            name,
+            value,
+            problem,
+        }),
+        None => Ok(()),
+    }
+}
+
+impl Parameters {
+    /// Reject impossible values: non-finite ones, m, I_p, I_t or a clearance ≤ 0, e, χ, k or
+    /// d < 0, two AMBs or two bearings at one station. The first failure is returned, named
+    /// by its FMU variable.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        check("rotor.m", self.mass, Rule::Positive)?;
+        check("rotor.e", self.eccentricity, Rule::NonNegative)?;
+        check("rotor.Ip", self.polar_inertia, Rule::Positive)?;
+        check("rotor.It", self.transverse_inertia, Rule::Positive)?;
+        check("rotor.chi", self.couple_angle, Rule::NonNegative)?;
+        check("rotor.phiChi", self.couple_phase, Rule::Finite)?;
+        check("gravity", self.gravity, Rule::Finite)?;
+        for (amb, [z, k, d]) in self.amb.iter().zip(AMB_NAMES) {
+            check(z, amb.z, Rule::Finite)?;
+            check(k, amb.stiffness, Rule::NonNegative)?;
+            check(d, amb.damping, Rule::NonNegative)?;
+        }
+        for (bearing, [z, c]) in self.bearing.iter().zip(BEARING_NAMES) {
+            check(z, bearing.z, Rule::Finite)?;
+            check(c, bearing.clearance, Rule::Positive)?;
+        }
+        if self.amb[A].z == self.amb[B].z {
+            return Err(ParameterError {
+                name: AMB_NAMES[B][0],
+                value: self.amb[B].z,
+                problem: Problem::SameStationAs(AMB_NAMES[A][0]),
+            });
+        }
+        if self.bearing[A].z == self.bearing[B].z {
+            return Err(ParameterError {
+                name: BEARING_NAMES[B][0],
+                value: self.bearing[B].z,
+                problem: Problem::SameStationAs(BEARING_NAMES[A][0]),
+            });
+        }
+        Ok(())
+    }
+
+    /// Σ k_j over the active AMBs (N/m): the cylindrical stiffness.
+    pub fn translational_stiffness(&self) -> f64 {
+        self.active_ambs().map(|a| a.stiffness).sum()
+    }
+
+    /// k_θ = Σ k_j z_j² over the active AMBs (N m/rad): the conical stiffness.
+    pub fn tilt_stiffness(&self) -> f64 {
+        self.active_ambs().map(|a| a.stiffness * a.z * a.z).sum()
+    }
+
+    /// c_θ = Σ d_j z_j² over the active AMBs (N m s/rad): the conical damping.
+    pub fn tilt_damping(&self) -> f64 {
+        self.active_ambs().map(|a| a.damping * a.z * a.z).sum()
+    }
+
+    /// The AMBs whose spring–damper acts.
+    pub fn active_ambs(&self) -> impl Iterator<Item = &Amb> {
+        self.amb.iter().filter(|a| a.active)
+    }
+}
+
+#[cfg(test)]
+mod tests;
