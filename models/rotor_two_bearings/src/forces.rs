@@ -41,7 +41,7 @@ impl Resultant {
 
 /// The force of an AMB on the rotor at its station moving as `at`: −k u − d u' while active
 /// (nothing when it has failed), plus the external force input `input` (which acts either way,
-/// as in the planar model's section 2).
+/// as in the planar model, docs/model.md section 2).
 pub fn amb_force(amb: &Amb, at: &StationMotion, input: Vector2<f64>) -> StationForce {
     let spring_damper = if amb.active {
         -amb.stiffness * at.position - amb.damping * at.velocity
@@ -54,7 +54,7 @@ pub fn amb_force(amb: &Amb, at: &StationMotion, input: Vector2<f64>) -> StationF
     }
 }
 
-/// The static unbalance's inertial force on the geometric axis (planar model, section 2),
+/// The static unbalance's inertial force on the geometric axis (the planar model, docs/model.md section 2),
 /// F_u = m e (Ω² cos θ + Ω' sin θ, Ω² sin θ − Ω' cos θ): −m times the mass centre's
 /// acceleration relative to the axis, e (cos θ, sin θ), with θ' = Ω.
 pub fn unbalance_force(
