@@ -60,21 +60,30 @@ pub fn campbell(system: &LinearSystem, omegas: &[f64]) -> Result<Campbell, Linea
         })
         .collect::<Result<Vec<_>, LinearError>>()?;
     let mut critical_speeds = Vec::new();
-    for pair in rows.windows(2) {
-        let forward = |row: &CampbellRow| -> Vec<f64> {
+    for (n, pair) in rows.windows(2).enumerate() {
+        let last = n + 2 == rows.len();
+        let forward = |row: &CampbellRow| -> Vec<Mode> {
             row.modes
                 .iter()
+                .copied()
                 .filter(|m| m.whirl == Whirl::Forward)
-                .map(|m| m.frequency - row.omega)
                 .collect()
         };
         let (left, right) = (forward(&pair[0]), forward(&pair[1]));
-        for (index, (&g0, &g1)) in left.iter().zip(&right).enumerate() {
-            if g0 == 0.0 || (g0 < 0.0) != (g1 < 0.0) && g1 != 0.0 {
-                let omega = bisect(system, index, (pair[0].omega, g0), pair[1].omega)?;
+        for (index, (m0, m1)) in left.iter().zip(&right).enumerate() {
+            let (g0, g1) = (m0.frequency - pair[0].omega, m1.frequency - pair[1].omega);
+            // A zero at the right end belongs to the next pair (or ends the list).
+            let crosses = g0 == 0.0 || ((g0 < 0.0) != (g1 < 0.0) && g1 != 0.0);
+            if crosses || (last && g1 == 0.0) {
+                let omega = if crosses {
+                    bisect(system, index, (pair[0].omega, g0), pair[1].omega)?
+                } else {
+                    pair[1].omega
+                };
+                // The shape at the crossing (the left end's if the branch was lost there).
                 let shape = forward_modes(system, omega)?
                     .get(index)
-                    .map_or(Shape::Cylindrical, |m| m.shape);
+                    .map_or(m0.shape, |m| m.shape);
                 critical_speeds.push(CriticalSpeed { omega, shape });
             }
         }
@@ -94,7 +103,10 @@ fn bisect(
     mut b: f64,
 ) -> Result<f64, LinearError> {
     for _ in 0..200 {
-        if ga == 0.0 || (b - a).abs() <= 1e-12 * a.abs().max(b.abs()) {
+        if ga == 0.0 {
+            return Ok(a);
+        }
+        if (b - a).abs() <= 1e-12 * a.abs().max(b.abs()) {
             break;
         }
         let mid = 0.5 * (a + b);

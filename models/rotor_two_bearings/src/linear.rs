@@ -62,12 +62,13 @@ pub enum Shape {
     Conical,
 }
 
-/// The sense of the whirl relative to the spin Ω > 0.
+/// The sense of the whirl, relative to a positive spin (from +x towards +y): for Ω > 0,
+/// forward turns with the spin (for Ω < 0 the labels keep their fixed sense).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Whirl {
-    /// The orbit turns with the spin: u, Φ ∝ e^{+iωt}.
+    /// u, Φ ∝ e^{+iωt}, ω > 0.
     Forward,
-    /// Against it: u, Φ ∝ e^{−iωt}.
+    /// u, Φ ∝ e^{−iωt}.
     Backward,
 }
 
@@ -195,7 +196,12 @@ impl LinearSystem {
             return Err(LinearError::InvalidSpeed(omega));
         }
         let failed = LinearError::NoConvergence { omega };
-        let schur = Schur::try_new(self.first_order(omega), f64::EPSILON, 100_000).ok_or(failed)?;
+        let a = self.first_order(omega);
+        // Valid parameters can still overflow (k = 1e308): no NaN or infinity reaches Schur.
+        if !a.iter().all(|v| v.is_finite()) {
+            return Err(failed);
+        }
+        let schur = Schur::try_new(a, f64::EPSILON, 100_000).ok_or(failed)?;
         let eigenvalues = schur.complex_eigenvalues();
         let scale = eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
         let mut oscillating: Vec<C64> = eigenvalues
@@ -340,7 +346,9 @@ impl LinearSystem {
 /// The linearly independent vectors among `vectors` (modified Gram–Schmidt; a vector whose
 /// remainder is below 1e-6 of the largest input counts as dependent), normalised.
 fn independent(vectors: impl Iterator<Item = Vector4<C64>>) -> Vec<Vector4<C64>> {
-    let vectors: Vec<Vector4<C64>> = vectors.collect();
+    let mut vectors: Vec<Vector4<C64>> = vectors.collect();
+    // The largest first, so that a vector that is nearly zero (all round-off) comes last.
+    vectors.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
     let largest = vectors.iter().map(|v| v.norm()).fold(0.0, f64::max);
     let mut basis: Vec<Vector4<C64>> = Vec::new();
     for v in vectors {

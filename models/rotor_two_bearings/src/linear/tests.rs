@@ -97,3 +97,21 @@ fn non_finite_speed_is_an_error() {
         ));
     }
 }
+
+/// Valid but overflowing parameters (Σk = 2e308 is infinite) end in an error, not a panic.
+#[test]
+fn overflow_is_an_error() {
+    let mut p = Parameters::default();
+    for amb in &mut p.amb {
+        amb.stiffness = 1e308;
+    }
+    let system = LinearSystem::about_centred_axis(&p).expect("each value is valid");
+    assert!(matches!(
+        system.modes(857.0),
+        Err(LinearError::NoConvergence { .. })
+    ));
+    assert!(matches!(
+        system.unbalance_response(857.0),
+        Err(LinearError::NoConvergence { .. })
+    ));
+}
