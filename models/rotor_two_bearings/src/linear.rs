@@ -245,8 +245,8 @@ impl LinearSystem {
             .try_svd(false, true, f64::EPSILON, 100_000)
             .ok_or(failed)?;
         let v_t = svd.v_t.ok_or(failed)?;
-        // Singular values in descending order: the null space is spanned by the last rows of
-        // Vᴴ, conjugated.
+        // The null space is spanned by the rows of Vᴴ (conjugated) of the smallest singular
+        // values: order them largest first (try_svd does; not relied upon here).
         let mut order: Vec<usize> = (0..4).collect();
         order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
         let null: Vec<Vector4<C64>> = order[4 - count.min(4)..]
