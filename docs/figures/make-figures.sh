@@ -84,21 +84,16 @@ fig touchdown-balanced-friction touchdown "${drop[@]}" --rotor-e 0 --race-motion
 fi
 
 # docs/touchdown.md section 5: the drop study from the levitated state (its defaults:
-# g = 9.81, eta = 1.5, AMB off at 0.01 s, 1 s after it): the default drop, a drop into
-# backward whirl, the mu sweeps on both races; the default drop and the fixed race's mu
-# sweep in torque mode
+# g = 9.81, eta = 1.5, AMB off at 0.01 s, 1 s after it): the default drop and a drop into
+# backward whirl (one run each, for the shape of the motion); the default drop in torque mode.
+# The mu sweeps of 5.4 and 5.5 are ensembles (docs/ensembles/drop-mu-*.toml), their picture
+# drawn by `rotor-ensemble stats --plots`.
 if wants drop; then
 fig drop-rotating drop --race-motion rotating --contact-frictionModel stickSlip
 fig drop-fixed-mu0.1 drop --race-motion fixed --contact-frictionModel stickSlip --mu 0.1
-fig drop-mu-fixed drop --race-motion fixed --contact-frictionModel stickSlip \
-  --sweep contact.mu 0.05:0.3:11 --fresh
-fig drop-mu-rotating drop --race-motion rotating --contact-frictionModel stickSlip \
-  --sweep contact.mu 0.05:0.3:11 --fresh
 # section 5.3: the same drops with the spin as a state (the drive off with the AMB)
 fig drop-rotating-torque drop --race-motion rotating --contact-frictionModel stickSlip \
   --drive-mode torque
-fig drop-mu-fixed-torque drop --race-motion fixed --contact-frictionModel stickSlip \
-  --drive-mode torque --sweep contact.mu 0.05:0.3:11 --fresh
 fi
 
 # Issue 14's search (docs/figures.md, "The search for the Hertz chaos"): maps of the motion over

@@ -1,12 +1,15 @@
 """Distributions of an ensemble's rows (docs/ensembles.md, "Statistics"): per numeric column
 n, mean, std, the 5/25/50/75/95 % quantiles, bootstrap 95 % confidence intervals of the mean
-and of the median, the count of true for a flag (a column of 0/1 integers), and how the mean
-converges with n; figures (histogram and ECDF per quantity, convergence) and `compare`."""
+and of the median, the count of true for a flag (a column of 0/1 integers), the count of
+positive values (e.g. the cases that whirled backward at all, whirl.backwardTime > 0), and how
+the mean converges with n; per grid point when the ensemble has a grid; figures (histogram and
+ECDF per quantity, convergence) and `compare`."""
 
 from __future__ import annotations
 
 import json
 import math
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -79,6 +82,7 @@ def describe(x, flag=False):
         "mean_ci": bootstrap(x, np.mean),
         "median_ci": bootstrap(x, np.median),
     }
+    out["positive"] = int(np.sum(x > 0))
     if flag:
         out["true"] = int(np.sum(x == 1))
     return out
@@ -91,9 +95,15 @@ def convergence(x):
     return [(n, float(np.mean(x[:n])), bootstrap(x[:n], np.mean)) for n in ns if n > 0]
 
 
-def summary(directory):
-    """The statistics of a store as a dict (also written to DIR/stats.json by the CLI)."""
-    columns, ok, failed = load(directory)
+def grid_names(directory):
+    """The grid's variables of a store's ensemble file (DIR/ensemble.toml), sorted by name."""
+    path = Path(directory) / store.COPY
+    if not path.is_file():
+        return []
+    return sorted(tomllib.loads(path.read_text(encoding="utf-8")).get("grid", {}))
+
+
+def _columns(columns, ok, failed):
     result = {"cases": len(ok) + len(failed), "failed": len(failed), "columns": {}}
     for name, (x, flag) in numeric_columns(columns, ok).items():
         entry = describe(x, flag)
@@ -102,15 +112,43 @@ def summary(directory):
     return result
 
 
+def summary(directory):
+    """The statistics of a store as a dict (also written to DIR/stats.json by the CLI): over
+    all cases, and with a grid per grid point under "points" (each {"point": {name: value
+    text}, "cases", "failed", "columns"}), in the order of the cases. The pooled figures of a
+    grid mix its points' distributions: the points' are the ones to read."""
+    columns, ok, failed = load(directory)
+    result = _columns(columns, ok, failed)
+    names = grid_names(directory)
+    if names:
+        points = {}
+        for row in sorted(ok + failed, key=lambda r: int(r["case"])):
+            points.setdefault(tuple(row[n] for n in names), ([], []))[bool(row.get("error"))].append(row)
+        result["points"] = [{"point": dict(zip(names, key)), **_columns(columns, good, bad)}
+                            for key, (good, bad) in points.items()]
+    return result
+
+
 def _g(v):
     return "nan" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.6g}"
 
 
 def table(result) -> str:
+    """The statistics as text: per grid point where the ensemble has a grid, else pooled."""
     lines = [f"{result['cases']} cases, {result['failed']} failed"]
+    if "points" not in result:
+        return "\n".join(lines + _table(result))
+    for p in result["points"]:
+        point = ", ".join(f"{k} = {v}" for k, v in p["point"].items())
+        lines += ["", f"grid point {point}: {p['cases']} cases, {p['failed']} failed"] + _table(p)
+    return "\n".join(lines)
+
+
+def _table(result) -> list[str]:
+    lines = []
     head = (f"{'quantity':<26}{'n':>6} {'mean':>12} {'mean 95% CI':>27} {'std':>11} "
             + " ".join(f"{q:>11}" for q in ("5%", "25%", "50%", "75%", "95%"))
-            + f" {'median 95% CI':>27} {'true':>6}")
+            + f" {'median 95% CI':>27} {'true':>6} {'> 0':>6}")
     lines.append(head)
     for name, e in result["columns"].items():
         lo, hi = e["mean_ci"]
@@ -119,13 +157,14 @@ def table(result) -> str:
         lines.append(f"{name:<26}{e['n']:>6} {_g(e['mean']):>12} {'[' + _g(lo) + ', ' + _g(hi) + ']':>27} "
                      f"{_g(e['std']):>11} "
                      + " ".join(f"{_g(q[k]):>11}" for k in ("5%", "25%", "50%", "75%", "95%"))
-                     + f" {'[' + _g(mlo) + ', ' + _g(mhi) + ']':>27} {e.get('true', ''):>6}")
+                     + f" {'[' + _g(mlo) + ', ' + _g(mhi) + ']':>27} {e.get('true', ''):>6}"
+                     + f" {e['positive']:>6}")
     lines.append("")
     lines.append("convergence of the mean (n: mean [95% CI])")
     for name, e in result["columns"].items():
         steps = ", ".join(f"{n}: {_g(m)} [{_g(lo)}, {_g(hi)}]" for n, m, (lo, hi) in e["convergence"])
         lines.append(f"  {name}: {steps}")
-    return "\n".join(lines)
+    return lines
 
 
 def _ecdf(ax, x, label=None):
@@ -137,8 +176,21 @@ def _safe(name):
     return name.replace("/", "_").replace(" ", "_")
 
 
+def _point_groups(directory, columns, ok):
+    """[(label, numeric columns of the point's rows)] per grid point, [] without a grid."""
+    names = grid_names(directory)
+    if not names:
+        return []
+    rows = {}
+    for r in ok:
+        rows.setdefault(tuple(r[n] for n in names), []).append(r)
+    return [(", ".join(f"{n} = {v}" for n, v in zip(names, key)), numeric_columns(columns, rs))
+            for key, rs in rows.items()]
+
+
 def plots(directory, out=None) -> list[Path]:
-    """Histogram + ECDF per quantity and one convergence figure, PNGs in DIR/plots/."""
+    """Histogram + ECDF per quantity (one per grid point, overlaid, where the ensemble has a
+    grid) and one convergence figure, PNGs in DIR/plots/."""
     from ..plotting import pyplot
 
     plt = pyplot()
@@ -147,15 +199,25 @@ def plots(directory, out=None) -> list[Path]:
     out.mkdir(parents=True, exist_ok=True)
     written = []
     data = numeric_columns(columns, ok)
+    groups = _point_groups(directory, columns, ok)
     for name, (x, _) in data.items():
         fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.5))
-        a.hist(x, bins=min(50, max(5, int(math.sqrt(len(x))))))
+        if groups:
+            # one histogram and one ECDF per grid point, the points' names in the legend
+            for label, values in groups:
+                values = values[name][0]
+                a.hist(values, bins=min(50, max(5, int(math.sqrt(len(values))))), alpha=0.5,
+                       label=label)
+                _ecdf(b, values, label)
+            b.legend(fontsize=7)
+        else:
+            a.hist(x, bins=min(50, max(5, int(math.sqrt(len(x))))))
+            _ecdf(b, x)
         a.set_xlabel(name)
         a.set_ylabel("cases")
-        _ecdf(b, x)
         b.set_xlabel(name)
         b.set_ylabel("fraction of cases ≤ x")
-        fig.suptitle(f"{name} ({len(x)} cases)")
+        fig.suptitle(f"{name} ({len(x)} cases{', per grid point' if groups else ''})")
         fig.tight_layout()
         path = out / f"{_safe(name)}.png"
         fig.savefig(path, dpi=90)
