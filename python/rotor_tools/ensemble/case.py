@@ -13,6 +13,7 @@ from __future__ import annotations
 import itertools
 
 from .. import fmpy_log  # first: the one process-wide FMI logger (fmpy 0.3.32's printf proxy)
+from ..fmi import set_value
 from .spec import AMB_ACTIVE, Spec
 
 _NAMES = itertools.count()
@@ -67,15 +68,6 @@ class Model:
                 fmpy_log.unroute(self.instance_name)
 
 
-def _set(slave, var, value):
-    if var.kind == "Real":
-        slave.setReal([var.vr], [value])
-    elif var.kind == "Boolean":
-        slave.setBoolean([var.vr], [value])
-    else:
-        slave.setInteger([var.vr], [value])
-
-
 def _get(slave, var):
     if var.kind == "Real":
         return slave.getReal([var.vr])[0]
@@ -117,7 +109,8 @@ def run_case(model: Model, spec: Spec, i: int) -> dict:
         values = spec.values(i)
         for name, value in values.items():
             phase = f"set {name} = {value!r}"
-            _set(slave, spec.variables[name], value)
+            var = spec.variables[name]
+            set_value(slave, var.kind, var.vr, value)
         # 3.
         phase = "exitInitializationMode"
         slave.exitInitializationMode()
