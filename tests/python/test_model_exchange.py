@@ -141,3 +141,36 @@ def test_the_backward_whirl_time_agrees_in_both_interfaces(fmu_dir, model_descri
     steady = backward[1:] & backward[:-1]
     assert np.allclose(growth[steady], WHIP_STEP, rtol=0, atol=1e-12)
     assert np.all(growth[~backward[1:] & ~backward[:-1]] == 0.0)
+
+
+def test_the_first_stick_and_its_heat_agree_in_both_interfaces(fmu_dir, model_description):
+    """touchdown.rollingTime and touchdown.rollingHeat (energy.friction at the first stick,
+    docs/model.md section 5): a balanced rotor (e = 0) falls from the centre onto the rotating
+    race (stick-slip, 856.87 rad/s), bounces 11 times and rolls from 0.376 s (docs/touchdown.md
+    section 3.2: no chaos without unbalance). In CS the stick is an event of the FMU's
+    integrator, in ME CVode's root of the slip indicator, and fmi2NewDiscreteStates records the
+    heat there from the energy state. Measured: 1.9e-9 s and 5e-9 relative; bounds 1e-7 s and
+    1e-7, CVode's error at rtol 1e-9 over a dozen impacts as for the onsets above."""
+    start = {"gravity": 9.81, "rotor.e": 0.0, "race.motion": 2, "contact.frictionModel": 2,
+             "amb.active": False, "drive.Omega": 856.87}
+    outputs = ["touchdown.rolled", "touchdown.rollingTime", "touchdown.rollingHeat",
+               "energy.friction"]
+    runs = {}
+    for fmi_type, rtol in (("CoSimulation", CS_RTOL), ("ModelExchange", ME_RTOL)):
+        kwargs = {"solver": "CVode"} if fmi_type == "ModelExchange" else {}
+        runs[fmi_type] = simulate(fmu_dir, LogCapture(), model_description=model_description,
+                                  fmi_type=fmi_type, start_time=0.0, stop_time=0.5,
+                                  output_interval=1e-4, relative_tolerance=rtol,
+                                  start_values=start, output=outputs, **kwargs)
+    cs, me = runs["CoSimulation"], runs["ModelExchange"]
+    assert cs["touchdown.rolled"][-1] and me["touchdown.rolled"][-1]
+    t_cs = cs["touchdown.rollingTime"][-1]
+    assert 0.3 < t_cs < 0.45, t_cs
+    assert abs(me["touchdown.rollingTime"][-1] - t_cs) < 1e-7
+    heat = cs["touchdown.rollingHeat"][-1]
+    assert 0.0 < heat <= cs["energy.friction"][-1]
+    assert me["touchdown.rollingHeat"][-1] == pytest.approx(heat, rel=1e-7)
+    # before the stick the heat output is 0; it jumps to energy.friction there and stays
+    before = cs["time"] < t_cs - 1e-4
+    assert np.all(cs["touchdown.rollingHeat"][before] == 0.0)
+    assert np.all(cs["touchdown.rollingHeat"][cs["time"] > t_cs + 1e-4] == heat)
