@@ -2,24 +2,25 @@
 # Re-make every picture of docs/figures.md (about 30 s on 2 cores, and about 10 min for its
 # search section) and docs/touchdown.md
 # (a few seconds for sections 1-3, about 10 s for section 5).
-# Usage: docs/figures/make-figures.sh [--publish] [paper] [touchdown] [drop] [search]
+# Usage: docs/figures/make-figures.sh [--publish] [paper] [touchdown] [drop] [search] [two-planes]
 #   Writes the pictures and their CSV files into out/figures/ (nothing into the sources).
 #   --publish then copies the pictures (SVG, and the PNG of fig3-misaligned-linear) into
 #   docs/figures/, the committed copies the pages show.
 #   paper, touchdown, drop: only the pictures of docs/figures.md, of docs/touchdown.md
 #   sections 1-3, or of its section 5, the drop study; search: issue 14's search for the
-#   Hertz chaos (docs/figures.md; about 10 min on 2 cores) (default: all).
+#   Hertz chaos (docs/figures.md; about 10 min on 2 cores); two-planes: the Campbell diagram
+#   of docs/two-planes.md (default: all).
 set -euo pipefail
 publish=false
 sections=()
 for arg in "$@"; do
   case "$arg" in
     --publish) publish=true ;;
-    paper|touchdown|drop|search) sections+=("$arg") ;;
-    *) echo "usage: $0 [--publish] [paper] [touchdown] [drop] [search]" >&2; exit 2 ;;
+    paper|touchdown|drop|search|two-planes) sections+=("$arg") ;;
+    *) echo "usage: $0 [--publish] [paper] [touchdown] [drop] [search] [two-planes]" >&2; exit 2 ;;
   esac
 done
-[ ${#sections[@]} -gt 0 ] || sections=(paper touchdown drop search)
+[ ${#sections[@]} -gt 0 ] || sections=(paper touchdown drop search two-planes)
 wants() { local s; for s in "${sections[@]}"; do [ "$s" = "$1" ] && return 0; done; return 1; }
 cd "$(dirname "${BASH_SOURCE[0]}")/../.."
 cargo build --release -p rotor_studies
@@ -94,6 +95,11 @@ fig drop-fixed-mu0.1 drop --race-motion fixed --contact-frictionModel stickSlip 
 # section 5.3: the same drops with the spin as a state (the drive off with the AMB)
 fig drop-rotating-torque drop --race-motion rotating --contact-frictionModel stickSlip \
   --drive-mode torque
+fi
+
+# docs/two-planes.md section 4: the Campbell diagram of the two-plane rotor
+if wants two-planes; then
+fig campbell campbell
 fi
 
 # Issue 14's search (docs/figures.md, "The search for the Hertz chaos"): maps of the motion over

@@ -124,3 +124,50 @@ fn run_up_and_down_write_csv_and_svg() {
     non_empty(&d.join("down.svg"), 10);
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// `campbell` (docs/two-planes.md section 4): four modes at each of the 201 speeds, and the
+/// forward synchronous critical speeds of the two-plane rotor at √(Σk/m) = 856.870 rad/s
+/// (cylindrical) and √(k_θ/(I_t − I_p)) = 1241.723 rad/s (conical, MODEL row 24's bracket),
+/// shifted by the AMBs' damping by less than 1e-3 relative (the damped frequencies; measured
+/// 1.5e-4 and 3.0e-4); with I_t = 0.0125 kg m² the conical one moves to √(k_θ/(0.0115)).
+#[test]
+fn campbell_writes_the_modes_and_the_critical_speeds() {
+    let d = dir("campbell");
+    let critical = |name: &str, extra: &str| -> Vec<(f64, String)> {
+        let p = d.join(name);
+        let out = studies(&command(&format!("campbell{extra}"), &p));
+        assert!(out.contains("critical speed (conical, forward)"), "{out}");
+        non_empty(&d.join(format!("{name}.svg")), 10);
+        let modes = std::fs::read_to_string(d.join(format!("{name}.csv"))).unwrap();
+        assert_eq!(modes.lines().count(), 1 + 4 * 201, "four modes per speed");
+        let text = std::fs::read_to_string(d.join(format!("{name}-critical.csv"))).unwrap();
+        text.lines()
+            .skip(1)
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                (f[0].parse().unwrap(), f[2].to_string())
+            })
+            .collect()
+    };
+    let k_theta = 2.0 * 1.2335e6 * 0.1f64.powi(2);
+    let rel = |a: f64, b: f64| (a - b).abs() / b;
+    let c = critical("default", "");
+    assert_eq!(c.len(), 2, "{c:?}");
+    assert_eq!(
+        (c[0].1.as_str(), c[1].1.as_str()),
+        ("cylindrical", "conical")
+    );
+    assert!(
+        rel(c[0].0, (2.0 * 1.2335e6 / 3.36f64).sqrt()) < 1e-3,
+        "{c:?}"
+    );
+    assert!(
+        rel(c[1].0, (k_theta / (0.017 - 0.001f64)).sqrt()) < 1e-3,
+        "{c:?}"
+    );
+    let c = critical("light", " --rotor-It 0.0125");
+    assert!(
+        rel(c[1].0, (k_theta / (0.0125 - 0.001f64)).sqrt()) < 1e-3,
+        "{c:?}"
+    );
+}

@@ -43,6 +43,7 @@ studies! {
     run: RunUp RunDown,
     touchdown: Touchdown,
     drop: Drop,
+    campbell: Campbell,
 }
 
 use std::path::{Path, PathBuf};
