@@ -29,8 +29,8 @@ use std::time::Instant;
 
 use rotor_aux_bearing::model::system::{state, EVENT_LOG_LEN};
 use rotor_aux_bearing::model::{
-    ContactEventKind, ContactLaw, FrictionModel, Inputs, Parameters, RaceModel, Ramp, RotorSystem,
-    State,
+    BearingParameters, ContactEventKind, ContactLaw, FrictionModel, Inputs, Parameters, RaceModel,
+    Ramp, RotorSystem, State,
 };
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::{HybridSystem, Method, SolverSettings};
@@ -199,8 +199,11 @@ fn main() {
 /// The methods side by side: the three cases with DOPRI5 and DOP853, against a reference run.
 fn methods(runs: usize) {
     let linear = Parameters {
-        contact_law: ContactLaw::PiecewiseLinear,
-        linear_stiffness: 1e8,
+        bearing: BearingParameters {
+            contact_law: ContactLaw::PiecewiseLinear,
+            linear_stiffness: 1e8,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     let cases = [
@@ -321,8 +324,11 @@ fn race_cases(runs: usize) {
                         name,
                         params: Parameters {
                             gravity,
-                            race_model,
-                            friction_model,
+                            bearing: BearingParameters {
+                                race_model,
+                                friction_model,
+                                ..Parameters::default().bearing
+                            },
                             ..Parameters::default()
                         },
                         eta: 1.0,

@@ -5,7 +5,7 @@ mod common;
 
 use common::*;
 use rotor_aux_bearing::model::system::state;
-use rotor_aux_bearing::model::{ContactEventKind, ContactLaw, Parameters, Ramp};
+use rotor_aux_bearing::model::{BearingParameters, ContactEventKind, ContactLaw, Parameters, Ramp};
 use rotor_aux_bearing::simulation::Simulation;
 
 /// Row 1: free decay without contact: ω_n = 856.870 rad/s, ζ = 0.0173666, log decrement
@@ -174,7 +174,10 @@ fn impact_peak(sim: &Simulation, onset: f64, loss: f64) -> f64 {
 #[test]
 fn row_04_undamped_hertz_impact() {
     let p = Parameters {
-        hunt_crossley_alpha: 0.0,
+        bearing: BearingParameters {
+            hunt_crossley_alpha: 0.0,
+            ..impact_params().bearing
+        },
         ..impact_params()
     };
     let v: f64 = 0.1;
@@ -209,7 +212,10 @@ fn row_04_undamped_hertz_impact() {
 #[test]
 fn row_05_linear_impact() {
     let p = Parameters {
-        contact_law: ContactLaw::PiecewiseLinear,
+        bearing: BearingParameters {
+            contact_law: ContactLaw::PiecewiseLinear,
+            ..impact_params().bearing
+        },
         ..impact_params()
     };
     let v: f64 = 0.1;
@@ -234,7 +240,10 @@ fn row_05_linear_impact() {
 fn row_06_energy_conservation() {
     let p = Parameters {
         amb_damping: 0.0,
-        hunt_crossley_alpha: 0.0,
+        bearing: BearingParameters {
+            hunt_crossley_alpha: 0.0,
+            ..impact_params().bearing
+        },
         ..impact_params()
     };
     let wn = p.natural_frequency();
@@ -340,7 +349,10 @@ fn orbit_means(sim: &mut Simulation, omega: f64, periods: usize) -> (f64, f64) {
 #[test]
 fn rows_08_09_full_annular_rub() {
     let linear = Parameters {
-        contact_law: ContactLaw::PiecewiseLinear,
+        bearing: BearingParameters {
+            contact_law: ContactLaw::PiecewiseLinear,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     for (p, eta, expected) in [
@@ -375,9 +387,12 @@ fn rows_08_09_full_annular_rub() {
 fn row_10_backward_dry_whip() {
     let p = Parameters {
         eccentricity: 0.0,
-        friction_coefficient: 0.1,
-        contact_law: ContactLaw::PiecewiseLinear,
-        linear_stiffness: 1e8,
+        bearing: BearingParameters {
+            friction_coefficient: 0.1,
+            contact_law: ContactLaw::PiecewiseLinear,
+            linear_stiffness: 1e8,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     let wn = p.natural_frequency();

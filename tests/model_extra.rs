@@ -6,7 +6,9 @@ mod common;
 use common::*;
 use nalgebra::Vector2;
 use rotor_aux_bearing::model::system::state;
-use rotor_aux_bearing::model::{ContactEventKind, Mount, Parameters, RotorSystem};
+use rotor_aux_bearing::model::{
+    BearingParameters, ContactEventKind, Mount, Parameters, RotorSystem,
+};
 use rotor_aux_bearing::solver::HybridSystem;
 
 /// Newton's third law at the contact: with a compliant mount the bearing gets -F_c, so the
@@ -15,8 +17,11 @@ use rotor_aux_bearing::solver::HybridSystem;
 #[test]
 fn compliant_mount_reaction_is_minus_the_contact_force() {
     let p = Parameters {
-        mount: Mount::Compliant,
         gravity: 9.81,
+        bearing: BearingParameters {
+            mount: Mount::Compliant,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     let mut y = rotor_state(0.7 * p.clearance, 0.75 * p.clearance, 0.3, -0.2);
@@ -51,9 +56,12 @@ fn compliant_mount_reaction_is_minus_the_contact_force() {
 #[test]
 fn compliant_mount_static_deflection_under_gravity() {
     let p = Parameters {
-        mount: Mount::Compliant,
         gravity: 9.81,
         eccentricity: 0.0,
+        bearing: BearingParameters {
+            mount: Mount::Compliant,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     let yb = -(p.mass + p.bearing_mass) * p.gravity / p.mount_stiffness;
@@ -100,7 +108,10 @@ fn misalignment_shifts_contact_onset_by_the_offset() {
         let mut misalignment = [0.0, 0.0];
         misalignment[direction] = offset;
         let p = Parameters {
-            misalignment,
+            bearing: BearingParameters {
+                misalignment,
+                ..impact_params().bearing
+            },
             ..impact_params()
         };
         let start = if direction == 0 {

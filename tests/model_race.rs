@@ -7,8 +7,8 @@ mod common;
 use common::*;
 use rotor_aux_bearing::model::system::{event, quadrature, state};
 use rotor_aux_bearing::model::{
-    ContactEventKind, ContactLaw, FrictionModel, Inputs, Parameters, RaceModel, Ramp, RotorSystem,
-    State,
+    BearingParameters, ContactEventKind, ContactLaw, FrictionModel, Inputs, Parameters, RaceModel,
+    Ramp, RotorSystem, State,
 };
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::{HybridSystem, IndexSet, Integrator, SolverSettings};
@@ -22,9 +22,12 @@ fn spin_up_params(friction_model: FrictionModel, slip_regularisation: f64) -> Pa
     Parameters {
         gravity: 9.81,
         eccentricity: 0.0,
-        race_model: RaceModel::Rotating,
-        friction_model,
-        slip_regularisation,
+        bearing: BearingParameters {
+            race_model: RaceModel::Rotating,
+            friction_model,
+            slip_regularisation,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     }
 }
@@ -178,8 +181,11 @@ fn row_18_race_spin_up_then_stick() {
 fn row_07_energy_balance_with_a_rotating_race() {
     for friction_model in [FrictionModel::Regularised, FrictionModel::StickSlip] {
         let sim = row_07_energy_balance_run(Parameters {
-            race_model: RaceModel::Rotating,
-            friction_model,
+            bearing: BearingParameters {
+                race_model: RaceModel::Rotating,
+                friction_model,
+                ..Parameters::default().bearing
+            },
             ..Parameters::default()
         });
         let (omega_r, drag) = (
@@ -325,11 +331,14 @@ const ROLLING_OMEGA: f64 = 50.0;
 fn rolling_whip_params(friction_model: FrictionModel, slip_regularisation: f64) -> Parameters {
     Parameters {
         eccentricity: 0.0,
-        friction_coefficient: 0.1,
-        contact_law: ContactLaw::PiecewiseLinear,
-        linear_stiffness: 1e8,
-        friction_model,
-        slip_regularisation,
+        bearing: BearingParameters {
+            friction_coefficient: 0.1,
+            contact_law: ContactLaw::PiecewiseLinear,
+            linear_stiffness: 1e8,
+            friction_model,
+            slip_regularisation,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     }
 }
@@ -537,7 +546,10 @@ fn swing_params() -> Parameters {
     Parameters {
         gravity: 9.81,
         eccentricity: 0.0,
-        friction_model: FrictionModel::StickSlip,
+        bearing: BearingParameters {
+            friction_model: FrictionModel::StickSlip,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     }
 }
@@ -750,7 +762,10 @@ fn grazing_stick_inside_one_step_is_found() {
 #[test]
 fn a_drive_speed_jump_reverses_the_slip_mode() {
     let p = Parameters {
-        race_model: RaceModel::Fixed,
+        bearing: BearingParameters {
+            race_model: RaceModel::Fixed,
+            ..spin_up_params(FrictionModel::StickSlip, 1e-3).bearing
+        },
         ..spin_up_params(FrictionModel::StickSlip, 1e-3)
     };
     let mut sim = spin_up_start(p);

@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use rotor_aux_bearing::model::system::{quadrature, state};
 use rotor_aux_bearing::model::{
-    DriveMode, FrictionModel, Inputs, Mount, Parameters, RaceModel, Ramp, State,
+    BearingParameters, DriveMode, FrictionModel, Inputs, Mount, Parameters, RaceModel, Ramp, State,
 };
 use rotor_aux_bearing::simulation::Simulation;
 
@@ -122,11 +122,14 @@ fn row_17_spin_down_on_a_fixed_race() {
 fn row_20_run(friction_model: FrictionModel) -> Simulation {
     let p = Parameters {
         drive_mode: DriveMode::Torque,
-        race_model: RaceModel::Rotating,
-        mount: Mount::Compliant,
-        friction_model,
-        friction_coefficient: 0.1,
         gravity: 9.81,
+        bearing: BearingParameters {
+            race_model: RaceModel::Rotating,
+            mount: Mount::Compliant,
+            friction_model,
+            friction_coefficient: 0.1,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     let inputs = Inputs {
@@ -189,7 +192,10 @@ fn sommerfeld_run(torque: f64) -> (Parameters, Simulation) {
     let p = Parameters {
         drive_mode: DriveMode::Torque,
         polar_inertia: 1e-4,
-        clearance: 2e-3,
+        bearing: BearingParameters {
+            clearance: 2e-3,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     let omega0 = 0.6 * p.natural_frequency();
@@ -330,11 +336,14 @@ fn sticking_force_holds_the_slip_in_torque_mode() {
     {
         let p = Parameters {
             drive_mode: DriveMode::Torque,
-            mount,
-            race_model: race,
             eccentricity: 2e-4,
             polar_inertia: 1e-4,
             gravity: 9.81,
+            bearing: BearingParameters {
+                mount,
+                race_model: race,
+                ..Parameters::default().bearing
+            },
             ..Parameters::default()
         };
         let inputs = Inputs {
@@ -396,9 +405,12 @@ fn spin_down_on_a_rotating_race_ends_in_rolling() {
     use rotor_aux_bearing::model::ContactEventKind;
     let p = Parameters {
         drive_mode: DriveMode::Torque,
-        race_model: RaceModel::Rotating,
         gravity: 9.81,
         eccentricity: 0.0,
+        bearing: BearingParameters {
+            race_model: RaceModel::Rotating,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     let mut sim = simulation(p, torque_inputs(0.0, false), 1e-10, resting(&p, 857.0));
@@ -524,11 +536,14 @@ fn the_balance_closes_across_an_amb_failure() {
 #[test]
 fn switching_to_torque_mode_keeps_the_run_and_its_balance() {
     let p = Parameters {
-        race_model: RaceModel::Rotating,
-        mount: Mount::Compliant,
-        friction_model: FrictionModel::StickSlip,
-        friction_coefficient: 0.1,
         gravity: 9.81,
+        bearing: BearingParameters {
+            race_model: RaceModel::Rotating,
+            mount: Mount::Compliant,
+            friction_model: FrictionModel::StickSlip,
+            friction_coefficient: 0.1,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     let omega0 = p.drive_speed_for(1.0);

@@ -7,8 +7,8 @@ mod common;
 use common::*;
 use rotor_aux_bearing::model::system::{quadrature, Touchdown};
 use rotor_aux_bearing::model::{
-    ContactEvent, ContactEventKind, FrictionModel, Outputs, Parameters, RaceModel,
-    BACKWARD_WHIRL_RATIO,
+    BearingParameters, ContactEvent, ContactEventKind, FrictionModel, Outputs, Parameters,
+    RaceModel, BACKWARD_WHIRL_RATIO,
 };
 use rotor_aux_bearing::simulation::Simulation;
 
@@ -18,8 +18,11 @@ fn fall() -> (Parameters, Simulation) {
     let p = Parameters {
         gravity: 9.81,
         eccentricity: 0.0,
-        race_model: RaceModel::Rotating,
-        friction_model: FrictionModel::StickSlip,
+        bearing: BearingParameters {
+            race_model: RaceModel::Rotating,
+            friction_model: FrictionModel::StickSlip,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     let sim = simulation(
@@ -182,8 +185,11 @@ fn the_backward_whirl_time_is_the_measure_of_the_backward_samples() {
     let p = Parameters {
         gravity: 9.81,
         eccentricity: 0.0,
-        friction_coefficient: 0.3,
-        friction_model: FrictionModel::StickSlip,
+        bearing: BearingParameters {
+            friction_coefficient: 0.3,
+            friction_model: FrictionModel::StickSlip,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     let omega = 1.5 * p.natural_frequency();

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector2;
 
-use super::parameters::{ContactLaw, Parameters};
+use super::parameters::{BearingParameters, ContactLaw};
 
 /// Relative geometry of rotor and race at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -170,8 +170,48 @@ pub fn whirl_ratio_rate(
 }
 
 /// The Hunt–Crossley damping factor 1 + 3/2 α δ'; N is clamped to 0 where it is negative.
-pub fn hunt_crossley_factor(params: &Parameters, penetration_rate: f64) -> f64 {
+pub fn hunt_crossley_factor(params: &BearingParameters, penetration_rate: f64) -> f64 {
     1.0 + 1.5 * params.hunt_crossley_alpha * penetration_rate
+}
+
+impl BearingParameters {
+    /// Whether a contact at `kin` starts (or is) with its normal force clamped at 0: the
+    /// Hertz law with a negative Hunt–Crossley factor (docs/model.md section 2).
+    pub fn damping_clamped_at(&self, kin: &Kinematics) -> bool {
+        self.contact_law == ContactLaw::Hertz
+            && hunt_crossley_factor(self, kin.penetration_rate) < 0.0
+    }
+}
+
+/// One bearing's gap event function and its rate (docs/model.md section 2): δ = r - c signed by
+/// the mode, +δ in contact and -δ out of it, so that it is ≥ 0 while the mode holds and its
+/// zero is the onset or the loss.
+pub fn gap_event(in_contact: bool, kin: &Kinematics) -> (f64, f64) {
+    let sign = if in_contact { 1.0 } else { -1.0 };
+    (sign * kin.penetration, sign * kin.penetration_rate)
+}
+
+/// One bearing's Hunt–Crossley clamp event function and its rate: in contact under the Hertz
+/// law, the factor 1 + 3/2 α δ' signed by the mode (negated while `clamped`), with the rate
+/// 3/2 α δ'' from the relative acceleration of rotor and bearing; (1, 0), never a zero,
+/// otherwise.
+pub fn damping_event(
+    params: &BearingParameters,
+    in_contact: bool,
+    clamped: bool,
+    kin: &Kinematics,
+    relative_acceleration: Vector2<f64>,
+) -> (f64, f64) {
+    if in_contact && params.contact_law == ContactLaw::Hertz {
+        let sign = if clamped { -1.0 } else { 1.0 };
+        let k = 1.5 * params.hunt_crossley_alpha;
+        (
+            sign * hunt_crossley_factor(params, kin.penetration_rate),
+            sign * k * kin.penetration_acceleration(relative_acceleration),
+        )
+    } else {
+        (1.0, 0.0)
+    }
 }
 
 /// Contact force with the contact mode given: `clamped` means the Hunt–Crossley factor is
@@ -179,7 +219,7 @@ pub fn hunt_crossley_factor(params: &Parameters, penetration_rate: f64) -> f64 {
 /// cut back to the event) the law is continued smoothly (odd in δ), so that the integrator
 /// sees one smooth right-hand side per mode and the event is located on it.
 pub fn contact_force(
-    params: &Parameters,
+    params: &BearingParameters,
     kin: &Kinematics,
     drive_speed: f64,
     race: RaceSurface,
@@ -238,7 +278,7 @@ pub fn contact_force(
 
 /// v_s = v_t + R Ω - R_r ω_r (m/s).
 pub fn slip_velocity(
-    params: &Parameters,
+    params: &BearingParameters,
     kin: &Kinematics,
     drive_speed: f64,
     race: RaceSurface,
@@ -248,7 +288,7 @@ pub fn slip_velocity(
 
 /// v_s' = v_t' + R Ω' - R_r ω_r' (m/s²), for the relative acceleration of rotor and bearing.
 pub fn slip_acceleration(
-    params: &Parameters,
+    params: &BearingParameters,
     kin: &Kinematics,
     relative_acceleration: Vector2<f64>,
     drive_acceleration: f64,
@@ -276,7 +316,7 @@ pub struct ContactForceRate {
 /// inside the ramp and 0 outside it (one-sided on its kinks); n and t turn at the rate v_t/r:
 /// n' = (v_t/r) t, t' = -(v_t/r) n.
 pub fn contact_force_rate(
-    params: &Parameters,
+    params: &BearingParameters,
     kin: &Kinematics,
     relative_acceleration: Vector2<f64>,
     drive: Drive,
@@ -318,7 +358,7 @@ pub fn contact_force_rate(
 /// relative acceleration of the rotor and the race: kc δ' (linear), or the derivative of
 /// kH δ^{3/2} (1 + 3/2 α δ') (Hertz; docs/model.md section 2, "Normal force").
 pub fn normal_force_rate(
-    params: &Parameters,
+    params: &BearingParameters,
     kin: &Kinematics,
     relative_acceleration: Vector2<f64>,
     clamped: bool,
@@ -340,7 +380,7 @@ pub fn normal_force_rate(
 }
 
 /// Elastic energy stored in the contact at penetration δ > 0 (J): ½ kc δ² or 2/5 kH δ^{5/2}.
-pub fn elastic_energy(params: &Parameters, penetration: f64) -> f64 {
+pub fn elastic_energy(params: &BearingParameters, penetration: f64) -> f64 {
     if penetration <= 0.0 {
         return 0.0;
     }
@@ -355,6 +395,7 @@ pub fn elastic_energy(params: &Parameters, penetration: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Parameters;
 
     #[test]
     fn friction_opposes_slip_model_md_row_11() {

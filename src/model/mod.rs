@@ -11,6 +11,7 @@ mod trig;
 pub use contact::BACKWARD_WHIRL_RATIO;
 pub use outputs::Outputs;
 pub use parameters::{
-    ContactLaw, DriveMode, FrictionModel, Mount, ParameterError, Parameters, RaceModel,
+    BearingParameters, ContactLaw, DriveMode, FrictionModel, Mount, ParameterError, Parameters,
+    RaceModel,
 };
 pub use system::{ContactEvent, ContactEventKind, ContactMode, Inputs, Ramp, RotorSystem, State};

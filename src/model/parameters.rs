@@ -44,6 +44,11 @@ macro_rules! parameters {
 parameters! {
 /// Every physical parameter, SI units. Field docs give the FMU variable name; the defaults,
 /// bounds and codes are the variable table's rows ([`crate::interface`]).
+///
+/// What belongs to the one auxiliary bearing is its own struct, [`BearingParameters`] (field
+/// `bearing`), the per-bearing component that the two-plane model uses twice
+/// (docs/architecture.md, docs/model.md section 2). `Parameters` dereferences to it, so that the
+/// planar model reads `params.clearance` as before.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Parameters {
     /// `rotor.m`: rotor mass m (kg).
@@ -56,16 +61,31 @@ pub struct Parameters {
     pub transverse_inertia: f64,
     /// `rotor.e`: unbalance eccentricity e (m).
     pub eccentricity: f64,
-    /// `rotor.R`: rotor radius at the contact R (m); slip velocity v_t + R Ω.
-    pub contact_radius: f64,
     /// `amb.k`: AMB stiffness k1 (N/m).
     pub amb_stiffness: f64,
     /// `amb.d`: AMB damping d1 (N s/m).
     pub amb_damping: f64,
-    /// `clearance`: radial clearance c between rotor and race (m).
-    pub clearance: f64,
     /// `gravity`: g (m/s²), acting in -y; 0 as in the paper.
     pub gravity: f64,
+    /// The auxiliary bearing: clearance, contact and friction laws, journal radius,
+    /// misalignment, mount and race.
+    pub bearing: BearingParameters,
+    /// `drive.mode`.
+    pub drive_mode: DriveMode,
+}
+}
+
+parameters! {
+/// One auxiliary bearing and its contact with the rotor (docs/model.md sections 2, 3 and 8.1,
+/// 8.2): everything of the contact that is not the rotor's. The planar model has one (the
+/// variable names below), the two-plane model one per bearing (`bearingA.*`, `bearingB.*`).
+/// The contact functions of [`super::contact`] take it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BearingParameters {
+    /// `rotor.R`: rotor (journal) radius at the contact R (m); slip velocity v_t + R Ω.
+    pub contact_radius: f64,
+    /// `clearance`: radial clearance c between rotor and race (m).
+    pub clearance: f64,
     /// `contact.law`.
     pub contact_law: ContactLaw,
     /// `contact.kc`: piecewise-linear contact stiffness kc (N/m).
@@ -99,9 +119,26 @@ pub struct Parameters {
     pub race_drag_viscous: f64,
     /// `race.dragCoulomb`: Coulomb drag T_c of the race's ball bearing (N m).
     pub race_drag_coulomb: f64,
-    /// `drive.mode`.
-    pub drive_mode: DriveMode,
 }
+}
+
+impl Placeholder for BearingParameters {
+    const PLACEHOLDER: Self = BearingParameters::BLANK;
+}
+
+/// The planar model reads and writes its bearing's fields as its own (`params.clearance`):
+/// the planar code and the variable table did not change when the bearing became a struct.
+impl std::ops::Deref for Parameters {
+    type Target = BearingParameters;
+    fn deref(&self) -> &BearingParameters {
+        &self.bearing
+    }
+}
+
+impl std::ops::DerefMut for Parameters {
+    fn deref_mut(&mut self) -> &mut BearingParameters {
+        &mut self.bearing
+    }
 }
 
 impl Default for Parameters {
@@ -149,6 +186,13 @@ impl Parameters {
         self.amb_damping / (2.0 * (self.amb_stiffness * self.mass).sqrt())
     }
 
+    /// Drive speed Ω for a frequency ratio η = Ω/ω_n.
+    pub fn drive_speed_for(&self, eta: f64) -> f64 {
+        eta * self.natural_frequency()
+    }
+}
+
+impl BearingParameters {
     /// R_r = R + c: the radius at which the rotor touches the race (m).
     pub fn race_radius(&self) -> f64 {
         self.contact_radius + self.clearance
@@ -159,11 +203,6 @@ impl Parameters {
     pub fn race_drag(&self, race_speed: f64) -> f64 {
         let ramp = (self.race_radius() * race_speed / self.slip_regularisation).clamp(-1.0, 1.0);
         self.race_drag_viscous * race_speed + self.race_drag_coulomb * ramp
-    }
-
-    /// Drive speed Ω for a frequency ratio η = Ω/ω_n.
-    pub fn drive_speed_for(&self, eta: f64) -> f64 {
-        eta * self.natural_frequency()
     }
 }
 

@@ -4,11 +4,11 @@
 use nalgebra::Vector2;
 
 use super::contact::{
-    contact_force, elastic_energy, hunt_crossley_factor, normal_force_rate, slip_acceleration,
+    contact_force, damping_event, elastic_energy, gap_event, normal_force_rate, slip_acceleration,
     slip_velocity, whirl_ratio, whirl_ratio_rate, ContactForce, Kinematics, RaceSurface,
     Tangential, BACKWARD_WHIRL_RATIO,
 };
-use super::parameters::{ContactLaw, DriveMode, FrictionModel, Mount, Parameters, RaceModel};
+use super::parameters::{DriveMode, FrictionModel, Mount, Parameters, RaceModel};
 use crate::solver::{HybridSystem, IndexSet};
 
 /// Indices of the dynamic state vector.
@@ -479,8 +479,7 @@ impl RotorSystem {
     }
 
     fn damping_clamped_at(&self, kin: &Kinematics) -> bool {
-        self.params.contact_law == ContactLaw::Hertz
-            && hunt_crossley_factor(&self.params, kin.penetration_rate) < 0.0
+        self.params.bearing.damping_clamped_at(kin)
     }
 
     /// The contact's geometry at `y`, relative to the bearing centre: the misalignment offset,
@@ -1036,20 +1035,14 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
     ) {
         use state::*;
         let kin = self.kinematics(y);
-        let sign = if self.mode.in_contact { 1.0 } else { -1.0 };
-        s[event::GAP] = sign * kin.penetration;
-        dsdt[event::GAP] = sign * kin.penetration_rate;
-        if self.mode.in_contact && self.params.contact_law == ContactLaw::Hertz {
-            let rel_accel = Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]);
-            let sign = if self.mode.damping_clamped { -1.0 } else { 1.0 };
-            let k = 1.5 * self.params.hunt_crossley_alpha;
-            s[event::DAMPING_FACTOR] =
-                sign * hunt_crossley_factor(&self.params, kin.penetration_rate);
-            dsdt[event::DAMPING_FACTOR] = sign * k * kin.penetration_acceleration(rel_accel);
-        } else {
-            s[event::DAMPING_FACTOR] = 1.0;
-            dsdt[event::DAMPING_FACTOR] = 0.0;
-        }
+        (s[event::GAP], dsdt[event::GAP]) = gap_event(self.mode.in_contact, &kin);
+        (s[event::DAMPING_FACTOR], dsdt[event::DAMPING_FACTOR]) = damping_event(
+            &self.params.bearing,
+            self.mode.in_contact,
+            self.mode.damping_clamped,
+            &kin,
+            Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]),
+        );
         let stick_slip =
             self.mode.in_contact && self.params.friction_model == FrictionModel::StickSlip;
         (s[event::SLIP], dsdt[event::SLIP]) = if stick_slip && !self.mode.sticking {

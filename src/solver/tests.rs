@@ -301,20 +301,26 @@ fn the_rotor_trajectory_does_not_depend_on_the_output_grid() {
     // output time are deferred to the next call), and a compliant mount: one call to the end,
     // outputs every T/64 and irregular outputs take the same steps, find the same events and
     // end in the same state, bit for bit.
-    use crate::model::{ContactLaw, Mount, Parameters};
+    use crate::model::{BearingParameters, ContactLaw, Mount, Parameters};
     let cases = [
         (Parameters::default(), 1.0),
         (
             Parameters {
-                contact_law: ContactLaw::PiecewiseLinear,
-                linear_stiffness: 1e8,
+                bearing: BearingParameters {
+                    contact_law: ContactLaw::PiecewiseLinear,
+                    linear_stiffness: 1e8,
+                    ..Parameters::default().bearing
+                },
                 ..Parameters::default()
             },
             1.28,
         ),
         (
             Parameters {
-                mount: Mount::Compliant,
+                bearing: BearingParameters {
+                    mount: Mount::Compliant,
+                    ..Parameters::default().bearing
+                },
                 ..Parameters::default()
             },
             1.28,

@@ -16,7 +16,8 @@ use nalgebra::{Complex, DMatrix, DVector};
 use rotor_aux_bearing::interface::state_nominals;
 use rotor_aux_bearing::model::system::{event, quadrature, state, Quadratures, State};
 use rotor_aux_bearing::model::{
-    ContactEventKind, ContactLaw, FrictionModel, Inputs, Mount, Parameters, Ramp, RotorSystem,
+    BearingParameters, ContactEventKind, ContactLaw, FrictionModel, Inputs, Mount, Parameters,
+    Ramp, RotorSystem,
 };
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::{HybridSystem, IndexSet, Integrator, SolverSettings};
@@ -494,10 +495,13 @@ fn saltation_at_an_impact_is_the_identity_by_finite_differences() {
 fn rolling_whip(rtol: f64) -> Simulation {
     let p = Parameters {
         eccentricity: 0.0,
-        friction_coefficient: 0.1,
-        contact_law: ContactLaw::PiecewiseLinear,
-        linear_stiffness: 1e8,
-        friction_model: FrictionModel::StickSlip,
+        bearing: BearingParameters {
+            friction_coefficient: 0.1,
+            contact_law: ContactLaw::PiecewiseLinear,
+            linear_stiffness: 1e8,
+            friction_model: FrictionModel::StickSlip,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     };
     let (wn, zeta, mu) = (

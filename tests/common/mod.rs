@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use rotor_aux_bearing::model::system::{quadrature, state};
-use rotor_aux_bearing::model::{Inputs, Parameters, Ramp, State};
+use rotor_aux_bearing::model::{BearingParameters, Inputs, Parameters, Ramp, State};
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::SolverSettings;
 
@@ -42,7 +42,10 @@ pub fn simulation(params: Parameters, inputs: Inputs, rtol: f64, y0: State) -> S
 pub fn impact_params() -> Parameters {
     Parameters {
         eccentricity: 0.0,
-        friction_coefficient: 0.0,
+        bearing: BearingParameters {
+            friction_coefficient: 0.0,
+            ..Parameters::default().bearing
+        },
         ..Parameters::default()
     }
 }

@@ -27,7 +27,7 @@ use std::time::Instant;
 use fmi_harness::fmi2::*;
 use rotor_aux_bearing::interface::{self, friction_model, race_model, vr};
 use rotor_aux_bearing::model::system::state;
-use rotor_aux_bearing::model::{Inputs, Parameters, RaceModel, Ramp};
+use rotor_aux_bearing::model::{BearingParameters, Inputs, Parameters, RaceModel, Ramp};
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::{SolverSettings, SolverStats};
 
@@ -135,10 +135,13 @@ fn noise(n: usize) -> Vec<f64> {
 /// communication steps of `h`, and the contact count at the end.
 fn work(case: Case, h: f64, n: usize) -> (Vec<SolverStats>, u64) {
     let params = Parameters {
-        race_model: if case.stick_slip {
-            RaceModel::Rotating
-        } else {
-            RaceModel::Fixed
+        bearing: BearingParameters {
+            race_model: if case.stick_slip {
+                RaceModel::Rotating
+            } else {
+                RaceModel::Fixed
+            },
+            ..Parameters::default().bearing
         },
         ..Parameters::default()
     };
