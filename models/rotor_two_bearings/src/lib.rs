@@ -9,11 +9,13 @@
 //! synchronous critical speeds).
 
 pub mod campbell;
+pub mod contacts;
 pub mod forces;
 pub mod linear;
 pub mod parameters;
 pub mod rotor;
 pub mod state;
 
+pub use contacts::{BearingRecord, TwoBearingSystem};
 pub use parameters::{Amb, AuxBearing, ParameterError, Parameters, Problem};
 pub use rotor::{Inputs, SpeedRamp, TwoPlaneRotor};

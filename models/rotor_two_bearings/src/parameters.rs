@@ -1,6 +1,8 @@
 //! The two-plane rotor's parameters and their defaults (docs/two-planes.md section 3), and the
 //! check that rejects impossible values by their FMU variable names.
 
+use rotor_aux_bearing::model::{BearingParameters, FrictionModel, Mount, RaceModel};
+
 /// One active magnetic bearing: its station on the rotor axis and its spring–damper, the same
 /// in x and y (docs/two-planes.md section 2).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -16,14 +18,15 @@ pub struct Amb {
     pub active: bool,
 }
 
-/// One auxiliary (touchdown) bearing, as far as phase 1 needs it: where it sits and how much
-/// room it leaves. The contact itself comes in a later phase.
+/// One auxiliary (touchdown) bearing: where it sits on the axis, and the bearing itself, the
+/// planar model's per-bearing component ([`BearingParameters`]: clearance, contact law and
+/// friction, journal radius R, misalignment, mount, race; docs/two-planes.md section 3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AuxBearing {
     /// `bearingA.z` / `bearingB.z`: axial station z_k (m).
     pub z: f64,
-    /// `bearingA.clearance` / `bearingB.clearance`: radial clearance c_k (m).
-    pub clearance: f64,
+    /// `bearingA.clearance`, `bearingA.kH`, … (`bearingB.*`): the bearing's own parameters.
+    pub params: BearingParameters,
 }
 
 /// Index of AMB or bearing A (the end at negative z) in the arrays below.
@@ -59,6 +62,10 @@ pub struct Parameters {
 impl Default for Parameters {
     /// The defaults of docs/two-planes.md section 3 (the paper's Table 1 where it has them).
     fn default() -> Self {
+        let mut planar_bearing = rotor_aux_bearing::model::Parameters::default().bearing;
+        // The regularised friction: the stick–slip law of two contacts (their 2×2 LCP) is
+        // not modelled yet (docs/two-planes.md section 7).
+        planar_bearing.friction_model = FrictionModel::Regularised;
         Parameters {
             // Table 1.
             mass: 3.36,
@@ -89,17 +96,19 @@ impl Default for Parameters {
                     active: true,
                 },
             ],
+            // Each bearing is one SKF 6004 with the planar model's defaults (its variable
+            // table's start values: Table 1's clearance, kH, α, μ, the assumed kc and R), but
+            // the regularised friction.
             bearing: [
                 AuxBearing {
                     // *Assumed*: outboard of the AMBs.
                     z: -0.12,
-                    // Table 1's radial clearance (per bearing).
-                    clearance: 3.0e-4,
+                    params: planar_bearing,
                 },
                 AuxBearing {
                     // *Assumed*, as bearing A.
                     z: 0.12,
-                    clearance: 3.0e-4,
+                    params: planar_bearing,
                 },
             ],
             // Off, as in the paper.
@@ -119,6 +128,9 @@ pub enum Problem {
     Negative,
     /// The station coincides with that of the named variable.
     SameStationAs(&'static str),
+    /// A valid choice that this phase does not model yet (a compliant mount, a rotating race,
+    /// the stick–slip law; docs/two-planes.md section 7); the value is the choice's code.
+    NotYetModelled,
 }
 
 /// A parameter with an impossible value.
@@ -140,6 +152,7 @@ impl std::fmt::Display for ParameterError {
             Problem::SameStationAs(other) => {
                 write!(f, "the same station as {other}: the two planes must differ")
             }
+            Problem::NotYetModelled => write!(f, "not modelled yet by the two-plane rotor"),
         }
     }
 }
@@ -151,11 +164,104 @@ const AMB_NAMES: [[&str; 3]; 2] = [
     ["ambA.z", "ambA.k", "ambA.d"],
     ["ambB.z", "ambB.k", "ambB.d"],
 ];
-/// The variable names of bearing k's fields: (z, clearance).
-const BEARING_NAMES: [[&str; 2]; 2] = [
-    ["bearingA.z", "bearingA.clearance"],
-    ["bearingB.z", "bearingB.clearance"],
+/// The variable names of bearing k's fields (INTERFACE.md, "The two-plane FMU"), in the order
+/// of [`BearingNames`]'s fields.
+const BEARING_NAMES: [BearingNames; 2] = [
+    BearingNames {
+        z: "bearingA.z",
+        clearance: "bearingA.clearance",
+        radius: "bearingA.R",
+        misalignment: ["bearingA.xs", "bearingA.ys"],
+        hertz: "bearingA.kH",
+        linear: "bearingA.kc",
+        alpha: "bearingA.alpha",
+        mu: "bearingA.mu",
+        mount: "bearingA.mount",
+        mass: "bearingA.m",
+        mount_stiffness: "bearingA.k",
+        mount_damping: "bearingA.d",
+        race_inertia: "bearingA.race.J",
+        race_viscous: "bearingA.race.dragViscous",
+        race_coulomb: "bearingA.race.dragCoulomb",
+    },
+    BearingNames {
+        z: "bearingB.z",
+        clearance: "bearingB.clearance",
+        radius: "bearingB.R",
+        misalignment: ["bearingB.xs", "bearingB.ys"],
+        hertz: "bearingB.kH",
+        linear: "bearingB.kc",
+        alpha: "bearingB.alpha",
+        mu: "bearingB.mu",
+        mount: "bearingB.mount",
+        mass: "bearingB.m",
+        mount_stiffness: "bearingB.k",
+        mount_damping: "bearingB.d",
+        race_inertia: "bearingB.race.J",
+        race_viscous: "bearingB.race.dragViscous",
+        race_coulomb: "bearingB.race.dragCoulomb",
+    },
 ];
+
+/// The FMU variable names of one auxiliary bearing's parameters. The laws' choices and the
+/// slip regularisation are one variable for both bearings (`contact.law`,
+/// `contact.frictionModel`, `contact.vSlip`, `race.motion`, as in the planar FMU).
+struct BearingNames {
+    z: &'static str,
+    clearance: &'static str,
+    radius: &'static str,
+    misalignment: [&'static str; 2],
+    hertz: &'static str,
+    linear: &'static str,
+    alpha: &'static str,
+    mu: &'static str,
+    mount: &'static str,
+    mass: &'static str,
+    mount_stiffness: &'static str,
+    mount_damping: &'static str,
+    race_inertia: &'static str,
+    race_viscous: &'static str,
+    race_coulomb: &'static str,
+}
+
+/// The bounds of the planar variable table's rows (docs/interface.md), per bearing: c, kc,
+/// kH, v_ε, m_b, k2, J > 0; R, α, μ, d2, b, T_c ≥ 0; the misalignment finite.
+fn check_bearing(b: &BearingParameters, n: &BearingNames) -> Result<(), ParameterError> {
+    use Rule::*;
+    check(n.clearance, b.clearance, Positive)?;
+    check(n.radius, b.contact_radius, NonNegative)?;
+    check(n.misalignment[0], b.misalignment[0], Finite)?;
+    check(n.misalignment[1], b.misalignment[1], Finite)?;
+    check(n.hertz, b.hertz_stiffness, Positive)?;
+    check(n.linear, b.linear_stiffness, Positive)?;
+    check(n.alpha, b.hunt_crossley_alpha, NonNegative)?;
+    check(n.mu, b.friction_coefficient, NonNegative)?;
+    check("contact.vSlip", b.slip_regularisation, Positive)?;
+    check(n.mass, b.bearing_mass, Positive)?;
+    check(n.mount_stiffness, b.mount_stiffness, Positive)?;
+    check(n.mount_damping, b.mount_damping, NonNegative)?;
+    check(n.race_inertia, b.race_inertia, Positive)?;
+    check(n.race_viscous, b.race_drag_viscous, NonNegative)?;
+    check(n.race_coulomb, b.race_drag_coulomb, NonNegative)?;
+    // What this phase models: a fixed mount, a fixed race, the regularised friction.
+    let not_yet = |name, code: i32| {
+        Err(ParameterError {
+            name,
+            value: f64::from(code),
+            problem: Problem::NotYetModelled,
+        })
+    };
+    if b.mount != Mount::Fixed {
+        return not_yet(n.mount, b.mount.code());
+    }
+    if b.race_model != RaceModel::Fixed {
+        return not_yet("race.motion", b.race_model.code());
+    }
+    if b.friction_model != FrictionModel::Regularised {
+        return not_yet("contact.frictionModel", b.friction_model.code());
+    }
+    Ok(())
+}
 
 /// A value and the rule it must satisfy.
 #[derive(Clone, Copy)]
@@ -186,9 +292,10 @@ fn check(name: &'static str, value: f64, rule: Rule) -> Result<(), ParameterErro
 }
 
 impl Parameters {
-    /// Reject impossible values: non-finite ones, m, I_p, I_t or a clearance ≤ 0, e, χ, k or
-    /// d < 0, two AMBs or two bearings at one station. The first failure is returned, named
-    /// by its FMU variable.
+    /// Reject impossible values: non-finite ones, m, I_p, I_t ≤ 0, e, χ, k or d < 0, a
+    /// bearing's parameter outside the planar table's bounds, two AMBs or two bearings at one
+    /// station; and the choices this phase does not model yet. The first failure is returned,
+    /// named by its FMU variable.
     pub fn validate(&self) -> Result<(), ParameterError> {
         check("rotor.m", self.mass, Rule::Positive)?;
         check("rotor.e", self.eccentricity, Rule::NonNegative)?;
@@ -202,9 +309,9 @@ impl Parameters {
             check(k, amb.stiffness, Rule::NonNegative)?;
             check(d, amb.damping, Rule::NonNegative)?;
         }
-        for (bearing, [z, c]) in self.bearing.iter().zip(BEARING_NAMES) {
-            check(z, bearing.z, Rule::Finite)?;
-            check(c, bearing.clearance, Rule::Positive)?;
+        for (bearing, names) in self.bearing.iter().zip(&BEARING_NAMES) {
+            check(names.z, bearing.z, Rule::Finite)?;
+            check_bearing(&bearing.params, names)?;
         }
         if self.amb[A].z == self.amb[B].z {
             return Err(ParameterError {
@@ -215,9 +322,9 @@ impl Parameters {
         }
         if self.bearing[A].z == self.bearing[B].z {
             return Err(ParameterError {
-                name: BEARING_NAMES[B][0],
+                name: BEARING_NAMES[B].z,
                 value: self.bearing[B].z,
-                problem: Problem::SameStationAs(BEARING_NAMES[A][0]),
+                problem: Problem::SameStationAs(BEARING_NAMES[A].z),
             });
         }
         Ok(())

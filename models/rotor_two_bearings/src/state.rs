@@ -62,3 +62,9 @@ pub fn station(y: &State, z: f64) -> StationMotion {
 pub fn tilt_phasor(y: &State) -> Vector2<f64> {
     Vector2::new(y[BETA_Y], -y[BETA_X])
 }
+
+/// The axis's acceleration at station `z`, u''(z) = (vx' + z ω_y', vy' − z ω_x'), from the state
+/// derivative `dydt` (docs/two-planes.md section 1).
+pub fn station_acceleration(dydt: &State, z: f64) -> Vector2<f64> {
+    Vector2::new(dydt[VX] + z * dydt[W_Y], dydt[VY] - z * dydt[W_X])
+}

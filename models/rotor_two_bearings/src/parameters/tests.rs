@@ -58,12 +58,12 @@ fn impossible_values_are_rejected_by_name() {
             Problem::SameStationAs("ambA.z"),
         ),
         (
-            |p| p.bearing[A].clearance = 0.0,
+            |p| p.bearing[A].params.clearance = 0.0,
             "bearingA.clearance",
             Problem::NotPositive,
         ),
         (
-            |p| p.bearing[B].clearance = -3e-4,
+            |p| p.bearing[B].params.clearance = -3e-4,
             "bearingB.clearance",
             Problem::NotPositive,
         ),
@@ -114,4 +114,114 @@ fn inactive_amb_drops_out_of_the_sums() {
     p.amb[B].active = false;
     assert_eq!(p.translational_stiffness(), p.amb[A].stiffness);
     assert_eq!(p.tilt_stiffness(), p.amb[A].stiffness * 0.01);
+}
+
+/// The per-bearing parameters (the planar model's `BearingParameters`, docs/two-planes.md
+/// section 3) are refused by their INTERFACE.md names, `bearingA.*` and `bearingB.*` (the laws
+/// and `contact.vSlip` shared), with the planar table's bounds; the choices this phase does not
+/// model are refused as such.
+#[test]
+fn impossible_bearing_values_are_rejected_by_name() {
+    type Spoil = fn(&mut Parameters);
+    let cases: [(Spoil, &str, Problem); 16] = [
+        (
+            |p| p.bearing[A].params.hertz_stiffness = 0.0,
+            "bearingA.kH",
+            Problem::NotPositive,
+        ),
+        (
+            |p| p.bearing[B].params.linear_stiffness = -1.0,
+            "bearingB.kc",
+            Problem::NotPositive,
+        ),
+        (
+            |p| p.bearing[A].params.hunt_crossley_alpha = -5.0,
+            "bearingA.alpha",
+            Problem::Negative,
+        ),
+        (
+            |p| p.bearing[B].params.friction_coefficient = -0.1,
+            "bearingB.mu",
+            Problem::Negative,
+        ),
+        (
+            |p| p.bearing[A].params.contact_radius = -1e-3,
+            "bearingA.R",
+            Problem::Negative,
+        ),
+        (
+            |p| p.bearing[B].params.misalignment[0] = f64::NAN,
+            "bearingB.xs",
+            Problem::NotFinite,
+        ),
+        (
+            |p| p.bearing[A].params.misalignment[1] = f64::INFINITY,
+            "bearingA.ys",
+            Problem::NotFinite,
+        ),
+        (
+            |p| p.bearing[B].params.slip_regularisation = 0.0,
+            "contact.vSlip",
+            Problem::NotPositive,
+        ),
+        (
+            |p| p.bearing[A].params.bearing_mass = 0.0,
+            "bearingA.m",
+            Problem::NotPositive,
+        ),
+        (
+            |p| p.bearing[B].params.mount_stiffness = -1.0,
+            "bearingB.k",
+            Problem::NotPositive,
+        ),
+        (
+            |p| p.bearing[A].params.mount_damping = -1.0,
+            "bearingA.d",
+            Problem::Negative,
+        ),
+        (
+            |p| p.bearing[B].params.race_inertia = 0.0,
+            "bearingB.race.J",
+            Problem::NotPositive,
+        ),
+        (
+            |p| p.bearing[A].params.race_drag_coulomb = -1e-3,
+            "bearingA.race.dragCoulomb",
+            Problem::Negative,
+        ),
+        (
+            |p| p.bearing[B].params.mount = Mount::Compliant,
+            "bearingB.mount",
+            Problem::NotYetModelled,
+        ),
+        (
+            |p| p.bearing[A].params.race_model = RaceModel::Rotating,
+            "race.motion",
+            Problem::NotYetModelled,
+        ),
+        (
+            |p| p.bearing[B].params.friction_model = FrictionModel::StickSlip,
+            "contact.frictionModel",
+            Problem::NotYetModelled,
+        ),
+    ];
+    for (spoil, name, problem) in cases {
+        let mut p = Parameters::default();
+        spoil(&mut p);
+        let err = p.validate().expect_err(name);
+        assert_eq!((err.name, err.problem), (name, problem), "{err}");
+        assert!(err.to_string().contains(name), "{err}");
+    }
+}
+
+/// Each bearing starts as the planar model's bearing (its variable table's defaults), with
+/// the regularised friction of this phase.
+#[test]
+fn bearings_default_to_the_planar_bearing() {
+    let mut planar = rotor_aux_bearing::model::Parameters::default().bearing;
+    assert_eq!(planar.friction_model, FrictionModel::StickSlip);
+    planar.friction_model = FrictionModel::Regularised;
+    for b in Parameters::default().bearing {
+        assert_eq!(b.params, planar);
+    }
 }

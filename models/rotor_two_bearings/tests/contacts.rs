@@ -1,0 +1,337 @@
+//! The two auxiliary bearings' contacts (docs/two-planes.md section 6), checked against the
+//! specification's MODEL.md section 9.1: row 26 (the static load split), row 22 in part (the
+//! symmetric reduction against the planar `Simulation` over a drop), and an asymmetric drop
+//! whose onsets are located on the gap. Measured values print with `--nocapture`.
+
+use rotor_aux_bearing::model::system::state as planar_state;
+use rotor_aux_bearing::model::{
+    BearingParameters, ContactLaw, FrictionModel, Inputs as PlanarInputs, Parameters as Planar,
+    Ramp,
+};
+use rotor_aux_bearing::simulation::Simulation;
+use rotor_aux_bearing::solver::{Integrator, SolverSettings};
+use rotor_two_bearings::contacts::{bearing_kinematics, event, quadrature};
+use rotor_two_bearings::parameters::{A, B};
+use rotor_two_bearings::state::{station, State, BETA_X, BETA_Y, N, THETA, VX, VY, W_X, X, Y};
+use rotor_two_bearings::{Inputs, Parameters, SpeedRamp, TwoBearingSystem};
+
+type TwoPlaneIntegrator = Integrator<N, { quadrature::COUNT }, { event::COUNT }>;
+
+const G: f64 = 9.81;
+
+fn settings(rtol: f64) -> SolverSettings {
+    SolverSettings {
+        rtol,
+        ..SolverSettings::default()
+    }
+}
+
+/// Gravity on, both AMBs off, no couple unbalance; the bearings of the planar defaults.
+fn dropped(mut p: Parameters) -> Parameters {
+    p.gravity = G;
+    p.couple_angle = 0.0;
+    for amb in &mut p.amb {
+        amb.active = false;
+    }
+    p
+}
+
+fn spinning(omega: f64) -> Inputs {
+    Inputs {
+        drive: SpeedRamp::constant(omega),
+        ..Inputs::default()
+    }
+}
+
+/// Row 26 (MODEL.md 9.1): static load split. Gravity, AMBs off, e = χ = 0, Ω = 0, bearings at
+/// z_1 = −0.08, z_2 = +0.16 m, Hertz (kH = 2.4e9 each, α = 5 s/m). Released 10 µm above the
+/// touching position, the rotor bounces and settles on both bearings through the contact
+/// damping (1.5 s, about 60 decay times of the slowest mode). At rest the lever rule gives
+/// N_1 = m g z_2/(z_2 − z_1) = 21.9744 N, N_2 = m g (−z_1)/(z_2 − z_1) = 10.9872 N and
+/// δ_k = (N_k/kH)^{2/3} = 4.37660, 2.75709 µm; 1e-6 relative to MODEL.md's values (which are
+/// printed to 6 digits, each within 1e-6 of the formula).
+#[test]
+fn row_26_static_load_split() {
+    let mut p = dropped(Parameters::default());
+    p.eccentricity = 0.0;
+    p.bearing[A].z = -0.08;
+    p.bearing[B].z = 0.16;
+    for b in &mut p.bearing {
+        assert_eq!(b.params.contact_law, ContactLaw::Hertz);
+    }
+    let c = p.bearing[A].params.clearance;
+    let mut y0 = [0.0; N];
+    y0[Y] = -(c - 1e-5);
+    let mut sys = TwoBearingSystem::new(p, spinning(0.0), &y0).expect("valid");
+    let mut solver = sys.integrator(settings(1e-10), 0.0, y0);
+    solver.advance_to(&mut sys, 1.5).expect("integrates");
+    let y = *solver.state();
+    let t = solver.t();
+    let expected = [(21.9744, 4.37660e-6), (10.9872, 2.75709e-6)];
+    for (k, (n_expected, delta_expected)) in expected.into_iter().enumerate() {
+        let n = sys.normal_force(k, t, &y);
+        let delta = bearing_kinematics(&p.bearing[k], &y).penetration;
+        let kh = p.bearing[k].params.hertz_stiffness;
+        let formula = (n_expected / kh).powf(2.0 / 3.0);
+        let (en, ed) = (
+            (n - n_expected).abs() / n_expected,
+            (delta - delta_expected).abs() / delta_expected,
+        );
+        println!(
+            "row 26 bearing {k}: N = {n:.9} N (rel {en:.2e}), δ = {:.9} µm (rel {ed:.2e} to \
+             MODEL.md, {:.2e} to the formula), contacts {}",
+            delta * 1e6,
+            (delta - formula).abs() / formula,
+            sys.bearings[k].contact_count
+        );
+        assert!(
+            (formula - delta_expected).abs() <= 1e-6 * delta_expected,
+            "{formula}"
+        );
+        assert!(en <= 1e-6, "N_{k} = {n}");
+        assert!(ed <= 1e-6, "δ_{k} = {delta}");
+        assert!(sys.bearings[k].mode.in_contact);
+    }
+    // At rest: the lever rule holds only for a rotor that has stopped moving; both stations'
+    // speeds below 1e-9 of c ω_n (ω_n the planar 856.87 rad/s).
+    for b in &p.bearing {
+        let speed = station(&y, b.z).velocity.norm() / (c * 856.87);
+        assert!(speed <= 1e-9, "still moving: {speed:e}");
+    }
+    // The heat went into the contact damping and the friction: positive, finite.
+    let q = solver.quadratures();
+    assert!(q.iter().all(|v| v.is_finite() && *v >= 0.0), "{q:?}");
+    assert!(q[quadrature::CONTACT_DAMPING + A] > 0.0 && q[quadrature::CONTACT_DAMPING + B] > 0.0);
+}
+
+/// What a run records: the time of each contact onset or loss and the rotor's (x, y) at the
+/// output grid.
+#[derive(Debug, Default)]
+struct Record {
+    /// (time, true for an onset).
+    switches: Vec<(f64, bool)>,
+    grid: Vec<[f64; 2]>,
+}
+
+const GRID: f64 = 5e-4;
+
+/// The planar drop: each output point of the grid and each event up to `t_end`.
+fn planar_drop(p: Planar, inputs: PlanarInputs, y0: &State, t_end: f64, rtol: f64) -> Record {
+    let mut y = [0.0; planar_state::COUNT];
+    (y[planar_state::X], y[planar_state::Y]) = (y0[X], y0[Y]);
+    (y[planar_state::VX], y[planar_state::VY]) = (y0[VX], y0[VY]);
+    y[planar_state::THETA] = y0[THETA];
+    let mut sim = Simulation::new(p, inputs, settings(rtol), 0.0, y).expect("valid");
+    let mut record = Record::default();
+    let steps = (t_end / GRID).round() as usize;
+    for i in 1..=steps {
+        let t = GRID * i as f64;
+        loop {
+            let before = sim.system().mode.in_contact;
+            let (_, event) = sim.advance_to_first_event(t).expect("integrates");
+            match event {
+                Some(te) => {
+                    let after = sim.system().mode.in_contact;
+                    if after != before {
+                        record.switches.push((te, after));
+                    }
+                }
+                None => break,
+            }
+        }
+        let y = sim.state();
+        record.grid.push([y[planar_state::X], y[planar_state::Y]]);
+    }
+    record
+}
+
+/// The two-plane drop, recorded as [`planar_drop`], bearing by bearing; the largest |β| seen.
+fn two_plane_drop(
+    sys: &mut TwoBearingSystem,
+    solver: &mut TwoPlaneIntegrator,
+    t_end: f64,
+) -> ([Record; 2], f64) {
+    let mut records = [Record::default(), Record::default()];
+    let mut beta = 0.0_f64;
+    let steps = (t_end / GRID).round() as usize;
+    for i in 1..=steps {
+        let t = GRID * i as f64;
+        loop {
+            let before = sys.bearings.map(|b| b.mode.in_contact);
+            let (_, event) = solver.advance_to_first_event(sys, t).expect("integrates");
+            let y = solver.state();
+            beta = beta.max(y[BETA_X].abs()).max(y[BETA_Y].abs());
+            match event {
+                Some(te) => {
+                    for k in 0..2 {
+                        let after = sys.bearings[k].mode.in_contact;
+                        if after != before[k] {
+                            records[k].switches.push((te, after));
+                        }
+                    }
+                }
+                None => break,
+            }
+        }
+        let y = solver.state();
+        for record in &mut records {
+            record.grid.push([y[X], y[Y]]);
+        }
+    }
+    (records, beta)
+}
+
+/// Row 22 (MODEL.md 9.1), in part: the symmetric reduction without the FMU. The default
+/// two-plane rotor is symmetric (z_A = −z_B, z_1 = −z_2, χ = 0); each bearing gets kH/2
+/// (Hertz) or kc/2 (linear) of the planar model and its c, α, μ, R; each AMB k1/2, d1/2 (off
+/// here). A drop with gravity, the AMBs off, the fixed race and the regularised friction at
+/// Ω = 857 rad/s, released from the centre moving sideways, 40 ms (rubbing bounces), with both
+/// contact laws, against the planar `Simulation` at the same solver settings (DOP853, rtol
+/// 1e-13): x and y on a 0.5 ms grid to 1e-9 c, each contact onset and loss (both bearings
+/// together) to 1e-9 s, and |β| ≤ 1e-15. The two integrations agree to their truncation
+/// error, not bit for bit: the error norms differ (9 states and 4 quadratures against the
+/// planar 5 and 7), so the step sequences do. Measured at rtol 1e-13: Hertz 1.5e-10 c and
+/// 1.1e-12 s, linear 5.3e-12 c and 1.7e-14 s; at rtol 1e-12 the Hertz drop misses the
+/// position bound (4.8e-9 c; δ^{3/2} is not smooth at the onsets), the linear one does not. β stays exactly 0: with β = 0 both stations see
+/// the same u, u' bit for bit, so both contact forces are equal and their moments
+/// −z F + z F cancel exactly; the AMBs, off, push with 0, and χ = 0.
+#[test]
+fn row_22_symmetric_reduction_against_the_planar_drop() {
+    let (t_end, rtol) = (0.04, 1e-13);
+    let mut failures = Vec::new();
+    for law in [ContactLaw::Hertz, ContactLaw::PiecewiseLinear] {
+        let planar = Planar {
+            gravity: G,
+            bearing: BearingParameters {
+                contact_law: law,
+                friction_model: FrictionModel::Regularised,
+                ..Planar::default().bearing
+            },
+            ..Planar::default()
+        };
+        let planar_inputs = PlanarInputs {
+            amb_active: false,
+            drive_speed: Ramp::constant(857.0),
+            ..PlanarInputs::default()
+        };
+        let mut p = dropped(Parameters::default());
+        assert_eq!(p.bearing[A].z, -p.bearing[B].z);
+        assert_eq!(p.amb[A].z, -p.amb[B].z);
+        assert_eq!(p.amb[A].stiffness, 0.5 * planar.amb_stiffness);
+        assert_eq!(p.amb[A].damping, 0.5 * planar.amb_damping);
+        assert_eq!((p.mass, p.eccentricity), (planar.mass, planar.eccentricity));
+        for b in &mut p.bearing {
+            b.params = planar.bearing;
+            b.params.hertz_stiffness = 0.5 * planar.hertz_stiffness;
+            b.params.linear_stiffness = 0.5 * planar.linear_stiffness;
+        }
+        let mut y0 = [0.0; N];
+        y0[VX] = 0.05;
+        let reference = planar_drop(planar, planar_inputs, &y0, t_end, rtol);
+        let mut sys = TwoBearingSystem::new(p, spinning(857.0), &y0).expect("valid");
+        let mut solver = sys.integrator(settings(rtol), 0.0, y0);
+        let (records, beta) = two_plane_drop(&mut sys, &mut solver, t_end);
+        let c = planar.clearance;
+        let position = records[A]
+            .grid
+            .iter()
+            .zip(&reference.grid)
+            .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+            .fold(0.0, f64::max);
+        let mut switch_time = 0.0_f64;
+        for record in &records {
+            assert_eq!(record.switches.len(), reference.switches.len(), "{law:?}");
+            for (a, b) in record.switches.iter().zip(&reference.switches) {
+                assert_eq!(a.1, b.1, "{law:?}: onset against loss");
+                switch_time = switch_time.max((a.0 - b.0).abs());
+            }
+        }
+        println!(
+            "row 22 {law:?}: {} onsets and losses, largest |Δt| = {switch_time:.2e} s, \
+             largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}",
+            reference.switches.len(),
+            position / c
+        );
+        if reference.switches.len() < 4 {
+            failures.push(format!("{law:?}: {:?}", reference.switches));
+        }
+        if position > 1e-9 * c {
+            failures.push(format!("{law:?}: |Δx| {:e} c", position / c));
+        }
+        if switch_time > 1e-9 {
+            failures.push(format!("{law:?}: |Δt| {switch_time:e} s"));
+        }
+        if beta > 1e-15 {
+            failures.push(format!("{law:?}: β = {beta:e}"));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:?}");
+}
+
+/// An asymmetric drop: bearings at z_1 = −0.08, z_2 = +0.16 m, gravity, AMBs off, Ω = 857
+/// rad/s with the static unbalance, released centred, translating sideways and tilting (ω_x ≠
+/// 0, so bearing B's end falls faster), 30 ms. Both bearings touch, at different times; at
+/// each located onset the bearing's gap δ_k is 0 to 1e-12 c (the integrator's location of the
+/// zero of the gap event function, docs/architecture.md, to its `event_time_tolerance`, here
+/// 1e-15 s: |δ| ≤ δ' · 1e-15 s ≈ 1e-16 m = 3e-13 c at these impact speeds; measured 4e-15 c),
+/// and the peak N and first impact are recorded per bearing.
+#[test]
+fn asymmetric_drop_locates_the_onsets_of_both_bearings() {
+    let mut p = dropped(Parameters::default());
+    p.bearing[A].z = -0.08;
+    p.bearing[B].z = 0.16;
+    let c = p.bearing[A].params.clearance;
+    let mut y0 = [0.0; N];
+    (y0[VX], y0[W_X]) = (0.03, 0.2);
+    let mut sys = TwoBearingSystem::new(p, spinning(857.0), &y0).expect("valid");
+    let mut solver = sys.integrator(
+        SolverSettings {
+            event_time_tolerance: 1e-15,
+            ..settings(1e-10)
+        },
+        0.0,
+        y0,
+    );
+    let mut worst = [0.0_f64; 2];
+    let mut first_onset = [None; 2];
+    while solver.t() < 0.03 {
+        let before = sys.bearings.map(|b| b.contact_count);
+        let (_, event) = solver
+            .advance_to_first_event(&mut sys, 0.03)
+            .expect("integrates");
+        if let Some(t) = event {
+            for k in 0..2 {
+                if sys.bearings[k].contact_count > before[k] {
+                    let gap = bearing_kinematics(&p.bearing[k], solver.state()).penetration;
+                    worst[k] = worst[k].max(gap.abs() / c);
+                    first_onset[k].get_or_insert(t);
+                }
+            }
+        }
+    }
+    for k in 0..2 {
+        let record = sys.bearings[k];
+        println!(
+            "bearing {k}: {} onsets, first at {:?} (impact {:?}), peak N {:.3} N, \
+             largest |δ| at an onset {:.2e} c",
+            record.contact_count,
+            first_onset[k],
+            record.first_impact,
+            record.peak_normal_force,
+            worst[k]
+        );
+        assert!(record.contact_count >= 1, "bearing {k} never touched");
+        let (t, rate) = record.first_impact.expect("an impact");
+        assert_eq!(Some(t), first_onset[k]);
+        assert!(rate > 0.0, "an impact moves into the race: δ' = {rate}");
+        assert!(record.peak_normal_force > 0.0);
+        assert!(
+            worst[k] <= 1e-12,
+            "bearing {k}: gap {:e} c at an onset",
+            worst[k]
+        );
+    }
+    assert_ne!(first_onset[A], first_onset[B]);
+    let q = solver.quadratures();
+    assert!(q[quadrature::FRICTION_HEAT + A] > 0.0 && q[quadrature::FRICTION_HEAT + B] > 0.0);
+}
