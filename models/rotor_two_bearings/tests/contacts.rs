@@ -108,8 +108,9 @@ fn row_26_static_load_split() {
 /// output grid.
 #[derive(Debug, Default)]
 struct Record {
-    /// (time, true for an onset).
-    switches: Vec<(f64, bool)>,
+    /// (time, the mode's (in contact, N clamped) after the switch): onsets, losses and the
+    /// Hunt–Crossley clamp's releases and restorations.
+    switches: Vec<(f64, (bool, bool))>,
     grid: Vec<[f64; 2]>,
 }
 
@@ -127,11 +128,15 @@ fn planar_drop(p: Planar, inputs: PlanarInputs, y0: &State, t_end: f64, rtol: f6
     for i in 1..=steps {
         let t = GRID * i as f64;
         loop {
-            let before = sim.system().mode.in_contact;
+            let mode = |sim: &Simulation| {
+                let m = sim.system().mode;
+                (m.in_contact, m.damping_clamped)
+            };
+            let before = mode(&sim);
             let (_, event) = sim.advance_to_first_event(t).expect("integrates");
             match event {
                 Some(te) => {
-                    let after = sim.system().mode.in_contact;
+                    let after = mode(&sim);
                     if after != before {
                         record.switches.push((te, after));
                     }
@@ -157,14 +162,17 @@ fn two_plane_drop(
     for i in 1..=steps {
         let t = GRID * i as f64;
         loop {
-            let before = sys.bearings.map(|b| b.mode.in_contact);
+            let before = sys
+                .bearings
+                .map(|b| (b.mode.in_contact, b.mode.damping_clamped));
             let (_, event) = solver.advance_to_first_event(sys, t).expect("integrates");
             let y = solver.state();
             beta = beta.max(y[BETA_X].abs()).max(y[BETA_Y].abs());
             match event {
                 Some(te) => {
                     for k in 0..2 {
-                        let after = sys.bearings[k].mode.in_contact;
+                        let m = sys.bearings[k].mode;
+                        let after = (m.in_contact, m.damping_clamped);
                         if after != before[k] {
                             records[k].switches.push((te, after));
                         }
@@ -183,23 +191,31 @@ fn two_plane_drop(
 
 /// Row 22 (MODEL.md 9.1), in part: the symmetric reduction without the FMU. The default
 /// two-plane rotor is symmetric (z_A = −z_B, z_1 = −z_2, χ = 0); each bearing gets kH/2
-/// (Hertz) or kc/2 (linear) of the planar model and its c, α, μ, R; each AMB k1/2, d1/2 (off
-/// here). A drop with gravity, the AMBs off, the fixed race and the regularised friction at
-/// Ω = 857 rad/s, released from the centre moving sideways, 40 ms (rubbing bounces), with both
-/// contact laws, against the planar `Simulation` at the same solver settings (DOP853, rtol
-/// 1e-13): x and y on a 0.5 ms grid to 1e-9 c, each contact onset and loss (both bearings
-/// together) to 1e-9 s, and |β| ≤ 1e-15. The two integrations agree to their truncation
-/// error, not bit for bit: the error norms differ (9 states and 4 quadratures against the
-/// planar 5 and 7), so the step sequences do. Measured at rtol 1e-13: Hertz 1.5e-10 c and
-/// 1.1e-12 s, linear 5.3e-12 c and 1.7e-14 s; at rtol 1e-12 the Hertz drop misses the
-/// position bound (4.8e-9 c; δ^{3/2} is not smooth at the onsets), the linear one does not. β stays exactly 0: with β = 0 both stations see
-/// the same u, u' bit for bit, so both contact forces are equal and their moments
-/// −z F + z F cancel exactly; the AMBs, off, push with 0, and χ = 0.
+/// (Hertz) or kc/2 (linear) of the planar model and its c, α, μ, R; each AMB k1/2, d1/2. Drops
+/// with gravity, the fixed race and the regularised friction at Ω = 857 rad/s, released from
+/// the centre moving sideways, 40 ms, against the planar `Simulation` at the same solver
+/// settings (DOP853, rtol 1e-13): both laws with the AMBs off (0.05 m/s: rubbing bounces), and
+/// the Hertz law with the AMBs on (0.3 m/s: the AMB pulls the rotor off the race faster than
+/// 1/(1.5 α) = 0.133 m/s, so N is clamped at 0 before the loss: the damping-clamped mode and
+/// its events). Checked: x and y on a 0.5 ms grid to 1e-9 c; each onset, loss, release and
+/// restoration of N (both bearings together) to 1e-9 s; |β| ≤ 1e-15.
+///
+/// β stays exactly 0: with β = 0 both stations see the same u, u' bit for bit, so the two
+/// contact forces are equal, as are the two AMB forces, and their moments −z F + z F cancel
+/// exactly; χ = 0. The two integrations agree to their truncation error, not bit for bit:
+/// the error norms differ (9 states and 4 quadratures against the planar 5 and 7), so the step
+/// sequences do. Measured: Hertz 1.5e-10 c and 1.1e-12 s, linear 5.3e-12 c and 1.7e-14 s, the
+/// clamping run 3.5e-12 c and 3.2e-14 s; at rtol 1e-12 the first Hertz drop misses the position
+/// bound (4.8e-9 c; δ^{3/2} is not smooth at the onsets).
 #[test]
 fn row_22_symmetric_reduction_against_the_planar_drop() {
     let (t_end, rtol) = (0.04, 1e-13);
     let mut failures = Vec::new();
-    for law in [ContactLaw::Hertz, ContactLaw::PiecewiseLinear] {
+    for (law, speed, amb_active) in [
+        (ContactLaw::Hertz, 0.05, false),
+        (ContactLaw::PiecewiseLinear, 0.05, false),
+        (ContactLaw::Hertz, 0.3, true),
+    ] {
         let planar = Planar {
             gravity: G,
             bearing: BearingParameters {
@@ -210,11 +226,14 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             ..Planar::default()
         };
         let planar_inputs = PlanarInputs {
-            amb_active: false,
+            amb_active,
             drive_speed: Ramp::constant(857.0),
             ..PlanarInputs::default()
         };
         let mut p = dropped(Parameters::default());
+        for amb in &mut p.amb {
+            amb.active = amb_active;
+        }
         assert_eq!(p.bearing[A].z, -p.bearing[B].z);
         assert_eq!(p.amb[A].z, -p.amb[B].z);
         assert_eq!(p.amb[A].stiffness, 0.5 * planar.amb_stiffness);
@@ -226,7 +245,7 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             b.params.linear_stiffness = 0.5 * planar.linear_stiffness;
         }
         let mut y0 = [0.0; N];
-        y0[VX] = 0.05;
+        y0[VX] = speed;
         let reference = planar_drop(planar, planar_inputs, &y0, t_end, rtol);
         let mut sys = TwoBearingSystem::new(p, spinning(857.0), &y0).expect("valid");
         let mut solver = sys.integrator(settings(rtol), 0.0, y0);
@@ -242,16 +261,20 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
         for record in &records {
             assert_eq!(record.switches.len(), reference.switches.len(), "{law:?}");
             for (a, b) in record.switches.iter().zip(&reference.switches) {
-                assert_eq!(a.1, b.1, "{law:?}: onset against loss");
+                assert_eq!(a.1, b.1, "{law:?}: switches of different kinds");
                 switch_time = switch_time.max((a.0 - b.0).abs());
             }
         }
+        let clamps = reference.switches.iter().filter(|s| s.1 .1).count();
         println!(
-            "row 22 {law:?}: {} onsets and losses, largest |Δt| = {switch_time:.2e} s, \
+            "row 22 {law:?} at {speed} m/s, AMBs on {amb_active}: {} onsets, losses and clamps ({clamps} clamps), largest |Δt| = {switch_time:.2e} s, \
              largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}",
             reference.switches.len(),
             position / c
         );
+        if amb_active && clamps == 0 {
+            failures.push(format!("{law:?} with the AMBs: no clamp"));
+        }
         if reference.switches.len() < 4 {
             failures.push(format!("{law:?}: {:?}", reference.switches));
         }
