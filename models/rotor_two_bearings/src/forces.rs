@@ -2,8 +2,8 @@
 //! on the axis and their resultant, the AMB spring–damper, and the static and couple
 //! unbalance.
 //!
-//! Every force that acts at a station (each AMB now, each auxiliary bearing's contact force
-//! in a later phase) is a [`StationForce`]; [`Resultant::of`] sums any list of them into the
+//! Every force that acts at a station (each AMB, each auxiliary bearing's contact force,
+//! docs/two-planes.md section 6) is a [`StationForce`]; [`Resultant::of`] sums any list of them into the
 //! force and the moment about the mass centre that the equations of motion need.
 
 use nalgebra::Vector2;

@@ -1,10 +1,12 @@
-//! RotorTwoBearings, phase 1: the rigid rotor in two bearing planes, with tilt, gyroscopic
-//! coupling, static and couple unbalance and two AMB stations, in speed mode and without the
-//! auxiliary bearings' contacts yet (docs/two-planes.md).
+//! RotorTwoBearings, phase 2: the rigid rotor in two bearing planes, with tilt, gyroscopic
+//! coupling, static and couple unbalance, two AMB stations and the two auxiliary bearings'
+//! contacts (fixed mounts and races, the regularised friction), in speed mode
+//! (docs/two-planes.md).
 //!
 //! Physics: [`parameters`], [`state`] (the layout and the station kinematics), [`forces`]
 //! (station forces and unbalance), [`rotor`] (the equations of motion as a
-//! `rotor_aux_bearing::solver::HybridSystem`). Analysis: [`linear`] (the linearised system
+//! `rotor_aux_bearing::solver::HybridSystem`), [`contacts`] (the rotor in its two auxiliary
+//! bearings, each the planar model's per-bearing component). Analysis: [`linear`] (the linearised system
 //! about the centred axis and its modes), [`campbell`] (the modes over a range of Ω and the
 //! synchronous critical speeds).
 

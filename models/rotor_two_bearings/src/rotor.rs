@@ -1,6 +1,6 @@
 //! The two-plane rotor's equations of motion in speed mode (docs/two-planes.md section 2) and
-//! their [`HybridSystem`] for the integrator of `rotor_aux_bearing`. Phase 1: no contacts, so
-//! no events (M = 0) and no quadratures (Q = 0).
+//! their [`HybridSystem`] for the integrator of `rotor_aux_bearing`. Without contacts it
+//! has no events (M = 0) and no quadratures (Q = 0); [`crate::contacts`] adds the bearings.
 
 use nalgebra::Vector2;
 use rotor_aux_bearing::solver::HybridSystem;
@@ -35,7 +35,7 @@ impl SpeedRamp {
     }
 }
 
-/// The inputs of phase 1: the drive speed and each AMB's external force (`ambA.Fx`, `ambA.Fy`,
+/// The inputs of speed mode: the drive speed and each AMB's external force (`ambA.Fx`, `ambA.Fy`,
 /// `ambB.*`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs {
@@ -78,7 +78,7 @@ impl TwoPlaneRotor {
     }
 
     /// The state derivative with the AMBs and the further station forces `extra` (the
-    /// auxiliary bearings' contacts in a later phase); docs/two-planes.md section 2:
+    /// auxiliary bearings' contacts, [`crate::contacts`]); docs/two-planes.md section 2:
     ///
     /// - m (x'', y'') = Σ F_k + F_u + (0, −m g)
     /// - I_t β_x'' + I_p (Ω β_y)' = −Σ z_k F_ky + M_ux
@@ -138,7 +138,7 @@ impl TwoPlaneRotor {
     }
 }
 
-/// Phase 1 has no events: zero event functions, zero quadratures.
+/// The rotor without contacts has no events: zero event functions, zero quadratures.
 impl HybridSystem<N, 0, 0> for TwoPlaneRotor {
     fn derivatives(&self, t: f64, y: &State, dydt: &mut State, _dqdt: &mut [f64; 0]) {
         *dydt = self.derivatives_with(t, y, []);
