@@ -8,8 +8,8 @@
 use nalgebra::Vector2;
 use rotor_aux_bearing::interface::nominal;
 use rotor_aux_bearing::model::contact::{
-    contact_force, damping_event, gap_event, normal_force_rate, ContactForce, Kinematics,
-    RaceSurface, Tangential,
+    contact_force, damping_event, elastic_energy, gap_event, normal_force_rate, ContactForce,
+    Kinematics, RaceSurface, Tangential,
 };
 use rotor_aux_bearing::model::ContactMode;
 use rotor_aux_bearing::solver::{HybridSystem, Integrator, SolverSettings};
@@ -204,6 +204,18 @@ impl TwoBearingSystem {
     /// Bearing `k`'s normal force N ≥ 0 at (t, y) in its current mode (N).
     pub fn normal_force(&self, k: usize, t: f64, y: &State) -> f64 {
         self.contact(k, t, y).force.normal.max(0.0)
+    }
+
+    /// The elastic energy stored in the contacts at `y` (J): Σ_k ½ kc δ_k² or 2/5 kH δ_k^{5/2}
+    /// over the bearings in contact (the planar `elastic_energy`).
+    pub fn contact_energy(&self, y: &State) -> f64 {
+        (0..2)
+            .filter(|&k| self.bearings[k].mode.in_contact)
+            .map(|k| {
+                let b = &self.params().bearing[k];
+                elastic_energy(&b.params, bearing_kinematics(b, y).penetration)
+            })
+            .sum()
     }
 
     /// The state derivative and the quadratures' rates at (t, y).

@@ -358,3 +358,44 @@ fn asymmetric_drop_locates_the_onsets_of_both_bearings() {
     let q = solver.quadratures();
     assert!(q[quadrature::FRICTION_HEAT + A] > 0.0 && q[quadrature::FRICTION_HEAT + B] > 0.0);
 }
+
+/// The contact forces act at their stations consistently with the stations' motion (docs/
+/// two-planes.md section 6: F_k at z_k, moment z_k × F_k): without any dissipation (α = 0,
+/// μ = 0), unbalance, gravity or AMB, and at constant Ω (the gyroscopic moment does no work),
+/// the energy ½ m |v|² + ½ I_t (ω_x² + ω_y²) + Σ_k E_el,k is constant over 0.1 s of impacts
+/// in both bearings (at least 5 each); 1e-8 relative (rtol 1e-12), both contact laws.
+/// Measured: Hertz 6.3e-10, linear 1.9e-10; the drift is the integrator's (Hertz: 3e-8 at
+/// rtol 1e-10, 2.4e-11 at 1e-13). A wrong sign or arm of a
+/// contact's moment would feed the tilt energy it does not take from the translation.
+#[test]
+fn conservative_contacts_keep_the_energy() {
+    for law in [ContactLaw::Hertz, ContactLaw::PiecewiseLinear] {
+        let mut p = dropped(Parameters::default());
+        (p.gravity, p.eccentricity) = (0.0, 0.0);
+        p.bearing[A].z = -0.08;
+        p.bearing[B].z = 0.16;
+        for b in &mut p.bearing {
+            b.params.contact_law = law;
+            b.params.hunt_crossley_alpha = 0.0;
+            b.params.friction_coefficient = 0.0;
+        }
+        let mut y0 = [0.0; N];
+        (y0[VX], y0[VY], y0[W_X]) = (0.05, -0.03, 0.4);
+        let mut sys = TwoBearingSystem::new(p, spinning(857.0), &y0).expect("valid");
+        let energy = |sys: &TwoBearingSystem, t: f64, y: &State| {
+            sys.rotor().free_invariants(t, y).0 + sys.contact_energy(y)
+        };
+        let e0 = energy(&sys, 0.0, &y0);
+        let mut solver = sys.integrator(settings(1e-12), 0.0, y0);
+        let mut drift = 0.0_f64;
+        for i in 1..=500 {
+            let t = 2e-4 * i as f64;
+            solver.advance_to(&mut sys, t).expect("integrates");
+            drift = drift.max((energy(&sys, t, solver.state()) - e0).abs() / e0);
+        }
+        let counts = sys.bearings.map(|b| b.contact_count);
+        println!("conservative contacts, {law:?}: {counts:?} onsets, energy drift {drift:.2e}");
+        assert!(counts.iter().all(|&n| n >= 5), "{counts:?}");
+        assert!(drift <= 1e-8, "{law:?}: drift {drift:e}");
+    }
+}
