@@ -47,7 +47,7 @@ parameters! {
 ///
 /// What belongs to the one auxiliary bearing is its own struct, [`BearingParameters`] (field
 /// `bearing`), the per-bearing component that the two-plane model uses twice
-/// (docs/architecture.md, docs/model.md section 2). `Parameters` dereferences to it, so that the
+/// (docs/architecture.md, docs/model.md section 3). `Parameters` dereferences to it, so that the
 /// planar model reads `params.clearance` as before.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Parameters {
