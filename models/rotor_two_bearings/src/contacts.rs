@@ -170,9 +170,21 @@ impl TwoBearingSystem {
         &self.rotor
     }
 
-    /// Bearing `k`'s contact at (t, y) in its current mode: the planar contact force with a
-    /// fixed race and the regularised friction.
-    pub fn contact(&self, k: usize, t: f64, y: &State) -> BearingContact {
+    /// Bearing `k`'s contact at (t, y) in its current mode (`None` for a `k` other than
+    /// [`crate::parameters::A`] or [`crate::parameters::B`]).
+    pub fn contact(&self, k: usize, t: f64, y: &State) -> Option<BearingContact> {
+        (k < 2).then(|| self.contact_of(k, t, y))
+    }
+
+    /// Bearing `k`'s normal force N ≥ 0 at (t, y) in its current mode (N); `None` as
+    /// [`Self::contact`].
+    pub fn normal_force(&self, k: usize, t: f64, y: &State) -> Option<f64> {
+        (k < 2).then(|| self.normal_force_of(k, t, y))
+    }
+
+    /// [`Self::contact`] for k < 2: the planar contact force with a fixed race and the
+    /// regularised friction.
+    fn contact_of(&self, k: usize, t: f64, y: &State) -> BearingContact {
         let b = &self.params().bearing[k];
         let mode = self.bearings[k].mode;
         let kinematics = bearing_kinematics(b, y);
@@ -201,9 +213,9 @@ impl TwoBearingSystem {
         BearingContact { kinematics, force }
     }
 
-    /// Bearing `k`'s normal force N ≥ 0 at (t, y) in its current mode (N).
-    pub fn normal_force(&self, k: usize, t: f64, y: &State) -> f64 {
-        self.contact(k, t, y).force.normal.max(0.0)
+    /// [`Self::normal_force`] for k < 2.
+    fn normal_force_of(&self, k: usize, t: f64, y: &State) -> f64 {
+        self.contact_of(k, t, y).force.normal.max(0.0)
     }
 
     /// The elastic energy stored in the contacts at `y` (J): Σ_k ½ kc δ_k² or 2/5 kH δ_k^{5/2}
@@ -220,7 +232,7 @@ impl TwoBearingSystem {
 
     /// The state derivative and the quadratures' rates at (t, y).
     fn derivatives_and_rates(&self, t: f64, y: &State) -> (State, Quadratures) {
-        let contacts = [self.contact(0, t, y), self.contact(1, t, y)];
+        let contacts = [self.contact_of(0, t, y), self.contact_of(1, t, y)];
         let bearing = &self.params().bearing;
         let stations = [0, 1].map(|k| StationForce {
             z: bearing[k].z,
@@ -320,7 +332,9 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
             (false, false) => return None,
             (true, false) => 0,
             (false, true) => 1,
-            (true, true) => usize::from(self.normal_force(1, t, y) > self.normal_force(0, t, y)),
+            (true, true) => {
+                usize::from(self.normal_force_of(1, t, y) > self.normal_force_of(0, t, y))
+            }
         };
         Some(self.normal_force_rate(k, y, dydt))
     }
@@ -328,7 +342,7 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
     fn observe(&mut self, t: f64, y: &State) {
         for k in 0..2 {
             if self.bearings[k].mode.in_contact {
-                let n = self.normal_force(k, t, y);
+                let n = self.normal_force_of(k, t, y);
                 let record = &mut self.bearings[k];
                 record.peak_normal_force = record.peak_normal_force.max(n);
             }

@@ -69,7 +69,7 @@ fn row_26_static_load_split() {
     let t = solver.t();
     let expected = [(21.9744, 4.37660e-6), (10.9872, 2.75709e-6)];
     for (k, (n_expected, delta_expected)) in expected.into_iter().enumerate() {
-        let n = sys.normal_force(k, t, &y);
+        let n = sys.normal_force(k, t, &y).expect("bearing A or B");
         let delta = bearing_kinematics(&p.bearing[k], &y).penetration;
         let kh = p.bearing[k].params.hertz_stiffness;
         let formula = (n_expected / kh).powf(2.0 / 3.0);
