@@ -112,6 +112,8 @@ struct Record {
     /// Hunt–Crossley clamp's releases and restorations.
     switches: Vec<(f64, (bool, bool))>,
     grid: Vec<[f64; 2]>,
+    /// The largest normal force at the end (N).
+    peak: f64,
 }
 
 const GRID: f64 = 5e-4;
@@ -147,6 +149,7 @@ fn planar_drop(p: Planar, inputs: PlanarInputs, y0: &State, t_end: f64, rtol: f6
         let y = sim.state();
         record.grid.push([y[planar_state::X], y[planar_state::Y]]);
     }
+    record.peak = sim.system().peak_normal_force;
     record
 }
 
@@ -186,6 +189,9 @@ fn two_plane_drop(
             record.grid.push([y[X], y[Y]]);
         }
     }
+    for (record, bearing) in records.iter_mut().zip(&sys.bearings) {
+        record.peak = bearing.peak_normal_force;
+    }
     (records, beta)
 }
 
@@ -198,14 +204,16 @@ fn two_plane_drop(
 /// the Hertz law with the AMBs on (0.3 m/s: the AMB pulls the rotor off the race faster than
 /// 1/(1.5 α) = 0.133 m/s, so N is clamped at 0 before the loss: the damping-clamped mode and
 /// its events). Checked: x and y on a 0.5 ms grid to 1e-9 c; each onset, loss, release and
-/// restoration of N (both bearings together) to 1e-9 s; |β| ≤ 1e-15.
+/// restoration of N (both bearings together) to 1e-9 s; |β| ≤ 1e-15; and each bearing's
+/// running peak N_k, doubled, against the planar peak N to 1e-9 relative (both located as
+/// maxima between step ends: A's is monitored, and B's is observed at the same points).
 ///
 /// β stays exactly 0: with β = 0 both stations see the same u, u' bit for bit, so the two
 /// contact forces are equal, as are the two AMB forces, and their moments −z F + z F cancel
 /// exactly; χ = 0. The two integrations agree to their truncation error, not bit for bit:
 /// the error norms differ (9 states and 4 quadratures against the planar 5 and 7), so the step
 /// sequences do. Measured: Hertz 1.5e-10 c and 1.1e-12 s, linear 5.3e-12 c and 1.7e-14 s, the
-/// clamping run 3.5e-12 c and 3.2e-14 s; at rtol 1e-12 the first Hertz drop misses the position
+/// clamping run 3.5e-12 c and 3.2e-14 s; peaks 2.8e-11, 1.0e-12, 1.3e-12; at rtol 1e-12 the first Hertz drop misses the position
 /// bound (4.8e-9 c; δ^{3/2} is not smooth at the onsets).
 #[test]
 fn row_22_symmetric_reduction_against_the_planar_drop() {
@@ -265,13 +273,22 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
                 switch_time = switch_time.max((a.0 - b.0).abs());
             }
         }
+        // Each bearing carries half the planar load: N_k = N / 2.
+        let peak = records
+            .iter()
+            .map(|r| (2.0 * r.peak - reference.peak).abs() / reference.peak)
+            .fold(0.0, f64::max);
         let clamps = reference.switches.iter().filter(|s| s.1 .1).count();
         println!(
             "row 22 {law:?} at {speed} m/s, AMBs on {amb_active}: {} onsets, losses and clamps ({clamps} clamps), largest |Δt| = {switch_time:.2e} s, \
-             largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}",
+             largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}, peak N {:.6} N (2 N_k rel {peak:.1e})",
             reference.switches.len(),
-            position / c
+            position / c,
+            reference.peak
         );
+        if peak > 1e-9 {
+            failures.push(format!("{law:?}: peak N {peak:e}"));
+        }
         if amb_active && clamps == 0 {
             failures.push(format!("{law:?} with the AMBs: no clamp"));
         }
