@@ -3,7 +3,7 @@
 //! symmetric reduction against the planar `Simulation` over a drop), and an asymmetric drop
 //! whose onsets are located on the gap. Measured values print with `--nocapture`.
 
-use rotor_aux_bearing::model::system::state as planar_state;
+use rotor_aux_bearing::model::system::{quadrature as planar_quadrature, state as planar_state};
 use rotor_aux_bearing::model::{
     BearingParameters, ContactLaw, FrictionModel, Inputs as PlanarInputs, Parameters as Planar,
     Ramp,
@@ -114,6 +114,8 @@ struct Record {
     grid: Vec<[f64; 2]>,
     /// The largest normal force at the end (N).
     peak: f64,
+    /// The friction heat and the contact damping at the end (J).
+    energies: [f64; 2],
 }
 
 const GRID: f64 = 5e-4;
@@ -150,6 +152,11 @@ fn planar_drop(p: Planar, inputs: PlanarInputs, y0: &State, t_end: f64, rtol: f6
         record.grid.push([y[planar_state::X], y[planar_state::Y]]);
     }
     record.peak = sim.system().peak_normal_force;
+    let q = sim.quadratures();
+    record.energies = [
+        q[planar_quadrature::FRICTION_HEAT],
+        q[planar_quadrature::CONTACT_DAMPING],
+    ];
     record
 }
 
@@ -189,8 +196,13 @@ fn two_plane_drop(
             record.grid.push([y[X], y[Y]]);
         }
     }
-    for (record, bearing) in records.iter_mut().zip(&sys.bearings) {
+    let q = solver.quadratures();
+    for (k, (record, bearing)) in records.iter_mut().zip(&sys.bearings).enumerate() {
         record.peak = bearing.peak_normal_force;
+        record.energies = [
+            q[quadrature::FRICTION_HEAT + k],
+            q[quadrature::CONTACT_DAMPING + k],
+        ];
     }
     (records, beta)
 }
@@ -206,14 +218,16 @@ fn two_plane_drop(
 /// its events). Checked: x and y on a 0.5 ms grid to 1e-9 c; each onset, loss, release and
 /// restoration of N (both bearings together) to 1e-9 s; |β| ≤ 1e-15; and each bearing's
 /// running peak N_k, doubled, against the planar peak N to 1e-9 relative (both located as
-/// maxima between step ends: A's is monitored, and B's is observed at the same points).
+/// maxima between step ends: A's is monitored, and B's is observed at the same points); the
+/// friction heat and the contact damping of both bearings together against the planar ones to
+/// 1e-9 of their sum.
 ///
 /// β stays exactly 0: with β = 0 both stations see the same u, u' bit for bit, so the two
 /// contact forces are equal, as are the two AMB forces, and their moments −z F + z F cancel
 /// exactly; χ = 0. The two integrations agree to their truncation error, not bit for bit:
 /// the error norms differ (9 states and 4 quadratures against the planar 5 and 7), so the step
 /// sequences do. Measured: Hertz 1.5e-10 c and 1.1e-12 s, linear 5.3e-12 c and 1.7e-14 s, the
-/// clamping run 3.5e-12 c and 3.2e-14 s; peaks 2.8e-11, 1.0e-12, 1.3e-12; at rtol 1e-12 the first Hertz drop misses the position
+/// clamping run 3.5e-12 c and 3.2e-14 s; peaks 2.8e-11, 1.0e-12, 1.3e-12; energies 2.3e-11, 9.3e-13, 1.1e-12; at rtol 1e-12 the first Hertz drop misses the position
 /// bound (4.8e-9 c; δ^{3/2} is not smooth at the onsets).
 #[test]
 fn row_22_symmetric_reduction_against_the_planar_drop() {
@@ -278,14 +292,26 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             .iter()
             .map(|r| (2.0 * r.peak - reference.peak).abs() / reference.peak)
             .fold(0.0, f64::max);
+        // The energies of both bearings add up to the planar ones.
+        let scale = reference.energies.iter().sum::<f64>();
+        let energy = (0..2)
+            .map(|i| {
+                let sum = records[A].energies[i] + records[B].energies[i];
+                (sum - reference.energies[i]).abs() / scale
+            })
+            .fold(0.0, f64::max);
         let clamps = reference.switches.iter().filter(|s| s.1 .1).count();
         println!(
             "row 22 {law:?} at {speed} m/s, AMBs on {amb_active}: {} onsets, losses and clamps ({clamps} clamps), largest |Δt| = {switch_time:.2e} s, \
-             largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}, peak N {:.6} N (2 N_k rel {peak:.1e})",
+             largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}, peak N {:.6} N (2 N_k rel {peak:.1e}), heat and damping {:.6e} J (rel {energy:.1e})",
             reference.switches.len(),
             position / c,
-            reference.peak
+            reference.peak,
+            scale
         );
+        if energy > 1e-9 {
+            failures.push(format!("{law:?}: energies {energy:e}"));
+        }
         if peak > 1e-9 {
             failures.push(format!("{law:?}: peak N {peak:e}"));
         }
