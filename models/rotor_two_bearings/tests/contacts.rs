@@ -1,0 +1,444 @@
+//! The two auxiliary bearings' contacts (docs/two-planes.md section 6), checked against the
+//! specification's MODEL.md section 9.1: row 26 (the static load split), row 22 in part (the
+//! symmetric reduction against the planar `Simulation` over a drop), and an asymmetric drop
+//! whose onsets are located on the gap. Measured values print with `--nocapture`.
+
+use rotor_aux_bearing::model::system::{quadrature as planar_quadrature, state as planar_state};
+use rotor_aux_bearing::model::{
+    BearingParameters, ContactLaw, FrictionModel, Inputs as PlanarInputs, Parameters as Planar,
+    Ramp,
+};
+use rotor_aux_bearing::simulation::Simulation;
+use rotor_aux_bearing::solver::{Integrator, SolverSettings};
+use rotor_two_bearings::contacts::{bearing_kinematics, event, quadrature};
+use rotor_two_bearings::parameters::{A, B};
+use rotor_two_bearings::state::{station, State, BETA_X, BETA_Y, N, THETA, VX, VY, W_X, X, Y};
+use rotor_two_bearings::{Inputs, Parameters, SpeedRamp, TwoBearingSystem};
+
+type TwoPlaneIntegrator = Integrator<N, { quadrature::COUNT }, { event::COUNT }>;
+
+const G: f64 = 9.81;
+
+fn settings(rtol: f64) -> SolverSettings {
+    SolverSettings {
+        rtol,
+        ..SolverSettings::default()
+    }
+}
+
+/// Gravity on, both AMBs off, no couple unbalance; the bearings of the planar defaults.
+fn dropped(mut p: Parameters) -> Parameters {
+    p.gravity = G;
+    p.couple_angle = 0.0;
+    for amb in &mut p.amb {
+        amb.active = false;
+    }
+    p
+}
+
+fn spinning(omega: f64) -> Inputs {
+    Inputs {
+        drive: SpeedRamp::constant(omega),
+        ..Inputs::default()
+    }
+}
+
+/// Row 26 (MODEL.md 9.1): static load split. Gravity, AMBs off, e = χ = 0, Ω = 0, bearings at
+/// z_1 = −0.08, z_2 = +0.16 m, Hertz (kH = 2.4e9 each, α = 5 s/m). Released 10 µm above the
+/// touching position, the rotor bounces and settles on both bearings through the contact
+/// damping (1.5 s, about 60 decay times of the slowest mode). At rest the lever rule gives
+/// N_1 = m g z_2/(z_2 − z_1) = 21.9744 N, N_2 = m g (−z_1)/(z_2 − z_1) = 10.9872 N and
+/// δ_k = (N_k/kH)^{2/3} = 4.37660, 2.75709 µm; 1e-6 relative to MODEL.md's values (which are
+/// printed to 6 digits, each within 1e-6 of the formula).
+#[test]
+fn row_26_static_load_split() {
+    let mut p = dropped(Parameters::default());
+    p.eccentricity = 0.0;
+    p.bearing[A].z = -0.08;
+    p.bearing[B].z = 0.16;
+    for b in &mut p.bearing {
+        assert_eq!(b.params.contact_law, ContactLaw::Hertz);
+    }
+    let c = p.bearing[A].params.clearance;
+    let mut y0 = [0.0; N];
+    y0[Y] = -(c - 1e-5);
+    let mut sys = TwoBearingSystem::new(p, spinning(0.0), &y0).expect("valid");
+    let mut solver = sys.integrator(settings(1e-10), 0.0, y0);
+    solver.advance_to(&mut sys, 1.5).expect("integrates");
+    let y = *solver.state();
+    let t = solver.t();
+    let expected = [(21.9744, 4.37660e-6), (10.9872, 2.75709e-6)];
+    for (k, (n_expected, delta_expected)) in expected.into_iter().enumerate() {
+        let n = sys.normal_force(k, t, &y).expect("bearing A or B");
+        let delta = bearing_kinematics(&p.bearing[k], &y).penetration;
+        let kh = p.bearing[k].params.hertz_stiffness;
+        let formula = (n_expected / kh).powf(2.0 / 3.0);
+        let (en, ed) = (
+            (n - n_expected).abs() / n_expected,
+            (delta - delta_expected).abs() / delta_expected,
+        );
+        println!(
+            "row 26 bearing {k}: N = {n:.9} N (rel {en:.2e}), δ = {:.9} µm (rel {ed:.2e} to \
+             MODEL.md, {:.2e} to the formula), contacts {}",
+            delta * 1e6,
+            (delta - formula).abs() / formula,
+            sys.bearings[k].contact_count
+        );
+        assert!(
+            (formula - delta_expected).abs() <= 1e-6 * delta_expected,
+            "{formula}"
+        );
+        assert!(en <= 1e-6, "N_{k} = {n}");
+        assert!(ed <= 1e-6, "δ_{k} = {delta}");
+        assert!(sys.bearings[k].mode.in_contact);
+    }
+    // At rest: the lever rule holds only for a rotor that has stopped moving; both stations'
+    // speeds below 1e-9 of c ω_n (ω_n the planar 856.87 rad/s).
+    for b in &p.bearing {
+        let speed = station(&y, b.z).velocity.norm() / (c * 856.87);
+        assert!(speed <= 1e-9, "still moving: {speed:e}");
+    }
+    // The heat went into the contact damping and the friction: positive, finite.
+    let q = solver.quadratures();
+    assert!(q.iter().all(|v| v.is_finite() && *v >= 0.0), "{q:?}");
+    assert!(q[quadrature::CONTACT_DAMPING + A] > 0.0 && q[quadrature::CONTACT_DAMPING + B] > 0.0);
+}
+
+/// What a run records: the time of each contact onset or loss and the rotor's (x, y) at the
+/// output grid.
+#[derive(Debug, Default)]
+struct Record {
+    /// (time, the mode's (in contact, N clamped) after the switch): onsets, losses and the
+    /// Hunt–Crossley clamp's releases and restorations.
+    switches: Vec<(f64, (bool, bool))>,
+    grid: Vec<[f64; 2]>,
+    /// The largest normal force at the end (N).
+    peak: f64,
+    /// The friction heat and the contact damping at the end (J).
+    energies: [f64; 2],
+}
+
+const GRID: f64 = 5e-4;
+
+/// The planar drop: each output point of the grid and each event up to `t_end`.
+fn planar_drop(p: Planar, inputs: PlanarInputs, y0: &State, t_end: f64, rtol: f64) -> Record {
+    let mut y = [0.0; planar_state::COUNT];
+    (y[planar_state::X], y[planar_state::Y]) = (y0[X], y0[Y]);
+    (y[planar_state::VX], y[planar_state::VY]) = (y0[VX], y0[VY]);
+    y[planar_state::THETA] = y0[THETA];
+    let mut sim = Simulation::new(p, inputs, settings(rtol), 0.0, y).expect("valid");
+    let mut record = Record::default();
+    let steps = (t_end / GRID).round() as usize;
+    for i in 1..=steps {
+        let t = GRID * i as f64;
+        loop {
+            let mode = |sim: &Simulation| {
+                let m = sim.system().mode;
+                (m.in_contact, m.damping_clamped)
+            };
+            let before = mode(&sim);
+            let (_, event) = sim.advance_to_first_event(t).expect("integrates");
+            match event {
+                Some(te) => {
+                    let after = mode(&sim);
+                    if after != before {
+                        record.switches.push((te, after));
+                    }
+                }
+                None => break,
+            }
+        }
+        let y = sim.state();
+        record.grid.push([y[planar_state::X], y[planar_state::Y]]);
+    }
+    record.peak = sim.system().peak_normal_force;
+    let q = sim.quadratures();
+    record.energies = [
+        q[planar_quadrature::FRICTION_HEAT],
+        q[planar_quadrature::CONTACT_DAMPING],
+    ];
+    record
+}
+
+/// The two-plane drop, recorded as [`planar_drop`], bearing by bearing; the largest |β| seen.
+fn two_plane_drop(
+    sys: &mut TwoBearingSystem,
+    solver: &mut TwoPlaneIntegrator,
+    t_end: f64,
+) -> ([Record; 2], f64) {
+    let mut records = [Record::default(), Record::default()];
+    let mut beta = 0.0_f64;
+    let steps = (t_end / GRID).round() as usize;
+    for i in 1..=steps {
+        let t = GRID * i as f64;
+        loop {
+            let before = sys
+                .bearings
+                .map(|b| (b.mode.in_contact, b.mode.damping_clamped));
+            let (_, event) = solver.advance_to_first_event(sys, t).expect("integrates");
+            let y = solver.state();
+            beta = beta.max(y[BETA_X].abs()).max(y[BETA_Y].abs());
+            match event {
+                Some(te) => {
+                    for k in 0..2 {
+                        let m = sys.bearings[k].mode;
+                        let after = (m.in_contact, m.damping_clamped);
+                        if after != before[k] {
+                            records[k].switches.push((te, after));
+                        }
+                    }
+                }
+                None => break,
+            }
+        }
+        let y = solver.state();
+        for record in &mut records {
+            record.grid.push([y[X], y[Y]]);
+        }
+    }
+    let q = solver.quadratures();
+    for (k, (record, bearing)) in records.iter_mut().zip(&sys.bearings).enumerate() {
+        record.peak = bearing.peak_normal_force;
+        record.energies = [
+            q[quadrature::FRICTION_HEAT + k],
+            q[quadrature::CONTACT_DAMPING + k],
+        ];
+    }
+    (records, beta)
+}
+
+/// Row 22 (MODEL.md 9.1), in part: the symmetric reduction without the FMU. The default
+/// two-plane rotor is symmetric (z_A = −z_B, z_1 = −z_2, χ = 0); each bearing gets kH/2
+/// (Hertz) or kc/2 (linear) of the planar model and its c, α, μ, R; each AMB k1/2, d1/2. Drops
+/// with gravity, the fixed race and the regularised friction at Ω = 857 rad/s, released from
+/// the centre moving sideways, 40 ms, against the planar `Simulation` at the same solver
+/// settings (DOP853, rtol 1e-13): both laws with the AMBs off (0.05 m/s: rubbing bounces), and
+/// the Hertz law with the AMBs on (0.3 m/s: the AMB pulls the rotor off the race faster than
+/// 1/(1.5 α) = 0.133 m/s, so N is clamped at 0 before the loss: the damping-clamped mode and
+/// its events). Checked: x and y on a 0.5 ms grid to 1e-9 c; each onset, loss, release and
+/// restoration of N (both bearings together) to 1e-9 s; |β| ≤ 1e-15; and each bearing's
+/// running peak N_k, doubled, against the planar peak N to 1e-9 relative (both located as
+/// maxima between step ends: A's is monitored, and B's is observed at the same points); the
+/// friction heat and the contact damping of both bearings together against the planar ones to
+/// 1e-9 of their sum.
+///
+/// β stays exactly 0: with β = 0 both stations see the same u, u' bit for bit, so the two
+/// contact forces are equal, as are the two AMB forces, and their moments −z F + z F cancel
+/// exactly; χ = 0. The two integrations agree to their truncation error, not bit for bit:
+/// the error norms differ (9 states and 4 quadratures against the planar 5 and 7), so the step
+/// sequences do. Measured: Hertz 1.5e-10 c and 1.1e-12 s, linear 5.3e-12 c and 1.7e-14 s, the
+/// clamping run 3.5e-12 c and 3.2e-14 s; peaks 2.8e-11, 1.0e-12, 1.3e-12; energies 2.3e-11, 9.3e-13, 1.1e-12; at rtol 1e-12 the first Hertz drop misses the position
+/// bound (4.8e-9 c; δ^{3/2} is not smooth at the onsets).
+#[test]
+fn row_22_symmetric_reduction_against_the_planar_drop() {
+    let (t_end, rtol) = (0.04, 1e-13);
+    let mut failures = Vec::new();
+    for (law, speed, amb_active) in [
+        (ContactLaw::Hertz, 0.05, false),
+        (ContactLaw::PiecewiseLinear, 0.05, false),
+        (ContactLaw::Hertz, 0.3, true),
+    ] {
+        let planar = Planar {
+            gravity: G,
+            bearing: BearingParameters {
+                contact_law: law,
+                friction_model: FrictionModel::Regularised,
+                ..Planar::default().bearing
+            },
+            ..Planar::default()
+        };
+        let planar_inputs = PlanarInputs {
+            amb_active,
+            drive_speed: Ramp::constant(857.0),
+            ..PlanarInputs::default()
+        };
+        let mut p = dropped(Parameters::default());
+        for amb in &mut p.amb {
+            amb.active = amb_active;
+        }
+        assert_eq!(p.bearing[A].z, -p.bearing[B].z);
+        assert_eq!(p.amb[A].z, -p.amb[B].z);
+        assert_eq!(p.amb[A].stiffness, 0.5 * planar.amb_stiffness);
+        assert_eq!(p.amb[A].damping, 0.5 * planar.amb_damping);
+        assert_eq!((p.mass, p.eccentricity), (planar.mass, planar.eccentricity));
+        for b in &mut p.bearing {
+            b.params = planar.bearing;
+            b.params.hertz_stiffness = 0.5 * planar.hertz_stiffness;
+            b.params.linear_stiffness = 0.5 * planar.linear_stiffness;
+        }
+        let mut y0 = [0.0; N];
+        y0[VX] = speed;
+        let reference = planar_drop(planar, planar_inputs, &y0, t_end, rtol);
+        let mut sys = TwoBearingSystem::new(p, spinning(857.0), &y0).expect("valid");
+        let mut solver = sys.integrator(settings(rtol), 0.0, y0);
+        let (records, beta) = two_plane_drop(&mut sys, &mut solver, t_end);
+        let c = planar.clearance;
+        let position = records[A]
+            .grid
+            .iter()
+            .zip(&reference.grid)
+            .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+            .fold(0.0, f64::max);
+        let mut switch_time = 0.0_f64;
+        for record in &records {
+            assert_eq!(record.switches.len(), reference.switches.len(), "{law:?}");
+            for (a, b) in record.switches.iter().zip(&reference.switches) {
+                assert_eq!(a.1, b.1, "{law:?}: switches of different kinds");
+                switch_time = switch_time.max((a.0 - b.0).abs());
+            }
+        }
+        // Each bearing carries half the planar load: N_k = N / 2.
+        let peak = records
+            .iter()
+            .map(|r| (2.0 * r.peak - reference.peak).abs() / reference.peak)
+            .fold(0.0, f64::max);
+        // The energies of both bearings add up to the planar ones.
+        let scale = reference.energies.iter().sum::<f64>();
+        let energy = (0..2)
+            .map(|i| {
+                let sum = records[A].energies[i] + records[B].energies[i];
+                (sum - reference.energies[i]).abs() / scale
+            })
+            .fold(0.0, f64::max);
+        let clamps = reference.switches.iter().filter(|s| s.1 .1).count();
+        println!(
+            "row 22 {law:?} at {speed} m/s, AMBs on {amb_active}: {} onsets, losses and clamps ({clamps} clamps), largest |Δt| = {switch_time:.2e} s, \
+             largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}, peak N {:.6} N (2 N_k rel {peak:.1e}), heat and damping {:.6e} J (rel {energy:.1e})",
+            reference.switches.len(),
+            position / c,
+            reference.peak,
+            scale
+        );
+        if energy > 1e-9 {
+            failures.push(format!("{law:?}: energies {energy:e}"));
+        }
+        if peak > 1e-9 {
+            failures.push(format!("{law:?}: peak N {peak:e}"));
+        }
+        if amb_active && clamps == 0 {
+            failures.push(format!("{law:?} with the AMBs: no clamp"));
+        }
+        if reference.switches.len() < 4 {
+            failures.push(format!("{law:?}: {:?}", reference.switches));
+        }
+        if position > 1e-9 * c {
+            failures.push(format!("{law:?}: |Δx| {:e} c", position / c));
+        }
+        if switch_time > 1e-9 {
+            failures.push(format!("{law:?}: |Δt| {switch_time:e} s"));
+        }
+        if beta > 1e-15 {
+            failures.push(format!("{law:?}: β = {beta:e}"));
+        }
+    }
+    assert!(failures.is_empty(), "{failures:?}");
+}
+
+/// An asymmetric drop: bearings at z_1 = −0.08, z_2 = +0.16 m, gravity, AMBs off, Ω = 857
+/// rad/s with the static unbalance, released centred, translating sideways and tilting (ω_x ≠
+/// 0, so bearing B's end falls faster), 30 ms. Both bearings touch, at different times; at
+/// each located onset the bearing's gap δ_k is 0 to 1e-12 c (the integrator's location of the
+/// zero of the gap event function, docs/architecture.md, to its `event_time_tolerance`, here
+/// 1e-15 s: |δ| ≤ δ' · 1e-15 s ≈ 1e-16 m = 3e-13 c at these impact speeds; measured 4e-15 c),
+/// and the peak N and first impact are recorded per bearing.
+#[test]
+fn asymmetric_drop_locates_the_onsets_of_both_bearings() {
+    let mut p = dropped(Parameters::default());
+    p.bearing[A].z = -0.08;
+    p.bearing[B].z = 0.16;
+    let c = p.bearing[A].params.clearance;
+    let mut y0 = [0.0; N];
+    (y0[VX], y0[W_X]) = (0.03, 0.2);
+    let mut sys = TwoBearingSystem::new(p, spinning(857.0), &y0).expect("valid");
+    let mut solver = sys.integrator(
+        SolverSettings {
+            event_time_tolerance: 1e-15,
+            ..settings(1e-10)
+        },
+        0.0,
+        y0,
+    );
+    let mut worst = [0.0_f64; 2];
+    let mut first_onset = [None; 2];
+    while solver.t() < 0.03 {
+        let before = sys.bearings.map(|b| b.contact_count);
+        let (_, event) = solver
+            .advance_to_first_event(&mut sys, 0.03)
+            .expect("integrates");
+        if let Some(t) = event {
+            for k in 0..2 {
+                if sys.bearings[k].contact_count > before[k] {
+                    let gap = bearing_kinematics(&p.bearing[k], solver.state()).penetration;
+                    worst[k] = worst[k].max(gap.abs() / c);
+                    first_onset[k].get_or_insert(t);
+                }
+            }
+        }
+    }
+    for k in 0..2 {
+        let record = sys.bearings[k];
+        println!(
+            "bearing {k}: {} onsets, first at {:?} (impact {:?}), peak N {:.3} N, \
+             largest |δ| at an onset {:.2e} c",
+            record.contact_count,
+            first_onset[k],
+            record.first_impact,
+            record.peak_normal_force,
+            worst[k]
+        );
+        assert!(record.contact_count >= 1, "bearing {k} never touched");
+        let (t, rate) = record.first_impact.expect("an impact");
+        assert_eq!(Some(t), first_onset[k]);
+        assert!(rate > 0.0, "an impact moves into the race: δ' = {rate}");
+        assert!(record.peak_normal_force > 0.0);
+        assert!(
+            worst[k] <= 1e-12,
+            "bearing {k}: gap {:e} c at an onset",
+            worst[k]
+        );
+    }
+    assert_ne!(first_onset[A], first_onset[B]);
+    let q = solver.quadratures();
+    assert!(q[quadrature::FRICTION_HEAT + A] > 0.0 && q[quadrature::FRICTION_HEAT + B] > 0.0);
+}
+
+/// The contact forces act at their stations consistently with the stations' motion (docs/
+/// two-planes.md section 6: F_k at z_k, moment z_k × F_k): without any dissipation (α = 0,
+/// μ = 0), unbalance, gravity or AMB, and at constant Ω (the gyroscopic moment does no work),
+/// the energy ½ m |v|² + ½ I_t (ω_x² + ω_y²) + Σ_k E_el,k is constant over 0.1 s of impacts
+/// in both bearings (at least 5 each); 1e-8 relative (rtol 1e-12), both contact laws.
+/// Measured: Hertz 6.3e-10, linear 1.9e-10; the drift is the integrator's (Hertz: 3e-8 at
+/// rtol 1e-10, 2.4e-11 at 1e-13). A wrong sign or arm of a
+/// contact's moment would feed the tilt energy it does not take from the translation.
+#[test]
+fn conservative_contacts_keep_the_energy() {
+    for law in [ContactLaw::Hertz, ContactLaw::PiecewiseLinear] {
+        let mut p = dropped(Parameters::default());
+        (p.gravity, p.eccentricity) = (0.0, 0.0);
+        p.bearing[A].z = -0.08;
+        p.bearing[B].z = 0.16;
+        for b in &mut p.bearing {
+            b.params.contact_law = law;
+            b.params.hunt_crossley_alpha = 0.0;
+            b.params.friction_coefficient = 0.0;
+        }
+        let mut y0 = [0.0; N];
+        (y0[VX], y0[VY], y0[W_X]) = (0.05, -0.03, 0.4);
+        let mut sys = TwoBearingSystem::new(p, spinning(857.0), &y0).expect("valid");
+        let energy = |sys: &TwoBearingSystem, t: f64, y: &State| {
+            sys.rotor().free_invariants(t, y).0 + sys.contact_energy(y)
+        };
+        let e0 = energy(&sys, 0.0, &y0);
+        let mut solver = sys.integrator(settings(1e-12), 0.0, y0);
+        let mut drift = 0.0_f64;
+        for i in 1..=500 {
+            let t = 2e-4 * i as f64;
+            solver.advance_to(&mut sys, t).expect("integrates");
+            drift = drift.max((energy(&sys, t, solver.state()) - e0).abs() / e0);
+        }
+        let counts = sys.bearings.map(|b| b.contact_count);
+        println!("conservative contacts, {law:?}: {counts:?} onsets, energy drift {drift:.2e}");
+        assert!(counts.iter().all(|&n| n >= 5), "{counts:?}");
+        assert!(drift <= 1e-8, "{law:?}: drift {drift:e}");
+    }
+}
