@@ -3,6 +3,7 @@ the three distributions, as pure functions of (seed, case, name)."""
 
 import math
 import random
+from pathlib import Path
 
 import pytest
 
@@ -70,25 +71,7 @@ def test_a_normal_sample_has_its_mean_and_std_within_4_standard_errors():
     assert abs(std - sigma) < 4 * sigma / math.sqrt(2 * (n - 1))
 
 
-SPEC = """
-model = "RotorAuxBearing"
-count = 5
-seed = 42
-outputs = ["contact.count"]
-[run]
-stop = 0.01
-step = 1e-4
-fail = 0.0
-[draw."rotor.theta"]
-uniform = [0.0, 6.283185307179586]
-[draw."contact.mu"]
-normal = [0.015, 0.002]
-[draw."contact.law"]
-list = ["linear", "hertz"]
-[grid]
-"race.motion" = ["fixed", "rotating"]
-"gravity" = [0.0, 9.81, 1.62]
-"""
+SPEC = (Path(__file__).parent / "fixtures" / "ensemble-draws.toml").read_text(encoding="utf-8")
 
 
 def test_a_cases_values_do_not_depend_on_which_cases_run_or_their_order(model_description):

@@ -3,6 +3,8 @@ gives the rows of the serial in-process run of case.py, bit for bit; a case the 
 a row with its error and the run goes on; a worker that lacks fmpy or the platform binary is
 named in one message; the CLI runs, summarises and compares stores."""
 
+from pathlib import Path
+
 import pytest
 
 from rotor_tools.ensemble import cli, engine, spec as spec_mod, stats, store
@@ -10,23 +12,7 @@ from rotor_tools.ensemble import cli, engine, spec as spec_mod, stats, store
 FILE = spec_mod.drop_file(40, seed=2024, stop=0.02, fail=0.002, race="fixed",
                           outputs=("contact.count", "contact.Nmax", "energy.friction", "rotor.Omega", "race.omega", "rotor.x", "rotor.y"))
 
-FAILING = """
-model = "RotorAuxBearing"
-count = 16
-seed = 5
-outputs = ["contact.count", "rotor.x", "contact.sticking"]
-
-[run]
-stop = 0.01
-step = 1e-4
-fail = 0.0
-
-[base]
-"gravity" = 9.81
-
-[draw."rotor.m"]
-list = [3.36, -1.0]   # the FMU refuses a negative mass at exitInitializationMode
-"""
+FAILING = (Path(__file__).parent / "fixtures" / "ensemble-failing.toml").read_text(encoding="utf-8")
 
 
 def by_case(directory):

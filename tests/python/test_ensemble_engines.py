@@ -16,32 +16,7 @@ from rotor_tools.paths import ROOT
 # Short levitated drops over the phase, μ and the race, one grid point refused (rotor.m < 0):
 # 3 x 2 grid points x 4 cases = 24 rows, with the default outputs (each engine's own list: the
 # same header shows the lists are one).
-ENSEMBLE = """
-model = "RotorAuxBearing"
-count = 4
-seed = 11
-
-[run]
-stop = 0.06
-step = 1e-4
-fail = 0.01
-
-[base]
-gravity = 9.81
-"drive.Omega" = 1285.30
-"contact.frictionModel" = "stickSlip"
-"rotor.startLevitated" = true
-
-[draw."rotor.theta"]
-uniform = [0.0, 6.283185307179586]
-
-[draw."contact.mu"]
-normal = [0.015, 0.003]
-
-[grid]
-"race.motion" = ["fixed", "rotating"]
-"rotor.m" = [3.36, -1.0, 3.0]
-"""
+ENSEMBLE = (Path(__file__).parent / "fixtures" / "ensemble-engines.toml").read_text(encoding="utf-8")
 
 
 def rows(store: Path) -> dict:

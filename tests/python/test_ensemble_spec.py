@@ -2,40 +2,15 @@
 expands (the grid's last variable in name order fastest, [base] overridden by grid and draws,
 enumeration items by name), and that each refused input gives one message naming its key."""
 
+from pathlib import Path
+
 import pytest
 
 from rotor_tools.ensemble import spec as spec_mod
 from rotor_tools.ensemble.spec import SpecError
 from rotor_tools.paths import ROOT
 
-GOOD = """
-model = "RotorAuxBearing"
-count = 2
-seed = 1
-outputs = ["contact.count", "contact.Nmax"]
-
-[run]
-stop = 0.3
-step = 7.5e-5
-fail = 0.01
-tolerance = 1e-8
-
-[base]
-"gravity" = 9.81
-"drive.Omega" = 1285.30
-"race.motion" = "rotating"
-"contact.mu" = 0.5
-
-[draw."contact.mu"]
-normal = [0.015, 0.002]
-
-[draw."contact.law"]
-list = ["linear", 2]
-
-[grid]
-"race.motion" = ["fixed", "rotating"]
-"gravity" = [0.0, 9.81, 1.62]
-"""
+GOOD = (Path(__file__).parent / "fixtures" / "ensemble-good.toml").read_text(encoding="utf-8")
 
 
 def parse(text, md):

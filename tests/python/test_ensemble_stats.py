@@ -4,25 +4,13 @@ distributions), failed cases are counted at their point and left out of its figu
 count of positive values is reported for every numeric column. The expected values are numpy's
 mean and quantiles of each point's rows, recomputed here."""
 
+from pathlib import Path
+
 import numpy as np
 
 from rotor_tools.ensemble import stats
 
-TOML = """model = "RotorAuxBearing"
-count = 3
-seed = 1
-
-[run]
-stop = 0.1
-step = 1e-4
-fail = 0.01
-
-[draw."rotor.theta"]
-uniform = [0.0, 6.283185307179586]
-
-[grid]
-"contact.mu" = [0.1, 0.2]
-"""
+TOML = (Path(__file__).parent / "fixtures" / "ensemble-stats.toml").read_text(encoding="utf-8")
 
 # case, contact.mu (grid), rotor.theta (drawn), whirl.backwardTime, touchdown.rolled, error
 ROWS = [

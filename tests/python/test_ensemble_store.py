@@ -5,29 +5,14 @@ written in their shortest round-trip form (every field parses back to the same b
 
 import math
 import struct
+from pathlib import Path
 
 import pytest
 
 from rotor_tools.ensemble import engine, spec as spec_mod, store
 from rotor_tools.ensemble.store import Store, StoreError
 
-FILE = """
-model = "RotorAuxBearing"
-count = 12
-seed = 7
-outputs = ["contact.count", "contact.Nmax", "energy.friction", "rotor.x"]
-[run]
-stop = 0.01
-step = 1e-4
-fail = 0.002
-[base]
-"gravity" = 9.81
-"drive.Omega" = 1285.30
-[draw."rotor.theta"]
-uniform = [0.0, 6.283185307179586]
-[draw."contact.mu"]
-normal = [0.015, 0.002]
-"""
+FILE = (Path(__file__).parent / "fixtures" / "ensemble-store.toml").read_text(encoding="utf-8")
 
 
 @pytest.fixture

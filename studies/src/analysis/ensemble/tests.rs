@@ -3,31 +3,8 @@
 use super::draws::{fnv, mix, uniform01};
 use super::*;
 
-const FILE: &str = r#"
-model = "RotorAuxBearing"
-count = 3
-seed = 7
-outputs = ["contact.count", "contact.Nmax", "rotor.x", "touchdown.rolled"]
-
-[run]
-stop = 0.004
-step = 1e-4
-fail = 0.001
-
-[base]
-gravity = 9.81
-"drive.Omega" = 1285
-"race.motion" = "rotating"
-
-[draw."rotor.theta"]
-uniform = [0.0, 6.283185307179586]
-
-[draw."contact.mu"]
-normal = [0.015, 0.002]
-
-[grid]
-"contact.law" = ["linear", "hertz"]
-"#;
+/// The ensemble of these tests (a data file, as the Python tests' fixtures are).
+const FILE: &str = include_str!("tests-ensemble.toml");
 
 /// SplitMix64 and FNV-1a known answers: mix(0) is SplitMix64's first output from seed 0
 /// (0xE220A8397B1DCDAF), FNV-1a 64 of "" is its offset basis and of "a" 0xAF63DC4C8601EC8C.
