@@ -127,6 +127,7 @@ OUTPUTS = {
     "touchdown.rolled": ("Boolean", None),
     "touchdown.rollingTime": ("Real", "s"),
     "touchdown.rollingHeat": ("Real", "J"),
+    "whirl.backwardTime": ("Real", "s"),
 }
 # Reals that change only at events (the first impact's and the first stick's, docs/model.md
 # section 5): discrete.
