@@ -164,7 +164,8 @@ pub fn read_settable<M: CoSimModel>(model: &mut M, r: &mut Reader) -> Result<(),
 
 /// The rows of `M`'s table whose accessor does not fit them, each as "name: why" (empty when
 /// all fit): every row has one, of its base type (Integer for an enumeration), with a setter
-/// exactly when the importer may set it (an input or a parameter). For a model's own test.
+/// exactly when the importer may set it (an input, a parameter or an output with
+/// initial="exact"). For a model's own test.
 pub fn misfits<M: CoSimModel>() -> Vec<String> {
     misfits_of(M::variables(), M::access)
 }
@@ -198,7 +199,12 @@ pub fn misfits_of<M>(
                 row.name
             ));
         }
-        let importer_sets = matches!(row.causality, Causality::Input | Causality::Parameter);
+        // An output with initial="exact" (a continuous state's start) is settable before
+        // initialization (FMI 2.0.4 section 4.2.4; `setting::settable`).
+        let exact_output = row.causality == Causality::Output
+            && row.effective_initial() == Some(model_description::Initial::Exact);
+        let importer_sets =
+            matches!(row.causality, Causality::Input | Causality::Parameter) || exact_output;
         if settable != importer_sets {
             misfits.push(format!(
                 "{}: a {} accessor on a {:?} row",

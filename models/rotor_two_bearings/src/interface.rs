@@ -1,0 +1,287 @@
+//! The RotorTwoBearings interface: the one variable table from which the get/set dispatch,
+//! modelDescription.xml, the GUID and the documentation page are derived (docs/two-planes.md,
+//! "The FMU"; docs/architecture.md, "Adding an FMU").
+//!
+//! Each row is `NAME = value reference: variable => accessor` ([`vr`]`::NAME` and
+//! [`fmi_core::Access`]). Value references: inputs 1.., outputs 10.. (bearing A) and 20..
+//! (bearing B), rotor parameters 100.., AMBs 110.., bearings 120.. (A) and 130.. (B), the
+//! contact laws 140.., solver 150.., states 200... The start values are the physics defaults
+//! ([`crate::Parameters::default`], [`crate::Inputs::default`]); a test checks that they agree.
+
+use model_description::builders::*;
+use model_description::Variability::Fixed;
+use model_description::*;
+
+use fmi_core::{field, Access};
+use rotor_aux_bearing::model::ContactLaw;
+use rotor_aux_bearing::solver::Method;
+
+use crate::fmu::RotorTwoBearings;
+use crate::state;
+
+/// The enumeration types, in the order of the XML's TypeDefinitions.
+pub const ENUMERATIONS: &[Enumeration] = &[ContactLaw::ENUMERATION, Method::ENUMERATION];
+
+/// The index in [`ENUMERATIONS`] of `E`'s type.
+const fn type_of<E: Enumerated>() -> usize {
+    enumeration_index(ENUMERATIONS, E::ENUMERATION.name)
+}
+
+pub const UNITS: &[Unit] = &[
+    si_units::ONE,
+    si_units::KILOGRAM,
+    si_units::KILOGRAM_METRE2,
+    si_units::METRE,
+    si_units::SECOND,
+    si_units::METRE_PER_SECOND,
+    si_units::METRE_PER_SECOND2,
+    si_units::RADIAN,
+    si_units::RADIAN_PER_SECOND,
+    si_units::NEWTON,
+    si_units::NEWTON_PER_METRE,
+    si_units::NEWTON_SECOND_PER_METRE,
+    // kg m^-0.5 s^-2: no whole-number exponents, so no BaseUnit element
+    si_units::unit("N/m1.5", None),
+    si_units::unit("s/m", si(0, -1, 1, 0)),
+    si_units::unit("J", si(1, 2, -2, 0)),
+];
+
+pub const REAL_TYPES: &[RealType] = &[
+    si_units::typed("Mass", "kg"),
+    si_units::LENGTH,
+    si_units::TIME,
+    si_units::typed("Velocity", "m/s"),
+    si_units::typed("Acceleration", "m/s2"),
+    si_units::typed("Angle", "rad"),
+    si_units::ANGULAR_VELOCITY,
+    si_units::FORCE,
+    si_units::SPRING_CONSTANT,
+    si_units::DAMPING_CONSTANT,
+    si_units::typed("Energy", "J"),
+];
+
+model_description::variable_table! {
+    accessors: Access<RotorTwoBearings>;
+    // ---- inputs
+    DRIVE_OMEGA = 1: real_input("drive.Omega", "rad/s", 857.0, "Prescribed spin speed Omega (speed mode), held over a communication step").with_nominal(1e3) => field!(Real, omega),
+    AMB_A_ACTIVE = 2: boolean_input("ambA.active", true, "AMB A's internal spring-damper on (false = AMB failure: only ambA.Fx, ambA.Fy act)") => field!(Boolean, params.amb[0].active),
+    AMB_A_FX = 3: real_input("ambA.Fx", "N", 0.0, "External force on the rotor at AMB A's station, x (added to the spring-damper's)") => field!(Real, amb_force[0][0]),
+    AMB_A_FY = 4: real_input("ambA.Fy", "N", 0.0, "External force on the rotor at AMB A's station, y (added to the spring-damper's)") => field!(Real, amb_force[0][1]),
+    AMB_B_ACTIVE = 5: boolean_input("ambB.active", true, "AMB B's internal spring-damper on (false = AMB failure: only ambB.Fx, ambB.Fy act)") => field!(Boolean, params.amb[1].active),
+    AMB_B_FX = 6: real_input("ambB.Fx", "N", 0.0, "External force on the rotor at AMB B's station, x (added to the spring-damper's)") => field!(Real, amb_force[1][0]),
+    AMB_B_FY = 7: real_input("ambB.Fy", "N", 0.0, "External force on the rotor at AMB B's station, y (added to the spring-damper's)") => field!(Real, amb_force[1][1]),
+    // ---- outputs, per bearing
+    BEARING_A_X = 10: output("bearingA.x", BaseType::Real, Some("m"), &[], "The rotor's axis at bearing A's station relative to the bearing centre, x") => Access::RealOf(|m| m.bearing(0).offset[0]),
+    BEARING_A_Y = 11: output("bearingA.y", BaseType::Real, Some("m"), &[], "The rotor's axis at bearing A's station relative to the bearing centre, y") => Access::RealOf(|m| m.bearing(0).offset[1]),
+    BEARING_A_ACTIVE = 12: output("bearingA.active", BaseType::Boolean, None, &[], "Bearing A is in contact (its contact mode)") => Access::BooleanOf(|m| m.bearing(0).active),
+    BEARING_A_COUNT = 13: output("bearingA.count", BaseType::Integer, None, &[], "Contact onsets in bearing A so far (a contact present at the start is not an onset)") => Access::IntegerOf(|m| m.bearing(0).count),
+    BEARING_A_PENETRATION = 14: output("bearingA.penetration", BaseType::Real, Some("m"), &[], "Penetration delta = r - c at bearing A (negative: the gap)") => Access::RealOf(|m| m.bearing(0).penetration),
+    BEARING_A_N = 15: output("bearingA.N", BaseType::Real, Some("N"), &[], "Normal force of bearing A's contact (0 outside it)") => Access::RealOf(|m| m.bearing(0).normal),
+    BEARING_A_NMAX = 16: output("bearingA.Nmax", BaseType::Real, Some("N"), &[], "Largest normal force of bearing A so far (over steps, events and located maxima)") => Access::RealOf(|m| m.bearing(0).peak),
+    BEARING_A_ENERGY_FRICTION = 17: output("bearingA.energy.friction", BaseType::Real, Some("J"), &[], "Heat generated by bearing A's friction so far") => Access::RealOf(|m| m.bearing(0).friction_heat),
+    BEARING_B_X = 20: output("bearingB.x", BaseType::Real, Some("m"), &[], "The rotor's axis at bearing B's station relative to the bearing centre, x") => Access::RealOf(|m| m.bearing(1).offset[0]),
+    BEARING_B_Y = 21: output("bearingB.y", BaseType::Real, Some("m"), &[], "The rotor's axis at bearing B's station relative to the bearing centre, y") => Access::RealOf(|m| m.bearing(1).offset[1]),
+    BEARING_B_ACTIVE = 22: output("bearingB.active", BaseType::Boolean, None, &[], "Bearing B is in contact (its contact mode)") => Access::BooleanOf(|m| m.bearing(1).active),
+    BEARING_B_COUNT = 23: output("bearingB.count", BaseType::Integer, None, &[], "Contact onsets in bearing B so far (a contact present at the start is not an onset)") => Access::IntegerOf(|m| m.bearing(1).count),
+    BEARING_B_PENETRATION = 24: output("bearingB.penetration", BaseType::Real, Some("m"), &[], "Penetration delta = r - c at bearing B (negative: the gap)") => Access::RealOf(|m| m.bearing(1).penetration),
+    BEARING_B_N = 25: output("bearingB.N", BaseType::Real, Some("N"), &[], "Normal force of bearing B's contact (0 outside it)") => Access::RealOf(|m| m.bearing(1).normal),
+    BEARING_B_NMAX = 26: output("bearingB.Nmax", BaseType::Real, Some("N"), &[], "Largest normal force of bearing B so far (over steps, events and located maxima)") => Access::RealOf(|m| m.bearing(1).peak),
+    BEARING_B_ENERGY_FRICTION = 27: output("bearingB.energy.friction", BaseType::Real, Some("J"), &[], "Heat generated by bearing B's friction so far") => Access::RealOf(|m| m.bearing(1).friction_heat),
+    // ---- parameters
+    ROTOR_M = 100: real_parameter(
+        "rotor.m", Fixed, "kg", 3.36, Some(0.0),
+        "Rotor mass m (Table 1 of the paper; > 0)",
+    ) => field!(Real, params.mass),
+    ROTOR_E = 101: real_parameter(
+        "rotor.e", Fixed, "m", 2.92e-5, Some(0.0),
+        "Static unbalance: the mass centre's distance e from the geometric axis (Table 1; >= 0)",
+    ) => field!(Real, params.eccentricity),
+    ROTOR_IP = 102: real_parameter(
+        "rotor.Ip", Fixed, "kg.m2", 0.001, Some(0.0),
+        "Polar moment of inertia Ip (Table 1; > 0): the gyroscopic coupling of the tilts",
+    ) => field!(Real, params.polar_inertia),
+    ROTOR_IT = 103: real_parameter(
+        "rotor.It", Fixed, "kg.m2", 0.017, Some(0.0),
+        "Transverse moment of inertia It about the mass centre (Table 1; > 0)",
+    ) => field!(Real, params.transverse_inertia),
+    ROTOR_CHI = 104: real_parameter(
+        "rotor.chi", Fixed, "rad", 0.0, Some(0.0),
+        "Couple unbalance: the angle chi between the principal and the geometric axis (>= 0)",
+    ) => field!(Real, params.couple_angle),
+    ROTOR_PHI_CHI = 105: real_parameter(
+        "rotor.phiChi", Fixed, "rad", 0.0, None,
+        "Phase phi_chi of the couple unbalance ahead of the static one",
+    ) => field!(Real, params.couple_phase),
+    GRAVITY = 106: real_parameter(
+        "gravity", Fixed, "m/s2", 0.0, None,
+        "Gravitational acceleration g in -y at the mass centre (0: off, as in the paper)",
+    ) => field!(Real, params.gravity),
+    AMB_A_Z = 110: real_parameter(
+        "ambA.z", Fixed, "m", -0.10, None,
+        "Axial station z of AMB A from the mass centre's plane",
+    ) => field!(Real, params.amb[0].z),
+    AMB_A_K = 111: real_parameter(
+        "ambA.k", Fixed, "N/m", 1.2335e6, Some(0.0),
+        "Stiffness k of AMB A's spring-damper, x and y (>= 0; half the planar amb.k)",
+    ) => field!(Real, params.amb[0].stiffness),
+    AMB_A_D = 112: real_parameter(
+        "ambA.d", Fixed, "N.s/m", 50.0, Some(0.0),
+        "Damping d of AMB A's spring-damper, x and y (>= 0; half the planar amb.d)",
+    ) => field!(Real, params.amb[0].damping),
+    AMB_B_Z = 113: real_parameter(
+        "ambB.z", Fixed, "m", 0.10, None,
+        "Axial station z of AMB B from the mass centre's plane",
+    ) => field!(Real, params.amb[1].z),
+    AMB_B_K = 114: real_parameter(
+        "ambB.k", Fixed, "N/m", 1.2335e6, Some(0.0),
+        "Stiffness k of AMB B's spring-damper, x and y (>= 0; half the planar amb.k)",
+    ) => field!(Real, params.amb[1].stiffness),
+    AMB_B_D = 115: real_parameter(
+        "ambB.d", Fixed, "N.s/m", 50.0, Some(0.0),
+        "Damping d of AMB B's spring-damper, x and y (>= 0; half the planar amb.d)",
+    ) => field!(Real, params.amb[1].damping),
+    BEARING_A_Z = 120: real_parameter(
+        "bearingA.z", Fixed, "m", -0.12, None,
+        "Axial station z of auxiliary bearing A from the mass centre's plane",
+    ) => field!(Real, params.bearing[0].z),
+    BEARING_A_CLEARANCE = 121: real_parameter(
+        "bearingA.clearance", Fixed, "m", 3.0e-4, Some(0.0),
+        "Radial clearance c of auxiliary bearing A (> 0)",
+    ) => field!(Real, params.bearing[0].params.clearance),
+    BEARING_A_KH = 122: real_parameter(
+        "bearingA.kH", Fixed, "N/m1.5", 2.4e9, Some(0.0),
+        "Hertz contact stiffness kH of bearing A (N = kH delta^1.5 (1 + 1.5 alpha delta'); > 0)",
+    ) => field!(Real, params.bearing[0].params.hertz_stiffness),
+    BEARING_A_KC = 123: real_parameter(
+        "bearingA.kc", Fixed, "N/m", 1.0e7, Some(0.0),
+        "Contact stiffness kc of bearing A under the linear law (> 0)",
+    ) => field!(Real, params.bearing[0].params.linear_stiffness),
+    BEARING_A_ALPHA = 124: real_parameter(
+        "bearingA.alpha", Fixed, "s/m", 5.0, Some(0.0),
+        "Hunt-Crossley damping coefficient alpha of bearing A (Hertz law; >= 0)",
+    ) => field!(Real, params.bearing[0].params.hunt_crossley_alpha),
+    BEARING_A_MU = 125: real_parameter(
+        "bearingA.mu", Fixed, "1", 0.015, Some(0.0),
+        "Coulomb friction coefficient mu of bearing A (>= 0)",
+    ) => field!(Real, params.bearing[0].params.friction_coefficient),
+    BEARING_A_R = 126: real_parameter(
+        "bearingA.R", Fixed, "m", 9.7e-3, Some(0.0),
+        "Journal radius R at bearing A's contact (slip velocity v_t + R Omega; >= 0)",
+    ) => field!(Real, params.bearing[0].params.contact_radius),
+    BEARING_A_XS = 127: real_parameter(
+        "bearingA.xs", Fixed, "m", 0.0, None,
+        "Misalignment of bearing A's centre, x",
+    ) => field!(Real, params.bearing[0].params.misalignment[0]),
+    BEARING_A_YS = 128: real_parameter(
+        "bearingA.ys", Fixed, "m", 0.0, None,
+        "Misalignment of bearing A's centre, y",
+    ) => field!(Real, params.bearing[0].params.misalignment[1]),
+    BEARING_B_Z = 130: real_parameter(
+        "bearingB.z", Fixed, "m", 0.12, None,
+        "Axial station z of auxiliary bearing B from the mass centre's plane",
+    ) => field!(Real, params.bearing[1].z),
+    BEARING_B_CLEARANCE = 131: real_parameter(
+        "bearingB.clearance", Fixed, "m", 3.0e-4, Some(0.0),
+        "Radial clearance c of auxiliary bearing B (> 0)",
+    ) => field!(Real, params.bearing[1].params.clearance),
+    BEARING_B_KH = 132: real_parameter(
+        "bearingB.kH", Fixed, "N/m1.5", 2.4e9, Some(0.0),
+        "Hertz contact stiffness kH of bearing B (N = kH delta^1.5 (1 + 1.5 alpha delta'); > 0)",
+    ) => field!(Real, params.bearing[1].params.hertz_stiffness),
+    BEARING_B_KC = 133: real_parameter(
+        "bearingB.kc", Fixed, "N/m", 1.0e7, Some(0.0),
+        "Contact stiffness kc of bearing B under the linear law (> 0)",
+    ) => field!(Real, params.bearing[1].params.linear_stiffness),
+    BEARING_B_ALPHA = 134: real_parameter(
+        "bearingB.alpha", Fixed, "s/m", 5.0, Some(0.0),
+        "Hunt-Crossley damping coefficient alpha of bearing B (Hertz law; >= 0)",
+    ) => field!(Real, params.bearing[1].params.hunt_crossley_alpha),
+    BEARING_B_MU = 135: real_parameter(
+        "bearingB.mu", Fixed, "1", 0.015, Some(0.0),
+        "Coulomb friction coefficient mu of bearing B (>= 0)",
+    ) => field!(Real, params.bearing[1].params.friction_coefficient),
+    BEARING_B_R = 136: real_parameter(
+        "bearingB.R", Fixed, "m", 9.7e-3, Some(0.0),
+        "Journal radius R at bearing B's contact (slip velocity v_t + R Omega; >= 0)",
+    ) => field!(Real, params.bearing[1].params.contact_radius),
+    BEARING_B_XS = 137: real_parameter(
+        "bearingB.xs", Fixed, "m", 0.0, None,
+        "Misalignment of bearing B's centre, x",
+    ) => field!(Real, params.bearing[1].params.misalignment[0]),
+    BEARING_B_YS = 138: real_parameter(
+        "bearingB.ys", Fixed, "m", 0.0, None,
+        "Misalignment of bearing B's centre, y",
+    ) => field!(Real, params.bearing[1].params.misalignment[1]),
+    CONTACT_LAW = 140: enum_parameter(
+        "contact.law",
+        type_of::<ContactLaw>(),
+        ContactLaw::Hertz.code(),
+        "Normal-force law of both bearings: linear = 1 (N = kc delta), hertz = 2 (Hertz with Hunt-Crossley damping)",
+    ) => Access::Integer { get: |m| m.contact_law, set: |m, v| m.contact_law = v },
+    CONTACT_V_SLIP = 141: real_parameter(
+        "contact.vSlip", Fixed, "m/s", 1.0e-3, Some(0.0),
+        "Slip speed below which both bearings' Coulomb friction ramps linearly to zero (the regularised friction; > 0)",
+    ) => field!(Real, slip_regularisation),
+    SOLVER_RTOL = 150: real_parameter(
+        "solver.rtol", Fixed, "1", 1.0e-8, None,
+        "Relative tolerance of the integrator (> 0); a tolerance given to fmi2SetupExperiment can only tighten it",
+    ).with_bounds(0.0, 1.0) => field!(Real, settings.rtol),
+    SOLVER_MAX_STEP = 151: real_parameter(
+        "solver.maxStep", Fixed, "s", 1.0e-3, None,
+        "Largest internal integrator step (> 0)",
+    ).with_min(0.0) => field!(Real, settings.max_step),
+    SOLVER_METHOD = 152: enum_parameter(
+        "solver.method",
+        type_of::<Method>(),
+        Method::Dop853.code(),
+        "Runge-Kutta pair: dopri5 = 1, dop853 = 2",
+    ) => Access::Integer { get: |m| m.method, set: |m, v| m.method = v },
+    // ---- states (settable before initialization)
+    ROTOR_X = 200: state("rotor.x", "m", 3e-4, "Geometric axis at the mass centre's plane, x") => Access::Real { get: |m| m.state()[state::X], set: |m, v| m.start[state::X] = v },
+    ROTOR_Y = 201: state("rotor.y", "m", 3e-4, "Geometric axis at the mass centre's plane, y") => Access::Real { get: |m| m.state()[state::Y], set: |m, v| m.start[state::Y] = v },
+    ROTOR_VX = 202: state("rotor.vx", "m/s", 0.26, "Velocity of the axis at the mass centre's plane, x") => Access::Real { get: |m| m.state()[state::VX], set: |m, v| m.start[state::VX] = v },
+    ROTOR_VY = 203: state("rotor.vy", "m/s", 0.26, "Velocity of the axis at the mass centre's plane, y") => Access::Real { get: |m| m.state()[state::VY], set: |m, v| m.start[state::VY] = v },
+    ROTOR_BETA_X = 204: state("rotor.betaX", "rad", 2.5e-3, "Tilt beta_x about the x axis") => Access::Real { get: |m| m.state()[state::BETA_X], set: |m, v| m.start[state::BETA_X] = v },
+    ROTOR_BETA_Y = 205: state("rotor.betaY", "rad", 2.5e-3, "Tilt beta_y about the y axis") => Access::Real { get: |m| m.state()[state::BETA_Y], set: |m, v| m.start[state::BETA_Y] = v },
+    ROTOR_W_X = 206: state("rotor.wX", "rad/s", 2.1, "Tilt rate omega_x = d(beta_x)/dt") => Access::Real { get: |m| m.state()[state::W_X], set: |m, v| m.start[state::W_X] = v },
+    ROTOR_W_Y = 207: state("rotor.wY", "rad/s", 2.1, "Tilt rate omega_y = d(beta_y)/dt") => Access::Real { get: |m| m.state()[state::W_Y], set: |m, v| m.start[state::W_Y] = v },
+    ROTOR_THETA = 208: state("rotor.theta", "rad", 1.0, "Unbalance phase theta, d(theta)/dt = Omega") => Access::Real { get: |m| m.state()[state::THETA], set: |m, v| m.start[state::THETA] = v },
+}
+
+/// The whole interface, what both modelDescription.xml files are rendered from.
+pub const INTERFACE: Interface = Interface::new(model_info(), VARIABLES, ENUMERATIONS, UNITS);
+
+/// The interface GUID, computed at compile time from the table by the function the XML
+/// writers use.
+pub const GUID: Guid = INTERFACE.guid();
+
+/// Everything of the description besides the tables.
+pub const fn model_info() -> ModelInfo {
+    ModelInfo {
+        model_name: "RotorTwoBearings",
+        model_identifier: "RotorTwoBearings",
+        description: "Rigid rotor in two bearing planes (tilt, gyroscopic coupling, static and couple unbalance) on two AMBs, dropping into its two auxiliary bearings (fixed mounts and races, regularised friction), prescribed spin speed; first version: FMI 2.0 Co-Simulation",
+        version: "0.1.0",
+        author: "RotorAuxBearing developers",
+        copyright: "Copyright (c) RotorAuxBearing developers",
+        license: "MIT OR Apache-2.0",
+        generation_tool: "RotorTwoBearings (model_description crate)",
+        // From the centre with the AMBs on and gravity off: the unbalance orbit; 0.2 s.
+        default_experiment: DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 0.2,
+            step_size: 1e-4,
+            tolerance: 1e-8,
+        },
+        co_simulation: Some(CoSimulationCapabilities::BASE),
+        model_exchange: None,
+        log_categories: STANDARD_LOG_CATEGORIES,
+        number_of_event_indicators: 0,
+        event_indicators: &[],
+        continuous_states: &[],
+        real_types: REAL_TYPES,
+    }
+}
+
+#[cfg(test)]
+mod tests;
