@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Builds and packages both FMUs of the workspace, each as an FMI 2.0 archive
-# (out/RotorAuxBearing.fmu, out/AmbController.fmu) and an FMI 3.0 archive of the same shared
-# library (out/fmi3/RotorAuxBearing.fmu, out/fmi3/AmbController.fmu; docs/fmi3.md).
+# Builds and packages the FMUs of the workspace, each as an FMI 2.0 archive
+# (out/RotorAuxBearing.fmu, out/AmbController.fmu, out/RotorTwoBearings.fmu) and an FMI 3.0
+# archive of the same shared library (out/fmi3/<model>.fmu; docs/fmi3.md).
 # - `cargo build --workspace --release`: the development build (target/release/), which the Rust
 #   tests load;
 # - `cargo zigbuild --target x86_64-unknown-linux-gnu.2.17`: the SHIPPED libraries
@@ -34,7 +34,7 @@ zig_include_args() {
 echo "[build-fmu] cargo zigbuild --release --target $SHIPPED_TARGET.$GLIBC_BASELINE (the shipped libraries)"
 BINDGEN_EXTRA_CLANG_ARGS="$(zig_include_args)" \
     cargo zigbuild --release --target "$SHIPPED_TARGET.$GLIBC_BASELINE" \
-    -p rotor_aux_bearing_fmu -p amb_controller_fmu
+    -p rotor_aux_bearing_fmu -p amb_controller_fmu -p rotor_two_bearings_fmu
 SHIPPED="target/$SHIPPED_TARGET/release"
 
 # The library must load with glibc 2.17: no symbol may carry a newer GLIBC_x.y version.
@@ -96,3 +96,4 @@ package() {
 }
 package RotorAuxBearing "$SHIPPED/librotor_aux_bearing_fmu.so" "${plot_args[@]}"
 package AmbController "$SHIPPED/libamb_controller_fmu.so"
+package RotorTwoBearings "$SHIPPED/librotor_two_bearings_fmu.so"

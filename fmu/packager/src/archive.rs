@@ -63,6 +63,16 @@ current-to-force nonlinearity or the negative stiffness of a real magnetic beari
     "libc and quick-xml"
 );
 
+/// documentation/licenses/LICENSE.txt of RotorTwoBearings.fmu.
+pub const TWO_PLANES_LICENSE_TXT: &str = license_txt!(
+    "RotorTwoBearings FMU",
+    "====================",
+    "model is a rigid-rotor idealisation (small tilts, fixed auxiliary-bearing mounts and races,
+regularised friction, prescribed spin); check its assumptions (documentation/index.html)
+before relying on its results.",
+    "nalgebra, libc, fmi-sys, quick-xml"
+);
+
 /// The entries of `<model_identifier>.fmu` of `standard`, in archive order: its
 /// modelDescription.xml, one shared library per platform in the order of `libraries`,
 /// documentation/index.html and the licence.

@@ -1,4 +1,4 @@
-//! docs/interface.md: the interface of both FMUs, rendered from their variable tables (the
+//! docs/interface.md: the interface of every FMU, rendered from their variable tables (the
 //! same tables as modelDescription.xml). The test below fails when the committed file and the
 //! tables disagree; `UPDATE_DOCS=1 cargo test -p fmu_packager interface_doc` rewrites it.
 
@@ -11,10 +11,11 @@ use crate::product::{Product, ALL};
 pub fn interface_markdown() -> String {
     let mut md = String::from(
         "# The interface\n\n\
-         <!-- Generated from src/interface.rs and models/amb_controller/src/interface.rs by \
+         <!-- Generated from src/interface.rs, models/amb_controller/src/interface.rs and \
+         models/rotor_two_bearings/src/interface.rs by \
          fmu/packager/src/interface_doc.rs; do not edit by hand: \
          `UPDATE_DOCS=1 cargo test -p fmu_packager interface_doc` rewrites it. -->\n\n\
-         The variables of the project's two FMUs, exactly as their modelDescription.xml \
+         The variables of the project's FMUs, exactly as their modelDescription.xml \
          declares them. Names are structured (`component.quantity`), units are SI, and each \
          table has one value-reference space for all base types. The rotor's model and its \
          parameters' sources are in docs/model.md; how each variable is bound to the model \

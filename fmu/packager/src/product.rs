@@ -7,7 +7,7 @@ use model_description::{BaseType, Interface, ModelInfo};
 
 use crate::plot::Series;
 
-use crate::archive::{CONTROLLER_LICENSE_TXT, ROTOR_LICENSE_TXT};
+use crate::archive::{CONTROLLER_LICENSE_TXT, ROTOR_LICENSE_TXT, TWO_PLANES_LICENSE_TXT};
 use crate::documentation::ROTOR_EQUATIONS;
 
 /// One FMU of the project.
@@ -68,14 +68,46 @@ pub const AMB_CONTROLLER: Product = Product {
     default_run: default_run::<amb_controller::AmbController>,
 };
 
+pub const ROTOR_TWO_BEARINGS: Product = Product {
+    interface: rotor_two_bearings::interface::INTERFACE,
+    guid: rotor_two_bearings::GUID,
+    equations_html: TWO_PLANES_EQUATIONS,
+    experiment_note: "all parameters and inputs at their defaults (AMBs on, gravity off), \
+                      starting from rest on the centred axis.",
+    license_txt: TWO_PLANES_LICENSE_TXT,
+    plot_outputs: &["rotor.x", "rotor.y", "bearingA.x", "bearingB.x"],
+    default_run: default_run::<rotor_two_bearings::RotorTwoBearings>,
+};
+
 /// Every product, by model identifier.
-pub const ALL: [&Product; 2] = [&ROTOR_AUX_BEARING, &AMB_CONTROLLER];
+pub const ALL: [&Product; 3] = [&ROTOR_AUX_BEARING, &AMB_CONTROLLER, &ROTOR_TWO_BEARINGS];
 
 pub fn by_identifier(identifier: &str) -> Option<&'static Product> {
     ALL.iter()
         .copied()
         .find(|p| p.model_identifier() == identifier)
 }
+
+const TWO_PLANES_EQUATIONS: &str = r#"
+<h2>Equations</h2>
+<p>The rigid rotor in two bearing planes (small tilts; the project's docs/two-planes.md): the
+geometric axis at the mass centre's plane (x, y) and the tilts (&beta;<sub>x</sub>,
+&beta;<sub>y</sub>), the axis at station z being u(z) = (x + z &beta;<sub>y</sub>, y &minus; z
+&beta;<sub>x</sub>). With the station forces F<sub>k</sub> at z<sub>k</sub> (the AMBs A and B,
+the auxiliary bearings A and B), the unbalance forces and moments, and gravity:</p>
+<pre>
+m (x'', y'')                     = &Sigma; F_k + F_u + (0, &minus;m g)
+I_t &beta;_x'' + I_p (&Omega; &beta;_y)' = &minus;&Sigma; z_k F_ky + M_ux
+I_t &beta;_y'' &minus; I_p (&Omega; &beta;_x)' =  &Sigma; z_k F_kx + M_uy
+&theta;' = &Omega;                       (&Omega; = drive.Omega, prescribed)
+</pre>
+<p>Each AMB is a spring&ndash;damper k, d at its station (switched off by
+<code>ambA.active</code> = false) plus the external force <code>ambA.Fx</code>,
+<code>ambA.Fy</code>. Each auxiliary bearing is RotorAuxBearing's contact (Hertz with
+Hunt&ndash;Crossley damping or linear, regularised Coulomb friction, fixed mount and race) at
+its station. Every contact onset and loss is located inside the communication step; the inputs
+are held over a step.</p>
+"#;
 
 const CONTROLLER_EQUATIONS: &str = r#"
 <h2>Equations</h2>
