@@ -56,3 +56,13 @@ def test_a_drop_with_the_ambs_off_touches_both_bearings(two_planes_path):
     )
     assert result["bearingA.count"][-1] >= 1
     assert result["bearingB.count"][-1] >= 1
+
+
+def test_the_fmi3_archive_validates():
+    fmu3 = OUT / "fmi3" / "RotorTwoBearings.fmu"
+    if not fmu3.is_file():
+        pytest.fail(f"{fmu3} is missing: run scripts/build-fmu.sh first")
+    assert validate_fmu(str(fmu3)) == []
+    result = simulate_fmu(str(fmu3), fmi_type="CoSimulation", stop_time=0.01,
+                          output=["rotor.x"])
+    assert np.all(np.isfinite(result["rotor.x"]))
