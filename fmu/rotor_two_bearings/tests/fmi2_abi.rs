@@ -176,6 +176,66 @@ fn a_bad_parameter_is_an_error_naming_it() {
     fmu.expect_one(ERROR, &["ambB.z = -0.1", "the same station as ambA.z"]);
 }
 
+/// The planar RotorAuxBearing FMU's drop through its C ABI (regularised friction, rtol 1e-13).
+fn planar_fmu_drop() -> Vec<(f64, f64, Vec<i32>)> {
+    use rotor_aux_bearing::interface::{friction_model, vr as planar};
+    let reference = PLANAR.instantiate("planar", false);
+    let reals = [planar::GRAVITY, planar::SOLVER_RTOL];
+    assert_eq!(reference.set_real(&reals, &[9.81, 1e-13]), OK);
+    let friction = [planar::CONTACT_FRICTION_MODEL];
+    assert_eq!(
+        reference.set_integer(&friction, &[friction_model::REGULARISED]),
+        OK
+    );
+    reference.initialize();
+    drop_series(
+        &reference,
+        planar::ROTOR_X,
+        planar::ROTOR_Y,
+        &[planar::AMB_ACTIVE],
+        &[planar::CONTACT_COUNT],
+    )
+}
+
+/// The same drop of the planar `Simulation` in-process (the planar FMU's defaults: its
+/// parameters' defaults with the regularised friction, Omega = 857 rad/s), stepped on the same
+/// grid with the AMB switched off before the step at t = 0.01 s.
+fn planar_simulation_drop() -> Vec<(f64, f64, Vec<i32>)> {
+    use rotor_aux_bearing::model::system::state;
+    use rotor_aux_bearing::model::{FrictionModel, Inputs, Parameters, Ramp};
+    use rotor_aux_bearing::simulation::Simulation;
+    use rotor_aux_bearing::solver::SolverSettings;
+    let mut p = Parameters {
+        gravity: 9.81,
+        ..Parameters::default()
+    };
+    p.bearing.friction_model = FrictionModel::Regularised;
+    let inputs = Inputs {
+        drive_speed: Ramp::constant(857.0),
+        ..Inputs::default()
+    };
+    let settings = SolverSettings {
+        rtol: 1e-13,
+        ..SolverSettings::default()
+    };
+    let mut sim = Simulation::new(p, inputs, settings, 0.0, [0.0; state::COUNT]).expect("valid");
+    let h = 1e-4;
+    (0..400)
+        .map(|k| {
+            if k == 100 {
+                sim.set_inputs(Inputs {
+                    amb_active: false,
+                    ..*sim.inputs()
+                });
+            }
+            sim.advance_to((k + 1) as f64 * h).expect("integrates");
+            let y = sim.state();
+            let count = sim.system().contact_count as i32;
+            (y[state::X], y[state::Y], vec![count])
+        })
+        .collect()
+}
+
 /// What a drop records at each communication point: rotor.x, rotor.y and the contact counts.
 fn drop_series(
     fmu: &Fmu,
@@ -207,32 +267,21 @@ fn drop_series(
 /// each bearing's contact count equals the planar contact.count at every point. Both at
 /// solver.rtol = 1e-13 (the two integrations agree to their truncation error, not bit for
 /// bit: models/rotor_two_bearings/tests/contacts.rs). Measured differences print with
-/// `--nocapture`.
+/// `--nocapture`. The references: the planar `Simulation` in-process always, and the planar
+/// FMU's library whenever it is in this target directory (as after `cargo build --workspace
+/// --release`; the test prints whether it was).
 #[test]
 fn row_22_symmetric_drop_equals_the_planar_fmu() {
-    use rotor_aux_bearing::interface::{friction_model, vr as planar};
-    let planar_path = PLANAR.path();
-    let Ok(path) = planar_path else {
-        panic!(
-            "the planar FMU's library is needed (build it with `cargo build --release -p \
-             rotor_aux_bearing_fmu`): {}",
-            planar_path.unwrap_err()
-        );
-    };
-    println!("planar library: {}", path.display());
-    let reference = PLANAR.instantiate("planar", false);
-    assert_eq!(
-        reference.set_real(&[planar::GRAVITY, planar::SOLVER_RTOL], &[9.81, 1e-13]),
-        OK
-    );
-    assert_eq!(
-        reference.set_integer(
-            &[planar::CONTACT_FRICTION_MODEL],
-            &[friction_model::REGULARISED]
-        ),
-        OK
-    );
-    reference.initialize();
+    // The planar Simulation in-process always; the planar FMU's library when it is there.
+    let mut references = vec![("the planar Simulation", planar_simulation_drop())];
+    match PLANAR.path() {
+        Ok(path) if path.is_file() => {
+            println!("planar library: {}", path.display());
+            references.push(("the planar FMU", planar_fmu_drop()));
+        }
+        Ok(path) => println!("the planar library is missing: {}", path.display()),
+        Err(why) => println!("the planar library is missing: {why}"),
+    }
     let rotor = ROTOR.instantiate("rotor", false);
     assert_eq!(
         rotor.set_real(&[vr::GRAVITY, vr::SOLVER_RTOL], &[9.81, 1e-13]),
@@ -247,13 +296,6 @@ fn row_22_symmetric_drop_equals_the_planar_fmu() {
     ];
     assert_eq!(rotor.set_real(&halves, &[1.2e9, 1.2e9, 5e6, 5e6]), OK);
     rotor.initialize();
-    let expected = drop_series(
-        &reference,
-        planar::ROTOR_X,
-        planar::ROTOR_Y,
-        &[planar::AMB_ACTIVE],
-        &[planar::CONTACT_COUNT],
-    );
     let got = drop_series(
         &rotor,
         vr::ROTOR_X,
@@ -262,23 +304,26 @@ fn row_22_symmetric_drop_equals_the_planar_fmu() {
         &[vr::BEARING_A_COUNT, vr::BEARING_B_COUNT],
     );
     let c = 3e-4;
-    let mut worst = 0.0_f64;
-    let mut count_mismatch = Vec::new();
-    for (k, (a, b)) in got.iter().zip(&expected).enumerate() {
-        worst = worst.max((a.0 - b.0).abs().max((a.1 - b.1).abs()) / c);
-        if a.2 != vec![b.2[0]; 2] {
-            count_mismatch.push((k, a.clone(), b.clone()));
+    for (name, expected) in &references {
+        let mut worst = 0.0_f64;
+        let mut count_mismatch = Vec::new();
+        for (k, (a, b)) in got.iter().zip(expected).enumerate() {
+            worst = worst.max((a.0 - b.0).abs().max((a.1 - b.1).abs()) / c);
+            if a.2 != vec![b.2[0]; 2] {
+                count_mismatch.push((k, a.clone(), b.clone()));
+            }
         }
+        let onsets = expected.last().unwrap().2[0];
+        println!(
+            "row 22 through the C ABI against {name}: {onsets} onsets in each, largest |dx|, \
+             |dy| = {worst:.2e} c"
+        );
+        assert!(
+            count_mismatch.is_empty(),
+            "{name}: {:?}",
+            &count_mismatch[..count_mismatch.len().min(5)]
+        );
+        assert!(onsets >= 2, "{name}: the drop must bounce: {onsets} onsets");
+        assert!(worst <= 1e-9, "{name}: |dx|, |dy| = {worst:e} c");
     }
-    assert!(
-        count_mismatch.is_empty(),
-        "{:?}",
-        &count_mismatch[..count_mismatch.len().min(5)]
-    );
-    let onsets = expected.last().unwrap().2[0];
-    println!(
-        "row 22 through the C ABI: {onsets} onsets in each FMU, largest |dx|, |dy| = {worst:.2e} c"
-    );
-    assert!(onsets >= 2, "the drop must bounce: {onsets} onsets");
-    assert!(worst <= 1e-9, "|dx|, |dy| = {worst:e} c");
 }
