@@ -54,42 +54,14 @@ codes! {
     drive_mode: DriveMode { SPEED = Speed, TORQUE = Torque }
 }
 
-pub const UNITS: &[Unit] = &[
-    si_units::ONE,
-    si_units::KILOGRAM,
-    si_units::KILOGRAM_METRE2,
-    si_units::METRE,
-    si_units::SECOND,
-    si_units::METRE_PER_SECOND,
-    si_units::METRE_PER_SECOND2,
-    si_units::RADIAN,
-    si_units::RADIAN_PER_SECOND,
-    si_units::NEWTON,
-    si_units::NEWTON_PER_METRE,
-    si_units::NEWTON_SECOND_PER_METRE,
-    // kg m^-0.5 s^-2: no whole-number exponents, so no BaseUnit element
-    si_units::unit("N/m1.5", None),
-    si_units::unit("s/m", si(0, -1, 1, 0)),
-    si_units::unit("J", si(1, 2, -2, 0)),
+pub const UNITS: &[Unit] = rotor_units![
     si_units::unit("W", si(1, 2, -3, 0)),
     si_units::NEWTON_METRE,
     si_units::NEWTON_METRE_SECOND_PER_RADIAN,
     si_units::unit("rad/s2", si(0, 0, -2, 1)),
 ];
 
-pub const REAL_TYPES: &[RealType] = &[
-    si_units::typed("Mass", "kg"),
-    si_units::LENGTH,
-    si_units::TIME,
-    si_units::typed("Velocity", "m/s"),
-    si_units::typed("Acceleration", "m/s2"),
-    si_units::typed("Angle", "rad"),
-    si_units::ANGULAR_VELOCITY,
-    si_units::FORCE,
-    si_units::SPRING_CONSTANT,
-    si_units::DAMPING_CONSTANT,
-    si_units::typed("Energy", "J"),
-];
+pub const REAL_TYPES: &[RealType] = rotor_real_types![];
 
 /// Start values of the table by name, for code that wants one. The clearance, the AMB
 /// stiffness and the rotor mass are the one place of their literal (their rows use these):
@@ -958,12 +930,7 @@ pub const EVENT_INDICATORS: &[fmi3::EventIndicator] = &[
 /// `numberOfEventIndicators`: [`EVENT_INDICATORS`].
 pub const NUMBER_OF_EVENT_INDICATORS: u32 = EVENT_INDICATORS.len() as u32;
 
-/// The whole interface, what both modelDescription.xml files are rendered from.
-pub const INTERFACE: Interface = Interface::new(model_info(), VARIABLES, ENUMERATIONS, UNITS);
-
-/// The interface GUID (FMI 2.0 `guid`, FMI 3.0 `instantiationToken`), computed at compile
-/// time from the table by the function the XML writers use.
-pub const GUID: Guid = INTERFACE.guid();
+declare_interface!();
 
 /// The Real parameter rows of the physics, each with the field it sets (the studies' flags,
 /// scenario keys and sweepable parameters).
@@ -1055,24 +1022,18 @@ pub const LOG_CATEGORIES: &[LogCategory] = STANDARD_LOG_CATEGORIES;
 
 /// Everything of the description besides the tables.
 pub const fn model_info() -> ModelInfo {
+    // At the default drive speed (eta = 1.0) the steady orbit of the contact-free linear
+    // system (e eta^2 / (2 zeta eta) ~ 0.84 mm) exceeds the clearance (0.3 mm), so the run from
+    // rest grows its orbit until it touches the bearing: 0.5 s shows the touchdown and what
+    // follows.
+    let base = ModelInfo::project(
+        "RotorAuxBearing",
+        "AMB-supported rigid rotor touching down in its auxiliary bearing (planar, after Xie, Nordmann, Aeschlimann): unbalance, Hertz/Hunt-Crossley or linear contact with Coulomb or stick-slip friction, fixed or compliant bearing mount, fixed or rotating race, prescribed spin speed or spin driven by a torque",
+        "RotorAuxBearing build.rs (model_description crate)",
+        DefaultExperiment::new(0.0, 0.5, 1e-4, 1e-8),
+        REAL_TYPES,
+    );
     ModelInfo {
-        model_name: "RotorAuxBearing",
-        model_identifier: "RotorAuxBearing",
-        description: "AMB-supported rigid rotor touching down in its auxiliary bearing (planar, after Xie, Nordmann, Aeschlimann): unbalance, Hertz/Hunt-Crossley or linear contact with Coulomb or stick-slip friction, fixed or compliant bearing mount, fixed or rotating race, prescribed spin speed or spin driven by a torque",
-        version: "0.1.0",
-        author: "RotorAuxBearing developers",
-        copyright: "Copyright (c) RotorAuxBearing developers",
-        license: "MIT OR Apache-2.0",
-        generation_tool: "RotorAuxBearing build.rs (model_description crate)",
-        // At the default drive speed (eta = 1.0) the steady orbit of the contact-free linear
-        // system (e eta^2 / (2 zeta eta) ~ 0.84 mm) exceeds the clearance (0.3 mm), so the run from rest grows its
-        // orbit until it touches the bearing: 0.5 s shows the touchdown and what follows.
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 0.5,
-            step_size: 1e-4,
-            tolerance: 1e-8,
-        },
         co_simulation: Some(CoSimulationCapabilities {
             can_interpolate_inputs: true,
             max_output_derivative_order: 1,
@@ -1087,11 +1048,10 @@ pub const fn model_info() -> ModelInfo {
             can_serialize_fmu_state: true,
             provides_directional_derivative: false,
         }),
-        log_categories: LOG_CATEGORIES,
         number_of_event_indicators: NUMBER_OF_EVENT_INDICATORS,
         event_indicators: EVENT_INDICATORS,
         continuous_states: CONTINUOUS_STATES,
-        real_types: REAL_TYPES,
+        ..base
     }
 }
 
@@ -1108,8 +1068,8 @@ mod tests {
 
     #[test]
     fn table_passes_the_fmi_checks() {
-        check_table(&model_info(), VARIABLES, ENUMERATIONS, UNITS).unwrap();
-        check_table_fmi3(&model_info(), VARIABLES, ENUMERATIONS, UNITS).unwrap();
+        // The FMI 2.0 and 3.0 rules (docs/fmi-conformance.md), every broken one listed.
+        INTERFACE.check().unwrap();
     }
 
     #[test]

@@ -395,6 +395,122 @@ pub mod si_units {
     pub const KILOGRAM_METRE2: Unit = unit("kg.m2", si(1, 2, 0, 0));
     pub const NEWTON_METRE: Unit = unit("N.m", si(1, 2, -2, 0));
     pub const NEWTON_METRE_SECOND_PER_RADIAN: Unit = unit("N.m.s/rad", si(1, 2, -1, -1));
+
+    // Contact units. The Hertz stiffness is kg m^-0.5 s^-2: no whole-number exponents, so no
+    // BaseUnit element.
+    pub const HERTZ_STIFFNESS: Unit = unit("N/m1.5", None);
+    pub const SECOND_PER_METRE: Unit = unit("s/m", si(0, -1, 1, 0));
+    pub const JOULE: Unit = unit("J", si(1, 2, -2, 0));
+
+    /// The unit list of a rotor-in-contact FMU (RotorAuxBearing, RotorTwoBearings): the units
+    /// both use, then `extra`, as a `&'static [Unit]`.
+    #[macro_export]
+    macro_rules! rotor_units {
+        ($($extra:expr),* $(,)?) => {
+            &[
+                $crate::si_units::ONE,
+                $crate::si_units::KILOGRAM,
+                $crate::si_units::KILOGRAM_METRE2,
+                $crate::si_units::METRE,
+                $crate::si_units::SECOND,
+                $crate::si_units::METRE_PER_SECOND,
+                $crate::si_units::METRE_PER_SECOND2,
+                $crate::si_units::RADIAN,
+                $crate::si_units::RADIAN_PER_SECOND,
+                $crate::si_units::NEWTON,
+                $crate::si_units::NEWTON_PER_METRE,
+                $crate::si_units::NEWTON_SECOND_PER_METRE,
+                $crate::si_units::HERTZ_STIFFNESS,
+                $crate::si_units::SECOND_PER_METRE,
+                $crate::si_units::JOULE,
+                $($extra),*
+            ]
+        };
+    }
+}
+
+/// The declared types of a rotor-in-contact FMU (RotorAuxBearing, RotorTwoBearings), then
+/// `extra`, as a `&'static [RealType]`.
+#[macro_export]
+macro_rules! rotor_real_types {
+    ($($extra:expr),* $(,)?) => {
+        &[
+            $crate::si_units::typed("Mass", "kg"),
+            $crate::si_units::LENGTH,
+            $crate::si_units::TIME,
+            $crate::si_units::typed("Velocity", "m/s"),
+            $crate::si_units::typed("Acceleration", "m/s2"),
+            $crate::si_units::typed("Angle", "rad"),
+            $crate::si_units::ANGULAR_VELOCITY,
+            $crate::si_units::FORCE,
+            $crate::si_units::SPRING_CONSTANT,
+            $crate::si_units::DAMPING_CONSTANT,
+            $crate::si_units::typed("Energy", "J"),
+            $($extra),*
+        ]
+    };
+}
+
+/// Declares an FMU's `INTERFACE` (what both modelDescription.xml files are rendered from)
+/// and its `GUID` (computed at compile time from the table by the function the XML writers
+/// use), from the `model_info()` const fn and the tables of the module it stands in.
+#[macro_export]
+macro_rules! declare_interface {
+    () => {
+        /// The whole interface, what both modelDescription.xml files are rendered from.
+        pub const INTERFACE: $crate::Interface =
+            $crate::Interface::new(model_info(), VARIABLES, ENUMERATIONS, UNITS);
+
+        /// The interface GUID (FMI 2.0 `guid`, FMI 3.0 `instantiationToken`), computed at
+        /// compile time from the table by the function the XML writers use.
+        pub const GUID: $crate::Guid = INTERFACE.guid();
+    };
+}
+
+impl DefaultExperiment {
+    /// From `start_time` to `stop_time` in steps of `step_size` at relative tolerance
+    /// `tolerance`.
+    pub const fn new(start_time: f64, stop_time: f64, step_size: f64, tolerance: f64) -> Self {
+        DefaultExperiment {
+            start_time,
+            stop_time,
+            step_size,
+            tolerance,
+        }
+    }
+}
+
+impl ModelInfo {
+    /// An FMU of this project whose model name is its identifier: version 0.1.0, the project's
+    /// author, copyright and licence, the standard log categories, Co-Simulation with the base
+    /// capabilities and nothing of Model Exchange (no event indicators or continuous states).
+    /// An FMU that has more sets those fields and takes the rest from here (`..`).
+    pub const fn project(
+        identifier: &'static str,
+        description: &'static str,
+        generation_tool: &'static str,
+        default_experiment: DefaultExperiment,
+        real_types: &'static [RealType],
+    ) -> ModelInfo {
+        ModelInfo {
+            model_name: identifier,
+            model_identifier: identifier,
+            description,
+            version: "0.1.0",
+            author: "RotorAuxBearing developers",
+            copyright: "Copyright (c) RotorAuxBearing developers",
+            license: "MIT OR Apache-2.0",
+            generation_tool,
+            default_experiment,
+            co_simulation: Some(CoSimulationCapabilities::BASE),
+            model_exchange: None,
+            log_categories: STANDARD_LOG_CATEGORIES,
+            number_of_event_indicators: 0,
+            event_indicators: &[],
+            continuous_states: &[],
+            real_types,
+        }
+    }
 }
 
 impl Variable {

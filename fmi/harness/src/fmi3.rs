@@ -249,6 +249,24 @@ impl Fmu3 {
         Fmu3 { c, api, log }
     }
 
+    /// Asserts what a Co-Simulation-only FMU's FMI 3.0 library does: `fmi3GetVersion` is
+    /// "3.0", and `fmi3InstantiateModelExchange` returns NULL with one message naming it
+    /// (docs/fmi-conformance.md, "Instantiation").
+    pub fn assert_co_simulation_only(api: &'static Api, token: &str) {
+        let version = unsafe { std::ffi::CStr::from_ptr((api.fmi3GetVersion.unwrap())()) };
+        assert_eq!(version.to_str(), Ok("3.0"));
+        let me = Fmu3::model_exchange(api, token, false);
+        assert!(me.c.is_null());
+        let records = me.log.take();
+        assert_eq!(records.len(), 1, "{records:#?}");
+        assert!(
+            records[0]
+                .message
+                .starts_with("fmi3InstantiateModelExchange"),
+            "{records:#?}"
+        );
+    }
+
     pub fn enter_initialization_mode(
         &self,
         tolerance: Option<f64>,

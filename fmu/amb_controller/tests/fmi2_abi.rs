@@ -45,11 +45,7 @@ fn the_dynamic_symbol_table_exports_only_fmi_functions() {
 
 #[test]
 fn every_co_simulation_function_resolves_and_no_model_exchange_one() {
-    let api = CONTROLLER.api();
-    assert!(api.do_step.is_some() && api.get_string_status.is_some());
-    assert!(api.set_time.is_none() && api.get_derivatives.is_none());
-    let version = unsafe { CStr::from_ptr((api.get_version.unwrap())()) };
-    assert_eq!(version.to_str(), Ok("2.0"));
+    CONTROLLER.assert_co_simulation_only();
 }
 
 /// fmi2Instantiate with `fmu_type` and `guid`, logging into `recorder`; the component.
@@ -121,18 +117,13 @@ fn with_spin_speed() -> Fmu {
 /// controller never sees it (the glue checks it: docs/fmi-conformance.md).
 #[test]
 fn non_finite_sensor_inputs_are_errors_naming_function_variable_and_value() {
-    for (value, text) in NON_FINITE {
-        for (input, name) in [
-            (vr::SENSOR_OMEGA, "'sensor.Omega' (vr 3)"),
-            (vr::SENSOR_X, "'sensor.x' (vr 1)"),
-        ] {
-            let fmu = with_spin_speed();
-            assert_eq!(fmu.set_real(&[input], &[value]), ERROR);
-            let r = fmu.expect_one(ERROR, &["fmi2SetReal", name, "finite"]);
-            assert!(r.message.contains(&format!("= {text}")), "{r:?}");
-            assert_eq!(fmu.real(vr::SENSOR_OMEGA), 7.0, "unchanged");
-        }
-    }
+    assert_non_finite_refused(
+        with_spin_speed,
+        vr::SENSOR_OMEGA,
+        "'sensor.Omega' (vr 3)",
+        7.0,
+    );
+    assert_non_finite_refused(with_spin_speed, vr::SENSOR_X, "'sensor.x' (vr 1)", 0.0);
 }
 
 /// A refused drive parameter names itself and its value once.

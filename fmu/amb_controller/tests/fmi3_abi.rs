@@ -47,15 +47,7 @@ fn initialized(event_mode: bool, early_return: bool) -> Fmu3 {
 #[test]
 fn every_fmi3_function_resolves_and_model_exchange_is_refused() {
     assert_eq!(NAMES.len(), 75);
-    let version = unsafe { std::ffi::CStr::from_ptr((api().fmi3GetVersion.unwrap())()) };
-    assert_eq!(version.to_str(), Ok("3.0"));
-    let me = Fmu3::model_exchange(api(), TOKEN, false);
-    assert!(me.c.is_null());
-    let records = me.log.take();
-    assert_eq!(records.len(), 1, "{records:#?}");
-    assert!(records[0]
-        .message
-        .starts_with("fmi3InstantiateModelExchange"));
+    Fmu3::assert_co_simulation_only(api(), TOKEN);
     // A Model Exchange function on a Co-Simulation instance in Event Mode (a state where the
     // function exists): refused as belonging to the other interface type.
     let f = initialized(true, true);

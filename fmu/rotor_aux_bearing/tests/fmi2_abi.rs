@@ -599,20 +599,12 @@ fn fixed_parameters_can_be_set_before_initialization() {
 
 #[test]
 fn non_finite_reals_are_refused_naming_the_variable_and_value() {
-    for (value, text) in NON_FINITE {
-        for state in [St::Instantiated, St::InitializationMode, St::StepComplete] {
-            let f = in_state(state);
-            assert_eq!(f.set_real(&[vr::AMB_FX], &[value]), ERROR);
-            let r = f.expect_one(ERROR, &["fmi2SetReal", "'amb.Fx' (vr 1)", text, "finite"]);
-            assert!(r.message.contains(&format!("= {text}")), "{r:?}");
-            assert_eq!(f.real(vr::AMB_FX), 7.0, "unchanged");
-        }
-        // A tunable parameter between steps.
-        let f = in_state(St::StepComplete);
-        assert_eq!(f.set_real(&[vr::AMB_K], &[value]), ERROR);
-        f.expect_one(ERROR, &["fmi2SetReal", "'amb.k' (vr 103)", text, "finite"]);
-        assert_eq!(f.real(vr::AMB_K), 3e6, "unchanged");
+    for state in [St::Instantiated, St::InitializationMode, St::StepComplete] {
+        assert_non_finite_refused(|| in_state(state), vr::AMB_FX, "'amb.Fx' (vr 1)", 7.0);
     }
+    // A tunable parameter between steps.
+    let between_steps = || in_state(St::StepComplete);
+    assert_non_finite_refused(between_steps, vr::AMB_K, "'amb.k' (vr 103)", 3e6);
 }
 
 #[test]

@@ -6,7 +6,6 @@
 //! Run with `cargo test --release -p rotor_two_bearings_fmu`.
 
 use std::collections::BTreeSet;
-use std::ffi::CStr;
 
 use fmi_harness::fmi2::*;
 use rotor_two_bearings::interface::vr;
@@ -29,11 +28,7 @@ fn the_dynamic_symbol_table_exports_only_fmi_functions() {
 
 #[test]
 fn every_co_simulation_function_resolves_and_no_model_exchange_one() {
-    let api = ROTOR.api();
-    assert!(api.do_step.is_some() && api.get_string_status.is_some());
-    assert!(api.set_time.is_none() && api.get_derivatives.is_none());
-    let version = unsafe { CStr::from_ptr((api.get_version.unwrap())()) };
-    assert_eq!(version.to_str(), Ok("2.0"));
+    ROTOR.assert_co_simulation_only();
 }
 
 #[test]
@@ -137,19 +132,13 @@ fn fmu_state_round_trips() {
 /// variable; the model never sees it.
 #[test]
 fn non_finite_inputs_are_errors_naming_the_variable() {
-    for (value, text) in NON_FINITE {
-        for (input, name) in [
-            (vr::DRIVE_OMEGA, "'drive.Omega' (vr 1)"),
-            (vr::AMB_B_FY, "'ambB.Fy' (vr 7)"),
-        ] {
-            let fmu = ROTOR.instantiate("rotor", false);
-            fmu.initialize();
-            assert_eq!(fmu.set_real(&[input], &[value]), ERROR);
-            let r = fmu.expect_one(ERROR, &["fmi2SetReal", name, "finite"]);
-            assert!(r.message.contains(&format!("= {text}")), "{r:?}");
-            assert_eq!(fmu.real(vr::DRIVE_OMEGA), 857.0, "unchanged");
-        }
-    }
+    let initialized = || {
+        let fmu = ROTOR.instantiate("rotor", false);
+        fmu.initialize();
+        fmu
+    };
+    assert_non_finite_refused(initialized, vr::DRIVE_OMEGA, "'drive.Omega' (vr 1)", 857.0);
+    assert_non_finite_refused(initialized, vr::AMB_B_FY, "'ambB.Fy' (vr 7)", 0.0);
 }
 
 /// A bad parameter is refused by fmi2ExitInitializationMode with fmi2Error and the physics'

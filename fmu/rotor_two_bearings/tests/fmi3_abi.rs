@@ -21,15 +21,7 @@ fn api() -> &'static Api {
 
 #[test]
 fn the_version_resolves_and_model_exchange_is_refused() {
-    let version = unsafe { std::ffi::CStr::from_ptr((api().fmi3GetVersion.unwrap())()) };
-    assert_eq!(version.to_str(), Ok("3.0"));
-    let me = Fmu3::model_exchange(api(), TOKEN, false);
-    assert!(me.c.is_null());
-    let records = me.log.take();
-    assert_eq!(records.len(), 1, "{records:#?}");
-    assert!(records[0]
-        .message
-        .starts_with("fmi3InstantiateModelExchange"));
+    Fmu3::assert_co_simulation_only(api(), TOKEN);
 }
 
 /// Gravity on, the AMBs switched off after 5 ms: every output after every step equals the

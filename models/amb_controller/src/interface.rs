@@ -258,39 +258,18 @@ model_description::variable_table! {
     ) => field!(Real, drive.inertia),
 }
 
-/// The whole interface, what both modelDescription.xml files are rendered from.
-pub const INTERFACE: Interface = Interface::new(model_info(), VARIABLES, ENUMERATIONS, UNITS);
-
-/// The interface GUID, computed at compile time from the table by the function the XML
-/// writers use.
-pub const GUID: Guid = INTERFACE.guid();
+declare_interface!();
 
 /// Everything of the description besides the tables.
 pub const fn model_info() -> ModelInfo {
-    ModelInfo {
-        model_name: "AmbController",
-        model_identifier: "AmbController",
-        description: "PID position controller of an AMB-levitated rotor (per axis x and y, filtered derivative, force saturation, power loss at tFail) with a drive-speed ramp command and a speed loop commanding the drive torque (also 0 from tFail on); pairs with RotorAuxBearing (amb.active = false; drive.mode = torque for the torque command)",
-        version: "0.1.0",
-        author: "RotorAuxBearing developers",
-        copyright: "Copyright (c) RotorAuxBearing developers",
-        license: "MIT OR Apache-2.0",
-        generation_tool: "AmbController build.rs (model_description crate)",
-        // Alone it only shows its open-loop output for the held default inputs; the closed
-        // loop with RotorAuxBearing is in docs/closed-loop.md.
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 0.8,
-            // The closed loop's communication step (docs/communication-step.md).
-            step_size: 5e-5,
-            tolerance: 1e-8,
-        },
-        co_simulation: Some(CoSimulationCapabilities::BASE),
-        model_exchange: None,
-        log_categories: STANDARD_LOG_CATEGORIES,
-        number_of_event_indicators: 0,
-        event_indicators: &[],
-        continuous_states: &[],
-        real_types: REAL_TYPES,
-    }
+    // Alone it only shows its open-loop output for the held default inputs; the closed loop
+    // with RotorAuxBearing is in docs/closed-loop.md. The step is the closed loop's
+    // communication step (docs/communication-step.md).
+    ModelInfo::project(
+        "AmbController",
+        "PID position controller of an AMB-levitated rotor (per axis x and y, filtered derivative, force saturation, power loss at tFail) with a drive-speed ramp command and a speed loop commanding the drive torque (also 0 from tFail on); pairs with RotorAuxBearing (amb.active = false; drive.mode = torque for the torque command)",
+        "AmbController build.rs (model_description crate)",
+        DefaultExperiment::new(0.0, 0.8, 5e-5, 1e-8),
+        REAL_TYPES,
+    )
 }

@@ -83,12 +83,10 @@ pub fn couple_unbalance_moment(
     omega_dot: f64,
     psi: f64,
 ) -> Vector2<f64> {
-    let (sin, cos) = psi.sin_cos();
-    let (a, b) = (
-        inertia_difference * chi * omega * omega,
-        inertia_difference * chi * omega_dot,
-    );
-    Vector2::new(-(a * sin - b * cos), a * cos + b * sin)
+    // The same rotating load as the static unbalance's with amplitude (I_t − I_p) χ at ψ,
+    // turned by +90°: (M_ux, M_uy) = (−F_y, F_x).
+    let f = unbalance_force(inertia_difference, chi, omega, omega_dot, psi);
+    Vector2::new(-f.y, f.x)
 }
 
 #[cfg(test)]

@@ -27,38 +27,9 @@ const fn type_of<E: Enumerated>() -> usize {
     enumeration_index(ENUMERATIONS, E::ENUMERATION.name)
 }
 
-pub const UNITS: &[Unit] = &[
-    si_units::ONE,
-    si_units::KILOGRAM,
-    si_units::KILOGRAM_METRE2,
-    si_units::METRE,
-    si_units::SECOND,
-    si_units::METRE_PER_SECOND,
-    si_units::METRE_PER_SECOND2,
-    si_units::RADIAN,
-    si_units::RADIAN_PER_SECOND,
-    si_units::NEWTON,
-    si_units::NEWTON_PER_METRE,
-    si_units::NEWTON_SECOND_PER_METRE,
-    // kg m^-0.5 s^-2: no whole-number exponents, so no BaseUnit element
-    si_units::unit("N/m1.5", None),
-    si_units::unit("s/m", si(0, -1, 1, 0)),
-    si_units::unit("J", si(1, 2, -2, 0)),
-];
+pub const UNITS: &[Unit] = rotor_units![];
 
-pub const REAL_TYPES: &[RealType] = &[
-    si_units::typed("Mass", "kg"),
-    si_units::LENGTH,
-    si_units::TIME,
-    si_units::typed("Velocity", "m/s"),
-    si_units::typed("Acceleration", "m/s2"),
-    si_units::typed("Angle", "rad"),
-    si_units::ANGULAR_VELOCITY,
-    si_units::FORCE,
-    si_units::SPRING_CONSTANT,
-    si_units::DAMPING_CONSTANT,
-    si_units::typed("Energy", "J"),
-];
+pub const REAL_TYPES: &[RealType] = rotor_real_types![];
 
 model_description::variable_table! {
     accessors: Access<RotorTwoBearings>;
@@ -248,39 +219,18 @@ model_description::variable_table! {
     ROTOR_THETA = 208: state("rotor.theta", "rad", 1.0, "Unbalance phase theta, d(theta)/dt = Omega") => Access::Real { get: |m| m.state()[state::THETA], set: |m, v| m.start[state::THETA] = v },
 }
 
-/// The whole interface, what both modelDescription.xml files are rendered from.
-pub const INTERFACE: Interface = Interface::new(model_info(), VARIABLES, ENUMERATIONS, UNITS);
-
-/// The interface GUID, computed at compile time from the table by the function the XML
-/// writers use.
-pub const GUID: Guid = INTERFACE.guid();
+declare_interface!();
 
 /// Everything of the description besides the tables.
 pub const fn model_info() -> ModelInfo {
-    ModelInfo {
-        model_name: "RotorTwoBearings",
-        model_identifier: "RotorTwoBearings",
-        description: "Rigid rotor in two bearing planes (tilt, gyroscopic coupling, static and couple unbalance) on two AMBs, dropping into its two auxiliary bearings (fixed mounts and races, regularised friction), prescribed spin speed; first version: FMI 2.0 Co-Simulation",
-        version: "0.1.0",
-        author: "RotorAuxBearing developers",
-        copyright: "Copyright (c) RotorAuxBearing developers",
-        license: "MIT OR Apache-2.0",
-        generation_tool: "RotorTwoBearings (model_description crate)",
-        // From the centre with the AMBs on and gravity off: the unbalance orbit; 0.2 s.
-        default_experiment: DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 0.2,
-            step_size: 1e-4,
-            tolerance: 1e-8,
-        },
-        co_simulation: Some(CoSimulationCapabilities::BASE),
-        model_exchange: None,
-        log_categories: STANDARD_LOG_CATEGORIES,
-        number_of_event_indicators: 0,
-        event_indicators: &[],
-        continuous_states: &[],
-        real_types: REAL_TYPES,
-    }
+    // From the centre with the AMBs on and gravity off: the unbalance orbit; 0.2 s.
+    ModelInfo::project(
+        "RotorTwoBearings",
+        "Rigid rotor in two bearing planes (tilt, gyroscopic coupling, static and couple unbalance) on two AMBs, dropping into its two auxiliary bearings (fixed mounts and races, regularised friction), prescribed spin speed; first version: FMI 2.0 Co-Simulation",
+        "RotorTwoBearings (model_description crate)",
+        DefaultExperiment::new(0.0, 0.2, 1e-4, 1e-8),
+        REAL_TYPES,
+    )
 }
 
 #[cfg(test)]

@@ -56,6 +56,16 @@ impl FmuLibrary {
         self.load_once(&LOADED, Api::load)
     }
 
+    /// Asserts what a Co-Simulation-only FMU's FMI 2.0 library exports: `fmi2DoStep` and the
+    /// status getters but no Model Exchange function, and `fmi2GetVersion` is "2.0".
+    pub fn assert_co_simulation_only(&self) {
+        let api = self.api();
+        assert!(api.do_step.is_some() && api.get_string_status.is_some());
+        assert!(api.set_time.is_none() && api.get_derivatives.is_none());
+        let version = unsafe { std::ffi::CStr::from_ptr((api.get_version.unwrap())()) };
+        assert_eq!(version.to_str(), Ok("2.0"));
+    }
+
     /// A Co-Simulation instance with the right GUID, no resources and `loggingOn` as given.
     pub fn instantiate(&self, name: &str, logging_on: bool) -> Fmu {
         Fmu::instantiate(
@@ -101,4 +111,19 @@ pub fn output_bits(f: &Fmu, variables: &[model_description::Variable]) -> Vec<u6
         .chain(i.iter().map(|&x| x as u32 as u64))
         .chain(b.iter().map(|&x| x as u32 as u64))
         .collect()
+}
+
+/// Asserts that each non-finite value ([`NON_FINITE`]) set on the Real `vr` of a new instance
+/// from `make` is refused with fmi2Error and one message naming fmi2SetReal, the variable
+/// (`name`, e.g. "'amb.Fx' (vr 1)") and the value, and that `vr` then still reads `keeps`
+/// (docs/fmi-conformance.md, "State machine": non-finite Reals are errors naming the variable
+/// and value; a refused set changes nothing).
+pub fn assert_non_finite_refused(make: impl Fn() -> Fmu, vr: u32, name: &str, keeps: f64) {
+    for (value, text) in NON_FINITE {
+        let f = make();
+        assert_eq!(f.set_real(&[vr], &[value]), ERROR, "{name} = {text}");
+        let r = f.expect_one(ERROR, &["fmi2SetReal", name, text, "finite"]);
+        assert!(r.message.contains(&format!("= {text}")), "{r:?}");
+        assert_eq!(f.real(vr).to_bits(), keeps.to_bits(), "{name} unchanged");
+    }
 }

@@ -5,8 +5,8 @@ use fmi_core::CoSimModel;
 
 #[test]
 fn the_table_is_valid_fmi() {
-    check_table(&model_info(), VARIABLES, ENUMERATIONS, UNITS).unwrap();
-    check_table_fmi3(&model_info(), VARIABLES, ENUMERATIONS, UNITS).unwrap();
+    // The FMI 2.0 and 3.0 rules (docs/fmi-conformance.md), every broken one listed.
+    INTERFACE.check().unwrap();
 }
 
 #[test]

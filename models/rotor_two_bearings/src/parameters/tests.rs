@@ -17,66 +17,29 @@ fn tilt_stiffness_of_the_defaults() {
 #[test]
 fn impossible_values_are_rejected_by_name() {
     type Spoil = fn(&mut Parameters);
+    use Problem::*;
+    // One row a case: (spoil, name, problem).
+    #[rustfmt::skip]
     let cases: [(Spoil, &str, Problem); 19] = [
-        (|p| p.mass = 0.0, "rotor.m", Problem::NotPositive),
-        (|p| p.mass = -3.0, "rotor.m", Problem::NotPositive),
-        (|p| p.mass = f64::NAN, "rotor.m", Problem::NotFinite),
-        (|p| p.eccentricity = -1e-6, "rotor.e", Problem::Negative),
-        (|p| p.polar_inertia = 0.0, "rotor.Ip", Problem::NotPositive),
-        (
-            |p| p.transverse_inertia = -0.017,
-            "rotor.It",
-            Problem::NotPositive,
-        ),
-        (
-            |p| p.transverse_inertia = f64::INFINITY,
-            "rotor.It",
-            Problem::NotFinite,
-        ),
-        (|p| p.couple_angle = -1e-4, "rotor.chi", Problem::Negative),
-        (
-            |p| p.couple_phase = f64::NAN,
-            "rotor.phiChi",
-            Problem::NotFinite,
-        ),
-        (
-            |p| p.gravity = f64::NEG_INFINITY,
-            "gravity",
-            Problem::NotFinite,
-        ),
-        (|p| p.amb[A].z = f64::NAN, "ambA.z", Problem::NotFinite),
-        (|p| p.amb[A].stiffness = -1.0, "ambA.k", Problem::Negative),
-        (|p| p.amb[B].damping = -1.0, "ambB.d", Problem::Negative),
-        (
-            |p| p.amb[B].stiffness = f64::INFINITY,
-            "ambB.k",
-            Problem::NotFinite,
-        ),
-        (
-            |p| p.amb[B].z = p.amb[A].z,
-            "ambB.z",
-            Problem::SameStationAs("ambA.z"),
-        ),
-        (
-            |p| p.bearing[A].params.clearance = 0.0,
-            "bearingA.clearance",
-            Problem::NotPositive,
-        ),
-        (
-            |p| p.bearing[B].params.clearance = -3e-4,
-            "bearingB.clearance",
-            Problem::NotPositive,
-        ),
-        (
-            |p| p.bearing[B].z = f64::NAN,
-            "bearingB.z",
-            Problem::NotFinite,
-        ),
-        (
-            |p| p.bearing[A].z = p.bearing[B].z,
-            "bearingB.z",
-            Problem::SameStationAs("bearingA.z"),
-        ),
+        (|p| p.mass = 0.0, "rotor.m", NotPositive),
+        (|p| p.mass = -3.0, "rotor.m", NotPositive),
+        (|p| p.mass = f64::NAN, "rotor.m", NotFinite),
+        (|p| p.eccentricity = -1e-6, "rotor.e", Negative),
+        (|p| p.polar_inertia = 0.0, "rotor.Ip", NotPositive),
+        (|p| p.transverse_inertia = -0.017, "rotor.It", NotPositive),
+        (|p| p.transverse_inertia = f64::INFINITY, "rotor.It", NotFinite),
+        (|p| p.couple_angle = -1e-4, "rotor.chi", Negative),
+        (|p| p.couple_phase = f64::NAN, "rotor.phiChi", NotFinite),
+        (|p| p.gravity = f64::NEG_INFINITY, "gravity", NotFinite),
+        (|p| p.amb[A].z = f64::NAN, "ambA.z", NotFinite),
+        (|p| p.amb[A].stiffness = -1.0, "ambA.k", Negative),
+        (|p| p.amb[B].damping = -1.0, "ambB.d", Negative),
+        (|p| p.amb[B].stiffness = f64::INFINITY, "ambB.k", NotFinite),
+        (|p| p.amb[B].z = p.amb[A].z, "ambB.z", SameStationAs("ambA.z")),
+        (|p| p.bearing[A].params.clearance = 0.0, "bearingA.clearance", NotPositive),
+        (|p| p.bearing[B].params.clearance = -3e-4, "bearingB.clearance", NotPositive),
+        (|p| p.bearing[B].z = f64::NAN, "bearingB.z", NotFinite),
+        (|p| p.bearing[A].z = p.bearing[B].z, "bearingB.z", SameStationAs("bearingA.z")),
     ];
     for (spoil, name, problem) in cases {
         let mut p = Parameters::default();
@@ -122,92 +85,31 @@ fn inactive_amb_drops_out_of_the_sums() {
 /// model are refused as such.
 #[test]
 fn impossible_bearing_values_are_rejected_by_name() {
-    type Spoil = fn(&mut Parameters);
-    let cases: [(Spoil, &str, Problem); 16] = [
-        (
-            |p| p.bearing[A].params.hertz_stiffness = 0.0,
-            "bearingA.kH",
-            Problem::NotPositive,
-        ),
-        (
-            |p| p.bearing[B].params.linear_stiffness = -1.0,
-            "bearingB.kc",
-            Problem::NotPositive,
-        ),
-        (
-            |p| p.bearing[A].params.hunt_crossley_alpha = -5.0,
-            "bearingA.alpha",
-            Problem::Negative,
-        ),
-        (
-            |p| p.bearing[B].params.friction_coefficient = -0.1,
-            "bearingB.mu",
-            Problem::Negative,
-        ),
-        (
-            |p| p.bearing[A].params.contact_radius = -1e-3,
-            "bearingA.R",
-            Problem::Negative,
-        ),
-        (
-            |p| p.bearing[B].params.misalignment[0] = f64::NAN,
-            "bearingB.xs",
-            Problem::NotFinite,
-        ),
-        (
-            |p| p.bearing[A].params.misalignment[1] = f64::INFINITY,
-            "bearingA.ys",
-            Problem::NotFinite,
-        ),
-        (
-            |p| p.bearing[B].params.slip_regularisation = 0.0,
-            "contact.vSlip",
-            Problem::NotPositive,
-        ),
-        (
-            |p| p.bearing[A].params.bearing_mass = 0.0,
-            "bearingA.m",
-            Problem::NotPositive,
-        ),
-        (
-            |p| p.bearing[B].params.mount_stiffness = -1.0,
-            "bearingB.k",
-            Problem::NotPositive,
-        ),
-        (
-            |p| p.bearing[A].params.mount_damping = -1.0,
-            "bearingA.d",
-            Problem::Negative,
-        ),
-        (
-            |p| p.bearing[B].params.race_inertia = 0.0,
-            "bearingB.race.J",
-            Problem::NotPositive,
-        ),
-        (
-            |p| p.bearing[A].params.race_drag_coulomb = -1e-3,
-            "bearingA.race.dragCoulomb",
-            Problem::Negative,
-        ),
-        (
-            |p| p.bearing[B].params.mount = Mount::Compliant,
-            "bearingB.mount",
-            Problem::NotYetModelled,
-        ),
-        (
-            |p| p.bearing[A].params.race_model = RaceModel::Rotating,
-            "race.motion",
-            Problem::NotYetModelled,
-        ),
-        (
-            |p| p.bearing[B].params.friction_model = FrictionModel::StickSlip,
-            "contact.frictionModel",
-            Problem::NotYetModelled,
-        ),
+    use Problem::*;
+    type Spoil = fn(&mut BearingParameters);
+    // One row a case: (bearing, spoil, name, problem).
+    #[rustfmt::skip]
+    let cases: [(usize, Spoil, &str, Problem); 16] = [
+        (A, |b| b.hertz_stiffness = 0.0, "bearingA.kH", NotPositive),
+        (B, |b| b.linear_stiffness = -1.0, "bearingB.kc", NotPositive),
+        (A, |b| b.hunt_crossley_alpha = -5.0, "bearingA.alpha", Negative),
+        (B, |b| b.friction_coefficient = -0.1, "bearingB.mu", Negative),
+        (A, |b| b.contact_radius = -1e-3, "bearingA.R", Negative),
+        (B, |b| b.misalignment[0] = f64::NAN, "bearingB.xs", NotFinite),
+        (A, |b| b.misalignment[1] = f64::INFINITY, "bearingA.ys", NotFinite),
+        (B, |b| b.slip_regularisation = 0.0, "contact.vSlip", NotPositive),
+        (A, |b| b.bearing_mass = 0.0, "bearingA.m", NotPositive),
+        (B, |b| b.mount_stiffness = -1.0, "bearingB.k", NotPositive),
+        (A, |b| b.mount_damping = -1.0, "bearingA.d", Negative),
+        (B, |b| b.race_inertia = 0.0, "bearingB.race.J", NotPositive),
+        (A, |b| b.race_drag_coulomb = -1e-3, "bearingA.race.dragCoulomb", Negative),
+        (B, |b| b.mount = Mount::Compliant, "bearingB.mount", NotYetModelled),
+        (A, |b| b.race_model = RaceModel::Rotating, "race.motion", NotYetModelled),
+        (B, |b| b.friction_model = FrictionModel::StickSlip, "contact.frictionModel", NotYetModelled),
     ];
-    for (spoil, name, problem) in cases {
+    for (bearing, spoil, name, problem) in cases {
         let mut p = Parameters::default();
-        spoil(&mut p);
+        spoil(&mut p.bearing[bearing].params);
         let err = p.validate().expect_err(name);
         assert_eq!((err.name, err.problem), (name, problem), "{err}");
         assert!(err.to_string().contains(name), "{err}");

@@ -5,6 +5,18 @@ use rotor_aux_bearing::solver::HybridSystem;
 use super::*;
 use crate::state::STATE_NAMES;
 
+/// The default rotor without static unbalance and with both AMBs off.
+fn free_balanced() -> Parameters {
+    let mut params = Parameters {
+        eccentricity: 0.0,
+        ..Parameters::default()
+    };
+    for amb in &mut params.amb {
+        amb.active = false;
+    }
+    params
+}
+
 fn rotor(params: Parameters, drive: SpeedRamp) -> TwoPlaneRotor {
     let inputs = Inputs {
         drive,
@@ -87,13 +99,7 @@ fn symmetric_rotor_without_tilt_has_the_planar_right_hand_side() {
 /// gives m x'' = F_x and I_t β_y'' = z F_x, I_t β_x'' = −z F_y (docs/two-planes.md section 2).
 #[test]
 fn an_extra_station_force_moves_and_tilts_the_rotor() {
-    let mut params = Parameters {
-        eccentricity: 0.0,
-        ..Parameters::default()
-    };
-    for amb in &mut params.amb {
-        amb.active = false;
-    }
+    let params = free_balanced();
     let r = rotor(params, SpeedRamp::constant(0.0));
     let f = StationForce {
         z: 0.12,
@@ -110,13 +116,7 @@ fn an_extra_station_force_moves_and_tilts_the_rotor() {
 /// β_y and β_y'' = 0 when nothing else acts; with β_x alone, I_t β_y'' = I_p Ω' β_x.
 #[test]
 fn gyroscopic_terms_carry_the_spin_acceleration() {
-    let mut params = Parameters {
-        eccentricity: 0.0,
-        ..Parameters::default()
-    };
-    for amb in &mut params.amb {
-        amb.active = false;
-    }
+    let params = free_balanced();
     let drive = SpeedRamp {
         omega: 500.0,
         slope: 1e4,
