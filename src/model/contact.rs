@@ -379,6 +379,69 @@ pub fn normal_force_rate(
     }
 }
 
+/// The compliant mount's spring–damper force on the bearing (N), −k2 x_b − d2 v_b, for its
+/// displacement `displacement` from the misaligned seat and its velocity `velocity`
+/// (docs/model.md section 2, "Mount").
+#[inline(always)]
+pub fn mount_force(
+    params: &BearingParameters,
+    displacement: Vector2<f64>,
+    velocity: Vector2<f64>,
+) -> Vector2<f64> {
+    -params.mount_stiffness * displacement - params.mount_damping * velocity
+}
+
+/// The compliant bearing's acceleration (m/s²): the mount's force `mount` less the contact
+/// force `contact` on the rotor (the bearing gets −F_c), over m_b, and gravity `gravity`.
+#[inline(always)]
+pub fn bearing_acceleration(
+    params: &BearingParameters,
+    mount: Vector2<f64>,
+    contact: Vector2<f64>,
+    gravity: Vector2<f64>,
+) -> Vector2<f64> {
+    (mount - contact) * (1.0 / params.bearing_mass) + gravity
+}
+
+/// The power dissipated by the mount's damper, d2 |v_b|² (W).
+#[inline(always)]
+pub fn mount_damping_rate(params: &BearingParameters, velocity: Vector2<f64>) -> f64 {
+    params.mount_damping * velocity.norm_squared()
+}
+
+/// The compliant bearing's energy (J): ½ m_b |v_b|² + ½ k2 |x_b|² + m_b g y_b.
+#[inline(always)]
+pub fn mount_energy(
+    params: &BearingParameters,
+    displacement: Vector2<f64>,
+    velocity: Vector2<f64>,
+    gravity: f64,
+) -> f64 {
+    0.5 * params.bearing_mass * (velocity.x * velocity.x + velocity.y * velocity.y)
+        + 0.5
+            * params.mount_stiffness
+            * (displacement.x * displacement.x + displacement.y * displacement.y)
+        + params.bearing_mass * gravity * displacement.y
+}
+
+/// The rotating race (docs/model.md 8.1): ω_r' from J ω_r' = −R_r f − T_d(ω_r), with `friction`
+/// the friction force along t on the rotor (the race gets −f), and the drag's power
+/// T_d ω_r (W).
+#[inline(always)]
+pub fn race_acceleration(params: &BearingParameters, race_speed: f64, friction: f64) -> (f64, f64) {
+    let drag = params.race_drag(race_speed);
+    (
+        (-params.race_radius() * friction - drag) / params.race_inertia,
+        drag * race_speed,
+    )
+}
+
+/// The race's kinetic energy ½ J ω_r² (J).
+#[inline(always)]
+pub fn race_energy(params: &BearingParameters, race_speed: f64) -> f64 {
+    0.5 * params.race_inertia * race_speed * race_speed
+}
+
 /// Elastic energy stored in the contact at penetration δ > 0 (J): ½ kc δ² or 2/5 kH δ^{5/2}.
 pub fn elastic_energy(params: &BearingParameters, penetration: f64) -> f64 {
     if penetration <= 0.0 {

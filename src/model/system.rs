@@ -4,9 +4,10 @@
 use nalgebra::Vector2;
 
 use super::contact::{
-    contact_force, damping_event, elastic_energy, gap_event, normal_force_rate, slip_acceleration,
-    slip_velocity, whirl_ratio, whirl_ratio_rate, ContactForce, Kinematics, RaceSurface,
-    Tangential, BACKWARD_WHIRL_RATIO,
+    bearing_acceleration, contact_force, damping_event, elastic_energy, gap_event,
+    mount_damping_rate, mount_energy, mount_force, normal_force_rate, race_acceleration,
+    race_energy, slip_acceleration, slip_velocity, whirl_ratio, whirl_ratio_rate, ContactForce,
+    Kinematics, RaceSurface, Tangential, BACKWARD_WHIRL_RATIO,
 };
 use super::parameters::{DriveMode, FrictionModel, Mount, Parameters, RaceModel};
 use crate::solver::{HybridSystem, IndexSet};
@@ -711,8 +712,7 @@ impl RotorSystem {
         let mount = match shape.mount {
             Mount::Fixed => Vector2::zeros(),
             Mount::Compliant => {
-                -p.mount_stiffness * Vector2::new(y[XB], y[YB])
-                    - p.mount_damping * Vector2::new(y[VXB], y[VYB])
+                mount_force(p, Vector2::new(y[XB], y[YB]), Vector2::new(y[VXB], y[VYB]))
             }
         };
         BodyForces {
@@ -852,15 +852,18 @@ impl RotorSystem {
             e += 0.5 * p.amb_stiffness * (y[X] * y[X] + y[Y] * y[Y]);
         }
         if p.mount == Mount::Compliant {
-            e += 0.5 * p.bearing_mass * (y[VXB] * y[VXB] + y[VYB] * y[VYB])
-                + 0.5 * p.mount_stiffness * (y[XB] * y[XB] + y[YB] * y[YB])
-                + p.bearing_mass * p.gravity * y[YB];
+            e += mount_energy(
+                p,
+                Vector2::new(y[XB], y[YB]),
+                Vector2::new(y[VXB], y[VYB]),
+                p.gravity,
+            );
         }
         if self.mode.in_contact {
             e += elastic_energy(p, kin.penetration);
         }
         if p.race_model == RaceModel::Rotating {
-            e += 0.5 * p.race_inertia * y[OMEGA_R] * y[OMEGA_R];
+            e += race_energy(p, y[OMEGA_R]);
         }
         e
     }
@@ -956,7 +959,7 @@ impl RotorSystem {
                 dydt[VYB] = 0.0;
             }
             Mount::Compliant => {
-                let accel_b = (f.mount - f.contact.force) * (1.0 / p.bearing_mass) + gravity;
+                let accel_b = bearing_acceleration(p, f.mount, f.contact.force, gravity);
                 dydt[XB] = y[VXB];
                 dydt[YB] = y[VYB];
                 dydt[VXB] = accel_b.x;
@@ -966,13 +969,7 @@ impl RotorSystem {
         // J ω_r' = R_r f - T_d with f = -(friction along t on the rotor).
         let (race_accel, race_drag_rate) = match shape.race {
             RaceModel::Fixed => (0.0, 0.0),
-            RaceModel::Rotating => {
-                let drag = p.race_drag(y[OMEGA_R]);
-                (
-                    (-p.race_radius() * f.contact.friction - drag) / p.race_inertia,
-                    drag * y[OMEGA_R],
-                )
-            }
+            RaceModel::Rotating => race_acceleration(p, y[OMEGA_R], f.contact.friction),
         };
         dydt[OMEGA_R] = race_accel;
         use quadrature as q;
@@ -989,7 +986,7 @@ impl RotorSystem {
         dqdt[q::EXTERNAL_WORK] = f.external.dot(&velocity);
         dqdt[q::MOUNT_DAMPING] = match shape.mount {
             Mount::Fixed => 0.0,
-            Mount::Compliant => p.mount_damping * bearing_velocity.norm_squared(),
+            Mount::Compliant => mount_damping_rate(p, bearing_velocity),
         };
         dqdt[q::RACE_DRAG] = race_drag_rate;
         dqdt[q::DRIVE_WORK] = f.drive_torque * f.drive_speed;

@@ -89,6 +89,7 @@ impl RotorTwoBearings {
     fn inputs(&self) -> Inputs {
         Inputs {
             drive: SpeedRamp::constant(self.omega),
+            drive_torque: 0.0,
             amb_force: self.amb_force.map(|[x, y]| Vector2::new(x, y)),
         }
     }
@@ -154,7 +155,7 @@ impl RotorTwoBearings {
             }
             None => {
                 let b = &self.params.bearing[k];
-                let kin = bearing_kinematics(b, &y);
+                let kin = bearing_kinematics(b, k, &y);
                 (kin, kin.penetration > 0.0, 0, 0.0, 0.0, 0.0)
             }
         };

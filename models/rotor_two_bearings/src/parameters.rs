@@ -1,7 +1,7 @@
 //! The two-plane rotor's parameters and their defaults (docs/two-planes.md section 3), and the
 //! check that rejects impossible values by their FMU variable names.
 
-use rotor_aux_bearing::model::{BearingParameters, FrictionModel, Mount, RaceModel};
+use rotor_aux_bearing::model::{BearingParameters, DriveMode, FrictionModel};
 
 /// One active magnetic bearing: its station on the rotor axis and its spring–damper, the same
 /// in x and y (docs/two-planes.md section 2).
@@ -57,6 +57,9 @@ pub struct Parameters {
     pub bearing: [AuxBearing; 2],
     /// `gravity`: g (m/s²) in −y, acting at the mass centre.
     pub gravity: f64,
+    /// `drive.mode`: the spin prescribed (speed) or a state driven by `drive.torque` and the
+    /// friction torques (torque; docs/two-planes.md section 2).
+    pub drive_mode: DriveMode,
 }
 
 impl Default for Parameters {
@@ -113,6 +116,8 @@ impl Default for Parameters {
             ],
             // Off, as in the paper.
             gravity: 0.0,
+            // The planar model's default.
+            drive_mode: DriveMode::Speed,
         }
     }
 }
@@ -176,7 +181,6 @@ const BEARING_NAMES: [BearingNames; 2] = [
         linear: "bearingA.kc",
         alpha: "bearingA.alpha",
         mu: "bearingA.mu",
-        mount: "bearingA.mount",
         mass: "bearingA.m",
         mount_stiffness: "bearingA.k",
         mount_damping: "bearingA.d",
@@ -193,7 +197,6 @@ const BEARING_NAMES: [BearingNames; 2] = [
         linear: "bearingB.kc",
         alpha: "bearingB.alpha",
         mu: "bearingB.mu",
-        mount: "bearingB.mount",
         mass: "bearingB.m",
         mount_stiffness: "bearingB.k",
         mount_damping: "bearingB.d",
@@ -215,7 +218,6 @@ struct BearingNames {
     linear: &'static str,
     alpha: &'static str,
     mu: &'static str,
-    mount: &'static str,
     mass: &'static str,
     mount_stiffness: &'static str,
     mount_damping: &'static str,
@@ -243,7 +245,7 @@ fn check_bearing(b: &BearingParameters, n: &BearingNames) -> Result<(), Paramete
     check(n.race_inertia, b.race_inertia, Positive)?;
     check(n.race_viscous, b.race_drag_viscous, NonNegative)?;
     check(n.race_coulomb, b.race_drag_coulomb, NonNegative)?;
-    // What this phase models: a fixed mount, a fixed race, the regularised friction.
+    // What this phase models: either mount, either race, the regularised friction.
     let not_yet = |name, code: i32| {
         Err(ParameterError {
             name,
@@ -251,12 +253,6 @@ fn check_bearing(b: &BearingParameters, n: &BearingNames) -> Result<(), Paramete
             problem: Problem::NotYetModelled,
         })
     };
-    if b.mount != Mount::Fixed {
-        return not_yet(n.mount, b.mount.code());
-    }
-    if b.race_model != RaceModel::Fixed {
-        return not_yet("race.motion", b.race_model.code());
-    }
     if b.friction_model != FrictionModel::Regularised {
         return not_yet("contact.frictionModel", b.friction_model.code());
     }

@@ -7,7 +7,10 @@ use rotor_aux_bearing::solver::HybridSystem;
 
 use crate::forces::{amb_force, couple_unbalance_moment, unbalance_force, Resultant, StationForce};
 use crate::parameters::{ParameterError, Parameters};
-use crate::state::{station, State, BETA_X, BETA_Y, N, THETA, VX, VY, W_X, W_Y, X, Y};
+use crate::state::{
+    station, State, BETA_X, BETA_Y, N, OMEGA, ROTOR_STATES, THETA, VX, VY, W_X, W_Y, X, Y,
+};
+use rotor_aux_bearing::solver::IndexSet;
 
 /// The prescribed spin Ω(t) = Ω0 + Ω' (t − t_ref) of speed mode (`drive.Omega` and its slope).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,11 +38,13 @@ impl SpeedRamp {
     }
 }
 
-/// The inputs of speed mode: the drive speed and each AMB's external force (`ambA.Fx`, `ambA.Fy`,
-/// `ambB.*`).
+/// The inputs: the drive speed (speed mode), the drive torque (torque mode) and each AMB's
+/// external force (`ambA.Fx`, `ambA.Fy`, `ambB.*`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs {
     pub drive: SpeedRamp,
+    /// `drive.torque`: T on the spin in torque mode (N m).
+    pub drive_torque: f64,
     pub amb_force: [Vector2<f64>; 2],
 }
 
@@ -47,6 +52,7 @@ impl Default for Inputs {
     fn default() -> Self {
         Inputs {
             drive: SpeedRamp::constant(857.0),
+            drive_torque: 0.0,
             amb_force: [Vector2::zeros(); 2],
         }
     }
@@ -120,6 +126,120 @@ impl TwoPlaneRotor {
         dydt
     }
 
+    /// The AMBs' power at `y`: the dampers' dissipation Σ_j d_j |u'(z_j)|² (active AMBs) and the
+    /// external inputs' power Σ_j F_in,j · u'(z_j) (W).
+    pub fn amb_powers(&self, y: &State) -> (f64, f64) {
+        let p = &self.params;
+        let mut damping = 0.0;
+        let mut external = 0.0;
+        for (amb, input) in p.amb.iter().zip(self.inputs.amb_force) {
+            let v = station(y, amb.z).velocity;
+            if amb.active {
+                damping += amb.damping * v.norm_squared();
+            }
+            external += input.dot(&v);
+        }
+        (damping, external)
+    }
+
+    /// The principal axis's tilt P = Φ + χ e^{iψ} (ψ = θ + φ_χ) and its rate, as (re, im)
+    /// pairs: docs/two-planes.md section 2, "Torque mode". Φ = β_y − i β_x.
+    fn principal_tilt(&self, y: &State, omega: f64) -> (Vector2<f64>, Vector2<f64>) {
+        let p = &self.params;
+        let (sin, cos) = (y[THETA] + p.couple_phase).sin_cos();
+        let chi = p.couple_angle;
+        (
+            Vector2::new(y[BETA_Y] + chi * cos, -y[BETA_X] + chi * sin),
+            Vector2::new(y[W_Y] - chi * omega * sin, -y[W_X] + chi * omega * cos),
+        )
+    }
+
+    /// The state derivative in torque mode (docs/two-planes.md section 2, "Torque mode"): the
+    /// Euler–Lagrange equations of
+    ///
+    /// L = ½ m |r_G'|² + ½ I_t |P'|² + ½ I_p θ'² + ½ I_p θ' Im(P P'*) − V,
+    ///
+    /// r_G = (x + e cos θ, y + e sin θ), P = Φ + χ e^{i(θ + φ_χ)}, V = m g y_G, with the AMBs
+    /// and the further station forces `extra` as generalised forces through u(z) and
+    /// `spin_torque` (the friction torques Σ R_k f_k) with the input `drive.torque` on θ. In
+    /// the coordinates (x, y, P, θ) the mass matrix couples θ'' to the translation (m e) and
+    /// to the tilt (½ I_p P); it is solved in closed form for θ'' = Ω' first.
+    pub fn torque_mode_derivatives(
+        &self,
+        t: f64,
+        y: &State,
+        extra: impl IntoIterator<Item = StationForce>,
+        spin_torque: f64,
+    ) -> State {
+        let _ = t;
+        let p = &self.params;
+        let (m, e, ip, it) = (
+            p.mass,
+            p.eccentricity,
+            p.polar_inertia,
+            p.transverse_inertia,
+        );
+        let omega = y[OMEGA];
+        let stations = Resultant::of(self.amb_forces(y).into_iter().chain(extra));
+        let (sin, cos) = y[THETA].sin_cos();
+        let (sin_psi, cos_psi) = (y[THETA] + p.couple_phase).sin_cos();
+        let chi = p.couple_angle;
+        let (tilt, rate) = self.principal_tilt(y, omega);
+        // Generalised forces: Q_r = ΣF − (0, m g); Q_P = Σ z F = (M_y, −M_x); on θ the drive,
+        // the friction torques, the stations' forces through ∂u(z)/∂θ = z χ (sin ψ, −cos ψ)
+        // and gravity through ∂y_G/∂θ = e cos θ.
+        let q_r = stations.force - Vector2::new(0.0, m * p.gravity);
+        let q_p = Vector2::new(stations.moment.y, -stations.moment.x);
+        let q_theta =
+            self.inputs.drive_torque + spin_torque + chi * (sin_psi * q_p.x - cos_psi * q_p.y)
+                - m * p.gravity * e * cos;
+        // The right-hand sides of the rows of r and P with θ'' = 0.
+        let rhs_r = q_r + m * e * omega * omega * Vector2::new(cos, sin);
+        let rhs_p = q_p + ip * omega * Vector2::new(-rate.y, rate.x);
+        // θ'' from the θ row with r'' and P'' eliminated: the m e² terms cancel.
+        let effective = ip - ip * ip * tilt.norm_squared() / (4.0 * it);
+        let omega_dot = (q_theta + e * (sin * q_r.x - cos * q_r.y)
+            - ip / (2.0 * it) * (tilt.y * rhs_p.x - tilt.x * rhs_p.y))
+            / effective;
+        let accel = (rhs_r + m * e * omega_dot * Vector2::new(sin, -cos)) / m;
+        let tilt_accel = (rhs_p + 0.5 * ip * omega_dot * Vector2::new(-tilt.y, tilt.x)) / it;
+        // Back to the geometric axis: β_y = P_re − χ cos ψ, β_x = χ sin ψ − P_im.
+        let mut dydt = [0.0; N];
+        dydt[X] = y[VX];
+        dydt[Y] = y[VY];
+        dydt[VX] = accel.x;
+        dydt[VY] = accel.y;
+        dydt[BETA_X] = y[W_X];
+        dydt[BETA_Y] = y[W_Y];
+        dydt[W_X] = chi * (omega_dot * cos_psi - omega * omega * sin_psi) - tilt_accel.y;
+        dydt[W_Y] = tilt_accel.x + chi * (omega * omega * cos_psi + omega_dot * sin_psi);
+        dydt[THETA] = omega;
+        dydt[OMEGA] = omega_dot;
+        dydt
+    }
+
+    /// The rotor's energy in torque mode at `y` (J): the kinetic energy of the Lagrangian of
+    /// [`Self::torque_mode_derivatives`], gravity on the mass centre and the active AMBs'
+    /// springs ½ k_j |u(z_j)|².
+    pub fn energy(&self, t: f64, y: &State) -> f64 {
+        let _ = t;
+        let p = &self.params;
+        let omega = y[OMEGA];
+        let (sin, cos) = y[THETA].sin_cos();
+        let e = p.eccentricity;
+        let vg = Vector2::new(y[VX] - e * omega * sin, y[VY] + e * omega * cos);
+        let (tilt, rate) = self.principal_tilt(y, omega);
+        let kinetic = 0.5 * p.mass * vg.norm_squared()
+            + 0.5 * p.transverse_inertia * rate.norm_squared()
+            + 0.5 * p.polar_inertia * omega * omega
+            + 0.5 * p.polar_inertia * omega * (tilt.y * rate.x - tilt.x * rate.y);
+        let springs: f64 = p
+            .active_ambs()
+            .map(|a| 0.5 * a.stiffness * station(y, a.z).position.norm_squared())
+            .sum();
+        kinetic + p.mass * p.gravity * (y[Y] + e * sin) + springs
+    }
+
     /// The conserved quantities of the free rotor at constant Ω (no station forces, no
     /// unbalance, no gravity): the transverse kinetic energy ½ m |v|² + ½ I_t (ω_x² + ω_y²)
     /// and the transverse angular momentum about the mass centre, (L_x, L_y) =
@@ -142,6 +262,11 @@ impl TwoPlaneRotor {
 impl HybridSystem<N, 0, 0> for TwoPlaneRotor {
     fn derivatives(&self, t: f64, y: &State, dydt: &mut State, _dqdt: &mut [f64; 0]) {
         *dydt = self.derivatives_with(t, y, []);
+    }
+
+    /// The rotor's nine states (speed mode: the bearings' states and Ω do not evolve).
+    fn evolving_states(&self) -> IndexSet {
+        IndexSet::prefix(ROTOR_STATES)
     }
 
     fn event_functions(

@@ -3,8 +3,12 @@
 
 use nalgebra::Vector2;
 
-/// Number of continuous states.
-pub const N: usize = 9;
+/// Number of continuous states: the rotor's [`ROTOR_STATES`], each bearing's five
+/// ([`BEARING_STATES`]) and the spin [`OMEGA`].
+pub const N: usize = 20;
+
+/// The rotor's translation, tilt and phase: the states of every configuration.
+pub const ROTOR_STATES: usize = 9;
 
 /// The state vector: see the index constants.
 pub type State = [f64; N];
@@ -28,6 +32,55 @@ pub const W_Y: usize = 7;
 /// `rotor.theta`: the unbalance phase θ, θ' = Ω (rad).
 pub const THETA: usize = 8;
 
+/// The indices of one auxiliary bearing's states (docs/two-planes.md section 6): its mount's
+/// displacement from its misaligned seat and velocity (evolving with a compliant mount, zero
+/// for a fixed one) and its race's spin ω_r (evolving with a rotating race, zero for a fixed
+/// one).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BearingStates {
+    /// `bearingA.mount.x`, `bearingA.mount.y` (m).
+    pub xb: usize,
+    pub yb: usize,
+    /// `bearingA.mount.vx`, `bearingA.mount.vy` (m/s).
+    pub vxb: usize,
+    pub vyb: usize,
+    /// `bearingA.race.omega` (rad/s).
+    pub omega_r: usize,
+}
+
+const fn bearing_states(k: usize) -> BearingStates {
+    let base = ROTOR_STATES + 5 * k;
+    BearingStates {
+        xb: base,
+        yb: base + 1,
+        vxb: base + 2,
+        vyb: base + 3,
+        omega_r: base + 4,
+    }
+}
+
+/// Bearing A's and B's states.
+pub const BEARING_STATES: [BearingStates; 2] = [bearing_states(0), bearing_states(1)];
+
+/// `rotor.Omega`: the spin Ω, a state in torque mode (docs/two-planes.md section 2, "Torque
+/// mode"); zero and not evolving in speed mode, where the input `drive.Omega` is the spin.
+pub const OMEGA: usize = ROTOR_STATES + 10;
+
+impl BearingStates {
+    /// The mount's displacement and velocity at `y`.
+    pub fn mount(&self, y: &State) -> StationMotion {
+        StationMotion {
+            position: Vector2::new(y[self.xb], y[self.yb]),
+            velocity: Vector2::new(y[self.vxb], y[self.vyb]),
+        }
+    }
+
+    /// The mount's acceleration from the state derivative `dydt`.
+    pub fn mount_acceleration(&self, dydt: &State) -> Vector2<f64> {
+        Vector2::new(dydt[self.vxb], dydt[self.vyb])
+    }
+}
+
 /// The FMU names of the states, in index order.
 pub const STATE_NAMES: [&str; N] = [
     "rotor.x",
@@ -39,6 +92,17 @@ pub const STATE_NAMES: [&str; N] = [
     "rotor.wX",
     "rotor.wY",
     "rotor.theta",
+    "bearingA.mount.x",
+    "bearingA.mount.y",
+    "bearingA.mount.vx",
+    "bearingA.mount.vy",
+    "bearingA.race.omega",
+    "bearingB.mount.x",
+    "bearingB.mount.y",
+    "bearingB.mount.vx",
+    "bearingB.mount.vy",
+    "bearingB.race.omega",
+    "rotor.Omega",
 ];
 
 /// Where the geometric axis is at one station and how fast it moves there.

@@ -5,14 +5,16 @@
 
 use rotor_aux_bearing::model::system::{quadrature as planar_quadrature, state as planar_state};
 use rotor_aux_bearing::model::{
-    BearingParameters, ContactLaw, FrictionModel, Inputs as PlanarInputs, Parameters as Planar,
-    Ramp,
+    BearingParameters, ContactLaw, FrictionModel, Inputs as PlanarInputs, Mount,
+    Parameters as Planar, RaceModel, Ramp,
 };
 use rotor_aux_bearing::simulation::Simulation;
 use rotor_aux_bearing::solver::{Integrator, SolverSettings};
 use rotor_two_bearings::contacts::{bearing_kinematics, event, quadrature};
 use rotor_two_bearings::parameters::{A, B};
-use rotor_two_bearings::state::{station, State, BETA_X, BETA_Y, N, THETA, VX, VY, W_X, X, Y};
+use rotor_two_bearings::state::{
+    station, State, BEARING_STATES, BETA_X, BETA_Y, N, THETA, VX, VY, W_X, X, Y,
+};
 use rotor_two_bearings::{Inputs, Parameters, SpeedRamp, TwoBearingSystem};
 
 type TwoPlaneIntegrator = Integrator<N, { quadrature::COUNT }, { event::COUNT }>;
@@ -70,7 +72,7 @@ fn row_26_static_load_split() {
     let expected = [(21.9744, 4.37660e-6), (10.9872, 2.75709e-6)];
     for (k, (n_expected, delta_expected)) in expected.into_iter().enumerate() {
         let n = sys.normal_force(k, t, &y).expect("bearing A or B");
-        let delta = bearing_kinematics(&p.bearing[k], &y).penetration;
+        let delta = bearing_kinematics(&p.bearing[k], k, &y).penetration;
         let kh = p.bearing[k].params.hertz_stiffness;
         let formula = (n_expected / kh).powf(2.0 / 3.0);
         let (en, ed) = (
@@ -112,10 +114,13 @@ struct Record {
     /// Hunt–Crossley clamp's releases and restorations.
     switches: Vec<(f64, (bool, bool))>,
     grid: Vec<[f64; 2]>,
+    /// The bearing's mount displacement (x_b, y_b) and its race's spin ω_r at the output grid.
+    bearing_grid: Vec<[f64; 3]>,
     /// The largest normal force at the end (N).
     peak: f64,
-    /// The friction heat and the contact damping at the end (J).
-    energies: [f64; 2],
+    /// The friction heat, the contact damping, the mount damping and the race drag at the end
+    /// (J).
+    energies: [f64; 4],
 }
 
 const GRID: f64 = 5e-4;
@@ -150,12 +155,19 @@ fn planar_drop(p: Planar, inputs: PlanarInputs, y0: &State, t_end: f64, rtol: f6
         }
         let y = sim.state();
         record.grid.push([y[planar_state::X], y[planar_state::Y]]);
+        record.bearing_grid.push([
+            y[planar_state::XB],
+            y[planar_state::YB],
+            y[planar_state::OMEGA_R],
+        ]);
     }
     record.peak = sim.system().peak_normal_force;
     let q = sim.quadratures();
     record.energies = [
         q[planar_quadrature::FRICTION_HEAT],
         q[planar_quadrature::CONTACT_DAMPING],
+        q[planar_quadrature::MOUNT_DAMPING],
+        q[planar_quadrature::RACE_DRAG],
     ];
     record
 }
@@ -192,8 +204,9 @@ fn two_plane_drop(
             }
         }
         let y = solver.state();
-        for record in &mut records {
+        for (record, s) in records.iter_mut().zip(BEARING_STATES) {
             record.grid.push([y[X], y[Y]]);
+            record.bearing_grid.push([y[s.xb], y[s.yb], y[s.omega_r]]);
         }
     }
     let q = solver.quadratures();
@@ -202,6 +215,8 @@ fn two_plane_drop(
         record.energies = [
             q[quadrature::FRICTION_HEAT + k],
             q[quadrature::CONTACT_DAMPING + k],
+            q[quadrature::MOUNT_DAMPING + k],
+            q[quadrature::RACE_DRAG + k],
         ];
     }
     (records, beta)
@@ -233,16 +248,22 @@ fn two_plane_drop(
 fn row_22_symmetric_reduction_against_the_planar_drop() {
     let (t_end, rtol) = (0.04, 1e-13);
     let mut failures = Vec::new();
-    for (law, speed, amb_active) in [
-        (ContactLaw::Hertz, 0.05, false),
-        (ContactLaw::PiecewiseLinear, 0.05, false),
-        (ContactLaw::Hertz, 0.3, true),
+    let fixed = (Mount::Fixed, RaceModel::Fixed);
+    let free = (Mount::Compliant, RaceModel::Rotating);
+    for (law, speed, amb_active, (mount, race)) in [
+        (ContactLaw::Hertz, 0.05, false, fixed),
+        (ContactLaw::PiecewiseLinear, 0.05, false, fixed),
+        (ContactLaw::Hertz, 0.3, true, fixed),
+        (ContactLaw::Hertz, 0.05, false, free),
+        (ContactLaw::PiecewiseLinear, 0.05, false, free),
     ] {
         let planar = Planar {
             gravity: G,
             bearing: BearingParameters {
                 contact_law: law,
                 friction_model: FrictionModel::Regularised,
+                mount,
+                race_model: race,
                 ..Planar::default().bearing
             },
             ..Planar::default()
@@ -265,6 +286,12 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             b.params = planar.bearing;
             b.params.hertz_stiffness = 0.5 * planar.hertz_stiffness;
             b.params.linear_stiffness = 0.5 * planar.linear_stiffness;
+            b.params.bearing_mass = 0.5 * planar.bearing_mass;
+            b.params.mount_stiffness = 0.5 * planar.mount_stiffness;
+            b.params.mount_damping = 0.5 * planar.mount_damping;
+            b.params.race_inertia = 0.5 * planar.race_inertia;
+            b.params.race_drag_viscous = 0.5 * planar.race_drag_viscous;
+            b.params.race_drag_coulomb = 0.5 * planar.race_drag_coulomb;
         }
         let mut y0 = [0.0; N];
         y0[VX] = speed;
@@ -279,6 +306,18 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             .zip(&reference.grid)
             .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
             .fold(0.0, f64::max);
+        // Each bearing's mount and race move as the planar bearing's: x_b, y_b to 1e-9 c, ω_r
+        // to 1e-9 of c ω_n / R_r (the race speed whose surface moves at the positions' scale).
+        let omega_scale = c * planar.natural_frequency() / planar.race_radius();
+        let mut bearing_motion = [0.0_f64; 2];
+        for record in &records {
+            for (a, b) in record.bearing_grid.iter().zip(&reference.bearing_grid) {
+                let d = (a[0] - b[0]).abs().max((a[1] - b[1]).abs()) / c;
+                bearing_motion[0] = bearing_motion[0].max(d);
+                bearing_motion[1] = bearing_motion[1].max((a[2] - b[2]).abs() / omega_scale);
+            }
+        }
+        let race_end = reference.bearing_grid.last().map_or(0.0, |b| b[2]);
         let mut switch_time = 0.0_f64;
         for record in &records {
             assert_eq!(record.switches.len(), reference.switches.len(), "{law:?}");
@@ -294,7 +333,7 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             .fold(0.0, f64::max);
         // The energies of both bearings add up to the planar ones.
         let scale = reference.energies.iter().sum::<f64>();
-        let energy = (0..2)
+        let energy = (0..4)
             .map(|i| {
                 let sum = records[A].energies[i] + records[B].energies[i];
                 (sum - reference.energies[i]).abs() / scale
@@ -302,13 +341,24 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             .fold(0.0, f64::max);
         let clamps = reference.switches.iter().filter(|s| s.1 .1).count();
         println!(
-            "row 22 {law:?} at {speed} m/s, AMBs on {amb_active}: {} onsets, losses and clamps ({clamps} clamps), largest |Δt| = {switch_time:.2e} s, \
-             largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}, peak N {:.6} N (2 N_k rel {peak:.1e}), heat and damping {:.6e} J (rel {energy:.1e})",
+            "row 22 {law:?} at {speed} m/s, AMBs on {amb_active}, {mount:?} mount, {race:?} race: {} onsets, losses and clamps ({clamps} clamps), largest |Δt| = {switch_time:.2e} s, \
+             largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}, peak N {:.6} N (2 N_k rel {peak:.1e}), energies {:.6e} J (rel {energy:.1e}), \
+             mount |Δx_b| {:.1e} c, race |Δω_r| {:.1e} of c ω_n/R_r (ω_r at the end {race_end:.3} rad/s)",
             reference.switches.len(),
             position / c,
             reference.peak,
-            scale
+            scale,
+            bearing_motion[0],
+            bearing_motion[1],
         );
+        if bearing_motion.iter().any(|d| *d > 1e-9) {
+            failures.push(format!(
+                "{law:?} {mount:?} {race:?}: mount, race {bearing_motion:?}"
+            ));
+        }
+        if race == RaceModel::Rotating && race_end <= 0.0 {
+            failures.push(format!("{law:?}: the race did not spin up ({race_end})"));
+        }
         if energy > 1e-9 {
             failures.push(format!("{law:?}: energies {energy:e}"));
         }
@@ -368,7 +418,7 @@ fn asymmetric_drop_locates_the_onsets_of_both_bearings() {
         if let Some(t) = event {
             for k in 0..2 {
                 if sys.bearings[k].contact_count > before[k] {
-                    let gap = bearing_kinematics(&p.bearing[k], solver.state()).penetration;
+                    let gap = bearing_kinematics(&p.bearing[k], k, solver.state()).penetration;
                     worst[k] = worst[k].max(gap.abs() / c);
                     first_onset[k].get_or_insert(t);
                 }

@@ -96,7 +96,9 @@ fn row_25_couple_unbalance_response_integrated() {
             ..SolverSettings::default()
         };
         // Typical magnitudes: 0.1 mm, 0.1 m/s, 1e-4 rad, 0.1 rad/s, 1 rad.
-        let nominal = [1e-4, 1e-4, 0.1, 0.1, 1e-4, 1e-4, 0.1, 0.1, 1.0];
+        // The rotor's nine states; the others (the bearings' and Ω) do not evolve here.
+        let mut nominal = [1.0; N];
+        nominal[..9].copy_from_slice(&[1e-4, 1e-4, 0.1, 0.1, 1e-4, 1e-4, 0.1, 0.1, 1.0]);
         let mut integrator = Integrator::<N, 0, 0>::new(settings, nominal, 0.0, [0.0; N], []);
         let settle = 1.2;
         integrator

@@ -13,7 +13,9 @@ fn integrator(rtol: f64, y0: State) -> Integrator<N, 0, 0> {
         rtol,
         ..SolverSettings::default()
     };
-    let nominal = [1e-4, 1e-4, 0.1, 0.1, 1e-4, 1e-4, 0.1, 0.1, 1.0];
+    // The rotor's nine states; the others (the bearings' and Ω) do not evolve here.
+    let mut nominal = [1.0; N];
+    nominal[..9].copy_from_slice(&[1e-4, 1e-4, 0.1, 0.1, 1e-4, 1e-4, 0.1, 0.1, 1.0]);
     Integrator::new(settings, nominal, 0.0, y0, [])
 }
 

@@ -27,7 +27,7 @@ fn amb_force_at_its_station() {
         damping: 50.0,
         active: true,
     };
-    let mut y: State = [0.0; 9];
+    let mut y: State = [0.0; crate::state::N];
     y[BETA_Y] = 1e-3;
     y[W_X] = 2.0;
     let f = amb_force(&amb, &station(&y, amb.z), Vector2::zeros());
@@ -45,7 +45,7 @@ fn amb_force_at_its_station() {
 /// The station kinematics: u(z) = (x + z β_y, y − z β_x), u'(z) likewise with the rates.
 #[test]
 fn station_kinematics() {
-    let mut y: State = [0.0; 9];
+    let mut y: State = [0.0; crate::state::N];
     (y[X], y[Y], y[VX], y[BETA_X], y[BETA_Y], y[W_Y]) = (1.0, 2.0, 3.0, 0.5, 0.25, 4.0);
     let s = station(&y, 2.0);
     assert_eq!(s.position, Vector2::new(1.0 + 2.0 * 0.25, 2.0 - 2.0 * 0.5));

@@ -50,6 +50,19 @@ fn impossible_values_are_rejected_by_name() {
     }
 }
 
+/// Both mounts and both races are modelled (docs/two-planes.md section 6): a compliant mount
+/// and a rotating race pass the validation, on either bearing.
+#[test]
+fn compliant_mounts_and_rotating_races_are_accepted() {
+    use rotor_aux_bearing::model::{Mount, RaceModel};
+    for k in [A, B] {
+        let mut p = Parameters::default();
+        p.bearing[k].params.mount = Mount::Compliant;
+        p.bearing[k].params.race_model = RaceModel::Rotating;
+        assert_eq!(p.validate(), Ok(()));
+    }
+}
+
 /// Unusual but possible values pass: any I_p > 0, also a disc (I_p > I_t, no conical
 /// critical speed); k = d = 0; stations in any order; an AMB at a bearing's station.
 #[test]
@@ -89,7 +102,7 @@ fn impossible_bearing_values_are_rejected_by_name() {
     type Spoil = fn(&mut BearingParameters);
     // One row a case: (bearing, spoil, name, problem).
     #[rustfmt::skip]
-    let cases: [(usize, Spoil, &str, Problem); 16] = [
+    let cases: [(usize, Spoil, &str, Problem); 14] = [
         (A, |b| b.hertz_stiffness = 0.0, "bearingA.kH", NotPositive),
         (B, |b| b.linear_stiffness = -1.0, "bearingB.kc", NotPositive),
         (A, |b| b.hunt_crossley_alpha = -5.0, "bearingA.alpha", Negative),
@@ -103,8 +116,6 @@ fn impossible_bearing_values_are_rejected_by_name() {
         (A, |b| b.mount_damping = -1.0, "bearingA.d", Negative),
         (B, |b| b.race_inertia = 0.0, "bearingB.race.J", NotPositive),
         (A, |b| b.race_drag_coulomb = -1e-3, "bearingA.race.dragCoulomb", Negative),
-        (B, |b| b.mount = Mount::Compliant, "bearingB.mount", NotYetModelled),
-        (A, |b| b.race_model = RaceModel::Rotating, "race.motion", NotYetModelled),
         (B, |b| b.friction_model = FrictionModel::StickSlip, "contact.frictionModel", NotYetModelled),
     ];
     for (bearing, spoil, name, problem) in cases {
