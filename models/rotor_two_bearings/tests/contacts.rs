@@ -5,7 +5,7 @@
 
 use rotor_aux_bearing::model::system::{quadrature as planar_quadrature, state as planar_state};
 use rotor_aux_bearing::model::{
-    BearingParameters, ContactLaw, FrictionModel, Inputs as PlanarInputs, Mount,
+    BearingParameters, ContactLaw, DriveMode, FrictionModel, Inputs as PlanarInputs, Mount,
     Parameters as Planar, RaceModel, Ramp,
 };
 use rotor_aux_bearing::simulation::Simulation;
@@ -13,7 +13,7 @@ use rotor_aux_bearing::solver::{Integrator, SolverSettings};
 use rotor_two_bearings::contacts::{bearing_kinematics, event, quadrature};
 use rotor_two_bearings::parameters::{A, B};
 use rotor_two_bearings::state::{
-    station, State, BEARING_STATES, BETA_X, BETA_Y, N, THETA, VX, VY, W_X, X, Y,
+    station, State, BEARING_STATES, BETA_X, BETA_Y, N, OMEGA, THETA, VX, VY, W_X, X, Y,
 };
 use rotor_two_bearings::{Inputs, Parameters, SpeedRamp, TwoBearingSystem};
 
@@ -116,6 +116,8 @@ struct Record {
     grid: Vec<[f64; 2]>,
     /// The bearing's mount displacement (x_b, y_b) and its race's spin ω_r at the output grid.
     bearing_grid: Vec<[f64; 3]>,
+    /// The rotor's spin Ω at the output grid (a state in torque mode).
+    spin: Vec<f64>,
     /// The largest normal force at the end (N).
     peak: f64,
     /// The friction heat, the contact damping, the mount damping and the race drag at the end
@@ -131,6 +133,7 @@ fn planar_drop(p: Planar, inputs: PlanarInputs, y0: &State, t_end: f64, rtol: f6
     (y[planar_state::X], y[planar_state::Y]) = (y0[X], y0[Y]);
     (y[planar_state::VX], y[planar_state::VY]) = (y0[VX], y0[VY]);
     y[planar_state::THETA] = y0[THETA];
+    y[planar_state::OMEGA] = y0[OMEGA];
     let mut sim = Simulation::new(p, inputs, settings(rtol), 0.0, y).expect("valid");
     let mut record = Record::default();
     let steps = (t_end / GRID).round() as usize;
@@ -160,6 +163,7 @@ fn planar_drop(p: Planar, inputs: PlanarInputs, y0: &State, t_end: f64, rtol: f6
             y[planar_state::YB],
             y[planar_state::OMEGA_R],
         ]);
+        record.spin.push(y[planar_state::OMEGA]);
     }
     record.peak = sim.system().peak_normal_force;
     let q = sim.quadratures();
@@ -207,6 +211,7 @@ fn two_plane_drop(
         for (record, s) in records.iter_mut().zip(BEARING_STATES) {
             record.grid.push([y[X], y[Y]]);
             record.bearing_grid.push([y[s.xb], y[s.yb], y[s.omega_r]]);
+            record.spin.push(y[OMEGA]);
         }
     }
     let q = solver.quadratures();
@@ -250,15 +255,18 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
     let mut failures = Vec::new();
     let fixed = (Mount::Fixed, RaceModel::Fixed);
     let free = (Mount::Compliant, RaceModel::Rotating);
-    for (law, speed, amb_active, (mount, race)) in [
-        (ContactLaw::Hertz, 0.05, false, fixed),
-        (ContactLaw::PiecewiseLinear, 0.05, false, fixed),
-        (ContactLaw::Hertz, 0.3, true, fixed),
-        (ContactLaw::Hertz, 0.05, false, free),
-        (ContactLaw::PiecewiseLinear, 0.05, false, free),
+    use DriveMode::{Speed, Torque};
+    for (law, speed, amb_active, (mount, race), drive) in [
+        (ContactLaw::Hertz, 0.05, false, fixed, Speed),
+        (ContactLaw::PiecewiseLinear, 0.05, false, fixed, Speed),
+        (ContactLaw::Hertz, 0.3, true, fixed, Speed),
+        (ContactLaw::Hertz, 0.05, false, free, Speed),
+        (ContactLaw::PiecewiseLinear, 0.05, false, free, Speed),
+        (ContactLaw::Hertz, 0.05, false, free, Torque),
     ] {
         let planar = Planar {
             gravity: G,
+            drive_mode: drive,
             bearing: BearingParameters {
                 contact_law: law,
                 friction_model: FrictionModel::Regularised,
@@ -274,6 +282,7 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             ..PlanarInputs::default()
         };
         let mut p = dropped(Parameters::default());
+        p.drive_mode = drive;
         for amb in &mut p.amb {
             amb.active = amb_active;
         }
@@ -295,6 +304,10 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
         }
         let mut y0 = [0.0; N];
         y0[VX] = speed;
+        if drive == Torque {
+            // The spin's start; the drive torque is 0 (both models' default input).
+            y0[OMEGA] = 857.0;
+        }
         let reference = planar_drop(planar, planar_inputs, &y0, t_end, rtol);
         let mut sys = TwoBearingSystem::new(p, spinning(857.0), &y0).expect("valid");
         let mut solver = sys.integrator(settings(rtol), 0.0, y0);
@@ -318,6 +331,22 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             }
         }
         let race_end = reference.bearing_grid.last().map_or(0.0, |b| b[2]);
+        // Torque mode: Ω as the planar Ω to 1e-9 of c ω_n / R (the spin whose journal surface
+        // moves at the positions' scale).
+        let spin_scale = c * planar.natural_frequency() / planar.contact_radius;
+        let spin = records[A]
+            .spin
+            .iter()
+            .zip(&reference.spin)
+            .map(|(a, b)| (a - b).abs() / spin_scale)
+            .fold(0.0, f64::max);
+        let spin_change = reference.spin.last().map_or(0.0, |w| w - y0[OMEGA]);
+        if spin > 1e-9 {
+            failures.push(format!("{law:?} {drive:?}: Ω {spin:e}"));
+        }
+        if drive == Torque && spin_change >= 0.0 {
+            failures.push(format!("{law:?}: the friction did not brake the spin"));
+        }
         let mut switch_time = 0.0_f64;
         for record in &records {
             assert_eq!(record.switches.len(), reference.switches.len(), "{law:?}");
@@ -343,7 +372,8 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
         println!(
             "row 22 {law:?} at {speed} m/s, AMBs on {amb_active}, {mount:?} mount, {race:?} race: {} onsets, losses and clamps ({clamps} clamps), largest |Δt| = {switch_time:.2e} s, \
              largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}, peak N {:.6} N (2 N_k rel {peak:.1e}), energies {:.6e} J (rel {energy:.1e}), \
-             mount |Δx_b| {:.1e} c, race |Δω_r| {:.1e} of c ω_n/R_r (ω_r at the end {race_end:.3} rad/s)",
+             mount |Δx_b| {:.1e} c, race |Δω_r| {:.1e} of c ω_n/R_r (ω_r at the end {race_end:.3} rad/s), \
+             {drive:?} mode: |ΔΩ| {spin:.1e} of c ω_n/R (Ω changed by {spin_change:.4} rad/s)",
             reference.switches.len(),
             position / c,
             reference.peak,

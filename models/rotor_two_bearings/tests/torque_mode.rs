@@ -1,0 +1,257 @@
+//! Torque mode (docs/two-planes.md section 2, "Torque mode"): the spin Ω a state, every
+//! equation from one Lagrangian with the static and couple unbalance. Checked against the
+//! specification's MODEL.md section 9.1: row 27 (energy conservation, and the free spin) and row
+//! 28 (the energy balance with everything on). Measured values print with `--nocapture`.
+
+use rotor_aux_bearing::model::{ContactLaw, DriveMode, FrictionModel, Mount, RaceModel};
+use rotor_aux_bearing::solver::SolverSettings;
+use rotor_two_bearings::contacts::quadrature;
+use rotor_two_bearings::parameters::{A, B};
+use rotor_two_bearings::state::{State, BEARING_STATES, N, OMEGA, VX, VY, W_X, W_Y, Y};
+use rotor_two_bearings::{Inputs, Parameters, TwoBearingSystem};
+
+fn settings(rtol: f64) -> SolverSettings {
+    SolverSettings {
+        rtol,
+        ..SolverSettings::default()
+    }
+}
+
+/// The default rotor in torque mode with both unbalances (χ = 1e-4 rad at φ_χ = 0.7 rad, the
+/// static e of Table 1), no dissipation anywhere: AMB dampers d = 0, Hunt–Crossley α = 0,
+/// μ = 0.
+fn conservative() -> Parameters {
+    let mut p = Parameters {
+        drive_mode: DriveMode::Torque,
+        couple_angle: 1e-4,
+        couple_phase: 0.7,
+        ..Parameters::default()
+    };
+    for amb in &mut p.amb {
+        amb.damping = 0.0;
+    }
+    for b in &mut p.bearing {
+        b.params.hunt_crossley_alpha = 0.0;
+        b.params.friction_coefficient = 0.0;
+        assert_eq!(b.params.contact_law, ContactLaw::Hertz);
+    }
+    p
+}
+
+/// Spinning at `omega` (rad/s), moving sideways at `speed` (m/s) and tilting at `tilt_rate`
+/// (rad/s) about x and y.
+fn launched(omega: f64, speed: f64, tilt_rate: f64) -> State {
+    let mut y0 = [0.0; N];
+    y0[OMEGA] = omega;
+    y0[VX] = speed;
+    y0[VY] = 0.3 * speed;
+    y0[W_X] = tilt_rate;
+    y0[W_Y] = -0.5 * tilt_rate;
+    y0
+}
+
+/// What a conservative run shows: the largest |E − E0| over the run's grid, E0, the largest
+/// |E − ½ I_p Ω² − (E0 − ½ I_p Ω0²)| (the exchange between the spin and the rest), the onsets
+/// per bearing and the range of Ω.
+struct Run {
+    drift: f64,
+    energy: f64,
+    exchanged: f64,
+    onsets: [u64; 2],
+    omega_range: [f64; 2],
+}
+
+fn run(p: Parameters, y0: State, t_end: f64, rtol: f64) -> Run {
+    let mut sys = TwoBearingSystem::new(p, Inputs::default(), &y0).expect("valid");
+    let mut solver = sys.integrator(settings(rtol), 0.0, y0);
+    let e0 = sys.energy(0.0, &y0);
+    let spin = |y: &State| 0.5 * p.polar_inertia * y[OMEGA] * y[OMEGA];
+    let rest0 = e0 - spin(&y0);
+    let (mut drift, mut exchanged) = (0.0_f64, 0.0_f64);
+    let mut omega_range = [y0[OMEGA]; 2];
+    let steps = 400;
+    for i in 1..=steps {
+        let t = t_end * f64::from(i) / f64::from(steps);
+        solver.advance_to(&mut sys, t).expect("integrates");
+        let y = *solver.state();
+        let e = sys.energy(t, &y);
+        drift = drift.max((e - e0).abs());
+        exchanged = exchanged.max((e - spin(&y) - rest0).abs());
+        omega_range = [omega_range[0].min(y[OMEGA]), omega_range[1].max(y[OMEGA])];
+    }
+    Run {
+        drift,
+        energy: e0,
+        exchanged,
+        onsets: sys.bearings.map(|b| b.contact_count),
+        omega_range,
+    }
+}
+
+/// Row 27 (MODEL.md 9.1), the free spin: torque mode, no contact (Ω0 = 600 rad/s, away from
+/// both critical speeds, so that the undamped unbalance orbits stay inside the clearance; the
+/// AMBs hold the rotor launched at 0.02 m/s and 0.5 rad/s of tilt rate), no damping, both
+/// unbalances, 0.2 s at rtol 1e-12: E = T + V of the Lagrangian is constant to 1e-8 relative.
+/// E is mostly the spin's ½ I_p Ω², so the drift is also bounded by 1e-6 of the largest
+/// exchange between the spin and the rest (through e and χ Ω varies): a check that the
+/// equations are those of the Lagrangian whose energy E is.
+#[test]
+fn row_27_free_spin_keeps_the_energy() {
+    let p = conservative();
+    let r = run(p, launched(600.0, 0.02, 0.5), 0.2, 1e-12);
+    let rel = r.drift / r.energy;
+    println!(
+        "row 27 free spin: E0 = {:.9} J, max |E − E0| = {:.3e} J (rel {rel:.2e}; {:.2e} of the \
+         largest exchange {:.3e} J), Ω in [{:.9}, {:.9}] rad/s, onsets {:?}",
+        r.energy,
+        r.drift,
+        r.drift / r.exchanged,
+        r.exchanged,
+        r.omega_range[0],
+        r.omega_range[1],
+        r.onsets
+    );
+    assert_eq!(r.onsets, [0, 0], "the free spin touched a bearing");
+    assert!(r.omega_range[1] > r.omega_range[0], "Ω did not vary");
+    assert!(rel <= 1e-8, "E drifts by {rel:e}");
+    assert!(r.drift <= 1e-6 * r.exchanged, "E drifts by {:e} J", r.drift);
+}
+
+/// Row 27 (MODEL.md 9.1): torque mode, no damping (AMB dampers off, α = 0), no friction
+/// (μ = 0), static and couple unbalance, the AMBs' springs on; launched sideways at 0.5 m/s
+/// and tilting, the rotor rattles through both bearings, at least 100 impacts in each
+/// (0.25 s). E = T + V (the Lagrangian's kinetic energy, the AMB springs, the contacts' elastic
+/// energy) is constant to 1e-6 relative (rtol 1e-11), and also to 1e-6 of the largest
+/// exchange between the spin and the rest (the stricter scale; see the free spin).
+#[test]
+fn row_27_energy_conservation_with_impacts_in_both_bearings() {
+    let p = conservative();
+    let r = run(p, launched(857.0, 0.5, 3.0), 0.25, 1e-11);
+    let rel = r.drift / r.energy;
+    println!(
+        "row 27 impacts: onsets A {}, B {}; E0 = {:.9} J, max |E − E0| = {:.3e} J (rel {rel:.2e}; \
+         {:.2e} of the largest exchange {:.3e} J), Ω in [{:.6}, {:.6}] rad/s",
+        r.onsets[A],
+        r.onsets[B],
+        r.energy,
+        r.drift,
+        r.drift / r.exchanged,
+        r.exchanged,
+        r.omega_range[0],
+        r.omega_range[1],
+    );
+    assert!(
+        r.onsets.iter().all(|n| *n >= 100),
+        "fewer than 100 impacts: {:?}",
+        r.onsets
+    );
+    assert!(rel <= 1e-6, "E drifts by {rel:e}");
+    assert!(r.drift <= 1e-6 * r.exchanged, "E drifts by {:e} J", r.drift);
+}
+
+/// Row 28 (MODEL.md 9.1): the energy balance with everything on: torque mode with a drive
+/// torque of 0.05 N m, rotating races (drag b, T_c of the planar defaults), compliant mounts
+/// (m_b, k2, d2 of the planar defaults), Hertz with α = 5 s/m, the regularised friction
+/// μ = 0.015, both unbalances, gravity, both AMBs with their dampers and external force inputs
+/// (3 N and −2 N), launched sideways at 0.4 m/s and tilting, 0.1 s. The residual
+/// E − E0 − (W_drive + W_inputs − Σ dissipations) stays below 1e-6 of the balance's largest
+/// term at every point of the grid (rtol 1e-11).
+#[test]
+fn row_28_energy_balance_with_everything_on() {
+    let mut p = Parameters {
+        drive_mode: DriveMode::Torque,
+        couple_angle: 1e-4,
+        couple_phase: 0.7,
+        gravity: 9.81,
+        ..Parameters::default()
+    };
+    for b in &mut p.bearing {
+        b.params.mount = Mount::Compliant;
+        b.params.race_model = RaceModel::Rotating;
+        assert_eq!(b.params.friction_model, FrictionModel::Regularised);
+        assert!(b.params.friction_coefficient > 0.0 && b.params.hunt_crossley_alpha > 0.0);
+    }
+    let mut inputs = Inputs {
+        drive_torque: 0.05,
+        ..Inputs::default()
+    };
+    inputs.amb_force[A].x = 3.0;
+    inputs.amb_force[B].y = -2.0;
+    let y0 = launched(857.0, 0.4, 2.0);
+    let mut sys = TwoBearingSystem::new(p, inputs, &y0).expect("valid");
+    let mut solver = sys.integrator(settings(1e-11), 0.0, y0);
+    let e0 = sys.energy(0.0, &y0);
+    let (mut worst, mut largest) = (0.0_f64, 0.0_f64);
+    let t_end = 0.1;
+    for i in 1..=400 {
+        let t = t_end * f64::from(i) / 400.0;
+        solver.advance_to(&mut sys, t).expect("integrates");
+        let (residual, scale) = sys.energy_balance(t, solver.state(), solver.quadratures(), e0);
+        worst = worst.max(residual.abs() / scale);
+        largest = largest.max(scale);
+    }
+    let q = solver.quadratures();
+    let y = solver.state();
+    let terms = [
+        ("drive", q[quadrature::DRIVE_WORK]),
+        ("inputs", q[quadrature::EXTERNAL_WORK]),
+        ("AMB damping", q[quadrature::AMB_DAMPING]),
+        ("friction A", q[quadrature::FRICTION_HEAT + A]),
+        ("friction B", q[quadrature::FRICTION_HEAT + B]),
+        ("contact damping A", q[quadrature::CONTACT_DAMPING + A]),
+        ("contact damping B", q[quadrature::CONTACT_DAMPING + B]),
+        ("mount damping A", q[quadrature::MOUNT_DAMPING + A]),
+        ("mount damping B", q[quadrature::MOUNT_DAMPING + B]),
+        ("race drag A", q[quadrature::RACE_DRAG + A]),
+        ("race drag B", q[quadrature::RACE_DRAG + B]),
+    ];
+    println!(
+        "row 28: largest |residual| / largest term = {worst:.2e} (largest term {largest:.4e} J); \
+         onsets {:?}; ω_r = {:.3}, {:.3} rad/s, Ω = {:.6} rad/s at the end; {terms:?}",
+        sys.bearings.map(|b| b.contact_count),
+        y[BEARING_STATES[A].omega_r],
+        y[BEARING_STATES[B].omega_r],
+        y[OMEGA],
+    );
+    // Every term of the balance is exercised.
+    for (name, value) in terms {
+        assert!(value.abs() > 0.0, "{name} is zero");
+    }
+    assert!(sys.bearings.iter().all(|b| b.contact_count > 0));
+    assert!(worst <= 1e-6, "residual {worst:e} of the largest term");
+}
+
+/// The friction torque acts on the spin: a rotor resting on a slipping contact in torque mode
+/// with no drive slows down (Ω falls), as R f < 0 on it. Checked as a sign: Ω at the end below
+/// Ω0 by more than 1e-9 relative; and the energies: the loss of ½ I_p Ω² is covered by the
+/// heat (the row-28 balance, 1e-6).
+#[test]
+fn friction_brakes_the_spin_in_torque_mode() {
+    let mut p = Parameters {
+        drive_mode: DriveMode::Torque,
+        gravity: 9.81,
+        eccentricity: 0.0,
+        ..Parameters::default()
+    };
+    for amb in &mut p.amb {
+        amb.active = false;
+    }
+    let c = p.bearing[A].params.clearance;
+    let mut y0 = [0.0; N];
+    y0[OMEGA] = 857.0;
+    y0[Y] = -(c - 1e-6);
+    let mut sys = TwoBearingSystem::new(p, Inputs::default(), &y0).expect("valid");
+    let mut solver = sys.integrator(settings(1e-10), 0.0, y0);
+    let e0 = sys.energy(0.0, &y0);
+    solver.advance_to(&mut sys, 0.05).expect("integrates");
+    let y = *solver.state();
+    let (residual, scale) = sys.energy_balance(0.05, &y, solver.quadratures(), e0);
+    println!(
+        "friction brake: Ω {:.6} → {:.6} rad/s, residual {:.2e} of {scale:.3e} J",
+        y0[OMEGA],
+        y[OMEGA],
+        residual.abs() / scale
+    );
+    assert!(y[OMEGA] < y0[OMEGA] * (1.0 - 1e-9), "Ω = {}", y[OMEGA]);
+    assert!(residual.abs() <= 1e-6 * scale);
+}
