@@ -1039,15 +1039,8 @@ pub const fn model_info() -> ModelInfo {
             max_output_derivative_order: 1,
             ..CoSimulationCapabilities::BASE
         }),
-        model_exchange: Some(ModelExchangeCapabilities {
-            // fmi2CompletedIntegratorStep samples contact.Nmax at every accepted step.
-            completed_integrator_step_not_needed: false,
-            can_be_instantiated_only_once_per_process: false,
-            can_not_use_memory_management_functions: true,
-            can_get_and_set_fmu_state: true,
-            can_serialize_fmu_state: true,
-            provides_directional_derivative: false,
-        }),
+        // fmi2CompletedIntegratorStep samples contact.Nmax at every accepted step.
+        model_exchange: Some(ModelExchangeCapabilities::BASE),
         number_of_event_indicators: NUMBER_OF_EVENT_INDICATORS,
         event_indicators: EVENT_INDICATORS,
         continuous_states: CONTINUOUS_STATES,

@@ -245,6 +245,21 @@ pub struct ModelExchangeCapabilities {
     pub provides_directional_derivative: bool,
 }
 
+impl ModelExchangeCapabilities {
+    /// What the rotor FMUs declare: fmi2CompletedIntegratorStep is needed (it samples the
+    /// peak normal forces at every accepted step), any number of instances, no
+    /// memory-management callbacks, FMU states got, set and serialized, no directional
+    /// derivatives; an FMU states what it does otherwise with `..ModelExchangeCapabilities::BASE`.
+    pub const BASE: Self = ModelExchangeCapabilities {
+        completed_integrator_step_not_needed: false,
+        can_be_instantiated_only_once_per_process: false,
+        can_not_use_memory_management_functions: true,
+        can_get_and_set_fmu_state: true,
+        can_serialize_fmu_state: true,
+        provides_directional_derivative: false,
+    };
+}
+
 /// A continuous state of a Model Exchange FMU and the variable holding its derivative.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ContinuousState {

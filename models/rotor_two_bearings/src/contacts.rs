@@ -153,17 +153,22 @@ impl TwoBearingSystem {
     }
 
     /// An integrator for this system from (t0, y0), quadratures zero, with [`Self::nominals`]
-    /// and the energies' scale ½ k c² (as the planar `Simulation`).
+    /// and [`Self::quadrature_nominals`].
     pub fn integrator(
         &self,
         settings: SolverSettings,
         t0: f64,
         y0: State,
     ) -> Integrator<N, { quadrature::COUNT }, { event::COUNT }> {
-        let (c, k) = self.scales();
-        let energy = nominal("J", c, k, self.params().mass);
         Integrator::new(settings, self.nominals(), t0, y0, [0.0; quadrature::COUNT])
-            .with_quadrature_nominal([energy; quadrature::COUNT])
+            .with_quadrature_nominal(self.quadrature_nominals())
+    }
+
+    /// The energies' error scale ½ k c² for every quadrature (as the planar `Simulation`; the
+    /// scales of [`Self::nominals`]).
+    pub fn quadrature_nominals(&self) -> Quadratures {
+        let (c, k) = self.scales();
+        [nominal("J", c, k, self.params().mass); quadrature::COUNT]
     }
 
     pub fn rotor(&self) -> &TwoPlaneRotor {

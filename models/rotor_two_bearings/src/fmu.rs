@@ -2,25 +2,30 @@
 //! fields, and [`fmi_core::CoSimModel`] over [`TwoBearingSystem`] and the `Integrator` of
 //! `rotor_aux_bearing`. The thin crate `fmu/rotor_two_bearings` exports it.
 //!
+//! Model Exchange is [`exchange`] (`impl fmi_core::ModelExchange`).
+//!
 //! # Behaviour inside a communication step
 //! The inputs (`drive.Omega`, `ambA.active`, `ambA.Fx`, `ambA.Fy`, and B's) are held at the
-//! values set for the step's start (zero-order hold): a changed input restarts the integrator
-//! at the communication point. Every contact onset and loss of both bearings, and every
+//! values set for the step's start (zero-order hold), `drive.Omega` or follows the ramp its
+//! first derivative sets (fmi2SetRealInputDerivatives): a changed input restarts the
+//! integrator at the communication point. With FMI 3.0 event mode and early return a step
+//! ends right after the first contact onset or loss (or clamp switch) inside it. Every contact onset and loss of both bearings, and every
 //! release and restoration of the Hunt–Crossley clamp, is located inside the step by the
 //! integrator's event handling (docs/architecture.md), not at the communication points.
 //! Parameters are validated once, at fmi2ExitInitializationMode, by
 //! [`Parameters::validate`]: a refused value gives one message naming its variable.
 
+use fmi_core::access::Value;
 use fmi_core::serial::{Reader, Writer};
-use fmi_core::{access, Access, CoSimModel, LogCategory, StepResult};
-use model_description::{Enumerated, RowIndex, Variable};
+use fmi_core::{access, Access, CoSimModel, LogCategory, LogSink, StepResult};
+use model_description::{Causality, Enumerated, RowIndex, Variable};
 use nalgebra::Vector2;
-use rotor_aux_bearing::model::contact::Kinematics;
+use rotor_aux_bearing::model::contact::{whirl_ratio, Kinematics};
 use rotor_aux_bearing::model::{ContactLaw, ContactMode};
-use rotor_aux_bearing::solver::{Integrator, Method, SolverSettings};
+use rotor_aux_bearing::solver::{HybridSystem, Integrator, Method, SolverSettings};
 
 use crate::contacts::{bearing_kinematics, event, quadrature, Quadratures, TwoBearingSystem};
-use crate::interface;
+use crate::interface::{self, vr};
 use crate::parameters::Parameters;
 use crate::rotor::{Inputs, SpeedRamp};
 use crate::state::{State, N};
@@ -29,15 +34,37 @@ use crate::state::{State, N};
 pub const GUID: &str = interface::GUID.as_str();
 
 /// Value reference → row of [`interface::VARIABLES`], checked at compile time.
-const INDEX: RowIndex<256> = RowIndex::new(interface::VARIABLES);
+const INDEX: RowIndex<400> = RowIndex::new(interface::VARIABLES);
 
 type TwoPlaneIntegrator = Integrator<N, { quadrature::COUNT }, { event::COUNT }>;
+
+/// Index of the first energy in the Model Exchange state vector: the physics states
+/// ([`crate::state`]) come first, then the quadratures in their order.
+pub const FIRST_ENERGY: usize = N;
+/// Length of the Model Exchange state vector.
+pub const ME_STATES: usize = N + quadrature::COUNT;
+
+/// The time step of [`CoSimModel::get_real_output_derivative`]'s central difference along
+/// the motion (s): its truncation error is (omega eps)^2 / 6, 1e-8 relative at the contact's
+/// 1e4 rad/s, its rounding 1e-16 x / eps.
+const OUTPUT_RATE_STEP: f64 = 1e-8;
+
+/// A point of the motion: time, state and quadratures (the energies).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Point {
+    pub(crate) t: f64,
+    pub(crate) y: State,
+    pub(crate) q: Quadratures,
+}
 
 /// The running simulation, from fmi2ExitInitializationMode on.
 #[derive(Clone, Debug)]
 struct Run {
     system: TwoBearingSystem,
     solver: TwoPlaneIntegrator,
+    /// Model Exchange: the point the importer set (its integrator owns the motion; `solver`
+    /// stays idle and `system` holds the modes and records). `None` in Co-Simulation.
+    exchange: Option<Point>,
 }
 
 /// What one bearing's output rows show.
@@ -50,7 +77,14 @@ pub struct BearingOutputs {
     pub penetration: f64,
     pub normal: f64,
     pub peak: f64,
-    pub friction_heat: f64,
+    /// |friction force| (N).
+    pub friction: f64,
+    /// The slip velocity v_s (m/s).
+    pub slip: f64,
+    /// The contact force on the rotor (N).
+    pub force: [f64; 2],
+    /// ψ'/Ω of the station's offset.
+    pub whirl_ratio: f64,
 }
 
 /// One instance of the two-plane rotor FMU: the table's fields, the start state and, once
@@ -68,8 +102,11 @@ pub struct RotorTwoBearings {
     pub(crate) settings: SolverSettings,
     /// `solver.method`'s code, checked at initialization.
     pub(crate) method: i32,
-    /// `drive.Omega` (rad/s).
+    /// `drive.Omega` (rad/s) at `drive_t_ref`, its slope (rad/s²; the input derivative) and
+    /// the time it was set.
     pub(crate) omega: f64,
+    drive_slope: f64,
+    drive_t_ref: f64,
     /// `ambA.Fx`, `ambA.Fy`, `ambB.Fx`, `ambB.Fy` (N).
     pub(crate) amb_force: [[f64; 2]; 2],
     /// The states' start values (settable before initialization).
@@ -80,15 +117,61 @@ pub struct RotorTwoBearings {
 }
 
 impl RotorTwoBearings {
-    /// The state now: the integrator's once running, the start values before.
+    /// The point now: the importer's in Model Exchange, the integrator's once running, the
+    /// start values before.
+    pub(crate) fn point(&self) -> Point {
+        match &self.run {
+            Some(Run {
+                exchange: Some(p), ..
+            }) => *p,
+            Some(run) => Point {
+                t: run.solver.t(),
+                y: *run.solver.state(),
+                q: *run.solver.quadratures(),
+            },
+            None => Point {
+                t: self.start_time,
+                y: self.start,
+                q: [0.0; quadrature::COUNT],
+            },
+        }
+    }
+
+    /// The state now (see [`Self::point`]).
     pub fn state(&self) -> State {
-        self.run.as_ref().map_or(self.start, |r| *r.solver.state())
+        self.point().y
+    }
+
+    /// Quadrature `i` (an energy, J) now.
+    pub(crate) fn energy(&self, i: usize) -> f64 {
+        self.point().q[i]
+    }
+
+    /// The drive speed as set: `drive.Omega` and its ramp.
+    pub(crate) fn drive(&self) -> SpeedRamp {
+        SpeedRamp {
+            omega: self.omega,
+            slope: self.drive_slope,
+            t_ref: self.drive_t_ref,
+        }
+    }
+
+    /// `drive.Omega` now (on its ramp).
+    pub(crate) fn drive_now(&self) -> f64 {
+        self.drive().at(self.point().t)
+    }
+
+    /// `fmi2SetReal` of `drive.Omega`: constant from now on.
+    pub(crate) fn set_drive(&mut self, omega: f64) {
+        self.omega = omega;
+        self.drive_slope = 0.0;
+        self.drive_t_ref = self.point().t;
     }
 
     /// The inputs as set now.
     fn inputs(&self) -> Inputs {
         Inputs {
-            drive: SpeedRamp::constant(self.omega),
+            drive: self.drive(),
             amb_force: self.amb_force.map(|[x, y]| Vector2::new(x, y)),
         }
     }
@@ -134,39 +217,80 @@ impl RotorTwoBearings {
         TwoBearingSystem::new(p, self.inputs(), y).map_err(|e| e.to_string())
     }
 
-    /// Bearing `k`'s outputs now.
+    /// Bearing `k`'s outputs now; before initialization with parameters the physics refuses,
+    /// only the geometry (the rest 0).
     pub fn bearing(&self, k: usize) -> BearingOutputs {
-        let y = self.state();
-        let (kin, active, count, normal, peak, heat): (Kinematics, _, _, _, _, _) = match &self.run
-        {
-            Some(run) => {
-                let t = run.solver.t();
-                let record = run.system.bearings[k];
-                let contact = run.system.contact(k, t, &y).expect("bearing A or B");
-                (
-                    contact.kinematics,
-                    record.mode.in_contact,
-                    i32::try_from(record.contact_count).unwrap_or(i32::MAX),
-                    contact.force.normal.max(0.0),
-                    record.peak_normal_force,
-                    run.solver.quadratures()[quadrature::FRICTION_HEAT + k],
-                )
-            }
-            None => {
-                let b = &self.params.bearing[k];
-                let kin = bearing_kinematics(b, &y);
-                (kin, kin.penetration > 0.0, 0, 0.0, 0.0, 0.0)
-            }
+        let p = self.point();
+        let built;
+        let system = match &self.run {
+            Some(run) => &run.system,
+            None => match self.system(&p.y) {
+                Ok(system) => {
+                    built = system;
+                    &built
+                }
+                Err(_) => {
+                    let kin = bearing_kinematics(&self.params.bearing[k], &p.y);
+                    return BearingOutputs {
+                        offset: [kin.offset.x, kin.offset.y],
+                        active: kin.penetration > 0.0,
+                        count: 0,
+                        penetration: kin.penetration,
+                        normal: 0.0,
+                        peak: 0.0,
+                        friction: 0.0,
+                        slip: 0.0,
+                        force: [0.0; 2],
+                        whirl_ratio: 0.0,
+                    };
+                }
+            },
         };
+        let record = system.bearings[k];
+        let contact = system.contact(k, p.t, &p.y).expect("bearing A or B");
+        let kin: Kinematics = contact.kinematics;
+        let f = contact.force;
         BearingOutputs {
             offset: [kin.offset.x, kin.offset.y],
-            active,
-            count,
+            active: record.mode.in_contact,
+            count: i32::try_from(record.contact_count).unwrap_or(i32::MAX),
             penetration: kin.penetration,
-            normal,
-            peak,
-            friction_heat: heat,
+            normal: f.normal.max(0.0),
+            peak: record.peak_normal_force,
+            friction: f.friction.abs(),
+            slip: f.slip_velocity,
+            force: [f.force.x, f.force.y],
+            whirl_ratio: whirl_ratio(kin.whirl_speed(), system.rotor().inputs.drive.at(p.t)),
         }
+    }
+
+    /// The right-hand side at the current point in the current mode as the Model Exchange
+    /// derivative vector (the states' derivatives, then the quadratures' rates); NaN before
+    /// initialization with parameters the physics refuses.
+    pub(crate) fn rates(&self) -> [f64; ME_STATES] {
+        let p = self.point();
+        let mut dx = [f64::NAN; ME_STATES];
+        let built;
+        let system = match &self.run {
+            Some(run) => &run.system,
+            None => match self.system(&p.y) {
+                Ok(system) => {
+                    built = system;
+                    &built
+                }
+                Err(_) => return dx,
+            },
+        };
+        let (mut dydt, mut dqdt) = ([0.0; N], [0.0; quadrature::COUNT]);
+        system.derivatives(p.t, &p.y, &mut dydt, &mut dqdt);
+        dx[..N].copy_from_slice(&dydt);
+        dx[FIRST_ENERGY..].copy_from_slice(&dqdt);
+        dx
+    }
+
+    /// Element `i` of [`Self::rates`] (a `der(x)` row).
+    pub(crate) fn derivative(&self, i: usize) -> f64 {
+        self.rates()[i]
     }
 
     /// Apply the inputs set since the last step: a changed input or AMB switch rebuilds the
@@ -182,7 +306,7 @@ impl RotorTwoBearings {
         if same_inputs && same_switches {
             return Ok(());
         }
-        let y = *run.solver.state();
+        let y = self.point().y;
         let records = run.system.bearings;
         let mut system = self.system(&y)?;
         system.bearings = records;
@@ -190,6 +314,60 @@ impl RotorTwoBearings {
         run.system = system;
         run.solver.invalidate();
         Ok(())
+    }
+
+    /// `fmi2DoStep`/`fmi3DoStep` from `t` to `t + h`, or (`stop_at_event`) to the first event
+    /// inside, whose time is returned; the onsets are logged under logEvents.
+    fn step(
+        &mut self,
+        t: f64,
+        h: f64,
+        stop_at_event: bool,
+        log: LogSink<'_>,
+    ) -> (StepResult, Option<f64>) {
+        if let Err(why) = self.apply_inputs() {
+            return (StepResult::Error(why), None);
+        }
+        let Some(run) = self.run.as_mut() else {
+            return (StepResult::Error("the model is not initialized".into()), None);
+        };
+        let before = run.system.bearings.map(|b| b.contact_count);
+        let t_end = t + h;
+        let result = if stop_at_event {
+            run.solver.advance_to_first_event(&mut run.system, t_end)
+        } else {
+            run.solver
+                .advance_to(&mut run.system, t_end)
+                .map(|report| (report, None))
+        };
+        log_onsets(&run.system, before, (t, t_end), log);
+        match result {
+            Ok((_, event)) => (StepResult::Ok, event),
+            Err(why) => (
+                StepResult::Discard(format!("the integrator stopped: {why}")),
+                None,
+            ),
+        }
+    }
+}
+
+/// One logEvents message per bearing with onsets since the counts `before`, over `span`
+/// (nothing is formatted when logEvents would not be delivered).
+fn log_onsets(system: &TwoBearingSystem, before: [u64; 2], span: (f64, f64), log: LogSink<'_>) {
+    if !fmi_core::log_enabled(LogCategory::Events) {
+        return;
+    }
+    for (k, name) in ["A", "B"].into_iter().enumerate() {
+        let onsets = system.bearings[k].contact_count - before[k];
+        if onsets > 0 {
+            log(
+                LogCategory::Events,
+                &format!(
+                    "bearing{name}: {onsets} contact onset(s) in ({}, {}] s",
+                    span.0, span.1
+                ),
+            );
+        }
     }
 }
 
@@ -210,6 +388,8 @@ impl CoSimModel for RotorTwoBearings {
             settings: SolverSettings::default(),
             method: Method::Dop853.code(),
             omega: 0.0,
+            drive_slope: 0.0,
+            drive_t_ref: 0.0,
             amb_force: [[0.0; 2]; 2],
             start: [0.0; N],
             tolerance: None,
@@ -222,59 +402,65 @@ impl CoSimModel for RotorTwoBearings {
         INDEX.row(vr).map(|row| interface::ACCESSORS[row])
     }
 
+    /// An input changed after initialization reaches the system at once (Model Exchange's
+    /// derivatives and every output reflect it; a Co-Simulation step restarts there).
+    fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        access::set(self, vr, Value::Real(value))?;
+        self.apply_inputs()
+    }
+
+    fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {
+        access::set(self, vr, Value::Boolean(value))?;
+        self.apply_inputs()
+    }
+
     fn setup_experiment(&mut self, start_time: f64, tolerance: Option<f64>) {
         self.start_time = start_time;
         self.tolerance = tolerance;
+        // No time passes before initialization: a ramp set so far starts at the start time.
+        self.drive_t_ref = start_time;
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
         let settings = self.solver_settings()?;
         let system = self.system(&self.start)?;
         let solver = system.integrator(settings, self.start_time, self.start);
-        self.run = Some(Run { system, solver });
+        self.run = Some(Run {
+            system,
+            solver,
+            exchange: None,
+        });
         Ok(())
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &mut dyn FnMut(LogCategory, &str)) -> StepResult {
-        if let Err(why) = self.apply_inputs() {
-            return StepResult::Error(why);
-        }
-        let Some(run) = self.run.as_mut() else {
-            return StepResult::Error("fmi2DoStep before initialization".into());
-        };
-        let before = run.system.bearings.map(|b| b.contact_count);
-        if let Err(why) = run.solver.advance_to(&mut run.system, t + h) {
-            return StepResult::Discard(format!("the integrator stopped: {why}"));
-        }
-        for (k, name) in ["A", "B"].into_iter().enumerate() {
-            let onsets = run.system.bearings[k].contact_count - before[k];
-            if onsets > 0 {
-                log(
-                    LogCategory::Events,
-                    &format!(
-                        "bearing{name}: {onsets} contact onset(s) in ({t}, {}] s",
-                        t + h
-                    ),
-                );
-            }
-        }
-        StepResult::Ok
+        self.step(t, h, false, log).0
+    }
+
+    /// FMI 3.0 early return: the step ends right after the first contact onset or loss (or
+    /// Hunt–Crossley clamp switch) of either bearing that the integrator locates inside it,
+    /// with the mode switched (`Integrator::advance_to_first_event`).
+    fn do_step_to_event(&mut self, t: f64, h: f64, log: LogSink<'_>) -> (StepResult, Option<f64>) {
+        self.step(t, h, true, log)
     }
 
     fn time(&self) -> f64 {
-        self.run.as_ref().map_or(self.start_time, |r| r.solver.t())
+        self.point().t
     }
 
-    /// 1: the inputs and parameters in table order ([`access::write_settable`]), the start
-    /// time and tolerance, then, once running, the time, state, quadratures and both
-    /// bearings' records. The integrator's step-size history is not kept: a restored state
-    /// continues from its point with a fresh start (to the tolerance, not bit for bit; an
-    /// fmi2GetFMUstate copy continues bit for bit).
-    const STATE_VERSION: u32 = 1;
+    /// 2: the inputs and parameters in table order ([`access::write_settable`]), the drive's
+    /// slope and reference time, the start time and tolerance, then, once running, the time,
+    /// state, quadratures, both bearings' records and the Model Exchange point (if any). The
+    /// integrator's step-size history is not kept: a restored state continues from its point
+    /// with a fresh start (to the tolerance, not bit for bit; an fmi2GetFMUstate copy
+    /// continues bit for bit).
+    const STATE_VERSION: u32 = 2;
 
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer::new(out);
         access::write_settable(self, &mut w);
+        w.f64(self.drive_slope);
+        w.f64(self.drive_t_ref);
         w.f64s(&self.start);
         w.f64(self.start_time);
         w.option_f64(self.tolerance);
@@ -291,6 +477,12 @@ impl CoSimModel for RotorTwoBearings {
                 w.option_f64(record.first_impact.map(|(t, _)| t));
                 w.option_f64(record.first_impact.map(|(_, v)| v));
             }
+            w.bool(run.exchange.is_some());
+            if let Some(p) = &run.exchange {
+                w.f64(p.t);
+                w.f64s(&p.y);
+                w.f64s(&p.q);
+            }
         }
     }
 
@@ -298,6 +490,8 @@ impl CoSimModel for RotorTwoBearings {
         let mut r = Reader::new(bytes);
         let mut model = RotorTwoBearings::new();
         access::read_settable(&mut model, &mut r)?;
+        model.drive_slope = r.f64("drive slope")?;
+        model.drive_t_ref = r.f64("drive reference time")?;
         model.start = r.f64s("start state")?;
         model.start_time = r.f64("start time")?;
         model.tolerance = r.option_f64("tolerance")?;
@@ -321,12 +515,86 @@ impl CoSimModel for RotorTwoBearings {
             let settings = model.solver_settings()?;
             let mut solver = system.integrator(settings, t, y);
             solver.set_state(t, y, q);
-            model.run = Some(Run { system, solver });
+            let exchange = if r.bool("model exchange")? {
+                Some(Point {
+                    t: r.f64("exchange time")?,
+                    y: r.f64s("exchange state")?,
+                    q: r.f64s("exchange energies")?,
+                })
+            } else {
+                None
+            };
+            model.run = Some(Run {
+                system,
+                solver,
+                exchange,
+            });
         }
         r.finish("RotorTwoBearings state")?;
         Ok(model)
     }
+
+    const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 1;
+
+    /// A first derivative of `drive.Omega` makes it the ramp Ω(t) = Ω(t_c) + Ω' (t − t_c) from
+    /// the current time t_c on (the physics takes Ω' in the unbalance and gyroscopic terms),
+    /// over this step and the following ones until `fmi2SetReal` makes it constant again.
+    /// The AMB force inputs are held over the step: the physics has no force ramp yet.
+    fn set_real_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<(), String> {
+        if order != 1 {
+            return Err(
+                "only first derivatives are interpolated (drive.Omega is a linear ramp over the step)"
+                    .into(),
+            );
+        }
+        if vr != vr::DRIVE_OMEGA {
+            return Err("only drive.Omega is interpolated; the AMB force inputs are held over the step (docs/two-planes.md section 8)".into());
+        }
+        let now = self.time();
+        self.omega = self.drive().at(now);
+        self.drive_slope = value;
+        self.drive_t_ref = now;
+        self.apply_inputs()
+    }
+
+    /// The first derivative of a Real output at the current point: the central difference of
+    /// the output along the motion, in the current mode (one-sided at an event): the output
+    /// at (t ± ε, y ± ε y', q ± ε q') with (y', q') the right-hand side and ε
+    /// [`OUTPUT_RATE_STEP`]. Exact but for rounding for the states and energies (linear in
+    /// the point); the Nmax and count records are 0 (they change only at steps and events).
+    fn get_real_output_derivative(&self, vr: u32, order: i32) -> Result<f64, String> {
+        if order != 1 {
+            return Err(
+                "only first derivatives are provided (maxOutputDerivativeOrder=\"1\")".into(),
+            );
+        }
+        let output = INDEX
+            .row(vr)
+            .map(|row| &interface::VARIABLES[row])
+            .filter(|v| v.causality == Causality::Output);
+        let (Some(_), Some(get)) = (output, access::real::<Self>(vr)) else {
+            return Err(format!("value reference {vr} is not a Real output"));
+        };
+        if self.run.is_none() {
+            return Err("the model is not initialized: there is no motion yet".into());
+        }
+        let p = self.point();
+        let dx = self.rates();
+        let along = |sign: f64| {
+            let h = sign * OUTPUT_RATE_STEP;
+            let mut m = self.clone();
+            m.run.as_mut().expect("running").exchange = Some(Point {
+                t: p.t + h,
+                y: std::array::from_fn(|i| p.y[i] + h * dx[i]),
+                q: std::array::from_fn(|i| p.q[i] + h * dx[FIRST_ENERGY + i]),
+            });
+            get(&m)
+        };
+        Ok((along(1.0) - along(-1.0)) / (2.0 * OUTPUT_RATE_STEP))
+    }
 }
+
+mod exchange;
 
 #[cfg(test)]
 mod tests;

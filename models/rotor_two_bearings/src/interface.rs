@@ -4,9 +4,12 @@
 //!
 //! Each row is `NAME = value reference: variable => accessor` ([`vr`]`::NAME` and
 //! [`fmi_core::Access`]). Value references: inputs 1.., outputs 10.. (bearing A) and 20..
-//! (bearing B), rotor parameters 100.., AMBs 110.., bearings 120.. (A) and 130.. (B), the
-//! contact laws 140.., solver 150.., states 200... The start values are the physics defaults
-//! ([`crate::Parameters::default`], [`crate::Inputs::default`]); a test checks that they agree.
+//! (bearing B), further outputs 30.. (bearing A), 40.. (bearing B) and 50.. (both), rotor
+//! parameters 100.., AMBs 110.., bearings 120.. (A) and 130.. (B), the contact laws 140..,
+//! solver 150.., states 200.., the `der(x)` rows of Model Exchange 300... The start values are
+//! the physics defaults ([`crate::Parameters::default`], [`crate::Inputs::default`]); a test
+//! checks that they agree. Each output declares what it depends on (ModelStructure): the
+//! inputs and the Model Exchange states it is computed from.
 
 use model_description::builders::*;
 use model_description::Variability::Fixed;
@@ -16,7 +19,9 @@ use fmi_core::{field, Access};
 use rotor_aux_bearing::model::ContactLaw;
 use rotor_aux_bearing::solver::Method;
 
-use crate::fmu::RotorTwoBearings;
+use crate::contacts::{event, quadrature};
+use crate::fmu::{RotorTwoBearings, FIRST_ENERGY};
+use crate::parameters::{A, B};
 use crate::state;
 
 /// The enumeration types, in the order of the XML's TypeDefinitions.
@@ -27,14 +32,38 @@ const fn type_of<E: Enumerated>() -> usize {
     enumeration_index(ENUMERATIONS, E::ENUMERATION.name)
 }
 
-pub const UNITS: &[Unit] = rotor_units![];
+pub const UNITS: &[Unit] = rotor_units![
+    si_units::unit("W", si(1, 2, -3, 0)),
+    si_units::unit("rad/s2", si(0, 0, -2, 1)),
+];
 
 pub const REAL_TYPES: &[RealType] = rotor_real_types![];
+
+// What the outputs depend on (ModelStructure): the station offset u(z) = (x + z beta_y,
+// y - z beta_x) takes the positions and tilts, its rate the velocities and tilt rates too, the
+// slip velocity v_t + R Omega the spin as well (docs/two-planes.md sections 1 and 6).
+const STATION_X: &[u32] = &[vr::ROTOR_X, vr::ROTOR_BETA_Y];
+const STATION_Y: &[u32] = &[vr::ROTOR_Y, vr::ROTOR_BETA_X];
+const POSITIONS: &[u32] = &[vr::ROTOR_X, vr::ROTOR_Y, vr::ROTOR_BETA_X, vr::ROTOR_BETA_Y];
+/// Positions and velocities: the contact force's normal part (delta, delta').
+const KINEMATICS: &[u32] = SLIP.split_at(1).1;
+/// Omega and the kinematic states: the slip velocity, the friction, the whirl.
+const SLIP: &[u32] = &[
+    vr::DRIVE_OMEGA,
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_BETA_X,
+    vr::ROTOR_BETA_Y,
+    vr::ROTOR_VX,
+    vr::ROTOR_VY,
+    vr::ROTOR_W_X,
+    vr::ROTOR_W_Y,
+];
 
 model_description::variable_table! {
     accessors: Access<RotorTwoBearings>;
     // ---- inputs
-    DRIVE_OMEGA = 1: real_input("drive.Omega", "rad/s", 857.0, "Prescribed spin speed Omega (speed mode), held over a communication step").with_nominal(1e3) => field!(Real, omega),
+    DRIVE_OMEGA = 1: real_input("drive.Omega", "rad/s", 857.0, "Prescribed spin speed Omega (speed mode): held over a communication step, or the ramp its first derivative sets (fmi2SetRealInputDerivatives)").with_nominal(1e3) => Access::Real { get: |m| m.drive_now(), set: |m, v| m.set_drive(v) },
     AMB_A_ACTIVE = 2: boolean_input("ambA.active", true, "AMB A's internal spring-damper on (false = AMB failure: only ambA.Fx, ambA.Fy act)") => field!(Boolean, params.amb[0].active),
     AMB_A_FX = 3: real_input("ambA.Fx", "N", 0.0, "External force on the rotor at AMB A's station, x (added to the spring-damper's)") => field!(Real, amb_force[0][0]),
     AMB_A_FY = 4: real_input("ambA.Fy", "N", 0.0, "External force on the rotor at AMB A's station, y (added to the spring-damper's)") => field!(Real, amb_force[0][1]),
@@ -42,22 +71,37 @@ model_description::variable_table! {
     AMB_B_FX = 6: real_input("ambB.Fx", "N", 0.0, "External force on the rotor at AMB B's station, x (added to the spring-damper's)") => field!(Real, amb_force[1][0]),
     AMB_B_FY = 7: real_input("ambB.Fy", "N", 0.0, "External force on the rotor at AMB B's station, y (added to the spring-damper's)") => field!(Real, amb_force[1][1]),
     // ---- outputs, per bearing
-    BEARING_A_X = 10: output("bearingA.x", BaseType::Real, Some("m"), &[], "The rotor's axis at bearing A's station relative to the bearing centre, x") => Access::RealOf(|m| m.bearing(0).offset[0]),
-    BEARING_A_Y = 11: output("bearingA.y", BaseType::Real, Some("m"), &[], "The rotor's axis at bearing A's station relative to the bearing centre, y") => Access::RealOf(|m| m.bearing(0).offset[1]),
-    BEARING_A_ACTIVE = 12: output("bearingA.active", BaseType::Boolean, None, &[], "Bearing A is in contact (its contact mode)") => Access::BooleanOf(|m| m.bearing(0).active),
-    BEARING_A_COUNT = 13: output("bearingA.count", BaseType::Integer, None, &[], "Contact onsets in bearing A so far (a contact present at the start is not an onset)") => Access::IntegerOf(|m| m.bearing(0).count),
-    BEARING_A_PENETRATION = 14: output("bearingA.penetration", BaseType::Real, Some("m"), &[], "Penetration delta = r - c at bearing A (negative: the gap)") => Access::RealOf(|m| m.bearing(0).penetration),
-    BEARING_A_N = 15: output("bearingA.N", BaseType::Real, Some("N"), &[], "Normal force of bearing A's contact (0 outside it)") => Access::RealOf(|m| m.bearing(0).normal),
-    BEARING_A_NMAX = 16: output("bearingA.Nmax", BaseType::Real, Some("N"), &[], "Largest normal force of bearing A so far (over steps, events and located maxima)") => Access::RealOf(|m| m.bearing(0).peak),
-    BEARING_A_ENERGY_FRICTION = 17: output("bearingA.energy.friction", BaseType::Real, Some("J"), &[], "Heat generated by bearing A's friction so far") => Access::RealOf(|m| m.bearing(0).friction_heat),
-    BEARING_B_X = 20: output("bearingB.x", BaseType::Real, Some("m"), &[], "The rotor's axis at bearing B's station relative to the bearing centre, x") => Access::RealOf(|m| m.bearing(1).offset[0]),
-    BEARING_B_Y = 21: output("bearingB.y", BaseType::Real, Some("m"), &[], "The rotor's axis at bearing B's station relative to the bearing centre, y") => Access::RealOf(|m| m.bearing(1).offset[1]),
-    BEARING_B_ACTIVE = 22: output("bearingB.active", BaseType::Boolean, None, &[], "Bearing B is in contact (its contact mode)") => Access::BooleanOf(|m| m.bearing(1).active),
-    BEARING_B_COUNT = 23: output("bearingB.count", BaseType::Integer, None, &[], "Contact onsets in bearing B so far (a contact present at the start is not an onset)") => Access::IntegerOf(|m| m.bearing(1).count),
-    BEARING_B_PENETRATION = 24: output("bearingB.penetration", BaseType::Real, Some("m"), &[], "Penetration delta = r - c at bearing B (negative: the gap)") => Access::RealOf(|m| m.bearing(1).penetration),
-    BEARING_B_N = 25: output("bearingB.N", BaseType::Real, Some("N"), &[], "Normal force of bearing B's contact (0 outside it)") => Access::RealOf(|m| m.bearing(1).normal),
-    BEARING_B_NMAX = 26: output("bearingB.Nmax", BaseType::Real, Some("N"), &[], "Largest normal force of bearing B so far (over steps, events and located maxima)") => Access::RealOf(|m| m.bearing(1).peak),
-    BEARING_B_ENERGY_FRICTION = 27: output("bearingB.energy.friction", BaseType::Real, Some("J"), &[], "Heat generated by bearing B's friction so far") => Access::RealOf(|m| m.bearing(1).friction_heat),
+    BEARING_A_X = 10: output("bearingA.x", BaseType::Real, Some("m"), STATION_X, "The rotor's axis at bearing A's station relative to the bearing centre, x") => Access::RealOf(|m| m.bearing(0).offset[0]),
+    BEARING_A_Y = 11: output("bearingA.y", BaseType::Real, Some("m"), STATION_Y, "The rotor's axis at bearing A's station relative to the bearing centre, y") => Access::RealOf(|m| m.bearing(0).offset[1]),
+    BEARING_A_ACTIVE = 12: output("bearingA.active", BaseType::Boolean, None, KINEMATICS, "Bearing A is in contact (its contact mode)") => Access::BooleanOf(|m| m.bearing(0).active),
+    BEARING_A_COUNT = 13: output("bearingA.count", BaseType::Integer, None, KINEMATICS, "Contact onsets in bearing A so far (a contact present at the start is not an onset)") => Access::IntegerOf(|m| m.bearing(0).count),
+    BEARING_A_PENETRATION = 14: output("bearingA.penetration", BaseType::Real, Some("m"), POSITIONS, "Penetration delta = r - c at bearing A (negative: the gap)") => Access::RealOf(|m| m.bearing(0).penetration),
+    BEARING_A_N = 15: output("bearingA.N", BaseType::Real, Some("N"), KINEMATICS, "Normal force of bearing A's contact (0 outside it)") => Access::RealOf(|m| m.bearing(0).normal),
+    BEARING_A_NMAX = 16: output("bearingA.Nmax", BaseType::Real, Some("N"), KINEMATICS, "Largest normal force of bearing A so far (over steps, events and located maxima)") => Access::RealOf(|m| m.bearing(0).peak),
+    BEARING_A_ENERGY_FRICTION = 17: output("bearingA.energy.friction", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_FRICTION], "Heat generated by bearing A's friction so far (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::FRICTION_HEAT + A)),
+    BEARING_B_X = 20: output("bearingB.x", BaseType::Real, Some("m"), STATION_X, "The rotor's axis at bearing B's station relative to the bearing centre, x") => Access::RealOf(|m| m.bearing(1).offset[0]),
+    BEARING_B_Y = 21: output("bearingB.y", BaseType::Real, Some("m"), STATION_Y, "The rotor's axis at bearing B's station relative to the bearing centre, y") => Access::RealOf(|m| m.bearing(1).offset[1]),
+    BEARING_B_ACTIVE = 22: output("bearingB.active", BaseType::Boolean, None, KINEMATICS, "Bearing B is in contact (its contact mode)") => Access::BooleanOf(|m| m.bearing(1).active),
+    BEARING_B_COUNT = 23: output("bearingB.count", BaseType::Integer, None, KINEMATICS, "Contact onsets in bearing B so far (a contact present at the start is not an onset)") => Access::IntegerOf(|m| m.bearing(1).count),
+    BEARING_B_PENETRATION = 24: output("bearingB.penetration", BaseType::Real, Some("m"), POSITIONS, "Penetration delta = r - c at bearing B (negative: the gap)") => Access::RealOf(|m| m.bearing(1).penetration),
+    BEARING_B_N = 25: output("bearingB.N", BaseType::Real, Some("N"), KINEMATICS, "Normal force of bearing B's contact (0 outside it)") => Access::RealOf(|m| m.bearing(1).normal),
+    BEARING_B_NMAX = 26: output("bearingB.Nmax", BaseType::Real, Some("N"), KINEMATICS, "Largest normal force of bearing B so far (over steps, events and located maxima)") => Access::RealOf(|m| m.bearing(1).peak),
+    BEARING_B_ENERGY_FRICTION = 27: output("bearingB.energy.friction", BaseType::Real, Some("J"), &[vr::BEARING_B_ENERGY_FRICTION], "Heat generated by bearing B's friction so far (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::FRICTION_HEAT + B)),
+    // ---- outputs, per bearing (A 30.., B 40..) and of both (50..)
+    BEARING_A_FRICTION = 30: output("bearingA.friction", BaseType::Real, Some("N"), SLIP, "Friction force magnitude of bearing A's contact (mu N, regularised near zero slip; 0 outside it)") => Access::RealOf(|m| m.bearing(A).friction),
+    BEARING_A_SLIP = 31: output("bearingA.slip", BaseType::Real, Some("m/s"), SLIP, "Slip velocity v_s = v_t + R Omega at bearing A (also outside the contact)") => Access::RealOf(|m| m.bearing(A).slip),
+    BEARING_A_FX = 32: output("bearingA.Fx", BaseType::Real, Some("N"), SLIP, "Force of bearing A's contact on the rotor, x (normal plus friction)") => Access::RealOf(|m| m.bearing(A).force[0]),
+    BEARING_A_FY = 33: output("bearingA.Fy", BaseType::Real, Some("N"), SLIP, "Force of bearing A's contact on the rotor, y (normal plus friction)") => Access::RealOf(|m| m.bearing(A).force[1]),
+    BEARING_A_WHIRL_RATIO = 34: output("bearingA.whirlRatio", BaseType::Real, Some("1"), SLIP, "Whirl ratio psi'/Omega of the axis at bearing A's station about the bearing centre (0 without spin)") => Access::RealOf(|m| m.bearing(A).whirl_ratio),
+    BEARING_A_ENERGY_CONTACT_DAMPING = 35: output("bearingA.energy.contactDamping", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_CONTACT_DAMPING], "Energy dissipated by bearing A's Hunt-Crossley damping so far (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::CONTACT_DAMPING + A)),
+    BEARING_B_FRICTION = 40: output("bearingB.friction", BaseType::Real, Some("N"), SLIP, "Friction force magnitude of bearing B's contact (mu N, regularised near zero slip; 0 outside it)") => Access::RealOf(|m| m.bearing(B).friction),
+    BEARING_B_SLIP = 41: output("bearingB.slip", BaseType::Real, Some("m/s"), SLIP, "Slip velocity v_s = v_t + R Omega at bearing B (also outside the contact)") => Access::RealOf(|m| m.bearing(B).slip),
+    BEARING_B_FX = 42: output("bearingB.Fx", BaseType::Real, Some("N"), SLIP, "Force of bearing B's contact on the rotor, x (normal plus friction)") => Access::RealOf(|m| m.bearing(B).force[0]),
+    BEARING_B_FY = 43: output("bearingB.Fy", BaseType::Real, Some("N"), SLIP, "Force of bearing B's contact on the rotor, y (normal plus friction)") => Access::RealOf(|m| m.bearing(B).force[1]),
+    BEARING_B_WHIRL_RATIO = 44: output("bearingB.whirlRatio", BaseType::Real, Some("1"), SLIP, "Whirl ratio psi'/Omega of the axis at bearing B's station about the bearing centre (0 without spin)") => Access::RealOf(|m| m.bearing(B).whirl_ratio),
+    BEARING_B_ENERGY_CONTACT_DAMPING = 45: output("bearingB.energy.contactDamping", BaseType::Real, Some("J"), &[vr::BEARING_B_ENERGY_CONTACT_DAMPING], "Energy dissipated by bearing B's Hunt-Crossley damping so far (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::CONTACT_DAMPING + B)),
+    ENERGY_FRICTION = 50: output("energy.friction", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_FRICTION, vr::BEARING_B_ENERGY_FRICTION], "Heat generated by both bearings' friction so far") => Access::RealOf(|m| m.energy(quadrature::FRICTION_HEAT + A) + m.energy(quadrature::FRICTION_HEAT + B)),
+    ENERGY_CONTACT_DAMPING = 51: output("energy.contactDamping", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_CONTACT_DAMPING, vr::BEARING_B_ENERGY_CONTACT_DAMPING], "Energy dissipated by both bearings' contact damping so far") => Access::RealOf(|m| m.energy(quadrature::CONTACT_DAMPING + A) + m.energy(quadrature::CONTACT_DAMPING + B)),
     // ---- parameters
     ROTOR_M = 100: real_parameter(
         "rotor.m", Fixed, "kg", 3.36, Some(0.0),
@@ -208,29 +252,94 @@ model_description::variable_table! {
         "Runge-Kutta pair: dopri5 = 1, dop853 = 2",
     ) => Access::Integer { get: |m| m.method, set: |m, v| m.method = v },
     // ---- states (settable before initialization)
-    ROTOR_X = 200: state("rotor.x", "m", 3e-4, "Geometric axis at the mass centre's plane, x") => Access::Real { get: |m| m.state()[state::X], set: |m, v| m.start[state::X] = v },
-    ROTOR_Y = 201: state("rotor.y", "m", 3e-4, "Geometric axis at the mass centre's plane, y") => Access::Real { get: |m| m.state()[state::Y], set: |m, v| m.start[state::Y] = v },
-    ROTOR_VX = 202: state("rotor.vx", "m/s", 0.26, "Velocity of the axis at the mass centre's plane, x") => Access::Real { get: |m| m.state()[state::VX], set: |m, v| m.start[state::VX] = v },
-    ROTOR_VY = 203: state("rotor.vy", "m/s", 0.26, "Velocity of the axis at the mass centre's plane, y") => Access::Real { get: |m| m.state()[state::VY], set: |m, v| m.start[state::VY] = v },
-    ROTOR_BETA_X = 204: state("rotor.betaX", "rad", 2.5e-3, "Tilt beta_x about the x axis") => Access::Real { get: |m| m.state()[state::BETA_X], set: |m, v| m.start[state::BETA_X] = v },
-    ROTOR_BETA_Y = 205: state("rotor.betaY", "rad", 2.5e-3, "Tilt beta_y about the y axis") => Access::Real { get: |m| m.state()[state::BETA_Y], set: |m, v| m.start[state::BETA_Y] = v },
-    ROTOR_W_X = 206: state("rotor.wX", "rad/s", 2.1, "Tilt rate omega_x = d(beta_x)/dt") => Access::Real { get: |m| m.state()[state::W_X], set: |m, v| m.start[state::W_X] = v },
-    ROTOR_W_Y = 207: state("rotor.wY", "rad/s", 2.1, "Tilt rate omega_y = d(beta_y)/dt") => Access::Real { get: |m| m.state()[state::W_Y], set: |m, v| m.start[state::W_Y] = v },
-    ROTOR_THETA = 208: state("rotor.theta", "rad", 1.0, "Unbalance phase theta, d(theta)/dt = Omega") => Access::Real { get: |m| m.state()[state::THETA], set: |m, v| m.start[state::THETA] = v },
+    ROTOR_X = 200: state("rotor.x", "m", 3e-4, "Geometric axis at the mass centre's plane, x").with_dependencies(&[vr::ROTOR_X]) => Access::Real { get: |m| m.state()[state::X], set: |m, v| m.start[state::X] = v },
+    ROTOR_Y = 201: state("rotor.y", "m", 3e-4, "Geometric axis at the mass centre's plane, y").with_dependencies(&[vr::ROTOR_Y]) => Access::Real { get: |m| m.state()[state::Y], set: |m, v| m.start[state::Y] = v },
+    ROTOR_VX = 202: state("rotor.vx", "m/s", 0.26, "Velocity of the axis at the mass centre's plane, x").with_dependencies(&[vr::ROTOR_VX]) => Access::Real { get: |m| m.state()[state::VX], set: |m, v| m.start[state::VX] = v },
+    ROTOR_VY = 203: state("rotor.vy", "m/s", 0.26, "Velocity of the axis at the mass centre's plane, y").with_dependencies(&[vr::ROTOR_VY]) => Access::Real { get: |m| m.state()[state::VY], set: |m, v| m.start[state::VY] = v },
+    ROTOR_BETA_X = 204: state("rotor.betaX", "rad", 2.5e-3, "Tilt beta_x about the x axis").with_dependencies(&[vr::ROTOR_BETA_X]) => Access::Real { get: |m| m.state()[state::BETA_X], set: |m, v| m.start[state::BETA_X] = v },
+    ROTOR_BETA_Y = 205: state("rotor.betaY", "rad", 2.5e-3, "Tilt beta_y about the y axis").with_dependencies(&[vr::ROTOR_BETA_Y]) => Access::Real { get: |m| m.state()[state::BETA_Y], set: |m, v| m.start[state::BETA_Y] = v },
+    ROTOR_W_X = 206: state("rotor.wX", "rad/s", 2.1, "Tilt rate omega_x = d(beta_x)/dt").with_dependencies(&[vr::ROTOR_W_X]) => Access::Real { get: |m| m.state()[state::W_X], set: |m, v| m.start[state::W_X] = v },
+    ROTOR_W_Y = 207: state("rotor.wY", "rad/s", 2.1, "Tilt rate omega_y = d(beta_y)/dt").with_dependencies(&[vr::ROTOR_W_Y]) => Access::Real { get: |m| m.state()[state::W_Y], set: |m, v| m.start[state::W_Y] = v },
+    ROTOR_THETA = 208: state("rotor.theta", "rad", 1.0, "Unbalance phase theta, d(theta)/dt = Omega").with_dependencies(&[vr::ROTOR_THETA]) => Access::Real { get: |m| m.state()[state::THETA], set: |m, v| m.start[state::THETA] = v },
+    // ---- Model Exchange: the state derivatives (the right-hand side at the current point, in
+    // the current mode), the physics states in state order, then the energies in the order of
+    // the quadratures (docs/two-planes.md section 8)
+    DER_ROTOR_X = 300: derivative("der(rotor.x)", "m/s", "Time derivative of rotor.x") => Access::RealOf(|m| m.derivative(state::X)),
+    DER_ROTOR_Y = 301: derivative("der(rotor.y)", "m/s", "Time derivative of rotor.y") => Access::RealOf(|m| m.derivative(state::Y)),
+    DER_ROTOR_VX = 302: derivative("der(rotor.vx)", "m/s2", "Time derivative of rotor.vx") => Access::RealOf(|m| m.derivative(state::VX)),
+    DER_ROTOR_VY = 303: derivative("der(rotor.vy)", "m/s2", "Time derivative of rotor.vy") => Access::RealOf(|m| m.derivative(state::VY)),
+    DER_ROTOR_BETA_X = 304: derivative("der(rotor.betaX)", "rad/s", "Time derivative of rotor.betaX") => Access::RealOf(|m| m.derivative(state::BETA_X)),
+    DER_ROTOR_BETA_Y = 305: derivative("der(rotor.betaY)", "rad/s", "Time derivative of rotor.betaY") => Access::RealOf(|m| m.derivative(state::BETA_Y)),
+    DER_ROTOR_W_X = 306: derivative("der(rotor.wX)", "rad/s2", "Time derivative of rotor.wX") => Access::RealOf(|m| m.derivative(state::W_X)),
+    DER_ROTOR_W_Y = 307: derivative("der(rotor.wY)", "rad/s2", "Time derivative of rotor.wY") => Access::RealOf(|m| m.derivative(state::W_Y)),
+    DER_ROTOR_THETA = 308: derivative("der(rotor.theta)", "rad/s", "Time derivative of rotor.theta") => Access::RealOf(|m| m.derivative(state::THETA)),
+    DER_BEARING_A_ENERGY_FRICTION = 320: derivative("der(bearingA.energy.friction)", "W", "Time derivative of bearingA.energy.friction (its dissipation rate)") => Access::RealOf(|m| m.derivative(FIRST_ENERGY + quadrature::FRICTION_HEAT + A)),
+    DER_BEARING_B_ENERGY_FRICTION = 321: derivative("der(bearingB.energy.friction)", "W", "Time derivative of bearingB.energy.friction (its dissipation rate)") => Access::RealOf(|m| m.derivative(FIRST_ENERGY + quadrature::FRICTION_HEAT + B)),
+    DER_BEARING_A_ENERGY_CONTACT_DAMPING = 322: derivative("der(bearingA.energy.contactDamping)", "W", "Time derivative of bearingA.energy.contactDamping (its dissipation rate)") => Access::RealOf(|m| m.derivative(FIRST_ENERGY + quadrature::CONTACT_DAMPING + A)),
+    DER_BEARING_B_ENERGY_CONTACT_DAMPING = 323: derivative("der(bearingB.energy.contactDamping)", "W", "Time derivative of bearingB.energy.contactDamping (its dissipation rate)") => Access::RealOf(|m| m.derivative(FIRST_ENERGY + quadrature::CONTACT_DAMPING + B)),
 }
+
+/// Number of Model Exchange states: one per `der(x)` row.
+pub const ME_STATE_COUNT: usize = count_derivatives(VARIABLES);
+
+/// The continuous states of Model Exchange in the order of fmi2GetContinuousStates: the
+/// `der(x)` rows in table order, each paired with its row `x` (the physics state vector, then
+/// the energies that Co-Simulation integrates as quadratures).
+pub const CONTINUOUS_STATES: &[ContinuousState] = &continuous_states::<ME_STATE_COUNT>(VARIABLES);
+
+/// The event indicators in the order of `fmi2GetEventIndicators` (the order of the event
+/// functions, `crate::contacts::event`): per bearing, the raw functions whose signs the
+/// mode-signed event functions follow, continuous across the mode switch as RotorAuxBearing's.
+pub const EVENT_INDICATORS: &[fmi3::EventIndicator] = &[
+    fmi3::EventIndicator {
+        name: "eventIndicator.bearingA.gap",
+        description: "delta_A / c_A, bearing A's signed penetration over its clearance: the rotor touches bearing A while it is > 0 (onset and loss at its roots)",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.bearingB.gap",
+        description: "delta_B / c_B, as eventIndicator.bearingA.gap for bearing B",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.bearingA.huntCrossley",
+        description: "1 + 1.5 alpha delta_A', the Hunt-Crossley factor, while bearing A is in Hertz contact (its normal force is clamped to 0 while it is < 0); +1 otherwise",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.bearingB.huntCrossley",
+        description: "as eventIndicator.bearingA.huntCrossley for bearing B",
+    },
+];
+
+/// `numberOfEventIndicators`: [`EVENT_INDICATORS`].
+pub const NUMBER_OF_EVENT_INDICATORS: u32 = EVENT_INDICATORS.len() as u32;
+
+// One indicator per event function, one Model Exchange state per physics state and quadrature.
+const _: () = assert!(EVENT_INDICATORS.len() == event::COUNT);
+const _: () = assert!(ME_STATE_COUNT == FIRST_ENERGY + quadrature::COUNT);
 
 declare_interface!();
 
 /// Everything of the description besides the tables.
 pub const fn model_info() -> ModelInfo {
     // From the centre with the AMBs on and gravity off: the unbalance orbit; 0.2 s.
-    ModelInfo::project(
+    let base = ModelInfo::project(
         "RotorTwoBearings",
-        "Rigid rotor in two bearing planes (tilt, gyroscopic coupling, static and couple unbalance) on two AMBs, dropping into its two auxiliary bearings (fixed mounts and races, regularised friction), prescribed spin speed; first version: FMI 2.0 Co-Simulation",
+        "Rigid rotor in two bearing planes (tilt, gyroscopic coupling, static and couple unbalance) on two AMBs, dropping into its two auxiliary bearings (fixed mounts and races, regularised friction), prescribed spin speed; Co-Simulation (with FMI 3.0 event mode and early return) and Model Exchange",
         "RotorTwoBearings (model_description crate)",
         DefaultExperiment::new(0.0, 0.2, 1e-4, 1e-8),
         REAL_TYPES,
-    )
+    );
+    ModelInfo {
+        co_simulation: Some(CoSimulationCapabilities {
+            can_interpolate_inputs: true,
+            max_output_derivative_order: 1,
+            ..CoSimulationCapabilities::BASE
+        }),
+        model_exchange: Some(ModelExchangeCapabilities::BASE),
+        number_of_event_indicators: NUMBER_OF_EVENT_INDICATORS,
+        event_indicators: EVENT_INDICATORS,
+        continuous_states: CONTINUOUS_STATES,
+        ..base
+    }
 }
 
 #[cfg(test)]
