@@ -457,3 +457,94 @@ impl Fmu3 {
         (status, n)
     }
 }
+
+/// What [`fixed_step_importer`] found: the event times and the state vector at the end.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImporterRun {
+    pub events: Vec<f64>,
+    pub x: Vec<f64>,
+}
+
+/// A fixed-step RK4 importer with event location by bisection (the classic Model Exchange
+/// loop, FMI 3.0 §3.1) from the instance's time `t0` (in Continuous-Time Mode) to `t_end` in
+/// steps of `h` (the last one ends on `t_end`): where one of the event indicators `watched` changes its sign over a step, the
+/// crossing is bisected to 1e-10 s, the instance is moved there and goes through Event Mode
+/// (fmi3UpdateDiscreteStates) and back; every accepted step is reported
+/// (fmi3CompletedIntegratorStep). Every call must return OK (asserted).
+pub fn fixed_step_importer(
+    me: &Fmu3,
+    t0: f64,
+    t_end: f64,
+    h: f64,
+    watched: std::ops::Range<usize>,
+) -> ImporterRun {
+    const OK: fmi3Status = fmi3Status_fmi3OK;
+    let (_, nx) = me.number_of_continuous_states();
+    let (_, nz) = me.number_of_event_indicators();
+    let mut x = vec![0.0; nx];
+    assert_eq!(me.get_continuous_states(&mut x), OK);
+    let rhs = |t: f64, x: &[f64]| {
+        assert_eq!(me.set_time(t), OK);
+        assert_eq!(me.set_continuous_states(x), OK);
+        let mut dx = vec![0.0; nx];
+        assert_eq!(me.get_derivatives(&mut dx), OK);
+        dx
+    };
+    let rk4 = |t: f64, x: &[f64], h: f64| {
+        let axpy = |x: &[f64], k: &[f64], a: f64| -> Vec<f64> {
+            x.iter().zip(k).map(|(x, k)| x + a * k).collect()
+        };
+        let k1 = rhs(t, x);
+        let k2 = rhs(t + h / 2.0, &axpy(x, &k1, h / 2.0));
+        let k3 = rhs(t + h / 2.0, &axpy(x, &k2, h / 2.0));
+        let k4 = rhs(t + h, &axpy(x, &k3, h));
+        (0..nx)
+            .map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
+            .collect::<Vec<f64>>()
+    };
+    let indicators = |t: f64, x: &[f64]| {
+        assert_eq!(me.set_time(t), OK);
+        assert_eq!(me.set_continuous_states(x), OK);
+        let mut z = vec![0.0; nz];
+        assert_eq!(me.get_event_indicators(&mut z), OK);
+        z
+    };
+    let crossed = |a: &[f64], b: &[f64]| watched.clone().any(|i| (a[i] > 0.0) != (b[i] > 0.0));
+    let mut t = t0;
+    let mut z = indicators(t, &x);
+    let mut events = Vec::new();
+    while t < t_end - 1e-12 {
+        // The last step ends on t_end.
+        let h = h.min(t_end - t);
+        let x1 = rk4(t, &x, h);
+        let z1 = indicators(t + h, &x1);
+        if crossed(&z, &z1) {
+            let (mut a, mut b) = (0.0, h);
+            while b - a > 1e-10 {
+                let m = 0.5 * (a + b);
+                let zm = indicators(t + m, &rk4(t, &x, m));
+                if crossed(&z, &zm) {
+                    b = m;
+                } else {
+                    a = m;
+                }
+            }
+            x = rk4(t, &x, b);
+            t += b;
+            events.push(t);
+            assert_eq!(me.set_time(t), OK);
+            assert_eq!(me.set_continuous_states(&x), OK);
+            assert_eq!(me.enter_event_mode(), OK);
+            assert_eq!(me.update_discrete_states().status, OK);
+            assert_eq!(me.enter_continuous_time_mode(), OK);
+            z = indicators(t, &x);
+        } else {
+            t += h;
+            x = x1;
+            z = z1;
+            assert_eq!(me.completed_integrator_step().0, OK);
+        }
+    }
+    assert_eq!(t, t_end, "the importer ends on t_end");
+    ImporterRun { events, x }
+}

@@ -6,7 +6,7 @@
 //!
 //! Run with `cargo test --release -p rotor_aux_bearing_fmu --test fmi3_abi`.
 
-use fmi_harness::fmi3::{Api, Fmu3, DISCARD, ERROR, NAMES, OK};
+use fmi_harness::fmi3::{fixed_step_importer, Api, Fmu3, DISCARD, ERROR, NAMES, OK};
 use fmi_harness::FmuLibrary;
 use model_description::fmi3::{event_indicator_value_reference, TIME_VALUE_REFERENCE};
 use model_description::{BaseType, Causality};
@@ -619,76 +619,10 @@ fn model_exchange_with_a_fixed_step_importer_finds_the_early_return_event_times(
     assert_eq!(me.exit_initialization_mode(), OK);
     assert_eq!(me.update_discrete_states().status, OK);
     assert_eq!(me.enter_continuous_time_mode(), OK);
-    let (_, nx) = me.number_of_continuous_states();
-    let (_, nz) = me.number_of_event_indicators();
-    let mut x = vec![0.0; nx];
-    assert_eq!(me.get_continuous_states(&mut x), OK);
-    let rhs = |t: f64, x: &[f64]| {
-        assert_eq!(me.set_time(t), OK);
-        assert_eq!(me.set_continuous_states(x), OK);
-        let mut dx = vec![0.0; nx];
-        assert_eq!(me.get_derivatives(&mut dx), OK);
-        dx
-    };
-    let rk4 = |t: f64, x: &[f64], h: f64| {
-        let axpy = |x: &[f64], k: &[f64], a: f64| -> Vec<f64> {
-            x.iter().zip(k).map(|(x, k)| x + a * k).collect()
-        };
-        let k1 = rhs(t, x);
-        let k2 = rhs(t + h / 2.0, &axpy(x, &k1, h / 2.0));
-        let k3 = rhs(t + h / 2.0, &axpy(x, &k2, h / 2.0));
-        let k4 = rhs(t + h, &axpy(x, &k3, h));
-        (0..nx)
-            .map(|i| x[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]))
-            .collect::<Vec<f64>>()
-    };
-    let indicators = |t: f64, x: &[f64]| {
-        assert_eq!(me.set_time(t), OK);
-        assert_eq!(me.set_continuous_states(x), OK);
-        let mut z = vec![0.0; nz];
-        assert_eq!(me.get_event_indicators(&mut z), OK);
-        z
-    };
-    let h = 1e-6;
-    let mut t = 0.0;
-    let mut z = indicators(t, &x);
-    let mut me_events = Vec::new();
-    while t < t_end - 1e-12 {
-        let x1 = rk4(t, &x, h);
-        let z1 = indicators(t + h, &x1);
-        // The contact indicators: z0 (gap) and z1 (Hunt–Crossley factor) change the contact
-        // mode; z2 (backward whirl) changes only an output, which early return does not stop
-        // at (it is no event of the integrator).
-        let crossed = (0..2).any(|i| (z[i] > 0.0) != (z1[i] > 0.0));
-        if crossed {
-            let (mut a, mut b) = (0.0, h);
-            while b - a > 1e-10 {
-                let m = 0.5 * (a + b);
-                let zm = indicators(t + m, &rk4(t, &x, m));
-                if (0..2).any(|i| (z[i] > 0.0) != (zm[i] > 0.0)) {
-                    b = m;
-                } else {
-                    a = m;
-                }
-            }
-            let xe = rk4(t, &x, b);
-            t += b;
-            x = xe;
-            me_events.push(t);
-            assert_eq!(me.set_time(t), OK);
-            assert_eq!(me.set_continuous_states(&x), OK);
-            assert_eq!(me.enter_event_mode(), OK);
-            let d = me.update_discrete_states();
-            assert_eq!(d.status, OK);
-            assert_eq!(me.enter_continuous_time_mode(), OK);
-            z = indicators(t, &x);
-        } else {
-            t += h;
-            x = x1;
-            z = z1;
-            assert_eq!(me.completed_integrator_step().0, OK);
-        }
-    }
+    // The contact indicators: z0 (gap) and z1 (Hunt–Crossley factor) change the contact mode;
+    // z2 (backward whirl) changes only an output, which early return does not stop at (it is
+    // no event of the integrator).
+    let me_events = fixed_step_importer(&me, 0.0, t_end, 1e-6, 0..2).events;
     let cs_contact: Vec<f64> = cs_events
         .iter()
         .copied()

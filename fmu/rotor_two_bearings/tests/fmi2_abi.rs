@@ -16,19 +16,18 @@ const ROTOR: FmuLibrary = FmuLibrary::new("rotor_two_bearings_fmu", rotor_two_be
 /// The planar FMU (fmu/rotor_aux_bearing), loaded from the same target directory.
 const PLANAR: FmuLibrary = FmuLibrary::new("rotor_aux_bearing_fmu", rotor_aux_bearing::GUID);
 
+/// Every FMI 2.0 function (common 25, Co-Simulation 9, Model Exchange 10) and every FMI 3.0
+/// one, nothing else.
 #[test]
 fn the_dynamic_symbol_table_exports_only_fmi_functions() {
-    let expected: BTreeSet<&str> = [Group::Common, Group::CoSimulation]
+    let expected: BTreeSet<&str> = [Group::Common, Group::CoSimulation, Group::ModelExchange]
         .into_iter()
         .flat_map(symbols)
         .collect();
-    assert_eq!(expected.len(), 34);
-    fmi_harness::assert_exports_fmi2_and_all_of_fmi3(&ROTOR.path().unwrap(), expected, 34);
-}
-
-#[test]
-fn every_co_simulation_function_resolves_and_no_model_exchange_one() {
-    ROTOR.assert_co_simulation_only();
+    assert_eq!(expected.len(), 44);
+    fmi_harness::assert_exports_fmi2_and_all_of_fmi3(&ROTOR.path().unwrap(), expected, 44);
+    let api = ROTOR.api();
+    assert!(api.set_time.is_some() && api.get_nominals_of_continuous_states.is_some());
 }
 
 #[test]
