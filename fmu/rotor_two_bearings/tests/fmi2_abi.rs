@@ -315,3 +315,125 @@ fn row_22_symmetric_drop_equals_the_planar_fmu() {
         assert!(worst <= 1e-9, "{name}: |dx|, |dy| = {worst:e} c");
     }
 }
+
+// ----- input interpolation and output derivatives -------------------------------------------
+
+/// The tilted drop of tests/fmi3_abi.rs (gravity, both AMBs off, beta_y = 1e-3 rad) at
+/// solver.rtol `rtol`, initialized.
+fn tilted_drop(rtol: f64) -> Fmu {
+    let fmu = ROTOR.instantiate("rotor", false);
+    let reals = [vr::GRAVITY, vr::ROTOR_BETA_Y, vr::SOLVER_RTOL];
+    assert_eq!(fmu.set_real(&reals, &[9.81, 1e-3, rtol]), OK);
+    let switches = [vr::AMB_A_ACTIVE, vr::AMB_B_ACTIVE];
+    assert_eq!(fmu.set_boolean(&switches, &[false, false]), OK);
+    fmu.initialize();
+    fmu
+}
+
+/// The Real outputs of the table with their names.
+fn real_outputs() -> Vec<(u32, &'static str)> {
+    use model_description::{BaseType, Causality};
+    rotor_two_bearings::interface::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.base_type == BaseType::Real)
+        .map(|v| (v.value_reference, v.name))
+        .collect()
+}
+
+/// fmi2GetRealOutputDerivatives (order 1) of every Real output, in contact with bearing A,
+/// against the central difference (y(t + d) - y(t - d)) / 2d of the trajectory the FMU itself
+/// integrates (d = 1e-7 s, solver.rtol 1e-12, no event in [t - d, t + d]): they agree to
+/// 1e-6 of the larger of the rate and the output's scale over 1 ms (|y| / 1e-3 s), the sum of
+/// the difference's truncation (omega d)^2 / 6 = 2e-7 at the contact's omega ~ 1e4 rad/s
+/// and the trajectory's error over 2d. Nmax (a running maximum, recorded at steps and events)
+/// is not a function of the point: its derivative is 0 by definition (docs/two-planes.md
+/// section 8) and not compared.
+#[test]
+fn output_derivatives_are_the_central_differences_of_the_motion() {
+    let fmu = tilted_drop(1e-12);
+    let h = 1e-4;
+    let mut t = 0.0;
+    while fmu.real(vr::BEARING_A_N) < 10.0 {
+        assert_eq!(fmu.do_step(t, h), OK);
+        t += h;
+        assert!(t < 0.03, "bearing A carries in the first 30 ms");
+    }
+    let outputs = real_outputs();
+    let vrs: Vec<u32> = outputs.iter().map(|o| o.0).collect();
+    let modes = |f: &Fmu| {
+        let counts = [vr::BEARING_A_COUNT, vr::BEARING_B_COUNT];
+        let flags = [vr::BEARING_A_ACTIVE, vr::BEARING_B_ACTIVE];
+        (f.get_integer(&counts).1, f.get_boolean(&flags).1)
+    };
+    let d = 1e-7;
+    let before = fmu.get_real(&vrs).1;
+    let mode = modes(&fmu);
+    assert_eq!(fmu.do_step(t, d), OK);
+    let rates: Vec<f64> = vrs
+        .iter()
+        .map(|&v| {
+            let (status, rate) = fmu.get_real_output_derivatives(v, 1);
+            assert_eq!(status, OK, "{v}");
+            rate
+        })
+        .collect();
+    assert_eq!(fmu.do_step(t + d, d), OK);
+    let after = fmu.get_real(&vrs).1;
+    assert_eq!(modes(&fmu), mode, "no event inside [t - d, t + d]");
+    let mut worst = (0.0, "");
+    for (i, &(_, name)) in outputs.iter().enumerate() {
+        if name.ends_with(".Nmax") {
+            assert_eq!(rates[i], 0.0, "{name}");
+            continue;
+        }
+        let central = (after[i] - before[i]) / (2.0 * d);
+        let scale = central.abs().max(before[i].abs() / 1e-3);
+        let error = (rates[i] - central).abs() / scale.max(f64::MIN_POSITIVE);
+        if error > worst.0 {
+            worst = (error, name);
+        }
+        assert!(
+            error <= 1e-6,
+            "{name}: {} vs central difference {central} ({error:e})",
+            rates[i]
+        );
+    }
+    eprintln!("output derivatives: worst relative error {:e} ({})", worst.0, worst.1);
+    // Order 2 is refused, naming the variable.
+    assert_eq!(fmu.get_real_output_derivatives(vr::ROTOR_X, 2).0, ERROR);
+}
+
+/// A first derivative of drive.Omega (canInterpolateInputs) makes it the ramp
+/// Omega(t) = Omega0 + Omega' (t - t_c) over the following steps: drive.Omega reads it to
+/// 1e-12 relative and rotor.theta, theta' = Omega, follows Omega0 t + Omega' t^2 / 2 to
+/// 1e-10 rad (DOP853 integrates a quadratic exactly: rounding only); fmi2SetReal makes it
+/// constant again. The AMB force inputs are held (the physics has no force ramp): their
+/// derivative is refused with fmi2Error and one message naming the variable, as is order 2.
+#[test]
+fn a_drive_omega_derivative_ramps_the_speed() {
+    let fmu = ROTOR.instantiate("rotor", false);
+    fmu.initialize();
+    let (omega0, slope, h) = (857.0, 2.0e4, 1e-4);
+    assert_eq!(fmu.set_real_input_derivatives(vr::DRIVE_OMEGA, 1, slope), OK);
+    for k in 1..=20 {
+        assert_eq!(fmu.do_step((k - 1) as f64 * h, h), OK);
+        let t = k as f64 * h;
+        let omega = fmu.real(vr::DRIVE_OMEGA);
+        assert!((omega - (omega0 + slope * t)).abs() <= 1e-12 * omega, "{omega} at {t}");
+        let theta = fmu.real(vr::ROTOR_THETA);
+        let expected = omega0 * t + 0.5 * slope * t * t;
+        assert!((theta - expected).abs() <= 1e-10, "theta {theta} vs {expected}");
+    }
+    let t1 = 20.0 * h;
+    let theta1 = fmu.real(vr::ROTOR_THETA);
+    assert_eq!(fmu.set_real(&[vr::DRIVE_OMEGA], &[900.0]), OK);
+    assert_eq!(fmu.do_step(t1, h), OK);
+    assert_eq!(fmu.real(vr::DRIVE_OMEGA), 900.0);
+    assert!((fmu.real(vr::ROTOR_THETA) - theta1 - 900.0 * h).abs() <= 1e-10);
+    assert_eq!(fmu.set_real_input_derivatives(vr::DRIVE_OMEGA, 2, 1.0), ERROR);
+    fmu.expect_one(ERROR, &["fmi2SetRealInputDerivatives", "drive.Omega", "first derivatives"]);
+    let fresh = ROTOR.instantiate("rotor", false);
+    fresh.initialize();
+    assert_eq!(fresh.set_real_input_derivatives(vr::AMB_A_FX, 1, 5.0), ERROR);
+    fresh.expect_one(ERROR, &["fmi2SetRealInputDerivatives", "ambA.Fx", "held"]);
+}
