@@ -398,7 +398,10 @@ fn output_derivatives_are_the_central_differences_of_the_motion() {
             rates[i]
         );
     }
-    eprintln!("output derivatives: worst relative error {:e} ({})", worst.0, worst.1);
+    eprintln!(
+        "output derivatives: worst relative error {:e} ({})",
+        worst.0, worst.1
+    );
     // Order 2 is refused, naming the variable.
     assert_eq!(fmu.get_real_output_derivatives(vr::ROTOR_X, 2).0, ERROR);
 }
@@ -414,15 +417,24 @@ fn a_drive_omega_derivative_ramps_the_speed() {
     let fmu = ROTOR.instantiate("rotor", false);
     fmu.initialize();
     let (omega0, slope, h) = (857.0, 2.0e4, 1e-4);
-    assert_eq!(fmu.set_real_input_derivatives(vr::DRIVE_OMEGA, 1, slope), OK);
+    assert_eq!(
+        fmu.set_real_input_derivatives(vr::DRIVE_OMEGA, 1, slope),
+        OK
+    );
     for k in 1..=20 {
         assert_eq!(fmu.do_step((k - 1) as f64 * h, h), OK);
         let t = k as f64 * h;
         let omega = fmu.real(vr::DRIVE_OMEGA);
-        assert!((omega - (omega0 + slope * t)).abs() <= 1e-12 * omega, "{omega} at {t}");
+        assert!(
+            (omega - (omega0 + slope * t)).abs() <= 1e-12 * omega,
+            "{omega} at {t}"
+        );
         let theta = fmu.real(vr::ROTOR_THETA);
         let expected = omega0 * t + 0.5 * slope * t * t;
-        assert!((theta - expected).abs() <= 1e-10, "theta {theta} vs {expected}");
+        assert!(
+            (theta - expected).abs() <= 1e-10,
+            "theta {theta} vs {expected}"
+        );
     }
     let t1 = 20.0 * h;
     let theta1 = fmu.real(vr::ROTOR_THETA);
@@ -430,10 +442,23 @@ fn a_drive_omega_derivative_ramps_the_speed() {
     assert_eq!(fmu.do_step(t1, h), OK);
     assert_eq!(fmu.real(vr::DRIVE_OMEGA), 900.0);
     assert!((fmu.real(vr::ROTOR_THETA) - theta1 - 900.0 * h).abs() <= 1e-10);
-    assert_eq!(fmu.set_real_input_derivatives(vr::DRIVE_OMEGA, 2, 1.0), ERROR);
-    fmu.expect_one(ERROR, &["fmi2SetRealInputDerivatives", "drive.Omega", "first derivatives"]);
+    assert_eq!(
+        fmu.set_real_input_derivatives(vr::DRIVE_OMEGA, 2, 1.0),
+        ERROR
+    );
+    fmu.expect_one(
+        ERROR,
+        &[
+            "fmi2SetRealInputDerivatives",
+            "drive.Omega",
+            "first derivatives",
+        ],
+    );
     let fresh = ROTOR.instantiate("rotor", false);
     fresh.initialize();
-    assert_eq!(fresh.set_real_input_derivatives(vr::AMB_A_FX, 1, 5.0), ERROR);
+    assert_eq!(
+        fresh.set_real_input_derivatives(vr::AMB_A_FX, 1, 5.0),
+        ERROR
+    );
     fresh.expect_one(ERROR, &["fmi2SetRealInputDerivatives", "ambA.Fx", "held"]);
 }

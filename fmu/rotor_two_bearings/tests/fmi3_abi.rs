@@ -82,7 +82,10 @@ fn the_version_resolves_with_model_exchange() {
     let mut z = vec![0.0; 4];
     assert_eq!(me.get_event_indicators(&mut z), OK);
     let gap = (CLEARANCE - 1.2e-4) / CLEARANCE;
-    assert!((z[0] + gap).abs() < 1e-12 && (z[1] + gap).abs() < 1e-12, "{z:?}");
+    assert!(
+        (z[0] + gap).abs() < 1e-12 && (z[1] + gap).abs() < 1e-12,
+        "{z:?}"
+    );
     assert_eq!(&z[2..], &[1.0, 1.0]);
 }
 
@@ -100,7 +103,10 @@ fn early_return_stops_at_every_contact_switch() {
     let n = 300;
     let f2 = ROTOR.instantiate("fmi2", false);
     assert_eq!(f2.set_real(&DROP.0, &DROP.1), fmi_harness::fmi2::OK);
-    assert_eq!(f2.set_boolean(&AMBS_OFF.0, &AMBS_OFF.1), fmi_harness::fmi2::OK);
+    assert_eq!(
+        f2.set_boolean(&AMBS_OFF.0, &AMBS_OFF.1),
+        fmi_harness::fmi2::OK
+    );
     f2.initialize();
     let f = drop3(Kind::Cs { event_mode: true });
     let counts = [vr::BEARING_A_COUNT, vr::BEARING_B_COUNT];
@@ -138,7 +144,11 @@ fn early_return_stops_at_every_contact_switch() {
             }
             assert!(t < grid);
         }
-        assert_eq!(f.get_int32(&counts).1, f2.get_integer(&counts).1, "t = {grid}");
+        assert_eq!(
+            f.get_int32(&counts).1,
+            f2.get_integer(&counts).1,
+            "t = {grid}"
+        );
     }
     let onsets = f.get_int32(&counts).1;
     let on_now = f.get_boolean(&active).1;
@@ -155,7 +165,11 @@ fn early_return_stops_at_every_contact_switch() {
         assert!(
             (v - w).abs() <= 1e-12 * w.abs() || v == w,
             "{}: {v} vs FMI 2.0 {w}",
-            interface::VARIABLES.iter().find(|r| r.value_reference == outputs[i]).unwrap().name
+            interface::VARIABLES
+                .iter()
+                .find(|r| r.value_reference == outputs[i])
+                .unwrap()
+                .name
         );
     }
     eprintln!("early return: {returns} returns, gap switches {switches:?}, onsets {onsets:?}");
@@ -201,8 +215,16 @@ fn model_exchange_finds_the_early_return_events_and_the_same_motion() {
     assert!(cs_events.len() >= 2, "{cs_events:?}");
     let me = drop3(Kind::Me);
     let run = fixed_step_importer(&me, 0.0, t_end, 1e-6, 0..4);
-    let cs_events: Vec<f64> = cs_events.into_iter().filter(|&e| e < t_end - 1e-9).collect();
-    assert_eq!(run.events.len(), cs_events.len(), "{:?} vs {cs_events:?}", run.events);
+    let cs_events: Vec<f64> = cs_events
+        .into_iter()
+        .filter(|&e| e < t_end - 1e-9)
+        .collect();
+    assert_eq!(
+        run.events.len(),
+        cs_events.len(),
+        "{:?} vs {cs_events:?}",
+        run.events
+    );
     let worst = run
         .events
         .iter()

@@ -329,7 +329,10 @@ impl RotorTwoBearings {
             return (StepResult::Error(why), None);
         }
         let Some(run) = self.run.as_mut() else {
-            return (StepResult::Error("the model is not initialized".into()), None);
+            return (
+                StepResult::Error("the model is not initialized".into()),
+                None,
+            );
         };
         let before = run.system.bearings.map(|b| b.contact_count);
         let t_end = t + h;
