@@ -9,6 +9,7 @@
 use fmi_harness::fmi3::{fixed_step_importer, Api, Fmu3, OK};
 use fmi_harness::FmuLibrary;
 use rotor_two_bearings::interface::{self, vr};
+use rotor_two_bearings::contacts::quadrature;
 use rotor_two_bearings::state;
 
 const ROTOR: FmuLibrary = FmuLibrary::new("rotor_two_bearings_fmu", rotor_two_bearings::GUID);
@@ -64,18 +65,18 @@ enum Kind {
 }
 
 /// The FMI 3.0 side resolves with Model Exchange: its state vector is the physics state and
-/// the four energies, its event indicators one per event function of the physics.
+/// the energies (one per quadrature), its event indicators one per event function of the physics.
 #[test]
 fn the_version_resolves_with_model_exchange() {
     let version = unsafe { std::ffi::CStr::from_ptr((api().fmi3GetVersion.unwrap())()) };
     assert_eq!(version.to_str(), Ok("3.0"));
     let me = drop3(Kind::Me);
-    assert_eq!(me.number_of_continuous_states(), (OK, state::N + 4));
+    assert_eq!(me.number_of_continuous_states(), (OK, state::N + quadrature::COUNT));
     assert_eq!(
         me.number_of_event_indicators(),
         (OK, interface::EVENT_INDICATORS.len())
     );
-    let mut x = vec![0.0; state::N + 4];
+    let mut x = vec![0.0; state::N + quadrature::COUNT];
     assert_eq!(me.get_continuous_states(&mut x), OK);
     assert_eq!(x[state::BETA_Y], 1e-3);
     // Apart at the start: both gaps negative, both Hunt-Crossley indicators +1.
