@@ -74,6 +74,9 @@ pub struct RotorTwoBearings {
     pub(crate) amb_force: [[f64; 2]; 2],
     /// The states' start values (settable before initialization).
     pub(crate) start: State,
+    /// `rotor.startLevitated`: initialization starts from the AMBs' steady orbit
+    /// ([`crate::linear::levitated_start`]) instead of `start`'s translation and tilt.
+    pub(crate) start_levitated: bool,
     tolerance: Option<f64>,
     start_time: f64,
     run: Option<Run>,
@@ -132,6 +135,40 @@ impl RotorTwoBearings {
     fn system(&self, y: &State) -> Result<TwoBearingSystem, String> {
         let p = self.physics()?;
         TwoBearingSystem::new(p, self.inputs(), y).map_err(|e| e.to_string())
+    }
+
+    /// Bearing `k`'s first contact onset so far: its time (s) and impact velocity δ' (m/s).
+    pub fn first_impact(&self, k: usize) -> Option<(f64, f64)> {
+        self.run
+            .as_ref()
+            .and_then(|r| r.system.bearings[k].first_impact)
+    }
+
+    /// The state initialization starts from: the start values, or with `rotor.startLevitated`
+    /// the AMBs' steady orbit at drive.Omega and rotor.theta's start value (docs/two-planes.md
+    /// section 9), refused where it is not inside both clearances.
+    fn start_state(&self) -> Result<State, String> {
+        if !self.start_levitated {
+            return Ok(self.start);
+        }
+        let p = self.physics()?;
+        p.validate().map_err(|e| e.to_string())?;
+        if p.amb.iter().any(|a| !a.active) {
+            return Err("rotor.startLevitated = true needs ambA.active and ambB.active".into());
+        }
+        let y = crate::linear::levitated_start(&p, self.omega, self.start[crate::state::THETA])
+            .map_err(|e| format!("rotor.startLevitated = true: {e}"))?;
+        for (k, name) in ["A", "B"].into_iter().enumerate() {
+            let kin = bearing_kinematics(&p.bearing[k], &y);
+            if kin.penetration >= 0.0 {
+                return Err(format!(
+                    "rotor.startLevitated = true: the levitated orbit touches bearing {name} \
+                     (penetration {} m)",
+                    kin.penetration
+                ));
+            }
+        }
+        Ok(y)
     }
 
     /// Bearing `k`'s outputs now.
@@ -212,6 +249,7 @@ impl CoSimModel for RotorTwoBearings {
             omega: 0.0,
             amb_force: [[0.0; 2]; 2],
             start: [0.0; N],
+            start_levitated: false,
             tolerance: None,
             start_time: 0.0,
             run: None,
@@ -229,8 +267,9 @@ impl CoSimModel for RotorTwoBearings {
 
     fn exit_initialization(&mut self) -> Result<(), String> {
         let settings = self.solver_settings()?;
-        let system = self.system(&self.start)?;
-        let solver = system.integrator(settings, self.start_time, self.start);
+        let start = self.start_state()?;
+        let system = self.system(&start)?;
+        let solver = system.integrator(settings, self.start_time, start);
         self.run = Some(Run { system, solver });
         Ok(())
     }

@@ -207,6 +207,16 @@ model_description::variable_table! {
         Method::Dop853.code(),
         "Runge-Kutta pair: dopri5 = 1, dop853 = 2",
     ) => Access::Integer { get: |m| m.method, set: |m, v| m.method = v },
+    // ---- the drop study's start and first impacts (docs/two-planes.md section 9)
+    START_LEVITATED = 190: boolean_parameter(
+        "rotor.startLevitated",
+        false,
+        "Start on the AMBs' steady orbit (static sag plus the unbalance response of the linear system at drive.Omega and rotor.theta) instead of the start values of the translation and tilt states: no levitated transient. Needs both AMBs active and the orbit inside both clearances",
+    ) => field!(Boolean, start_levitated),
+    BEARING_A_IMPACT_TIME = 191: output("bearingA.impactTime", BaseType::Real, Some("s"), &[], "Time of bearing A's first contact onset (located exactly); 0 before it").discrete() => Access::RealOf(|m| m.first_impact(0).map_or(0.0, |(t, _)| t)),
+    BEARING_A_IMPACT_VELOCITY = 192: output("bearingA.impactVelocity", BaseType::Real, Some("m/s"), &[], "Impact velocity of bearing A's first contact onset: the penetration rate delta' there; 0 before it").discrete() => Access::RealOf(|m| m.first_impact(0).map_or(0.0, |(_, v)| v)),
+    BEARING_B_IMPACT_TIME = 193: output("bearingB.impactTime", BaseType::Real, Some("s"), &[], "Time of bearing B's first contact onset (located exactly); 0 before it").discrete() => Access::RealOf(|m| m.first_impact(1).map_or(0.0, |(t, _)| t)),
+    BEARING_B_IMPACT_VELOCITY = 194: output("bearingB.impactVelocity", BaseType::Real, Some("m/s"), &[], "Impact velocity of bearing B's first contact onset: the penetration rate delta' there; 0 before it").discrete() => Access::RealOf(|m| m.first_impact(1).map_or(0.0, |(_, v)| v)),
     // ---- states (settable before initialization)
     ROTOR_X = 200: state("rotor.x", "m", 3e-4, "Geometric axis at the mass centre's plane, x") => Access::Real { get: |m| m.state()[state::X], set: |m, v| m.start[state::X] = v },
     ROTOR_Y = 201: state("rotor.y", "m", 3e-4, "Geometric axis at the mass centre's plane, y") => Access::Real { get: |m| m.state()[state::Y], set: |m, v| m.start[state::Y] = v },

@@ -343,6 +343,50 @@ impl LinearSystem {
     }
 }
 
+/// The levitated start of `rotor.startLevitated` (docs/two-planes.md section 9): the steady
+/// orbit of the linear system on the active AMBs at constant Ω and unbalance phase θ, the
+/// static sag under gravity (K q = (0, −m g, 0, 0)) plus the unbalance response
+/// [`LinearSystem::unbalance_response`] evaluated at θ, as the state vector of [`crate::state`]
+/// (its θ entry is `theta`).
+pub fn levitated_start(
+    p: &Parameters,
+    omega: f64,
+    theta: f64,
+) -> Result<crate::state::State, LinearError> {
+    use crate::state;
+    let linear = LinearSystem::about_centred_axis(p)?;
+    let whirl = linear.unbalance_response(omega)?;
+    let sag = linear
+        .stiffness
+        .lu()
+        .solve(&Vector4::new(0.0, -p.mass * p.gravity, 0.0, 0.0))
+        .filter(|q| q.iter().all(|x| x.is_finite()))
+        .ok_or(LinearError::NoConvergence { omega })?;
+    let i = C64::new(0.0, 1.0);
+    let turn = C64::from_polar(1.0, theta);
+    // u = a e^{iθ} + b e^{−iθ}, u' = iΩ (a e^{iθ} − b e^{−iθ}); likewise Φ.
+    let at = |[a, b]: [C64; 2]| {
+        (
+            a * turn + b * turn.conj(),
+            i * omega * (a * turn - b * turn.conj()),
+        )
+    };
+    let (u, du) = at(whirl.translation);
+    let (phi, dphi) = at(whirl.tilt);
+    let mut y = [0.0; state::N];
+    y[state::X] = sag[QX] + u.re;
+    y[state::Y] = sag[QY] + u.im;
+    y[state::VX] = du.re;
+    y[state::VY] = du.im;
+    // Φ = β_y − i β_x.
+    y[state::BETA_Y] = sag[QBY] + phi.re;
+    y[state::BETA_X] = sag[QBX] - phi.im;
+    y[state::W_Y] = dphi.re;
+    y[state::W_X] = -dphi.im;
+    y[state::THETA] = theta;
+    Ok(y)
+}
+
 /// The linearly independent vectors among `vectors` (modified Gram–Schmidt; a vector whose
 /// remainder is below 1e-6 of the largest input counts as dependent), normalised.
 fn independent(vectors: impl Iterator<Item = Vector4<C64>>) -> Vec<Vector4<C64>> {

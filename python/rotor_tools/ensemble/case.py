@@ -14,7 +14,7 @@ import itertools
 
 from .. import fmpy_log  # first: the one process-wide FMI logger (fmpy 0.3.32's printf proxy)
 from ..fmi import set_value
-from .spec import AMB_ACTIVE, Spec
+from .spec import Spec
 
 _NAMES = itertools.count()
 
@@ -114,18 +114,20 @@ def run_case(model: Model, spec: Spec, i: int) -> dict:
         # 3.
         phase = "exitInitializationMode"
         slave.exitInitializationMode()
-        # 4. amb.active false before the first step starting at t >= fail (within 1e-9 relative);
-        # "still true": the value the case set, else the FMU's start value.
-        amb = spec.variables[AMB_ACTIVE]
-        active = bool(values.get(AMB_ACTIVE, amb.start))
+        # 4. each AMB switch (amb.active; ambA.active, ambB.active) false before the first step
+        # starting at t >= fail (within 1e-9 relative); "still true": the value the case set,
+        # else the FMU's start value.
+        active = {amb.name: bool(values.get(amb.name, amb.start)) for amb in spec.fail_switches}
         threshold = spec.fail - 1e-9 * max(1.0, abs(spec.fail))
         t = 0.0
         h = spec.step
         for k in range(spec.steps):
-            if active and t >= threshold:
-                phase = f"set {AMB_ACTIVE} = False at t = {t!r}"
-                slave.setBoolean([amb.vr], [False])
-                active = False
+            if t >= threshold:
+                for amb in spec.fail_switches:
+                    if active[amb.name]:
+                        phase = f"set {amb.name} = False at t = {t!r}"
+                        slave.setBoolean([amb.vr], [False])
+                        active[amb.name] = False
             phase = f"doStep(t = {t!r})"
             slave.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             t = t + h

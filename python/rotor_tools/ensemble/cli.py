@@ -19,9 +19,18 @@ import time
 from pathlib import Path
 
 from .. import fmpy_log  # noqa: F401  (the process-wide FMI logger before any instance)
-from ..paths import ROTOR_FMU
+from ..paths import OUT, ROTOR_FMU
 from . import engine, spec as spec_mod, stats
 from .store import StoreError
+
+
+def archive_of(file) -> Path:
+    """The archive an ensemble file's model runs on: out/MODEL.fmu (scripts/build-fmu.sh)."""
+    try:
+        text = Path(file).read_text(encoding="utf-8")
+    except OSError as e:
+        raise spec_mod.SpecError(f"{file}: {e.strerror}") from None
+    return OUT / f"{spec_mod.model_of(text)}.fmu"
 
 
 def _spec(file, fmu):
@@ -35,6 +44,8 @@ def _spec(file, fmu):
 
 
 def cmd_run(args):
+    if args.fmu is None:
+        args.fmu = str(archive_of(args.file))
     spec = _spec(args.file, args.fmu)
     if args.workers == 0 and not args.scheduler:
         result = engine.run_serial(spec, args.fmu, args.out, batch=args.batch)
@@ -121,7 +132,7 @@ def parser():
     r = sub.add_parser("run", help="run an ensemble file's cases into a store")
     r.add_argument("file")
     r.add_argument("--out", required=True, help="the store's directory")
-    r.add_argument("--fmu", default=str(ROTOR_FMU))
+    r.add_argument("--fmu", help="the archive (default: out/MODEL.fmu of the file's model)")
     r.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
     r.add_argument("--workers", type=int, help="LocalCluster workers (default: cores; 0: serial)")
     r.add_argument("--batch", type=int, default=engine.DEFAULT_BATCH, help="cases per task")

@@ -28,6 +28,32 @@ DEFAULT_OUTPUTS = (
     "rotor.Omega", "race.omega", "rotor.x", "rotor.y",
 )
 
+# RotorTwoBearings' default outputs (docs/ensembles.md, "The row"): each bearing's first impact,
+# peak force, onsets and heat, and the final translation and tilt states (the whirl at each
+# station is classified from them, docs/two-planes.md section 9).
+TWO_PLANE_OUTPUTS = tuple(
+    f"bearing{k}.{q}" for k in "AB"
+    for q in ("impactTime", "impactVelocity", "Nmax", "count", "energy.friction")
+) + ("rotor.x", "rotor.y", "rotor.vx", "rotor.vy", "rotor.betaX", "rotor.betaY", "rotor.wX", "rotor.wY")
+
+# Per model: the AMB switches run.fail sets false (docs/ensembles.md, "One case", step 4), the
+# default outputs, the archive scripts/build-fmu.sh writes (out/MODEL.fmu).
+MODELS = {
+    "RotorAuxBearing": {"fail": ("amb.active",), "outputs": DEFAULT_OUTPUTS},
+    "RotorTwoBearings": {"fail": ("ambA.active", "ambB.active"), "outputs": TWO_PLANE_OUTPUTS},
+}
+
+
+def model_of(text: str) -> str:
+    """The `model` of an ensemble file's text (to find its archive before the file is checked)."""
+    try:
+        model = tomllib.loads(text).get("model")
+    except tomllib.TOMLDecodeError as e:
+        raise SpecError(f"TOML: {e}") from None
+    if model not in MODELS:
+        raise SpecError(f"model: {model!r} is none of {', '.join(MODELS)}")
+    return model
+
 def drop_file(count: int, seed: int, stop: float, fail: float, race: str,
               outputs=DEFAULT_OUTPUTS) -> str:
     """The text of a short drop ensemble: gravity, Ω = 1285.30 rad/s, the race `race`, the AMB
@@ -60,7 +86,6 @@ normal = [0.015, 0.002]
 TOP_KEYS = {"model", "count", "seed", "run", "base", "draw", "grid", "outputs"}
 RUN_KEYS = {"stop", "step", "fail", "tolerance"}
 DISTRIBUTIONS = ("uniform", "normal", "list")
-AMB_ACTIVE = "amb.active"  # switched off at run.fail (docs/ensembles.md, "One case", step 4)
 
 
 class SpecError(ValueError):
@@ -172,6 +197,7 @@ class Spec:
     variables: dict            # name -> Var of every variable set or read
     fingerprint: str
     text: str = field(repr=False)
+    fail_switches: tuple = ()   # Var of each AMB switch run.fail sets false, in the model's order
 
     @property
     def points(self) -> int:
@@ -290,6 +316,8 @@ def build(data: dict, md, text: str = "") -> Spec:
     names = {md.modelName, md.coSimulation.modelIdentifier if md.coSimulation else None}
     if not isinstance(model, str) or model not in names:
         raise SpecError(f"model: {model!r} is not the FMU's model ({md.modelName})")
+    if model not in MODELS:
+        raise SpecError(f"model: {model!r} is none of {', '.join(MODELS)}")
     count = data["count"]
     if isinstance(count, bool) or not isinstance(count, int) or count < 1:
         raise SpecError(f"count: expected an integer >= 1, got {count!r}")
@@ -372,7 +400,7 @@ def build(data: dict, md, text: str = "") -> Spec:
         used[name] = var
 
     outputs_given = "outputs" in data
-    names = data.get("outputs", list(DEFAULT_OUTPUTS))
+    names = data.get("outputs", list(MODELS[model]["outputs"]))
     if not isinstance(names, list) or not names or not all(isinstance(n, str) for n in names):
         raise SpecError(f"outputs: expected a non-empty list of variable names, got {names!r}")
     inputs = {d.name for d in drawn} | {name for name, _ in grid}
@@ -388,9 +416,10 @@ def build(data: dict, md, text: str = "") -> Spec:
             raise SpecError(f"{key}: {name} is listed twice")
         outputs.append(variables[name])
         used[name] = variables[name]
-    if AMB_ACTIVE not in variables:
-        raise SpecError(f"model: the FMU has no {AMB_ACTIVE} (docs/ensembles.md, One case, step 4)")
-    used[AMB_ACTIVE] = variables[AMB_ACTIVE]
+    for switch in MODELS[model]["fail"]:
+        if switch not in variables:
+            raise SpecError(f"model: the FMU has no {switch} (docs/ensembles.md, One case, step 4)")
+        used[switch] = variables[switch]
 
     by_name = {d.name: d for d in drawn}
     grid_by_name = dict(grid)
@@ -404,4 +433,5 @@ def build(data: dict, md, text: str = "") -> Spec:
         variables=used,
         fingerprint=fingerprint(data),
         text=text,
+        fail_switches=tuple(variables[name] for name in MODELS[model]["fail"]),
     )

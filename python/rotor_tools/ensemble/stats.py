@@ -297,3 +297,70 @@ def compare_plots(dir_a, dir_b, out) -> list[Path]:
 
 def write_json(result, path):
     Path(path).write_text(json.dumps(result, indent=1), encoding="utf-8")
+
+
+# RotorTwoBearings (docs/two-planes.md section 9): the drop's figures per case from the rows.
+TIE = 1e-9  # s: first impacts closer than this are simultaneous (the event location is ~1e-12 s)
+
+
+def two_plane_cases(directory):
+    """Per case of a RotorTwoBearings drop store (default outputs): which bearing touched first
+    ("A", "B", "both" within TIE, "none"), the first impact's time after run.fail and velocity,
+    and from the final state each station's whirl (the sign of x v_y − y v_x of its orbit about
+    the bearing centre, misalignment 0) and whether the two stations sit on the same side of the
+    axis (cylindrical, u_A·u_B > 0) or opposite sides (conical). The whirl and shape are of the
+    last instant: one sample per case, a distribution over the cases, not a time average."""
+    columns, ok, failed = load(directory)
+    copy = tomllib.loads((Path(directory) / store.COPY).read_text(encoding="utf-8"))
+    fail = float(copy["run"]["fail"])
+    base = copy.get("base", {})
+    z = {k: float(base.get(f"bearing{k}.z", -0.12 if k == "A" else 0.12)) for k in "AB"}
+    cases = []
+    for r in ok:
+        t = {k: (float(r[f"bearing{k}.impactTime"]) if int(r[f"bearing{k}.count"]) > 0 else None)
+             for k in "AB"}
+        if t["A"] is None and t["B"] is None:
+            first = "none"
+        elif t["B"] is None or (t["A"] is not None and t["B"] - t["A"] > TIE):
+            first = "A"
+        elif t["A"] is None or t["A"] - t["B"] > TIE:
+            first = "B"
+        else:
+            first = "both"
+        key = "A" if first in ("A", "both") else "B"
+        s = {n: float(r[f"rotor.{n}"]) for n in ("x", "y", "vx", "vy", "betaX", "betaY", "wX", "wY")}
+        u, whirl = {}, {}
+        for k in "AB":
+            ux, uy = s["x"] + z[k] * s["betaY"], s["y"] - z[k] * s["betaX"]
+            vx, vy = s["vx"] + z[k] * s["wY"], s["vy"] - z[k] * s["wX"]
+            u[k] = (ux, uy)
+            whirl[k] = "forward" if ux * vy - uy * vx >= 0 else "backward"
+        dot = u["A"][0] * u["B"][0] + u["A"][1] * u["B"][1]
+        case = {"case": int(r["case"]), "first": first,
+                "impact_time": (t[key] - fail) if first != "none" else None,
+                "impact_velocity": float(r[f"bearing{key}.impactVelocity"]) if first != "none" else None,
+                "shape": "cylindrical" if dot > 0 else "conical"}
+        for k in "AB":
+            case[f"Nmax{k}"] = float(r[f"bearing{k}.Nmax"])
+            case[f"heat{k}"] = float(r[f"bearing{k}.energy.friction"])
+            case[f"count{k}"] = int(r[f"bearing{k}.count"])
+            case[f"whirl{k}"] = whirl[k]
+        cases.append(case)
+    return cases, len(failed)
+
+
+def two_plane_summary(directory):
+    """The statistics of two_plane_cases: counts of the first bearing, the whirl and the shape;
+    describe() of the first impact's time and velocity and of each bearing's peak force, heat
+    and onsets."""
+    cases, failed = two_plane_cases(directory)
+    count = lambda key: {v: sum(c[key] == v for c in cases) for v in sorted({c[key] for c in cases})}
+    out = {"cases": len(cases), "failed": failed,
+           "first": count("first"), "shape": count("shape"),
+           "whirlA": count("whirlA"), "whirlB": count("whirlB")}
+    touched = [c for c in cases if c["first"] != "none"]
+    out["impact_time"] = describe([c["impact_time"] for c in touched])
+    out["impact_velocity"] = describe([c["impact_velocity"] for c in touched])
+    for name in ("NmaxA", "NmaxB", "heatA", "heatB", "countA", "countB"):
+        out[name] = describe([c[name] for c in cases])
+    return out

@@ -16,6 +16,7 @@ pub mod setup;
 pub mod store;
 pub mod sweep;
 pub mod touchdown;
+pub mod two_plane;
 
 pub use classify::{classify, Classification, ClassifySettings, Motion};
 pub use section::{sample, settle, Section, SectionPoint};

@@ -1,34 +1,51 @@
 //! One case of an ensemble (docs/ensembles.md, "One case"), on the FMU's model in-process:
 //! the same calls, in the same order and with the same times, as an importer makes on the
 //! packaged FMU (fmi2SetupExperiment, the setters, fmi2ExitInitializationMode, fmi2DoStep
-//! from t by h, t = t + h), so the rows equal those of the Python engine bit for bit.
+//! from t by h, t = t + h), so the rows equal those of the Python engine bit for bit. One
+//! procedure for every model of [`super::MODELS`], through its [`CoSimModel`].
 
 use std::collections::BTreeMap;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_core::{panic_message, CoSimModel, StepResult};
 use model_description::BaseType;
-use rotor_aux_bearing::adapter::RotorFmu;
-use rotor_aux_bearing::interface::vr;
 
 use super::{Ensemble, Value, Var};
 
 /// A case's outcome: the values of the ensemble's outputs at the end, or why it failed.
 pub type Outcome = Result<Vec<Value>, String>;
 
-/// Runs case `i` of `ensemble`; a panic of the model is a failed case too.
+/// What a sampled case sees at t = 0 (after initialization) and after every step: the time
+/// and a reader of any variable of the model.
+pub type Observer<'a> = &'a mut dyn FnMut(f64, &dyn Fn(Var) -> Value);
+
+/// Runs case `i` of `ensemble` on its model; a panic of the model is a failed case too.
 pub fn run(ensemble: &Ensemble, i: u64) -> Outcome {
-    let values = ensemble.values(i);
-    catch_unwind(AssertUnwindSafe(|| run_values(ensemble, &values)))
-        .unwrap_or_else(|payload| Err(format!("the model panicked: {}", panic_message(&*payload))))
+    run_sampled(ensemble, i, &mut |_, _| {})
 }
 
-fn run_values(ensemble: &Ensemble, values: &BTreeMap<&'static str, Value>) -> Outcome {
+/// [`run`], showing `observe` the model at every communication point (the studies' time
+/// histories: one procedure for a case and for a recorded run).
+pub fn run_sampled(ensemble: &Ensemble, i: u64, observe: Observer) -> Outcome {
+    let values = ensemble.values(i);
+    catch_unwind(AssertUnwindSafe(|| {
+        (ensemble.model.run)(ensemble, &values, observe)
+    }))
+    .unwrap_or_else(|payload| Err(format!("the model panicked: {}", panic_message(&*payload))))
+}
+
+/// The case that sets `values`, on model `M` (the ensemble's model).
+pub(super) fn run_on<M: CoSimModel>(
+    ensemble: &Ensemble,
+    values: &BTreeMap<&'static str, Value>,
+    observe: Observer,
+) -> Outcome {
     let run = &ensemble.run;
-    let mut fmu = RotorFmu::new();
+    let model = ensemble.model;
+    let mut fmu = M::new();
     fmu.setup_experiment(0.0, run.tolerance);
     for (name, value) in values {
-        let vr = super::variable(name, "")?.value_reference;
+        let vr = model.variable(name, "")?.value_reference;
         let set = match *value {
             Value::Real(x) => fmu.set_real(vr, x),
             Value::Integer(k) => fmu.set_integer(vr, k),
@@ -39,13 +56,24 @@ fn run_values(ensemble: &Ensemble, values: &BTreeMap<&'static str, Value>) -> Ou
     fmu.exit_initialization()
         .map_err(|e| format!("initialization: {e}"))?;
     let fail_at = run.fail - 1e-9 * run.fail.abs().max(1.0);
-    let mut amb_active = fmu.get_boolean(vr::AMB_ACTIVE);
+    // Each AMB switch with "still true": the value the case set, else the start value.
+    let mut switches: Vec<(&str, u32, bool)> = model
+        .fail
+        .iter()
+        .map(|name| {
+            let vr = model.variable(name, "model.fail")?.value_reference;
+            Ok((*name, vr, fmu.get_boolean(vr)))
+        })
+        .collect::<Result<_, String>>()?;
     let mut t = 0.0;
+    observe(t, &|v| read(&fmu, v));
     for _ in 0..run.steps {
-        if amb_active && t >= fail_at {
-            fmu.set_boolean(vr::AMB_ACTIVE, false)
-                .map_err(|e| format!("amb.active = false at t = {t}: {e}"))?;
-            amb_active = false;
+        if t >= fail_at {
+            for (name, vr, active) in switches.iter_mut().filter(|s| s.2) {
+                fmu.set_boolean(*vr, false)
+                    .map_err(|e| format!("{name} = false at t = {t}: {e}"))?;
+                *active = false;
+            }
         }
         // As the FMI glue computes a step's end: from the communication point, clipped to
         // the experiment's stop time.
@@ -57,11 +85,12 @@ fn run_values(ensemble: &Ensemble, values: &BTreeMap<&'static str, Value>) -> Ou
             }
         }
         t += run.step;
+        observe(t, &|v| read(&fmu, v));
     }
     Ok(ensemble.outputs.iter().map(|v| read(&fmu, v)).collect())
 }
 
-fn read(fmu: &RotorFmu, v: Var) -> Value {
+fn read<M: CoSimModel>(fmu: &M, v: Var) -> Value {
     match v.base_type {
         BaseType::Real => Value::Real(fmu.get_real(v.value_reference)),
         BaseType::Boolean => Value::Boolean(fmu.get_boolean(v.value_reference)),

@@ -3,6 +3,9 @@
 //! each case is a pure function of (seed, case index), runs the FMU's model in-process
 //! ([`case`]) exactly as the Python engine runs the packaged FMU, and becomes one row of the
 //! CSV store ([`store`]). `rotor-studies drop --ensemble FILE` runs them on this machine.
+//! The file's `model` chooses one of [`MODELS`]: its variable table, the AMB switches the
+//! failure turns off and its default outputs; the case procedure is one, generic over the
+//! model's [`fmi_core::CoSimModel`].
 
 pub mod case;
 pub mod draws;
@@ -10,8 +13,7 @@ pub mod store;
 
 use std::collections::BTreeMap;
 
-use model_description::{BaseType, Causality, Initial, Variability, Variable};
-use rotor_aux_bearing::interface;
+use model_description::{BaseType, Causality, Enumeration, Initial, Variability, Variable};
 use toml::Value as Toml;
 
 use draws::Distribution;
@@ -32,6 +34,8 @@ pub type Var = &'static Variable;
 pub struct Ensemble {
     /// The file's text: the store keeps a copy and refuses another file.
     pub text: String,
+    /// The FMU the cases run.
+    pub model: &'static Model,
     pub count: u64,
     pub seed: u64,
     pub run: Run,
@@ -53,7 +57,8 @@ pub struct Run {
     pub steps: u64,
 }
 
-/// The default `outputs`: the drop quantities of docs/ensembles.md ("The row").
+/// The default `outputs` of RotorAuxBearing: the drop quantities of docs/ensembles.md ("The
+/// row").
 pub const DEFAULT_OUTPUTS: [&str; 15] = [
     "touchdown.impactTime",
     "touchdown.impactVelocity",
@@ -72,18 +77,98 @@ pub const DEFAULT_OUTPUTS: [&str; 15] = [
     "rotor.y",
 ];
 
-fn variable(name: &str, key: &str) -> Result<Var, String> {
-    interface::VARIABLES
-        .iter()
-        .find(|v| v.name == name)
-        .ok_or_else(|| format!("{key}: {name:?} is no variable of RotorAuxBearing"))
+/// The default `outputs` of RotorTwoBearings (docs/ensembles.md, "The row"): each bearing's
+/// first impact, peak force, onsets and heat, and the final state of the translation and tilt
+/// (from which the whirl at each station is classified, docs/two-planes.md section 9).
+pub const TWO_PLANE_OUTPUTS: [&str; 18] = [
+    "bearingA.impactTime",
+    "bearingA.impactVelocity",
+    "bearingA.Nmax",
+    "bearingA.count",
+    "bearingA.energy.friction",
+    "bearingB.impactTime",
+    "bearingB.impactVelocity",
+    "bearingB.Nmax",
+    "bearingB.count",
+    "bearingB.energy.friction",
+    "rotor.x",
+    "rotor.y",
+    "rotor.vx",
+    "rotor.vy",
+    "rotor.betaX",
+    "rotor.betaY",
+    "rotor.wX",
+    "rotor.wY",
+];
+
+/// An FMU the ensembles can run: its table and what the contract needs of it.
+pub struct Model {
+    /// The `model` of the file: the FMU's model identifier.
+    pub name: &'static str,
+    pub variables: &'static [Variable],
+    pub enumerations: &'static [Enumeration],
+    /// The Boolean inputs `run.fail` sets false (docs/ensembles.md, "One case", step 4).
+    pub fail: &'static [&'static str],
+    pub default_outputs: &'static [&'static str],
+    /// Case `i`'s procedure on this model (case::run_on).
+    run: fn(&Ensemble, &BTreeMap<&'static str, Value>, case::Observer) -> case::Outcome,
+}
+
+impl std::fmt::Debug for Model {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name)
+    }
+}
+
+impl PartialEq for Model {
+    fn eq(&self, other: &Model) -> bool {
+        self.name == other.name
+    }
+}
+
+/// The FMUs of the ensemble files.
+pub static MODELS: [Model; 2] = [
+    Model {
+        name: "RotorAuxBearing",
+        variables: rotor_aux_bearing::interface::VARIABLES,
+        enumerations: rotor_aux_bearing::interface::ENUMERATIONS,
+        fail: &["amb.active"],
+        default_outputs: &DEFAULT_OUTPUTS,
+        run: case::run_on::<rotor_aux_bearing::adapter::RotorFmu>,
+    },
+    Model {
+        name: "RotorTwoBearings",
+        variables: rotor_two_bearings::interface::VARIABLES,
+        enumerations: rotor_two_bearings::interface::ENUMERATIONS,
+        fail: &["ambA.active", "ambB.active"],
+        default_outputs: &TWO_PLANE_OUTPUTS,
+        run: case::run_on::<rotor_two_bearings::RotorTwoBearings>,
+    },
+];
+
+impl Model {
+    /// The model named `name`.
+    pub fn named(name: &str) -> Result<&'static Model, String> {
+        MODELS.iter().find(|m| m.name == name).ok_or_else(|| {
+            let names: Vec<_> = MODELS.iter().map(|m| m.name).collect();
+            format!("model: {name:?} is none of {}", names.join(", "))
+        })
+    }
+
+    /// The row of variable `name`.
+    pub fn variable(&self, name: &str, key: &str) -> Result<Var, String> {
+        self.variables
+            .iter()
+            .find(|v| v.name == name)
+            .ok_or_else(|| format!("{key}: {name:?} is no variable of {}", self.name))
+    }
 }
 
 /// A variable the importer may set before initialization (docs/ensembles.md): a parameter or
 /// an input that is not a constant, or a variable with `initial` exact or approx (a
 /// continuous state's start value, e.g. rotor.theta).
-fn settable(name: &str, key: &str) -> Result<Var, String> {
-    let v = variable(name, key)?;
+fn settable(model: &Model, name: &str, key: &str) -> Result<Var, String> {
+    let v = model.variable(name, key)?;
     let ok = (matches!(v.causality, Causality::Parameter | Causality::Input)
         && v.variability != Variability::Constant)
         || matches!(v.initial, Initial::Exact | Initial::Approx);
@@ -98,7 +183,7 @@ fn settable(name: &str, key: &str) -> Result<Var, String> {
 
 /// `toml` as a value of `v` (numbers for Reals, integers or item names for Integers and
 /// enumerations, booleans for Booleans).
-fn value_of(v: Var, toml: &Toml, key: &str) -> Result<Value, String> {
+fn value_of(model: &Model, v: Var, toml: &Toml, key: &str) -> Result<Value, String> {
     let wrong = || {
         format!(
             "{key}: {toml} is not a value of {} ({:?})",
@@ -112,14 +197,14 @@ fn value_of(v: Var, toml: &Toml, key: &str) -> Result<Value, String> {
             i32::try_from(*i).map(Value::Integer).map_err(|_| wrong())
         }
         (BaseType::Enumeration(e), Toml::Integer(i)) => {
-            let items = interface::ENUMERATIONS[e].items;
+            let items = model.enumerations[e].items;
             items
                 .iter()
                 .find(|item| i64::from(item.1) == *i)
                 .map(|item| Value::Integer(item.1))
                 .ok_or_else(wrong)
         }
-        (BaseType::Enumeration(e), Toml::String(s)) => interface::ENUMERATIONS[e]
+        (BaseType::Enumeration(e), Toml::String(s)) => model.enumerations[e]
             .items
             .iter()
             .find(|item| item.0 == s)
@@ -161,7 +246,12 @@ fn pair(toml: &Toml, key: &str) -> Result<(f64, f64), String> {
     }
 }
 
-fn distribution(v: Var, toml: &Toml, key: &str) -> Result<Distribution<Value>, String> {
+fn distribution(
+    model: &Model,
+    v: Var,
+    toml: &Toml,
+    key: &str,
+) -> Result<Distribution<Value>, String> {
     let t = table(toml, key)?;
     if t.len() != 1 {
         return Err(format!("{key}: give exactly one of uniform, normal, list"));
@@ -189,7 +279,7 @@ fn distribution(v: Var, toml: &Toml, key: &str) -> Result<Distribution<Value>, S
             }
             Ok(Distribution::Normal(mean, sd))
         }
-        "list" => Ok(Distribution::List(values(v, args, &key)?)),
+        "list" => Ok(Distribution::List(values(model, v, args, &key)?)),
         other => Err(format!(
             "{key}: unknown distribution {other:?} (uniform, normal, list)"
         )),
@@ -197,20 +287,21 @@ fn distribution(v: Var, toml: &Toml, key: &str) -> Result<Distribution<Value>, S
 }
 
 /// A non-empty array of values of `v`.
-fn values(v: Var, toml: &Toml, key: &str) -> Result<Vec<Value>, String> {
+fn values(model: &Model, v: Var, toml: &Toml, key: &str) -> Result<Vec<Value>, String> {
     let items = toml
         .as_array()
         .filter(|a| !a.is_empty())
         .ok_or_else(|| format!("{key}: expected a non-empty array of values"))?;
-    items.iter().map(|x| value_of(v, x, key)).collect()
+    items.iter().map(|x| value_of(model, v, x, key)).collect()
 }
 
 /// The settable variables of the table `section` of `doc` (absent: none), each entry read by
 /// `read` (given the variable, the entry and its key for messages).
 fn settings<T>(
+    model: &Model,
     doc: &toml::Table,
     section: &str,
-    read: impl Fn(Var, &Toml, &str) -> Result<T, String>,
+    read: impl Fn(&Model, Var, &Toml, &str) -> Result<T, String>,
 ) -> Result<BTreeMap<&'static str, T>, String> {
     let Some(t) = doc.get(section) else {
         return Ok(BTreeMap::new());
@@ -219,8 +310,8 @@ fn settings<T>(
         .iter()
         .map(|(name, entry)| {
             let key = format!("{section}.{name}");
-            let v = settable(name, &key)?;
-            Ok((v.name, read(v, entry, &key)?))
+            let v = settable(model, name, &key)?;
+            Ok((v.name, read(model, v, entry, &key)?))
         })
         .collect()
 }
@@ -236,11 +327,10 @@ impl Ensemble {
             ],
             "the ensemble file",
         )?;
-        match doc.get("model").and_then(Toml::as_str) {
-            Some("RotorAuxBearing") => {}
-            Some(other) => return Err(format!("model: {other:?} is not RotorAuxBearing")),
+        let model = match doc.get("model").and_then(Toml::as_str) {
+            Some(name) => Model::named(name)?,
             None => return Err("model is missing (model = \"RotorAuxBearing\")".into()),
-        }
+        };
         let count = match doc.get("count") {
             Some(Toml::Integer(n)) if *n >= 1 => *n as u64,
             _ => return Err("count: expected a whole number >= 1".into()),
@@ -273,16 +363,17 @@ impl Ensemble {
                 t => return Err(format!("run.tolerance: {t} must be > 0")),
             },
         };
-        let base = settings(&doc, "base", value_of)?;
-        let draws = settings(&doc, "draw", distribution)?;
-        let grid = settings(&doc, "grid", values)?;
+        let base = settings(model, &doc, "base", value_of)?;
+        let draws = settings(model, &doc, "draw", distribution)?;
+        let grid = settings(model, &doc, "grid", values)?;
         if let Some(name) = grid.keys().find(|name| draws.contains_key(*name)) {
             return Err(format!("grid.{name}: {name} is drawn too ([draw.{name}])"));
         }
         let outputs: Vec<Var> = match doc.get("outputs") {
-            None => DEFAULT_OUTPUTS
+            None => model
+                .default_outputs
                 .iter()
-                .map(|name| variable(name, "outputs"))
+                .map(|name| model.variable(name, "outputs"))
                 .collect::<Result<_, _>>()?,
             Some(list) => list
                 .as_array()
@@ -291,7 +382,7 @@ impl Ensemble {
                 .map(|n| {
                     n.as_str()
                         .ok_or_else(|| format!("outputs: {n} is not a name"))
-                        .and_then(|n| variable(n, "outputs"))
+                        .and_then(|n| model.variable(n, "outputs"))
                 })
                 .collect::<Result<_, _>>()?,
         };
@@ -305,6 +396,7 @@ impl Ensemble {
         }
         Ok(Ensemble {
             text: text.to_string(),
+            model,
             count,
             seed,
             run: Run {

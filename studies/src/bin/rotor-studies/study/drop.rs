@@ -20,6 +20,7 @@ use rotor_studies::analysis::store::{self, ResumableTable};
 use rotor_studies::analysis::sweep::linspace;
 use rotor_studies::analysis::Case;
 
+use super::two_plane::{self, ModelChoice};
 use super::{param_label, points_to_run, print_case, run_points, thread_pool};
 use super::{DriveModeArg, Figure, Out, Result, Study, Written};
 use crate::model_args::{describe, Defaults, DriveArgs, ModelArgs};
@@ -32,6 +33,11 @@ use crate::model_args::{describe, Defaults, DriveArgs, ModelArgs};
 /// in parallel and resumable. Defaults: gravity 9.81 m/s², η = 1.5.
 #[derive(Args, Debug)]
 pub struct Drop {
+    /// The model: planar (RotorAuxBearing) or two-bearings (RotorTwoBearings: both AMBs fail,
+    /// the figures per bearing, the settings from --scenario by its FMU names;
+    /// docs/two-planes.md section 9)
+    #[arg(long = "model", value_enum, default_value_t = ModelChoice::Planar)]
+    pub which: ModelChoice,
     #[command(flatten)]
     pub model: ModelArgs,
     #[command(flatten)]
@@ -87,6 +93,8 @@ pub enum Results {
         param: String,
         path: PathBuf,
     },
+    /// A two-plane drop (--model two-bearings).
+    TwoPlane(Box<two_plane::Recorded>),
     /// An ensemble's store and the outputs' values of the cases that ran.
     Ensemble {
         path: PathBuf,
@@ -156,6 +164,9 @@ impl Study for Drop {
             thread_pool(self.threads)?;
             return run_ensemble(file, &out.prefix()?);
         }
+        if self.which == ModelChoice::TwoBearings {
+            return self.two_plane(out);
+        }
         let case = self.model.case_with(Some(&self.drive), DEFAULTS)?;
         let spec = spec(self);
         spec.check()?;
@@ -200,6 +211,7 @@ impl Study for Drop {
             Results::Ensemble { path, .. } => {
                 Ok(vec![(path.clone(), Some("one row per case".into()))])
             }
+            Results::TwoPlane(r) => two_plane::save(r, out),
         }
     }
 
@@ -208,14 +220,45 @@ impl Study for Drop {
             Results::Single { run, .. } => panels(run),
             Results::Sweep { points, param, .. } => sweep_panels(points, param),
             Results::Ensemble { outputs, .. } => ecdf_panels(outputs),
+            Results::TwoPlane(r) => two_plane::panels(r),
         };
         Figure::charts(panels, (w, h * 3 / 2))
     }
 
     fn report(&self, r: &Results) {
-        if let Results::Single { elapsed, .. } = r {
-            println!("done in {elapsed:.3} s");
+        match r {
+            Results::Single { elapsed, .. } => println!("done in {elapsed:.3} s"),
+            Results::TwoPlane(r) => println!("done in {:.3} s", r.elapsed),
+            _ => {}
         }
+    }
+}
+
+impl Drop {
+    /// The two-plane drop: levitated (rotor.startLevitated), both AMBs fail at --t-fail,
+    /// --duration after it; speed mode only (the two-plane model has no torque mode yet).
+    fn two_plane(&self, out: &mut Out) -> Result<Results> {
+        if self.sweep.is_some() || self.drive_mode != DriveModeArg::Speed {
+            return Err(
+                "--model two-bearings: one drop in speed mode (no --sweep, no --drive-mode torque)"
+                    .into(),
+            );
+        }
+        out.prefix()?;
+        let r = two_plane::run(
+            &self.model,
+            &self.drive,
+            DEFAULTS.gravity,
+            Some(self.t_fail),
+            self.duration,
+            self.per_period,
+        )?;
+        println!(
+            "drop (two planes): levitated at Ω = {:.2} rad/s on the AMBs' steady orbit; both AMBs fail at t_fail = {} s; {} s after the failure, {} samples per forcing period",
+            r.omega, self.t_fail, self.duration, self.per_period
+        );
+        two_plane::print_drop(&r, self.t_fail);
+        Ok(Results::TwoPlane(Box::new(r)))
     }
 }
 

@@ -46,6 +46,8 @@ studies! {
     campbell: Campbell,
 }
 
+pub mod two_plane;
+
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;

@@ -12,12 +12,17 @@ use rotor_studies::analysis::section::settle;
 use rotor_studies::analysis::setup::{friction_model_name, race_motion_name, Case};
 use rotor_studies::analysis::store;
 
+use super::two_plane::{self, ModelChoice};
 use super::{begin, DrivenSetup, Figure, Out, Result, Study, Written};
 use crate::model_args::StartArgs;
 
 /// Time history of X, Y, N̄ and the whirl ratio, and the orbit with the clearance circle.
 #[derive(Args, Debug)]
 pub struct Simulate {
+    /// The model: planar (RotorAuxBearing) or two-bearings (RotorTwoBearings: the orbit at each
+    /// bearing, the settings from --scenario by its FMU names; docs/two-planes.md)
+    #[arg(long = "model", value_enum, default_value_t = ModelChoice::Planar)]
+    pub which: ModelChoice,
     #[command(flatten)]
     pub setup: DrivenSetup,
     #[command(flatten)]
@@ -39,8 +44,14 @@ pub struct Simulate {
     pub dimensional: bool,
 }
 
-/// A recorded run.
-pub struct Results {
+/// A recorded run of either model.
+pub enum Results {
+    Planar(Box<PlanarRun>),
+    TwoPlane(Box<two_plane::Recorded>),
+}
+
+/// A recorded run of the planar model.
+pub struct PlanarRun {
     case: Case,
     periods: f64,
     rows: Vec<Sample>,
@@ -55,6 +66,21 @@ impl Study for Simulate {
     const NAME: &'static str = "simulate";
 
     fn run(&self, out: &mut Out) -> Result<Results> {
+        if self.which == ModelChoice::TwoBearings {
+            out.prefix()?;
+            let omega = self.setup.drive.drive_omega;
+            let period = std::f64::consts::TAU / omega.unwrap_or(857.0).abs().max(1.0);
+            let duration = self.duration.unwrap_or(self.periods * period);
+            let r = two_plane::run(
+                &self.setup.model,
+                &self.setup.drive,
+                0.0,
+                None,
+                duration,
+                self.per_period,
+            )?;
+            return Ok(Results::TwoPlane(Box::new(r)));
+        }
         let mut case = self.setup.case()?;
         self.start.apply(&mut case, &self.setup.model)?;
         let (started, mut sim) = begin(&case, out)?;
@@ -67,24 +93,31 @@ impl Study for Simulate {
         };
         let rows = history::constant_speed(&mut sim, periods, self.per_period)
             .map_err(|e| e.to_string())?;
-        Ok(Results {
+        Ok(Results::Planar(Box::new(PlanarRun {
             case,
             periods,
             summary: history::summary(&rows, &sim),
             last: rows.last().copied().unwrap_or(history::sample_now(&sim)),
             rows,
             started,
-        })
+        })))
     }
 
     fn save(&self, r: &Results, out: &Path) -> Result<Vec<Written>> {
+        let r = match r {
+            Results::Planar(r) => r,
+            Results::TwoPlane(r) => return two_plane::save(r, out),
+        };
         let csv = store::with_suffix(out, ".csv");
         store::write_history(&csv, &r.rows, &r.case, None)?;
         Ok(vec![(csv, Some(format!("{} samples", r.rows.len())))])
     }
 
     fn plot(&self, r: &Results, size: (u32, u32)) -> Figure {
-        let panels = panels(&r.rows, &r.case, self.dimensional);
+        let panels = match r {
+            Results::Planar(r) => panels(&r.rows, &r.case, self.dimensional),
+            Results::TwoPlane(r) => two_plane::panels(r),
+        };
         // two panels a row: more than four get more height
         let (w, h) = size;
         let size = (w, h * panels.len().div_ceil(2).max(2) as u32 / 2);
@@ -92,6 +125,10 @@ impl Study for Simulate {
     }
 
     fn report(&self, r: &Results) {
+        let r = match r {
+            Results::Planar(r) => r,
+            Results::TwoPlane(r) => return two_plane::print_history(r),
+        };
         let (s, case, rows) = (&r.summary, &r.case, &r.rows);
         let k1c = case.params.amb_stiffness * case.params.clearance;
         println!(
