@@ -54,7 +54,11 @@ fn the_levitated_start_is_the_steady_orbit_of_the_linear_system() {
             worst = worst.max((at - lin).norm());
             radius = radius.max(lin.norm());
         }
-        assert!(!s.in_contact[0] && !s.in_contact[1], "no contact at t = {}", s.t);
+        assert!(
+            !s.in_contact[0] && !s.in_contact[1],
+            "no contact at t = {}",
+            s.t
+        );
     }
     assert_eq!(r.samples.len(), 501);
     assert!(radius > 5e-5, "a real orbit: {radius} m");
@@ -144,7 +148,10 @@ uniform = [0.0, 6.283185307179586]
     for (i, t) in symmetric.iter().enumerate() {
         assert_eq!(first(*t), First::Both, "case {i}: {t:?}");
         let row = case::run(&planar, i as u64).unwrap();
-        assert!(real(&row[1]) > 0.0, "the planar rotor touches down in case {i}");
+        assert!(
+            real(&row[1]) > 0.0,
+            "the planar rotor touches down in case {i}"
+        );
         let planar_t = real(&row[0]) - 0.01;
         let t = t[0].unwrap();
         assert!(

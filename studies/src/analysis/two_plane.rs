@@ -77,7 +77,12 @@ fn real(v: Value) -> f64 {
 
 /// Runs `setup` and records every communication point.
 pub fn record(setup: &Setup) -> Result<Record, String> {
-    let e = Ensemble::parse(&setup.ensemble_text())?;
+    record_case(Ensemble::parse(&setup.ensemble_text())?, 0)
+}
+
+/// Runs case `i` of the RotorTwoBearings ensemble `e` (its draws, the same procedure as its
+/// row in the store) and records every communication point.
+pub fn record_case(e: Ensemble, i: u64) -> Result<Record, String> {
     let var = |name: &str| e.model.variable(name, "two-plane run");
     let states: Vec<&'static Variable> = state::STATE_NAMES
         .iter()
@@ -97,8 +102,8 @@ pub fn record(setup: &Setup) -> Result<Record, String> {
         .collect::<Result<_, String>>()?;
     let z_vars = [var("bearingA.z")?, var("bearingB.z")?];
     let mut z = [0.0; 2];
-    let mut samples = Vec::with_capacity(setup.stop.div_euclid(setup.step) as usize + 2);
-    let outputs = case::run_sampled(&e, 0, &mut |t, read| {
+    let mut samples = Vec::with_capacity(e.run.steps as usize + 2);
+    let outputs = case::run_sampled(&e, i, &mut |t, read| {
         if samples.is_empty() {
             z = z_vars.map(|v| real(read(v)));
         }

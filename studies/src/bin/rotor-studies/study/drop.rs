@@ -80,6 +80,12 @@ pub struct Drop {
     /// everything (the model and drop flags above do not apply)
     #[arg(long, value_name = "FILE", conflicts_with = "sweep")]
     pub ensemble: Option<PathBuf>,
+    /// With --ensemble of a RotorTwoBearings file: also record every case at each
+    /// communication point and write each bearing's whirl direction and the phase between the
+    /// two stations' orbits (cylindrical or conical) into <--out>/whirl.csv, with their counts
+    /// (docs/two-planes.md, "Drop statistics"); not resumed
+    #[arg(long, requires = "ensemble")]
+    pub whirl: bool,
 }
 
 /// One drop, or the points of a sweep read back from its file.
@@ -162,7 +168,7 @@ impl Study for Drop {
     fn run(&self, out: &mut Out) -> Result<Results> {
         if let Some(file) = &self.ensemble {
             thread_pool(self.threads)?;
-            return run_ensemble(file, &out.prefix()?);
+            return run_ensemble(file, &out.prefix()?, self.whirl);
         }
         if self.which == ModelChoice::TwoBearings {
             return self.two_plane(out);
@@ -483,7 +489,7 @@ fn sweep(
 
 /// Runs the ensemble of `file` into the store `dir` on the rayon pool, appending each case's
 /// row as it finishes (docs/ensembles.md).
-fn run_ensemble(file: &Path, dir: &Path) -> Result<Results> {
+fn run_ensemble(file: &Path, dir: &Path, whirl: bool) -> Result<Results> {
     let text = std::fs::read_to_string(file).map_err(|e| format!("{}: {e}", file.display()))?;
     let e = Ensemble::parse(&text).map_err(|err| format!("{}: {err}", file.display()))?;
     let mut store = EnsembleStore::open(dir, &e)?;
@@ -512,10 +518,69 @@ fn run_ensemble(file: &Path, dir: &Path) -> Result<Results> {
         |(i, row, _)| store.append(*i, row),
         |(i, _, err)| err.as_ref().map(|err| format!("case {i}: {err}")),
     )?;
+    if whirl {
+        whirl_table(&e, dir)?;
+    }
     Ok(Results::Ensemble {
         outputs: read_outputs(&path, &e)?,
         path,
     })
+}
+
+/// Each case of the RotorTwoBearings ensemble `e` recorded at every communication point
+/// (two_plane::record_case: the store's procedure) and its whirl per bearing and the phase
+/// between the stations' orbits after the failure, into `dir`/whirl.csv; prints the counts.
+fn whirl_table(e: &Ensemble, dir: &Path) -> Result<()> {
+    use rotor_studies::analysis::two_plane::{record_case, Shape, Whirl};
+    if e.model.name != "RotorTwoBearings" {
+        return Err(format!("--whirl: model {} is not RotorTwoBearings", e.model.name));
+    }
+    let figures: Vec<_> = (0..e.cases())
+        .into_par_iter()
+        .map(|i| record_case(e.clone(), i).map(|r| r.drop_figures(e.run.fail)))
+        .collect::<Result<_>>()?;
+    let path = dir.join("whirl.csv");
+    store::write_csv(
+        &path,
+        "case,first,bearingA.whirl,bearingA.momentum,bearingB.whirl,bearingB.momentum,phase,shape",
+        |w| {
+            for (i, f) in figures.iter().enumerate() {
+                writeln!(
+                    w,
+                    "{i},{},{},{},{},{},{},{}",
+                    f.first().label(),
+                    f.bearing[0].whirl.label(),
+                    f.bearing[0].angular_momentum,
+                    f.bearing[1].whirl.label(),
+                    f.bearing[1].angular_momentum,
+                    f.phase.to_degrees(),
+                    f.shape.label()
+                )?;
+            }
+            Ok(())
+        },
+    )?;
+    let n = figures.len();
+    for (k, name) in ["A", "B"].into_iter().enumerate() {
+        let backward = figures
+            .iter()
+            .filter(|f| f.bearing[k].whirl == Whirl::Backward)
+            .count();
+        println!("  bearing {name}: backward whirl in {backward} of {n} cases");
+    }
+    let conical = figures.iter().filter(|f| f.shape == Shape::Conical).count();
+    let mut phase: Vec<f64> = figures.iter().map(|f| f.phase.to_degrees().abs()).collect();
+    phase.sort_by(f64::total_cmp);
+    let q = |p: f64| phase.get(((n.max(1) - 1) as f64 * p).round() as usize).copied();
+    println!(
+        "  conical whirl (the stations' orbits more than 90° apart) in {conical} of {n} cases; \
+         |phase| quartiles {:.1}°, {:.1}°, {:.1}°",
+        q(0.25).unwrap_or(f64::NAN),
+        q(0.5).unwrap_or(f64::NAN),
+        q(0.75).unwrap_or(f64::NAN)
+    );
+    println!("wrote {} (one row per case)", path.display());
+    Ok(())
 }
 
 /// The values of each Real output over the cases in the store that ran.

@@ -16,13 +16,13 @@
 /// subcommand per study type in it, named after the type in kebab case (`RunUp`: `run-up`),
 /// its help the type's doc comment, in the order listed.
 macro_rules! studies {
-    ($($module:ident: $($study:ident)+,)*) => {
+    ($($module:ident: $($(#[$attr:meta])* $study:ident)+,)*) => {
         $(pub mod $module;)*
 
         /// The subcommands.
         #[derive(clap::Subcommand, Debug)]
         pub enum Command {
-            $($($study(WithOutput<$module::$study>),)+)*
+            $($($(#[$attr])* $study(WithOutput<$module::$study>),)+)*
         }
 
         impl Command {
@@ -36,7 +36,8 @@ macro_rules! studies {
 }
 
 studies! {
-    simulate: Simulate,
+    // `orbit`: the same run, for the orbit at each bearing (docs/two-planes.md).
+    simulate: #[command(visible_alias = "orbit")] Simulate,
     poincare: Poincare,
     bifurcation: Bifurcation,
     map: Map,

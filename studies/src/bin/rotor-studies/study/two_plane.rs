@@ -53,6 +53,7 @@ fn base(model: &ModelArgs, drive: &DriveArgs, gravity: f64) -> Result<toml::Tabl
         Some(path) => std::fs::read_to_string(path)
             .map_err(|e| format!("{}: {e}", path.display()))?
             .parse::<toml::Table>()
+            .map(|t| flatten(t, ""))
             .map_err(|e| format!("{}: {e}", path.display()))?,
         None => toml::Table::new(),
     };
@@ -71,6 +72,22 @@ fn base(model: &ModelArgs, drive: &DriveArgs, gravity: f64) -> Result<toml::Tabl
         base.insert("rotor.theta".into(), theta.into());
     }
     Ok(base)
+}
+
+/// The scenario's keys as FMU names: `rotor.chi = 2e-5` (a dotted key, a nested table in TOML)
+/// and `"rotor.chi" = 2e-5` both set rotor.chi.
+fn flatten(table: toml::Table, prefix: &str) -> toml::Table {
+    let mut flat = toml::Table::new();
+    for (key, value) in table {
+        let name = format!("{prefix}{key}");
+        match value {
+            toml::Value::Table(inner) => flat.extend(flatten(inner, &format!("{name}."))),
+            other => {
+                flat.insert(name, other);
+            }
+        }
+    }
+    flat
 }
 
 fn omega_of(base: &toml::Table) -> f64 {
@@ -206,12 +223,16 @@ pub fn print_drop(r: &Recorded, fail: f64) -> DropFigures {
         let name = ["A", "B"][k];
         match b.impact {
             Some((t, v)) => println!(
-                "  bearing {name}: first impact {:.6} ms after the failure, δ' = {v:.6} m/s; largest N {:.2} N; {} onsets; friction heat {:.6} J; {}; whirl {} (∫ x v_y − y v_x dt = {:.4e} m²)",
+                "  bearing {name}: first impact {:.6} ms after the failure, δ' = {v:.6} m/s; peak force {:.2} N; {} onsets; friction heat {:.6} J; {}; whirl {} (∫ x v_y − y v_x dt = {:.4e} m²)",
                 1e3 * t,
                 b.peak_force,
                 b.onsets,
                 b.heat,
-                if races { "race: see bearing.race.omega" } else { "fixed race" },
+                if races {
+                    "race rolling: see bearing.race.omega"
+                } else {
+                    "race rolling time: not modelled yet (fixed races, docs/two-planes.md section 7)"
+                },
                 b.whirl.label(),
                 b.angular_momentum
             ),
@@ -254,4 +275,12 @@ pub fn print_history(r: &Recorded) {
             1e6 * radius
         );
     }
+    let f = r.record.drop_figures(0.0);
+    println!(
+        "  orbits: A {}, B {} whirl; the stations' orbits {:.1}° apart: {}",
+        f.bearing[0].whirl.label(),
+        f.bearing[1].whirl.label(),
+        f.phase.to_degrees(),
+        f.shape.label()
+    );
 }
