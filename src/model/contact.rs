@@ -379,6 +379,25 @@ pub fn normal_force_rate(
     }
 }
 
+/// The time step of the one-sided differences that give the rates of a sticking contact's f*
+/// and of its stick margin (s).
+pub const RATE_STEP: f64 = 1e-8;
+
+/// `g` a short time [`RATE_STEP`] further along the motion `dydt` from (t, y), for a state of
+/// any length (the planar model's and the two-plane rotor's).
+pub fn along_motion<const N: usize>(
+    t: f64,
+    y: &[f64; N],
+    dydt: &[f64; N],
+    g: impl Fn(f64, &[f64; N]) -> f64,
+) -> f64 {
+    let mut ahead = *y;
+    for (a, d) in ahead.iter_mut().zip(dydt) {
+        *a += RATE_STEP * d;
+    }
+    g(t + RATE_STEP, &ahead)
+}
+
 /// The compliant mount's spring–damper force on the bearing (N), −k2 x_b − d2 v_b, for its
 /// displacement `displacement` from the misaligned seat and its velocity `velocity`
 /// (docs/model.md section 2, "Mount").

@@ -4,10 +4,10 @@
 use nalgebra::Vector2;
 
 use super::contact::{
-    bearing_acceleration, contact_force, damping_event, elastic_energy, gap_event,
+    along_motion, bearing_acceleration, contact_force, damping_event, elastic_energy, gap_event,
     mount_damping_rate, mount_energy, mount_force, normal_force_rate, race_acceleration,
     race_energy, slip_acceleration, slip_velocity, whirl_ratio, whirl_ratio_rate, ContactForce,
-    Kinematics, RaceSurface, Tangential, BACKWARD_WHIRL_RATIO,
+    Kinematics, RaceSurface, Tangential, BACKWARD_WHIRL_RATIO, RATE_STEP,
 };
 use super::parameters::{DriveMode, FrictionModel, Mount, Parameters, RaceModel};
 use crate::solver::{HybridSystem, IndexSet};
@@ -173,22 +173,10 @@ pub struct ContactEvent {
     pub peak_normal_force: f64,
 }
 
-/// The time step of the one-sided differences that give the rates of f* (s).
-const RATE_STEP: f64 = 1e-8;
-
 /// λ (1/s): while sticking, the slip's drift away from 0 decays as v_s' = -λ v_s
 /// ([`RotorSystem::stick_force`]). 1 ms, far slower than any step the integrator takes in
 /// contact (so it adds no stiffness) and far faster than the drift builds up.
 pub const STICK_DRIFT_RATE: f64 = 1e3;
-
-/// `g` a short time `RATE_STEP` further along the motion `dydt` from (t, y).
-fn along_motion(t: f64, y: &State, dydt: &State, g: impl Fn(f64, &State) -> f64) -> f64 {
-    let mut ahead = *y;
-    for (a, d) in ahead.iter_mut().zip(dydt) {
-        *a += RATE_STEP * d;
-    }
-    g(t + RATE_STEP, &ahead)
-}
 
 /// How many of the latest events are kept for the FMU's event log.
 pub const EVENT_LOG_LEN: usize = 32;

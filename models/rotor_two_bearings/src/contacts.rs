@@ -9,11 +9,13 @@
 use nalgebra::Vector2;
 use rotor_aux_bearing::interface::nominal;
 use rotor_aux_bearing::model::contact::{
-    bearing_acceleration, contact_force, damping_event, elastic_energy, gap_event,
+    along_motion, bearing_acceleration, contact_force, damping_event, elastic_energy, gap_event,
     mount_damping_rate, mount_energy, mount_force, normal_force_rate, race_acceleration,
-    race_energy, ContactForce, Kinematics, RaceSurface, Tangential,
+    race_energy, slip_acceleration, slip_velocity, ContactForce, Kinematics, RaceSurface,
+    Tangential, RATE_STEP,
 };
-use rotor_aux_bearing::model::{ContactMode, DriveMode, Mount, RaceModel};
+use rotor_aux_bearing::model::system::STICK_DRIFT_RATE;
+use rotor_aux_bearing::model::{ContactMode, DriveMode, FrictionModel, Mount, RaceModel};
 use rotor_aux_bearing::solver::IndexSet;
 use rotor_aux_bearing::solver::{HybridSystem, Integrator, SolverSettings};
 
@@ -47,14 +49,18 @@ pub mod quadrature {
     pub const COUNT: usize = 11;
 }
 
-/// Indices of the event functions: per bearing k, `GAP + k` and `DAMPING_FACTOR + k`, each as
-/// the planar model's (`rotor_aux_bearing::model::system::event`).
+/// Indices of the event functions: per bearing k, `GAP + k`, `DAMPING_FACTOR + k`, `SLIP + k`
+/// and `STICK + k`, each as the planar model's (`rotor_aux_bearing::model::system::event`).
 pub mod event {
     /// δ_k signed by bearing k's mode: onset and loss.
     pub const GAP: usize = 0;
     /// The Hunt–Crossley factor 1 + 3/2 α δ_k' signed by the clamp: force released, restored.
     pub const DAMPING_FACTOR: usize = 2;
-    pub const COUNT: usize = 4;
+    /// Stick–slip law, slipping: d v_s,k with d the slip direction of bearing k's mode.
+    pub const SLIP: usize = 4;
+    /// Stick–slip law, sticking: μ_k N_k − |f_k*|.
+    pub const STICK: usize = 6;
+    pub const COUNT: usize = 8;
 }
 
 /// The quadratures' values.
@@ -63,8 +69,8 @@ pub type Quadratures = [f64; quadrature::COUNT];
 /// What one bearing's contact has done so far.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BearingRecord {
-    /// The contact mode (the planar model's; this phase uses `in_contact` and
-    /// `damping_clamped` only).
+    /// The contact mode (the planar model's `in_contact`, `damping_clamped`, `sticking` and
+    /// `slip_backward`; the whirl direction is not tracked).
     pub mode: ContactMode,
     /// Contact onsets so far (a contact present at the start is not an onset).
     pub contact_count: u64,
@@ -72,6 +78,10 @@ pub struct BearingRecord {
     pub peak_normal_force: f64,
     /// The first onset: its time (s) and δ' there, the impact velocity (m/s).
     pub first_impact: Option<(f64, f64)>,
+    /// Stick–slip law: the sticks so far (a stick present at the start is not counted) and
+    /// the time of the first (s).
+    pub stick_count: u64,
+    pub first_stick: Option<f64>,
 }
 
 /// One bearing's contact at one state: its geometry and its force on the rotor.
@@ -152,6 +162,9 @@ impl TwoBearingSystem {
                 ..ContactMode::default()
             };
         }
+        let t0 = system.rotor.inputs.drive.t_ref;
+        let candidates = [0, 1].map(|k| system.start_tangential_mode(k, t0, y0));
+        system.settle_sticking(t0, y0, candidates);
         Ok(system)
     }
 
@@ -247,8 +260,13 @@ impl TwoBearingSystem {
     }
 
     /// [`Self::contact`] for k < 2: the planar contact force at the station, relative to the
-    /// bearing's mount and race, with the regularised friction.
+    /// bearing's mount and race, with the tangential law of its mode.
     fn contact_of(&self, k: usize, t: f64, y: &State) -> BearingContact {
+        self.contact_with(k, t, y, self.tangential_laws(t, y)[k])
+    }
+
+    /// Bearing `k`'s contact at (t, y) in its mode, with the tangential law `law`.
+    fn contact_with(&self, k: usize, t: f64, y: &State, law: Tangential) -> BearingContact {
         let b = &self.params().bearing[k];
         let mode = self.bearings[k].mode;
         let kinematics = bearing_kinematics(b, k, y);
@@ -261,25 +279,260 @@ impl TwoBearingSystem {
                 omega,
                 race,
                 mode.damping_clamped,
-                Tangential::Regularised,
+                law,
             )
         } else {
             ContactForce {
-                slip_velocity: rotor_aux_bearing::model::contact::slip_velocity(
-                    &b.params,
-                    &kinematics,
-                    omega,
-                    race,
-                ),
+                slip_velocity: slip_velocity(&b.params, &kinematics, omega, race),
                 ..ContactForce::default()
             }
         };
         BearingContact { kinematics, force }
     }
 
-    /// [`Self::normal_force`] for k < 2.
+    /// [`Self::normal_force`] for k < 2 (N does not depend on the tangential law).
     fn normal_force_of(&self, k: usize, t: f64, y: &State) -> f64 {
-        self.contact_of(k, t, y).force.normal.max(0.0)
+        self.contact_with(k, t, y, Tangential::Regularised)
+            .force
+            .normal
+            .max(0.0)
+    }
+
+    /// Whether the stick–slip law acts at bearing `k`.
+    fn stick_slip(&self, k: usize) -> bool {
+        self.params().bearing[k].params.friction_model == FrictionModel::StickSlip
+    }
+
+    /// Both bearings' tangential laws at (t, y) in their current modes.
+    pub fn tangential_laws(&self, t: f64, y: &State) -> [Tangential; 2] {
+        self.tangential_laws_in(t, y, self.bearings.map(|b| b.mode))
+    }
+
+    /// The tangential laws for the modes `modes`: the regularised friction, slipping at −μN
+    /// in the mode's direction, or sticking with the forces f* of [`Self::stick_forces`].
+    fn tangential_laws_in(&self, t: f64, y: &State, modes: [ContactMode; 2]) -> [Tangential; 2] {
+        let sticking = [0, 1].map(|k| modes[k].in_contact && modes[k].sticking);
+        let forces = if sticking.iter().any(|s| *s) {
+            self.stick_forces(t, y, modes)
+        } else {
+            [0.0; 2]
+        };
+        [0, 1].map(|k| {
+            if !self.stick_slip(k) {
+                Tangential::Regularised
+            } else if sticking[k] {
+                Tangential::Sticking {
+                    force: forces[k],
+                    rate: 0.0,
+                }
+            } else {
+                Tangential::Slipping {
+                    backward: modes[k].slip_backward,
+                }
+            }
+        })
+    }
+
+    /// Each bearing's slip acceleration v_s,k' along the motion `dydt` (m/s²).
+    fn slip_accelerations(&self, y: &State, dydt: &State) -> [f64; 2] {
+        let p = self.params();
+        let spin_acceleration = match p.drive_mode {
+            DriveMode::Speed => self.rotor.inputs.drive.slope,
+            DriveMode::Torque => dydt[OMEGA],
+        };
+        [0, 1].map(|k| {
+            let b = &p.bearing[k];
+            slip_acceleration(
+                &b.params,
+                &bearing_kinematics(b, k, y),
+                relative_acceleration(b, k, dydt),
+                spin_acceleration,
+                race_surface(b, k, y, Some(dydt)),
+            )
+        })
+    }
+
+    /// The tangential forces f_k* (along t_k, on the rotor) of the bearings that stick in
+    /// `modes` (0 for the others), docs/two-planes.md section 6: [`Self::stick_solution`].
+    fn stick_forces(&self, t: f64, y: &State, modes: [ContactMode; 2]) -> [f64; 2] {
+        self.stick_solution(t, y, modes).0
+    }
+
+    /// The stick equations of the modes `modes` solved (docs/two-planes.md section 6): v_s,k'
+    /// is affine in the tangential forces, v_s' = a + W f, where W (the inverse effective mass
+    /// of the two contacts, symmetric positive definite) couples them through the rotor's
+    /// translation, its tilt (t_k · t_j z_k z_j / I_t), the spin in torque mode, and each
+    /// bearing's own mount and race. a and the columns of W come from the right-hand side
+    /// itself (with the sticking forces 0 and 1 N; the slipping bearings at their ∓μ N). With
+    /// w = a + λ v_s + W f (λ the planar [`STICK_DRIFT_RATE`]: a sticking slip's drift decays
+    /// as v_s' = −λ v_s), the sticking set S solves W_SS f_S = −(a + λ v_s)_S, 1×1 or 2×2.
+    /// Returns f (0 off S) and w (0 on S, up to rounding; the slipping bearings' v_s' + λ v_s).
+    fn stick_solution(&self, t: f64, y: &State, modes: [ContactMode; 2]) -> ([f64; 2], [f64; 2]) {
+        let sticking = [0, 1].map(|k| modes[k].in_contact && modes[k].sticking);
+        let law = |k: usize, force: f64| {
+            if sticking[k] {
+                Tangential::Sticking { force, rate: 0.0 }
+            } else if !self.stick_slip(k) {
+                Tangential::Regularised
+            } else {
+                Tangential::Slipping {
+                    backward: modes[k].slip_backward,
+                }
+            }
+        };
+        let with = |forces: [f64; 2]| {
+            let laws = [law(0, forces[0]), law(1, forces[1])];
+            let (dydt, _, _) = self.evaluate_in(t, y, laws);
+            self.slip_accelerations(y, &dydt)
+        };
+        let a = with([0.0; 2]);
+        let omega = self.spin(t, y);
+        let free = [0, 1].map(|k| {
+            let b = &self.params().bearing[k];
+            let slip = slip_velocity(
+                &b.params,
+                &bearing_kinematics(b, k, y),
+                omega,
+                race_surface(b, k, y, None),
+            );
+            a[k] + STICK_DRIFT_RATE * slip
+        });
+        // Column j of W: the slip accelerations' change for 1 N at bearing j.
+        let columns = [0, 1].map(|j| {
+            sticking[j].then(|| {
+                let mut unit = [0.0; 2];
+                unit[j] = 1.0;
+                let v = with(unit);
+                [v[0] - a[0], v[1] - a[1]]
+            })
+        });
+        let forces = match columns {
+            [Some(wa), Some(wb)] => {
+                // W = [[wa[0], wb[0]], [wa[1], wb[1]]], W f = −free; Cramer's rule.
+                let det = wa[0] * wb[1] - wb[0] * wa[1];
+                [
+                    (wb[0] * free[1] - free[0] * wb[1]) / det,
+                    (free[0] * wa[1] - wa[0] * free[1]) / det,
+                ]
+            }
+            [Some(wa), None] => [-free[0] / wa[0], 0.0],
+            [None, Some(wb)] => [0.0, -free[1] / wb[1]],
+            [None, None] => [0.0; 2],
+        };
+        let w = [0, 1].map(|k| {
+            free[k]
+                + (0..2)
+                    .filter_map(|j| columns[j].map(|c| c[k] * forces[j]))
+                    .sum::<f64>()
+        });
+        (forces, w)
+    }
+
+    /// μ_k N_k − |f_k*| of a sticking bearing k at (t, y) in the current modes.
+    fn stick_margin(&self, k: usize, t: f64, y: &State) -> f64 {
+        let f = self.stick_forces(t, y, self.bearings.map(|b| b.mode))[k];
+        self.params().bearing[k].params.friction_coefficient * self.normal_force_of(k, t, y)
+            - f.abs()
+    }
+
+    /// The slip v_s,k of bearing k at (t, y).
+    fn slip_of(&self, k: usize, t: f64, y: &State) -> f64 {
+        self.contact_with(k, t, y, Tangential::Regularised)
+            .force
+            .slip_velocity
+    }
+
+    /// At an onset of bearing k (or at the start): slipping in the direction of v_s, and, at
+    /// v_s = 0 exactly, a candidate for sticking (true; [`Self::settle_sticking`] decides).
+    fn start_tangential_mode(&mut self, k: usize, t: f64, y: &State) -> bool {
+        let mode = &mut self.bearings[k].mode;
+        mode.sticking = false;
+        mode.slip_backward = false;
+        if !mode.in_contact || !self.stick_slip(k) {
+            return false;
+        }
+        let v = self.slip_of(k, t, y);
+        self.bearings[k].mode.slip_backward = v < 0.0;
+        v == 0.0
+    }
+
+    /// The stick–slip rule of two contacts (docs/two-planes.md section 6): a box-constrained
+    /// LCP of size ≤ 2 over the bearings `candidates` (those sticking and those whose slip has
+    /// just reached 0). Each candidate k either sticks, |f_k| ≤ μ_k N_k with w_k = 0, or slips
+    /// at f_k = ∓μ_k N_k with w_k ≥ 0 forward, ≤ 0 backward (w of [`Self::stick_solution`]:
+    /// the slip grows in its direction). W is symmetric positive definite, so exactly one of
+    /// the 3 × 3 combinations holds (up to ties at |f| = μ N); they are tried with the most
+    /// sticks first. Should rounding leave none, the candidates slip against the force they
+    /// would need with all of them sticking (slip_backward = f* > 0, the planar rule).
+    /// Bearings that are no candidates keep their modes.
+    fn settle_sticking(&mut self, t: f64, y: &State, candidates: [bool; 2]) {
+        let candidates =
+            [0, 1].map(|k| candidates[k] && self.bearings[k].mode.in_contact && self.stick_slip(k));
+        if !candidates.iter().any(|c| *c) {
+            return;
+        }
+        let base = self.bearings.map(|b| b.mode);
+        let limits = [0, 1].map(|k| {
+            self.params().bearing[k].params.friction_coefficient * self.normal_force_of(k, t, y)
+        });
+        // A candidate's trial: (sticking, slip_backward); a bearing that is no candidate
+        // takes only the first, which keeps its mode.
+        const TRIALS: [(bool, bool); 3] = [(true, false), (false, false), (false, true)];
+        const ORDER: [(usize, usize); 9] = [
+            (0, 0),
+            (0, 1),
+            (0, 2),
+            (1, 0),
+            (2, 0),
+            (1, 1),
+            (1, 2),
+            (2, 1),
+            (2, 2),
+        ];
+        let trial = |choice: [usize; 2]| {
+            let mut modes = base;
+            for k in 0..2 {
+                if candidates[k] {
+                    (modes[k].sticking, modes[k].slip_backward) = TRIALS[choice[k]];
+                }
+            }
+            modes
+        };
+        for (i, j) in ORDER {
+            let choice = [i, j];
+            if (0..2).any(|k| !candidates[k] && choice[k] != 0) {
+                continue;
+            }
+            let modes = trial(choice);
+            let (forces, w) = self.stick_solution(t, y, modes);
+            let holds = (0..2).all(|k| {
+                if !candidates[k] {
+                    true
+                } else if modes[k].sticking {
+                    forces[k].abs() <= limits[k]
+                } else if modes[k].slip_backward {
+                    w[k] <= 0.0
+                } else {
+                    w[k] >= 0.0
+                }
+            });
+            if holds {
+                for (k, m) in modes.iter().enumerate() {
+                    if candidates[k] {
+                        self.bearings[k].mode = *m;
+                    }
+                }
+                return;
+            }
+        }
+        let all = self.stick_forces(t, y, trial([0, 0]));
+        for (k, f) in all.iter().enumerate() {
+            if candidates[k] {
+                let mode = &mut self.bearings[k].mode;
+                mode.sticking = false;
+                mode.slip_backward = *f > 0.0;
+            }
+        }
     }
 
     /// The elastic energy stored in the contacts at `y` (J): Σ_k ½ kc δ_k² or 2/5 kH δ_k^{5/2}
@@ -315,10 +568,19 @@ impl TwoBearingSystem {
             .sum()
     }
 
-    /// The state derivative and the quadratures' rates at (t, y).
-    fn derivatives_and_rates(&self, t: f64, y: &State) -> (State, Quadratures) {
+    /// The state derivative, the quadratures' rates and both contacts at (t, y) in the current
+    /// contact modes with the tangential laws `laws`.
+    fn evaluate_in(
+        &self,
+        t: f64,
+        y: &State,
+        laws: [Tangential; 2],
+    ) -> (State, Quadratures, [BearingContact; 2]) {
         let p = self.params();
-        let contacts = [self.contact_of(0, t, y), self.contact_of(1, t, y)];
+        let contacts = [
+            self.contact_with(0, t, y, laws[0]),
+            self.contact_with(1, t, y, laws[1]),
+        ];
         let bearing = &p.bearing;
         let stations = [0, 1].map(|k| StationForce {
             z: bearing[k].z,
@@ -368,6 +630,14 @@ impl TwoBearingSystem {
         if p.drive_mode == DriveMode::Torque {
             dqdt[quadrature::DRIVE_WORK] = self.rotor.inputs.drive_torque * y[OMEGA];
         }
+        (dydt, dqdt, contacts)
+    }
+
+    /// The state derivative and the quadratures' rates at (t, y) in the current modes.
+    fn derivatives_and_rates(&self, t: f64, y: &State) -> (State, Quadratures) {
+        let modes = self.bearings.map(|b| b.mode);
+        let laws = self.tangential_laws_in(t, y, modes);
+        let (dydt, dqdt, _) = self.evaluate_in(t, y, laws);
         (dydt, dqdt)
     }
 
@@ -430,7 +700,7 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
     /// `gap_event`, `damping_event`).
     fn event_functions(
         &self,
-        _t: f64,
+        t: f64,
         y: &State,
         dydt: &State,
         s: &mut [f64; event::COUNT],
@@ -451,6 +721,22 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
                 &kin,
                 relative_acceleration(b, k, dydt),
             );
+            let stick_slip = mode.in_contact && self.stick_slip(k);
+            (s[event::SLIP + k], dsdt[event::SLIP + k]) = if stick_slip && !mode.sticking {
+                let d = if mode.slip_backward { -1.0 } else { 1.0 };
+                let v_s = self.slip_of(k, t, y);
+                let v_s_rate = self.slip_accelerations(y, dydt)[k];
+                (d * v_s, d * v_s_rate)
+            } else {
+                (1.0, 0.0)
+            };
+            (s[event::STICK + k], dsdt[event::STICK + k]) = if stick_slip && mode.sticking {
+                let margin = self.stick_margin(k, t, y);
+                let ahead = along_motion(t, y, dydt, |t, y| self.stick_margin(k, t, y));
+                (margin, (ahead - margin) / RATE_STEP)
+            } else {
+                (1.0, 0.0)
+            };
         }
     }
 
@@ -461,11 +747,16 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
         let k = index % 2;
         let b = self.params().bearing[k];
         let kin = bearing_kinematics(&b, k, y);
-        let record = &mut self.bearings[k];
-        if index < event::DAMPING_FACTOR {
-            if record.mode.in_contact {
-                record.mode = ContactMode::default();
-            } else {
+        // The bearings whose stick the event may change: those sticking now, and the ones
+        // the event adds.
+        let mut candidates = self.bearings.map(|r| r.mode.sticking);
+        match index - k {
+            event::GAP if self.bearings[k].mode.in_contact => {
+                self.bearings[k].mode = ContactMode::default();
+                candidates[k] = false;
+            }
+            event::GAP => {
+                let record = &mut self.bearings[k];
                 record.mode = ContactMode {
                     in_contact: true,
                     damping_clamped: b.params.damping_clamped_at(&kin),
@@ -475,9 +766,41 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
                 if record.first_impact.is_none() {
                     record.first_impact = Some((t, kin.penetration_rate));
                 }
+                candidates[k] = self.start_tangential_mode(k, t, y);
             }
-        } else {
-            record.mode.damping_clamped = !record.mode.damping_clamped;
+            event::SLIP => {
+                // v_s,k reached 0: bearing k may stick, and with it the other bearing if its
+                // slip is at 0 at the same instant (the symmetric rotor's two contacts).
+                candidates[k] = true;
+                let j = 1 - k;
+                let other = self.bearings[j].mode;
+                if other.in_contact
+                    && !other.sticking
+                    && self.slip_of(j, t, y).abs() <= self.slip_of(k, t, y).abs()
+                {
+                    candidates[j] = true;
+                }
+            }
+            event::STICK => {
+                // |f_k*| reached μ N_k: bearing k slips against f_k*.
+                let f = self.stick_forces(t, y, self.bearings.map(|r| r.mode))[k];
+                let mode = &mut self.bearings[k].mode;
+                mode.sticking = false;
+                mode.slip_backward = f > 0.0;
+                candidates[k] = false;
+            }
+            _ => {
+                let mode = &mut self.bearings[k].mode;
+                mode.damping_clamped = !mode.damping_clamped;
+            }
+        }
+        let before = self.bearings.map(|r| r.mode.sticking);
+        self.settle_sticking(t, y, candidates);
+        for (record, was) in self.bearings.iter_mut().zip(before) {
+            if record.mode.sticking && !was {
+                record.stick_count += 1;
+                record.first_stick.get_or_insert(t);
+            }
         }
     }
 

@@ -66,8 +66,9 @@ impl Default for Parameters {
     /// The defaults of docs/two-planes.md section 3 (the paper's Table 1 where it has them).
     fn default() -> Self {
         let mut planar_bearing = rotor_aux_bearing::model::Parameters::default().bearing;
-        // The regularised friction: the stick–slip law of two contacts (their 2×2 LCP) is
-        // not modelled yet (docs/two-planes.md section 7).
+        // *Assumed*: the regularised friction by default (the planar default is the
+        // stick–slip law, which the two-plane rotor has too: docs/two-planes.md section 6),
+        // so that the FMU's first version keeps its behaviour.
         planar_bearing.friction_model = FrictionModel::Regularised;
         Parameters {
             // Table 1.
@@ -133,9 +134,6 @@ pub enum Problem {
     Negative,
     /// The station coincides with that of the named variable.
     SameStationAs(&'static str),
-    /// A valid choice that this phase does not model yet (a compliant mount, a rotating race,
-    /// the stick–slip law; docs/two-planes.md section 7); the value is the choice's code.
-    NotYetModelled,
 }
 
 /// A parameter with an impossible value.
@@ -157,7 +155,6 @@ impl std::fmt::Display for ParameterError {
             Problem::SameStationAs(other) => {
                 write!(f, "the same station as {other}: the two planes must differ")
             }
-            Problem::NotYetModelled => write!(f, "not modelled yet by the two-plane rotor"),
         }
     }
 }
@@ -245,17 +242,6 @@ fn check_bearing(b: &BearingParameters, n: &BearingNames) -> Result<(), Paramete
     check(n.race_inertia, b.race_inertia, Positive)?;
     check(n.race_viscous, b.race_drag_viscous, NonNegative)?;
     check(n.race_coulomb, b.race_drag_coulomb, NonNegative)?;
-    // What this phase models: either mount, either race, the regularised friction.
-    let not_yet = |name, code: i32| {
-        Err(ParameterError {
-            name,
-            value: f64::from(code),
-            problem: Problem::NotYetModelled,
-        })
-    };
-    if b.friction_model != FrictionModel::Regularised {
-        return not_yet("contact.frictionModel", b.friction_model.code());
-    }
     Ok(())
 }
 
@@ -290,8 +276,7 @@ fn check(name: &'static str, value: f64, rule: Rule) -> Result<(), ParameterErro
 impl Parameters {
     /// Reject impossible values: non-finite ones, m, I_p, I_t ≤ 0, e, χ, k or d < 0, a
     /// bearing's parameter outside the planar table's bounds, two AMBs or two bearings at one
-    /// station; and the choices this phase does not model yet. The first failure is returned,
-    /// named by its FMU variable.
+    /// station. The first failure is returned, named by its FMU variable.
     pub fn validate(&self) -> Result<(), ParameterError> {
         check("rotor.m", self.mass, Rule::Positive)?;
         check("rotor.e", self.eccentricity, Rule::NonNegative)?;

@@ -3,14 +3,18 @@
 //! symmetric reduction against the planar `Simulation` over a drop), and an asymmetric drop
 //! whose onsets are located on the gap. Measured values print with `--nocapture`.
 
+use nalgebra::Vector2;
+use rotor_aux_bearing::model::contact::slip_acceleration;
 use rotor_aux_bearing::model::system::{quadrature as planar_quadrature, state as planar_state};
 use rotor_aux_bearing::model::{
     BearingParameters, ContactLaw, DriveMode, FrictionModel, Inputs as PlanarInputs, Mount,
-    Parameters as Planar, RaceModel, Ramp,
+    Parameters as Planar, RaceModel, Ramp, RotorSystem,
 };
 use rotor_aux_bearing::simulation::Simulation;
-use rotor_aux_bearing::solver::{Integrator, SolverSettings};
-use rotor_two_bearings::contacts::{bearing_kinematics, event, quadrature};
+use rotor_aux_bearing::solver::{HybridSystem, Integrator, SolverSettings};
+use rotor_two_bearings::contacts::{
+    bearing_kinematics, event, quadrature, race_surface, relative_acceleration,
+};
 use rotor_two_bearings::parameters::{A, B};
 use rotor_two_bearings::state::{
     station, State, BEARING_STATES, BETA_X, BETA_Y, N, OMEGA, THETA, VX, VY, W_X, X, Y,
@@ -110,9 +114,9 @@ fn row_26_static_load_split() {
 /// output grid.
 #[derive(Debug, Default)]
 struct Record {
-    /// (time, the mode's (in contact, N clamped) after the switch): onsets, losses and the
-    /// Hunt–Crossley clamp's releases and restorations.
-    switches: Vec<(f64, (bool, bool))>,
+    /// (time, the mode's (in contact, N clamped, sticking) after the switch): onsets, losses,
+    /// the Hunt–Crossley clamp's releases and restorations, sticks and slips.
+    switches: Vec<(f64, (bool, bool, bool))>,
     grid: Vec<[f64; 2]>,
     /// The bearing's mount displacement (x_b, y_b) and its race's spin ω_r at the output grid.
     bearing_grid: Vec<[f64; 3]>,
@@ -142,7 +146,7 @@ fn planar_drop(p: Planar, inputs: PlanarInputs, y0: &State, t_end: f64, rtol: f6
         loop {
             let mode = |sim: &Simulation| {
                 let m = sim.system().mode;
-                (m.in_contact, m.damping_clamped)
+                (m.in_contact, m.damping_clamped, m.sticking)
             };
             let before = mode(&sim);
             let (_, event) = sim.advance_to_first_event(t).expect("integrates");
@@ -190,7 +194,7 @@ fn two_plane_drop(
         loop {
             let before = sys
                 .bearings
-                .map(|b| (b.mode.in_contact, b.mode.damping_clamped));
+                .map(|b| (b.mode.in_contact, b.mode.damping_clamped, b.mode.sticking));
             let (_, event) = solver.advance_to_first_event(sys, t).expect("integrates");
             let y = solver.state();
             beta = beta.max(y[BETA_X].abs()).max(y[BETA_Y].abs());
@@ -198,7 +202,7 @@ fn two_plane_drop(
                 Some(te) => {
                     for k in 0..2 {
                         let m = sys.bearings[k].mode;
-                        let after = (m.in_contact, m.damping_clamped);
+                        let after = (m.in_contact, m.damping_clamped, m.sticking);
                         if after != before[k] {
                             records[k].switches.push((te, after));
                         }
@@ -225,6 +229,37 @@ fn two_plane_drop(
         ];
     }
     (records, beta)
+}
+
+/// Row 22's symmetric two-plane rotor for the planar parameters `planar` (MODEL.md 9.1): the
+/// default stations (z_A = −z_B, z_1 = −z_2), χ = 0, the planar gravity, drive mode and
+/// bearing in each plane with kH/2, kc/2, m_b/2, k2/2, d2/2, J/2, b/2, T_c/2 (c, α, μ, R as
+/// planar), each AMB k1/2, d1/2 (the default) and active as `amb_active`.
+fn halved(planar: &Planar, amb_active: bool) -> Parameters {
+    let mut p = dropped(Parameters::default());
+    p.gravity = planar.gravity;
+    p.drive_mode = planar.drive_mode;
+    for amb in &mut p.amb {
+        amb.active = amb_active;
+    }
+    assert_eq!(p.bearing[A].z, -p.bearing[B].z);
+    assert_eq!(p.amb[A].z, -p.amb[B].z);
+    assert_eq!(p.amb[A].stiffness, 0.5 * planar.amb_stiffness);
+    assert_eq!(p.amb[A].damping, 0.5 * planar.amb_damping);
+    assert_eq!((p.mass, p.eccentricity), (planar.mass, planar.eccentricity));
+    assert_eq!(p.polar_inertia, planar.polar_inertia);
+    for b in &mut p.bearing {
+        b.params = planar.bearing;
+        b.params.hertz_stiffness = 0.5 * planar.hertz_stiffness;
+        b.params.linear_stiffness = 0.5 * planar.linear_stiffness;
+        b.params.bearing_mass = 0.5 * planar.bearing_mass;
+        b.params.mount_stiffness = 0.5 * planar.mount_stiffness;
+        b.params.mount_damping = 0.5 * planar.mount_damping;
+        b.params.race_inertia = 0.5 * planar.race_inertia;
+        b.params.race_drag_viscous = 0.5 * planar.race_drag_viscous;
+        b.params.race_drag_coulomb = 0.5 * planar.race_drag_coulomb;
+    }
+    p
 }
 
 /// Row 22 (MODEL.md 9.1), in part: the symmetric reduction without the FMU. The default
@@ -256,20 +291,45 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
     let fixed = (Mount::Fixed, RaceModel::Fixed);
     let free = (Mount::Compliant, RaceModel::Rotating);
     use DriveMode::{Speed, Torque};
-    for (law, speed, amb_active, (mount, race), drive) in [
-        (ContactLaw::Hertz, 0.05, false, fixed, Speed),
-        (ContactLaw::PiecewiseLinear, 0.05, false, fixed, Speed),
-        (ContactLaw::Hertz, 0.3, true, fixed, Speed),
-        (ContactLaw::Hertz, 0.05, false, free, Speed),
-        (ContactLaw::PiecewiseLinear, 0.05, false, free, Speed),
-        (ContactLaw::Hertz, 0.05, false, free, Torque),
+    use FrictionModel::{Regularised, StickSlip};
+    for (law, speed, amb_active, (mount, race), drive, friction) in [
+        (ContactLaw::Hertz, 0.05, false, fixed, Speed, Regularised),
+        (
+            ContactLaw::PiecewiseLinear,
+            0.05,
+            false,
+            fixed,
+            Speed,
+            Regularised,
+        ),
+        (ContactLaw::Hertz, 0.3, true, fixed, Speed, Regularised),
+        (ContactLaw::Hertz, 0.05, false, free, Speed, Regularised),
+        (
+            ContactLaw::PiecewiseLinear,
+            0.05,
+            false,
+            free,
+            Speed,
+            Regularised,
+        ),
+        (ContactLaw::Hertz, 0.05, false, free, Torque, Regularised),
+        (ContactLaw::Hertz, 0.05, false, free, Speed, StickSlip),
+        (ContactLaw::Hertz, 0.05, false, free, Torque, StickSlip),
+        (
+            ContactLaw::Hertz,
+            0.05,
+            false,
+            (Mount::Fixed, RaceModel::Rotating),
+            Speed,
+            StickSlip,
+        ),
     ] {
         let planar = Planar {
             gravity: G,
             drive_mode: drive,
             bearing: BearingParameters {
                 contact_law: law,
-                friction_model: FrictionModel::Regularised,
+                friction_model: friction,
                 mount,
                 race_model: race,
                 ..Planar::default().bearing
@@ -281,27 +341,7 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             drive_speed: Ramp::constant(857.0),
             ..PlanarInputs::default()
         };
-        let mut p = dropped(Parameters::default());
-        p.drive_mode = drive;
-        for amb in &mut p.amb {
-            amb.active = amb_active;
-        }
-        assert_eq!(p.bearing[A].z, -p.bearing[B].z);
-        assert_eq!(p.amb[A].z, -p.amb[B].z);
-        assert_eq!(p.amb[A].stiffness, 0.5 * planar.amb_stiffness);
-        assert_eq!(p.amb[A].damping, 0.5 * planar.amb_damping);
-        assert_eq!((p.mass, p.eccentricity), (planar.mass, planar.eccentricity));
-        for b in &mut p.bearing {
-            b.params = planar.bearing;
-            b.params.hertz_stiffness = 0.5 * planar.hertz_stiffness;
-            b.params.linear_stiffness = 0.5 * planar.linear_stiffness;
-            b.params.bearing_mass = 0.5 * planar.bearing_mass;
-            b.params.mount_stiffness = 0.5 * planar.mount_stiffness;
-            b.params.mount_damping = 0.5 * planar.mount_damping;
-            b.params.race_inertia = 0.5 * planar.race_inertia;
-            b.params.race_drag_viscous = 0.5 * planar.race_drag_viscous;
-            b.params.race_drag_coulomb = 0.5 * planar.race_drag_coulomb;
-        }
+        let p = halved(&planar, amb_active);
         let mut y0 = [0.0; N];
         y0[VX] = speed;
         if drive == Torque {
@@ -369,8 +409,11 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             })
             .fold(0.0, f64::max);
         let clamps = reference.switches.iter().filter(|s| s.1 .1).count();
+        // The drops' slips never reach 0 within 40 ms: these runs check the slipping law of
+        // the stick–slip model (±μN with its direction); the sticks are row 22's spin-up run.
+        let sticks = reference.switches.iter().filter(|s| s.1 .2).count();
         println!(
-            "row 22 {law:?} at {speed} m/s, AMBs on {amb_active}, {mount:?} mount, {race:?} race: {} onsets, losses and clamps ({clamps} clamps), largest |Δt| = {switch_time:.2e} s, \
+            "row 22 {law:?} at {speed} m/s, AMBs on {amb_active}, {mount:?} mount, {race:?} race, {friction:?}: {} onsets, losses, clamps and sticks ({clamps} clamps, {sticks} sticks), largest |Δt| = {switch_time:.2e} s, \
              largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}, peak N {:.6} N (2 N_k rel {peak:.1e}), energies {:.6e} J (rel {energy:.1e}), \
              mount |Δx_b| {:.1e} c, race |Δω_r| {:.1e} of c ω_n/R_r (ω_r at the end {race_end:.3} rad/s), \
              {drive:?} mode: |ΔΩ| {spin:.1e} of c ω_n/R (Ω changed by {spin_change:.4} rad/s)",
@@ -521,4 +564,165 @@ fn conservative_contacts_keep_the_energy() {
         assert!(counts.iter().all(|&n| n >= 5), "{counts:?}");
         assert!(drift <= 1e-8, "{law:?}: drift {drift:e}");
     }
+}
+
+/// v_s,k' of bearing k at (t, y) in the system's modes: the right-hand side's station
+/// acceleration relative to the mount, the spin's and the race's rates, through the planar
+/// `slip_acceleration` (docs/two-planes.md section 6).
+fn slip_rate(sys: &TwoBearingSystem, k: usize, t: f64, y: &State) -> f64 {
+    let mut dydt = [0.0; N];
+    let mut dqdt = [0.0; quadrature::COUNT];
+    sys.derivatives(t, y, &mut dydt, &mut dqdt);
+    let p = sys.params();
+    let b = &p.bearing[k];
+    let spin_acceleration = match p.drive_mode {
+        DriveMode::Speed => 0.0,
+        DriveMode::Torque => dydt[OMEGA],
+    };
+    slip_acceleration(
+        &b.params,
+        &bearing_kinematics(b, k, y),
+        relative_acceleration(b, k, &dydt),
+        spin_acceleration,
+        race_surface(b, k, y, Some(&dydt)),
+    )
+}
+
+/// The rotor at rest leaning by `lean` (rad) from the bottom of the race, its axis
+/// `penetration` (m) into the race of clearance `c` (no tilt, Ω = 0, races and mounts at rest,
+/// so v_s = 0 exactly), phase θ = 0.7 rad.
+fn leaning(c: f64, lean: f64, penetration: f64) -> State {
+    let mut y = [0.0; N];
+    let r = c + penetration;
+    (y[X], y[Y]) = (r * lean.sin(), -r * lean.cos());
+    y[THETA] = 0.7;
+    y
+}
+
+/// MODEL.md section 9, stick–slip with two contacts, and row 22: the symmetric rotor with both
+/// contacts sticking. Its 2×2 system W f = −a splits the planar stick force f* exactly in two:
+/// f_A = f_B = f*/2, with f* the planar `RotorSystem::stick_force` (docs/model.md 8.2) of the
+/// same state. At rest on the race, leaning by 0.4 rad (gravity pulls along t), 20 µm deep
+/// (N = 215 N, μ = 0.3; compliant mounts displaced by (20, 10) µm), both drive modes (torque mode: the spin's R²/I_p and the m e terms
+/// with θ = 0.7), fixed or compliant mounts, fixed or rotating races. Tolerance 1e-9 of |f*|:
+/// the columns of W are differences of right-hand sides at 0 and 1 N (rounding about 1e-13
+/// relative). And each v_s,k' is 0 to 1e-9 g (the sticking forces hold the slip).
+#[test]
+fn both_sticking_share_the_planar_stick_force() {
+    for drive in [DriveMode::Speed, DriveMode::Torque] {
+        for (mount, race) in [
+            (Mount::Fixed, RaceModel::Fixed),
+            (Mount::Compliant, RaceModel::Rotating),
+            (Mount::Fixed, RaceModel::Rotating),
+        ] {
+            let planar = Planar {
+                gravity: G,
+                drive_mode: drive,
+                bearing: BearingParameters {
+                    friction_model: FrictionModel::StickSlip,
+                    friction_coefficient: 0.3,
+                    mount,
+                    race_model: race,
+                    ..Planar::default().bearing
+                },
+                ..Planar::default()
+            };
+            let mut y0 = leaning(planar.clearance, 0.4, 2e-5);
+            let mut yp = [0.0; planar_state::COUNT];
+            if mount == Mount::Compliant {
+                // The mounts displaced (with the rotor, so the contact's geometry stays): their
+                // springs load the contact, which gravity alone would not (bearing and rotor
+                // fall together).
+                let d = [2e-5, 1e-5];
+                (y0[X], y0[Y]) = (y0[X] + d[0], y0[Y] + d[1]);
+                for s in BEARING_STATES {
+                    (y0[s.xb], y0[s.yb]) = (d[0], d[1]);
+                }
+                (yp[planar_state::XB], yp[planar_state::YB]) = (d[0], d[1]);
+            }
+            (yp[planar_state::X], yp[planar_state::Y]) = (y0[X], y0[Y]);
+            yp[planar_state::THETA] = y0[THETA];
+            let inputs = PlanarInputs {
+                amb_active: false,
+                drive_speed: Ramp::constant(0.0),
+                ..PlanarInputs::default()
+            };
+            let reference = RotorSystem::new(planar, inputs, &yp);
+            assert!(reference.mode.sticking, "{drive:?} {mount:?} {race:?}");
+            let f_star = reference.stick_force(0.0, &yp);
+            let sys =
+                TwoBearingSystem::new(halved(&planar, false), spinning(0.0), &y0).expect("valid");
+            for k in [A, B] {
+                assert!(
+                    sys.bearings[k].mode.sticking,
+                    "{drive:?} {mount:?} {race:?}"
+                );
+                let f = sys.contact(k, 0.0, &y0).expect("A or B").force.friction;
+                let error = (f - 0.5 * f_star).abs() / f_star.abs();
+                let rate = slip_rate(&sys, k, 0.0, &y0);
+                println!(
+                    "both sticking, {drive:?} {mount:?} mount {race:?} race: f* = {f_star:.9} N, \
+                     f_{k} = {f:.9} N (rel {error:.1e} to f*/2), v_s' = {rate:.1e} m/s²"
+                );
+                assert!(error <= 1e-9, "{drive:?} {mount:?} {race:?}: f_{k} = {f}");
+                assert!(rate.abs() <= 1e-9 * G, "v_s' = {rate:e}");
+            }
+            assert!(f_star.abs() > 1e-3, "a real stick force: {f_star}");
+        }
+    }
+}
+
+/// MODEL.md section 9, the LCP of size 2: an asymmetric rotor (bearings at z_1 = −0.08,
+/// z_2 = +0.16 m, fixed mounts and races, speed mode at Ω = 0) at rest leaning by 0.3 rad,
+/// both stations 10 µm deep (no tilt: N_1 = N_2 = 75.9 N), μ_1 = 0.5, μ_2 = 0.02. Both sticking
+/// would need (statics: f_1 + f_2 = −m g·t, z_1 f_1 + z_2 f_2 = 0) |f_2| = m g sin 0.3 z_1 /
+/// (z_2 − z_1) = 3.24 N > μ_2 N_2 = 1.52 N, so the 2×2 solution is infeasible and the LCP must
+/// let bearing 2 slip. Checked, the complementarity conditions that define the LCP's unique
+/// solution: bearing 1 sticks with |f_1| ≤ μ_1 N_1 and v_s,1' = 0 (1e-9 g); bearing 2 slips
+/// with |f_2| = μ_2 N_2 (1e-12 rel) and its slip grows in its direction (d v_s,2' > 0).
+#[test]
+fn lcp_of_two_contacts_lets_the_weaker_slip() {
+    let mut p = dropped(Parameters::default());
+    p.bearing[A].z = -0.08;
+    p.bearing[B].z = 0.16;
+    for (b, mu) in p.bearing.iter_mut().zip([0.5, 0.02]) {
+        b.params.friction_model = FrictionModel::StickSlip;
+        b.params.friction_coefficient = mu;
+    }
+    let c = p.bearing[A].params.clearance;
+    let lean = 0.3_f64;
+    let y0 = leaning(c, lean, 1e-5);
+    let sys = TwoBearingSystem::new(p, spinning(0.0), &y0).expect("valid");
+    let contacts = [A, B].map(|k| sys.contact(k, 0.0, &y0).expect("A or B"));
+    let limits =
+        [A, B].map(|k| p.bearing[k].params.friction_coefficient * contacts[k].force.normal);
+    // The statics of both sticking: the weight's part along t, shared by the lever rule.
+    let load = p.mass * Vector2::new(0.0, -G).dot(&contacts[A].kinematics.tangent);
+    let (z1, z2) = (p.bearing[A].z, p.bearing[B].z);
+    let both = [-load * z2 / (z2 - z1), load * z1 / (z2 - z1)];
+    let rates = [A, B].map(|k| slip_rate(&sys, k, 0.0, &y0));
+    let modes = sys.bearings.map(|b| b.mode);
+    let f = contacts.map(|c| c.force.friction);
+    println!(
+        "LCP: N = {:.4}, {:.4} N, both sticking would need {both:.4?} N against μN = \
+         {limits:.4?} N; modes {modes:?}; f = {f:.6?} N; v_s' = {rates:.3?} m/s²",
+        contacts[A].force.normal, contacts[B].force.normal
+    );
+    assert!(both[A].abs() <= limits[A] && both[B].abs() > limits[B]);
+    assert!(modes[A].sticking && !modes[B].sticking, "{modes:?}");
+    assert!(f[A].abs() <= limits[A], "f_1 = {}", f[A]);
+    assert!(rates[A].abs() <= 1e-9 * G, "v_s,1' = {:e}", rates[A]);
+    assert!(
+        (f[B].abs() - limits[B]).abs() <= 1e-12 * limits[B],
+        "f_2 = {}",
+        f[B]
+    );
+    let d = if modes[B].slip_backward { -1.0 } else { 1.0 };
+    assert!(
+        d * rates[B] > 0.0,
+        "slip against its direction: {}",
+        rates[B]
+    );
+    // The friction opposes the slip: f_2 = −μ N d.
+    assert!(d * f[B] < 0.0);
 }

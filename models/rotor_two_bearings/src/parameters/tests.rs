@@ -50,15 +50,17 @@ fn impossible_values_are_rejected_by_name() {
     }
 }
 
-/// Both mounts and both races are modelled (docs/two-planes.md section 6): a compliant mount
-/// and a rotating race pass the validation, on either bearing.
+/// Both mounts, both races and both friction laws are modelled (docs/two-planes.md section
+/// 6): a compliant mount, a rotating race and the stick–slip law pass the validation, on
+/// either bearing.
 #[test]
-fn compliant_mounts_and_rotating_races_are_accepted() {
+fn compliant_mounts_rotating_races_and_stick_slip_are_accepted() {
     use rotor_aux_bearing::model::{Mount, RaceModel};
     for k in [A, B] {
         let mut p = Parameters::default();
         p.bearing[k].params.mount = Mount::Compliant;
         p.bearing[k].params.race_model = RaceModel::Rotating;
+        p.bearing[k].params.friction_model = FrictionModel::StickSlip;
         assert_eq!(p.validate(), Ok(()));
     }
 }
@@ -102,7 +104,7 @@ fn impossible_bearing_values_are_rejected_by_name() {
     type Spoil = fn(&mut BearingParameters);
     // One row a case: (bearing, spoil, name, problem).
     #[rustfmt::skip]
-    let cases: [(usize, Spoil, &str, Problem); 14] = [
+    let cases: [(usize, Spoil, &str, Problem); 13] = [
         (A, |b| b.hertz_stiffness = 0.0, "bearingA.kH", NotPositive),
         (B, |b| b.linear_stiffness = -1.0, "bearingB.kc", NotPositive),
         (A, |b| b.hunt_crossley_alpha = -5.0, "bearingA.alpha", Negative),
@@ -116,7 +118,6 @@ fn impossible_bearing_values_are_rejected_by_name() {
         (A, |b| b.mount_damping = -1.0, "bearingA.d", Negative),
         (B, |b| b.race_inertia = 0.0, "bearingB.race.J", NotPositive),
         (A, |b| b.race_drag_coulomb = -1e-3, "bearingA.race.dragCoulomb", Negative),
-        (B, |b| b.friction_model = FrictionModel::StickSlip, "contact.frictionModel", NotYetModelled),
     ];
     for (bearing, spoil, name, problem) in cases {
         let mut p = Parameters::default();
