@@ -232,8 +232,8 @@ fn two_plane_drop(
 }
 
 /// Row 22's symmetric two-plane rotor for the planar parameters `planar` (MODEL.md 9.1): the
-/// default stations (z_A = −z_B, z_1 = −z_2), χ = 0, the planar gravity, drive mode and
-/// bearing in each plane with kH/2, kc/2, m_b/2, k2/2, d2/2, J/2, b/2, T_c/2 (c, α, μ, R as
+/// default stations (z_A = −z_B, z_1 = −z_2), χ = 0, the planar gravity, drive mode,
+/// eccentricity and bearing, in each plane with kH/2, kc/2, m_b/2, k2/2, d2/2, J/2, b/2, T_c/2 (c, α, μ, R as
 /// planar), each AMB k1/2, d1/2 (the default) and active as `amb_active`.
 fn halved(planar: &Planar, amb_active: bool) -> Parameters {
     let mut p = dropped(Parameters::default());
@@ -246,7 +246,8 @@ fn halved(planar: &Planar, amb_active: bool) -> Parameters {
     assert_eq!(p.amb[A].z, -p.amb[B].z);
     assert_eq!(p.amb[A].stiffness, 0.5 * planar.amb_stiffness);
     assert_eq!(p.amb[A].damping, 0.5 * planar.amb_damping);
-    assert_eq!((p.mass, p.eccentricity), (planar.mass, planar.eccentricity));
+    assert_eq!(p.mass, planar.mass);
+    p.eccentricity = planar.eccentricity;
     assert_eq!(p.polar_inertia, planar.polar_inertia);
     for b in &mut p.bearing {
         b.params = planar.bearing;
@@ -260,6 +261,14 @@ fn halved(planar: &Planar, amb_active: bool) -> Parameters {
         b.params.race_drag_coulomb = 0.5 * planar.race_drag_coulomb;
     }
     p
+}
+
+/// How row 22's runs start: from the centre moving sideways at the speed (m/s), or at rest on
+/// the race (row 18's spin-up).
+#[derive(Clone, Copy, Debug)]
+enum Start {
+    Sideways(f64),
+    Resting,
 }
 
 /// Row 22 (MODEL.md 9.1), in part: the symmetric reduction without the FMU. The default
@@ -284,40 +293,101 @@ fn halved(planar: &Planar, amb_active: bool) -> Parameters {
 /// sequences do. Measured: Hertz 1.5e-10 c and 1.1e-12 s, linear 5.3e-12 c and 1.7e-14 s, the
 /// clamping run 3.5e-12 c and 3.2e-14 s; peaks 2.8e-11, 1.0e-12, 1.3e-12; energies 2.3e-11, 9.3e-13, 1.1e-12; at rtol 1e-12 the first Hertz drop misses the position
 /// bound (4.8e-9 c; δ^{3/2} is not smooth at the onsets).
+///
+/// The stick–slip law: the drops above with it (their slips stay away from 0 for 40 ms, so
+/// they check its slipping force ±μ N and direction), and row 18's race spin-up (e = 0, the
+/// rotor at rest on the rotating races at the lean atan μ, Ω = 857 rad/s, until 20 ms after
+/// the race has caught up): both bearings stick at the instant the planar contact does (the
+/// 2×2 system of two sticking contacts, docs/two-planes.md section 6), which is row 18's t*
+/// to 1e-3 rel, and the motion while sticking (the rotor's swing, the races rolling with it)
+/// stays the planar one: x, y, ω_r to 1e-9, the stick time to 1e-9 s. Measured: stick at
+/// 0.3776860 s (t* = 0.377688 s), |Δt| 8.1e-14 s, 4.5e-12 c, ω_r 7.0e-12, energies 3.8e-13.
 #[test]
 fn row_22_symmetric_reduction_against_the_planar_drop() {
-    let (t_end, rtol) = (0.04, 1e-13);
+    let rtol = 1e-13;
     let mut failures = Vec::new();
+    use Start::{Resting, Sideways};
     let fixed = (Mount::Fixed, RaceModel::Fixed);
     let free = (Mount::Compliant, RaceModel::Rotating);
     use DriveMode::{Speed, Torque};
     use FrictionModel::{Regularised, StickSlip};
-    for (law, speed, amb_active, (mount, race), drive, friction) in [
-        (ContactLaw::Hertz, 0.05, false, fixed, Speed, Regularised),
+    for (law, start, amb_active, (mount, race), drive, friction) in [
         (
-            ContactLaw::PiecewiseLinear,
-            0.05,
+            ContactLaw::Hertz,
+            Sideways(0.05),
             false,
             fixed,
             Speed,
             Regularised,
         ),
-        (ContactLaw::Hertz, 0.3, true, fixed, Speed, Regularised),
-        (ContactLaw::Hertz, 0.05, false, free, Speed, Regularised),
         (
             ContactLaw::PiecewiseLinear,
-            0.05,
+            Sideways(0.05),
+            false,
+            fixed,
+            Speed,
+            Regularised,
+        ),
+        (
+            ContactLaw::Hertz,
+            Sideways(0.3),
+            true,
+            fixed,
+            Speed,
+            Regularised,
+        ),
+        (
+            ContactLaw::Hertz,
+            Sideways(0.05),
             false,
             free,
             Speed,
             Regularised,
         ),
-        (ContactLaw::Hertz, 0.05, false, free, Torque, Regularised),
-        (ContactLaw::Hertz, 0.05, false, free, Speed, StickSlip),
-        (ContactLaw::Hertz, 0.05, false, free, Torque, StickSlip),
+        (
+            ContactLaw::PiecewiseLinear,
+            Sideways(0.05),
+            false,
+            free,
+            Speed,
+            Regularised,
+        ),
         (
             ContactLaw::Hertz,
-            0.05,
+            Sideways(0.05),
+            false,
+            free,
+            Torque,
+            Regularised,
+        ),
+        (
+            ContactLaw::Hertz,
+            Sideways(0.05),
+            false,
+            free,
+            Speed,
+            StickSlip,
+        ),
+        (
+            ContactLaw::Hertz,
+            Sideways(0.05),
+            false,
+            free,
+            Torque,
+            StickSlip,
+        ),
+        (
+            ContactLaw::Hertz,
+            Sideways(0.05),
+            false,
+            (Mount::Fixed, RaceModel::Rotating),
+            Speed,
+            StickSlip,
+        ),
+        // Row 18's race spin-up, the race catching up and sticking (both bearings at once).
+        (
+            ContactLaw::Hertz,
+            Resting,
             false,
             (Mount::Fixed, RaceModel::Rotating),
             Speed,
@@ -327,6 +397,11 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
         let planar = Planar {
             gravity: G,
             drive_mode: drive,
+            // Row 18's spin-up has no unbalance (e = 0), the drops the default's.
+            eccentricity: match start {
+                Resting => 0.0,
+                Sideways(_) => Planar::default().eccentricity,
+            },
             bearing: BearingParameters {
                 contact_law: law,
                 friction_model: friction,
@@ -343,7 +418,32 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
         };
         let p = halved(&planar, amb_active);
         let mut y0 = [0.0; N];
-        y0[VX] = speed;
+        let mut t_end = 0.04;
+        let mut t_star = None;
+        match start {
+            Sideways(speed) => y0[VX] = speed,
+            Resting => {
+                // At rest on the race at the lean atan μ (N = m g/√(1 + μ²) carried by N and
+                // μ N), the Hertz penetration of N (N/2 on kH/2 per bearing: the same δ); the
+                // race catches up at row 18's t* = −(J/b) ln(1 − b ω*/A), A = μ N R_r − T_c,
+                // ω* = R Ω/R_r.
+                let mu = planar.friction_coefficient;
+                let n = planar.mass * G / (1.0 + mu * mu).sqrt();
+                let delta = (n / planar.hertz_stiffness).powf(2.0 / 3.0);
+                let r = planar.clearance + delta;
+                (y0[X], y0[Y]) = (
+                    -r * mu / (1.0 + mu * mu).sqrt(),
+                    -r / (1.0 + mu * mu).sqrt(),
+                );
+                let rr = planar.race_radius();
+                let drive = mu * n * rr - planar.race_drag_coulomb;
+                let omega_star = planar.contact_radius * 857.0 / rr;
+                let (j, b) = (planar.race_inertia, planar.race_drag_viscous);
+                let t = -(j / b) * (1.0 - b * omega_star / drive).ln();
+                t_star = Some(t);
+                t_end = GRID * ((t + 0.02) / GRID).ceil();
+            }
+        }
         if drive == Torque {
             // The spin's start; the drive torque is 0 (both models' default input).
             y0[OMEGA] = 857.0;
@@ -413,7 +513,7 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
         // the stick–slip model (±μN with its direction); the sticks are row 22's spin-up run.
         let sticks = reference.switches.iter().filter(|s| s.1 .2).count();
         println!(
-            "row 22 {law:?} at {speed} m/s, AMBs on {amb_active}, {mount:?} mount, {race:?} race, {friction:?}: {} onsets, losses, clamps and sticks ({clamps} clamps, {sticks} sticks), largest |Δt| = {switch_time:.2e} s, \
+            "row 22 {law:?} {start:?}, AMBs on {amb_active}, {mount:?} mount, {race:?} race, {friction:?}: {} onsets, losses, clamps and sticks ({clamps} clamps, {sticks} sticks), largest |Δt| = {switch_time:.2e} s, \
              largest |Δx|, |Δy| = {:.2e} c, |β| ≤ {beta:e}, peak N {:.6} N (2 N_k rel {peak:.1e}), energies {:.6e} J (rel {energy:.1e}), \
              mount |Δx_b| {:.1e} c, race |Δω_r| {:.1e} of c ω_n/R_r (ω_r at the end {race_end:.3} rad/s), \
              {drive:?} mode: |ΔΩ| {spin:.1e} of c ω_n/R (Ω changed by {spin_change:.4} rad/s)",
@@ -441,7 +541,20 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
         if amb_active && clamps == 0 {
             failures.push(format!("{law:?} with the AMBs: no clamp"));
         }
-        if reference.switches.len() < 4 {
+        if let Some(t_star) = t_star {
+            // The spin-up: the race catches up once and the contacts stick (both at once),
+            // at row 18's t* (1e-3 rel, row 18's tolerance; the drag's sgn ramp makes it
+            // earlier by about 6e-6 rel).
+            let stick = reference.switches.iter().find(|s| s.1 .2).map(|s| s.0);
+            println!("row 22 spin-up: stick at {stick:?} s, row 18's t* = {t_star:.6} s");
+            match stick {
+                Some(t) if (t - t_star).abs() <= 1e-3 * t_star => {}
+                _ => failures.push(format!("spin-up: stick {stick:?}, t* {t_star}")),
+            }
+            if reference.switches.last().is_none_or(|s| !s.1 .2) {
+                failures.push(format!("spin-up: {:?}", reference.switches));
+            }
+        } else if reference.switches.len() < 4 {
             failures.push(format!("{law:?}: {:?}", reference.switches));
         }
         if position > 1e-9 * c {
