@@ -789,7 +789,7 @@ fn both_sticking_share_the_planar_stick_force() {
 /// z_2 = +0.16 m, fixed mounts and races, speed mode at Ω = 0) at rest leaning by 0.3 rad,
 /// both stations 10 µm deep (no tilt: N_1 = N_2 = 75.9 N), μ_1 = 0.5, μ_2 = 0.02. Both sticking
 /// would need (statics: f_1 + f_2 = −m g·t, z_1 f_1 + z_2 f_2 = 0) |f_2| = m g sin 0.3 z_1 /
-/// (z_2 − z_1) = 3.24 N > μ_2 N_2 = 1.52 N, so the 2×2 solution is infeasible and the LCP must
+/// (z_2 − z_1) = 3.25 N > μ_2 N_2 = 1.52 N, so the 2×2 solution is infeasible and the LCP must
 /// let bearing 2 slip. Checked, the complementarity conditions that define the LCP's unique
 /// solution: bearing 1 sticks with |f_1| ≤ μ_1 N_1 and v_s,1' = 0 (1e-9 g); bearing 2 slips
 /// with |f_2| = μ_2 N_2 (1e-12 rel) and its slip grows in its direction (d v_s,2' > 0).
