@@ -255,3 +255,70 @@ fn friction_brakes_the_spin_in_torque_mode() {
     assert!(y[OMEGA] < y0[OMEGA] * (1.0 - 1e-9), "Ω = {}", y[OMEGA]);
     assert!(residual.abs() <= 1e-6 * scale);
 }
+
+/// Row 28 (MODEL.md 9.1) with the stick–slip law (docs/two-planes.md section 6): torque mode
+/// (Ω0 = 300 rad/s, no drive torque), rotating races with a light ring (J = 2e-7 kg m², so
+/// that they catch up within the run), bearings at z_1 = −0.08, z_2 = +0.16 m (they carry
+/// 2/3 and 1/3 of the weight, so their races catch up at different times), Hertz with α = 5
+/// s/m, gravity, AMBs off, e = χ = 0; released 1 µm above the race, 0.08 s. The friction
+/// spins the races up and brakes the spin until each contact sticks: while sticking the
+/// friction does no heat, its work on the rotor and the race balances exactly. The residual
+/// E − E0 − (W_drive − Σ dissipations) stays below 1e-6 of the run's largest term at every
+/// point of the grid (rtol 1e-11), and both bearings stick. Measured: 7.2e-12; the sticks at
+/// 0.0212 and 0.0510 s (a settled rotor's spin-up, not a chaotic drop).
+#[test]
+fn row_28_energy_balance_with_stick_slip() {
+    let mut p = Parameters {
+        drive_mode: DriveMode::Torque,
+        gravity: 9.81,
+        eccentricity: 0.0,
+        ..Parameters::default()
+    };
+    p.bearing[A].z = -0.08;
+    p.bearing[B].z = 0.16;
+    for amb in &mut p.amb {
+        amb.active = false;
+    }
+    for b in &mut p.bearing {
+        b.params.race_model = RaceModel::Rotating;
+        b.params.race_inertia = 2e-7;
+        b.params.friction_model = FrictionModel::StickSlip;
+    }
+    let c = p.bearing[A].params.clearance;
+    let mut y0 = [0.0; N];
+    y0[OMEGA] = 300.0;
+    y0[Y] = -(c - 1e-6);
+    let mut sys = TwoBearingSystem::new(p, Inputs::default(), &y0).expect("valid");
+    let mut solver = sys.integrator(settings(1e-11), 0.0, y0);
+    let e0 = sys.energy(0.0, &y0);
+    let (mut worst, mut largest) = (0.0_f64, 0.0_f64);
+    let t_end = 0.08;
+    for i in 1..=400 {
+        let t = t_end * f64::from(i) / 400.0;
+        solver.advance_to(&mut sys, t).expect("integrates");
+        let (residual, scale) = sys.energy_balance(t, solver.state(), solver.quadratures(), e0);
+        // Against the largest term of the whole run: the first points, the rotor still in
+        // flight, have no terms to speak of.
+        worst = worst.max(residual.abs());
+        largest = largest.max(scale);
+    }
+    let worst = worst / largest;
+    let q = solver.quadratures();
+    let y = solver.state();
+    println!(
+        "row 28 stick–slip: largest |residual| / largest term = {worst:.2e} (largest term \
+         {largest:.4e} J); sticks {:?}, first at {:?} s; modes sticking {:?}; heat {:.4e}, {:.4e} J; \
+         ω_r = {:.3}, {:.3} rad/s, Ω = {:.4} rad/s at the end",
+        sys.bearings.map(|b| b.stick_count),
+        sys.bearings.map(|b| b.first_stick),
+        sys.bearings.map(|b| b.mode.sticking),
+        q[quadrature::FRICTION_HEAT + A],
+        q[quadrature::FRICTION_HEAT + B],
+        y[BEARING_STATES[A].omega_r],
+        y[BEARING_STATES[B].omega_r],
+        y[OMEGA],
+    );
+    assert!(sys.bearings.iter().all(|b| b.stick_count > 0), "both stick");
+    assert!(q[quadrature::FRICTION_HEAT + A] > 0.0 && q[quadrature::FRICTION_HEAT + B] > 0.0);
+    assert!(worst <= 1e-6, "residual {worst:e} of the largest term");
+}
