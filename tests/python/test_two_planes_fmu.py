@@ -1,6 +1,7 @@
 """The RotorTwoBearings FMU (out/RotorTwoBearings.fmu, built by scripts/build-fmu.sh) through
-fmpy: its FMI 2.0 archive validates, and its default experiment runs in Co-Simulation
-(docs/two-planes.md, "The FMU")."""
+fmpy: both archives validate and declare Co-Simulation and Model Exchange, the default
+experiment runs in Co-Simulation, and fmpy's Model Exchange (CVode) reproduces Co-Simulation on
+a drop (docs/two-planes.md section 8)."""
 
 import os
 from pathlib import Path
@@ -26,11 +27,21 @@ def test_the_archive_validates(two_planes_path):
     assert validate_fmu(str(two_planes_path)) == []
     md = read_model_description(str(two_planes_path))
     assert md.fmiVersion == "2.0"
-    assert md.coSimulation is not None and md.modelExchange is None
+    assert md.coSimulation is not None and md.modelExchange is not None
+    assert md.coSimulation.canInterpolateInputs
+    assert md.coSimulation.maxOutputDerivativeOrder == 1
     names = {v.name for v in md.modelVariables}
     for name in ["rotor.x", "rotor.betaY", "ambA.active", "ambB.Fy", "bearingA.count",
-                 "bearingB.energy.friction", "contact.law", "solver.rtol"]:
+                 "bearingB.energy.friction", "contact.law", "solver.rtol", "bearingA.slip",
+                 "bearingB.whirlRatio", "energy.contactDamping", "der(rotor.wX)"]:
         assert name in names, name
+    # The continuous states: the nine of the physics and the four energies, each with its
+    # der(x); one event indicator per event function (two per bearing).
+    states = [d.variable.derivative.name for d in md.derivatives]
+    assert len(states) == 13 and states[-4:] == [
+        "bearingA.energy.friction", "bearingB.energy.friction",
+        "bearingA.energy.contactDamping", "bearingB.energy.contactDamping"], states
+    assert md.numberOfEventIndicators == 4
 
 
 def test_the_default_experiment_runs_in_co_simulation(two_planes_path):
@@ -63,6 +74,72 @@ def test_the_fmi3_archive_validates():
     if not fmu3.is_file():
         pytest.fail(f"{fmu3} is missing: run scripts/build-fmu.sh first")
     assert validate_fmu(str(fmu3)) == []
+    md = read_model_description(str(fmu3))
+    assert md.fmiVersion == "3.0"
+    assert md.coSimulation is not None and md.modelExchange is not None
+    assert md.coSimulation.hasEventMode
     result = simulate_fmu(str(fmu3), fmi_type="CoSimulation", stop_time=0.01,
                           output=["rotor.x"])
     assert np.all(np.isfinite(result["rotor.x"]))
+    result = simulate_fmu(str(fmu3), fmi_type="ModelExchange", solver="CVode", stop_time=0.01,
+                          output=["rotor.x"])
+    assert np.all(np.isfinite(result["rotor.x"]))
+
+
+# The tilted drop of fmu/rotor_two_bearings/tests/fmi3_abi.rs: gravity, both AMBs off, the axis
+# tilted by beta_y = 1e-3 rad, so that the two bearings' contacts differ. 30 ms: several
+# onsets in each bearing.
+DROP = {"gravity": 9.81, "ambA.active": False, "ambB.active": False, "rotor.betaY": 1e-3}
+DROP_STOP = 0.03
+CS_RTOL = 1e-10
+ME_RTOL = 1e-9
+STATE_TOL = 1e-5     # of c (rotor.x, rotor.y) and of c / arm (rotor.betaX, rotor.betaY)
+ENERGY_RTOL = 3e-6
+C = 3e-4          # both clearances (m)
+ARM = 0.12        # the bearings' stations |z| (m)
+DROP_STATES = ["rotor.x", "rotor.y", "rotor.betaX", "rotor.betaY"]
+DROP_OUTPUTS = DROP_STATES + ["bearingA.count", "bearingB.count", "bearingA.energy.friction",
+                              "bearingB.energy.friction", "energy.friction"]
+
+
+@pytest.fixture(scope="module")
+def drop_runs(two_planes_path):
+    """fmpy Co-Simulation at solver.rtol 1e-10 (its events located by the FMU's integrator)
+    and fmpy Model Exchange with CVode at rtol 1e-9 (root finding on the four event
+    indicators), on the same 1e-4 s output grid."""
+    common = dict(stop_time=DROP_STOP, output_interval=1e-4, output=DROP_OUTPUTS,
+                  start_values=DROP)
+    # fmi2SetupExperiment's tolerance tightens solver.rtol (docs/two-planes.md section 8)
+    cs = simulate_fmu(str(two_planes_path), fmi_type="CoSimulation", relative_tolerance=CS_RTOL,
+                      **common)
+    me = simulate_fmu(str(two_planes_path), fmi_type="ModelExchange", solver="CVode",
+                      relative_tolerance=ME_RTOL, **common)
+    return cs, me
+
+
+def test_model_exchange_and_co_simulation_agree_on_a_drop(drop_runs):
+    """The same contacts in both interfaces (the onset counts of each bearing at the end), the
+    axis at the mass centre's plane and the tilts on the output grid to STATE_TOL of c and of
+    c / arm, and the friction heats to ENERGY_RTOL. Measured (fmpy 0.3.32, this FMU; printed
+    with -s): the same onsets; positions 4.9e-7 of c, tilts 1.2e-6 of c/arm; heats 2.9e-7
+    relative. The bounds are about ten times those, as RotorAuxBearing's
+    test_model_exchange.py (STATE_TOL 1e-5 against its measured 1.4e-6): the differences are
+    CVode's global error at rtol 1e-9 after the impacts."""
+    cs, me = drop_runs
+    assert me["time"][-1] == pytest.approx(DROP_STOP, abs=1e-12)
+    for name in ("bearingA.count", "bearingB.count"):
+        assert int(cs[name][-1]) >= 2, name
+        assert int(me[name][-1]) == int(cs[name][-1]), name
+    scale = {"rotor.x": C, "rotor.y": C, "rotor.betaX": C / ARM, "rotor.betaY": C / ARM}
+    worst = {}
+    for name in DROP_STATES:
+        on_grid = np.interp(cs["time"], me["time"], me[name])
+        worst[name] = float(np.max(np.abs(on_grid - cs[name])) / scale[name])
+    print("two-plane ME vs CS, largest differences (of c, c/arm):", worst)
+    for name, deviation in worst.items():
+        assert deviation < STATE_TOL, f"{name}: {deviation:.3e}"
+    for name in ("bearingA.energy.friction", "bearingB.energy.friction", "energy.friction"):
+        assert cs[name][-1] > 0.0, name
+        assert me[name][-1] == pytest.approx(cs[name][-1], rel=ENERGY_RTOL), name
+    assert cs["energy.friction"][-1] == pytest.approx(
+        cs["bearingA.energy.friction"][-1] + cs["bearingB.energy.friction"][-1], rel=1e-15)
