@@ -7,25 +7,32 @@ The system:
     rotor.y -> AmbController.sensor.y      AmbController.amb.Fy -> rotor amb.Fy
                                            AmbController.drive.Omega -> rotor drive.Omega
 
-Modules: system (links, recorded outputs, start values), controller (the law in Python),
+The two-plane system (docs/closed-loop.md, "Two planes"), system.TWO_PLANES:
+    RotorTwoBearings  ambA.active = ambB.active = false, gravity = 9.81, at rest on both bearings
+    ambA.x, ambA.y -> ControllerA.sensor.x, .y    ControllerA.amb.Fx, .Fy -> ambA.Fx, ambA.Fy
+    ambB.x, ambB.y -> ControllerB.sensor.x, .y    ControllerB.amb.Fx, .Fy -> ambB.Fx, ambB.Fy
+                                                  ControllerA.drive.Omega -> drive.Omega
+
+Modules: system (links, recorded outputs, start values: the Loop of each system), controller (the law in Python),
 master (the Python loop and the container run), metrics (the figures and the summary of a run); the command
-lines: run (Python loop, plot), container (fmucontainer), ssp (SSP archive), study
-(communication step). This package re-exports the first four, e.g.
+lines: run (Python loop, plot), two_planes (the two-plane loop's runs), container (fmucontainer),
+ssp (SSP archive, fmpy's SSP master), study (communication step). This package re-exports the first four, e.g.
 `from rotor_tools import closed_loop as cl; cl.run_python_loop(5e-5, 0.1)`.
 """
 
 from ..fmi import model_defaults
 from ..paths import CONTAINER_FMU, CONTROLLER_FMU, ROTOR_FMU, SSP
 from .controller import PidAxis, PythonController
-from .master import max_difference, run_container, run_python_loop
+from .master import max_difference, run_container, run_loop, run_python_loop
 from .metrics import Figures, Summary, figures, summary
-from .system import (COMMUNICATION_STEP, GRAVITY, LINKS, RECORDED, STOP_TIME, TORQUE_LINKS,
-                     TORQUE_RECORDED, links, recorded, resting_position, rotor_start_values)
+from .system import (COMMUNICATION_STEP, GRAVITY, LINKS, PLANAR, RECORDED, STOP_TIME, TORQUE_LINKS,
+                     TORQUE_RECORDED, TWO_PLANES, Loop, Plane, links, recorded, resting_position,
+                     rotor_start_values)
 
 __all__ = [
     "CONTAINER_FMU", "CONTROLLER_FMU", "ROTOR_FMU", "SSP", "COMMUNICATION_STEP", "GRAVITY",
     "LINKS", "RECORDED", "STOP_TIME", "TORQUE_LINKS", "TORQUE_RECORDED", "links", "recorded",
     "Figures", "PidAxis", "PythonController", "figures", "max_difference", "model_defaults",
     "resting_position", "rotor_start_values", "run_container", "run_python_loop", "Summary",
-    "summary",
+    "summary", "Loop", "Plane", "PLANAR", "TWO_PLANES", "run_loop",
 ]

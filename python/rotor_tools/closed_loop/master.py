@@ -1,8 +1,10 @@
-"""The two masters of the closed loop: the Python controller-in-the-loop (the rotor FMU stepped
-by fmpy, the law of controller.py in Python) and the FMU container simulated by fmpy."""
+"""The masters of the closed loops: the Python controller-in-the-loop (the plant FMU stepped
+by fmpy, the law of controller.py in Python, one controller per plane) and the FMU container
+simulated by fmpy."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -11,7 +13,7 @@ from ..fmi import by_type, model_defaults, set_value
 from ..fmpy_log import LogCapture, simulate
 from ..paths import CONTAINER_FMU, CONTROLLER_FMU, ROTOR_FMU
 from .controller import PythonController
-from .system import RECORDED, rotor_start_values
+from .system import PLANAR, RECORDED, Loop
 
 SCHEMES = ("gauss-seidel", "jacobi")
 
@@ -26,28 +28,55 @@ def run_python_loop(
     controller_fmu: Path = CONTROLLER_FMU,
     progress=None,
 ) -> np.ndarray:
-    """Steps the rotor FMU at the fixed communication step h with the control law in Python.
+    """Steps the rotor FMU at the fixed communication step h with the control law in Python:
+    run_loop for the planar system (PLANAR)."""
+    loop = replace(PLANAR, plant_fmu=Path(rotor_fmu), controller_fmu=Path(controller_fmu))
+    return run_loop(loop, h, t_stop, scheme=scheme, controller=controller, rotor=rotor,
+                    progress=progress)
 
-    scheme "gauss-seidel": at t_k read rotor.x, rotor.y, compute F_k (from the measurement at
+
+def run_loop(
+    loop: Loop,
+    h: float,
+    t_stop: float,
+    scheme: str = "gauss-seidel",
+    controller: dict | None = None,
+    rotor: dict | None = None,
+    zero_start: bool = False,
+    progress=None,
+) -> np.ndarray:
+    """Steps the plant FMU of `loop` at the fixed communication step h with one Python
+    AmbController (controller.py) per plane of the loop.
+
+    scheme "gauss-seidel": at t_k read the sensors, compute F_k (from the measurement at
     t_k) and hold it over [t_k, t_k + h] - what a controls engineer writes first.
-    scheme "jacobi": the rotor gets the controller's output of the previous communication
-    point, computed from the measurement one step older (the controller stepped with its input
-    held): what a parallel co-simulation master such as the FMU container does.
-    Returns the recorded rotor outputs at every communication point (t_0 included).
+    scheme "jacobi": the plant gets the controllers' output of the previous communication
+    point, computed from the measurement one step older (the controllers stepped with their
+    inputs held): what a parallel co-simulation master such as the FMU container does.
+    zero_start (jacobi only): every coupling is 0 over the first step (the controllers measure 0,
+    the plant gets no force and no speed), as fmpy's SSP master (fmpy.ssp.simulation) starts;
+    otherwise the first step's couplings are the initial outputs, as the container's.
+    controller: overrides of every controller's parameters (after the loop's own); rotor:
+    overrides of the plant's start values.
+    Returns the recorded plant outputs at every communication point (t_0 included).
     """
     from fmpy import extract, read_model_description
     from fmpy.fmi2 import FMU2Slave
 
     if scheme not in SCHEMES:
         raise ValueError(f"scheme {scheme!r}: gauss-seidel or jacobi")
-    params = model_defaults(controller_fmu)
+    if zero_start and scheme != "jacobi":
+        raise ValueError("zero_start is a start of the jacobi scheme")
+    params = model_defaults(loop.controller_fmu)
+    params.update(loop.controller_starts(params))
     params.update(controller or {})
-    rotor_values = rotor_start_values(model_defaults(rotor_fmu), **(rotor or {}))
-    ctrl = PythonController(params)
+    rotor_values = loop.plant_starts(model_defaults(loop.plant_fmu), **(rotor or {}))
+    ctrls = [PythonController(params) for _ in loop.planes]
+    drive = loop.controllers.index(loop.drive)
 
-    md = read_model_description(str(rotor_fmu), validate=False)
+    md = read_model_description(str(loop.plant_fmu), validate=False)
     variables = {v.name: v for v in md.modelVariables}
-    unzipdir = extract(str(rotor_fmu))
+    unzipdir = extract(str(loop.plant_fmu))
     fmu = FMU2Slave(
         guid=md.guid,
         unzipDirectory=unzipdir,
@@ -56,15 +85,23 @@ def run_python_loop(
     )
     fmu.instantiate()
     n = int(round(t_stop / h))
-    reals, integers, booleans = by_type([variables[name] for name in RECORDED])
+    reals, integers, booleans = by_type([variables[name] for name in loop.recorded])
     real_out = [v.valueReference for v in reals]
     int_out = [v.valueReference for v in integers]
     bool_out = [v.valueReference for v in booleans]
     names = [v.name for v in reals + integers + booleans]
     rows = np.zeros((n + 1, 1 + len(names)))
-    fx, fy = variables["amb.Fx"].valueReference, variables["amb.Fy"].valueReference
-    omega_vr = variables["drive.Omega"].valueReference
-    x_vr, y_vr = variables["rotor.x"].valueReference, variables["rotor.y"].valueReference
+    inputs = [variables[name].valueReference for p in loop.planes for name in p.forces]
+    inputs.append(variables["drive.Omega"].valueReference)
+    sensors = [variables[name].valueReference for p in loop.planes for name in p.sensors]
+
+    def measure():
+        values = list(fmu.getReal(sensors))
+        return [values[2 * i:2 * i + 2] for i in range(len(loop.planes))]
+
+    def forces(measured):
+        return [f for ctrl, m in zip(ctrls, measured) for f in ctrl.forces(m)]
+
     try:
         fmu.setupExperiment(startTime=0.0, stopTime=n * h)
         for name, value in rotor_values.items():
@@ -79,30 +116,33 @@ def run_python_loop(
             b = fmu.getBoolean(bool_out) if bool_out else []
             rows[k, 1:] = list(r) + list(i) + [float(v) for v in b]
 
-        measured = fmu.getReal([x_vr, y_vr])
-        # Jacobi: the output the controller published at the previous point. At t_0 it is the
-        # output for the rotor's initial position: the container propagates the outputs to the
-        # connected inputs when it leaves initialization.
-        published = ctrl.forces(measured) if scheme == "jacobi" else None
+        measured = measure()
+        if zero_start:
+            measured = [[0.0, 0.0] for _ in loop.planes]
+        # Jacobi: the output the controllers published at the previous point. At t_0 it is the
+        # output for the plant's initial position: the container propagates the outputs to the
+        # connected inputs when it leaves initialization (fmpy's SSP master does not: zero_start).
+        published = None
+        if scheme == "jacobi":
+            published = [0.0] * len(inputs[:-1]) if zero_start else forces(measured)
         for k in range(n):
             t = k * h
-            if scheme == "gauss-seidel":
-                force = ctrl.forces(measured)
-            else:
-                force = published
-            # Recorded as a master records: the rotor's outputs at t_k before the inputs for
-            # the next step are set (amb.forceX/Y: the force of the step that ended at t_k),
-            # except at t_0, where the inputs set in initialization are shown.
+            force = forces(measured) if scheme == "gauss-seidel" else published
+            omega = 0.0 if zero_start and k == 0 else ctrls[drive].omega(t)
+            # Recorded as a master records: the plant's outputs at t_k before the inputs for
+            # the next step are set (e.g. amb.forceX/Y: the force of the step that ended at
+            # t_k), except at t_0, where the inputs set in initialization are shown.
             if k > 0:
                 record(k, t)
-            fmu.setReal([fx, fy, omega_vr], [force[0], force[1], ctrl.omega(t)])
+            fmu.setReal(inputs, list(force) + [omega])
             if k == 0:
                 record(k, t)
-            ctrl.advance(measured, h)
+            for ctrl, m in zip(ctrls, measured):
+                ctrl.advance(m, h)
             if scheme == "jacobi":
-                published = ctrl.forces(measured)
+                published = forces(measured)
             fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
-            measured = fmu.getReal([x_vr, y_vr])
+            measured = measure()
             if progress and k % max(1, n // 10) == 0:
                 progress(k, n)
         record(n, n * h)

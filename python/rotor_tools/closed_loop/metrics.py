@@ -24,21 +24,42 @@ class Figures:
     stable: bool
 
 
-def figures(r: np.ndarray, controller: dict, c: float, t_centred: float) -> Figures:
-    """The Figures of a recorded run r (controller: its parameters, c: the clearance)."""
+# The columns of one bearing station in a recorded run: the planar rotor's (its one bearing)
+# and each auxiliary bearing of the two-plane rotor (position relative to the bearing centre,
+# contact mode, onset count, normal force; the two-plane rotor has no whirl outputs).
+PLANAR_STATION = {"x": "rotor.x", "y": "rotor.y", "active": "contact.active",
+                  "count": "contact.count", "N": "contact.N", "whirl": "whirl.ratio"}
+
+
+def bearing_station(name: str) -> dict[str, str | None]:
+    """The columns of the two-plane rotor's bearing `name` (bearingA, bearingB)."""
+    return {"x": f"{name}.x", "y": f"{name}.y", "active": f"{name}.active",
+            "count": f"{name}.count", "N": f"{name}.N", "whirl": None}
+
+
+def figures(r: np.ndarray, controller: dict, c: float, t_centred: float,
+            station: dict | None = None) -> Figures:
+    """The Figures of a recorded run r at one bearing station (controller: its parameters, c:
+    the station's clearance; station: its columns, default PLANAR_STATION; without whirl
+    outputs the whirl ratio is nan)."""
+    col = PLANAR_STATION if station is None else station
     t = r["time"]
-    radius = np.hypot(r["rotor.x"], r["rotor.y"]) / c
+    radius = np.hypot(r[col["x"]], r[col["y"]]) / c
     t_fail = controller["tFail"]
     ramp_start = controller["ramp.tStart"]
     before_fail = t < t_fail
     after_fail = t >= t_fail
-    lifted = np.nonzero((r["contact.active"] < 0.5) & (t > 0))[0]
+    lifted = np.nonzero((r[col["active"]] < 0.5) & (t > 0))[0]
     centred = (t >= t_centred) & (t <= ramp_start)
     spin = (t >= ramp_start) & before_fail
-    count = r["contact.count"]
+    count = r[col["count"]]
     count_at_fail = count[before_fail][-1] if before_fail.any() else 0
     onsets_after = np.nonzero(after_fail[1:] & (np.diff(count) > 0))[0]
-    in_contact_after = after_fail & (r["contact.active"] > 0.5)
+    in_contact_after = after_fail & (r[col["active"]] > 0.5)
+    if col["whirl"] is None:
+        min_whirl = math.nan
+    else:
+        min_whirl = float(r[col["whirl"]][in_contact_after].min()) if in_contact_after.any() else 0.0
     return Figures(
         lift_off_time=float(t[lifted[0]]) if lifted.size else math.nan,
         centred_radius=float(radius[centred].max()) if centred.any() else math.nan,
@@ -46,10 +67,8 @@ def figures(r: np.ndarray, controller: dict, c: float, t_centred: float) -> Figu
         contacts_before_fail=int(count_at_fail),
         contacts_after_fail=int(count[-1] - count_at_fail),
         touchdown_time=float(t[onsets_after[0] + 1]) if onsets_after.size else math.nan,
-        nmax_after_fail=float(r["contact.N"][after_fail].max()) if after_fail.any() else 0.0,
-        min_whirl_ratio_after_fail=(
-            float(r["whirl.ratio"][in_contact_after].min()) if in_contact_after.any() else 0.0
-        ),
+        nmax_after_fail=float(r[col["N"]][after_fail].max()) if after_fail.any() else 0.0,
+        min_whirl_ratio_after_fail=min_whirl,
         stable=bool(np.all(np.isfinite(radius)) and radius[before_fail & (t >= t_centred)].max() < 1.0)
         if (before_fail & (t >= t_centred)).any()
         else bool(np.all(np.isfinite(radius))),

@@ -10,8 +10,13 @@ The system's last child is OMSimulator's vendor annotation (type "org.openmodeli
 master at the system's communication step, system.COMMUNICATION_STEP): OMSimulator imports an
 SSP only with it, and SSP 1.0 lets every other tool skip an annotation type it does not know.
 
-Usage: python -m rotor_tools.closed_loop.ssp [--out out/ssp/RotorWithController.ssp]
-       (also scripts/build_ssp.py)"""
+With --system two-planes: out/ssp/RotorTwoBearingsWithControllers.ssp, RotorTwoBearings and
+the components ControllerA and ControllerB (both resources/AmbController.fmu, each with its
+plane gains bound), wired as system.TWO_PLANES.links(); its readable copy is
+out/ssp/RotorTwoBearingsWithControllers.ssd. run_ssp simulates an archive with fmpy's SSP master.
+
+Usage: python -m rotor_tools.closed_loop.ssp [--system planar|two-planes]
+       [--out out/ssp/RotorWithController.ssp]   (also scripts/build_ssp.py)"""
 
 from __future__ import annotations
 
@@ -20,9 +25,11 @@ import zipfile
 from pathlib import Path
 from xml.etree import ElementTree as ET
 
+import numpy as np
+
 from ..fmi import model_defaults
-from ..paths import CONTROLLER_FMU, ROTOR_FMU, SSP, require
-from .system import COMMUNICATION_STEP, LINKS, RECORDED, STOP_TIME, rotor_start_values
+from ..paths import require
+from .system import COMMUNICATION_STEP, PLANAR, STOP_TIME, SYSTEMS, Loop
 
 SSD = "http://ssp-standard.org/SSP1/SystemStructureDescription"
 SSC = "http://ssp-standard.org/SSP1/SystemStructureCommon"
@@ -33,9 +40,9 @@ NAMESPACES = {"ssd": SSD, "ssc": SSC, "ssv": SSV, "oms": OMS}
 # variable-step masters; the values are OMSimulator's usual ones).
 OMS_ANNOTATION_TYPE = "org.openmodelica"
 OMS_MASTER = {"description": "oms-ma", "absoluteTolerance": "1e-4", "relativeTolerance": "1e-4"}
-# Component names in the SSD (the connections name them) and their FMUs.
-COMPONENTS = {"RotorAuxBearing": ROTOR_FMU, "AmbController": CONTROLLER_FMU}
-SYSTEM = "RotorWithController"
+# Component names in the planar SSD (the connections name them) and their FMUs.
+COMPONENTS = PLANAR.components
+SYSTEM = PLANAR.name
 SSD_NAME = "SystemStructure.ssd"
 
 
@@ -43,13 +50,13 @@ def q(ns: str, tag: str) -> str:
     return f"{{{NAMESPACES[ns]}}}{tag}"
 
 
-def connectors_used() -> dict[str, set[str]]:
+def connectors_used(loop: Loop = PLANAR) -> dict[str, set[str]]:
     """Per component, the variables the SSD declares as connectors (linked or recorded)."""
-    used: dict[str, set[str]] = {name: set() for name in COMPONENTS}
-    for a, pa, b, pb in LINKS:
+    used: dict[str, set[str]] = {name: set() for name in loop.components}
+    for a, pa, b, pb in loop.links():
         used[a].add(pa)
         used[b].add(pb)
-    used["RotorAuxBearing"].update(RECORDED)
+    used[loop.plant].update(loop.recorded)
     return used
 
 
@@ -88,22 +95,23 @@ def _oms_annotation(system, step: float) -> None:
         "relativeTolerance": OMS_MASTER["relativeTolerance"]})
 
 
-def ssd_xml(step: float = COMMUNICATION_STEP) -> str:
-    """The SystemStructure.ssd text, from the FMUs in out/."""
+def ssd_xml(step: float = COMMUNICATION_STEP, loop: Loop = PLANAR) -> str:
+    """The SystemStructure.ssd text of `loop`, from the FMUs in out/."""
     from fmpy import read_model_description
 
     for ns, uri in NAMESPACES.items():
         ET.register_namespace(ns, uri)
     root = ET.Element(q("ssd", "SystemStructureDescription"), {
-        "version": "1.0", "name": SYSTEM, "generationTool": "rotor_tools.closed_loop.ssp"})
+        "version": "1.0", "name": loop.name, "generationTool": "rotor_tools.closed_loop.ssp"})
     system = ET.SubElement(root, q("ssd", "System"), {
-        "name": SYSTEM,
-        "description": "RotorAuxBearing levitated by AmbController (internal AMB off, gravity on): "
-                       "lift-off, centring, speed ramp, power loss at tFail, touchdown"})
+        "name": loop.name, "description": loop.description})
     elements = ET.SubElement(system, q("ssd", "Elements"))
-    used = connectors_used()
-    rotor_values = rotor_start_values(model_defaults(ROTOR_FMU))
-    for name, fmu in COMPONENTS.items():
+    used = connectors_used(loop)
+    controller_defaults = model_defaults(loop.controller_fmu)
+    values = {loop.plant: loop.plant_starts(model_defaults(loop.plant_fmu))}
+    for name in loop.controllers:
+        values[name] = loop.controller_starts(controller_defaults)
+    for name, fmu in loop.components.items():
         md = read_model_description(str(fmu), validate=False)
         by_name = {v.name: v for v in md.modelVariables}
         component = ET.SubElement(elements, q("ssd", "Component"), {
@@ -115,10 +123,10 @@ def ssd_xml(step: float = COMMUNICATION_STEP) -> str:
             connector = ET.SubElement(connectors, q("ssd", "Connector"),
                                       {"name": v.name, "kind": v.causality})
             _type_element(connector, v)
-        if name == "RotorAuxBearing":
-            _parameter_bindings(component, by_name, rotor_values)
+        if values[name]:
+            _parameter_bindings(component, by_name, values[name])
     connections = ET.SubElement(system, q("ssd", "Connections"))
-    for a, pa, b, pb in LINKS:
+    for a, pa, b, pb in loop.links():
         ET.SubElement(connections, q("ssd", "Connection"), {
             "startElement": a, "startConnector": pa, "endElement": b, "endConnector": pb})
     _oms_annotation(system, step)
@@ -128,28 +136,71 @@ def ssd_xml(step: float = COMMUNICATION_STEP) -> str:
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
-def build(out: Path = SSP, write_copy: bool = True) -> Path:
-    """Writes the archive out (and, with write_copy, the SSD next to it) and returns out."""
-    require(*COMPONENTS.values())
-    xml = ssd_xml()
-    out = Path(out)
+def build(out: Path | None = None, write_copy: bool = True, loop: Loop = PLANAR) -> Path:
+    """Writes the archive out (default: the loop's) and, with write_copy, the SSD next to it
+    (loop.ssd_copy); returns out. Components sharing an FMU share its one resources/ file."""
+    require(*loop.components.values())
+    xml = ssd_xml(loop=loop)
+    out = Path(loop.ssp if out is None else out)
     out.parent.mkdir(parents=True, exist_ok=True)
     if write_copy:
-        (out.parent / SSD_NAME).write_text(xml)
+        (out.parent / loop.ssd_copy).write_text(xml)
     with zipfile.ZipFile(out, "w", zipfile.ZIP_DEFLATED) as z:
         z.writestr(SSD_NAME, xml)
-        for fmu in COMPONENTS.values():
+        for fmu in dict.fromkeys(loop.components.values()):
             z.write(fmu, f"resources/{fmu.name}")
     return out
 
 
+def ssp_parameter_set(archive: Path):
+    """The SSD's own parameter bindings as one fmpy ParameterSet for fmpy.ssp's master (which
+    reads the bindings but does not apply them): names prefixed by their component, values
+    typed (fmpy sets a Boolean as `value != 0.0`, so the text "false" would be true)."""
+    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
+
+    ssd = read_ssd(str(archive))
+    out = ParameterSet(name="bindings")
+    for component in ssd.system.elements:
+        for binding in component.parameterBindings:
+            for pset in binding.parameterValues:
+                for p in pset.parameters:
+                    value = p.value == "true" if p.type == "Boolean" else float(p.value)
+                    out.parameters.append(Parameter(name=f"{component.name}.{p.name}",
+                                                    type=p.type, value=value))
+    return out
+
+
+def run_ssp(archive: Path, h: float, t_stop: float) -> np.ndarray:
+    """Simulates the archive with fmpy's SSP master (fmpy.ssp.simulation.simulate_ssp: a
+    parallel fixed-step master whose couplings start at 0; rotor_tools' run_loop(...,
+    scheme="jacobi", zero_start=True) is the same scheme), with the SSD's parameter bindings.
+    fmpy records each step's outputs at the step's start time; here they are at its end, the
+    time they belong to (t_1 ... t_n), with the plant's connectors under their own names."""
+    from fmpy.ssp.simulation import simulate_ssp
+    from fmpy.ssp.ssd import read_ssd
+
+    n = int(round(t_stop / h))
+    # fmpy steps while its accumulated time < stop: stop half a step early to get n steps.
+    result = simulate_ssp(str(archive), stop_time=(n - 0.5) * h, step_size=h,
+                          parameter_set=ssp_parameter_set(archive))
+    plant = read_ssd(str(archive)).system.elements[0].name
+    names = [name for name in result.dtype.names if name.startswith(plant + ".")]
+    columns = [h * np.arange(1, len(result) + 1)] + [result[name].astype(float) for name in names]
+    dtype = [("time", float)] + [(name[len(plant) + 1:], float) for name in names]
+    return np.rec.fromarrays(columns, dtype=dtype)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--out", type=Path, default=SSP)
+    ap.add_argument("--system", choices=list(SYSTEMS), default="planar",
+                    help="planar (out/ssp/RotorWithController.ssp) or two-planes "
+                         "(out/ssp/RotorTwoBearingsWithControllers.ssp)")
+    ap.add_argument("--out", type=Path, default=None, help="default: the system's archive")
     args = ap.parse_args(argv)
-    out = build(args.out)
-    print(f"[build-ssp] wrote {out} ({SSD_NAME}, resources/{ROTOR_FMU.name}, "
-          f"resources/{CONTROLLER_FMU.name}) and {out.parent / SSD_NAME}")
+    loop = SYSTEMS[args.system]
+    out = build(args.out, loop=loop)
+    resources = ", ".join(f"resources/{f.name}" for f in dict.fromkeys(loop.components.values()))
+    print(f"[build-ssp] wrote {out} ({SSD_NAME}, {resources}) and {out.parent / loop.ssd_copy}")
 
 
 if __name__ == "__main__":

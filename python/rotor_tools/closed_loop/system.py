@@ -1,7 +1,17 @@
-"""The closed-loop system: the links between the two FMUs, the rotor outputs every variant
-records, and the start values the system sets on the rotor."""
+"""The closed-loop systems: the links between the FMUs, the rotor outputs every variant
+records, and the start values the system sets on the rotor and the controllers.
+
+Two systems (docs/closed-loop.md): PLANAR, RotorAuxBearing with one AmbController, and
+TWO_PLANES, RotorTwoBearings with one AmbController per AMB plane (section "Two planes"). Each is
+a Loop; the Python master, the container and the SSP builders read everything from it."""
 
 from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+from ..paths import CLOSED_LOOP_OUT, CONTAINER_FMU, CONTROLLER_FMU, OUT, ROTOR_FMU, SSP, SSP_OUT
 
 GRAVITY = 9.81
 
@@ -59,14 +69,20 @@ RECORDED = [
 ]
 
 
+def static_penetration(load: float, law: int, k_hertz: float, k_linear: float) -> float:
+    """The penetration of a contact carrying `load` at rest: Hertz (law 2) load = kH d^1.5,
+    linear load = kc d (docs/model.md section 2)."""
+    if int(law) == 2:
+        return (load / k_hertz) ** (2.0 / 3.0)
+    return load / k_linear
+
+
 def resting_position(rotor: dict[str, float]) -> float:
     """rotor.y of the rotor resting on the bottom of the bearing under its weight: the static
     penetration of the contact law (Hertz m g = kH d^1.5, linear m g = kc d)."""
     weight = rotor["rotor.m"] * GRAVITY
-    if int(rotor["contact.law"]) == 2:
-        penetration = (weight / rotor["contact.kH"]) ** (2.0 / 3.0)
-    else:
-        penetration = weight / rotor["contact.kc"]
+    penetration = static_penetration(weight, rotor["contact.law"], rotor["contact.kH"],
+                                     rotor["contact.kc"])
     return -(rotor["clearance"] + penetration)
 
 
@@ -92,3 +108,159 @@ def rotor_start_values(rotor_defaults: dict[str, float], drive: str = "speed",
     merged = dict(rotor_defaults, **values)
     values.setdefault("rotor.y", resting_position(merged))
     return values
+
+
+# ---- the systems as data
+
+@dataclass(frozen=True)
+class Plane:
+    """One AMB plane of a system: its AmbController and the plant variables it is wired to."""
+
+    controller: str  # the controller's component name (an AmbController instance)
+    sensors: tuple[str, str]  # plant outputs read as its sensor.x, sensor.y
+    forces: tuple[str, str]  # plant inputs driven by its amb.Fx, amb.Fy
+
+
+@dataclass(frozen=True)
+class Loop:
+    """A closed-loop system: a plant FMU, one AmbController per AMB plane, one of them driving
+    the plant's speed; the outputs every variant records; the start values the system sets.
+    Component names are the plant's model identifier and the controllers' names."""
+
+    name: str  # the system's name: the container's file stem, the SSP's system
+    description: str
+    plant: str
+    plant_fmu: Path
+    planes: tuple[Plane, ...]
+    drive: str  # the controller whose drive.Omega drives the plant's drive.Omega
+    recorded: tuple[str, ...]
+    # (plant defaults, overrides) -> the plant's start values (besides its connected inputs)
+    plant_starts: Callable[..., dict]
+    # controller defaults -> the start values the system sets on every controller
+    controller_starts: Callable[[dict], dict]
+    container_fmu: Path
+    ssp: Path
+    ssd_copy: str  # the readable copy of the SSD written next to the SSP archive
+    controller_fmu: Path = field(default=CONTROLLER_FMU)
+
+    @property
+    def controllers(self) -> list[str]:
+        return [p.controller for p in self.planes]
+
+    @property
+    def components(self) -> dict[str, Path]:
+        """Component name -> FMU archive, the plant first."""
+        return {self.plant: self.plant_fmu, **{c: self.controller_fmu for c in self.controllers}}
+
+    def links(self) -> list[tuple[str, str, str, str]]:
+        """(from component, from port, to component, to port): every plane's sensors, then every
+        plane's forces, then the drive speed."""
+        sense = [(self.plant, out, p.controller, f"sensor.{axis}")
+                 for p in self.planes for out, axis in zip(p.sensors, "xy")]
+        push = [(p.controller, f"amb.F{axis}", self.plant, into)
+                for p in self.planes for into, axis in zip(p.forces, "xy")]
+        return sense + push + [(self.drive, "drive.Omega", self.plant, "drive.Omega")]
+
+
+PLANAR = Loop(
+    name="RotorWithController",
+    description="RotorAuxBearing levitated by AmbController (internal AMB off, gravity on): "
+                "lift-off, centring, speed ramp, power loss at tFail, touchdown",
+    plant="RotorAuxBearing",
+    plant_fmu=ROTOR_FMU,
+    planes=(Plane("AmbController", ("rotor.x", "rotor.y"), ("amb.Fx", "amb.Fy")),),
+    drive="AmbController",
+    recorded=tuple(RECORDED),
+    plant_starts=lambda defaults, **overrides: rotor_start_values(defaults, **overrides),
+    controller_starts=lambda defaults: {},
+    container_fmu=CONTAINER_FMU,
+    ssp=SSP,
+    ssd_copy="SystemStructure.ssd",
+)
+assert PLANAR.links() == LINKS
+
+
+# ---- the two-plane loop (docs/closed-loop.md, "Two planes")
+
+TWO_PLANES_FMU = OUT / "RotorTwoBearings.fmu"
+
+# Each plane's controller gets this share of the planar controller's gains and force limit:
+# with kp/2, kd/2, ki/2 per AMB the cylindrical mode (both planes in phase) has the planar loop's
+# 857 rad/s and damping ratio 0.35, as the two-plane rotor's passive AMBs (each k/2, d/2:
+# docs/two-planes.md section 4) have the planar AMB's; the conical mode, the same gains acting
+# on the tilt through the lever z_A = -z_B, is stiffer and better damped (docs/closed-loop.md).
+PLANE_SHARE = 0.5
+SHARED_GAINS = ("kp", "kd", "ki", "Fmax")
+
+
+def plane_controller_values(controller_defaults: dict[str, float]) -> dict[str, float]:
+    """The start values every plane's AmbController gets: PLANE_SHARE of the gains and Fmax."""
+    return {name: PLANE_SHARE * controller_defaults[name] for name in SHARED_GAINS}
+
+
+def resting_on_two_bearings(rotor: dict[str, float]) -> dict[str, float]:
+    """The state of the two-plane rotor at rest on both auxiliary bearings under its weight
+    (gravity at the mass centre, z = 0): the weight splits between the bearing stations z_A < 0 <
+    z_B by the lever rule, each bearing's static penetration follows from its share, and the
+    axis through the two contact points gives rotor.x, rotor.y, rotor.betaX, rotor.betaY
+    (u(z) = (x + z betaY, y - z betaX), docs/two-planes.md section 1)."""
+    weight = rotor["rotor.m"] * GRAVITY
+    z = [rotor["bearingA.z"], rotor["bearingB.z"]]
+    span = z[1] - z[0]
+    loads = [weight * z[1] / span, weight * -z[0] / span]
+    points = []
+    for name, load in zip(("bearingA", "bearingB"), loads):
+        depth = static_penetration(load, rotor["contact.law"], rotor[f"{name}.kH"],
+                                   rotor[f"{name}.kc"])
+        points.append((rotor[f"{name}.xs"], rotor[f"{name}.ys"] - rotor[f"{name}.clearance"] - depth))
+    beta_y = (points[1][0] - points[0][0]) / span
+    beta_x = (points[0][1] - points[1][1]) / span
+    return {"rotor.x": points[0][0] - z[0] * beta_y, "rotor.y": points[0][1] + z[0] * beta_x,
+            "rotor.betaX": beta_x, "rotor.betaY": beta_y}
+
+
+def two_plane_start_values(rotor_defaults: dict[str, float], **overrides) -> dict[str, float]:
+    """Start values the two-plane system sets on RotorTwoBearings: both internal AMBs off (the
+    controllers replace them), gravity on, at rest on both bearings, no motion."""
+    values = {"ambA.active": False, "ambB.active": False, "gravity": GRAVITY,
+              "rotor.vx": 0.0, "rotor.vy": 0.0, "rotor.wX": 0.0, "rotor.wY": 0.0}
+    values.update(overrides)
+    merged = dict(rotor_defaults, **values)
+    for name, value in resting_on_two_bearings(merged).items():
+        values.setdefault(name, value)
+    return values
+
+
+# Recorded by every variant of the two-plane loop.
+TWO_PLANES_RECORDED = (
+    "rotor.x", "rotor.y", "rotor.betaX", "rotor.betaY",
+    "ambA.x", "ambA.y", "ambB.x", "ambB.y",
+    "bearingA.x", "bearingA.y", "bearingA.N", "bearingA.Nmax", "bearingA.penetration",
+    "bearingB.x", "bearingB.y", "bearingB.N", "bearingB.Nmax", "bearingB.penetration",
+    "bearingA.count", "bearingB.count", "bearingA.active", "bearingB.active",
+)
+
+# ControllerA drives the speed: a plant input takes one source, and both controllers run the
+# same ramp from the same parameters, so either gives the same command; A by convention. What
+# must be common to both is tFail (the joint power failure) and the ramp: the system sets them
+# on neither, so both keep the controller's defaults (or the same override, run_loop's
+# `controller`).
+TWO_PLANES = Loop(
+    name="RotorTwoBearingsWithControllers",
+    description="RotorTwoBearings levitated by one AmbController per AMB plane (internal AMBs off, "
+                "gravity on): lift-off from both bearings, centring, speed ramp, joint power loss "
+                "at tFail, touchdown in both bearings",
+    plant="RotorTwoBearings",
+    plant_fmu=TWO_PLANES_FMU,
+    planes=(Plane("ControllerA", ("ambA.x", "ambA.y"), ("ambA.Fx", "ambA.Fy")),
+            Plane("ControllerB", ("ambB.x", "ambB.y"), ("ambB.Fx", "ambB.Fy"))),
+    drive="ControllerA",
+    recorded=TWO_PLANES_RECORDED,
+    plant_starts=two_plane_start_values,
+    controller_starts=plane_controller_values,
+    container_fmu=CLOSED_LOOP_OUT / "RotorTwoBearingsWithControllers.fmu",
+    ssp=SSP_OUT / "RotorTwoBearingsWithControllers.ssp",
+    ssd_copy="RotorTwoBearingsWithControllers.ssd",
+)
+
+SYSTEMS = {"planar": PLANAR, "two-planes": TWO_PLANES}
