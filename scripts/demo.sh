@@ -14,3 +14,7 @@ echo "[demo] closed loop: builds the FMU container and the SSP archive, then sim
 "$PY" scripts/build-container.py
 "$PY" scripts/build_ssp.py
 "$PY" scripts/closed_loop_python.py --container
+echo "[demo] two-plane closed loop: RotorTwoBearings with one AmbController per AMB plane, as an FMU container and an SSP archive, simulated by the Python loop, the container and fmpy's SSP master (docs/closed-loop.md, \"Two planes\")"
+"$PY" scripts/build-container.py --system two-planes
+"$PY" scripts/build_ssp.py --system two-planes
+"$PY" scripts/closed_loop_two_planes.py --container --ssp
