@@ -8,8 +8,8 @@
 
 use fmi_harness::fmi3::{fixed_step_importer, Api, Fmu3, OK};
 use fmi_harness::FmuLibrary;
-use rotor_two_bearings::interface::{self, vr};
 use rotor_two_bearings::contacts::quadrature;
+use rotor_two_bearings::interface::{self, vr};
 use rotor_two_bearings::state;
 
 const ROTOR: FmuLibrary = FmuLibrary::new("rotor_two_bearings_fmu", rotor_two_bearings::GUID);
@@ -71,7 +71,10 @@ fn the_version_resolves_with_model_exchange() {
     let version = unsafe { std::ffi::CStr::from_ptr((api().fmi3GetVersion.unwrap())()) };
     assert_eq!(version.to_str(), Ok("3.0"));
     let me = drop3(Kind::Me);
-    assert_eq!(me.number_of_continuous_states(), (OK, state::N + quadrature::COUNT));
+    assert_eq!(
+        me.number_of_continuous_states(),
+        (OK, state::N + quadrature::COUNT)
+    );
     assert_eq!(
         me.number_of_event_indicators(),
         (OK, interface::EVENT_INDICATORS.len())
@@ -79,15 +82,15 @@ fn the_version_resolves_with_model_exchange() {
     let mut x = vec![0.0; state::N + quadrature::COUNT];
     assert_eq!(me.get_continuous_states(&mut x), OK);
     assert_eq!(x[state::BETA_Y], 1e-3);
-    // Apart at the start: both gaps negative, both Hunt-Crossley indicators +1.
-    let mut z = vec![0.0; 4];
+    // Apart at the start: both gaps negative, the Hunt-Crossley and stick-slip indicators +1.
+    let mut z = vec![0.0; interface::EVENT_INDICATORS.len()];
     assert_eq!(me.get_event_indicators(&mut z), OK);
     let gap = (CLEARANCE - 1.2e-4) / CLEARANCE;
     assert!(
         (z[0] + gap).abs() < 1e-12 && (z[1] + gap).abs() < 1e-12,
         "{z:?}"
     );
-    assert_eq!(&z[2..], &[1.0, 1.0]);
+    assert!(z[2..].iter().all(|&zi| zi == 1.0), "{z:?}");
 }
 
 /// With event mode and early return, a master in the manner of fmpy (step to the next grid

@@ -111,6 +111,12 @@ model_description::variable_table! {
     ENERGY_AMB_DAMPING = 54: output("energy.ambDamping", BaseType::Real, Some("J"), &[vr::ENERGY_AMB_DAMPING], "Energy dissipated by both AMBs' dampers so far (while active; a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::AMB_DAMPING)),
     ENERGY_AMB_INPUT = 55: output("energy.ambInput", BaseType::Real, Some("J"), &[vr::ENERGY_AMB_INPUT], "Work of both AMBs' external force inputs so far (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::EXTERNAL_WORK)),
     ENERGY_DRIVE = 56: output("energy.drive", BaseType::Real, Some("J"), &[vr::ENERGY_DRIVE], "Work of the drive torque so far (torque mode; 0 in speed mode; a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::DRIVE_WORK)),
+    // ---- outputs, per AMB station: the position sensors' reading u(z_A), u(z_B)
+    // (docs/two-planes.md section 1), what a decentralised controller per plane reads
+    AMB_A_X = 60: output("ambA.x", BaseType::Real, Some("m"), STATION_X, "The rotor's axis at AMB A's station, x: x + z_A betaY (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[0].z).position.x),
+    AMB_A_Y = 61: output("ambA.y", BaseType::Real, Some("m"), STATION_Y, "The rotor's axis at AMB A's station, y: y - z_A betaX (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[0].z).position.y),
+    AMB_B_X = 62: output("ambB.x", BaseType::Real, Some("m"), STATION_X, "The rotor's axis at AMB B's station, x: x + z_B betaY (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[1].z).position.x),
+    AMB_B_Y = 63: output("ambB.y", BaseType::Real, Some("m"), STATION_Y, "The rotor's axis at AMB B's station, y: y - z_B betaX (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[1].z).position.y),
     // ---- parameters
     ROTOR_M = 100: real_parameter(
         "rotor.m", Fixed, "kg", 3.36, Some(0.0),
@@ -354,6 +360,22 @@ pub const EVENT_INDICATORS: &[fmi3::EventIndicator] = &[
     fmi3::EventIndicator {
         name: "eventIndicator.bearingB.huntCrossley",
         description: "as eventIndicator.bearingA.huntCrossley for bearing B",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.bearingA.slip",
+        description: "Stick-slip law, bearing A slipping: its slip velocity signed by the slip direction (it sticks at the root); +1 otherwise",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.bearingB.slip",
+        description: "as eventIndicator.bearingA.slip for bearing B",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.bearingA.stick",
+        description: "Stick-slip law, bearing A sticking: mu N_A - |f_A|, the margin of its sticking force (it slips at the root); +1 otherwise",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.bearingB.stick",
+        description: "as eventIndicator.bearingA.stick for bearing B",
     },
 ];
 

@@ -114,6 +114,11 @@ impl ModelExchange for RotorTwoBearings {
                     1.0
                 };
         }
+        // The stick-slip functions are signed by the mode already and +1 while inactive
+        // (docs/two-planes.md section 6): they jump only at their own events.
+        if let Some((s, _)) = self.event_functions_now() {
+            z[event::SLIP..].copy_from_slice(&s[event::SLIP..]);
+        }
     }
 
     fn new_discrete_states(
