@@ -27,6 +27,8 @@ macro_rules! fmu_calls {
 
 pub mod fmi2;
 pub mod fmi3;
+pub mod suite;
+pub mod timing;
 
 use std::ffi::CString;
 use std::path::{Path, PathBuf};

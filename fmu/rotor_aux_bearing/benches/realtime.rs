@@ -25,6 +25,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use fmi_harness::fmi2::*;
+use fmi_harness::timing::{distribution, median, time_steps};
 use rotor_aux_bearing::interface::{self, friction_model, race_model, vr};
 use rotor_aux_bearing::model::system::state;
 use rotor_aux_bearing::model::{BearingParameters, Inputs, Parameters, RaceModel, Ramp};
@@ -95,23 +96,12 @@ fn events_state(f: &Fmu, ints: &mut [i32; 1], bools: &mut [i32; 2]) {
 /// One run of `n` steps of `h`: each step's wall time (s) and whether it held an event.
 fn run(case: Case, h: f64, n: usize) -> (Vec<f64>, Vec<bool>, i32) {
     let f = instance(case);
-    let do_step = f.api.do_step.unwrap();
-    let mut times = Vec::with_capacity(n);
-    let mut events = Vec::with_capacity(n);
     let (mut ints, mut bools) = ([0; 1], [0; 2]);
-    events_state(&f, &mut ints, &mut bools);
-    let mut t = 0.0;
-    for _ in 0..n {
-        let (before_i, before_b) = (ints, bools);
-        let start = Instant::now();
-        let status = unsafe { do_step(f.c, t, h, fmi2True as fmi2Boolean) };
-        let elapsed = start.elapsed();
-        assert_eq!(status, OK, "{:#?}", f.log.take());
-        times.push(elapsed.as_secs_f64());
-        events_state(&f, &mut ints, &mut bools);
-        events.push(ints != before_i || bools != before_b);
-        t += h;
-    }
+    let (times, events) = time_steps(&f, h, n, |f| {
+        let before = (ints, bools);
+        events_state(f, &mut ints, &mut bools);
+        (ints, bools) != before
+    });
     (times, events, ints[0])
 }
 
@@ -173,29 +163,6 @@ fn work(case: Case, h: f64, n: usize) -> (Vec<SolverStats>, u64) {
         before = after;
     }
     (per_step, sim.system().contact_count)
-}
-
-/// The `q`-quantile of sorted `v` (nearest rank).
-fn quantile(sorted: &[f64], q: f64) -> f64 {
-    let rank = (q * sorted.len() as f64).ceil() as usize;
-    sorted[rank.clamp(1, sorted.len()) - 1]
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    quantile(&v, 0.5)
-}
-
-/// Median, 99 %, 99.9 %, largest of one run (s).
-fn distribution(times: &[f64]) -> [f64; 4] {
-    let mut sorted = times.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    [
-        quantile(&sorted, 0.5),
-        quantile(&sorted, 0.99),
-        quantile(&sorted, 0.999),
-        sorted[sorted.len() - 1],
-    ]
 }
 
 fn main() {
