@@ -193,7 +193,7 @@ impl Simulation {
 
     /// Most integrator steps (accepted and rejected) one [`Simulation::advance_to`] may take.
     pub fn set_max_steps(&mut self, max_steps: u64) {
-        self.integrator.settings.max_steps = max_steps;
+        self.integrator.set_max_steps(max_steps);
     }
 
     pub fn inputs(&self) -> &Inputs {

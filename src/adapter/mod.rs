@@ -376,7 +376,7 @@ impl RotorFmu {
         let t_end = t + h;
         // A step budget in proportion to the step (10^5 plus one per 10 ns, at most 10^7), so
         // that a hopeless step ends in a Discard within a fraction of a second, not minutes.
-        let budget = (1e5 + h / 1e-8).min(1e7) as u64;
+        let budget = crate::solver::step_budget(h);
         sim.set_max_steps(budget);
         let t_end = t_end.max(sim.time());
         let result = if stop_at_event {

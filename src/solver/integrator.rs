@@ -173,9 +173,22 @@ impl<const N: usize, const Q: usize, const M: usize> Integrator<N, Q, M> {
         self.derivative_valid = false;
     }
 
+    /// Most integrator steps (accepted and rejected) the next advances may take, without
+    /// restarting the integration (unlike [`Integrator::set_settings`]).
+    pub fn set_max_steps(&mut self, max_steps: u64) {
+        self.settings.max_steps = max_steps;
+    }
+
     pub fn set_settings(&mut self, settings: SolverSettings) {
         self.invalidate();
         self.settings = settings;
         self.h_next = self.h_next.min(settings.max_step);
     }
+}
+
+/// The step budget of one communication step of length `h` (s): 10^5 plus one per 10 ns, at
+/// most 10^7, so that a hopeless step ends in a Discard within a fraction of a second, not
+/// minutes (the FMUs' `fmi2DoStep`; docs/fmi-conformance.md).
+pub fn step_budget(h: f64) -> u64 {
+    (1e5 + h / 1e-8).min(1e7) as u64
 }

@@ -25,7 +25,7 @@ mod integrator;
 mod step;
 
 pub(crate) use driver::Lookahead;
-pub use integrator::{Integrator, Method, SolverSettings, SolverStats};
+pub use integrator::{step_budget, Integrator, Method, SolverSettings, SolverStats};
 
 /// A system of ODEs with discrete modes switched at the zeros of event functions.
 pub trait HybridSystem<const N: usize, const Q: usize, const M: usize> {

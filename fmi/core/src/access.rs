@@ -75,6 +75,19 @@ pub fn boolean<M: CoSimModel>(vr: u32) -> Option<fn(&M) -> bool> {
     }
 }
 
+/// The first computed Real (output or local) of `model` that is not finite, as "name =
+/// value"; None when all are finite. Formats nothing unless it finds one, so a step may call
+/// it without allocating (docs/fmi-conformance.md, "Real-time use").
+pub fn first_non_finite<M: CoSimModel>(model: &M) -> Option<String> {
+    M::variables()
+        .iter()
+        .filter(|v| matches!(v.causality, Causality::Output | Causality::Local))
+        .find_map(|v| {
+            let value = real::<M>(v.value_reference)?(model);
+            (!value.is_finite()).then(|| format!("{} = {value}", v.name))
+        })
+}
+
 /// A value the importer sets, with its base type.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Value {

@@ -232,6 +232,16 @@ impl CoSimModel for RotorTwoBearings {
         let system = self.system(&self.start)?;
         let solver = system.integrator(settings, self.start_time, self.start);
         self.run = Some(Run { system, solver });
+        // As the planar FMU: a start state whose outputs overflow is refused rather than
+        // reported as inf (docs/fmi-conformance.md, "Outputs stay finite").
+        if let Some(problem) = access::first_non_finite(self) {
+            self.run = None;
+            return Err(format!(
+                "the start state (rotor.x = {}, rotor.y = {}) gives {problem}: the values overflow",
+                self.start[crate::state::X],
+                self.start[crate::state::Y]
+            ));
+        }
         Ok(())
     }
 
@@ -243,12 +253,18 @@ impl CoSimModel for RotorTwoBearings {
             return StepResult::Error("fmi2DoStep before initialization".into());
         };
         let before = run.system.bearings.map(|b| b.contact_count);
+        // The planar FMU's step budget: a hopeless step is a quick Discard (src/adapter/mod.rs).
+        run.solver
+            .set_max_steps(rotor_aux_bearing::solver::step_budget(h));
         if let Err(why) = run.solver.advance_to(&mut run.system, t + h) {
             return StepResult::Discard(format!("the integrator stopped: {why}"));
         }
+        // Nothing is formatted when logEvents would not be delivered, so that a step
+        // allocates nothing then (docs/fmi-conformance.md, fmu/rotor_two_bearings/tests/no_alloc.rs).
+        let log_events = fmi_core::log_enabled(LogCategory::Events);
         for (k, name) in ["A", "B"].into_iter().enumerate() {
             let onsets = run.system.bearings[k].contact_count - before[k];
-            if onsets > 0 {
+            if onsets > 0 && log_events {
                 log(
                     LogCategory::Events,
                     &format!(
@@ -258,7 +274,10 @@ impl CoSimModel for RotorTwoBearings {
                 );
             }
         }
-        StepResult::Ok
+        match access::first_non_finite(self) {
+            None => StepResult::Ok,
+            Some(problem) => StepResult::Error(format!("the outputs overflow: {problem}")),
+        }
     }
 
     fn time(&self) -> f64 {

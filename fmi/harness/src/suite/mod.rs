@@ -94,6 +94,11 @@ pub struct Subject {
     /// integrated, e.g. an AMB force of 1e20 N); the stress suite needs one, the fuzz suite
     /// does not.
     pub discard_input: Option<(u32, f64)>,
+    /// Whether a deserialized FMU state continues bit for bit like the original (it holds the
+    /// integrator's step-size history). Without it (RotorTwoBearings, docs/two-planes.md
+    /// section 8) the stress suite checks only that every deserialized copy continues bit for
+    /// bit like every other; how close it stays to the original is the model's own test.
+    pub serialized_continues_bit_for_bit: bool,
 }
 
 /// Values set on a new instance before initialization, per type.

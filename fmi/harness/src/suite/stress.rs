@@ -163,10 +163,19 @@ pub fn fmu_state_get_set_serialize_deserialize_on_eight_threads_is_bit_identical
 ) {
     let (bytes, [second, again, from_bytes]) = state_workout(subject, "alone");
     assert!(first_difference(&again, &second).is_none(), "set state");
-    assert!(
-        first_difference(&from_bytes, &second).is_none(),
-        "deserialize"
-    );
+    // What a deserialized state must continue as: the original run, or (without the step-size
+    // history) the alone instance's deserialized run.
+    let deserialized = if subject.serialized_continues_bit_for_bit {
+        &second
+    } else {
+        &from_bytes
+    };
+    if subject.serialized_continues_bit_for_bit {
+        assert!(
+            first_difference(&from_bytes, &second).is_none(),
+            "deserialize"
+        );
+    }
     let results: Vec<_> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..8)
             .map(|k| scope.spawn(move || state_workout(subject, &format!("state{k}"))))
@@ -175,12 +184,13 @@ pub fn fmu_state_get_set_serialize_deserialize_on_eight_threads_is_bit_identical
     });
     for (k, (b, runs)) in results.iter().enumerate() {
         assert!(b == &bytes, "thread {k}: serialized bytes differ");
-        for (what, r) in ["run on", "after set state", "after deserialize"]
+        for ((what, r), expected) in ["run on", "after set state", "after deserialize"]
             .iter()
             .zip(runs)
+            .zip([&second, &second, deserialized])
         {
             assert!(
-                first_difference(r, &second).is_none(),
+                first_difference(r, expected).is_none(),
                 "thread {k}, {what}: differs at {:?}",
                 first_difference(r, &second)
             );
@@ -804,10 +814,19 @@ pub fn fmi3_fmu_state_get_set_serialize_deserialize_on_eight_threads_is_bit_iden
 ) {
     let (bytes, [second, again, from_bytes]) = state_workout3(subject);
     assert!(first_difference(&again, &second).is_none(), "set state");
-    assert!(
-        first_difference(&from_bytes, &second).is_none(),
-        "deserialize"
-    );
+    // What a deserialized state must continue as: the original run, or (without the step-size
+    // history) the alone instance's deserialized run.
+    let deserialized = if subject.serialized_continues_bit_for_bit {
+        &second
+    } else {
+        &from_bytes
+    };
+    if subject.serialized_continues_bit_for_bit {
+        assert!(
+            first_difference(&from_bytes, &second).is_none(),
+            "deserialize"
+        );
+    }
     let results: Vec<_> = std::thread::scope(|scope| {
         let handles: Vec<_> = (0..8)
             .map(|_| scope.spawn(|| state_workout3(subject)))
@@ -816,11 +835,15 @@ pub fn fmi3_fmu_state_get_set_serialize_deserialize_on_eight_threads_is_bit_iden
     });
     for (k, (b, runs)) in results.iter().enumerate() {
         assert!(b == &bytes, "thread {k}: serialized bytes differ");
-        for (what, r) in ["run on", "after set state", "after deserialize"]
+        for ((what, r), expected) in ["run on", "after set state", "after deserialize"]
             .iter()
             .zip(runs)
+            .zip([&second, &second, deserialized])
         {
-            assert!(first_difference(r, &second).is_none(), "thread {k}, {what}");
+            assert!(
+                first_difference(r, expected).is_none(),
+                "thread {k}, {what}"
+            );
         }
     }
 }

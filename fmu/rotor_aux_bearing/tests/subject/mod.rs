@@ -27,4 +27,5 @@ pub const SUBJECT: Subject = Subject {
     contacts: &[vr::CONTACT_COUNT],
     min_contacts: 5,
     discard_input: Some((vr::AMB_FX, 1e20)),
+    serialized_continues_bit_for_bit: true,
 };
