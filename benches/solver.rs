@@ -20,8 +20,18 @@
 //! near 1, and the marginal time and evaluations per period of the periods each length adds to
 //! the previous one; a RESULT line gives the largest and the smallest ratio.
 //!
+//! Two planes (docs/two-planes.md, section 9 "Cost"): the η = 1 rub (AMB on) and the drop (AMB
+//! off, g = 9.81), both from x = 0.9 c at rest with the fixed race and the regularised
+//! friction, on the planar model and on the symmetric two-plane rotor of the row-22 reduction
+//! (each AMB k/2, d/2, each bearing kH/2, kc/2: the same motion with twice the bearings), with
+//! both methods: the wall time per forcing period (median), the integrator's work, the cost of
+//! one right-hand side, and the ratio two-plane / planar (median of the per-repetition
+//! ratios; the goal is at most 2). A line per case splits the ratio into the ratio of
+//! right-hand-side evaluations, of their cost, and the rest (integrator, events).
+//!
 //! Run: `cargo bench --bench solver` (add `-- --runs 21` for more repetitions;
-//! `-- --growth-only` for the cost-growth table alone, `--skip-methods`, `--skip-race`,
+//! `-- --growth-only` for the cost-growth table alone, `-- --two-planes-only` for the
+//! two-plane table alone, `--skip-methods`, `--skip-race`, `--skip-two-planes`,
 //! `--skip-growth` to leave a section out).
 
 use std::hint::black_box;
@@ -33,7 +43,9 @@ use rotor_aux_bearing::model::{
     Ramp, RotorSystem, State,
 };
 use rotor_aux_bearing::simulation::Simulation;
-use rotor_aux_bearing::solver::{HybridSystem, Method, SolverSettings};
+use rotor_aux_bearing::solver::{HybridSystem, Method, SolverSettings, SolverStats};
+use rotor_two_bearings::state as two_plane_state;
+use rotor_two_bearings::{SpeedRamp, TwoBearingSystem};
 
 const PERIODS: usize = 200;
 const STEPS_PER_PERIOD: usize = 64;
@@ -184,14 +196,18 @@ fn main() {
         .and_then(|n| n.parse().ok())
         .unwrap_or(9usize)
         .max(5);
-    let growth_only = flag("--growth-only");
+    let two_planes_only = flag("--two-planes-only");
+    let growth_only = flag("--growth-only") || two_planes_only;
     if !growth_only && !flag("--skip-methods") {
         methods(runs);
     }
     if !growth_only && !flag("--skip-race") {
         race_cases(runs);
     }
-    if !flag("--skip-growth") {
+    if !flag("--growth-only") && !flag("--skip-two-planes") {
+        two_planes(runs);
+    }
+    if !two_planes_only && !flag("--skip-growth") {
         cost_growth(runs);
     }
 }
@@ -486,4 +502,221 @@ fn cost_growth(runs: usize) {
         method_name(smallest.0),
         smallest.1
     );
+}
+
+/// The symmetric two-plane rotor whose motion is the planar case's (docs/two-planes.md, the
+/// row-22 reduction): the two-plane defaults (z_A = −z_B, z_1 = −z_2, each AMB k/2, d/2 of the
+/// planar defaults, χ = 0) with the case's gravity and AMB switch, each bearing the case's
+/// bearing with kH/2 and kc/2; Ω of the case, the axis at x = 0.9 c at rest, no tilt.
+fn two_plane_start(case: &Case) -> (TwoBearingSystem, two_plane_state::State) {
+    let mut p = rotor_two_bearings::Parameters {
+        gravity: case.params.gravity,
+        ..rotor_two_bearings::Parameters::default()
+    };
+    assert_eq!(p.amb[0].stiffness, 0.5 * case.params.amb_stiffness);
+    assert_eq!(p.amb[0].z, -p.amb[1].z);
+    assert_eq!(p.bearing[0].z, -p.bearing[1].z);
+    assert_eq!(p.mass, case.params.mass);
+    for amb in &mut p.amb {
+        amb.active = case.amb_active;
+    }
+    for b in &mut p.bearing {
+        b.params = case.params.bearing;
+        b.params.hertz_stiffness *= 0.5;
+        b.params.linear_stiffness *= 0.5;
+    }
+    let inputs = rotor_two_bearings::Inputs {
+        drive: SpeedRamp::constant(case.params.drive_speed_for(case.eta)),
+        ..rotor_two_bearings::Inputs::default()
+    };
+    let mut y0 = [0.0; two_plane_state::N];
+    y0[two_plane_state::X] = 0.9 * case.params.clearance;
+    let system = TwoBearingSystem::new(p, inputs, &y0).expect("valid two-plane set-up");
+    (system, y0)
+}
+
+/// The two-plane run of the case over `periods` forcing periods on the communication grid of
+/// [`run`]: the integrator's work, the axis (x, y) at every communication point, and every
+/// 50th communication-point state (for the right-hand side's cost).
+fn two_plane_run(
+    case: &Case,
+    periods: usize,
+) -> (SolverStats, Vec<[f64; 2]>, Vec<two_plane_state::State>) {
+    let (mut system, y0) = two_plane_start(case);
+    let settings = SolverSettings {
+        rtol: case.rtol,
+        method: case.method,
+        ..SolverSettings::default()
+    };
+    let mut solver = system.integrator(settings, 0.0, y0);
+    let dt = comm_step(case);
+    let (mut axis, mut samples) = (Vec::new(), Vec::new());
+    for k in 1..=periods * STEPS_PER_PERIOD {
+        solver
+            .advance_to(&mut system, k as f64 * dt)
+            .expect("benchmark run integrates");
+        let y = solver.state();
+        axis.push([y[two_plane_state::X], y[two_plane_state::Y]]);
+        if k % 50 == 0 {
+            samples.push(*y);
+        }
+    }
+    (solver.stats(), axis, samples)
+}
+
+/// Nanoseconds per two-plane right-hand side over `states`, each system in the mode its state
+/// implies (as [`rhs_cost`] for the planar model).
+fn two_plane_rhs_cost(case: &Case, states: &[two_plane_state::State], runs: usize) -> f64 {
+    let (system, _) = two_plane_start(case);
+    let systems: Vec<TwoBearingSystem> = states
+        .iter()
+        .map(|y| TwoBearingSystem::new(*system.params(), system.rotor().inputs, y).unwrap())
+        .collect();
+    let reps = 200_000 / states.len().max(1) + 1;
+    median(
+        (0..runs)
+            .map(|_| {
+                let t0 = Instant::now();
+                let (mut dydt, mut dqdt) = (
+                    [0.0; two_plane_state::N],
+                    [0.0; rotor_two_bearings::contacts::quadrature::COUNT],
+                );
+                for _ in 0..reps {
+                    for (sys, y) in systems.iter().zip(states) {
+                        black_box(sys).derivatives(
+                            black_box(0.01),
+                            black_box(y),
+                            &mut dydt,
+                            &mut dqdt,
+                        );
+                        black_box((&dydt, &dqdt));
+                    }
+                }
+                t0.elapsed().as_secs_f64() * 1e9 / (reps * states.len()) as f64
+            })
+            .collect(),
+    )
+}
+
+/// The two-plane table (module documentation): per run and method, the planar model and the
+/// symmetric two-plane rotor, timed round robin.
+fn two_planes(runs: usize) {
+    println!();
+    println!(
+        "two planes (docs/two-planes.md, 9. Cost): {PERIODS} forcing periods at eta 1.00 from x = 0.9 c at rest, T/{STEPS_PER_PERIOD}, rtol 1e-8, fixed race, regularised friction; the planar model against the symmetric two-plane rotor (each AMB k/2, d/2, each bearing kH/2, kc/2); median of {runs} runs"
+    );
+    println!(
+        "{:<22} {:<7} {:<10} {:>10} {:>9} {:>9} {:>9} {:>7} {:>8} {:>6}",
+        "run",
+        "method",
+        "model",
+        "us/period",
+        "rhs",
+        "accepted",
+        "rejected",
+        "events",
+        "ns/rhs",
+        "ratio"
+    );
+    for (run_name, gravity, amb_active) in [
+        ("rub, eta 1.00", 0.0, true),
+        ("drop, AMB off, g 9.81", 9.81, false),
+    ] {
+        for method in [Method::Dopri5, Method::Dop853] {
+            let case = Case {
+                name: run_name,
+                params: Parameters {
+                    gravity,
+                    bearing: BearingParameters {
+                        race_model: RaceModel::Fixed,
+                        friction_model: FrictionModel::Regularised,
+                        ..Parameters::default().bearing
+                    },
+                    ..Parameters::default()
+                },
+                eta: 1.0,
+                amb_active,
+                method,
+                rtol: 1e-8,
+            };
+            // Round robin, as the race table: each repetition times both models once.
+            let (mut planar, mut two, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
+            for _ in 0..runs {
+                let t0 = Instant::now();
+                black_box(run(&case, PERIODS, None));
+                let p = t0.elapsed().as_secs_f64() / PERIODS as f64;
+                let t0 = Instant::now();
+                black_box(two_plane_run(&case, PERIODS));
+                let w = t0.elapsed().as_secs_f64() / PERIODS as f64;
+                planar.push(p);
+                two.push(w);
+                ratios.push(w / p);
+            }
+            let mut samples = Vec::new();
+            let planar_stats = run(&case, PERIODS, Some(&mut samples)).stats();
+            let planar_rhs = rhs_cost(&case, &samples, runs);
+            let (two_stats, axis, two_samples) = two_plane_run(&case, PERIODS);
+            let two_rhs = two_plane_rhs_cost(&case, &two_samples, runs);
+            let rows = [
+                (
+                    "planar",
+                    median(planar.clone()),
+                    planar_stats,
+                    planar_rhs,
+                    1.0,
+                ),
+                (
+                    "two-plane",
+                    median(two.clone()),
+                    two_stats,
+                    two_rhs,
+                    median(ratios),
+                ),
+            ];
+            for (model, wall, stats, ns, ratio) in rows {
+                println!(
+                    "{:<22} {:<7} {:<10} {:>10.2} {:>9} {:>9} {:>9} {:>7} {:>8.1} {:>6.2}",
+                    run_name,
+                    method_name(method),
+                    model,
+                    wall * 1e6,
+                    stats.rhs_evaluations,
+                    stats.accepted_steps,
+                    stats.rejected_steps,
+                    stats.events,
+                    ns,
+                    ratio
+                );
+            }
+            // Where the time goes: the right-hand sides' share of each model's time, and the
+            // ratio as (evaluations) x (cost of one) x (the rest).
+            let rhs_share = |stats: &SolverStats, ns: f64, wall: f64| {
+                stats.rhs_evaluations as f64 * ns * 1e-9 / (wall * PERIODS as f64)
+            };
+            let (pw, tw) = (median(planar), median(two));
+            let evaluations =
+                two_stats.rhs_evaluations as f64 / planar_stats.rhs_evaluations as f64;
+            let planar_rest = pw * (1.0 - rhs_share(&planar_stats, planar_rhs, pw));
+            let two_rest = tw * (1.0 - rhs_share(&two_stats, two_rhs, tw));
+            // The same motion: the axis against the planar rotor's over the first 10 periods
+            // (later the rub's chaos separates any two integrations).
+            let planar_axis = trajectory(&case);
+            let early = 10 * STEPS_PER_PERIOD;
+            let difference = axis[..early]
+                .iter()
+                .zip(&planar_axis[..early])
+                .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+                .fold(0.0, f64::max)
+                / case.params.clearance;
+            println!(
+                "    {}: rhs evaluations x{evaluations:.2}, one rhs x{:.2}, rhs share {:.0}% / {:.0}% (planar / two-plane), the rest per period {:.2} / {:.2} us; axis within {difference:.1e} c of the planar over the first 10 periods",
+                method_name(method),
+                two_rhs / planar_rhs,
+                100.0 * rhs_share(&planar_stats, planar_rhs, pw),
+                100.0 * rhs_share(&two_stats, two_rhs, tw),
+                planar_rest * 1e6,
+                two_rest * 1e6,
+            );
+        }
+    }
 }
