@@ -323,7 +323,11 @@ impl CoSimModel for AmbController {
         model.initialized = r.bool("initialized")?;
         model.time = r.f64("time")?;
         r.finish("AmbController state")?;
-        model.validate()?;
+        // A state taken before initialization may hold parameters not validated yet: they are
+        // checked at fmi2ExitInitializationMode, as for an instance that never left it.
+        if model.initialized {
+            model.validate()?;
+        }
         Ok(model)
     }
 }

@@ -92,7 +92,9 @@ impl Axis {
     /// The force for the error `e`, clipped to ±Fmax.
     pub fn command(&self, g: &Gains, e: f64) -> Command {
         let u = self.unsaturated(g, e);
-        let force = u.clamp(-g.force_limit, g.force_limit);
+        // max/min, not clamp: before fmi2ExitInitializationMode validates Fmax >= 0 a getter
+        // may see a negative one, and clamp would panic (found by fmi_harness::suite::fuzz).
+        let force = u.max(-g.force_limit).min(g.force_limit);
         Command {
             force,
             saturated: force != u,

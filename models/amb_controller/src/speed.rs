@@ -82,7 +82,8 @@ impl SpeedLoop {
     /// The torque for the error `e` and the command's slope `slope`, clipped to ±Tmax.
     pub fn command(&self, g: &DriveGains, e: f64, slope: f64) -> Torque {
         let u = self.unsaturated(g, e, slope);
-        let torque = u.clamp(-g.torque_limit, g.torque_limit);
+        // max/min, not clamp: a getter may run before the limit is validated (pid.rs).
+        let torque = u.max(-g.torque_limit).min(g.torque_limit);
         Torque {
             torque,
             saturated: torque != u,
