@@ -374,6 +374,9 @@ impl RotorTwoBearings {
         };
         let before = run.system.bearings.map(|b| b.contact_count);
         let t_end = t + h;
+        // The planar FMU's step budget: a hopeless step is a quick Discard (src/adapter/mod.rs).
+        run.solver
+            .set_max_steps(rotor_aux_bearing::solver::step_budget(h));
         let result = if stop_at_event {
             run.solver.advance_to_first_event(&mut run.system, t_end)
         } else {
@@ -383,7 +386,13 @@ impl RotorTwoBearings {
         };
         log_onsets(&run.system, before, (t, t_end), log);
         match result {
-            Ok((_, event)) => (StepResult::Ok, event),
+            Ok((_, event)) => match access::first_non_finite(self) {
+                None => (StepResult::Ok, event),
+                Some(problem) => (
+                    StepResult::Error(format!("the outputs overflow: {problem}")),
+                    None,
+                ),
+            },
             Err(why) => (
                 StepResult::Discard(format!("the integrator stopped: {why}")),
                 None,
@@ -473,6 +482,16 @@ impl CoSimModel for RotorTwoBearings {
             solver,
             exchange: None,
         });
+        // As the planar FMU: a start state whose outputs overflow is refused rather than
+        // reported as inf (docs/fmi-conformance.md, "Outputs stay finite").
+        if let Some(problem) = access::first_non_finite(self) {
+            self.run = None;
+            return Err(format!(
+                "the start state (rotor.x = {}, rotor.y = {}) gives {problem}: the values overflow",
+                start[crate::state::X],
+                start[crate::state::Y]
+            ));
+        }
         Ok(())
     }
 
