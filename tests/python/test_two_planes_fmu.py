@@ -35,13 +35,22 @@ def test_the_archive_validates(two_planes_path):
                  "bearingB.energy.friction", "contact.law", "solver.rtol", "bearingA.slip",
                  "bearingB.whirlRatio", "energy.contactDamping", "der(rotor.wX)"]:
         assert name in names, name
-    # The continuous states: the nine of the physics and the four energies, each with its
-    # der(x); one event indicator per event function (two per bearing).
+    # The continuous states (docs/two-planes.md section 8): the 20 of the physics (rotor, each
+    # bearing's mount and race, the spin) and the 11 energies (one per quadrature, in its
+    # order), each with its der(x); one event indicator per event function (four per bearing:
+    # gap, Hunt-Crossley clamp, slip, stick).
     states = [d.variable.derivative.name for d in md.derivatives]
-    assert len(states) == 13 and states[-4:] == [
+    assert len(states) == 31, states
+    assert states[9:20] == [f"bearing{k}.{s}" for k in "AB"
+                            for s in ["mount.x", "mount.y", "mount.vx", "mount.vy",
+                                      "race.omega"]] + ["rotor.Omega"], states
+    assert states[20:] == [
         "bearingA.energy.friction", "bearingB.energy.friction",
-        "bearingA.energy.contactDamping", "bearingB.energy.contactDamping"], states
-    assert md.numberOfEventIndicators == 4
+        "bearingA.energy.contactDamping", "bearingB.energy.contactDamping",
+        "bearingA.energy.mountDamping", "bearingB.energy.mountDamping",
+        "bearingA.energy.raceDrag", "bearingB.energy.raceDrag",
+        "energy.ambDamping", "energy.ambInput", "energy.drive"], states
+    assert md.numberOfEventIndicators == 8
 
 
 def test_the_default_experiment_runs_in_co_simulation(two_planes_path):
