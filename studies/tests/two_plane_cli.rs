@@ -107,7 +107,7 @@ fn drop_reports_every_figure_per_bearing() {
         "first impact",
         "peak force",
         "friction heat",
-        "race rolling time: not modelled yet",
+        "race rolling time: not",
         "whirl",
     ] {
         assert!(a.contains(word), "{word}: {a}");

@@ -456,8 +456,20 @@ impl CoSimModel for RotorTwoBearings {
     /// An input changed after initialization reaches the system at once (Model Exchange's
     /// derivatives and every output reflect it; a Co-Simulation step restarts there).
     fn set_real(&mut self, vr: u32, value: f64) -> Result<(), String> {
+        let before = access::real::<Self>(vr).map(|get| get(self));
         access::set(self, vr, Value::Real(value))?;
-        self.apply_inputs()
+        self.apply_inputs()?;
+        // As the planar FMU: after initialization a finite input can still overflow the
+        // model (ambA.Fx = -1.8e308 gives an infinite acceleration); refuse it and keep the
+        // previous value (docs/fmi-conformance.md, "Outputs stay finite").
+        if self.run.is_some() {
+            if let (Some(problem), Some(old)) = (access::first_non_finite(self), before) {
+                access::set(self, vr, Value::Real(old))?;
+                self.apply_inputs()?;
+                return Err(format!("the value makes the model overflow: {problem}"));
+            }
+        }
+        Ok(())
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), String> {

@@ -20,7 +20,7 @@ pub const ROTOR: FmuLibrary = FmuLibrary::new("rotor_two_bearings_fmu", rotor_tw
 pub const SUBJECT: Subject = Subject {
     library: ROTOR,
     variables: interface::VARIABLES,
-    model_exchange: false,
+    model_exchange: true,
     scenario: Scenario {
         reals: &[(vr::DRIVE_OMEGA, 857.0), (vr::ROTOR_X, 0.9 * CLEARANCE)],
         integers: &[],

@@ -213,12 +213,7 @@ pub fn panels(r: &Recorded) -> Vec<Panel> {
 /// The drop's figures per bearing in words.
 pub fn print_drop(r: &Recorded, fail: f64) -> DropFigures {
     let f = r.record.drop_figures(fail);
-    let races = r
-        .record
-        .ensemble
-        .model
-        .variable("bearingA.race.omega", "")
-        .is_ok();
+    let races = r.record.ensemble.model.variable("race.motion", "").is_ok();
     for (k, b) in f.bearing.iter().enumerate() {
         let name = ["A", "B"][k];
         match b.impact {
@@ -229,9 +224,9 @@ pub fn print_drop(r: &Recorded, fail: f64) -> DropFigures {
                 b.onsets,
                 b.heat,
                 if races {
-                    "race rolling: see bearing.race.omega"
+                    "race rolling time: not reported yet (docs/two-planes.md section 7)"
                 } else {
-                    "race rolling time: not modelled yet (fixed races, docs/two-planes.md section 7)"
+                    "race rolling time: not modelled yet (the FMU's races are fixed, docs/two-planes.md section 7)"
                 },
                 b.whirl.label(),
                 b.angular_momentum
