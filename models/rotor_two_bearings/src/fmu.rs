@@ -21,7 +21,9 @@ use fmi_core::{access, Access, CoSimModel, LogCategory, LogSink, StepResult};
 use model_description::{Causality, Enumerated, RowIndex, Variable};
 use nalgebra::Vector2;
 use rotor_aux_bearing::model::contact::{whirl_ratio, Kinematics};
-use rotor_aux_bearing::model::{ContactLaw, ContactMode};
+use rotor_aux_bearing::model::{
+    ContactLaw, ContactMode, DriveMode, FrictionModel, Mount, RaceModel,
+};
 use rotor_aux_bearing::solver::{HybridSystem, Integrator, Method, SolverSettings};
 
 use crate::contacts::{bearing_kinematics, event, quadrature, Quadratures, TwoBearingSystem};
@@ -98,6 +100,16 @@ pub struct RotorTwoBearings {
     pub(crate) contact_law: i32,
     /// `contact.vSlip` of both bearings (m/s).
     pub(crate) slip_regularisation: f64,
+    /// `bearingA.mount`'s and `bearingB.mount`'s codes, checked at initialization.
+    pub(crate) mount: [i32; 2],
+    /// `race.motion`'s code (both bearings), checked at initialization.
+    pub(crate) race_motion: i32,
+    /// `contact.frictionModel`'s code (both bearings), checked at initialization.
+    pub(crate) friction_model: i32,
+    /// `drive.mode`'s code, checked at initialization.
+    pub(crate) drive_mode: i32,
+    /// `drive.torque` (N m; torque mode).
+    pub(crate) drive_torque: f64,
     /// `solver.rtol`, `solver.maxStep` (the method from `method`).
     pub(crate) settings: SolverSettings,
     /// `solver.method`'s code, checked at initialization.
@@ -175,21 +187,40 @@ impl RotorTwoBearings {
     fn inputs(&self) -> Inputs {
         Inputs {
             drive: self.drive(),
-            drive_torque: 0.0,
+            drive_torque: self.drive_torque,
             amb_force: self.amb_force.map(|[x, y]| Vector2::new(x, y)),
         }
     }
 
-    /// The parameters of the physics: the table's, with the laws' choices applied to both
-    /// bearings.
-    fn physics(&self) -> Result<Parameters, String> {
+    /// The parameters of the physics: the table's, with the laws' and the race's choices
+    /// applied to both bearings, each bearing's mount and the drive mode (the choices by their
+    /// codes, a bad code refused naming its variable).
+    pub(crate) fn physics(&self) -> Result<Parameters, String> {
         let law = ContactLaw::from_code_of("contact.law", self.contact_law)?;
+        let friction = FrictionModel::from_code_of("contact.frictionModel", self.friction_model)?;
+        let race = RaceModel::from_code_of("race.motion", self.race_motion)?;
+        let mounts = [
+            Mount::from_code_of("bearingA.mount", self.mount[0])?,
+            Mount::from_code_of("bearingB.mount", self.mount[1])?,
+        ];
         let mut p = self.params;
-        for b in &mut p.bearing {
+        p.drive_mode = DriveMode::from_code_of("drive.mode", self.drive_mode)?;
+        for (b, mount) in p.bearing.iter_mut().zip(mounts) {
             b.params.contact_law = law;
             b.params.slip_regularisation = self.slip_regularisation;
+            b.params.friction_model = friction;
+            b.params.race_model = race;
+            b.params.mount = mount;
         }
         Ok(p)
+    }
+
+    /// Bearing `k` is in contact and sticking (the stick-slip law's mode; false under the
+    /// regularised friction and before initialization).
+    pub(crate) fn sticking(&self, k: usize) -> bool {
+        self.run
+            .as_ref()
+            .is_some_and(|r| r.system.bearings[k].mode.sticking)
     }
 
     /// The solver settings: the table's, the method by its code, the tolerance of
@@ -435,6 +466,11 @@ impl CoSimModel for RotorTwoBearings {
             params: Parameters::default(),
             contact_law: ContactLaw::Hertz.code(),
             slip_regularisation: 0.0,
+            mount: [0; 2],
+            race_motion: 0,
+            friction_model: 0,
+            drive_mode: 0,
+            drive_torque: 0.0,
             settings: SolverSettings::default(),
             method: Method::Dop853.code(),
             omega: 0.0,
@@ -510,13 +546,13 @@ impl CoSimModel for RotorTwoBearings {
         self.point().t
     }
 
-    /// 2: the inputs and parameters in table order ([`access::write_settable`]), the drive's
+    /// 3: the inputs and parameters in table order ([`access::write_settable`]), the drive's
     /// slope and reference time, the start time and tolerance, then, once running, the time,
-    /// state, quadratures, both bearings' records and the Model Exchange point (if any). The
+    /// state, quadratures, both bearings' records (with the stick-slip modes and sticks) and the Model Exchange point (if any). The
     /// integrator's step-size history is not kept: a restored state continues from its point
     /// with a fresh start (to the tolerance, not bit for bit; an fmi2GetFMUstate copy
     /// continues bit for bit).
-    const STATE_VERSION: u32 = 2;
+    const STATE_VERSION: u32 = 3;
 
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer::new(out);
@@ -538,6 +574,11 @@ impl CoSimModel for RotorTwoBearings {
                 w.f64(record.peak_normal_force);
                 w.option_f64(record.first_impact.map(|(t, _)| t));
                 w.option_f64(record.first_impact.map(|(_, v)| v));
+                w.bool(record.mode.sticking);
+                w.bool(record.mode.slip_backward);
+                w.bool(record.mode.backward_whirl);
+                w.u64(record.stick_count);
+                w.option_f64(record.first_stick);
             }
             w.bool(run.exchange.is_some());
             if let Some(p) = &run.exchange {
@@ -563,16 +604,22 @@ impl CoSimModel for RotorTwoBearings {
             let q: Quadratures = r.f64s("quadratures")?;
             let mut system = model.system(&y)?;
             for record in &mut system.bearings {
-                record.mode = ContactMode {
-                    in_contact: r.bool("in contact")?,
-                    damping_clamped: r.bool("damping clamped")?,
-                    ..ContactMode::default()
-                };
+                let in_contact = r.bool("in contact")?;
+                let damping_clamped = r.bool("damping clamped")?;
                 record.contact_count = r.u64("contact count")?;
                 record.peak_normal_force = r.f64("peak normal force")?;
                 let time = r.option_f64("first impact time")?;
                 let speed = r.option_f64("first impact speed")?;
                 record.first_impact = time.zip(speed);
+                record.mode = ContactMode {
+                    in_contact,
+                    damping_clamped,
+                    sticking: r.bool("sticking")?,
+                    slip_backward: r.bool("slip backward")?,
+                    backward_whirl: r.bool("backward whirl")?,
+                };
+                record.stick_count = r.u64("stick count")?;
+                record.first_stick = r.option_f64("first stick time")?;
             }
             let settings = model.solver_settings()?;
             let mut solver = system.integrator(settings, t, y);

@@ -16,7 +16,7 @@ use model_description::Variability::Fixed;
 use model_description::*;
 
 use fmi_core::{field, Access};
-use rotor_aux_bearing::model::ContactLaw;
+use rotor_aux_bearing::model::{ContactLaw, DriveMode, FrictionModel, Mount, RaceModel};
 use rotor_aux_bearing::solver::Method;
 
 use crate::contacts::{event, quadrature};
@@ -25,7 +25,14 @@ use crate::parameters::{A, B};
 use crate::state;
 
 /// The enumeration types, in the order of the XML's TypeDefinitions.
-pub const ENUMERATIONS: &[Enumeration] = &[ContactLaw::ENUMERATION, Method::ENUMERATION];
+pub const ENUMERATIONS: &[Enumeration] = &[
+    ContactLaw::ENUMERATION,
+    Mount::ENUMERATION,
+    RaceModel::ENUMERATION,
+    FrictionModel::ENUMERATION,
+    DriveMode::ENUMERATION,
+    Method::ENUMERATION,
+];
 
 /// The index in [`ENUMERATIONS`] of `E`'s type.
 const fn type_of<E: Enumerated>() -> usize {
@@ -34,6 +41,8 @@ const fn type_of<E: Enumerated>() -> usize {
 
 pub const UNITS: &[Unit] = rotor_units![
     si_units::unit("W", si(1, 2, -3, 0)),
+    si_units::NEWTON_METRE,
+    si_units::NEWTON_METRE_SECOND_PER_RADIAN,
     si_units::unit("rad/s2", si(0, 0, -2, 1)),
 ];
 
@@ -252,6 +261,90 @@ model_description::variable_table! {
         "contact.vSlip", Fixed, "m/s", 1.0e-3, Some(0.0),
         "Slip speed below which both bearings' Coulomb friction ramps linearly to zero (the regularised friction; > 0)",
     ) => field!(Real, slip_regularisation),
+    // ---- the bearings' mounts and races, the friction law and the drive mode (the planar
+    // FMU's bearing.mount, race.*, contact.frictionModel, drive.*: docs/two-planes.md
+    // sections 2 and 6), with the drive torque input and the stick-slip outputs
+    DRIVE_TORQUE = 8: real_input("drive.torque", "N.m", 0.0, "Drive torque T on the rotor in torque mode (drive.mode = torque; 0 = power loss). Ignored in speed mode") => field!(Real, drive_torque),
+    BEARING_A_STICKING = 38: output("bearingA.sticking", BaseType::Boolean, None, SLIP, "Stick-slip friction: bearing A in contact and sticking (v_s = 0, no friction heat)") => Access::BooleanOf(|m| m.sticking(A)),
+    BEARING_B_STICKING = 48: output("bearingB.sticking", BaseType::Boolean, None, SLIP, "Stick-slip friction: bearing B in contact and sticking (v_s = 0, no friction heat)") => Access::BooleanOf(|m| m.sticking(B)),
+    CONTACT_FRICTION_MODEL = 145: enum_parameter(
+        "contact.frictionModel",
+        type_of::<FrictionModel>(),
+        FrictionModel::Regularised.code(),
+        "Tangential law of both bearings: regularised = 1 (ramp of width contact.vSlip), stickSlip = 2 (sticking as a contact mode)",
+    ) => Access::Integer { get: |m| m.friction_model, set: |m, v| m.friction_model = v },
+    RACE_MOTION = 146: enum_parameter(
+        "race.motion",
+        type_of::<RaceModel>(),
+        RaceModel::Fixed.code(),
+        "Inner races of both bearings: fixed = 1 (stand still), rotating = 2 (spin up, states bearingA.race.omega, bearingB.race.omega)",
+    ) => Access::Integer { get: |m| m.race_motion, set: |m, v| m.race_motion = v },
+    DRIVE_MODE = 147: enum_parameter(
+        "drive.mode",
+        type_of::<DriveMode>(),
+        DriveMode::Speed.code(),
+        "Spin: speed = 1 (prescribed by drive.Omega), torque = 2 (state rotor.Omega, driven by drive.torque and both bearings' friction torques)",
+    ) => Access::Integer { get: |m| m.drive_mode, set: |m, v| m.drive_mode = v },
+    BEARING_A_MOUNT = 160: enum_parameter(
+        "bearingA.mount",
+        type_of::<Mount>(),
+        Mount::Fixed.code(),
+        "Auxiliary bearing A's mount: fixed = 1 (rigid), compliant = 2 (mass on a spring-damper, states bearingA.mount.*)",
+    ) => Access::Integer { get: |m| m.mount[0], set: |m, v| m.mount[0] = v },
+    BEARING_A_M = 161: real_parameter(
+        "bearingA.m", Fixed, "kg", 0.069, Some(0.0),
+        "Mass mb of auxiliary bearing A (compliant mount; > 0)",
+    ) => field!(Real, params.bearing[0].params.bearing_mass),
+    BEARING_A_K = 162: real_parameter(
+        "bearingA.k", Fixed, "N/m", 1.0e7, Some(0.0),
+        "Mount stiffness k2 of bearing A (compliant mount; > 0)",
+    ) => field!(Real, params.bearing[0].params.mount_stiffness),
+    BEARING_A_D = 163: real_parameter(
+        "bearingA.d", Fixed, "N.s/m", 500.0, Some(0.0),
+        "Mount damping d2 of bearing A (compliant mount; >= 0)",
+    ) => field!(Real, params.bearing[0].params.mount_damping),
+    BEARING_A_RACE_J = 164: real_parameter(
+        "bearingA.race.J", Fixed, "kg.m2", 2.0e-6, Some(0.0),
+        "Polar moment of inertia J of bearing A's inner race about the bearing centre (rotating race; > 0)",
+    ) => field!(Real, params.bearing[0].params.race_inertia),
+    BEARING_A_RACE_DRAG_VISCOUS = 165: real_parameter(
+        "bearingA.race.dragViscous", Fixed, "N.m.s/rad", 1.0e-7, Some(0.0),
+        "Viscous drag b of bearing A's race ball bearing, T_d = b omega_r + T_c sgn(omega_r) (>= 0)",
+    ) => field!(Real, params.bearing[0].params.race_drag_viscous),
+    BEARING_A_RACE_DRAG_COULOMB = 166: real_parameter(
+        "bearingA.race.dragCoulomb", Fixed, "N.m", 5.0e-4, Some(0.0),
+        "Coulomb drag T_c of bearing A's race ball bearing (sgn ramped over R_r omega_r within contact.vSlip; >= 0)",
+    ) => field!(Real, params.bearing[0].params.race_drag_coulomb),
+    BEARING_B_MOUNT = 170: enum_parameter(
+        "bearingB.mount",
+        type_of::<Mount>(),
+        Mount::Fixed.code(),
+        "Auxiliary bearing B's mount: fixed = 1 (rigid), compliant = 2 (mass on a spring-damper, states bearingB.mount.*)",
+    ) => Access::Integer { get: |m| m.mount[1], set: |m, v| m.mount[1] = v },
+    BEARING_B_M = 171: real_parameter(
+        "bearingB.m", Fixed, "kg", 0.069, Some(0.0),
+        "Mass mb of auxiliary bearing B (compliant mount; > 0)",
+    ) => field!(Real, params.bearing[1].params.bearing_mass),
+    BEARING_B_K = 172: real_parameter(
+        "bearingB.k", Fixed, "N/m", 1.0e7, Some(0.0),
+        "Mount stiffness k2 of bearing B (compliant mount; > 0)",
+    ) => field!(Real, params.bearing[1].params.mount_stiffness),
+    BEARING_B_D = 173: real_parameter(
+        "bearingB.d", Fixed, "N.s/m", 500.0, Some(0.0),
+        "Mount damping d2 of bearing B (compliant mount; >= 0)",
+    ) => field!(Real, params.bearing[1].params.mount_damping),
+    BEARING_B_RACE_J = 174: real_parameter(
+        "bearingB.race.J", Fixed, "kg.m2", 2.0e-6, Some(0.0),
+        "Polar moment of inertia J of bearing B's inner race about the bearing centre (rotating race; > 0)",
+    ) => field!(Real, params.bearing[1].params.race_inertia),
+    BEARING_B_RACE_DRAG_VISCOUS = 175: real_parameter(
+        "bearingB.race.dragViscous", Fixed, "N.m.s/rad", 1.0e-7, Some(0.0),
+        "Viscous drag b of bearing B's race ball bearing, T_d = b omega_r + T_c sgn(omega_r) (>= 0)",
+    ) => field!(Real, params.bearing[1].params.race_drag_viscous),
+    BEARING_B_RACE_DRAG_COULOMB = 176: real_parameter(
+        "bearingB.race.dragCoulomb", Fixed, "N.m", 5.0e-4, Some(0.0),
+        "Coulomb drag T_c of bearing B's race ball bearing (sgn ramped over R_r omega_r within contact.vSlip; >= 0)",
+    ) => field!(Real, params.bearing[1].params.race_drag_coulomb),
     SOLVER_RTOL = 150: real_parameter(
         "solver.rtol", Fixed, "1", 1.0e-8, None,
         "Relative tolerance of the integrator (> 0); a tolerance given to fmi2SetupExperiment can only tighten it",
@@ -393,7 +486,7 @@ pub const fn model_info() -> ModelInfo {
     // From the centre with the AMBs on and gravity off: the unbalance orbit; 0.2 s.
     let base = ModelInfo::project(
         "RotorTwoBearings",
-        "Rigid rotor in two bearing planes (tilt, gyroscopic coupling, static and couple unbalance) on two AMBs, dropping into its two auxiliary bearings (fixed mounts and races, regularised friction), prescribed spin speed; Co-Simulation (with FMI 3.0 event mode and early return) and Model Exchange",
+        "Rigid rotor in two bearing planes (tilt, gyroscopic coupling, static and couple unbalance) on two AMBs, dropping into its two auxiliary bearings (fixed or compliant mounts, fixed or rotating races, regularised or stick-slip friction), prescribed spin speed or drive torque; Co-Simulation (with FMI 3.0 event mode and early return) and Model Exchange",
         "RotorTwoBearings (model_description crate)",
         DefaultExperiment::new(0.0, 0.2, 1e-4, 1e-8),
         REAL_TYPES,

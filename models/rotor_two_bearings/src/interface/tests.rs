@@ -24,12 +24,19 @@ fn table_start_values_are_the_physics_defaults() {
     let model = RotorTwoBearings::new();
     let p = Parameters::default();
     assert_eq!(model.params, p, "every Real parameter and AMB switch");
-    for b in &p.bearing {
+    for (k, b) in p.bearing.iter().enumerate() {
         assert_eq!(model.contact_law, b.params.contact_law.code());
         assert_eq!(model.slip_regularisation, b.params.slip_regularisation);
+        assert_eq!(model.friction_model, b.params.friction_model.code());
+        assert_eq!(model.race_motion, b.params.race_model.code());
+        assert_eq!(model.mount[k], b.params.mount.code());
     }
+    assert_eq!(model.drive_mode, p.drive_mode.code());
+    // The physics the FMU hands over with its start values is the default one.
+    assert_eq!(model.physics(), Ok(p));
     let inputs = Inputs::default();
     assert_eq!(model.omega, inputs.drive.at(0.0));
+    assert_eq!(model.drive_torque, inputs.drive_torque);
     assert_eq!(inputs.drive.slope, 0.0);
     for k in [A, B] {
         assert_eq!(
@@ -79,6 +86,18 @@ fn every_name_validate_reports_is_a_row() {
         "bearingB.alpha",
         "bearingB.mu",
         "contact.vSlip",
+        "bearingA.m",
+        "bearingA.k",
+        "bearingA.d",
+        "bearingA.race.J",
+        "bearingA.race.dragViscous",
+        "bearingA.race.dragCoulomb",
+        "bearingB.m",
+        "bearingB.k",
+        "bearingB.d",
+        "bearingB.race.J",
+        "bearingB.race.dragViscous",
+        "bearingB.race.dragCoulomb",
     ];
     for name in names {
         assert!(VARIABLES.iter().any(|v| v.name == name), "{name}");

@@ -104,7 +104,7 @@ fn impossible_bearing_values_are_rejected_by_name() {
     type Spoil = fn(&mut BearingParameters);
     // One row a case: (bearing, spoil, name, problem).
     #[rustfmt::skip]
-    let cases: [(usize, Spoil, &str, Problem); 13] = [
+    let cases: [(usize, Spoil, &str, Problem); 21] = [
         (A, |b| b.hertz_stiffness = 0.0, "bearingA.kH", NotPositive),
         (B, |b| b.linear_stiffness = -1.0, "bearingB.kc", NotPositive),
         (A, |b| b.hunt_crossley_alpha = -5.0, "bearingA.alpha", Negative),
@@ -118,6 +118,14 @@ fn impossible_bearing_values_are_rejected_by_name() {
         (A, |b| b.mount_damping = -1.0, "bearingA.d", Negative),
         (B, |b| b.race_inertia = 0.0, "bearingB.race.J", NotPositive),
         (A, |b| b.race_drag_coulomb = -1e-3, "bearingA.race.dragCoulomb", Negative),
+        (B, |b| b.bearing_mass = f64::NAN, "bearingB.m", NotFinite),
+        (A, |b| b.mount_stiffness = 0.0, "bearingA.k", NotPositive),
+        (B, |b| b.mount_damping = f64::INFINITY, "bearingB.d", NotFinite),
+        (A, |b| b.race_inertia = -2e-6, "bearingA.race.J", NotPositive),
+        (A, |b| b.race_drag_viscous = -1e-7, "bearingA.race.dragViscous", Negative),
+        (B, |b| b.race_drag_viscous = f64::NAN, "bearingB.race.dragViscous", NotFinite),
+        (B, |b| b.race_drag_coulomb = -5e-4, "bearingB.race.dragCoulomb", Negative),
+        (B, |b| b.mount_damping = -1.0, "bearingB.d", Negative),
     ];
     for (bearing, spoil, name, problem) in cases {
         let mut p = Parameters::default();
