@@ -264,7 +264,10 @@ fn torque_mode_without_drive_keeps_the_energy_balance() {
     let sticking =
         |fmu: &Fmu| [vr::BEARING_A_STICKING, vr::BEARING_B_STICKING].map(|r| fmu.boolean(r));
     let at_state = sticking(&fmu);
-    assert!(at_state.contains(&true), "a bearing sticks at the saved point");
+    assert!(
+        at_state.contains(&true),
+        "a bearing sticks at the saved point"
+    );
     let mut state = fmu.new_state();
     let bytes = fmu.serialize(state);
     let mut restored = fmu.deserialize(&bytes);
