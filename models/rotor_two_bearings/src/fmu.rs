@@ -286,51 +286,52 @@ impl RotorTwoBearings {
         Ok(y)
     }
 
+    /// `f` of the running system, or before initialization of one built at `y` (None where
+    /// the physics refuses the parameters).
+    fn with_system<R>(&self, y: &State, f: impl FnOnce(&TwoBearingSystem) -> R) -> Option<R> {
+        match &self.run {
+            Some(run) => Some(f(&run.system)),
+            None => self.system(y).ok().map(|system| f(&system)),
+        }
+    }
+
     /// Bearing `k`'s outputs now; before initialization with parameters the physics refuses,
     /// only the geometry (the rest 0).
     pub fn bearing(&self, k: usize) -> BearingOutputs {
         let p = self.point();
-        let built;
-        let system = match &self.run {
-            Some(run) => &run.system,
-            None => match self.system(&p.y) {
-                Ok(system) => {
-                    built = system;
-                    &built
-                }
-                Err(_) => {
-                    let kin = bearing_kinematics(&self.params.bearing[k], k, &p.y);
-                    return BearingOutputs {
-                        offset: [kin.offset.x, kin.offset.y],
-                        active: kin.penetration > 0.0,
-                        count: 0,
-                        penetration: kin.penetration,
-                        normal: 0.0,
-                        peak: 0.0,
-                        friction: 0.0,
-                        slip: 0.0,
-                        force: [0.0; 2],
-                        whirl_ratio: 0.0,
-                    };
-                }
-            },
+        let outputs = |system: &TwoBearingSystem| {
+            let record = system.bearings[k];
+            let contact = system.contact(k, p.t, &p.y).expect("bearing A or B");
+            let kin: Kinematics = contact.kinematics;
+            let f = contact.force;
+            BearingOutputs {
+                offset: [kin.offset.x, kin.offset.y],
+                active: record.mode.in_contact,
+                count: i32::try_from(record.contact_count).unwrap_or(i32::MAX),
+                penetration: kin.penetration,
+                normal: f.normal.max(0.0),
+                peak: record.peak_normal_force,
+                friction: f.friction.abs(),
+                slip: f.slip_velocity,
+                force: [f.force.x, f.force.y],
+                whirl_ratio: whirl_ratio(kin.whirl_speed(), system.rotor().inputs.drive.at(p.t)),
+            }
         };
-        let record = system.bearings[k];
-        let contact = system.contact(k, p.t, &p.y).expect("bearing A or B");
-        let kin: Kinematics = contact.kinematics;
-        let f = contact.force;
-        BearingOutputs {
-            offset: [kin.offset.x, kin.offset.y],
-            active: record.mode.in_contact,
-            count: i32::try_from(record.contact_count).unwrap_or(i32::MAX),
-            penetration: kin.penetration,
-            normal: f.normal.max(0.0),
-            peak: record.peak_normal_force,
-            friction: f.friction.abs(),
-            slip: f.slip_velocity,
-            force: [f.force.x, f.force.y],
-            whirl_ratio: whirl_ratio(kin.whirl_speed(), system.rotor().inputs.drive.at(p.t)),
-        }
+        self.with_system(&p.y, outputs).unwrap_or_else(|| {
+            let kin = bearing_kinematics(&self.params.bearing[k], k, &p.y);
+            BearingOutputs {
+                offset: [kin.offset.x, kin.offset.y],
+                active: kin.penetration > 0.0,
+                count: 0,
+                penetration: kin.penetration,
+                normal: 0.0,
+                peak: 0.0,
+                friction: 0.0,
+                slip: 0.0,
+                force: [0.0; 2],
+                whirl_ratio: 0.0,
+            }
+        })
     }
 
     /// The right-hand side at the current point in the current mode as the Model Exchange
@@ -338,23 +339,15 @@ impl RotorTwoBearings {
     /// initialization with parameters the physics refuses.
     pub(crate) fn rates(&self) -> [f64; ME_STATES] {
         let p = self.point();
-        let mut dx = [f64::NAN; ME_STATES];
-        let built;
-        let system = match &self.run {
-            Some(run) => &run.system,
-            None => match self.system(&p.y) {
-                Ok(system) => {
-                    built = system;
-                    &built
-                }
-                Err(_) => return dx,
-            },
-        };
-        let (mut dydt, mut dqdt) = ([0.0; N], [0.0; quadrature::COUNT]);
-        system.derivatives(p.t, &p.y, &mut dydt, &mut dqdt);
-        dx[..N].copy_from_slice(&dydt);
-        dx[FIRST_ENERGY..].copy_from_slice(&dqdt);
-        dx
+        self.with_system(&p.y, |system| {
+            let mut dx = [f64::NAN; ME_STATES];
+            let (mut dydt, mut dqdt) = ([0.0; N], [0.0; quadrature::COUNT]);
+            system.derivatives(p.t, &p.y, &mut dydt, &mut dqdt);
+            dx[..N].copy_from_slice(&dydt);
+            dx[FIRST_ENERGY..].copy_from_slice(&dqdt);
+            dx
+        })
+        .unwrap_or([f64::NAN; ME_STATES])
     }
 
     /// Element `i` of [`Self::rates`] (a `der(x)` row).
