@@ -1,5 +1,6 @@
 //! The RotorTwoBearings library as the glue's suites see it (`fmi_harness::suite`): the
-//! cdylib of this package (Co-Simulation only), its table, and the touchdown the suites run.
+//! cdylib of this package (Co-Simulation and Model Exchange), its table, and the touchdown the
+//! suites run.
 
 #![allow(dead_code)] // each test file uses part of it
 
