@@ -121,12 +121,22 @@ def summary(directory):
     result = _columns(columns, ok, failed)
     names = grid_names(directory)
     if names:
-        points = {}
-        for row in sorted(ok + failed, key=lambda r: int(r["case"])):
-            points.setdefault(tuple(row[n] for n in names), ([], []))[bool(row.get("error"))].append(row)
-        result["points"] = [{"point": dict(zip(names, key)), **_columns(columns, good, bad)}
-                            for key, (good, bad) in points.items()]
+        points = _by_point(names, sorted(ok + failed, key=lambda r: int(r["case"])))
+        result["points"] = [
+            {"point": dict(zip(names, key)),
+             **_columns(columns, [r for r in rows if not r.get("error")],
+                        [r for r in rows if r.get("error")])}
+            for key, rows in points.items()]
     return result
+
+
+def _by_point(names, rows):
+    """The rows grouped by their grid point (the values of the grid's variables `names`), in
+    the order the points first appear."""
+    points = {}
+    for row in rows:
+        points.setdefault(tuple(row[n] for n in names), []).append(row)
+    return points
 
 
 def _g(v):
@@ -181,11 +191,8 @@ def _point_groups(directory, columns, ok):
     names = grid_names(directory)
     if not names:
         return []
-    rows = {}
-    for r in ok:
-        rows.setdefault(tuple(r[n] for n in names), []).append(r)
     return [(", ".join(f"{n} = {v}" for n, v in zip(names, key)), numeric_columns(columns, rs))
-            for key, rs in rows.items()]
+            for key, rs in _by_point(names, ok).items()]
 
 
 def plots(directory, out=None) -> list[Path]:
