@@ -841,19 +841,23 @@ impl ModelExchange for RotorFmu {
         }
         // Stick–slip: the slip speed reached 0 in the slip direction, or sticking needs more
         // than μ N (the mode-signed functions are negative, or 0 with a falling rate).
+        // The mode functions of the current mode: evaluated once, again only after a
+        // stick–slip event has changed the mode.
+        let mut functions = None;
         if system.mode.in_contact && system.params.friction_model == FrictionModel::StickSlip {
             let (s, ds) = self.mode_functions();
             let system = &mut self.simulation.as_mut().expect("initialized").system;
-            for index in [event::SLIP, event::STICK] {
-                if !positive(s[index], ds[index], true) {
-                    system.handle_event_at(t, &y, &q, index);
-                    break;
-                }
+            match [event::SLIP, event::STICK]
+                .into_iter()
+                .find(|&index| !positive(s[index], ds[index], true))
+            {
+                Some(index) => system.handle_event_at(t, &y, &q, index),
+                None => functions = Some((s, ds)),
             }
         }
         // whirl.backward, in the mode after the events above: its mode-signed function is
         // negative, or 0 and falling (a Boolean output changes only in Event Mode).
-        let (s, ds) = self.mode_functions();
+        let (s, ds) = functions.unwrap_or_else(|| self.mode_functions());
         let system = &mut self.simulation.as_mut().expect("initialized").system;
         if !positive(s[event::WHIRL], ds[event::WHIRL], true) {
             system.handle_event_at(t, &y, &q, event::WHIRL);
