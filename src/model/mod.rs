@@ -1,6 +1,7 @@
 //! Physics of the rotor–auxiliary-bearing system (docs/model.md sections 1–5 and 8): parameters,
 //! contact laws, the right-hand side, the gap functions and the outputs. No solver, no FMI.
 
+pub mod actuator;
 pub mod contact;
 pub mod levitated;
 pub mod outputs;

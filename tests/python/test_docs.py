@@ -13,7 +13,7 @@ import pytest
 from rotor_tools.paths import ROOT
 
 CITATION = re.compile(r"`([\w./-]+)::(\w+)`")
-DOCUMENTS = ["docs/fmi-conformance.md", "docs/model.md"]
+DOCUMENTS = ["docs/fmi-conformance.md", "docs/model.md", "docs/actuator.md"]
 
 
 def citations():
