@@ -10,6 +10,7 @@ use model_description::*;
 
 use fmi_core::{field, Access};
 
+use crate::current::OutputKind;
 use crate::AmbController;
 
 /// Value references: inputs 1.., outputs 10.., parameters 100.., drive (speed profile and
@@ -57,10 +58,20 @@ pub mod defaults {
     pub const DRIVE_TORQUE_MAX: f64 = 5.0;
     /// The rotor's polar inertia I_p (rotor.Ip) for the feed-forward I_p Ω_cmd'.
     pub const DRIVE_IP: f64 = 1.0e-3;
+
+    // The current output (crate::current): the estimates equal the rotor FMUs' default
+    // actuator (docs/actuator.md): k_i = 4 k_a i0 / g0² and k_s = 4 k_a i0² / g0³ for k_a =
+    // 7.2e-6 N m²/A², i0 = 2.5 A, g0 = 6e-4 m. With kp they put the current limit 2.5 A at
+    // |x| = 2.5 k_i / (kp + k_s) = 1.5e-4 m, half the clearance.
+
+    /// k̂_i = 4 · 7.2e-6 · 2.5 / 6e-4² N/A.
+    pub const KI_ESTIMATE: f64 = 200.0;
+    /// k̂_s = 4 · 7.2e-6 · 2.5² / 6e-4³ N/m.
+    pub const KS_ESTIMATE: f64 = 2.5e6 / 3.0;
 }
 
-/// The controller has no enumeration types.
-pub const ENUMERATIONS: &[Enumeration] = &[];
+/// The controller's one enumeration type: what it outputs.
+pub const ENUMERATIONS: &[Enumeration] = &[OutputKind::ENUMERATION];
 
 pub const UNITS: &[Unit] = &[
     si_units::METRE,
@@ -74,6 +85,9 @@ pub const UNITS: &[Unit] = &[
     si_units::NEWTON_METRE,
     si_units::NEWTON_METRE_SECOND_PER_RADIAN,
     si_units::unit("N.m/rad", si(1, 2, -2, -1)),
+    // Exponents in the order kg, m, s, A, K, mol, cd, rad.
+    si_units::unit("A", Some([0, 0, 0, 1, 0, 0, 0, 0])),
+    si_units::unit("N/A", Some([1, 1, -2, -1, 0, 0, 0, 0])),
 ];
 
 pub const REAL_TYPES: &[RealType] = &[
@@ -100,14 +114,14 @@ model_description::variable_table! {
         Some("N"),
         &[vr::SENSOR_X],
         "Commanded AMB force in x on the rotor: sat(kp e + ki int(e) + kd de/dt filtered), e = x0 - sensor.x; 0 from tFail on",
-    ) => Access::RealOf(|c| c.command(0).force),
+    ) => Access::RealOf(|c| c.force_output(0)),
     AMB_FY = 11: output(
         "amb.Fy",
         BaseType::Real,
         Some("N"),
         &[vr::SENSOR_Y],
         "Commanded AMB force in y on the rotor: sat(kp e + ki int(e) + kd de/dt filtered), e = y0 - sensor.y; 0 from tFail on",
-    ) => Access::RealOf(|c| c.command(1).force),
+    ) => Access::RealOf(|c| c.force_output(1)),
     DRIVE_OMEGA = 12: output(
         "drive.Omega",
         BaseType::Real,
@@ -143,6 +157,20 @@ model_description::variable_table! {
         &[vr::SENSOR_OMEGA],
         "The drive torque command is clipped to +-drive.torqueMax (its integrator is then held when the speed error drives it further into saturation)",
     ) => Access::BooleanOf(|c| c.drive_torque().saturated),
+    AMB_IX = 17: output(
+        "amb.ix",
+        BaseType::Real,
+        Some("A"),
+        &[vr::SENSOR_X],
+        "Control current command in x for a current-driven actuator (controller.output = current): (F - amb.ksEstimate sensor.x) / amb.kiEstimate with F the force command; 0 when the controller outputs forces, and from tFail on (connect to the rotor's amb.ix, amb.model = currents)",
+    ) => Access::RealOf(|c| c.current_output(0)),
+    AMB_IY = 18: output(
+        "amb.iy",
+        BaseType::Real,
+        Some("A"),
+        &[vr::SENSOR_Y],
+        "Control current command in y for a current-driven actuator (controller.output = current): (F - amb.ksEstimate sensor.y) / amb.kiEstimate with F the force command; 0 when the controller outputs forces, and from tFail on",
+    ) => Access::RealOf(|c| c.current_output(1)),
     // ---- parameters
     KP = 100: real_parameter(
         "kp", Variability::Tunable,
@@ -200,6 +228,26 @@ model_description::variable_table! {
         None,
         "Failure time: from the first communication point t >= tFail on, both force commands are 0 (power loss)",
     ) => field!(Real, fail_time),
+    OUTPUT = 108: enum_parameter(
+        "controller.output",
+        enumeration_index(ENUMERATIONS, OutputKind::ENUMERATION.name),
+        OutputKind::Force.code(),
+        "What the controller commands: force = 1 (amb.Fx, amb.Fy for the rotor's spring-damper AMB model's force inputs), current = 2 (amb.ix, amb.iy for its current-driven actuator, amb.model = currents)",
+    ) => field!(Integer, output),
+    KI_ESTIMATE = 109: real_parameter(
+        "amb.kiEstimate", Variability::Tunable,
+        "N/A",
+        defaults::KI_ESTIMATE,
+        Some(0.0),
+        "The current output's estimate of the actuator's current gain k_i (> 0): amb.ix = (F - amb.ksEstimate sensor.x) / amb.kiEstimate",
+    ) => field!(Real, conversion.gain),
+    KS_ESTIMATE = 110: real_parameter(
+        "amb.ksEstimate", Variability::Tunable,
+        "N/m",
+        defaults::KS_ESTIMATE,
+        Some(0.0),
+        "The current output's estimate of the actuator's negative stiffness k_s (>= 0), compensated in the current command",
+    ) => field!(Real, conversion.negative_stiffness),
     OMEGA_START = 120: real_parameter(
         "drive.OmegaStart", Variability::Tunable,
         "rad/s",

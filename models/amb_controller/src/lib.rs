@@ -22,13 +22,15 @@
 //! loss of the AMB and the drive together. The speed command `drive.Omega` goes on (it is the
 //! set point, not a power stage).
 
+pub mod current;
 pub mod interface;
 pub mod pid;
 pub mod speed;
 
+use current::{CurrentConversion, OutputKind};
 use fmi_core::serial::{Reader, Writer};
 use fmi_core::{access, Access, CoSimModel, LogCategory, LogSink, StepResult};
-use model_description::{Causality, RowIndex, Variable};
+use model_description::{Causality, Enumerated, RowIndex, Variable};
 use pid::{Axis, Command, Gains};
 use speed::{DriveGains, SpeedLoop, Torque};
 
@@ -104,6 +106,10 @@ pub struct AmbController {
     fail_time: f64,
     ramp: SpeedRamp,
     drive: DriveGains,
+    /// `controller.output`: the code of an [`OutputKind`] (checked at initialization).
+    output: i32,
+    /// `amb.kiEstimate`, `amb.ksEstimate`: the current output's conversion.
+    conversion: CurrentConversion,
     /// `sensor.x`, `sensor.y`, `sensor.Omega` as last set.
     measured: [f64; 3],
     axes: [Axis; 2],
@@ -148,6 +154,46 @@ impl AmbController {
         self.axis_state(axis).command(&self.gains, self.error(axis))
     }
 
+    /// What the controller outputs ([`OutputKind`]; forces while `controller.output` holds
+    /// no code, which initialization refuses).
+    pub fn output_kind(&self) -> OutputKind {
+        OutputKind::from_code(self.output).unwrap_or(OutputKind::Force)
+    }
+
+    /// `amb.Fx`, `amb.Fy`: the force command of an axis when the controller outputs forces,
+    /// else 0 (so that a loop wired for both never actuates twice).
+    pub fn force_output(&self, axis: usize) -> f64 {
+        match self.output_kind() {
+            OutputKind::Force => self.command(axis).force,
+            OutputKind::Current => 0.0,
+        }
+    }
+
+    /// `amb.ix`, `amb.iy`: the force command turned into a control current, (F − k̂_s x) /
+    /// k̂_i with x the measured position (docs/actuator.md), when the controller outputs
+    /// currents; else 0, and 0 from tFail on (power loss).
+    pub fn current_output(&self, axis: usize) -> f64 {
+        match self.output_kind() {
+            OutputKind::Current if self.powered() => self
+                .conversion
+                .current(self.command(axis).force, self.measured[axis]),
+            _ => 0.0,
+        }
+    }
+
+    /// Both current commands are finite (a huge position or a tiny k̂_i would overflow them).
+    fn currents_finite(&self) -> Result<(), String> {
+        for (axis, name) in ["amb.ix", "amb.iy"].into_iter().enumerate() {
+            let current = self.current_output(axis);
+            if !current.is_finite() {
+                return Err(format!(
+                    "the current command {name} = (F - amb.ksEstimate x) / amb.kiEstimate would be {current}"
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// The speed error: the command `drive.Omega` − `sensor.Omega`, rad/s.
     fn speed_error(&self) -> f64 {
         self.ramp.at(self.time) - self.measured[SPEED]
@@ -167,6 +213,14 @@ impl AmbController {
 
     fn validate(&self) -> Result<(), String> {
         self.gains.validate()?;
+        if OutputKind::from_code(self.output).is_none() {
+            return Err(format!(
+                "controller.output = {} is none of force = 1, current = 2",
+                self.output
+            ));
+        }
+        self.conversion.validate()?;
+        self.currents_finite()?;
         self.drive.validate()?;
         if self.ramp.t_end.is_nan() || self.ramp.t_end < self.ramp.t_start {
             return Err(format!(
@@ -194,6 +248,11 @@ impl CoSimModel for AmbController {
             fail_time: 0.0,
             ramp: SpeedRamp::default(),
             drive: DriveGains::default(),
+            output: OutputKind::Force.code(),
+            conversion: CurrentConversion {
+                gain: 0.0,
+                negative_stiffness: 0.0,
+            },
             measured: [0.0; 3],
             axes: [Axis::default(); 2],
             speed: SpeedLoop::default(),
@@ -210,16 +269,22 @@ impl CoSimModel for AmbController {
     /// After initialization a tunable change must keep the law meaningful; before,
     /// exit_initialization checks the final combination.
     fn check_set(&self, vr: u32) -> Result<(), String> {
-        // Only the parameters are validated: a sensor input, set at every step, cannot
-        // make them inconsistent.
-        let parameter = INDEX
-            .row(vr)
-            .is_some_and(|row| interface::VARIABLES[row].causality == Causality::Parameter);
-        if self.initialized && parameter {
-            self.validate()
-        } else {
-            Ok(())
+        // The parameters are validated; a sensor input, set at every step, cannot make them
+        // inconsistent, but a huge finite one would overflow the current command.
+        let Some(row) = INDEX.row(vr) else {
+            return Ok(());
+        };
+        let variable = &interface::VARIABLES[row];
+        if self.initialized && variable.causality == Causality::Parameter {
+            self.validate()?;
         }
+        self.currents_finite().map_err(|why| {
+            format!(
+                "{} = {:?}: {why}",
+                variable.name,
+                access::real::<Self>(vr).map_or(f64::NAN, |get| get(self))
+            )
+        })
     }
 
     fn setup_experiment(&mut self, start_time: f64, _tolerance: Option<f64>) {
@@ -293,10 +358,10 @@ impl CoSimModel for AmbController {
         (self.powered() && self.fail_time.is_finite()).then_some(self.fail_time)
     }
 
-    /// 4: the inputs and parameters in table order ([`access::write_settable`]; 3 had the
-    /// parameters first), then the states; 3 added `sensor.Omega` and the speed loop's
-    /// integrator.
-    const STATE_VERSION: u32 = 4;
+    /// 5: the inputs and parameters in table order ([`access::write_settable`]), then the
+    /// states; 5 added `controller.output`, `amb.kiEstimate` and `amb.ksEstimate`; 4 put the
+    /// inputs before the parameters; 3 added `sensor.Omega` and the speed loop's integrator.
+    const STATE_VERSION: u32 = 5;
 
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer::new(out);

@@ -24,18 +24,28 @@ fn table_start_values_are_the_model_defaults() {
     let c = AmbController::new();
     for v in interface::VARIABLES {
         let Some(start) = v.start else { continue };
-        assert_eq!(v.base_type, BaseType::Real, "{}", v.name);
-        assert_eq!(c.get_real(v.value_reference), start, "{}", v.name);
+        match v.base_type {
+            BaseType::Real => assert_eq!(c.get_real(v.value_reference), start, "{}", v.name),
+            BaseType::Enumeration(_) => {
+                assert_eq!(c.get_integer(v.value_reference) as f64, start, "{}", v.name)
+            }
+            other => panic!("{}: a {other:?} row", v.name),
+        }
     }
     assert!(c.get_boolean(vr::POWERED));
 }
 
+/// The settable Real rows.
+fn settable_reals() -> impl Iterator<Item = &'static Variable> {
+    interface::VARIABLES.iter().filter(|v| {
+        matches!(v.causality, Causality::Parameter | Causality::Input)
+            && v.base_type == BaseType::Real
+    })
+}
+
 #[test]
 fn every_parameter_round_trips() {
-    for v in interface::VARIABLES
-        .iter()
-        .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
-    {
+    for v in settable_reals() {
         let mut c = AmbController::new();
         let value = v.start.unwrap() * 0.5 + 1e-6;
         c.set_real(v.value_reference, value).unwrap();
@@ -51,10 +61,8 @@ fn every_row_has_an_accessor_of_its_kind_and_its_own_field() {
     assert_eq!(interface::ACCESSORS.len(), interface::VARIABLES.len());
     assert_eq!(access::misfits::<AmbController>(), Vec::<String>::new());
     let mut c = AmbController::new();
-    let settable: Vec<(u32, f64)> = interface::VARIABLES
-        .iter()
+    let settable: Vec<(u32, f64)> = settable_reals()
         .enumerate()
-        .filter(|(_, v)| matches!(v.causality, Causality::Parameter | Causality::Input))
         .map(|(i, v)| (v.value_reference, 1000.0 + i as f64))
         .collect();
     for &(vr, value) in &settable {
@@ -648,4 +656,115 @@ fn bad_drive_parameters_are_refused_by_name() {
         defaults::DRIVE_KP,
         "refused value not kept"
     );
+}
+
+/// `controller.output` round-trips each code of its type, and initialization refuses a code
+/// that is none of them, naming the variable.
+#[test]
+fn the_output_kind_round_trips_and_an_unknown_code_is_refused() {
+    for kind in [OutputKind::Force, OutputKind::Current] {
+        let mut c = AmbController::new();
+        c.set_integer(vr::OUTPUT, kind.code()).unwrap();
+        assert_eq!(c.output_kind(), kind);
+        c.exit_initialization().unwrap();
+    }
+    let mut c = AmbController::new();
+    c.set_integer(vr::OUTPUT, 3).unwrap();
+    let why = c.exit_initialization().unwrap_err();
+    assert!(why.contains("controller.output = 3"), "{why}");
+    for (vr, value, name) in [
+        (vr::KI_ESTIMATE, 0.0, "amb.kiEstimate"),
+        (vr::KS_ESTIMATE, -1.0, "amb.ksEstimate"),
+        (vr::KI_ESTIMATE, f64::INFINITY, "amb.kiEstimate"),
+    ] {
+        let mut c = AmbController::new();
+        c.set_real(vr, value).unwrap();
+        let why = c.exit_initialization().unwrap_err();
+        assert!(why.contains(name), "{why}");
+    }
+}
+
+/// The current output (docs/actuator.md): in current mode amb.ix = (F − k̂_s x) / k̂_i for the
+/// force command F that force mode outputs at the same state and inputs (to round-off), the
+/// force outputs are 0; in force mode the current outputs are 0; from tFail on all are 0. With
+/// the defaults the linearised actuator f = k_i i + k_s s then applies F itself: the static
+/// stiffness is kp, and the current limit 2.5 A is reached at |x| = 2.5 k_i / (kp + k_s) =
+/// 1.515e-4 m, about half the clearance 3e-4 m (MODEL.md section 10).
+#[test]
+fn the_current_output_is_the_force_command_turned_into_current() {
+    let run = |kind: OutputKind| {
+        let mut c = AmbController::new();
+        c.set_integer(vr::OUTPUT, kind.code()).unwrap();
+        c.set_real(vr::T_FAIL, 0.01).unwrap();
+        c.setup_experiment(0.0, None);
+        c.exit_initialization().unwrap();
+        let mut samples = vec![];
+        for k in 0..200 {
+            let x = 1e-4 * (k as f64 * 0.1).sin();
+            let y = -5e-5 * (k as f64 * 0.07).cos();
+            c.set_real(vr::SENSOR_X, x).unwrap();
+            c.set_real(vr::SENSOR_Y, y).unwrap();
+            samples.push((
+                [x, y],
+                [c.get_real(vr::AMB_FX), c.get_real(vr::AMB_FY)],
+                [c.get_real(vr::AMB_IX), c.get_real(vr::AMB_IY)],
+                c.powered(),
+            ));
+            assert_eq!(
+                c.do_step(k as f64 * 1e-4, 1e-4, &mut no_log),
+                StepResult::Ok
+            );
+        }
+        samples
+    };
+    let (forces, currents) = (run(OutputKind::Force), run(OutputKind::Current));
+    let (ki, ks) = (defaults::KI_ESTIMATE, defaults::KS_ESTIMATE);
+    let mut powered_points = 0;
+    for (f, c) in forces.iter().zip(&currents) {
+        assert_eq!(f.2, [0.0, 0.0], "force mode outputs no current");
+        assert_eq!(c.1, [0.0, 0.0], "current mode outputs no force");
+        for axis in 0..2 {
+            let expected = if f.3 {
+                (f.1[axis] - ks * f.0[axis]) / ki
+            } else {
+                0.0
+            };
+            assert!((c.2[axis] - expected).abs() <= 1e-12 * expected.abs().max(1e-3));
+            // The linearised actuator with the true k_i = k̂_i, k_s = k̂_s applies F.
+            if f.3 {
+                let applied = ki * c.2[axis] + ks * f.0[axis];
+                assert!((applied - f.1[axis]).abs() <= 1e-9 * f.1[axis].abs().max(1.0));
+            }
+        }
+        powered_points += usize::from(f.3);
+    }
+    assert!(
+        (50..200).contains(&powered_points),
+        "tFail falls inside the run"
+    );
+    let at_limit = 2.5 * ki / (defaults::KP + ks);
+    assert!((at_limit - 1.515e-4).abs() < 1e-7 && (at_limit / 3e-4 - 0.5).abs() < 0.02);
+}
+
+/// A finite sensor value so large that the current command (F − k̂_s x) / k̂_i overflows is
+/// refused naming the input and its value, and the input keeps its value (the instance stays
+/// usable); in force mode the same value is accepted (the force command saturates at Fmax).
+#[test]
+fn a_sensor_value_that_overflows_the_current_command_is_refused() {
+    let mut c = AmbController::new();
+    c.set_integer(vr::OUTPUT, OutputKind::Current.code())
+        .unwrap();
+    c.setup_experiment(0.0, None);
+    c.exit_initialization().unwrap();
+    c.set_real(vr::SENSOR_Y, 1e-4).unwrap();
+    let why = c.set_real(vr::SENSOR_Y, 1.7e308).unwrap_err();
+    assert!(
+        why.contains("sensor.y = 1.7e308") && why.contains("amb.iy"),
+        "{why}"
+    );
+    assert_eq!(c.get_real(vr::SENSOR_Y), 1e-4);
+    assert!(c.get_real(vr::AMB_IY).is_finite());
+    let mut force = initialized();
+    force.set_real(vr::SENSOR_Y, 1.7e308).unwrap();
+    assert_eq!(force.get_real(vr::AMB_FY).abs(), defaults::FMAX);
 }
