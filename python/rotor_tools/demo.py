@@ -14,7 +14,7 @@ import numpy as np
 
 from .fmi import save_csv
 from .paths import DEFAULT_RUN_CSV, DEFAULT_RUN_PNG, ROTOR_FMU, require
-from .plotting import pyplot
+from .plotting import pyplot, save_figure
 
 COLUMNS = ["rotor.x", "rotor.y", "contact.N", "whirl.ratio", "contact.count", "nd.X", "nd.Y"]
 
@@ -52,11 +52,7 @@ def plot_default_run(res, path: Path, title: str) -> Path:
     ax_whirl.grid(alpha=0.3)
 
     fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def main(argv=None):

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plotting import pyplot
+from ..plotting import pyplot, save_figure
 
 
 def plot_runs(runs, path: Path, c: float, t_fail: float) -> Path:
@@ -21,17 +21,15 @@ def plot_runs(runs, path: Path, c: float, t_fail: float) -> Path:
         ax[2].plot(t, r["contact.N"], label=f"contact N {label}")
         ax[3].plot(t, np.where(r["contact.active"] > 0.5, r["whirl.ratio"], np.nan), ".", ms=2,
                    label=f"whirl ratio in contact {label}")
-    for a in ax:
+    return finish_time_panels(fig, ax, t_fail, ("position / c", "N", "N", "psi'/Omega"), path)
+
+
+def finish_time_panels(fig, ax, t_fail: float, ylabels, path: Path) -> Path:
+    """The panels over time of a closed-loop picture, one above the other: tFail marked in each,
+    their legends and y labels, the time axis under the last; written to path."""
+    for a, ylabel in zip(ax, ylabels, strict=True):
         a.axvline(t_fail, color="k", lw=0.5)
         a.legend(fontsize=7, loc="upper left")
-    ax[0].set_ylabel("position / c")
-    ax[1].set_ylabel("N")
-    ax[2].set_ylabel("N")
-    ax[3].set_ylabel("psi'/Omega")
-    ax[3].set_xlabel("time (s)  (vertical line: tFail)")
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+        a.set_ylabel(ylabel)
+    ax[-1].set_xlabel("time (s)  (vertical line: tFail)")
+    return save_figure(fig, path)

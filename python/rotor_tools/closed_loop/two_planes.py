@@ -21,6 +21,7 @@ from ..fmi import model_defaults, save_csv
 from ..paths import CLOSED_LOOP_OUT, require
 from .master import max_difference, run_container, run_loop
 from .metrics import CENTRED_FRACTION, bearing_station, figures
+from .plot import finish_time_panels
 from .ssp import run_ssp
 from .system import COMMUNICATION_STEP, STOP_TIME, TWO_PLANES
 
@@ -90,18 +91,7 @@ def plot(runs, path, ctrl: dict):
             ax[1].plot(t, r[f"{name}.N"], label=f"{name} N {label}")
         ax[2].plot(t, r["rotor.betaX"] * 1e3, label=f"betaX {label}")
         ax[2].plot(t, r["rotor.betaY"] * 1e3, label=f"betaY {label}")
-    for a in ax:
-        a.axvline(ctrl["tFail"], color="k", lw=0.5)
-        a.legend(fontsize=7, loc="upper left")
-    ax[0].set_ylabel("|r| / c")
-    ax[1].set_ylabel("N")
-    ax[2].set_ylabel("tilt (mrad)")
-    ax[2].set_xlabel("time (s)  (vertical line: tFail)")
-    fig.tight_layout()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return finish_time_panels(fig, ax, ctrl["tFail"], ("|r| / c", "N", "tilt (mrad)"), path)
 
 
 def main(argv=None):
