@@ -11,7 +11,7 @@ from xml.etree import ElementTree as ET
 import numpy as np
 import pytest
 
-from rotor_tools.closed_loop import container, ssp, two_planes
+from rotor_tools.closed_loop import container, linear, ssp, two_planes
 from rotor_tools.closed_loop.master import run_container, run_loop
 from rotor_tools.closed_loop.system import (GRAVITY, PLANE_SHARE, TWO_PLANES,
                                             resting_on_two_bearings)
@@ -78,18 +78,24 @@ def test_the_loop_levitates_and_the_power_failure_touches_both_bearings():
         assert f.nmax_after_fail > weight / 2, name
 
 
-def _free_decay(h: float, controller: dict, own_ambs: bool, damping: float) -> np.ndarray:
-    """0.03 s of the levitated rotor (no gravity, no unbalance, spinning at 500 rad/s) started
-    with both modes excited: the axis shifted by 0.1 c in x and tilted so that AMB B's station
-    is 0.08 c off in y; the plant's own AMBs on (own_ambs) or off, each with d = damping."""
+def _free_decay_start(own_ambs: bool, damping: float) -> dict:
+    """The plant's start of a free decay (no gravity, no unbalance) with both modes excited: the
+    axis shifted by 0.1 c in x and tilted so that AMB B's station is 0.08 c off in y; the plant's
+    own AMBs on (own_ambs) or off, each with d = damping."""
     rotor = model_defaults(TWO_PLANES.plant_fmu)
     c = rotor["bearingA.clearance"]
-    start = {"gravity": 0.0, "rotor.e": 0.0, "ambA.active": own_ambs, "ambB.active": own_ambs,
-             "ambA.d": damping, "ambB.d": damping,
-             "rotor.x": 0.1 * c, "rotor.y": 0.0, "rotor.betaX": -0.08 * c / rotor["ambB.z"],
-             "rotor.betaY": 0.0}
-    ctrl = {"drive.OmegaStart": 500.0, "drive.OmegaEnd": 500.0, **controller}
-    return run_loop(TWO_PLANES, h, 0.03, rotor=start, controller=ctrl)
+    return {"gravity": 0.0, "rotor.e": 0.0, "ambA.active": own_ambs, "ambB.active": own_ambs,
+            "ambA.d": damping, "ambB.d": damping,
+            "rotor.x": 0.1 * c, "rotor.y": 0.0, "rotor.betaX": -0.08 * c / rotor["ambB.z"],
+            "rotor.betaY": 0.0}
+
+
+def _free_decay(h: float, controller: dict, own_ambs: bool, damping: float,
+                omega: float = 500.0, scheme: str = "gauss-seidel") -> np.ndarray:
+    """0.03 s of the levitated rotor spinning at omega from _free_decay_start."""
+    ctrl = {"drive.OmegaStart": omega, "drive.OmegaEnd": omega, **controller}
+    return run_loop(TWO_PLANES, h, 0.03, scheme=scheme, rotor=_free_decay_start(own_ambs, damping),
+                    controller=ctrl)
 
 
 def test_two_pd_controllers_are_the_plants_own_spring_damper_ambs(rotor):
@@ -125,6 +131,78 @@ def test_two_pd_controllers_are_the_plants_own_spring_damper_ambs(rotor):
           f"{errors[0]:.3e} (h 1e-5 s), {errors[1]:.3e} (h 5e-6 s)")
     assert errors[1] < 0.02
     assert 0.45 < errors[1] / errors[0] < 0.55
+
+
+# The fitted whirl modes of the free decay against the sampled loop's eigenvalues, relative.
+# The loop is linear (no contact, no saturation: the forces stay below 80 N of Fmax = 300 N) and
+# its one-step map is the plant's held step, which the FMU integrates to solver.rtol = 1e-8
+# relative per step: a relative perturbation d of the map moves ln(mu) by about kappa d, so
+# lambda = ln(mu)/h by kappa d/h = kappa 2e-4 1/s, 2e-7 kappa of |lambda| >= 890 1/s, with kappa
+# the eigenvalue's condition number (a few); the matrix-pencil fit of noise-free samples adds
+# round-off. 1e-5 leaves a margin of 10 over kappa = 5.
+DECAY_TOLERANCE = 1e-5
+DECAY_WINDOW = (0.0, 0.015)  # s: 300 samples; the faster conical mode falls to 1e-6 by its end
+
+
+@pytest.mark.parametrize("omega,law,scheme", [(0.0, "PID", "gauss-seidel"), (500.0, "PID", "gauss-seidel"),
+                                               (0.0, "PD", "gauss-seidel"), (500.0, "PD", "gauss-seidel"),
+                                               (500.0, "PID", "jacobi")])
+def test_the_levitated_modes_decay_as_the_sampled_linear_loop_predicts(rotor, omega, law, scheme):
+    """The free decay of the levitated loop (no gravity, no unbalance, both modes excited, the
+    Python master at h = 5e-5 s, the plane controllers' kp = 1.2335e6 N/m, kd = 1000 N s/m,
+    Tf = 1e-4 s and their ki = 5e7 N/(m s) (PID) or ki = 0 (PD), spinning at omega): the rate and
+    frequency of the forward and backward whirl of each mode, fitted (matrix pencil) to the
+    cylindrical and the conical coordinate of ambA.x ... ambB.y, are the eigenvalues of the
+    sampled linear loop (closed_loop.linear.sampled_modes: the plant held over each step, the
+    exactly integrated filter, the master's scheme: gauss-seidel, and jacobi, the container's,
+    whose one step older force takes half the damping) to DECAY_TOLERANCE relative (measured
+    1e-12). At omega = 500 rad/s the conical pair splits by the gyroscopic moment (forward
+    faster and more damped)."""
+    controller = {"ki": 0.0} if law == "PD" else {}
+    r = _free_decay(H, controller, own_ambs=False, damping=1000.0, omega=omega, scheme=scheme)
+    plant = dict(rotor, **_free_decay_start(own_ambs=False, damping=1000.0))
+    params = two_planes.controller_parameters(controller)
+    predicted = linear.sampled_modes(plant, params, omega, H, scheme)
+    fitted = two_planes.fitted_whirl_modes(r, plant, *DECAY_WINDOW, scheme)
+    assert set(fitted) == set(predicted) == {(s, w) for s in ("cylindrical", "conical")
+                                             for w in ("forward", "backward")}
+    for key, mode in sorted(predicted.items()):
+        lam = fitted[key]
+        rate, frequency = -lam.real, abs(lam.imag)
+        print(f"{law} {scheme} omega {omega:g}: {key[0]} {key[1]}: rate {rate:.4f} 1/s (predicted "
+              f"{mode.rate:.4f}), frequency {frequency:.4f} rad/s (predicted {mode.frequency:.4f}); "
+              f"|d lambda|/|lambda| {abs(lam - mode.eigenvalue) / abs(mode.eigenvalue):.1e}")
+        assert rate == pytest.approx(mode.rate, rel=DECAY_TOLERANCE), key
+        assert frequency == pytest.approx(mode.frequency, rel=DECAY_TOLERANCE), key
+    split = predicted[("conical", "forward")].frequency - predicted[("conical", "backward")].frequency
+    if omega == 0.0:
+        assert split == pytest.approx(0.0, abs=1e-9 * predicted[("conical", "forward")].frequency)
+    else:  # about I_p omega / I_t = 29 rad/s, well above the tolerance's 0.01 rad/s
+        assert split > 30.0
+
+
+def test_the_hold_explains_the_sampled_rates(rotor):
+    """Why a continuous prediction misses the sampled loop's rates (the plane PID, h = 5e-5 s,
+    Tf = 1e-4 s, 500 rad/s): the law as written, kp + ki/s + kd s/(Tf s + 1), predicts rates 23 %
+    (cylindrical) and 27 % (conical) below the sampled loop's. The hold makes the exactly
+    integrated filter's derivative gain g = (h/Tf)/(1 - e^(-h/Tf)) = 1.271 times kd and delays
+    the force by h/2 (linear.py's docstring): with both, the continuous loop is the sampled one
+    to 1 % on every rate and frequency (the remainder is second order, (h |lambda|)^2 = 0.5 %
+    for the conical mode)."""
+    plant = dict(rotor, **_free_decay_start(own_ambs=False, damping=1000.0))
+    params = two_planes.controller_parameters()
+    g = linear.Law.of(params).derivative_gain_of_the_hold(H)
+    assert g == pytest.approx(0.5 / (1 - math.exp(-0.5)), rel=1e-12)
+    sampled = linear.sampled_modes(plant, params, 500.0, H)
+    as_written = linear.continuous_modes(plant, params, 500.0)
+    held = linear.continuous_modes(plant, params, 500.0, derivative_gain=g, delay=H / 2)
+    for key, mode in sorted(sampled.items()):
+        print(f"{key}: sampled {mode.rate:.2f} 1/s {mode.frequency:.2f} rad/s; as written "
+              f"{as_written[key].rate:.2f}, {as_written[key].frequency:.2f}; with g and h/2 "
+              f"{held[key].rate:.2f}, {held[key].frequency:.2f}")
+        assert as_written[key].rate < 0.8 * mode.rate, key
+        assert held[key].rate == pytest.approx(mode.rate, rel=0.01), key
+        assert held[key].frequency == pytest.approx(mode.frequency, rel=0.01), key
 
 
 def test_the_plane_gains_are_half_the_planar_controllers():

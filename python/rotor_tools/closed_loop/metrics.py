@@ -124,3 +124,25 @@ def summary(r: np.ndarray, controller: dict, c: float) -> Summary:
         min_whirl_ratio=lift.min_whirl_ratio_after_fail,
     )
 
+
+
+def exponential_fit(t: np.ndarray, s: np.ndarray, order: int) -> list[tuple[complex, complex]]:
+    """The sum of `order` exponentials s(t) ≈ Σ_k c_k e^(λ_k (t − t_0)) closest to the (complex)
+    samples s on the uniform grid t, by the matrix-pencil method: the Hankel matrix of the
+    samples is U Σ V^H; the transpose W of the leading `order` rows of V^H is shift-invariant, so
+    the eigenvalues of W₁⁺ W₂ (W without its last, without its first row) are q_k = e^(λ_k Δt);
+    the c_k follow by least squares. Returns [(λ_k, c_k)], the largest |c_k| first. Samples of at
+    most `order` exponentials are fitted exactly (to round-off)."""
+    t = np.asarray(t, dtype=float)
+    s = np.asarray(s, dtype=complex)
+    dt = t[1] - t[0]
+    if not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0.0):
+        raise ValueError("exponential_fit needs a uniform time grid")
+    rows = len(s) // 2
+    hankel = np.array([s[i:i + len(s) - rows] for i in range(rows + 1)])
+    # The rows of V^H span those of [q_k^j]: its transpose (not V) is shift-invariant.
+    v = np.linalg.svd(hankel, full_matrices=False)[2][:order].T
+    q = np.linalg.eigvals(np.linalg.pinv(v[:-1]) @ v[1:])
+    lam = np.log(q) / dt
+    amplitudes = np.linalg.lstsq(np.exp(np.outer(t - t[0], lam)), s, rcond=None)[0]
+    return sorted(zip(lam.tolist(), amplitudes.tolist()), key=lambda p: -abs(p[1]))

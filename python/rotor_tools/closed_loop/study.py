@@ -23,6 +23,7 @@ import numpy as np
 from ..fmi import model_defaults
 from ..paths import CONTROLLER_FMU, ROTOR_FMU, require
 from .master import run_python_loop
+from .linear import Law, hold, sampled_loop
 from .metrics import figures
 
 
@@ -53,26 +54,12 @@ def bisect(scheme: str, ctrl: dict, c: float, lo: float, hi: float, rel=0.02) ->
 
 def linear_spectral_radius(p: dict, m: float, h: float, scheme: str) -> float:
     """Spectral radius of the sampled loop: free mass m, force held over each step, the law of
-    models/amb_controller/src/pid.rs (no saturation), one axis."""
-    kp, kd, ki, tf = p["kp"], p["kd"], p["ki"], p["Tf"]
-    a = math.exp(-h / tf)
-    size = 4 if scheme == "gauss-seidel" else 5
-    M = np.zeros((size, size))
-    for j in range(size):
-        s = np.zeros(size)
-        s[j] = 1.0
-        if scheme == "gauss-seidel":
-            x, v, i, z = s
-            e = -x
-            f = kp * e + ki * i + kd * (e - z) / tf
-            M[:, j] = [x + v * h + f * h * h / (2 * m), v + f * h / m, i + e * h, e + (z - e) * a]
-        else:  # the force from the previous error ep, with i, z already advanced by it
-            x, v, i, z, ep = s
-            f = kp * ep + ki * i + kd * (ep - z) / tf
-            e = -x
-            M[:, j] = [x + v * h + f * h * h / (2 * m), v + f * h / m, i + e * h,
-                       e + (z - e) * a, e]
-    return float(max(abs(np.linalg.eigvals(M))))
+    models/amb_controller/src/pid.rs (no saturation), one axis (linear.sampled_loop)."""
+    a = np.array([[0.0, 1.0], [0.0, 0.0]], dtype=complex)
+    b = np.array([[0.0], [1.0 / m]], dtype=complex)
+    ad, bd = hold(a, b, h)
+    loop = sampled_loop(ad, bd, np.array([[1.0, 0.0]], dtype=complex), [Law.of(p)], h, scheme)
+    return float(max(abs(np.linalg.eigvals(loop))))
 
 
 def linear_limit(p, m, scheme, lo=1e-6, hi=2e-3):

@@ -20,7 +20,8 @@ import numpy as np
 from ..fmi import model_defaults, save_csv
 from ..paths import CLOSED_LOOP_OUT, require
 from .master import max_difference, run_container, run_loop
-from .metrics import CENTRED_FRACTION, bearing_station, figures
+from .linear import WHIRL_DAMPING_RATIO
+from .metrics import CENTRED_FRACTION, bearing_station, exponential_fit, figures
 from .plot import finish_time_panels
 from .ssp import run_ssp
 from .system import COMMUNICATION_STEP, STOP_TIME, TWO_PLANES
@@ -57,6 +58,42 @@ def station_figures(r, ctrl: dict, t_centred: float) -> dict:
 def sensor_difference(a, b, t0=-np.inf, t1=np.inf) -> float:
     """Largest |a - b| of the four AMB-station coordinates over [t0, t1) (m)."""
     return max(max_difference(a, b, name, t0, t1) for name in SENSORS)
+
+
+# The fit of the levitated loop's free decay (docs/closed-loop.md, "The modes of the levitated
+# loop"): each modal coordinate carries four of the loop's exponentials (linear.py): its forward
+# and its backward whirl, the derivative filter's mode (about 1/Tf) and the integral's (ki > 0);
+# the jacobi scheme's published force is a fifth state.
+FIT_ORDER = {"gauss-seidel": 4, "jacobi": 5}
+
+
+def modal_coordinates(r, rotor: dict) -> dict[str, np.ndarray]:
+    """The cylindrical and the conical coordinate of a recorded run, complex (x + i y), from the
+    AMB stations' outputs u_A = ambA.x + i ambA.y and u_B: the axis at the mass centre
+    u = (z_B u_A − z_A u_B)/(z_B − z_A), which is (u_A + u_B)/2 for z_A = −z_B, and
+    (u_B − u_A)/2 = (z_B − z_A) Φ/2 (u(z) = u + z Φ, docs/two-planes.md section 1)."""
+    za, zb = rotor["ambA.z"], rotor["ambB.z"]
+    ua = r["ambA.x"] + 1j * r["ambA.y"]
+    ub = r["ambB.x"] + 1j * r["ambB.y"]
+    return {"cylindrical": (zb * ua - za * ub) / (zb - za), "conical": (ub - ua) / 2}
+
+
+def fitted_whirl_modes(r, rotor: dict, t0: float, t1: float,
+                       scheme: str = "gauss-seidel") -> dict[tuple[str, str], complex]:
+    """{(shape, whirl): λ} fitted to a recorded free decay over [t0, t1) of the master's `scheme`:
+    per modal coordinate the FIT_ORDER[scheme] exponentials of metrics.exponential_fit, of which the oscillating one
+    (damping ratio below linear.WHIRL_DAMPING_RATIO) of the largest amplitude with Im λ > 0 is
+    the forward whirl and with Im λ < 0 the backward whirl (the complex coordinate's sign of the
+    frequency is the sense of the whirl, docs/two-planes.md section 4)."""
+    t = r["time"]
+    window = (t >= t0 - 1e-12) & (t < t1 - 1e-12)
+    found = {}
+    for shape, s in modal_coordinates(r, rotor).items():
+        for lam, _ in exponential_fit(t[window], s[window], FIT_ORDER[scheme]):
+            if abs(lam) == 0 or -lam.real / abs(lam) >= WHIRL_DAMPING_RATIO:
+                continue
+            found.setdefault((shape, "forward" if lam.imag > 0 else "backward"), lam)
+    return found
 
 
 def _ms(t: float) -> str:
