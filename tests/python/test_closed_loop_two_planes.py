@@ -134,12 +134,13 @@ def test_two_pd_controllers_are_the_plants_own_spring_damper_ambs(rotor):
 
 
 # The fitted whirl modes of the free decay against the sampled loop's eigenvalues, relative.
-# The loop is linear (no contact, no saturation: the forces stay below 80 N of Fmax = 300 N) and
-# its one-step map is the plant's held step, which the FMU integrates to solver.rtol = 1e-8
-# relative per step: a relative perturbation d of the map moves ln(mu) by about kappa d, so
-# lambda = ln(mu)/h by kappa d/h = kappa 2e-4 1/s, 2e-7 kappa of |lambda| >= 890 1/s, with kappa
-# the eigenvalue's condition number (a few); the matrix-pencil fit of noise-free samples adds
-# round-off. 1e-5 leaves a margin of 10 over kappa = 5.
+# The loop is linear (no contact, no saturation: every axis' force stays within 38 N of
+# Fmax = 300 N), and its one-step map is the plant's step with the forces held, which the FMU
+# integrates to solver.rtol = 1e-8 relative: a relative perturbation d of the map moves ln(mu) by
+# about kappa d (kappa: the eigenvalue's condition number), so lambda = ln(mu)/h by kappa d/h =
+# kappa 2e-4 1/s, 2.3e-7 kappa of |lambda| >= 880 1/s; the matrix pencil fits noise-free samples
+# to round-off. 1e-5 holds for kappa up to 40 (measured: 1e-12, the integrator's actual error on
+# this smooth linear motion being far below rtol).
 DECAY_TOLERANCE = 1e-5
 DECAY_WINDOW = (0.0, 0.015)  # s: 300 samples; the faster conical mode falls to 1e-6 by its end
 
@@ -164,6 +165,7 @@ def test_the_levitated_modes_decay_as_the_sampled_linear_loop_predicts(rotor, om
     params = two_planes.controller_parameters(controller)
     predicted = linear.sampled_modes(plant, params, omega, H, scheme)
     fitted = two_planes.fitted_whirl_modes(r, plant, *DECAY_WINDOW, scheme)
+    assert r["bearingA.count"][-1] == r["bearingB.count"][-1] == 0, "no contact: the loop is linear"
     assert set(fitted) == set(predicted) == {(s, w) for s in ("cylindrical", "conical")
                                              for w in ("forward", "backward")}
     for key, mode in sorted(predicted.items()):
@@ -183,26 +185,32 @@ def test_the_levitated_modes_decay_as_the_sampled_linear_loop_predicts(rotor, om
 
 def test_the_hold_explains_the_sampled_rates(rotor):
     """Why a continuous prediction misses the sampled loop's rates (the plane PID, h = 5e-5 s,
-    Tf = 1e-4 s, 500 rad/s): the law as written, kp + ki/s + kd s/(Tf s + 1), predicts rates 23 %
-    (cylindrical) and 27 % (conical) below the sampled loop's. The hold makes the exactly
-    integrated filter's derivative gain g = (h/Tf)/(1 - e^(-h/Tf)) = 1.271 times kd and delays
-    the force by h/2 (linear.py's docstring): with both, the continuous loop is the sampled one
-    to 1 % on every rate and frequency (the remainder is second order, (h |lambda|)^2 = 0.5 %
-    for the conical mode)."""
+    Tf = 1e-4 s, at 0 and 500 rad/s): the law as written, kp + ki/s + kd s/(Tf s + 1), alone or
+    behind the hold's delay h/2 (the cylindrical rate 288.6 1/s: the 289 1/s an earlier,
+    continuous prediction gave against the fitted 386), predicts rates more than 20 % below the
+    sampled loop's. The exactly integrated filter sees the error held at the step's start: its
+    derivative gain is g = (h/Tf)/(1 - e^(-h/Tf)) = 1.271 times kd (linear.py's docstring). With
+    g and h/2 the continuous loop is the sampled one to 1 % on every rate and frequency (the
+    remainder is second order in h: (h |lambda|)^2 = 0.45 % for the conical mode; measured
+    0.46 % at most)."""
     plant = dict(rotor, **_free_decay_start(own_ambs=False, damping=1000.0))
     params = two_planes.controller_parameters()
     g = linear.Law.of(params).derivative_gain_of_the_hold(H)
     assert g == pytest.approx(0.5 / (1 - math.exp(-0.5)), rel=1e-12)
-    sampled = linear.sampled_modes(plant, params, 500.0, H)
-    as_written = linear.continuous_modes(plant, params, 500.0)
-    held = linear.continuous_modes(plant, params, 500.0, derivative_gain=g, delay=H / 2)
-    for key, mode in sorted(sampled.items()):
-        print(f"{key}: sampled {mode.rate:.2f} 1/s {mode.frequency:.2f} rad/s; as written "
-              f"{as_written[key].rate:.2f}, {as_written[key].frequency:.2f}; with g and h/2 "
-              f"{held[key].rate:.2f}, {held[key].frequency:.2f}")
-        assert as_written[key].rate < 0.8 * mode.rate, key
-        assert held[key].rate == pytest.approx(mode.rate, rel=0.01), key
-        assert held[key].frequency == pytest.approx(mode.frequency, rel=0.01), key
+    for omega in (0.0, 500.0):
+        sampled = linear.sampled_modes(plant, params, omega, H)
+        as_written = linear.continuous_modes(plant, params, omega)
+        delayed = linear.continuous_modes(plant, params, omega, delay=H / 2)
+        held = linear.continuous_modes(plant, params, omega, derivative_gain=g, delay=H / 2)
+        for key, mode in sorted(sampled.items()):
+            print(f"omega {omega:g} {key}: sampled {mode.rate:.2f} 1/s {mode.frequency:.2f} rad/s; "
+                  f"as written {as_written[key].rate:.2f}, {as_written[key].frequency:.2f}; "
+                  f"with h/2 {delayed[key].rate:.2f}, {delayed[key].frequency:.2f}; "
+                  f"with g and h/2 {held[key].rate:.2f}, {held[key].frequency:.2f}")
+            assert as_written[key].rate < 0.8 * mode.rate, key
+            assert delayed[key].rate < 0.8 * mode.rate, key
+            assert held[key].rate == pytest.approx(mode.rate, rel=0.01), key
+            assert held[key].frequency == pytest.approx(mode.frequency, rel=0.01), key
 
 
 def test_the_plane_gains_are_half_the_planar_controllers():

@@ -14,7 +14,8 @@ The two-plane system (docs/closed-loop.md, "Two planes"), system.TWO_PLANES:
                                                   ControllerA.drive.Omega -> drive.Omega
 
 Modules: system (links, recorded outputs, start values: the Loop of each system), controller (the law in Python),
-master (the Python loop and the container run), metrics (the figures and the summary of a run); the command
+master (the Python loop and the container run), metrics (the figures and the summary of a run, the
+exponential fit of a free decay), linear (the linearised loop's modes, sampled and continuous); the command
 lines: run (Python loop, plot), two_planes (the two-plane loop's runs), container (fmucontainer),
 ssp (SSP archive, fmpy's SSP master), study (communication step). This package re-exports the first four, e.g.
 `from rotor_tools import closed_loop as cl; cl.run_python_loop(5e-5, 0.1)`.

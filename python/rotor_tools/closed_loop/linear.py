@@ -114,7 +114,7 @@ def plant(rotor: dict, omega: float) -> tuple[np.ndarray, np.ndarray, np.ndarray
     a[0:2, 2:4] = np.eye(2)
     a[3, 3] = 1j * ip * omega / it
     for j, s in enumerate(STATIONS):
-        if rotor.get(f"{s}.active", False):
+        if rotor[f"{s}.active"]:
             a[2:4, 0:2] -= inverse_mass @ np.outer(lever[:, j], c[j, :2]) * rotor[f"{s}.k"]
             a[2:4, 2:4] -= inverse_mass @ np.outer(lever[:, j], c[j, :2]) * rotor[f"{s}.d"]
     b = np.zeros((4, 2), dtype=complex)
