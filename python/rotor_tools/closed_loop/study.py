@@ -22,8 +22,8 @@ import numpy as np
 
 from ..fmi import model_defaults
 from ..paths import CONTROLLER_FMU, ROTOR_FMU, require
-from .master import run_python_loop
 from .linear import Law, hold, sampled_loop
+from .master import run_python_loop
 from .metrics import figures
 
 

@@ -1,6 +1,7 @@
 """The two-plane closed loop (docs/closed-loop.md, "Two planes"): RotorTwoBearings levitated by
 one AmbController per AMB plane (system.TWO_PLANES), run by the Python master, the FMU container
-and fmpy's SSP master, summarised per bearing station and compared.
+and fmpy's SSP master, summarised per bearing station and compared; and the modal coordinates
+of a free decay with their fitted whirl modes ("The modes of the levitated loop").
 
 Usage: python -m rotor_tools.closed_loop.two_planes [--step 5e-5] [--stop 0.8] [--container] [--ssp]
        (--container: also run out/closed-loop/RotorTwoBearingsWithControllers.fmu and the Python
@@ -19,8 +20,8 @@ import numpy as np
 
 from ..fmi import model_defaults, save_csv
 from ..paths import CLOSED_LOOP_OUT, require
-from .master import max_difference, run_container, run_loop
 from .linear import WHIRL_DAMPING_RATIO
+from .master import max_difference, run_container, run_loop
 from .metrics import CENTRED_FRACTION, bearing_station, exponential_fit, figures
 from .plot import finish_time_panels
 from .ssp import run_ssp
