@@ -133,6 +133,29 @@ def test_two_pd_controllers_are_the_plants_own_spring_damper_ambs(rotor):
     assert 0.45 < errors[1] / errors[0] < 0.55
 
 
+def test_the_linear_plant_has_the_rotors_modes(rotor):
+    """closed_loop.linear's plant with the plant's own AMBs (k = 1.2335e6 N/m each, d = 0) and
+    no controller, at 857 rad/s: the cylindrical whirls at sqrt(sum k / m) and the conical ones
+    at the roots of I_t w^2 -/+ I_p Omega w - k_theta = 0, forward the higher (docs/two-planes.md
+    section 4, row 24: 1230.117 and 1179.706 rad/s), undamped; 1e-9 relative (the eigenvalue
+    solver's round-off)."""
+    plant = dict(rotor, **{"ambA.d": 0.0, "ambB.d": 0.0})
+    omega, m, it, ip = 857.0, rotor["rotor.m"], rotor["rotor.It"], rotor["rotor.Ip"]
+    k = rotor["ambA.k"] + rotor["ambB.k"]
+    k_theta = rotor["ambA.k"] * rotor["ambA.z"] ** 2 + rotor["ambB.k"] * rotor["ambB.z"] ** 2
+    root = math.sqrt((ip * omega) ** 2 + 4 * it * k_theta)
+    expected = {("cylindrical", "forward"): math.sqrt(k / m), ("cylindrical", "backward"): math.sqrt(k / m),
+                ("conical", "forward"): (ip * omega + root) / (2 * it),
+                ("conical", "backward"): (root - ip * omega) / (2 * it)}
+    modes = linear.continuous_modes(plant, {"kp": 0.0, "kd": 0.0, "ki": 0.0, "Tf": 1e-4}, omega)
+    assert set(modes) == set(expected)
+    for key, frequency in expected.items():
+        assert modes[key].frequency == pytest.approx(frequency, rel=1e-9), key
+        assert abs(modes[key].rate) < 1e-9 * frequency, key
+    assert expected[("conical", "forward")] == pytest.approx(1230.117, abs=1e-3)
+    assert expected[("conical", "backward")] == pytest.approx(1179.706, abs=1e-3)
+
+
 # The fitted whirl modes of the free decay against the sampled loop's eigenvalues, relative.
 # The loop is linear (no contact, no saturation: every axis' force stays within 38 N of
 # Fmax = 300 N), and its one-step map is the plant's step with the forces held, which the FMU
