@@ -11,7 +11,7 @@ from xml.etree import ElementTree as ET
 import numpy as np
 import pytest
 
-from rotor_tools.closed_loop import container, ssp, two_planes
+from rotor_tools.closed_loop import container, linear, ssp, two_planes
 from rotor_tools.closed_loop.master import run_container, run_loop
 from rotor_tools.closed_loop.system import (GRAVITY, PLANE_SHARE, TWO_PLANES,
                                             resting_on_two_bearings)
@@ -78,18 +78,24 @@ def test_the_loop_levitates_and_the_power_failure_touches_both_bearings():
         assert f.nmax_after_fail > weight / 2, name
 
 
-def _free_decay(h: float, controller: dict, own_ambs: bool, damping: float) -> np.ndarray:
-    """0.03 s of the levitated rotor (no gravity, no unbalance, spinning at 500 rad/s) started
-    with both modes excited: the axis shifted by 0.1 c in x and tilted so that AMB B's station
-    is 0.08 c off in y; the plant's own AMBs on (own_ambs) or off, each with d = damping."""
+def _free_decay_start(own_ambs: bool, damping: float) -> dict:
+    """The plant's start of a free decay (no gravity, no unbalance) with both modes excited: the
+    axis shifted by 0.1 c in x and tilted so that AMB B's station is 0.08 c off in y; the plant's
+    own AMBs on (own_ambs) or off, each with d = damping."""
     rotor = model_defaults(TWO_PLANES.plant_fmu)
     c = rotor["bearingA.clearance"]
-    start = {"gravity": 0.0, "rotor.e": 0.0, "ambA.active": own_ambs, "ambB.active": own_ambs,
-             "ambA.d": damping, "ambB.d": damping,
-             "rotor.x": 0.1 * c, "rotor.y": 0.0, "rotor.betaX": -0.08 * c / rotor["ambB.z"],
-             "rotor.betaY": 0.0}
-    ctrl = {"drive.OmegaStart": 500.0, "drive.OmegaEnd": 500.0, **controller}
-    return run_loop(TWO_PLANES, h, 0.03, rotor=start, controller=ctrl)
+    return {"gravity": 0.0, "rotor.e": 0.0, "ambA.active": own_ambs, "ambB.active": own_ambs,
+            "ambA.d": damping, "ambB.d": damping,
+            "rotor.x": 0.1 * c, "rotor.y": 0.0, "rotor.betaX": -0.08 * c / rotor["ambB.z"],
+            "rotor.betaY": 0.0}
+
+
+def _free_decay(h: float, controller: dict, own_ambs: bool, damping: float,
+                omega: float = 500.0, scheme: str = "gauss-seidel") -> np.ndarray:
+    """0.03 s of the levitated rotor spinning at omega from _free_decay_start."""
+    ctrl = {"drive.OmegaStart": omega, "drive.OmegaEnd": omega, **controller}
+    return run_loop(TWO_PLANES, h, 0.03, scheme=scheme, rotor=_free_decay_start(own_ambs, damping),
+                    controller=ctrl)
 
 
 def test_two_pd_controllers_are_the_plants_own_spring_damper_ambs(rotor):
@@ -125,6 +131,109 @@ def test_two_pd_controllers_are_the_plants_own_spring_damper_ambs(rotor):
           f"{errors[0]:.3e} (h 1e-5 s), {errors[1]:.3e} (h 5e-6 s)")
     assert errors[1] < 0.02
     assert 0.45 < errors[1] / errors[0] < 0.55
+
+
+def test_the_linear_plant_has_the_rotors_modes(rotor):
+    """closed_loop.linear's plant with the plant's own AMBs (k = 1.2335e6 N/m each, d = 0) and
+    no controller, at 857 rad/s: the cylindrical whirls at sqrt(sum k / m) and the conical ones
+    at the roots of I_t w^2 -/+ I_p Omega w - k_theta = 0, forward the higher (docs/two-planes.md
+    section 4, row 24: 1230.117 and 1179.706 rad/s), undamped; 1e-9 relative (the eigenvalue
+    solver's round-off)."""
+    plant = dict(rotor, **{"ambA.d": 0.0, "ambB.d": 0.0})
+    omega, m, it, ip = 857.0, rotor["rotor.m"], rotor["rotor.It"], rotor["rotor.Ip"]
+    k = rotor["ambA.k"] + rotor["ambB.k"]
+    k_theta = rotor["ambA.k"] * rotor["ambA.z"] ** 2 + rotor["ambB.k"] * rotor["ambB.z"] ** 2
+    root = math.sqrt((ip * omega) ** 2 + 4 * it * k_theta)
+    expected = {("cylindrical", "forward"): math.sqrt(k / m), ("cylindrical", "backward"): math.sqrt(k / m),
+                ("conical", "forward"): (ip * omega + root) / (2 * it),
+                ("conical", "backward"): (root - ip * omega) / (2 * it)}
+    modes = linear.continuous_modes(plant, {"kp": 0.0, "kd": 0.0, "ki": 0.0, "Tf": 1e-4}, omega)
+    assert set(modes) == set(expected)
+    for key, frequency in expected.items():
+        assert modes[key].frequency == pytest.approx(frequency, rel=1e-9), key
+        assert abs(modes[key].rate) < 1e-9 * frequency, key
+    assert expected[("conical", "forward")] == pytest.approx(1230.117, abs=1e-3)
+    assert expected[("conical", "backward")] == pytest.approx(1179.706, abs=1e-3)
+
+
+# The fitted whirl modes of the free decay against the sampled loop's eigenvalues, relative.
+# The loop is linear (no contact, no saturation: every axis' force stays within 38 N of
+# Fmax = 300 N), and its one-step map is the plant's step with the forces held, which the FMU
+# integrates to solver.rtol = 1e-8 relative: a relative perturbation d of the map moves ln(mu) by
+# about kappa d (kappa: the eigenvalue's condition number), so lambda = ln(mu)/h by kappa d/h =
+# kappa 2e-4 1/s, 2.3e-7 kappa of |lambda| >= 880 1/s; the matrix pencil fits noise-free samples
+# to round-off. 1e-5 holds for kappa up to 40 (measured: 1e-12, the integrator's actual error on
+# this smooth linear motion being far below rtol).
+DECAY_TOLERANCE = 1e-5
+DECAY_WINDOW = (0.0, 0.015)  # s: 300 samples; the faster conical mode falls to 1e-6 by its end
+
+
+@pytest.mark.parametrize("omega,law,scheme", [(0.0, "PID", "gauss-seidel"), (500.0, "PID", "gauss-seidel"),
+                                               (0.0, "PD", "gauss-seidel"), (500.0, "PD", "gauss-seidel"),
+                                               (500.0, "PID", "jacobi")])
+def test_the_levitated_modes_decay_as_the_sampled_linear_loop_predicts(rotor, omega, law, scheme):
+    """The free decay of the levitated loop (no gravity, no unbalance, both modes excited, the
+    Python master at h = 5e-5 s, the plane controllers' kp = 1.2335e6 N/m, kd = 1000 N s/m,
+    Tf = 1e-4 s and their ki = 5e7 N/(m s) (PID) or ki = 0 (PD), spinning at omega): the rate and
+    frequency of the forward and backward whirl of each mode, fitted (matrix pencil) to the
+    cylindrical and the conical coordinate of ambA.x ... ambB.y, are the eigenvalues of the
+    sampled linear loop (closed_loop.linear.sampled_modes: the plant held over each step, the
+    exactly integrated filter, the master's scheme: gauss-seidel, and jacobi, the container's,
+    whose one step older force takes half the damping) to DECAY_TOLERANCE relative (measured
+    1e-12). At omega = 500 rad/s the conical pair splits by the gyroscopic moment (forward
+    faster and more damped)."""
+    controller = {"ki": 0.0} if law == "PD" else {}
+    r = _free_decay(H, controller, own_ambs=False, damping=1000.0, omega=omega, scheme=scheme)
+    plant = dict(rotor, **_free_decay_start(own_ambs=False, damping=1000.0))
+    params = two_planes.controller_parameters(controller)
+    predicted = linear.sampled_modes(plant, params, omega, H, scheme)
+    fitted = two_planes.fitted_whirl_modes(r, plant, *DECAY_WINDOW, scheme)
+    assert r["bearingA.count"][-1] == r["bearingB.count"][-1] == 0, "no contact: the loop is linear"
+    assert set(fitted) == set(predicted) == {(s, w) for s in ("cylindrical", "conical")
+                                             for w in ("forward", "backward")}
+    for key, mode in sorted(predicted.items()):
+        lam = fitted[key]
+        rate, frequency = -lam.real, abs(lam.imag)
+        print(f"{law} {scheme} omega {omega:g}: {key[0]} {key[1]}: rate {rate:.4f} 1/s (predicted "
+              f"{mode.rate:.4f}), frequency {frequency:.4f} rad/s (predicted {mode.frequency:.4f}); "
+              f"|d lambda|/|lambda| {abs(lam - mode.eigenvalue) / abs(mode.eigenvalue):.1e}")
+        assert rate == pytest.approx(mode.rate, rel=DECAY_TOLERANCE), key
+        assert frequency == pytest.approx(mode.frequency, rel=DECAY_TOLERANCE), key
+    split = predicted[("conical", "forward")].frequency - predicted[("conical", "backward")].frequency
+    if omega == 0.0:
+        assert split == pytest.approx(0.0, abs=1e-9 * predicted[("conical", "forward")].frequency)
+    else:  # about I_p omega / I_t = 29 rad/s, well above the tolerance's 0.01 rad/s
+        assert split > 30.0
+
+
+def test_the_hold_explains_the_sampled_rates(rotor):
+    """Why a continuous prediction misses the sampled loop's rates (the plane PID, h = 5e-5 s,
+    Tf = 1e-4 s, at 0 and 500 rad/s): the law as written, kp + ki/s + kd s/(Tf s + 1), alone or
+    behind the hold's delay h/2 (the cylindrical rate 288.6 1/s: the 289 1/s an earlier,
+    continuous prediction gave against the fitted 386), predicts rates more than 20 % below the
+    sampled loop's. The exactly integrated filter sees the error held at the step's start: its
+    derivative gain is g = (h/Tf)/(1 - e^(-h/Tf)) = 1.271 times kd (linear.py's docstring). With
+    g and h/2 the continuous loop is the sampled one to 1 % on every rate and frequency (the
+    remainder is second order in h: (h |lambda|)^2 = 0.45 % for the conical mode; measured
+    0.46 % at most)."""
+    plant = dict(rotor, **_free_decay_start(own_ambs=False, damping=1000.0))
+    params = two_planes.controller_parameters()
+    g = linear.Law.of(params).derivative_gain_of_the_hold(H)
+    assert g == pytest.approx(0.5 / (1 - math.exp(-0.5)), rel=1e-12)
+    for omega in (0.0, 500.0):
+        sampled = linear.sampled_modes(plant, params, omega, H)
+        as_written = linear.continuous_modes(plant, params, omega)
+        delayed = linear.continuous_modes(plant, params, omega, delay=H / 2)
+        held = linear.continuous_modes(plant, params, omega, derivative_gain=g, delay=H / 2)
+        for key, mode in sorted(sampled.items()):
+            print(f"omega {omega:g} {key}: sampled {mode.rate:.2f} 1/s {mode.frequency:.2f} rad/s; "
+                  f"as written {as_written[key].rate:.2f}, {as_written[key].frequency:.2f}; "
+                  f"with h/2 {delayed[key].rate:.2f}, {delayed[key].frequency:.2f}; "
+                  f"with g and h/2 {held[key].rate:.2f}, {held[key].frequency:.2f}")
+            assert as_written[key].rate < 0.8 * mode.rate, key
+            assert delayed[key].rate < 0.8 * mode.rate, key
+            assert held[key].rate == pytest.approx(mode.rate, rel=0.01), key
+            assert held[key].frequency == pytest.approx(mode.frequency, rel=0.01), key
 
 
 def test_the_plane_gains_are_half_the_planar_controllers():
