@@ -162,14 +162,14 @@ model_description::variable_table! {
         BaseType::Real,
         Some("A"),
         &[vr::SENSOR_X],
-        "Control current command in x for a current-driven actuator (controller.output = current): (F - amb.ksEstimate sensor.x) / amb.kiEstimate with F the force command; 0 when the controller outputs forces, and from tFail on (connect to the rotor's amb.ix, amb.model = currents)",
+        "Control current command in x for a current-driven actuator (controller.command = current): (F - amb.ksEstimate sensor.x) / amb.kiEstimate with F the force command; 0 when the controller outputs forces, and from tFail on (connect to the rotor's amb.ix, amb.model = currents)",
     ) => Access::RealOf(|c| c.current_output(0)),
     AMB_IY = 18: output(
         "amb.iy",
         BaseType::Real,
         Some("A"),
         &[vr::SENSOR_Y],
-        "Control current command in y for a current-driven actuator (controller.output = current): (F - amb.ksEstimate sensor.y) / amb.kiEstimate with F the force command; 0 when the controller outputs forces, and from tFail on",
+        "Control current command in y for a current-driven actuator (controller.command = current): (F - amb.ksEstimate sensor.y) / amb.kiEstimate with F the force command; 0 when the controller outputs forces, and from tFail on",
     ) => Access::RealOf(|c| c.current_output(1)),
     // ---- parameters
     KP = 100: real_parameter(
@@ -229,7 +229,7 @@ model_description::variable_table! {
         "Failure time: from the first communication point t >= tFail on, both force commands are 0 (power loss)",
     ) => field!(Real, fail_time),
     OUTPUT = 108: enum_parameter(
-        "controller.output",
+        "controller.command",
         enumeration_index(ENUMERATIONS, OutputKind::ENUMERATION.name),
         OutputKind::Force.code(),
         "What the controller commands: force = 1 (amb.Fx, amb.Fy for the rotor's spring-damper AMB model's force inputs), current = 2 (amb.ix, amb.iy for its current-driven actuator, amb.model = currents)",

@@ -106,7 +106,7 @@ pub struct AmbController {
     fail_time: f64,
     ramp: SpeedRamp,
     drive: DriveGains,
-    /// `controller.output`: the code of an [`OutputKind`] (checked at initialization).
+    /// `controller.command`: the code of an [`OutputKind`] (checked at initialization).
     output: i32,
     /// `amb.kiEstimate`, `amb.ksEstimate`: the current output's conversion.
     conversion: CurrentConversion,
@@ -154,7 +154,7 @@ impl AmbController {
         self.axis_state(axis).command(&self.gains, self.error(axis))
     }
 
-    /// What the controller outputs ([`OutputKind`]; forces while `controller.output` holds
+    /// What the controller outputs ([`OutputKind`]; forces while `controller.command` holds
     /// no code, which initialization refuses).
     pub fn output_kind(&self) -> OutputKind {
         OutputKind::from_code(self.output).unwrap_or(OutputKind::Force)
@@ -215,7 +215,7 @@ impl AmbController {
         self.gains.validate()?;
         if OutputKind::from_code(self.output).is_none() {
             return Err(format!(
-                "controller.output = {} is none of force = 1, current = 2",
+                "controller.command = {} is none of force = 1, current = 2",
                 self.output
             ));
         }
@@ -359,7 +359,7 @@ impl CoSimModel for AmbController {
     }
 
     /// 5: the inputs and parameters in table order ([`access::write_settable`]), then the
-    /// states; 5 added `controller.output`, `amb.kiEstimate` and `amb.ksEstimate`; 4 put the
+    /// states; 5 added `controller.command`, `amb.kiEstimate` and `amb.ksEstimate`; 4 put the
     /// inputs before the parameters; 3 added `sensor.Omega` and the speed loop's integrator.
     const STATE_VERSION: u32 = 5;
 

@@ -658,7 +658,7 @@ fn bad_drive_parameters_are_refused_by_name() {
     );
 }
 
-/// `controller.output` round-trips each code of its type, and initialization refuses a code
+/// `controller.command` round-trips each code of its type, and initialization refuses a code
 /// that is none of them, naming the variable.
 #[test]
 fn the_output_kind_round_trips_and_an_unknown_code_is_refused() {
@@ -671,7 +671,7 @@ fn the_output_kind_round_trips_and_an_unknown_code_is_refused() {
     let mut c = AmbController::new();
     c.set_integer(vr::OUTPUT, 3).unwrap();
     let why = c.exit_initialization().unwrap_err();
-    assert!(why.contains("controller.output = 3"), "{why}");
+    assert!(why.contains("controller.command = 3"), "{why}");
     for (vr, value, name) in [
         (vr::KI_ESTIMATE, 0.0, "amb.kiEstimate"),
         (vr::KS_ESTIMATE, -1.0, "amb.ksEstimate"),
