@@ -110,6 +110,15 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// Real values only.
+    pub const fn reals(reals: &'static [(u32, f64)]) -> Scenario {
+        Scenario {
+            reals,
+            integers: &[],
+            booleans: &[],
+        }
+    }
+
     /// Sets every value through FMI 2.0; panics unless each set is OK.
     pub fn apply(&self, f: &Fmu) {
         for &(vr, value) in self.reals {
@@ -138,6 +147,39 @@ impl Scenario {
 }
 
 impl Subject {
+    /// A library whose suites run a touchdown (the planar and the two-plane rotor): it offers
+    /// Model Exchange, `scenario` has at least 5 contacts (onsets counted by `contacts`) in its
+    /// first 0.05 s, an AMB force of 1e20 N in the Real input `amb_force` cannot be integrated
+    /// (the stress suite's Discard), and a deserialized FMU state continues bit for bit (else
+    /// [`Subject::restarting_from_serialized_states`]).
+    pub const fn touchdown(
+        library: FmuLibrary,
+        variables: &'static [Variable],
+        scenario: Scenario,
+        contacts: &'static [u32],
+        amb_force: u32,
+    ) -> Subject {
+        Subject {
+            library,
+            variables,
+            model_exchange: true,
+            scenario,
+            contacts,
+            min_contacts: 5,
+            discard_input: Some((amb_force, 1e20)),
+            serialized_continues_bit_for_bit: true,
+        }
+    }
+
+    /// This subject with [`Subject::serialized_continues_bit_for_bit`] false: its serialized
+    /// FMU state restarts the integrator (RotorTwoBearings, docs/two-planes.md section 8).
+    pub const fn restarting_from_serialized_states(self) -> Subject {
+        Subject {
+            serialized_continues_bit_for_bit: false,
+            ..self
+        }
+    }
+
     /// The first variable of the table with this causality and base-type kind; panics if
     /// there is none (the suite cannot test that type then).
     pub fn first(&self, causality: Causality, kind: Kind) -> &'static Variable {
@@ -150,6 +192,16 @@ impl Subject {
                     self.library.crate_name
                 )
             })
+    }
+
+    /// The value references of every variable with this causality and base-type kind, in
+    /// the table's order.
+    pub fn value_references(&self, causality: Causality, kind: Kind) -> Vec<u32> {
+        self.variables
+            .iter()
+            .filter(|v| v.causality == causality && kind.holds(&v.base_type))
+            .map(|v| v.value_reference)
+            .collect()
     }
 
     /// The first parameter of this kind that is not a constant, else the first input of it.

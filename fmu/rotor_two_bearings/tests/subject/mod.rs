@@ -6,7 +6,7 @@
 
 use fmi_harness::suite::{Scenario, Subject};
 use fmi_harness::FmuLibrary;
-use rotor_two_bearings::interface::{self, vr};
+use rotor_two_bearings::interface::{vr, VARIABLES};
 
 /// Both auxiliary bearings' radial clearance c (m), the default.
 pub const CLEARANCE: f64 = 3e-4;
@@ -18,17 +18,10 @@ pub const ROTOR: FmuLibrary = FmuLibrary::new("rotor_two_bearings_fmu", rotor_tw
 /// rad/s, the axis released at x = 0.9 c without tilt, so that both stations start at 0.9 c;
 /// an AMB force of 1e20 N at station A cannot be integrated. A serialized state restarts the
 /// integrator (docs/two-planes.md section 8), so it continues to the tolerance only.
-pub const SUBJECT: Subject = Subject {
-    library: ROTOR,
-    variables: interface::VARIABLES,
-    model_exchange: true,
-    scenario: Scenario {
-        reals: &[(vr::DRIVE_OMEGA, 857.0), (vr::ROTOR_X, 0.9 * CLEARANCE)],
-        integers: &[],
-        booleans: &[],
-    },
-    contacts: &[vr::BEARING_A_COUNT, vr::BEARING_B_COUNT],
-    min_contacts: 5,
-    discard_input: Some((vr::AMB_A_FX, 1e20)),
-    serialized_continues_bit_for_bit: false,
-};
+pub const SUBJECT: Subject = Subject::touchdown(ROTOR, VARIABLES, TOUCHDOWN, &ONSETS, vr::AMB_A_FX)
+    .restarting_from_serialized_states();
+
+const TOUCHDOWN: Scenario =
+    Scenario::reals(&[(vr::DRIVE_OMEGA, 857.0), (vr::ROTOR_X, 0.9 * CLEARANCE)]);
+/// Contact onsets in bearing A and in bearing B.
+const ONSETS: [u32; 2] = [vr::BEARING_A_COUNT, vr::BEARING_B_COUNT];
