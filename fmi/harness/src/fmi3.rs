@@ -343,6 +343,34 @@ impl Fmu3 {
         }
     }
 
+    /// After a Co-Simulation step that needs event handling: Event Mode,
+    /// fmi3UpdateDiscreteStates and back to Step Mode, each OK (asserted); what
+    /// fmi3UpdateDiscreteStates returned.
+    pub fn handle_event(&self) -> Discrete {
+        assert_eq!(self.enter_event_mode(), OK, "{:#?}", self.log.take());
+        let discrete = self.update_discrete_states();
+        assert_eq!(discrete.status, OK, "{:#?}", self.log.take());
+        assert_eq!(self.enter_step_mode(), OK, "{:#?}", self.log.take());
+        discrete
+    }
+
+    /// Co-Simulation with early return from `t` to `t_end`, every step asked to reach `t_end`
+    /// and every event handled ([`Fmu3::handle_event`]): the times at which a step returned
+    /// for an event. Every step must be OK (asserted).
+    pub fn early_return_events(&self, mut t: f64, t_end: f64) -> Vec<f64> {
+        let mut events = Vec::new();
+        while t < t_end {
+            let step = self.do_step(t, t_end - t);
+            assert_eq!(step.status, OK, "{:#?}", self.log.take());
+            if step.event_handling_needed {
+                events.push(step.last_successful_time);
+                self.handle_event();
+            }
+            t = step.last_successful_time;
+        }
+        events
+    }
+
     typed_access! {
         get_float64, set_float64: fmi3GetFloat64, fmi3SetFloat64, f64 = f64::NAN;
         get_int32, set_int32: fmi3GetInt32, fmi3SetInt32, i32 = i32::MIN;

@@ -6,30 +6,25 @@
 //!
 //! Run with `cargo test --release -p rotor_aux_bearing_fmu --test fmi3_abi`.
 
+mod subject;
+
 use fmi_harness::fmi3::{fixed_step_importer, Api, Fmu3, DISCARD, ERROR, NAMES, OK};
-use fmi_harness::FmuLibrary;
+use fmi_harness::suite::Kind;
 use model_description::fmi3::{event_indicator_value_reference, TIME_VALUE_REFERENCE};
 use model_description::{BaseType, Causality};
 use rotor_aux_bearing::interface::{self, vr};
+use subject::{CLEARANCE, ROTOR, SUBJECT};
 
-const CLEARANCE: f64 = 3e-4;
 const TOKEN: &str = rotor_aux_bearing::GUID;
-/// The FMI 2.0 side of the same library.
-const ROTOR: FmuLibrary = FmuLibrary::new("rotor_aux_bearing_fmu", rotor_aux_bearing::GUID);
 /// Communication step of the comparisons (fmi2_abi.rs's H).
 const H: f64 = 1e-4;
 
 fn api() -> &'static Api {
-    static API: std::sync::OnceLock<Api> = std::sync::OnceLock::new();
-    API.get_or_init(|| Api::load(&ROTOR.path().unwrap()).unwrap_or_else(|e| panic!("{e}")))
+    ROTOR.api3()
 }
 
 fn real_outputs() -> Vec<u32> {
-    interface::VARIABLES
-        .iter()
-        .filter(|v| v.causality == Causality::Output && v.base_type == BaseType::Real)
-        .map(|v| v.value_reference)
-        .collect()
+    SUBJECT.value_references(Causality::Output, Kind::Real)
 }
 
 /// The last message, which must be the only one, with its status.
@@ -536,12 +531,9 @@ fn early_return_stops_at_every_event_fmi2_logs() {
             assert_eq!(step.status, OK, "{:#?}", f.log.take());
             if step.event_handling_needed {
                 returned.push(step.last_successful_time);
-                assert_eq!(f.enter_event_mode(), OK);
-                let d = f.update_discrete_states();
-                assert_eq!(d.status, OK);
+                let d = f.handle_event();
                 assert!(!d.discrete_states_need_update && !d.terminate_simulation);
                 assert!(!d.values_changed && !d.nominals_changed);
-                assert_eq!(f.enter_step_mode(), OK);
             }
             if step.early_return {
                 assert!(step.last_successful_time < grid);
@@ -596,20 +588,7 @@ fn early_return_stops_at_every_event_fmi2_logs() {
 fn model_exchange_with_a_fixed_step_importer_finds_the_early_return_event_times() {
     let t_end = 0.02;
     // Co-Simulation reference: the early-return times.
-    let f = touchdown_cs(true, true);
-    let mut cs_events = Vec::new();
-    let mut t = 0.0;
-    while t < t_end {
-        let step = f.do_step(t, t_end - t);
-        assert_eq!(step.status, OK);
-        if step.event_handling_needed {
-            cs_events.push(step.last_successful_time);
-            assert_eq!(f.enter_event_mode(), OK);
-            f.update_discrete_states();
-            assert_eq!(f.enter_step_mode(), OK);
-        }
-        t = step.last_successful_time;
-    }
+    let cs_events = touchdown_cs(true, true).early_return_events(0.0, t_end);
     assert!(cs_events.len() >= 2, "{cs_events:?}");
     // Model Exchange importer.
     let me = Fmu3::model_exchange(api(), TOKEN, false);
@@ -662,9 +641,7 @@ fn fmu_state_round_trips_in_memory_and_through_bytes() {
         assert_eq!(s.status, OK);
         t = s.last_successful_time;
         if s.event_handling_needed {
-            assert_eq!(f.enter_event_mode(), OK);
-            f.update_discrete_states();
-            assert_eq!(f.enter_step_mode(), OK);
+            f.handle_event();
         }
     }
     let mut state: fmi3::sys::fmi3FMUState = std::ptr::null_mut();
@@ -676,9 +653,7 @@ fn fmu_state_round_trips_in_memory_and_through_bytes() {
             assert_eq!(s.status, OK, "{:#?}", f.log.take());
             t = s.last_successful_time;
             if s.event_handling_needed {
-                assert_eq!(f.enter_event_mode(), OK);
-                f.update_discrete_states();
-                assert_eq!(f.enter_step_mode(), OK);
+                f.handle_event();
             }
         }
         let (_, v) = f.get_float64(&outputs);

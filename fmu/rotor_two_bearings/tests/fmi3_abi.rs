@@ -6,25 +6,22 @@
 //!
 //! Run with `cargo test --release -p rotor_two_bearings_fmu --test fmi3_abi`.
 
+mod subject;
+
 use fmi_harness::fmi3::{fixed_step_importer, Api, Fmu3, OK};
-use fmi_harness::FmuLibrary;
 use rotor_two_bearings::contacts::quadrature;
 use rotor_two_bearings::interface::{self, vr};
 use rotor_two_bearings::state;
+use subject::{CLEARANCE, ROTOR, SUBJECT};
 
-const ROTOR: FmuLibrary = FmuLibrary::new("rotor_two_bearings_fmu", rotor_two_bearings::GUID);
 const TOKEN: &str = rotor_two_bearings::GUID;
 const H: f64 = 1e-4;
 const STEPS: usize = 200;
 const OUTPUTS: [u32; 4] = [vr::ROTOR_X, vr::ROTOR_Y, vr::BEARING_A_N, vr::BEARING_B_N];
 
 fn api() -> &'static Api {
-    static API: std::sync::OnceLock<Api> = std::sync::OnceLock::new();
-    API.get_or_init(|| Api::load(&ROTOR.path().unwrap()).unwrap_or_else(|e| panic!("{e}")))
+    ROTOR.api3()
 }
-
-/// Clearance of both bearings (the defaults, m).
-const CLEARANCE: f64 = 3e-4;
 
 /// The drop of these tests: gravity on, both AMBs off from the start, the axis tilted by
 /// beta_y = 1e-3 rad (so bearing A's station starts at x = -1.2e-4 m, B's at +1.2e-4 m, and
@@ -136,10 +133,8 @@ fn early_return_stops_at_every_contact_switch() {
                         assert!(delta.abs() <= 1e-12, "bearing {k}: delta = {delta:e} m");
                     }
                 }
-                assert_eq!(f.enter_event_mode(), OK);
-                let d = f.update_discrete_states();
-                assert!(d.status == OK && !d.discrete_states_need_update && !d.values_changed);
-                assert_eq!(f.enter_step_mode(), OK);
+                let d = f.handle_event();
+                assert!(!d.discrete_states_need_update && !d.values_changed);
             }
             t = step.last_successful_time;
             if !step.early_return {
@@ -181,12 +176,8 @@ fn early_return_stops_at_every_contact_switch() {
 
 /// The Real outputs of the table.
 fn real_outputs() -> Vec<u32> {
-    use model_description::{BaseType, Causality};
-    interface::VARIABLES
-        .iter()
-        .filter(|v| v.causality == Causality::Output && v.base_type == BaseType::Real)
-        .map(|v| v.value_reference)
-        .collect()
+    use fmi_harness::suite::Kind as Type;
+    SUBJECT.value_references(model_description::Causality::Output, Type::Real)
 }
 
 /// Model Exchange with a fixed-step RK4 importer (h = 1 µs) and event location by bisection
@@ -203,19 +194,7 @@ fn real_outputs() -> Vec<u32> {
 fn model_exchange_finds_the_early_return_events_and_the_same_motion() {
     let t_end = 0.02;
     let f = drop3(Kind::Cs { event_mode: true });
-    let mut cs_events = Vec::new();
-    let mut t = 0.0;
-    while t < t_end {
-        let step = f.do_step(t, t_end - t);
-        assert_eq!(step.status, OK);
-        if step.event_handling_needed {
-            cs_events.push(step.last_successful_time);
-            assert_eq!(f.enter_event_mode(), OK);
-            assert_eq!(f.update_discrete_states().status, OK);
-            assert_eq!(f.enter_step_mode(), OK);
-        }
-        t = step.last_successful_time;
-    }
+    let cs_events = f.early_return_events(0.0, t_end);
     assert!(cs_events.len() >= 2, "{cs_events:?}");
     let me = drop3(Kind::Me);
     let run = fixed_step_importer(&me, 0.0, t_end, 1e-6, 0..4);
