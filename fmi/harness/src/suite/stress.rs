@@ -102,21 +102,9 @@ pub fn eight_instances_on_eight_threads_match_one_instance_bit_for_bit(subject: 
     let (reals, ints, bools) = output_vrs(subject.variables);
     assert_eq!(reference[0].len(), reals.len() + ints.len() + bools.len());
 
-    let runs: Vec<Vec<Vec<u64>>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..8)
-            .map(|k| {
-                scope.spawn(move || {
-                    run(
-                        subject,
-                        &subject.scenario_instance(&format!("thread{k}")),
-                        0.0,
-                        RUN_STEPS,
-                    )
-                    .0
-                })
-            })
-            .collect();
-        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    let runs = on_eight_threads(|k| {
+        let f = subject.scenario_instance(&format!("thread{k}"));
+        run(subject, &f, 0.0, RUN_STEPS).0
     });
     for (k, r) in runs.iter().enumerate() {
         assert!(
@@ -127,10 +115,19 @@ pub fn eight_instances_on_eight_threads_match_one_instance_bit_for_bit(subject: 
     }
 }
 
+/// `work(k)` on eight threads, k = 0..8; the results in the order of k.
+fn on_eight_threads<T: Send>(work: impl Fn(usize) -> T + Sync) -> Vec<T> {
+    std::thread::scope(|scope| {
+        let work = &work;
+        let handles: Vec<_> = (0..8).map(|k| scope.spawn(move || work(k))).collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    })
+}
+
 /// One thread's FMU-state workout: run to the middle, take and serialize the state, run on;
 /// restore and re-run; deserialize into a fresh instance and re-run. Returns the bytes and
 /// the three second halves.
-fn state_workout(subject: &Subject, name: &str) -> (Vec<u8>, [Vec<Vec<u64>>; 3]) {
+fn state_workout(subject: &Subject, name: &str) -> Workout {
     let half = RUN_STEPS / 2;
     let f = subject.scenario_instance(name);
     let (_, t_mid) = run(subject, &f, 0.0, half);
@@ -161,7 +158,26 @@ fn state_workout(subject: &Subject, name: &str) -> (Vec<u8>, [Vec<Vec<u64>>; 3])
 pub fn fmu_state_get_set_serialize_deserialize_on_eight_threads_is_bit_identical(
     subject: &Subject,
 ) {
-    let (bytes, [second, again, from_bytes]) = state_workout(subject, "alone");
+    let alone = state_workout(subject, "alone");
+    states_on_eight_threads_are_bit_identical(subject, alone, |k| {
+        state_workout(subject, &format!("state{k}"))
+    });
+}
+
+/// What [`state_workout`] and [`state_workout3`] return: the serialized bytes, and the second
+/// half run on, after setting the state back, and after deserializing it.
+type Workout = (Vec<u8>, [Vec<Vec<u64>>; 3]);
+
+/// The checks of the FMU-state tests: set state continues bit for bit; deserialized, as the
+/// original (with [`Subject::serialized_continues_bit_for_bit`]) or at least as the
+/// deserialized instance alone; and eight threads' workouts (`workout(k)`) give the same bytes
+/// and the same runs as the instance alone.
+fn states_on_eight_threads_are_bit_identical(
+    subject: &Subject,
+    alone: Workout,
+    workout: impl Fn(usize) -> Workout + Sync,
+) {
+    let (bytes, [second, again, from_bytes]) = alone;
     assert!(first_difference(&again, &second).is_none(), "set state");
     // What a deserialized state must continue as: the original run, or (without the step-size
     // history) the alone instance's deserialized run.
@@ -176,13 +192,7 @@ pub fn fmu_state_get_set_serialize_deserialize_on_eight_threads_is_bit_identical
             "deserialize"
         );
     }
-    let results: Vec<_> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..8)
-            .map(|k| scope.spawn(move || state_workout(subject, &format!("state{k}"))))
-            .collect();
-        handles.into_iter().map(|h| h.join().unwrap()).collect()
-    });
-    for (k, (b, runs)) in results.iter().enumerate() {
+    for (k, (b, runs)) in on_eight_threads(workout).iter().enumerate() {
         assert!(b == &bytes, "thread {k}: serialized bytes differ");
         for ((what, r), expected) in ["run on", "after set state", "after deserialize"]
             .iter()
@@ -192,7 +202,7 @@ pub fn fmu_state_get_set_serialize_deserialize_on_eight_threads_is_bit_identical
             assert!(
                 first_difference(r, expected).is_none(),
                 "thread {k}, {what}: differs at {:?}",
-                first_difference(r, &second)
+                first_difference(r, expected)
             );
         }
     }
@@ -277,16 +287,15 @@ fn stepping(subject: &Subject) -> (Fmu, fmi2FMUstate, Vec<u8>) {
     (f, state, bytes)
 }
 
+/// A call of one function with NULL in one pointer argument, on an instance in StepComplete
+/// (see [`stepping`]) and its saved FMU state.
+type NullCall<'a> = &'a dyn Fn(fmi2Component, fmi2FMUstate) -> fmi2Status;
+
 /// Calls one function with NULL in one pointer argument: fmi2Error, one message naming the
 /// function and the argument, and the instance stays usable after fmi2SetFMUstate.
-fn expect_null_refused(
-    subject: &Subject,
-    what: &str,
-    argument: &str,
-    call: impl FnOnce(&Fmu, fmi2FMUstate) -> fmi2Status,
-) {
+fn expect_null_refused(subject: &Subject, what: &str, argument: &str, call: NullCall) {
     let (f, state, _) = stepping(subject);
-    let s = call(&f, state);
+    let s = call(f.c, state);
     assert_eq!(s, ERROR, "{what} with {argument} NULL");
     f.expect_one(ERROR, &[what, argument, "NULL"]);
     // Error → restore the saved state → usable again.
@@ -295,150 +304,174 @@ fn expect_null_refused(
 }
 
 pub fn null_for_every_pointer_argument_is_an_error_naming_it(subject: &Subject) {
+    use std::ptr::{null, null_mut};
     let api = subject.library.api();
     let vrs = Vrs::of(subject);
-    let vr1 = [vrs.real_input];
-    let order = [1];
-    let value = [0.0];
-    let mut out = [0.0];
+    let (vr1, out_vr) = ([vrs.real_input], [vrs.real_output]);
+    let (int_out, bool_out) = ([vrs.integer_output], [vrs.boolean_output]);
+    let (int_set, bool_set) = ([vrs.integer_settable], [vrs.boolean_settable]);
+    let (order, value, one, a) = ([1], [0.0], [1], [c"a".as_ptr()]);
+    let (mut out, mut int, mut string) = ([0.0], [0], [null()]);
+    let (out, int, string) = (out.as_mut_ptr(), int.as_mut_ptr(), string.as_mut_ptr());
+    let (_, _, bytes) = stepping(subject);
+    let (mut size, mut buffer) = (0, [0 as fmi2Byte; 64]);
+    let (size, buffer) = (&raw mut size, buffer.as_mut_ptr());
+    let categories = [c"logEvents".as_ptr(), null()];
     unsafe {
-        // Value and vr arrays with nvr = 1.
-        expect_null_refused(subject, "fmi2GetReal", "vr", |f, _| {
-            (api.get_real.unwrap())(f.c, ptr::null(), 1, out.as_mut_ptr())
-        });
-        expect_null_refused(subject, "fmi2GetReal", "value", |f, _| {
-            (api.get_real.unwrap())(f.c, vr1.as_ptr(), 1, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2GetInteger", "vr", |f, _| {
-            (api.get_integer.unwrap())(f.c, ptr::null(), 1, [0].as_mut_ptr())
-        });
-        expect_null_refused(subject, "fmi2GetInteger", "value", |f, _| {
-            (api.get_integer.unwrap())(f.c, [vrs.integer_output].as_ptr(), 1, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2GetBoolean", "vr", |f, _| {
-            (api.get_boolean.unwrap())(f.c, ptr::null(), 1, [0].as_mut_ptr())
-        });
-        expect_null_refused(subject, "fmi2GetBoolean", "value", |f, _| {
-            (api.get_boolean.unwrap())(f.c, [vrs.boolean_output].as_ptr(), 1, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2GetString", "vr", |f, _| {
-            (api.get_string.unwrap())(f.c, ptr::null(), 1, [ptr::null()].as_mut_ptr())
-        });
-        expect_null_refused(subject, "fmi2GetString", "value", |f, _| {
-            (api.get_string.unwrap())(f.c, vr1.as_ptr(), 1, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2SetReal", "vr", |f, _| {
-            (api.set_real.unwrap())(f.c, ptr::null(), 1, value.as_ptr())
-        });
-        expect_null_refused(subject, "fmi2SetReal", "value", |f, _| {
-            (api.set_real.unwrap())(f.c, vr1.as_ptr(), 1, ptr::null())
-        });
-        expect_null_refused(subject, "fmi2SetInteger", "vr", |f, _| {
-            (api.set_integer.unwrap())(f.c, ptr::null(), 1, [1].as_ptr())
-        });
-        expect_null_refused(subject, "fmi2SetInteger", "value", |f, _| {
-            (api.set_integer.unwrap())(f.c, [vrs.integer_settable].as_ptr(), 1, ptr::null())
-        });
-        expect_null_refused(subject, "fmi2SetBoolean", "vr", |f, _| {
-            (api.set_boolean.unwrap())(f.c, ptr::null(), 1, [1].as_ptr())
-        });
-        expect_null_refused(subject, "fmi2SetBoolean", "value", |f, _| {
-            (api.set_boolean.unwrap())(f.c, [vrs.boolean_settable].as_ptr(), 1, ptr::null())
-        });
-        expect_null_refused(subject, "fmi2SetString", "vr", |f, _| {
-            (api.set_string.unwrap())(f.c, ptr::null(), 1, [c"a".as_ptr()].as_ptr())
-        });
-        expect_null_refused(subject, "fmi2SetString", "value", |f, _| {
-            (api.set_string.unwrap())(f.c, vr1.as_ptr(), 1, ptr::null())
-        });
-        for (argument, v, o, x) in [
-            ("vr", ptr::null(), order.as_ptr(), value.as_ptr()),
-            ("order", vr1.as_ptr(), ptr::null(), value.as_ptr()),
-            ("value", vr1.as_ptr(), order.as_ptr(), ptr::null()),
-        ] {
-            expect_null_refused(subject, "fmi2SetRealInputDerivatives", argument, |f, _| {
-                (api.set_real_input_derivatives.unwrap())(f.c, v, 1, o, x)
-            });
+        // The function, the argument passed NULL, the call.
+        let checks: &[(&str, &str, NullCall)] = &[
+            // Value and vr arrays with nvr = 1.
+            ("fmi2GetReal", "vr", &|c, _| {
+                (api.get_real.unwrap())(c, null(), 1, out)
+            }),
+            ("fmi2GetReal", "value", &|c, _| {
+                (api.get_real.unwrap())(c, vr1.as_ptr(), 1, null_mut())
+            }),
+            ("fmi2GetInteger", "vr", &|c, _| {
+                (api.get_integer.unwrap())(c, null(), 1, int)
+            }),
+            ("fmi2GetInteger", "value", &|c, _| {
+                (api.get_integer.unwrap())(c, int_out.as_ptr(), 1, null_mut())
+            }),
+            ("fmi2GetBoolean", "vr", &|c, _| {
+                (api.get_boolean.unwrap())(c, null(), 1, int)
+            }),
+            ("fmi2GetBoolean", "value", &|c, _| {
+                (api.get_boolean.unwrap())(c, bool_out.as_ptr(), 1, null_mut())
+            }),
+            ("fmi2GetString", "vr", &|c, _| {
+                (api.get_string.unwrap())(c, null(), 1, string)
+            }),
+            ("fmi2GetString", "value", &|c, _| {
+                (api.get_string.unwrap())(c, vr1.as_ptr(), 1, null_mut())
+            }),
+            ("fmi2SetReal", "vr", &|c, _| {
+                (api.set_real.unwrap())(c, null(), 1, value.as_ptr())
+            }),
+            ("fmi2SetReal", "value", &|c, _| {
+                (api.set_real.unwrap())(c, vr1.as_ptr(), 1, null())
+            }),
+            ("fmi2SetInteger", "vr", &|c, _| {
+                (api.set_integer.unwrap())(c, null(), 1, one.as_ptr())
+            }),
+            ("fmi2SetInteger", "value", &|c, _| {
+                (api.set_integer.unwrap())(c, int_set.as_ptr(), 1, null())
+            }),
+            ("fmi2SetBoolean", "vr", &|c, _| {
+                (api.set_boolean.unwrap())(c, null(), 1, one.as_ptr())
+            }),
+            ("fmi2SetBoolean", "value", &|c, _| {
+                (api.set_boolean.unwrap())(c, bool_set.as_ptr(), 1, null())
+            }),
+            ("fmi2SetString", "vr", &|c, _| {
+                (api.set_string.unwrap())(c, null(), 1, a.as_ptr())
+            }),
+            ("fmi2SetString", "value", &|c, _| {
+                (api.set_string.unwrap())(c, vr1.as_ptr(), 1, null())
+            }),
+            ("fmi2SetRealInputDerivatives", "vr", &|c, _| {
+                (api.set_real_input_derivatives.unwrap())(
+                    c,
+                    null(),
+                    1,
+                    order.as_ptr(),
+                    value.as_ptr(),
+                )
+            }),
+            ("fmi2SetRealInputDerivatives", "order", &|c, _| {
+                (api.set_real_input_derivatives.unwrap())(
+                    c,
+                    vr1.as_ptr(),
+                    1,
+                    null(),
+                    value.as_ptr(),
+                )
+            }),
+            ("fmi2SetRealInputDerivatives", "value", &|c, _| {
+                (api.set_real_input_derivatives.unwrap())(
+                    c,
+                    vr1.as_ptr(),
+                    1,
+                    order.as_ptr(),
+                    null(),
+                )
+            }),
+            ("fmi2GetRealOutputDerivatives", "vr", &|c, _| {
+                (api.get_real_output_derivatives.unwrap())(c, null(), 1, order.as_ptr(), out)
+            }),
+            ("fmi2GetRealOutputDerivatives", "order", &|c, _| {
+                (api.get_real_output_derivatives.unwrap())(c, out_vr.as_ptr(), 1, null(), out)
+            }),
+            ("fmi2GetRealOutputDerivatives", "value", &|c, _| {
+                (api.get_real_output_derivatives.unwrap())(
+                    c,
+                    out_vr.as_ptr(),
+                    1,
+                    order.as_ptr(),
+                    null_mut(),
+                )
+            }),
+            // Status out-pointers.
+            ("fmi2GetStatus", "value", &|c, _| {
+                (api.get_status.unwrap())(c, DO_STEP_STATUS, null_mut())
+            }),
+            ("fmi2GetRealStatus", "value", &|c, _| {
+                (api.get_real_status.unwrap())(c, LAST_SUCCESSFUL_TIME, null_mut())
+            }),
+            ("fmi2GetIntegerStatus", "value", &|c, _| {
+                (api.get_integer_status.unwrap())(c, DO_STEP_STATUS, null_mut())
+            }),
+            ("fmi2GetBooleanStatus", "value", &|c, _| {
+                (api.get_boolean_status.unwrap())(c, TERMINATED, null_mut())
+            }),
+            ("fmi2GetStringStatus", "value", &|c, _| {
+                (api.get_string_status.unwrap())(c, fmi2StatusKind_fmi2PendingStatus, null_mut())
+            }),
+            // FMU states, serialized buffers and sizes.
+            ("fmi2GetFMUstate", "FMUstate", &|c, _| {
+                (api.get_fmu_state.unwrap())(c, null_mut())
+            }),
+            ("fmi2SetFMUstate", "FMUstate", &|c, _| {
+                (api.set_fmu_state.unwrap())(c, null_mut())
+            }),
+            ("fmi2FreeFMUstate", "FMUstate", &|c, _| {
+                (api.free_fmu_state.unwrap())(c, null_mut())
+            }),
+            ("fmi2SerializedFMUstateSize", "FMUstate", &|c, _| {
+                (api.serialized_fmu_state_size.unwrap())(c, null_mut(), size)
+            }),
+            ("fmi2SerializedFMUstateSize", "size", &|c, s| {
+                (api.serialized_fmu_state_size.unwrap())(c, s, null_mut())
+            }),
+            ("fmi2SerializeFMUstate", "FMUstate", &|c, _| {
+                (api.serialize_fmu_state.unwrap())(c, null_mut(), buffer, 64)
+            }),
+            ("fmi2SerializeFMUstate", "serializedState", &|c, s| {
+                (api.serialize_fmu_state.unwrap())(c, s, null_mut(), 4096)
+            }),
+            ("fmi2DeSerializeFMUstate", "serializedState", &|c, _| {
+                let mut s: fmi2FMUstate = null_mut();
+                (api.deserialize_fmu_state.unwrap())(c, null(), bytes.len(), &mut s)
+            }),
+            ("fmi2DeSerializeFMUstate", "FMUstate", &|c, _| {
+                (api.deserialize_fmu_state.unwrap())(
+                    c,
+                    bytes.as_ptr().cast(),
+                    bytes.len(),
+                    null_mut(),
+                )
+            }),
+            // Category arrays: NULL array with nCategories > 0, and a NULL element.
+            ("fmi2SetDebugLogging", "categories", &|c, _| {
+                (api.set_debug_logging.unwrap())(c, 1, 2, null())
+            }),
+            ("fmi2SetDebugLogging", "categories[1]", &|c, _| {
+                (api.set_debug_logging.unwrap())(c, 1, 2, categories.as_ptr())
+            }),
+        ];
+        for &(what, argument, call) in checks {
+            expect_null_refused(subject, what, argument, call);
         }
-        let out_vr = [vrs.real_output];
-        for (argument, v, o, x) in [
-            ("vr", ptr::null(), order.as_ptr(), out.as_mut_ptr()),
-            ("order", out_vr.as_ptr(), ptr::null(), out.as_mut_ptr()),
-            ("value", out_vr.as_ptr(), order.as_ptr(), ptr::null_mut()),
-        ] {
-            expect_null_refused(subject, "fmi2GetRealOutputDerivatives", argument, |f, _| {
-                (api.get_real_output_derivatives.unwrap())(f.c, v, 1, o, x)
-            });
-        }
-        // Status out-pointers.
-        expect_null_refused(subject, "fmi2GetStatus", "value", |f, _| {
-            (api.get_status.unwrap())(f.c, DO_STEP_STATUS, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2GetRealStatus", "value", |f, _| {
-            (api.get_real_status.unwrap())(f.c, LAST_SUCCESSFUL_TIME, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2GetIntegerStatus", "value", |f, _| {
-            (api.get_integer_status.unwrap())(f.c, DO_STEP_STATUS, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2GetBooleanStatus", "value", |f, _| {
-            (api.get_boolean_status.unwrap())(f.c, TERMINATED, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2GetStringStatus", "value", |f, _| {
-            (api.get_string_status.unwrap())(f.c, fmi2StatusKind_fmi2PendingStatus, ptr::null_mut())
-        });
-        // FMU states, serialized buffers and sizes.
-        expect_null_refused(subject, "fmi2GetFMUstate", "FMUstate", |f, _| {
-            (api.get_fmu_state.unwrap())(f.c, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2SetFMUstate", "FMUstate", |f, _| {
-            (api.set_fmu_state.unwrap())(f.c, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2FreeFMUstate", "FMUstate", |f, _| {
-            (api.free_fmu_state.unwrap())(f.c, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2SerializedFMUstateSize", "FMUstate", |f, _| {
-            let mut size = 0;
-            (api.serialized_fmu_state_size.unwrap())(f.c, ptr::null_mut(), &mut size)
-        });
-        expect_null_refused(subject, "fmi2SerializedFMUstateSize", "size", |f, s| {
-            (api.serialized_fmu_state_size.unwrap())(f.c, s, ptr::null_mut())
-        });
-        expect_null_refused(subject, "fmi2SerializeFMUstate", "FMUstate", |f, _| {
-            let mut buffer = [0 as fmi2Byte; 64];
-            (api.serialize_fmu_state.unwrap())(f.c, ptr::null_mut(), buffer.as_mut_ptr(), 64)
-        });
-        expect_null_refused(
-            subject,
-            "fmi2SerializeFMUstate",
-            "serializedState",
-            |f, s| (api.serialize_fmu_state.unwrap())(f.c, s, ptr::null_mut(), 4096),
-        );
-        let (_, _, bytes) = stepping(subject);
-        expect_null_refused(
-            subject,
-            "fmi2DeSerializeFMUstate",
-            "serializedState",
-            |f, _| {
-                let mut s: fmi2FMUstate = ptr::null_mut();
-                (api.deserialize_fmu_state.unwrap())(f.c, ptr::null(), bytes.len(), &mut s)
-            },
-        );
-        expect_null_refused(subject, "fmi2DeSerializeFMUstate", "FMUstate", |f, _| {
-            (api.deserialize_fmu_state.unwrap())(
-                f.c,
-                bytes.as_ptr().cast(),
-                bytes.len(),
-                ptr::null_mut(),
-            )
-        });
-        // Category arrays: NULL array with nCategories > 0, and a NULL element.
-        expect_null_refused(subject, "fmi2SetDebugLogging", "categories", |f, _| {
-            (api.set_debug_logging.unwrap())(f.c, 1, 2, ptr::null())
-        });
-        expect_null_refused(subject, "fmi2SetDebugLogging", "categories[1]", |f, _| {
-            let names = [c"logEvents".as_ptr(), ptr::null()];
-            (api.set_debug_logging.unwrap())(f.c, 1, 2, names.as_ptr())
-        });
         // fmi2GetDirectionalDerivative is not supported: an error for any arguments.
         let (f, _, _) = stepping(subject);
         assert_eq!(
@@ -759,12 +792,7 @@ fn run3(subject: &Subject, f: &Fmu3, mut t: f64, n: usize) -> (Vec<Vec<u64>>, f6
 
 pub fn fmi3_eight_instances_on_eight_threads_match_one_instance_bit_for_bit(subject: &Subject) {
     let (reference, _) = run3(subject, &scenario3(subject), 0.0, RUN_STEPS);
-    let results: Vec<_> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..8)
-            .map(|_| scope.spawn(|| run3(subject, &scenario3(subject), 0.0, RUN_STEPS).0))
-            .collect();
-        handles.into_iter().map(|h| h.join().unwrap()).collect()
-    });
+    let results = on_eight_threads(|_| run3(subject, &scenario3(subject), 0.0, RUN_STEPS).0);
     for (k, r) in results.iter().enumerate() {
         assert!(
             first_difference(r, &reference).is_none(),
@@ -776,7 +804,7 @@ pub fn fmi3_eight_instances_on_eight_threads_match_one_instance_bit_for_bit(subj
 
 /// [`state_workout`] through fmi3GetFMUState, fmi3SerializeFMUState, fmi3SetFMUState,
 /// fmi3FreeFMUState and fmi3DeserializeFMUState into a fresh instance.
-fn state_workout3(subject: &Subject) -> (Vec<u8>, [Vec<Vec<u64>>; 3]) {
+fn state_workout3(subject: &Subject) -> Workout {
     let half = RUN_STEPS / 2;
     let f = scenario3(subject);
     let (_, t_mid) = run3(subject, &f, 0.0, half);
@@ -812,55 +840,21 @@ fn state_workout3(subject: &Subject) -> (Vec<u8>, [Vec<Vec<u64>>; 3]) {
 pub fn fmi3_fmu_state_get_set_serialize_deserialize_on_eight_threads_is_bit_identical(
     subject: &Subject,
 ) {
-    let (bytes, [second, again, from_bytes]) = state_workout3(subject);
-    assert!(first_difference(&again, &second).is_none(), "set state");
-    // What a deserialized state must continue as: the original run, or (without the step-size
-    // history) the alone instance's deserialized run.
-    let deserialized = if subject.serialized_continues_bit_for_bit {
-        &second
-    } else {
-        &from_bytes
-    };
-    if subject.serialized_continues_bit_for_bit {
-        assert!(
-            first_difference(&from_bytes, &second).is_none(),
-            "deserialize"
-        );
-    }
-    let results: Vec<_> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..8)
-            .map(|_| scope.spawn(|| state_workout3(subject)))
-            .collect();
-        handles.into_iter().map(|h| h.join().unwrap()).collect()
-    });
-    for (k, (b, runs)) in results.iter().enumerate() {
-        assert!(b == &bytes, "thread {k}: serialized bytes differ");
-        for ((what, r), expected) in ["run on", "after set state", "after deserialize"]
-            .iter()
-            .zip(runs)
-            .zip([&second, &second, deserialized])
-        {
-            assert!(
-                first_difference(r, expected).is_none(),
-                "thread {k}, {what}"
-            );
-        }
-    }
+    let alone = state_workout3(subject);
+    states_on_eight_threads_are_bit_identical(subject, alone, |_| state_workout3(subject));
 }
+
+/// As [`NullCall`], through FMI 3.0.
+type NullCall3<'a> = &'a dyn Fn(f3::fmi3Instance, f3::fmi3FMUState) -> f3::fmi3Status;
 
 /// As [`expect_null_refused`], through FMI 3.0: fmi3Error, one message naming the function
 /// and the argument, and the instance usable again after fmi3SetFMUState.
-fn expect_null_refused3(
-    subject: &Subject,
-    what: &str,
-    argument: &str,
-    call: impl FnOnce(&Fmu3, f3::fmi3FMUState) -> f3::fmi3Status,
-) {
+fn expect_null_refused3(subject: &Subject, what: &str, argument: &str, call: NullCall3) {
     let f = scenario3(subject);
     assert_eq!(f.do_step(0.0, H).status, f3::OK);
     let mut state: f3::fmi3FMUState = ptr::null_mut();
     assert_eq!(f.get_fmu_state(&mut state), f3::OK);
-    assert_eq!(call(&f, state), f3::ERROR, "{what} with {argument} NULL");
+    assert_eq!(call(f.c, state), f3::ERROR, "{what} with {argument} NULL");
     let records = f.log.take();
     assert_eq!(records.len(), 1, "{records:#?}");
     assert_eq!(records[0].status, f3::ERROR);
@@ -875,104 +869,99 @@ fn expect_null_refused3(
 }
 
 pub fn fmi3_null_for_every_pointer_argument_is_an_error_naming_it(subject: &Subject) {
+    use std::ptr::{null, null_mut};
     let api = subject.library.api3();
     let vrs = Vrs::of(subject);
-    let (x, n) = ([vrs.real_output], [vrs.integer_output]);
+    let (x, n, input, order) = (
+        [vrs.real_output],
+        [vrs.integer_output],
+        [vrs.real_input],
+        [1],
+    );
     let (mut real, mut int, mut long, mut flag) = ([0.0], [0i32], [0i64], [0u8]);
+    let (real, int) = (real.as_mut_ptr(), int.as_mut_ptr());
+    let (long, flag) = (long.as_mut_ptr(), flag.as_mut_ptr());
     let bytes = {
         let f = scenario3(subject);
-        let mut state: f3::fmi3FMUState = ptr::null_mut();
+        let mut state: f3::fmi3FMUState = null_mut();
         assert_eq!(f.get_fmu_state(&mut state), f3::OK);
         f.serialize(state)
     };
     let (mut b1, mut b2, mut b3, mut t) = (0u8, 0u8, 0u8, 0.0);
+    let (b1, b2, b3, t) = (&raw mut b1, &raw mut b2, &raw mut b3, &raw mut t);
     unsafe {
-        macro_rules! refused {
-            ($what:literal, $argument:literal, |$f:ident, $s:ident| $call:expr) => {
-                expect_null_refused3(subject, $what, $argument, |$f, $s| {
-                    let _ = $s;
-                    $call
-                })
-            };
+        // The function, the argument passed NULL, the call.
+        let checks: &[(&str, &str, NullCall3)] = &[
+            ("fmi3GetFloat64", "valueReferences", &|c, _| {
+                (api.fmi3GetFloat64.unwrap())(c, null(), 1, real, 1)
+            }),
+            ("fmi3GetFloat64", "values", &|c, _| {
+                (api.fmi3GetFloat64.unwrap())(c, x.as_ptr(), 1, null_mut(), 1)
+            }),
+            ("fmi3SetFloat64", "valueReferences", &|c, _| {
+                (api.fmi3SetFloat64.unwrap())(c, null(), 1, real, 1)
+            }),
+            ("fmi3SetFloat64", "values", &|c, _| {
+                (api.fmi3SetFloat64.unwrap())(c, input.as_ptr(), 1, null(), 1)
+            }),
+            ("fmi3GetInt32", "values", &|c, _| {
+                (api.fmi3GetInt32.unwrap())(c, n.as_ptr(), 1, null_mut(), 1)
+            }),
+            ("fmi3GetInt32", "valueReferences", &|c, _| {
+                (api.fmi3GetInt32.unwrap())(c, null(), 1, int, 1)
+            }),
+            ("fmi3GetInt64", "valueReferences", &|c, _| {
+                (api.fmi3GetInt64.unwrap())(c, null(), 1, long, 1)
+            }),
+            ("fmi3SetInt64", "valueReferences", &|c, _| {
+                (api.fmi3SetInt64.unwrap())(c, null(), 1, long, 1)
+            }),
+            ("fmi3GetBoolean", "valueReferences", &|c, _| {
+                (api.fmi3GetBoolean.unwrap())(c, null(), 1, flag, 1)
+            }),
+            ("fmi3SetBoolean", "valueReferences", &|c, _| {
+                (api.fmi3SetBoolean.unwrap())(c, null(), 1, flag, 1)
+            }),
+            ("fmi3SetDebugLogging", "categories", &|c, _| {
+                (api.fmi3SetDebugLogging.unwrap())(c, 1, 1, null())
+            }),
+            ("fmi3GetFMUState", "FMUState", &|c, _| {
+                (api.fmi3GetFMUState.unwrap())(c, null_mut())
+            }),
+            ("fmi3FreeFMUState", "FMUState", &|c, _| {
+                (api.fmi3FreeFMUState.unwrap())(c, null_mut())
+            }),
+            ("fmi3SerializedFMUStateSize", "size", &|c, s| {
+                (api.fmi3SerializedFMUStateSize.unwrap())(c, s, null_mut())
+            }),
+            ("fmi3SerializeFMUState", "serializedState", &|c, s| {
+                (api.fmi3SerializeFMUState.unwrap())(c, s, null_mut(), bytes.len())
+            }),
+            ("fmi3DeserializeFMUState", "serializedState", &|c, s| {
+                (api.fmi3DeserializeFMUState.unwrap())(c, null(), bytes.len(), &mut { s })
+            }),
+            ("fmi3DeserializeFMUState", "FMUState", &|c, _| {
+                (api.fmi3DeserializeFMUState.unwrap())(c, bytes.as_ptr(), bytes.len(), null_mut())
+            }),
+            ("fmi3DoStep", "eventHandlingNeeded", &|c, _| {
+                (api.fmi3DoStep.unwrap())(c, H, H, 1, null_mut(), b2, b3, t)
+            }),
+            ("fmi3DoStep", "terminateSimulation", &|c, _| {
+                (api.fmi3DoStep.unwrap())(c, H, H, 1, b1, null_mut(), b3, t)
+            }),
+            ("fmi3DoStep", "earlyReturn", &|c, _| {
+                (api.fmi3DoStep.unwrap())(c, H, H, 1, b1, b2, null_mut(), t)
+            }),
+            ("fmi3DoStep", "lastSuccessfulTime", &|c, _| {
+                (api.fmi3DoStep.unwrap())(c, H, H, 1, b1, b2, b3, null_mut())
+            }),
+            ("fmi3GetOutputDerivatives", "valueReferences", &|c, _| {
+                (api.fmi3GetOutputDerivatives.unwrap())(c, null(), 1, order.as_ptr(), real, 1)
+            }),
+        ];
+        for &(what, argument, call) in checks {
+            expect_null_refused3(subject, what, argument, call);
         }
-        refused!("fmi3GetFloat64", "valueReferences", |f, s| {
-            (api.fmi3GetFloat64.unwrap())(f.c, ptr::null(), 1, real.as_mut_ptr(), 1)
-        });
-        refused!("fmi3GetFloat64", "values", |f, s| {
-            (api.fmi3GetFloat64.unwrap())(f.c, x.as_ptr(), 1, ptr::null_mut(), 1)
-        });
-        refused!("fmi3SetFloat64", "valueReferences", |f, s| {
-            (api.fmi3SetFloat64.unwrap())(f.c, ptr::null(), 1, real.as_ptr(), 1)
-        });
-        refused!("fmi3SetFloat64", "values", |f, s| {
-            (api.fmi3SetFloat64.unwrap())(f.c, [vrs.real_input].as_ptr(), 1, ptr::null(), 1)
-        });
-        refused!("fmi3GetInt32", "values", |f, s| {
-            (api.fmi3GetInt32.unwrap())(f.c, n.as_ptr(), 1, ptr::null_mut(), 1)
-        });
-        refused!("fmi3GetInt32", "valueReferences", |f, s| {
-            (api.fmi3GetInt32.unwrap())(f.c, ptr::null(), 1, int.as_mut_ptr(), 1)
-        });
-        refused!("fmi3GetInt64", "valueReferences", |f, s| {
-            (api.fmi3GetInt64.unwrap())(f.c, ptr::null(), 1, long.as_mut_ptr(), 1)
-        });
-        refused!("fmi3SetInt64", "valueReferences", |f, s| {
-            (api.fmi3SetInt64.unwrap())(f.c, ptr::null(), 1, long.as_ptr(), 1)
-        });
-        refused!("fmi3GetBoolean", "valueReferences", |f, s| {
-            (api.fmi3GetBoolean.unwrap())(f.c, ptr::null(), 1, flag.as_mut_ptr(), 1)
-        });
-        refused!("fmi3SetBoolean", "valueReferences", |f, s| {
-            (api.fmi3SetBoolean.unwrap())(f.c, ptr::null(), 1, flag.as_ptr(), 1)
-        });
-        refused!("fmi3SetDebugLogging", "categories", |f, s| {
-            (api.fmi3SetDebugLogging.unwrap())(f.c, 1, 1, ptr::null())
-        });
-        refused!("fmi3GetFMUState", "FMUState", |f, s| {
-            (api.fmi3GetFMUState.unwrap())(f.c, ptr::null_mut())
-        });
-        refused!("fmi3FreeFMUState", "FMUState", |f, s| {
-            (api.fmi3FreeFMUState.unwrap())(f.c, ptr::null_mut())
-        });
-        refused!("fmi3SerializedFMUStateSize", "size", |f, s| {
-            (api.fmi3SerializedFMUStateSize.unwrap())(f.c, s, ptr::null_mut())
-        });
-        refused!("fmi3SerializeFMUState", "serializedState", |f, s| {
-            (api.fmi3SerializeFMUState.unwrap())(f.c, s, ptr::null_mut(), bytes.len())
-        });
-        refused!("fmi3DeserializeFMUState", "serializedState", |f, s| {
-            (api.fmi3DeserializeFMUState.unwrap())(f.c, ptr::null(), bytes.len(), &mut { s })
-        });
-        refused!("fmi3DeserializeFMUState", "FMUState", |f, s| {
-            (api.fmi3DeserializeFMUState.unwrap())(
-                f.c,
-                bytes.as_ptr(),
-                bytes.len(),
-                ptr::null_mut(),
-            )
-        });
-        refused!("fmi3DoStep", "eventHandlingNeeded", |f, s| {
-            (api.fmi3DoStep.unwrap())(f.c, H, H, 1, ptr::null_mut(), &mut b2, &mut b3, &mut t)
-        });
-        refused!("fmi3DoStep", "terminateSimulation", |f, s| {
-            (api.fmi3DoStep.unwrap())(f.c, H, H, 1, &mut b1, ptr::null_mut(), &mut b3, &mut t)
-        });
-        refused!("fmi3DoStep", "earlyReturn", |f, s| {
-            (api.fmi3DoStep.unwrap())(f.c, H, H, 1, &mut b1, &mut b2, ptr::null_mut(), &mut t)
-        });
-        refused!("fmi3DoStep", "lastSuccessfulTime", |f, s| {
-            (api.fmi3DoStep.unwrap())(f.c, H, H, 1, &mut b1, &mut b2, &mut b3, ptr::null_mut())
-        });
-        refused!("fmi3GetOutputDerivatives", "valueReferences", |f, s| {
-            (api.fmi3GetOutputDerivatives.unwrap())(
-                f.c,
-                ptr::null(),
-                1,
-                [1].as_ptr(),
-                real.as_mut_ptr(),
-                1,
-            )
-        });
     }
 }
 
