@@ -287,6 +287,50 @@ fn methods(runs: usize) {
     }
 }
 
+/// A run of the race and two-plane tables: η = 1 from x = 0.9 c at rest, rtol 1e-8.
+#[derive(Clone, Copy)]
+struct RaceRun {
+    name: &'static str,
+    gravity: f64,
+    amb_active: bool,
+}
+
+/// The rub (AMB on) and the drop (AMB off, g = 9.81) of the race and two-plane tables.
+const RACE_RUNS: [RaceRun; 2] = [
+    RaceRun {
+        name: "rub, eta 1.00",
+        gravity: 0.0,
+        amb_active: true,
+    },
+    RaceRun {
+        name: "drop, AMB off, g 9.81",
+        gravity: 9.81,
+        amb_active: false,
+    },
+];
+
+impl RaceRun {
+    /// The run with this method, race and friction law (default parameters otherwise).
+    fn case(self, method: Method, race_model: RaceModel, friction_model: FrictionModel) -> Case {
+        Case {
+            name: self.name,
+            params: Parameters {
+                gravity: self.gravity,
+                bearing: BearingParameters {
+                    race_model,
+                    friction_model,
+                    ..Parameters::default().bearing
+                },
+                ..Parameters::default()
+            },
+            eta: 1.0,
+            amb_active: self.amb_active,
+            method,
+            rtol: 1e-8,
+        }
+    }
+}
+
 /// The race's cost: the η = 1 rub and the drop with the fixed race and the rotating race
 /// under both friction laws: wall time per forcing period (median) and its ratio to the fixed
 /// race of the same run (median of the ratios within each round of repetitions).
@@ -308,10 +352,6 @@ fn race_cases(runs: usize) {
             FrictionModel::StickSlip,
         ),
     ];
-    let runs_of = [
-        ("rub, eta 1.00", 0.0, true),
-        ("drop, AMB off, g 9.81", 9.81, false),
-    ];
     println!();
     println!(
         "race (docs/model.md 8.1, 8.2): {PERIODS} forcing periods at eta 1.00 from x = 0.9 c at rest, T/{STEPS_PER_PERIOD}, rtol 1e-8; median of {runs} runs"
@@ -330,28 +370,14 @@ fn race_cases(runs: usize) {
         "omega_r",
         "ratio"
     );
-    for (run_name, gravity, amb_active) in runs_of {
+    for race_run in RACE_RUNS {
         let cases: Vec<Case> = [Method::Dopri5, Method::Dop853]
             .into_iter()
             .flat_map(|method| {
-                variants
-                    .iter()
-                    .map(move |&(name, race_model, friction_model)| Case {
-                        name,
-                        params: Parameters {
-                            gravity,
-                            bearing: BearingParameters {
-                                race_model,
-                                friction_model,
-                                ..Parameters::default().bearing
-                            },
-                            ..Parameters::default()
-                        },
-                        eta: 1.0,
-                        amb_active,
-                        method,
-                        rtol: 1e-8,
-                    })
+                variants.iter().map(move |&(name, race, friction)| Case {
+                    name,
+                    ..race_run.case(method, race, friction)
+                })
             })
             .collect();
         // Round robin: every repetition times each variant once, so that a change of the
@@ -378,7 +404,7 @@ fn race_cases(runs: usize) {
             let stats = sim.stats();
             println!(
                 "{:<22} {:<7} {:<22} {:>10.2} {:>9} {:>9} {:>9} {:>7} {:>7} {:>9.2} {:>6.2}",
-                run_name,
+                race_run.name,
                 method_name(case.method),
                 case.name,
                 median(walls[k].clone()) * 1e6,
@@ -618,27 +644,10 @@ fn two_planes(runs: usize) {
         "ns/rhs",
         "ratio"
     );
-    for (run_name, gravity, amb_active) in [
-        ("rub, eta 1.00", 0.0, true),
-        ("drop, AMB off, g 9.81", 9.81, false),
-    ] {
+    for race_run in RACE_RUNS {
+        let run_name = race_run.name;
         for method in [Method::Dopri5, Method::Dop853] {
-            let case = Case {
-                name: run_name,
-                params: Parameters {
-                    gravity,
-                    bearing: BearingParameters {
-                        race_model: RaceModel::Fixed,
-                        friction_model: FrictionModel::Regularised,
-                        ..Parameters::default().bearing
-                    },
-                    ..Parameters::default()
-                },
-                eta: 1.0,
-                amb_active,
-                method,
-                rtol: 1e-8,
-            };
+            let case = race_run.case(method, RaceModel::Fixed, FrictionModel::Regularised);
             // Round robin, as the race table: each repetition times both models once.
             let (mut planar, mut two, mut ratios) = (Vec::new(), Vec::new(), Vec::new());
             for _ in 0..runs {
