@@ -19,6 +19,7 @@ pub mod interface;
 pub mod linear;
 pub mod parameters;
 pub mod rotor;
+pub mod scenarios;
 pub mod state;
 
 pub use contacts::{BearingRecord, TwoBearingSystem};

@@ -16,6 +16,7 @@ use rotor_two_bearings::contacts::{
     bearing_kinematics, event, quadrature, race_surface, relative_acceleration,
 };
 use rotor_two_bearings::parameters::{A, B};
+use rotor_two_bearings::scenarios::symmetric_reduction;
 use rotor_two_bearings::state::{
     station, State, BEARING_STATES, BETA_X, BETA_Y, N, OMEGA, THETA, VX, VY, W_X, X, Y,
 };
@@ -231,38 +232,6 @@ fn two_plane_drop(
     (records, beta)
 }
 
-/// Row 22's symmetric two-plane rotor for the planar parameters `planar` (MODEL.md 9.1): the
-/// default stations (z_A = −z_B, z_1 = −z_2), χ = 0, the planar gravity, drive mode,
-/// eccentricity and bearing, in each plane with kH/2, kc/2, m_b/2, k2/2, d2/2, J/2, b/2, T_c/2 (c, α, μ, R as
-/// planar), each AMB k1/2, d1/2 (the default) and active as `amb_active`.
-fn halved(planar: &Planar, amb_active: bool) -> Parameters {
-    let mut p = dropped(Parameters::default());
-    p.gravity = planar.gravity;
-    p.drive_mode = planar.drive_mode;
-    for amb in &mut p.amb {
-        amb.active = amb_active;
-    }
-    assert_eq!(p.bearing[A].z, -p.bearing[B].z);
-    assert_eq!(p.amb[A].z, -p.amb[B].z);
-    assert_eq!(p.amb[A].stiffness, 0.5 * planar.amb_stiffness);
-    assert_eq!(p.amb[A].damping, 0.5 * planar.amb_damping);
-    assert_eq!(p.mass, planar.mass);
-    p.eccentricity = planar.eccentricity;
-    assert_eq!(p.polar_inertia, planar.polar_inertia);
-    for b in &mut p.bearing {
-        b.params = planar.bearing;
-        b.params.hertz_stiffness = 0.5 * planar.hertz_stiffness;
-        b.params.linear_stiffness = 0.5 * planar.linear_stiffness;
-        b.params.bearing_mass = 0.5 * planar.bearing_mass;
-        b.params.mount_stiffness = 0.5 * planar.mount_stiffness;
-        b.params.mount_damping = 0.5 * planar.mount_damping;
-        b.params.race_inertia = 0.5 * planar.race_inertia;
-        b.params.race_drag_viscous = 0.5 * planar.race_drag_viscous;
-        b.params.race_drag_coulomb = 0.5 * planar.race_drag_coulomb;
-    }
-    p
-}
-
 /// How row 22's runs start: from the centre moving sideways at the speed (m/s), or at rest on
 /// the race (row 18's spin-up).
 #[derive(Clone, Copy, Debug)]
@@ -309,90 +278,23 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
     use Start::{Resting, Sideways};
     let fixed = (Mount::Fixed, RaceModel::Fixed);
     let free = (Mount::Compliant, RaceModel::Rotating);
+    use ContactLaw::{Hertz, PiecewiseLinear as Linear};
     use DriveMode::{Speed, Torque};
     use FrictionModel::{Regularised, StickSlip};
+    let (drop, pull_off) = (Sideways(0.05), Sideways(0.3));
+    let spinning_race = (Mount::Fixed, RaceModel::Rotating);
     for (law, start, amb_active, (mount, race), drive, friction) in [
-        (
-            ContactLaw::Hertz,
-            Sideways(0.05),
-            false,
-            fixed,
-            Speed,
-            Regularised,
-        ),
-        (
-            ContactLaw::PiecewiseLinear,
-            Sideways(0.05),
-            false,
-            fixed,
-            Speed,
-            Regularised,
-        ),
-        (
-            ContactLaw::Hertz,
-            Sideways(0.3),
-            true,
-            fixed,
-            Speed,
-            Regularised,
-        ),
-        (
-            ContactLaw::Hertz,
-            Sideways(0.05),
-            false,
-            free,
-            Speed,
-            Regularised,
-        ),
-        (
-            ContactLaw::PiecewiseLinear,
-            Sideways(0.05),
-            false,
-            free,
-            Speed,
-            Regularised,
-        ),
-        (
-            ContactLaw::Hertz,
-            Sideways(0.05),
-            false,
-            free,
-            Torque,
-            Regularised,
-        ),
-        (
-            ContactLaw::Hertz,
-            Sideways(0.05),
-            false,
-            free,
-            Speed,
-            StickSlip,
-        ),
-        (
-            ContactLaw::Hertz,
-            Sideways(0.05),
-            false,
-            free,
-            Torque,
-            StickSlip,
-        ),
-        (
-            ContactLaw::Hertz,
-            Sideways(0.05),
-            false,
-            (Mount::Fixed, RaceModel::Rotating),
-            Speed,
-            StickSlip,
-        ),
+        (Hertz, drop, false, fixed, Speed, Regularised),
+        (Linear, drop, false, fixed, Speed, Regularised),
+        (Hertz, pull_off, true, fixed, Speed, Regularised),
+        (Hertz, drop, false, free, Speed, Regularised),
+        (Linear, drop, false, free, Speed, Regularised),
+        (Hertz, drop, false, free, Torque, Regularised),
+        (Hertz, drop, false, free, Speed, StickSlip),
+        (Hertz, drop, false, free, Torque, StickSlip),
+        (Hertz, drop, false, spinning_race, Speed, StickSlip),
         // Row 18's race spin-up, the race catching up and sticking (both bearings at once).
-        (
-            ContactLaw::Hertz,
-            Resting,
-            false,
-            (Mount::Fixed, RaceModel::Rotating),
-            Speed,
-            StickSlip,
-        ),
+        (Hertz, Resting, false, spinning_race, Speed, StickSlip),
     ] {
         let planar = Planar {
             gravity: G,
@@ -416,7 +318,7 @@ fn row_22_symmetric_reduction_against_the_planar_drop() {
             drive_speed: Ramp::constant(857.0),
             ..PlanarInputs::default()
         };
-        let p = halved(&planar, amb_active);
+        let p = symmetric_reduction(&planar, amb_active);
         let mut y0 = [0.0; N];
         let mut t_end = 0.04;
         let mut t_star = None;
@@ -764,7 +666,8 @@ fn both_sticking_share_the_planar_stick_force() {
             assert!(reference.mode.sticking, "{drive:?} {mount:?} {race:?}");
             let f_star = reference.stick_force(0.0, &yp);
             let sys =
-                TwoBearingSystem::new(halved(&planar, false), spinning(0.0), &y0).expect("valid");
+                TwoBearingSystem::new(symmetric_reduction(&planar, false), spinning(0.0), &y0)
+                    .expect("valid");
             for k in [A, B] {
                 assert!(
                     sys.bearings[k].mode.sticking,

@@ -4,11 +4,11 @@
 //! 28 (the energy balance with everything on). Measured values print with `--nocapture`.
 
 use rotor_aux_bearing::model::{ContactLaw, DriveMode, FrictionModel, Mount, RaceModel};
-use rotor_aux_bearing::solver::SolverSettings;
-use rotor_two_bearings::contacts::quadrature;
+use rotor_aux_bearing::solver::{Integrator, SolverSettings};
+use rotor_two_bearings::contacts::{event, quadrature};
 use rotor_two_bearings::parameters::{A, B};
 use rotor_two_bearings::state::{State, BEARING_STATES, N, OMEGA, VX, VY, W_X, W_Y, Y};
-use rotor_two_bearings::{Inputs, Parameters, TwoBearingSystem};
+use rotor_two_bearings::{scenarios, Inputs, Parameters, TwoBearingSystem};
 
 fn settings(rtol: f64) -> SolverSettings {
     SolverSettings {
@@ -149,6 +149,40 @@ fn row_27_energy_conservation_with_impacts_in_both_bearings() {
     assert!(r.drift <= 1e-6 * r.exchanged, "E drifts by {:e} J", r.drift);
 }
 
+/// The energy balance E − E0 − (W_drive + W_inputs − Σ dissipations) over a run.
+struct Balance {
+    /// The largest |residual| / largest term at one point.
+    worst_at_a_point: f64,
+    /// The largest |residual| (J).
+    worst: f64,
+    /// The largest term of the balance over the run (J).
+    largest: f64,
+}
+
+/// Integrates `sys` from the solver's start to `t_end`, the balance checked at 400 points.
+fn balance_over(
+    sys: &mut TwoBearingSystem,
+    solver: &mut Integrator<N, { quadrature::COUNT }, { event::COUNT }>,
+    t_end: f64,
+) -> Balance {
+    let y0 = *solver.state();
+    let e0 = sys.energy(solver.t(), &y0);
+    let mut b = Balance {
+        worst_at_a_point: 0.0,
+        worst: 0.0,
+        largest: 0.0,
+    };
+    for i in 1..=400 {
+        let t = t_end * f64::from(i) / 400.0;
+        solver.advance_to(sys, t).expect("integrates");
+        let (residual, scale) = sys.energy_balance(t, solver.state(), solver.quadratures(), e0);
+        b.worst_at_a_point = b.worst_at_a_point.max(residual.abs() / scale);
+        b.worst = b.worst.max(residual.abs());
+        b.largest = b.largest.max(scale);
+    }
+    b
+}
+
 /// Row 28 (MODEL.md 9.1): the energy balance with everything on: torque mode with a drive
 /// torque of 0.05 N m, rotating races (drag b, T_c of the planar defaults), compliant mounts
 /// (m_b, k2, d2 of the planar defaults), Hertz with α = 5 s/m, the regularised friction
@@ -180,16 +214,8 @@ fn row_28_energy_balance_with_everything_on() {
     let y0 = launched(857.0, 0.4, 2.0);
     let mut sys = TwoBearingSystem::new(p, inputs, &y0).expect("valid");
     let mut solver = sys.integrator(settings(1e-11), 0.0, y0);
-    let e0 = sys.energy(0.0, &y0);
-    let (mut worst, mut largest) = (0.0_f64, 0.0_f64);
-    let t_end = 0.1;
-    for i in 1..=400 {
-        let t = t_end * f64::from(i) / 400.0;
-        solver.advance_to(&mut sys, t).expect("integrates");
-        let (residual, scale) = sys.energy_balance(t, solver.state(), solver.quadratures(), e0);
-        worst = worst.max(residual.abs() / scale);
-        largest = largest.max(scale);
-    }
+    let balance = balance_over(&mut sys, &mut solver, 0.1);
+    let (worst, largest) = (balance.worst_at_a_point, balance.largest);
     let q = solver.quadratures();
     let y = solver.state();
     let terms = [
@@ -256,7 +282,8 @@ fn friction_brakes_the_spin_in_torque_mode() {
     assert!(residual.abs() <= 1e-6 * scale);
 }
 
-/// Row 28 (MODEL.md 9.1) with the stick–slip law (docs/two-planes.md section 6): torque mode
+/// Row 28 (MODEL.md 9.1) with the stick–slip law (docs/two-planes.md section 6), the set-up
+/// `models/rotor_two_bearings/src/scenarios.rs::row_28_stick_slip`: torque mode
 /// (Ω0 = 300 rad/s, no drive torque), rotating races with a light ring (J = 2e-7 kg m², so
 /// that they catch up within the run), bearings at z_1 = −0.08, z_2 = +0.16 m (they carry
 /// 2/3 and 1/3 of the weight, so their races catch up at different times), Hertz with α = 5
@@ -268,41 +295,14 @@ fn friction_brakes_the_spin_in_torque_mode() {
 /// 0.0212 and 0.0510 s (a settled rotor's spin-up, not a chaotic drop).
 #[test]
 fn row_28_energy_balance_with_stick_slip() {
-    let mut p = Parameters {
-        drive_mode: DriveMode::Torque,
-        gravity: 9.81,
-        eccentricity: 0.0,
-        ..Parameters::default()
-    };
-    p.bearing[A].z = -0.08;
-    p.bearing[B].z = 0.16;
-    for amb in &mut p.amb {
-        amb.active = false;
-    }
-    for b in &mut p.bearing {
-        b.params.race_model = RaceModel::Rotating;
-        b.params.race_inertia = 2e-7;
-        b.params.friction_model = FrictionModel::StickSlip;
-    }
-    let c = p.bearing[A].params.clearance;
-    let mut y0 = [0.0; N];
-    y0[OMEGA] = 300.0;
-    y0[Y] = -(c - 1e-6);
-    let mut sys = TwoBearingSystem::new(p, Inputs::default(), &y0).expect("valid");
-    let mut solver = sys.integrator(settings(1e-11), 0.0, y0);
-    let e0 = sys.energy(0.0, &y0);
-    let (mut worst, mut largest) = (0.0_f64, 0.0_f64);
-    let t_end = 0.08;
-    for i in 1..=400 {
-        let t = t_end * f64::from(i) / 400.0;
-        solver.advance_to(&mut sys, t).expect("integrates");
-        let (residual, scale) = sys.energy_balance(t, solver.state(), solver.quadratures(), e0);
-        // Against the largest term of the whole run: the first points, the rotor still in
-        // flight, have no terms to speak of.
-        worst = worst.max(residual.abs());
-        largest = largest.max(scale);
-    }
-    let worst = worst / largest;
+    let s = scenarios::row_28_stick_slip();
+    let y0 = s.start;
+    let mut sys = TwoBearingSystem::new(s.params, s.inputs, &y0).expect("valid");
+    let mut solver = sys.integrator(s.settings(), 0.0, y0);
+    let balance = balance_over(&mut sys, &mut solver, s.duration);
+    // Against the largest term of the whole run: the first points, the rotor still in
+    // flight, have no terms to speak of.
+    let (worst, largest) = (balance.worst / balance.largest, balance.largest);
     let q = solver.quadratures();
     let y = solver.state();
     println!(
