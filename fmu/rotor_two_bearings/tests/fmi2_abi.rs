@@ -1,7 +1,8 @@
 //! The real RotorTwoBearings FMU through its C ABI: the cdylib that cargo builds next to this
 //! test is loaded with `dlopen` (fmi_harness) and called through its `fmi2*` symbols
-//! (docs/two-planes.md, "The FMU"). The last test is MODEL.md's row 22 through the C ABI:
-//! the symmetric two-plane FMU against the planar RotorAuxBearing FMU's library.
+//! (docs/two-planes.md, "The FMU"). One test is MODEL.md's row 22 through the C ABI: the
+//! symmetric two-plane FMU against the planar RotorAuxBearing FMU's library, over a table of
+//! cases.
 //!
 //! Run with `cargo test --release -p rotor_two_bearings_fmu`.
 
@@ -164,156 +165,525 @@ fn a_bad_parameter_is_an_error_naming_it() {
     fmu.expect_one(ERROR, &["ambB.z = -0.1", "the same station as ambA.z"]);
 }
 
-/// The planar RotorAuxBearing FMU's drop through its C ABI (regularised friction, rtol 1e-13).
-fn planar_fmu_drop() -> Vec<(f64, f64, Vec<i32>)> {
-    use rotor_aux_bearing::interface::{friction_model, vr as planar};
-    let reference = PLANAR.instantiate("planar", false);
-    let reals = [planar::GRAVITY, planar::SOLVER_RTOL];
-    assert_eq!(reference.set_real(&reals, &[9.81, 1e-13]), OK);
-    let friction = [planar::CONTACT_FRICTION_MODEL];
-    assert_eq!(
-        reference.set_integer(&friction, &[friction_model::REGULARISED]),
-        OK
-    );
-    reference.initialize();
-    drop_series(
-        &reference,
-        planar::ROTOR_X,
-        planar::ROTOR_Y,
-        &[planar::AMB_ACTIVE],
-        &[planar::CONTACT_COUNT],
-    )
+// ----- MODEL.md row 22 through both C ABIs ----------------------------------------------------
+
+use rotor_aux_bearing::model::Parameters as Planar;
+use rotor_two_bearings::scenarios::{self, Scenario, Setting, Value};
+use rotor_two_bearings::state::{State, N, OMEGA, THETA, VX, VY, X, Y};
+
+/// Sets each of `settings` (before initialization), each accepted.
+fn set_all(fmu: &Fmu, settings: &[Setting]) {
+    for s in settings {
+        let status = match s.value {
+            Value::Real(v) => fmu.set_real(&[s.vr], &[v]),
+            Value::Integer(v) => fmu.set_integer(&[s.vr], &[v]),
+            Value::Boolean(v) => fmu.set_boolean(&[s.vr], &[v]),
+        };
+        assert_eq!(status, OK, "{} = {:?}", s.name, s.value);
+    }
 }
 
-/// The same drop of the planar `Simulation` in-process (the planar FMU's defaults: its
-/// parameters' defaults with the regularised friction, Omega = 857 rad/s), stepped on the same
-/// grid with the AMB switched off before the step at t = 0.01 s.
-fn planar_simulation_drop() -> Vec<(f64, f64, Vec<i32>)> {
-    use rotor_aux_bearing::model::system::state;
-    use rotor_aux_bearing::model::{FrictionModel, Inputs, Parameters, Ramp};
-    use rotor_aux_bearing::simulation::Simulation;
-    use rotor_aux_bearing::solver::SolverSettings;
-    let mut p = Parameters {
-        gravity: 9.81,
-        ..Parameters::default()
-    };
-    p.bearing.friction_model = FrictionModel::Regularised;
-    let inputs = Inputs {
-        drive_speed: Ramp::constant(857.0),
-        ..Inputs::default()
-    };
-    let settings = SolverSettings {
-        rtol: 1e-13,
-        ..SolverSettings::default()
-    };
-    let mut sim = Simulation::new(p, inputs, settings, 0.0, [0.0; state::COUNT]).expect("valid");
-    let h = 1e-4;
-    (0..400)
-        .map(|k| {
-            if k == 100 {
-                sim.set_inputs(Inputs {
-                    amb_active: false,
-                    ..*sim.inputs()
-                });
-            }
-            sim.advance_to((k + 1) as f64 * h).expect("integrates");
-            let y = sim.state();
-            let count = sim.system().contact_count as i32;
-            (y[state::X], y[state::Y], vec![count])
+/// The planar FMU's settings for the planar parameters `planar`, the start state (the
+/// translation, θ and Ω of the two-plane `start`), `amb.active` and `solver.rtol`: every
+/// parameter of the planar table through its own accessors
+/// (`src/interface.rs::real_parameters`, `src/interface.rs::choice_parameters`).
+fn planar_settings(planar: &Planar, start: &State, amb_active: bool, rtol: f64) -> Vec<Setting> {
+    use rotor_aux_bearing::interface::{self as table, vr as planar_vr};
+    let mut p = *planar;
+    let mut settings: Vec<Setting> = table::real_parameters()
+        .map(|(row, field)| Setting {
+            name: row.name,
+            vr: row.value_reference,
+            value: Value::Real(*field(&mut p)),
         })
-        .collect()
+        .chain(table::choice_parameters().map(|(row, choice, _)| Setting {
+            name: row.name,
+            vr: row.value_reference,
+            value: Value::Integer((choice.get)(planar)),
+        }))
+        .collect();
+    let states = [
+        ("rotor.x", planar_vr::ROTOR_X, start[X]),
+        ("rotor.y", planar_vr::ROTOR_Y, start[Y]),
+        ("rotor.vx", planar_vr::ROTOR_VX, start[VX]),
+        ("rotor.vy", planar_vr::ROTOR_VY, start[VY]),
+        ("rotor.theta", planar_vr::ROTOR_THETA, start[THETA]),
+        ("rotor.Omega", planar_vr::ROTOR_OMEGA, start[OMEGA]),
+        ("solver.rtol", planar_vr::SOLVER_RTOL, rtol),
+    ];
+    settings.extend(states.map(|(name, vr, v)| Setting {
+        name,
+        vr,
+        value: Value::Real(v),
+    }));
+    settings.push(Setting {
+        name: "amb.active",
+        vr: planar_vr::AMB_ACTIVE,
+        value: Value::Boolean(amb_active),
+    });
+    settings
 }
 
-/// What a drop records at each communication point: rotor.x, rotor.y and the contact counts.
-fn drop_series(
+/// What row 22 compares of one bearing at a communication point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct BearingSample {
+    count: i32,
+    active: bool,
+    sticking: bool,
+    /// The first onset's time (s), 0 before it.
+    impact_time: f64,
+    /// The race's spin (rad/s).
+    race: f64,
+    /// The mount's displacement (m).
+    mount: [f64; 2],
+    /// The largest normal force so far (N).
+    peak: f64,
+}
+
+/// What row 22 compares at a communication point: the rotor's axis (x, y) and tilts, each
+/// bearing, the spin and the energies (friction, contact damping, mount damping, race drag,
+/// AMB damping, AMB input, drive; the two-plane FMU's totals over both bearings).
+#[derive(Clone, Debug)]
+struct Sample {
+    xy: [f64; 2],
+    beta: [f64; 2],
+    bearings: Vec<BearingSample>,
+    spin: f64,
+    energies: [f64; 7],
+    /// The planar touchdown.rollingTime (the first stick, located; 0 before it).
+    rolling_time: f64,
+}
+
+fn planar_sample(fmu: &Fmu) -> Sample {
+    use rotor_aux_bearing::interface::vr as p;
+    Sample {
+        xy: [fmu.real(p::ROTOR_X), fmu.real(p::ROTOR_Y)],
+        beta: [0.0; 2],
+        bearings: vec![BearingSample {
+            count: fmu.integer(p::CONTACT_COUNT),
+            active: fmu.boolean(p::CONTACT_ACTIVE),
+            sticking: fmu.boolean(p::CONTACT_STICKING),
+            impact_time: fmu.real(p::TOUCHDOWN_IMPACT_TIME),
+            race: fmu.real(p::RACE_OMEGA),
+            mount: [fmu.real(p::BEARING_X), fmu.real(p::BEARING_Y)],
+            peak: fmu.real(p::CONTACT_NMAX),
+        }],
+        spin: fmu.real(p::ROTOR_OMEGA),
+        energies: [
+            p::ENERGY_FRICTION,
+            p::ENERGY_CONTACT_DAMPING,
+            p::ENERGY_MOUNT_DAMPING,
+            p::ENERGY_RACE_DRAG,
+            p::ENERGY_AMB_DAMPING,
+            p::ENERGY_AMB_INPUT,
+            p::ENERGY_DRIVE,
+        ]
+        .map(|r| fmu.real(r)),
+        rolling_time: fmu.real(p::TOUCHDOWN_ROLLING_TIME),
+    }
+}
+
+fn two_plane_sample(fmu: &Fmu) -> Sample {
+    let bearing = |[count, active, sticking, impact, race, mx, my, peak]: [u32; 8]| BearingSample {
+        count: fmu.integer(count),
+        active: fmu.boolean(active),
+        sticking: fmu.boolean(sticking),
+        impact_time: fmu.real(impact),
+        race: fmu.real(race),
+        mount: [fmu.real(mx), fmu.real(my)],
+        peak: fmu.real(peak),
+    };
+    Sample {
+        xy: [fmu.real(vr::ROTOR_X), fmu.real(vr::ROTOR_Y)],
+        beta: [fmu.real(vr::ROTOR_BETA_X), fmu.real(vr::ROTOR_BETA_Y)],
+        bearings: vec![
+            bearing([
+                vr::BEARING_A_COUNT,
+                vr::BEARING_A_ACTIVE,
+                vr::BEARING_A_STICKING,
+                vr::BEARING_A_IMPACT_TIME,
+                vr::BEARING_A_RACE_OMEGA,
+                vr::BEARING_A_MOUNT_X,
+                vr::BEARING_A_MOUNT_Y,
+                vr::BEARING_A_NMAX,
+            ]),
+            bearing([
+                vr::BEARING_B_COUNT,
+                vr::BEARING_B_ACTIVE,
+                vr::BEARING_B_STICKING,
+                vr::BEARING_B_IMPACT_TIME,
+                vr::BEARING_B_RACE_OMEGA,
+                vr::BEARING_B_MOUNT_X,
+                vr::BEARING_B_MOUNT_Y,
+                vr::BEARING_B_NMAX,
+            ]),
+        ],
+        spin: fmu.real(vr::ROTOR_OMEGA),
+        energies: [
+            vr::ENERGY_FRICTION,
+            vr::ENERGY_CONTACT_DAMPING,
+            vr::ENERGY_MOUNT_DAMPING,
+            vr::ENERGY_RACE_DRAG,
+            vr::ENERGY_AMB_DAMPING,
+            vr::ENERGY_AMB_INPUT,
+            vr::ENERGY_DRIVE,
+        ]
+        .map(|r| fmu.real(r)),
+        rolling_time: 0.0,
+    }
+}
+
+/// Steps `fmu` (initialized) `steps` times by `h`, the AMBs switched off through the
+/// Boolean inputs `switches` before the step from `off_at` (s), sampled after each step.
+fn series(
     fmu: &Fmu,
-    x: u32,
-    y: u32,
+    h: f64,
+    steps: usize,
+    off_at: Option<f64>,
     switches: &[u32],
-    counts: &[u32],
-) -> Vec<(f64, f64, Vec<i32>)> {
-    let h = 1e-4;
-    (0..400)
+    sample: fn(&Fmu) -> Sample,
+) -> Vec<Sample> {
+    let off_step = off_at.map(|t| (t / h).round() as usize);
+    (0..steps)
         .map(|k| {
-            let t = k as f64 * h;
-            if k == 100 {
-                // t = 0.01 s: the AMBs are switched off through their inputs.
+            if Some(k) == off_step {
                 assert_eq!(fmu.set_boolean(switches, &vec![false; switches.len()]), OK);
             }
-            assert_eq!(fmu.do_step(t, h), OK, "{:#?}", fmu.log.take());
-            let counts = counts.iter().map(|&c| fmu.integer(c)).collect();
-            (fmu.real(x), fmu.real(y), counts)
+            assert_eq!(fmu.do_step(k as f64 * h, h), OK, "{:#?}", fmu.log.take());
+            sample(fmu)
         })
         .collect()
 }
 
-/// MODEL.md row 22 through the C ABI: with the symmetric reduction (the two-plane defaults:
-/// z_A = -z_B, z_1 = -z_2, each AMB k/2, d/2 of the planar defaults, chi = 0; each bearing
-/// set to kH/2 and kc/2), the regularised friction, the fixed race and gravity, the AMBs switched off through
-/// their inputs at t = 0.01 s, the two-plane FMU's rotor.x, rotor.y over a 40 ms drop equal
-/// the planar RotorAuxBearing FMU's to 1e-9 c at every communication point (1e-4 s), and
-/// each bearing's contact count equals the planar contact.count at every point. Both at
-/// solver.rtol = 1e-13 (the two integrations agree to their truncation error, not bit for
-/// bit: models/rotor_two_bearings/tests/contacts.rs). Measured differences print with
-/// `--nocapture`. The references: the planar `Simulation` in-process always, and the planar
-/// FMU's library whenever it is in this target directory (as after `cargo build --workspace
-/// --release`; the test prints whether it was).
+/// One case of row 22: the planar parameters and start, the AMBs on at the start and when
+/// they fail, the run's length and communication step.
+struct Case {
+    name: &'static str,
+    planar: Planar,
+    start: State,
+    amb_active: bool,
+    amb_off_at: Option<f64>,
+    duration: f64,
+    h: f64,
+    /// The two-plane scenario is `scenarios::stick_slip_spin_up` of the reduction.
+    spin_up: bool,
+}
+
+/// The largest differences of one case (each in the unit of its bound) and what happened.
+#[derive(Debug, Default)]
+struct Differences {
+    position: f64,
+    beta: f64,
+    impact_time: f64,
+    race: f64,
+    mount: f64,
+    spin: f64,
+    peak: f64,
+    energy: f64,
+    mismatches: Vec<String>,
+}
+
+/// MODEL.md 9.1 row 22 through both C ABIs: the symmetric two-plane FMU (the defaults'
+/// stations z_A = −z_B, z_1 = −z_2 and AMBs k1/2, d1/2, χ = 0; each bearing kH/2, kc/2, m_b/2,
+/// k2/2, d2/2, J/2, b/2, T_c/2 of the planar, `scenarios::symmetric_reduction`, set by name,
+/// `Scenario::fmu_settings`) against the planar RotorAuxBearing FMU's library with the planar
+/// parameters (every one set through its table), both at solver.rtol 1e-13, on one
+/// communication grid. The cases:
+///
+/// - the drop with the fixed race and the regularised friction (gravity, the AMBs switched off
+///   through `ambA.active`, `ambB.active` and `amb.active` at t = 0.01 s, 40 ms, h = 1e-4 s);
+/// - the row's drop: the same with the rotating race and the stick–slip law (fixed mount);
+/// - the same with compliant mounts (m_b/2, k2/2, d2/2 per bearing);
+/// - a drop that sticks: `scenarios::stick_slip_spin_up` (row 28's set-up; torque mode,
+///   Ω0 = 300 rad/s, gravity, AMBs off, e = 0, rotating races, stick–slip, released 1 µm above
+///   the race) of the symmetric rotor, the planar race J = 4e-7 kg m² (2e-7 per bearing), 80 ms,
+///   h = 1e-4 s: both bearings' races catch up and stick;
+/// - the planar FMU's default experiment (its start values: AMB on, no gravity, the stick–slip
+///   law, fixed race and mount, Ω = 857 rad/s, from rest at the centre; 0.5 s, h = 1e-4 s: the
+///   unbalance orbit grows into the bearing and rubs).
+///
+/// At every communication point: rotor.x, rotor.y equal the planar to 1e-9 c; |rotor.betaX|,
+/// |rotor.betaY| ≤ 1e-15 rad; each bearing's count, active and sticking outputs equal the
+/// planar contact.count, contact.active, contact.sticking (so every onset, loss, stick and slip
+/// falls in the same communication step), each bearing's impactTime equals
+/// touchdown.impactTime to 1e-9 s, and the step where the bearings first stick holds the planar
+/// touchdown.rollingTime; bearingA.race.omega, bearingB.race.omega equal race.omega to 1e-9 of
+/// c ω_n / R_r (the race speed whose surface moves at the positions' scale), the mounts
+/// bearing.x, bearing.y to 1e-9 c, rotor.Omega (torque mode) the planar to 1e-9 of c ω_n / R;
+/// 2 bearingA.Nmax and 2 bearingB.Nmax equal contact.Nmax to 1e-9 relative; the two-plane
+/// energy totals (energy.friction, energy.contactDamping, energy.mountDamping,
+/// energy.raceDrag, energy.ambDamping, energy.ambInput) equal the planar to 1e-9 of the run's
+/// largest planar sum; energy.drive in torque mode too (in speed mode the planar one is the
+/// work of the torque that holds Ω, the two-plane FMU's is 0 by definition: not compared).
+/// The two integrations agree to their truncation error, not bit for bit
+/// (models/rotor_two_bearings/tests/contacts.rs), hence rtol 1e-13 rather than the default
+/// experiment's 1e-8. Measured differences print with `--nocapture`.
 #[test]
-fn row_22_symmetric_drop_equals_the_planar_fmu() {
-    // The planar Simulation in-process always; the planar FMU's library when it is there.
-    let mut references = vec![("the planar Simulation", planar_simulation_drop())];
-    match PLANAR.path() {
-        Ok(path) if path.is_file() => {
-            println!("planar library: {}", path.display());
-            references.push(("the planar FMU", planar_fmu_drop()));
-        }
-        Ok(path) => println!("the planar library is missing: {}", path.display()),
-        Err(why) => println!("the planar library is missing: {why}"),
+fn row_22_symmetric_rotor_equals_the_planar_fmu() {
+    use rotor_aux_bearing::model::{DriveMode, FrictionModel, Mount, RaceModel};
+    if let Err(why) = PLANAR.path() {
+        panic!("row 22 needs the planar FMU's library: {why}");
     }
-    let rotor = ROTOR.instantiate("rotor", false);
-    assert_eq!(
-        rotor.set_real(&[vr::GRAVITY, vr::SOLVER_RTOL], &[9.81, 1e-13]),
-        OK
-    );
-    // Each bearing carries half the planar contact: kH/2 and kc/2 (2.4e9 and 1e7 planar).
-    let halves = [
-        vr::BEARING_A_KH,
-        vr::BEARING_B_KH,
-        vr::BEARING_A_KC,
-        vr::BEARING_B_KC,
+    let rtol = 1e-13;
+    let planar_default = Planar::default();
+    let dropped = |friction, mount, race| {
+        let mut p = Planar {
+            gravity: 9.81,
+            ..Planar::default()
+        };
+        p.bearing.friction_model = friction;
+        p.bearing.mount = mount;
+        p.bearing.race_model = race;
+        p
+    };
+    let spin_up = {
+        let mut p = Planar {
+            drive_mode: DriveMode::Torque,
+            gravity: 9.81,
+            eccentricity: 0.0,
+            ..Planar::default()
+        };
+        p.bearing.friction_model = FrictionModel::StickSlip;
+        p.bearing.race_model = RaceModel::Rotating;
+        p.bearing.race_inertia = 4e-7;
+        p
+    };
+    let experiment = rotor_aux_bearing::interface::model_info().default_experiment;
+    let at_rest = [0.0; N];
+    let drop = |name, planar| Case {
+        name,
+        planar,
+        start: at_rest,
+        amb_active: true,
+        amb_off_at: Some(0.01),
+        duration: 0.04,
+        h: 1e-4,
+        spin_up: false,
+    };
+    use FrictionModel::{Regularised, StickSlip};
+    use Mount::{Compliant, Fixed};
+    use RaceModel::Rotating;
+    let cases = [
+        drop(
+            "drop, fixed race, regularised",
+            dropped(Regularised, Fixed, RaceModel::Fixed),
+        ),
+        drop(
+            "drop, rotating race, stick-slip",
+            dropped(StickSlip, Fixed, Rotating),
+        ),
+        drop(
+            "drop, compliant mount, rotating race, stick-slip",
+            dropped(StickSlip, Compliant, Rotating),
+        ),
+        Case {
+            name: "stick-slip spin-up (row 28's set-up, symmetric)",
+            planar: spin_up,
+            start: scenarios::stick_slip_spin_up(scenarios::symmetric_reduction(&spin_up, false))
+                .start,
+            amb_active: false,
+            amb_off_at: None,
+            duration: 0.08,
+            h: 1e-4,
+            spin_up: true,
+        },
+        Case {
+            name: "the planar default experiment",
+            planar: planar_default,
+            start: at_rest,
+            amb_active: true,
+            amb_off_at: None,
+            duration: experiment.stop_time - experiment.start_time,
+            h: experiment.step_size,
+            spin_up: false,
+        },
     ];
-    assert_eq!(rotor.set_real(&halves, &[1.2e9, 1.2e9, 5e6, 5e6]), OK);
-    rotor.initialize();
-    let got = drop_series(
-        &rotor,
-        vr::ROTOR_X,
-        vr::ROTOR_Y,
-        &[vr::AMB_A_ACTIVE, vr::AMB_B_ACTIVE],
-        &[vr::BEARING_A_COUNT, vr::BEARING_B_COUNT],
-    );
-    let c = 3e-4;
-    for (name, expected) in &references {
-        let mut worst = 0.0_f64;
-        let mut count_mismatch = Vec::new();
-        for (k, (a, b)) in got.iter().zip(expected).enumerate() {
-            worst = worst.max((a.0 - b.0).abs().max((a.1 - b.1).abs()) / c);
-            if a.2 != vec![b.2[0]; 2] {
-                count_mismatch.push((k, a.clone(), b.clone()));
+    let mut failures = Vec::new();
+    for case in &cases {
+        let d = compare(case, rtol);
+        println!(
+            "row 22 through the C ABIs, {}: largest |dx|, |dy| {:.2e} c; |beta| {:.1e} rad; \
+             |d impactTime| {:.1e} s; race {:.1e} of c w_n/R_r; mount {:.1e} c; spin {:.1e} of \
+             c w_n/R; 2 Nmax {:.1e} rel; energies {:.1e} of the largest sum",
+            case.name, d.position, d.beta, d.impact_time, d.race, d.mount, d.spin, d.peak, d.energy
+        );
+        for m in &d.mismatches {
+            println!("    {m}");
+        }
+        let bounds = [
+            ("x, y (c)", d.position, 1e-9),
+            ("beta (rad)", d.beta, 1e-15),
+            ("impact time (s)", d.impact_time, 1e-9),
+            ("race omega", d.race, 1e-9),
+            ("mount (c)", d.mount, 1e-9),
+            ("spin", d.spin, 1e-9),
+            ("2 Nmax (rel)", d.peak, 1e-9),
+            ("energies", d.energy, 1e-9),
+        ];
+        for (what, value, bound) in bounds {
+            if !(value <= bound) {
+                failures.push(format!("{}: {what} {value:e} > {bound:e}", case.name));
             }
         }
-        let onsets = expected.last().unwrap().2[0];
-        println!(
-            "row 22 through the C ABI against {name}: {onsets} onsets in each, largest |dx|, \
-             |dy| = {worst:.2e} c"
-        );
-        assert!(
-            count_mismatch.is_empty(),
-            "{name}: {:?}",
-            &count_mismatch[..count_mismatch.len().min(5)]
-        );
-        assert!(onsets >= 2, "{name}: the drop must bounce: {onsets} onsets");
-        assert!(worst <= 1e-9, "{name}: |dx|, |dy| = {worst:e} c");
+        if !d.mismatches.is_empty() {
+            failures.push(format!("{}: {} mismatches", case.name, d.mismatches.len()));
+        }
     }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Runs one case through both FMUs and compares them (see the row-22 test).
+fn compare(case: &Case, rtol: f64) -> Differences {
+    use rotor_aux_bearing::interface::vr as planar_vr;
+    use rotor_aux_bearing::model::{DriveMode, RaceModel};
+    let reduced = scenarios::symmetric_reduction(&case.planar, case.amb_active);
+    let mut scenario = if case.spin_up {
+        let s = scenarios::stick_slip_spin_up(reduced);
+        // The spin-up's parameters are the planar case's: the reduction is the row's.
+        assert_eq!(s.params, reduced, "{}", case.name);
+        s
+    } else {
+        Scenario {
+            params: reduced,
+            inputs: rotor_two_bearings::Inputs::default(),
+            start: case.start,
+            rtol,
+            duration: case.duration,
+        }
+    };
+    scenario.rtol = rtol;
+    assert_eq!(scenario.start, case.start);
+    let steps = (case.duration / case.h).round() as usize;
+
+    let reference = PLANAR.instantiate("planar", false);
+    set_all(
+        &reference,
+        &planar_settings(&case.planar, &case.start, case.amb_active, rtol),
+    );
+    reference.initialize();
+    let expected = series(
+        &reference,
+        case.h,
+        steps,
+        case.amb_off_at,
+        &[planar_vr::AMB_ACTIVE],
+        planar_sample,
+    );
+    reference.free();
+
+    let rotor = ROTOR.instantiate("rotor", false);
+    set_all(
+        &rotor,
+        &scenario.fmu_settings().expect("the table holds it"),
+    );
+    rotor.initialize();
+    let got = series(
+        &rotor,
+        case.h,
+        steps,
+        case.amb_off_at,
+        &[vr::AMB_A_ACTIVE, vr::AMB_B_ACTIVE],
+        two_plane_sample,
+    );
+    rotor.free();
+
+    let p = &case.planar;
+    let c = p.clearance;
+    let race_scale = c * p.natural_frequency() / p.race_radius();
+    let spin_scale = c * p.natural_frequency() / p.contact_radius;
+    let torque = p.drive_mode == DriveMode::Torque;
+    // energy.drive is compared in torque mode only (see the test).
+    let compared = if torque { 7 } else { 6 };
+    let energy_scale = expected
+        .iter()
+        .map(|s| s.energies[..compared].iter().map(|e| e.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let mut d = Differences::default();
+    let mut first_stick = None;
+    for (k, (a, b)) in got.iter().zip(&expected).enumerate() {
+        let t = (k + 1) as f64 * case.h;
+        d.position = d
+            .position
+            .max((a.xy[0] - b.xy[0]).abs().max((a.xy[1] - b.xy[1]).abs()) / c);
+        d.beta = d.beta.max(a.beta[0].abs()).max(a.beta[1].abs());
+        let planar = b.bearings[0];
+        for (j, bearing) in a.bearings.iter().enumerate() {
+            let events = |s: &BearingSample| (s.count, s.active, s.sticking);
+            if events(bearing) != events(&planar) && d.mismatches.len() < 10 {
+                d.mismatches.push(format!(
+                    "t = {t:.4} s, bearing {j}: (count, active, sticking) {:?}, planar {:?}",
+                    events(bearing),
+                    events(&planar)
+                ));
+            }
+            d.impact_time = d
+                .impact_time
+                .max((bearing.impact_time - planar.impact_time).abs());
+            d.race = d.race.max((bearing.race - planar.race).abs() / race_scale);
+            let mount = (bearing.mount[0] - planar.mount[0])
+                .abs()
+                .max((bearing.mount[1] - planar.mount[1]).abs());
+            d.mount = d.mount.max(mount / c);
+            if planar.peak > 0.0 {
+                d.peak = d
+                    .peak
+                    .max((2.0 * bearing.peak - planar.peak).abs() / planar.peak);
+            }
+        }
+        if torque {
+            d.spin = d.spin.max((a.spin - b.spin).abs() / spin_scale);
+        }
+        for i in 0..compared {
+            d.energy = d
+                .energy
+                .max((a.energies[i] - b.energies[i]).abs() / energy_scale);
+        }
+        if first_stick.is_none() && a.bearings[0].sticking {
+            first_stick = Some(k);
+        }
+    }
+    // The first stick, located by the planar FMU, lies in the step where the two-plane
+    // bearings first report sticking: (t_k - h, t_k].
+    let rolling = expected.last().map_or(0.0, |s| s.rolling_time);
+    match first_stick {
+        Some(k) => {
+            let t = (k + 1) as f64 * case.h;
+            if !(rolling > t - case.h && rolling <= t) {
+                d.mismatches.push(format!(
+                    "first stick in the step to {t} s, planar touchdown.rollingTime {rolling} s"
+                ));
+            }
+        }
+        None if rolling > 0.0 => d.mismatches.push(format!(
+            "the planar contact sticks at {rolling} s, the bearings never"
+        )),
+        None => {}
+    }
+    let last = (got.last().unwrap(), expected.last().unwrap());
+    let onsets = last.1.bearings[0].count;
+    let sticks = first_stick.map(|k| (k + 1) as f64 * case.h);
+    println!(
+        "  {}: {onsets} onsets; first stick {sticks:?} (planar rollingTime {rolling}); impact at \
+         {} s; race at the end {:.4} rad/s; Omega {:.4} rad/s; energies {:?} J (planar {:?})",
+        case.name,
+        last.1.bearings[0].impact_time,
+        last.1.bearings[0].race,
+        last.1.spin,
+        last.0.energies,
+        last.1.energies,
+    );
+    // The case does what it is there for: contacts in every case; the races spin with a
+    // rotating race; the spin-up sticks.
+    if onsets < 1 && last.1.bearings[0].impact_time == 0.0 {
+        d.mismatches.push("no contact".into());
+    }
+    if p.race_model == RaceModel::Rotating && last.1.bearings[0].race <= 0.0 {
+        d.mismatches.push("the race did not spin".into());
+    }
+    if case.spin_up && first_stick.is_none() {
+        d.mismatches.push("the spin-up did not stick".into());
+    }
+    d
 }
 
 // ----- input interpolation and output derivatives -------------------------------------------

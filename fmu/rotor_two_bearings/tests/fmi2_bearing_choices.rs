@@ -6,11 +6,12 @@
 //! Run with `cargo test --release -p rotor_two_bearings_fmu --test fmi2_bearing_choices -- --nocapture`.
 
 use fmi_harness::fmi2::*;
-use rotor_aux_bearing::model::{DriveMode, FrictionModel, Mount, RaceModel};
+use rotor_aux_bearing::model::{FrictionModel, Mount, RaceModel};
 use rotor_aux_bearing::solver::SolverSettings;
 use rotor_two_bearings::contacts::quadrature;
 use rotor_two_bearings::interface::{vr, VARIABLES};
 use rotor_two_bearings::parameters::{A, B};
+use rotor_two_bearings::scenarios::{self, Setting, Value};
 use rotor_two_bearings::state::{State, N, OMEGA, STATE_NAMES};
 use rotor_two_bearings::{Inputs, Parameters, TwoBearingSystem};
 
@@ -26,6 +27,18 @@ fn state_vrs() -> [u32; N] {
             .unwrap_or_else(|| panic!("{name} is a row"))
             .value_reference
     })
+}
+
+/// Sets each of `settings` (before initialization), each accepted.
+fn set_all(fmu: &Fmu, settings: &[Setting]) {
+    for s in settings {
+        let status = match s.value {
+            Value::Real(v) => fmu.set_real(&[s.vr], &[v]),
+            Value::Integer(v) => fmu.set_integer(&[s.vr], &[v]),
+            Value::Boolean(v) => fmu.set_boolean(&[s.vr], &[v]),
+        };
+        assert_eq!(status, OK, "{} = {:?}", s.name, s.value);
+    }
 }
 
 /// The FMU's state vector now.
@@ -155,7 +168,8 @@ fn compliant_rotating_stick_slip_drop_equals_the_physics() {
 }
 
 /// MODEL.md 9.1 row 28 through the C ABI (the stick-slip case of
-/// models/rotor_two_bearings/tests/torque_mode.rs, every choice set through the table):
+/// models/rotor_two_bearings/tests/torque_mode.rs, `scenarios::row_28_stick_slip`, every
+/// value it changes set by name through the table, `Scenario::fmu_settings`):
 /// drive.mode = torque with drive.torque = 0, rotor.Omega = 300 rad/s at the start, rotating
 /// races with J = 2e-7 kg m2, the stick-slip law, bearings at z = -0.08 and +0.16 m, e = 0,
 /// gravity, AMBs off, released 1 um above the race, 0.08 s at rtol 1e-11. The energy balance
@@ -166,65 +180,25 @@ fn compliant_rotating_stick_slip_drop_equals_the_physics() {
 /// (bearingA.sticking, bearingB.sticking) at some point: the settled spin-up, not a chaotic drop.
 #[test]
 fn torque_mode_without_drive_keeps_the_energy_balance() {
-    let c = 3e-4;
+    let scenario = scenarios::row_28_stick_slip();
+    let settings = scenario
+        .fmu_settings()
+        .expect("the table holds row 28's set-up");
     let fmu = ROTOR.instantiate("rotor", false);
-    let choices = [
-        (vr::DRIVE_MODE, DriveMode::Torque.code()),
-        (vr::RACE_MOTION, RaceModel::Rotating.code()),
-        (vr::CONTACT_FRICTION_MODEL, FrictionModel::StickSlip.code()),
-    ];
-    for (r, code) in choices {
-        assert_eq!(fmu.set_integer(&[r], &[code]), OK);
-    }
-    let reals = [
-        (vr::GRAVITY, 9.81),
-        (vr::ROTOR_E, 0.0),
-        (vr::SOLVER_RTOL, 1e-11),
-        (vr::BEARING_A_Z, -0.08),
-        (vr::BEARING_B_Z, 0.16),
-        (vr::BEARING_A_RACE_J, 2e-7),
-        (vr::BEARING_B_RACE_J, 2e-7),
-        (vr::ROTOR_OMEGA, 300.0),
-        (vr::ROTOR_Y, -(c - 1e-6)),
-        (vr::ROTOR_X, 0.0),
-        (vr::DRIVE_TORQUE, 0.0),
-    ];
-    for (r, v) in reals {
-        assert_eq!(fmu.set_real(&[r], &[v]), OK, "vr {r}");
-    }
-    assert_eq!(
-        fmu.set_boolean(&[vr::AMB_A_ACTIVE, vr::AMB_B_ACTIVE], &[false, false]),
-        OK
-    );
+    set_all(&fmu, &settings);
     fmu.initialize();
-
-    // The physics' energy function for the same parameters.
-    let mut p = Parameters {
-        drive_mode: DriveMode::Torque,
-        gravity: 9.81,
-        eccentricity: 0.0,
-        ..Parameters::default()
-    };
-    p.bearing[A].z = -0.08;
-    p.bearing[B].z = 0.16;
-    for amb in &mut p.amb {
-        amb.active = false;
-    }
-    for b in &mut p.bearing {
-        b.params.race_model = RaceModel::Rotating;
-        b.params.race_inertia = 2e-7;
-        b.params.friction_model = FrictionModel::StickSlip;
-    }
+    let p = scenario.params;
     let y0 = fmu_state(&fmu);
     assert_eq!(y0[OMEGA], 300.0);
     // E at a point: the system built at the FMU's state, its modes those the state implies.
-    let energy_at = |y: &State| TwoBearingSystem::new(p, Inputs::default(), y).expect("valid");
+    let energy_at = |y: &State| TwoBearingSystem::new(p, scenario.inputs, y).expect("valid");
     let e0 = energy_at(&y0).energy(0.0, &y0);
 
     let h = 2e-4;
+    let steps = (scenario.duration / h).round() as usize;
     let (mut worst, mut largest) = (0.0_f64, 0.0_f64);
     let mut sticking_seen = [false; 2];
-    for k in 0..400 {
+    for k in 0..steps {
         let t = k as f64 * h;
         assert_eq!(fmu.do_step(t, h), OK, "{:#?}", fmu.log.take());
         let y = fmu_state(&fmu);
@@ -271,14 +245,16 @@ fn torque_mode_without_drive_keeps_the_energy_balance() {
     let mut state = fmu.new_state();
     let bytes = fmu.serialize(state);
     let mut restored = fmu.deserialize(&bytes);
-    assert_eq!(fmu.do_step(0.08, h), OK);
+    assert_eq!(fmu.do_step(scenario.duration, h), OK);
     assert_eq!(fmu.set_real(&[vr::DRIVE_TORQUE], &[0.5]), OK);
     assert_eq!(fmu.set_state(restored), OK);
     assert_eq!(sticking(&fmu), at_state, "the stick modes restored");
     assert_eq!(fmu.real(vr::DRIVE_TORQUE), 0.0);
     assert_eq!(fmu.real(vr::ROTOR_OMEGA), y[OMEGA]);
-    for (r, code) in choices {
-        assert_eq!(fmu.integer(r), code, "vr {r}");
+    for s in &settings {
+        if let Value::Integer(code) = s.value {
+            assert_eq!(fmu.integer(s.vr), code, "{}", s.name);
+        }
     }
     assert_eq!(fmu.free_state(&mut state), OK);
     assert_eq!(fmu.free_state(&mut restored), OK);
