@@ -333,6 +333,25 @@ fn two_plane_sample(fmu: &Fmu) -> Sample {
     }
 }
 
+/// The event outputs of every bearing: (count, active, sticking).
+fn events(s: &Sample) -> Vec<(i32, bool, bool)> {
+    s.bearings
+        .iter()
+        .map(|b| (b.count, b.active, b.sticking))
+        .collect()
+}
+
+/// What a run records: the samples after each step, and where the event outputs changed
+/// within a step, the time of that change, located by bisection of the step on copies of the
+/// FMU state (fmi2GetFMUstate, fmi2SetFMUstate, which continue bit for bit): the smallest
+/// step from the communication point after which the outputs differ, to 2^-34 of the step
+/// (6e-15 s at 1e-4 s). One time per step (the first switch, where a step holds several).
+struct Run {
+    samples: Vec<Sample>,
+    /// (the step's index, the located time).
+    switches: Vec<(usize, f64)>,
+}
+
 /// Steps `fmu` (initialized) `steps` times by `h`, the AMBs switched off through the
 /// Boolean inputs `switches` before the step from `off_at` (s), sampled after each step.
 fn series(
@@ -342,17 +361,43 @@ fn series(
     off_at: Option<f64>,
     switches: &[u32],
     sample: fn(&Fmu) -> Sample,
-) -> Vec<Sample> {
+) -> Run {
     let off_step = off_at.map(|t| (t / h).round() as usize);
-    (0..steps)
-        .map(|k| {
-            if Some(k) == off_step {
-                assert_eq!(fmu.set_boolean(switches, &vec![false; switches.len()]), OK);
+    let mut run = Run {
+        samples: Vec::with_capacity(steps),
+        switches: Vec::new(),
+    };
+    let mut before = events(&sample(fmu));
+    for k in 0..steps {
+        let t = k as f64 * h;
+        if Some(k) == off_step {
+            assert_eq!(fmu.set_boolean(switches, &vec![false; switches.len()]), OK);
+        }
+        let mut start = fmu.new_state();
+        assert_eq!(fmu.do_step(t, h), OK, "{:#?}", fmu.log.take());
+        let after = sample(fmu);
+        if events(&after) != before {
+            let mut end = fmu.new_state();
+            let (mut lo, mut hi) = (0.0, h);
+            for _ in 0..34 {
+                let mid = 0.5 * (lo + hi);
+                assert_eq!(fmu.set_state(start), OK);
+                assert_eq!(fmu.do_step(t, mid), OK);
+                if events(&sample(fmu)) != before {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
             }
-            assert_eq!(fmu.do_step(k as f64 * h, h), OK, "{:#?}", fmu.log.take());
-            sample(fmu)
-        })
-        .collect()
+            run.switches.push((k, t + hi));
+            assert_eq!(fmu.set_state(end), OK);
+            assert_eq!(fmu.free_state(&mut end), OK);
+        }
+        assert_eq!(fmu.free_state(&mut start), OK);
+        before = events(&after);
+        run.samples.push(after);
+    }
+    run
 }
 
 /// One case of row 22: the planar parameters and start, the AMBs on at the start and when
@@ -375,6 +420,12 @@ struct Differences {
     position: f64,
     beta: f64,
     impact_time: f64,
+    /// The located switches of the event outputs.
+    switch_time: f64,
+    /// The first stick (s).
+    stick_time: f64,
+    /// The bisection's located times against the FMUs' own (s).
+    bisection: f64,
     race: f64,
     mount: f64,
     spin: f64,
@@ -503,9 +554,21 @@ fn row_22_symmetric_rotor_equals_the_planar_fmu() {
         let d = compare(case, rtol);
         println!(
             "row 22 through the C ABIs, {}: largest |dx|, |dy| {:.2e} c; |beta| {:.1e} rad; \
-             |d impactTime| {:.1e} s; race {:.1e} of c w_n/R_r; mount {:.1e} c; spin {:.1e} of \
-             c w_n/R; 2 Nmax {:.1e} rel; energies {:.1e} of the largest sum",
-            case.name, d.position, d.beta, d.impact_time, d.race, d.mount, d.spin, d.peak, d.energy
+             |d impactTime| {:.1e} s; switches {:.1e} s; first stick {:.1e} s (bisection against \
+             the FMUs' own times {:.1e} s); race {:.1e} of c w_n/R_r; mount {:.1e} c; spin {:.1e} \
+             of c w_n/R; 2 Nmax {:.1e} rel; energies {:.1e} of the largest sum",
+            case.name,
+            d.position,
+            d.beta,
+            d.impact_time,
+            d.switch_time,
+            d.stick_time,
+            d.bisection,
+            d.race,
+            d.mount,
+            d.spin,
+            d.peak,
+            d.energy
         );
         for m in &d.mismatches {
             println!("    {m}");
@@ -514,6 +577,9 @@ fn row_22_symmetric_rotor_equals_the_planar_fmu() {
             ("x, y (c)", d.position, 1e-9),
             ("beta (rad)", d.beta, 1e-15),
             ("impact time (s)", d.impact_time, 1e-9),
+            ("switch times (s)", d.switch_time, 1e-9),
+            ("first stick (s)", d.stick_time, 1e-9),
+            ("bisection (s)", d.bisection, 1e-12),
             ("race omega", d.race, 1e-9),
             ("mount (c)", d.mount, 1e-9),
             ("spin", d.spin, 1e-9),
@@ -561,7 +627,7 @@ fn compare(case: &Case, rtol: f64) -> Differences {
         &planar_settings(&case.planar, &case.start, case.amb_active, rtol),
     );
     reference.initialize();
-    let expected = series(
+    let planar_run = series(
         &reference,
         case.h,
         steps,
@@ -577,7 +643,7 @@ fn compare(case: &Case, rtol: f64) -> Differences {
         &scenario.fmu_settings().expect("the table holds it"),
     );
     rotor.initialize();
-    let got = series(
+    let two_plane_run = series(
         &rotor,
         case.h,
         steps,
@@ -586,6 +652,7 @@ fn compare(case: &Case, rtol: f64) -> Differences {
         two_plane_sample,
     );
     rotor.free();
+    let (got, expected) = (&two_plane_run.samples, &planar_run.samples);
 
     let p = &case.planar;
     let c = p.clearance;
@@ -600,7 +667,7 @@ fn compare(case: &Case, rtol: f64) -> Differences {
         .fold(0.0, f64::max);
     let mut d = Differences::default();
     let mut first_stick = None;
-    for (k, (a, b)) in got.iter().zip(&expected).enumerate() {
+    for (k, (a, b)) in got.iter().zip(expected).enumerate() {
         let t = (k + 1) as f64 * case.h;
         d.position = d
             .position
@@ -642,17 +709,39 @@ fn compare(case: &Case, rtol: f64) -> Differences {
             first_stick = Some(k);
         }
     }
-    // The first stick, located by the planar FMU, lies in the step where the two-plane
-    // bearings first report sticking: (t_k - h, t_k].
+    // Every switch of the event outputs at the planar one's time, in the same step.
+    if two_plane_run.switches.len() != planar_run.switches.len() {
+        d.mismatches.push(format!(
+            "{} switches located, planar {}",
+            two_plane_run.switches.len(),
+            planar_run.switches.len()
+        ));
+    }
+    for (a, b) in two_plane_run.switches.iter().zip(&planar_run.switches) {
+        if a.0 != b.0 {
+            d.mismatches
+                .push(format!("switches in steps {} and {} (planar)", a.0, b.0));
+        }
+        d.switch_time = d.switch_time.max((a.1 - b.1).abs());
+    }
+    // The located switches against the times the FMUs locate themselves: the first onset
+    // (impactTime) and, for the planar, the first stick (touchdown.rollingTime): the bisection
+    // finds the event the integrator located.
+    let located = |run: &Run, k: usize| run.switches.iter().find(|s| s.0 == k).map(|s| s.1);
+    let first_onset = got.iter().position(|s| s.bearings[0].count > 0);
+    if let Some(k) = first_onset {
+        let t = located(&two_plane_run, k).unwrap_or(f64::NAN);
+        d.bisection = d.bisection.max((t - got[k].bearings[0].impact_time).abs());
+    }
+    // The first stick: the two-plane bearings' located switch against the planar
+    // touchdown.rollingTime (the row's stick time), and the planar's own located one.
     let rolling = expected.last().map_or(0.0, |s| s.rolling_time);
     match first_stick {
         Some(k) => {
-            let t = (k + 1) as f64 * case.h;
-            if !(rolling > t - case.h && rolling <= t) {
-                d.mismatches.push(format!(
-                    "first stick in the step to {t} s, planar touchdown.rollingTime {rolling} s"
-                ));
-            }
+            let t = located(&two_plane_run, k).unwrap_or(f64::NAN);
+            d.stick_time = (t - rolling).abs();
+            let planar = located(&planar_run, k).unwrap_or(f64::NAN);
+            d.bisection = d.bisection.max((planar - rolling).abs());
         }
         None if rolling > 0.0 => d.mismatches.push(format!(
             "the planar contact sticks at {rolling} s, the bearings never"
@@ -661,6 +750,12 @@ fn compare(case: &Case, rtol: f64) -> Differences {
     }
     let last = (got.last().unwrap(), expected.last().unwrap());
     let onsets = last.1.bearings[0].count;
+    println!(
+        "  {}: {} switches located: {:?}",
+        case.name,
+        planar_run.switches.len(),
+        planar_run.switches.iter().map(|s| s.1).collect::<Vec<_>>()
+    );
     let sticks = first_stick.map(|k| (k + 1) as f64 * case.h);
     println!(
         "  {}: {onsets} onsets; first stick {sticks:?} (planar rollingTime {rolling}); impact at \
