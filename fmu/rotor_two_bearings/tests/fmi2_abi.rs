@@ -8,6 +8,8 @@
 
 use std::collections::BTreeSet;
 
+mod settings;
+
 use fmi_harness::fmi2::*;
 use rotor_two_bearings::interface::vr;
 
@@ -170,18 +172,7 @@ fn a_bad_parameter_is_an_error_naming_it() {
 use rotor_aux_bearing::model::Parameters as Planar;
 use rotor_two_bearings::scenarios::{self, Scenario, Setting, Value};
 use rotor_two_bearings::state::{State, N, OMEGA, THETA, VX, VY, X, Y};
-
-/// Sets each of `settings` (before initialization), each accepted.
-fn set_all(fmu: &Fmu, settings: &[Setting]) {
-    for s in settings {
-        let status = match s.value {
-            Value::Real(v) => fmu.set_real(&[s.vr], &[v]),
-            Value::Integer(v) => fmu.set_integer(&[s.vr], &[v]),
-            Value::Boolean(v) => fmu.set_boolean(&[s.vr], &[v]),
-        };
-        assert_eq!(status, OK, "{} = {:?}", s.name, s.value);
-    }
-}
+use settings::set_all;
 
 /// The planar FMU's settings for the planar parameters `planar`, the start state (the
 /// translation, θ and Ω of the two-plane `start`), `amb.active` and `solver.rtol`: every
@@ -587,7 +578,7 @@ fn row_22_symmetric_rotor_equals_the_planar_fmu() {
             ("energies", d.energy, 1e-9),
         ];
         for (what, value, bound) in bounds {
-            if !(value <= bound) {
+            if value.is_nan() || value > bound {
                 failures.push(format!("{}: {what} {value:e} > {bound:e}", case.name));
             }
         }

@@ -5,15 +5,18 @@
 //!
 //! Run with `cargo test --release -p rotor_two_bearings_fmu --test fmi2_bearing_choices -- --nocapture`.
 
+mod settings;
+
 use fmi_harness::fmi2::*;
 use rotor_aux_bearing::model::{FrictionModel, Mount, RaceModel};
 use rotor_aux_bearing::solver::SolverSettings;
 use rotor_two_bearings::contacts::quadrature;
 use rotor_two_bearings::interface::{vr, VARIABLES};
 use rotor_two_bearings::parameters::{A, B};
-use rotor_two_bearings::scenarios::{self, Setting, Value};
+use rotor_two_bearings::scenarios::{self, Value};
 use rotor_two_bearings::state::{State, N, OMEGA, STATE_NAMES};
 use rotor_two_bearings::{Inputs, Parameters, TwoBearingSystem};
+use settings::set_all;
 
 /// The RotorTwoBearings FMU: the cdylib of this package.
 const ROTOR: FmuLibrary = FmuLibrary::new("rotor_two_bearings_fmu", rotor_two_bearings::GUID);
@@ -27,18 +30,6 @@ fn state_vrs() -> [u32; N] {
             .unwrap_or_else(|| panic!("{name} is a row"))
             .value_reference
     })
-}
-
-/// Sets each of `settings` (before initialization), each accepted.
-fn set_all(fmu: &Fmu, settings: &[Setting]) {
-    for s in settings {
-        let status = match s.value {
-            Value::Real(v) => fmu.set_real(&[s.vr], &[v]),
-            Value::Integer(v) => fmu.set_integer(&[s.vr], &[v]),
-            Value::Boolean(v) => fmu.set_boolean(&[s.vr], &[v]),
-        };
-        assert_eq!(status, OK, "{} = {:?}", s.name, s.value);
-    }
 }
 
 /// The FMU's state vector now.

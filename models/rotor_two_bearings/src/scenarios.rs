@@ -188,10 +188,13 @@ pub fn symmetric_reduction(
     planar: &rotor_aux_bearing::model::Parameters,
     amb_active: bool,
 ) -> Parameters {
-    let mut p = Parameters::default();
-    p.gravity = planar.gravity;
-    p.drive_mode = planar.drive_mode;
-    p.couple_angle = 0.0;
+    let mut p = Parameters {
+        gravity: planar.gravity,
+        drive_mode: planar.drive_mode,
+        couple_angle: 0.0,
+        eccentricity: planar.eccentricity,
+        ..Parameters::default()
+    };
     for amb in &mut p.amb {
         amb.active = amb_active;
     }
@@ -200,7 +203,6 @@ pub fn symmetric_reduction(
     assert_eq!(p.amb[A].stiffness, 0.5 * planar.amb_stiffness);
     assert_eq!(p.amb[A].damping, 0.5 * planar.amb_damping);
     assert_eq!(p.mass, planar.mass);
-    p.eccentricity = planar.eccentricity;
     assert_eq!(p.polar_inertia, planar.polar_inertia);
     for b in &mut p.bearing {
         b.params = planar.bearing;
