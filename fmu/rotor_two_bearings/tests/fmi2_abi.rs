@@ -459,7 +459,10 @@ struct Differences {
 /// work of the torque that holds Ω, the two-plane FMU's is 0 by definition: not compared).
 /// The two integrations agree to their truncation error, not bit for bit
 /// (models/rotor_two_bearings/tests/contacts.rs), hence rtol 1e-13 rather than the default
-/// experiment's 1e-8. Measured differences print with `--nocapture`.
+/// experiment's 1e-8: at 1e-8 the same comparison gives the integrators' error, x, y up to
+/// 1.3e-6 c, switch times up to 2.7e-8 s, the same switches in the same steps and β = 0.
+/// Measured at 1e-13: x, y ≤ 1.1e-10 c, switches ≤ 7.2e-13 s, first stick 1.4e-13 s, race
+/// ≤ 2.4e-10, energies ≤ 3.0e-11; they print with `--nocapture`.
 #[test]
 fn row_22_symmetric_rotor_equals_the_planar_fmu() {
     use rotor_aux_bearing::model::{DriveMode, FrictionModel, Mount, RaceModel};
