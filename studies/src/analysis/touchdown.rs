@@ -84,13 +84,15 @@ impl TouchdownRun {
     }
 
     /// Advance the simulation to `t` and record a sample there, with the events located on
-    /// the way and the start of rolling if it happened: the first `Stick` event under the
-    /// stick–slip law, else the first sample in contact with |v_s| ≤ v_ε. Returns the
-    /// simulation as it was before (the previous sample's point).
+    /// the way and the start of rolling if it happened ([`Rolling::find`]: the first `Stick`
+    /// event under the stick–slip law, else the first sample in contact with |v_s| ≤ v_ε).
+    /// Returns the simulation as it was before (the previous sample's point).
     pub fn advance_to(&mut self, t: f64) -> Result<Simulation, String> {
         let p = &self.case.params;
-        let stick_slip = p.friction_model == FrictionModel::StickSlip;
-        let v_eps = p.slip_regularisation;
+        let rule = RollingRule::of(
+            p.friction_model == FrictionModel::StickSlip,
+            p.slip_regularisation,
+        );
         let before = self.end;
         let seen = self.end.system().event_total;
         self.end
@@ -101,34 +103,106 @@ impl TouchdownRun {
         let new: Vec<ContactEvent> = self.end.system().events_since(seen).collect();
         let s = sample_now(&self.end);
         if self.rolling.is_none() {
-            if stick_slip {
-                if let Some(stick) = new.iter().find(|e| e.kind == ContactEventKind::Stick) {
-                    let mut at = before;
-                    at.advance_to(stick.time).map_err(|e| e.to_string())?;
-                    let a = sample_now(&at);
-                    self.rolling = Some(Rolling {
-                        time: stick.time,
-                        by: RollingBy::StickEvent,
-                        heat: a.friction_energy,
-                        race_drag: a.race_drag_energy,
-                        race_omega: a.race_omega,
-                        rotor_surface_speed: a.rotor_surface_speed,
-                    });
-                }
-            } else if s.in_contact && s.slip.abs() <= v_eps {
-                self.rolling = Some(Rolling {
-                    time: s.t,
-                    by: RollingBy::SlipWithinRamp,
-                    heat: s.friction_energy,
-                    race_drag: s.race_drag_energy,
-                    race_omega: s.race_omega,
-                    rotor_surface_speed: s.rotor_surface_speed,
-                });
-            }
+            let stick = new
+                .iter()
+                .find(|e| e.kind == ContactEventKind::Stick)
+                .map(|e| e.time);
+            let at_stick = |time: f64| {
+                let mut at = before;
+                at.advance_to(time).map_err(|e| e.to_string())?;
+                Ok(BearingPoint::from(&sample_now(&at)))
+            };
+            self.rolling = Rolling::find(rule, stick, at_stick, &BearingPoint::from(&s))?;
         }
         self.events.extend(new);
         self.samples.push(s);
         Ok(before)
+    }
+}
+
+/// One bearing at one point of a run, what the start of rolling is judged and recorded on:
+/// the planar model's one bearing ([`Sample`]) or one of the two-plane rotor's
+/// (docs/two-planes.md section 9).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BearingPoint {
+    pub t: f64,
+    pub in_contact: bool,
+    /// v_s = R Ω + v_t − R_r ω_r (m/s).
+    pub slip: f64,
+    /// The bearing's friction heat and race drag loss so far (J).
+    pub heat: f64,
+    pub race_drag: f64,
+    /// ω_r (rad/s) and R Ω + v_t (m/s).
+    pub race_omega: f64,
+    pub rotor_surface_speed: f64,
+}
+
+impl From<&Sample> for BearingPoint {
+    fn from(s: &Sample) -> BearingPoint {
+        BearingPoint {
+            t: s.t,
+            in_contact: s.in_contact,
+            slip: s.slip,
+            heat: s.friction_energy,
+            race_drag: s.race_drag_energy,
+            race_omega: s.race_omega,
+            rotor_surface_speed: s.rotor_surface_speed,
+        }
+    }
+}
+
+/// What marks the start of rolling under the friction law (docs/touchdown.md).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RollingRule {
+    /// Stick–slip law: the first located `Stick` event.
+    StickEvent,
+    /// Regularised law: the first sample in contact with |v_s| ≤ v_ε (`contact.vSlip`).
+    SlipWithin(f64),
+}
+
+impl RollingRule {
+    /// The rule of the stick–slip law (`stick_slip`) or of the regularised law of ramp `v_eps`.
+    pub fn of(stick_slip: bool, v_eps: f64) -> RollingRule {
+        if stick_slip {
+            RollingRule::StickEvent
+        } else {
+            RollingRule::SlipWithin(v_eps)
+        }
+    }
+}
+
+impl Rolling {
+    /// The start of rolling at point `p`, found `by`.
+    pub fn at(p: &BearingPoint, by: RollingBy) -> Rolling {
+        Rolling {
+            time: p.t,
+            by,
+            heat: p.heat,
+            race_drag: p.race_drag,
+            race_omega: p.race_omega,
+            rotor_surface_speed: p.rotor_surface_speed,
+        }
+    }
+
+    /// One bearing's start of rolling in one sample interval of a run that has not rolled
+    /// before it: under [`RollingRule::StickEvent`] the first stick located in the interval
+    /// (`stick`, its time; `at_stick` gives the bearing's point there), under
+    /// [`RollingRule::SlipWithin`] the interval's end sample `end` if it is in contact with
+    /// |v_s| ≤ v_ε. None: not in this interval.
+    pub fn find(
+        rule: RollingRule,
+        stick: Option<f64>,
+        at_stick: impl FnOnce(f64) -> Result<BearingPoint, String>,
+        end: &BearingPoint,
+    ) -> Result<Option<Rolling>, String> {
+        Ok(match (rule, stick) {
+            (RollingRule::StickEvent, Some(time)) => {
+                Some(Rolling::at(&at_stick(time)?, RollingBy::StickEvent))
+            }
+            (RollingRule::StickEvent, None) => None,
+            (RollingRule::SlipWithin(v_eps), _) => (end.in_contact && end.slip.abs() <= v_eps)
+                .then(|| Rolling::at(end, RollingBy::SlipWithinRamp)),
+        })
     }
 }
 

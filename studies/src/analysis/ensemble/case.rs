@@ -27,9 +27,23 @@ pub fn run(ensemble: &Ensemble, i: u64) -> Outcome {
 /// [`run`], showing `observe` the model at every communication point (the studies' time
 /// histories: one procedure for a case and for a recorded run).
 pub fn run_sampled(ensemble: &Ensemble, i: u64, observe: Observer) -> Outcome {
+    run_observed(ensemble, i, observe, None)
+}
+
+/// [`run_sampled`], and with `at_events` also right after every event the model locates
+/// (its time and the model there): each step is taken as an FMI 3.0 importer with early
+/// return takes it, a `do_step_to_event` from each event to the step's end, which follows
+/// the same integrator steps as one `do_step` (`Integrator::advance_to_first_event`), so the
+/// samples are those of [`run_sampled`].
+pub fn run_observed(
+    ensemble: &Ensemble,
+    i: u64,
+    observe: Observer,
+    at_events: Option<Observer>,
+) -> Outcome {
     let values = ensemble.values(i);
     catch_unwind(AssertUnwindSafe(|| {
-        (ensemble.model.run)(ensemble, &values, observe)
+        (ensemble.model.run)(ensemble, &values, observe, at_events)
     }))
     .unwrap_or_else(|payload| Err(format!("the model panicked: {}", panic_message(&*payload))))
 }
@@ -39,6 +53,7 @@ pub(super) fn run_on<M: CoSimModel>(
     ensemble: &Ensemble,
     values: &BTreeMap<&'static str, Value>,
     observe: Observer,
+    mut at_events: Option<Observer>,
 ) -> Outcome {
     let run = &ensemble.run;
     let model = ensemble.model;
@@ -78,7 +93,11 @@ pub(super) fn run_on<M: CoSimModel>(
         // As the FMI glue computes a step's end: from the communication point, clipped to
         // the experiment's stop time.
         let end = (t + run.step).min(run.stop);
-        match fmu.do_step(t, end - t, &mut |_, _| {}) {
+        let result = match at_events.as_mut() {
+            None => fmu.do_step(t, end - t, &mut |_, _| {}),
+            Some(at_event) => step_through_events(&mut fmu, t, end, &mut **at_event),
+        };
+        match result {
             StepResult::Ok => {}
             StepResult::Discard(why) | StepResult::Terminate(why) | StepResult::Error(why) => {
                 return Err(format!("step from t = {t}: {why}"))
@@ -88,6 +107,37 @@ pub(super) fn run_on<M: CoSimModel>(
         observe(t, &|v| read(&fmu, v));
     }
     Ok(ensemble.outputs.iter().map(|v| read(&fmu, v)).collect())
+}
+
+/// One communication step from `t` to `end` in early-return steps, showing `at_event` the
+/// model after each event inside it.
+fn step_through_events<M: CoSimModel>(
+    fmu: &mut M,
+    t: f64,
+    end: f64,
+    at_event: Observer,
+) -> StepResult {
+    let mut now = t;
+    loop {
+        // The step's size such that now + h is the step's end exactly (as one do_step's).
+        let mut h = end - now;
+        while now + h > end {
+            h = h.next_down();
+        }
+        while now + h < end {
+            h = h.next_up();
+        }
+        match fmu.do_step_to_event(now, h, &mut |_, _| {}) {
+            (StepResult::Ok, Some(te)) => {
+                at_event(te, &|v| read(&*fmu, v));
+                if te >= end {
+                    return StepResult::Ok;
+                }
+                now = te;
+            }
+            (result, _) => return result,
+        }
+    }
 }
 
 fn read<M: CoSimModel>(fmu: &M, v: Var) -> Value {

@@ -111,7 +111,12 @@ pub struct Model {
     pub fail: &'static [&'static str],
     pub default_outputs: &'static [&'static str],
     /// Case `i`'s procedure on this model (case::run_on).
-    run: fn(&Ensemble, &BTreeMap<&'static str, Value>, case::Observer) -> case::Outcome,
+    run: fn(
+        &Ensemble,
+        &BTreeMap<&'static str, Value>,
+        case::Observer,
+        Option<case::Observer>,
+    ) -> case::Outcome,
 }
 
 impl std::fmt::Debug for Model {

@@ -213,9 +213,15 @@ pub fn panels(r: &Recorded) -> Vec<Panel> {
 /// The drop's figures per bearing in words.
 pub fn print_drop(r: &Recorded, fail: f64) -> DropFigures {
     let f = r.record.drop_figures(fail);
-    let races = r.record.ensemble.model.variable("race.motion", "").is_ok();
     for (k, b) in f.bearing.iter().enumerate() {
         let name = ["A", "B"][k];
+        let rolling = match (f.race_rotating, b.rolling) {
+            (false, _) => "race: fixed (it never rolls)".to_string(),
+            (true, Some((t, heat))) => format!(
+                "the race rolls {t:.6} s after the failure (friction heat until then {heat:.6} J)"
+            ),
+            (true, None) => "the race never rolls".to_string(),
+        };
         match b.impact {
             Some((t, v)) => println!(
                 "  bearing {name}: first impact {:.6} ms after the failure, δ' = {v:.6} m/s; peak force {:.2} N; {} onsets; friction heat {:.6} J; {}; whirl {} (∫ x v_y − y v_x dt = {:.4e} m²)",
@@ -223,11 +229,7 @@ pub fn print_drop(r: &Recorded, fail: f64) -> DropFigures {
                 b.peak_force,
                 b.onsets,
                 b.heat,
-                if races {
-                    "race rolling time: not reported yet (docs/two-planes.md section 7)"
-                } else {
-                    "race rolling time: not modelled yet (the FMU's races are fixed, docs/two-planes.md section 7)"
-                },
+                rolling,
                 b.whirl.label(),
                 b.angular_momentum
             ),
