@@ -79,27 +79,38 @@ pub const DEFAULT_OUTPUTS: [&str; 15] = [
 
 /// The default `outputs` of RotorTwoBearings (docs/ensembles.md, "The row"): each bearing's
 /// first impact, peak force, onsets and heat, and the final state of the translation and tilt
-/// (from which the whirl at each station is classified, docs/two-planes.md section 9).
-pub const TWO_PLANE_OUTPUTS: [&str; 18] = [
-    "bearingA.impactTime",
-    "bearingA.impactVelocity",
-    "bearingA.Nmax",
-    "bearingA.count",
-    "bearingA.energy.friction",
-    "bearingB.impactTime",
-    "bearingB.impactVelocity",
-    "bearingB.Nmax",
-    "bearingB.count",
-    "bearingB.energy.friction",
-    "rotor.x",
-    "rotor.y",
-    "rotor.vx",
-    "rotor.vy",
-    "rotor.betaX",
-    "rotor.betaY",
-    "rotor.wX",
-    "rotor.wY",
-];
+/// (from which the whirl at each station is classified, docs/two-planes.md section 9): the
+/// model's own state names up to rotor.theta.
+pub const TWO_PLANE_OUTPUTS: [&str; 10 + TWO_PLANE_STATES] = two_plane_outputs();
+
+/// The translation and tilt: the first states of `rotor_two_bearings::state::STATE_NAMES`.
+const TWO_PLANE_STATES: usize = rotor_two_bearings::state::THETA;
+
+const fn two_plane_outputs() -> [&'static str; 10 + TWO_PLANE_STATES] {
+    let per_bearing = [
+        "bearingA.impactTime",
+        "bearingA.impactVelocity",
+        "bearingA.Nmax",
+        "bearingA.count",
+        "bearingA.energy.friction",
+        "bearingB.impactTime",
+        "bearingB.impactVelocity",
+        "bearingB.Nmax",
+        "bearingB.count",
+        "bearingB.energy.friction",
+    ];
+    let mut out = [""; 10 + TWO_PLANE_STATES];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = if i < per_bearing.len() {
+            per_bearing[i]
+        } else {
+            rotor_two_bearings::state::STATE_NAMES[i - per_bearing.len()]
+        };
+        i += 1;
+    }
+    out
+}
 
 /// An FMU the ensembles can run: its table and what the contract needs of it.
 pub struct Model {
