@@ -88,7 +88,7 @@ fn orbit_at_each_bearing_is_the_linear_steady_orbit() {
 }
 
 /// The drop's report per bearing: first impact, peak force, friction heat, race rolling time
-/// (not modelled: fixed races), whirl direction and the stations' phase. With a symmetric rotor
+/// (none: the default races are fixed), whirl direction and the stations' phase. With a symmetric rotor
 /// and χ = 0 the motion stays cylindrical (MODEL.md row 22's symmetry): both bearings' lines
 /// are the same to the digit and the orbits 0.0° apart. With χ = 2e-5 rad the bearings' lines
 /// differ and the one first to touch is the one with the earlier printed impact.
@@ -107,7 +107,7 @@ fn drop_reports_every_figure_per_bearing() {
         "first impact",
         "peak force",
         "friction heat",
-        "race rolling time: not",
+        "race: fixed (it never rolls)",
         "whirl",
     ] {
         assert!(a.contains(word), "{word}: {a}");

@@ -201,3 +201,137 @@ fn a_two_plane_case_fails_both_ambs() {
         "{err}"
     );
 }
+
+/// A drop from the bearing centre onto rotating races (both AMBs off from the start, gravity,
+/// Ω = 1285.3 rad/s, stick–slip friction), each race started just below the rolling speed
+/// R Ω / R_r (A at 98 %, B at 95 %) so that both catch up within 0.1 s after a few contacts.
+fn rolling_setup(race: &str) -> Setup {
+    let rolling_speed = 9.7e-3 * OMEGA / (9.7e-3 + 3e-4);
+    let mut base = toml::Table::new();
+    base.insert("gravity".into(), 9.81.into());
+    base.insert("drive.Omega".into(), OMEGA.into());
+    base.insert("ambA.active".into(), false.into());
+    base.insert("ambB.active".into(), false.into());
+    base.insert("race.motion".into(), race.into());
+    base.insert("contact.frictionModel".into(), "stickSlip".into());
+    if race == "rotating" {
+        base.insert("bearingA.race.omega".into(), (0.98 * rolling_speed).into());
+        base.insert("bearingB.race.omega".into(), (0.95 * rolling_speed).into());
+    }
+    Setup {
+        base,
+        stop: 0.1,
+        step: 1e-4,
+        fail: 1.0,
+        tolerance: Some(1e-10),
+    }
+}
+
+/// docs/two-planes.md section 9, the race rolling time per bearing: with rotating races and
+/// stick–slip friction it is the planar drop's definition (docs/touchdown.md: the first
+/// `Stick` event) applied to each bearing. Checked against an independent path, the physics
+/// `TwoBearingSystem` run directly with the FMU's settings (its defaults, rtol 1e-10, the same
+/// start): each bearing's reported rolling time is its record's first stick to 1e-9 s (the
+/// event location is 1e-13 s; the two paths take the same steps), comes after its first
+/// impact, and the friction heat reported with it is the bearing's heat quadrature at that
+/// time to 1e-8 relative (rtol 1e-10). The recording observes every event by early-return
+/// steps: its final outputs equal the store's row (`case::run`, plain steps) bit for bit.
+/// With fixed races no rolling time is reported, though the rotor is in contact.
+#[test]
+fn each_bearing_rolls_at_its_first_stick() {
+    use rotor_aux_bearing::model::{FrictionModel, RaceModel};
+    use rotor_aux_bearing::solver::SolverSettings;
+    use rotor_studies::analysis::touchdown::RollingBy;
+    use rotor_two_bearings::contacts::quadrature::FRICTION_HEAT;
+    use rotor_two_bearings::state::BEARING_STATES;
+    use rotor_two_bearings::{Inputs, SpeedRamp, TwoBearingSystem};
+
+    let setup = rolling_setup("rotating");
+    let r = record(&setup).unwrap();
+    assert!(r.race_rotating);
+
+    // The independent path: the physics with the FMU's parameters, from the same start.
+    let mut p = Parameters {
+        gravity: 9.81,
+        ..Parameters::default()
+    };
+    for a in &mut p.amb {
+        a.active = false;
+    }
+    for b in &mut p.bearing {
+        b.params.friction_model = FrictionModel::StickSlip;
+        b.params.race_model = RaceModel::Rotating;
+        b.params.slip_regularisation = 1e-3;
+    }
+    let mut y0 = [0.0; rotor_two_bearings::state::N];
+    for (k, name) in ["bearingA.race.omega", "bearingB.race.omega"]
+        .into_iter()
+        .enumerate()
+    {
+        y0[BEARING_STATES[k].omega_r] = setup.base[name].as_float().unwrap();
+    }
+    let inputs = Inputs {
+        drive: SpeedRamp::constant(OMEGA),
+        ..Inputs::default()
+    };
+    let settings = SolverSettings {
+        rtol: 1e-10,
+        ..SolverSettings::default()
+    };
+    let mut system = TwoBearingSystem::new(p, inputs, &y0).unwrap();
+    let mut solver = system.integrator(settings, 0.0, y0);
+    solver.advance_to(&mut system, setup.stop).unwrap();
+
+    let figures = r.drop_figures(0.0);
+    for k in 0..2 {
+        let rolling = r.rolling[k].unwrap_or_else(|| panic!("bearing {k} never rolls"));
+        let stick = system.bearings[k]
+            .first_stick
+            .unwrap_or_else(|| panic!("bearing {k} never sticks in the physics"));
+        let (impact, _) = system.bearings[k].first_impact.unwrap();
+        assert_eq!(rolling.by, RollingBy::StickEvent);
+        assert!(
+            (rolling.time - stick).abs() < 1e-9,
+            "bearing {k}: reported {} s, first stick {stick} s",
+            rolling.time
+        );
+        assert!(
+            rolling.time > impact,
+            "bearing {k}: {rolling:?} before {impact} s"
+        );
+        assert!(rolling.time < setup.stop);
+        // The heat at the stick, from the physics advanced to it.
+        let mut to_stick = TwoBearingSystem::new(p, inputs, &y0).unwrap();
+        let mut s = to_stick.integrator(settings, 0.0, y0);
+        s.advance_to(&mut to_stick, stick).unwrap();
+        let heat = s.quadratures()[FRICTION_HEAT + k];
+        assert!(
+            (rolling.heat - heat).abs() <= 1e-8 * heat,
+            "bearing {k}: heat {} J, the physics' {heat} J",
+            rolling.heat
+        );
+        assert_eq!(
+            figures.bearing[k].rolling,
+            Some((rolling.time, rolling.heat))
+        );
+    }
+    // The races started differently: the bearings roll at different times.
+    assert!((r.rolling[0].unwrap().time - r.rolling[1].unwrap().time).abs() > 1e-6);
+
+    let e = Ensemble::parse(&setup.ensemble_text()).unwrap();
+    let row: Vec<f64> = case::run(&e, 0).unwrap().iter().map(real).collect();
+    let recorded: Vec<f64> = r.outputs.iter().map(|(_, x)| *x).collect();
+    assert_eq!(
+        row, recorded,
+        "early-return recording against the plain steps"
+    );
+
+    let fixed = record(&rolling_setup("fixed")).unwrap();
+    assert!(!fixed.race_rotating);
+    assert_eq!(fixed.rolling, [None, None]);
+    let f = fixed.drop_figures(0.0);
+    for k in 0..2 {
+        assert!(f.bearing[k].impact.is_some(), "bearing {k} touches");
+        assert_eq!(f.bearing[k].rolling, None);
+    }
+}

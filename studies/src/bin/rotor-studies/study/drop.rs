@@ -542,19 +542,29 @@ fn whirl_table(e: &Ensemble, dir: &Path) -> Result<()> {
     let path = dir.join("whirl.csv");
     store::write_csv(
         &path,
-        "case,first,bearingA.whirl,bearingA.momentum,bearingB.whirl,bearingB.momentum,phase,shape",
+        "case,first,bearingA.whirl,bearingA.momentum,bearingB.whirl,bearingB.momentum,phase,shape,\
+         bearingA.rollingTime,bearingA.rollingHeat,bearingB.rollingTime,bearingB.rollingHeat",
         |w| {
             for (i, f) in figures.iter().enumerate() {
+                // The start of rolling per bearing (time after the failure, heat until then):
+                // empty where the race does not roll.
+                let rolling = |k: usize| {
+                    f.bearing[k]
+                        .rolling
+                        .map_or(",".to_string(), |(t, q)| format!("{t},{q}"))
+                };
                 writeln!(
                     w,
-                    "{i},{},{},{},{},{},{},{}",
+                    "{i},{},{},{},{},{},{},{},{},{}",
                     f.first().label(),
                     f.bearing[0].whirl.label(),
                     f.bearing[0].angular_momentum,
                     f.bearing[1].whirl.label(),
                     f.bearing[1].angular_momentum,
                     f.phase.to_degrees(),
-                    f.shape.label()
+                    f.shape.label(),
+                    rolling(0),
+                    rolling(1)
                 )?;
             }
             Ok(())
@@ -567,6 +577,22 @@ fn whirl_table(e: &Ensemble, dir: &Path) -> Result<()> {
             .filter(|f| f.bearing[k].whirl == Whirl::Backward)
             .count();
         println!("  bearing {name}: backward whirl in {backward} of {n} cases");
+        if figures.first().is_some_and(|f| f.race_rotating) {
+            let mut times: Vec<f64> = figures
+                .iter()
+                .filter_map(|f| f.bearing[k].rolling.map(|(t, _)| t))
+                .collect();
+            times.sort_by(f64::total_cmp);
+            let q = |p: f64| times.get(((times.len().max(1) - 1) as f64 * p).round() as usize);
+            match (q(0.25), q(0.5), q(0.75)) {
+                (Some(a), Some(m), Some(b)) => println!(
+                    "  bearing {name}: the race rolls in {} of {n} cases, from {m:.4} s after the \
+                     failure in the median (quartiles {a:.4}–{b:.4} s of those that roll)",
+                    times.len()
+                ),
+                _ => println!("  bearing {name}: the race rolls in none of the {n} cases"),
+            }
+        }
     }
     let conical = figures.iter().filter(|f| f.shape == Shape::Conical).count();
     let mut phase: Vec<f64> = figures.iter().map(|f| f.phase.to_degrees().abs()).collect();
