@@ -171,3 +171,60 @@ fn an_ensemble_whirl_table_per_case() {
     }
     std::fs::remove_dir_all(&d).ok();
 }
+
+/// `drop --ensemble FILE --whirl` on rotating races with stick–slip friction: whirl.csv holds
+/// each bearing's race rolling time after the failure and its heat until then, the values of
+/// the recorded case (`two_plane::record_case`, whose rolling time
+/// `two_plane_drop.rs::each_bearing_rolls_at_its_first_stick` checks against the physics) to
+/// the digit they are written with (Rust's shortest round-trip form: exactly), and the summary
+/// says how many cases roll per bearing. The races start just below the rolling speed
+/// R Ω / R_r so that they roll within the 0.1 s.
+#[test]
+fn an_ensemble_whirl_table_has_each_bearings_rolling_time() {
+    use rotor_studies::analysis::ensemble::Ensemble;
+    use rotor_studies::analysis::two_plane::record_case;
+    let d = dir("rolling");
+    let file = d.join("drop.toml");
+    let rolling_speed = 9.7e-3 * OMEGA / (9.7e-3 + 3e-4);
+    let text = format!(
+        "model = \"RotorTwoBearings\"\ncount = 2\nseed = 3\n[run]\nstop = 0.1\nstep = 1e-4\n\
+         fail = 0.0\ntolerance = 1e-10\n[base]\ngravity = 9.81\n\"drive.Omega\" = {OMEGA}\n\
+         \"race.motion\" = \"rotating\"\n\"contact.frictionModel\" = \"stickSlip\"\n\
+         \"bearingA.race.omega\" = {}\n\"bearingB.race.omega\" = {}\n\
+         [draw.\"rotor.theta\"]\nuniform = [0.0, 6.283185307179586]\n",
+        0.98 * rolling_speed,
+        0.95 * rolling_speed
+    );
+    std::fs::write(&file, &text).unwrap();
+    let out = studies(&words(&format!(
+        "drop --ensemble {} --whirl --out {}",
+        file.display(),
+        d.join("e").display()
+    )));
+    for name in ["A", "B"] {
+        assert!(
+            out.contains(&format!("bearing {name}: the race rolls in 2 of 2 cases")),
+            "{out}"
+        );
+    }
+    let e = Ensemble::parse(&text).unwrap();
+    let csv = std::fs::read_to_string(d.join("e").join("whirl.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    for (i, line) in csv.lines().skip(1).enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let r = record_case(e.clone(), i as u64).unwrap();
+        for (k, name) in ["A", "B"].into_iter().enumerate() {
+            let at = |q: &str| {
+                let c = header
+                    .iter()
+                    .position(|h| *h == format!("bearing{name}.{q}"))
+                    .unwrap();
+                f[c].parse::<f64>().unwrap()
+            };
+            let rolling = r.rolling[k].unwrap();
+            assert_eq!(at("rollingTime"), rolling.time - e.run.fail, "{line}");
+            assert_eq!(at("rollingHeat"), rolling.heat, "{line}");
+        }
+    }
+    std::fs::remove_dir_all(&d).ok();
+}
