@@ -25,7 +25,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use fmi_harness::fmi2::*;
-use fmi_harness::timing::{distribution, median, time_steps};
+use fmi_harness::timing::{distribution, median, repeat, time_steps, BenchArgs, Repeated};
 use rotor_aux_bearing::interface::{self, friction_model, race_model, vr};
 use rotor_aux_bearing::model::system::state;
 use rotor_aux_bearing::model::{BearingParameters, Inputs, Parameters, RaceModel, Ramp};
@@ -166,21 +166,7 @@ fn work(case: Case, h: f64, n: usize) -> (Vec<SolverStats>, u64) {
 }
 
 fn main() {
-    let (mut runs, mut seconds) = (7usize, 1.0f64);
-    let mut args = std::env::args().skip(1);
-    while let Some(arg) = args.next() {
-        match arg.as_str() {
-            "--runs" => runs = args.next().and_then(|v| v.parse().ok()).expect("--runs N"),
-            "--seconds" => {
-                seconds = args
-                    .next()
-                    .and_then(|v| v.parse().ok())
-                    .expect("--seconds S")
-            }
-            _ => {} // cargo bench passes --bench
-        }
-    }
-    let runs = runs.max(3);
+    let BenchArgs { runs, seconds } = BenchArgs::from_env();
     println!(
         "fmi2DoStep wall time through the C ABI of {}",
         ROTOR.api().path.display()
@@ -211,24 +197,15 @@ fn main() {
     for h in [1e-4, 1e-5] {
         for case in CASES {
             let n = (seconds / h).round() as usize;
-            run(case, h, n.min(2000)); // warm-up
-            let mut stats: Vec<[f64; 4]> = Vec::new();
-            let mut own = vec![f64::INFINITY; n];
-            let (mut events, mut contacts) = (Vec::new(), 0);
-            for _ in 0..runs {
-                let (times, ev, c) = run(case, h, n);
-                stats.push(distribution(&times));
-                for (o, t) in own.iter_mut().zip(&times) {
-                    *o = o.min(*t);
-                }
-                (events, contacts) = (ev, c);
-            }
-            let column = |k: usize| median(stats.iter().map(|s| s[k]).collect()) * 1e6;
-            let (worst, &worst_time) = own
-                .iter()
-                .enumerate()
-                .max_by(|a, b| a.1.total_cmp(b.1))
-                .unwrap();
+            let rep = repeat(runs, n, |n| run(case, h, n));
+            let column = [0, 1, 2, 3].map(|k| rep.column(k) * 1e6);
+            let (worst, worst_time) = rep.worst();
+            let Repeated {
+                own,
+                events,
+                last: contacts,
+                ..
+            } = rep;
             let split = |with: bool| -> f64 {
                 let v: Vec<f64> = own
                     .iter()
@@ -248,10 +225,10 @@ fn main() {
                 h,
                 n,
                 events.iter().filter(|&&e| e).count(),
-                column(0),
-                column(1),
-                column(2),
-                column(3),
+                column[0],
+                column[1],
+                column[2],
+                column[3],
                 worst_time * 1e6,
                 (worst + 1) as f64 * h,
                 if events[worst] { "yes" } else { "no" },

@@ -5,7 +5,8 @@
 //! within 25 µs, a quarter of a 10 kHz frame (that a step allocates nothing is
 //! tests/no_alloc.rs).
 //!
-//! Each step is timed alone (`fmi_harness::timing::time_steps`; the contact counters are read
+//! Each step is timed alone (`fmi_harness::timing::time_steps`, the runs repeated by
+//! `fmi_harness::timing::repeat`; the contact counters are read
 //! after it, untimed, to see whether it held an onset). Each case runs `--runs` times (default
 //! 7, a fresh instance each time); the table gives the median over the runs of each run's
 //! median, 99 %, 99.9 % and largest step, and 'own max': for every step the smallest time over
@@ -18,7 +19,7 @@
 //! `-- --seconds 2`).
 
 use fmi_harness::fmi2::*;
-use fmi_harness::timing::{distribution, median, time_steps};
+use fmi_harness::timing::{repeat, time_steps, BenchArgs};
 use rotor_two_bearings::interface::vr;
 
 const H: f64 = 1e-4;
@@ -82,21 +83,7 @@ fn run(case: &Case, n: usize) -> (Vec<f64>, Vec<bool>, i32) {
 }
 
 fn main() {
-    let (mut runs, mut seconds) = (7usize, 1.0f64);
-    let mut args = std::env::args().skip(1);
-    while let Some(arg) = args.next() {
-        match arg.as_str() {
-            "--runs" => runs = args.next().and_then(|v| v.parse().ok()).expect("--runs N"),
-            "--seconds" => {
-                seconds = args
-                    .next()
-                    .and_then(|v| v.parse().ok())
-                    .expect("--seconds S")
-            }
-            _ => {} // cargo bench passes --bench
-        }
-    }
-    let runs = runs.max(3);
+    let BenchArgs { runs, seconds } = BenchArgs::from_env();
     let mut cases = vec![
         Case {
             name: "two-plane drop, AMBs off, g 9.81",
@@ -143,39 +130,22 @@ fn main() {
     );
     let n = (seconds / H).round() as usize;
     for case in &cases {
-        run(case, n.min(2000)); // warm-up
-        let mut stats: Vec<[f64; 4]> = Vec::new();
-        let mut within = Vec::new();
-        let mut own = vec![f64::INFINITY; n];
-        let (mut events, mut onsets) = (Vec::new(), 0);
-        for _ in 0..runs {
-            let (times, ev, count) = run(case, n);
-            stats.push(distribution(&times));
-            within.push(times.iter().filter(|&&t| t <= 25e-6).count() as f64 / n as f64);
-            for (o, t) in own.iter_mut().zip(&times) {
-                *o = o.min(*t);
-            }
-            (events, onsets) = (ev, count);
-        }
-        let column = |k: usize| median(stats.iter().map(|s| s[k]).collect()) * 1e6;
-        let (worst, &worst_time) = own
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1))
-            .unwrap();
+        let rep = repeat(runs, n, |n| run(case, n));
+        let column = |k: usize| rep.column(k) * 1e6;
+        let (worst, worst_time) = rep.worst();
         println!(
             "{:<34} {:>6} {:>7} {:>7.2} {:>7.2} {:>8.2} {:>9.2} {:>8.2} {:>10.4} {:>5} {:>7.3}%",
             case.name,
             n,
-            onsets,
+            rep.last,
             column(0),
             column(1),
             column(2),
             column(3),
             worst_time * 1e6,
             (worst + 1) as f64 * H,
-            if events[worst] { "yes" } else { "no" },
-            100.0 * median(within),
+            if rep.events[worst] { "yes" } else { "no" },
+            100.0 * rep.share_within(25e-6),
         );
     }
     println!();

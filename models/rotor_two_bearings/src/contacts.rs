@@ -105,6 +105,7 @@ pub struct TwoBearingSystem {
 /// The geometry of bearing `k`'s contact (its parameters `b`) at state `y`: p = u(z_k) − (xs,
 /// ys) − x_b, v_rel = u'(z_k) − v_b, the mount's displacement and velocity counting with a
 /// compliant mount only (docs/two-planes.md section 6).
+#[inline]
 pub fn bearing_kinematics(b: &AuxBearing, k: usize, y: &State) -> Kinematics {
     let at = station(y, b.z);
     let [xs, ys] = b.params.misalignment;
@@ -273,14 +274,38 @@ impl TwoBearingSystem {
     /// Bearing `k`'s contact at (t, y) in its mode, with the tangential law `law`.
     fn contact_with(&self, k: usize, t: f64, y: &State, law: Tangential) -> BearingContact {
         let b = &self.params().bearing[k];
-        let mode = self.bearings[k].mode;
         let kinematics = bearing_kinematics(b, k, y);
-        let omega = self.spin(t, y);
+        let force = self.force_of(k, &kinematics, self.spin(t, y), y, law);
+        BearingContact { kinematics, force }
+    }
+
+    /// Bearing `k`'s force at `y` in its mode at the spin `omega` with the tangential law
+    /// `law` (the right-hand side's part of [`Self::contact_with`]).
+    #[inline(always)]
+    fn contact_force_at(&self, k: usize, omega: f64, y: &State, law: Tangential) -> ContactForce {
+        let kinematics = bearing_kinematics(&self.params().bearing[k], k, y);
+        self.force_of(k, &kinematics, omega, y, law)
+    }
+
+    /// Bearing `k`'s force at the contact geometry `kinematics` of `y` in its mode: the planar
+    /// contact force relative to the bearing's race, zero outside the contact (its slip
+    /// velocity apart).
+    #[inline(always)]
+    fn force_of(
+        &self,
+        k: usize,
+        kinematics: &Kinematics,
+        omega: f64,
+        y: &State,
+        law: Tangential,
+    ) -> ContactForce {
+        let b = &self.params().bearing[k];
+        let mode = self.bearings[k].mode;
         let race = race_surface(b, k, y, None);
-        let force = if mode.in_contact {
+        if mode.in_contact {
             contact_force(
                 &b.params,
-                &kinematics,
+                kinematics,
                 omega,
                 race,
                 mode.damping_clamped,
@@ -288,11 +313,10 @@ impl TwoBearingSystem {
             )
         } else {
             ContactForce {
-                slip_velocity: slip_velocity(&b.params, &kinematics, omega, race),
+                slip_velocity: slip_velocity(&b.params, kinematics, omega, race),
                 ..ContactForce::default()
             }
-        };
-        BearingContact { kinematics, force }
+        }
     }
 
     /// [`Self::normal_force`] for k < 2 (N does not depend on the tangential law).
@@ -387,7 +411,7 @@ impl TwoBearingSystem {
         };
         let with = |forces: [f64; 2]| {
             let laws = [law(0, forces[0]), law(1, forces[1])];
-            let (dydt, _, _) = self.evaluate_in(t, y, laws);
+            let dydt = self.state_derivative_in(t, y, laws);
             self.slip_accelerations(y, &dydt)
         };
         let a = with([0.0; 2]);
@@ -573,77 +597,87 @@ impl TwoBearingSystem {
             .sum()
     }
 
-    /// The state derivative, the quadratures' rates and both contacts at (t, y) in the current
-    /// contact modes with the tangential laws `laws`.
-    fn evaluate_in(
+    /// The state derivative into `dydt` and, where asked for, the quadratures' rates into
+    /// `dqdt` at (t, y) in the current contact modes with the tangential laws `laws` (every
+    /// element written). The right-hand side: the contacts' forces only (no outputs), the
+    /// spin once for both.
+    fn evaluate_into(
         &self,
         t: f64,
         y: &State,
         laws: [Tangential; 2],
-    ) -> (State, Quadratures, [BearingContact; 2]) {
+        dydt: &mut State,
+        dqdt: Option<&mut Quadratures>,
+    ) {
         let p = self.params();
-        let contacts = [
-            self.contact_with(0, t, y, laws[0]),
-            self.contact_with(1, t, y, laws[1]),
-        ];
         let bearing = &p.bearing;
-        let stations = [0, 1].map(|k| StationForce {
+        let omega = self.spin(t, y);
+        let forces = [
+            self.contact_force_at(0, omega, y, laws[0]),
+            self.contact_force_at(1, omega, y, laws[1]),
+        ];
+        let station = |k: usize| StationForce {
             z: bearing[k].z,
-            force: contacts[k].force.force,
-        });
-        let mut dydt = match p.drive_mode {
-            DriveMode::Speed => self.rotor.derivatives_with(t, y, stations),
+            force: forces[k].force,
+        };
+        let stations = [station(0), station(1)];
+        match p.drive_mode {
+            DriveMode::Speed => self.rotor.derivatives_into(t, y, stations, dydt),
             DriveMode::Torque => {
                 // The friction f_k along t acts at the journal's surface, R_k from the axis:
                 // the torque R_k f_k on the spin (the planar torque mode's).
                 let torque = (0..2)
-                    .map(|k| bearing[k].params.contact_radius * contacts[k].force.friction)
+                    .map(|k| bearing[k].params.contact_radius * forces[k].friction)
                     .sum();
-                self.rotor.torque_mode_derivatives(t, y, stations, torque)
+                self.rotor
+                    .torque_mode_derivatives_into(t, y, stations, torque, dydt)
             }
         };
-        let mut dqdt = [0.0; quadrature::COUNT];
         let gravity = Vector2::new(0.0, -p.gravity);
-        for (k, c) in contacts.iter().enumerate() {
+        let mut rates = [0.0; quadrature::COUNT];
+        for (k, f) in forces.iter().enumerate() {
             let b = &bearing[k].params;
             let s = BEARING_STATES[k];
-            dqdt[quadrature::FRICTION_HEAT + k] = c.force.friction_heat_rate;
-            dqdt[quadrature::CONTACT_DAMPING + k] = c.force.damping_rate;
+            rates[quadrature::FRICTION_HEAT + k] = f.friction_heat_rate;
+            rates[quadrature::CONTACT_DAMPING + k] = f.damping_rate;
             if b.mount == Mount::Compliant {
                 let m = s.mount(y);
                 let accel = bearing_acceleration(
                     b,
                     mount_force(b, m.position, m.velocity),
-                    c.force.force,
+                    f.force,
                     gravity,
                 );
                 dydt[s.xb] = m.velocity.x;
                 dydt[s.yb] = m.velocity.y;
                 dydt[s.vxb] = accel.x;
                 dydt[s.vyb] = accel.y;
-                dqdt[quadrature::MOUNT_DAMPING + k] = mount_damping_rate(b, m.velocity);
+                rates[quadrature::MOUNT_DAMPING + k] = mount_damping_rate(b, m.velocity);
             }
             if b.race_model == RaceModel::Rotating {
-                let (accel, drag) = race_acceleration(b, y[s.omega_r], c.force.friction);
+                let (accel, drag) = race_acceleration(b, y[s.omega_r], f.friction);
                 dydt[s.omega_r] = accel;
-                dqdt[quadrature::RACE_DRAG + k] = drag;
+                rates[quadrature::RACE_DRAG + k] = drag;
             }
         }
+        let Some(dqdt) = dqdt else {
+            return;
+        };
         let (damping, external) = self.rotor.amb_powers(y);
-        dqdt[quadrature::AMB_DAMPING] = damping;
-        dqdt[quadrature::EXTERNAL_WORK] = external;
+        rates[quadrature::AMB_DAMPING] = damping;
+        rates[quadrature::EXTERNAL_WORK] = external;
         if p.drive_mode == DriveMode::Torque {
-            dqdt[quadrature::DRIVE_WORK] = self.rotor.inputs.drive_torque * y[OMEGA];
+            rates[quadrature::DRIVE_WORK] = self.rotor.inputs.drive_torque * y[OMEGA];
         }
-        (dydt, dqdt, contacts)
+        *dqdt = rates;
     }
 
-    /// The state derivative and the quadratures' rates at (t, y) in the current modes.
-    fn derivatives_and_rates(&self, t: f64, y: &State) -> (State, Quadratures) {
-        let modes = self.bearings.map(|b| b.mode);
-        let laws = self.tangential_laws_in(t, y, modes);
-        let (dydt, dqdt, _) = self.evaluate_in(t, y, laws);
-        (dydt, dqdt)
+    /// The state derivative alone at (t, y) with the tangential laws `laws` (the stick
+    /// equations' columns).
+    fn state_derivative_in(&self, t: f64, y: &State, laws: [Tangential; 2]) -> State {
+        let mut dydt = [0.0; N];
+        self.evaluate_into(t, y, laws, &mut dydt, None);
+        dydt
     }
 
     /// dN_k/dt along the motion `dydt` in bearing k's mode, 0 outside the contact.
@@ -698,7 +732,8 @@ impl TwoBearingSystem {
 
 impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSystem {
     fn derivatives(&self, t: f64, y: &State, dydt: &mut State, dqdt: &mut Quadratures) {
-        (*dydt, *dqdt) = self.derivatives_and_rates(t, y);
+        let laws = self.tangential_laws_in(t, y, self.bearings.map(|b| b.mode));
+        self.evaluate_into(t, y, laws, dydt, Some(dqdt));
     }
 
     /// Per bearing, the planar model's gap and clamp functions at the station (shared:

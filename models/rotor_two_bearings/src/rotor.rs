@@ -78,9 +78,13 @@ impl TwoPlaneRotor {
     }
 
     /// The forces of both AMBs at (t, y), as station forces.
+    #[inline]
     pub fn amb_forces(&self, y: &State) -> [StationForce; 2] {
         let p = &self.params;
-        [0, 1].map(|j| amb_force(&p.amb[j], &station(y, p.amb[j].z), self.inputs.amb_force[j]))
+        let at = |j: usize| amb_force(&p.amb[j], &station(y, p.amb[j].z), self.inputs.amb_force[j]);
+        // Written out rather than `[0, 1].map`, which is not inlined on the right-hand side's
+        // path (its result then makes a round trip through memory).
+        [at(0), at(1)]
     }
 
     /// The state derivative with the AMBs and the further station forces `extra` (the
@@ -96,34 +100,48 @@ impl TwoPlaneRotor {
         y: &State,
         extra: impl IntoIterator<Item = StationForce>,
     ) -> State {
+        let mut dydt = [0.0; N];
+        self.derivatives_into(t, y, extra, &mut dydt);
+        dydt
+    }
+
+    /// [`Self::derivatives_with`] written into `dydt` (every element: the bearings' states and
+    /// Ω do not evolve), without a state returned by value on the right-hand side's path.
+    pub fn derivatives_into(
+        &self,
+        t: f64,
+        y: &State,
+        extra: impl IntoIterator<Item = StationForce>,
+        dydt: &mut State,
+    ) {
         let p = &self.params;
         let omega = self.inputs.drive.at(t);
         let omega_dot = self.inputs.drive.slope;
         let stations = Resultant::of(self.amb_forces(y).into_iter().chain(extra));
         let f_u = unbalance_force(p.mass, p.eccentricity, omega, omega_dot, y[THETA]);
-        let m_u = couple_unbalance_moment(
-            p.transverse_inertia - p.polar_inertia,
-            p.couple_angle,
-            omega,
-            omega_dot,
-            y[THETA] + p.couple_phase,
-        );
+        // Without a couple unbalance (χ = 0, the default) its moment is 0 exactly: its sine
+        // and cosine are not needed.
+        let m_u = if p.couple_angle == 0.0 {
+            Vector2::zeros()
+        } else {
+            couple_unbalance_moment(
+                p.transverse_inertia - p.polar_inertia,
+                p.couple_angle,
+                omega,
+                omega_dot,
+                y[THETA] + p.couple_phase,
+            )
+        };
         let accel = (stations.force + f_u) / p.mass - Vector2::new(0.0, p.gravity);
         // (Ω β)' = Ω' β + Ω ω: the gyroscopic terms moved to the right-hand side.
         let gyro_x = p.polar_inertia * (omega_dot * y[BETA_Y] + omega * y[W_Y]);
         let gyro_y = p.polar_inertia * (omega_dot * y[BETA_X] + omega * y[W_X]);
         let moment = stations.moment + m_u;
-        let mut dydt = [0.0; N];
-        dydt[X] = y[VX];
-        dydt[Y] = y[VY];
-        dydt[VX] = accel.x;
-        dydt[VY] = accel.y;
-        dydt[BETA_X] = y[W_X];
-        dydt[BETA_Y] = y[W_Y];
-        dydt[W_X] = (moment.x - gyro_x) / p.transverse_inertia;
-        dydt[W_Y] = (moment.y + gyro_y) / p.transverse_inertia;
-        dydt[THETA] = omega;
-        dydt
+        let tilt_accel = Vector2::new(
+            (moment.x - gyro_x) / p.transverse_inertia,
+            (moment.y + gyro_y) / p.transverse_inertia,
+        );
+        rigid_body_rates(y, accel, tilt_accel, omega, dydt);
     }
 
     /// The AMBs' power at `y`: the dampers' dissipation Σ_j d_j |u'(z_j)|² (active AMBs) and the
@@ -145,9 +163,17 @@ impl TwoPlaneRotor {
     /// The principal axis's tilt P = Φ + χ e^{iψ} (ψ = θ + φ_χ) and its rate, as (re, im)
     /// pairs: docs/two-planes.md section 2, "Torque mode". Φ = β_y − i β_x.
     fn principal_tilt(&self, y: &State, omega: f64) -> (Vector2<f64>, Vector2<f64>) {
-        let p = &self.params;
-        let (sin, cos) = (y[THETA] + p.couple_phase).sin_cos();
-        let chi = p.couple_angle;
+        self.principal_tilt_at(y, omega, (y[THETA] + self.params.couple_phase).sin_cos())
+    }
+
+    /// [`Self::principal_tilt`] with (sin ψ, cos ψ) given.
+    fn principal_tilt_at(
+        &self,
+        y: &State,
+        omega: f64,
+        (sin, cos): (f64, f64),
+    ) -> (Vector2<f64>, Vector2<f64>) {
+        let chi = self.params.couple_angle;
         (
             Vector2::new(y[BETA_Y] + chi * cos, -y[BETA_X] + chi * sin),
             Vector2::new(y[W_Y] - chi * omega * sin, -y[W_X] + chi * omega * cos),
@@ -171,6 +197,20 @@ impl TwoPlaneRotor {
         extra: impl IntoIterator<Item = StationForce>,
         spin_torque: f64,
     ) -> State {
+        let mut dydt = [0.0; N];
+        self.torque_mode_derivatives_into(t, y, extra, spin_torque, &mut dydt);
+        dydt
+    }
+
+    /// [`Self::torque_mode_derivatives`] written into `dydt` (every element).
+    pub fn torque_mode_derivatives_into(
+        &self,
+        t: f64,
+        y: &State,
+        extra: impl IntoIterator<Item = StationForce>,
+        spin_torque: f64,
+        dydt: &mut State,
+    ) {
         let _ = t;
         let p = &self.params;
         let (m, e, ip, it) = (
@@ -184,7 +224,7 @@ impl TwoPlaneRotor {
         let (sin, cos) = y[THETA].sin_cos();
         let (sin_psi, cos_psi) = (y[THETA] + p.couple_phase).sin_cos();
         let chi = p.couple_angle;
-        let (tilt, rate) = self.principal_tilt(y, omega);
+        let (tilt, rate) = self.principal_tilt_at(y, omega, (sin_psi, cos_psi));
         // Generalised forces: Q_r = ΣF − (0, m g); Q_P = Σ z F = (M_y, −M_x); on θ the drive,
         // the friction torques, the stations' forces through ∂u(z)/∂θ = z χ (sin ψ, −cos ψ)
         // and gravity through ∂y_G/∂θ = e cos θ.
@@ -204,18 +244,12 @@ impl TwoPlaneRotor {
         let accel = (rhs_r + m * e * omega_dot * Vector2::new(sin, -cos)) / m;
         let tilt_accel = (rhs_p + 0.5 * ip * omega_dot * Vector2::new(-tilt.y, tilt.x)) / it;
         // Back to the geometric axis: β_y = P_re − χ cos ψ, β_x = χ sin ψ − P_im.
-        let mut dydt = [0.0; N];
-        dydt[X] = y[VX];
-        dydt[Y] = y[VY];
-        dydt[VX] = accel.x;
-        dydt[VY] = accel.y;
-        dydt[BETA_X] = y[W_X];
-        dydt[BETA_Y] = y[W_Y];
-        dydt[W_X] = chi * (omega_dot * cos_psi - omega * omega * sin_psi) - tilt_accel.y;
-        dydt[W_Y] = tilt_accel.x + chi * (omega * omega * cos_psi + omega_dot * sin_psi);
-        dydt[THETA] = omega;
+        let axis_tilt_accel = Vector2::new(
+            chi * (omega_dot * cos_psi - omega * omega * sin_psi) - tilt_accel.y,
+            tilt_accel.x + chi * (omega * omega * cos_psi + omega_dot * sin_psi),
+        );
+        rigid_body_rates(y, accel, axis_tilt_accel, omega, dydt);
         dydt[OMEGA] = omega_dot;
-        dydt
     }
 
     /// The rotor's energy in torque mode at `y` (J): the kinetic energy of the Lagrangian of
@@ -258,10 +292,32 @@ impl TwoPlaneRotor {
     }
 }
 
+/// The rigid rotor's rows of the state derivative (docs/two-planes.md section 2), both drive
+/// modes: x' = vx, y' = vy, (vx', vy') = `accel`, β' = ω, (ω_x', ω_y') = `tilt_accel`,
+/// θ' = Ω; every other element (the bearings' states, Ω) 0.
+fn rigid_body_rates(
+    y: &State,
+    accel: Vector2<f64>,
+    tilt_accel: Vector2<f64>,
+    omega: f64,
+    dydt: &mut State,
+) {
+    *dydt = [0.0; N];
+    dydt[X] = y[VX];
+    dydt[Y] = y[VY];
+    dydt[VX] = accel.x;
+    dydt[VY] = accel.y;
+    dydt[BETA_X] = y[W_X];
+    dydt[BETA_Y] = y[W_Y];
+    dydt[W_X] = tilt_accel.x;
+    dydt[W_Y] = tilt_accel.y;
+    dydt[THETA] = omega;
+}
+
 /// The rotor without contacts has no events: zero event functions, zero quadratures.
 impl HybridSystem<N, 0, 0> for TwoPlaneRotor {
     fn derivatives(&self, t: f64, y: &State, dydt: &mut State, _dqdt: &mut [f64; 0]) {
-        *dydt = self.derivatives_with(t, y, []);
+        self.derivatives_into(t, y, [], dydt);
     }
 
     /// The rotor's nine states (speed mode: the bearings' states and Ω do not evolve).
