@@ -1,5 +1,5 @@
 //! Real-time figures of the RotorTwoBearings library for controller-in-the-loop
-//! (docs/two-planes.md, section 9 "Cost"): the distribution of the wall time of one `fmi2DoStep`
+//! (docs/two-planes.md, section 10 "Cost"): the distribution of the wall time of one `fmi2DoStep`
 //! at h = 1e-4 s through the C ABI of the real cdylib (loaded with `dlopen`, as an importer
 //! does), over two-plane drops with contacts in both bearings. The goal: 99.9 % of the steps
 //! within 25 µs, a quarter of a 10 kHz frame (that a step allocates nothing is
