@@ -169,6 +169,34 @@ pub fn whirl_ratio_rate(
     }
 }
 
+/// One bearing's whirl event function and its rate (whirl.backward, docs/model.md section 5):
+/// in contact, the whirl ratio ψ'/Ω less [`BACKWARD_WHIRL_RATIO`] signed by the mode's whirl
+/// direction (negated while `backward`), with the rate of [`whirl_ratio_rate`] from the
+/// relative acceleration of rotor and bearing and Ω'; (1, 0), never a zero, otherwise.
+pub fn whirl_event(
+    in_contact: bool,
+    backward: bool,
+    kin: &Kinematics,
+    relative_acceleration: Vector2<f64>,
+    spin: f64,
+    spin_acceleration: f64,
+) -> (f64, f64) {
+    if !in_contact {
+        return (1.0, 0.0);
+    }
+    let d = if backward { -1.0 } else { 1.0 };
+    let speed = kin.whirl_speed();
+    let ratio = whirl_ratio(speed, spin);
+    let rate = whirl_ratio_rate(
+        ratio,
+        speed,
+        kin.whirl_acceleration(relative_acceleration),
+        spin,
+        spin_acceleration,
+    );
+    (d * (ratio - BACKWARD_WHIRL_RATIO), d * rate)
+}
+
 /// The Hunt–Crossley damping factor 1 + 3/2 α δ'; N is clamped to 0 where it is negative.
 pub fn hunt_crossley_factor(params: &BearingParameters, penetration_rate: f64) -> f64 {
     1.0 + 1.5 * params.hunt_crossley_alpha * penetration_rate

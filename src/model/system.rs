@@ -6,7 +6,7 @@ use nalgebra::Vector2;
 use super::contact::{
     along_motion, bearing_acceleration, contact_force, damping_event, elastic_energy, gap_event,
     mount_damping_rate, mount_energy, mount_force, normal_force_rate, race_acceleration,
-    race_energy, slip_acceleration, slip_velocity, whirl_ratio, whirl_ratio_rate, ContactForce,
+    race_energy, slip_acceleration, slip_velocity, whirl_event, whirl_ratio, ContactForce,
     Kinematics, RaceSurface, Tangential, BACKWARD_WHIRL_RATIO, RATE_STEP,
 };
 use super::parameters::{DriveMode, FrictionModel, Mount, Parameters, RaceModel};
@@ -1050,22 +1050,15 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
         } else {
             (1.0, 0.0)
         };
-        (s[event::WHIRL], dsdt[event::WHIRL]) = if self.mode.in_contact {
-            let d = if self.mode.backward_whirl { -1.0 } else { 1.0 };
-            let rel_accel = Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]);
-            let (speed, omega) = (kin.whirl_speed(), self.spin(t, y));
-            let ratio = whirl_ratio(speed, omega);
-            let rate = whirl_ratio_rate(
-                ratio,
-                speed,
-                kin.whirl_acceleration(rel_accel),
-                omega,
-                self.spin_acceleration(dydt),
-            );
-            (d * (ratio - BACKWARD_WHIRL_RATIO), d * rate)
-        } else {
-            (1.0, 0.0)
-        };
+        let rel_accel = Vector2::new(dydt[VX] - dydt[VXB], dydt[VY] - dydt[VYB]);
+        (s[event::WHIRL], dsdt[event::WHIRL]) = whirl_event(
+            self.mode.in_contact,
+            self.mode.backward_whirl,
+            &kin,
+            rel_accel,
+            self.spin(t, y),
+            self.spin_acceleration(dydt),
+        );
     }
 
     /// As [`Self::handle_event`], and the friction heat at the first stick.

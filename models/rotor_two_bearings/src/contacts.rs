@@ -11,9 +11,10 @@ use rotor_aux_bearing::interface::nominal;
 use rotor_aux_bearing::model::contact::{
     along_motion, bearing_acceleration, contact_force, damping_event, elastic_energy, gap_event,
     mount_damping_rate, mount_energy, mount_force, normal_force_rate, race_acceleration,
-    race_energy, slip_acceleration, slip_velocity, ContactForce, Kinematics, RaceSurface,
-    Tangential, RATE_STEP,
+    race_energy, slip_acceleration, slip_velocity, whirl_event, whirl_ratio, ContactForce,
+    Kinematics, RaceSurface, Tangential, RATE_STEP,
 };
+use rotor_aux_bearing::model::outputs::Outputs;
 use rotor_aux_bearing::model::system::STICK_DRIFT_RATE;
 use rotor_aux_bearing::model::{ContactMode, DriveMode, FrictionModel, Mount, RaceModel};
 use rotor_aux_bearing::solver::IndexSet;
@@ -49,8 +50,9 @@ pub mod quadrature {
     pub const COUNT: usize = 11;
 }
 
-/// Indices of the event functions: per bearing k, `GAP + k`, `DAMPING_FACTOR + k`, `SLIP + k`
-/// and `STICK + k`, each as the planar model's (`rotor_aux_bearing::model::system::event`).
+/// Indices of the event functions: per bearing k, `GAP + k`, `DAMPING_FACTOR + k`, `SLIP + k`,
+/// `STICK + k` and `WHIRL + k`, each as the planar model's
+/// (`rotor_aux_bearing::model::system::event`).
 pub mod event {
     /// δ_k signed by bearing k's mode: onset and loss.
     pub const GAP: usize = 0;
@@ -60,7 +62,11 @@ pub mod event {
     pub const SLIP: usize = 4;
     /// Stick–slip law, sticking: μ_k N_k − |f_k*|.
     pub const STICK: usize = 6;
-    pub const COUNT: usize = 8;
+    /// In contact: bearing k's whirl ratio ψ'/Ω less the planar `BACKWARD_WHIRL_RATIO`,
+    /// signed by its mode's whirl direction (`bearingA.backward`). It switches no force: it
+    /// times the backward whirl exactly (`bearingA.backwardTime`).
+    pub const WHIRL: usize = 8;
+    pub const COUNT: usize = 10;
 }
 
 /// The quadratures' values.
@@ -69,8 +75,8 @@ pub type Quadratures = [f64; quadrature::COUNT];
 /// What one bearing's contact has done so far.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct BearingRecord {
-    /// The contact mode (the planar model's `in_contact`, `damping_clamped`, `sticking` and
-    /// `slip_backward`; the whirl direction is not tracked).
+    /// The contact mode (the planar model's `in_contact`, `damping_clamped`, `sticking`,
+    /// `slip_backward` and `backward_whirl`).
     pub mode: ContactMode,
     /// Contact onsets so far (a contact present at the start is not an onset).
     pub contact_count: u64,
@@ -82,6 +88,35 @@ pub struct BearingRecord {
     /// the time of the first (s).
     pub stick_count: u64,
     pub first_stick: Option<f64>,
+    /// The time spent whirling backward (s) before the current interval of backward whirl,
+    /// and the start of that interval (s; while `mode.backward_whirl`): as the planar
+    /// `Touchdown::backward_whirl_time`, `backward_whirl_since`.
+    pub backward_whirl_time: f64,
+    pub backward_whirl_since: f64,
+}
+
+impl BearingRecord {
+    /// The time spent whirling backward up to `t` (s): `bearingA.backwardTime`.
+    pub fn backward_whirl_time(&self, t: f64) -> f64 {
+        if self.mode.backward_whirl {
+            self.backward_whirl_time + (t - self.backward_whirl_since)
+        } else {
+            self.backward_whirl_time
+        }
+    }
+
+    /// Set the whirl direction at `t`, closing or opening an interval of backward whirl.
+    fn set_backward_whirl(&mut self, t: f64, backward: bool) {
+        if backward == self.mode.backward_whirl {
+            return;
+        }
+        if backward {
+            self.backward_whirl_since = t;
+        } else {
+            self.backward_whirl_time = self.backward_whirl_time(t);
+        }
+        self.mode.backward_whirl = backward;
+    }
 }
 
 /// One bearing's contact at one state: its geometry and its force on the rotor.
@@ -165,7 +200,27 @@ impl TwoBearingSystem {
         let t0 = system.rotor.inputs.drive.t_ref;
         let candidates = [0, 1].map(|k| system.start_tangential_mode(k, t0, y0));
         system.settle_sticking(t0, y0, candidates);
+        system.refresh_whirl(t0, y0);
         Ok(system)
+    }
+
+    /// Bearing `k` whirls backward at (t, y): in contact (its mode) and ψ'/Ω below the planar
+    /// `BACKWARD_WHIRL_RATIO` (`Outputs::whirls_backward`, the planar whirl.backward).
+    pub fn whirls_backward(&self, k: usize, t: f64, y: &State) -> bool {
+        let b = &self.params().bearing[k];
+        let ratio = whirl_ratio(bearing_kinematics(b, k, y).whirl_speed(), self.spin(t, y));
+        Outputs::whirls_backward(self.bearings[k].mode.in_contact, ratio)
+    }
+
+    /// Each bearing's whirl direction as the state at (t, y) implies it (at the start, and
+    /// after an input changed from outside: a jump of Ω makes ψ'/Ω jump, and the whirl event
+    /// function, already past its root, would never fire; the planar
+    /// `RotorSystem::refresh_tangential_mode`).
+    pub fn refresh_whirl(&mut self, t: f64, y: &State) {
+        for k in 0..2 {
+            let backward = self.whirls_backward(k, t, y);
+            self.bearings[k].set_backward_whirl(t, backward);
+        }
     }
 
     pub fn params(&self) -> &Parameters {
@@ -338,13 +393,19 @@ impl TwoBearingSystem {
         })
     }
 
+    /// Ω' along the motion `dydt`: the input ramp's slope in speed mode, the state's rate in
+    /// torque mode.
+    fn spin_acceleration(&self, dydt: &State) -> f64 {
+        match self.params().drive_mode {
+            DriveMode::Speed => self.rotor.inputs.drive.slope,
+            DriveMode::Torque => dydt[OMEGA],
+        }
+    }
+
     /// Each bearing's slip acceleration v_s,k' along the motion `dydt` (m/s²).
     fn slip_accelerations(&self, y: &State, dydt: &State) -> [f64; 2] {
         let p = self.params();
-        let spin_acceleration = match p.drive_mode {
-            DriveMode::Speed => self.rotor.inputs.drive.slope,
-            DriveMode::Torque => dydt[OMEGA],
-        };
+        let spin_acceleration = self.spin_acceleration(dydt);
         [0, 1].map(|k| {
             let b = &p.bearing[k];
             slip_acceleration(
@@ -701,8 +762,8 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
         (*dydt, *dqdt) = self.derivatives_and_rates(t, y);
     }
 
-    /// Per bearing, the planar model's gap and clamp functions at the station (shared:
-    /// `gap_event`, `damping_event`).
+    /// Per bearing, the planar model's gap, clamp and whirl functions at the station (shared:
+    /// `gap_event`, `damping_event`, `whirl_event`) and the stick–slip functions.
     fn event_functions(
         &self,
         t: f64,
@@ -742,6 +803,14 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
             } else {
                 (1.0, 0.0)
             };
+            (s[event::WHIRL + k], dsdt[event::WHIRL + k]) = whirl_event(
+                mode.in_contact,
+                mode.backward_whirl,
+                &kin,
+                relative_acceleration(b, k, dydt),
+                self.spin(t, y),
+                self.spin_acceleration(dydt),
+            );
         }
     }
 
@@ -757,6 +826,7 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
         let mut candidates = self.bearings.map(|r| r.mode.sticking);
         match index - k {
             event::GAP if self.bearings[k].mode.in_contact => {
+                self.bearings[k].set_backward_whirl(t, false);
                 self.bearings[k].mode = ContactMode::default();
                 candidates[k] = false;
             }
@@ -772,6 +842,8 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
                     record.first_impact = Some((t, kin.penetration_rate));
                 }
                 candidates[k] = self.start_tangential_mode(k, t, y);
+                let backward = self.whirls_backward(k, t, y);
+                self.bearings[k].set_backward_whirl(t, backward);
             }
             event::SLIP => {
                 // v_s,k reached 0: bearing k may stick, and with it the other bearing if its
@@ -785,6 +857,11 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
                 {
                     candidates[j] = true;
                 }
+            }
+            event::WHIRL => {
+                // ψ'/Ω crossed the threshold: the whirl direction flips, no force changes.
+                let record = &mut self.bearings[k];
+                record.set_backward_whirl(t, !record.mode.backward_whirl);
             }
             event::STICK => {
                 // |f_k*| reached μ N_k: bearing k slips against f_k*.

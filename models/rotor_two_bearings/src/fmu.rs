@@ -25,6 +25,7 @@ use rotor_aux_bearing::model::{
     ContactLaw, ContactMode, DriveMode, FrictionModel, Mount, RaceModel,
 };
 use rotor_aux_bearing::solver::{HybridSystem, Integrator, Method, SolverSettings};
+use std::cell::RefCell;
 
 use crate::contacts::{bearing_kinematics, event, quadrature, Quadratures, TwoBearingSystem};
 use crate::interface::{self, vr};
@@ -67,6 +68,21 @@ struct Run {
     /// Model Exchange: the point the importer set (its integrator owns the motion; `solver`
     /// stays idle and `system` holds the modes and records). `None` in Co-Simulation.
     exchange: Option<Point>,
+    /// E0 of `energy.balanceResidual`: the energy at the start plus its jumps where an input
+    /// changed it (an AMB switched, a jump of drive.Omega), as the planar
+    /// `RotorSystem::energy_reference`.
+    energy_reference: f64,
+}
+
+/// The system built before initialization for the parameters, inputs and start state it
+/// was built with (`None`: the physics refuses them), so that the outputs read before
+/// initialization build it once, and again only after one of them changed.
+#[derive(Clone, Debug)]
+struct PreInitSystem {
+    params: Parameters,
+    inputs: Inputs,
+    y: State,
+    system: Option<TwoBearingSystem>,
 }
 
 /// What one bearing's output rows show.
@@ -87,6 +103,11 @@ pub struct BearingOutputs {
     pub force: [f64; 2],
     /// ψ'/Ω of the station's offset.
     pub whirl_ratio: f64,
+    /// In contact and whirling backward (the mode's whirl direction, switched at located
+    /// events: ψ'/Ω < the planar `BACKWARD_WHIRL_RATIO`).
+    pub backward: bool,
+    /// The time spent whirling backward so far (s).
+    pub backward_time: f64,
 }
 
 /// One instance of the two-plane rotor FMU: the table's fields, the start state and, once
@@ -129,6 +150,8 @@ pub struct RotorTwoBearings {
     tolerance: Option<f64>,
     start_time: f64,
     run: Option<Run>,
+    /// Before initialization: the last system [`Self::with_system`] built.
+    pre_init: RefCell<Option<PreInitSystem>>,
 }
 
 impl RotorTwoBearings {
@@ -287,12 +310,62 @@ impl RotorTwoBearings {
     }
 
     /// `f` of the running system, or before initialization of one built at `y` (None where
-    /// the physics refuses the parameters).
+    /// the physics refuses the parameters). The one built before initialization is kept with
+    /// the parameters, inputs and state it was built for, and rebuilt when any differs: a
+    /// parameter set before initialization is seen by the next output read.
     fn with_system<R>(&self, y: &State, f: impl FnOnce(&TwoBearingSystem) -> R) -> Option<R> {
-        match &self.run {
-            Some(run) => Some(f(&run.system)),
-            None => self.system(y).ok().map(|system| f(&system)),
+        if let Some(run) = &self.run {
+            return Some(f(&run.system));
         }
+        let params = self.physics().ok()?;
+        let inputs = self.inputs();
+        let mut cache = self.pre_init.borrow_mut();
+        let fresh = cache
+            .as_ref()
+            .is_some_and(|c| c.params == params && c.inputs == inputs && c.y == *y);
+        if !fresh {
+            let system = TwoBearingSystem::new(params, inputs, y).ok();
+            *cache = Some(PreInitSystem {
+                params,
+                inputs,
+                y: *y,
+                system,
+            });
+        }
+        cache.as_ref().and_then(|c| c.system.as_ref()).map(f)
+    }
+
+    /// The state `y` at `t` with Ω the spin (drive.Omega in speed mode, where the state
+    /// rotor.Omega is not used): the point at which the energy E is evaluated.
+    fn with_spin(system: &TwoBearingSystem, t: f64, y: &State) -> State {
+        let mut y = *y;
+        y[crate::state::OMEGA] = system.spin(t, &y);
+        y
+    }
+
+    /// `energy.mechanical` (J): the energy E of docs/two-planes.md section 2
+    /// (`TwoBearingSystem::energy`) at the current point, with Ω the spin; 0 before
+    /// initialization with parameters the physics refuses.
+    pub(crate) fn mechanical_energy(&self) -> f64 {
+        let p = self.point();
+        self.with_system(&p.y, |s| s.energy(p.t, &Self::with_spin(s, p.t, &p.y)))
+            .unwrap_or(0.0)
+    }
+
+    /// `energy.balanceResidual` (J): E − E0 − (drive and input work − the dissipations) of
+    /// `TwoBearingSystem::energy_balance` with E0 the run's energy reference (the energy now
+    /// before initialization, so 0 there).
+    pub(crate) fn energy_residual(&self) -> f64 {
+        let p = self.point();
+        let reference = match &self.run {
+            Some(run) => run.energy_reference,
+            None => self.mechanical_energy(),
+        };
+        self.with_system(&p.y, |s| {
+            s.energy_balance(p.t, &Self::with_spin(s, p.t, &p.y), &p.q, reference)
+                .0
+        })
+        .unwrap_or(0.0)
     }
 
     /// Bearing `k`'s outputs now; before initialization with parameters the physics refuses,
@@ -314,7 +387,9 @@ impl RotorTwoBearings {
                 friction: f.friction.abs(),
                 slip: f.slip_velocity,
                 force: [f.force.x, f.force.y],
-                whirl_ratio: whirl_ratio(kin.whirl_speed(), system.rotor().inputs.drive.at(p.t)),
+                whirl_ratio: whirl_ratio(kin.whirl_speed(), system.spin(p.t, &p.y)),
+                backward: record.mode.in_contact && record.mode.backward_whirl,
+                backward_time: record.backward_whirl_time(p.t),
             }
         };
         self.with_system(&p.y, outputs).unwrap_or_else(|| {
@@ -330,6 +405,8 @@ impl RotorTwoBearings {
                 slip: 0.0,
                 force: [0.0; 2],
                 whirl_ratio: 0.0,
+                backward: false,
+                backward_time: 0.0,
             }
         })
     }
@@ -368,11 +445,16 @@ impl RotorTwoBearings {
         if same_inputs && same_switches {
             return Ok(());
         }
-        let y = self.point().y;
+        let Point { t, y, .. } = self.point();
         let records = run.system.bearings;
         let mut system = self.system(&y)?;
         system.bearings = records;
+        // A jump of Ω makes ψ'/Ω jump: the whirl directions the state now implies.
+        system.refresh_whirl(t, &y);
         let run = self.run.as_mut().expect("running");
+        // E's jump (an AMB spring switched, a jump of the spin) moves the reference.
+        let energy = |s: &TwoBearingSystem| s.energy(t, &Self::with_spin(s, t, &y));
+        run.energy_reference += energy(&system) - energy(&run.system);
         run.system = system;
         run.solver.invalidate();
         Ok(())
@@ -475,6 +557,7 @@ impl CoSimModel for RotorTwoBearings {
             tolerance: None,
             start_time: 0.0,
             run: None,
+            pre_init: RefCell::new(None),
         })
     }
 
@@ -518,10 +601,13 @@ impl CoSimModel for RotorTwoBearings {
         let start = self.start_state()?;
         let system = self.system(&start)?;
         let solver = system.integrator(settings, self.start_time, start);
+        let t0 = self.start_time;
+        let energy_reference = system.energy(t0, &Self::with_spin(&system, t0, &start));
         self.run = Some(Run {
             system,
             solver,
             exchange: None,
+            energy_reference,
         });
         // As the planar FMU: a start state whose outputs overflow is refused rather than
         // reported as inf (docs/fmi-conformance.md, "Outputs stay finite").
@@ -551,13 +637,15 @@ impl CoSimModel for RotorTwoBearings {
         self.point().t
     }
 
-    /// 3: the inputs and parameters in table order ([`access::write_settable`]), the drive's
+    /// 4: the inputs and parameters in table order ([`access::write_settable`]), the drive's
     /// slope and reference time, the start time and tolerance, then, once running, the time,
-    /// state, quadratures, both bearings' records (with the stick-slip modes and sticks) and the Model Exchange point (if any). The
+    /// state, quadratures, the energy reference, both bearings' records (with the stick-slip
+    /// modes and sticks, the whirl direction and the backward whirl's time) and the Model
+    /// Exchange point (if any). The
     /// integrator's step-size history is not kept: a restored state continues from its point
     /// with a fresh start (to the tolerance, not bit for bit; an fmi2GetFMUstate copy
     /// continues bit for bit).
-    const STATE_VERSION: u32 = 3;
+    const STATE_VERSION: u32 = 4;
 
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer::new(out);
@@ -572,6 +660,7 @@ impl CoSimModel for RotorTwoBearings {
             w.f64(run.solver.t());
             w.f64s(run.solver.state());
             w.f64s(run.solver.quadratures());
+            w.f64(run.energy_reference);
             for record in &run.system.bearings {
                 w.bool(record.mode.in_contact);
                 w.bool(record.mode.damping_clamped);
@@ -584,6 +673,8 @@ impl CoSimModel for RotorTwoBearings {
                 w.bool(record.mode.backward_whirl);
                 w.u64(record.stick_count);
                 w.option_f64(record.first_stick);
+                w.f64(record.backward_whirl_time);
+                w.f64(record.backward_whirl_since);
             }
             w.bool(run.exchange.is_some());
             if let Some(p) = &run.exchange {
@@ -607,6 +698,7 @@ impl CoSimModel for RotorTwoBearings {
             let t = r.f64("time")?;
             let y: State = r.f64s("state")?;
             let q: Quadratures = r.f64s("quadratures")?;
+            let energy_reference = r.f64("energy reference")?;
             let mut system = model.system(&y)?;
             for record in &mut system.bearings {
                 let in_contact = r.bool("in contact")?;
@@ -625,6 +717,11 @@ impl CoSimModel for RotorTwoBearings {
                 };
                 record.stick_count = r.u64("stick count")?;
                 record.first_stick = r.option_f64("first stick time")?;
+                record.backward_whirl_time = r.f64("backward whirl time")?;
+                record.backward_whirl_since = r.f64("start of the backward whirl")?;
+                if record.mode.backward_whirl && !record.mode.in_contact {
+                    return Err("the state whirls backward out of contact".into());
+                }
             }
             let settings = model.solver_settings()?;
             let mut solver = system.integrator(settings, t, y);
@@ -642,6 +739,7 @@ impl CoSimModel for RotorTwoBearings {
                 system,
                 solver,
                 exchange,
+                energy_reference,
             });
         }
         r.finish("RotorTwoBearings state")?;

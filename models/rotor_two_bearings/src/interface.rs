@@ -48,17 +48,41 @@ pub const UNITS: &[Unit] = rotor_units![
 
 pub const REAL_TYPES: &[RealType] = rotor_real_types![];
 
-// What the outputs depend on (ModelStructure): the station offset u(z) = (x + z beta_y,
-// y - z beta_x) takes the positions and tilts, its rate the velocities and tilt rates too, the
-// slip velocity v_t + R Omega the spin as well (docs/two-planes.md sections 1 and 6).
-const STATION_X: &[u32] = &[vr::ROTOR_X, vr::ROTOR_BETA_Y];
-const STATION_Y: &[u32] = &[vr::ROTOR_Y, vr::ROTOR_BETA_X];
-const POSITIONS: &[u32] = &[vr::ROTOR_X, vr::ROTOR_Y, vr::ROTOR_BETA_X, vr::ROTOR_BETA_Y];
-/// Positions and velocities: the contact force's normal part (delta, delta').
-const KINEMATICS: &[u32] = SLIP.split_at(1).1;
-/// Omega and the kinematic states: the slip velocity, the friction, the whirl.
-const SLIP: &[u32] = &[
+// What the outputs depend on (ModelStructure), docs/two-planes.md sections 1 and 6. The axis at
+// a station, u(z) = (x + z beta_y, y - z beta_x), takes the positions and tilts; the offset of
+// bearing k's station to its centre, p = u(z_k) - (xs, ys) - x_b, the mount's displacement
+// too (it moves with a compliant mount; listed always, since the dependencies are static);
+// its rate the velocities, tilt rates and the mount's velocity as well; the whirl ratio
+// psi'/Omega the spin (drive.Omega in speed mode, rotor.Omega in torque mode); the slip
+// velocity v_s = v_t + R Omega - R_r omega_r, and with it the friction and the contact
+// force, the race's spin as well.
+const AXIS_X: &[u32] = &[vr::ROTOR_X, vr::ROTOR_BETA_Y];
+const AXIS_Y: &[u32] = &[vr::ROTOR_Y, vr::ROTOR_BETA_X];
+const OFFSET_A_X: &[u32] = &[vr::ROTOR_X, vr::ROTOR_BETA_Y, vr::BEARING_A_MOUNT_X];
+const OFFSET_A_Y: &[u32] = &[vr::ROTOR_Y, vr::ROTOR_BETA_X, vr::BEARING_A_MOUNT_Y];
+const OFFSET_B_X: &[u32] = &[vr::ROTOR_X, vr::ROTOR_BETA_Y, vr::BEARING_B_MOUNT_X];
+const OFFSET_B_Y: &[u32] = &[vr::ROTOR_Y, vr::ROTOR_BETA_X, vr::BEARING_B_MOUNT_Y];
+/// Bearing A's offset p: the penetration.
+const POSITIONS_A: &[u32] = &[
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_BETA_X,
+    vr::ROTOR_BETA_Y,
+    vr::BEARING_A_MOUNT_X,
+    vr::BEARING_A_MOUNT_Y,
+];
+const POSITIONS_B: &[u32] = &[
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_BETA_X,
+    vr::ROTOR_BETA_Y,
+    vr::BEARING_B_MOUNT_X,
+    vr::BEARING_B_MOUNT_Y,
+];
+/// Bearing A's slip velocity: the spin, the kinematic states of rotor and mount, the race.
+const SLIP_A: &[u32] = &[
     vr::DRIVE_OMEGA,
+    vr::ROTOR_OMEGA,
     vr::ROTOR_X,
     vr::ROTOR_Y,
     vr::ROTOR_BETA_X,
@@ -67,6 +91,132 @@ const SLIP: &[u32] = &[
     vr::ROTOR_VY,
     vr::ROTOR_W_X,
     vr::ROTOR_W_Y,
+    vr::BEARING_A_MOUNT_X,
+    vr::BEARING_A_MOUNT_Y,
+    vr::BEARING_A_MOUNT_VX,
+    vr::BEARING_A_MOUNT_VY,
+    vr::BEARING_A_RACE_OMEGA,
+];
+const SLIP_B: &[u32] = &[
+    vr::DRIVE_OMEGA,
+    vr::ROTOR_OMEGA,
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_BETA_X,
+    vr::ROTOR_BETA_Y,
+    vr::ROTOR_VX,
+    vr::ROTOR_VY,
+    vr::ROTOR_W_X,
+    vr::ROTOR_W_Y,
+    vr::BEARING_B_MOUNT_X,
+    vr::BEARING_B_MOUNT_Y,
+    vr::BEARING_B_MOUNT_VX,
+    vr::BEARING_B_MOUNT_VY,
+    vr::BEARING_B_RACE_OMEGA,
+];
+/// The whirl ratio (and bearingA.backward): the slip's without the race.
+const WHIRL_A: &[u32] = SLIP_A.split_at(SLIP_A.len() - 1).0;
+const WHIRL_B: &[u32] = SLIP_B.split_at(SLIP_B.len() - 1).0;
+/// The offset and its rate: the contact's normal part (delta, delta').
+const KINEMATICS_A: &[u32] = WHIRL_A.split_at(2).1;
+const KINEMATICS_B: &[u32] = WHIRL_B.split_at(2).1;
+/// The friction and the contact force: the slip's, and under the stick-slip law while
+/// sticking the force f* that holds the slip, which the accelerations set (the 2x2 stick
+/// equations of docs/two-planes.md section 6: every force on the rotor, its mounts and races,
+/// so every input and every physics state).
+const FORCES: &[u32] = &[
+    vr::DRIVE_OMEGA,
+    vr::AMB_A_ACTIVE,
+    vr::AMB_A_FX,
+    vr::AMB_A_FY,
+    vr::AMB_B_ACTIVE,
+    vr::AMB_B_FX,
+    vr::AMB_B_FY,
+    vr::DRIVE_TORQUE,
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_VX,
+    vr::ROTOR_VY,
+    vr::ROTOR_BETA_X,
+    vr::ROTOR_BETA_Y,
+    vr::ROTOR_W_X,
+    vr::ROTOR_W_Y,
+    vr::ROTOR_THETA,
+    vr::BEARING_A_MOUNT_X,
+    vr::BEARING_A_MOUNT_Y,
+    vr::BEARING_A_MOUNT_VX,
+    vr::BEARING_A_MOUNT_VY,
+    vr::BEARING_A_RACE_OMEGA,
+    vr::BEARING_B_MOUNT_X,
+    vr::BEARING_B_MOUNT_Y,
+    vr::BEARING_B_MOUNT_VX,
+    vr::BEARING_B_MOUNT_VY,
+    vr::BEARING_B_RACE_OMEGA,
+    vr::ROTOR_OMEGA,
+];
+/// What the energy E depends on: the spin, the AMB switches (a spring's energy counts while
+/// it is on) and every physics state.
+const ENERGY: &[u32] = &[
+    vr::DRIVE_OMEGA,
+    vr::AMB_A_ACTIVE,
+    vr::AMB_B_ACTIVE,
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_VX,
+    vr::ROTOR_VY,
+    vr::ROTOR_BETA_X,
+    vr::ROTOR_BETA_Y,
+    vr::ROTOR_W_X,
+    vr::ROTOR_W_Y,
+    vr::ROTOR_THETA,
+    vr::BEARING_A_MOUNT_X,
+    vr::BEARING_A_MOUNT_Y,
+    vr::BEARING_A_MOUNT_VX,
+    vr::BEARING_A_MOUNT_VY,
+    vr::BEARING_A_RACE_OMEGA,
+    vr::BEARING_B_MOUNT_X,
+    vr::BEARING_B_MOUNT_Y,
+    vr::BEARING_B_MOUNT_VX,
+    vr::BEARING_B_MOUNT_VY,
+    vr::BEARING_B_RACE_OMEGA,
+    vr::ROTOR_OMEGA,
+];
+/// The balance's residual: E and the 11 energies of Model Exchange.
+const ENERGY_AND_WORKS: &[u32] = &[
+    vr::DRIVE_OMEGA,
+    vr::AMB_A_ACTIVE,
+    vr::AMB_B_ACTIVE,
+    vr::ROTOR_X,
+    vr::ROTOR_Y,
+    vr::ROTOR_VX,
+    vr::ROTOR_VY,
+    vr::ROTOR_BETA_X,
+    vr::ROTOR_BETA_Y,
+    vr::ROTOR_W_X,
+    vr::ROTOR_W_Y,
+    vr::ROTOR_THETA,
+    vr::BEARING_A_MOUNT_X,
+    vr::BEARING_A_MOUNT_Y,
+    vr::BEARING_A_MOUNT_VX,
+    vr::BEARING_A_MOUNT_VY,
+    vr::BEARING_A_RACE_OMEGA,
+    vr::BEARING_B_MOUNT_X,
+    vr::BEARING_B_MOUNT_Y,
+    vr::BEARING_B_MOUNT_VX,
+    vr::BEARING_B_MOUNT_VY,
+    vr::BEARING_B_RACE_OMEGA,
+    vr::ROTOR_OMEGA,
+    vr::BEARING_A_ENERGY_FRICTION,
+    vr::BEARING_B_ENERGY_FRICTION,
+    vr::BEARING_A_ENERGY_CONTACT_DAMPING,
+    vr::BEARING_B_ENERGY_CONTACT_DAMPING,
+    vr::BEARING_A_ENERGY_MOUNT_DAMPING,
+    vr::BEARING_B_ENERGY_MOUNT_DAMPING,
+    vr::BEARING_A_ENERGY_RACE_DRAG,
+    vr::BEARING_B_ENERGY_RACE_DRAG,
+    vr::ENERGY_AMB_DAMPING,
+    vr::ENERGY_AMB_INPUT,
+    vr::ENERGY_DRIVE,
 ];
 
 model_description::variable_table! {
@@ -80,36 +230,36 @@ model_description::variable_table! {
     AMB_B_FX = 6: real_input("ambB.Fx", "N", 0.0, "External force on the rotor at AMB B's station, x (added to the spring-damper's)") => field!(Real, amb_force[1][0]),
     AMB_B_FY = 7: real_input("ambB.Fy", "N", 0.0, "External force on the rotor at AMB B's station, y (added to the spring-damper's)") => field!(Real, amb_force[1][1]),
     // ---- outputs, per bearing
-    BEARING_A_X = 10: output("bearingA.x", BaseType::Real, Some("m"), STATION_X, "The rotor's axis at bearing A's station relative to the bearing centre, x") => Access::RealOf(|m| m.bearing(0).offset[0]),
-    BEARING_A_Y = 11: output("bearingA.y", BaseType::Real, Some("m"), STATION_Y, "The rotor's axis at bearing A's station relative to the bearing centre, y") => Access::RealOf(|m| m.bearing(0).offset[1]),
-    BEARING_A_ACTIVE = 12: output("bearingA.active", BaseType::Boolean, None, KINEMATICS, "Bearing A is in contact (its contact mode)") => Access::BooleanOf(|m| m.bearing(0).active),
-    BEARING_A_COUNT = 13: output("bearingA.count", BaseType::Integer, None, KINEMATICS, "Contact onsets in bearing A so far (a contact present at the start is not an onset)") => Access::IntegerOf(|m| m.bearing(0).count),
-    BEARING_A_PENETRATION = 14: output("bearingA.penetration", BaseType::Real, Some("m"), POSITIONS, "Penetration delta = r - c at bearing A (negative: the gap)") => Access::RealOf(|m| m.bearing(0).penetration),
-    BEARING_A_N = 15: output("bearingA.N", BaseType::Real, Some("N"), KINEMATICS, "Normal force of bearing A's contact (0 outside it)") => Access::RealOf(|m| m.bearing(0).normal),
-    BEARING_A_NMAX = 16: output("bearingA.Nmax", BaseType::Real, Some("N"), KINEMATICS, "Largest normal force of bearing A so far (over steps, events and located maxima)") => Access::RealOf(|m| m.bearing(0).peak),
+    BEARING_A_X = 10: output("bearingA.x", BaseType::Real, Some("m"), OFFSET_A_X, "The rotor's axis at bearing A's station relative to the bearing centre, x") => Access::RealOf(|m| m.bearing(0).offset[0]),
+    BEARING_A_Y = 11: output("bearingA.y", BaseType::Real, Some("m"), OFFSET_A_Y, "The rotor's axis at bearing A's station relative to the bearing centre, y") => Access::RealOf(|m| m.bearing(0).offset[1]),
+    BEARING_A_ACTIVE = 12: output("bearingA.active", BaseType::Boolean, None, KINEMATICS_A, "Bearing A is in contact (its contact mode)") => Access::BooleanOf(|m| m.bearing(0).active),
+    BEARING_A_COUNT = 13: output("bearingA.count", BaseType::Integer, None, KINEMATICS_A, "Contact onsets in bearing A so far (a contact present at the start is not an onset)") => Access::IntegerOf(|m| m.bearing(0).count),
+    BEARING_A_PENETRATION = 14: output("bearingA.penetration", BaseType::Real, Some("m"), POSITIONS_A, "Penetration delta = r - c at bearing A (negative: the gap)") => Access::RealOf(|m| m.bearing(0).penetration),
+    BEARING_A_N = 15: output("bearingA.N", BaseType::Real, Some("N"), KINEMATICS_A, "Normal force of bearing A's contact (0 outside it)") => Access::RealOf(|m| m.bearing(0).normal),
+    BEARING_A_NMAX = 16: output("bearingA.Nmax", BaseType::Real, Some("N"), KINEMATICS_A, "Largest normal force of bearing A so far (over steps, events and located maxima)") => Access::RealOf(|m| m.bearing(0).peak),
     BEARING_A_ENERGY_FRICTION = 17: output("bearingA.energy.friction", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_FRICTION], "Heat generated by bearing A's friction so far (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::FRICTION_HEAT + A)),
-    BEARING_B_X = 20: output("bearingB.x", BaseType::Real, Some("m"), STATION_X, "The rotor's axis at bearing B's station relative to the bearing centre, x") => Access::RealOf(|m| m.bearing(1).offset[0]),
-    BEARING_B_Y = 21: output("bearingB.y", BaseType::Real, Some("m"), STATION_Y, "The rotor's axis at bearing B's station relative to the bearing centre, y") => Access::RealOf(|m| m.bearing(1).offset[1]),
-    BEARING_B_ACTIVE = 22: output("bearingB.active", BaseType::Boolean, None, KINEMATICS, "Bearing B is in contact (its contact mode)") => Access::BooleanOf(|m| m.bearing(1).active),
-    BEARING_B_COUNT = 23: output("bearingB.count", BaseType::Integer, None, KINEMATICS, "Contact onsets in bearing B so far (a contact present at the start is not an onset)") => Access::IntegerOf(|m| m.bearing(1).count),
-    BEARING_B_PENETRATION = 24: output("bearingB.penetration", BaseType::Real, Some("m"), POSITIONS, "Penetration delta = r - c at bearing B (negative: the gap)") => Access::RealOf(|m| m.bearing(1).penetration),
-    BEARING_B_N = 25: output("bearingB.N", BaseType::Real, Some("N"), KINEMATICS, "Normal force of bearing B's contact (0 outside it)") => Access::RealOf(|m| m.bearing(1).normal),
-    BEARING_B_NMAX = 26: output("bearingB.Nmax", BaseType::Real, Some("N"), KINEMATICS, "Largest normal force of bearing B so far (over steps, events and located maxima)") => Access::RealOf(|m| m.bearing(1).peak),
+    BEARING_B_X = 20: output("bearingB.x", BaseType::Real, Some("m"), OFFSET_B_X, "The rotor's axis at bearing B's station relative to the bearing centre, x") => Access::RealOf(|m| m.bearing(1).offset[0]),
+    BEARING_B_Y = 21: output("bearingB.y", BaseType::Real, Some("m"), OFFSET_B_Y, "The rotor's axis at bearing B's station relative to the bearing centre, y") => Access::RealOf(|m| m.bearing(1).offset[1]),
+    BEARING_B_ACTIVE = 22: output("bearingB.active", BaseType::Boolean, None, KINEMATICS_B, "Bearing B is in contact (its contact mode)") => Access::BooleanOf(|m| m.bearing(1).active),
+    BEARING_B_COUNT = 23: output("bearingB.count", BaseType::Integer, None, KINEMATICS_B, "Contact onsets in bearing B so far (a contact present at the start is not an onset)") => Access::IntegerOf(|m| m.bearing(1).count),
+    BEARING_B_PENETRATION = 24: output("bearingB.penetration", BaseType::Real, Some("m"), POSITIONS_B, "Penetration delta = r - c at bearing B (negative: the gap)") => Access::RealOf(|m| m.bearing(1).penetration),
+    BEARING_B_N = 25: output("bearingB.N", BaseType::Real, Some("N"), KINEMATICS_B, "Normal force of bearing B's contact (0 outside it)") => Access::RealOf(|m| m.bearing(1).normal),
+    BEARING_B_NMAX = 26: output("bearingB.Nmax", BaseType::Real, Some("N"), KINEMATICS_B, "Largest normal force of bearing B so far (over steps, events and located maxima)") => Access::RealOf(|m| m.bearing(1).peak),
     BEARING_B_ENERGY_FRICTION = 27: output("bearingB.energy.friction", BaseType::Real, Some("J"), &[vr::BEARING_B_ENERGY_FRICTION], "Heat generated by bearing B's friction so far (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::FRICTION_HEAT + B)),
     // ---- outputs, per bearing (A 30.., B 40..) and of both (50..)
-    BEARING_A_FRICTION = 30: output("bearingA.friction", BaseType::Real, Some("N"), SLIP, "Friction force magnitude of bearing A's contact (mu N, regularised near zero slip; 0 outside it)") => Access::RealOf(|m| m.bearing(A).friction),
-    BEARING_A_SLIP = 31: output("bearingA.slip", BaseType::Real, Some("m/s"), SLIP, "Slip velocity v_s = v_t + R Omega at bearing A (also outside the contact)") => Access::RealOf(|m| m.bearing(A).slip),
-    BEARING_A_FX = 32: output("bearingA.Fx", BaseType::Real, Some("N"), SLIP, "Force of bearing A's contact on the rotor, x (normal plus friction)") => Access::RealOf(|m| m.bearing(A).force[0]),
-    BEARING_A_FY = 33: output("bearingA.Fy", BaseType::Real, Some("N"), SLIP, "Force of bearing A's contact on the rotor, y (normal plus friction)") => Access::RealOf(|m| m.bearing(A).force[1]),
-    BEARING_A_WHIRL_RATIO = 34: output("bearingA.whirlRatio", BaseType::Real, Some("1"), SLIP, "Whirl ratio psi'/Omega of the axis at bearing A's station about the bearing centre (0 without spin)") => Access::RealOf(|m| m.bearing(A).whirl_ratio),
+    BEARING_A_FRICTION = 30: output("bearingA.friction", BaseType::Real, Some("N"), FORCES, "Friction force magnitude of bearing A's contact (mu N, regularised near zero slip; 0 outside it)") => Access::RealOf(|m| m.bearing(A).friction),
+    BEARING_A_SLIP = 31: output("bearingA.slip", BaseType::Real, Some("m/s"), SLIP_A, "Slip velocity v_s = v_t + R Omega at bearing A (also outside the contact)") => Access::RealOf(|m| m.bearing(A).slip),
+    BEARING_A_FX = 32: output("bearingA.Fx", BaseType::Real, Some("N"), FORCES, "Force of bearing A's contact on the rotor, x (normal plus friction)") => Access::RealOf(|m| m.bearing(A).force[0]),
+    BEARING_A_FY = 33: output("bearingA.Fy", BaseType::Real, Some("N"), FORCES, "Force of bearing A's contact on the rotor, y (normal plus friction)") => Access::RealOf(|m| m.bearing(A).force[1]),
+    BEARING_A_WHIRL_RATIO = 34: output("bearingA.whirlRatio", BaseType::Real, Some("1"), WHIRL_A, "Whirl ratio psi'/Omega of the axis at bearing A's station about the bearing centre (0 without spin)") => Access::RealOf(|m| m.bearing(A).whirl_ratio),
     BEARING_A_ENERGY_CONTACT_DAMPING = 35: output("bearingA.energy.contactDamping", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_CONTACT_DAMPING], "Energy dissipated by bearing A's Hunt-Crossley damping so far (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::CONTACT_DAMPING + A)),
     BEARING_A_ENERGY_MOUNT_DAMPING = 36: output("bearingA.energy.mountDamping", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_MOUNT_DAMPING], "Energy dissipated by bearing A's mount damper so far (compliant mount; a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::MOUNT_DAMPING + A)),
     BEARING_A_ENERGY_RACE_DRAG = 37: output("bearingA.energy.raceDrag", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_RACE_DRAG], "Energy dissipated by bearing A's race drag so far (rotating race; a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::RACE_DRAG + A)),
-    BEARING_B_FRICTION = 40: output("bearingB.friction", BaseType::Real, Some("N"), SLIP, "Friction force magnitude of bearing B's contact (mu N, regularised near zero slip; 0 outside it)") => Access::RealOf(|m| m.bearing(B).friction),
-    BEARING_B_SLIP = 41: output("bearingB.slip", BaseType::Real, Some("m/s"), SLIP, "Slip velocity v_s = v_t + R Omega at bearing B (also outside the contact)") => Access::RealOf(|m| m.bearing(B).slip),
-    BEARING_B_FX = 42: output("bearingB.Fx", BaseType::Real, Some("N"), SLIP, "Force of bearing B's contact on the rotor, x (normal plus friction)") => Access::RealOf(|m| m.bearing(B).force[0]),
-    BEARING_B_FY = 43: output("bearingB.Fy", BaseType::Real, Some("N"), SLIP, "Force of bearing B's contact on the rotor, y (normal plus friction)") => Access::RealOf(|m| m.bearing(B).force[1]),
-    BEARING_B_WHIRL_RATIO = 44: output("bearingB.whirlRatio", BaseType::Real, Some("1"), SLIP, "Whirl ratio psi'/Omega of the axis at bearing B's station about the bearing centre (0 without spin)") => Access::RealOf(|m| m.bearing(B).whirl_ratio),
+    BEARING_B_FRICTION = 40: output("bearingB.friction", BaseType::Real, Some("N"), FORCES, "Friction force magnitude of bearing B's contact (mu N, regularised near zero slip; 0 outside it)") => Access::RealOf(|m| m.bearing(B).friction),
+    BEARING_B_SLIP = 41: output("bearingB.slip", BaseType::Real, Some("m/s"), SLIP_B, "Slip velocity v_s = v_t + R Omega at bearing B (also outside the contact)") => Access::RealOf(|m| m.bearing(B).slip),
+    BEARING_B_FX = 42: output("bearingB.Fx", BaseType::Real, Some("N"), FORCES, "Force of bearing B's contact on the rotor, x (normal plus friction)") => Access::RealOf(|m| m.bearing(B).force[0]),
+    BEARING_B_FY = 43: output("bearingB.Fy", BaseType::Real, Some("N"), FORCES, "Force of bearing B's contact on the rotor, y (normal plus friction)") => Access::RealOf(|m| m.bearing(B).force[1]),
+    BEARING_B_WHIRL_RATIO = 44: output("bearingB.whirlRatio", BaseType::Real, Some("1"), WHIRL_B, "Whirl ratio psi'/Omega of the axis at bearing B's station about the bearing centre (0 without spin)") => Access::RealOf(|m| m.bearing(B).whirl_ratio),
     BEARING_B_ENERGY_CONTACT_DAMPING = 45: output("bearingB.energy.contactDamping", BaseType::Real, Some("J"), &[vr::BEARING_B_ENERGY_CONTACT_DAMPING], "Energy dissipated by bearing B's Hunt-Crossley damping so far (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::CONTACT_DAMPING + B)),
     ENERGY_FRICTION = 50: output("energy.friction", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_FRICTION, vr::BEARING_B_ENERGY_FRICTION], "Heat generated by both bearings' friction so far") => Access::RealOf(|m| m.energy(quadrature::FRICTION_HEAT + A) + m.energy(quadrature::FRICTION_HEAT + B)),
     ENERGY_CONTACT_DAMPING = 51: output("energy.contactDamping", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_CONTACT_DAMPING, vr::BEARING_B_ENERGY_CONTACT_DAMPING], "Energy dissipated by both bearings' contact damping so far") => Access::RealOf(|m| m.energy(quadrature::CONTACT_DAMPING + A) + m.energy(quadrature::CONTACT_DAMPING + B)),
@@ -120,12 +270,16 @@ model_description::variable_table! {
     ENERGY_AMB_DAMPING = 54: output("energy.ambDamping", BaseType::Real, Some("J"), &[vr::ENERGY_AMB_DAMPING], "Energy dissipated by both AMBs' dampers so far (while active; a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::AMB_DAMPING)),
     ENERGY_AMB_INPUT = 55: output("energy.ambInput", BaseType::Real, Some("J"), &[vr::ENERGY_AMB_INPUT], "Work of both AMBs' external force inputs so far (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::EXTERNAL_WORK)),
     ENERGY_DRIVE = 56: output("energy.drive", BaseType::Real, Some("J"), &[vr::ENERGY_DRIVE], "Work of the drive torque so far (torque mode; 0 in speed mode; a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::DRIVE_WORK)),
+    BEARING_A_BACKWARD = 39: output("bearingA.backward", BaseType::Boolean, None, WHIRL_A, "Bearing A in contact and whirling backward (bearingA.whirlRatio < -0.01; its switches are located events)") => Access::BooleanOf(|m| m.bearing(A).backward),
+    BEARING_B_BACKWARD = 49: output("bearingB.backward", BaseType::Boolean, None, WHIRL_B, "Bearing B in contact and whirling backward (bearingB.whirlRatio < -0.01; its switches are located events)") => Access::BooleanOf(|m| m.bearing(B).backward),
+    ENERGY_MECHANICAL = 57: output("energy.mechanical", BaseType::Real, Some("J"), ENERGY, "Mechanical energy E: the rotor's kinetic energy (translation of the mass centre, tilt of the principal axis, spin 0.5 Ip Omega^2 and its gyroscopic part), gravity on the mass centre, the active AMBs' springs, the contacts' elastic energy, each compliant mount's kinetic, spring and gravity energy, each rotating race's kinetic energy") => Access::RealOf(|m| m.mechanical_energy()),
+    ENERGY_BALANCE_RESIDUAL = 58: output("energy.balanceResidual", BaseType::Real, Some("J"), ENERGY_AND_WORKS, "Residual of the energy balance: E - E0 - (energy.drive + energy.ambInput - energy.ambDamping - energy.mountDamping - energy.contactDamping - energy.friction - energy.raceDrag); E0 is E at the start plus its jumps where an input changed it (ambA.active, ambB.active, a jump of drive.Omega). Zero up to the integrator's error in torque mode; in speed mode it is the drive's work, which energy.drive does not integrate there") => Access::RealOf(|m| m.energy_residual()),
     // ---- outputs, per AMB station: the position sensors' reading u(z_A), u(z_B)
     // (docs/two-planes.md section 1), what a decentralised controller per plane reads
-    AMB_A_X = 60: output("ambA.x", BaseType::Real, Some("m"), STATION_X, "The rotor's axis at AMB A's station, x: x + z_A betaY (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[0].z).position.x),
-    AMB_A_Y = 61: output("ambA.y", BaseType::Real, Some("m"), STATION_Y, "The rotor's axis at AMB A's station, y: y - z_A betaX (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[0].z).position.y),
-    AMB_B_X = 62: output("ambB.x", BaseType::Real, Some("m"), STATION_X, "The rotor's axis at AMB B's station, x: x + z_B betaY (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[1].z).position.x),
-    AMB_B_Y = 63: output("ambB.y", BaseType::Real, Some("m"), STATION_Y, "The rotor's axis at AMB B's station, y: y - z_B betaX (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[1].z).position.y),
+    AMB_A_X = 60: output("ambA.x", BaseType::Real, Some("m"), AXIS_X, "The rotor's axis at AMB A's station, x: x + z_A betaY (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[0].z).position.x),
+    AMB_A_Y = 61: output("ambA.y", BaseType::Real, Some("m"), AXIS_Y, "The rotor's axis at AMB A's station, y: y - z_A betaX (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[0].z).position.y),
+    AMB_B_X = 62: output("ambB.x", BaseType::Real, Some("m"), AXIS_X, "The rotor's axis at AMB B's station, x: x + z_B betaY (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[1].z).position.x),
+    AMB_B_Y = 63: output("ambB.y", BaseType::Real, Some("m"), AXIS_Y, "The rotor's axis at AMB B's station, y: y - z_B betaX (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[1].z).position.y),
     // ---- parameters
     ROTOR_M = 100: real_parameter(
         "rotor.m", Fixed, "kg", 3.36, Some(0.0),
@@ -265,8 +419,8 @@ model_description::variable_table! {
     // FMU's bearing.mount, race.*, contact.frictionModel, drive.*: docs/two-planes.md
     // sections 2 and 6), with the drive torque input and the stick-slip outputs
     DRIVE_TORQUE = 8: real_input("drive.torque", "N.m", 0.0, "Drive torque T on the rotor in torque mode (drive.mode = torque; 0 = power loss). Ignored in speed mode") => field!(Real, drive_torque),
-    BEARING_A_STICKING = 38: output("bearingA.sticking", BaseType::Boolean, None, SLIP, "Stick-slip friction: bearing A in contact and sticking (v_s = 0, no friction heat)") => Access::BooleanOf(|m| m.sticking(A)),
-    BEARING_B_STICKING = 48: output("bearingB.sticking", BaseType::Boolean, None, SLIP, "Stick-slip friction: bearing B in contact and sticking (v_s = 0, no friction heat)") => Access::BooleanOf(|m| m.sticking(B)),
+    BEARING_A_STICKING = 38: output("bearingA.sticking", BaseType::Boolean, None, SLIP_A, "Stick-slip friction: bearing A in contact and sticking (v_s = 0, no friction heat)") => Access::BooleanOf(|m| m.sticking(A)),
+    BEARING_B_STICKING = 48: output("bearingB.sticking", BaseType::Boolean, None, SLIP_B, "Stick-slip friction: bearing B in contact and sticking (v_s = 0, no friction heat)") => Access::BooleanOf(|m| m.sticking(B)),
     CONTACT_FRICTION_MODEL = 145: enum_parameter(
         "contact.frictionModel",
         type_of::<FrictionModel>(),
@@ -369,6 +523,8 @@ model_description::variable_table! {
     BEARING_A_IMPACT_VELOCITY = 192: output("bearingA.impactVelocity", BaseType::Real, Some("m/s"), &[], "Impact velocity of bearing A's first contact onset: the penetration rate delta' there; 0 before it").discrete() => Access::RealOf(|m| m.first_impact(0).map_or(0.0, |(_, v)| v)),
     BEARING_B_IMPACT_TIME = 193: output("bearingB.impactTime", BaseType::Real, Some("s"), &[], "Time of bearing B's first contact onset (located exactly); 0 before it").discrete() => Access::RealOf(|m| m.first_impact(1).map_or(0.0, |(t, _)| t)),
     BEARING_B_IMPACT_VELOCITY = 194: output("bearingB.impactVelocity", BaseType::Real, Some("m/s"), &[], "Impact velocity of bearing B's first contact onset: the penetration rate delta' there; 0 before it").discrete() => Access::RealOf(|m| m.first_impact(1).map_or(0.0, |(_, v)| v)),
+    BEARING_A_BACKWARD_TIME = 195: output("bearingA.backwardTime", BaseType::Real, Some("s"), &[], "Time bearing A has spent whirling backward so far (bearingA.backward true; its switches are located events)") => Access::RealOf(|m| m.bearing(A).backward_time),
+    BEARING_B_BACKWARD_TIME = 196: output("bearingB.backwardTime", BaseType::Real, Some("s"), &[], "Time bearing B has spent whirling backward so far (bearingB.backward true; its switches are located events)") => Access::RealOf(|m| m.bearing(B).backward_time),
     // ---- states (settable before initialization)
     ROTOR_X = 200: state("rotor.x", "m", 3e-4, "Geometric axis at the mass centre's plane, x").with_dependencies(&[vr::ROTOR_X]) => Access::Real { get: |m| m.state()[state::X], set: |m, v| m.start[state::X] = v },
     ROTOR_Y = 201: state("rotor.y", "m", 3e-4, "Geometric axis at the mass centre's plane, y").with_dependencies(&[vr::ROTOR_Y]) => Access::Real { get: |m| m.state()[state::Y], set: |m, v| m.start[state::Y] = v },
@@ -469,6 +625,14 @@ pub const EVENT_INDICATORS: &[fmi3::EventIndicator] = &[
     fmi3::EventIndicator {
         name: "eventIndicator.bearingB.stick",
         description: "as eventIndicator.bearingA.stick for bearing B",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.bearingA.whirl",
+        description: "bearingA.whirlRatio + 0.01 while bearing A is in contact, +1 otherwise: bearingA.backward changes at its sign changes",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.bearingB.whirl",
+        description: "as eventIndicator.bearingA.whirl for bearing B",
     },
 ];
 

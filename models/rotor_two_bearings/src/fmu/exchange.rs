@@ -11,9 +11,12 @@
 //!   the raw functions whose signs the mode-signed event functions follow, continuous across a
 //!   mode switch as RotorAuxBearing's (a mode-signed indicator jumps from −0 to +0 where its
 //!   mode switches, which an importer that compares the values before and after the event
-//!   takes for a second crossing): per bearing δ_k/c_k, and the Hunt–Crossley factor
-//!   1 + 1.5 α δ_k' while that bearing is in Hertz contact (+1 otherwise; it jumps only at an
-//!   onset or loss, which are events anyway).
+//!   takes for a second crossing): per bearing δ_k/c_k, the Hunt–Crossley factor
+//!   1 + 1.5 α δ_k' while that bearing is in Hertz contact, and the whirl ratio ψ'/Ω less
+//!   the planar `BACKWARD_WHIRL_RATIO` while in contact (+1 otherwise; they jump only at an
+//!   onset or loss, which are events anyway). `bearingA.backward` is a Boolean output: it
+//!   changes only in Event Mode, at the whirl indicator's sign changes. The stick–slip
+//!   functions are mode-signed already (+1 while inactive).
 //! - In Continuous-Time Mode the modes are frozen (as in the Co-Simulation integrator, which
 //!   integrates each mode past its event and interpolates back).
 //! - `fmi2NewDiscreteStates` switches the modes the event functions call for: every one that
@@ -23,7 +26,7 @@
 
 use fmi_core::{EventInfo, LogCategory, ModelExchange, StepEvent};
 use rotor_aux_bearing::model::contact::hunt_crossley_factor;
-use rotor_aux_bearing::model::ContactLaw;
+use rotor_aux_bearing::model::{ContactLaw, BACKWARD_WHIRL_RATIO};
 use rotor_aux_bearing::solver::HybridSystem;
 
 use super::{log_onsets, Point, RotorTwoBearings, FIRST_ENERGY, ME_STATES};
@@ -117,7 +120,17 @@ impl ModelExchange for RotorTwoBearings {
         // The stick-slip functions are signed by the mode already and +1 while inactive
         // (docs/two-planes.md section 6): they jump only at their own events.
         if let Some((s, _)) = self.event_functions_now() {
-            z[event::SLIP..].copy_from_slice(&s[event::SLIP..]);
+            z[event::SLIP..event::WHIRL].copy_from_slice(&s[event::SLIP..event::WHIRL]);
+        }
+        // bearingA.backward = in contact and psi'/Omega < BACKWARD_WHIRL_RATIO: the raw
+        // whirl ratio less the threshold while in contact (the outputs' whirl ratio of this
+        // point), +1 otherwise; it jumps only at an onset or loss.
+        for k in 0..2 {
+            z[event::WHIRL + k] = if run.system.bearings[k].mode.in_contact {
+                self.bearing(k).whirl_ratio - BACKWARD_WHIRL_RATIO
+            } else {
+                1.0
+            };
         }
     }
 

@@ -1,5 +1,6 @@
 use super::*;
 use crate::interface::vr;
+use crate::parameters::A;
 use crate::state::{X, Y};
 
 fn silent() -> impl FnMut(LogCategory, &str) {
@@ -165,4 +166,194 @@ fn a_serialized_state_restores_the_outputs() {
         assert_eq!(restored.bearing(k), model.bearing(k));
     }
     assert!(!restored.params.amb[0].active);
+}
+
+/// The outputs' declared dependencies (ModelStructure) hold: before initialization, in contact
+/// in both bearings with compliant mounts and rotating races, every input and state is
+/// perturbed in turn (a Real by 1e-7 relative plus 1e-10, a Boolean toggled), and every
+/// output that changes must list it. Three set-ups: the regularised law in speed and in torque
+/// mode (moving, both bearings slipping), and the stick-slip law at rest with Omega = 0 (both
+/// contacts sticking: the sticking force depends on every force). A changed output is any
+/// change of its value's bits. The test is live: bearingA.x changes with bearingA.mount.x,
+/// bearingA.slip with bearingA.race.omega, bearingB.friction with ambA.Fx (sticking).
+#[test]
+fn outputs_depend_on_what_they_declare() {
+    use model_description::{BaseType, Causality, Dependencies};
+    use rotor_aux_bearing::model::{DriveMode, FrictionModel, Mount, RaceModel};
+    let c = 3e-4;
+    let moving = [
+        (vr::ROTOR_Y, -(c + 2e-6)),
+        (vr::ROTOR_X, 1e-5),
+        (vr::ROTOR_BETA_X, 2e-5),
+        (vr::ROTOR_BETA_Y, -1e-5),
+        (vr::ROTOR_VX, 0.05),
+        (vr::ROTOR_VY, -0.02),
+        (vr::ROTOR_W_X, 0.3),
+        (vr::ROTOR_W_Y, -0.2),
+        (vr::ROTOR_THETA, 0.7),
+        (vr::BEARING_A_MOUNT_X, 1e-7),
+        (vr::BEARING_A_MOUNT_Y, 2e-7),
+        (vr::BEARING_A_MOUNT_VX, 1e-3),
+        (vr::BEARING_A_MOUNT_VY, -2e-3),
+        (vr::BEARING_A_RACE_OMEGA, 30.0),
+        (vr::BEARING_B_MOUNT_X, -1e-7),
+        (vr::BEARING_B_MOUNT_Y, 3e-7),
+        (vr::BEARING_B_MOUNT_VX, -1e-3),
+        (vr::BEARING_B_MOUNT_VY, 1e-3),
+        (vr::BEARING_B_RACE_OMEGA, 20.0),
+        (vr::ROTOR_OMEGA, 700.0),
+        (vr::AMB_A_FX, 1.0),
+        (vr::AMB_B_FY, -2.0),
+        (vr::DRIVE_TORQUE, 0.1),
+    ];
+    // At rest, spin 0, leaning into both races: v_s = 0 exactly, so both contacts stick.
+    let resting = [
+        (vr::ROTOR_Y, -(c + 2e-6)),
+        (vr::ROTOR_X, 1e-5),
+        (vr::DRIVE_OMEGA, 0.0),
+        (vr::ROTOR_OMEGA, 0.0),
+        (vr::AMB_A_FX, 1.0),
+        (vr::AMB_B_FY, -2.0),
+    ];
+    let setups = [
+        (FrictionModel::Regularised, DriveMode::Speed, &moving[..]),
+        (FrictionModel::Regularised, DriveMode::Torque, &moving[..]),
+        (FrictionModel::StickSlip, DriveMode::Speed, &resting[..]),
+    ];
+    let outputs: Vec<_> = interface::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    let knowns: Vec<_> = interface::VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Input || (200..220).contains(&v.value_reference))
+        .collect();
+    let read = |m: &RotorTwoBearings| -> Vec<u64> {
+        outputs
+            .iter()
+            .map(|v| match v.base_type {
+                BaseType::Real => m.get_real(v.value_reference).to_bits(),
+                BaseType::Boolean => u64::from(m.get_boolean(v.value_reference)),
+                _ => m.get_integer(v.value_reference) as u64,
+            })
+            .collect()
+    };
+    let mut seen = Vec::new();
+    let mut missing = Vec::new();
+    for (friction, drive, starts) in setups {
+        let mut model = RotorTwoBearings::new();
+        for r in [vr::BEARING_A_MOUNT, vr::BEARING_B_MOUNT] {
+            model.set_integer(r, Mount::Compliant.code()).unwrap();
+        }
+        model
+            .set_integer(vr::RACE_MOTION, RaceModel::Rotating.code())
+            .unwrap();
+        model
+            .set_integer(vr::CONTACT_FRICTION_MODEL, friction.code())
+            .unwrap();
+        model.set_integer(vr::DRIVE_MODE, drive.code()).unwrap();
+        model.set_real(vr::GRAVITY, 9.81).unwrap();
+        model.set_real(vr::BEARING_A_MU, 0.3).unwrap();
+        model.set_real(vr::BEARING_B_MU, 0.3).unwrap();
+        for &(r, v) in starts {
+            model.set_real(r, v).unwrap();
+        }
+        for k in 0..2 {
+            assert!(
+                model.bearing(k).active,
+                "{friction:?}: bearing {k} in contact"
+            );
+        }
+        if friction == FrictionModel::StickSlip {
+            let system = model.with_system(&model.state(), |s| *s).unwrap();
+            assert!(
+                system.bearings.iter().all(|b| b.mode.sticking),
+                "both stick"
+            );
+        }
+        let base = read(&model);
+        for known in &knowns {
+            let r = known.value_reference;
+            let mut m = model.clone();
+            match known.base_type {
+                BaseType::Real => {
+                    let v = m.get_real(r);
+                    m.set_real(r, v + 1e-7 * v.abs() + 1e-10).unwrap();
+                }
+                _ => {
+                    let v = m.get_boolean(r);
+                    m.set_boolean(r, !v).unwrap();
+                }
+            }
+            for (i, (a, b)) in base.iter().zip(read(&m)).enumerate() {
+                if *a == b {
+                    continue;
+                }
+                let out = outputs[i];
+                seen.push((out.name, known.name));
+                let listed = match out.dependencies {
+                    Dependencies::All => true,
+                    Dependencies::Only(deps) => deps.contains(&r),
+                };
+                if !listed {
+                    missing.push(format!(
+                        "{friction:?}/{drive:?}: {} on {}",
+                        out.name, known.name
+                    ));
+                }
+            }
+        }
+    }
+    assert_eq!(missing, Vec::<String>::new(), "undeclared dependencies");
+    for pair in [
+        ("bearingA.x", "bearingA.mount.x"),
+        ("bearingA.slip", "bearingA.race.omega"),
+        ("bearingB.friction", "ambA.Fx"),
+        ("bearingA.whirlRatio", "rotor.Omega"),
+        ("energy.mechanical", "rotor.theta"),
+    ] {
+        assert!(seen.contains(&pair), "{pair:?} was not seen to change");
+    }
+}
+
+/// Before initialization the outputs come from a system built once per parameters, inputs
+/// and start state: a parameter or start value set after an output was read is seen by the
+/// next read (no stale system), and reading twice gives the same value.
+#[test]
+fn outputs_before_initialization_see_every_parameter_set() {
+    let c = 3e-4;
+    let mut model = RotorTwoBearings::new();
+    model.set_real(vr::ROTOR_Y, -(c + 1e-6)).unwrap();
+    let n0 = model.bearing(A).normal;
+    assert!(n0 > 0.0);
+    assert_eq!(model.bearing(A).normal, n0, "the cached system");
+    // N = kH delta^1.5 (1 + 1.5 alpha delta') at delta' = 0: proportional to kH.
+    model.set_real(vr::BEARING_A_KH, 1.2e9).unwrap();
+    assert_eq!(model.get_real(vr::BEARING_A_N), 0.5 * n0);
+    model.set_real(vr::BEARING_A_KH, 2.4e9).unwrap();
+    assert_eq!(model.get_real(vr::BEARING_A_N), n0);
+    // A start value: delta = 2 um, N by 2^1.5.
+    model.set_real(vr::ROTOR_Y, -(c + 2e-6)).unwrap();
+    let n2 = model.get_real(vr::BEARING_A_N);
+    assert!((n2 / n0 - 2f64.powf(1.5)).abs() < 1e-6, "{}", n2 / n0);
+    // A mode choice: the linear law, N = kc delta.
+    model
+        .set_integer(
+            vr::CONTACT_LAW,
+            rotor_aux_bearing::model::ContactLaw::PiecewiseLinear.code(),
+        )
+        .unwrap();
+    let delta = model.get_real(vr::BEARING_A_PENETRATION);
+    let linear = |m: &RotorTwoBearings| m.get_real(vr::BEARING_A_N) / (1e7 * delta) - 1.0;
+    assert!(linear(&model).abs() < 1e-14, "{}", linear(&model));
+    // An input: the whirl ratio is psi'/drive.Omega.
+    model.set_real(vr::ROTOR_VX, 0.1).unwrap();
+    let w = model.get_real(vr::BEARING_A_WHIRL_RATIO);
+    model.set_real(vr::DRIVE_OMEGA, 428.5).unwrap();
+    assert_eq!(model.get_real(vr::BEARING_A_WHIRL_RATIO), 2.0 * w);
+    // A refused value: the geometry only, then the physics again once it is valid.
+    model.set_real(vr::BEARING_A_KH, -1.0).unwrap();
+    assert_eq!(model.get_real(vr::BEARING_A_N), 0.0);
+    model.set_real(vr::BEARING_A_KH, 2.4e9).unwrap();
+    assert!(linear(&model).abs() < 1e-14, "{}", linear(&model));
 }
