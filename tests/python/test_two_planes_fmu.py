@@ -33,12 +33,14 @@ def test_the_archive_validates(two_planes_path):
     names = {v.name for v in md.modelVariables}
     for name in ["rotor.x", "rotor.betaY", "ambA.active", "ambB.Fy", "bearingA.count",
                  "bearingB.energy.friction", "contact.law", "solver.rtol", "bearingA.slip",
-                 "bearingB.whirlRatio", "energy.contactDamping", "der(rotor.wX)"]:
+                 "bearingB.whirlRatio", "energy.contactDamping", "der(rotor.wX)",
+                 "bearingA.backward", "bearingB.backwardTime", "energy.mechanical",
+                 "energy.balanceResidual"]:
         assert name in names, name
     # The continuous states (docs/two-planes.md section 8): the 20 of the physics (rotor, each
     # bearing's mount and race, the spin) and the 11 energies (one per quadrature, in its
-    # order), each with its der(x); one event indicator per event function (four per bearing:
-    # gap, Hunt-Crossley clamp, slip, stick).
+    # order), each with its der(x); one event indicator per event function (five per bearing:
+    # gap, Hunt-Crossley clamp, slip, stick, whirl).
     states = [d.variable.derivative.name for d in md.derivatives]
     assert len(states) == 31, states
     assert states[9:20] == [f"bearing{k}.{s}" for k in "AB"
@@ -50,7 +52,26 @@ def test_the_archive_validates(two_planes_path):
         "bearingA.energy.mountDamping", "bearingB.energy.mountDamping",
         "bearingA.energy.raceDrag", "bearingB.energy.raceDrag",
         "energy.ambDamping", "energy.ambInput", "energy.drive"], states
-    assert md.numberOfEventIndicators == 8
+    assert md.numberOfEventIndicators == 10
+
+
+def test_the_bearing_outputs_depend_on_their_mount(two_planes_path):
+    """ModelStructure (docs/two-planes.md section 8): the offset of a bearing's station to its
+    centre moves with a compliant mount, so bearingA.x lists bearingA.mount.x (and not
+    bearingB's), the slip bearingA.race.omega and the spin rotor.Omega, bearingA.backward the
+    whirl's states; energy.mechanical every physics state, energy.balanceResidual the energies
+    too."""
+    md = read_model_description(str(two_planes_path))
+    deps = {o.variable.name: {d.name for d in (o.dependencies or [])} for o in md.outputs}
+    assert {"rotor.x", "rotor.betaY", "bearingA.mount.x"} <= deps["bearingA.x"]
+    assert "bearingB.mount.x" not in deps["bearingA.x"]
+    assert {"bearingB.mount.y", "bearingB.mount.vy"} <= deps["bearingB.N"]
+    assert {"bearingA.race.omega", "rotor.Omega", "drive.Omega"} <= deps["bearingA.slip"]
+    assert {"rotor.Omega", "bearingA.mount.vx"} <= deps["bearingA.backward"]
+    states = {d.variable.derivative.name for d in md.derivatives}
+    physics = {s for s in states if "energy" not in s}
+    assert physics <= deps["energy.mechanical"]
+    assert states <= deps["energy.balanceResidual"]
 
 
 def test_the_default_experiment_runs_in_co_simulation(two_planes_path):
