@@ -96,8 +96,8 @@ fn the_version_resolves_with_model_exchange() {
 /// With event mode and early return, a master in the manner of fmpy (step to the next grid
 /// point; after an early return continue from lastSuccessfulTime, after Event Mode): it
 /// returns once per contact onset and loss of each bearing (onsets + losses = 2 onsets - the
-/// contacts still on at the end, per bearing; the Hunt-Crossley clamp switches return too,
-/// without changing `bearingX.active`), each time with that bearing's penetration at its
+/// contacts still on at the end, per bearing; the Hunt-Crossley clamp switches and the whirl
+/// switches of `bearingA.backward` return too, without changing `bearingX.active`), each time with that bearing's penetration at its
 /// root (|delta| <= 1e-12 m: the integrator's event location, whose time tolerance is far
 /// below 1e-12 s at |delta'| < 1 m/s); the counts at every grid point and every output at the
 /// end are FMI 2.0's to 1e-12 relative (the integrator continues from each event exactly as
@@ -191,11 +191,11 @@ fn real_outputs() -> Vec<u32> {
 
 /// Model Exchange with a fixed-step RK4 importer (h = 1 µs) and event location by bisection
 /// (fmi_harness::fmi3::fixed_step_importer) over the first 20 ms of the drop: the times at
-/// which an event indicator changes sign are the contact events fmi3DoStep's early return
-/// reports, to 2e-9 s (RK4's local error at h = 1 µs, O(h^5), is about 1e-16 m in the gap
+/// which an event indicator changes sign are the events (contact and whirl switches)
+/// fmi3DoStep's early return reports, to 2e-9 s (RK4's local error at h = 1 µs, O(h^5), is about 1e-16 m in the gap
 /// against |delta'| of order 1e-2 m/s: 1e-14 s; the bisection stops at 1e-10 s; measured
 /// 7.1e-10 s); and the state at the end is Co-Simulation's to 1e-6 of the clearance
-/// (positions) and of the clearance over the bearing arm 0.12 m (tilts). Measured: 3.8e-7 at
+/// (positions) and of the clearance over the bearing arm 0.12 m (tilts). Measured: 2.9e-7 at
 /// solver.rtol 1e-8, the Co-Simulation tolerance's share; at solver.rtol 1e-12 it is 1.9e-9,
 /// falling as h^2.5 with the importer's step (1.0e-8 at 2 µs, 3.0e-10 at 0.5 µs: the Hertz
 /// force's delta^1.5 limits RK4's order in the steps after each onset).
@@ -218,7 +218,9 @@ fn model_exchange_finds_the_early_return_events_and_the_same_motion() {
     }
     assert!(cs_events.len() >= 2, "{cs_events:?}");
     let me = drop3(Kind::Me);
-    let run = fixed_step_importer(&me, 0.0, t_end, 1e-6, 0..4);
+    // Every indicator: the contact switches and the whirl switches (bearingA.backward), at
+    // which early return stops too.
+    let run = fixed_step_importer(&me, 0.0, t_end, 1e-6, 0..interface::EVENT_INDICATORS.len());
     let cs_events: Vec<f64> = cs_events
         .into_iter()
         .filter(|&e| e < t_end - 1e-9)
