@@ -135,7 +135,7 @@ DROP_OUTPUTS = DROP_STATES + ["bearingA.count", "bearingB.count", "bearingA.ener
 @pytest.fixture(scope="module")
 def drop_runs(two_planes_path):
     """fmpy Co-Simulation at solver.rtol 1e-10 (its events located by the FMU's integrator)
-    and fmpy Model Exchange with CVode at rtol 1e-9 (root finding on the four event
+    and fmpy Model Exchange with CVode at rtol 1e-9 (root finding on the ten event
     indicators), on the same 1e-4 s output grid."""
     common = dict(stop_time=DROP_STOP, output_interval=1e-4, output=DROP_OUTPUTS,
                   start_values=DROP)
@@ -151,8 +151,9 @@ def test_model_exchange_and_co_simulation_agree_on_a_drop(drop_runs):
     """The same contacts in both interfaces (the onset counts of each bearing at the end), the
     axis at the mass centre's plane and the tilts on the output grid to STATE_TOL of c and of
     c / arm, and the friction heats to ENERGY_RTOL. Measured (fmpy 0.3.32, this FMU; printed
-    with -s): the same onsets; positions 4.9e-7 of c, tilts 1.2e-6 of c/arm; heats 2.9e-7
-    relative. The bounds are about ten times those, as RotorAuxBearing's
+    with -s): the same onsets; positions 1.3e-6 of c, tilts 2.3e-6 of c/arm; heats 8.7e-7
+    relative (with the whirl indicators CVode stops at the whirl switches too: before them
+    4.9e-7, 1.2e-6, 2.9e-7). The bounds are four to ten times those, as RotorAuxBearing's
     test_model_exchange.py (STATE_TOL 1e-5 against its measured 1.4e-6): the differences are
     CVode's global error at rtol 1e-9 after the impacts."""
     cs, me = drop_runs
@@ -168,6 +169,9 @@ def test_model_exchange_and_co_simulation_agree_on_a_drop(drop_runs):
     print("two-plane ME vs CS, largest differences (of c, c/arm):", worst)
     for name, deviation in worst.items():
         assert deviation < STATE_TOL, f"{name}: {deviation:.3e}"
+    heats = {name: float(abs(me[name][-1] / cs[name][-1] - 1.0))
+             for name in ("bearingA.energy.friction", "bearingB.energy.friction")}
+    print("two-plane ME vs CS, friction heats (relative):", heats)
     for name in ("bearingA.energy.friction", "bearingB.energy.friction", "energy.friction"):
         assert cs[name][-1] > 0.0, name
         assert me[name][-1] == pytest.approx(cs[name][-1], rel=ENERGY_RTOL), name
