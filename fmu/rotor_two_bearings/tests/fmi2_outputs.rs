@@ -213,15 +213,20 @@ fn model_exchange_flips_backward_at_the_whirl_indicator() {
 fn row_28_drop() -> Fmu {
     let fmu = ROTOR.instantiate("rotor", false);
     let choices = [
-        (vr::DRIVE_MODE, DriveMode::Torque.code()),
-        (vr::BEARING_A_MOUNT, Mount::Compliant.code()),
-        (vr::BEARING_B_MOUNT, Mount::Compliant.code()),
-        (vr::RACE_MOTION, RaceModel::Rotating.code()),
-        (vr::CONTACT_FRICTION_MODEL, FrictionModel::StickSlip.code()),
+        vr::DRIVE_MODE,
+        vr::BEARING_A_MOUNT,
+        vr::BEARING_B_MOUNT,
+        vr::RACE_MOTION,
+        vr::CONTACT_FRICTION_MODEL,
     ];
-    for (r, code) in choices {
-        assert_eq!(fmu.set_integer(&[r], &[code]), OK);
-    }
+    let codes = [
+        DriveMode::Torque.code(),
+        Mount::Compliant.code(),
+        Mount::Compliant.code(),
+        RaceModel::Rotating.code(),
+        FrictionModel::StickSlip.code(),
+    ];
+    assert_eq!(fmu.set_integer(&choices, &codes), OK);
     let reals = [
         (vr::GRAVITY, 9.81),
         (vr::ROTOR_CHI, 2e-5),

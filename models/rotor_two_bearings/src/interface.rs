@@ -62,127 +62,61 @@ const OFFSET_A_X: &[u32] = &[vr::ROTOR_X, vr::ROTOR_BETA_Y, vr::BEARING_A_MOUNT_
 const OFFSET_A_Y: &[u32] = &[vr::ROTOR_Y, vr::ROTOR_BETA_X, vr::BEARING_A_MOUNT_Y];
 const OFFSET_B_X: &[u32] = &[vr::ROTOR_X, vr::ROTOR_BETA_Y, vr::BEARING_B_MOUNT_X];
 const OFFSET_B_Y: &[u32] = &[vr::ROTOR_Y, vr::ROTOR_BETA_X, vr::BEARING_B_MOUNT_Y];
-/// Bearing A's offset p: the penetration.
-const POSITIONS_A: &[u32] = &[
-    vr::ROTOR_X,
-    vr::ROTOR_Y,
-    vr::ROTOR_BETA_X,
-    vr::ROTOR_BETA_Y,
-    vr::BEARING_A_MOUNT_X,
-    vr::BEARING_A_MOUNT_Y,
-];
-const POSITIONS_B: &[u32] = &[
-    vr::ROTOR_X,
-    vr::ROTOR_Y,
-    vr::ROTOR_BETA_X,
-    vr::ROTOR_BETA_Y,
-    vr::BEARING_B_MOUNT_X,
-    vr::BEARING_B_MOUNT_Y,
-];
-/// Bearing A's slip velocity: the spin, the kinematic states of rotor and mount, the race.
-const SLIP_A: &[u32] = &[
-    vr::DRIVE_OMEGA,
-    vr::ROTOR_OMEGA,
-    vr::ROTOR_X,
-    vr::ROTOR_Y,
-    vr::ROTOR_BETA_X,
-    vr::ROTOR_BETA_Y,
-    vr::ROTOR_VX,
-    vr::ROTOR_VY,
-    vr::ROTOR_W_X,
-    vr::ROTOR_W_Y,
-    vr::BEARING_A_MOUNT_X,
-    vr::BEARING_A_MOUNT_Y,
-    vr::BEARING_A_MOUNT_VX,
-    vr::BEARING_A_MOUNT_VY,
-    vr::BEARING_A_RACE_OMEGA,
-];
-const SLIP_B: &[u32] = &[
-    vr::DRIVE_OMEGA,
-    vr::ROTOR_OMEGA,
-    vr::ROTOR_X,
-    vr::ROTOR_Y,
-    vr::ROTOR_BETA_X,
-    vr::ROTOR_BETA_Y,
-    vr::ROTOR_VX,
-    vr::ROTOR_VY,
-    vr::ROTOR_W_X,
-    vr::ROTOR_W_Y,
-    vr::BEARING_B_MOUNT_X,
-    vr::BEARING_B_MOUNT_Y,
-    vr::BEARING_B_MOUNT_VX,
-    vr::BEARING_B_MOUNT_VY,
-    vr::BEARING_B_RACE_OMEGA,
-];
+
+/// What bearing k's slip velocity depends on, `mount` the value reference of its first mount
+/// state (`bearingA.mount.x`; the mount's four states and the race's spin follow it, as in
+/// `state::BEARING_STATES`): the spin, the rotor's positions and tilts, the mount's
+/// displacement, their rates, the race's spin. Its prefixes and parts are the other sets.
+const fn slip(mount: u32) -> [u32; 15] {
+    [
+        vr::DRIVE_OMEGA,
+        vr::ROTOR_OMEGA,
+        vr::ROTOR_X,
+        vr::ROTOR_Y,
+        vr::ROTOR_BETA_X,
+        vr::ROTOR_BETA_Y,
+        mount,
+        mount + 1,
+        vr::ROTOR_VX,
+        vr::ROTOR_VY,
+        vr::ROTOR_W_X,
+        vr::ROTOR_W_Y,
+        mount + 2,
+        mount + 3,
+        mount + 4,
+    ]
+}
+// slip()'s layout: each bearing's five states have consecutive value references.
+const _: () = assert!(
+    vr::BEARING_A_MOUNT_Y == vr::BEARING_A_MOUNT_X + 1
+        && vr::BEARING_A_MOUNT_VX == vr::BEARING_A_MOUNT_X + 2
+        && vr::BEARING_A_MOUNT_VY == vr::BEARING_A_MOUNT_X + 3
+        && vr::BEARING_A_RACE_OMEGA == vr::BEARING_A_MOUNT_X + 4
+        && vr::BEARING_B_MOUNT_Y == vr::BEARING_B_MOUNT_X + 1
+        && vr::BEARING_B_MOUNT_VX == vr::BEARING_B_MOUNT_X + 2
+        && vr::BEARING_B_MOUNT_VY == vr::BEARING_B_MOUNT_X + 3
+        && vr::BEARING_B_RACE_OMEGA == vr::BEARING_B_MOUNT_X + 4
+);
+const SLIP_A: &[u32] = &slip(vr::BEARING_A_MOUNT_X);
+const SLIP_B: &[u32] = &slip(vr::BEARING_B_MOUNT_X);
 /// The whirl ratio (and bearingA.backward): the slip's without the race.
 const WHIRL_A: &[u32] = SLIP_A.split_at(SLIP_A.len() - 1).0;
 const WHIRL_B: &[u32] = SLIP_B.split_at(SLIP_B.len() - 1).0;
 /// The offset and its rate: the contact's normal part (delta, delta').
 const KINEMATICS_A: &[u32] = WHIRL_A.split_at(2).1;
 const KINEMATICS_B: &[u32] = WHIRL_B.split_at(2).1;
-/// The friction and the contact force: the slip's, and under the stick-slip law while
-/// sticking the force f* that holds the slip, which the accelerations set (the 2x2 stick
-/// equations of docs/two-planes.md section 6: every force on the rotor, its mounts and races,
-/// so every input and every physics state).
-const FORCES: &[u32] = &[
-    vr::DRIVE_OMEGA,
-    vr::AMB_A_ACTIVE,
+/// Bearing A's offset p: the penetration.
+const POSITIONS_A: &[u32] = KINEMATICS_A.split_at(6).0;
+const POSITIONS_B: &[u32] = KINEMATICS_B.split_at(6).0;
+
+// Every input and physics state (the force inputs and drive.torque first, then what E depends
+// on), then the energies: the sets below are its parts.
+const EVERYTHING: &[u32] = &[
     vr::AMB_A_FX,
     vr::AMB_A_FY,
-    vr::AMB_B_ACTIVE,
     vr::AMB_B_FX,
     vr::AMB_B_FY,
     vr::DRIVE_TORQUE,
-    vr::ROTOR_X,
-    vr::ROTOR_Y,
-    vr::ROTOR_VX,
-    vr::ROTOR_VY,
-    vr::ROTOR_BETA_X,
-    vr::ROTOR_BETA_Y,
-    vr::ROTOR_W_X,
-    vr::ROTOR_W_Y,
-    vr::ROTOR_THETA,
-    vr::BEARING_A_MOUNT_X,
-    vr::BEARING_A_MOUNT_Y,
-    vr::BEARING_A_MOUNT_VX,
-    vr::BEARING_A_MOUNT_VY,
-    vr::BEARING_A_RACE_OMEGA,
-    vr::BEARING_B_MOUNT_X,
-    vr::BEARING_B_MOUNT_Y,
-    vr::BEARING_B_MOUNT_VX,
-    vr::BEARING_B_MOUNT_VY,
-    vr::BEARING_B_RACE_OMEGA,
-    vr::ROTOR_OMEGA,
-];
-/// What the energy E depends on: the spin, the AMB switches (a spring's energy counts while
-/// it is on) and every physics state.
-const ENERGY: &[u32] = &[
-    vr::DRIVE_OMEGA,
-    vr::AMB_A_ACTIVE,
-    vr::AMB_B_ACTIVE,
-    vr::ROTOR_X,
-    vr::ROTOR_Y,
-    vr::ROTOR_VX,
-    vr::ROTOR_VY,
-    vr::ROTOR_BETA_X,
-    vr::ROTOR_BETA_Y,
-    vr::ROTOR_W_X,
-    vr::ROTOR_W_Y,
-    vr::ROTOR_THETA,
-    vr::BEARING_A_MOUNT_X,
-    vr::BEARING_A_MOUNT_Y,
-    vr::BEARING_A_MOUNT_VX,
-    vr::BEARING_A_MOUNT_VY,
-    vr::BEARING_A_RACE_OMEGA,
-    vr::BEARING_B_MOUNT_X,
-    vr::BEARING_B_MOUNT_Y,
-    vr::BEARING_B_MOUNT_VX,
-    vr::BEARING_B_MOUNT_VY,
-    vr::BEARING_B_RACE_OMEGA,
-    vr::ROTOR_OMEGA,
-];
-/// The balance's residual: E and the 11 energies of Model Exchange.
-const ENERGY_AND_WORKS: &[u32] = &[
     vr::DRIVE_OMEGA,
     vr::AMB_A_ACTIVE,
     vr::AMB_B_ACTIVE,
@@ -218,6 +152,18 @@ const ENERGY_AND_WORKS: &[u32] = &[
     vr::ENERGY_AMB_INPUT,
     vr::ENERGY_DRIVE,
 ];
+/// The energies of Model Exchange (the quadratures).
+const ENERGIES: usize = quadrature::COUNT;
+/// The friction and the contact force: the slip's, and under the stick-slip law while
+/// sticking the force f* that holds the slip, which the accelerations set (the 2x2 stick
+/// equations of docs/two-planes.md section 6: every force on the rotor, its mounts and races,
+/// so every input and every physics state).
+const FORCES: &[u32] = EVERYTHING.split_at(EVERYTHING.len() - ENERGIES).0;
+/// The balance's residual: E and the energies.
+const ENERGY_AND_WORKS: &[u32] = EVERYTHING.split_at(5).1;
+/// What the energy E depends on: the spin, the AMB switches (a spring's energy counts while
+/// it is on) and every physics state.
+const ENERGY: &[u32] = FORCES.split_at(5).1;
 
 model_description::variable_table! {
     accessors: Access<RotorTwoBearings>;
