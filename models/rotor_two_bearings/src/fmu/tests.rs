@@ -166,6 +166,9 @@ fn a_serialized_state_restores_the_outputs() {
         assert_eq!(restored.bearing(k), model.bearing(k));
     }
     assert!(!restored.params.amb[0].active);
+    // The energy reference (version 4): the residual is restored with it.
+    assert_eq!(restored.mechanical_energy(), model.mechanical_energy());
+    assert_eq!(restored.energy_residual(), model.energy_residual());
 }
 
 /// The outputs' declared dependencies (ModelStructure) hold: before initialization, in contact
