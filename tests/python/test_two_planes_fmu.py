@@ -33,12 +33,14 @@ def test_the_archive_validates(two_planes_path):
     names = {v.name for v in md.modelVariables}
     for name in ["rotor.x", "rotor.betaY", "ambA.active", "ambB.Fy", "bearingA.count",
                  "bearingB.energy.friction", "contact.law", "solver.rtol", "bearingA.slip",
-                 "bearingB.whirlRatio", "energy.contactDamping", "der(rotor.wX)"]:
+                 "bearingB.whirlRatio", "energy.contactDamping", "der(rotor.wX)",
+                 "bearingA.backward", "bearingB.backwardTime", "energy.mechanical",
+                 "energy.balanceResidual"]:
         assert name in names, name
     # The continuous states (docs/two-planes.md section 8): the 20 of the physics (rotor, each
     # bearing's mount and race, the spin) and the 11 energies (one per quadrature, in its
-    # order), each with its der(x); one event indicator per event function (four per bearing:
-    # gap, Hunt-Crossley clamp, slip, stick).
+    # order), each with its der(x); one event indicator per event function (five per bearing:
+    # gap, Hunt-Crossley clamp, slip, stick, whirl).
     states = [d.variable.derivative.name for d in md.derivatives]
     assert len(states) == 31, states
     assert states[9:20] == [f"bearing{k}.{s}" for k in "AB"
@@ -50,7 +52,26 @@ def test_the_archive_validates(two_planes_path):
         "bearingA.energy.mountDamping", "bearingB.energy.mountDamping",
         "bearingA.energy.raceDrag", "bearingB.energy.raceDrag",
         "energy.ambDamping", "energy.ambInput", "energy.drive"], states
-    assert md.numberOfEventIndicators == 8
+    assert md.numberOfEventIndicators == 10
+
+
+def test_the_bearing_outputs_depend_on_their_mount(two_planes_path):
+    """ModelStructure (docs/two-planes.md section 8): the offset of a bearing's station to its
+    centre moves with a compliant mount, so bearingA.x lists bearingA.mount.x (and not
+    bearingB's), the slip bearingA.race.omega and the spin rotor.Omega, bearingA.backward the
+    whirl's states; energy.mechanical every physics state, energy.balanceResidual the energies
+    too."""
+    md = read_model_description(str(two_planes_path))
+    deps = {o.variable.name: {d.name for d in (o.dependencies or [])} for o in md.outputs}
+    assert {"rotor.x", "rotor.betaY", "bearingA.mount.x"} <= deps["bearingA.x"]
+    assert "bearingB.mount.x" not in deps["bearingA.x"]
+    assert {"bearingB.mount.y", "bearingB.mount.vy"} <= deps["bearingB.N"]
+    assert {"bearingA.race.omega", "rotor.Omega", "drive.Omega"} <= deps["bearingA.slip"]
+    assert {"rotor.Omega", "bearingA.mount.vx"} <= deps["bearingA.backward"]
+    states = {d.variable.derivative.name for d in md.derivatives}
+    physics = {s for s in states if "energy" not in s}
+    assert physics <= deps["energy.mechanical"]
+    assert states <= deps["energy.balanceResidual"]
 
 
 def test_the_default_experiment_runs_in_co_simulation(two_planes_path):
@@ -114,7 +135,7 @@ DROP_OUTPUTS = DROP_STATES + ["bearingA.count", "bearingB.count", "bearingA.ener
 @pytest.fixture(scope="module")
 def drop_runs(two_planes_path):
     """fmpy Co-Simulation at solver.rtol 1e-10 (its events located by the FMU's integrator)
-    and fmpy Model Exchange with CVode at rtol 1e-9 (root finding on the four event
+    and fmpy Model Exchange with CVode at rtol 1e-9 (root finding on the ten event
     indicators), on the same 1e-4 s output grid."""
     common = dict(stop_time=DROP_STOP, output_interval=1e-4, output=DROP_OUTPUTS,
                   start_values=DROP)
@@ -130,8 +151,9 @@ def test_model_exchange_and_co_simulation_agree_on_a_drop(drop_runs):
     """The same contacts in both interfaces (the onset counts of each bearing at the end), the
     axis at the mass centre's plane and the tilts on the output grid to STATE_TOL of c and of
     c / arm, and the friction heats to ENERGY_RTOL. Measured (fmpy 0.3.32, this FMU; printed
-    with -s): the same onsets; positions 4.9e-7 of c, tilts 1.2e-6 of c/arm; heats 2.9e-7
-    relative. The bounds are about ten times those, as RotorAuxBearing's
+    with -s): the same onsets; positions 1.3e-6 of c, tilts 2.3e-6 of c/arm; heats 8.7e-7
+    relative (with the whirl indicators CVode stops at the whirl switches too: before them
+    4.9e-7, 1.2e-6, 2.9e-7). The bounds are four to ten times those, as RotorAuxBearing's
     test_model_exchange.py (STATE_TOL 1e-5 against its measured 1.4e-6): the differences are
     CVode's global error at rtol 1e-9 after the impacts."""
     cs, me = drop_runs
@@ -147,6 +169,9 @@ def test_model_exchange_and_co_simulation_agree_on_a_drop(drop_runs):
     print("two-plane ME vs CS, largest differences (of c, c/arm):", worst)
     for name, deviation in worst.items():
         assert deviation < STATE_TOL, f"{name}: {deviation:.3e}"
+    heats = {name: float(abs(me[name][-1] / cs[name][-1] - 1.0))
+             for name in ("bearingA.energy.friction", "bearingB.energy.friction")}
+    print("two-plane ME vs CS, friction heats (relative):", heats)
     for name in ("bearingA.energy.friction", "bearingB.energy.friction", "energy.friction"):
         assert cs[name][-1] > 0.0, name
         assert me[name][-1] == pytest.approx(cs[name][-1], rel=ENERGY_RTOL), name
