@@ -25,7 +25,7 @@ use rotor_aux_bearing::model::{
     ContactLaw, ContactMode, DriveMode, FrictionModel, Mount, RaceModel,
 };
 use rotor_aux_bearing::solver::{HybridSystem, Integrator, Method, SolverSettings};
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 
 use crate::contacts::{bearing_kinematics, event, quadrature, Quadratures, TwoBearingSystem};
 use crate::interface::{self, vr};
@@ -152,6 +152,11 @@ pub struct RotorTwoBearings {
     run: Option<Run>,
     /// Before initialization: the last system [`Self::with_system`] built.
     pre_init: RefCell<Option<PreInitSystem>>,
+    /// While [`Self::first_non_finite`] runs: the rates of the point, evaluated once for all
+    /// the `der(...)` rows instead of once per row (docs/two-planes.md section 10).
+    rates_in_check: Cell<Option<[f64; ME_STATES]>>,
+    /// Likewise the two bearings' outputs, once for all their rows.
+    bearings_in_check: Cell<Option<[BearingOutputs; 2]>>,
 }
 
 impl RotorTwoBearings {
@@ -371,6 +376,9 @@ impl RotorTwoBearings {
     /// Bearing `k`'s outputs now; before initialization with parameters the physics refuses,
     /// only the geometry (the rest 0).
     pub fn bearing(&self, k: usize) -> BearingOutputs {
+        if let Some(bearings) = self.bearings_in_check.get() {
+            return bearings[k];
+        }
         let p = self.point();
         let outputs = |system: &TwoBearingSystem| {
             let record = system.bearings[k];
@@ -429,7 +437,24 @@ impl RotorTwoBearings {
 
     /// Element `i` of [`Self::rates`] (a `der(x)` row).
     pub(crate) fn derivative(&self, i: usize) -> f64 {
-        self.rates()[i]
+        match self.rates_in_check.get() {
+            Some(rates) => rates[i],
+            None => self.rates()[i],
+        }
+    }
+
+    /// The first output or local Real that is not finite, as "name = value"
+    /// ([`access::first_non_finite`], with the rates and the bearings' outputs evaluated once
+    /// for all their rows: the check runs after every step, docs/fmi-conformance.md "Outputs
+    /// stay finite").
+    fn first_non_finite(&self) -> Option<String> {
+        self.rates_in_check.set(Some(self.rates()));
+        self.bearings_in_check
+            .set(Some([self.bearing(0), self.bearing(1)]));
+        let problem = access::first_non_finite(self);
+        self.rates_in_check.set(None);
+        self.bearings_in_check.set(None);
+        problem
     }
 
     /// Apply the inputs set since the last step: a changed input or AMB switch rebuilds the
@@ -492,7 +517,7 @@ impl RotorTwoBearings {
         };
         log_onsets(&run.system, before, (t, t_end), log);
         match result {
-            Ok((_, event)) => match access::first_non_finite(self) {
+            Ok((_, event)) => match self.first_non_finite() {
                 None => (StepResult::Ok, event),
                 Some(problem) => (
                     StepResult::Error(format!("the outputs overflow: {problem}")),
@@ -558,6 +583,8 @@ impl CoSimModel for RotorTwoBearings {
             start_time: 0.0,
             run: None,
             pre_init: RefCell::new(None),
+            rates_in_check: Cell::new(None),
+            bearings_in_check: Cell::new(None),
         })
     }
 
@@ -575,7 +602,7 @@ impl CoSimModel for RotorTwoBearings {
         // model (ambA.Fx = -1.8e308 gives an infinite acceleration); refuse it and keep the
         // previous value (docs/fmi-conformance.md, "Outputs stay finite").
         if self.run.is_some() {
-            if let (Some(problem), Some(old)) = (access::first_non_finite(self), before) {
+            if let (Some(problem), Some(old)) = (self.first_non_finite(), before) {
                 access::set(self, vr, Value::Real(old))?;
                 self.apply_inputs()?;
                 return Err(format!("the value makes the model overflow: {problem}"));
@@ -611,7 +638,7 @@ impl CoSimModel for RotorTwoBearings {
         });
         // As the planar FMU: a start state whose outputs overflow is refused rather than
         // reported as inf (docs/fmi-conformance.md, "Outputs stay finite").
-        if let Some(problem) = access::first_non_finite(self) {
+        if let Some(problem) = self.first_non_finite() {
             self.run = None;
             return Err(format!(
                 "the start state (rotor.x = {}, rotor.y = {}) gives {problem}: the values overflow",
