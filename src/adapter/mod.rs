@@ -815,15 +815,7 @@ impl ModelExchange for RotorFmu {
         let system = &mut sim.system;
         let kin = system.kinematics(&y);
         // The sign of a value, or of its rate where the value is exactly 0, or `current`.
-        let positive = |value: f64, rate: f64, current: bool| {
-            if value != 0.0 {
-                value > 0.0
-            } else if rate != 0.0 {
-                rate > 0.0
-            } else {
-                current
-            }
-        };
+        let positive = crate::model::positive_from;
         let touching = positive(
             kin.penetration,
             kin.penetration_rate,

@@ -127,13 +127,7 @@ pub const SLEW_EVENT: usize = 1;
 /// the limit) is positive, or 0 and rising; on a limit with no rate, where it was (`beyond`):
 /// a command that sits on a limit keeps its mode.
 fn beyond_limit(excess: f64, rate: f64, beyond: bool) -> bool {
-    if excess != 0.0 {
-        excess > 0.0
-    } else if rate != 0.0 {
-        rate > 0.0
-    } else {
-        beyond
-    }
+    super::positive_from(excess, rate, beyond)
 }
 
 /// The clamp of `value` (rate `rate`) against ±`limit`, from a point on, given the clamp that

@@ -16,3 +16,17 @@ pub use parameters::{
     RaceModel,
 };
 pub use system::{ContactEvent, ContactEventKind, ContactMode, Inputs, Ramp, RotorSystem, State};
+
+/// Whether a mode-signed quantity is positive from a point on: the sign of `value`, or of its
+/// `rate` where the value is exactly 0, or `current` where both are 0 (a quantity that sits on
+/// its threshold keeps its mode). Model Exchange's event handling and the actuator's clamps
+/// decide a mode with it.
+pub fn positive_from(value: f64, rate: f64, current: bool) -> bool {
+    if value != 0.0 {
+        value > 0.0
+    } else if rate != 0.0 {
+        rate > 0.0
+    } else {
+        current
+    }
+}
