@@ -30,6 +30,7 @@ use rotor_studies::analysis::lyapunov::{
     tangent_states, Spectrum, SpectrumSettings, TangentFlow, TangentIntegration, FD_STEP,
 };
 use rotor_studies::analysis::section::{sample, settle};
+use rotor_studies::analysis::setup;
 use rotor_studies::analysis::setup::Case;
 
 #[path = "support/cases.rs"]
@@ -504,13 +505,10 @@ fn rolling_whip(rtol: f64) -> Simulation {
         },
         ..Parameters::default()
     };
-    let (wn, zeta, mu) = (
-        p.natural_frequency(),
-        p.damping_ratio(),
-        p.friction_coefficient,
-    );
-    let w = zeta / mu + (1.0 + (zeta / mu).powi(2)).sqrt();
-    let r = p.clearance / (1.0 - (w * w - 1.0) / (p.linear_stiffness / p.amb_stiffness));
+    // The dry-whip orbit of row 21: ψ'/ω_n = −W and its radius (the studies' setup).
+    let wn = p.natural_frequency();
+    let w = -setup::backward_whirl_ratio(&p).expect("mu > 0");
+    let r = p.clearance * setup::whirl_orbit_radius(&p, w).expect("kc stiff enough");
     let inputs = Inputs {
         drive_speed: Ramp::constant(50.0),
         ..Inputs::default()
