@@ -276,7 +276,8 @@ impl CoSimModel for AmbController {
         };
         let variable = &interface::VARIABLES[row];
         if self.initialized && variable.causality == Causality::Parameter {
-            self.validate()?;
+            // validate checks the current commands too.
+            return self.validate();
         }
         self.currents_finite().map_err(|why| {
             format!(
