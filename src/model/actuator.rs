@@ -9,14 +9,17 @@
 //! the actuator, the control current i (a state) and the command i_ref (an input) to a force
 //! and to the current's rate.
 
-/// `amb.forceLaw`: the bias-current law or its linearisation at the centre.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum ForceLaw {
-    /// f = k_a [(i0 + i)² / (g0 − s)² − (i0 − i)² / (g0 + s)²].
-    #[default]
-    Nonlinear,
-    /// f = k_i i + k_s s, the tangent of the nonlinear law at s = 0, i = 0.
-    Linearised,
+use model_description::{enumeration, Placeholder};
+
+// One line per enumeration: its Rust enum, FMI type, codes, names and descriptions (the type
+// names are shared by both rotor FMUs, as their other enumerations are).
+enumeration! {
+    /// `amb.actuator`: the paper's ideal closed loop (a spring–damper, docs/model.md section 2)
+    /// or the actuator of this module, driven by current commands. (MODEL.md's name
+    /// `amb.model` is a Modelica keyword, which docs/fmi-conformance.md keeps out of names.)
+    pub enum AmbModel: "RotorAuxBearing.AmbActuator", "What the AMB is: an ideal spring-damper or a current-driven actuator" { SpringDamper = 1, "springDamper", "The paper's ideal closed loop: a spring-damper (amb.k, amb.d) plus the force inputs"; Currents = 2, "currents", "Bias-current actuator driven by the current commands amb.ix, amb.iy (negative stiffness, current limit, slew limit)"; }
+    /// `amb.forceLaw`: the bias-current law or its linearisation at the centre.
+    pub enum ForceLaw: "RotorAuxBearing.AmbForceLaw", "Force law of the current-driven AMB" { Nonlinear = 1, "nonlinear", "f = ka [(i0 + i)^2 / (g0 - s)^2 - (i0 - i)^2 / (g0 + s)^2]"; Linearised = 2, "linearised", "f = ki i + ks s, the tangent of the nonlinear law at the centre"; }
 }
 
 /// One actuator axis's parameters (docs/actuator.md, "Parameters").
@@ -38,20 +41,37 @@ pub struct Actuator {
     pub slew_rate: f64,
 }
 
+/// The planar defaults (docs/actuator.md; all assumed): k_i = 200 N/A, k_s = 8.333e5 N/m,
+/// 500 N at the current limit with the rotor centred. The start values of the planar FMU's
+/// `amb.*` actuator rows are read from it.
+pub const PLANAR: Actuator = Actuator {
+    law: ForceLaw::Nonlinear,
+    force_constant: 7.2e-6,
+    bias_current: 2.5,
+    air_gap: 6.0e-4,
+    max_current: 5.0,
+    bandwidth: 9425.0,
+    slew_rate: 1.5e4,
+};
+
 impl Default for Actuator {
-    /// The planar defaults (docs/actuator.md; all assumed): k_i = 200 N/A, k_s = 8.333e5 N/m,
-    /// 500 N at the current limit with the rotor centred.
+    /// [`PLANAR`].
     fn default() -> Self {
-        Actuator {
-            law: ForceLaw::Nonlinear,
-            force_constant: 7.2e-6,
-            bias_current: 2.5,
-            air_gap: 6.0e-4,
-            max_current: 5.0,
-            bandwidth: 9425.0,
-            slew_rate: 1.5e4,
-        }
+        PLANAR
     }
+}
+
+impl Placeholder for Actuator {
+    /// Every number NaN (the parameter tables write their start values over it).
+    const PLACEHOLDER: Self = Actuator {
+        law: ForceLaw::Nonlinear,
+        force_constant: f64::NAN,
+        bias_current: f64::NAN,
+        air_gap: f64::NAN,
+        max_current: f64::NAN,
+        bandwidth: f64::NAN,
+        slew_rate: f64::NAN,
+    };
 }
 
 /// A parameter of [`Actuator`], for the error that names it (each model spells the FMU
