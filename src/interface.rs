@@ -13,6 +13,7 @@ use model_description::builders::*;
 use model_description::*;
 
 use crate::adapter::binding::{self, Binding, Min::Exclusive, Min::Inclusive};
+use crate::model::actuator::{self, AmbModel, ForceLaw};
 use crate::model::system::state;
 use crate::model::{ContactLaw, DriveMode, FrictionModel, Mount, Parameters, RaceModel};
 use crate::solver::Method;
@@ -26,6 +27,8 @@ pub const ENUMERATIONS: &[Enumeration] = &[
     FrictionModel::ENUMERATION,
     DriveMode::ENUMERATION,
     Method::ENUMERATION,
+    AmbModel::ENUMERATION,
+    ForceLaw::ENUMERATION,
 ];
 
 /// The index in [`ENUMERATIONS`] of `E`'s type (an enumeration row's base type).
@@ -52,6 +55,8 @@ codes! {
     friction_model: FrictionModel { REGULARISED = Regularised, STICK_SLIP = StickSlip }
     solver_method: Method { DOPRI5 = Dopri5, DOP853 = Dop853 }
     drive_mode: DriveMode { SPEED = Speed, TORQUE = Torque }
+    amb_actuator: AmbModel { SPRING_DAMPER = SpringDamper, CURRENTS = Currents }
+    amb_force_law: ForceLaw { NONLINEAR = Nonlinear, LINEARISED = Linearised }
 }
 
 pub const UNITS: &[Unit] = rotor_units![
@@ -59,6 +64,9 @@ pub const UNITS: &[Unit] = rotor_units![
     si_units::NEWTON_METRE,
     si_units::NEWTON_METRE_SECOND_PER_RADIAN,
     si_units::unit("rad/s2", si(0, 0, -2, 1)),
+    si_units::AMPERE,
+    si_units::AMPERE_PER_SECOND,
+    si_units::ACTUATOR_CONSTANT,
 ];
 
 pub const REAL_TYPES: &[RealType] = rotor_real_types![];
@@ -85,7 +93,7 @@ pub mod defaults {
 
 /// The nominal of a continuous state of unit `unit`, from the clearance c, the AMB stiffness
 /// k1 and the rotor mass m: c for positions, c ω_n (ω_n = √(k1/m)) for velocities, 1 for
-/// angles, ω_n for spins, ½ k1 c² for energies. The one source of the XML `nominal`
+/// angles, ω_n for spins, ½ k1 c² for energies, 1 A for currents. The one source of the XML `nominal`
 /// attributes (at the defaults), of `fmi2GetNominalsOfContinuousStates` and of the
 /// Co-Simulation integrator's error scales (at the parameters in use).
 pub const fn nominal(unit: &str, clearance: f64, amb_stiffness: f64, mass: f64) -> f64 {
@@ -101,6 +109,8 @@ pub const fn nominal(unit: &str, clearance: f64, amb_stiffness: f64, mass: f64) 
         wn
     } else if str_eq(unit, "J") {
         0.5 * amb_stiffness * c * c
+    } else if str_eq(unit, "A") {
+        1.0
     } else {
         panic!("no nominal scale for this unit")
     }
@@ -272,6 +282,18 @@ model_description::variable_table! {
         0.0,
         "Drive torque T on the rotor in torque mode (drive.mode = torque; 0 = power loss). Ignored in speed mode",
     ) => Binding::Input(|u| &mut u.drive_torque),
+    AMB_IX = 6: real_input(
+        "amb.ix",
+        "A",
+        0.0,
+        "Control current command i_ref of the AMB's x axis (amb.actuator = currents; a controller's output): the current loop follows it within the coil and slew limits. Ignored by the spring-damper",
+    ) => Binding::Input(|u| &mut u.amb_current[0]),
+    AMB_IY = 7: real_input(
+        "amb.iy",
+        "A",
+        0.0,
+        "Control current command i_ref of the AMB's y axis (amb.actuator = currents). Ignored by the spring-damper",
+    ) => Binding::Input(|u| &mut u.amb_current[1]),
     // ---- parameters
     ROTOR_M = 100: real_parameter(
         "rotor.m",
@@ -393,6 +415,66 @@ model_description::variable_table! {
         DriveMode::Speed.code(),
         "Spin: speed = 1 (prescribed by drive.Omega), torque = 2 (state rotor.Omega, driven by drive.torque and the friction torque)",
     ) => binding::choice!(Choice, drive_mode),
+    AMB_ACTUATOR = 128: enum_parameter(
+        "amb.actuator",
+        type_of::<AmbModel>(),
+        AmbModel::SpringDamper.code(),
+        "The AMB: springDamper = 1 (the paper's ideal closed loop amb.k, amb.d), currents = 2 (bias-current actuator driven by amb.ix, amb.iy: negative stiffness, coil current limit, slew limit)",
+    ) => binding::choice!(Choice, amb_model),
+    AMB_FORCE_LAW = 129: enum_parameter(
+        "amb.forceLaw",
+        type_of::<ForceLaw>(),
+        ForceLaw::Nonlinear.code(),
+        "Actuator force law (amb.actuator = currents): nonlinear = 1 (ka [(i0 + i)^2/(g0 - s)^2 - (i0 - i)^2/(g0 + s)^2]), linearised = 2 (ki i + ks s)",
+    ) => binding::choice!(Choice, actuator.law),
+    AMB_KA = 130: real_parameter(
+        "amb.ka",
+        Fixed,
+        "N.m2/A2",
+        actuator::PLANAR.force_constant,
+        Some(0.0),
+        "Actuator constant ka (amb.actuator = currents): ki = 4 ka i0 / g0^2, ks = 4 ka i0^2 / g0^3",
+    ) => Binding::Parameter(|p| &mut p.actuator.force_constant, Exclusive),
+    AMB_I0 = 131: real_parameter(
+        "amb.i0",
+        Fixed,
+        "A",
+        actuator::PLANAR.bias_current,
+        Some(0.0),
+        "Bias current i0 of the actuator's opposed coils (amb.actuator = currents; must be below amb.iMax)",
+    ) => Binding::Parameter(|p| &mut p.actuator.bias_current, Exclusive),
+    AMB_G0 = 132: real_parameter(
+        "amb.g0",
+        Fixed,
+        "m",
+        actuator::PLANAR.air_gap,
+        Some(0.0),
+        "Nominal air gap g0 of the actuator (amb.actuator = currents; must exceed the clearance plus the misalignment)",
+    ) => Binding::Parameter(|p| &mut p.actuator.air_gap, Exclusive),
+    AMB_IMAX = 133: real_parameter(
+        "amb.iMax",
+        Fixed,
+        "A",
+        actuator::PLANAR.max_current,
+        Some(0.0),
+        "Coil current limit iMax: 0 <= i0 +- i <= iMax, so |i| <= min(i0, iMax - i0) (amb.actuator = currents)",
+    ) => Binding::Parameter(|p| &mut p.actuator.max_current, Exclusive),
+    AMB_BANDWIDTH = 134: real_parameter(
+        "amb.bandwidth",
+        Fixed,
+        "rad/s",
+        actuator::PLANAR.bandwidth,
+        Some(0.0),
+        "Current-loop bandwidth omega_a: i' = omega_a (i_ref - i) within the slew limit (amb.actuator = currents)",
+    ) => Binding::Parameter(|p| &mut p.actuator.bandwidth, Exclusive),
+    AMB_SLEW_RATE = 135: real_parameter(
+        "amb.slewRate",
+        Fixed,
+        "A/s",
+        actuator::PLANAR.slew_rate,
+        Some(0.0),
+        "Amplifier slew limit S = U_max / L on |i'| (amb.actuator = currents)",
+    ) => Binding::Parameter(|p| &mut p.actuator.slew_rate, Exclusive),
     START_LEVITATED = 127: boolean_parameter(
         "rotor.startLevitated",
         false,
@@ -546,6 +628,16 @@ model_description::variable_table! {
         "rad/s",
         "Spin speed Omega of the rotor: a state in torque mode (its start value is the initial spin); in speed mode it reads drive.Omega and the value set is not used",
     ).with_start(857.0).with_dependencies(&[vr::ROTOR_OMEGA, vr::DRIVE_OMEGA]) => Binding::State(state::OMEGA),
+    AMB_CURRENT_X = 211: scaled_state(
+        "amb.currentX",
+        "A",
+        "Control current i of the AMB's x axis (amb.actuator = currents; 0 for the spring-damper)",
+    ).with_dependencies(&[vr::AMB_CURRENT_X]) => Binding::State(state::CURRENT_X),
+    AMB_CURRENT_Y = 212: scaled_state(
+        "amb.currentY",
+        "A",
+        "Control current i of the AMB's y axis (amb.actuator = currents; 0 for the spring-damper)",
+    ).with_dependencies(&[vr::AMB_CURRENT_Y]) => Binding::State(state::CURRENT_Y),
     // ---- outputs
     CONTACT_ACTIVE = 300: output(
         "contact.active",
@@ -607,15 +699,15 @@ model_description::variable_table! {
         "amb.forceX",
         Real,
         Some("N"),
-        &[vr::AMB_FX, vr::AMB_ACTIVE, vr::ROTOR_X, vr::ROTOR_VX],
-        "Total AMB force on the rotor, x: internal spring-damper (if amb.active) plus amb.Fx",
+        &[vr::AMB_FX, vr::AMB_ACTIVE, vr::ROTOR_X, vr::ROTOR_VX, vr::AMB_CURRENT_X],
+        "Total AMB force on the rotor, x: the spring-damper's or the actuator's (if amb.active) plus amb.Fx",
     ) => Binding::Output(|o| o.amb_force[0]),
     AMB_FORCE_Y = 309: output(
         "amb.forceY",
         Real,
         Some("N"),
-        &[vr::AMB_FY, vr::AMB_ACTIVE, vr::ROTOR_Y, vr::ROTOR_VY],
-        "Total AMB force on the rotor, y: internal spring-damper (if amb.active) plus amb.Fy",
+        &[vr::AMB_FY, vr::AMB_ACTIVE, vr::ROTOR_Y, vr::ROTOR_VY, vr::AMB_CURRENT_Y],
+        "Total AMB force on the rotor, y: the spring-damper's or the actuator's (if amb.active) plus amb.Fy",
     ) => Binding::Output(|o| o.amb_force[1]),
     WHIRL_SPEED = 310: output(
         "whirl.speed",
@@ -671,7 +763,7 @@ model_description::variable_table! {
             Real,
             Some("J"),
             &[vr::ENERGY_AMB_INPUT],
-            "Work of the external force inputs amb.Fx, amb.Fy so far (a continuous state in Model Exchange)",
+            "Work of the AMB forces besides the spring-damper's so far: the force inputs amb.Fx, amb.Fy and, with amb.actuator = currents, the actuator's force (a continuous state in Model Exchange)",
         ).with_nominal(default_nominal("J")) => Binding::Output(|o| o.external_energy),
     ENERGY_AMB_DAMPING = 325: output(
             "energy.ambDamping",
@@ -801,6 +893,13 @@ model_description::variable_table! {
         &[],
         "Time spent whirling backward so far (whirl.backward true; its switches are located events)",
     ) => Binding::Output(|o| o.backward_whirl_time),
+    AMB_SATURATED = 336: output(
+        "amb.saturated",
+        Boolean,
+        None,
+        &[vr::AMB_IX, vr::AMB_IY, vr::AMB_CURRENT_X, vr::AMB_CURRENT_Y],
+        "amb.actuator = currents: an axis's current loop is at its coil current limit or its slew limit (the switches are located events)",
+    ) => Binding::Flag(|o| o.amb_saturated),
     // ---- state derivatives (the right-hand side at the current point, in the current mode)
     DER_ROTOR_X = 400: derivative("der(rotor.x)", "m/s", "Time derivative of rotor.x") => Binding::Derivative(state::X),
     DER_ROTOR_Y = 401: derivative("der(rotor.y)", "m/s", "Time derivative of rotor.y") => Binding::Derivative(state::Y),
@@ -849,6 +948,16 @@ model_description::variable_table! {
         "rad/s2",
         "Time derivative of rotor.Omega: the spin's acceleration in torque mode; in speed mode the slope of drive.Omega (an input derivative of Co-Simulation; 0 in Model Exchange)",
     ) => Binding::Derivative(state::OMEGA),
+    DER_AMB_CURRENT_X = 418: derivative(
+        "der(amb.currentX)",
+        "A/s",
+        "Time derivative of amb.currentX (0 for the spring-damper)",
+    ) => Binding::Derivative(state::CURRENT_X),
+    DER_AMB_CURRENT_Y = 419: derivative(
+        "der(amb.currentY)",
+        "A/s",
+        "Time derivative of amb.currentY (0 for the spring-damper)",
+    ) => Binding::Derivative(state::CURRENT_Y),
     DER_ENERGY_FRICTION = 409: derivative(
         "der(energy.friction)",
         "W",
@@ -925,12 +1034,39 @@ pub const EVENT_INDICATORS: &[fmi3::EventIndicator] = &[
         description: "z4 = mu N - |f*| while sticking under the stick-slip law (stick to slip \
                       at its root); +1 otherwise",
     },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambCommandX",
+        description: "z5 = i_lim - |amb.ix| (amb.actuator = currents; +1 otherwise): the x \
+                      command is clamped to the coil limit while z5 < 0",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambSlewX",
+        description: "z6 = S - |omega_a (clamp(amb.ix, i_lim) - amb.currentX)| (amb.actuator = \
+                      currents; +1 otherwise): the x current slews at the limit S while z6 < 0",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambCommandY",
+        description: "z7 = i_lim - |amb.iy|, as z5 for the y axis",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambSlewY",
+        description: "z8 = S - |omega_a (clamp(amb.iy, i_lim) - amb.currentY)|, as z6 for the \
+                      y axis",
+    },
 ];
 
 /// `numberOfEventIndicators`: [`EVENT_INDICATORS`].
 pub const NUMBER_OF_EVENT_INDICATORS: u32 = EVENT_INDICATORS.len() as u32;
 
 declare_interface!();
+
+/// The name of the planar actuator's parameter `field` (`amb.i0`, …): its row's.
+pub fn amb_parameter_name(field: actuator::Field) -> &'static str {
+    VARIABLES
+        .iter()
+        .find(|v| v.name.strip_prefix("amb.") == Some(field.suffix()))
+        .map_or("amb", |v| v.name)
+}
 
 /// The Real parameter rows of the physics, each with the field it sets (the studies' flags,
 /// scenario keys and sweepable parameters).
@@ -1161,7 +1297,9 @@ mod tests {
                 "amb.Fy",
                 "amb.active",
                 "drive.Omega",
-                "drive.torque"
+                "drive.torque",
+                "amb.ix",
+                "amb.iy"
             ]
         );
         // the input dependencies (the Co-Simulation view; the states are for Model Exchange)

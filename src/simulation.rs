@@ -185,10 +185,12 @@ impl Simulation {
         self.refresh_mode();
     }
 
-    /// The stick–slip mode the state implies after a change from outside.
+    /// The stick–slip mode and the actuator's clamps the state implies after a change from
+    /// outside.
     fn refresh_mode(&mut self) {
         let (t, y) = (self.time(), *self.state());
         self.system.refresh_tangential_mode(t, &y);
+        self.system.refresh_amb_modes(t, &y);
     }
 
     /// Most integrator steps (accepted and rejected) one [`Simulation::advance_to`] may take.
@@ -258,4 +260,6 @@ pub const STATE_NAMES: [&str; state::COUNT] = [
     "bearing.vy",
     "race.omega",
     "rotor.Omega",
+    "amb.currentX",
+    "amb.currentY",
 ];

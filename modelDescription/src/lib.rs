@@ -417,6 +417,13 @@ pub mod si_units {
     pub const SECOND_PER_METRE: Unit = unit("s/m", si(0, -1, 1, 0));
     pub const JOULE: Unit = unit("J", si(1, 2, -2, 0));
 
+    // Actuator units (docs/actuator.md). Exponents in the order kg, m, s, A, K, mol, cd, rad.
+    pub const AMPERE: Unit = unit("A", Some([0, 0, 0, 1, 0, 0, 0, 0]));
+    pub const AMPERE_PER_SECOND: Unit = unit("A/s", Some([0, 0, -1, 1, 0, 0, 0, 0]));
+    pub const NEWTON_PER_AMPERE: Unit = unit("N/A", Some([1, 1, -2, -1, 0, 0, 0, 0]));
+    /// The actuator constant k_a of f = k_a i² / g² (N m²/A²).
+    pub const ACTUATOR_CONSTANT: Unit = unit("N.m2/A2", Some([1, 3, -2, -2, 0, 0, 0, 0]));
+
     /// The unit list of a rotor-in-contact FMU (RotorAuxBearing, RotorTwoBearings): the units
     /// both use, then `extra`, as a `&'static [Unit]`.
     #[macro_export]

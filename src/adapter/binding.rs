@@ -69,11 +69,11 @@ pub struct SettingChoice {
 /// enum declared with [`model_description::enumeration!`] (its codes are the enum's);
 /// `choice!(SettingChoice, field)` likewise for a [`SolverSettings`] field.
 macro_rules! choice {
-    ($kind:ident, $field:ident) => {
+    ($kind:ident, $($field:ident).+) => {
         $crate::adapter::binding::Binding::$kind($crate::adapter::binding::$kind {
-            get: |p| p.$field.code(),
+            get: |p| p.$($field).+.code(),
             set: |p, name, code| {
-                p.$field = model_description::Enumerated::from_code_of(name, code)?;
+                p.$($field).+ = model_description::Enumerated::from_code_of(name, code)?;
                 Ok(())
             },
         })
@@ -97,7 +97,7 @@ pub const ME_AMB_DAMPING_ENERGY: usize = state::COUNT + 5;
 pub const ME_MOUNT_DAMPING_ENERGY: usize = state::COUNT + 6;
 /// Number of energies among the Model Exchange states.
 pub const ME_ENERGIES: usize = 7;
-/// Length of the Model Exchange state vector: the eleven mechanical states and seven energies.
+/// Length of the Model Exchange state vector: the thirteen states of [`state`] and seven energies.
 pub const ME_STATES: usize = state::COUNT + ME_ENERGIES;
 const _: () = assert!(ME_STATES == interface::ME_STATE_COUNT);
 

@@ -20,8 +20,9 @@ type M = RotorFmu;
 const OK: fmi2Status = fmi2Status_fmi2OK;
 /// The Model Exchange states: the mechanical states, then the three energies.
 const NX: usize = super::binding::ME_STATES;
-/// gap, Hunt-Crossley factor, whirl ratio, slip speed, stick margin.
-const NZ: usize = 5;
+/// gap, Hunt-Crossley factor, whirl ratio, slip speed, stick margin, and the actuator's four
+/// clamp indicators.
+const NZ: usize = 9;
 const C: f64 = 3.0e-4;
 
 struct Fmu {
@@ -455,13 +456,23 @@ fn the_declared_state_dependencies_of_the_outputs_hold() {
     // speed mode, and in torque mode with a rotating race and the regularised friction law,
     // spinning so that v_s = v_ε/2 at the contact (the friction then depends on Ω and ω_r)
     let (y0, vx0, vy0) = (0.3 * C, 0.05, 0.1);
-    for (x0, torque) in [
-        (0.97 * C, false),
-        (0.5 * C, false),
-        (0.97 * C, true),
-        (0.5 * C, true),
+    // and with the current-driven actuator (amb.actuator = currents), apart from the race,
+    // where the AMB's force depends on the control currents
+    for (x0, torque, currents) in [
+        (0.97 * C, false, false),
+        (0.5 * C, false, false),
+        (0.97 * C, true, false),
+        (0.5 * C, true, false),
+        (0.5 * C, false, true),
     ] {
         let me = Fmu::new(fmi2Type_fmi2ModelExchange);
+        if currents {
+            let code = crate::interface::amb_actuator::CURRENTS;
+            me.ok(unsafe { ffi::set_integer::<M>(me.c, &vr::AMB_ACTUATOR, 1, &code) });
+            for (r, value) in [(vr::AMB_CURRENT_X, 0.3), (vr::AMB_CURRENT_Y, -0.2)] {
+                me.ok(unsafe { ffi::set_real::<M>(me.c, &r, 1, &value) });
+            }
+        }
         for (r, value) in [(vr::ROTOR_Y, y0), (vr::ROTOR_VX, vx0), (vr::ROTOR_VY, vy0)] {
             me.ok(unsafe { ffi::set_real::<M>(me.c, &r, 1, &value) });
         }

@@ -7,6 +7,7 @@ pub mod binding;
 mod snapshot;
 
 use crate::interface;
+use crate::model::actuator::{self, AmbModel};
 use crate::model::contact::hunt_crossley_factor;
 use crate::model::levitated;
 use crate::model::system::{event, quadrature, state, Quadratures};
@@ -566,11 +567,14 @@ impl CoSimModel for RotorFmu {
         self.experiment_tolerance = tolerance;
         // No time passes before initialization: a ramp set so far starts at the start time.
         let [fx, fy] = &mut self.inputs.amb_force;
+        let [ix, iy] = &mut self.inputs.amb_current;
         for ramp in [
             fx,
             fy,
             &mut self.inputs.drive_speed,
             &mut self.inputs.drive_torque,
+            ix,
+            iy,
         ] {
             ramp.t_ref = start_time;
         }
@@ -801,6 +805,18 @@ impl ModelExchange for RotorFmu {
         let (s, _) = self.mode_functions();
         z[SLIP_INDICATOR] = s[event::SLIP];
         z[STICK_INDICATOR] = s[event::STICK];
+        // The actuator's clamps: mode-independent indicators (continuous across a switch).
+        for axis in 0..2 {
+            let first = event::amb(axis, 0);
+            let indicators = match p.amb_model {
+                AmbModel::SpringDamper => [1.0; actuator::EVENTS],
+                AmbModel::Currents => p.actuator.indicators(
+                    y[state::CURRENT_X + axis],
+                    system.inputs.amb_current[axis].at(self.time()),
+                ),
+            };
+            z[first..first + actuator::EVENTS].copy_from_slice(&indicators);
+        }
     }
 
     fn new_discrete_states(
@@ -854,6 +870,8 @@ impl ModelExchange for RotorFmu {
         if !positive(s[event::WHIRL], ds[event::WHIRL], true) {
             system.handle_event_at(t, &y, &q, event::WHIRL);
         }
+        // The actuator's clamps that hold from this point on.
+        system.refresh_amb_modes(t, &y);
         system.observe(t, &y);
         self.log_new_events(log);
         self.refresh_outputs();

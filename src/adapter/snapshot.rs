@@ -10,6 +10,7 @@
 use super::binding::Binding;
 use super::RotorFmu;
 use crate::interface;
+use crate::model::actuator::{self, Clamp};
 use crate::model::system::{state, ContactMode, Touchdown, EVENT_LOG_LEN};
 use crate::model::{
     ContactEvent, ContactEventKind, FrictionModel, Inputs, Outputs, Parameters, Ramp, RotorSystem,
@@ -21,7 +22,7 @@ use fmi_core::serial::{Reader, Writer};
 use model_description::Enumerated;
 
 /// Version of the layout below (`CoSimModel::STATE_VERSION`).
-pub(super) const STATE_VERSION: u32 = 11;
+pub(super) const STATE_VERSION: u32 = 12;
 
 /// The parameters: the value of every Real parameter row (its bit pattern) and the code of
 /// every enumeration row, in table order. Generic over the table: a new parameter row needs
@@ -121,6 +122,8 @@ fn write_inputs(w: &mut Writer, inputs: &Inputs) {
     w.bool(inputs.amb_active);
     write_ramp(w, &inputs.drive_speed);
     write_ramp(w, &inputs.drive_torque);
+    write_ramp(w, &inputs.amb_current[0]);
+    write_ramp(w, &inputs.amb_current[1]);
 }
 
 fn read_inputs(r: &mut Reader) -> Result<Inputs, String> {
@@ -129,6 +132,7 @@ fn read_inputs(r: &mut Reader) -> Result<Inputs, String> {
         amb_active: r.bool("amb.active")?,
         drive_speed: read_ramp(r, "drive.Omega")?,
         drive_torque: read_ramp(r, "drive.torque")?,
+        amb_current: [read_ramp(r, "amb.ix")?, read_ramp(r, "amb.iy")?],
     })
 }
 
@@ -165,6 +169,28 @@ fn write_system(w: &mut Writer, s: &RotorSystem) {
         w.f64s(&[e.time, e.penetration_rate, e.peak_normal_force]);
     }
     w.f64(s.energy_reference);
+    for mode in &s.amb_modes {
+        w.u8(clamp_code(mode.command));
+        w.u8(clamp_code(mode.slew));
+    }
+}
+
+/// An actuator clamp as a byte: free 0, upper 1, lower 2.
+fn clamp_code(clamp: Clamp) -> u8 {
+    match clamp {
+        Clamp::Free => 0,
+        Clamp::Upper => 1,
+        Clamp::Lower => 2,
+    }
+}
+
+fn read_clamp(r: &mut Reader, what: &str) -> Result<Clamp, String> {
+    match r.u8(what)? {
+        0 => Ok(Clamp::Free),
+        1 => Ok(Clamp::Upper),
+        2 => Ok(Clamp::Lower),
+        other => Err(format!("{what}: clamp {other} is not 0..=2")),
+    }
 }
 
 fn read_system(r: &mut Reader) -> Result<RotorSystem, String> {
@@ -223,7 +249,13 @@ fn read_system(r: &mut Reader) -> Result<RotorSystem, String> {
         [e.time, e.penetration_rate, e.peak_normal_force] = r.f64s("event log entry")?;
     }
     let energy_reference = r.f64("the energy balance's reference")?;
+    let mut amb_modes = [actuator::Mode::default(); 2];
+    for mode in &mut amb_modes {
+        mode.command = read_clamp(r, "the actuator's command clamp")?;
+        mode.slew = read_clamp(r, "the actuator's slew clamp")?;
+    }
     Ok(RotorSystem {
+        amb_modes,
         energy_reference,
         params,
         inputs,

@@ -2,6 +2,7 @@
 
 use nalgebra::Vector2;
 
+use super::actuator::AmbModel;
 use super::contact::{
     contact_force_rate, slip_acceleration, whirl_ratio, whirl_ratio_rate, Drive,
     BACKWARD_WHIRL_RATIO,
@@ -52,6 +53,8 @@ pub struct Outputs {
     pub slip_velocity: f64,
     /// Stick–slip law: in contact and sticking.
     pub sticking: bool,
+    /// `amb.saturated`: an actuator axis at its current or slew limit.
+    pub amb_saturated: bool,
     /// Energy dissipated by the race's drag so far (J).
     pub race_drag_energy: f64,
     /// Work of the drive torque so far, ∫ T Ω dt (J).
@@ -135,6 +138,7 @@ impl Outputs {
                 0.0
             },
             sticking: in_contact && system.mode.sticking,
+            amb_saturated: system.amb_saturated(),
             race_drag_energy: q[quadrature::RACE_DRAG],
             drive_energy: q[quadrature::DRIVE_WORK],
             external_energy: q[quadrature::EXTERNAL_WORK],
@@ -213,10 +217,17 @@ impl Outputs {
             && system.in_first_contact()
             && value.normal_force >= system.touchdown.impact_force;
         let amb_rate = |position: usize, velocity: usize, input: usize| {
-            let internal = if system.inputs.amb_active {
-                -p.amb_stiffness * dydt[position] - p.amb_damping * dydt[velocity]
-            } else {
-                0.0
+            let internal = match (system.inputs.amb_active, p.amb_model) {
+                (false, _) => 0.0,
+                (true, AmbModel::SpringDamper) => {
+                    -p.amb_stiffness * dydt[position] - p.amb_damping * dydt[velocity]
+                }
+                // f(s, i)' = ∂f/∂s s' + ∂f/∂i i'.
+                (true, AmbModel::Currents) => {
+                    let current = CURRENT_X + input;
+                    let (ds, di) = p.actuator.force_gradient(y[position], y[current]);
+                    ds * dydt[position] + di * dydt[current]
+                }
             };
             internal + system.inputs.amb_force[input].slope
         };
@@ -246,6 +257,7 @@ impl Outputs {
             backward_whirl: false,
             sticking: false,
             rolled: false,
+            amb_saturated: false,
             // Event times and the impact velocity change only at events.
             impact_time: 0.0,
             impact_velocity: 0.0,

@@ -4,6 +4,8 @@
 
 use model_description::{enumeration, Placeholder};
 
+use super::actuator::{Actuator, AmbModel};
+
 // One line per enumeration: its Rust enum, FMI type, codes, names and descriptions.
 enumeration! {
     /// Normal contact law between rotor and auxiliary-bearing race: N = kc δ, or
@@ -72,6 +74,11 @@ pub struct Parameters {
     pub bearing: BearingParameters,
     /// `drive.mode`.
     pub drive_mode: DriveMode,
+    /// `amb.actuator`: the spring–damper (`amb.k`, `amb.d`) or the current-driven actuator.
+    pub amb_model: AmbModel,
+    /// `amb.forceLaw`, `amb.ka`, `amb.i0`, `amb.g0`, `amb.iMax`, `amb.bandwidth`,
+    /// `amb.slewRate`: the actuator of both axes (docs/actuator.md).
+    pub actuator: Actuator,
 }
 }
 
@@ -172,8 +179,24 @@ impl std::error::Error for ParameterError {}
 impl Parameters {
     /// Reject impossible values (outside a row's bounds, or not finite); the error names the
     /// parameter and its value.
+    /// With `amb.actuator = currents` also the actuator's own checks
+    /// ([`Actuator::validate`]): i0 below iMax, and g0 beyond the clearance plus the
+    /// misalignment (the rotor meets the auxiliary bearing first).
     pub fn validate(&self) -> Result<(), ParameterError> {
-        crate::interface::validate_parameters(self)
+        crate::interface::validate_parameters(self)?;
+        if self.amb_model == AmbModel::Currents {
+            let [xs, ys] = self.misalignment;
+            let gap_floor = self.clearance + xs.hypot(ys);
+            self.actuator.validate(gap_floor).map_err(|refusal| {
+                let name = crate::interface::amb_parameter_name(refusal.field);
+                ParameterError {
+                    name,
+                    value: refusal.value,
+                    reason: refusal.reason,
+                }
+            })?;
+        }
+        Ok(())
     }
 
     /// ω_n = √(k1/m), rad/s.

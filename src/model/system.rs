@@ -3,6 +3,7 @@
 
 use nalgebra::Vector2;
 
+use super::actuator::{self, AmbModel};
 use super::contact::{
     along_motion, bearing_acceleration, contact_force, damping_event, elastic_energy, gap_event,
     mount_damping_rate, mount_energy, mount_force, normal_force_rate, race_acceleration,
@@ -33,7 +34,11 @@ pub mod state {
     /// does not evolve and means nothing: the input `drive.Omega` is the spin
     /// ([`RotorSystem::spin`](super::RotorSystem::spin)).
     pub const OMEGA: usize = 10;
-    pub const COUNT: usize = 11;
+    /// The AMB's control currents i_x, i_y (A; docs/actuator.md): states with
+    /// `amb.actuator = currents`, zero with derivative zero for the spring–damper.
+    pub const CURRENT_X: usize = 11;
+    pub const CURRENT_Y: usize = 12;
+    pub const COUNT: usize = 13;
 }
 
 /// Indices of the quadratures (energies, J), integrated alongside the state.
@@ -48,7 +53,9 @@ pub mod quadrature {
     pub const UNBALANCE_WORK: usize = 3;
     /// Energy dissipated by the AMB damper, ∫ d1 |v|² dt (while active).
     pub const AMB_DAMPING: usize = 4;
-    /// Work of the external AMB force inputs, ∫ F_in · v dt.
+    /// Work of the AMB forces besides the spring–damper's, ∫ F · v dt: the external force
+    /// inputs, and with `amb.actuator = currents` the actuator's force (which has no
+    /// potential: the currents are states driven from outside).
     pub const EXTERNAL_WORK: usize = 5;
     /// Energy dissipated by the compliant mount's damper, ∫ d2 |v_b|² dt.
     pub const MOUNT_DAMPING: usize = 6;
@@ -76,7 +83,18 @@ pub mod event {
     /// whirl direction (whirl.backward, docs/model.md section 5). It switches no force and is
     /// not in the event log: it times the backward whirl exactly (whirl.backwardTime).
     pub const WHIRL: usize = 4;
-    pub const COUNT: usize = 5;
+    /// With `amb.actuator = currents`, per axis (x, then y) the actuator's mode-signed clamp
+    /// functions ([`crate::model::actuator::Actuator::event_functions`]): the command clamp's
+    /// at `AMB + actuator::EVENTS * axis + actuator::COMMAND_EVENT`, the slew clamp's after it.
+    /// +1 for the spring–damper.
+    pub const AMB: usize = 5;
+    pub const COUNT: usize = AMB + 2 * crate::model::actuator::EVENTS;
+
+    /// The event function of clamp `which` (`actuator::COMMAND_EVENT` or `SLEW_EVENT`) of
+    /// actuator axis `axis`.
+    pub const fn amb(axis: usize, which: usize) -> usize {
+        AMB + crate::model::actuator::EVENTS * axis + which
+    }
 }
 
 pub type State = [f64; state::COUNT];
@@ -116,6 +134,9 @@ pub struct Inputs {
     pub drive_speed: Ramp,
     /// `drive.torque`: drive torque T on the rotor (N m) in torque mode.
     pub drive_torque: Ramp,
+    /// `amb.ix`, `amb.iy`: the actuator's current commands i_ref (A), `amb.actuator =
+    /// currents`.
+    pub amb_current: [Ramp; 2],
 }
 
 impl Default for Inputs {
@@ -125,6 +146,7 @@ impl Default for Inputs {
             amb_active: true,
             drive_speed: Ramp::constant(857.0),
             drive_torque: Ramp::default(),
+            amb_current: [Ramp::default(); 2],
         }
     }
 }
@@ -202,6 +224,8 @@ pub struct RotorSystem {
     /// The reference of the energy balance (J): the energy E of docs/model.md 8.3 at the start,
     /// plus its jumps where an input or a parameter changed it ([`RotorSystem::switch_to`]).
     pub energy_reference: f64,
+    /// The actuator's clamp modes, axes x and y (`amb.actuator = currents`).
+    pub amb_modes: [actuator::Mode; 2],
 }
 
 /// What a drop's first touchdown was (docs/model.md section 5; the robust quantities of a
@@ -360,8 +384,10 @@ impl RotorSystem {
             event_total: 0,
             event_log: [none; EVENT_LOG_LEN],
             energy_reference: 0.0,
+            amb_modes: [actuator::Mode::default(); 2],
         };
         sys.mode = sys.mode_of(y);
+        sys.refresh_amb_modes(sys.inputs.drive_speed.t_ref, y);
         sys.energy_reference = sys.energy(sys.inputs.drive_speed.t_ref, y);
         sys
     }
@@ -465,6 +491,41 @@ impl RotorSystem {
             let backward = self.whirls_backward_at(t, y);
             self.set_backward_whirl(t, backward);
         }
+    }
+
+    /// The actuator's clamp modes that hold from (t, y) on ([`actuator::Actuator::mode_from`]),
+    /// from the modes before: at the start, and after a command set from outside (a step of
+    /// `amb.ix` makes the demanded current rate jump past the slew limit, where no event
+    /// function would fire).
+    pub fn refresh_amb_modes(&mut self, t: f64, y: &State) {
+        if self.params.amb_model != AmbModel::Currents {
+            return;
+        }
+        for axis in 0..2 {
+            let command = self.inputs.amb_current[axis];
+            self.amb_modes[axis] = self.params.actuator.mode_from(
+                self.amb_modes[axis],
+                y[state::CURRENT_X + axis],
+                command.at(t),
+                command.slope,
+            );
+        }
+    }
+
+    /// `amb.saturated`: an actuator axis at its current or slew limit.
+    pub fn amb_saturated(&self) -> bool {
+        self.params.amb_model == AmbModel::Currents && self.amb_modes.iter().any(|m| m.saturated())
+    }
+
+    /// Switch the clamp of actuator axis `axis` whose event function `which` reached 0
+    /// ([`actuator::Actuator::switched`]).
+    fn switch_amb_clamp(&mut self, t: f64, y: &State, axis: usize, which: usize) {
+        self.amb_modes[axis] = self.params.actuator.switched(
+            self.amb_modes[axis],
+            which,
+            y[state::CURRENT_X + axis],
+            self.inputs.amb_current[axis].at(t),
+        );
     }
 
     fn damping_clamped_at(&self, kin: &Kinematics) -> bool {
@@ -691,10 +752,15 @@ impl RotorSystem {
             self.inputs.amb_force[0].at(t),
             self.inputs.amb_force[1].at(t),
         );
-        let internal = if self.inputs.amb_active {
-            -p.amb_stiffness * position - p.amb_damping * velocity
-        } else {
-            Vector2::zeros()
+        let internal = match (self.inputs.amb_active, p.amb_model) {
+            (false, _) => Vector2::zeros(),
+            (true, AmbModel::SpringDamper) => {
+                -p.amb_stiffness * position - p.amb_damping * velocity
+            }
+            (true, AmbModel::Currents) => Vector2::new(
+                p.actuator.force(y[X], y[CURRENT_X]),
+                p.actuator.force(y[Y], y[CURRENT_Y]),
+            ),
         };
         let (sin, cos) = super::trig::sin_cos(y[THETA]);
         let mount = match shape.mount {
@@ -836,7 +902,7 @@ impl RotorSystem {
         let p = &self.params;
         let kin = self.kinematics(y);
         let mut e = 0.0;
-        if self.inputs.amb_active {
+        if self.inputs.amb_active && p.amb_model == AmbModel::SpringDamper {
             e += 0.5 * p.amb_stiffness * (y[X] * y[X] + y[Y] * y[Y]);
         }
         if p.mount == Mount::Compliant {
@@ -960,18 +1026,37 @@ impl RotorSystem {
             RaceModel::Rotating => race_acceleration(p, y[OMEGA_R], f.contact.friction),
         };
         dydt[OMEGA_R] = race_accel;
-        use quadrature as q;
-        let amb_damping = if self.inputs.amb_active {
-            p.amb_damping * velocity.norm_squared()
-        } else {
-            0.0
+        // The actuator's current loop (docs/actuator.md); the AMB's work besides the
+        // spring–damper's: the inputs', and the actuator's force, which has no potential.
+        let (amb_damping, amb_work) = match p.amb_model {
+            AmbModel::SpringDamper => {
+                dydt[CURRENT_X] = 0.0;
+                dydt[CURRENT_Y] = 0.0;
+                let damping = if self.inputs.amb_active {
+                    p.amb_damping * velocity.norm_squared()
+                } else {
+                    0.0
+                };
+                (damping, f.external.dot(&velocity))
+            }
+            AmbModel::Currents => {
+                for axis in 0..2 {
+                    dydt[CURRENT_X + axis] = p.actuator.current_rate(
+                        self.amb_modes[axis],
+                        y[CURRENT_X + axis],
+                        self.inputs.amb_current[axis].at(t),
+                    );
+                }
+                (0.0, f.amb.dot(&velocity))
+            }
         };
+        use quadrature as q;
         dqdt[q::FRICTION_HEAT] = f.contact.friction_heat_rate;
         dqdt[q::FRICTION_WORK] = f.contact.friction_work_rate;
         dqdt[q::CONTACT_DAMPING] = f.contact.damping_rate;
         dqdt[q::UNBALANCE_WORK] = f.unbalance.dot(&velocity);
         dqdt[q::AMB_DAMPING] = amb_damping;
-        dqdt[q::EXTERNAL_WORK] = f.external.dot(&velocity);
+        dqdt[q::EXTERNAL_WORK] = amb_work;
         dqdt[q::MOUNT_DAMPING] = match shape.mount {
             Mount::Fixed => 0.0,
             Mount::Compliant => mount_damping_rate(p, bearing_velocity),
@@ -1059,6 +1144,23 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
             self.spin(t, y),
             self.spin_acceleration(dydt),
         );
+        for axis in 0..2 {
+            let (values, rates) = match self.params.amb_model {
+                AmbModel::SpringDamper => ([1.0; actuator::EVENTS], [0.0; actuator::EVENTS]),
+                AmbModel::Currents => {
+                    let command = self.inputs.amb_current[axis];
+                    self.params.actuator.event_functions(
+                        self.amb_modes[axis],
+                        y[CURRENT_X + axis],
+                        command.at(t),
+                        command.slope,
+                    )
+                }
+            };
+            let first = event::amb(axis, 0);
+            s[first..first + actuator::EVENTS].copy_from_slice(&values);
+            dsdt[first..first + actuator::EVENTS].copy_from_slice(&rates);
+        }
     }
 
     /// As [`Self::handle_event`], and the friction heat at the first stick.
@@ -1120,6 +1222,14 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
             // Not logged: it switches no force, and the log's ring is for the contact's
             // events (whirl.backward and whirl.backwardTime report it).
             event::WHIRL => self.set_backward_whirl(t, !self.mode.backward_whirl),
+            // Not logged either: the actuator's clamps (amb.saturated reports them).
+            i if i >= event::AMB => {
+                let (axis, which) = (
+                    (i - event::AMB) / actuator::EVENTS,
+                    (i - event::AMB) % actuator::EVENTS,
+                );
+                self.switch_amb_clamp(t, y, axis, which);
+            }
             _ => {
                 self.mode.damping_clamped = !self.mode.damping_clamped;
                 let kind = if self.mode.damping_clamped {
@@ -1148,6 +1258,9 @@ impl HybridSystem<{ state::COUNT }, { quadrature::COUNT }, { event::COUNT }> for
         }
         if p.drive_mode == DriveMode::Torque {
             set = set.with(state::OMEGA);
+        }
+        if p.amb_model == AmbModel::Currents {
+            set = set.with(state::CURRENT_X).with(state::CURRENT_Y);
         }
         set
     }

@@ -85,9 +85,8 @@ pub const UNITS: &[Unit] = &[
     si_units::NEWTON_METRE,
     si_units::NEWTON_METRE_SECOND_PER_RADIAN,
     si_units::unit("N.m/rad", si(1, 2, -2, -1)),
-    // Exponents in the order kg, m, s, A, K, mol, cd, rad.
-    si_units::unit("A", Some([0, 0, 0, 1, 0, 0, 0, 0])),
-    si_units::unit("N/A", Some([1, 1, -2, -1, 0, 0, 0, 0])),
+    si_units::AMPERE,
+    si_units::NEWTON_PER_AMPERE,
 ];
 
 pub const REAL_TYPES: &[RealType] = &[

@@ -475,7 +475,7 @@ trait RotorFlow: TangentIntegration {
     fn rotor(&self) -> &RotorSystem;
 }
 
-/// The rotor's variational flow with d = D tangent states (N = 11 + D²).
+/// The rotor's variational flow with d = D tangent states (N = 13 + D², the 13 states of `state`).
 type RotorFlowOf<const D: usize, const N: usize> =
     VariationalFlow<RotorSystem, NY, { quadrature::COUNT }, { event::COUNT }, D, N, NQ>;
 
@@ -530,16 +530,16 @@ impl TangentFlow {
     /// the error norm with nominal 1), central differences of relative step `fd_step`, and the
     /// first `keep` saltations kept (all are counted). Every configuration is supported: d is 4
     /// (fixed mount), 8 (compliant mount), one more with a rotating race and one more in
-    /// torque mode, so 11 + d² ≤ 111 states, within the solver's 128-entry index set.
+    /// torque mode, so 13 + d² ≤ 113 states, within the solver's 128-entry index set.
     pub fn new(sim: &Simulation, solver: SolverSettings, fd_step: f64, keep: usize) -> Self {
         let states = tangent_states(sim);
         let flow: Box<dyn RotorFlow> = match states.len() {
-            4 => Box::new(rotor_flow::<4, 27>(sim, solver, fd_step, keep)),
-            5 => Box::new(rotor_flow::<5, 36>(sim, solver, fd_step, keep)),
-            6 => Box::new(rotor_flow::<6, 47>(sim, solver, fd_step, keep)),
-            8 => Box::new(rotor_flow::<8, 75>(sim, solver, fd_step, keep)),
-            9 => Box::new(rotor_flow::<9, 92>(sim, solver, fd_step, keep)),
-            10 => Box::new(rotor_flow::<10, 111>(sim, solver, fd_step, keep)),
+            4 => Box::new(rotor_flow::<4, 29>(sim, solver, fd_step, keep)),
+            5 => Box::new(rotor_flow::<5, 38>(sim, solver, fd_step, keep)),
+            6 => Box::new(rotor_flow::<6, 49>(sim, solver, fd_step, keep)),
+            8 => Box::new(rotor_flow::<8, 77>(sim, solver, fd_step, keep)),
+            9 => Box::new(rotor_flow::<9, 94>(sim, solver, fd_step, keep)),
+            10 => Box::new(rotor_flow::<10, 113>(sim, solver, fd_step, keep)),
             d => unreachable!("tangent_states lists 4 to 6 or 8 to 10 states, not {d}"),
         };
         TangentFlow { flow, states }
