@@ -1001,8 +1001,9 @@ pub const ME_STATE_COUNT: usize = count_derivatives(VARIABLES);
 /// The continuous states of Model Exchange, in the order of the state vector of
 /// fmi2GetContinuousStates: the `der(x)` rows in table order, each paired with its row `x`
 /// (the eleven mechanical states: the bearing's four stay 0 with derivative 0 for a fixed
-/// mount, race.omega for a fixed race, rotor.Omega follows drive.Omega in speed mode; and
-/// seven energies, which Co-Simulation integrates as quadratures).
+/// mount, race.omega for a fixed race, rotor.Omega follows drive.Omega in speed mode; the
+/// actuator's two currents, 0 for the spring–damper; and seven energies, which Co-Simulation
+/// integrates as quadratures).
 pub const CONTINUOUS_STATES: &[ContinuousState] = &continuous_states::<ME_STATE_COUNT>(VARIABLES);
 
 /// The event indicators in the order of `fmi2GetEventIndicators`/`fmi3GetEventIndicators`

@@ -120,42 +120,52 @@ impl Simulation {
     /// the balance's reference ([`RotorSystem::switch_to`]).
     pub fn set_inputs(&mut self, inputs: Inputs) {
         let (t, y) = (self.time(), *self.state());
-        self.set_inputs_at(inputs, t, &y);
+        if self.set_inputs_at(inputs, t, &y) {
+            self.refresh_mode();
+        }
     }
 
     /// [`Simulation::set_inputs`] with the jump of E taken at (t, y): the current point of a
-    /// Model Exchange importer, whose state the integrator does not hold.
-    pub(crate) fn set_inputs_at(&mut self, inputs: Inputs, t: f64, y: &State) {
-        if inputs != self.system.inputs {
+    /// Model Exchange importer, whose state the integrator does not hold. The modes stay: in
+    /// Model Exchange they change only in Event Mode (`fmi2NewDiscreteStates` re-derives them
+    /// from the importer's point), not at each input the importer sets between its
+    /// right-hand-side calls. Whether the inputs changed.
+    pub(crate) fn set_inputs_at(&mut self, inputs: Inputs, t: f64, y: &State) -> bool {
+        let changed = inputs != self.system.inputs;
+        if changed {
             let params = self.system.params;
             self.system.switch_to(params, inputs, t, y);
             self.integrator.invalidate();
-            self.refresh_mode();
         }
+        changed
     }
 
     /// Change parameters from now on (tunable ones, between communication steps); a jump of
     /// E (amb.k, gravity) goes into the balance's reference.
     pub fn set_parameters(&mut self, params: Parameters) -> Result<(), ParameterError> {
         let (t, y) = (self.time(), *self.state());
-        self.set_parameters_at(params, t, &y)
+        if self.set_parameters_at(params, t, &y)? {
+            self.refresh_mode();
+        }
+        Ok(())
     }
 
-    /// [`Simulation::set_parameters`] with the jump of E taken at (t, y).
+    /// [`Simulation::set_parameters`] with the jump of E taken at (t, y); the modes stay, as
+    /// in [`Simulation::set_inputs_at`]. Whether the parameters changed.
     pub(crate) fn set_parameters_at(
         &mut self,
         params: Parameters,
         t: f64,
         y: &State,
-    ) -> Result<(), ParameterError> {
+    ) -> Result<bool, ParameterError> {
         params.validate()?;
-        if params != self.system.params {
+        let changed = params != self.system.params;
+        if changed {
             let inputs = self.system.inputs;
             self.system.switch_to(params, inputs, t, y);
             self.integrator.invalidate();
-            self.refresh_mode();
         }
-        Ok(())
+        Ok(changed)
     }
 
     /// Give the rotor's spin its own state from now on: switch to torque mode

@@ -31,7 +31,8 @@ fn commands(ix: f64, iy: f64) -> Inputs {
 
 /// Row 32: with i_ref = 0 the linearised actuator is a negative spring k_s: from a small
 /// offset at rest, x = x0 cosh(λ t) with λ = √(k_s/m) = 498.012 1/s (planar defaults), 1e-4
-/// relative (the simulation agrees with cosh to far better: 1e-8).
+/// relative (the simulation agrees with cosh to far better: 1e-8); the energy balance closes
+/// with the actuator's work.
 #[test]
 fn row_32_negative_stiffness_grows_as_cosh() {
     let p = Parameters {
@@ -47,11 +48,24 @@ fn row_32_negative_stiffness_grows_as_cosh() {
         let x = sim.state()[state::X];
         assert_rel(x, x0 * (rate * t).cosh(), 1e-8, &format!("x at t = {t}"));
         let measured = (x / x0).acosh() / t;
+        eprintln!(
+            "row 32, t = {t}: x/cosh {:.2e}, rate {:.2e} rel",
+            x / (x0 * (rate * t).cosh()) - 1.0,
+            measured / rate - 1.0
+        );
         assert_rel(measured, rate, 1e-4, &format!("the growth rate at t = {t}"));
         assert_eq!(
             sim.state()[state::CURRENT_X],
             0.0,
             "i stays 0 with i_ref = 0"
+        );
+        // The kinetic energy gained is the actuator's work, booked in energy.ambInput
+        // (docs/actuator.md, "Energy"): the balance closes to the integrator's tolerance.
+        let balance = sim.energy_balance();
+        assert!(balance.external > 0.0, "the actuator did work");
+        assert!(
+            balance.residual.abs() <= 1e-8 * balance.largest_term(),
+            "energy balance at t = {t}: {balance:?}"
         );
     }
 }
@@ -78,6 +92,10 @@ fn row_33_slew_then_exponential() {
     );
     let (_, event) = sim.advance_to_first_event(1e-3).unwrap();
     let event = event.expect("the slew limit ends inside the step");
+    eprintln!(
+        "row 33: t* located {:.2e} s from (2 - S/ω_a)/S",
+        event - switch_time
+    );
     assert_abs(
         event,
         switch_time,
@@ -125,6 +143,11 @@ fn row_34_current_limit() {
     let mut sim = simulation(p, held, 1e-12, rotor_state(0.0, 0.0, 0.0, 0.0));
     sim.advance_to(5e-3).unwrap();
     let current = sim.state()[state::CURRENT_X];
+    eprintln!(
+        "row 34: i {:.2e} rel from i_lim, f {:.2e} rel from 500 N",
+        current / limit - 1.0,
+        a.force(0.0, current) / expected_force - 1.0
+    );
     assert_rel(current, limit, 1e-9, "i at the coil limit");
     assert!(sim.outputs().amb_saturated, "amb.saturated at the limit");
     assert_rel(a.force(0.0, current), expected_force, 1e-9, "f at s = 0");
@@ -247,6 +270,11 @@ fn row_31_current_loop_reproduces_the_unbalance_response() {
             let y = integrator.state();
             let expected = x * Complex::from_polar(1.0, omega * t_end);
             let what = format!("η = {eta}, ω_a = {bandwidth}");
+            eprintln!(
+                "row 31, {what}: |X| {:.2e} rel from the lagged loop, which is {:.2e} rel from row 2",
+                y[state::X].hypot(y[state::Y]) / x.norm() - 1.0,
+                x.norm() / p.clearance / row_2 - 1.0
+            );
             assert_rel(
                 y[state::X].hypot(y[state::Y]),
                 x.norm(),

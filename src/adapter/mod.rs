@@ -335,7 +335,9 @@ impl RotorFmu {
         let exchange = self.exchange;
         if let Some(sim) = &mut self.simulation {
             match exchange {
-                Some(ex) => sim.set_parameters_at(self.params, ex.time, &ex.state),
+                Some(ex) => sim
+                    .set_parameters_at(self.params, ex.time, &ex.state)
+                    .map(|_| ()),
                 None => sim.set_parameters(self.params),
             }
             .map_err(|e| e.to_string())?;
@@ -347,7 +349,9 @@ impl RotorFmu {
         let exchange = self.exchange;
         if let Some(sim) = &mut self.simulation {
             match exchange {
-                Some(ex) => sim.set_inputs_at(self.inputs, ex.time, &ex.state),
+                Some(ex) => {
+                    sim.set_inputs_at(self.inputs, ex.time, &ex.state);
+                }
                 None => sim.set_inputs(self.inputs),
             }
         }
@@ -699,8 +703,8 @@ impl CoSimModel for RotorFmu {
     }
 }
 
-/// Model Exchange (FMI 2.0.4 chapter 3): the importer integrates the eighteen continuous states
-/// (the eleven of [`state`] and seven energies) and locates the contact events.
+/// Model Exchange (FMI 2.0.4 chapter 3): the importer integrates the twenty continuous states
+/// (the thirteen of [`state`] and seven energies) and locates the contact events.
 ///
 /// Event indicators are the raw, mode-independent functions, continuous across a mode switch
 /// (a mode-signed indicator would jump from -0 to +0 when the mode switches, which an importer
@@ -716,6 +720,9 @@ impl CoSimModel for RotorFmu {
 /// - z3, z4: the stick–slip law's event functions (docs/model.md 8.2) while in contact with
 ///   that law, +1 otherwise: z3 = d v_s while slipping in direction d (slip → stick or
 ///   reversal at its root), z4 = μ N − |f*| while sticking (stick → slip at its root).
+/// - z5–z8, with `amb.actuator = currents`: per axis x, y the actuator's clamp indicators
+///   i_lim − |i_ref| and S − |ω_a (clamp(i_ref) − i)| (docs/actuator.md), mode-independent;
+///   +1 for the spring–damper. `fmi2NewDiscreteStates` re-derives the clamps from them.
 ///
 /// In Continuous-Time Mode the mode is frozen (as in the Co-Simulation integrator, which
 /// integrates each mode past its event and interpolates back). `fmi2NewDiscreteStates`

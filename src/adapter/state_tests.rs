@@ -86,6 +86,11 @@ impl Fmu {
         self.ok(unsafe { ffi::get_real::<M>(self.c, &vr, 1, &mut v) });
         v
     }
+    fn boolean(&self, vr: u32) -> bool {
+        let mut v = 0;
+        self.ok(unsafe { ffi::get_boolean::<M>(self.c, &vr, 1, &mut v) });
+        v != 0
+    }
     fn output_derivative(&self, vr: u32, order: i32) -> (fmi2Status, f64) {
         let mut v = f64::NAN;
         let status =
@@ -647,4 +652,57 @@ fn a_state_of_either_method_restores_and_steps_bit_identically() {
     assert_eq!(model.get_integer(vr::SOLVER_METHOD), 1);
     let err = model.set_integer(vr::SOLVER_METHOD, 3).unwrap_err();
     assert!(err.contains("solver.method"), "{err}");
+}
+
+/// The current-driven actuator through the FMU (docs/actuator.md): a state taken while the x
+/// current slews at S and the y command ramps through the coil limit (input derivative)
+/// restores in a new instance, and both step on bit for bit; the clamp modes are part of it
+/// (amb.saturated reads the same), and a parameter the actuator cannot have (g0 inside the
+/// clearance, i0 at iMax) is refused at initialization by name.
+#[test]
+fn a_current_mode_state_restores_and_steps_bit_identically() {
+    let fmu = Fmu::new(false);
+    let currents = interface::amb_actuator::CURRENTS;
+    fmu.ok(unsafe { ffi::set_integer::<M>(fmu.c, &vr::AMB_ACTUATOR, 1, &currents) });
+    fmu.initialize();
+    fmu.set_real(vr::AMB_IX, 2.0);
+    fmu.set_real(vr::AMB_IY, 2.0);
+    fmu.ok(fmu.set_derivative(vr::AMB_IY, 1, 5e3));
+    // 2 A at S = 1.5e4 A/s takes 27 µs to the slew switch: a state at 10 µs is mid-slew.
+    fmu.step(0.0, 1e-5);
+    assert!(fmu.boolean(vr::AMB_SATURATED), "slewing");
+    assert_eq!(
+        fmu.real(vr::DER_AMB_CURRENT_X),
+        1.5e4,
+        "i' = S while slewing"
+    );
+    let mut s: fmi2FMUstate = ptr::null_mut();
+    fmu.get_state(&mut s);
+    let bytes = fmu.serialize(s);
+    let other = Fmu::new(false);
+    let mut restored: fmi2FMUstate = ptr::null_mut();
+    other.ok(other.deserialize(&bytes, &mut restored));
+    other.set_state(restored);
+    assert_eq!(other.everything(), fmu.everything());
+    // through the y command's limit (2.5 A at t = 0.1 ms) and the x slew switch
+    run(&fmu, 1e-5, 3e-4, 1e-5);
+    run(&other, 1e-5, 3e-4, 1e-5);
+    assert_eq!(other.everything(), fmu.everything());
+    assert!(fmu.boolean(vr::AMB_SATURATED), "the y command at its limit");
+
+    for (vr, value, name) in [(vr::AMB_G0, 2.5e-4, "amb.g0"), (vr::AMB_I0, 5.0, "amb.i0")] {
+        let refused = Fmu::new(false);
+        refused.ok(unsafe { ffi::set_integer::<M>(refused.c, &vr::AMB_ACTUATOR, 1, &currents) });
+        refused.set_real(vr, value);
+        refused.ok(unsafe { ffi::setup_experiment::<M>(refused.c, 0, 0.0, 0.0, 0, 0.0) });
+        refused.ok(unsafe { ffi::enter_initialization_mode::<M>(refused.c) });
+        let status = unsafe { ffi::exit_initialization_mode::<M>(refused.c) };
+        let log = refused.take();
+        assert_eq!(status, ERROR, "{name} = {value}: {log:?}");
+        assert!(
+            log.iter()
+                .any(|(_, m)| m.contains(&format!("{name} = {value}"))),
+            "{name}: {log:?}"
+        );
+    }
 }

@@ -11,7 +11,7 @@ use fmi_harness::suite::no_alloc::{
     assert_log_events_are_delivered_and_counted, assert_no_allocation, Counting, Exports, Logging,
 };
 use fmi_harness::suite::Scenario;
-use rotor_aux_bearing::interface::{friction_model, race_model, vr};
+use rotor_aux_bearing::interface::{amb_actuator, friction_model, race_model, vr};
 use subject::{CLEARANCE, SUBJECT};
 
 #[global_allocator]
@@ -26,7 +26,21 @@ enum Drop {
     /// The AMB off, the rotating race and stick–slip friction: bouncing contacts throughout,
     /// and stick and slip events once the race has spun up.
     StickSlip,
+    /// The current-driven actuator (docs/actuator.md) with a command of 2 A on x: it slews at
+    /// S for 27 µs (amb.saturated), then follows freely; its force pulls the rotor into
+    /// contacts.
+    Currents,
 }
+
+const CURRENTS: Scenario = Scenario {
+    reals: &[
+        (vr::DRIVE_OMEGA, 857.0),
+        (vr::ROTOR_X, 0.9 * CLEARANCE),
+        (vr::AMB_IX, 2.0),
+    ],
+    integers: &[(vr::AMB_ACTUATOR, amb_actuator::CURRENTS)],
+    booleans: &[],
+};
 
 const STICK_SLIP: Scenario = Scenario {
     reals: &[(vr::DRIVE_OMEGA, 857.0), (vr::ROTOR_X, 0.9 * CLEARANCE)],
@@ -41,7 +55,7 @@ impl Drop {
     /// The frames counted: 0.2 s, and 1 s for stick–slip to set in.
     fn frames(self) -> usize {
         match self {
-            Drop::Levitated => 2000,
+            Drop::Levitated | Drop::Currents => 2000,
             Drop::StickSlip => 10_000,
         }
     }
@@ -50,6 +64,7 @@ impl Drop {
         match self {
             Drop::Levitated => SUBJECT.scenario,
             Drop::StickSlip => STICK_SLIP,
+            Drop::Currents => CURRENTS,
         }
     }
 }
@@ -62,7 +77,10 @@ fn exports() -> Exports {
 /// logger. Over the stick–slip drop, also stick and slip events (contact.sticking changes).
 fn check(logging: Logging, drop: Drop) {
     let api = exports();
-    let watch = Some(vr::CONTACT_STICKING);
+    let watch = Some(match drop {
+        Drop::Currents => vr::AMB_SATURATED,
+        _ => vr::CONTACT_STICKING,
+    });
     let w = assert_no_allocation(
         &api,
         &SUBJECT,
@@ -73,6 +91,9 @@ fn check(logging: Logging, drop: Drop) {
     );
     if drop == Drop::StickSlip {
         assert!(w.changes >= 2, "no stick-slip events ({drop:?}: {w:?})");
+    }
+    if drop == Drop::Currents {
+        assert!(w.changes >= 1, "amb.saturated never changed ({w:?})");
     }
 }
 
@@ -91,6 +112,7 @@ no_allocation_tests! {
     no_allocation_with_log_events_disabled: OnWithoutEvents, Levitated;
     no_allocation_with_stick_slip_logging_off: Off, StickSlip;
     no_allocation_with_stick_slip_log_events_disabled: OnWithoutEvents, StickSlip;
+    no_allocation_with_currents_logging_off: Off, Currents;
 }
 
 /// With logEvents on the frames of the stick–slip drop deliver one message per event (onset

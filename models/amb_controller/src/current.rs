@@ -1,6 +1,6 @@
 //! The controller's current output (docs/actuator.md, "The controller's current output"): its
 //! force command turned into control-current commands for a current-driven actuator
-//! (`amb.model = currents` of the rotor FMUs), with the controller's own estimates of the
+//! (`amb.actuator = currents` of the rotor FMUs), with the controller's own estimates of the
 //! actuator's current gain k̂_i and negative stiffness k̂_s.
 //!
 //! The actuator's linearised law is f = k_i i + k_s s (s the displacement at the actuator,

@@ -161,7 +161,7 @@ model_description::variable_table! {
         BaseType::Real,
         Some("A"),
         &[vr::SENSOR_X],
-        "Control current command in x for a current-driven actuator (controller.command = current): (F - amb.ksEstimate sensor.x) / amb.kiEstimate with F the force command; 0 when the controller outputs forces, and from tFail on (connect to the rotor's amb.ix, amb.model = currents)",
+        "Control current command in x for a current-driven actuator (controller.command = current): (F - amb.ksEstimate sensor.x) / amb.kiEstimate with F the force command; 0 when the controller outputs forces, and from tFail on (connect to the rotor's amb.ix, amb.actuator = currents)",
     ) => Access::RealOf(|c| c.current_output(0)),
     AMB_IY = 18: output(
         "amb.iy",
@@ -231,7 +231,7 @@ model_description::variable_table! {
         "controller.command",
         enumeration_index(ENUMERATIONS, OutputKind::ENUMERATION.name),
         OutputKind::Force.code(),
-        "What the controller commands: force = 1 (amb.Fx, amb.Fy for the rotor's spring-damper AMB model's force inputs), current = 2 (amb.ix, amb.iy for its current-driven actuator, amb.model = currents)",
+        "What the controller commands: force = 1 (amb.Fx, amb.Fy for the rotor's spring-damper AMB model's force inputs), current = 2 (amb.ix, amb.iy for its current-driven actuator, amb.actuator = currents)",
     ) => field!(Integer, output),
     KI_ESTIMATE = 109: real_parameter(
         "amb.kiEstimate", Variability::Tunable,
