@@ -8,6 +8,7 @@
 
 use nalgebra::Vector2;
 use rotor_aux_bearing::interface::nominal;
+use rotor_aux_bearing::model::actuator::{self, Clamp, Mode, COMMAND_EVENT};
 use rotor_aux_bearing::model::contact::{
     along_motion, bearing_acceleration, contact_force, damping_event, elastic_energy, gap_event,
     mount_damping_rate, mount_energy, mount_force, normal_force_rate, race_acceleration,
@@ -24,8 +25,8 @@ use crate::forces::StationForce;
 use crate::parameters::{AuxBearing, ParameterError, Parameters};
 use crate::rotor::{Inputs, TwoPlaneRotor};
 use crate::state::{
-    station, station_acceleration, State, BEARING_STATES, BETA_X, BETA_Y, N, OMEGA, ROTOR_STATES,
-    THETA, VX, VY, W_X, W_Y, X, Y,
+    station, station_acceleration, State, BEARING_STATES, BETA_X, BETA_Y, CURRENTS, N, OMEGA,
+    ROTOR_STATES, THETA, VX, VY, W_X, W_Y, X, Y,
 };
 
 /// Indices of the quadratures (J): per bearing k (k = [`crate::parameters::A`] or
@@ -66,7 +67,16 @@ pub mod event {
     /// signed by its mode's whirl direction (`bearingA.backward`). It switches no force: it
     /// times the backward whirl exactly (`bearingA.backwardTime`).
     pub const WHIRL: usize = 8;
-    pub const COUNT: usize = 10;
+    /// Current-driven AMBs (docs/two-planes.md section 11): AMB j's axis a (x, y) has the
+    /// planar actuator's two mode-signed functions (`actuator::COMMAND_EVENT`,
+    /// `actuator::SLEW_EVENT`) at `ACTUATOR + 4 j + 2 a + e`; +1 with the spring–damper.
+    pub const ACTUATOR: usize = 10;
+    pub const COUNT: usize = 18;
+
+    /// The actuator event of AMB `amb`, axis `axis` and clamp `clamp` (`actuator::EVENTS`).
+    pub const fn actuator(amb: usize, axis: usize, clamp: usize) -> usize {
+        ACTUATOR + 2 * (2 * amb + axis) + clamp
+    }
 }
 
 /// The quadratures' values.
@@ -202,7 +212,95 @@ impl TwoBearingSystem {
         let candidates = [0, 1].map(|k| system.start_tangential_mode(k, t0, y0));
         system.settle_sticking(t0, y0, candidates);
         system.refresh_whirl(t0, y0);
+        system.refresh_actuators(t0, y0);
         Ok(system)
+    }
+
+    /// The current-driven actuators' modes (`amb_modes[amb][axis]`, docs/two-planes.md
+    /// section 11).
+    pub fn amb_modes(&self) -> [[Mode; 2]; 2] {
+        self.rotor.amb_modes
+    }
+
+    /// Set the actuators' modes (a restored FMU state).
+    pub fn set_amb_modes(&mut self, modes: [[Mode; 2]; 2]) {
+        self.rotor.amb_modes = modes;
+    }
+
+    /// The actuators' modes as (t, y) and the commands imply them from a point on
+    /// (`Actuator::mode_from`, each keeping its clamp where it sits on a limit): at the start
+    /// and after an input changed from outside (a command that jumped between steps is past
+    /// its event function's root, which would never fire). All free with the spring–damper.
+    pub fn refresh_actuators(&mut self, t: f64, y: &State) {
+        if !self.params().currents() {
+            self.rotor.amb_modes = [[Mode::default(); 2]; 2];
+            return;
+        }
+        for j in 0..2 {
+            let actuator = self.params().amb[j].actuator;
+            for axis in 0..2 {
+                let command = self.rotor.inputs.amb_current[j][axis];
+                let mode = &mut self.rotor.amb_modes[j][axis];
+                *mode =
+                    actuator.mode_from(*mode, y[CURRENTS[j][axis]], command.at(t), command.slope);
+            }
+        }
+    }
+
+    /// AMB j's axis's actuator event functions and their rates at (t, y) in its mode (+1,
+    /// rate 0, with the spring–damper).
+    fn actuator_events(
+        &self,
+        t: f64,
+        y: &State,
+        j: usize,
+        axis: usize,
+    ) -> ([f64; actuator::EVENTS], [f64; actuator::EVENTS]) {
+        if !self.params().currents() {
+            return ([1.0; actuator::EVENTS], [0.0; actuator::EVENTS]);
+        }
+        let command = self.rotor.inputs.amb_current[j][axis];
+        self.params().amb[j].actuator.event_functions(
+            self.rotor.amb_modes[j][axis],
+            y[CURRENTS[j][axis]],
+            command.at(t),
+            command.slope,
+        )
+    }
+
+    /// The actuator event `index` (≥ `event::ACTUATOR`) at (t, y): the clamp that fired
+    /// flips, free to the side of its value (the command, or the demanded rate), a clamp back
+    /// to free (a switch at the root itself, so that the event cannot fire again on the same
+    /// side; a clamp made due by it fires next, at the same instant).
+    fn switch_actuator(&mut self, t: f64, y: &State, index: usize) {
+        let n = index - event::ACTUATOR;
+        let (j, axis, clamp) = (n / 4, (n / 2) % 2, n % 2);
+        let command = self.rotor.inputs.amb_current[j][axis].at(t);
+        let current = y[CURRENTS[j][axis]];
+        let actuator = self.params().amb[j].actuator;
+        let mode = &mut self.rotor.amb_modes[j][axis];
+        let side = |value: f64| {
+            if value >= 0.0 {
+                Clamp::Upper
+            } else {
+                Clamp::Lower
+            }
+        };
+        let flip = |c: Clamp, value: f64| match c {
+            Clamp::Free => side(value),
+            _ => Clamp::Free,
+        };
+        if clamp == COMMAND_EVENT {
+            mode.command = flip(mode.command, command);
+        } else {
+            // The demanded rate ω_a (i_ref,held − i) in the command's clamp.
+            let held = match mode.command {
+                Clamp::Free => command,
+                Clamp::Upper => actuator.current_limit(),
+                Clamp::Lower => -actuator.current_limit(),
+            };
+            mode.slew = flip(mode.slew, held - current);
+        }
     }
 
     /// Bearing `k` whirls backward at (t, y): in contact (its mode) and ψ'/Ω below the planar
@@ -273,6 +371,10 @@ impl TwoBearingSystem {
             nominals[s.vxb] = speed;
             nominals[s.vyb] = speed;
             nominals[s.omega_r] = nominal("rad/s", c, k, p.mass);
+        }
+        // The control currents: 1 A (docs/two-planes.md section 11).
+        for i in CURRENTS.into_iter().flatten() {
+            nominals[i] = 1.0;
         }
         nominals
     }
@@ -847,12 +949,24 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
                 self.spin_acceleration(dydt),
             );
         }
+        for j in 0..2 {
+            for axis in 0..2 {
+                let first = event::actuator(j, axis, 0);
+                let (f, df) = self.actuator_events(t, y, j, axis);
+                s[first..first + actuator::EVENTS].copy_from_slice(&f);
+                dsdt[first..first + actuator::EVENTS].copy_from_slice(&df);
+            }
+        }
     }
 
     /// As the planar model's: a loss ends the contact's mode; an onset starts it (clamped if
     /// the Hunt–Crossley factor is already negative), counts it and keeps the first impact; the
     /// clamp event toggles the clamp.
     fn handle_event(&mut self, t: f64, y: &State, index: usize) {
+        if index >= event::ACTUATOR {
+            self.switch_actuator(t, y, index);
+            return;
+        }
         let k = index % 2;
         let b = self.params().bearing[k];
         let kin = bearing_kinematics(&b, k, y);
@@ -953,6 +1067,11 @@ impl HybridSystem<N, { quadrature::COUNT }, { event::COUNT }> for TwoBearingSyst
         }
         if p.drive_mode == DriveMode::Torque {
             set = set.with(OMEGA);
+        }
+        if p.currents() {
+            for i in CURRENTS.into_iter().flatten() {
+                set = set.with(i);
+            }
         }
         set
     }

@@ -20,9 +20,10 @@ use fmi_core::serial::{Reader, Writer};
 use fmi_core::{access, Access, CoSimModel, LogCategory, LogSink, StepResult};
 use model_description::{Causality, Enumerated, RowIndex, Variable};
 use nalgebra::Vector2;
+use rotor_aux_bearing::model::actuator::{AmbModel, Clamp, ForceLaw, Mode};
 use rotor_aux_bearing::model::contact::{whirl_ratio, Kinematics};
 use rotor_aux_bearing::model::{
-    ContactLaw, ContactMode, DriveMode, FrictionModel, Mount, RaceModel,
+    ContactLaw, ContactMode, DriveMode, FrictionModel, Mount, RaceModel, Ramp,
 };
 use rotor_aux_bearing::solver::{HybridSystem, Integrator, Method, SolverSettings};
 use std::cell::{Cell, RefCell};
@@ -142,6 +143,12 @@ pub struct RotorTwoBearings {
     drive_t_ref: f64,
     /// `ambA.Fx`, `ambA.Fy`, `ambB.Fx`, `ambB.Fy` (N).
     pub(crate) amb_force: [[f64; 2]; 2],
+    /// `ambA.ix`, `ambA.iy`, `ambB.ix`, `ambB.iy` (A): each a ramp, its slope the input
+    /// derivative (docs/two-planes.md section 11).
+    pub(crate) amb_current: [[Ramp; 2]; 2],
+    /// `amb.actuator`'s and `amb.forceLaw`'s codes, checked at initialization.
+    pub(crate) amb_model: i32,
+    pub(crate) force_law: i32,
     /// The states' start values (settable before initialization).
     pub(crate) start: State,
     /// `rotor.startLevitated`: initialization starts from the AMBs' steady orbit
@@ -211,12 +218,36 @@ impl RotorTwoBearings {
         self.drive_t_ref = self.point().t;
     }
 
+    /// `ambA.ix` (`j` = A, `axis` = 0) … now (on its ramp).
+    pub(crate) fn current_command(&self, j: usize, axis: usize) -> f64 {
+        self.amb_current[j][axis].at(self.point().t)
+    }
+
+    /// `fmi2SetReal` of a current command: constant from now on.
+    pub(crate) fn set_current_command(&mut self, j: usize, axis: usize, value: f64) {
+        self.amb_current[j][axis] = Ramp {
+            value,
+            slope: 0.0,
+            t_ref: self.point().t,
+        };
+    }
+
+    /// `ambA.saturated`: either axis of AMB `j` at its current or slew limit (its modes;
+    /// false with the spring–damper and before initialization with parameters the physics
+    /// refuses).
+    pub(crate) fn saturated(&self, j: usize) -> bool {
+        let p = self.point();
+        self.with_system(&p.y, |s| s.amb_modes()[j].iter().any(|m| m.saturated()))
+            .unwrap_or(false)
+    }
+
     /// The inputs as set now.
     fn inputs(&self) -> Inputs {
         Inputs {
             drive: self.drive(),
             drive_torque: self.drive_torque,
             amb_force: self.amb_force.map(|[x, y]| Vector2::new(x, y)),
+            amb_current: self.amb_current,
         }
     }
 
@@ -233,6 +264,11 @@ impl RotorTwoBearings {
         ];
         let mut p = self.params;
         p.drive_mode = DriveMode::from_code_of("drive.mode", self.drive_mode)?;
+        p.amb_model = AmbModel::from_code_of("amb.actuator", self.amb_model)?;
+        let force_law = ForceLaw::from_code_of("amb.forceLaw", self.force_law)?;
+        for amb in &mut p.amb {
+            amb.actuator.law = force_law;
+        }
         for (b, mount) in p.bearing.iter_mut().zip(mounts) {
             b.params.contact_law = law;
             b.params.slip_regularisation = self.slip_regularisation;
@@ -298,6 +334,12 @@ impl RotorTwoBearings {
         p.validate().map_err(|e| e.to_string())?;
         if p.amb.iter().any(|a| !a.active) {
             return Err("rotor.startLevitated = true needs ambA.active and ambB.active".into());
+        }
+        if p.currents() {
+            return Err(
+                "rotor.startLevitated = true needs amb.actuator = springDamper (the orbit of the spring-dampers)"
+                    .into(),
+            );
         }
         let y = crate::linear::levitated_start(&p, self.omega, self.start[crate::state::THETA])
             .map_err(|e| format!("rotor.startLevitated = true: {e}"))?;
@@ -472,10 +514,14 @@ impl RotorTwoBearings {
         }
         let Point { t, y, .. } = self.point();
         let records = run.system.bearings;
+        let modes = run.system.amb_modes();
         let mut system = self.system(&y)?;
         system.bearings = records;
         // A jump of Ω makes ψ'/Ω jump: the whirl directions the state now implies.
         system.refresh_whirl(t, &y);
+        // A command that jumped: the actuators' modes it now implies.
+        system.set_amb_modes(modes);
+        system.refresh_actuators(t, &y);
         let run = self.run.as_mut().expect("running");
         // E's jump (an AMB spring switched, a jump of the spin) moves the reference.
         let energy = |s: &TwoBearingSystem| s.energy(t, &Self::with_spin(s, t, &y));
@@ -532,6 +578,25 @@ impl RotorTwoBearings {
     }
 }
 
+/// An actuator clamp's code in the FMU state: free 0, upper 1, lower 2.
+fn clamp_code(clamp: Clamp) -> u8 {
+    match clamp {
+        Clamp::Free => 0,
+        Clamp::Upper => 1,
+        Clamp::Lower => 2,
+    }
+}
+
+/// The clamp of [`clamp_code`]'s `code`.
+fn clamp_of(code: u8) -> Result<Clamp, String> {
+    match code {
+        0 => Ok(Clamp::Free),
+        1 => Ok(Clamp::Upper),
+        2 => Ok(Clamp::Lower),
+        _ => Err(format!("actuator clamp code {code} is not 0, 1 or 2")),
+    }
+}
+
 /// One logEvents message per bearing with onsets since the counts `before`, over `span`
 /// (nothing is formatted when logEvents would not be delivered).
 fn log_onsets(system: &TwoBearingSystem, before: [u64; 2], span: (f64, f64), log: LogSink<'_>) {
@@ -577,6 +642,9 @@ impl CoSimModel for RotorTwoBearings {
             drive_slope: 0.0,
             drive_t_ref: 0.0,
             amb_force: [[0.0; 2]; 2],
+            amb_current: [[Ramp::default(); 2]; 2],
+            amb_model: 0,
+            force_law: 0,
             start: [0.0; N],
             start_levitated: false,
             tolerance: None,
@@ -621,6 +689,9 @@ impl CoSimModel for RotorTwoBearings {
         self.tolerance = tolerance;
         // No time passes before initialization: a ramp set so far starts at the start time.
         self.drive_t_ref = start_time;
+        for ramp in self.amb_current.iter_mut().flatten() {
+            ramp.t_ref = start_time;
+        }
     }
 
     fn exit_initialization(&mut self) -> Result<(), String> {
@@ -664,21 +735,24 @@ impl CoSimModel for RotorTwoBearings {
         self.point().t
     }
 
-    /// 4: the inputs and parameters in table order ([`access::write_settable`]), the drive's
-    /// slope and reference time, the start time and tolerance, then, once running, the time,
-    /// state, quadratures, the energy reference, both bearings' records (with the stick-slip
-    /// modes and sticks, the whirl direction and the backward whirl's time) and the Model
-    /// Exchange point (if any). The
+    /// 5: the inputs and parameters in table order ([`access::write_settable`]), the drive's
+    /// slope and reference time, the current commands' ramps, the start time and tolerance,
+    /// then, once running, the time, state, quadratures, the energy reference, both bearings'
+    /// records (with the stick-slip modes and sticks, the whirl direction and the backward
+    /// whirl's time), the actuators' modes and the Model Exchange point (if any). The
     /// integrator's step-size history is not kept: a restored state continues from its point
     /// with a fresh start (to the tolerance, not bit for bit; an fmi2GetFMUstate copy
     /// continues bit for bit).
-    const STATE_VERSION: u32 = 4;
+    const STATE_VERSION: u32 = 5;
 
     fn serialize(&self, out: &mut Vec<u8>) {
         let mut w = Writer::new(out);
         access::write_settable(self, &mut w);
         w.f64(self.drive_slope);
         w.f64(self.drive_t_ref);
+        for ramp in self.amb_current.iter().flatten() {
+            w.f64s(&[ramp.value, ramp.slope, ramp.t_ref]);
+        }
         w.f64s(&self.start);
         w.f64(self.start_time);
         w.option_f64(self.tolerance);
@@ -703,6 +777,10 @@ impl CoSimModel for RotorTwoBearings {
                 w.f64(record.backward_whirl_time);
                 w.f64(record.backward_whirl_since);
             }
+            for mode in run.system.amb_modes().iter().flatten() {
+                w.u8(clamp_code(mode.command));
+                w.u8(clamp_code(mode.slew));
+            }
             w.bool(run.exchange.is_some());
             if let Some(p) = &run.exchange {
                 w.f64(p.t);
@@ -718,6 +796,14 @@ impl CoSimModel for RotorTwoBearings {
         access::read_settable(&mut model, &mut r)?;
         model.drive_slope = r.f64("drive slope")?;
         model.drive_t_ref = r.f64("drive reference time")?;
+        for ramp in model.amb_current.iter_mut().flatten() {
+            let [value, slope, t_ref] = r.f64s("current command")?;
+            *ramp = Ramp {
+                value,
+                slope,
+                t_ref,
+            };
+        }
         model.start = r.f64s("start state")?;
         model.start_time = r.f64("start time")?;
         model.tolerance = r.option_f64("tolerance")?;
@@ -750,6 +836,17 @@ impl CoSimModel for RotorTwoBearings {
                     return Err("the state whirls backward out of contact".into());
                 }
             }
+            let mut modes = [[Mode::default(); 2]; 2];
+            for mode in modes.iter_mut().flatten() {
+                mode.command = clamp_of(r.u8("actuator command clamp")?)?;
+                mode.slew = clamp_of(r.u8("actuator slew clamp")?)?;
+            }
+            if !system.params().currents() && modes.iter().flatten().any(|m| m.saturated()) {
+                return Err(
+                    "the state has actuator clamps with amb.actuator = springDamper".into(),
+                );
+            }
+            system.set_amb_modes(modes);
             let settings = model.solver_settings()?;
             let mut solver = system.integrator(settings, t, y);
             solver.set_state(t, y, q);
@@ -778,16 +875,37 @@ impl CoSimModel for RotorTwoBearings {
     /// A first derivative of `drive.Omega` makes it the ramp Ω(t) = Ω(t_c) + Ω' (t − t_c) from
     /// the current time t_c on (the physics takes Ω' in the unbalance and gyroscopic terms),
     /// over this step and the following ones until `fmi2SetReal` makes it constant again.
-    /// The AMB force inputs are held over the step: the physics has no force ramp yet.
+    /// Likewise a current command's (`ambA.ix`, …: docs/two-planes.md section 11), whose
+    /// slope enters the actuator's event functions. The AMB force inputs are held over the
+    /// step: the physics has no force ramp yet.
     fn set_real_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<(), String> {
         if order != 1 {
             return Err(
-                "only first derivatives are interpolated (drive.Omega is a linear ramp over the step)"
+                "only first derivatives are interpolated (drive.Omega and the current commands are linear ramps over the step)"
                     .into(),
             );
         }
+        let commands = [
+            (vr::AMB_A_IX, 0, 0),
+            (vr::AMB_A_IY, 0, 1),
+            (vr::AMB_B_IX, 1, 0),
+            (vr::AMB_B_IY, 1, 1),
+        ];
+        if let Some(&(_, j, axis)) = commands.iter().find(|c| c.0 == vr) {
+            if !value.is_finite() {
+                return Err(format!("the derivative {value} is not finite"));
+            }
+            let now = self.time();
+            let ramp = &mut self.amb_current[j][axis];
+            *ramp = Ramp {
+                value: ramp.at(now),
+                slope: value,
+                t_ref: now,
+            };
+            return self.apply_inputs();
+        }
         if vr != vr::DRIVE_OMEGA {
-            return Err("only drive.Omega is interpolated; the AMB force inputs are held over the step (docs/two-planes.md section 8)".into());
+            return Err("only drive.Omega and the current commands are interpolated; the AMB force inputs are held over the step (docs/two-planes.md section 8)".into());
         }
         let now = self.time();
         self.omega = self.drive().at(now);

@@ -54,6 +54,31 @@ pub fn amb_force(amb: &Amb, at: &StationMotion, input: Vector2<f64>) -> StationF
     }
 }
 
+/// The force of a current-driven AMB (docs/two-planes.md section 11) on the rotor at its
+/// station moving as `at`, with the control currents `currents` (x, y; A): per axis the
+/// planar actuator's `Actuator::force` at the axis's displacement there while active
+/// (nothing when it has failed), plus the external force input `input`.
+pub fn actuator_force(
+    amb: &Amb,
+    at: &StationMotion,
+    currents: [f64; 2],
+    input: Vector2<f64>,
+) -> StationForce {
+    let actuator = if amb.active {
+        let a = &amb.actuator;
+        Vector2::new(
+            a.force(at.position.x, currents[0]),
+            a.force(at.position.y, currents[1]),
+        )
+    } else {
+        Vector2::zeros()
+    };
+    StationForce {
+        z: amb.z,
+        force: actuator + input,
+    }
+}
+
 /// The static unbalance's inertial force on the geometric axis (the planar model, docs/model.md section 2),
 /// F_u = m e (Ω² cos θ + Ω' sin θ, Ω² sin θ − Ω' cos θ): −m times the mass centre's
 /// acceleration relative to the axis, e (cos θ, sin θ), with θ' = Ω.

@@ -16,12 +16,13 @@ use model_description::Variability::Fixed;
 use model_description::*;
 
 use fmi_core::{field, Access};
+use rotor_aux_bearing::model::actuator::{AmbModel, ForceLaw};
 use rotor_aux_bearing::model::{ContactLaw, DriveMode, FrictionModel, Mount, RaceModel};
 use rotor_aux_bearing::solver::Method;
 
 use crate::contacts::{event, quadrature};
 use crate::fmu::{RotorTwoBearings, FIRST_ENERGY};
-use crate::parameters::{A, B};
+use crate::parameters::{A, ACTUATOR, B};
 use crate::state;
 
 /// The enumeration types, in the order of the XML's TypeDefinitions.
@@ -32,6 +33,8 @@ pub const ENUMERATIONS: &[Enumeration] = &[
     FrictionModel::ENUMERATION,
     DriveMode::ENUMERATION,
     Method::ENUMERATION,
+    AmbModel::ENUMERATION,
+    ForceLaw::ENUMERATION,
 ];
 
 /// The index in [`ENUMERATIONS`] of `E`'s type.
@@ -44,6 +47,10 @@ pub const UNITS: &[Unit] = rotor_units![
     si_units::NEWTON_METRE,
     si_units::NEWTON_METRE_SECOND_PER_RADIAN,
     si_units::unit("rad/s2", si(0, 0, -2, 1)),
+    // The current-driven AMBs (docs/two-planes.md section 11): A, A/s and k_a's N m²/A².
+    si_units::unit("A", Some([0, 0, 0, 1, 0, 0, 0, 0])),
+    si_units::unit("A/s", Some([0, 0, -1, 1, 0, 0, 0, 0])),
+    si_units::unit("N.m2/A2", Some([1, 3, -2, -2, 0, 0, 0, 0])),
 ];
 
 pub const REAL_TYPES: &[RealType] = rotor_real_types![];
@@ -109,9 +116,18 @@ const KINEMATICS_B: &[u32] = WHIRL_B.split_at(2).1;
 const POSITIONS_A: &[u32] = KINEMATICS_A.split_at(6).0;
 const POSITIONS_B: &[u32] = KINEMATICS_B.split_at(6).0;
 
-// Every input and physics state (the force inputs and drive.torque first, then what E depends
-// on), then the energies: the sets below are its parts.
+// Every input and physics state (the current commands and the control currents, the force
+// inputs and drive.torque first, then what E depends on: with current-driven AMBs E has no
+// AMB term, docs/two-planes.md section 11), then the energies: the sets below are its parts.
 const EVERYTHING: &[u32] = &[
+    vr::AMB_A_IX,
+    vr::AMB_A_IY,
+    vr::AMB_B_IX,
+    vr::AMB_B_IY,
+    vr::AMB_A_CURRENT_X,
+    vr::AMB_A_CURRENT_Y,
+    vr::AMB_B_CURRENT_X,
+    vr::AMB_B_CURRENT_Y,
     vr::AMB_A_FX,
     vr::AMB_A_FY,
     vr::AMB_B_FX,
@@ -160,19 +176,33 @@ const ENERGIES: usize = quadrature::COUNT;
 /// so every input and every physics state).
 const FORCES: &[u32] = EVERYTHING.split_at(EVERYTHING.len() - ENERGIES).0;
 /// The balance's residual: E and the energies.
-const ENERGY_AND_WORKS: &[u32] = EVERYTHING.split_at(5).1;
+const ENERGY_AND_WORKS: &[u32] = EVERYTHING.split_at(13).1;
 /// What the energy E depends on: the spin, the AMB switches (a spring's energy counts while
-/// it is on) and every physics state.
-const ENERGY: &[u32] = FORCES.split_at(5).1;
+/// it is on) and every physics state but the control currents.
+const ENERGY: &[u32] = FORCES.split_at(13).1;
+/// What `ambA.saturated` depends on: its commands and currents (its modes, re-derived when a
+/// command is set).
+const SATURATED_A: &[u32] = &[
+    vr::AMB_A_IX,
+    vr::AMB_A_IY,
+    vr::AMB_A_CURRENT_X,
+    vr::AMB_A_CURRENT_Y,
+];
+const SATURATED_B: &[u32] = &[
+    vr::AMB_B_IX,
+    vr::AMB_B_IY,
+    vr::AMB_B_CURRENT_X,
+    vr::AMB_B_CURRENT_Y,
+];
 
 model_description::variable_table! {
     accessors: Access<RotorTwoBearings>;
     // ---- inputs
     DRIVE_OMEGA = 1: real_input("drive.Omega", "rad/s", 857.0, "Prescribed spin speed Omega (speed mode): held over a communication step, or the ramp its first derivative sets (fmi2SetRealInputDerivatives)").with_nominal(1e3) => Access::Real { get: |m| m.drive_now(), set: |m, v| m.set_drive(v) },
-    AMB_A_ACTIVE = 2: boolean_input("ambA.active", true, "AMB A's internal spring-damper on (false = AMB failure: only ambA.Fx, ambA.Fy act)") => field!(Boolean, params.amb[0].active),
+    AMB_A_ACTIVE = 2: boolean_input("ambA.active", true, "AMB A on: its spring-damper, or with amb.actuator = currents its actuator's force (false = AMB failure: only ambA.Fx, ambA.Fy act; the current loop keeps running)") => field!(Boolean, params.amb[0].active),
     AMB_A_FX = 3: real_input("ambA.Fx", "N", 0.0, "External force on the rotor at AMB A's station, x (added to the spring-damper's)") => field!(Real, amb_force[0][0]),
     AMB_A_FY = 4: real_input("ambA.Fy", "N", 0.0, "External force on the rotor at AMB A's station, y (added to the spring-damper's)") => field!(Real, amb_force[0][1]),
-    AMB_B_ACTIVE = 5: boolean_input("ambB.active", true, "AMB B's internal spring-damper on (false = AMB failure: only ambB.Fx, ambB.Fy act)") => field!(Boolean, params.amb[1].active),
+    AMB_B_ACTIVE = 5: boolean_input("ambB.active", true, "AMB B on: its spring-damper, or with amb.actuator = currents its actuator's force (false = AMB failure: only ambB.Fx, ambB.Fy act; the current loop keeps running)") => field!(Boolean, params.amb[1].active),
     AMB_B_FX = 6: real_input("ambB.Fx", "N", 0.0, "External force on the rotor at AMB B's station, x (added to the spring-damper's)") => field!(Real, amb_force[1][0]),
     AMB_B_FY = 7: real_input("ambB.Fy", "N", 0.0, "External force on the rotor at AMB B's station, y (added to the spring-damper's)") => field!(Real, amb_force[1][1]),
     // ---- outputs, per bearing
@@ -214,7 +244,7 @@ model_description::variable_table! {
     ENERGY_MOUNT_DAMPING = 52: output("energy.mountDamping", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_MOUNT_DAMPING, vr::BEARING_B_ENERGY_MOUNT_DAMPING], "Energy dissipated by both bearings' mount dampers so far") => Access::RealOf(|m| m.energy(quadrature::MOUNT_DAMPING + A) + m.energy(quadrature::MOUNT_DAMPING + B)),
     ENERGY_RACE_DRAG = 53: output("energy.raceDrag", BaseType::Real, Some("J"), &[vr::BEARING_A_ENERGY_RACE_DRAG, vr::BEARING_B_ENERGY_RACE_DRAG], "Energy dissipated by both bearings' race drag so far") => Access::RealOf(|m| m.energy(quadrature::RACE_DRAG + A) + m.energy(quadrature::RACE_DRAG + B)),
     ENERGY_AMB_DAMPING = 54: output("energy.ambDamping", BaseType::Real, Some("J"), &[vr::ENERGY_AMB_DAMPING], "Energy dissipated by both AMBs' dampers so far (while active; a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::AMB_DAMPING)),
-    ENERGY_AMB_INPUT = 55: output("energy.ambInput", BaseType::Real, Some("J"), &[vr::ENERGY_AMB_INPUT], "Work of both AMBs' external force inputs so far (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::EXTERNAL_WORK)),
+    ENERGY_AMB_INPUT = 55: output("energy.ambInput", BaseType::Real, Some("J"), &[vr::ENERGY_AMB_INPUT], "Work of both AMBs' external force inputs so far and, with amb.actuator = currents, of the actuators' forces (a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::EXTERNAL_WORK)),
     ENERGY_DRIVE = 56: output("energy.drive", BaseType::Real, Some("J"), &[vr::ENERGY_DRIVE], "Work of the drive torque so far (torque mode; 0 in speed mode; a continuous state in Model Exchange)") => Access::RealOf(|m| m.energy(quadrature::DRIVE_WORK)),
     BEARING_A_BACKWARD = 39: output("bearingA.backward", BaseType::Boolean, None, WHIRL_A, "Bearing A in contact and whirling backward (bearingA.whirlRatio < -0.01; its switches are located events)") => Access::BooleanOf(|m| m.bearing(A).backward),
     BEARING_B_BACKWARD = 49: output("bearingB.backward", BaseType::Boolean, None, WHIRL_B, "Bearing B in contact and whirling backward (bearingB.whirlRatio < -0.01; its switches are located events)") => Access::BooleanOf(|m| m.bearing(B).backward),
@@ -226,6 +256,74 @@ model_description::variable_table! {
     AMB_A_Y = 61: output("ambA.y", BaseType::Real, Some("m"), AXIS_Y, "The rotor's axis at AMB A's station, y: y - z_A betaX (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[0].z).position.y),
     AMB_B_X = 62: output("ambB.x", BaseType::Real, Some("m"), AXIS_X, "The rotor's axis at AMB B's station, x: x + z_B betaY (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[1].z).position.x),
     AMB_B_Y = 63: output("ambB.y", BaseType::Real, Some("m"), AXIS_Y, "The rotor's axis at AMB B's station, y: y - z_B betaX (the position sensor's reading)") => Access::RealOf(|m| state::station(&m.state(), m.params.amb[1].z).position.y),
+    // ---- the current-driven AMBs (docs/two-planes.md section 11): the current commands
+    // (ramps with their input derivatives), the saturation outputs
+    AMB_A_IX = 70: real_input("ambA.ix", "A", 0.0, "Current command i_ref of AMB A, x (amb.actuator = currents): clamped to the current limit, followed by the current loop; held over a step or the ramp its first derivative sets") => Access::Real { get: |m| m.current_command(A, 0), set: |m, v| m.set_current_command(A, 0, v) },
+    AMB_A_IY = 71: real_input("ambA.iy", "A", 0.0, "Current command i_ref of AMB A, y (as ambA.ix)") => Access::Real { get: |m| m.current_command(A, 1), set: |m, v| m.set_current_command(A, 1, v) },
+    AMB_B_IX = 72: real_input("ambB.ix", "A", 0.0, "Current command i_ref of AMB B, x (as ambA.ix)") => Access::Real { get: |m| m.current_command(B, 0), set: |m, v| m.set_current_command(B, 0, v) },
+    AMB_B_IY = 73: real_input("ambB.iy", "A", 0.0, "Current command i_ref of AMB B, y (as ambA.ix)") => Access::Real { get: |m| m.current_command(B, 1), set: |m, v| m.set_current_command(B, 1, v) },
+    AMB_A_SATURATED = 74: output("ambA.saturated", BaseType::Boolean, None, SATURATED_A, "AMB A's actuator at its current or slew limit on either axis (amb.actuator = currents; switched at located events)") => Access::BooleanOf(|m| m.saturated(A)),
+    AMB_B_SATURATED = 75: output("ambB.saturated", BaseType::Boolean, None, SATURATED_B, "AMB B's actuator at its current or slew limit on either axis (as ambA.saturated)") => Access::BooleanOf(|m| m.saturated(B)),
+    AMB_ACTUATOR = 250: enum_parameter(
+        "amb.actuator",
+        type_of::<AmbModel>(),
+        AmbModel::SpringDamper.code(),
+        "Both AMBs: springDamper = 1 (the ideal closed loop ambA.k, ambA.d), currents = 2 (bias-current actuators driven by ambA.ix, ambA.iy, ambB.ix, ambB.iy)",
+    ) => Access::Integer { get: |m| m.amb_model, set: |m, v| m.amb_model = v },
+    AMB_FORCE_LAW = 251: enum_parameter(
+        "amb.forceLaw",
+        type_of::<ForceLaw>(),
+        ForceLaw::Nonlinear.code(),
+        "Both actuators' force law: nonlinear = 1 (bias-current law), linearised = 2 (its tangent at the centre)",
+    ) => Access::Integer { get: |m| m.force_law, set: |m, v| m.force_law = v },
+    AMB_A_KA = 252: real_parameter(
+        "ambA.ka", Fixed, "N.m2/A2", ACTUATOR.force_constant, Some(0.0),
+        "Actuator constant ka of AMB A (> 0; half the planar amb.ka: ki = 100 N/A, ks = 4.1667e5 N/m)",
+    ) => field!(Real, params.amb[0].actuator.force_constant),
+    AMB_A_I0 = 253: real_parameter(
+        "ambA.i0", Fixed, "A", ACTUATOR.bias_current, Some(0.0),
+        "Bias current i0 of AMB A's actuator (> 0, < ambA.iMax)",
+    ) => field!(Real, params.amb[0].actuator.bias_current),
+    AMB_A_G0 = 254: real_parameter(
+        "ambA.g0", Fixed, "m", ACTUATOR.air_gap, Some(0.0),
+        "Nominal air gap g0 of AMB A's actuator (> the largest auxiliary clearance plus its misalignment)",
+    ) => field!(Real, params.amb[0].actuator.air_gap),
+    AMB_A_IMAX = 255: real_parameter(
+        "ambA.iMax", Fixed, "A", ACTUATOR.max_current, Some(0.0),
+        "Coil current limit iMax of AMB A's actuator (> ambA.i0): |i| <= min(i0, iMax - i0)",
+    ) => field!(Real, params.amb[0].actuator.max_current),
+    AMB_A_BANDWIDTH = 256: real_parameter(
+        "ambA.bandwidth", Fixed, "rad/s", ACTUATOR.bandwidth, Some(0.0),
+        "Current-loop bandwidth omega_a of AMB A's amplifier (> 0)",
+    ) => field!(Real, params.amb[0].actuator.bandwidth),
+    AMB_A_SLEW_RATE = 257: real_parameter(
+        "ambA.slewRate", Fixed, "A/s", ACTUATOR.slew_rate, Some(0.0),
+        "Slew limit S = Umax / L of AMB A's amplifier (> 0)",
+    ) => field!(Real, params.amb[0].actuator.slew_rate),
+    AMB_B_KA = 262: real_parameter(
+        "ambB.ka", Fixed, "N.m2/A2", ACTUATOR.force_constant, Some(0.0),
+        "Actuator constant ka of AMB B (as ambA.ka)",
+    ) => field!(Real, params.amb[1].actuator.force_constant),
+    AMB_B_I0 = 263: real_parameter(
+        "ambB.i0", Fixed, "A", ACTUATOR.bias_current, Some(0.0),
+        "Bias current i0 of AMB B's actuator (as ambA.i0)",
+    ) => field!(Real, params.amb[1].actuator.bias_current),
+    AMB_B_G0 = 264: real_parameter(
+        "ambB.g0", Fixed, "m", ACTUATOR.air_gap, Some(0.0),
+        "Nominal air gap g0 of AMB B's actuator (as ambA.g0)",
+    ) => field!(Real, params.amb[1].actuator.air_gap),
+    AMB_B_IMAX = 265: real_parameter(
+        "ambB.iMax", Fixed, "A", ACTUATOR.max_current, Some(0.0),
+        "Coil current limit iMax of AMB B's actuator (as ambA.iMax)",
+    ) => field!(Real, params.amb[1].actuator.max_current),
+    AMB_B_BANDWIDTH = 266: real_parameter(
+        "ambB.bandwidth", Fixed, "rad/s", ACTUATOR.bandwidth, Some(0.0),
+        "Current-loop bandwidth omega_a of AMB B's amplifier (> 0)",
+    ) => field!(Real, params.amb[1].actuator.bandwidth),
+    AMB_B_SLEW_RATE = 267: real_parameter(
+        "ambB.slewRate", Fixed, "A/s", ACTUATOR.slew_rate, Some(0.0),
+        "Slew limit S of AMB B's amplifier (> 0)",
+    ) => field!(Real, params.amb[1].actuator.slew_rate),
     // ---- parameters
     ROTOR_M = 100: real_parameter(
         "rotor.m", Fixed, "kg", 3.36, Some(0.0),
@@ -492,6 +590,10 @@ model_description::variable_table! {
     BEARING_B_MOUNT_VY = 217: state("bearingB.mount.vy", "m/s", 0.26, "Velocity y of bearing B's centre (compliant mount; 0 for a fixed mount)").with_dependencies(&[vr::BEARING_B_MOUNT_VY]) => Access::Real { get: |m| m.state()[state::BEARING_STATES[1].vyb], set: |m, v| m.start[state::BEARING_STATES[1].vyb] = v },
     BEARING_B_RACE_OMEGA = 218: state("bearingB.race.omega", "rad/s", 857.0, "Spin omega_r of bearing B's inner race (rotating race; 0 for a fixed race)").with_dependencies(&[vr::BEARING_B_RACE_OMEGA]) => Access::Real { get: |m| m.state()[state::BEARING_STATES[1].omega_r], set: |m, v| m.start[state::BEARING_STATES[1].omega_r] = v },
     ROTOR_OMEGA = 219: state("rotor.Omega", "rad/s", 857.0, "Spin speed Omega: a state in torque mode (drive.mode = torque); not used in speed mode, where drive.Omega is the spin").with_dependencies(&[vr::ROTOR_OMEGA]) => Access::Real { get: |m| m.state()[state::OMEGA], set: |m, v| m.start[state::OMEGA] = v },
+    AMB_A_CURRENT_X = 220: state("ambA.currentX", "A", 1.0, "Control current i of AMB A's actuator, x (amb.actuator = currents; 0 with the spring-damper)").with_dependencies(&[vr::AMB_A_CURRENT_X]) => Access::Real { get: |m| m.state()[state::CURRENTS[0][0]], set: |m, v| m.start[state::CURRENTS[0][0]] = v },
+    AMB_A_CURRENT_Y = 221: state("ambA.currentY", "A", 1.0, "Control current i of AMB A's actuator, y (as ambA.currentX)").with_dependencies(&[vr::AMB_A_CURRENT_Y]) => Access::Real { get: |m| m.state()[state::CURRENTS[0][1]], set: |m, v| m.start[state::CURRENTS[0][1]] = v },
+    AMB_B_CURRENT_X = 222: state("ambB.currentX", "A", 1.0, "Control current i of AMB B's actuator, x (as ambA.currentX)").with_dependencies(&[vr::AMB_B_CURRENT_X]) => Access::Real { get: |m| m.state()[state::CURRENTS[1][0]], set: |m, v| m.start[state::CURRENTS[1][0]] = v },
+    AMB_B_CURRENT_Y = 223: state("ambB.currentY", "A", 1.0, "Control current i of AMB B's actuator, y (as ambA.currentX)").with_dependencies(&[vr::AMB_B_CURRENT_Y]) => Access::Real { get: |m| m.state()[state::CURRENTS[1][1]], set: |m, v| m.start[state::CURRENTS[1][1]] = v },
     // ---- Model Exchange: the state derivatives (the right-hand side at the current point, in
     // the current mode), the physics states in state order, then the energies in the order of
     // the quadratures (docs/two-planes.md section 8)
@@ -515,6 +617,10 @@ model_description::variable_table! {
     DER_BEARING_B_MOUNT_VY = 317: derivative("der(bearingB.mount.vy)", "m/s2", "Time derivative of bearingB.mount.vy") => Access::RealOf(|m| m.derivative(state::BEARING_STATES[1].vyb)),
     DER_BEARING_B_RACE_OMEGA = 318: derivative("der(bearingB.race.omega)", "rad/s2", "Time derivative of bearingB.race.omega") => Access::RealOf(|m| m.derivative(state::BEARING_STATES[1].omega_r)),
     DER_ROTOR_OMEGA = 319: derivative("der(rotor.Omega)", "rad/s2", "Time derivative of rotor.Omega") => Access::RealOf(|m| m.derivative(state::OMEGA)),
+    DER_AMB_A_CURRENT_X = 331: derivative("der(ambA.currentX)", "A/s", "Time derivative of ambA.currentX") => Access::RealOf(|m| m.derivative(state::CURRENTS[0][0])),
+    DER_AMB_A_CURRENT_Y = 332: derivative("der(ambA.currentY)", "A/s", "Time derivative of ambA.currentY") => Access::RealOf(|m| m.derivative(state::CURRENTS[0][1])),
+    DER_AMB_B_CURRENT_X = 333: derivative("der(ambB.currentX)", "A/s", "Time derivative of ambB.currentX") => Access::RealOf(|m| m.derivative(state::CURRENTS[1][0])),
+    DER_AMB_B_CURRENT_Y = 334: derivative("der(ambB.currentY)", "A/s", "Time derivative of ambB.currentY") => Access::RealOf(|m| m.derivative(state::CURRENTS[1][1])),
     DER_BEARING_A_ENERGY_FRICTION = 320: derivative("der(bearingA.energy.friction)", "W", "Time derivative of bearingA.energy.friction (its dissipation rate)") => Access::RealOf(|m| m.derivative(FIRST_ENERGY + quadrature::FRICTION_HEAT + A)),
     DER_BEARING_B_ENERGY_FRICTION = 321: derivative("der(bearingB.energy.friction)", "W", "Time derivative of bearingB.energy.friction (its dissipation rate)") => Access::RealOf(|m| m.derivative(FIRST_ENERGY + quadrature::FRICTION_HEAT + B)),
     DER_BEARING_A_ENERGY_CONTACT_DAMPING = 322: derivative("der(bearingA.energy.contactDamping)", "W", "Time derivative of bearingA.energy.contactDamping (its dissipation rate)") => Access::RealOf(|m| m.derivative(FIRST_ENERGY + quadrature::CONTACT_DAMPING + A)),
@@ -579,6 +685,38 @@ pub const EVENT_INDICATORS: &[fmi3::EventIndicator] = &[
     fmi3::EventIndicator {
         name: "eventIndicator.bearingB.whirl",
         description: "as eventIndicator.bearingA.whirl for bearing B",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambA.x.command",
+        description: "amb.actuator = currents: AMB A's x command clamp, the command's distance to the current limit while free, its excess beyond it while clamped (mode-signed; the clamp switches at the root); +1 otherwise",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambA.x.slew",
+        description: "amb.actuator = currents: AMB A's x slew clamp, the demanded current rate's distance to the slew limit while free, its excess beyond it while clamped (mode-signed); +1 otherwise",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambA.y.command",
+        description: "as eventIndicator.ambA.x.command for AMB A, y",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambA.y.slew",
+        description: "as eventIndicator.ambA.x.slew for AMB A, y",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambB.x.command",
+        description: "as eventIndicator.ambA.x.command for AMB B, x",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambB.x.slew",
+        description: "as eventIndicator.ambA.x.slew for AMB B, x",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambB.y.command",
+        description: "as eventIndicator.ambA.x.command for AMB B, y",
+    },
+    fmi3::EventIndicator {
+        name: "eventIndicator.ambB.y.slew",
+        description: "as eventIndicator.ambA.x.slew for AMB B, y",
     },
 ];
 

@@ -1,6 +1,7 @@
 //! The two-plane rotor's parameters and their defaults (docs/two-planes.md section 3), and the
 //! check that rejects impossible values by their FMU variable names.
 
+use rotor_aux_bearing::model::actuator::{self, Actuator, AmbModel, Field};
 use rotor_aux_bearing::model::{BearingParameters, DriveMode, FrictionModel};
 
 /// One active magnetic bearing: its station on the rotor axis and its spring–damper, the same
@@ -16,7 +17,20 @@ pub struct Amb {
     /// `ambA.active` / `ambB.active`: the spring–damper acts (false: the AMB has failed; its
     /// external force input still acts, as in the planar model).
     pub active: bool,
+    /// `ambA.ka`, `ambA.i0`, … (`ambB.*`) and `amb.forceLaw`: the current-driven actuator of
+    /// each axis (the planar component `rotor_aux_bearing::model::actuator`), acting instead
+    /// of the spring–damper when [`Parameters::amb_model`] is `Currents` (docs/two-planes.md
+    /// section 11).
+    pub actuator: Actuator,
 }
+
+/// The actuator defaults per AMB (docs/two-planes.md section 11, MODEL.md section 10): the
+/// planar `actuator::PLANAR` with half its k_a, so that each AMB has half the planar k_i and
+/// k_s (100 N/A, 4.1667e5 N/m; 250 N at the current limit, centred).
+pub const ACTUATOR: Actuator = Actuator {
+    force_constant: 3.6e-6,
+    ..actuator::PLANAR
+};
 
 /// One auxiliary (touchdown) bearing: where it sits on the axis, and the bearing itself, the
 /// planar model's per-bearing component ([`BearingParameters`]: clearance, contact law and
@@ -60,6 +74,9 @@ pub struct Parameters {
     /// `drive.mode`: the spin prescribed (speed) or a state driven by `drive.torque` and the
     /// friction torques (torque; docs/two-planes.md section 2).
     pub drive_mode: DriveMode,
+    /// `amb.actuator`: both AMBs are spring–dampers or current-driven actuators
+    /// (docs/two-planes.md section 11).
+    pub amb_model: AmbModel,
 }
 
 impl Default for Parameters {
@@ -91,6 +108,7 @@ impl Default for Parameters {
                     stiffness: 1.2335e6,
                     damping: 50.0,
                     active: true,
+                    actuator: ACTUATOR,
                 },
                 Amb {
                     // *Assumed*, as AMB A.
@@ -98,6 +116,7 @@ impl Default for Parameters {
                     stiffness: 1.2335e6,
                     damping: 50.0,
                     active: true,
+                    actuator: ACTUATOR,
                 },
             ],
             // Each bearing is one SKF 6004 with the planar model's defaults (its variable
@@ -119,6 +138,8 @@ impl Default for Parameters {
             gravity: 0.0,
             // The planar model's default.
             drive_mode: DriveMode::Speed,
+            // The paper's ideal closed loop.
+            amb_model: AmbModel::SpringDamper,
         }
     }
 }
@@ -134,6 +155,8 @@ pub enum Problem {
     Negative,
     /// The station coincides with that of the named variable.
     SameStationAs(&'static str),
+    /// An actuator parameter refused by `Actuator::validate`, with its reason.
+    Actuator(&'static str),
 }
 
 /// A parameter with an impossible value.
@@ -155,6 +178,7 @@ impl std::fmt::Display for ParameterError {
             Problem::SameStationAs(other) => {
                 write!(f, "the same station as {other}: the two planes must differ")
             }
+            Problem::Actuator(reason) => write!(f, "{reason}"),
         }
     }
 }
@@ -166,6 +190,32 @@ const AMB_NAMES: [[&str; 3]; 2] = [
     ["ambA.z", "ambA.k", "ambA.d"],
     ["ambB.z", "ambB.k", "ambB.d"],
 ];
+/// The variable names of AMB j's actuator parameters, in the order of `actuator::Field`
+/// (each ends with its `Field::suffix`, a unit test checks).
+pub(crate) const ACTUATOR_NAMES: [[&str; 6]; 2] = [
+    [
+        "ambA.ka",
+        "ambA.i0",
+        "ambA.g0",
+        "ambA.iMax",
+        "ambA.bandwidth",
+        "ambA.slewRate",
+    ],
+    [
+        "ambB.ka",
+        "ambB.i0",
+        "ambB.g0",
+        "ambB.iMax",
+        "ambB.bandwidth",
+        "ambB.slewRate",
+    ],
+];
+
+/// The FMU variable name of AMB `j`'s actuator parameter `field`.
+pub(crate) fn actuator_name(j: usize, field: Field) -> &'static str {
+    ACTUATOR_NAMES[j][field as usize]
+}
+
 /// The variable names of bearing k's fields (INTERFACE.md, "The two-plane FMU"), in the order
 /// of [`BearingNames`]'s fields.
 const BEARING_NAMES: [BearingNames; 2] = [
@@ -308,7 +358,37 @@ impl Parameters {
                 problem: Problem::SameStationAs(BEARING_NAMES[A].z),
             });
         }
+        if self.amb_model == AmbModel::Currents {
+            let floor = self.gap_floor();
+            for (j, amb) in self.amb.iter().enumerate() {
+                amb.actuator
+                    .validate(floor)
+                    .map_err(|refusal| ParameterError {
+                        name: actuator_name(j, refusal.field),
+                        value: refusal.value,
+                        problem: Problem::Actuator(refusal.reason),
+                    })?;
+            }
+        }
         Ok(())
+    }
+
+    /// The air gap's floor of `Actuator::validate`: the largest auxiliary-bearing clearance
+    /// plus its misalignment's magnitude (the rotor must meet an auxiliary bearing before a
+    /// magnet; MODEL.md section 10).
+    pub fn gap_floor(&self) -> f64 {
+        self.bearing
+            .iter()
+            .map(|b| {
+                let [xs, ys] = b.params.misalignment;
+                b.params.clearance + xs.hypot(ys)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The AMBs are current-driven actuators (`amb.actuator = currents`).
+    pub fn currents(&self) -> bool {
+        self.amb_model == AmbModel::Currents
     }
 
     /// Σ k_j over the active AMBs (N/m): the cylindrical stiffness.
@@ -326,9 +406,11 @@ impl Parameters {
         self.active_ambs().map(|a| a.damping * a.z * a.z).sum()
     }
 
-    /// The AMBs whose spring–damper acts.
+    /// The AMBs whose spring–damper acts: the active ones, with `amb.actuator =
+    /// springDamper` (none with current-driven actuators).
     pub fn active_ambs(&self) -> impl Iterator<Item = &Amb> {
-        self.amb.iter().filter(|a| a.active)
+        let springs = !self.currents();
+        self.amb.iter().filter(move |a| springs && a.active)
     }
 }
 

@@ -3,12 +3,16 @@
 //! has no events (M = 0) and no quadratures (Q = 0); [`crate::contacts`] adds the bearings.
 
 use nalgebra::Vector2;
+use rotor_aux_bearing::model::actuator::Mode;
+use rotor_aux_bearing::model::Ramp;
 use rotor_aux_bearing::solver::HybridSystem;
 
-use crate::forces::{amb_force, couple_unbalance_moment, unbalance_force, Resultant, StationForce};
+use crate::forces::{
+    actuator_force, amb_force, couple_unbalance_moment, unbalance_force, Resultant, StationForce,
+};
 use crate::parameters::{ParameterError, Parameters};
 use crate::state::{
-    station, State, BETA_X, BETA_Y, N, OMEGA, ROTOR_STATES, THETA, VX, VY, W_X, W_Y, X, Y,
+    station, State, BETA_X, BETA_Y, CURRENTS, N, OMEGA, ROTOR_STATES, THETA, VX, VY, W_X, W_Y, X, Y,
 };
 use rotor_aux_bearing::solver::IndexSet;
 
@@ -38,14 +42,18 @@ impl SpeedRamp {
     }
 }
 
-/// The inputs: the drive speed (speed mode), the drive torque (torque mode) and each AMB's
-/// external force (`ambA.Fx`, `ambA.Fy`, `ambB.*`).
+/// The inputs: the drive speed (speed mode), the drive torque (torque mode), each AMB's
+/// external force (`ambA.Fx`, `ambA.Fy`, `ambB.*`) and its current commands (`ambA.ix`,
+/// `ambA.iy`, `ambB.*`: ramps, the planar `Ramp`, so that their slope enters the actuator's
+/// event functions; docs/two-planes.md section 11).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inputs {
     pub drive: SpeedRamp,
     /// `drive.torque`: T on the spin in torque mode (N m).
     pub drive_torque: f64,
     pub amb_force: [Vector2<f64>; 2],
+    /// `amb_current[amb][axis]`: the current command i_ref (A) of AMB A, B, axis x, y.
+    pub amb_current: [[Ramp; 2]; 2],
 }
 
 impl Default for Inputs {
@@ -54,6 +62,7 @@ impl Default for Inputs {
             drive: SpeedRamp::constant(857.0),
             drive_torque: 0.0,
             amb_force: [Vector2::zeros(); 2],
+            amb_current: [[Ramp::default(); 2]; 2],
         }
     }
 }
@@ -64,13 +73,41 @@ impl Default for Inputs {
 pub struct TwoPlaneRotor {
     params: Parameters,
     pub inputs: Inputs,
+    /// The current-driven actuators' modes, `amb_modes[amb][axis]` (docs/two-planes.md
+    /// section 11; all free with the spring–damper).
+    pub amb_modes: [[Mode; 2]; 2],
 }
 
 impl TwoPlaneRotor {
     /// The rotor with validated parameters.
     pub fn new(params: Parameters, inputs: Inputs) -> Result<Self, ParameterError> {
         params.validate()?;
-        Ok(TwoPlaneRotor { params, inputs })
+        Ok(TwoPlaneRotor {
+            params,
+            inputs,
+            amb_modes: [[Mode::default(); 2]; 2],
+        })
+    }
+
+    /// The control currents of AMB `j` (x, y) at `y` (A).
+    pub fn currents(y: &State, j: usize) -> [f64; 2] {
+        CURRENTS[j].map(|i| y[i])
+    }
+
+    /// The rates of the control currents in their modes at (t, y) into `dydt`
+    /// (`Actuator::current_rate`; with the spring–damper they stay 0).
+    fn current_rates(&self, t: f64, y: &State, dydt: &mut State) {
+        if !self.params.currents() {
+            return;
+        }
+        for j in 0..2 {
+            let actuator = &self.params.amb[j].actuator;
+            for axis in 0..2 {
+                let i = CURRENTS[j][axis];
+                let command = self.inputs.amb_current[j][axis].at(t);
+                dydt[i] = actuator.current_rate(self.amb_modes[j][axis], y[i], command);
+            }
+        }
     }
 
     pub fn params(&self) -> &Parameters {
@@ -81,6 +118,14 @@ impl TwoPlaneRotor {
     #[inline]
     pub fn amb_forces(&self, y: &State) -> [StationForce; 2] {
         let p = &self.params;
+        if p.currents() {
+            let at = |j: usize| {
+                let input = self.inputs.amb_force[j];
+                let currents = Self::currents(y, j);
+                actuator_force(&p.amb[j], &station(y, p.amb[j].z), currents, input)
+            };
+            return [at(0), at(1)];
+        }
         let at = |j: usize| amb_force(&p.amb[j], &station(y, p.amb[j].z), self.inputs.amb_force[j]);
         // Written out rather than `[0, 1].map`, which is not inlined on the right-hand side's
         // path (its result then makes a round trip through memory).
@@ -142,14 +187,22 @@ impl TwoPlaneRotor {
             (moment.y + gyro_y) / p.transverse_inertia,
         );
         rigid_body_rates(y, accel, tilt_accel, omega, dydt);
+        self.current_rates(t, y, dydt);
     }
 
-    /// The AMBs' power at `y`: the dampers' dissipation Σ_j d_j |u'(z_j)|² (active AMBs) and the
-    /// external inputs' power Σ_j F_in,j · u'(z_j) (W).
+    /// The AMBs' power at `y`: the dampers' dissipation Σ_j d_j |u'(z_j)|² (active AMBs with
+    /// the spring–damper) and the external power: the force inputs' Σ_j F_in,j · u'(z_j), with
+    /// current-driven actuators their forces' too (docs/two-planes.md section 11) (W).
     pub fn amb_powers(&self, y: &State) -> (f64, f64) {
         let p = &self.params;
         let mut damping = 0.0;
         let mut external = 0.0;
+        if p.currents() {
+            for amb_force in self.amb_forces(y) {
+                external += amb_force.force.dot(&station(y, amb_force.z).velocity);
+            }
+            return (damping, external);
+        }
         for (amb, input) in p.amb.iter().zip(self.inputs.amb_force) {
             let v = station(y, amb.z).velocity;
             if amb.active {
@@ -211,7 +264,6 @@ impl TwoPlaneRotor {
         spin_torque: f64,
         dydt: &mut State,
     ) {
-        let _ = t;
         let p = &self.params;
         let (m, e, ip, it) = (
             p.mass,
@@ -250,6 +302,7 @@ impl TwoPlaneRotor {
         );
         rigid_body_rates(y, accel, axis_tilt_accel, omega, dydt);
         dydt[OMEGA] = omega_dot;
+        self.current_rates(t, y, dydt);
     }
 
     /// The rotor's energy in torque mode at `y` (J): the kinetic energy of the Lagrangian of

@@ -4,8 +4,9 @@
 use nalgebra::Vector2;
 
 /// Number of continuous states: the rotor's [`ROTOR_STATES`], each bearing's five
-/// ([`BEARING_STATES`]) and the spin [`OMEGA`].
-pub const N: usize = 20;
+/// ([`BEARING_STATES`]), the spin [`OMEGA`] and the AMBs' four control currents
+/// ([`CURRENTS`]).
+pub const N: usize = 24;
 
 /// The rotor's translation, tilt and phase: the states of every configuration.
 pub const ROTOR_STATES: usize = 9;
@@ -66,6 +67,11 @@ pub const BEARING_STATES: [BearingStates; 2] = [bearing_states(0), bearing_state
 /// mode"); zero and not evolving in speed mode, where the input `drive.Omega` is the spin.
 pub const OMEGA: usize = ROTOR_STATES + 10;
 
+/// `ambA.currentX`, `ambA.currentY`, `ambB.currentX`, `ambB.currentY`: the control current
+/// i_j of each AMB's axis x, y (A), `CURRENTS[amb][axis]`; states of the current-driven
+/// actuator (docs/two-planes.md section 11), zero and not evolving with the spring–damper.
+pub const CURRENTS: [[usize; 2]; 2] = [[OMEGA + 1, OMEGA + 2], [OMEGA + 3, OMEGA + 4]];
+
 impl BearingStates {
     /// The mount's displacement and velocity at `y`.
     pub fn mount(&self, y: &State) -> StationMotion {
@@ -103,6 +109,10 @@ pub const STATE_NAMES: [&str; N] = [
     "bearingB.mount.vy",
     "bearingB.race.omega",
     "rotor.Omega",
+    "ambA.currentX",
+    "ambA.currentY",
+    "ambB.currentX",
+    "ambB.currentY",
 ];
 
 /// Where the geometric axis is at one station and how fast it moves there.

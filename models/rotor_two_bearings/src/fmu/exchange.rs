@@ -119,8 +119,10 @@ impl ModelExchange for RotorTwoBearings {
         }
         // The stick-slip functions are signed by the mode already and +1 while inactive
         // (docs/two-planes.md section 6): they jump only at their own events.
+        // So are the actuators' clamp functions (docs/two-planes.md section 11).
         if let Some((s, _)) = self.event_functions_now() {
             z[event::SLIP..event::WHIRL].copy_from_slice(&s[event::SLIP..event::WHIRL]);
+            z[event::ACTUATOR..].copy_from_slice(&s[event::ACTUATOR..]);
         }
         // bearingA.backward = in contact and psi'/Omega < BACKWARD_WHIRL_RATIO: the raw
         // whirl ratio less the threshold while in contact (the outputs' whirl ratio of this
@@ -146,14 +148,17 @@ impl ModelExchange for RotorTwoBearings {
         let before = self.run.as_ref().expect("running").system.bearings;
         // Each switch can make another due (an onset that starts clamped, say); every event
         // function switches at most twice at one instant.
-        for _ in 0..2 * event::COUNT {
+        for _ in 0..2 * event::ACTUATOR {
             let (s, ds) = self.event_functions_now().expect("running");
-            let due = (0..event::COUNT).find(|&i| s[i] < 0.0 || (s[i] == 0.0 && ds[i] < 0.0));
+            let due = (0..event::ACTUATOR).find(|&i| s[i] < 0.0 || (s[i] == 0.0 && ds[i] < 0.0));
             let Some(index) = due else { break };
             let run = self.run.as_mut().expect("running");
             run.system.handle_event(p.t, &p.y, index);
         }
         let run = self.run.as_mut().expect("running");
+        // The actuators' modes from the point the importer stopped at, past the roots
+        // (`Actuator::mode_from`, docs/two-planes.md section 11).
+        run.system.refresh_actuators(p.t, &p.y);
         run.system.observe(p.t, &p.y);
         let counts = before.map(|b| b.contact_count);
         log_onsets(&run.system, counts, (p.t, p.t), log);

@@ -26,6 +26,7 @@ fn amb_force_at_its_station() {
         stiffness: 1e6,
         damping: 50.0,
         active: true,
+        actuator: crate::parameters::ACTUATOR,
     };
     let mut y: State = [0.0; crate::state::N];
     y[BETA_Y] = 1e-3;
@@ -40,6 +41,40 @@ fn amb_force_at_its_station() {
     };
     let input = Vector2::new(1.0, 2.0);
     assert_eq!(amb_force(&off, &station(&y, off.z), input).force, input);
+}
+
+/// A current-driven AMB (docs/two-planes.md section 11) pulls per axis with the planar
+/// `Actuator::force` at the axis's displacement at its own station (a tilt β_y moves x by
+/// z β_y, β_x moves y by −z β_x), plus its input; a failed one keeps only its input.
+#[test]
+fn actuator_force_at_its_station() {
+    let amb = Amb {
+        z: -0.1,
+        stiffness: 0.0,
+        damping: 0.0,
+        active: true,
+        actuator: crate::parameters::ACTUATOR,
+    };
+    let mut y: State = [0.0; crate::state::N];
+    (y[BETA_Y], y[BETA_X]) = (1e-3, 2e-3);
+    let at = station(&y, amb.z);
+    let input = Vector2::new(1.0, -2.0);
+    let f = actuator_force(&amb, &at, [0.5, -1.0], input);
+    let a = &amb.actuator;
+    let expected = Vector2::new(
+        a.force(-0.1 * 1e-3, 0.5) + 1.0,
+        a.force(0.1 * 2e-3, -1.0) - 2.0,
+    );
+    assert_eq!(f.z, -0.1);
+    assert!(
+        (f.force - expected).norm() < 1e-12 * expected.norm(),
+        "{f:?}"
+    );
+    let off = Amb {
+        active: false,
+        ..amb
+    };
+    assert_eq!(actuator_force(&off, &at, [0.5, -1.0], input).force, input);
 }
 
 /// The station kinematics: u(z) = (x + z β_y, y − z β_x), u'(z) likewise with the rates.
