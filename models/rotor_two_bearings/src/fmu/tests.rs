@@ -174,7 +174,8 @@ fn a_serialized_state_restores_the_outputs() {
 /// The outputs' declared dependencies (ModelStructure) hold: before initialization, in contact
 /// in both bearings with compliant mounts and rotating races, every input and state is
 /// perturbed in turn (a Real by 1e-7 relative plus 1e-10, a Boolean toggled), and every
-/// output that changes must list it. Three set-ups: the regularised law in speed and in torque
+/// output that changes must list it. Five set-ups (the last two with current-driven AMBs,
+/// docs/two-planes.md section 11): the regularised law in speed and in torque
 /// mode (moving, both bearings slipping), and the stick-slip law at rest with Omega = 0 (both
 /// contacts sticking: the sticking force depends on every force). A changed output is any
 /// change of its value's bits. The test is live: bearingA.x changes with bearingA.mount.x,
@@ -182,6 +183,7 @@ fn a_serialized_state_restores_the_outputs() {
 #[test]
 fn outputs_depend_on_what_they_declare() {
     use model_description::{BaseType, Causality, Dependencies};
+    use rotor_aux_bearing::model::actuator::AmbModel;
     use rotor_aux_bearing::model::{DriveMode, FrictionModel, Mount, RaceModel};
     let c = 3e-4;
     let moving = [
@@ -218,10 +220,63 @@ fn outputs_depend_on_what_they_declare() {
         (vr::AMB_A_FX, 1.0),
         (vr::AMB_B_FY, -2.0),
     ];
+    // The current-driven AMBs (docs/two-planes.md section 11): currents and commands, AMB A's
+    // x command exactly at its limit (a perturbation clamps it: ambA.saturated changes).
+    let actuated = [
+        (vr::AMB_A_CURRENT_X, 2.4),
+        (vr::AMB_A_CURRENT_Y, -0.2),
+        (vr::AMB_B_CURRENT_X, 0.1),
+        (vr::AMB_B_CURRENT_Y, 0.3),
+        (vr::AMB_A_IX, 2.5),
+        (vr::AMB_A_IY, -0.5),
+        (vr::AMB_B_IX, 0.2),
+        (vr::AMB_B_IY, 0.6),
+    ];
+    let moving_actuated: Vec<_> = moving.iter().chain(&actuated).copied().collect();
+    // At rest, small currents (the contacts still stick).
+    let small = actuated.map(|(r, v)| {
+        (
+            r,
+            if r == vr::AMB_A_CURRENT_X {
+                0.01
+            } else {
+                0.1 * v
+            },
+        )
+    });
+    let resting_actuated: Vec<_> = resting.iter().chain(&small).copied().collect();
+    let (springs, currents) = (AmbModel::SpringDamper, AmbModel::Currents);
     let setups = [
-        (FrictionModel::Regularised, DriveMode::Speed, &moving[..]),
-        (FrictionModel::Regularised, DriveMode::Torque, &moving[..]),
-        (FrictionModel::StickSlip, DriveMode::Speed, &resting[..]),
+        (
+            FrictionModel::Regularised,
+            DriveMode::Speed,
+            springs,
+            &moving[..],
+        ),
+        (
+            FrictionModel::Regularised,
+            DriveMode::Torque,
+            springs,
+            &moving[..],
+        ),
+        (
+            FrictionModel::StickSlip,
+            DriveMode::Speed,
+            springs,
+            &resting[..],
+        ),
+        (
+            FrictionModel::Regularised,
+            DriveMode::Torque,
+            currents,
+            &moving_actuated[..],
+        ),
+        (
+            FrictionModel::StickSlip,
+            DriveMode::Speed,
+            currents,
+            &resting_actuated[..],
+        ),
     ];
     let outputs: Vec<_> = interface::VARIABLES
         .iter()
@@ -229,7 +284,7 @@ fn outputs_depend_on_what_they_declare() {
         .collect();
     let knowns: Vec<_> = interface::VARIABLES
         .iter()
-        .filter(|v| v.causality == Causality::Input || (200..220).contains(&v.value_reference))
+        .filter(|v| v.causality == Causality::Input || (200..224).contains(&v.value_reference))
         .collect();
     let read = |m: &RotorTwoBearings| -> Vec<u64> {
         outputs
@@ -243,8 +298,11 @@ fn outputs_depend_on_what_they_declare() {
     };
     let mut seen = Vec::new();
     let mut missing = Vec::new();
-    for (friction, drive, starts) in setups {
+    for (friction, drive, amb_model, starts) in setups {
         let mut model = RotorTwoBearings::new();
+        model
+            .set_integer(vr::AMB_ACTUATOR, amb_model.code())
+            .unwrap();
         for r in [vr::BEARING_A_MOUNT, vr::BEARING_B_MOUNT] {
             model.set_integer(r, Mount::Compliant.code()).unwrap();
         }
@@ -300,7 +358,7 @@ fn outputs_depend_on_what_they_declare() {
                 };
                 if !listed {
                     missing.push(format!(
-                        "{friction:?}/{drive:?}: {} on {}",
+                        "{friction:?}/{drive:?}/{amb_model:?}: {} on {}",
                         out.name, known.name
                     ));
                 }
@@ -314,6 +372,8 @@ fn outputs_depend_on_what_they_declare() {
         ("bearingB.friction", "ambA.Fx"),
         ("bearingA.whirlRatio", "rotor.Omega"),
         ("energy.mechanical", "rotor.theta"),
+        ("bearingB.friction", "ambA.currentX"),
+        ("ambA.saturated", "ambA.ix"),
     ] {
         assert!(seen.contains(&pair), "{pair:?} was not seen to change");
     }
@@ -359,4 +419,118 @@ fn outputs_before_initialization_see_every_parameter_set() {
     assert_eq!(model.get_real(vr::BEARING_A_N), 0.0);
     model.set_real(vr::BEARING_A_KH, 2.4e9).unwrap();
     assert!(linear(&model).abs() < 1e-14, "{}", linear(&model));
+}
+
+/// With the spring–damper (the default) the actuator adds nothing to a run
+/// (docs/two-planes.md section 11): the control currents are not evolving states (so they do
+/// not steer the step size), their derivatives are 0, the eight clamp functions are +1 with
+/// rate 0 (they never fire) and the modes stay free, so runs are those of before the
+/// actuator. In currents mode the currents evolve and their functions are live.
+#[test]
+fn the_spring_damper_leaves_the_actuator_idle() {
+    use crate::contacts::event;
+    use crate::state::CURRENTS;
+    use rotor_aux_bearing::model::actuator::AmbModel;
+    use rotor_aux_bearing::solver::HybridSystem;
+    for model_kind in [AmbModel::SpringDamper, AmbModel::Currents] {
+        let mut model = RotorTwoBearings::new();
+        model
+            .set_integer(vr::AMB_ACTUATOR, model_kind.code())
+            .unwrap();
+        model.set_real(vr::ROTOR_X, 1e-5).unwrap();
+        model.set_real(vr::AMB_A_IX, 3.0).unwrap();
+        model.set_real(vr::AMB_B_IY, -0.5).unwrap();
+        model.setup_experiment(0.0, None);
+        model.exit_initialization().unwrap();
+        for i in 0..20 {
+            assert_eq!(
+                model.do_step(i as f64 * 1e-5, 1e-5, &mut silent()),
+                StepResult::Ok
+            );
+        }
+        let run = model.run.as_ref().unwrap();
+        let p = model.point();
+        let evolving = run.system.evolving_states();
+        let (mut dydt, mut dqdt) = ([0.0; N], [0.0; quadrature::COUNT]);
+        run.system.derivatives(p.t, &p.y, &mut dydt, &mut dqdt);
+        let (mut s, mut ds) = ([0.0; event::COUNT], [0.0; event::COUNT]);
+        run.system
+            .event_functions(p.t, &p.y, &dydt, &mut s, &mut ds);
+        let springs = model_kind == AmbModel::SpringDamper;
+        for i in CURRENTS.into_iter().flatten() {
+            assert_eq!(evolving.contains(i), !springs, "{model_kind:?}: state {i}");
+            assert_eq!(
+                dydt[i] == 0.0,
+                springs || i == CURRENTS[0][1] || i == CURRENTS[1][0]
+            );
+            assert_eq!(
+                p.y[i] == 0.0,
+                springs || i == CURRENTS[0][1] || i == CURRENTS[1][0]
+            );
+        }
+        if springs {
+            assert!(s[event::ACTUATOR..].iter().all(|&v| v == 1.0));
+            assert!(ds[event::ACTUATOR..].iter().all(|&v| v == 0.0));
+            assert!(!model.saturated(0) && !model.saturated(1));
+        } else {
+            // ambA.ix = 3 A is beyond i_lim = 2.5 A: clamped; ambB.iy = -0.5 A slews first.
+            assert!(model.saturated(0));
+            assert!(s[event::ACTUATOR..].iter().all(|&v| v > 0.0), "{s:?}");
+        }
+    }
+}
+
+/// In currents mode the actuators' work goes into energy.ambInput and the balance closes
+/// (docs/two-planes.md section 11; row 27's balance with the actuator): torque mode, gravity,
+/// ramped commands that saturate (current and slew limits), 20 ms; the residual is below
+/// 1e-9 of the largest term, and energy.ambDamping stays 0 (no damper in currents mode).
+#[test]
+fn the_energy_balance_closes_with_the_actuators() {
+    use rotor_aux_bearing::model::actuator::AmbModel;
+    use rotor_aux_bearing::model::DriveMode;
+    let mut model = RotorTwoBearings::new();
+    model
+        .set_integer(vr::AMB_ACTUATOR, AmbModel::Currents.code())
+        .unwrap();
+    model
+        .set_integer(vr::DRIVE_MODE, DriveMode::Torque.code())
+        .unwrap();
+    model.set_real(vr::GRAVITY, 9.81).unwrap();
+    model.set_real(vr::DRIVE_TORQUE, 0.01).unwrap();
+    model.set_real(vr::SOLVER_RTOL, 1e-12).unwrap();
+    model.set_real(vr::AMB_A_IY, 0.3).unwrap();
+    model.set_real(vr::AMB_B_IY, 0.3).unwrap();
+    model.setup_experiment(0.0, None);
+    model.exit_initialization().unwrap();
+    model
+        .set_real_input_derivative(vr::AMB_A_IX, 1, 400.0)
+        .unwrap();
+    model
+        .set_real_input_derivative(vr::AMB_B_IX, 1, -300.0)
+        .unwrap();
+    let mut saturated = false;
+    for i in 0..200 {
+        assert_eq!(
+            model.do_step(i as f64 * 1e-4, 1e-4, &mut silent()),
+            StepResult::Ok
+        );
+        saturated |= model.saturated(0);
+    }
+    assert!(saturated, "AMB A's ramp reached its limit");
+    let input = model.get_real(vr::ENERGY_AMB_INPUT);
+    let (residual, largest) = {
+        let p = model.point();
+        let run = model.run.as_ref().unwrap();
+        let y = RotorTwoBearings::with_spin(&run.system, p.t, &p.y);
+        run.system
+            .energy_balance(p.t, &y, &p.q, run.energy_reference)
+    };
+    eprintln!("currents energy balance: residual {residual:e} J, largest {largest:e} J, ambInput {input:e} J");
+    assert_eq!(residual, model.get_real(vr::ENERGY_BALANCE_RESIDUAL));
+    assert!(input.abs() > 1e-6, "the actuators did work: {input}");
+    assert!(
+        residual.abs() < 1e-9 * largest,
+        "{residual:e} of {largest:e}"
+    );
+    assert_eq!(model.get_real(vr::ENERGY_AMB_DAMPING), 0.0);
 }

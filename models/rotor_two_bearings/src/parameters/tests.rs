@@ -147,3 +147,81 @@ fn bearings_default_to_the_planar_bearing() {
         assert_eq!(b.params, planar);
     }
 }
+
+/// The actuator defaults per AMB (docs/two-planes.md section 11; MODEL.md section 10's table):
+/// the planar ones with half k_a, so k_i = 4 k_a i0/g0² = 100 N/A and k_s = 4 k_a i0²/g0³ =
+/// 4.1667e5 N/m per AMB (1e-12 rel against the formula's digits 1e2, 4.16667e5 to 1e-5).
+#[test]
+fn actuator_defaults_are_half_the_planar() {
+    let a = Parameters::default().amb[A].actuator;
+    assert_eq!(a, Parameters::default().amb[B].actuator);
+    assert_eq!(a.force_constant, 0.5 * actuator::PLANAR.force_constant);
+    assert!(
+        (a.current_gain() / 100.0 - 1.0).abs() < 1e-12,
+        "{}",
+        a.current_gain()
+    );
+    assert!((a.negative_stiffness() / 4.1667e5 - 1.0).abs() < 1e-5);
+    assert_eq!(Parameters::default().amb_model, AmbModel::SpringDamper);
+}
+
+/// With `amb.actuator = currents` an impossible actuator parameter is refused through
+/// `Actuator::validate` by its variable's name (each name ends with the planar
+/// `Field::suffix`); the air gap must exceed the largest clearance plus its misalignment.
+/// With the spring–damper the actuator's parameters are not used and not checked.
+#[test]
+fn impossible_actuator_values_are_rejected_by_name() {
+    for (j, names) in ACTUATOR_NAMES.iter().enumerate() {
+        for (field, name) in [
+            Field::ForceConstant,
+            Field::BiasCurrent,
+            Field::AirGap,
+            Field::MaxCurrent,
+            Field::Bandwidth,
+            Field::SlewRate,
+        ]
+        .into_iter()
+        .zip(names)
+        {
+            assert!(name.ends_with(field.suffix()) && name.starts_with(["ambA.", "ambB."][j]));
+        }
+    }
+    type Spoil = fn(&mut Parameters);
+    #[rustfmt::skip]
+    let cases: [(Spoil, &str, f64); 6] = [
+        (|p| p.amb[A].actuator.force_constant = 0.0, "ambA.ka", 0.0),
+        (|p| p.amb[B].actuator.bias_current = 5.0, "ambB.i0", 5.0),
+        (|p| p.amb[A].actuator.slew_rate = f64::NAN, "ambA.slewRate", f64::NAN),
+        (|p| p.amb[B].actuator.air_gap = 3.0e-4, "ambB.g0", 3.0e-4),
+        // Bearing B's clearance 3e-4 plus its misalignment 5e-5 x 1.2e-4 (1.3e-4): 4.3e-4.
+        (|p| {
+            p.bearing[B].params.misalignment = [5e-5, 1.2e-4];
+            p.amb[A].actuator.air_gap = 4.29e-4;
+        }, "ambA.g0", 4.29e-4),
+        (|p| p.amb[A].actuator.bandwidth = -1.0, "ambA.bandwidth", -1.0),
+    ];
+    for (spoil, name, value) in cases {
+        let mut p = Parameters::default();
+        spoil(&mut p);
+        assert_eq!(
+            p.validate(),
+            Ok(()),
+            "{name}: unchecked with the spring-damper"
+        );
+        p.amb_model = AmbModel::Currents;
+        let err = p.validate().expect_err(name);
+        assert_eq!(err.name, name, "{err}");
+        assert!(err.value.to_bits() == value.to_bits(), "{err}");
+        assert!(matches!(err.problem, Problem::Actuator(_)), "{err}");
+        assert!(
+            err.to_string().starts_with(&format!("parameter {name} = ")),
+            "{err}"
+        );
+    }
+    let mut p = Parameters::default();
+    p.bearing[B].params.misalignment = [5e-5, 1.2e-4];
+    assert!((p.gap_floor() - 4.3e-4).abs() < 1e-18, "{}", p.gap_floor());
+    p.amb_model = AmbModel::Currents;
+    p.amb[A].actuator.air_gap = 4.31e-4;
+    assert_eq!(p.validate(), Ok(()));
+}
