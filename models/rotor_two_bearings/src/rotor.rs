@@ -100,10 +100,9 @@ impl TwoPlaneRotor {
         if !self.params.currents() {
             return;
         }
-        for j in 0..2 {
+        for (j, indices) in CURRENTS.iter().enumerate() {
             let actuator = &self.params.amb[j].actuator;
-            for axis in 0..2 {
-                let i = CURRENTS[j][axis];
+            for (axis, &i) in indices.iter().enumerate() {
                 let command = self.inputs.amb_current[j][axis].at(t);
                 dydt[i] = actuator.current_rate(self.amb_modes[j][axis], y[i], command);
             }
