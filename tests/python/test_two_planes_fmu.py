@@ -177,3 +177,57 @@ def test_model_exchange_and_co_simulation_agree_on_a_drop(drop_runs):
         assert me[name][-1] == pytest.approx(cs[name][-1], rel=ENERGY_RTOL), name
     assert cs["energy.friction"][-1] == pytest.approx(
         cs["bearingA.energy.friction"][-1] + cs["bearingB.energy.friction"][-1], rel=1e-15)
+
+
+
+# Current-driven AMBs (docs/two-planes.md section 11): amb.actuator = currents, no controller,
+# current commands set from the start: AMB A's x command 10 A (it slews at S, then is clamped
+# to i_lim = 2.5 A), AMB B's y command -2 A (it slews, then follows the loop), AMB A's y 1 A
+# (free). The unstable actuators pull the rotor into both bearings.
+CURRENTS = {"amb.actuator": 2, "ambA.ix": 10.0, "ambB.iy": -2.0, "ambA.iy": 1.0}
+CURRENTS_STOP = 0.02
+CURRENTS_OUTPUTS = DROP_STATES + ["ambA.currentX", "ambA.currentY", "ambB.currentY",
+                                  "ambA.saturated", "ambB.saturated", "bearingA.count",
+                                  "bearingB.count", "energy.ambInput"]
+
+
+@pytest.fixture(scope="module")
+def currents_runs(two_planes_path):
+    common = dict(stop_time=CURRENTS_STOP, output_interval=1e-4, output=CURRENTS_OUTPUTS,
+                  start_values=CURRENTS)
+    cs = simulate_fmu(str(two_planes_path), fmi_type="CoSimulation", relative_tolerance=CS_RTOL,
+                      **common)
+    me = simulate_fmu(str(two_planes_path), fmi_type="ModelExchange", solver="CVode",
+                      relative_tolerance=ME_RTOL, **common)
+    return cs, me
+
+
+def test_model_exchange_and_co_simulation_agree_with_current_driven_ambs(currents_runs):
+    """The drop comparison's tolerances with the actuators (their clamp switches located by
+    the FMU's integrator in Co-Simulation, by CVode's root finding on the eight actuator
+    indicators in Model Exchange): the same onsets, positions and tilts to STATE_TOL of c and
+    c / arm, the control currents to STATE_TOL of i_lim, the same saturation on the grid, and
+    the actuators' work energy.ambInput to ENERGY_RTOL."""
+    cs, me = currents_runs
+    assert me["time"][-1] == pytest.approx(CURRENTS_STOP, abs=1e-12)
+    # The current limit: AMB A's x current ends at i_lim = min(i0, iMax - i0) = 2.5 A, held.
+    assert cs["ambA.currentX"][-1] == pytest.approx(2.5, rel=1e-9)
+    assert cs["ambA.saturated"][-1] and not cs["ambB.saturated"][-1]
+    assert cs["ambB.saturated"][0]  # slewing at the start, until (2 - S / omega_a) / S = 27 us
+    for name in ("bearingA.count", "bearingB.count"):
+        assert int(cs[name][-1]) >= 1, name
+        assert int(me[name][-1]) == int(cs[name][-1]), name
+    scale = {"rotor.x": C, "rotor.y": C, "rotor.betaX": C / ARM, "rotor.betaY": C / ARM,
+             "ambA.currentX": 2.5, "ambA.currentY": 2.5, "ambB.currentY": 2.5}
+    worst = {}
+    for name, s in scale.items():
+        on_grid = np.interp(cs["time"], me["time"], me[name])
+        worst[name] = float(np.max(np.abs(on_grid - cs[name])) / s)
+    print("two-plane currents ME vs CS, largest differences (of c, c/arm, i_lim):", worst)
+    for name, deviation in worst.items():
+        assert deviation < STATE_TOL, f"{name}: {deviation:.3e}"
+    for name in ("ambA.saturated", "ambB.saturated"):
+        on_grid = np.interp(cs["time"], me["time"], me[name].astype(float)) > 0.5
+        assert np.array_equal(on_grid[1:], cs[name][1:].astype(bool)), name
+    assert cs["energy.ambInput"][-1] != 0.0
+    assert me["energy.ambInput"][-1] == pytest.approx(cs["energy.ambInput"][-1], rel=ENERGY_RTOL)
