@@ -35,32 +35,36 @@ def test_the_archive_validates(two_planes_path):
                  "bearingB.energy.friction", "contact.law", "solver.rtol", "bearingA.slip",
                  "bearingB.whirlRatio", "energy.contactDamping", "der(rotor.wX)",
                  "bearingA.backward", "bearingB.backwardTime", "energy.mechanical",
-                 "energy.balanceResidual"]:
+                 "energy.balanceResidual", "amb.actuator", "amb.forceLaw", "ambA.ka",
+                 "ambB.slewRate", "ambA.ix", "ambB.iy", "ambA.saturated"]:
         assert name in names, name
-    # The continuous states (docs/two-planes.md section 8): the 20 of the physics (rotor, each
-    # bearing's mount and race, the spin) and the 11 energies (one per quadrature, in its
-    # order), each with its der(x); one event indicator per event function (five per bearing:
-    # gap, Hunt-Crossley clamp, slip, stick, whirl).
+    # The continuous states (docs/two-planes.md sections 8 and 11): the 24 of the physics
+    # (rotor, each bearing's mount and race, the spin, the AMBs' control currents) and the 11
+    # energies (one per quadrature, in its order), each with its der(x); one event indicator
+    # per event function (five per bearing: gap, Hunt-Crossley clamp, slip, stick, whirl; two
+    # per actuator axis: command and slew clamp).
     states = [d.variable.derivative.name for d in md.derivatives]
-    assert len(states) == 31, states
-    assert states[9:20] == [f"bearing{k}.{s}" for k in "AB"
+    assert len(states) == 35, states
+    assert states[9:24] == [f"bearing{k}.{s}" for k in "AB"
                             for s in ["mount.x", "mount.y", "mount.vx", "mount.vy",
-                                      "race.omega"]] + ["rotor.Omega"], states
-    assert states[20:] == [
+                                      "race.omega"]] + ["rotor.Omega"] + [
+        f"amb{k}.current{a}" for k in "AB" for a in "XY"], states
+    assert states[24:] == [
         "bearingA.energy.friction", "bearingB.energy.friction",
         "bearingA.energy.contactDamping", "bearingB.energy.contactDamping",
         "bearingA.energy.mountDamping", "bearingB.energy.mountDamping",
         "bearingA.energy.raceDrag", "bearingB.energy.raceDrag",
         "energy.ambDamping", "energy.ambInput", "energy.drive"], states
-    assert md.numberOfEventIndicators == 10
+    assert md.numberOfEventIndicators == 18
 
 
 def test_the_bearing_outputs_depend_on_their_mount(two_planes_path):
     """ModelStructure (docs/two-planes.md section 8): the offset of a bearing's station to its
     centre moves with a compliant mount, so bearingA.x lists bearingA.mount.x (and not
     bearingB's), the slip bearingA.race.omega and the spin rotor.Omega, bearingA.backward the
-    whirl's states; energy.mechanical every physics state, energy.balanceResidual the energies
-    too."""
+    whirl's states; energy.mechanical every physics state but the control currents (E has no
+    actuator term, docs/two-planes.md section 11), energy.balanceResidual the energies too;
+    ambA.saturated its commands and currents."""
     md = read_model_description(str(two_planes_path))
     deps = {o.variable.name: {d.name for d in (o.dependencies or [])} for o in md.outputs}
     assert {"rotor.x", "rotor.betaY", "bearingA.mount.x"} <= deps["bearingA.x"]
@@ -69,9 +73,12 @@ def test_the_bearing_outputs_depend_on_their_mount(two_planes_path):
     assert {"bearingA.race.omega", "rotor.Omega", "drive.Omega"} <= deps["bearingA.slip"]
     assert {"rotor.Omega", "bearingA.mount.vx"} <= deps["bearingA.backward"]
     states = {d.variable.derivative.name for d in md.derivatives}
-    physics = {s for s in states if "energy" not in s}
+    currents = {f"amb{k}.current{a}" for k in "AB" for a in "XY"}
+    physics = {s for s in states if "energy" not in s} - currents
     assert physics <= deps["energy.mechanical"]
-    assert states <= deps["energy.balanceResidual"]
+    assert not currents & deps["energy.mechanical"]
+    assert deps["ambA.saturated"] == {"ambA.ix", "ambA.iy", "ambA.currentX", "ambA.currentY"}
+    assert states - currents <= deps["energy.balanceResidual"]
 
 
 def test_the_default_experiment_runs_in_co_simulation(two_planes_path):
@@ -230,4 +237,53 @@ def test_model_exchange_and_co_simulation_agree_with_current_driven_ambs(current
         on_grid = np.interp(cs["time"], me["time"], me[name].astype(float)) > 0.5
         assert np.array_equal(on_grid[1:], cs[name][1:].astype(bool)), name
     assert cs["energy.ambInput"][-1] != 0.0
+    assert me["energy.ambInput"][-1] == pytest.approx(cs["energy.ambInput"][-1], rel=ENERGY_RTOL)
+
+
+# A command staircase (steps at the 1e-4 s output grid's points, so that Co-Simulation holds
+# each exactly and fmpy's Model Exchange stops at it as an input event, setting the input
+# outside event mode too): AMB A's x command 0, 2, 4, ... A every 2 ms (the first step slews
+# at S, from 4 A on it is clamped to i_lim = 2.5 A), AMB B's y command the same negated.
+STAIRS_STOP = 0.02
+
+
+def staircase(stop, step, period, names_signs):
+    """An fmpy input table: each column steps by sign * step every period (two rows at each
+    step's time: fmpy's input event)."""
+    times = np.arange(0.0, stop + period / 2, period)
+    rows = []
+    for k, t in enumerate(times):
+        for level in ([k - 1, k] if k > 0 else [0]):
+            rows.append((t, *[sign * step * level for _, sign in names_signs]))
+    dtype = [("time", np.float64)] + [(name, np.float64) for name, _ in names_signs]
+    return np.array(rows, dtype=dtype)
+
+
+def test_model_exchange_and_co_simulation_agree_on_a_command_staircase(two_planes_path):
+    """As the test above with the commands as fmpy inputs: positions and tilts to STATE_TOL of
+    c and c / arm, the currents to STATE_TOL of i_lim (measured before the Model Exchange
+    modes were kept out of continuous-time input changes: 1.9e-5 of i_lim, the modes
+    re-derived at a stale point)."""
+    commands = staircase(STAIRS_STOP, 2.0, 2e-3, [("ambA.ix", 1.0), ("ambB.iy", -1.0)])
+    common = dict(stop_time=STAIRS_STOP, output_interval=1e-4, output=CURRENTS_OUTPUTS,
+                  start_values={"amb.actuator": 2}, input=commands)
+    cs = simulate_fmu(str(two_planes_path), fmi_type="CoSimulation", relative_tolerance=CS_RTOL,
+                      **common)
+    me = simulate_fmu(str(two_planes_path), fmi_type="ModelExchange", solver="CVode",
+                      relative_tolerance=ME_RTOL, **common)
+    assert cs["ambA.saturated"].any() and not cs["ambA.saturated"].all()
+    assert cs["ambA.currentX"][-1] == pytest.approx(2.5, rel=1e-9)
+    assert cs["ambB.currentY"][-1] == pytest.approx(-2.5, rel=1e-9)
+    for name in ("bearingA.count", "bearingB.count"):
+        assert int(cs[name][-1]) >= 1, name
+        assert int(me[name][-1]) == int(cs[name][-1]), name
+    scale = {"rotor.x": C, "rotor.y": C, "rotor.betaX": C / ARM, "rotor.betaY": C / ARM,
+             "ambA.currentX": 2.5, "ambB.currentY": 2.5}
+    worst = {}
+    for name, s in scale.items():
+        on_grid = np.interp(cs["time"], me["time"], me[name])
+        worst[name] = float(np.max(np.abs(on_grid - cs[name])) / s)
+    print("two-plane command staircase ME vs CS, largest differences:", worst)
+    for name, deviation in worst.items():
+        assert deviation < STATE_TOL, f"{name}: {deviation:.3e}"
     assert me["energy.ambInput"][-1] == pytest.approx(cs["energy.ambInput"][-1], rel=ENERGY_RTOL)

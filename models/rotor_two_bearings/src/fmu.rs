@@ -515,13 +515,19 @@ impl RotorTwoBearings {
         let Point { t, y, .. } = self.point();
         let records = run.system.bearings;
         let modes = run.system.amb_modes();
+        let exchange = run.exchange.is_some();
         let mut system = self.system(&y)?;
         system.bearings = records;
         // A jump of Ω makes ψ'/Ω jump: the whirl directions the state now implies.
         system.refresh_whirl(t, &y);
-        // A command that jumped: the actuators' modes it now implies.
+        // A command that jumped: the actuators' modes it now implies. In Model Exchange the
+        // modes change in event mode only (new_discrete_states): an input is set in
+        // continuous-time mode before the importer sets the states of its time, so the
+        // point here may be another.
         system.set_amb_modes(modes);
-        system.refresh_actuators(t, &y);
+        if !exchange {
+            system.refresh_actuators(t, &y);
+        }
         let run = self.run.as_mut().expect("running");
         // E's jump (an AMB spring switched, a jump of the spin) moves the reference.
         let energy = |s: &TwoBearingSystem| s.energy(t, &Self::with_spin(s, t, &y));
