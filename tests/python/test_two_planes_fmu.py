@@ -135,23 +135,39 @@ ENERGY_RTOL = 3e-6
 C = 3e-4          # both clearances (m)
 ARM = 0.12        # the bearings' stations |z| (m)
 DROP_STATES = ["rotor.x", "rotor.y", "rotor.betaX", "rotor.betaY"]
+AXIS_SCALE = {"rotor.x": C, "rotor.y": C, "rotor.betaX": C / ARM, "rotor.betaY": C / ARM}
 DROP_OUTPUTS = DROP_STATES + ["bearingA.count", "bearingB.count", "bearingA.energy.friction",
                               "bearingB.energy.friction", "energy.friction"]
 
 
-@pytest.fixture(scope="module")
-def drop_runs(two_planes_path):
+def cs_and_me(path, **common):
     """fmpy Co-Simulation at solver.rtol 1e-10 (its events located by the FMU's integrator)
-    and fmpy Model Exchange with CVode at rtol 1e-9 (root finding on the ten event
-    indicators), on the same 1e-4 s output grid."""
-    common = dict(stop_time=DROP_STOP, output_interval=1e-4, output=DROP_OUTPUTS,
-                  start_values=DROP)
+    and fmpy Model Exchange with CVode at rtol 1e-9 (root finding on the event indicators),
+    on the same 1e-4 s output grid."""
+    common = dict(output_interval=1e-4, **common)
     # fmi2SetupExperiment's tolerance tightens solver.rtol (docs/two-planes.md section 8)
-    cs = simulate_fmu(str(two_planes_path), fmi_type="CoSimulation", relative_tolerance=CS_RTOL,
-                      **common)
-    me = simulate_fmu(str(two_planes_path), fmi_type="ModelExchange", solver="CVode",
+    cs = simulate_fmu(str(path), fmi_type="CoSimulation", relative_tolerance=CS_RTOL, **common)
+    me = simulate_fmu(str(path), fmi_type="ModelExchange", solver="CVode",
                       relative_tolerance=ME_RTOL, **common)
     return cs, me
+
+
+def worst_differences(cs, me, scale):
+    """The largest |ME - CS| of each output on the CS grid (ME interpolated), over its scale."""
+    return {name: float(np.max(np.abs(np.interp(cs["time"], me["time"], me[name]) - cs[name]))
+                        / s) for name, s in scale.items()}
+
+
+def assert_same_onsets(cs, me, at_least):
+    for name in ("bearingA.count", "bearingB.count"):
+        assert int(cs[name][-1]) >= at_least, name
+        assert int(me[name][-1]) == int(cs[name][-1]), name
+
+
+@pytest.fixture(scope="module")
+def drop_runs(two_planes_path):
+    return cs_and_me(two_planes_path, stop_time=DROP_STOP, output=DROP_OUTPUTS,
+                     start_values=DROP)
 
 
 def test_model_exchange_and_co_simulation_agree_on_a_drop(drop_runs):
@@ -165,14 +181,8 @@ def test_model_exchange_and_co_simulation_agree_on_a_drop(drop_runs):
     CVode's global error at rtol 1e-9 after the impacts."""
     cs, me = drop_runs
     assert me["time"][-1] == pytest.approx(DROP_STOP, abs=1e-12)
-    for name in ("bearingA.count", "bearingB.count"):
-        assert int(cs[name][-1]) >= 2, name
-        assert int(me[name][-1]) == int(cs[name][-1]), name
-    scale = {"rotor.x": C, "rotor.y": C, "rotor.betaX": C / ARM, "rotor.betaY": C / ARM}
-    worst = {}
-    for name in DROP_STATES:
-        on_grid = np.interp(cs["time"], me["time"], me[name])
-        worst[name] = float(np.max(np.abs(on_grid - cs[name])) / scale[name])
+    assert_same_onsets(cs, me, 2)
+    worst = worst_differences(cs, me, AXIS_SCALE)
     print("two-plane ME vs CS, largest differences (of c, c/arm):", worst)
     for name, deviation in worst.items():
         assert deviation < STATE_TOL, f"{name}: {deviation:.3e}"
@@ -198,38 +208,24 @@ CURRENTS_OUTPUTS = DROP_STATES + ["ambA.currentX", "ambA.currentY", "ambB.curren
                                   "bearingB.count", "energy.ambInput"]
 
 
-@pytest.fixture(scope="module")
-def currents_runs(two_planes_path):
-    common = dict(stop_time=CURRENTS_STOP, output_interval=1e-4, output=CURRENTS_OUTPUTS,
-                  start_values=CURRENTS)
-    cs = simulate_fmu(str(two_planes_path), fmi_type="CoSimulation", relative_tolerance=CS_RTOL,
-                      **common)
-    me = simulate_fmu(str(two_planes_path), fmi_type="ModelExchange", solver="CVode",
-                      relative_tolerance=ME_RTOL, **common)
-    return cs, me
+CURRENTS_SCALE = {**AXIS_SCALE, "ambA.currentX": 2.5, "ambB.currentY": 2.5}
 
 
-def test_model_exchange_and_co_simulation_agree_with_current_driven_ambs(currents_runs):
+def test_model_exchange_and_co_simulation_agree_with_current_driven_ambs(two_planes_path):
     """The drop comparison's tolerances with the actuators (their clamp switches located by
     the FMU's integrator in Co-Simulation, by CVode's root finding on the eight actuator
     indicators in Model Exchange): the same onsets, positions and tilts to STATE_TOL of c and
     c / arm, the control currents to STATE_TOL of i_lim, the same saturation on the grid, and
     the actuators' work energy.ambInput to ENERGY_RTOL."""
-    cs, me = currents_runs
+    cs, me = cs_and_me(two_planes_path, stop_time=CURRENTS_STOP, output=CURRENTS_OUTPUTS,
+                       start_values=CURRENTS)
     assert me["time"][-1] == pytest.approx(CURRENTS_STOP, abs=1e-12)
     # The current limit: AMB A's x current ends at i_lim = min(i0, iMax - i0) = 2.5 A, held.
     assert cs["ambA.currentX"][-1] == pytest.approx(2.5, rel=1e-9)
     assert cs["ambA.saturated"][-1] and not cs["ambB.saturated"][-1]
     assert cs["ambB.saturated"][0]  # slewing at the start, until (2 - S / omega_a) / S = 27 us
-    for name in ("bearingA.count", "bearingB.count"):
-        assert int(cs[name][-1]) >= 1, name
-        assert int(me[name][-1]) == int(cs[name][-1]), name
-    scale = {"rotor.x": C, "rotor.y": C, "rotor.betaX": C / ARM, "rotor.betaY": C / ARM,
-             "ambA.currentX": 2.5, "ambA.currentY": 2.5, "ambB.currentY": 2.5}
-    worst = {}
-    for name, s in scale.items():
-        on_grid = np.interp(cs["time"], me["time"], me[name])
-        worst[name] = float(np.max(np.abs(on_grid - cs[name])) / s)
+    assert_same_onsets(cs, me, 1)
+    worst = worst_differences(cs, me, {**CURRENTS_SCALE, "ambA.currentY": 2.5})
     print("two-plane currents ME vs CS, largest differences (of c, c/arm, i_lim):", worst)
     for name, deviation in worst.items():
         assert deviation < STATE_TOL, f"{name}: {deviation:.3e}"
@@ -265,24 +261,13 @@ def test_model_exchange_and_co_simulation_agree_on_a_command_staircase(two_plane
     modes were kept out of continuous-time input changes: 1.9e-5 of i_lim, the modes
     re-derived at a stale point)."""
     commands = staircase(STAIRS_STOP, 2.0, 2e-3, [("ambA.ix", 1.0), ("ambB.iy", -1.0)])
-    common = dict(stop_time=STAIRS_STOP, output_interval=1e-4, output=CURRENTS_OUTPUTS,
-                  start_values={"amb.actuator": 2}, input=commands)
-    cs = simulate_fmu(str(two_planes_path), fmi_type="CoSimulation", relative_tolerance=CS_RTOL,
-                      **common)
-    me = simulate_fmu(str(two_planes_path), fmi_type="ModelExchange", solver="CVode",
-                      relative_tolerance=ME_RTOL, **common)
+    cs, me = cs_and_me(two_planes_path, stop_time=STAIRS_STOP, output=CURRENTS_OUTPUTS,
+                       start_values={"amb.actuator": 2}, input=commands)
     assert cs["ambA.saturated"].any() and not cs["ambA.saturated"].all()
     assert cs["ambA.currentX"][-1] == pytest.approx(2.5, rel=1e-9)
     assert cs["ambB.currentY"][-1] == pytest.approx(-2.5, rel=1e-9)
-    for name in ("bearingA.count", "bearingB.count"):
-        assert int(cs[name][-1]) >= 1, name
-        assert int(me[name][-1]) == int(cs[name][-1]), name
-    scale = {"rotor.x": C, "rotor.y": C, "rotor.betaX": C / ARM, "rotor.betaY": C / ARM,
-             "ambA.currentX": 2.5, "ambB.currentY": 2.5}
-    worst = {}
-    for name, s in scale.items():
-        on_grid = np.interp(cs["time"], me["time"], me[name])
-        worst[name] = float(np.max(np.abs(on_grid - cs[name])) / s)
+    assert_same_onsets(cs, me, 1)
+    worst = worst_differences(cs, me, CURRENTS_SCALE)
     print("two-plane command staircase ME vs CS, largest differences:", worst)
     for name, deviation in worst.items():
         assert deviation < STATE_TOL, f"{name}: {deviation:.3e}"
