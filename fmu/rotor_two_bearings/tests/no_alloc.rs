@@ -1,7 +1,8 @@
 //! The glue's no-allocation suite (`fmi_harness::suite::no_alloc`) on the RotorTwoBearings
-//! crate, linked as an rlib: `fmi2SetReal` of the six Real inputs, `fmi2DoStep` and the
-//! getters of every output allocate nothing over two drops with contacts in both bearings
-//! (the suites' touchdown with both AMBs on, and a drop with both AMBs off and gravity), with
+//! crate, linked as an rlib: `fmi2SetReal` of the ten Real inputs, `fmi2DoStep` and the
+//! getters of every output allocate nothing over three drops with contacts in both bearings
+//! (the suites' touchdown with both AMBs on, a drop with both AMBs off and gravity, and the
+//! current-driven AMBs' pull into the bearings, docs/two-planes.md section 11), with
 //! logging off and with logging on but logEvents disabled; with logEvents on the messages
 //! arrive.
 //!
@@ -28,6 +29,22 @@ const DROP: Scenario = Scenario {
     reals: &[(vr::GRAVITY, 9.81)],
     integers: &[],
     booleans: &[(vr::AMB_A_ACTIVE, false), (vr::AMB_B_ACTIVE, false)],
+};
+
+/// `amb.actuator = currents` without a controller in the drop above (gravity, from the
+/// centre), with weak actuators (k_a = 1e-9 N m²/A², forces below 0.1 N, so that the rotor
+/// bounces as in the drop): AMB A's x command 10 A (clamped to the current limit), AMB B's y
+/// command -2 A (it slews first), the actuators' states and clamp events running.
+const ACTUATED: Scenario = Scenario {
+    reals: &[
+        (vr::GRAVITY, 9.81),
+        (vr::AMB_A_KA, 1e-9),
+        (vr::AMB_B_KA, 1e-9),
+        (vr::AMB_A_IX, 10.0),
+        (vr::AMB_B_IY, -2.0),
+    ],
+    integers: &[(vr::AMB_ACTUATOR, 2)],
+    booleans: &[],
 };
 
 fn exports() -> Exports {
@@ -61,6 +78,11 @@ fn no_allocation_in_a_drop_with_logging_off() {
 #[test]
 fn no_allocation_in_a_drop_with_log_events_disabled() {
     check(&DROP, Logging::OnWithoutEvents);
+}
+
+#[test]
+fn no_allocation_with_current_driven_ambs() {
+    check(&ACTUATED, Logging::Off);
 }
 
 /// With logEvents on the drop's contact events arrive as messages, which allocate: the
