@@ -33,6 +33,8 @@ fn bad_choices_and_bearing_parameters_are_refused_naming_them() {
         (vr::RACE_MOTION, -1, "race.motion = -1"),
         (vr::CONTACT_FRICTION_MODEL, 9, "contact.frictionModel = 9"),
         (vr::DRIVE_MODE, 5, "drive.mode = 5"),
+        (vr::AMB_ACTUATOR, 3, "amb.actuator = 3"),
+        (vr::AMB_FORCE_LAW, 0, "amb.forceLaw = 0"),
     ];
     for (vr, code, name) in codes {
         let mut model = RotorTwoBearings::new();
@@ -533,4 +535,63 @@ fn the_energy_balance_closes_with_the_actuators() {
         "{residual:e} of {largest:e}"
     );
     assert_eq!(model.get_real(vr::ENERGY_AMB_DAMPING), 0.0);
+}
+
+/// With `amb.actuator = currents` an impossible actuator parameter is refused at
+/// initialization with the message of `Parameters::validate` naming it (docs/two-planes.md
+/// section 11): the air gap under the clearance (3e-4 m), the bias current at iMax.
+#[test]
+fn bad_actuator_parameters_are_refused_naming_them() {
+    use rotor_aux_bearing::model::actuator::AmbModel;
+    let cases = [
+        (
+            vr::AMB_A_G0,
+            2e-4,
+            "parameter ambA.g0 = 0.0002: must exceed the auxiliary clearance plus the misalignment",
+        ),
+        (
+            vr::AMB_B_I0,
+            5.0,
+            "parameter ambB.i0 = 5: must be below the coil current limit iMax",
+        ),
+    ];
+    for (vr, value, message) in cases {
+        let mut model = RotorTwoBearings::new();
+        model.set_real(vr, value).unwrap();
+        model.setup_experiment(0.0, None);
+        model.clone().exit_initialization().unwrap();
+        model
+            .set_integer(vr::AMB_ACTUATOR, AmbModel::Currents.code())
+            .unwrap();
+        assert_eq!(model.exit_initialization().unwrap_err(), message);
+    }
+}
+
+/// A command set between steps (a jump past its clamp's root, which would never fire)
+/// re-derives the actuator's mode at once with `Actuator::mode_from` (docs/two-planes.md
+/// section 11): 0 -> 2 A slews (ω_a 2 A > S), 2 -> 10 A clamps at i_lim, back to 0 A slews
+/// down; the mode changes before the next step.
+#[test]
+fn a_command_jump_between_steps_re_derives_the_mode() {
+    use rotor_aux_bearing::model::actuator::{AmbModel, Clamp};
+    let mut model = RotorTwoBearings::new();
+    model
+        .set_integer(vr::AMB_ACTUATOR, AmbModel::Currents.code())
+        .unwrap();
+    model.setup_experiment(0.0, None);
+    model.exit_initialization().unwrap();
+    let mode = |m: &RotorTwoBearings| m.run.as_ref().unwrap().system.amb_modes()[0][0];
+    assert!(!model.saturated(0));
+    model.set_real(vr::AMB_A_IX, 2.0).unwrap();
+    assert_eq!(mode(&model).slew, Clamp::Upper);
+    assert_eq!(model.do_step(0.0, 1e-3, &mut silent()), StepResult::Ok);
+    assert!(!model.saturated(0), "settled near 2 A");
+    model.set_real(vr::AMB_A_IX, 10.0).unwrap();
+    assert_eq!(mode(&model).command, Clamp::Upper);
+    assert_eq!(model.do_step(1e-3, 1e-3, &mut silent()), StepResult::Ok);
+    model.set_real(vr::AMB_A_IX, 0.0).unwrap();
+    assert_eq!(
+        (mode(&model).command, mode(&model).slew),
+        (Clamp::Free, Clamp::Lower)
+    );
 }
