@@ -273,6 +273,44 @@ impl Actuator {
         }
     }
 
+    /// The mode-independent indicators of the clamps (Model Exchange's event indicators,
+    /// continuous across a switch): i_lim − |i_ref| (the command is clamped while negative)
+    /// and S − |ω_a (clamp(i_ref, ±i_lim) − i)| (the current slews while negative).
+    pub fn indicators(&self, current: f64, command: f64) -> [f64; EVENTS] {
+        let limit = self.current_limit();
+        let held = command.clamp(-limit, limit);
+        [
+            limit - command.abs(),
+            self.slew_rate - (self.bandwidth * (held - current)).abs(),
+        ]
+    }
+
+    /// The mode after the event function `which` ([`COMMAND_EVENT`] or [`SLEW_EVENT`]) of
+    /// `mode` reached 0 (a located event): a free clamp engages on the side the value went
+    /// (the command's sign, or the demanded rate's), an engaged one frees. The other clamp
+    /// stays: at either switch the current's rate is continuous. (At the located point the
+    /// function is at or just past 0, where [`Actuator::mode_from`] could still read the old
+    /// side: a switch that did not switch would fire again at once.)
+    pub fn switched(&self, mode: Mode, which: usize, current: f64, command: f64) -> Mode {
+        let flip = |clamp: Clamp, side: f64| match clamp {
+            Clamp::Free if side >= 0.0 => Clamp::Upper,
+            Clamp::Free => Clamp::Lower,
+            Clamp::Upper | Clamp::Lower => Clamp::Free,
+        };
+        if which == COMMAND_EVENT {
+            Mode {
+                command: flip(mode.command, command),
+                ..mode
+            }
+        } else {
+            let (demand, _) = self.demanded_rate(mode, current, command, 0.0);
+            Mode {
+                slew: flip(mode.slew, demand),
+                ..mode
+            }
+        }
+    }
+
     /// The mode-signed event functions of `mode` ([`COMMAND_EVENT`], [`SLEW_EVENT`]) and their
     /// rates: each positive while its clamp holds and 0 where it ends, so the solver locates a
     /// switch as a sign change and the mode at the switch comes from [`Actuator::mode_from`].

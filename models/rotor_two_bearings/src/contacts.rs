@@ -8,7 +8,7 @@
 
 use nalgebra::Vector2;
 use rotor_aux_bearing::interface::nominal;
-use rotor_aux_bearing::model::actuator::{self, Clamp, Mode, COMMAND_EVENT};
+use rotor_aux_bearing::model::actuator::{self, Mode};
 use rotor_aux_bearing::model::contact::{
     along_motion, bearing_acceleration, contact_force, damping_event, elastic_energy, gap_event,
     mount_damping_rate, mount_energy, mount_force, normal_force_rate, race_acceleration,
@@ -269,9 +269,9 @@ impl TwoBearingSystem {
     }
 
     /// The actuator event `index` (≥ `event::ACTUATOR`) at (t, y): the clamp that fired
-    /// flips, free to the side of its value (the command, or the demanded rate), a clamp back
-    /// to free (a switch at the root itself, so that the event cannot fire again on the same
-    /// side; a clamp made due by it fires next, at the same instant).
+    /// switches (`Actuator::switched`: free to the side of its value, a clamp back to free, at
+    /// the root itself, so that it cannot stall; a clamp made due by it fires next, at the
+    /// same instant).
     fn switch_actuator(&mut self, t: f64, y: &State, index: usize) {
         let n = index - event::ACTUATOR;
         let (j, axis, clamp) = (n / 4, (n / 2) % 2, n % 2);
@@ -279,28 +279,27 @@ impl TwoBearingSystem {
         let current = y[CURRENTS[j][axis]];
         let actuator = self.params().amb[j].actuator;
         let mode = &mut self.rotor.amb_modes[j][axis];
-        let side = |value: f64| {
-            if value >= 0.0 {
-                Clamp::Upper
-            } else {
-                Clamp::Lower
+        *mode = actuator.switched(*mode, clamp, current, command);
+    }
+
+    /// The actuators' Model Exchange indicators at (t, y), `Actuator::indicators` per axis
+    /// in the order of the events (continuous across a switch; +1 with the spring–damper).
+    pub fn actuator_indicators(&self, t: f64, y: &State) -> [f64; event::COUNT - event::ACTUATOR] {
+        let mut z = [1.0; event::COUNT - event::ACTUATOR];
+        if self.params().currents() {
+            for j in 0..2 {
+                for axis in 0..2 {
+                    let command = self.rotor.inputs.amb_current[j][axis].at(t);
+                    let first = event::actuator(j, axis, 0) - event::ACTUATOR;
+                    z[first..first + actuator::EVENTS].copy_from_slice(
+                        &self.params().amb[j]
+                            .actuator
+                            .indicators(y[CURRENTS[j][axis]], command),
+                    );
+                }
             }
-        };
-        let flip = |c: Clamp, value: f64| match c {
-            Clamp::Free => side(value),
-            _ => Clamp::Free,
-        };
-        if clamp == COMMAND_EVENT {
-            mode.command = flip(mode.command, command);
-        } else {
-            // The demanded rate ω_a (i_ref,held − i) in the command's clamp.
-            let held = match mode.command {
-                Clamp::Free => command,
-                Clamp::Upper => actuator.current_limit(),
-                Clamp::Lower => -actuator.current_limit(),
-            };
-            mode.slew = flip(mode.slew, held - current);
         }
+        z
     }
 
     /// Bearing `k` whirls backward at (t, y): in contact (its mode) and ψ'/Ω below the planar

@@ -688,11 +688,11 @@ pub const EVENT_INDICATORS: &[fmi3::EventIndicator] = &[
     },
     fmi3::EventIndicator {
         name: "eventIndicator.ambA.x.command",
-        description: "amb.actuator = currents: AMB A's x command clamp, the command's distance to the current limit while free, its excess beyond it while clamped (mode-signed; the clamp switches at the root); +1 otherwise",
+        description: "amb.actuator = currents: i_lim - |ambA.ix|, AMB A's x command against the current limit (clamped while negative; the clamp switches at its roots); +1 otherwise",
     },
     fmi3::EventIndicator {
         name: "eventIndicator.ambA.x.slew",
-        description: "amb.actuator = currents: AMB A's x slew clamp, the demanded current rate's distance to the slew limit while free, its excess beyond it while clamped (mode-signed); +1 otherwise",
+        description: "amb.actuator = currents: S - |omega_a (clamp(ambA.ix, +-i_lim) - ambA.currentX)|, the demanded current rate against the slew limit (slewing while negative); +1 otherwise",
     },
     fmi3::EventIndicator {
         name: "eventIndicator.ambA.y.command",

@@ -119,11 +119,12 @@ impl ModelExchange for RotorTwoBearings {
         }
         // The stick-slip functions are signed by the mode already and +1 while inactive
         // (docs/two-planes.md section 6): they jump only at their own events.
-        // So are the actuators' clamp functions (docs/two-planes.md section 11).
         if let Some((s, _)) = self.event_functions_now() {
             z[event::SLIP..event::WHIRL].copy_from_slice(&s[event::SLIP..event::WHIRL]);
-            z[event::ACTUATOR..].copy_from_slice(&s[event::ACTUATOR..]);
         }
+        // The actuators' clamps: the planar indicators, continuous across a switch
+        // (docs/two-planes.md section 11).
+        z[event::ACTUATOR..].copy_from_slice(&run.system.actuator_indicators(p.t, &p.y));
         // bearingA.backward = in contact and psi'/Omega < BACKWARD_WHIRL_RATIO: the raw
         // whirl ratio less the threshold while in contact (the outputs' whirl ratio of this
         // point), +1 otherwise; it jumps only at an onset or loss.
