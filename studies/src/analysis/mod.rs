@@ -11,6 +11,7 @@ pub mod history;
 pub mod lyapunov;
 pub mod map;
 pub mod plot;
+pub mod recover;
 pub mod section;
 pub mod setup;
 pub mod store;

@@ -45,6 +45,7 @@ studies! {
     touchdown: Touchdown,
     drop: Drop,
     campbell: Campbell,
+    recover: Recover,
 }
 
 pub mod two_plane;
