@@ -12,8 +12,9 @@
 //!   rotor within `caught_radius` c of its steady orbit at every check sample of that window
 //!   ([`RecoverSpec::caught_radius`]; the steady orbit is the reference, not the bearing centre:
 //!   the unbalance orbit alone is 0.1 c or more for η > 0.70).
-//! - **Held**: touched down and not caught by the end of the watch: in backward whirl
-//!   (`whirl.backward` at the end), in a rub (in contact throughout the last window) or bouncing.
+//! - **Held** (not caught): touched down and not caught by the end of the watch: in backward
+//!   whirl (`whirl.backward` at the end), in a rub (in contact throughout the last window),
+//!   clear of the race for the last window but off the orbit, or bouncing.
 
 use std::collections::VecDeque;
 use std::sync::Mutex;
@@ -126,6 +127,9 @@ pub enum Held {
     Rub,
     /// In and out of contact.
     Bouncing,
+    /// Clear of the race for the last window but farther than the catch's radius from the
+    /// steady orbit: on another orbit (the current-driven AMB's saturated large orbit).
+    OffOrbit,
 }
 
 impl Outcome {
@@ -136,7 +140,8 @@ impl Outcome {
             Outcome::Held(Held::BackwardWhirl) => "held: backward whirl",
             Outcome::Held(Held::Rub) => "held: rub",
             Outcome::Held(Held::Bouncing) => "held: bouncing",
-            Outcome::Unsettled => "no touchdown, not back on the orbit",
+            Outcome::Held(Held::OffOrbit) => "not caught: clear of the race off the orbit",
+            Outcome::Unsettled => "no touchdown; not back on the orbit",
         }
     }
 
@@ -362,6 +367,8 @@ pub fn run_traced(
     let mut clean_since: Option<f64> = None;
     // the last check sample clear of the race or with a new onset: a rub after it
     let mut last_break = 0.0;
+    // the last check sample in contact or with a new onset
+    let mut last_contact = 0.0;
     let mut last_onsets = 0;
     let mut max_deviation: f64 = 0.0;
     let mut result = None;
@@ -433,7 +440,8 @@ pub fn run_traced(
             if t < t_pulse {
                 if o.contact_count > 0 {
                     return Err(format!(
-                        "the rotor touched down at t = {:.4} s before the pulse (settling)",
+                        "no levitated start: the rotor touched down at t = {:.4} s while settling \
+before the pulse",
                         o.impact_time
                     ));
                 }
@@ -444,6 +452,9 @@ pub fn run_traced(
                 let clean = !o.contact_active && onsets == last_onsets && d < spec.caught_radius;
                 if !o.contact_active || onsets != last_onsets {
                     last_break = t;
+                }
+                if o.contact_active || onsets != last_onsets {
+                    last_contact = t;
                 }
                 last_onsets = onsets;
                 if t >= t_end_pulse && clean {
@@ -469,6 +480,7 @@ pub fn run_traced(
         (0, None) => Outcome::Unsettled,
         _ if o.backward_whirl => Outcome::Held(Held::BackwardWhirl),
         _ if sim.time() - last_break >= window * (1.0 - 1e-12) => Outcome::Held(Held::Rub),
+        _ if sim.time() - last_contact >= window * (1.0 - 1e-12) => Outcome::Held(Held::OffOrbit),
         _ => Outcome::Held(Held::Bouncing),
     };
     Ok(Recovery {
@@ -557,6 +569,9 @@ where
     out
 }
 
+/// One force of a bisection: F (N), the outcome and the perturbed start's.
+pub type BisectRun = (f64, Outcome, Outcome);
+
 /// A bisection of the force between `lo` and `hi` (N) for the first change of the outcome
 /// class ([`Outcome::class`]): `steps` halvings of the bracket, each force run as is and with the
 /// start perturbed by `perturbation` relative. Returns every run (F, outcome, perturbed outcome)
@@ -568,7 +583,7 @@ pub fn bisect(
     (mut lo, mut hi): (f64, f64),
     steps: usize,
     perturbation: f64,
-) -> Result<(Vec<(f64, Outcome, Outcome)>, (f64, f64)), String> {
+) -> Result<(Vec<BisectRun>, (f64, f64)), String> {
     let mut runs = Vec::new();
     let mut at = |force: f64| -> Result<usize, String> {
         let one = |eps: f64| {

@@ -19,8 +19,8 @@ use rotor_studies::analysis::sweep::linspace;
 use super::{print_case, run_points, thread_pool, Figure, Out, Panels, Result, Study, Written};
 use crate::model_args::{Defaults, DriveArgs, ModelArgs};
 
-/// The default map: F from 200 to 3000 N (8 values) × η from 0.5 to 1.5 (11 values).
-const DEFAULT_MAP: &str = "200:3000:8,0.5:1.5:11";
+/// The default map: F from 100 to 1500 N (8 values) × η from 0.5 to 1.5 (11 values).
+const DEFAULT_MAP: &str = "100:1500:8,0.5:1.5:11";
 
 /// Recovery after a shock: levitated at speed on the AMB's steady orbit, an external force
 /// pulse F for τ with the AMB on (along --direction). Prints whether the rotor touches down,
@@ -65,7 +65,7 @@ pub struct Recover {
     /// Bisect the force between F1 and F2 (N) for the change of outcome, N halvings
     #[arg(long, value_name = "F1:F2:N", conflicts_with = "map")]
     pub bisect: Option<String>,
-    /// The map over F (N) and η, both AMB models [200:3000:8,0.5:1.5:11]
+    /// The map over F (N) and η, both AMB models [100:1500:8,0.5:1.5:11]
     #[arg(long, value_name = "F1:F2:NF,ETA1:ETA2:NETA", num_args = 0..=1, default_missing_value = DEFAULT_MAP)]
     pub map: Option<String>,
     /// Map: worker threads (default: every core)
@@ -76,7 +76,7 @@ pub struct Recover {
 /// One run and its perturbed twin, a bisection, or a map.
 pub enum Results {
     Single {
-        case: Case,
+        case: Box<Case>,
         run: Recovery,
         trace: Vec<TraceSample>,
     },
@@ -251,7 +251,11 @@ run twice (start perturbed by {}): {todo} points on {} threads",
                 self.perturbation
             );
         }
-        Ok(Results::Single { case, run, trace })
+        Ok(Results::Single {
+            case: Box::new(case),
+            run,
+            trace,
+        })
     }
 
     fn save(&self, r: &Results, out: &Path) -> Result<Vec<Written>> {
@@ -359,7 +363,7 @@ run twice (start perturbed by {}): {todo} points on {} threads",
                         bracket.0, bracket.1
                     ),
                     "F (N)",
-                    "outcome (0 no touchdown, 1 caught, 2 held)",
+                    "outcome (0 no touchdown, 1 caught, 2 not caught)",
                 )
                 .with(Series::dots(pts(false), plot::BLUE_).labelled("start"))
                 .with(Series::dots(pts(true), plot::RED_).labelled("perturbed"));
@@ -380,7 +384,7 @@ run twice (start perturbed by {}): {todo} points on {} threads",
 const CLASSES: [(&str, RGBColor); 4] = [
     ("no touchdown", RGBColor(205, 205, 205)),
     ("caught", plot::GREEN_),
-    ("held in contact", plot::RED_),
+    ("not caught (held in contact, or off the orbit)", plot::RED_),
     ("failed", RGBColor(0, 0, 0)),
 ];
 
