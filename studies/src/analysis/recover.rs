@@ -306,6 +306,16 @@ pub fn start(case: &Case) -> Result<(Case, [f64; 2], [f64; 2]), String> {
             let ki = case.params.actuator.current_gain();
             y[state::CURRENT_X] = ir[0] - k * orbit.centre[0] / ki;
             y[state::CURRENT_Y] = ir[1] - k * orbit.centre[1] / ki;
+            // the loop's own orbit within the current limit (else it saturates every period)
+            let limit = case.params.actuator.current_limit();
+            let needed = ir[0].hypot(ir[1]) + k * orbit.centre[0].hypot(orbit.centre[1]) / ki;
+            if needed >= limit {
+                return Err(format!(
+                    "at η = {:.4} the current loop's steady orbit needs {needed:.3} A, at least \
+i_lim = {limit} A: no levitated start",
+                    case.eta()
+                ));
+            }
             if (orbit.centre[0].hypot(orbit.centre[1]) + x[0].hypot(x[1])) >= case.params.clearance
             {
                 return Err(format!(
