@@ -131,9 +131,9 @@ fn spec(a: &Drop) -> DropSpec {
     }
 }
 
-/// `FROM:TO:N` of `--sweep`.
-fn parse_values(text: &str) -> Result<Vec<f64>> {
-    let bad = || format!("--sweep values {text:?}: expected FROM:TO:N, e.g. 0.05:0.3:11");
+/// `FROM:TO:N` of `--sweep` (the flag and what it is: `sweep values`), also of `recover --map`.
+pub(super) fn parse_values(flag: &str, text: &str) -> Result<Vec<f64>> {
+    let bad = || format!("--{flag} {text:?}: expected FROM:TO:N, e.g. 0.05:0.3:11");
     let parts: Vec<&str> = text.split(':').collect();
     let [from, to, n] = parts[..] else {
         return Err(bad());
@@ -190,7 +190,7 @@ impl Study for Drop {
                     elapsed,
                 })
             }
-            Some(v) => sweep(self, &case, &spec, &v[0], &parse_values(&v[1])?, out),
+            Some(v) => sweep(self, &case, &spec, &v[0], &parse_values("sweep values", &v[1])?, out),
         }
     }
 

@@ -14,8 +14,8 @@ use rotor_studies::analysis::recover::{
 };
 use rotor_studies::analysis::setup::{named, Case};
 use rotor_studies::analysis::store;
-use rotor_studies::analysis::sweep::linspace;
 
+use super::drop::parse_values;
 use super::{print_case, run_points, thread_pool, Figure, Out, Panels, Result, Study, Written};
 use crate::model_args::{Defaults, DriveArgs, ModelArgs};
 
@@ -62,9 +62,12 @@ pub struct Recover {
     /// The relative perturbation of the start of each run's twin
     #[arg(long, default_value_t = 1e-9, value_name = "1")]
     pub perturbation: f64,
-    /// Bisect the force between F1 and F2 (N) for the change of outcome, N halvings
-    #[arg(long, value_name = "F1:F2:N", conflicts_with = "map")]
+    /// Bisect the force between F1 and F2 (N) for the change of outcome
+    #[arg(long, value_name = "F1:F2", conflicts_with = "map")]
     pub bisect: Option<String>,
+    /// Bisection: halvings of the bracket
+    #[arg(long, default_value_t = 10, value_name = "N")]
+    pub halvings: usize,
     /// The map over F (N) and η, both AMB models [100:1500:8,0.5:1.5:11]
     #[arg(long, value_name = "F1:F2:NF,ETA1:ETA2:NETA", num_args = 0..=1, default_missing_value = DEFAULT_MAP)]
     pub map: Option<String>,
@@ -91,22 +94,18 @@ pub enum Results {
     },
 }
 
-/// `FROM:TO:N` of a flag.
-fn range(flag: &str, text: &str) -> Result<(f64, f64, usize)> {
-    let bad = || format!("--{flag} {text:?}: expected FROM:TO:N, e.g. 200:3000:8");
-    let parts: Vec<&str> = text.split(':').collect();
-    let [from, to, n] = parts[..] else {
-        return Err(bad());
-    };
-    let (from, to): (f64, f64) = (
-        from.trim().parse().map_err(|_| bad())?,
-        to.trim().parse().map_err(|_| bad())?,
+/// `F1:F2` of `--bisect`.
+fn bracket(text: &str) -> Result<(f64, f64)> {
+    let bad = || format!("--bisect {text:?}: expected F1:F2 with F1 < F2, e.g. 600:1000");
+    let (a, b) = text.split_once(':').ok_or_else(bad)?;
+    let (a, b): (f64, f64) = (
+        a.trim().parse().map_err(|_| bad())?,
+        b.trim().parse().map_err(|_| bad())?,
     );
-    let n: usize = n.trim().parse().map_err(|_| bad())?;
-    if !(from.is_finite() && to.is_finite() && from <= to && n >= 1) {
+    if !(a.is_finite() && b.is_finite() && a < b) {
         return Err(bad());
     }
-    Ok((from, to, n))
+    Ok((a, b))
 }
 
 impl Recover {
@@ -186,13 +185,17 @@ caught: no contact for {} periods within {} c of the steady orbit, watched {} pe
             let (f, e) = map
                 .split_once(',')
                 .ok_or_else(|| format!("--map {map:?}: expected F1:F2:NF,ETA1:ETA2:NETA"))?;
-            let (f1, f2, nf) = range("map", f)?;
-            let (e1, e2, ne) = range("map", e)?;
-            let (forces, etas) = (linspace(f1, f2, nf), linspace(e1, e2, ne));
+            let forces = parse_values("map forces", f)?;
+            let etas = parse_values("map η", e)?;
+            let (nf, ne) = (forces.len(), etas.len());
             let todo = 2 * nf * ne;
             println!(
-                "map: F {f1} … {f2} N ({nf}) × η {e1} … {e2} ({ne}), both AMB models, each point \
+                "map: F {} … {} N ({nf}) × η {} … {} ({ne}), both AMB models, each point \
 run twice (start perturbed by {}): {todo} points on {} threads",
+                forces[0],
+                forces[nf - 1],
+                etas[0],
+                etas[ne - 1],
                 self.perturbation,
                 rayon::current_num_threads()
             );
@@ -210,8 +213,13 @@ run twice (start perturbed by {}): {todo} points on {} threads",
             });
         }
         if let Some(b) = &self.bisect {
-            let (lo, hi, n) = range("bisect", b)?;
-            let (runs, bracket) = recover::bisect(&case, &spec, (lo, hi), n, self.perturbation)?;
+            let (runs, bracket) = recover::bisect(
+                &case,
+                &spec,
+                bracket(b)?,
+                self.halvings,
+                self.perturbation,
+            )?;
             for (f, a, b) in &runs {
                 let flip = if a.class() != b.class() {
                     format!(" (perturbed start: {})", b.label())
