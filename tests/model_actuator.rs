@@ -224,7 +224,8 @@ fn lagged_response(p: &Parameters, omega: f64, bandwidth: f64) -> (Complex<f64>,
 
 /// Row 31: the current loop closed around the linearised actuator reproduces row 2's unbalance
 /// response. The simulation, started on the periodic orbit of the lagged loop, stays on it
-/// (amplitude and phase 1e-7 relative after 20 periods, at the default ω_a and at ω_a = 1e6);
+/// (amplitude and phase 1e-7 relative after 20 periods, at ω_a = 1e5 and 1e6: at the default
+/// 9425 rad/s this loop with the paper's d1 is unstable, docs/actuator.md);
 /// the lagged response tends to the spring–damper's as ω_a grows, within 1e-5 relative at
 /// ω_a = 1e9 (the ideal amplifier of the row), whose simulation an explicit integrator cannot
 /// afford (steps of 3 ns).
@@ -243,7 +244,7 @@ fn row_31_current_loop_reproduces_the_unbalance_response() {
             1e-5,
             "ideal amplifier = row 2",
         );
-        for bandwidth in [p0.actuator.bandwidth, 1e6] {
+        for bandwidth in [1e5, 1e6] {
             let mut p = p0;
             p.actuator.bandwidth = bandwidth;
             let (x, i) = lagged_response(&p, omega, bandwidth);
