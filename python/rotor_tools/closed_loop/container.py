@@ -5,8 +5,11 @@ resting position) and the recorded rotor outputs exposed under their own names.
 With --system two-planes: out/closed-loop/RotorTwoBearingsWithControllers.fmu, of
 out/RotorTwoBearings.fmu and two AmbController instances (ControllerA.fmu, ControllerB.fmu)
 wired as system.TWO_PLANES.links(), with each controller's plane gains.
+With --system current: out/closed-loop/RotorWithCurrentController.fmu, the current-driven loop
+(system.PLANAR_CURRENT: the rotor's amb.actuator = currents, the controller's
+controller.command = current, amb.ix/amb.iy and controller.powered -> amb.active linked).
 
-Usage: python -m rotor_tools.closed_loop.container [--system planar|two-planes] [--step 5e-5]
+Usage: python -m rotor_tools.closed_loop.container [--system planar|current|two-planes] [--step 5e-5]
        [--sequential] [--out out/closed-loop/RotorWithController.fmu]
        [--set AmbController.kd=1500 ...] [--drive speed|torque]
        (also scripts/build-container.py)
@@ -118,6 +121,7 @@ def main(argv=None) -> None:
     ap.add_argument("--sequential", action="store_true", help="Gauss-Seidel instead of Jacobi")
     ap.add_argument("--system", choices=list(SYSTEMS), default="planar",
                     help="planar: RotorAuxBearing + AmbController (out/closed-loop/RotorWithController.fmu); "
+                         "current: the same pair current-driven (out/closed-loop/RotorWithCurrentController.fmu); "
                          "two-planes: RotorTwoBearings + one AmbController per AMB plane "
                          "(out/closed-loop/RotorTwoBearingsWithControllers.fmu)")
     ap.add_argument("--out", type=Path, default=None, help="default: the system's container")

@@ -1,5 +1,7 @@
 """AmbController's law in Python, the same arithmetic as models/amb_controller/src/pid.rs: two PID axes
-with saturation and anti-windup, the power loss at tFail and the drive-speed ramp."""
+with saturation and anti-windup, the power loss at tFail and the drive-speed ramp; in current mode
+(controller.command = current) the force command turned into control-current commands as
+models/amb_controller/src/current.rs does (docs/actuator.md, "The controller's current output")."""
 
 from __future__ import annotations
 
@@ -60,6 +62,22 @@ class PythonController:
                 axis.filter = e
             out.append(axis.command(e))
         return out[0], out[1]
+
+    def current_mode(self) -> bool:
+        """controller.command = current (2): the outputs are amb.ix, amb.iy."""
+        return int(self.p.get("controller.command", 1)) == 2
+
+    def commands(self, measured) -> tuple[float, float]:
+        """The outputs the plant gets: the forces amb.Fx, amb.Fy, or in current mode the
+        control currents amb.ix, amb.iy = (F - amb.ksEstimate x) / amb.kiEstimate with x the
+        measured position (0 from tFail on, as the forces)."""
+        forces = self.forces(measured)
+        if not self.current_mode():
+            return forces
+        if not self.powered():
+            return 0.0, 0.0
+        ki, ks = self.p["amb.kiEstimate"], self.p["amb.ksEstimate"]
+        return tuple((f - ks * m) / ki for f, m in zip(forces, measured))
 
     def advance(self, measured, h: float) -> None:
         if self.powered():

@@ -94,13 +94,25 @@ def run_loop(
     inputs = [variables[name].valueReference for p in loop.planes for name in p.forces]
     inputs.append(variables["drive.Omega"].valueReference)
     sensors = [variables[name].valueReference for p in loop.planes for name in p.sensors]
+    # The plant's Boolean input driven by the drive controller's controller.powered (the
+    # current-driven loop's amb.active): the whole AMB loses power at tFail.
+    power = [] if loop.power is None else [variables[loop.power].valueReference]
 
     def measure():
         values = list(fmu.getReal(sensors))
         return [values[2 * i:2 * i + 2] for i in range(len(loop.planes))]
 
     def forces(measured):
-        return [f for ctrl, m in zip(ctrls, measured) for f in ctrl.forces(m)]
+        """Every controller's commands (forces or currents, controller.command) and, with a
+        power link, the drive controller's controller.powered, last."""
+        out = [f for ctrl, m in zip(ctrls, measured) for f in ctrl.commands(m)]
+        return out + ([ctrls[drive].powered()] if power else [])
+
+    def apply(published, omega):
+        n_real = len(inputs) - 1
+        fmu.setReal(inputs, [float(v) for v in published[:n_real]] + [omega])
+        if power:
+            fmu.setBoolean(power, [bool(published[n_real])])
 
     try:
         fmu.setupExperiment(startTime=0.0, stopTime=n * h)
@@ -124,7 +136,7 @@ def run_loop(
         # connected inputs when it leaves initialization (fmpy's SSP master does not: zero_start).
         published = None
         if scheme == "jacobi":
-            published = [0.0] * len(inputs[:-1]) if zero_start else forces(measured)
+            published = [0.0] * (len(inputs) - 1 + len(power)) if zero_start else forces(measured)
         for k in range(n):
             t = k * h
             force = forces(measured) if scheme == "gauss-seidel" else published
@@ -134,7 +146,7 @@ def run_loop(
             # t_k), except at t_0, where the inputs set in initialization are shown.
             if k > 0:
                 record(k, t)
-            fmu.setReal(inputs, list(force) + [omega])
+            apply(force, omega)
             if k == 0:
                 record(k, t)
             for ctrl, m in zip(ctrls, measured):

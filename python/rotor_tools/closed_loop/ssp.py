@@ -13,9 +13,12 @@ SSP only with it, and SSP 1.0 lets every other tool skip an annotation type it d
 With --system two-planes: out/ssp/RotorTwoBearingsWithControllers.ssp, RotorTwoBearings and
 the components ControllerA and ControllerB (both resources/AmbController.fmu, each with its
 plane gains bound), wired as system.TWO_PLANES.links(); its readable copy is
-out/ssp/RotorTwoBearingsWithControllers.ssd. run_ssp simulates an archive with fmpy's SSP master.
+out/ssp/RotorTwoBearingsWithControllers.ssd. With --system current:
+out/ssp/RotorWithCurrentController.ssp, the current-driven loop (system.PLANAR_CURRENT; the
+enumerations amb.actuator and controller.command bound as ssv:Integer codes); its readable copy
+is out/ssp/RotorWithCurrentController.ssd. run_ssp simulates an archive with fmpy's SSP master.
 
-Usage: python -m rotor_tools.closed_loop.ssp [--system planar|two-planes]
+Usage: python -m rotor_tools.closed_loop.ssp [--system planar|current|two-planes]
        [--out out/ssp/RotorWithController.ssp]   (also scripts/build_ssp.py)"""
 
 from __future__ import annotations
@@ -79,6 +82,9 @@ def _parameter_bindings(component, by_name, values):
         p = ET.SubElement(params, q("ssv", "Parameter"), {"name": pname})
         if by_name[pname].type == "Boolean":
             ET.SubElement(p, q("ssv", "Boolean"), {"value": "true" if value else "false"})
+        elif by_name[pname].type in ("Integer", "Enumeration"):
+            # an enumeration by its code (amb.actuator, controller.command)
+            ET.SubElement(p, q("ssv", "Integer"), {"value": str(int(value))})
         else:
             ET.SubElement(p, q("ssv", "Real"), {"value": repr(float(value))})
 
@@ -164,7 +170,8 @@ def ssp_parameter_set(archive: Path):
         for binding in component.parameterBindings:
             for pset in binding.parameterValues:
                 for p in pset.parameters:
-                    value = p.value == "true" if p.type == "Boolean" else float(p.value)
+                    value = (p.value == "true" if p.type == "Boolean"
+                             else int(p.value) if p.type == "Integer" else float(p.value))
                     out.parameters.append(Parameter(name=f"{component.name}.{p.name}",
                                                     type=p.type, value=value))
     return out
@@ -193,7 +200,8 @@ def run_ssp(archive: Path, h: float, t_stop: float) -> np.ndarray:
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--system", choices=list(SYSTEMS), default="planar",
-                    help="planar (out/ssp/RotorWithController.ssp) or two-planes "
+                    help="planar (out/ssp/RotorWithController.ssp), current "
+                         "(out/ssp/RotorWithCurrentController.ssp) or two-planes "
                          "(out/ssp/RotorTwoBearingsWithControllers.ssp)")
     ap.add_argument("--out", type=Path, default=None, help="default: the system's archive")
     args = ap.parse_args(argv)

@@ -118,7 +118,15 @@ class Plane:
 
     controller: str  # the controller's component name (an AmbController instance)
     sensors: tuple[str, str]  # plant outputs read as its sensor.x, sensor.y
-    forces: tuple[str, str]  # plant inputs driven by its amb.Fx, amb.Fy
+    # plant inputs driven by its commands: amb.Fx, amb.Fy (Loop.command "force") or amb.ix,
+    # amb.iy (Loop.command "current")
+    forces: tuple[str, str]
+
+
+# The controller's outputs per Loop.command (AmbController's controller.command: force = 1,
+# current = 2; docs/actuator.md, "The controller's current output").
+COMMAND_PORTS = {"force": ("amb.Fx", "amb.Fy"), "current": ("amb.ix", "amb.iy")}
+COMMAND_CODES = {"force": 1, "current": 2}
 
 
 @dataclass(frozen=True)
@@ -142,6 +150,11 @@ class Loop:
     ssp: Path
     ssd_copy: str  # the readable copy of the SSD written next to the SSP archive
     controller_fmu: Path = field(default=CONTROLLER_FMU)
+    # what the controllers command (COMMAND_PORTS): forces, or control currents for the plant's
+    # current-driven actuator
+    command: str = "force"
+    # a plant Boolean input driven by the drive controller's controller.powered (None: none)
+    power: str | None = None
 
     @property
     def controllers(self) -> list[str]:
@@ -157,9 +170,11 @@ class Loop:
         plane's forces, then the drive speed."""
         sense = [(self.plant, out, p.controller, f"sensor.{axis}")
                  for p in self.planes for out, axis in zip(p.sensors, "xy")]
-        push = [(p.controller, f"amb.F{axis}", self.plant, into)
-                for p in self.planes for into, axis in zip(p.forces, "xy")]
-        return sense + push + [(self.drive, "drive.Omega", self.plant, "drive.Omega")]
+        push = [(p.controller, port, self.plant, into)
+                for p in self.planes for into, port in zip(p.forces, COMMAND_PORTS[self.command])]
+        power = [] if self.power is None else [(self.drive, "controller.powered", self.plant,
+                                                self.power)]
+        return sense + push + [(self.drive, "drive.Omega", self.plant, "drive.Omega")] + power
 
 
 PLANAR = Loop(
@@ -178,6 +193,45 @@ PLANAR = Loop(
     ssd_copy="SystemStructure.ssd",
 )
 assert PLANAR.links() == LINKS
+
+
+# ---- the current-driven planar loop (docs/closed-loop.md, "The current-driven loop")
+
+# amb.actuator = currents (RotorAuxBearing's enumeration AmbActuator).
+CURRENTS_ACTUATOR = 2
+# Also recorded by the current-driven loop: the actuator's control currents and its limit flag.
+CURRENT_RECORDED = ("amb.currentX", "amb.currentY", "amb.saturated")
+
+
+def current_start_values(rotor_defaults: dict[str, float], **overrides) -> dict[str, float]:
+    """Start values of the current-driven loop on RotorAuxBearing: the planar loop's (gravity,
+    at rest on the bearing) with the actuator in currents mode and on (amb.active = true: in
+    currents mode amb.active switches the actuator's force, and amb.k, amb.d are not used).
+    amb.active is driven by the controller's controller.powered, so the whole AMB, its bias
+    current too, loses power at tFail."""
+    values = {"amb.active": True, "amb.actuator": CURRENTS_ACTUATOR}
+    values.update(overrides)
+    return rotor_start_values(rotor_defaults, **values)
+
+
+PLANAR_CURRENT = Loop(
+    name="RotorWithCurrentController",
+    description="RotorAuxBearing with its current-driven AMB (amb.actuator = currents) levitated "
+                "by AmbController's current commands (controller.command = current, gravity on): "
+                "lift-off, centring, speed ramp, power loss of the AMB at tFail, touchdown",
+    plant="RotorAuxBearing",
+    plant_fmu=ROTOR_FMU,
+    planes=(Plane("AmbController", ("rotor.x", "rotor.y"), ("amb.ix", "amb.iy")),),
+    drive="AmbController",
+    recorded=tuple(RECORDED) + CURRENT_RECORDED,
+    plant_starts=current_start_values,
+    controller_starts=lambda defaults: {"controller.command": COMMAND_CODES["current"]},
+    container_fmu=CLOSED_LOOP_OUT / "RotorWithCurrentController.fmu",
+    ssp=SSP_OUT / "RotorWithCurrentController.ssp",
+    ssd_copy="RotorWithCurrentController.ssd",
+    command="current",
+    power="amb.active",
+)
 
 
 # ---- the two-plane loop (docs/closed-loop.md, "Two planes")
@@ -263,4 +317,4 @@ TWO_PLANES = Loop(
     ssd_copy="RotorTwoBearingsWithControllers.ssd",
 )
 
-SYSTEMS = {"planar": PLANAR, "two-planes": TWO_PLANES}
+SYSTEMS = {"planar": PLANAR, "current": PLANAR_CURRENT, "two-planes": TWO_PLANES}
