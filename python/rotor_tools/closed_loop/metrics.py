@@ -94,6 +94,16 @@ class Summary:
     backward_whirl: bool  # whirl.backward at some communication point after tFail
     backward_fraction: float  # fraction of the in-contact time after tFail whirling backward
     min_whirl_ratio: float  # lowest whirl ratio in contact after tFail (0: no contact)
+    # The current-driven loop (amb.saturated, amb.currentX/Y recorded; nan otherwise):
+    limit_time: float = math.nan  # time with amb.saturated (coil current or slew limit), s
+    max_current: float = math.nan  # largest |amb.currentX|, |amb.currentY| of the run (A)
+
+
+def limit_time(r: np.ndarray) -> float:
+    """The time the run spends with amb.saturated (an axis at its coil current limit or its slew
+    limit): the communication steps starting at a point where it is set, times the step."""
+    t = r["time"]
+    return float(np.sum(np.diff(t)[r["amb.saturated"][:-1] > 0.5]))
 
 
 def summary(r: np.ndarray, controller: dict, c: float) -> Summary:
@@ -122,6 +132,10 @@ def summary(r: np.ndarray, controller: dict, c: float) -> Summary:
         backward_whirl=bool(backward.any()),
         backward_fraction=float(backward.sum() / in_contact.sum()) if in_contact.any() else 0.0,
         min_whirl_ratio=lift.min_whirl_ratio_after_fail,
+        **({"limit_time": limit_time(r),
+            "max_current": float(max(np.max(np.abs(r["amb.currentX"])),
+                                     np.max(np.abs(r["amb.currentY"]))))}
+           if "amb.saturated" in r.dtype.names else {}),
     )
 
 

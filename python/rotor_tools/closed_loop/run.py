@@ -3,12 +3,15 @@ gravity 9.81, starting at rest on the bearing) at a fixed communication step and
 AmbController law (same parameters as out/AmbController.fmu's defaults) in Python.
 
 Usage: python -m rotor_tools.closed_loop.run [--step 5e-5] [--stop 0.8]
-       [--scheme gauss-seidel|jacobi] [--container]
+       [--scheme gauss-seidel|jacobi] [--container] [--current]
        (--container: also run out/closed-loop/RotorWithController.fmu, and the Python loop in
-        the container's scheme, and compare; also scripts/closed_loop_python.py)
+        the container's scheme, and compare; --current: also the current-driven loop
+        (system.PLANAR_CURRENT), with --container its container
+        out/closed-loop/RotorWithCurrentController.fmu; also scripts/closed_loop_python.py)
 Writes out/closed-loop/closed-loop-python.csv and out/closed-loop/closed-loop.png; prints, per
 variant, lift-off, centring, touchdown after the power loss, peak contact force and backward
-whirl, and compares the variants: trajectories before tFail, statistics after it."""
+whirl (the current-driven loop also its time at the current or slew limit and its largest
+control current), and compares the variants: trajectories before tFail, statistics after it."""
 
 from __future__ import annotations
 
@@ -16,12 +19,14 @@ import argparse
 import math
 import time
 
+import numpy as np
+
 from ..fmi import model_defaults, save_csv
 from ..paths import CLOSED_LOOP_CSV, CLOSED_LOOP_PNG, CONTROLLER_FMU, ROTOR_FMU, SSP, require
-from .master import SCHEMES, max_difference, run_container, run_python_loop
+from .master import SCHEMES, max_difference, run_container, run_loop, run_python_loop
 from .metrics import CENTRED_FRACTION, summary
 from .plot import plot_runs
-from .system import COMMUNICATION_STEP, STOP_TIME
+from .system import COMMUNICATION_STEP, PLANAR_CURRENT, STOP_TIME
 
 # Tolerances of the comparison before tFail, in units of c. Same scheme: the same arithmetic,
 # only the two masters' time grids differ by round-off. Different schemes: the container's
@@ -51,6 +56,10 @@ def summary_rows(s, t_fail: float) -> list[tuple[str, str]]:
         ("time in contact after tFail", f"{100 * s.contact_fraction_after_fail:.0f} %"),
         ("backward whirl in contact after tFail", whirl),
         ("lowest whirl ratio in contact after tFail", f"{s.min_whirl_ratio:.2f}"),
+        ("time at the current or slew limit (amb.saturated)",
+         "-" if math.isnan(s.limit_time) else _ms(s.limit_time)),
+        ("largest |amb.currentX|, |amb.currentY|",
+         "-" if math.isnan(s.max_current) else f"{s.max_current:.3f} A"),
     ]
 
 
@@ -98,6 +107,23 @@ def compare(label_a, a, label_b, b, same_scheme: bool, h: float, ctrl: dict, c: 
               "(the orbits' phase differs; not a pass/fail figure)")
 
 
+def compare_loops(force, current, ctrl: dict, c: float) -> None:
+    """Prints how the current-driven loop differs from the force-driven one in the Python master
+    (gauss-seidel) before tFail: the orbit on the speed ramp and the largest position difference
+    (the current loop's amplifier lag, about Omega/omega_a at the spin Omega, and the actuator's
+    nonlinearity; docs/closed-loop.md, "The current-driven loop")."""
+    ramp, t_fail = ctrl["ramp.tStart"], ctrl["tFail"]
+    t = force["time"]
+    on_ramp = (t >= ramp) & (t < t_fail)
+    rf = np.hypot(force["rotor.x"], force["rotor.y"])[on_ramp] / c
+    rc = np.hypot(current["rotor.x"], current["rotor.y"])[on_ramp] / c
+    print("[closed-loop] current-driven vs force-driven loop (python master, same scheme) before tFail: "
+          f"largest orbit on the ramp {rc.max():.3f} c vs {rf.max():.3f} c "
+          f"({100 * (rc.max() / rf.max() - 1):+.1f} %); orbit at tFail {rc[-1]:.3f} c vs {rf[-1]:.3f} c; "
+          f"max |position difference| on the ramp "
+          f"{position_difference(force, current, c, ramp, t_fail):.3f} c")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--step", type=float, default=COMMUNICATION_STEP)
@@ -105,6 +131,9 @@ def main(argv=None):
     ap.add_argument("--scheme", default="gauss-seidel", choices=list(SCHEMES))
     ap.add_argument("--container", action="store_true",
                     help="also simulate out/closed-loop/RotorWithController.fmu (built with the same --step)")
+    ap.add_argument("--current", action="store_true",
+                    help="also the current-driven loop (rotor amb.actuator = currents, controller.command = "
+                         "current); with --container also out/closed-loop/RotorWithCurrentController.fmu")
     args = ap.parse_args(argv)
     require(ROTOR_FMU, CONTROLLER_FMU)
     ctrl = model_defaults(CONTROLLER_FMU)
@@ -122,11 +151,34 @@ def main(argv=None):
         runs.append(("FMU container (jacobi)", run_container(h, args.stop)))
         print(f"[closed-loop] FMU container (fmucontainer, parallel = jacobi), step {h:g} s: "
               f"{time.time() - t0:.1f} s wall")
-    print_summaries(runs, ctrl, c)
+    groups = [runs]
+    if args.current:
+        if args.container:
+            require(PLANAR_CURRENT.container_fmu)
+        current = []
+        for scheme in [args.scheme] + (["jacobi"] if args.container and args.scheme != "jacobi" else []):
+            t0 = time.time()
+            current.append((f"current loop ({scheme})", run_loop(PLANAR_CURRENT, h, args.stop, scheme=scheme)))
+            print(f"[closed-loop] current-driven python loop ({scheme}), step {h:g} s: "
+                  f"{time.time() - t0:.1f} s wall")
+        if args.container:
+            t0 = time.time()
+            current.append(("current container (jacobi)",
+                            run_container(h, args.stop, container_fmu=PLANAR_CURRENT.container_fmu,
+                                          output=list(PLANAR_CURRENT.recorded))))
+            print(f"[closed-loop] current-driven FMU container (parallel = jacobi), step {h:g} s: "
+                  f"{time.time() - t0:.1f} s wall")
+        groups.append(current)
+    print_summaries([run for group in groups for run in group], ctrl, c)
     if args.container:
-        container_label, rc = runs[-1]
-        for label, r in runs[:-1]:
-            compare(label, r, container_label, rc, label.endswith("(jacobi)"), h, ctrl, c)
+        for group in groups:
+            container_label, rc = group[-1]
+            for label, r in group[:-1]:
+                compare(label, r, container_label, rc, label.endswith("(jacobi)"), h, ctrl, c)
+    if args.current:
+        compare_loops(groups[0][0][1], groups[1][0][1], ctrl, c)
+    runs = [run for group in groups for run in group]
+    if args.container:
         print("[closed-loop] after tFail the variants are compared by the statistics above only: the "
               "bouncing in the bearing is chaotic (it depends sensitively on the state at tFail), so "
               "trajectories that agree before it need not agree after it")
