@@ -246,3 +246,38 @@ def continuous_modes(rotor: dict, controller: dict, omega: float, derivative_gai
     law = Law.of(controller)
     a, b, c = plant(rotor, omega)
     return whirl_modes(modes_of(continuous_loop(a, b, c, (law, law), derivative_gain, delay), rotor))
+
+
+# ---- the planar loop's unbalance orbit, force- or current-driven (docs/closed-loop.md,
+# "The current-driven loop")
+
+def planar_unbalance_orbit(rotor: dict, controller: dict, omega: np.ndarray, h: float,
+                           actuator: dict | None = None) -> np.ndarray:
+    """The radius (m) of the planar levitated rotor's steady unbalance orbit at the spins
+    `omega` (rad/s), the loop linearised about the centre as the Python master (gauss-seidel)
+    runs it, to first order in h: m s² X = F + m e Ω² with the law
+    C(s) = kp + ki/s + g kd s/(Tf s + 1) behind the hold's delay H = e^(−s h/2) (g of
+    Law.derivative_gain_of_the_hold; the module's docstring).
+
+    actuator None: the force-driven loop, F = −C H X. Otherwise the current-driven one
+    (actuator: RotorAuxBearing's amb.bandwidth ω_a, amb.ka, amb.i0, amb.g0; the controller's
+    amb.kiEstimate, amb.ksEstimate): the current loop L = ω_a/(s + ω_a) follows the held command
+    i_ref = (F_cmd − k̂_s x_k)/k̂_i, the linearised actuator applies k_i i + k_s x
+    (docs/actuator.md), so F = k_i/k̂_i L H (−C X − k̂_s X) + k_s X: with right estimates the
+    commanded force lags by L and the negative stiffness is left uncompensated by
+    k_s (1 − L H) ≈ k_s s (1/ω_a + h/2), a negative damping."""
+    law = Law.of(controller)
+    w = np.asarray(omega, dtype=float)
+    s = 1j * w
+    law_c = law.kp + law.ki / s + law.derivative_gain_of_the_hold(h) * law.kd * s / (law.tf * s + 1)
+    held = np.exp(-s * h / 2)
+    if actuator is None:
+        stiffness = law_c * held
+    else:
+        ka, i0, g0 = actuator["amb.ka"], actuator["amb.i0"], actuator["amb.g0"]
+        k_i, k_s = 4 * ka * i0 / g0**2, 4 * ka * i0**2 / g0**3
+        lag = actuator["amb.bandwidth"] / (s + actuator["amb.bandwidth"])
+        ratio = k_i / controller["amb.kiEstimate"]
+        stiffness = ratio * lag * held * (law_c + controller["amb.ksEstimate"]) - k_s
+    m, e = rotor["rotor.m"], rotor["rotor.e"]
+    return np.abs(m * e * w**2 / (-m * w**2 + stiffness))
