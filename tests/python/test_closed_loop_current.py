@@ -1,7 +1,9 @@
 """The current-driven closed loop (docs/closed-loop.md, "The current-driven loop"): RotorAuxBearing
 with amb.actuator = currents driven by AmbController's current commands
 (system.PLANAR_CURRENT): its static stiffness, its levitation on the speed ramp against the
-force-driven loop, the container and the SSP against the Python master."""
+force-driven loop, the container and the SSP against the Python master; and the rotor's current
+loop alone through the saturation, Co-Simulation against the clamps and Model Exchange against
+Co-Simulation."""
 
 import math
 
@@ -10,6 +12,7 @@ import pytest
 
 from rotor_tools import closed_loop as cl
 from rotor_tools.closed_loop import container, linear, ssp, system
+from rotor_tools.fmpy_log import LogCapture, simulate
 
 H = 5e-5  # the system's communication step
 C = 3e-4  # clearance (rotor default)
@@ -133,3 +136,123 @@ def test_the_container_and_the_ssp_agree_with_the_python_master(tmp_path):
                       ("amb.currentY", 1e-9), ("amb.saturated", 0.0)):
         assert cl.max_difference(rj, rc, name) <= tol, name
         assert np.max(np.abs(rz[name][1:] - rs[name])) <= tol, name
+
+
+# ---- the rotor's current loop alone: the clamps in Co-Simulation, Model Exchange against it
+
+RAMP_STOP = 2e-3
+RAMP_STEP = 1e-5
+# amb.ix: 0 -> 5 A over 0.1 ms (5e4 A/s: the free rate a (1 - e^(-omega_a t)) passes the slew
+# limit S = 1.5e4 A/s before the command reaches i_lim = 2.5 A), held to 1 ms, then down to
+# -5 A over 1 ms: through the limit both ways.
+RAMP = [(0.0, 0.0), (1e-4, 5.0), (1e-3, 5.0), (2e-3, -5.0)]
+RAMP_START = {"amb.actuator": system.CURRENTS_ACTUATOR, "amb.active": False}
+RAMP_OUTPUTS = ["amb.currentX", "amb.saturated"]
+
+
+def ramp_value_and_slope(t: float) -> tuple[float, float]:
+    """The command and its slope over the step starting at t (the ramp's breakpoints lie on
+    the communication grid)."""
+    for (t0, v0), (t1, v1) in zip(RAMP, RAMP[1:]):
+        if t < t1 - 1e-15:
+            slope = (v1 - v0) / (t1 - t0)
+            return v0 + slope * (t - t0), slope
+    return RAMP[-1][1], 0.0
+
+
+def co_simulation_with_the_ramp(fmu_dir, md, rtol: float) -> np.ndarray:
+    """Co-Simulation stepped at RAMP_STEP with amb.ix and its derivative set at every step
+    (fmi2SetRealInputDerivatives: the rotor ramps the input inside the step, docs/interface.md).
+    fmpy's own set_input_derivatives fails on one input (its derivative buffer), hence this loop."""
+    from fmpy.fmi2 import FMU2Slave
+
+    from rotor_tools.fmi import set_value
+
+    variables = {v.name: v for v in md.modelVariables}
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=str(fmu_dir),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="ramp")
+    fmu.instantiate()
+    n = int(round(RAMP_STOP / RAMP_STEP))
+    rows = []
+    ix = variables["amb.ix"].valueReference
+    current = variables["amb.currentX"].valueReference
+    saturated = variables["amb.saturated"].valueReference
+    try:
+        fmu.setupExperiment(tolerance=rtol, startTime=0.0, stopTime=RAMP_STOP)
+        for name, value in RAMP_START.items():
+            set_value(fmu, variables[name].type, variables[name].valueReference, value)
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        for k in range(n + 1):
+            t = k * RAMP_STEP
+            if k < n:
+                value, slope = ramp_value_and_slope(t)
+                fmu.setReal([ix], [value])
+                fmu.setRealInputDerivatives([ix], [1], [slope])
+            rows.append((t, fmu.getReal([current])[0], float(fmu.getBoolean([saturated])[0])))
+            if k < n:
+                fmu.doStep(currentCommunicationPoint=t, communicationStepSize=RAMP_STEP)
+        fmu.terminate()
+    finally:
+        fmu.freeInstance()
+    return np.rec.fromrecords(rows, names=["time"] + RAMP_OUTPUTS)
+
+
+def test_co_simulation_follows_the_slew_and_the_current_limit(fmu_dir, model_description):
+    """RotorAuxBearing alone in currents mode, amb.active = false (no actuator force: the rotor
+    stays at rest), amb.ix ramped at a = 5e4 A/s through the limit (RAMP). The amplifier
+    i' = clamp(omega_a (clamp(i_ref, ±i_lim) - i), ±S) (MODEL.md section 10) in closed form: free,
+    i = a (t - (1 - e^(-omega_a t))/omega_a), until the rate a (1 - e^(-omega_a t)) reaches S at
+    t_s = -ln(1 - S/a)/omega_a; then i rises at S until omega_a (i_lim - i) = S (the command is
+    clamped to i_lim from 2.5/a = 50 us on), i.e. i = i_lim - S/omega_a; then
+    i = i_lim - (S/omega_a) e^(-omega_a (t - t_f)) until the command leaves the limit at 1.25 ms.
+    Co-Simulation (rtol 1e-10, the clamps located as events: MODEL.md rows 33-34) matches it to
+    1e-8 A (measured 1.4e-10 A); |i| never exceeds i_lim; amb.saturated is set on the slew and at the limit."""
+    v = {x.name: float(x.start) for x in model_description.modelVariables
+         if x.name in ("amb.bandwidth", "amb.slewRate", "amb.i0", "amb.iMax")}
+    wa, slew = v["amb.bandwidth"], v["amb.slewRate"]
+    i_lim = min(v["amb.i0"], v["amb.iMax"] - v["amb.i0"])
+    a = RAMP[1][1] / RAMP[1][0]
+    t_s = -math.log(1 - slew / a) / wa
+    i_s = a * t_s - slew / wa
+    t_f = t_s + (i_lim - slew / wa - i_s) / slew
+    assert 0 < t_s < i_lim / a < t_f < 1e-3
+
+    def exact(t):
+        if t <= t_s:
+            return a * (t - (1 - math.exp(-wa * t)) / wa)
+        if t <= t_f:
+            return i_s + slew * (t - t_s)
+        return i_lim - slew / wa * math.exp(-wa * (t - t_f))
+
+    cs = co_simulation_with_the_ramp(fmu_dir, model_description, 1e-10)
+    window = cs["time"] <= 1.2e-3
+    expected = np.array([exact(t) for t in cs["time"][window]])
+    assert np.max(np.abs(cs["amb.currentX"][window] - expected)) < 1e-8
+    i = cs["amb.currentX"]
+    assert np.max(np.abs(i)) <= i_lim * (1 + 1e-12) and np.min(i) < -0.9 * i_lim
+    slewing = (cs["time"] > t_s) & (cs["time"] < t_f)
+    assert slewing.sum() >= 3 and np.all(cs["amb.saturated"][slewing] == 1.0)
+    assert cs["amb.saturated"][0] == 0.0 and cs["amb.saturated"][-1] == 1.0
+
+
+@pytest.mark.xfail(raises=RuntimeError, strict=True,
+                   reason="RotorAuxBearing in Model Exchange, amb.actuator = currents: CVode stops "
+                          "('mxstep steps taken before reaching tout') within microseconds as soon "
+                          "as amb.ix changes continuously (fmpy sets it at every right-hand-side "
+                          "call); a constant amb.ix runs. A defect of the rotor FMU, reported.")
+def test_model_exchange_and_co_simulation_agree_through_the_current_limit(fmu_dir, model_description):
+    """The same ramp in Model Exchange (fmpy's CVode, rtol 1e-9, the ramp interpolated between
+    its breakpoints as Co-Simulation's input derivatives do) against Co-Simulation (rtol 1e-10):
+    amb.currentX within 1e-5 A, CVode's global error of about 1000 rtol on the current's nominal
+    1 A (as test_model_exchange.py measures for the rotor's states) times 10."""
+    from rotor_tools.fmi import input_table
+
+    cs = co_simulation_with_the_ramp(fmu_dir, model_description, 1e-10)
+    me = simulate(fmu_dir, LogCapture(), model_description=model_description,
+                  fmi_type="ModelExchange", solver="CVode", start_time=0.0, stop_time=RAMP_STOP,
+                  output_interval=RAMP_STEP, relative_tolerance=1e-9, start_values=RAMP_START,
+                  input=input_table(RAMP, ["amb.ix"]), output=RAMP_OUTPUTS)
+    on_grid = np.interp(cs["time"], me["time"], me["amb.currentX"])
+    assert np.max(np.abs(on_grid - cs["amb.currentX"])) < 1e-5
+    assert me["amb.saturated"].any()
