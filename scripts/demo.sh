@@ -13,7 +13,10 @@ echo "[demo] rebuilding the FMU with the default run plotted in its documentatio
 echo "[demo] closed loop: builds the FMU container and the SSP archive, then simulates the Python loop and the container and summarises them (docs/closed-loop.md; out/closed-loop/, out/ssp/)"
 "$PY" scripts/build-container.py
 "$PY" scripts/build_ssp.py
-"$PY" scripts/closed_loop_python.py --container
+echo "[demo] the current-driven loop beside it: the rotor's AMB as an actuator (amb.actuator = currents) driven by the controller's current commands (controller.command = current), as a second container and SSP (docs/closed-loop.md, \"The current-driven loop\")"
+"$PY" scripts/build-container.py --system current
+"$PY" scripts/build_ssp.py --system current
+"$PY" scripts/closed_loop_python.py --container --current
 echo "[demo] two-plane closed loop: RotorTwoBearings with one AmbController per AMB plane, as an FMU container and an SSP archive, simulated by the Python loop, the container and fmpy's SSP master (docs/closed-loop.md, \"Two planes\")"
 "$PY" scripts/build-container.py --system two-planes
 "$PY" scripts/build_ssp.py --system two-planes

@@ -7,6 +7,12 @@ The system:
     rotor.y -> AmbController.sensor.y      AmbController.amb.Fy -> rotor amb.Fy
                                            AmbController.drive.Omega -> rotor drive.Omega
 
+The current-driven system (docs/closed-loop.md, "The current-driven loop"), system.PLANAR_CURRENT:
+    RotorAuxBearing  amb.actuator = currents, amb.active (start true), gravity, at rest
+    rotor.x, rotor.y -> AmbController.sensor.x, .y   AmbController.amb.ix, .iy -> rotor amb.ix, amb.iy
+    AmbController.drive.Omega -> rotor drive.Omega   AmbController.controller.powered -> rotor amb.active
+    (AmbController: controller.command = current)
+
 The two-plane system (docs/closed-loop.md, "Two planes"), system.TWO_PLANES:
     RotorTwoBearings  ambA.active = ambB.active = false, gravity = 9.81, at rest on both bearings
     ambA.x, ambA.y -> ControllerA.sensor.x, .y    ControllerA.amb.Fx, .Fy -> ambA.Fx, ambA.Fy
@@ -26,14 +32,14 @@ from ..paths import CONTAINER_FMU, CONTROLLER_FMU, ROTOR_FMU, SSP
 from .controller import PidAxis, PythonController
 from .master import max_difference, run_container, run_loop, run_python_loop
 from .metrics import Figures, Summary, figures, summary
-from .system import (COMMUNICATION_STEP, GRAVITY, LINKS, PLANAR, RECORDED, STOP_TIME, TORQUE_LINKS,
-                     TORQUE_RECORDED, TWO_PLANES, Loop, Plane, links, recorded, resting_position,
-                     rotor_start_values)
+from .system import (COMMUNICATION_STEP, GRAVITY, LINKS, PLANAR, PLANAR_CURRENT, RECORDED, STOP_TIME,
+                     TORQUE_LINKS, TORQUE_RECORDED, TWO_PLANES, Loop, Plane, links, recorded,
+                     resting_position, rotor_start_values)
 
 __all__ = [
     "CONTAINER_FMU", "CONTROLLER_FMU", "ROTOR_FMU", "SSP", "COMMUNICATION_STEP", "GRAVITY",
     "LINKS", "RECORDED", "STOP_TIME", "TORQUE_LINKS", "TORQUE_RECORDED", "links", "recorded",
     "Figures", "PidAxis", "PythonController", "figures", "max_difference", "model_defaults",
     "resting_position", "rotor_start_values", "run_container", "run_python_loop", "Summary",
-    "summary", "Loop", "Plane", "PLANAR", "TWO_PLANES", "run_loop",
+    "summary", "Loop", "Plane", "PLANAR", "PLANAR_CURRENT", "TWO_PLANES", "run_loop",
 ]

@@ -1,7 +1,8 @@
 """The closed-loop systems: the links between the FMUs, the rotor outputs every variant
 records, and the start values the system sets on the rotor and the controllers.
 
-Two systems (docs/closed-loop.md): PLANAR, RotorAuxBearing with one AmbController, and
+Three systems (docs/closed-loop.md): PLANAR, RotorAuxBearing with one AmbController;
+PLANAR_CURRENT, the same pair current-driven (section "The current-driven loop"); and
 TWO_PLANES, RotorTwoBearings with one AmbController per AMB plane (section "Two planes"). Each is
 a Loop; the Python master, the container and the SSP builders read everything from it."""
 
