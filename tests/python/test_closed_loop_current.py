@@ -19,21 +19,16 @@ C = 3e-4  # clearance (rotor default)
 CURRENT = system.PLANAR_CURRENT
 
 
-@pytest.fixture(scope="module", autouse=True)
-def fmus():
-    for fmu in (cl.ROTOR_FMU, cl.CONTROLLER_FMU):
-        if not fmu.is_file():
-            pytest.fail(f"{fmu} is missing: run scripts/build-fmu.sh")
+# The archives the loops run (paths.ROTOR_FMU, paths.CONTROLLER_FMU): conftest's fixtures fail
+# with the build command when one is missing.
+@pytest.fixture(scope="module")
+def rotor(fmu_path):
+    return cl.model_defaults(fmu_path)
 
 
 @pytest.fixture(scope="module")
-def rotor():
-    return cl.model_defaults(cl.ROTOR_FMU)
-
-
-@pytest.fixture(scope="module")
-def controller():
-    return cl.model_defaults(cl.CONTROLLER_FMU)
+def controller(controller2_path):
+    return cl.model_defaults(controller2_path)
 
 
 def actuator_force(rotor: dict, s: float, i: float) -> float:
@@ -118,7 +113,7 @@ def test_the_current_loop_levitates_on_the_ramp_like_the_force_loop(rotor, contr
     assert math.isnan(cl.summary(force, controller, C).limit_time)
 
 
-def test_the_container_and_the_ssp_agree_with_the_python_master(tmp_path):
+def test_the_container_and_the_ssp_agree_with_the_python_master(tmp_path, rotor, controller):
     """The current-driven container (fmucontainer, parallel) against the Python loop in its
     scheme (jacobi), and the SSP run by fmpy's SSP master against the zero-start jacobi loop,
     0.15 s (lift-off at the current limit, centring): the same arithmetic, so equal to round-off
