@@ -124,6 +124,9 @@ def test_the_container_and_the_ssp_agree_with_the_python_master(tmp_path, rotor,
     rc = cl.run_container(H, 0.15, container_fmu=built, output=list(CURRENT.recorded))
     rj = cl.run_loop(CURRENT, H, 0.15, scheme="jacobi")
     rz = cl.run_loop(CURRENT, H, 0.15, scheme="jacobi", zero_start=True)
+    from fmpy.ssp.ssd import read_ssd
+
+    read_ssd(str(archive), validate=True)  # against the SSP 1.0 schema fmpy ships
     rs = ssp.run_ssp(archive, H, 0.15)
     assert len(rc) == len(rj) == 3001 and len(rs) == 3000
     assert rj["amb.saturated"].sum() > 0

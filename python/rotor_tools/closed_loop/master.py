@@ -58,6 +58,9 @@ def run_loop(
     otherwise the first step's couplings are the initial outputs, as the container's.
     controller: overrides of every controller's parameters (after the loop's own); rotor:
     overrides of the plant's start values.
+    The controllers output what loop.command says (forces, or control currents: controller.py's
+    commands); with loop.power the plant's Boolean input of that name follows the drive
+    controller's controller.powered, published and held like the commands.
     Returns the recorded plant outputs at every communication point (t_0 included).
     """
     from fmpy import extract, read_model_description
