@@ -144,7 +144,10 @@ RAMP_STEP = 1e-5
 # limit S = 1.5e4 A/s before the command reaches i_lim = 2.5 A), held to 1 ms, then down to
 # -5 A over 1 ms: through the limit both ways.
 RAMP = [(0.0, 0.0), (1e-4, 5.0), (1e-3, 5.0), (2e-3, -5.0)]
-RAMP_START = {"amb.actuator": system.CURRENTS_ACTUATOR, "amb.active": False}
+# The actuator's force off (amb.active = false), no spin (no unbalance force), no gravity (the
+# rotor's default): the rotor stays at rest and only the current loop moves.
+RAMP_START = {"amb.actuator": system.CURRENTS_ACTUATOR, "amb.active": False, "drive.Omega": 0.0,
+              "rotor.Omega": 0.0}
 RAMP_OUTPUTS = ["amb.currentX", "amb.saturated"]
 
 
@@ -198,7 +201,7 @@ def co_simulation_with_the_ramp(fmu_dir, md, rtol: float) -> np.ndarray:
 
 def test_co_simulation_follows_the_slew_and_the_current_limit(fmu_dir, model_description):
     """RotorAuxBearing alone in currents mode, amb.active = false (no actuator force: the rotor
-    stays at rest), amb.ix ramped at a = 5e4 A/s through the limit (RAMP). The amplifier
+    stays at rest: RAMP_START), amb.ix ramped at a = 5e4 A/s through the limit (RAMP). The amplifier
     i' = clamp(omega_a (clamp(i_ref, ±i_lim) - i), ±S) (MODEL.md section 10) in closed form: free,
     i = a (t - (1 - e^(-omega_a t))/omega_a), until the rate a (1 - e^(-omega_a t)) reaches S at
     t_s = -ln(1 - S/a)/omega_a; then i rises at S until omega_a (i_lim - i) = S (the command is
