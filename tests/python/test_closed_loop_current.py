@@ -151,17 +151,17 @@ RAMP_START = {"amb.actuator": system.CURRENTS_ACTUATOR, "amb.active": False, "dr
 RAMP_OUTPUTS = ["amb.currentX", "amb.saturated"]
 
 
-def ramp_value_and_slope(t: float) -> tuple[float, float]:
+def ramp_value_and_slope(t: float, ramp=RAMP) -> tuple[float, float]:
     """The command and its slope over the step starting at t (the ramp's breakpoints lie on
-    the communication grid)."""
-    for (t0, v0), (t1, v1) in zip(RAMP, RAMP[1:]):
+    the communication grid; a repeated time is a step of the command)."""
+    for (t0, v0), (t1, v1) in zip(ramp, ramp[1:]):
         if t < t1 - 1e-15:
             slope = (v1 - v0) / (t1 - t0)
             return v0 + slope * (t - t0), slope
-    return RAMP[-1][1], 0.0
+    return ramp[-1][1], 0.0
 
 
-def co_simulation_with_the_ramp(fmu_dir, md, rtol: float) -> np.ndarray:
+def co_simulation_with_the_ramp(fmu_dir, md, rtol: float, ramp=RAMP) -> np.ndarray:
     """Co-Simulation stepped at RAMP_STEP with amb.ix and its derivative set at every step
     (fmi2SetRealInputDerivatives: the rotor ramps the input inside the step, docs/interface.md).
     fmpy's own set_input_derivatives fails on one input (its derivative buffer), hence this loop."""
@@ -187,7 +187,7 @@ def co_simulation_with_the_ramp(fmu_dir, md, rtol: float) -> np.ndarray:
         for k in range(n + 1):
             t = k * RAMP_STEP
             if k < n:
-                value, slope = ramp_value_and_slope(t)
+                value, slope = ramp_value_and_slope(t, ramp)
                 fmu.setReal([ix], [value])
                 fmu.setRealInputDerivatives([ix], [1], [slope])
             rows.append((t, fmu.getReal([current])[0], float(fmu.getBoolean([saturated])[0])))
@@ -237,23 +237,28 @@ def test_co_simulation_follows_the_slew_and_the_current_limit(fmu_dir, model_des
     assert cs["amb.saturated"][0] == 0.0 and cs["amb.saturated"][-1] == 1.0
 
 
-@pytest.mark.xfail(raises=RuntimeError, strict=True,
-                   reason="RotorAuxBearing in Model Exchange, amb.actuator = currents: CVode stops "
-                          "('mxstep steps taken before reaching tout') within microseconds as soon "
-                          "as amb.ix changes continuously (fmpy sets it at every right-hand-side "
-                          "call); a constant amb.ix runs. A defect of the rotor FMU, reported.")
+# amb.ix for the Model Exchange comparison: steps to 3 A at 0 and to -3 A at 1 ms, held between.
+# fmpy's CVode applies the inputs only in its root function and at input events, not in the
+# right-hand side, so a command that changes continuously reaches the model late between
+# events (docs/closed-loop.md); steps at input events reach it exactly.
+STEPS = [(0.0, 3.0), (1e-3, 3.0), (1e-3, -3.0), (RAMP_STOP, -3.0)]
+
+
 def test_model_exchange_and_co_simulation_agree_through_the_current_limit(fmu_dir, model_description):
-    """The same ramp in Model Exchange (fmpy's CVode, rtol 1e-9, the ramp interpolated between
-    its breakpoints as Co-Simulation's input derivatives do) against Co-Simulation (rtol 1e-10):
-    amb.currentX within 1e-5 A, CVode's global error of about 1000 rtol on the current's nominal
-    1 A (as test_model_exchange.py measures for the rotor's states) times 10."""
+    """Command steps beyond the coil limit both ways (STEPS: the current slews at S, then settles
+    on +-i_lim with the command clamped) in Model Exchange (fmpy's CVode, rtol 1e-9) against
+    Co-Simulation (rtol 1e-10): amb.currentX within 1e-5 A, CVode's global error of about 1000
+    rtol on the current's nominal 1 A (as test_model_exchange.py measures for the rotor's
+    states) times 10; both saturate, and |i| stays within i_lim in both."""
     from rotor_tools.fmi import input_table
 
-    cs = co_simulation_with_the_ramp(fmu_dir, model_description, 1e-10)
+    cs = co_simulation_with_the_ramp(fmu_dir, model_description, 1e-10, STEPS)
     me = simulate(fmu_dir, LogCapture(), model_description=model_description,
                   fmi_type="ModelExchange", solver="CVode", start_time=0.0, stop_time=RAMP_STOP,
                   output_interval=RAMP_STEP, relative_tolerance=1e-9, start_values=RAMP_START,
-                  input=input_table(RAMP, ["amb.ix"]), output=RAMP_OUTPUTS)
+                  input=input_table(STEPS, ["amb.ix"]), output=RAMP_OUTPUTS)
     on_grid = np.interp(cs["time"], me["time"], me["amb.currentX"])
     assert np.max(np.abs(on_grid - cs["amb.currentX"])) < 1e-5
-    assert me["amb.saturated"].any()
+    assert me["amb.saturated"].any() and cs["amb.saturated"].any()
+    limit = 2.5 * (1 + 1e-9)
+    assert np.max(np.abs(me["amb.currentX"])) <= limit and np.max(np.abs(cs["amb.currentX"])) <= limit

@@ -181,9 +181,11 @@ def test_header_and_capabilities(md):
     assert me.canGetAndSetFMUstate is True and me.canSerializeFMUstate is True
     assert cs.canGetAndSetFMUstate is True and cs.canSerializeFMUstate is True
     assert me.canNotUseMemoryManagementFunctions is True
-    # the gap, the Hunt-Crossley factor, the whirl ratio, the slip speed, the stick margin
-    assert md.numberOfEventIndicators == 5
-    assert md.numberOfContinuousStates == 18
+    # the gap, the Hunt-Crossley factor, the whirl ratio, the slip speed, the stick margin, and
+    # the actuator's command and slew clamps on x and y (docs/actuator.md)
+    assert md.numberOfEventIndicators == 9
+    # the eleven mechanical states, the two control currents, seven energies
+    assert md.numberOfContinuousStates == 20
     experiment = md.defaultExperiment
     assert (float(experiment.startTime), float(experiment.stopTime)) == (0.0, 0.5)
     assert float(experiment.stepSize) == 1e-4 and float(experiment.tolerance) == 1e-8

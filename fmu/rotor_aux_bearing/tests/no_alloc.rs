@@ -26,9 +26,11 @@ enum Drop {
     /// The AMB off, the rotating race and stick–slip friction: bouncing contacts throughout,
     /// and stick and slip events once the race has spun up.
     StickSlip,
-    /// The current-driven actuator (docs/actuator.md) with a command of 2 A on x: it slews at
-    /// S for 27 µs (amb.saturated), then follows freely; its force pulls the rotor into
-    /// contacts.
+    /// The current-driven actuator (docs/actuator.md) with a command of 2 A on x and a slew
+    /// limit S = 5e3 A/s: it slews for (2 − S/ω_a)/S = 0.29 ms, three frames (amb.saturated),
+    /// then follows freely. Its force is off (amb.active =
+    /// false: a command that pressed the rotor against the race would pull it through the
+    /// contact towards the magnet, docs/actuator.md), so the rotor bounces in the race.
     Currents,
 }
 
@@ -37,9 +39,10 @@ const CURRENTS: Scenario = Scenario {
         (vr::DRIVE_OMEGA, 857.0),
         (vr::ROTOR_X, 0.9 * CLEARANCE),
         (vr::AMB_IX, 2.0),
+        (vr::AMB_SLEW_RATE, 5e3),
     ],
     integers: &[(vr::AMB_ACTUATOR, amb_actuator::CURRENTS)],
-    booleans: &[],
+    booleans: &[(vr::AMB_ACTIVE, false)],
 };
 
 const STICK_SLIP: Scenario = Scenario {

@@ -21,7 +21,7 @@ use crate::analysis::store::{
 
 pub const SUMMARY_HEADER: &str = "protocol,direction,index,value,eta,motion,period,best_return,\
 lyapunov_per_period,k01,contact_fraction,onsets,peak_N_bar,whirl_mean,whirl_contact,\
-whirl_direction,X_min,X_max,events_lost,error,end_time,y0,y1,y2,y3,y4,y5,y6,y7,y8,y9,y10";
+whirl_direction,X_min,X_max,events_lost,error,end_time,y0,y1,y2,y3,y4,y5,y6,y7,y8,y9,y10,y11,y12";
 
 /// The column of y0 in a summary row: the end state fills the last `state::COUNT` columns.
 const SUMMARY_STATE_COLUMN: usize = 21;
