@@ -20,6 +20,8 @@ INPUTS = {
     "amb.active": ("Boolean", None, True),
     "drive.Omega": ("Real", "rad/s", 857.0),
     "drive.torque": ("Real", "N.m", 0.0),
+    "amb.ix": ("Real", "A", 0.0),
+    "amb.iy": ("Real", "A", 0.0),
 }
 PARAMETERS = {
     "rotor.m": ("Real", "kg", 3.36),
@@ -50,6 +52,15 @@ PARAMETERS = {
     "drive.mode": ("Enumeration", None, 1),
     "rotor.Ip": ("Real", "kg.m2", 1e-3),
     "rotor.startLevitated": ("Boolean", None, False),
+    # the current-driven actuator (docs/actuator.md; MODEL.md section 10's defaults)
+    "amb.actuator": ("Enumeration", None, 1),
+    "amb.forceLaw": ("Enumeration", None, 1),
+    "amb.ka": ("Real", "N.m2/A2", 7.2e-6),
+    "amb.i0": ("Real", "A", 2.5),
+    "amb.g0": ("Real", "m", 6e-4),
+    "amb.iMax": ("Real", "A", 5.0),
+    "amb.bandwidth": ("Real", "rad/s", 9425.0),
+    "amb.slewRate": ("Real", "A/s", 1.5e4),
 }
 STATES = {
     "rotor.x": "m",
@@ -63,10 +74,13 @@ STATES = {
     "bearing.vy": "m/s",
     "race.omega": "rad/s",
     "rotor.Omega": "rad/s",
+    # the actuator's control currents (amb.actuator = currents; docs/actuator.md)
+    "amb.currentX": "A",
+    "amb.currentY": "A",
 }
 # Start values of the states other than 0: rotor.Omega's is the initial spin (torque mode).
 STATE_STARTS = {"rotor.Omega": 857.0}
-# Model Exchange: the continuous states in order (11 mechanical + 7 energies) and their
+# Model Exchange: the continuous states in order (11 mechanical + 2 currents + 7 energies) and their
 # derivative variables der(...) (causality local, initial calculated).
 CONTINUOUS_STATES = list(STATES) + ["energy.friction", "energy.contactDamping",
                                     "energy.raceDrag", "energy.drive", "energy.ambInput",
@@ -83,6 +97,8 @@ DERIVATIVES = {
     "der(bearing.vy)": "m/s2",
     "der(race.omega)": "rad/s2",
     "der(rotor.Omega)": "rad/s2",
+    "der(amb.currentX)": "A/s",
+    "der(amb.currentY)": "A/s",
     "der(energy.friction)": "W",
     "der(energy.contactDamping)": "W",
     "der(energy.raceDrag)": "W",
@@ -128,6 +144,7 @@ OUTPUTS = {
     "touchdown.rollingTime": ("Real", "s"),
     "touchdown.rollingHeat": ("Real", "J"),
     "whirl.backwardTime": ("Real", "s"),
+    "amb.saturated": ("Boolean", None),
 }
 # Reals that change only at events (the first impact's and the first stick's, docs/model.md
 # section 5): discrete.
@@ -270,7 +287,7 @@ def test_model_structure(md, variables):
     kinematics = {"rotor.x", "rotor.y", "rotor.vx", "rotor.vy",
                   "bearing.x", "bearing.y", "bearing.vx", "bearing.vy"}
     assert deps["contact.N"] == kinematics
-    assert deps["amb.forceX"] == {"amb.Fx", "amb.active", "rotor.x", "rotor.vx"}
+    assert deps["amb.forceX"] == {"amb.Fx", "amb.active", "rotor.x", "rotor.vx", "amb.currentX"}
     # θ enters only the energy E (the mass centre's position and velocity)
     energy = {"energy.mechanical", "energy.balanceResidual"}
     assert all("rotor.theta" not in d for name, d in deps.items()
