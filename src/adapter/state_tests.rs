@@ -209,6 +209,11 @@ fn a_serialized_state_restores_in_a_new_instance_and_steps_bit_identically() {
 /// both show the same values, and again after stepping both from `T0` to `T0 + 0.05`, and
 /// serializing the restored state gives the same bytes. Returns the new instance.
 fn restore_in_a_new_instance_and_step(fmu: &Fmu) -> Fmu {
+    restore_in_a_new_instance_and_step_over(fmu, T0, T0 + 0.05, 0.005)
+}
+
+/// [`restore_in_a_new_instance_and_step`], stepping both in steps of `h` from `t` to `t_end`.
+fn restore_in_a_new_instance_and_step_over(fmu: &Fmu, t: f64, t_end: f64, h: f64) -> Fmu {
     let mut s: fmi2FMUstate = ptr::null_mut();
     fmu.get_state(&mut s);
     let bytes = fmu.serialize(s);
@@ -217,8 +222,8 @@ fn restore_in_a_new_instance_and_step(fmu: &Fmu) -> Fmu {
     other.ok(other.deserialize(&bytes, &mut restored));
     other.set_state(restored);
     assert_eq!(other.everything(), fmu.everything());
-    run(fmu, T0, T0 + 0.05, 0.005);
-    run(&other, T0, T0 + 0.05, 0.005);
+    run(fmu, t, t_end, h);
+    run(&other, t, t_end, h);
     assert_eq!(other.everything(), fmu.everything());
     assert_eq!(other.serialize(restored), bytes);
     other
@@ -676,18 +681,8 @@ fn a_current_mode_state_restores_and_steps_bit_identically() {
         1.5e4,
         "i' = S while slewing"
     );
-    let mut s: fmi2FMUstate = ptr::null_mut();
-    fmu.get_state(&mut s);
-    let bytes = fmu.serialize(s);
-    let other = Fmu::new(false);
-    let mut restored: fmi2FMUstate = ptr::null_mut();
-    other.ok(other.deserialize(&bytes, &mut restored));
-    other.set_state(restored);
-    assert_eq!(other.everything(), fmu.everything());
     // through the y command's limit (2.5 A at t = 0.1 ms) and the x slew switch
-    run(&fmu, 1e-5, 3e-4, 1e-5);
-    run(&other, 1e-5, 3e-4, 1e-5);
-    assert_eq!(other.everything(), fmu.everything());
+    restore_in_a_new_instance_and_step_over(&fmu, 1e-5, 3e-4, 1e-5);
     assert!(fmu.boolean(vr::AMB_SATURATED), "the y command at its limit");
 
     for (vr, value, name) in [(vr::AMB_G0, 2.5e-4, "amb.g0"), (vr::AMB_I0, 5.0, "amb.i0")] {

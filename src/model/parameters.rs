@@ -185,16 +185,16 @@ impl Parameters {
     pub fn validate(&self) -> Result<(), ParameterError> {
         crate::interface::validate_parameters(self)?;
         if self.amb_model == AmbModel::Currents {
-            let [xs, ys] = self.misalignment;
-            let gap_floor = self.clearance + xs.hypot(ys);
-            self.actuator.validate(gap_floor).map_err(|refusal| {
-                let name = crate::interface::amb_parameter_name(refusal.field);
-                ParameterError {
-                    name,
-                    value: refusal.value,
-                    reason: refusal.reason,
-                }
-            })?;
+            self.actuator
+                .validate(self.gap_floor())
+                .map_err(|refusal| {
+                    let name = crate::interface::amb_parameter_name(refusal.field);
+                    ParameterError {
+                        name,
+                        value: refusal.value,
+                        reason: refusal.reason,
+                    }
+                })?;
         }
         Ok(())
     }
@@ -216,6 +216,13 @@ impl Parameters {
 }
 
 impl BearingParameters {
+    /// c + |misalignment| (m): how far the rotor's axis gets from the magnets' centre before it
+    /// meets this bearing, the floor of the actuator's air gap g0 (`Actuator::validate`).
+    pub fn gap_floor(&self) -> f64 {
+        let [xs, ys] = self.misalignment;
+        self.clearance + xs.hypot(ys)
+    }
+
     /// R_r = R + c: the radius at which the rotor touches the race (m).
     pub fn race_radius(&self) -> f64 {
         self.contact_radius + self.clearance

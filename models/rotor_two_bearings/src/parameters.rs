@@ -379,10 +379,7 @@ impl Parameters {
     pub fn gap_floor(&self) -> f64 {
         self.bearing
             .iter()
-            .map(|b| {
-                let [xs, ys] = b.params.misalignment;
-                b.params.clearance + xs.hypot(ys)
-            })
+            .map(|b| b.params.gap_floor())
             .fold(0.0, f64::max)
     }
 
